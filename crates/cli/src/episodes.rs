@@ -1,0 +1,66 @@
+//! Episode lookup for the CLI: built-in names resolve to the frozen packs compiled into
+//! the binary; anything else is a pack directory or an `episode.json` path.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use glider_core::build;
+use glider_core::canonical::to_canonical_file;
+use glider_core::episode::Episode;
+
+/// Frozen packs compiled in: (id, episode.json).
+const BUILT_IN: [(&str, &str); 1] = [("csf", include_str!("../../../episodes/csf/episode.json"))];
+
+/// The ETOPO5 Gulf grid the packs are built from (tests/data/PROVENANCE.md).
+const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
+const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
+
+/// Loads an episode by built-in name or path.
+pub fn load(spec: &str) -> Result<Episode> {
+    if let Some((_, text)) = BUILT_IN.iter().find(|(id, _)| *id == spec) {
+        return Ok(Episode::from_json(text)?);
+    }
+    let path = Path::new(spec);
+    let file = if path.is_dir() {
+        path.join("episode.json")
+    } else {
+        path.to_path_buf()
+    };
+    let text = std::fs::read_to_string(&file).with_context(|| {
+        format!(
+            "`{spec}` is not a built-in episode ({}) and {} cannot be read",
+            BUILT_IN.map(|(id, _)| id).join(", "),
+            file.display()
+        )
+    })?;
+    Episode::from_json(&text).with_context(|| format!("loading {}", file.display()))
+}
+
+/// Built-in episodes with their titles.
+pub fn list() -> Result<Vec<(&'static str, String)>> {
+    BUILT_IN
+        .iter()
+        .map(|(id, text)| Ok((*id, Episode::from_json(text)?.pack().title.clone())))
+        .collect()
+}
+
+/// Rebuilds episode `id` into `out/episode.json`.
+pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
+    let owned;
+    let (name, bytes) = match source {
+        Some(p) => {
+            owned = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
+            (
+                p.file_name().and_then(|n| n.to_str()).unwrap_or("source.nc"),
+                owned.as_slice(),
+            )
+        }
+        None => ("gom_etopo5.nc", GOM_ETOPO5),
+    };
+    let (grid, provenance) = glider_formats::read_elevation(name, bytes, "elevation", GOM_ETOPO5_NOTES)?;
+    let pack = build::build(id, &grid, provenance)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let path = out.join("episode.json");
+    std::fs::write(&path, to_canonical_file(&pack)?).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
+}

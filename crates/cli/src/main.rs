@@ -1,0 +1,260 @@
+//! `glider-range`: run missions headless, build and check episodes, verify artifacts.
+
+mod episodes;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use glider_core::artifact::MissionResult;
+use glider_core::experiment::{RunOptions, mission_for, run_plan, run_planner};
+use glider_core::mission::DivePreset;
+use glider_core::plan::FleetPlan;
+use glider_core::planners::{self, PlannerRef};
+
+#[derive(Parser)]
+#[command(
+    name = "glider-range",
+    version,
+    about = "Digital test range for ocean-glider planning"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan and run one mission; write result.json, plan.json, trajectory.csv,
+    /// track.csv, observations.csv and manifest.json to --out.
+    Run {
+        /// Episode: a built-in name (csf), a pack directory, or an episode.json file.
+        #[arg(long, default_value = "csf")]
+        episode: String,
+        /// Planner id (see `glider-range planners`).
+        #[arg(long, default_value = "direct")]
+        planner: String,
+        /// Fly this plan (plan.json) instead of running a planner.
+        #[arg(long, conflicts_with = "planner")]
+        plan: Option<PathBuf>,
+        /// Planner seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Dive policy preset for every glider: fixed, shallow or deep.
+        #[arg(long)]
+        dive: Option<String>,
+        /// Fly plans that cross land or no-go zones and report the violation.
+        #[arg(long)]
+        no_plan_check: bool,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Check a mission against its episode and print separations and lower bounds.
+    Preflight {
+        /// Episode: a built-in name, a pack directory, or an episode.json file.
+        #[arg(long, default_value = "csf")]
+        episode: String,
+        /// Dive policy preset.
+        #[arg(long)]
+        dive: Option<String>,
+    },
+    /// Build or list episodes.
+    Episode {
+        #[command(subcommand)]
+        command: EpisodeCommand,
+    },
+    /// List the built-in planners.
+    Planners,
+    /// Re-read a result directory, check every checksum and the fingerprint.
+    Verify {
+        /// Directory written by `run`.
+        dir: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum EpisodeCommand {
+    /// Rebuild a frozen episode from the ETOPO5 grid.
+    Build {
+        /// Episode id.
+        id: String,
+        /// Output directory (episode.json is written there).
+        #[arg(long)]
+        out: PathBuf,
+        /// ETOPO5 NetCDF to build from (default: the copy embedded in this binary).
+        #[arg(long)]
+        source: Option<PathBuf>,
+    },
+    /// List built-in episodes.
+    List,
+}
+
+fn parse_dive(dive: Option<&str>) -> Result<Option<DivePreset>> {
+    dive.map(|d| DivePreset::parse(d).with_context(|| format!("unknown dive policy `{d}`; use fixed, shallow or deep")))
+        .transpose()
+}
+
+fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for f in result.export()? {
+        let path = out.join(f.name);
+        std::fs::write(&path, &f.bytes).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn print_summary(result: &MissionResult, out: &Path) {
+    let m = &result.metrics;
+    let o = &m.operational;
+    println!(
+        "episode {} | planner {} seed {} | {}",
+        result.episode.id,
+        result.planner.id,
+        result.planner.seed,
+        result
+            .mission
+            .fleet
+            .iter()
+            .map(|g| g.dive.name.as_str())
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    for p in &result.preflight {
+        println!(
+            "preflight {}: separation {:.3} km, no-current lower bound {:.3} h, slack {:.3} h",
+            p.glider_id, p.separation_km, p.lower_bound_h, p.slack_h
+        );
+    }
+    println!(
+        "distance {:.3} km | duration {:.2} h | completed {} | recovered {} | hard violations {}",
+        o.executed_distance_km, o.duration_h, o.completed, o.recovered, o.hard_violations
+    );
+    println!(
+        "dives {} | observations {}/{} accepted | max sampled depth {} m",
+        m.dive.dives,
+        m.dive.accepted_observations,
+        m.dive.total_observations,
+        m.dive.max_sampled_depth_m.map_or("-".into(), |d| format!("{d:.1}"))
+    );
+    println!(
+        "skill {} | rmse prior {:.5} post {:.5} | lattice {}",
+        m.science.skill.map_or("-".into(), |s| format!("{s:.6}")),
+        m.science.rmse_prior,
+        m.science.rmse_post,
+        m.science.lattice_points
+    );
+    println!("fingerprint {}", result.fingerprint);
+    println!("wrote {}", out.display());
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            episode,
+            planner,
+            plan,
+            seed,
+            dive,
+            no_plan_check,
+            out,
+        } => {
+            let episode = episodes::load(&episode)?;
+            let options = RunOptions {
+                dive: parse_dive(dive.as_deref())?,
+                check_plan: !no_plan_check,
+            };
+            let result = match plan {
+                Some(path) => {
+                    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+                    let fleet: FleetPlan = serde_json::from_str(&text)
+                        .with_context(|| format!("{} is not a plan.json", path.display()))?;
+                    let first = fleet.plans.first().context("the plan file has no plans")?;
+                    let planner = PlannerRef {
+                        id: first.provenance.planner.clone(),
+                        version: first.provenance.version.clone(),
+                        seed: first.provenance.seed,
+                    };
+                    run_plan(&episode, mission_for(&episode, options), fleet, planner, options)?
+                }
+                None => run_planner(&episode, planners::by_id(&planner)?.as_ref(), seed, options)?,
+            };
+            write_result(&result, &out)?;
+            print_summary(&result, &out);
+        }
+        Command::Preflight { episode, dive } => {
+            let episode = episodes::load(&episode)?;
+            let mission = mission_for(
+                &episode,
+                RunOptions {
+                    dive: parse_dive(dive.as_deref())?,
+                    ..RunOptions::default()
+                },
+            );
+            for p in episode.preflight(&mission)? {
+                println!(
+                    "{}: separation {:.3} km, no-current lower bound {:.3} h at {} m/s, horizon {:.1} h, slack {:.3} h",
+                    p.glider_id,
+                    p.separation_km,
+                    p.lower_bound_h,
+                    mission.fleet[0].vehicle.speed_mps,
+                    mission.clock.horizon_s / 3600.0,
+                    p.slack_h
+                );
+            }
+        }
+        Command::Episode {
+            command: EpisodeCommand::Build { id, out, source },
+        } => {
+            let path = episodes::build(&id, &out, source.as_deref())?;
+            println!("wrote {}", path.display());
+        }
+        Command::Episode {
+            command: EpisodeCommand::List,
+        } => {
+            for (id, title) in episodes::list()? {
+                println!("{id}\t{title}");
+            }
+        }
+        Command::Planners => {
+            for id in planners::ids() {
+                println!("{id}");
+            }
+        }
+        Command::Verify { dir } => {
+            let names = [
+                "result.json",
+                "plan.json",
+                "trajectory.csv",
+                "track.csv",
+                "observations.csv",
+                "manifest.json",
+            ];
+            let mut files = Vec::new();
+            for n in names {
+                let path = dir.join(n);
+                files.push((
+                    n,
+                    std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?,
+                ));
+            }
+            let refs: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+            let result = MissionResult::from_artifacts(&refs)?;
+            let again = result.export()?;
+            for f in &again {
+                if let Some((_, original)) = files.iter().find(|(n, _)| *n == f.name)
+                    && *original != f.bytes
+                {
+                    bail!("{} does not re-export to the same bytes", f.name);
+                }
+            }
+            println!(
+                "ok: {} files, checksums and fingerprint {} verified",
+                files.len(),
+                result.fingerprint
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,124 @@
+//! The plan-to-observation pipeline: preflight → planner (through the [`PlannerView`]) →
+//! engine → observation operator → evaluator → [`MissionResult`]. Manual and imported
+//! plans enter at [`run_plan`] and meet the same engine, sensor and evaluator.
+
+use crate::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
+use crate::engine::{EngineError, World, run_fleet};
+use crate::episode::{Episode, PreflightError};
+use crate::mission::{DivePreset, MissionSpec};
+use crate::plan::{FleetPlan, PlanError};
+use crate::planners::{Planner, PlannerError, PlannerRef, PlannerView};
+use crate::truth::{evaluate, observe};
+
+/// Options of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Replace every glider's dive policy with a preset.
+    pub dive: Option<DivePreset>,
+    /// Refuse plans whose waypoints or legs leave open water (on by default). Off, the
+    /// engine flies the plan and reports the violation as a vehicle state.
+    pub check_plan: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            dive: None,
+            check_plan: true,
+        }
+    }
+}
+
+/// Errors that stop an experiment (inputs, not vehicle outcomes).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExperimentError {
+    /// Preflight refused the mission.
+    #[error("preflight: {0}")]
+    Preflight(#[from] PreflightError),
+    /// The planner failed.
+    #[error(transparent)]
+    Planner(#[from] PlannerError),
+    /// The plan is invalid.
+    #[error("plan: {0}")]
+    Plan(#[from] PlanError),
+    /// The engine refused its inputs.
+    #[error("engine: {0}")]
+    Engine(#[from] EngineError),
+    /// The result could not be encoded.
+    #[error(transparent)]
+    Artifact(#[from] ArtifactError),
+}
+
+/// The episode's mission with options applied.
+pub fn mission_for(episode: &Episode, options: RunOptions) -> MissionSpec {
+    let m = episode.mission().clone();
+    match options.dive {
+        Some(d) => m.with_dive(d),
+        None => m,
+    }
+}
+
+/// Plans every glider with a built-in or custom planner and runs the mission.
+pub fn run_planner(
+    episode: &Episode,
+    planner: &dyn Planner,
+    seed: u64,
+    options: RunOptions,
+) -> Result<MissionResult, ExperimentError> {
+    let mission = mission_for(episode, options);
+    episode.preflight(&mission)?;
+    let view: PlannerView<'_> = episode.planner_view(&mission);
+    let plans = mission
+        .fleet
+        .iter()
+        .map(|g| planner.plan(&view, g, seed))
+        .collect::<Result<Vec<_>, _>>()?;
+    let planner_ref = PlannerRef {
+        id: planner.id().to_owned(),
+        version: planner.version().to_owned(),
+        seed,
+    };
+    run_plan(episode, mission, FleetPlan { plans }, planner_ref, options)
+}
+
+/// Runs a given fleet plan (manual, imported, or from [`run_planner`]).
+pub fn run_plan(
+    episode: &Episode,
+    mission: MissionSpec,
+    plan: FleetPlan,
+    planner: PlannerRef,
+    options: RunOptions,
+) -> Result<MissionResult, ExperimentError> {
+    let preflight = episode.preflight(&mission)?;
+    if options.check_plan {
+        plan.validate(&mission, episode.bathymetry(), episode.masks())?;
+    }
+    let world = World {
+        bathymetry: episode.bathymetry(),
+        masks: episode.masks(),
+        currents: episode.currents(),
+        mission: &mission,
+    };
+    let runs = run_fleet(world, &plan)?;
+    let observations = observe::observe(&runs, &mission.observation, episode.environment());
+    let science = evaluate::evaluate(episode.environment(), episode.bathymetry(), &observations);
+    let per_glider = metrics::glider_metrics(&runs, &observations);
+    let fleet = metrics::fleet_metrics(&runs, &observations, science);
+    let mut result = MissionResult {
+        episode: EpisodeRef {
+            id: episode.id().to_owned(),
+            digest: episode.digest().to_owned(),
+        },
+        mission,
+        planner,
+        preflight,
+        plan,
+        runs,
+        observations,
+        metrics: fleet,
+        per_glider,
+        fingerprint: String::new(),
+    };
+    result.fingerprint = result.compute_fingerprint().map_err(ArtifactError::from)?;
+    Ok(result)
+}

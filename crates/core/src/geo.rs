@@ -1,0 +1,550 @@
+//! Geodesy on the WGS84 ellipsoid: positions, bounding boxes, geodesic distance and
+//! bearing, radii of curvature, and the local metric (east/north) frame.
+//!
+//! Positions inside the core are [`LonLat`] in radians; degrees appear only in the
+//! serialized I/O types ([`GeoPoint`], [`BoundingBox`]).
+//!
+//! The geodesic solver is Vincenty's (1975) inverse and direct formulae evaluated with
+//! the `libm` crate. We do not call `geographiclib-rs` here because it routes its
+//! trigonometry through `std`, whose results may differ in the last bit between the
+//! native C library and the wasm build; artifacts must be bit-identical in both.
+//! `geographiclib-rs` remains the oracle in the tests (agreement to well under a
+//! millimetre at mission scales). Vincenty fails to converge only for nearly antipodal
+//! points, which [`GeoError::NoConvergence`] reports.
+
+use serde::{Deserialize, Serialize};
+
+/// WGS84 semi-major axis (m).
+pub const WGS84_A_M: f64 = 6_378_137.0;
+/// WGS84 flattening.
+pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
+/// WGS84 semi-minor axis (m).
+pub const WGS84_B_M: f64 = WGS84_A_M * (1.0 - WGS84_F);
+/// First eccentricity squared.
+pub const WGS84_E2: f64 = WGS84_F * (2.0 - WGS84_F);
+
+const RAD_PER_DEG: f64 = core::f64::consts::PI / 180.0;
+const DEG_PER_RAD: f64 = 180.0 / core::f64::consts::PI;
+
+/// Converts degrees to radians (one multiplication, identical on every target).
+#[inline]
+pub fn rad_from_deg(deg: f64) -> f64 {
+    deg * RAD_PER_DEG
+}
+
+/// Converts radians to degrees.
+#[inline]
+pub fn deg_from_rad(rad: f64) -> f64 {
+    rad * DEG_PER_RAD
+}
+
+/// Errors from geographic inputs and the geodesic solver.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeoError {
+    /// A coordinate is NaN or infinite.
+    #[error("{what}: coordinate ({lon_deg}, {lat_deg}) is not finite")]
+    NonFinite {
+        /// Which input carried the coordinate.
+        what: String,
+        /// Longitude as given (degrees).
+        lon_deg: f64,
+        /// Latitude as given (degrees).
+        lat_deg: f64,
+    },
+    /// Latitude outside [-90, 90] or longitude outside [-180, 360].
+    #[error("{what}: coordinate ({lon_deg}, {lat_deg}) is outside the valid longitude/latitude range")]
+    OutOfRange {
+        /// Which input carried the coordinate.
+        what: String,
+        /// Longitude as given (degrees).
+        lon_deg: f64,
+        /// Latitude as given (degrees).
+        lat_deg: f64,
+    },
+    /// A bounding box whose edges are not finite or not ordered west < east, south < north.
+    #[error(
+        "bounding box {west_deg}, {south_deg}, {east_deg}, {north_deg} is not ordered west<east, south<north with finite edges"
+    )]
+    BadBox {
+        /// West edge (degrees).
+        west_deg: f64,
+        /// South edge (degrees).
+        south_deg: f64,
+        /// East edge (degrees).
+        east_deg: f64,
+        /// North edge (degrees).
+        north_deg: f64,
+    },
+    /// Vincenty's iteration did not converge (nearly antipodal points).
+    #[error("geodesic between nearly antipodal points did not converge")]
+    NoConvergence,
+}
+
+/// A geographic point as it appears in files: longitude and latitude in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GeoPoint {
+    /// Longitude east of Greenwich (degrees).
+    pub lon_deg: f64,
+    /// Latitude north of the equator (degrees).
+    pub lat_deg: f64,
+}
+
+impl GeoPoint {
+    /// Creates a point from degrees (not validated; see [`GeoPoint::to_lonlat`]).
+    pub const fn new(lon_deg: f64, lat_deg: f64) -> Self {
+        Self { lon_deg, lat_deg }
+    }
+
+    /// Validates the point and converts it to the core's radian position.
+    ///
+    /// ```
+    /// use glider_core::geo::GeoPoint;
+    /// assert!(GeoPoint::new(-88.0, 29.5).to_lonlat("deployment").is_ok());
+    /// let err = GeoPoint::new(f64::NAN, 29.5).to_lonlat("deployment").unwrap_err();
+    /// assert!(err.to_string().contains("deployment"));
+    /// ```
+    pub fn to_lonlat(self, what: &str) -> Result<LonLat, GeoError> {
+        if !self.lon_deg.is_finite() || !self.lat_deg.is_finite() {
+            return Err(GeoError::NonFinite {
+                what: what.to_owned(),
+                lon_deg: self.lon_deg,
+                lat_deg: self.lat_deg,
+            });
+        }
+        if !(-90.0..=90.0).contains(&self.lat_deg) || !(-180.0..=360.0).contains(&self.lon_deg) {
+            return Err(GeoError::OutOfRange {
+                what: what.to_owned(),
+                lon_deg: self.lon_deg,
+                lat_deg: self.lat_deg,
+            });
+        }
+        Ok(LonLat::new(rad_from_deg(self.lon_deg), rad_from_deg(self.lat_deg)))
+    }
+}
+
+/// A position on the ellipsoid in radians: the core's working coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LonLat {
+    /// Longitude (radians, east positive).
+    pub lon_rad: f64,
+    /// Geodetic latitude (radians, north positive).
+    pub lat_rad: f64,
+}
+
+impl LonLat {
+    /// Creates a position from radians.
+    pub const fn new(lon_rad: f64, lat_rad: f64) -> Self {
+        Self { lon_rad, lat_rad }
+    }
+
+    /// Converts back to the I/O type in degrees.
+    pub fn to_geo(self) -> GeoPoint {
+        GeoPoint::new(deg_from_rad(self.lon_rad), deg_from_rad(self.lat_rad))
+    }
+}
+
+/// A geographic bounding box in degrees (no antimeridian crossing).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BoundingBox {
+    /// West edge (degrees east).
+    pub west_deg: f64,
+    /// South edge (degrees north).
+    pub south_deg: f64,
+    /// East edge (degrees east).
+    pub east_deg: f64,
+    /// North edge (degrees north).
+    pub north_deg: f64,
+}
+
+impl BoundingBox {
+    /// Creates and validates a box.
+    ///
+    /// ```
+    /// use glider_core::geo::BoundingBox;
+    /// let b = BoundingBox::new(-89.0, 29.0, -87.0, 30.5).unwrap();
+    /// assert!(b.contains_deg(-88.0, 29.5));
+    /// assert!(BoundingBox::new(-87.0, 29.0, -89.0, 30.5).is_err());
+    /// ```
+    pub fn new(west_deg: f64, south_deg: f64, east_deg: f64, north_deg: f64) -> Result<Self, GeoError> {
+        let b = Self {
+            west_deg,
+            south_deg,
+            east_deg,
+            north_deg,
+        };
+        b.validate()?;
+        Ok(b)
+    }
+
+    /// Checks that the edges are finite, ordered, and within latitude bounds.
+    pub fn validate(&self) -> Result<(), GeoError> {
+        let ok = [self.west_deg, self.south_deg, self.east_deg, self.north_deg]
+            .iter()
+            .all(|v| v.is_finite())
+            && self.west_deg < self.east_deg
+            && self.south_deg < self.north_deg
+            && self.south_deg >= -90.0
+            && self.north_deg <= 90.0;
+        if ok {
+            Ok(())
+        } else {
+            Err(GeoError::BadBox {
+                west_deg: self.west_deg,
+                south_deg: self.south_deg,
+                east_deg: self.east_deg,
+                north_deg: self.north_deg,
+            })
+        }
+    }
+
+    /// Whether a point in degrees lies inside the box (edges included).
+    pub fn contains_deg(&self, lon_deg: f64, lat_deg: f64) -> bool {
+        (self.west_deg..=self.east_deg).contains(&lon_deg) && (self.south_deg..=self.north_deg).contains(&lat_deg)
+    }
+
+    /// Whether a radian position lies inside the box.
+    pub fn contains(&self, p: LonLat) -> bool {
+        self.contains_deg(deg_from_rad(p.lon_rad), deg_from_rad(p.lat_rad))
+    }
+
+    /// The box centre.
+    pub fn center(&self) -> GeoPoint {
+        GeoPoint::new(
+            0.5 * (self.west_deg + self.east_deg),
+            0.5 * (self.south_deg + self.north_deg),
+        )
+    }
+}
+
+/// Meridional radius of curvature M(φ) (m).
+#[inline]
+pub fn meridional_radius_m(lat_rad: f64) -> f64 {
+    let s = libm::sin(lat_rad);
+    let w2 = 1.0 - WGS84_E2 * s * s;
+    WGS84_A_M * (1.0 - WGS84_E2) / (w2 * libm::sqrt(w2))
+}
+
+/// Prime-vertical radius of curvature N(φ) (m).
+#[inline]
+pub fn prime_vertical_radius_m(lat_rad: f64) -> f64 {
+    let s = libm::sin(lat_rad);
+    WGS84_A_M / libm::sqrt(1.0 - WGS84_E2 * s * s)
+}
+
+/// Metres per radian east and north at a latitude: the local metric of the ellipsoid.
+///
+/// A velocity (u east, v north) in m/s moves a position at
+/// dλ/dt = u / east_m_per_rad, dφ/dt = v / north_m_per_rad.
+#[inline]
+pub fn metres_per_rad(lat_rad: f64) -> (f64, f64) {
+    let s = libm::sin(lat_rad);
+    let c = libm::cos(lat_rad);
+    let w2 = 1.0 - WGS84_E2 * s * s;
+    let w = libm::sqrt(w2);
+    let n = WGS84_A_M / w;
+    let m = WGS84_A_M * (1.0 - WGS84_E2) / (w2 * w);
+    (n * c, m)
+}
+
+/// Wraps an angle to (-π, π].
+#[inline]
+pub fn wrap_pi(a: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let mut x = libm::fmod(a + core::f64::consts::PI, two_pi);
+    if x <= 0.0 {
+        x += two_pi;
+    }
+    x - core::f64::consts::PI
+}
+
+/// Wraps an angle to [0, 2π).
+#[inline]
+pub fn wrap_two_pi(a: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let mut x = libm::fmod(a, two_pi);
+    if x < 0.0 {
+        x += two_pi;
+    }
+    x
+}
+
+/// Short-range east/north offset (m) of `to` relative to `from`, using the ellipsoid's
+/// radii at the mid latitude. Accurate to parts per million over a few kilometres;
+/// used for steering, acceptance radii and step lengths where a full geodesic is wasteful.
+#[inline]
+pub fn local_offset_m(from: LonLat, to: LonLat) -> (f64, f64) {
+    let (e_per_rad, n_per_rad) = metres_per_rad(0.5 * (from.lat_rad + to.lat_rad));
+    (
+        wrap_pi(to.lon_rad - from.lon_rad) * e_per_rad,
+        (to.lat_rad - from.lat_rad) * n_per_rad,
+    )
+}
+
+/// A solved geodesic: length and forward azimuths (clockwise from north).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geodesic {
+    /// Length along the ellipsoid (m).
+    pub distance_m: f64,
+    /// Azimuth at the start point (radians clockwise from north).
+    pub azimuth1_rad: f64,
+    /// Forward azimuth at the end point (radians clockwise from north).
+    pub azimuth2_rad: f64,
+}
+
+/// Solves the inverse geodesic problem (Vincenty 1975).
+///
+/// ```
+/// use glider_core::geo::{inverse, GeoPoint};
+/// let a = GeoPoint::new(-88.0, 29.0).to_lonlat("a").unwrap();
+/// let b = GeoPoint::new(-88.0, 30.0).to_lonlat("b").unwrap();
+/// let g = inverse(a, b).unwrap();
+/// assert!((g.distance_m - 110_857.0).abs() < 50.0); // one degree of meridian near 29.5°N
+/// assert!(g.azimuth1_rad.abs() < 1e-12); // due north
+/// ```
+pub fn inverse(p1: LonLat, p2: LonLat) -> Result<Geodesic, GeoError> {
+    let (a, b, f) = (WGS84_A_M, WGS84_B_M, WGS84_F);
+    let l = wrap_pi(p2.lon_rad - p1.lon_rad);
+    let u1 = libm::atan((1.0 - f) * libm::tan(p1.lat_rad));
+    let u2 = libm::atan((1.0 - f) * libm::tan(p2.lat_rad));
+    let (su1, cu1) = (libm::sin(u1), libm::cos(u1));
+    let (su2, cu2) = (libm::sin(u2), libm::cos(u2));
+    let mut lambda = l;
+    for _ in 0..200 {
+        let (sl, cl) = (libm::sin(lambda), libm::cos(lambda));
+        let t1 = cu2 * sl;
+        let t2 = cu1 * su2 - su1 * cu2 * cl;
+        let sin_sigma = libm::sqrt(t1 * t1 + t2 * t2);
+        if sin_sigma == 0.0 {
+            return Ok(Geodesic {
+                distance_m: 0.0,
+                azimuth1_rad: 0.0,
+                azimuth2_rad: 0.0,
+            });
+        }
+        let cos_sigma = su1 * su2 + cu1 * cu2 * cl;
+        let sigma = libm::atan2(sin_sigma, cos_sigma);
+        let sin_alpha = cu1 * cu2 * sl / sin_sigma;
+        let cos2_alpha = 1.0 - sin_alpha * sin_alpha;
+        let cos_2sm = if cos2_alpha == 0.0 {
+            0.0
+        } else {
+            cos_sigma - 2.0 * su1 * su2 / cos2_alpha
+        };
+        let c = f / 16.0 * cos2_alpha * (4.0 + f * (4.0 - 3.0 * cos2_alpha));
+        let prev = lambda;
+        lambda = l
+            + (1.0 - c)
+                * f
+                * sin_alpha
+                * (sigma + c * sin_sigma * (cos_2sm + c * cos_sigma * (-1.0 + 2.0 * cos_2sm * cos_2sm)));
+        if (lambda - prev).abs() < 1e-13 {
+            let u_sq = cos2_alpha * (a * a - b * b) / (b * b);
+            let big_a = 1.0 + u_sq / 16384.0 * (4096.0 + u_sq * (-768.0 + u_sq * (320.0 - 175.0 * u_sq)));
+            let big_b = u_sq / 1024.0 * (256.0 + u_sq * (-128.0 + u_sq * (74.0 - 47.0 * u_sq)));
+            let d_sigma = big_b
+                * sin_sigma
+                * (cos_2sm
+                    + big_b / 4.0
+                        * (cos_sigma * (-1.0 + 2.0 * cos_2sm * cos_2sm)
+                            - big_b / 6.0
+                                * cos_2sm
+                                * (-3.0 + 4.0 * sin_sigma * sin_sigma)
+                                * (-3.0 + 4.0 * cos_2sm * cos_2sm)));
+            let (sl, cl) = (libm::sin(lambda), libm::cos(lambda));
+            return Ok(Geodesic {
+                distance_m: b * big_a * (sigma - d_sigma),
+                azimuth1_rad: wrap_two_pi(libm::atan2(cu2 * sl, cu1 * su2 - su1 * cu2 * cl)),
+                azimuth2_rad: wrap_two_pi(libm::atan2(cu1 * sl, -su1 * cu2 + cu1 * su2 * cl)),
+            });
+        }
+    }
+    Err(GeoError::NoConvergence)
+}
+
+/// Solves the direct geodesic problem (Vincenty 1975): the point reached from `p1`
+/// after `distance_m` along the initial azimuth `azimuth_rad`.
+///
+/// ```
+/// use glider_core::geo::{direct, inverse, GeoPoint};
+/// let a = GeoPoint::new(-88.0, 29.0).to_lonlat("a").unwrap();
+/// let b = direct(a, 1.0, 75_000.0);
+/// assert!((inverse(a, b).unwrap().distance_m - 75_000.0).abs() < 1e-6);
+/// ```
+pub fn direct(p1: LonLat, azimuth_rad: f64, distance_m: f64) -> LonLat {
+    let (a, b, f) = (WGS84_A_M, WGS84_B_M, WGS84_F);
+    let (sa1, ca1) = (libm::sin(azimuth_rad), libm::cos(azimuth_rad));
+    let tan_u1 = (1.0 - f) * libm::tan(p1.lat_rad);
+    let cu1 = 1.0 / libm::sqrt(1.0 + tan_u1 * tan_u1);
+    let su1 = tan_u1 * cu1;
+    let sigma1 = libm::atan2(tan_u1, ca1);
+    let sin_alpha = cu1 * sa1;
+    let cos2_alpha = 1.0 - sin_alpha * sin_alpha;
+    let u_sq = cos2_alpha * (a * a - b * b) / (b * b);
+    let big_a = 1.0 + u_sq / 16384.0 * (4096.0 + u_sq * (-768.0 + u_sq * (320.0 - 175.0 * u_sq)));
+    let big_b = u_sq / 1024.0 * (256.0 + u_sq * (-128.0 + u_sq * (74.0 - 47.0 * u_sq)));
+    let mut sigma = distance_m / (b * big_a);
+    let mut cos_2sm;
+    let mut sin_sigma;
+    let mut cos_sigma;
+    let mut iterations = 0;
+    loop {
+        cos_2sm = libm::cos(2.0 * sigma1 + sigma);
+        sin_sigma = libm::sin(sigma);
+        cos_sigma = libm::cos(sigma);
+        let d_sigma = big_b
+            * sin_sigma
+            * (cos_2sm
+                + big_b / 4.0
+                    * (cos_sigma * (-1.0 + 2.0 * cos_2sm * cos_2sm)
+                        - big_b / 6.0
+                            * cos_2sm
+                            * (-3.0 + 4.0 * sin_sigma * sin_sigma)
+                            * (-3.0 + 4.0 * cos_2sm * cos_2sm)));
+        let next = distance_m / (b * big_a) + d_sigma;
+        iterations += 1;
+        if (next - sigma).abs() < 1e-14 || iterations > 100 {
+            sigma = next;
+            break;
+        }
+        sigma = next;
+    }
+    cos_2sm = libm::cos(2.0 * sigma1 + sigma);
+    sin_sigma = libm::sin(sigma);
+    cos_sigma = libm::cos(sigma);
+    let tmp = su1 * sin_sigma - cu1 * cos_sigma * ca1;
+    let lat2 = libm::atan2(
+        su1 * cos_sigma + cu1 * sin_sigma * ca1,
+        (1.0 - f) * libm::sqrt(sin_alpha * sin_alpha + tmp * tmp),
+    );
+    let lambda = libm::atan2(sin_sigma * sa1, cu1 * cos_sigma - su1 * sin_sigma * ca1);
+    let c = f / 16.0 * cos2_alpha * (4.0 + f * (4.0 - 3.0 * cos2_alpha));
+    let l = lambda
+        - (1.0 - c)
+            * f
+            * sin_alpha
+            * (sigma + c * sin_sigma * (cos_2sm + c * cos_sigma * (-1.0 + 2.0 * cos_2sm * cos_2sm)));
+    LonLat::new(wrap_pi(p1.lon_rad + l), lat2)
+}
+
+/// A local east/north tangent frame at an origin, in metres, with the ellipsoid's radii
+/// of curvature taken at the origin (an equirectangular map).
+///
+/// Analytic generators (eddies, jets, shears) and the evaluator's kernel are defined in
+/// this frame. Its scale error grows with north–south distance from the origin (about
+/// 0.3 % at 40 km at 29°N), which is why the engine does not integrate in it: the engine
+/// moves positions with the exact local metric of [`metres_per_rad`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalFrame {
+    origin: LonLat,
+    east_m_per_rad: f64,
+    north_m_per_rad: f64,
+}
+
+impl LocalFrame {
+    /// A frame with its origin at `origin`.
+    pub fn new(origin: LonLat) -> Self {
+        let (e, n) = metres_per_rad(origin.lat_rad);
+        Self {
+            origin,
+            east_m_per_rad: e,
+            north_m_per_rad: n,
+        }
+    }
+
+    /// The frame origin.
+    pub fn origin(&self) -> LonLat {
+        self.origin
+    }
+
+    /// East and north coordinates (m) of a position.
+    #[inline]
+    pub fn to_local(&self, p: LonLat) -> (f64, f64) {
+        (
+            wrap_pi(p.lon_rad - self.origin.lon_rad) * self.east_m_per_rad,
+            (p.lat_rad - self.origin.lat_rad) * self.north_m_per_rad,
+        )
+    }
+
+    /// The position at east/north coordinates (m).
+    #[inline]
+    pub fn from_local(&self, x_m: f64, y_m: f64) -> LonLat {
+        LonLat::new(
+            self.origin.lon_rad + x_m / self.east_m_per_rad,
+            self.origin.lat_rad + y_m / self.north_m_per_rad,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn vincenty_matches_geographiclib_at_mission_scales() {
+        use geographiclib_rs::{Geodesic as Karney, InverseGeodesic};
+        let g = Karney::wgs84();
+        let cases = [
+            (-88.25, 29.95, -87.6, 29.4),
+            (-98.0, 18.0, -80.0, 31.0),
+            (0.0, 0.0, 0.001, 0.001),
+            (10.0, 60.0, 12.0, 61.5),
+            (-88.0, 29.0, -88.0, 29.0001),
+        ];
+        for (lon1, lat1, lon2, lat2) in cases {
+            let a = GeoPoint::new(lon1, lat1).to_lonlat("a").unwrap();
+            let b = GeoPoint::new(lon2, lat2).to_lonlat("b").unwrap();
+            let ours = inverse(a, b).unwrap();
+            let (s12, azi1, azi2, _a12): (f64, f64, f64, f64) = g.inverse(lat1, lon1, lat2, lon2);
+            assert!((ours.distance_m - s12).abs() < 1e-4, "{s12} vs {}", ours.distance_m);
+            let azi1 = wrap_two_pi(rad_from_deg(azi1));
+            let azi2 = wrap_two_pi(rad_from_deg(azi2));
+            assert!(wrap_pi(ours.azimuth1_rad - azi1).abs() < 1e-9);
+            assert!(wrap_pi(ours.azimuth2_rad - azi2).abs() < 1e-9);
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn direct_matches_geographiclib() {
+        use geographiclib_rs::{DirectGeodesic, Geodesic as Karney};
+        let g = Karney::wgs84();
+        let start = GeoPoint::new(-88.3, 29.9);
+        for (azi_deg, s) in [(0.0, 1000.0), (135.0, 75_000.0), (271.0, 250_000.0)] {
+            let ours = direct(start.to_lonlat("s").unwrap(), rad_from_deg(azi_deg), s).to_geo();
+            let (lat2, lon2): (f64, f64) = g.direct(start.lat_deg, start.lon_deg, azi_deg, s);
+            assert!((ours.lat_deg - lat2).abs() < 1e-10);
+            assert!((ours.lon_deg - lon2).abs() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn local_frame_round_trips_and_is_metric_at_origin() {
+        let o = GeoPoint::new(-88.0, 29.5).to_lonlat("o").unwrap();
+        let f = LocalFrame::new(o);
+        let p = f.from_local(1234.5, -678.9);
+        let (x, y) = f.to_local(p);
+        // Radian longitudes near -1.5 carry about 1e-9 m of rounding at this scale.
+        assert!((x - 1234.5).abs() < 1e-8 && (y + 678.9).abs() < 1e-8);
+        // 1 km east of the origin is 1 km of geodesic to within the flattening of a parallel.
+        let g = inverse(o, f.from_local(1000.0, 0.0)).unwrap();
+        assert!((g.distance_m - 1000.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn wrap_keeps_angles_in_range() {
+        assert!((wrap_pi(3.0 * core::f64::consts::PI) - core::f64::consts::PI).abs() < 1e-12);
+        assert!((wrap_pi(-0.5) + 0.5).abs() < 1e-15);
+        assert!((wrap_two_pi(-0.5) - (2.0 * core::f64::consts::PI - 0.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_points_and_boxes_are_named() {
+        let e = GeoPoint::new(-88.0, 95.0).to_lonlat("recovery").unwrap_err();
+        assert!(matches!(e, GeoError::OutOfRange { .. }));
+        assert!(e.to_string().starts_with("recovery"));
+        assert!(BoundingBox::new(f64::NAN, 0.0, 1.0, 1.0).is_err());
+    }
+}

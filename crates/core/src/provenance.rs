@@ -1,0 +1,58 @@
+//! Where a field came from: an analytic generator with its parameters, a source file
+//! with its window, or a derivation from other provenances. Every gridded or analytic
+//! field in the core carries one, and it travels into every artifact.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geo::BoundingBox;
+
+/// The origin of a field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Provenance {
+    /// Produced by a generator in this crate.
+    Generator {
+        /// Generator name (e.g. `uniform`, `gaussian_eddy`, `front`).
+        name: String,
+        /// Generator parameters as written in the episode.
+        params: serde_json::Value,
+    },
+    /// Read from a file.
+    Source {
+        /// Dataset or file name.
+        source: String,
+        /// Variable read.
+        variable: String,
+        /// Geographic window extracted, if any.
+        window: Option<BoundingBox>,
+        /// SHA-256 of the source file, if known.
+        sha256: Option<String>,
+        /// Licence and origin notes.
+        notes: String,
+    },
+    /// Derived from other fields by an operation.
+    Derived {
+        /// What was done (e.g. `bilinear resample to the mission grid`).
+        operation: String,
+        /// Inputs.
+        from: Vec<Provenance>,
+    },
+}
+
+impl Provenance {
+    /// Provenance of a generator with JSON-serializable parameters.
+    pub fn generator(name: &str, params: &impl Serialize) -> Self {
+        Self::Generator {
+            name: name.to_owned(),
+            params: serde_json::to_value(params).unwrap_or(serde_json::Value::Null),
+        }
+    }
+
+    /// Provenance of a derivation.
+    pub fn derived(operation: &str, from: Vec<Provenance>) -> Self {
+        Self::Derived {
+            operation: operation.to_owned(),
+            from,
+        }
+    }
+}
