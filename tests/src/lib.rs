@@ -24,3 +24,115 @@ pub const CSF_PACK: &str = include_str!("../../episodes/csf/episode.json");
 pub fn csf() -> Episode {
     Episode::from_json(CSF_PACK).expect("the committed CSF pack loads")
 }
+
+use glider_core::bathymetry::{Bathymetry, MaskSpec, OperationalMasks};
+use glider_core::currents::{AnalyticCurrent, CurrentModel, CurrentSpec};
+use glider_core::engine::{GliderRun, World, run_glider};
+use glider_core::geo::GeoPoint;
+use glider_core::grid::{GridGeometry, RegularAxis};
+use glider_core::mission::{
+    Clock, DivePolicy, DivePreset, GliderSpec, MissionSpec, ObservationSchedule, Vehicle, WaypointDefaults,
+};
+use glider_core::plan::{Plan, PlanProvenance, Waypoint};
+
+/// A synthetic world for known-answer cases: bathymetry from a function of
+/// (lon_deg, lat_deg), a mask spec, and an analytic current.
+pub struct Synthetic {
+    /// Seabed depth grid.
+    pub bathymetry: Bathymetry,
+    /// Masks.
+    pub masks: OperationalMasks,
+    /// Currents.
+    pub currents: CurrentModel,
+}
+
+impl Synthetic {
+    /// A 2°×2° grid at `step_deg` around `center` with seabed `depth(lon, lat)`.
+    pub fn new(center: GeoPoint, step_deg: f64, depth: impl Fn(f64, f64) -> f64, current: AnalyticCurrent) -> Self {
+        let n = (2.0 / step_deg).round() as usize + 1;
+        let geometry = GridGeometry {
+            lon: RegularAxis::new("lon", center.lon_deg - 1.0, step_deg, n).unwrap(),
+            lat: RegularAxis::new("lat", center.lat_deg - 1.0, step_deg, n).unwrap(),
+        };
+        let mut values = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                values.push(depth(geometry.lon.value(i), geometry.lat.value(j)) as f32);
+            }
+        }
+        let grid = Grid2::new("synthetic", geometry, values).unwrap();
+        Self {
+            bathymetry: Bathymetry::new(grid, Provenance::generator("synthetic", &"test world")).unwrap(),
+            masks: OperationalMasks::new(MaskSpec {
+                shallow_threshold_m: 0.0,
+                no_go: vec![],
+            })
+            .unwrap(),
+            currents: CurrentModel::new(CurrentSpec::Analytic { field: current }).unwrap(),
+        }
+    }
+
+    /// Runs one glider of `mission` on `plan`.
+    pub fn run(&self, mission: &MissionSpec, plan: &Plan) -> GliderRun {
+        let world = World {
+            bathymetry: &self.bathymetry,
+            masks: &self.masks,
+            currents: &self.currents,
+            mission,
+        };
+        run_glider(world, &mission.fleet[0], plan).unwrap()
+    }
+}
+
+/// A one-glider mission with the reference vehicle and clock, overridable by the caller.
+pub fn mission(deployment: GeoPoint, recovery: GeoPoint, horizon_s: f64, dt_s: f64) -> MissionSpec {
+    MissionSpec {
+        clock: Clock {
+            start_utc: "2024-06-01T00:00:00Z".into(),
+            horizon_s,
+            output_dt_s: 1800.0,
+            integration_dt_s: dt_s,
+        },
+        fleet: vec![GliderSpec {
+            id: "g1".into(),
+            deployment,
+            recovery,
+            recovery_radius_m: 500.0,
+            vehicle: Vehicle::reference(),
+            dive: DivePolicy::preset(DivePreset::Fixed),
+        }],
+        waypoints: WaypointDefaults {
+            acceptance_radius_m: 200.0,
+            dwell_s: 0.0,
+        },
+        observation: ObservationSchedule {
+            variable: "temperature".into(),
+            interval_s: 600.0,
+            min_depth_m: 1.0,
+            noise_std: 0.0,
+            noise_seed: 0,
+        },
+    }
+}
+
+/// A plan through `points` (lon, lat, acceptance radius, dwell).
+pub fn plan(points: &[(f64, f64, f64, f64)]) -> Plan {
+    Plan {
+        glider_id: "g1".into(),
+        waypoints: points
+            .iter()
+            .map(|&(lon_deg, lat_deg, acceptance_radius_m, dwell_s)| Waypoint {
+                lon_deg,
+                lat_deg,
+                acceptance_radius_m,
+                dwell_s,
+            })
+            .collect(),
+        provenance: PlanProvenance {
+            planner: "test".into(),
+            version: "1".into(),
+            seed: 0,
+            params: serde_json::Value::Null,
+        },
+    }
+}

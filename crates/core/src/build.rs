@@ -163,7 +163,7 @@ struct Snapshot<'a> {
 /// CSF — cross-shelf front, from the shelf south of Pensacola (40 m) across the shelf
 /// break to the upper slope east of DeSoto Canyon (about 230 m), 75 km apart.
 fn csf(elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError> {
-    let domain = BoundingBox::new(-88.05, 29.10, -86.95, 30.20)?;
+    let domain = BoundingBox::new(-88.05, 29.10, -86.95, 30.55)?;
     let deployment = GeoPoint::new(-87.25, 29.93);
     let recovery = GeoPoint::new(-87.63, 29.35);
     let src = Bathymetry::from_elevation(elevation.clone(), source)?;

@@ -65,7 +65,7 @@ pub struct EpisodeRef {
 }
 
 /// Everything one mission produced.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct MissionResult {
     /// Episode.
     pub episode: EpisodeRef,
@@ -87,6 +87,18 @@ pub struct MissionResult {
     pub per_glider: Vec<GliderMetrics>,
     /// `sha256:` of the scientific content.
     pub fingerprint: String,
+}
+
+impl core::fmt::Debug for MissionResult {
+    // Trajectories run to thousands of states; show what identifies and scores a run.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("MissionResult")
+            .field("episode", &self.episode.id)
+            .field("planner", &self.planner)
+            .field("fingerprint", &self.fingerprint)
+            .field("metrics", &self.metrics)
+            .finish_non_exhaustive()
+    }
 }
 
 #[derive(Serialize)]

@@ -33,8 +33,10 @@ pub enum AnalyticCurrent {
         /// Shear du/dy (1/s).
         du_dy_per_s: f64,
     },
-    /// Depth-shear reversal: (u_upper, v_upper) above `reversal_depth_m`, the opposite
-    /// current (−u_upper, −v_upper) scaled by `lower_ratio` at and below it.
+    /// Depth-shear reversal: (u_upper, v_upper) near the surface turning into the
+    /// opposite current scaled by `lower_ratio` at depth, through a shear layer of
+    /// half-thickness h = `transition_m` centred on `reversal_depth_m`:
+    /// u(z) = u_upper·[(1 − r)/2 − (1 + r)/2·tanh((z − z_r)/h)] (a step when h = 0).
     DepthShearReversal {
         /// Eastward current above the reversal depth (m/s).
         u_upper_mps: f64,
@@ -44,6 +46,9 @@ pub enum AnalyticCurrent {
         reversal_depth_m: f64,
         /// Magnitude of the lower layer relative to the upper (1 = exact reversal).
         lower_ratio: f64,
+        /// Half-thickness of the shear layer (m); 0 for a sharp interface.
+        #[serde(default)]
+        transition_m: f64,
     },
     /// Gaussian eddy: azimuthal speed V(r) = max_speed · (r/R) · exp((1 − r²/R²)/2),
     /// peaking at r = R; anticlockwise when `anticlockwise`, decaying with depth as
@@ -194,6 +199,7 @@ pub(crate) enum Compiled {
         v: f64,
         z_r: f64,
         ratio: f64,
+        h: f64,
     },
     Vortex {
         frame: LocalFrame,
@@ -256,16 +262,26 @@ impl AnalyticCurrent {
                 v_upper_mps,
                 reversal_depth_m,
                 lower_ratio,
+                transition_m,
             } => {
                 finite("depth_shear_reversal", "u_upper_mps", *u_upper_mps)?;
                 finite("depth_shear_reversal", "v_upper_mps", *v_upper_mps)?;
                 positive("depth_shear_reversal", "reversal_depth_m", *reversal_depth_m)?;
                 finite("depth_shear_reversal", "lower_ratio", *lower_ratio)?;
+                if !(transition_m.is_finite() && *transition_m >= 0.0) {
+                    return Err(GeneratorError {
+                        generator: "depth_shear_reversal",
+                        parameter: "transition_m",
+                        value: *transition_m,
+                        reason: "must be ≥ 0",
+                    });
+                }
                 Compiled::Reversal {
                     u: *u_upper_mps,
                     v: *v_upper_mps,
                     z_r: *reversal_depth_m,
                     ratio: *lower_ratio,
+                    h: *transition_m,
                 }
             }
             Self::GaussianEddy {
@@ -431,12 +447,15 @@ impl Compiled {
                 let (_, y) = frame.to_local(p);
                 [u0 + k * y, 0.0]
             }
-            Self::Reversal { u, v, z_r, ratio } => {
-                if z < *z_r {
-                    [*u, *v]
+            Self::Reversal { u, v, z_r, ratio, h } => {
+                let shape = if *h > 0.0 {
+                    0.5 * (1.0 - ratio) - 0.5 * (1.0 + ratio) * libm::tanh((z - z_r) / h)
+                } else if z < *z_r {
+                    1.0
                 } else {
-                    [-u * ratio, -v * ratio]
-                }
+                    -ratio
+                };
+                [u * shape, v * shape]
             }
             Self::Vortex {
                 frame,

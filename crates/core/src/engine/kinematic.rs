@@ -11,6 +11,8 @@ use crate::plan::{Plan, PlanError};
 
 /// Look-ahead points at the ends of the next steps, where the seabed binds first.
 const LOOKAHEAD_NEAR_STEPS: usize = 3;
+/// A dive shallower than this (m) is not worth starting: the glider is stranded.
+const MIN_DIVE_DEPTH_M: f64 = 2.0;
 /// Upper bound on look-ahead samples per step.
 const LOOKAHEAD_MAX_SAMPLES: usize = 24;
 
@@ -86,7 +88,8 @@ pub fn run_glider<C: CurrentField>(
         heading_rad: wrap_two_pi(libm::atan2(dx, dy)),
         t_s: 0.0,
         phase: DivePhase::Surface,
-        surface_left_s: 0.0,
+        // Deployment counts as a surfacing: GPS fix and checks before the first dive.
+        surface_left_s: spec.dive.surface_duration_s,
         submerged_since_s: 0.0,
         status: VehicleStatus::Underway,
         active: 0,
@@ -203,11 +206,21 @@ impl<C: CurrentField> Glider<'_, C> {
             let turn = wrap_pi(desired - self.heading_rad).clamp(-max_turn, max_turn);
             self.heading_rad = wrap_two_pi(self.heading_rad + turn);
         }
-        let gliding = self.phase != DivePhase::Surface;
-        let speed = if gliding { self.spec.vehicle.speed_mps } else { 0.0 };
-        let vw = [speed * libm::sin(self.heading_rad), speed * libm::cos(self.heading_rad)];
+        // The controller runs first: a step that starts a dive already glides, one that
+        // ends at the surface still does; only a step spent wholly at the surface drifts.
         let z0 = self.depth_m;
-        let z1 = self.next_depth(dt, vw, c0);
+        let heading_now = [libm::sin(self.heading_rad), libm::cos(self.heading_rad)];
+        let speed_if_gliding = self.spec.vehicle.speed_mps;
+        let z1 = self.next_depth(
+            dt,
+            [speed_if_gliding * heading_now[0], speed_if_gliding * heading_now[1]],
+            c0,
+        );
+        if self.status.is_terminal() {
+            return;
+        }
+        let speed = if z0 > 0.0 || z1 > 0.0 { speed_if_gliding } else { 0.0 };
+        let vw = [speed * heading_now[0], speed * heading_now[1]];
         // RK4 on dλ/dt, dφ/dt = metric⁻¹ · (v_w + v_c), depth linear across the step.
         let t0 = self.t_s;
         let currents = self.world.currents;
@@ -292,21 +305,29 @@ impl<C: CurrentField> Glider<'_, C> {
         if self.recovery_pending && self.phase != DivePhase::Surface {
             self.phase = DivePhase::Climbing;
         }
-        match self.phase {
-            DivePhase::Surface => {
+        if self.phase == DivePhase::Surface {
+            if self.surface_left_s > 0.0 || self.recovery_pending {
                 self.surface_left_s -= dt;
-                if self.surface_left_s <= 0.0 && !self.recovery_pending {
-                    let ceiling = self.clearance_ceiling(dt, vw, c0);
-                    // Too shallow to fly: stay at the surface and drift.
-                    if ceiling.min(d.target_depth_m) >= 1.0 {
-                        self.phase = DivePhase::Descending;
-                        self.submerged_since_s = self.t_s;
-                        self.summary.dives += 1;
-                        self.event(EventKind::DiveStart);
-                    }
-                }
-                0.0
+                return 0.0;
             }
+            let ceiling = self.clearance_ceiling(dt, vw, c0).min(d.target_depth_m);
+            if ceiling < MIN_DIVE_DEPTH_M {
+                let seabed = self.world.bathymetry.depth_at(self.pos).unwrap_or(0.0);
+                self.terminate(
+                    VehicleStatus::Stranded,
+                    format!(
+                        "water too shallow to dive (seabed {seabed:.1} m, minimum altitude {} m)",
+                        d.min_altitude_m
+                    ),
+                );
+                return 0.0;
+            }
+            self.phase = DivePhase::Descending;
+            self.submerged_since_s = self.t_s;
+            self.summary.dives += 1;
+            self.event(EventKind::DiveStart);
+        }
+        match self.phase {
             DivePhase::Descending => {
                 let turnaround = self.clearance_ceiling(dt, vw, c0).min(d.target_depth_m);
                 let down = z0 + d.dive_rate_mps * dt;
@@ -332,6 +353,7 @@ impl<C: CurrentField> Glider<'_, C> {
                 }
                 up
             }
+            DivePhase::Surface => 0.0,
         }
     }
 
@@ -363,7 +385,8 @@ impl<C: CurrentField> Glider<'_, C> {
             if altitude <= 0.0 {
                 return self.terminate(VehicleStatus::Grounded, format!("seabed at {seabed:.1} m"));
             }
-            if altitude < self.dive.min_altitude_m - 1e-9 {
+            // A micrometre of slack absorbs the look-ahead's straight-ray prediction of the RK4 step.
+            if altitude < self.dive.min_altitude_m - 1e-6 {
                 self.summary.clearance_violations += 1;
                 self.event(EventKind::ClearanceViolation { altitude_m: altitude });
                 self.phase = DivePhase::Climbing;

@@ -56,6 +56,9 @@ pub enum VehicleStatus {
     InNoGo,
     /// Left the bathymetry grid or the current support (terminal, hard violation).
     OutOfDomain,
+    /// At the surface in water too shallow to dive, so unable to make headway
+    /// (terminal, hard violation): where a plan across land or a shoal ends.
+    Stranded,
     /// The mission horizon arrived before recovery (terminal).
     HorizonReached,
 }
@@ -68,7 +71,10 @@ impl VehicleStatus {
 
     /// Whether the status is a hard violation.
     pub fn is_hard_violation(self) -> bool {
-        matches!(self, Self::Grounded | Self::OnLand | Self::InNoGo | Self::OutOfDomain)
+        matches!(
+            self,
+            Self::Grounded | Self::OnLand | Self::InNoGo | Self::OutOfDomain | Self::Stranded
+        )
     }
 
     /// Whether the vehicle is in the water and working (sensor may sample).

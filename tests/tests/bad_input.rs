@@ -1,0 +1,193 @@
+//! Bad input gets a typed error that names the problem, never a panic; and the preflight
+//! numbers agree with geographiclib.
+
+use geographiclib_rs::{Geodesic, InverseGeodesic};
+use glider_core::episode::{Episode, EpisodeError, PreflightError};
+use glider_core::experiment::{ExperimentError, RunOptions, run_plan, run_planner};
+use glider_core::geo::GeoPoint;
+use glider_core::mission::MissionError;
+use glider_core::plan::{FleetPlan, PlanError};
+use glider_core::planners::{Direct, Planner, PlannerRef};
+
+fn preflight_err(edit: impl FnOnce(&mut glider_core::mission::MissionSpec)) -> PreflightError {
+    let ep = glider_tests::csf();
+    let mut m = ep.mission().clone();
+    edit(&mut m);
+    ep.preflight(&m).unwrap_err()
+}
+
+#[test]
+fn preflight_reports_separation_and_lower_bound_like_geographiclib() {
+    let ep = glider_tests::csf();
+    let p = &ep.preflight(ep.mission()).unwrap()[0];
+    let g = &ep.mission().fleet[0];
+    let s12: f64 = Geodesic::wgs84().inverse(
+        g.deployment.lat_deg,
+        g.deployment.lon_deg,
+        g.recovery.lat_deg,
+        g.recovery.lon_deg,
+    );
+    assert!(
+        (p.separation_km * 1000.0 - s12).abs() < 1e-3,
+        "{} vs {s12}",
+        p.separation_km
+    );
+    assert!((p.lower_bound_h - s12 / 0.42 / 3600.0).abs() < 1e-6);
+    assert!((p.slack_h - (60.0 - p.lower_bound_h)).abs() < 1e-9);
+}
+
+#[test]
+fn a_12_hour_horizon_is_refused_with_the_lower_bound() {
+    let e = preflight_err(|m| m.clock.horizon_s = 12.0 * 3600.0);
+    let PreflightError::HorizonTooShort {
+        lower_bound_h,
+        separation_km,
+        ..
+    } = &e
+    else {
+        panic!("{e}")
+    };
+    assert!(*lower_bound_h > 48.0 && *separation_km > 74.0);
+    let msg = e.to_string();
+    assert!(msg.contains("12.000 h") && msg.contains("lower bound"), "{msg}");
+}
+
+#[test]
+fn non_finite_coordinates_name_the_field() {
+    let e = preflight_err(|m| m.fleet[0].deployment.lon_deg = f64::NAN);
+    assert!(
+        matches!(&e, PreflightError::Mission(MissionError::BadPoint { field, .. }) if field == "fleet[0].deployment"),
+        "{e}"
+    );
+    let e = preflight_err(|m| m.fleet[0].recovery.lat_deg = f64::INFINITY);
+    assert!(e.to_string().contains("fleet[0].recovery"), "{e}");
+}
+
+#[test]
+fn deployment_on_land_is_refused() {
+    // North of Pensacola, where ETOPO5 has land; and north of the mission grid.
+    for (p, expected) in [
+        (GeoPoint::new(-87.70, 30.50), "on land"),
+        (GeoPoint::new(-87.50, 30.70), "outside the bathymetry grid"),
+    ] {
+        let e = preflight_err(|m| m.fleet[0].deployment = p);
+        match &e {
+            PreflightError::PointNotInWater { which, class, .. } => {
+                assert_eq!((*which, *class), ("deployment", expected))
+            }
+            other => panic!("unexpected {other}"),
+        }
+    }
+}
+
+#[test]
+fn zero_or_negative_speed_and_an_empty_fleet_are_refused() {
+    for speed in [0.0, -0.42, f64::NAN] {
+        let e = preflight_err(|m| m.fleet[0].vehicle.speed_mps = speed);
+        assert!(e.to_string().contains("fleet[0].vehicle.speed_mps"), "{e}");
+    }
+    let e = preflight_err(|m| m.fleet.clear());
+    assert_eq!(e, PreflightError::Mission(MissionError::EmptyFleet));
+}
+
+#[test]
+fn a_plan_across_land_is_refused_by_default() {
+    let ep = glider_tests::csf();
+    let mission = ep.mission().clone();
+    let mut plan = Direct.plan(&ep.planner_view(&mission), &mission.fleet[0], 0).unwrap();
+    // A detour to a waypoint ashore, north of Pensacola.
+    plan.waypoints.insert(
+        1,
+        glider_core::plan::Waypoint {
+            lon_deg: -87.70,
+            lat_deg: 30.50,
+            acceptance_radius_m: 500.0,
+            dwell_s: 0.0,
+        },
+    );
+    let who = PlannerRef {
+        id: "manual".into(),
+        version: "1".into(),
+        seed: 0,
+    };
+    let e = run_plan(
+        &ep,
+        mission.clone(),
+        FleetPlan {
+            plans: vec![plan.clone()],
+        },
+        who.clone(),
+        RunOptions::default(),
+    )
+    .expect_err("refused");
+    assert!(
+        matches!(
+            e,
+            ExperimentError::Plan(PlanError::WaypointNotInOcean {
+                index: 1,
+                class: "on land",
+                ..
+            })
+        ),
+        "{e}"
+    );
+    // Flown anyway, the crossing becomes a hard violation in the result.
+    let flown = run_plan(
+        &ep,
+        mission,
+        FleetPlan { plans: vec![plan] },
+        who,
+        RunOptions {
+            check_plan: false,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(flown.metrics.operational.hard_violations, 1);
+    assert!(!flown.metrics.operational.recovered);
+}
+
+#[test]
+fn corrupt_and_truncated_episodes_are_refused() {
+    let text = glider_tests::CSF_PACK;
+    assert!(matches!(
+        Episode::from_json(&text[..text.len() / 2]),
+        Err(EpisodeError::Parse(_))
+    ));
+    assert!(matches!(
+        Episode::from_json("{\"format\": 7}"),
+        Err(EpisodeError::Parse(_))
+    ));
+    let wrong = text.replacen("glider-range-episode/1", "glider-range-episode/99", 1);
+    assert!(matches!(Episode::from_json(&wrong), Err(EpisodeError::Format(_))));
+    // Absurd dimensions: a grid claiming far more cells than it carries.
+    let absurd = text.replacen("\"len\":146", "\"len\":999999999", 1);
+    let e = Episode::from_json(&absurd).unwrap_err();
+    assert!(
+        e.to_string().contains("cells") || e.to_string().contains("values"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_planner_lists_the_available_ones() {
+    let e = glider_core::planners::by_id("teleport").err().unwrap();
+    assert!(e.to_string().contains("teleport") && e.to_string().contains("direct"));
+    let ep = glider_tests::csf();
+    assert!(run_planner(&ep, &Direct, 1, RunOptions::default()).is_ok());
+}
+
+#[test]
+fn truncated_and_corrupt_netcdf_are_refused() {
+    let bytes = glider_tests::GOM_ETOPO5;
+    let e = glider_formats::read_elevation("cut.nc", &bytes[..bytes.len() / 3], "elevation", "").unwrap_err();
+    assert!(e.to_string().contains("cut.nc"), "{e}");
+    let mut bad = bytes.to_vec();
+    bad[0] = b'X';
+    assert!(glider_formats::read_elevation("magic.nc", &bad, "elevation", "").is_err());
+    let e = glider_formats::read_elevation("gom_etopo5.nc", bytes, "salinity", "").unwrap_err();
+    assert!(
+        e.to_string().contains("salinity") && e.to_string().contains("elevation"),
+        "{e}"
+    );
+}
