@@ -3,7 +3,7 @@
 //! tests demand of RK4: relative error ≤ 1e-5.
 
 use glider_core::currents::{AnalyticCurrent, CurrentField, CurrentModel, CurrentSpec};
-use glider_core::engine::{DrifterStatus, Drifters, Geographic, Planar, Scheme, advect, geographic_velocity};
+use glider_core::engine::{DrifterStatus, Drifters, FnFlow, Geographic, Planar, Scheme, advect, geographic_velocity};
 use glider_core::geo::{GeoPoint, LonLat, inverse};
 
 const F: f64 = 1e-4;
@@ -17,9 +17,9 @@ fn model(field: AnalyticCurrent) -> CurrentModel {
 }
 
 /// Both flows are spatially uniform, so the planar closure samples the model anywhere.
-fn planar(m: &CurrentModel) -> impl Fn(f64, f64, f64, f64) -> Option<[f64; 2]> + '_ {
+fn planar(m: &CurrentModel) -> FnFlow<impl Fn(f64, f64, f64, f64) -> Option<[f64; 2]> + '_> {
     let anywhere = LonLat::new(0.0, 0.0);
-    move |_, _, z, t| m.velocity(anywhere, z, t).ok()
+    FnFlow(move |_, _, z, t| m.velocity(anywhere, z, t).ok())
 }
 
 fn moving_truth(x0: f64, y0: f64, t: f64) -> (f64, f64) {
@@ -57,7 +57,7 @@ fn rk4_reproduces_the_moving_eddy() {
         0.0,
     );
     // 24 h in 5-minute steps, the benchmark workload.
-    advect(&Planar, planar(&m), &mut d, 0.0, 300.0, 288, Scheme::Rk4);
+    advect(&Planar, &planar(&m), &mut d, 0.0, 300.0, 288, Scheme::Rk4);
     for (k, &(x0, y0)) in starts.iter().enumerate() {
         let err = relative_error((d.x[k], d.y[k]), moving_truth(x0, y0, 86_400.0));
         assert!(err <= 1e-5, "drifter {k}: relative error {err:e}");
@@ -75,7 +75,7 @@ fn rk4_reproduces_the_decaying_moving_eddy() {
         gamma_g_per_s: GAMMA_G,
     });
     let mut d = Drifters::new(vec![10_000.0], vec![10_000.0], 0.0);
-    advect(&Planar, planar(&m), &mut d, 0.0, 300.0, 288, Scheme::Rk4);
+    advect(&Planar, &planar(&m), &mut d, 0.0, 300.0, 288, Scheme::Rk4);
     let err = relative_error((d.x[0], d.y[0]), decaying_truth(10_000.0, 10_000.0, 86_400.0));
     assert!(err <= 1e-5, "relative error {err:e}");
 }
@@ -89,7 +89,7 @@ fn euler_is_first_order_and_rk4_fourth_order() {
     });
     let error = |scheme, dt: f64| {
         let mut d = Drifters::new(vec![10_000.0], vec![10_000.0], 0.0);
-        advect(&Planar, planar(&m), &mut d, 0.0, dt, (43_200.0 / dt) as usize, scheme);
+        advect(&Planar, &planar(&m), &mut d, 0.0, dt, (43_200.0 / dt) as usize, scheme);
         let (x, y) = moving_truth(10_000.0, 10_000.0, 43_200.0);
         ((d.x[0] - x).powi(2) + (d.y[0] - y).powi(2)).sqrt()
     };
@@ -108,7 +108,15 @@ fn geographic_drifters_follow_the_uniform_current_on_the_ellipsoid() {
     });
     let p = GeoPoint::new(-88.0, 29.0).to_lonlat("p").unwrap();
     let mut d = Drifters::new(vec![p.lon_rad; 3], vec![p.lat_rad; 3], 0.0);
-    advect(&Geographic, geographic_velocity(&m), &mut d, 0.0, 60.0, 60, Scheme::Rk4);
+    advect(
+        &Geographic,
+        &geographic_velocity(&m),
+        &mut d,
+        0.0,
+        60.0,
+        60,
+        Scheme::Rk4,
+    );
     let end = LonLat::new(d.x[0], d.y[0]);
     let s = inverse(p, end).unwrap().distance_m;
     assert!((s - (360.0f64 * 360.0 + 180.0 * 180.0).sqrt()).abs() < 1e-6, "{s}");

@@ -1,5 +1,6 @@
 //! `glider-range`: run missions headless, build and check episodes, verify artifacts.
 
+mod drift_bench;
 mod episodes;
 
 use std::path::{Path, PathBuf};
@@ -66,6 +67,21 @@ enum Command {
     },
     /// List the built-in planners.
     Planners,
+    /// Time passive drifters in Parcels' moving-eddy field (see BENCHMARKS.md).
+    DriftBench {
+        /// Number of drifters.
+        #[arg(long, default_value_t = 100_000)]
+        particles: usize,
+        /// Simulated hours.
+        #[arg(long, default_value_t = 24.0)]
+        hours: f64,
+        /// RK4 step (s).
+        #[arg(long, default_value_t = 300.0)]
+        dt: f64,
+        /// Write final positions (x_m,y_m) here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Re-read a result directory, check every checksum and the fingerprint.
     Verify {
         /// Directory written by `run`.
@@ -216,6 +232,14 @@ fn main() -> Result<()> {
             for (id, title) in episodes::list()? {
                 println!("{id}\t{title}");
             }
+        }
+        Command::DriftBench {
+            particles,
+            hours,
+            dt,
+            out,
+        } => {
+            drift_bench::run(particles, hours, dt, out.as_deref())?;
         }
         Command::Planners => {
             for id in planners::ids() {

@@ -62,8 +62,8 @@ fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<Regular
 /// The mission grid: 0.01° (about 1 km) over the window.
 fn mission_geometry(domain: &BoundingBox) -> Result<GridGeometry, GridError> {
     let step = 0.01;
-    let nx = libm::round((domain.east_deg - domain.west_deg) / step) as usize + 1;
-    let ny = libm::round((domain.north_deg - domain.south_deg) / step) as usize + 1;
+    let nx = ((domain.east_deg - domain.west_deg) / step).round() as usize + 1;
+    let ny = ((domain.north_deg - domain.south_deg) / step).round() as usize + 1;
     Ok(GridGeometry {
         lon: axis("lon", domain.west_deg, step, nx)?,
         lat: axis("lat", domain.south_deg, step, ny)?,
@@ -71,8 +71,8 @@ fn mission_geometry(domain: &BoundingBox) -> Result<GridGeometry, GridError> {
 }
 
 fn field_geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridError> {
-    let nx = libm::ceil((domain.east_deg - domain.west_deg) / step - 1e-9) as usize + 1;
-    let ny = libm::ceil((domain.north_deg - domain.south_deg) / step - 1e-9) as usize + 1;
+    let nx = ((domain.east_deg - domain.west_deg) / step - 1e-9).ceil() as usize + 1;
+    let ny = ((domain.north_deg - domain.south_deg) / step - 1e-9).ceil() as usize + 1;
     Ok(GridGeometry {
         lon: axis("lon", domain.west_deg, step, nx)?,
         lat: axis("lat", domain.south_deg, step, ny)?,

@@ -221,14 +221,14 @@ impl BoundingBox {
 pub fn meridional_radius_m(lat_rad: f64) -> f64 {
     let s = libm::sin(lat_rad);
     let w2 = 1.0 - WGS84_E2 * s * s;
-    WGS84_A_M * (1.0 - WGS84_E2) / (w2 * libm::sqrt(w2))
+    WGS84_A_M * (1.0 - WGS84_E2) / (w2 * w2.sqrt())
 }
 
 /// Prime-vertical radius of curvature N(φ) (m).
 #[inline]
 pub fn prime_vertical_radius_m(lat_rad: f64) -> f64 {
     let s = libm::sin(lat_rad);
-    WGS84_A_M / libm::sqrt(1.0 - WGS84_E2 * s * s)
+    WGS84_A_M / (1.0 - WGS84_E2 * s * s).sqrt()
 }
 
 /// Metres per radian east and north at a latitude: the local metric of the ellipsoid.
@@ -240,15 +240,78 @@ pub fn metres_per_rad(lat_rad: f64) -> (f64, f64) {
     let s = libm::sin(lat_rad);
     let c = libm::cos(lat_rad);
     let w2 = 1.0 - WGS84_E2 * s * s;
-    let w = libm::sqrt(w2);
+    let w = w2.sqrt();
     let n = WGS84_A_M / w;
     let m = WGS84_A_M * (1.0 - WGS84_E2) / (w2 * w);
     (n * c, m)
 }
 
+/// The ellipsoid's local metric at a latitude and its first derivative, so that nearby
+/// latitudes (within one integration step, a few microradians) get their metric without
+/// trigonometry: the linearisation error is about ½·Δφ² relative, 5e-13 at the
+/// microradian an integration step spans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalMetric {
+    lat_rad: f64,
+    east_m_per_rad: f64,
+    north_m_per_rad: f64,
+    d_east: f64,
+    d_north: f64,
+}
+
+impl LocalMetric {
+    /// The metric at `lat_rad`.
+    #[inline]
+    pub fn new(lat_rad: f64) -> Self {
+        let s = libm::sin(lat_rad);
+        let c = libm::cos(lat_rad);
+        let w2 = 1.0 - WGS84_E2 * s * s;
+        let w = w2.sqrt();
+        let n = WGS84_A_M / w;
+        let m = WGS84_A_M * (1.0 - WGS84_E2) / (w2 * w);
+        let q = WGS84_E2 * s * c / w2;
+        Self {
+            lat_rad,
+            east_m_per_rad: n * c,
+            north_m_per_rad: m,
+            d_east: n * q * c - n * s,
+            d_north: 3.0 * m * q,
+        }
+    }
+
+    /// Metres per radian (east, north) at a latitude near this one.
+    #[inline]
+    pub fn at(&self, lat_rad: f64) -> (f64, f64) {
+        let d = lat_rad - self.lat_rad;
+        (
+            self.east_m_per_rad + self.d_east * d,
+            self.north_m_per_rad + self.d_north * d,
+        )
+    }
+
+    /// East/north offset (m) of `to` from `from`, with the metric at their mid latitude
+    /// as [`local_offset_m`] takes it (to 1e-11 within a step; 1e-4 at 50 km).
+    #[inline]
+    pub fn offset_m(&self, from: LonLat, to: LonLat) -> (f64, f64) {
+        let (e, n) = self.at(0.5 * (from.lat_rad + to.lat_rad));
+        (wrap_pi(to.lon_rad - from.lon_rad) * e, (to.lat_rad - from.lat_rad) * n)
+    }
+}
+
 /// Wraps an angle to (-π, π].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
+    let pi = core::f64::consts::PI;
+    // Differences of two wrapped angles need at most one turn; fmod handles the rest.
+    if a > -pi && a <= pi {
+        return a;
+    }
+    if a > pi && a <= 3.0 * pi {
+        return a - 2.0 * pi;
+    }
+    if a <= -pi && a > -3.0 * pi {
+        return a + 2.0 * pi;
+    }
     let two_pi = 2.0 * core::f64::consts::PI;
     let mut x = libm::fmod(a + core::f64::consts::PI, two_pi);
     if x <= 0.0 {
@@ -261,6 +324,12 @@ pub fn wrap_pi(a: f64) -> f64 {
 #[inline]
 pub fn wrap_two_pi(a: f64) -> f64 {
     let two_pi = 2.0 * core::f64::consts::PI;
+    if (0.0..two_pi).contains(&a) {
+        return a;
+    }
+    if (-two_pi..0.0).contains(&a) {
+        return a + two_pi;
+    }
     let mut x = libm::fmod(a, two_pi);
     if x < 0.0 {
         x += two_pi;
@@ -313,7 +382,7 @@ pub fn inverse(p1: LonLat, p2: LonLat) -> Result<Geodesic, GeoError> {
         let (sl, cl) = (libm::sin(lambda), libm::cos(lambda));
         let t1 = cu2 * sl;
         let t2 = cu1 * su2 - su1 * cu2 * cl;
-        let sin_sigma = libm::sqrt(t1 * t1 + t2 * t2);
+        let sin_sigma = (t1 * t1 + t2 * t2).sqrt();
         if sin_sigma == 0.0 {
             return Ok(Geodesic {
                 distance_m: 0.0,
@@ -374,7 +443,7 @@ pub fn direct(p1: LonLat, azimuth_rad: f64, distance_m: f64) -> LonLat {
     let (a, b, f) = (WGS84_A_M, WGS84_B_M, WGS84_F);
     let (sa1, ca1) = (libm::sin(azimuth_rad), libm::cos(azimuth_rad));
     let tan_u1 = (1.0 - f) * libm::tan(p1.lat_rad);
-    let cu1 = 1.0 / libm::sqrt(1.0 + tan_u1 * tan_u1);
+    let cu1 = 1.0 / (1.0 + tan_u1 * tan_u1).sqrt();
     let su1 = tan_u1 * cu1;
     let sigma1 = libm::atan2(tan_u1, ca1);
     let sin_alpha = cu1 * sa1;
@@ -414,7 +483,7 @@ pub fn direct(p1: LonLat, azimuth_rad: f64, distance_m: f64) -> LonLat {
     let tmp = su1 * sin_sigma - cu1 * cos_sigma * ca1;
     let lat2 = libm::atan2(
         su1 * cos_sigma + cu1 * sin_sigma * ca1,
-        (1.0 - f) * libm::sqrt(sin_alpha * sin_alpha + tmp * tmp),
+        (1.0 - f) * (sin_alpha * sin_alpha + tmp * tmp).sqrt(),
     );
     let lambda = libm::atan2(sin_sigma * sa1, cu1 * cos_sigma - su1 * sin_sigma * ca1);
     let c = f / 16.0 * cos2_alpha * (4.0 + f * (4.0 - 3.0 * cos2_alpha));
@@ -481,7 +550,6 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
-    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn vincenty_matches_geographiclib_at_mission_scales() {
         use geographiclib_rs::{Geodesic as Karney, InverseGeodesic};
@@ -506,7 +574,6 @@ mod tests {
         }
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn direct_matches_geographiclib() {
         use geographiclib_rs::{DirectGeodesic, Geodesic as Karney};
@@ -531,6 +598,18 @@ mod tests {
         // 1 km east of the origin is 1 km of geodesic to within the flattening of a parallel.
         let g = inverse(o, f.from_local(1000.0, 0.0)).unwrap();
         assert!((g.distance_m - 1000.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn linearised_metric_matches_the_exact_one_nearby() {
+        let lat = rad_from_deg(29.5);
+        let m = LocalMetric::new(lat);
+        for d in [0.0, 1e-6, -3e-6, 1e-5] {
+            let (e, n) = m.at(lat + d);
+            let (e0, n0) = metres_per_rad(lat + d);
+            let bound = 1e-12 + d * d;
+            assert!(((e - e0) / e0).abs() < bound && ((n - n0) / n0).abs() < bound, "{d}");
+        }
     }
 
     #[test]

@@ -236,7 +236,7 @@ pub(crate) enum Bracket {
     Zero,
 }
 
-#[inline]
+#[inline(always)]
 fn bracket_fractional(
     f: f64,
     len: usize,
@@ -275,12 +275,13 @@ fn bracket_fractional(
     if len == 1 {
         return Ok(Bracket::At { i0: 0, w: 0.0 });
     }
-    let i0 = (libm::floor(f) as usize).min(len - 2);
+    // f is clamped to [0, len-1], so truncation is floor.
+    let i0 = (f as usize).min(len - 2);
     Ok(Bracket::At { i0, w: f - i0 as f64 })
 }
 
 impl RegularAxis {
-    #[inline]
+    #[inline(always)]
     pub(crate) fn bracket(&self, x: f64, policy: Support, axis: AxisName) -> Result<Bracket, SampleError> {
         bracket_fractional(
             self.fractional_index(x),
@@ -295,7 +296,7 @@ impl RegularAxis {
 }
 
 impl PointsAxis {
-    #[inline]
+    #[inline(always)]
     pub(crate) fn bracket(&self, x: f64, policy: Support, axis: AxisName) -> Result<Bracket, SampleError> {
         let v = &self.values;
         let (min, max) = (v[0], v[v.len() - 1]);
@@ -325,11 +326,17 @@ impl PointsAxis {
         if v.len() == 1 {
             return Ok(Bracket::At { i0: 0, w: 0.0 });
         }
-        let i1 = v.partition_point(|&p| p <= x).clamp(1, v.len() - 1);
-        let i0 = i1 - 1;
+        // Interpolation search: exact in one probe on evenly spaced axes (forcing times,
+        // model levels often are), binary search otherwise.
+        let last = v.len() - 1;
+        let guess = ((x - min) * (last as f64 / (max - min))) as usize;
+        let i0 = match guess.min(last - 1) {
+            g if v[g] <= x && x <= v[g + 1] => g,
+            _ => (v.partition_point(|&p| p <= x).clamp(1, last)) - 1,
+        };
         Ok(Bracket::At {
             i0,
-            w: (x - v[i0]) / (v[i1] - v[i0]),
+            w: (x - v[i0]) / (v[i0 + 1] - v[i0]),
         })
     }
 }
@@ -380,7 +387,7 @@ impl GridGeometry {
     /// Nearest node to a position, if inside the grid.
     pub fn nearest_node(&self, p: LonLat) -> Option<(usize, usize)> {
         let (fi, fj) = self.fractional_index(p);
-        let (i, j) = (libm::round(fi), libm::round(fj));
+        let (i, j) = (fi.round(), fj.round());
         (i >= 0.0 && j >= 0.0 && (i as usize) < self.lon.len && (j as usize) < self.lat.len)
             .then_some((i as usize, j as usize))
     }
@@ -501,13 +508,6 @@ pub struct SupportPolicy {
     pub horizontal: Support,
 }
 
-/// The 16 nodes and weights that interpolate a 4D field at one point.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Stencil {
-    pub idx: [usize; 16],
-    pub w: [f64; 16],
-}
-
 impl Axes4 {
     /// Validates all axes and the total size.
     pub fn validate(&self, name: &str) -> Result<usize, GridError> {
@@ -536,17 +536,43 @@ impl Axes4 {
         ((it * self.depth_m.len() + iz) * self.geometry.lat.len + j) * self.geometry.lon.len + i
     }
 
-    /// Interpolation stencil at a point, `Ok(None)` where a [`Support::Zero`] axis is left.
+    /// The time and depth part of an interpolation: up to four (time, depth) levels with
+    /// their weights, shared by every horizontal position sampled at that time and depth.
+    /// `Ok(None)` where a [`Support::Zero`] axis is left.
     #[inline]
-    pub(crate) fn stencil(
-        &self,
-        p: LonLat,
-        depth_m: f64,
-        t_s: f64,
-        policy: SupportPolicy,
-    ) -> Result<Option<Stencil>, SampleError> {
+    pub(crate) fn slice(&self, depth_m: f64, t_s: f64, policy: SupportPolicy) -> Result<Option<Slice>, SampleError> {
         let bt = self.time_s.bracket(t_s, policy.time, AxisName::Time)?;
         let bz = self.depth_m.bracket(depth_m, policy.depth, AxisName::Depth)?;
+        let (Some(t), Some(z)) = (bt.corners(), bz.corners()) else {
+            return Ok(None);
+        };
+        let sz = self.geometry.cells();
+        let st = sz * self.depth_m.len();
+        let mut slice = Slice {
+            n: 0,
+            base: [0; 4],
+            w: [0.0; 4],
+        };
+        for a in 0..t.n {
+            for b in 0..z.n {
+                slice.base[slice.n] = t.i[a] * st + z.i[b] * sz;
+                slice.w[slice.n] = t.w[a] * z.w[b];
+                slice.n += 1;
+            }
+        }
+        Ok(Some(slice))
+    }
+
+    /// Bilinear interpolation within a [`Slice`] of `K` arrays sharing these axes;
+    /// `Ok(None)` outside the grid under [`Support::Zero`].
+    #[inline]
+    pub(crate) fn interpolate_in<const K: usize>(
+        &self,
+        slice: &Slice,
+        p: LonLat,
+        policy: SupportPolicy,
+        arrays: [&[f32]; K],
+    ) -> Result<Option<[f64; K]>, SampleError> {
         let g = &self.geometry;
         let by = g
             .lat
@@ -554,56 +580,86 @@ impl Axes4 {
         let bx = g
             .lon
             .bracket(deg_from_rad(p.lon_rad), policy.horizontal, AxisName::Lon)?;
-        let (
-            Bracket::At { i0: t0, w: wt },
-            Bracket::At { i0: z0, w: wz },
-            Bracket::At { i0: j0, w: wy },
-            Bracket::At { i0: i0x, w: wx },
-        ) = (bt, bz, by, bx)
-        else {
+        let (Some(y), Some(x)) = (by.corners(), bx.corners()) else {
             return Ok(None);
         };
-        let nt = self.time_s.len();
-        let nz = self.depth_m.len();
-        let t1 = (t0 + 1).min(nt - 1);
-        let z1 = (z0 + 1).min(nz - 1);
-        let j1 = (j0 + 1).min(g.lat.len - 1);
-        let i1 = (i0x + 1).min(g.lon.len - 1);
-        let mut s = Stencil {
-            idx: [0; 16],
-            w: [0.0; 16],
-        };
-        let mut k = 0;
-        for (it, a) in [(t0, 1.0 - wt), (t1, wt)] {
-            for (iz, b) in [(z0, 1.0 - wz), (z1, wz)] {
-                for (j, c) in [(j0, 1.0 - wy), (j1, wy)] {
-                    for (i, d) in [(i0x, 1.0 - wx), (i1, wx)] {
-                        s.idx[k] = self.index(it, iz, j, i);
-                        s.w[k] = a * b * c * d;
-                        k += 1;
+        let sy = g.lon.len;
+        let mut acc = [0.0; K];
+        for a in 0..slice.n {
+            for c in 0..y.n {
+                let wy = slice.w[a] * y.w[c];
+                let base = slice.base[a] + y.i[c] * sy;
+                for d in 0..x.n {
+                    let w = wy * x.w[d];
+                    let idx = base + x.i[d];
+                    for (acc, values) in acc.iter_mut().zip(arrays) {
+                        *acc += w * f64::from(values[idx]);
                     }
                 }
             }
         }
-        Ok(Some(s))
+        if acc.iter().all(|v| v.is_finite()) {
+            Ok(Some(acc))
+        } else {
+            Err(SampleError::Missing)
+        }
+    }
+
+    /// Multilinear interpolation of `K` arrays sharing these axes at one point: the
+    /// weights are formed once and applied to all arrays (u and v of a current).
+    #[inline]
+    pub(crate) fn interpolate<const K: usize>(
+        &self,
+        p: LonLat,
+        depth_m: f64,
+        t_s: f64,
+        policy: SupportPolicy,
+        arrays: [&[f32]; K],
+    ) -> Result<Option<[f64; K]>, SampleError> {
+        match self.slice(depth_m, t_s, policy)? {
+            Some(slice) => self.interpolate_in(&slice, p, policy, arrays),
+            None => Ok(None),
+        }
     }
 }
 
-impl Stencil {
-    /// Applies the stencil to a value array; NaN at a node with weight is missing data.
-    #[inline]
-    pub(crate) fn apply(&self, values: &[f32]) -> Result<f64, SampleError> {
-        let mut acc = 0.0;
-        for k in 0..16 {
-            let w = self.w[k];
-            if w != 0.0 {
-                acc += w * f64::from(values[self.idx[k]]);
-            }
-        }
-        if acc.is_finite() {
-            Ok(acc)
-        } else {
-            Err(SampleError::Missing)
+/// Time and depth levels and weights of an interpolation (at most 2 × 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slice {
+    n: usize,
+    base: [usize; 4],
+    w: [f64; 4],
+}
+
+/// The one or two nodes and weights an axis contributes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Corners {
+    n: usize,
+    i: [usize; 2],
+    w: [f64; 2],
+}
+
+impl Bracket {
+    /// Nodes with non-zero weight: one on a node (or a one-point axis), else two.
+    #[inline(always)]
+    fn corners(self) -> Option<Corners> {
+        match self {
+            Bracket::Zero => None,
+            Bracket::At { i0, w: 0.0 } => Some(Corners {
+                n: 1,
+                i: [i0, i0],
+                w: [1.0, 0.0],
+            }),
+            Bracket::At { i0, w: 1.0 } => Some(Corners {
+                n: 1,
+                i: [i0 + 1, i0],
+                w: [1.0, 0.0],
+            }),
+            Bracket::At { i0, w } => Some(Corners {
+                n: 2,
+                i: [i0, i0 + 1],
+                w: [1.0 - w, w],
+            }),
         }
     }
 }
@@ -666,10 +722,10 @@ impl Field4 {
     /// Linear interpolation in all four axes under `policy`.
     #[inline]
     pub fn sample(&self, p: LonLat, depth_m: f64, t_s: f64, policy: SupportPolicy) -> Result<f64, SampleError> {
-        match self.axes.stencil(p, depth_m, t_s, policy)? {
-            Some(s) => s.apply(&self.values),
-            None => Ok(0.0),
-        }
+        Ok(self
+            .axes
+            .interpolate(p, depth_m, t_s, policy, [&self.values])?
+            .map_or(0.0, |[v]| v))
     }
 }
 

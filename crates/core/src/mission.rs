@@ -246,7 +246,7 @@ fn non_negative(field: impl Into<String>, value: f64) -> Result<(), MissionError
 }
 
 fn multiple_of(field: &str, value: f64, dt_s: f64) -> Result<(), MissionError> {
-    let k = libm::round(value / dt_s);
+    let k = (value / dt_s).round();
     if k >= 1.0 && (k * dt_s - value).abs() <= 1e-9 * value.abs().max(1.0) {
         Ok(())
     } else {
@@ -267,8 +267,8 @@ pub fn parse_utc(s: &str) -> Option<i64> {
 
 /// Formats mission time as an RFC 3339 UTC timestamp with millisecond precision.
 pub fn format_utc(epoch_unix_s: i64, t_s: f64) -> String {
-    let whole = libm::floor(t_s);
-    let ms = libm::round((t_s - whole) * 1000.0) as i64;
+    let whole = t_s.floor();
+    let ms = ((t_s - whole) * 1000.0).round() as i64;
     let total_ms = (epoch_unix_s + whole as i64) * 1000 + ms;
     let t = time::OffsetDateTime::from_unix_timestamp_nanos(i128::from(total_ms) * 1_000_000)
         .unwrap_or(time::OffsetDateTime::UNIX_EPOCH);
@@ -339,7 +339,7 @@ impl MissionSpec {
 
     /// Number of reported states: one every `output_dt_s` from 0 to the horizon.
     pub fn output_states(&self) -> usize {
-        libm::floor(self.clock.horizon_s / self.clock.output_dt_s + 1e-9) as usize + 1
+        (self.clock.horizon_s / self.clock.output_dt_s + 1e-9).floor() as usize + 1
     }
 
     /// Applies a dive preset to every glider.

@@ -205,7 +205,7 @@ fn first_blocked_on_leg(
     masks: &OperationalMasks,
 ) -> Option<(LonLat, &'static str)> {
     let length_m = inverse(a, b).map(|g| g.distance_m).unwrap_or(0.0);
-    let n = (libm::ceil(length_m / spacing_m) as usize).clamp(1, 1_000_000);
+    let n = ((length_m / spacing_m).ceil() as usize).clamp(1, 1_000_000);
     (1..n).find_map(|k| {
         let f = k as f64 / n as f64;
         let p = LonLat::new(

@@ -40,7 +40,7 @@ pub fn uniform(rng: &mut impl RngCore) -> f64 {
 pub fn gaussian(rng: &mut impl RngCore) -> f64 {
     let u1 = 1.0 - uniform(rng); // (0, 1]: keeps ln finite
     let u2 = uniform(rng);
-    libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
+    (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * core::f64::consts::PI * u2)
 }
 
 #[cfg(test)]

@@ -2,20 +2,21 @@
 //! `track.csv`, `observations.csv` and `manifest.json` (SHA-256 of every file), plus the
 //! scientific fingerprint over inputs, plan and outputs.
 //!
-//! The fingerprint covers the episode digest, the mission, the planner identity, the
-//! plan, every state, event and observation, and the metrics. Display settings (camera,
+//! The fingerprint ([`fingerprint`]) covers the episode digest, the mission, the planner
+//! identity, the plan, every state, event and observation, and the metrics. Display settings (camera,
 //! colours, vertical exaggeration) are not part of a result and cannot enter it.
 //! Reading the artifacts back with [`MissionResult::from_artifacts`] and exporting again
 //! gives the same bytes.
 
 pub mod csv;
+pub mod fingerprint;
 pub mod metrics;
 
 use serde::{Deserialize, Serialize};
 
 pub use metrics::{DiveMetrics, GliderMetrics, Metrics, OperationalMetrics};
 
-use crate::canonical::{CanonicalError, digest, sha256_hex, to_canonical_file};
+use crate::canonical::{CanonicalError, sha256_hex, to_canonical_file};
 use crate::engine::{Event, GliderRun, RunSummary};
 use crate::episode::GliderPreflight;
 use crate::mission::{MissionSpec, parse_utc};
@@ -102,14 +103,20 @@ impl core::fmt::Debug for MissionResult {
 }
 
 #[derive(Serialize)]
-struct FingerprintInput<'a> {
+struct FingerprintHead<'a> {
     episode: &'a EpisodeRef,
     mission: &'a MissionSpec,
     planner: &'a PlannerRef,
     plan: &'a FleetPlan,
-    runs: &'a [GliderRun],
-    observations: &'a [Observation],
     metrics: &'a Metrics,
+    runs: Vec<RunRef<'a>>,
+}
+
+#[derive(Serialize)]
+struct RunRef<'a> {
+    glider_id: &'a str,
+    summary: &'a RunSummary,
+    events: &'a [Event],
 }
 
 #[derive(Serialize, Deserialize)]
@@ -156,17 +163,41 @@ struct Manifest {
 }
 
 impl MissionResult {
-    /// Computes the scientific fingerprint of the content.
+    /// Computes the scientific fingerprint of the content ([`fingerprint`] documents
+    /// the stream).
     pub fn compute_fingerprint(&self) -> Result<String, CanonicalError> {
-        digest(&FingerprintInput {
+        let head = FingerprintHead {
             episode: &self.episode,
             mission: &self.mission,
             planner: &self.planner,
             plan: &self.plan,
-            runs: &self.runs,
-            observations: &self.observations,
             metrics: &self.metrics,
-        })
+            runs: self
+                .runs
+                .iter()
+                .map(|r| RunRef {
+                    glider_id: &r.glider_id,
+                    summary: &r.summary,
+                    events: &r.events,
+                })
+                .collect(),
+        };
+        let mut f = fingerprint::Fingerprint::new(&head)?;
+        for r in &self.runs {
+            f.section("states");
+            f.states(&r.states);
+            f.section("track");
+            f.track(&r.track);
+        }
+        f.section("observations");
+        let index = |id: &str| {
+            self.runs
+                .iter()
+                .position(|r| r.glider_id == id)
+                .map_or(u32::MAX, |k| k as u32)
+        };
+        f.observations(&self.observations, index);
+        Ok(f.finish())
     }
 
     fn epoch(&self) -> i64 {

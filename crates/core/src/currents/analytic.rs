@@ -466,7 +466,7 @@ impl Compiled {
                 gaussian,
             } => {
                 let (x, y) = frame.to_local(p);
-                let rr = libm::sqrt(x * x + y * y);
+                let rr = (x * x + y * y).sqrt();
                 if rr == 0.0 {
                     return [0.0, 0.0];
                 }

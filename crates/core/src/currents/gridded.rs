@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geo::LonLat;
-use crate::grid::{Axes4, GridError, SampleError, SupportPolicy};
+use crate::grid::{Axes4, GridError, SampleError, Slice, SupportPolicy};
 use crate::provenance::Provenance;
 
 /// Eastward and northward current on shared 4D axes.
@@ -82,9 +82,40 @@ impl GriddedCurrent {
     /// ```
     #[inline]
     pub fn sample(&self, p: LonLat, depth_m: f64, t_s: f64) -> Result<[f64; 2], SampleError> {
-        match self.axes.stencil(p, depth_m, t_s, self.policy)? {
-            Some(s) => Ok([s.apply(&self.u_mps)?, s.apply(&self.v_mps)?]),
-            None => Ok([0.0, 0.0]),
-        }
+        Ok(self
+            .axes
+            .interpolate(p, depth_m, t_s, self.policy, [&self.u_mps, &self.v_mps])?
+            .unwrap_or([0.0, 0.0]))
+    }
+
+    /// The current frozen at one depth and time, for sampling many positions: the
+    /// batch drifter loop prepares this once per RK stage instead of once per particle.
+    /// Gives the same values as [`GriddedCurrent::sample`].
+    pub fn at(&self, depth_m: f64, t_s: f64) -> Result<CurrentSlice<'_>, SampleError> {
+        Ok(CurrentSlice {
+            field: self,
+            slice: self.axes.slice(depth_m, t_s, self.policy)?,
+        })
+    }
+}
+
+/// A [`GriddedCurrent`] at one depth and time.
+#[derive(Debug, Clone, Copy)]
+pub struct CurrentSlice<'a> {
+    field: &'a GriddedCurrent,
+    slice: Option<Slice>,
+}
+
+impl CurrentSlice<'_> {
+    /// (u, v) at a position.
+    #[inline]
+    pub fn velocity(&self, p: LonLat) -> Result<[f64; 2], SampleError> {
+        let Some(slice) = &self.slice else {
+            return Ok([0.0, 0.0]);
+        };
+        let f = self.field;
+        Ok(f.axes
+            .interpolate_in(slice, p, f.policy, [&f.u_mps, &f.v_mps])?
+            .unwrap_or([0.0, 0.0]))
     }
 }

@@ -11,7 +11,7 @@ mod gridded;
 use serde::{Deserialize, Serialize};
 
 pub use analytic::{AnalyticCurrent, GeneratorError, MaterializeError};
-pub use gridded::GriddedCurrent;
+pub use gridded::{CurrentSlice, GriddedCurrent};
 
 use crate::geo::LonLat;
 use crate::grid::{GridError, SampleError};

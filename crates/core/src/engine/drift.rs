@@ -2,11 +2,14 @@
 //! velocity, in a flat metric plane (for analytic known answers and comparisons with
 //! Parcels' `mesh="flat"`) or on the WGS84 ellipsoid.
 //!
-//! The batch is structure-of-arrays and the loop allocates nothing per particle or step.
-//! Each particle is advanced through all steps before the next (the same arithmetic as
-//! time-major order, with better locality).
+//! The batch is structure-of-arrays and advances time-major: at each RK stage the flow
+//! is frozen once at the stage's depth and time ([`BatchFlow::at`]) and every particle
+//! samples that frozen flow, so time and depth interpolation weights are computed once
+//! per stage, not once per particle. Stage buffers are allocated once per call; nothing
+//! is allocated per particle or per step. The arithmetic per particle is the same as a
+//! particle-by-particle RK4.
 
-use crate::currents::CurrentField;
+use crate::currents::{CurrentField, CurrentSlice, GriddedCurrent};
 use crate::geo::{LonLat, metres_per_rad};
 
 /// Time integrator.
@@ -45,6 +48,77 @@ impl Space for Geographic {
         let (e, n) = metres_per_rad(y);
         (u / e, v / n)
     }
+}
+
+/// A flow frozen at one depth and time.
+pub trait Sampler {
+    /// (u, v) in m/s at (x, y), or `None` where the flow has no value.
+    fn sample(&self, x: f64, y: f64) -> Option<[f64; 2]>;
+}
+
+/// A flow that can be frozen at a depth and time for a batch of particles.
+pub trait BatchFlow {
+    /// The frozen flow.
+    type At<'a>: Sampler
+    where
+        Self: 'a;
+    /// Freezes the flow at `depth_m` and `t_s`; `None` if it has no value at that time.
+    fn at(&self, depth_m: f64, t_s: f64) -> Option<Self::At<'_>>;
+}
+
+/// Any `Fn(x, y, depth_m, t_s) -> Option<[u, v]>` as a batch flow (analytic fields).
+#[derive(Debug, Clone, Copy)]
+pub struct FnFlow<F>(pub F);
+
+/// [`FnFlow`] at one depth and time.
+#[derive(Debug, Clone, Copy)]
+pub struct FnAt<'a, F> {
+    f: &'a F,
+    depth_m: f64,
+    t_s: f64,
+}
+
+impl<F: Fn(f64, f64, f64, f64) -> Option<[f64; 2]>> Sampler for FnAt<'_, F> {
+    #[inline]
+    fn sample(&self, x: f64, y: f64) -> Option<[f64; 2]> {
+        (self.f)(x, y, self.depth_m, self.t_s)
+    }
+}
+
+impl<F: Fn(f64, f64, f64, f64) -> Option<[f64; 2]>> BatchFlow for FnFlow<F> {
+    type At<'a>
+        = FnAt<'a, F>
+    where
+        Self: 'a;
+    #[inline]
+    fn at(&self, depth_m: f64, t_s: f64) -> Option<Self::At<'_>> {
+        Some(FnAt {
+            f: &self.0,
+            depth_m,
+            t_s,
+        })
+    }
+}
+
+impl Sampler for CurrentSlice<'_> {
+    #[inline]
+    fn sample(&self, x: f64, y: f64) -> Option<[f64; 2]> {
+        self.velocity(LonLat::new(x, y)).ok()
+    }
+}
+
+/// A gridded current in the [`Geographic`] space (x, y = longitude, latitude radians).
+impl BatchFlow for GriddedCurrent {
+    type At<'a> = CurrentSlice<'a>;
+    #[inline]
+    fn at(&self, depth_m: f64, t_s: f64) -> Option<Self::At<'_>> {
+        GriddedCurrent::at(self, depth_m, t_s).ok()
+    }
+}
+
+/// Adapts any [`CurrentField`] to a [`FnFlow`] in the [`Geographic`] space.
+pub fn geographic_velocity<C: CurrentField>(c: &C) -> FnFlow<impl Fn(f64, f64, f64, f64) -> Option<[f64; 2]> + '_> {
+    FnFlow(move |x, y, z, t| c.velocity(LonLat::new(x, y), z, t).ok())
 }
 
 /// Status of one drifter.
@@ -92,59 +166,89 @@ impl Drifters {
     }
 }
 
-/// Advects every active drifter `steps` steps of `dt_s` from `t0_s`, sampling
-/// `velocity(x, y, depth, t)`, which returns `None` where the field has no value.
-///
-/// ```
-/// use glider_core::engine::{advect, Drifters, Planar, Scheme};
-/// let mut d = Drifters::new(vec![0.0], vec![0.0], 0.0);
-/// advect(&Planar, |_, _, _, _| Some([0.1, 0.05]), &mut d, 0.0, 60.0, 60, Scheme::Rk4);
-/// assert!((d.x[0] - 360.0).abs() < 1e-9 && (d.y[0] - 180.0).abs() < 1e-9);
-/// ```
-pub fn advect<S, F>(space: &S, velocity: F, d: &mut Drifters, t0_s: f64, dt_s: f64, steps: usize, scheme: Scheme)
-where
-    S: Space,
-    F: Fn(f64, f64, f64, f64) -> Option<[f64; 2]>,
-{
-    let z = d.depth_m;
-    let rate = |x: f64, y: f64, t: f64| velocity(x, y, z, t).map(|[u, v]| space.rates(x, y, u, v));
-    for i in 0..d.len() {
+/// Evaluates rates for every active drifter at positions `x + h·k`, writing `out`;
+/// drifters where the flow has no value stop.
+fn stage<S: Space, A: Sampler>(
+    space: &S,
+    at: Option<A>,
+    d: &mut Drifters,
+    h: f64,
+    k: (&[f64], &[f64]),
+    out: (&mut [f64], &mut [f64]),
+) {
+    let Some(at) = at else {
+        d.status.iter_mut().for_each(|s| *s = DrifterStatus::OutOfDomain);
+        return;
+    };
+    for i in 0..d.status.len() {
         if d.status[i] != DrifterStatus::Active {
             continue;
         }
-        let (mut x, mut y) = (d.x[i], d.y[i]);
-        for k in 0..steps {
-            let t = t0_s + k as f64 * dt_s;
-            let next = match scheme {
-                Scheme::Euler => rate(x, y, t).map(|(a, b)| (x + dt_s * a, y + dt_s * b)),
-                Scheme::Rk4 => (|| {
-                    let h = 0.5 * dt_s;
-                    let k1 = rate(x, y, t)?;
-                    let k2 = rate(x + h * k1.0, y + h * k1.1, t + h)?;
-                    let k3 = rate(x + h * k2.0, y + h * k2.1, t + h)?;
-                    let k4 = rate(x + dt_s * k3.0, y + dt_s * k3.1, t + dt_s)?;
-                    Some((
-                        x + dt_s / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
-                        y + dt_s / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
-                    ))
-                })(),
-            };
-            match next {
-                Some((nx, ny)) => (x, y) = (nx, ny),
-                None => {
-                    d.status[i] = DrifterStatus::OutOfDomain;
-                    break;
-                }
-            }
+        let (x, y) = (d.x[i] + h * k.0[i], d.y[i] + h * k.1[i]);
+        match at.sample(x, y) {
+            Some([u, v]) => (out.0[i], out.1[i]) = space.rates(x, y, u, v),
+            None => d.status[i] = DrifterStatus::OutOfDomain,
         }
-        d.x[i] = x;
-        d.y[i] = y;
     }
 }
 
-/// Adapts a [`CurrentField`] to [`advect`] in the [`Geographic`] space.
-pub fn geographic_velocity<C: CurrentField>(c: &C) -> impl Fn(f64, f64, f64, f64) -> Option<[f64; 2]> + '_ {
-    move |x, y, z, t| c.velocity(LonLat::new(x, y), z, t).ok()
+/// Advects every active drifter `steps` steps of `dt_s` from `t0_s` through `flow`.
+///
+/// ```
+/// use glider_core::engine::{advect, Drifters, FnFlow, Planar, Scheme};
+/// let mut d = Drifters::new(vec![0.0], vec![0.0], 0.0);
+/// advect(&Planar, &FnFlow(|_, _, _, _| Some([0.1, 0.05])), &mut d, 0.0, 60.0, 60, Scheme::Rk4);
+/// assert!((d.x[0] - 360.0).abs() < 1e-9 && (d.y[0] - 180.0).abs() < 1e-9);
+/// ```
+pub fn advect<S: Space, F: BatchFlow>(
+    space: &S,
+    flow: &F,
+    d: &mut Drifters,
+    t0_s: f64,
+    dt_s: f64,
+    steps: usize,
+    scheme: Scheme,
+) {
+    let n = d.len();
+    let zero = vec![0.0; n];
+    let (mut k1x, mut k1y) = (vec![0.0; n], vec![0.0; n]);
+    let (mut k2x, mut k2y, mut k3x, mut k3y, mut k4x, mut k4y) = match scheme {
+        Scheme::Euler => Default::default(),
+        Scheme::Rk4 => (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        ),
+    };
+    let z = d.depth_m;
+    let h = 0.5 * dt_s;
+    for k in 0..steps {
+        let t = t0_s + k as f64 * dt_s;
+        stage(space, flow.at(z, t), d, 0.0, (&zero, &zero), (&mut k1x, &mut k1y));
+        if scheme == Scheme::Rk4 {
+            stage(space, flow.at(z, t + h), d, h, (&k1x, &k1y), (&mut k2x, &mut k2y));
+            stage(space, flow.at(z, t + h), d, h, (&k2x, &k2y), (&mut k3x, &mut k3y));
+            stage(space, flow.at(z, t + dt_s), d, dt_s, (&k3x, &k3y), (&mut k4x, &mut k4y));
+        }
+        for i in 0..n {
+            if d.status[i] != DrifterStatus::Active {
+                continue;
+            }
+            match scheme {
+                Scheme::Euler => {
+                    d.x[i] += dt_s * k1x[i];
+                    d.y[i] += dt_s * k1y[i];
+                }
+                Scheme::Rk4 => {
+                    d.x[i] += dt_s / 6.0 * (k1x[i] + 2.0 * k2x[i] + 2.0 * k3x[i] + k4x[i]);
+                    d.y[i] += dt_s / 6.0 * (k1y[i] + 2.0 * k2y[i] + 2.0 * k3y[i] + k4y[i]);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -159,7 +263,7 @@ mod tests {
         let mut d = Drifters::new(vec![10_000.0, 0.0], vec![0.0, 5_000.0], 0.0);
         advect(
             &Planar,
-            |x, y, _, _| Some([-omega * y, omega * x]),
+            &FnFlow(|x, y, _, _| Some([-omega * y, omega * x])),
             &mut d,
             0.0,
             300.0,
@@ -176,11 +280,11 @@ mod tests {
     }
 
     #[test]
-    fn missing_field_stops_the_drifter() {
-        let mut d = Drifters::new(vec![0.0], vec![0.0], 0.0);
+    fn missing_field_stops_the_drifter_where_it_was() {
+        let mut d = Drifters::new(vec![0.0, -1000.0], vec![0.0, 0.0], 0.0);
         advect(
             &Planar,
-            |x, _, _, _| (x < 100.0).then_some([1.0, 0.0]),
+            &FnFlow(|x, _, _, _| (x < 100.0).then_some([1.0, 0.0])),
             &mut d,
             0.0,
             10.0,
@@ -189,5 +293,8 @@ mod tests {
         );
         assert_eq!(d.status[0], DrifterStatus::OutOfDomain);
         assert!((d.x[0] - 100.0).abs() < 1e-9);
+        // The other drifter keeps going until it too reaches the edge.
+        assert_eq!(d.status[1], DrifterStatus::Active);
+        assert!((d.x[1] - 0.0).abs() < 1e-9);
     }
 }

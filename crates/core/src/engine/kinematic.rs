@@ -5,7 +5,7 @@
 use super::{DivePhase, EngineError, Event, EventKind, GliderRun, RunSummary, State, VehicleStatus, World};
 use crate::bathymetry::PointClass;
 use crate::currents::CurrentField;
-use crate::geo::{LonLat, deg_from_rad, local_offset_m, metres_per_rad, wrap_pi, wrap_two_pi};
+use crate::geo::{LocalMetric, LonLat, deg_from_rad, local_offset_m, wrap_pi, wrap_two_pi};
 use crate::mission::{DivePolicy, GliderSpec};
 use crate::plan::{Plan, PlanError};
 
@@ -26,6 +26,10 @@ struct Glider<'a, C: CurrentField> {
     cell_m: f64,
     // Dynamic state.
     pos: LonLat,
+    /// The local metric at `pos`, refreshed whenever the position moves.
+    metric: LocalMetric,
+    /// Seabed depth at `pos`, refreshed by `check_position` after every move.
+    seabed_m: Option<f64>,
     depth_m: f64,
     heading_rad: f64,
     t_s: f64,
@@ -84,6 +88,8 @@ pub fn run_glider<C: CurrentField>(
         turn_rate_rad_s: working.max_turn_rate_rad_s,
         cell_m,
         pos: working.deployment,
+        metric: LocalMetric::new(working.deployment.lat_rad),
+        seabed_m: world.bathymetry.depth_at(working.deployment),
         depth_m: 0.0,
         heading_rad: wrap_two_pi(libm::atan2(dx, dy)),
         t_s: 0.0,
@@ -119,7 +125,7 @@ impl<C: CurrentField> Glider<'_, C> {
     fn run(&mut self) -> GliderRun {
         let clock = &self.world.mission.clock;
         let dt = clock.integration_dt_s;
-        let steps = libm::round(clock.horizon_s / dt) as usize;
+        let steps = (clock.horizon_s / dt).round() as usize;
         let mut track = Vec::with_capacity(steps + 1);
         self.check_position();
         self.update_waypoints();
@@ -162,7 +168,7 @@ impl<C: CurrentField> Glider<'_, C> {
     }
 
     fn state(&self, current: Option<[f64; 2]>) -> State {
-        let seabed = self.world.bathymetry.depth_at(self.pos);
+        let seabed = self.seabed_m;
         State {
             t_s: self.t_s,
             lon_deg: deg_from_rad(self.pos.lon_rad),
@@ -198,8 +204,10 @@ impl<C: CurrentField> Glider<'_, C> {
     /// One integration step of length `dt` starting from the current state, whose
     /// current `c0` the caller has sampled.
     fn step(&mut self, dt: f64, c0: [f64; 2]) {
+        // One metric per step: the position moves microradians within it.
+        let metric = self.metric;
         // Steering: turn toward the target within the turn-rate limit.
-        let (dx, dy) = local_offset_m(self.pos, self.target());
+        let (dx, dy) = metric.offset_m(self.pos, self.target());
         if dx != 0.0 || dy != 0.0 {
             let desired = libm::atan2(dx, dy);
             let max_turn = self.turn_rate_rad_s * dt;
@@ -215,6 +223,7 @@ impl<C: CurrentField> Glider<'_, C> {
             dt,
             [speed_if_gliding * heading_now[0], speed_if_gliding * heading_now[1]],
             c0,
+            &metric,
         );
         if self.status.is_terminal() {
             return;
@@ -225,7 +234,7 @@ impl<C: CurrentField> Glider<'_, C> {
         let t0 = self.t_s;
         let currents = self.world.currents;
         let rate = |p: LonLat, c: [f64; 2]| {
-            let (e, n) = metres_per_rad(p.lat_rad);
+            let (e, n) = metric.at(p.lat_rad);
             ((vw[0] + c[0]) / e, (vw[1] + c[1]) / n)
         };
         let sample = |p: LonLat, f: f64| currents.velocity(p, z0 + f * (z1 - z0), t0 + f * dt);
@@ -245,10 +254,11 @@ impl<C: CurrentField> Glider<'_, C> {
         })();
         match moved {
             Ok(p) => {
-                let (ex, ny) = local_offset_m(p0, p);
-                self.summary.executed_distance_m += libm::sqrt(ex * ex + ny * ny);
+                let (ex, ny) = metric.offset_m(p0, p);
+                self.summary.executed_distance_m += (ex * ex + ny * ny).sqrt();
                 self.summary.through_water_distance_m += speed * dt;
                 self.pos = p;
+                self.metric = LocalMetric::new(p.lat_rad);
                 self.depth_m = z1;
             }
             Err(e) => self.terminate(VehicleStatus::OutOfDomain, e.to_string()),
@@ -260,13 +270,13 @@ impl<C: CurrentField> Glider<'_, C> {
     /// look-ahead points s, reached after τ(s), of floor(s) + w·max(τ(s) − dt, 0).
     /// The first points are the ends of the next few steps; beyond them the spacing is a
     /// quarter of a grid cell, out to the distance covered while climbing to the surface.
-    fn clearance_ceiling(&self, dt: f64, vw: [f64; 2], c0: [f64; 2]) -> f64 {
+    fn clearance_ceiling(&self, dt: f64, vw: [f64; 2], c0: [f64; 2], metric: &LocalMetric) -> f64 {
         let bathy = self.world.bathymetry;
         let min_alt = self.dive.min_altitude_m;
-        let floor_here = bathy.depth_at(self.pos).unwrap_or(0.0) - min_alt;
+        let floor_here = self.seabed_m.unwrap_or(0.0) - min_alt;
         let w = self.dive.climb_rate_mps;
         let vg = [vw[0] + c0[0], vw[1] + c0[1]];
-        let speed = libm::sqrt(vg[0] * vg[0] + vg[1] * vg[1]);
+        let speed = (vg[0] * vg[0] + vg[1] * vg[1]).sqrt();
         if speed == 0.0 {
             return floor_here;
         }
@@ -274,7 +284,7 @@ impl<C: CurrentField> Glider<'_, C> {
         let reach_m = speed * horizon_s;
         let step_m = speed * dt;
         let far_spacing_m = (0.25 * self.cell_m).max(step_m);
-        let (e, n) = metres_per_rad(self.pos.lat_rad);
+        let (e, n) = metric.at(self.pos.lat_rad);
         let mut ceiling = floor_here;
         let mut s = 0.0;
         for k in 1..=LOOKAHEAD_MAX_SAMPLES {
@@ -299,7 +309,7 @@ impl<C: CurrentField> Glider<'_, C> {
     }
 
     /// Advances the sawtooth controller by one step and returns the depth at its end.
-    fn next_depth(&mut self, dt: f64, vw: [f64; 2], c0: [f64; 2]) -> f64 {
+    fn next_depth(&mut self, dt: f64, vw: [f64; 2], c0: [f64; 2], metric: &LocalMetric) -> f64 {
         let d = self.dive;
         let z0 = self.depth_m;
         if self.recovery_pending && self.phase != DivePhase::Surface {
@@ -310,9 +320,9 @@ impl<C: CurrentField> Glider<'_, C> {
                 self.surface_left_s -= dt;
                 return 0.0;
             }
-            let ceiling = self.clearance_ceiling(dt, vw, c0).min(d.target_depth_m);
+            let ceiling = self.clearance_ceiling(dt, vw, c0, metric).min(d.target_depth_m);
             if ceiling < MIN_DIVE_DEPTH_M {
-                let seabed = self.world.bathymetry.depth_at(self.pos).unwrap_or(0.0);
+                let seabed = self.seabed_m.unwrap_or(0.0);
                 self.terminate(
                     VehicleStatus::Stranded,
                     format!(
@@ -329,7 +339,7 @@ impl<C: CurrentField> Glider<'_, C> {
         }
         match self.phase {
             DivePhase::Descending => {
-                let turnaround = self.clearance_ceiling(dt, vw, c0).min(d.target_depth_m);
+                let turnaround = self.clearance_ceiling(dt, vw, c0, metric).min(d.target_depth_m);
                 let down = z0 + d.dive_rate_mps * dt;
                 if down < turnaround {
                     down
@@ -364,6 +374,7 @@ impl<C: CurrentField> Glider<'_, C> {
         }
         let world = self.world;
         let seabed = world.bathymetry.depth_at(self.pos);
+        self.seabed_m = seabed;
         let class = world.masks.classify_depth(self.pos, seabed);
         let dt = world.mission.clock.integration_dt_s;
         match class {
@@ -395,8 +406,8 @@ impl<C: CurrentField> Glider<'_, C> {
     }
 
     fn distance_to(&self, p: LonLat) -> f64 {
-        let (dx, dy) = local_offset_m(self.pos, p);
-        libm::sqrt(dx * dx + dy * dy)
+        let (dx, dy) = self.metric.offset_m(self.pos, p);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// Waypoint acceptance, dwell, plan completion and recovery.
@@ -450,7 +461,7 @@ fn output_states(track: &[State], output_dt_s: f64, count: usize) -> Vec<State> 
     } else {
         output_dt_s
     };
-    let stride = libm::round(output_dt_s / dt).max(1.0) as usize;
+    let stride = (output_dt_s / dt).round().max(1.0) as usize;
     (0..count)
         .map(|k| {
             let t = k as f64 * output_dt_s;

@@ -16,7 +16,10 @@ mod kinematic;
 
 use serde::{Deserialize, Serialize};
 
-pub use drift::{DrifterStatus, Drifters, Geographic, Planar, Scheme, Space, advect, geographic_velocity};
+pub use drift::{
+    BatchFlow, DrifterStatus, Drifters, FnAt, FnFlow, Geographic, Planar, Sampler, Scheme, Space, advect,
+    geographic_velocity,
+};
 pub use kinematic::run_glider;
 
 use crate::bathymetry::{Bathymetry, OperationalMasks};

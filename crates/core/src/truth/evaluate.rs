@@ -66,7 +66,7 @@ pub fn rmse(a: &[f64], b: &[f64]) -> f64 {
             n += 1;
         }
     }
-    if n == 0 { 0.0 } else { libm::sqrt(s / n as f64) }
+    if n == 0 { 0.0 } else { (s / n as f64).sqrt() }
 }
 
 impl LatticeTruth {

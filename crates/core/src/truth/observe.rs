@@ -69,7 +69,7 @@ pub fn observe(runs: &[GliderRun], schedule: &ObservationSchedule, env: &Environ
         let Some(dt) = run.track.get(1).map(|s| s.t_s - run.track[0].t_s) else {
             continue;
         };
-        let stride = libm::round(schedule.interval_s / dt).max(1.0) as usize;
+        let stride = (schedule.interval_s / dt).round().max(1.0) as usize;
         for s in run.track.iter().step_by(stride).skip(1) {
             if !s.status.in_water() {
                 continue;

@@ -1,0 +1,42 @@
+//! Golden determinism digest: the reference CSF mission (direct planner, seed 1, fixed
+//! dive) must give the same fingerprint natively and in wasm. The digest is checked in;
+//! after an intentional change to the science, regenerate it natively with
+//! `GLIDER_BLESS=1 cargo test -p glider_core --test golden` and say why in the commit.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use glider_core::episode::Episode;
+use glider_core::experiment::{RunOptions, run_planner};
+use glider_core::mission::DivePreset;
+use glider_core::planners::Direct;
+
+const PACK: &str = include_str!("../../../episodes/csf/episode.json");
+const GOLDEN: &str = include_str!("golden/csf-direct-seed1-fixed.txt");
+
+#[test]
+fn csf_reference_mission_fingerprint_is_golden() {
+    let episode = Episode::from_json(PACK).unwrap();
+    let options = RunOptions {
+        dive: Some(DivePreset::Fixed),
+        ..RunOptions::default()
+    };
+    let result = run_planner(&episode, &Direct, 1, options).unwrap();
+    let manifest = result.export().unwrap().pop().unwrap();
+    let digest = format!(
+        "fingerprint {}\nmanifest {}\nepisode {}\n",
+        result.fingerprint,
+        glider_core::canonical::sha256_hex(&manifest.bytes),
+        episode.digest()
+    );
+    #[cfg(not(target_arch = "wasm32"))]
+    if std::env::var_os("GLIDER_BLESS").is_some() {
+        std::fs::write(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/csf-direct-seed1-fixed.txt"),
+            &digest,
+        )
+        .unwrap();
+        return;
+    }
+    assert_eq!(digest, GOLDEN);
+}

@@ -1,0 +1,130 @@
+//! # glider_web
+//!
+//! The wasm-bindgen surface of glider-range: thin newtypes over core types, called from
+//! the page's Web Workers (and from node for benchmarks). Errors become `JsError` here,
+//! once, with the core's message.
+
+use glider_core::artifact::MissionResult;
+use glider_core::canonical::to_canonical_json;
+use glider_core::episode::Episode;
+use glider_core::experiment::{RunOptions, mission_for, run_planner};
+use glider_core::mission::DivePreset;
+use glider_core::planners;
+use wasm_bindgen::prelude::*;
+
+/// The CSF episode compiled into the module, so the page works with nothing to fetch.
+const DEFAULT_EPISODE: &str = include_str!("../../../episodes/csf/episode.json");
+
+fn js(e: impl core::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn options(dive: Option<String>) -> Result<RunOptions, JsError> {
+    let dive = match dive.as_deref() {
+        None | Some("") => None,
+        Some(d) => Some(
+            DivePreset::parse(d).ok_or_else(|| js(format!("unknown dive policy `{d}`; use fixed, shallow or deep")))?,
+        ),
+    };
+    Ok(RunOptions {
+        dive,
+        ..RunOptions::default()
+    })
+}
+
+/// A loaded, validated episode.
+#[wasm_bindgen]
+pub struct WebEpisode(Episode);
+
+#[wasm_bindgen]
+impl WebEpisode {
+    /// Parses an `episode.json`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str) -> Result<WebEpisode, JsError> {
+        Episode::from_json(json).map(Self).map_err(js)
+    }
+
+    /// The embedded default episode (CSF).
+    pub fn builtin() -> Result<WebEpisode, JsError> {
+        Self::new(DEFAULT_EPISODE)
+    }
+
+    /// Episode id.
+    pub fn id(&self) -> String {
+        self.0.id().to_owned()
+    }
+
+    /// Episode title.
+    pub fn title(&self) -> String {
+        self.0.pack().title.clone()
+    }
+
+    /// Preflight report as JSON (separation, lower bound, slack per glider).
+    pub fn preflight(&self, dive: Option<String>) -> Result<String, JsError> {
+        let mission = mission_for(&self.0, options(dive)?);
+        let report = self.0.preflight(&mission).map_err(js)?;
+        to_canonical_json(&report).map_err(js)
+    }
+
+    /// Runs the reference mission (direct planner, seed 1, fixed dive) `n` times and
+    /// returns the last fingerprint: the workload of the wasm-versus-native benchmark.
+    pub fn bench_reference_mission(&self, n: u32) -> Result<String, JsError> {
+        let options = RunOptions {
+            dive: Some(DivePreset::Fixed),
+            ..RunOptions::default()
+        };
+        let mut fingerprint = String::new();
+        for _ in 0..n {
+            fingerprint = run_planner(&self.0, &planners::Direct, 1, options)
+                .map_err(js)?
+                .fingerprint;
+        }
+        Ok(fingerprint)
+    }
+
+    /// Plans with a built-in planner and runs the mission.
+    pub fn run(&self, planner: &str, seed: u32, dive: Option<String>) -> Result<WebResult, JsError> {
+        let planner = planners::by_id(planner).map_err(js)?;
+        run_planner(&self.0, planner.as_ref(), u64::from(seed), options(dive)?)
+            .map(WebResult)
+            .map_err(js)
+    }
+}
+
+/// A mission result and its artifacts.
+#[wasm_bindgen]
+pub struct WebResult(MissionResult);
+
+#[wasm_bindgen]
+impl WebResult {
+    /// Scientific fingerprint.
+    pub fn fingerprint(&self) -> String {
+        self.0.fingerprint.clone()
+    }
+
+    /// Fleet metrics as JSON.
+    pub fn metrics(&self) -> Result<String, JsError> {
+        to_canonical_json(&self.0.metrics).map_err(js)
+    }
+
+    /// Names of the artifact files, in export order.
+    pub fn file_names(&self) -> Result<Vec<String>, JsError> {
+        Ok(self
+            .0
+            .export()
+            .map_err(js)?
+            .into_iter()
+            .map(|f| f.name.to_owned())
+            .collect())
+    }
+
+    /// Contents of one artifact file.
+    pub fn file(&self, name: &str) -> Result<String, JsError> {
+        let files = self.0.export().map_err(js)?;
+        let f = files
+            .into_iter()
+            .find(|f| f.name == name)
+            .ok_or_else(|| js(format!("no artifact named `{name}`")))?;
+        String::from_utf8(f.bytes).map_err(js)
+    }
+}
