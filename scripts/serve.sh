@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Sets up, builds the page with the embedded default episode, and serves it on
+# 127.0.0.1 (PORT, default 8080). Prints the URL; Ctrl-C stops the server.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+./scripts/build-web.sh
+port="${PORT:-8080}"
+echo "glider-range is served at http://127.0.0.1:${port}/"
+exec python3 -m http.server "$port" --bind 127.0.0.1 --directory web

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Every test: formatting, lints, native tests (unit, known-answer, cross-crate, doc),
+# the wasm build check, the core's tests and golden digest under node, and the page in
+# headless Chromium. This is what CI runs (.ci/run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh browser
+
+step() { printf '\n== %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy --all-targets -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "native tests"
+cargo test --workspace
+
+step "glider_core builds for wasm32 and pulls in no platform crate"
+cargo check -p glider_core --target wasm32-unknown-unknown
+if cargo tree -p glider_core -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys|wgpu) '; then
+  echo "glider_core must not depend on platform crates" >&2
+  exit 1
+fi
+
+step "glider_core tests and golden digest in wasm under node"
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+  cargo test -p glider_core --target wasm32-unknown-unknown --lib --tests
+
+step "page in headless Chromium"
+./scripts/build-web.sh
+node tests/browser/smoke.mjs
