@@ -67,6 +67,13 @@ enum Command {
     },
     /// List the built-in planners.
     Planners,
+    /// Time the reference mission (CSF, direct, seed 1, fixed dive) end to end, the same
+    /// loop the wasm benchmark runs under node (see BENCHMARKS.md).
+    BenchMission {
+        /// Timed runs after five warm-up runs.
+        #[arg(long, default_value_t = 300)]
+        runs: usize,
+    },
     /// Time passive drifters in Parcels' moving-eddy field (see BENCHMARKS.md).
     DriftBench {
         /// Number of drifters.
@@ -164,6 +171,34 @@ fn print_summary(result: &MissionResult, out: &Path) {
     println!("wrote {}", out.display());
 }
 
+/// Median and mean of `runs` timed reference missions, as JSON like the node benchmark's.
+fn bench_mission(runs: usize) -> Result<()> {
+    let episode = episodes::load("csf")?;
+    let options = RunOptions {
+        dive: Some(DivePreset::Fixed),
+        ..RunOptions::default()
+    };
+    let planner = planners::Direct;
+    let mut fingerprint = String::new();
+    for _ in 0..5 {
+        fingerprint = run_planner(&episode, &planner, 1, options)?.fingerprint;
+    }
+    let mut samples = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let t0 = std::time::Instant::now();
+        run_planner(&episode, &planner, 1, options)?;
+        samples.push(t0.elapsed().as_secs_f64() * 1000.0);
+    }
+    samples.sort_by(f64::total_cmp);
+    let median = samples.get(runs / 2).copied().unwrap_or(f64::NAN);
+    let mean = samples.iter().sum::<f64>() / runs.max(1) as f64;
+    let json = serde_json::json!({
+        "workload": "reference_mission", "runs": runs, "median_ms": median, "mean_ms": mean, "fingerprint": fingerprint,
+    });
+    println!("{json}");
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
@@ -233,6 +268,7 @@ fn main() -> Result<()> {
                 println!("{id}\t{title}");
             }
         }
+        Command::BenchMission { runs } => bench_mission(runs)?,
         Command::DriftBench {
             particles,
             hours,

@@ -166,6 +166,22 @@ fn csf(elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError>
     let domain = BoundingBox::new(-88.05, 29.10, -86.95, 30.55)?;
     let deployment = GeoPoint::new(-87.25, 29.93);
     let recovery = GeoPoint::new(-87.63, 29.35);
+    let source = match source {
+        Provenance::Source {
+            source,
+            variable,
+            sha256,
+            notes,
+            ..
+        } => Provenance::Source {
+            source,
+            variable,
+            window: Some(domain),
+            sha256,
+            notes,
+        },
+        other => other,
+    };
     let src = Bathymetry::from_elevation(elevation.clone(), source)?;
     let g = src.geometry();
     if g.lon.start > domain.west_deg

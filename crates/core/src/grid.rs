@@ -178,7 +178,8 @@ impl RegularAxis {
     /// Fractional index of a coordinate (may fall outside `0..len-1`).
     #[inline]
     pub fn fractional_index(&self, x: f64) -> f64 {
-        (x - self.start) / self.step
+        // The reciprocal is loop-invariant where a batch samples one grid, so it hoists.
+        (x - self.start) * (1.0 / self.step)
     }
 }
 
@@ -585,6 +586,27 @@ impl Axes4 {
         };
         let sy = g.lon.len;
         let mut acc = [0.0; K];
+        if y.n == 2 && x.n == 2 {
+            // Interior points, the common case: four corners per level, unrolled.
+            let (w00, w01) = (y.w[0] * x.w[0], y.w[0] * x.w[1]);
+            let (w10, w11) = (y.w[1] * x.w[0], y.w[1] * x.w[1]);
+            let (r0, r1) = (y.i[0] * sy + x.i[0], y.i[1] * sy + x.i[0]);
+            for a in 0..slice.n {
+                let (b0, b1) = (slice.base[a] + r0, slice.base[a] + r1);
+                for (acc, v) in acc.iter_mut().zip(arrays) {
+                    let level = w00 * f64::from(v[b0])
+                        + w01 * f64::from(v[b0 + 1])
+                        + w10 * f64::from(v[b1])
+                        + w11 * f64::from(v[b1 + 1]);
+                    *acc += slice.w[a] * level;
+                }
+            }
+            return if acc.iter().all(|v| v.is_finite()) {
+                Ok(Some(acc))
+            } else {
+                Err(SampleError::Missing)
+            };
+        }
         for a in 0..slice.n {
             for c in 0..y.n {
                 let wy = slice.w[a] * y.w[c];

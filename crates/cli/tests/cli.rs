@@ -1,0 +1,185 @@
+//! The `glider-range` binary end to end: a run writes the six artifacts with the
+//! documented metrics, `verify` accepts them and rejects a tampered file, and bad input
+//! fails with a message that names the problem.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn glider_range(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("glider-range-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn run_writes_the_artifacts_and_verify_accepts_them() {
+    let out = temp_dir("run");
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--planner",
+        "direct",
+        "--seed",
+        "1",
+        "--dive",
+        "fixed",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "result.json",
+        "plan.json",
+        "trajectory.csv",
+        "track.csv",
+        "observations.csv",
+        "manifest.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let result: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("result.json")).unwrap()).unwrap();
+    let m = &result["metrics"];
+    for key in [
+        "executed_distance_km",
+        "duration_h",
+        "completed",
+        "recovered",
+        "recovery_time_h",
+        "hard_violations",
+        "max_sampled_depth_m",
+        "mean_observation_depth_m",
+        "accepted_observations",
+        "states",
+        "skill",
+        "rmse_prior",
+        "rmse_post",
+    ] {
+        assert!(!m[key].is_null(), "metrics.{key} missing or null");
+    }
+    assert_eq!(m["states"], 121);
+    let golden = include_str!("../../core/tests/golden/csf-direct-seed1-fixed.txt");
+    let fingerprint = result["fingerprint"].as_str().unwrap();
+    assert!(
+        golden.contains(fingerprint),
+        "CLI fingerprint {fingerprint} is not the golden one"
+    );
+    let rows = std::fs::read_to_string(out.join("trajectory.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 122, "header + 121 states");
+
+    let v = glider_range(&["verify", out.to_str().unwrap()]);
+    assert!(v.status.success(), "{}", stderr(&v));
+    tamper(&out.join("observations.csv"));
+    let v = glider_range(&["verify", out.to_str().unwrap()]);
+    assert!(!v.status.success());
+    assert!(stderr(&v).contains("observations.csv"), "{}", stderr(&v));
+}
+
+fn tamper(path: &Path) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let at = bytes.iter().rposition(|b| b.is_ascii_digit()).unwrap();
+    bytes[at] = if bytes[at] == b'7' { b'8' } else { b'7' };
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn preflight_prints_separation_and_lower_bound() {
+    let o = glider_range(&["preflight", "--episode", "csf"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("separation 74.076 km") && text.contains("lower bound 48.992 h"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_input_fails_with_a_named_problem() {
+    let out = temp_dir("bad");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["run", "--dive", "abyssal", "--out", out],
+            "unknown dive policy `abyssal`",
+        ),
+        (
+            &["run", "--planner", "teleport", "--out", out],
+            "unknown planner `teleport`",
+        ),
+        (
+            &["run", "--episode", "/nonexistent/pack", "--out", out],
+            "/nonexistent/pack",
+        ),
+        (
+            &[
+                "run",
+                "--episode",
+                "csf",
+                "--plan",
+                "/nonexistent/plan.json",
+                "--out",
+                out,
+            ],
+            "/nonexistent/plan.json",
+        ),
+    ];
+    for (args, expected) in cases {
+        let o = glider_range(args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?} panicked");
+    }
+}
+
+#[test]
+fn a_plan_across_land_is_refused_then_flown_on_request() {
+    let dir = temp_dir("land");
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("plan.json");
+    std::fs::write(
+        &plan,
+        r#"{"plans":[{"glider_id":"g1","waypoints":[
+            {"lon_deg":-87.25,"lat_deg":29.93,"acceptance_radius_m":500,"dwell_s":0},
+            {"lon_deg":-87.70,"lat_deg":30.50,"acceptance_radius_m":500,"dwell_s":0}],
+          "provenance":{"planner":"manual","version":"1","seed":0,"params":null}}]}"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let args = [
+        "run",
+        "--episode",
+        "csf",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = glider_range(&args);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("waypoint 1") && stderr(&o).contains("on land"),
+        "{}",
+        stderr(&o)
+    );
+    let mut forced = args.to_vec();
+    forced.push("--no-plan-check");
+    let o = glider_range(&forced);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let result: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("result.json")).unwrap()).unwrap();
+    assert_eq!(result["metrics"]["hard_violations"], 1);
+    assert_eq!(result["runs"][0]["summary"]["status"], "stranded");
+}
