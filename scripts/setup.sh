@@ -18,7 +18,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $WASM_BIND
 fi
 
 if [ "${1:-}" = "browser" ]; then
-  if [ ! -x node_modules/.bin/playwright ] || ! cmp -s package-lock.json node_modules/.package-lock.json 2>/dev/null; then
+  pinned=$(node -p 'require("./package.json").devDependencies["playwright-core"]')
+  installed=$(node -p 'try { require("./node_modules/playwright-core/package.json").version } catch { "" }')
+  if [ "$installed" != "$pinned" ]; then
     npm ci --no-audit --no-fund
   fi
   if [ ! -x /usr/bin/chromium ]; then

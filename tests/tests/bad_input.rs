@@ -81,6 +81,13 @@ fn deployment_on_land_is_refused() {
 }
 
 #[test]
+fn an_unknown_sensor_variable_is_refused() {
+    let e = preflight_err(|m| m.observation.variable = "salinity".into());
+    let msg = e.to_string();
+    assert!(msg.contains("salinity") && msg.contains("temperature"), "{msg}");
+}
+
+#[test]
 fn zero_or_negative_speed_and_an_empty_fleet_are_refused() {
     for speed in [0.0, -0.42, f64::NAN] {
         let e = preflight_err(|m| m.fleet[0].vehicle.speed_mps = speed);

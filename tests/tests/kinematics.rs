@@ -289,3 +289,48 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
     });
     assert!(detail.unwrap().contains("too shallow"));
 }
+
+#[test]
+fn entering_a_no_go_zone_ends_the_run_naming_the_zone() {
+    use glider_core::bathymetry::{MaskSpec, NoGoZone, OperationalMasks};
+    let mut w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
+    let zone = NoGoZone {
+        name: "firing range".into(),
+        polygon: vec![
+            GeoPoint::new(-87.9, 28.9),
+            GeoPoint::new(-87.85, 28.9),
+            GeoPoint::new(-87.85, 29.1),
+            GeoPoint::new(-87.9, 29.1),
+        ],
+    };
+    w.masks = OperationalMasks::new(MaskSpec {
+        shallow_threshold_m: 0.0,
+        no_go: vec![zone],
+    })
+    .unwrap();
+    let m = mission(C, GeoPoint::new(-87.7, 29.0), 24.0 * 3600.0, 30.0);
+    let p = plan(&[(-88.0, 29.0, 200.0, 0.0), (-87.7, 29.0, 200.0, 0.0)]);
+    let run = w.run(&m, &p);
+    assert_eq!(run.summary.status, VehicleStatus::InNoGo);
+    assert_eq!(run.summary.hard_violations, 1);
+    let last = run.track.last().unwrap();
+    // Stopped on entering: within one step (12.6 m ≈ 1.3e-4°) of the zone's west edge.
+    assert!(last.lon_deg >= -87.9 && last.lon_deg < -87.9 + 2e-4, "{}", last.lon_deg);
+    let detail = run.events.iter().rev().find_map(|e| match &e.kind {
+        EventKind::Terminal { detail, .. } => Some(detail.clone()),
+        _ => None,
+    });
+    assert!(detail.unwrap().contains("firing range"));
+    let e = p.validate(&w.bathymetry, &w.masks).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            glider_core::plan::PlanError::LegBlocked {
+                leg: 0,
+                class: "a no-go zone",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}

@@ -106,6 +106,16 @@ pub enum PreflightError {
         /// Through-water speed (m/s).
         speed_mps: f64,
     },
+    /// The sensor variable is not the environment's.
+    #[error(
+        "mission field `observation.variable` = `{asked}` is not in this episode; its environment provides `{available}`"
+    )]
+    UnknownVariable {
+        /// Variable the mission asks for.
+        asked: String,
+        /// Variable the environment has.
+        available: String,
+    },
     /// The current field ends before the horizon and its time policy is `error`.
     #[error("currents end at {end_s} s but the horizon is {horizon_s} s and the time policy is `error`")]
     CurrentsTooShort {
@@ -238,6 +248,13 @@ impl Episode {
     /// with no current; a horizon shorter than that is infeasible for any plan.
     pub fn preflight(&self, mission: &MissionSpec) -> Result<Vec<GliderPreflight>, PreflightError> {
         mission.validate()?;
+        let env = &self.pack.environment;
+        if mission.observation.variable != env.variable {
+            return Err(PreflightError::UnknownVariable {
+                asked: mission.observation.variable.clone(),
+                available: env.variable.clone(),
+            });
+        }
         if let (Some((_, end)), CurrentSpec::Gridded { field }) = (self.currents.time_support_s(), &self.pack.currents)
             && field.policy.time == Support::Error
             && end < mission.clock.horizon_s
