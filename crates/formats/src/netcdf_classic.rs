@@ -161,6 +161,25 @@ pub fn read_lonlat_grid(name: &str, bytes: &[u8], variable: &str) -> Result<LonL
             units: attr_string(ds, variable, "units"),
         }
     };
+    // `netcdf3` allocates a variable's full length before reading it; a corrupt header
+    // claiming billions of values must not get that far.
+    {
+        let ds = reader.data_set();
+        for v in [meta.lon_name.as_str(), meta.lat_name.as_str(), variable] {
+            let claimed = ds
+                .get_var(v)
+                .map_or(0u128, |var| var.len() as u128 * var.data_type().size_of() as u128);
+            if claimed > bytes.len() as u128 {
+                return Err(FormatError::NetCdf {
+                    file: name.to_owned(),
+                    reason: format!(
+                        "variable `{v}` claims {claimed} bytes but the file holds {}",
+                        bytes.len()
+                    ),
+                });
+            }
+        }
+    }
     let read = |r: &mut FileReader, v: &str| {
         r.read_var(v).map(as_f64).map_err(|e| FormatError::NetCdf {
             file: name.to_owned(),
