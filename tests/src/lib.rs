@@ -30,9 +30,7 @@ use glider_core::currents::{AnalyticCurrent, CurrentModel, CurrentSpec};
 use glider_core::engine::{GliderRun, World, run_glider};
 use glider_core::geo::GeoPoint;
 use glider_core::grid::{GridGeometry, RegularAxis};
-use glider_core::mission::{
-    Clock, DivePolicy, DivePreset, GliderSpec, MissionSpec, ObservationSchedule, Vehicle, WaypointDefaults,
-};
+use glider_core::mission::MissionSpec;
 use glider_core::plan::{Plan, PlanProvenance, Waypoint};
 
 /// A synthetic world for known-answer cases: bathymetry from a function of
@@ -84,35 +82,15 @@ impl Synthetic {
     }
 }
 
-/// A one-glider mission with the reference vehicle and clock, overridable by the caller.
+/// The reference mission with a given horizon and step, tighter radii (500 m recovery,
+/// 200 m acceptance) for small synthetic worlds; callers override the rest.
 pub fn mission(deployment: GeoPoint, recovery: GeoPoint, horizon_s: f64, dt_s: f64) -> MissionSpec {
-    MissionSpec {
-        clock: Clock {
-            start_utc: "2024-06-01T00:00:00Z".into(),
-            horizon_s,
-            output_dt_s: 1800.0,
-            integration_dt_s: dt_s,
-        },
-        fleet: vec![GliderSpec {
-            id: "g1".into(),
-            deployment,
-            recovery,
-            recovery_radius_m: 500.0,
-            vehicle: Vehicle::reference(),
-            dive: DivePolicy::preset(DivePreset::Fixed),
-        }],
-        waypoints: WaypointDefaults {
-            acceptance_radius_m: 200.0,
-            dwell_s: 0.0,
-        },
-        observation: ObservationSchedule {
-            variable: "temperature".into(),
-            interval_s: 600.0,
-            min_depth_m: 1.0,
-            noise_std: 0.0,
-            noise_seed: 0,
-        },
-    }
+    let mut m = MissionSpec::reference(deployment, recovery);
+    m.clock.horizon_s = horizon_s;
+    m.clock.integration_dt_s = dt_s;
+    m.fleet[0].recovery_radius_m = 500.0;
+    m.waypoints.acceptance_radius_m = 200.0;
+    m
 }
 
 /// A plan through `points` (lon, lat, acceptance radius, dwell).

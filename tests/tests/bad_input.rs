@@ -197,7 +197,10 @@ fn truncated_and_corrupt_netcdf_are_refused() {
     let at = huge.windows(8).position(|w| w == b"lat\0\0\0\0\x9d").unwrap() + 4;
     huge[at..at + 4].copy_from_slice(&(1u32 << 30).to_be_bytes());
     let e = glider_formats::read_elevation("huge.nc", &huge, "elevation", "").unwrap_err();
-    assert!(e.to_string().contains("huge.nc") && e.to_string().contains("claims"), "{e}");
+    assert!(
+        e.to_string().contains("huge.nc") && e.to_string().contains("claims"),
+        "{e}"
+    );
     let e = glider_formats::read_elevation("gom_etopo5.nc", bytes, "salinity", "").unwrap_err();
     assert!(
         e.to_string().contains("salinity") && e.to_string().contains("elevation"),

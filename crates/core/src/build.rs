@@ -13,9 +13,7 @@ use crate::environment::{EnvironmentError, Kernel, Lattice, Objective, Objective
 use crate::episode::{EPISODE_FORMAT, EpisodePack};
 use crate::geo::{BoundingBox, GeoError, GeoPoint};
 use crate::grid::{Axes4, Grid2, GridError, GridGeometry, PointsAxis, RegularAxis, Support, SupportPolicy};
-use crate::mission::{
-    Clock, DivePolicy, DivePreset, GliderSpec, MissionSpec, ObservationSchedule, Vehicle, WaypointDefaults,
-};
+use crate::mission::MissionSpec;
 use crate::provenance::Provenance;
 
 /// Errors building an episode.
@@ -77,37 +75,6 @@ fn field_geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridE
         lon: axis("lon", domain.west_deg, step, nx)?,
         lat: axis("lat", domain.south_deg, step, ny)?,
     })
-}
-
-/// The reference mission: one glider, 60 h, 0.42 m/s, 30 min output, 30 s integration.
-fn reference_mission(deployment: GeoPoint, recovery: GeoPoint) -> MissionSpec {
-    MissionSpec {
-        clock: Clock {
-            start_utc: "2024-06-01T00:00:00Z".to_owned(),
-            horizon_s: 60.0 * 3600.0,
-            output_dt_s: 1800.0,
-            integration_dt_s: 30.0,
-        },
-        fleet: vec![GliderSpec {
-            id: "g1".to_owned(),
-            deployment,
-            recovery,
-            recovery_radius_m: 1000.0,
-            vehicle: Vehicle::reference(),
-            dive: DivePolicy::preset(DivePreset::Fixed),
-        }],
-        waypoints: WaypointDefaults {
-            acceptance_radius_m: 500.0,
-            dwell_s: 0.0,
-        },
-        observation: ObservationSchedule {
-            variable: "temperature".to_owned(),
-            interval_s: 600.0,
-            min_depth_m: 1.0,
-            noise_std: 0.0,
-            noise_seed: 0,
-        },
-    }
 }
 
 /// Freezes one analytic generator per forcing time onto shared axes.
@@ -273,6 +240,6 @@ fn csf(elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError>
         masks: MaskSpec { shallow_threshold_m: 20.0, no_go: vec![] },
         currents: CurrentSpec::Gridded { field: Box::new(currents) },
         environment,
-        mission: reference_mission(deployment, recovery),
+        mission: MissionSpec::reference(deployment, recovery),
     })
 }

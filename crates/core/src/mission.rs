@@ -277,6 +277,46 @@ pub fn format_utc(epoch_unix_s: i64, t_s: f64) -> String {
 }
 
 impl MissionSpec {
+    /// The reference mission of the design paper: one glider `g1`, a 60 h horizon from
+    /// 2024-06-01T00:00Z, the reference vehicle (0.42 m/s), the fixed dive preset, 30 min
+    /// output states with 30 s integration, 500 m acceptance, 1 km recovery radius, and a
+    /// noiseless temperature sensor every 10 min below 1 m.
+    ///
+    /// ```
+    /// use glider_core::{geo::GeoPoint, mission::MissionSpec};
+    /// let m = MissionSpec::reference(GeoPoint::new(-87.25, 29.93), GeoPoint::new(-87.63, 29.35));
+    /// assert_eq!(m.output_states(), 121);
+    /// ```
+    pub fn reference(deployment: GeoPoint, recovery: GeoPoint) -> Self {
+        Self {
+            clock: Clock {
+                start_utc: "2024-06-01T00:00:00Z".to_owned(),
+                horizon_s: 60.0 * 3600.0,
+                output_dt_s: 1800.0,
+                integration_dt_s: 30.0,
+            },
+            fleet: vec![GliderSpec {
+                id: "g1".to_owned(),
+                deployment,
+                recovery,
+                recovery_radius_m: 1000.0,
+                vehicle: Vehicle::reference(),
+                dive: DivePolicy::preset(DivePreset::Fixed),
+            }],
+            waypoints: WaypointDefaults {
+                acceptance_radius_m: 500.0,
+                dwell_s: 0.0,
+            },
+            observation: ObservationSchedule {
+                variable: "temperature".to_owned(),
+                interval_s: 600.0,
+                min_depth_m: 1.0,
+                noise_std: 0.0,
+                noise_seed: 0,
+            },
+        }
+    }
+
     /// Checks every field; the first problem found is returned.
     pub fn validate(&self) -> Result<(), MissionError> {
         let c = &self.clock;
@@ -370,51 +410,21 @@ impl GliderSpec {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
-    pub(crate) fn reference_mission(deployment: GeoPoint, recovery: GeoPoint) -> MissionSpec {
-        MissionSpec {
-            clock: Clock {
-                start_utc: "2024-06-01T00:00:00Z".into(),
-                horizon_s: 60.0 * 3600.0,
-                output_dt_s: 1800.0,
-                integration_dt_s: 30.0,
-            },
-            fleet: vec![GliderSpec {
-                id: "g1".into(),
-                deployment,
-                recovery,
-                recovery_radius_m: 1000.0,
-                vehicle: Vehicle::reference(),
-                dive: DivePolicy::preset(DivePreset::Fixed),
-            }],
-            waypoints: WaypointDefaults {
-                acceptance_radius_m: 500.0,
-                dwell_s: 0.0,
-            },
-            observation: ObservationSchedule {
-                variable: "temperature".into(),
-                interval_s: 600.0,
-                min_depth_m: 1.0,
-                noise_std: 0.0,
-                noise_seed: 0,
-            },
-        }
-    }
-
     #[test]
     fn reference_mission_has_121_states() {
-        let m = reference_mission(GeoPoint::new(-88.0, 29.9), GeoPoint::new(-87.5, 29.4));
+        let m = MissionSpec::reference(GeoPoint::new(-88.0, 29.9), GeoPoint::new(-87.5, 29.4));
         m.validate().unwrap();
         assert_eq!(m.output_states(), 121);
     }
 
     #[test]
     fn bad_fields_are_named() {
-        let base = reference_mission(GeoPoint::new(-88.0, 29.9), GeoPoint::new(-87.5, 29.4));
+        let base = MissionSpec::reference(GeoPoint::new(-88.0, 29.9), GeoPoint::new(-87.5, 29.4));
         let mut m = base.clone();
         m.fleet[0].vehicle.speed_mps = 0.0;
         assert!(
