@@ -6,6 +6,7 @@
 //! and a time (s since the mission epoch).
 
 mod analytic;
+mod compiled;
 mod gridded;
 
 use serde::{Deserialize, Serialize};
@@ -63,7 +64,7 @@ pub enum CurrentError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurrentModel {
     spec: CurrentSpec,
-    compiled: Option<analytic::Compiled>,
+    compiled: Option<compiled::Compiled>,
 }
 
 impl CurrentModel {

@@ -1,0 +1,149 @@
+//! Regular longitude/latitude grids and 4D (time, depth, lat, lon) grids with linear
+//! interpolation along every axis and a declared policy outside the support.
+//!
+//! Grids keep their georeference in degrees, as their source files do; sampling takes
+//! the core's radian positions. Values are stored as `f32` (the precision of the files
+//! they come from) and interpolated in `f64`. Layout is row-major with longitude
+//! fastest: index = ((t·nz + z)·nlat + lat)·nlon + lon.
+
+mod axis;
+mod field;
+
+use serde::{Deserialize, Serialize};
+
+pub(crate) use axis::Bracket;
+pub use axis::{PointsAxis, RegularAxis};
+pub use field::{Axes4, Field4, Grid2, GridGeometry, Slice, SupportPolicy};
+
+/// Serde for `f32` value arrays: each value as the shortest decimal that reads back to
+/// the same `f32` (so packs stay small and exact), NaN (missing data) as `null`.
+pub mod f32_values {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Writes values as numbers or `null`.
+    pub fn serialize<S: Serializer>(values: &[f32], s: S) -> Result<S::Ok, S::Error> {
+        let short: Vec<Option<f64>> = values
+            .iter()
+            .map(|v| {
+                v.is_finite()
+                    .then(|| v.to_string().parse::<f64>().unwrap_or(f64::from(*v)))
+            })
+            .collect();
+        short.serialize(s)
+    }
+
+    /// Reads numbers or `null` (NaN).
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f32>, D::Error> {
+        let raw: Vec<Option<f32>> = Vec::deserialize(d)?;
+        Ok(raw.into_iter().map(|v| v.unwrap_or(f32::NAN)).collect())
+    }
+}
+
+/// Largest number of cells a grid may hold (256 Mi). Larger requests are refused
+/// instead of exhausting the memory of a browser tab.
+pub const MAX_GRID_CELLS: usize = 1 << 28;
+
+/// Errors in grid geometry or contents.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GridError {
+    /// An axis has no points, a non-finite or zero step, or non-increasing values.
+    #[error("axis `{axis}` is invalid: {reason}")]
+    BadAxis {
+        /// Axis name.
+        axis: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The value array does not match the axes.
+    #[error("grid `{name}` has {got} values but its axes need {expected}")]
+    ShapeMismatch {
+        /// Grid name.
+        name: String,
+        /// Values required by the axes.
+        expected: usize,
+        /// Values supplied.
+        got: usize,
+    },
+    /// More cells than [`MAX_GRID_CELLS`].
+    #[error("grid `{name}` would hold {cells} cells, more than the limit of {limit}")]
+    TooLarge {
+        /// Grid name.
+        name: String,
+        /// Cells requested.
+        cells: u128,
+        /// The limit.
+        limit: usize,
+    },
+}
+
+/// What a sampler does outside an axis's support.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Support {
+    /// Use the nearest edge value.
+    #[default]
+    Clamp,
+    /// The field is zero outside the support.
+    Zero,
+    /// Sampling outside the support is an error.
+    Error,
+}
+
+/// Names of the four axes, for error messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxisName {
+    /// Time since the mission epoch.
+    Time,
+    /// Depth below the surface.
+    Depth,
+    /// Latitude.
+    Lat,
+    /// Longitude.
+    Lon,
+}
+
+impl core::fmt::Display for AxisName {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Time => "time",
+            Self::Depth => "depth",
+            Self::Lat => "latitude",
+            Self::Lon => "longitude",
+        })
+    }
+}
+
+/// A sample requested outside a grid's support under [`Support::Error`], or where the
+/// grid holds no data (NaN).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SampleError {
+    /// Outside an axis's support.
+    #[error("{axis} {value} is outside the field support [{min}, {max}]")]
+    OutOfSupport {
+        /// Which axis.
+        axis: AxisName,
+        /// The requested coordinate (degrees, metres or seconds).
+        value: f64,
+        /// Support start.
+        min: f64,
+        /// Support end.
+        max: f64,
+    },
+    /// The grid holds NaN at a contributing node.
+    #[error("the field has no data at this point")]
+    Missing,
+}
+
+/// Checks that a product of dimensions stays under [`MAX_GRID_CELLS`].
+pub fn check_cells(name: &str, dims: &[usize]) -> Result<usize, GridError> {
+    let cells: u128 = dims.iter().map(|&d| d as u128).product();
+    if cells > MAX_GRID_CELLS as u128 {
+        return Err(GridError::TooLarge {
+            name: name.to_owned(),
+            cells,
+            limit: MAX_GRID_CELLS,
+        });
+    }
+    Ok(cells as usize)
+}
