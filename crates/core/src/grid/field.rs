@@ -227,6 +227,27 @@ impl Axes4 {
         arrays: [&[f32]; K],
     ) -> Result<Option<[f64; K]>, SampleError> {
         let g = &self.geometry;
+        let sy = g.lon.len;
+        let fx = g.lon.fractional_index(deg_from_rad(p.lon_rad));
+        let fy = g.lat.fractional_index(deg_from_rad(p.lat_rad));
+        // Strictly inside a cell, the common case: no policy, clamping or edge corners
+        // apply, so the four corners are taken directly. The weights and the sum are
+        // formed exactly as the general path below forms them.
+        if fx > 0.0 && fx < (g.lon.len - 1) as f64 && fy > 0.0 && fy < (g.lat.len - 1) as f64 {
+            let (i, j) = (fx as usize, fy as usize);
+            let (wx, wy) = (fx - i as f64, fy - j as f64);
+            if wx > 0.0 && wy > 0.0 {
+                let (w00, w01) = ((1.0 - wy) * (1.0 - wx), (1.0 - wy) * wx);
+                let (w10, w11) = (wy * (1.0 - wx), wy * wx);
+                return Ok(Some(Self::four_corners(
+                    slice,
+                    j * sy + i,
+                    (j + 1) * sy + i,
+                    [w00, w01, w10, w11],
+                    arrays,
+                )?));
+            }
+        }
         let by = g
             .lat
             .bracket(deg_from_rad(p.lat_rad), policy.horizontal, AxisName::Lat)?;
@@ -236,29 +257,17 @@ impl Axes4 {
         let (Some(y), Some(x)) = (by.corners(), bx.corners()) else {
             return Ok(None);
         };
-        let sy = g.lon.len;
-        let mut acc = [0.0; K];
         if y.n == 2 && x.n == 2 {
-            // Interior points, the common case: four corners per level, unrolled.
-            let (w00, w01) = (y.w[0] * x.w[0], y.w[0] * x.w[1]);
-            let (w10, w11) = (y.w[1] * x.w[0], y.w[1] * x.w[1]);
-            let (r0, r1) = (y.i[0] * sy + x.i[0], y.i[1] * sy + x.i[0]);
-            for a in 0..slice.n {
-                let (b0, b1) = (slice.base[a] + r0, slice.base[a] + r1);
-                for (acc, v) in acc.iter_mut().zip(arrays) {
-                    let level = w00 * f64::from(v[b0])
-                        + w01 * f64::from(v[b0 + 1])
-                        + w10 * f64::from(v[b1])
-                        + w11 * f64::from(v[b1 + 1]);
-                    *acc += slice.w[a] * level;
-                }
-            }
-            return if acc.iter().all(|v| v.is_finite()) {
-                Ok(Some(acc))
-            } else {
-                Err(SampleError::Missing)
-            };
+            let w = [y.w[0] * x.w[0], y.w[0] * x.w[1], y.w[1] * x.w[0], y.w[1] * x.w[1]];
+            return Ok(Some(Self::four_corners(
+                slice,
+                y.i[0] * sy + x.i[0],
+                y.i[1] * sy + x.i[0],
+                w,
+                arrays,
+            )?));
         }
+        let mut acc = [0.0; K];
         for a in 0..slice.n {
             for c in 0..y.n {
                 let wy = slice.w[a] * y.w[c];
@@ -274,6 +283,34 @@ impl Axes4 {
         }
         if acc.iter().all(|v| v.is_finite()) {
             Ok(Some(acc))
+        } else {
+            Err(SampleError::Missing)
+        }
+    }
+
+    /// Sum over the slice's levels of the four corners at flat offsets `r0`, `r0 + 1`,
+    /// `r1`, `r1 + 1` within each level, with weights `w`.
+    #[inline(always)]
+    fn four_corners<const K: usize>(
+        slice: &Slice,
+        r0: usize,
+        r1: usize,
+        w: [f64; 4],
+        arrays: [&[f32]; K],
+    ) -> Result<[f64; K], SampleError> {
+        let mut acc = [0.0; K];
+        for a in 0..slice.n {
+            let (b0, b1) = (slice.base[a] + r0, slice.base[a] + r1);
+            for (acc, v) in acc.iter_mut().zip(arrays) {
+                let level = w[0] * f64::from(v[b0])
+                    + w[1] * f64::from(v[b0 + 1])
+                    + w[2] * f64::from(v[b1])
+                    + w[3] * f64::from(v[b1 + 1]);
+                *acc += slice.w[a] * level;
+            }
+        }
+        if acc.iter().all(|v| v.is_finite()) {
+            Ok(acc)
         } else {
             Err(SampleError::Missing)
         }
