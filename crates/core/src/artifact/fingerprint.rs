@@ -4,9 +4,9 @@
 //! Stream, in order:
 //! 1. `glider-range-fingerprint/1\n`;
 //! 2. the canonical JSON ([`crate::canonical`]) of `{episode, mission, planner, plan,
-//!    metrics, runs: [{glider_id, summary, events}]}` and `\n`;
-//! 3. per glider, in fleet order: `states\n` and its output states in full, then
-//!    `track\n` and the kinematic part of every integration-step state;
+//!    metrics, runs: [{glider_id, summary}]}` and `\n`;
+//! 3. per glider, in fleet order: `states\n` and its output states in full, `track\n`
+//!    and the kinematic part of every integration-step state, `events\n` and its events;
 //! 4. `observations\n` and every observation.
 //!
 //! A full state is its kinematic part — `t_s, lon_deg, lat_deg, depth_m, heading_deg` as
@@ -28,7 +28,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use crate::canonical::{CanonicalError, to_canonical_json};
-use crate::engine::{DivePhase, State, VehicleStatus};
+use crate::engine::{DivePhase, Event, EventKind, State, VehicleStatus};
 use crate::truth::observe::{Observation, QcReason};
 
 /// Byte code of a dive phase in the fingerprint stream.
@@ -136,6 +136,34 @@ impl Fingerprint {
             self.kinematic(s);
         }
         self.flush();
+    }
+
+    /// Adds events.
+    pub fn events(&mut self, events: &[Event]) {
+        for e in events {
+            self.f(e.t_s);
+            match &e.kind {
+                EventKind::WaypointReached { index } => self.indexed(0, *index),
+                EventKind::DwellComplete { index } => self.indexed(1, *index),
+                EventKind::PlanComplete => self.buf.push(2),
+                EventKind::DiveStart => self.buf.push(3),
+                EventKind::ClearanceViolation { altitude_m } => {
+                    self.buf.push(4);
+                    self.f(*altitude_m);
+                }
+                EventKind::Terminal { status, detail } => {
+                    self.buf.extend_from_slice(&[5, status_code(*status)]);
+                    self.buf.extend_from_slice(&(detail.len() as u64).to_le_bytes());
+                    self.buf.extend_from_slice(detail.as_bytes());
+                }
+            }
+        }
+        self.flush();
+    }
+
+    fn indexed(&mut self, kind: u8, index: usize) {
+        self.buf.push(kind);
+        self.buf.extend_from_slice(&(index as u64).to_le_bytes());
     }
 
     /// Adds observations; `glider_index` maps a glider id to its fleet position.

@@ -116,7 +116,6 @@ struct FingerprintHead<'a> {
 struct RunRef<'a> {
     glider_id: &'a str,
     summary: &'a RunSummary,
-    events: &'a [Event],
 }
 
 #[derive(Serialize, Deserialize)]
@@ -178,7 +177,6 @@ impl MissionResult {
                 .map(|r| RunRef {
                     glider_id: &r.glider_id,
                     summary: &r.summary,
-                    events: &r.events,
                 })
                 .collect(),
         };
@@ -188,6 +186,8 @@ impl MissionResult {
             f.states(&r.states);
             f.section("track");
             f.track(&r.track);
+            f.section("events");
+            f.events(&r.events);
         }
         f.section("observations");
         let index = |id: &str| {
