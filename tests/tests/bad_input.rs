@@ -101,7 +101,10 @@ fn zero_or_negative_speed_and_an_empty_fleet_are_refused() {
 fn a_plan_across_land_is_refused_by_default() {
     let ep = glider_tests::csf();
     let mission = ep.mission().clone();
-    let mut plan = Direct.plan(&ep.planner_view(&mission), &mission.fleet[0], 0).unwrap();
+    let segments = ep.segmentation(&mission).unwrap();
+    let mut plan = Direct
+        .plan(&ep.planner_view(&mission, &segments), &mission.fleet[0], 0)
+        .unwrap();
     // A detour to a waypoint ashore, north of Pensacola.
     plan.waypoints.insert(
         1,

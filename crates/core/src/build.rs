@@ -15,6 +15,7 @@ use crate::geo::{BoundingBox, GeoError, GeoPoint};
 use crate::grid::{Axes4, Grid2, GridError, GridGeometry, PointsAxis, RegularAxis, Support, SupportPolicy};
 use crate::mission::MissionSpec;
 use crate::provenance::Provenance;
+use crate::segments::SegmentSpec;
 
 /// Errors building an episode.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -241,5 +242,6 @@ fn csf(elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError>
         currents: CurrentSpec::Gridded { field: Box::new(currents) },
         environment,
         mission: MissionSpec::reference(deployment, recovery),
+        segments: SegmentSpec::Off,
     })
 }

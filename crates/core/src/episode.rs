@@ -12,6 +12,7 @@ use crate::geo::{BoundingBox, GeoError, inverse};
 use crate::grid::Support;
 use crate::mission::{MissionError, MissionSpec};
 use crate::planners::PlannerView;
+use crate::segments::{SegmentError, SegmentSpec, Segmentation};
 
 /// Pack format tag written into every episode.
 pub const EPISODE_FORMAT: &str = "glider-range-episode/1";
@@ -39,6 +40,9 @@ pub struct EpisodePack {
     pub environment: Environment,
     /// The mission.
     pub mission: MissionSpec,
+    /// Task decomposition (default: off).
+    #[serde(default)]
+    pub segments: SegmentSpec,
 }
 
 /// Errors loading or checking an episode.
@@ -68,6 +72,9 @@ pub enum EpisodeError {
     /// Canonical encoding failed.
     #[error(transparent)]
     Canonical(#[from] CanonicalError),
+    /// Bad segmentation.
+    #[error(transparent)]
+    Segments(#[from] SegmentError),
 }
 
 /// Why a mission cannot be flown in an episode, found before the engine starts.
@@ -169,6 +176,7 @@ impl Episode {
         let currents = CurrentModel::new(pack.currents.clone())?;
         pack.environment.validate()?;
         pack.mission.validate()?;
+        Segmentation::new(&pack.segments, &pack.bathymetry, &masks, &currents, &pack.mission)?;
         let digest = digest(&pack)?;
         Ok(Self {
             pack,
@@ -226,7 +234,21 @@ impl Episode {
     }
 
     /// What a planner may see for `mission`. The view borrows the permitted roles only.
-    pub fn planner_view<'a>(&'a self, mission: &'a MissionSpec) -> PlannerView<'a> {
+    /// Compiles the episode's segmentation for a mission (the fleet decides partitions,
+    /// the dive policy and horizon the reachable region).
+    pub fn segmentation(&self, mission: &MissionSpec) -> Result<Segmentation, SegmentError> {
+        Segmentation::new(
+            &self.pack.segments,
+            &self.pack.bathymetry,
+            &self.masks,
+            &self.currents,
+            mission,
+        )
+    }
+
+    /// What a planner may see for `mission` under `segments`. The view borrows the
+    /// permitted roles only.
+    pub fn planner_view<'a>(&'a self, mission: &'a MissionSpec, segments: &'a Segmentation) -> PlannerView<'a> {
         let env = &self.pack.environment;
         PlannerView {
             domain: &self.pack.domain,
@@ -239,6 +261,7 @@ impl Episode {
             sampling_value: &env.sampling_value,
             objective: &env.objective,
             mission,
+            segments,
         }
     }
 

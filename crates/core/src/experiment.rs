@@ -7,7 +7,8 @@ use crate::engine::{EngineError, World, run_fleet};
 use crate::episode::{Episode, PreflightError};
 use crate::mission::{DivePreset, MissionSpec};
 use crate::plan::{FleetPlan, PlanError};
-use crate::planners::{Planner, PlannerError, PlannerRef, PlannerView};
+use crate::planners::{Planner, PlannerError, PlannerRef, PlannerView, plan_fleet};
+use crate::segments::SegmentError;
 use crate::truth::{evaluate, observe};
 
 /// Options of a run.
@@ -44,6 +45,9 @@ pub enum ExperimentError {
     /// The engine refused its inputs.
     #[error("engine: {0}")]
     Engine(#[from] EngineError),
+    /// The segmentation could not be built for this mission.
+    #[error(transparent)]
+    Segments(#[from] SegmentError),
     /// The result could not be encoded.
     #[error(transparent)]
     Artifact(#[from] ArtifactError),
@@ -67,18 +71,15 @@ pub fn run_planner(
 ) -> Result<MissionResult, ExperimentError> {
     let mission = mission_for(episode, options);
     episode.preflight(&mission)?;
-    let view: PlannerView<'_> = episode.planner_view(&mission);
-    let plans = mission
-        .fleet
-        .iter()
-        .map(|g| planner.plan(&view, g, seed))
-        .collect::<Result<Vec<_>, _>>()?;
+    let segments = episode.segmentation(&mission)?;
+    let view: PlannerView<'_> = episode.planner_view(&mission, &segments);
+    let plan = plan_fleet(planner, &view, seed)?;
     let planner_ref = PlannerRef {
         id: planner.id().to_owned(),
         version: planner.version().to_owned(),
         seed,
     };
-    run_plan(episode, mission, FleetPlan { plans }, planner_ref, options)
+    run_plan(episode, mission, plan, planner_ref, options)
 }
 
 /// Runs a given fleet plan (manual, imported, or from [`run_planner`]).
@@ -101,7 +102,10 @@ pub fn run_plan(
     };
     let runs = run_fleet(world, &plan)?;
     let observations = observe::observe(&runs, &mission.observation, episode.environment());
-    let science = evaluate::evaluate(episode.environment(), episode.bathymetry(), &observations);
+    let segmentation = episode.segmentation(&mission)?;
+    let (science, lattice, posterior) =
+        evaluate::evaluate_on_lattice(episode.environment(), episode.bathymetry(), &observations);
+    let segments = metrics::segment_metrics(&segmentation, &lattice, &posterior, &runs, &observations);
     let per_glider = metrics::glider_metrics(&runs, &observations);
     let fleet = metrics::fleet_metrics(&runs, &observations, science);
     let mut result = MissionResult {
@@ -117,6 +121,7 @@ pub fn run_plan(
         observations,
         metrics: fleet,
         per_glider,
+        segments,
         fingerprint: String::new(),
     };
     result.fingerprint = result.compute_fingerprint().map_err(ArtifactError::from)?;

@@ -55,6 +55,7 @@ pub mod plan;
 pub mod planners;
 pub mod provenance;
 pub mod rng;
+pub mod segments;
 pub mod truth;
 
 pub use truth::{evaluate, observe};

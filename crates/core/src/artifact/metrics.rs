@@ -5,7 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::GliderRun;
-use crate::truth::evaluate::ScienceMetrics;
+use crate::geo::{GeoPoint, local_offset_m};
+use crate::segments::Segmentation;
+use crate::truth::evaluate::{LatticeTruth, ScienceMetrics, skill};
 use crate::truth::observe::Observation;
 
 /// Operational outcome.
@@ -156,4 +158,83 @@ pub fn fleet_metrics(runs: &[GliderRun], observations: &[Observation], science: 
         dive: dive(runs.iter().map(|r| r.summary.dives).sum(), observations.iter()),
         science,
     }
+}
+
+/// Scores within one segment of the segmentation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SegmentMetrics {
+    /// Segment name.
+    pub name: String,
+    /// Mission-grid cells in the segment.
+    pub cells: usize,
+    /// Executed ground track inside the segment, all gliders (km).
+    pub track_km: f64,
+    /// Accepted observations inside the segment.
+    pub accepted_observations: usize,
+    /// Lattice points inside the segment.
+    pub lattice_points: usize,
+    /// RMSE of the prior there.
+    pub rmse_prior: f64,
+    /// RMSE of the posterior there.
+    pub rmse_post: f64,
+    /// S_rec there; `None` without lattice points or with an exact prior.
+    pub skill: Option<f64>,
+}
+
+/// Per-segment operational and science scores.
+pub fn segment_metrics(
+    seg: &Segmentation,
+    lattice: &LatticeTruth,
+    posterior: &[f64],
+    runs: &[GliderRun],
+    observations: &[Observation],
+) -> Vec<SegmentMetrics> {
+    let cell_of = |lon_deg: f64, lat_deg: f64| {
+        GeoPoint::new(lon_deg, lat_deg)
+            .to_lonlat("p")
+            .ok()
+            .and_then(|p| seg.cell_of(p))
+    };
+    seg.segments
+        .iter()
+        .map(|s| {
+            let inside = |cell: Option<usize>| cell.is_some_and(|c| s.mask[c]);
+            let track_m: f64 = runs
+                .iter()
+                .flat_map(|r| r.track.windows(2))
+                .filter(|w| inside(cell_of(w[0].lon_deg, w[0].lat_deg)))
+                .map(|w| {
+                    let a = GeoPoint::new(w[0].lon_deg, w[0].lat_deg).to_lonlat("a");
+                    let b = GeoPoint::new(w[1].lon_deg, w[1].lat_deg).to_lonlat("b");
+                    match (a, b) {
+                        (Ok(a), Ok(b)) => {
+                            let (dx, dy) = local_offset_m(a, b);
+                            (dx * dx + dy * dy).sqrt()
+                        }
+                        _ => 0.0,
+                    }
+                })
+                .sum();
+            let accepted = observations
+                .iter()
+                .filter(|o| o.accepted() && inside(cell_of(o.lon_deg, o.lat_deg)))
+                .count();
+            let (rmse_prior, rmse_post, points) =
+                lattice.rmse_where(posterior, |k| inside(seg.cell_of(lattice.position(k))));
+            SegmentMetrics {
+                name: s.name.clone(),
+                cells: s.mask.iter().filter(|&&m| m).count(),
+                track_km: track_m / 1000.0,
+                accepted_observations: accepted,
+                lattice_points: points,
+                rmse_prior,
+                rmse_post,
+                skill: if points == 0 {
+                    None
+                } else {
+                    skill(rmse_prior, rmse_post)
+                },
+            }
+        })
+        .collect()
 }

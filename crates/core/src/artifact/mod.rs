@@ -14,7 +14,7 @@ pub mod metrics;
 
 use serde::{Deserialize, Serialize};
 
-pub use metrics::{DiveMetrics, GliderMetrics, Metrics, OperationalMetrics};
+pub use metrics::{DiveMetrics, GliderMetrics, Metrics, OperationalMetrics, SegmentMetrics};
 
 use crate::canonical::{CanonicalError, sha256_hex, to_canonical_file};
 use crate::engine::{Event, GliderRun, RunSummary};
@@ -86,6 +86,8 @@ pub struct MissionResult {
     pub metrics: Metrics,
     /// Per-glider metrics.
     pub per_glider: Vec<GliderMetrics>,
+    /// Scores per segment of the segmentation (one, the whole grid, when it is off).
+    pub segments: Vec<SegmentMetrics>,
     /// `sha256:` of the scientific content.
     pub fingerprint: String,
 }
@@ -109,6 +111,7 @@ struct FingerprintHead<'a> {
     planner: &'a PlannerRef,
     plan: &'a FleetPlan,
     metrics: &'a Metrics,
+    segments: &'a [SegmentMetrics],
     runs: Vec<RunRef<'a>>,
 }
 
@@ -135,6 +138,7 @@ struct ResultFile {
     preflight: Vec<GliderPreflight>,
     metrics: Metrics,
     per_glider: Vec<GliderMetrics>,
+    segments: Vec<SegmentMetrics>,
     runs: Vec<RunRecord>,
 }
 
@@ -171,6 +175,7 @@ impl MissionResult {
             planner: &self.planner,
             plan: &self.plan,
             metrics: &self.metrics,
+            segments: &self.segments,
             runs: self
                 .runs
                 .iter()
@@ -216,6 +221,7 @@ impl MissionResult {
             preflight: self.preflight.clone(),
             metrics: self.metrics.clone(),
             per_glider: self.per_glider.clone(),
+            segments: self.segments.clone(),
             runs: self
                 .runs
                 .iter()
@@ -348,6 +354,7 @@ impl MissionResult {
             observations,
             metrics: result.metrics,
             per_glider: result.per_glider,
+            segments: result.segments,
             fingerprint: result.fingerprint,
         };
         if out.compute_fingerprint()? != out.fingerprint || manifest.fingerprint != out.fingerprint {

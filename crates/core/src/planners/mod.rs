@@ -9,11 +9,15 @@
 //! # }
 //! ```
 
+pub mod astar;
+pub mod costs;
 mod direct;
+mod routes;
 
 use serde::{Deserialize, Serialize};
 
 pub use direct::Direct;
+pub use routes::{AStar, AStarKind, SCIENCE_DWELL_S, SCIENCE_WAYPOINTS, Transect};
 
 use crate::bathymetry::{Bathymetry, OperationalMasks};
 use crate::currents::CurrentModel;
@@ -21,6 +25,7 @@ use crate::environment::{Objective, ScalarField};
 use crate::geo::BoundingBox;
 use crate::mission::{GliderSpec, MissionSpec};
 use crate::plan::Plan;
+use crate::segments::Segmentation;
 
 /// Everything a planner is permitted to see.
 #[derive(Debug, Clone, Copy)]
@@ -45,6 +50,16 @@ pub struct PlannerView<'a> {
     pub objective: &'a Objective,
     /// Mission constraints.
     pub mission: &'a MissionSpec,
+    /// Task decomposition: where each glider may route, and targets to visit.
+    pub segments: &'a Segmentation,
+}
+
+impl PlannerView<'_> {
+    /// Cells glider `id` may route through, if its segment restricts it.
+    pub fn allowed_for(&self, id: &str) -> Option<&[bool]> {
+        let k = self.mission.fleet.iter().position(|g| g.id == id)?;
+        self.segments.allowed(k)
+    }
 }
 
 /// Why a planner could not produce a plan.
@@ -75,9 +90,9 @@ pub trait Planner {
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError>;
 }
 
-/// Ids of the built-in planners.
+/// Ids of the built-in planners, in the order of the design paper's table.
 pub fn ids() -> Vec<&'static str> {
-    vec![Direct.id()]
+    vec!["direct", "transect", "bathy-astar", "current-astar", "science-astar"]
 }
 
 /// Looks up a built-in planner by id.
@@ -89,6 +104,10 @@ pub fn ids() -> Vec<&'static str> {
 pub fn by_id(id: &str) -> Result<Box<dyn Planner>, PlannerError> {
     match id {
         "direct" => Ok(Box::new(Direct)),
+        "transect" => Ok(Box::new(Transect)),
+        "bathy-astar" => Ok(Box::new(AStar(AStarKind::Bathymetry))),
+        "current-astar" => Ok(Box::new(AStar(AStarKind::Current))),
+        "science-astar" => Ok(Box::new(AStar(AStarKind::Science))),
         _ => Err(PlannerError::Unknown(id.to_owned())),
     }
 }
@@ -102,4 +121,41 @@ pub struct PlannerRef {
     pub version: String,
     /// Seed.
     pub seed: u64,
+}
+
+/// Plans every glider of the view's mission. Where the segmentation names target
+/// regions, each glider's route is planned leg by leg — deployment, each target centroid
+/// in track order, recovery — with the same planner, and the targets become waypoints.
+pub fn plan_fleet(
+    planner: &dyn Planner,
+    view: &PlannerView<'_>,
+    seed: u64,
+) -> Result<crate::plan::FleetPlan, PlannerError> {
+    let targets = &view.segments.targets;
+    let mut plans = Vec::with_capacity(view.mission.fleet.len());
+    for glider in &view.mission.fleet {
+        if targets.is_empty() {
+            plans.push(planner.plan(view, glider, seed)?);
+            continue;
+        }
+        let stops: Vec<crate::geo::GeoPoint> = core::iter::once(glider.deployment)
+            .chain(targets.iter().map(|(_, p)| *p))
+            .chain(core::iter::once(glider.recovery))
+            .collect();
+        let mut whole: Option<Plan> = None;
+        for leg in stops.windows(2) {
+            let leg_glider = GliderSpec {
+                deployment: leg[0],
+                recovery: leg[1],
+                ..glider.clone()
+            };
+            let part = planner.plan(view, &leg_glider, seed)?;
+            match whole.as_mut() {
+                None => whole = Some(part),
+                Some(w) => w.waypoints.extend(part.waypoints.into_iter().skip(1)),
+            }
+        }
+        plans.extend(whole);
+    }
+    Ok(crate::plan::FleetPlan { plans })
 }

@@ -36,6 +36,8 @@ pub struct ScienceMetrics {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LatticeTruth {
     frame: LocalFrame,
+    lon_rad: Vec<f64>,
+    lat_rad: Vec<f64>,
     x_m: Vec<f64>,
     y_m: Vec<f64>,
     z_m: Vec<f64>,
@@ -115,8 +117,12 @@ impl LatticeTruth {
                 }
             }
         }
+        let lon_rad = (0..l.lon.len).map(|i| points[i].lon_rad).collect();
+        let lat_rad = (0..l.lat.len).map(|j| points[j * l.lon.len].lat_rad).collect();
         Self {
             frame,
+            lon_rad,
+            lat_rad,
             x_m,
             y_m,
             z_m: l.depths_m.clone(),
@@ -124,6 +130,26 @@ impl LatticeTruth {
             reference,
             valid,
         }
+    }
+
+    /// Horizontal position of lattice point `k` (index (iz·nlat + iy)·nlon + ix).
+    pub fn position(&self, k: usize) -> LonLat {
+        let nx = self.lon_rad.len();
+        let ny = self.lat_rad.len();
+        LonLat::new(self.lon_rad[k % nx], self.lat_rad[(k / nx) % ny])
+    }
+
+    /// RMSE of the prior and of `field` against the reference, and the number of points,
+    /// over the lattice points where `keep` holds.
+    pub fn rmse_where(&self, field: &[f64], keep: impl Fn(usize) -> bool) -> (f64, f64, usize) {
+        let (mut a, mut b): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+        let mut reference = Vec::new();
+        for k in (0..self.prior.len()).filter(|&k| keep(k) && self.prior[k].is_finite()) {
+            a.push(self.prior[k]);
+            b.push(field[k]);
+            reference.push(self.reference[k]);
+        }
+        (rmse(&a, &reference), rmse(&b, &reference), a.len())
     }
 
     /// Number of lattice points scored.
@@ -209,17 +235,27 @@ pub fn posterior(env: &Environment, lattice: &LatticeTruth, observations: &[Obse
 
 /// Scores observations: posterior on the lattice, RMSEs and skill.
 pub fn evaluate(env: &Environment, bathy: &Bathymetry, observations: &[Observation]) -> ScienceMetrics {
+    evaluate_on_lattice(env, bathy, observations).0
+}
+
+/// [`evaluate`], also returning the lattice and the posterior for finer reports.
+pub fn evaluate_on_lattice(
+    env: &Environment,
+    bathy: &Bathymetry,
+    observations: &[Observation],
+) -> (ScienceMetrics, LatticeTruth, Vec<f64>) {
     let lattice = LatticeTruth::new(env, bathy);
     let (post, used) = posterior(env, &lattice, observations);
     let rmse_prior = lattice.rmse_of(&lattice.prior);
     let rmse_post = lattice.rmse_of(&post);
     let points = lattice.valid_points();
-    ScienceMetrics {
+    let metrics = ScienceMetrics {
         skill: skill(rmse_prior, rmse_post),
         rmse_prior,
         rmse_post,
         lattice_points: points,
         observations_used: used,
         obs_to_lattice_ratio: if points == 0 { 0.0 } else { used as f64 / points as f64 },
-    }
+    };
+    (metrics, lattice, post)
 }
