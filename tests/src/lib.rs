@@ -70,6 +70,71 @@ impl Synthetic {
         }
     }
 
+    /// An episode around this world: a constant environment (the prior 20, the reference
+    /// 21, uniform uncertainty and value) on its grid, and `mission`.
+    pub fn episode(&self, mission: MissionSpec) -> Episode {
+        use glider_core::environment::{
+            Environment, Kernel, Lattice, Objective, ObjectiveKind, QcSpec, ReferenceField, ScalarField,
+        };
+        use glider_core::grid::{Axes4, Field4, PointsAxis, SupportPolicy};
+        let geometry = *self.bathymetry.geometry();
+        let axes = Axes4 {
+            time_s: PointsAxis::single(0.0),
+            depth_m: PointsAxis::single(0.0),
+            geometry,
+        };
+        let constant = |v: f64| Field4::from_fn("constant", axes.clone(), |_, _, _| v).unwrap();
+        let policy = SupportPolicy::default();
+        let scalar = |v: f64| ScalarField {
+            field: constant(v),
+            policy,
+        };
+        let environment = Environment::new(
+            "temperature".into(),
+            "degC".into(),
+            ReferenceField::new(constant(21.0), policy, Provenance::generator("constant", &21.0)).unwrap(),
+            scalar(20.0),
+            scalar(1.0),
+            scalar(0.5),
+            Objective {
+                kind: ObjectiveKind::Reconstruction,
+                lattice: Lattice {
+                    lon: geometry.lon,
+                    lat: geometry.lat,
+                    depths_m: vec![5.0],
+                    time_s: 0.0,
+                },
+                kernel: Kernel {
+                    horizontal_scale_m: 5000.0,
+                    vertical_scale_m: 20.0,
+                    time_scale_s: None,
+                    prior_weight: 0.5,
+                },
+            },
+            QcSpec {
+                valid_min: -2.0,
+                valid_max: 40.0,
+            },
+            Provenance::generator("constant", &"test environment"),
+        )
+        .unwrap();
+        let g = geometry;
+        let pack = glider_core::episode::EpisodePack {
+            format: glider_core::episode::EPISODE_FORMAT.into(),
+            id: "synthetic".into(),
+            title: "synthetic test world".into(),
+            description: String::new(),
+            domain: glider_core::geo::BoundingBox::new(g.lon.start, g.lat.start, g.lon.end(), g.lat.end()).unwrap(),
+            bathymetry: self.bathymetry.clone(),
+            masks: self.masks.spec().clone(),
+            currents: self.currents.spec().clone(),
+            environment,
+            mission,
+            segments: Default::default(),
+        };
+        Episode::from_pack(pack).unwrap()
+    }
+
     /// Runs one glider of `mission` on `plan`.
     pub fn run(&self, mission: &MissionSpec, plan: &Plan) -> GliderRun {
         let world = World {

@@ -225,12 +225,18 @@ impl SearchGrid {
     }
 }
 
-/// A cost per metre of track, at least 1 everywhere so that the straight-line heuristic
-/// stays admissible. An edge costs its geodesic length times the mean of the rates at
-/// its two cells along its direction, in millimetres.
+/// A cost per metre of track. An edge costs its geodesic length times the mean of the
+/// rates at its two cells along its direction, in millimetres. The heuristic is the
+/// straight-line lower bound times [`CostField::min_rate`], so that must not exceed any
+/// rate.
 pub trait CostField {
     /// Cost per metre at `cell` for travel in the unit direction `dir` (east, north).
     fn rate(&self, cell: usize, dir: [f64; 2]) -> f64;
+
+    /// A lower bound on every rate (1 for costs that only add penalties to length).
+    fn min_rate(&self) -> f64 {
+        1.0
+    }
 }
 
 /// Plain geodesic length.
@@ -276,7 +282,8 @@ pub fn astar(grid: &SearchGrid, cost: &impl CostField, start: usize, goal: usize
     }
     let (nx, ny) = (grid.geometry.lon.len, grid.geometry.lat.len);
     let (gi, gj) = grid.coords(goal);
-    let (ex, ey) = (0.999 * 1000.0 * grid.min_east_m, 0.999 * 1000.0 * grid.min_north_m);
+    let scale = 0.999 * 1000.0 * cost.min_rate();
+    let (ex, ey) = (scale * grid.min_east_m, scale * grid.min_north_m);
     let h = |i: usize, j: usize| {
         let (dx, dy) = (i.abs_diff(gi) as f64 * ex, j.abs_diff(gj) as f64 * ey);
         (dx * dx + dy * dy).sqrt() as u64

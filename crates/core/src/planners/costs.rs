@@ -8,6 +8,10 @@
 //! * **current**: 1 + 4·max(0, −c·ê)/U + 2·|c × ê|/U, with c the cell's permitted mean
 //!   current, ê the direction of travel and U the through-water speed — opposing- and
 //!   cross-current penalties;
+//! * **time** (not in the design paper's table): seconds of travel per metre relative to
+//!   still water, U / g with g = c·ê + √(U² − (c × ê)²) the ground speed when crabbing to
+//!   hold the track over the mean current; edges the glider cannot hold cost 10⁶. Below 1
+//!   where the current helps, so its heuristic scale is U / (U + max |c|);
 //! * **science**: geodesic length − 3500·(V + 0.15σ) per grid step, made non-negative by
 //!   adding 3500·max(V + 0.15σ) per step: a rate of 1 + 3500·(s_max − s)/Δ with s the
 //!   cell's V + 0.15σ and Δ the mean grid step (m). Subtracting a reward per step and
@@ -122,6 +126,48 @@ impl CostField for CurrentCost {
         let along = c[0] * e[0] + c[1] * e[1];
         let cross = (c[0] * e[1] - c[1] * e[0]).abs();
         1.0 + (4.0 * (-along).max(0.0) + 2.0 * cross) / self.speed_mps
+    }
+}
+
+/// Travel time over the mean currents, relative to still water.
+#[derive(Debug, Clone)]
+pub struct TimeCost {
+    mean: Vec<[f64; 2]>,
+    speed_mps: f64,
+    min_rate: f64,
+}
+
+impl TimeCost {
+    /// Travel time for a glider of `speed_mps` over per-cell mean currents.
+    pub fn new(mean: Vec<[f64; 2]>, speed_mps: f64) -> Self {
+        let fastest = mean
+            .iter()
+            .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
+            .fold(0.0, f64::max);
+        Self {
+            mean,
+            speed_mps,
+            min_rate: speed_mps / (speed_mps + fastest),
+        }
+    }
+}
+
+impl CostField for TimeCost {
+    #[inline]
+    fn rate(&self, cell: usize, e: [f64; 2]) -> f64 {
+        let c = self.mean[cell];
+        let cross = c[0] * e[1] - c[1] * e[0];
+        let held = self.speed_mps * self.speed_mps - cross * cross;
+        let ground = c[0] * e[0] + c[1] * e[1] + held.max(0.0).sqrt();
+        if held > 0.0 && ground > 1e-3 {
+            self.speed_mps / ground
+        } else {
+            1e6
+        }
+    }
+
+    fn min_rate(&self) -> f64 {
+        self.min_rate
     }
 }
 

@@ -90,9 +90,16 @@ pub trait Planner {
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError>;
 }
 
-/// Ids of the built-in planners, in the order of the design paper's table.
+/// Ids of the built-in planners: the design paper's five in its order, then additions.
 pub fn ids() -> Vec<&'static str> {
-    vec!["direct", "transect", "bathy-astar", "current-astar", "science-astar"]
+    vec![
+        "direct",
+        "transect",
+        "bathy-astar",
+        "current-astar",
+        "science-astar",
+        "fastest-astar",
+    ]
 }
 
 /// Looks up a built-in planner by id.
@@ -108,6 +115,7 @@ pub fn by_id(id: &str) -> Result<Box<dyn Planner>, PlannerError> {
         "bathy-astar" => Ok(Box::new(AStar(AStarKind::Bathymetry))),
         "current-astar" => Ok(Box::new(AStar(AStarKind::Current))),
         "science-astar" => Ok(Box::new(AStar(AStarKind::Science))),
+        "fastest-astar" => Ok(Box::new(AStar(AStarKind::Time))),
         _ => Err(PlannerError::Unknown(id.to_owned())),
     }
 }

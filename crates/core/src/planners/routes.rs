@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::astar::{CostField, SearchError, SearchGrid, astar, path_lengths_m, string_pull};
-use super::costs::{BathyCost, CurrentCost, ScienceCost, mean_currents, science_scores, search_grid};
+use super::costs::{BathyCost, CurrentCost, ScienceCost, TimeCost, mean_currents, science_scores, search_grid};
 use super::{Planner, PlannerError, PlannerView};
 use crate::geo::{GeoPoint, LocalFrame};
 use crate::mission::GliderSpec;
@@ -77,6 +77,8 @@ pub enum AStarKind {
     Current,
     /// Sampling-value and uncertainty reward, five waypoints, 1800 s midpoint dwell.
     Science,
+    /// Travel time over the mean currents (an addition to the paper's five).
+    Time,
 }
 
 /// An A* baseline on the mission grid ([`super::costs`] documents the costs).
@@ -97,6 +99,8 @@ pub enum Cost {
     Current(CurrentCost),
     /// Science A*.
     Science(ScienceCost),
+    /// Fastest A*.
+    Time(TimeCost),
 }
 
 impl CostField for Cost {
@@ -106,6 +110,14 @@ impl CostField for Cost {
             Self::Bathymetry(c) => c.rate(cell, dir),
             Self::Current(c) => c.rate(cell, dir),
             Self::Science(c) => c.rate(cell, dir),
+            Self::Time(c) => c.rate(cell, dir),
+        }
+    }
+
+    fn min_rate(&self) -> f64 {
+        match self {
+            Self::Time(c) => c.min_rate(),
+            _ => 1.0,
         }
     }
 }
@@ -131,6 +143,10 @@ impl AStar {
                 glider.vehicle.speed_mps,
             )),
             AStarKind::Science => Cost::Science(ScienceCost::new(science_scores(view, glider, grid, depth), grid)),
+            AStarKind::Time => Cost::Time(TimeCost::new(
+                mean_currents(view, glider, grid, depth),
+                glider.vehicle.speed_mps,
+            )),
         }
     }
 
@@ -176,7 +192,7 @@ fn waypoints_along(kind: AStarKind, route: &Route, view: &PlannerView<'_>) -> Ve
         pulled[1..pulled.len().saturating_sub(1)].to_vec()
     };
     match kind {
-        AStarKind::Bathymetry | AStarKind::Current => {
+        AStarKind::Bathymetry | AStarKind::Current | AStarKind::Time => {
             corners(0, path.len() - 1).into_iter().map(|c| at(c, 0.0)).collect()
         }
         AStarKind::Science => {
@@ -212,6 +228,7 @@ impl Planner for AStar {
             AStarKind::Bathymetry => "bathy-astar",
             AStarKind::Current => "current-astar",
             AStarKind::Science => "science-astar",
+            AStarKind::Time => "fastest-astar",
         }
     }
 
