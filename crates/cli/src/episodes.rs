@@ -9,7 +9,10 @@ use glider_core::canonical::to_canonical_file;
 use glider_core::episode::Episode;
 
 /// Frozen packs compiled in: (id, episode.json).
-const BUILT_IN: [(&str, &str); 1] = [("csf", include_str!("../../../episodes/csf/episode.json"))];
+const BUILT_IN: [(&str, &str); 2] = [
+    ("csf", include_str!("../../../episodes/csf/episode.json")),
+    ("dse", include_str!("../../../episodes/dse/episode.json")),
+];
 
 /// The ETOPO5 Gulf grid the packs are built from (tests/data/PROVENANCE.md).
 const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");

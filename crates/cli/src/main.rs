@@ -1,5 +1,6 @@
 //! `glider-range`: run missions headless, build and check episodes, verify artifacts.
 
+mod bench;
 mod drift_bench;
 mod episodes;
 
@@ -67,6 +68,21 @@ enum Command {
     },
     /// List the built-in planners.
     Planners,
+    /// Run the controlled planner benchmark (episodes × planners × seeds; see README).
+    Bench {
+        /// Output directory for summary.csv and dataset.jsonl.
+        #[arg(long)]
+        out: PathBuf,
+        /// Episodes, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
+        episodes: Vec<String>,
+        /// Seeds, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+        seeds: Vec<u64>,
+        /// Also write every mission's artifacts to a subdirectory.
+        #[arg(long)]
+        artifacts: bool,
+    },
     /// Time the reference mission (CSF, direct, seed 1, fixed dive) end to end, the same
     /// loop the wasm benchmark runs under node (see BENCHMARKS.md).
     BenchMission {
@@ -269,6 +285,12 @@ fn main() -> Result<()> {
             }
         }
         Command::BenchMission { runs } => bench_mission(runs)?,
+        Command::Bench {
+            out,
+            episodes,
+            seeds,
+            artifacts,
+        } => bench::run(&episodes, &seeds, &out, artifacts)?,
         Command::DriftBench {
             particles,
             hours,

@@ -41,6 +41,7 @@
 
 pub mod artifact;
 pub mod bathymetry;
+pub mod benchmark;
 pub mod build;
 pub mod canonical;
 pub mod currents;

@@ -133,6 +133,18 @@ pub enum AnalyticCurrent {
         /// Components.
         parts: Vec<AnalyticCurrent>,
     },
+    /// Two layers joined by a shear layer: upper·(1 − s) + lower·s with
+    /// s(z) = (1 + tanh((z − interface)/h))/2, h = `transition_m` (a step when 0).
+    Layered {
+        /// Current near the surface.
+        upper: Box<AnalyticCurrent>,
+        /// Current at depth.
+        lower: Box<AnalyticCurrent>,
+        /// Depth of the interface (m).
+        interface_depth_m: f64,
+        /// Half-thickness of the shear layer (m).
+        transition_m: f64,
+    },
 }
 
 /// A parameter that makes a generator meaningless.

@@ -87,6 +87,12 @@ pub(crate) enum Compiled {
         gamma_g: f64,
     },
     Sum(Vec<Compiled>),
+    Layered {
+        upper: Box<Compiled>,
+        lower: Box<Compiled>,
+        z_i: f64,
+        h: f64,
+    },
 }
 
 impl AnalyticCurrent {
@@ -253,6 +259,28 @@ impl AnalyticCurrent {
                 }
             }
             Self::Sum { parts } => Compiled::Sum(parts.iter().map(Self::compile).collect::<Result<_, _>>()?),
+            Self::Layered {
+                upper,
+                lower,
+                interface_depth_m,
+                transition_m,
+            } => {
+                positive("layered", "interface_depth_m", *interface_depth_m)?;
+                if !(transition_m.is_finite() && *transition_m >= 0.0) {
+                    return Err(GeneratorError {
+                        generator: "layered",
+                        parameter: "transition_m",
+                        value: *transition_m,
+                        reason: "must be ≥ 0",
+                    });
+                }
+                Compiled::Layered {
+                    upper: Box::new(upper.compile()?),
+                    lower: Box::new(lower.compile()?),
+                    z_i: *interface_depth_m,
+                    h: *transition_m,
+                }
+            }
         })
     }
 }
@@ -340,6 +368,17 @@ impl Compiled {
                 let v = c.velocity(p, z, t);
                 [acc[0] + v[0], acc[1] + v[1]]
             }),
+            Self::Layered { upper, lower, z_i, h } => {
+                let s = if *h > 0.0 {
+                    0.5 * (1.0 + libm::tanh((z - z_i) / h))
+                } else if z < *z_i {
+                    0.0
+                } else {
+                    1.0
+                };
+                let (a, b) = (upper.velocity(p, z, t), lower.velocity(p, z, t));
+                [a[0] * (1.0 - s) + b[0] * s, a[1] * (1.0 - s) + b[1] * s]
+            }
         }
     }
 }

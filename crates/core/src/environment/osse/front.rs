@@ -1,7 +1,3 @@
-//! Controlled OSSE generators: closed-form reference fields with a degraded planner prior,
-//! an uncertainty and a sampling value derived from it. Each is seeded; the seed fixes
-//! the unknown parts of the truth (meander phase, prior bias), not the formula.
-//!
 //! Cross-shelf front (`front`), in the local frame at `center` with s the distance
 //! along `offshore_direction_deg` and a the along-front distance:
 //!
@@ -10,15 +6,13 @@
 //!
 //! The prior has the same form with no meander (A = 0), the front displaced by a seeded
 //! bias b ∈ ±[0.5, 1]·W and widened to 1.5 W. The uncertainty is
-//! σ = σ₀ + (|Δ|/2)·exp(−((s − offset − b)/(W + A + |b|))²)·exp(−z/H), and the sampling
-//! value is σ scaled to [0, 1].
+//! σ = σ₀ + (|Δ|/2)·exp(−((s − offset − b)/(W + A + |b|))²)·exp(−z/H).
 
 use serde::{Deserialize, Serialize};
 
-use super::{Environment, EnvironmentError, Objective, QcSpec, ReferenceField, ScalarField};
+use super::Generator;
+use crate::environment::EnvironmentError;
 use crate::geo::{GeoPoint, LocalFrame, LonLat, rad_from_deg};
-use crate::grid::{Axes4, Field4, SupportPolicy};
-use crate::provenance::Provenance;
 use crate::rng::{Purpose, stream, uniform};
 
 /// Parameters of the cross-shelf front generator.
@@ -52,7 +46,7 @@ pub struct FrontParams {
     pub seed: u64,
 }
 
-struct Front {
+pub(super) struct Front {
     frame: LocalFrame,
     dir_e: f64,
     dir_n: f64,
@@ -62,7 +56,7 @@ struct Front {
 }
 
 impl Front {
-    fn new(p: &FrontParams) -> Result<Self, EnvironmentError> {
+    pub(super) fn new(p: &FrontParams) -> Result<Self, EnvironmentError> {
         let bad = |field, value| EnvironmentError::BadValue {
             field,
             value,
@@ -102,7 +96,7 @@ impl Front {
         (x * self.dir_e + y * self.dir_n, x * self.dir_n - y * self.dir_e)
     }
 
-    fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
+    fn reference_at(&self, q: LonLat, z: f64, t: f64) -> f64 {
         let p = &self.p;
         let (s, a) = self.coords(q);
         let k = 2.0 * core::f64::consts::PI / p.meander_wavelength_m;
@@ -112,7 +106,7 @@ impl Front {
             + 0.5 * p.delta * libm::tanh((s - s_f) / p.width_m) * libm::exp(-z / p.efold_depth_m)
     }
 
-    fn prior(&self, q: LonLat, z: f64) -> f64 {
+    fn prior_at(&self, q: LonLat, z: f64) -> f64 {
         let p = &self.p;
         let (s, _) = self.coords(q);
         let s_f = p.offset_m + self.bias_m;
@@ -121,7 +115,7 @@ impl Front {
             + 0.5 * p.delta * libm::tanh((s - s_f) / (1.5 * p.width_m)) * libm::exp(-z / p.efold_depth_m)
     }
 
-    fn sigma(&self, q: LonLat, z: f64) -> f64 {
+    fn sigma_at(&self, q: LonLat, z: f64) -> f64 {
         let p = &self.p;
         let (s, _) = self.coords(q);
         let spread = p.width_m + p.meander_amplitude_m + self.bias_m.abs();
@@ -130,44 +124,18 @@ impl Front {
     }
 }
 
-/// Builds a complete environment from the front generator on `axes`.
-pub fn front_environment(
-    params: &FrontParams,
-    axes: Axes4,
-    objective: Objective,
-    qc: QcSpec,
-    variable: &str,
-    units: &str,
-) -> Result<Environment, EnvironmentError> {
-    let front = Front::new(params)?;
-    let grid_err = |role| move |source| EnvironmentError::Grid { role, source };
-    let policy = SupportPolicy::default();
-    let reference = Field4::from_fn("reference", axes.clone(), |q, z, t| front.reference(q, z, t))
-        .map_err(grid_err("reference"))?;
-    let prior = Field4::from_fn("prior", axes.clone(), |q, z, _| front.prior(q, z)).map_err(grid_err("prior"))?;
-    let sigma =
-        Field4::from_fn("uncertainty", axes.clone(), |q, z, _| front.sigma(q, z)).map_err(grid_err("uncertainty"))?;
-    let max_sigma = sigma.values.iter().copied().fold(0.0f32, f32::max);
-    let value = Field4 {
-        axes,
-        values: sigma
-            .values
-            .iter()
-            .map(|s| if max_sigma > 0.0 { s / max_sigma } else { 0.0 })
-            .collect(),
-    };
-    let provenance = Provenance::generator("front", params);
-    Environment::new(
-        variable.to_owned(),
-        units.to_owned(),
-        ReferenceField::new(reference, policy, provenance.clone()).map_err(grid_err("reference"))?,
-        ScalarField { field: prior, policy },
-        ScalarField { field: sigma, policy },
-        ScalarField { field: value, policy },
-        objective,
-        qc,
-        provenance,
-    )
+impl Generator for Front {
+    fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
+        self.reference_at(q, z, t)
+    }
+
+    fn prior(&self, q: LonLat, z: f64, _t: f64) -> f64 {
+        self.prior_at(q, z)
+    }
+
+    fn sigma(&self, q: LonLat, z: f64, _t: f64) -> f64 {
+        self.sigma_at(q, z)
+    }
 }
 
 #[cfg(test)]

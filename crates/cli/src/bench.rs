@@ -1,0 +1,152 @@
+//! `glider-range bench`: the controlled planner benchmark (`glider_core::benchmark`),
+//! with a progress bar on a terminal, `summary.csv` (one row per mission),
+//! `dataset.jsonl` (one record per mission: input fingerprints, plan, metrics as labels),
+//! and the per-method and dive-policy tables printed.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use glider_core::benchmark::{self, Case, SUMMARY_HEADER};
+
+use crate::episodes;
+
+/// Runs the matrix over `episode_ids` × `seeds` and writes `out/summary.csv` and
+/// `out/dataset.jsonl`.
+pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool) -> Result<()> {
+    let loaded = episode_ids
+        .iter()
+        .map(|id| Ok((id.as_str(), episodes::load(id)?)))
+        .collect::<Result<Vec<_>>>()?;
+    let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
+    let cases = benchmark::matrix(&ids, seeds);
+    let bar = indicatif::ProgressBar::new(cases.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let mut results = Vec::with_capacity(cases.len());
+    for case in &cases {
+        bar.set_message(format!(
+            "{} {} seed {} {}",
+            case.episode,
+            case.planner,
+            case.seed,
+            case.dive.name()
+        ));
+        let episode = &loaded
+            .iter()
+            .find(|(id, _)| *id == case.episode)
+            .context("episode loaded")?
+            .1;
+        let r = benchmark::run_case(episode, case).with_context(|| {
+            format!(
+                "{} {} seed {} {}",
+                case.episode,
+                case.planner,
+                case.seed,
+                case.dive.name()
+            )
+        })?;
+        results.push(r);
+        bar.inc(1);
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut summary = format!("{SUMMARY_HEADER}\n");
+    let mut dataset = String::new();
+    for (case, r) in cases.iter().zip(&results) {
+        summary.push_str(&benchmark::summary_row(case, r));
+        summary.push('\n');
+        dataset.push_str(&benchmark::dataset_line(case, r)?);
+        dataset.push('\n');
+        if artifacts {
+            let dir = out.join(format!(
+                "{}-{}-seed{}-{}",
+                case.episode,
+                case.planner,
+                case.seed,
+                case.dive.name()
+            ));
+            std::fs::create_dir_all(&dir)?;
+            for f in r.export()? {
+                std::fs::write(dir.join(f.name), &f.bytes)?;
+            }
+        }
+    }
+    std::fs::write(out.join("summary.csv"), summary)?;
+    std::fs::write(out.join("dataset.jsonl"), dataset)?;
+    let rows: Vec<(Case<'_>, &glider_core::artifact::MissionResult)> = cases.iter().copied().zip(&results).collect();
+    report(&rows, elapsed);
+    println!(
+        "wrote {} and {}",
+        out.join("summary.csv").display(),
+        out.join("dataset.jsonl").display()
+    );
+    let failed: Vec<String> = rows
+        .iter()
+        .filter(|(_, r)| {
+            !(r.metrics.operational.completed
+                && r.metrics.operational.recovered
+                && r.metrics.operational.hard_violations == 0)
+        })
+        .map(|(c, _)| format!("{} {} seed {} {}", c.episode, c.planner, c.seed, c.dive.name()))
+        .collect();
+    if !failed.is_empty() {
+        bail!(
+            "{} missions did not complete and recover cleanly: {}",
+            failed.len(),
+            failed.join("; ")
+        );
+    }
+    Ok(())
+}
+
+fn report(rows: &[(Case<'_>, &glider_core::artifact::MissionResult)], elapsed: f64) {
+    let clean = rows
+        .iter()
+        .filter(|(_, r)| {
+            r.metrics.operational.completed
+                && r.metrics.operational.recovered
+                && r.metrics.operational.hard_violations == 0
+        })
+        .count();
+    let recovery: Vec<f64> = rows
+        .iter()
+        .filter_map(|(_, r)| r.metrics.operational.recovery_time_h)
+        .collect();
+    let (lo, hi) = recovery
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let mean = recovery.iter().sum::<f64>() / recovery.len().max(1) as f64;
+    println!(
+        "{} missions in {:.3} s: {clean}/{} completed and recovered with zero hard violations; recovery {lo:.2}–{hi:.2} h (mean {mean:.2} h)",
+        rows.len(),
+        elapsed,
+        rows.len()
+    );
+    println!("\nFixed-dive means over seeds");
+    println!(
+        "{:<8} {:<15} {:>5} {:>14} {:>10} {:>12}",
+        "episode", "method", "runs", "distance (km)", "S_rec", "recovery (h)"
+    );
+    for m in benchmark::method_means(rows) {
+        println!(
+            "{:<8} {:<15} {:>5} {:>14.3} {:>10.6} {:>12.2}",
+            m.episode, m.planner, m.runs, m.distance_km, m.skill, m.recovery_h
+        );
+    }
+    println!("\nDive policy: deep minus shallow, mean over matched seeds");
+    println!(
+        "{:<8} {:<15} {:>5} {:>12} {:>13} {:>10} {:>14} {:>10}",
+        "episode", "method", "pairs", "Δmax depth", "Δmean depth", "Δaccepted", "Δdistance (km)", "ΔS_rec"
+    );
+    for e in benchmark::dive_effects(rows) {
+        println!(
+            "{:<8} {:<15} {:>5} {:>10.1} m {:>11.1} m {:>10.1} {:>14.3} {:>10.5}",
+            e.episode, e.planner, e.pairs, e.max_depth_m, e.mean_depth_m, e.accepted, e.distance_km, e.skill
+        );
+    }
+}
