@@ -254,7 +254,8 @@ mod tests {
         assert!((g.reference(south(0.0), 0.0, 0.0) - 26.0).abs() < 1e-9);
         assert!((g.reference(south(30_000.0), 0.0, 0.0) - (29.0 - 3.0 * libm::exp(-1.0))).abs() < 1e-9);
         assert!((g.reference(south(0.0), 5.0, 0.0) - (29.0 - 3.0 * libm::exp(-1.0))).abs() < 1e-9);
-        // Upstream (north of the mouth) the anomaly vanishes quickly.
-        assert!((g.reference(g.frame.from_local(0.0, 10_000.0), 0.0, 0.0) - 29.0).abs() < 1e-3);
+        // Upstream (north of the mouth) the anomaly decays twenty times faster.
+        let upstream = g.reference(g.frame.from_local(0.0, 10_000.0), 0.0, 0.0);
+        assert!((upstream - (29.0 - 3.0 * libm::exp(-20.0 / 3.0))).abs() < 1e-9);
     }
 }
