@@ -11,7 +11,6 @@ use clap::{Parser, Subcommand};
 use glider_core::artifact::MissionResult;
 use glider_core::experiment::{RunOptions, mission_for, run_plan, run_planner};
 use glider_core::mission::DivePreset;
-use glider_core::plan::FleetPlan;
 use glider_core::planners::{self, PlannerRef};
 
 #[derive(Parser)]
@@ -36,7 +35,8 @@ enum Command {
         /// Planner id (see `glider-range planners`).
         #[arg(long, default_value = "direct")]
         planner: String,
-        /// Fly this plan (plan.json) instead of running a planner.
+        /// Fly this plan instead of running a planner: plan.json, a GeoJSON LineString,
+        /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
         #[arg(long, conflicts_with = "planner")]
         plan: Option<PathBuf>,
         /// Planner seed.
@@ -234,16 +234,18 @@ fn main() -> Result<()> {
             };
             let result = match plan {
                 Some(path) => {
-                    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-                    let fleet: FleetPlan = serde_json::from_str(&text)
-                        .with_context(|| format!("{} is not a plan.json", path.display()))?;
-                    let first = fleet.plans.first().context("the plan file has no plans")?;
+                    let bytes = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+                    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("plan");
+                    let mission = mission_for(&episode, options);
+                    let first = mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
+                    let fleet = glider_formats::plan_import::read_plan(name, &bytes, &first, &mission.waypoints)?;
+                    let p = &fleet.plans.first().context("the plan file has no plans")?.provenance;
                     let planner = PlannerRef {
-                        id: first.provenance.planner.clone(),
-                        version: first.provenance.version.clone(),
-                        seed: first.provenance.seed,
+                        id: p.planner.clone(),
+                        version: p.version.clone(),
+                        seed: p.seed,
                     };
-                    run_plan(&episode, mission_for(&episode, options), fleet, planner, options)?
+                    run_plan(&episode, mission, fleet, planner, options)?
                 }
                 None => run_planner(&episode, planners::by_id(&planner)?.as_ref(), seed, options)?,
             };

@@ -183,3 +183,85 @@ fn a_plan_across_land_is_refused_then_flown_on_request() {
     assert_eq!(result["metrics"]["hard_violations"], 1);
     assert_eq!(result["runs"][0]["summary"]["status"], "stranded");
 }
+
+#[test]
+fn the_benchmark_reruns_to_a_byte_identical_summary() {
+    let (a, b) = (temp_dir("bench-a"), temp_dir("bench-b"));
+    for dir in [&a, &b] {
+        let o = glider_range(&["bench", "--out", dir.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("54/54 completed and recovered with zero hard violations"),
+            "{text}"
+        );
+    }
+    let summary = std::fs::read(a.join("summary.csv")).unwrap();
+    assert_eq!(summary, std::fs::read(b.join("summary.csv")).unwrap());
+    let text = String::from_utf8(summary).unwrap();
+    assert_eq!(text.lines().count(), 55, "header + 54 missions");
+    // The same fingerprints the core's golden list holds (and wasm reproduces).
+    let golden = include_str!("../../core/tests/golden/benchmark-54.txt");
+    for (row, line) in text.lines().skip(1).zip(golden.lines()) {
+        assert_eq!(row.rsplit(',').next(), line.rsplit(' ').next());
+    }
+    let dataset = std::fs::read_to_string(a.join("dataset.jsonl")).unwrap();
+    assert_eq!(dataset.lines().count(), 54);
+    let first: serde_json::Value = serde_json::from_str(dataset.lines().next().unwrap()).unwrap();
+    for key in [
+        "episode",
+        "plan",
+        "labels",
+        "fingerprint",
+        "mission_digest",
+        "planner",
+        "dive",
+    ] {
+        assert!(!first[key].is_null(), "dataset record lacks {key}");
+    }
+}
+
+#[test]
+fn imported_geojson_and_csv_plans_fly() {
+    let dir = temp_dir("import");
+    std::fs::create_dir_all(&dir).unwrap();
+    let geojson = dir.join("route.geojson");
+    std::fs::write(
+        &geojson,
+        r#"{"type":"Feature","properties":{"planner":"external-rl","dwell_s":[0,1800,0]},
+            "geometry":{"type":"LineString","coordinates":[[-87.25,29.93],[-87.40,29.70],[-87.63,29.35]]}}"#,
+    )
+    .unwrap();
+    let csv = dir.join("route.csv");
+    std::fs::write(&csv, "lon_deg,lat_deg\n-87.25,29.93\n-87.40,29.70\n-87.63,29.35\n").unwrap();
+    for (plan, planner) in [(&geojson, "external-rl"), (&csv, "imported")] {
+        let out = dir.join(planner);
+        let o = glider_range(&[
+            "run",
+            "--episode",
+            "csf",
+            "--plan",
+            plan.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let result: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("result.json")).unwrap()).unwrap();
+        assert_eq!(result["planner"]["id"], planner);
+        assert_eq!(result["metrics"]["recovered"], true);
+    }
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "lon_deg,lat_deg\n-87.25,29.93\n-87.40,NaN\n").unwrap();
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--plan",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.join("bad").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("line 3"), "{}", stderr(&o));
+}

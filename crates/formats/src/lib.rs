@@ -1,10 +1,11 @@
 //! # glider_formats
 //!
-//! Turns files into the core's types, with provenance: NetCDF classic lon/lat grids so
-//! far (GEBCO/ETOPO-style bathymetry). Everything reads from in-memory byte buffers,
+//! Turns files into the core's types, with provenance: NetCDF classic lon/lat grids
+//! (GEBCO/ETOPO-style bathymetry) and imported plans (plan.json, GeoJSON, CSV). Everything reads from in-memory byte buffers,
 //! because the page has no filesystem; native callers read the file first.
 
 pub mod netcdf_classic;
+pub mod plan_import;
 
 use glider_core::bathymetry::{Bathymetry, BathymetryError};
 use glider_core::grid::GridError;
@@ -57,6 +58,14 @@ pub enum FormatError {
     /// Bathymetry could not be built.
     #[error(transparent)]
     Bathymetry(#[from] BathymetryError),
+    /// A plan file is malformed.
+    #[error("plan {file}: {reason}")]
+    Plan {
+        /// File name.
+        file: String,
+        /// What is wrong, and where.
+        reason: String,
+    },
 }
 
 /// `sha256:<hex>` of a buffer, for provenance.

@@ -1,0 +1,266 @@
+//! Plans from outside: the native `plan.json`, a GeoJSON LineString (or a
+//! FeatureCollection of them, one per glider), or a CSV of waypoints — the way manual
+//! routes and external classical or learned planners hand their decisions to the range.
+//!
+//! GeoJSON: each LineString feature is one glider's route, coordinates `[lon, lat]` in
+//! order; `properties` may set `glider_id`, `acceptance_radius_m`, `dwell_s` (a number for
+//! every waypoint, or an array with one per waypoint), `planner` and `version`.
+//!
+//! CSV: a header naming `lon_deg` and `lat_deg` and optionally `glider_id`,
+//! `acceptance_radius_m` and `dwell_s`; one row per waypoint, in visiting order.
+//!
+//! Parsing checks structure and finiteness; [`glider_core::plan::FleetPlan::validate`]
+//! then checks the plan against the episode (on the grid, in open water).
+
+use glider_core::mission::WaypointDefaults;
+use glider_core::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
+use serde_json::Value;
+
+use crate::{FormatError, sha256};
+
+fn bad(file: &str, reason: impl Into<String>) -> FormatError {
+    FormatError::Plan {
+        file: file.to_owned(),
+        reason: reason.into(),
+    }
+}
+
+fn provenance(planner: &str, version: &str, file: &str, bytes: &[u8]) -> PlanProvenance {
+    PlanProvenance {
+        planner: planner.to_owned(),
+        version: version.to_owned(),
+        seed: 0,
+        params: serde_json::json!({ "source": file, "sha256": sha256(bytes) }),
+    }
+}
+
+fn finite(file: &str, what: &str, v: f64) -> Result<f64, FormatError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(bad(file, format!("{what} is not a finite number")))
+    }
+}
+
+/// Reads a plan by its file name's extension: `.json` (native), `.geojson`, or `.csv`.
+/// Waypoints without their own acceptance radius or dwell take `defaults`; routes
+/// without a glider id go to `default_glider`.
+pub fn read_plan(
+    file: &str,
+    bytes: &[u8],
+    default_glider: &str,
+    defaults: &WaypointDefaults,
+) -> Result<FleetPlan, FormatError> {
+    let text = core::str::from_utf8(bytes).map_err(|_| bad(file, "is not UTF-8 text"))?;
+    let lower = file.to_ascii_lowercase();
+    if lower.ends_with(".geojson") {
+        read_geojson(file, text, default_glider, defaults)
+    } else if lower.ends_with(".csv") {
+        read_csv(file, text, default_glider, defaults)
+    } else if lower.ends_with(".json") {
+        serde_json::from_str(text).map_err(|e| bad(file, format!("is not a plan.json: {e}")))
+    } else {
+        Err(bad(file, "has no recognised extension (.json, .geojson, .csv)"))
+    }
+}
+
+/// Reads GeoJSON LineStrings as plans.
+pub fn read_geojson(
+    file: &str,
+    text: &str,
+    default_glider: &str,
+    defaults: &WaypointDefaults,
+) -> Result<FleetPlan, FormatError> {
+    let root: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
+    let features: Vec<&Value> = match root.get("type").and_then(Value::as_str) {
+        Some("FeatureCollection") => root
+            .get("features")
+            .and_then(Value::as_array)
+            .map(|a| a.iter().collect())
+            .unwrap_or_default(),
+        Some("Feature") => vec![&root],
+        Some("LineString") => vec![&root],
+        other => {
+            return Err(bad(
+                file,
+                format!("GeoJSON type {other:?} is not a LineString, Feature or FeatureCollection"),
+            ));
+        }
+    };
+    let mut plans = Vec::new();
+    for (k, f) in features.iter().enumerate() {
+        let geometry = if f.get("type").and_then(Value::as_str) == Some("LineString") {
+            *f
+        } else {
+            f.get("geometry").unwrap_or(&Value::Null)
+        };
+        if geometry.get("type").and_then(Value::as_str) != Some("LineString") {
+            return Err(bad(file, format!("feature {k} is not a LineString")));
+        }
+        let props = f.get("properties").unwrap_or(&Value::Null);
+        let coords = geometry
+            .get("coordinates")
+            .and_then(Value::as_array)
+            .ok_or_else(|| bad(file, format!("feature {k} has no coordinates")))?;
+        let number = |v: &Value, what: &str| {
+            v.as_f64()
+                .ok_or_else(|| bad(file, format!("feature {k}: {what} is not a number")))
+        };
+        let per = |name: &str, i: usize, default: f64| -> Result<f64, FormatError> {
+            match props.get(name) {
+                None | Some(Value::Null) => Ok(default),
+                Some(Value::Array(a)) => a.get(i).map_or(Ok(default), |v| number(v, name)),
+                Some(v) => number(v, name),
+            }
+        };
+        let mut waypoints = Vec::with_capacity(coords.len());
+        for (i, c) in coords.iter().enumerate() {
+            let pair = c
+                .as_array()
+                .filter(|a| a.len() >= 2)
+                .ok_or_else(|| bad(file, format!("feature {k}, vertex {i} is not [lon, lat]")))?;
+            let (lon_name, lat_name) = (format!("vertex {i} longitude"), format!("vertex {i} latitude"));
+            let lon = finite(file, &format!("feature {k}, {lon_name}"), number(&pair[0], &lon_name)?)?;
+            let lat = finite(file, &format!("feature {k}, {lat_name}"), number(&pair[1], &lat_name)?)?;
+            waypoints.push(Waypoint {
+                lon_deg: lon,
+                lat_deg: lat,
+                acceptance_radius_m: per("acceptance_radius_m", i, defaults.acceptance_radius_m)?,
+                dwell_s: per("dwell_s", i, defaults.dwell_s)?,
+            });
+        }
+        let text_prop =
+            |name: &str, default: &str| props.get(name).and_then(Value::as_str).unwrap_or(default).to_owned();
+        plans.push(Plan {
+            glider_id: text_prop("glider_id", default_glider),
+            waypoints,
+            provenance: provenance(
+                &text_prop("planner", "imported"),
+                &text_prop("version", "1"),
+                file,
+                text.as_bytes(),
+            ),
+        });
+    }
+    if plans.is_empty() {
+        return Err(bad(file, "has no LineString features"));
+    }
+    Ok(FleetPlan { plans })
+}
+
+/// Reads a CSV of waypoints as plans (one per glider id, in first-appearance order).
+pub fn read_csv(
+    file: &str,
+    text: &str,
+    default_glider: &str,
+    defaults: &WaypointDefaults,
+) -> Result<FleetPlan, FormatError> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| bad(file, "is empty"))?;
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let col = |name: &str| columns.iter().position(|c| *c == name);
+    let (Some(lon), Some(lat)) = (col("lon_deg"), col("lat_deg")) else {
+        return Err(bad(
+            file,
+            format!("header `{header}` needs lon_deg and lat_deg columns"),
+        ));
+    };
+    let (glider, radius, dwell) = (col("glider_id"), col("acceptance_radius_m"), col("dwell_s"));
+    let mut plans: Vec<Plan> = Vec::new();
+    for (n, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let at = |c: Option<usize>, name: &str, default: f64| -> Result<f64, FormatError> {
+            match c.and_then(|c| fields.get(c)) {
+                None | Some(&"") => Ok(default),
+                Some(v) => finite(
+                    file,
+                    &format!("line {}, {name}", n + 1),
+                    v.parse()
+                        .map_err(|_| bad(file, format!("line {}: {name} `{v}` is not a number", n + 1)))?,
+                ),
+            }
+        };
+        let waypoint = Waypoint {
+            lon_deg: at(Some(lon), "lon_deg", f64::NAN)?,
+            lat_deg: at(Some(lat), "lat_deg", f64::NAN)?,
+            acceptance_radius_m: at(radius, "acceptance_radius_m", defaults.acceptance_radius_m)?,
+            dwell_s: at(dwell, "dwell_s", defaults.dwell_s)?,
+        };
+        let id = glider
+            .and_then(|c| fields.get(c))
+            .filter(|v| !v.is_empty())
+            .copied()
+            .unwrap_or(default_glider);
+        match plans.iter_mut().find(|p| p.glider_id == id) {
+            Some(p) => p.waypoints.push(waypoint),
+            None => plans.push(Plan {
+                glider_id: id.to_owned(),
+                waypoints: vec![waypoint],
+                provenance: provenance("imported", "1", file, text.as_bytes()),
+            }),
+        }
+    }
+    if plans.is_empty() {
+        return Err(bad(file, "has a header but no waypoints"));
+    }
+    Ok(FleetPlan { plans })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const D: WaypointDefaults = WaypointDefaults {
+        acceptance_radius_m: 500.0,
+        dwell_s: 0.0,
+    };
+
+    #[test]
+    fn geojson_linestring_becomes_a_plan_with_per_waypoint_dwell() {
+        let text = r#"{"type":"Feature","properties":{"planner":"rl-policy","version":"0.3","dwell_s":[0,1800,0]},
+            "geometry":{"type":"LineString","coordinates":[[-87.25,29.93],[-87.4,29.7],[-87.63,29.35]]}}"#;
+        let p = read_plan("route.geojson", text.as_bytes(), "g1", &D).unwrap();
+        let plan = &p.plans[0];
+        assert_eq!((plan.glider_id.as_str(), plan.waypoints.len()), ("g1", 3));
+        assert_eq!(plan.waypoints[1].dwell_s, 1800.0);
+        assert_eq!(plan.waypoints[2].acceptance_radius_m, 500.0);
+        assert_eq!(plan.provenance.planner, "rl-policy");
+        assert!(
+            plan.provenance.params["sha256"]
+                .as_str()
+                .unwrap()
+                .starts_with("sha256:")
+        );
+    }
+
+    #[test]
+    fn csv_rows_group_by_glider_in_order() {
+        let text = "glider_id,lon_deg,lat_deg,dwell_s\ng1,-87.25,29.93,\ng2,-87.3,29.9,\ng1,-87.63,29.35,600\n";
+        let p = read_plan("plan.csv", text.as_bytes(), "g1", &D).unwrap();
+        assert_eq!(p.plans.len(), 2);
+        assert_eq!(p.plans[0].waypoints.len(), 2);
+        assert_eq!(p.plans[0].waypoints[1].dwell_s, 600.0);
+    }
+
+    #[test]
+    fn bad_plans_say_where() {
+        let e = read_plan("plan.csv", b"lon,lat\n1,2\n", "g1", &D).unwrap_err();
+        assert!(e.to_string().contains("lon_deg"), "{e}");
+        let e = read_plan("plan.csv", b"lon_deg,lat_deg\n-87.2,north\n", "g1", &D).unwrap_err();
+        assert!(
+            e.to_string().contains("line 2") && e.to_string().contains("north"),
+            "{e}"
+        );
+        let e = read_plan("r.geojson", br#"{"type":"Point","coordinates":[0,0]}"#, "g1", &D).unwrap_err();
+        assert!(e.to_string().contains("Point"), "{e}");
+        let e = read_plan(
+            "r.geojson",
+            br#"{"type":"LineString","coordinates":[[0,0],[1,"x"]]}"#,
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("vertex 1"), "{e}");
+        assert!(read_plan("plan.txt", b"", "g1", &D).is_err());
+    }
+}
