@@ -2,8 +2,9 @@
 # Benchmarks reported in BENCHMARKS.md. Everything that is compared is measured in this
 # one run, back to back, on this machine:
 #   1. the reference mission natively and in wasm under node (three alternating rounds),
-#   2. criterion's view of the mission and its parts,
-#   3. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1).
+#   2. the 54-mission planner benchmark natively and in wasm under node,
+#   3. criterion's view of the mission and its parts, and A* on 1000 x 1000 against pathfinding,
+#   4. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1).
 # Results go to target/bench/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,8 +35,15 @@ ratios = [next(x for x in rows if x["round"] == r and x["target"] == "wasm-node"
 print(f"median wasm/native ratio over rounds: {statistics.median(ratios):.2f}; same fingerprint {rows[0]['fingerprint']}")
 PY
 
-echo "== criterion: mission and parts"
+echo "== 54-mission benchmark: native vs wasm (node), three rounds each"
+for round in 1 2 3; do
+  ./target/release/glider-range bench --out "$out/bench-native" | head -1 | tee -a "$out/benchmark54.txt"
+  node scripts/bench/wasm_benchmark.cjs target/wasm-node crates/core/tests/golden/benchmark-54.txt 1 | tee -a "$out/benchmark54.txt"
+done
+
+echo "== criterion: mission and parts; A* 1000 x 1000 against pathfinding"
 cargo bench -p glider_core --bench mission 2>&1 | grep -E "^[a-z_]+ +time:|^[a-z_]+$|time:" | tee "$out/criterion.txt"
+cargo bench -p glider_core --bench astar 2>&1 | grep -E "^astar|time:" | tee -a "$out/criterion.txt"
 
 if [ "${SKIP_PARCELS:-0}" != 1 ]; then
   echo "== 100,000 drifters, 24 h, RK4, 5 min steps, Parcels' moving eddy"

@@ -82,9 +82,27 @@ function showDownloads(files) {
   $("downloads").innerHTML = `Artifacts: ${links.join("")}`;
 }
 
+const PLANNER_NOTES = {
+  "direct": "deployment and recovery only",
+  "transect": "three seeded cross-track waypoints",
+  "bathy-astar": "A* avoiding shallow water",
+  "current-astar": "A* avoiding adverse and cross currents",
+  "science-astar": "A* toward sampling value, 5 waypoints, midpoint dwell",
+  "fastest-astar": "A* on travel time over mean currents",
+};
+
+function fill(select, values, label, keep) {
+  if (select.options.length === values.length) return;
+  select.innerHTML = values.map((v) => `<option value="${v}">${label(v)}</option>`).join("");
+  if (keep && values.includes(keep)) select.value = keep;
+}
+
 worker.onmessage = (event) => {
   const msg = event.data;
   if (msg.type === "ready") {
+    fill($("episode-select"), msg.episodes, (v) => v.toUpperCase(), msg.id);
+    $("episode-select").value = msg.id;
+    fill($("planner"), msg.planners, (v) => `${v} — ${PLANNER_NOTES[v] || ""}`, "direct");
     $("episode-title").textContent = `${msg.title} (${msg.id})`;
     const p = msg.preflight[0];
     $("preflight").textContent = `Preflight: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the 60 h horizon.`;
@@ -105,6 +123,12 @@ worker.onmessage = (event) => {
     setStatus(`Error: ${msg.message}`, true);
   }
 };
+
+$("episode-select").addEventListener("change", () => {
+  $("run").disabled = true;
+  setStatus("Loading the episode…");
+  worker.postMessage({ type: "episode", id: $("episode-select").value });
+});
 
 $("run-form").addEventListener("submit", (e) => {
   e.preventDefault();

@@ -1,16 +1,38 @@
 // The science worker: loads the wasm core and runs missions off the main thread.
-import init, { WebEpisode } from "./pkg/glider_web.js";
+import init, { WebEpisode, builtin_episodes, planner_ids } from "./pkg/glider_web.js";
 
 let episode = null;
+
+function ready() {
+  postMessage({
+    type: "ready",
+    id: episode.id(),
+    title: episode.title(),
+    preflight: JSON.parse(episode.preflight("fixed")),
+    episodes: builtin_episodes(),
+    planners: planner_ids(),
+  });
+}
 
 async function start() {
   await init();
   episode = WebEpisode.builtin();
-  postMessage({ type: "ready", id: episode.id(), title: episode.title(), preflight: JSON.parse(episode.preflight("fixed")) });
+  ready();
 }
 
 onmessage = (event) => {
   const msg = event.data;
+  if (msg.type === "episode") {
+    try {
+      const next = WebEpisode.named(msg.id);
+      if (episode) episode.free();
+      episode = next;
+      ready();
+    } catch (e) {
+      postMessage({ type: "error", message: String(e && e.message ? e.message : e) });
+    }
+    return;
+  }
   if (msg.type !== "run") return;
   try {
     const t0 = performance.now();

@@ -57,6 +57,20 @@ try {
   await mkdir(join(root, "target/browser"), { recursive: true });
   await page.screenshot({ path: join(root, "target/browser/smoke-result.png"), fullPage: true });
 
+  // Another episode and planner: the same fingerprint the 54-mission golden list holds.
+  const bench = await readFile(join(root, "crates/core/tests/golden/benchmark-54.txt"), "utf8");
+  const expected = bench.split("\n").find((l) => l.startsWith("dse science-astar 2 fixed ")).split(" ")[4];
+  await page.selectOption("#episode-select", "dse");
+  await page.waitForFunction(() => document.getElementById("episode-title").textContent.includes("(dse)"), null, { timeout: 60_000 });
+  await page.selectOption("#planner", "science-astar");
+  await page.fill("#seed", "2");
+  await page.click("#run");
+  await page.waitForFunction((fp) => document.getElementById("fingerprint").textContent !== fp, fingerprint, { timeout: 60_000 });
+  await page.waitForFunction(() => document.getElementById("status").textContent.startsWith("Mission simulated"), null, { timeout: 60_000 });
+  const dse = await page.textContent("#fingerprint");
+  check(dse === expected, `DSE science A* seed 2 in the browser gives the benchmark's fingerprint ${expected}`);
+  await page.screenshot({ path: join(root, "target/browser/smoke-dse.png"), fullPage: true });
+
   await page.fill("#seed", "-3");
   await page.click("#run");
   check((await page.textContent("#status")).includes("Seed must be a whole number"), "a bad seed is reported on the page");

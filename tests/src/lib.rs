@@ -20,6 +20,14 @@ pub fn gom_elevation() -> (Grid2, Provenance) {
 /// The committed CSF pack text.
 pub const CSF_PACK: &str = include_str!("../../episodes/csf/episode.json");
 
+/// The committed DSE pack text.
+pub const DSE_PACK: &str = include_str!("../../episodes/dse/episode.json");
+
+/// The committed DSE episode.
+pub fn dse() -> Episode {
+    Episode::from_json(DSE_PACK).expect("the committed DSE pack loads")
+}
+
 /// The committed CSF episode.
 pub fn csf() -> Episode {
     Episode::from_json(CSF_PACK).expect("the committed CSF pack loads")

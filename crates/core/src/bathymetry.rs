@@ -40,6 +40,7 @@ pub enum BathymetryError {
 
 /// Seabed depth on a regular lon/lat grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Bathymetry {
     /// Seabed depth (m, positive down; negative on land).
     pub depth_m: Grid2,
@@ -97,6 +98,7 @@ impl Bathymetry {
 
 /// A named polygon the vehicle must not enter.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoGoZone {
     /// Name shown in errors and reports.
     pub name: String,
@@ -106,6 +108,7 @@ pub struct NoGoZone {
 
 /// The user's mask definitions, as stored in an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MaskSpec {
     /// Water shallower than this (m) is operationally shallow: planners avoid it and the
     /// engine flags it.

@@ -19,6 +19,7 @@ pub const EPISODE_FORMAT: &str = "glider-range-episode/1";
 
 /// An episode as stored on disk (`episode.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EpisodePack {
     /// Must equal [`EPISODE_FORMAT`].
     pub format: String,

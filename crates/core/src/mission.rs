@@ -53,6 +53,7 @@ pub enum MissionError {
 
 /// The mission clock.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Clock {
     /// Mission epoch (RFC 3339, UTC). All times are seconds since this instant.
     pub start_utc: String,
@@ -66,6 +67,7 @@ pub struct Clock {
 
 /// Vehicle limits, constant through the mission (the kinematic tier).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Vehicle {
     /// Horizontal through-water speed while gliding (m/s).
     pub speed_mps: f64,
@@ -124,6 +126,7 @@ impl DivePreset {
 /// first climb after `surface_interval_s` submerged, the glider surfaces for
 /// `surface_duration_s` (GPS fix and communications), drifting with the surface current.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DivePolicy {
     /// Preset name, or `custom`.
     pub name: String,
@@ -169,6 +172,7 @@ impl DivePolicy {
 
 /// One glider of the fleet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GliderSpec {
     /// Unique id used in plans and artifacts.
     pub id: String,
@@ -186,6 +190,7 @@ pub struct GliderSpec {
 
 /// Acceptance radius and dwell used for waypoints that do not set their own.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct WaypointDefaults {
     /// A waypoint is reached within this horizontal distance (m).
     pub acceptance_radius_m: f64,
@@ -195,6 +200,7 @@ pub struct WaypointDefaults {
 
 /// The sampling schedule of the science sensor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ObservationSchedule {
     /// Variable sampled (must match the environment's variable).
     pub variable: String,
@@ -210,6 +216,7 @@ pub struct ObservationSchedule {
 
 /// A complete, reproducible mission specification.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MissionSpec {
     /// Clock.
     pub clock: Clock,

@@ -12,6 +12,7 @@ use crate::mission::{MissionSpec, WaypointDefaults};
 
 /// One waypoint of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Waypoint {
     /// Longitude (degrees east).
     pub lon_deg: f64,
@@ -42,6 +43,7 @@ impl Waypoint {
 
 /// Who made a plan and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlanProvenance {
     /// Planner id (`direct`, `manual`, an external method's name, ...).
     pub planner: String,
@@ -55,6 +57,7 @@ pub struct PlanProvenance {
 
 /// The ordered waypoints for one glider.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
     /// The glider this plan is for.
     pub glider_id: String,
@@ -66,6 +69,7 @@ pub struct Plan {
 
 /// One plan per glider of the fleet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FleetPlan {
     /// Plans, in fleet order.
     pub plans: Vec<Plan>,

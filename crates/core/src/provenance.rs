@@ -8,6 +8,7 @@ use crate::geo::BoundingBox;
 
 /// The origin of a field.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Provenance {
     /// Produced by a generator in this crate.

@@ -17,6 +17,7 @@ use crate::mission::MissionSpec;
 
 /// A named polygon (degrees).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Region {
     /// Name used in reports.
     pub name: String,
@@ -26,6 +27,7 @@ pub struct Region {
 
 /// How a partition assigns cells to gliders.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum PartitionMethod {
     /// Each cell to the glider whose track midpoint is nearest in travel time
@@ -37,6 +39,7 @@ pub enum PartitionMethod {
 
 /// The segmentation an episode declares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "mode", rename_all = "snake_case")]
 pub enum SegmentSpec {
     /// No segmentation: the whole grid, one segment.

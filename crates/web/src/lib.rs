@@ -12,8 +12,12 @@ use glider_core::mission::DivePreset;
 use glider_core::planners;
 use wasm_bindgen::prelude::*;
 
-/// The CSF episode compiled into the module, so the page works with nothing to fetch.
-const DEFAULT_EPISODE: &str = include_str!("../../../episodes/csf/episode.json");
+/// The frozen episodes compiled into the module, so the page works with nothing to fetch;
+/// the first is the default.
+const BUILT_IN: [(&str, &str); 2] = [
+    ("csf", include_str!("../../../episodes/csf/episode.json")),
+    ("dse", include_str!("../../../episodes/dse/episode.json")),
+];
 
 fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
@@ -46,7 +50,16 @@ impl WebEpisode {
 
     /// The embedded default episode (CSF).
     pub fn builtin() -> Result<WebEpisode, JsError> {
-        Self::new(DEFAULT_EPISODE)
+        Self::new(BUILT_IN[0].1)
+    }
+
+    /// An embedded episode by id (`csf`, `dse`).
+    pub fn named(id: &str) -> Result<WebEpisode, JsError> {
+        let (_, text) = BUILT_IN
+            .iter()
+            .find(|(k, _)| *k == id)
+            .ok_or_else(|| js(format!("no built-in episode `{id}`")))?;
+        Self::new(text)
     }
 
     /// Episode id.
@@ -126,5 +139,60 @@ impl WebResult {
             .find(|f| f.name == name)
             .ok_or_else(|| js(format!("no artifact named `{name}`")))?;
         String::from_utf8(f.bytes).map_err(js)
+    }
+}
+
+/// Ids of the embedded episodes.
+#[wasm_bindgen]
+pub fn builtin_episodes() -> Vec<String> {
+    BUILT_IN.iter().map(|(id, _)| (*id).to_owned()).collect()
+}
+
+/// Ids of the built-in planners.
+#[wasm_bindgen]
+pub fn planner_ids() -> Vec<String> {
+    planners::ids().into_iter().map(str::to_owned).collect()
+}
+
+/// The 54-mission benchmark on the embedded episodes, parsed once so that timing
+/// [`WebBenchmark::run`] measures the missions only.
+#[wasm_bindgen]
+pub struct WebBenchmark(Vec<(&'static str, Episode)>);
+
+#[wasm_bindgen]
+impl WebBenchmark {
+    /// Parses the embedded episodes.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<WebBenchmark, JsError> {
+        BUILT_IN
+            .iter()
+            .map(|(id, text)| Ok((*id, Episode::from_json(text).map_err(js)?)))
+            .collect::<Result<_, JsError>>()
+            .map(Self)
+    }
+
+    /// Runs every mission and returns one line per mission,
+    /// `episode planner seed dive fingerprint`, the golden list's format.
+    pub fn run(&self) -> Result<String, JsError> {
+        let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
+        let mut out = String::new();
+        for case in glider_core::benchmark::matrix(&ids, &[1, 2, 3]) {
+            let episode = &self
+                .0
+                .iter()
+                .find(|(id, _)| *id == case.episode)
+                .ok_or_else(|| js("episode"))?
+                .1;
+            let r = glider_core::benchmark::run_case(episode, &case).map_err(js)?;
+            out.push_str(&format!(
+                "{} {} {} {} {}\n",
+                case.episode,
+                case.planner,
+                case.seed,
+                case.dive.name(),
+                r.fingerprint
+            ));
+        }
+        Ok(out)
     }
 }

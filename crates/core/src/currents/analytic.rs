@@ -12,6 +12,7 @@ use crate::provenance::Provenance;
 
 /// An analytic current, as written in an episode (`"generator": "<name>"`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "generator", rename_all = "snake_case")]
 pub enum AnalyticCurrent {
     /// No current anywhere.

@@ -9,14 +9,17 @@ use crate::provenance::Provenance;
 
 /// Eastward and northward current on shared 4D axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GriddedCurrent {
     /// Axes shared by u and v.
     pub axes: Axes4,
     /// Eastward current (m/s) in [`Axes4::index`] order.
     #[serde(with = "crate::grid::f32_values")]
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<Option<f64>>"))]
     pub u_mps: Vec<f32>,
     /// Northward current (m/s) in [`Axes4::index`] order.
     #[serde(with = "crate::grid::f32_values")]
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<Option<f64>>"))]
     pub v_mps: Vec<f32>,
     /// What sampling does outside the support.
     pub policy: SupportPolicy,

@@ -33,6 +33,7 @@ impl CurrentField for GriddedCurrent {
 
 /// The currents an episode declares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "mode", rename_all = "snake_case")]
 pub enum CurrentSpec {
     /// No current.

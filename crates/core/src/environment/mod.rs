@@ -18,6 +18,7 @@ pub use crate::truth::ReferenceField;
 
 /// A planner-visible scalar field with its out-of-support policy.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ScalarField {
     /// Values on 4D axes.
     pub field: Field4,
@@ -35,6 +36,7 @@ impl ScalarField {
 
 /// What the evaluator scores.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ObjectiveKind {
     /// Reconstruct the reference on the lattice from the prior and the observations.
@@ -44,6 +46,7 @@ pub enum ObjectiveKind {
 /// The evaluation lattice: a regular lon/lat grid at several depths, at one analysis time.
 /// Points below the seabed are left out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Lattice {
     /// Longitudes (degrees).
     pub lon: RegularAxis,
@@ -59,6 +62,7 @@ pub struct Lattice {
 /// post = prior + Σ wᵢ dᵢ / (prior_weight + Σ wᵢ), with dᵢ the observation minus the prior
 /// at the observation and wᵢ = exp(−½(Δh/Lh)² − ½(Δz/Lz)² − ½(Δt/Lt)²).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Kernel {
     /// Horizontal length scale Lh (m).
     pub horizontal_scale_m: f64,
@@ -73,6 +77,7 @@ pub struct Kernel {
 
 /// The declared scientific objective.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Objective {
     /// Kind of objective.
     pub kind: ObjectiveKind,
@@ -84,6 +89,7 @@ pub struct Objective {
 
 /// QC limits for observations.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct QcSpec {
     /// Smallest plausible value.
     pub valid_min: f64,
@@ -116,6 +122,7 @@ pub enum EnvironmentError {
 
 /// The environment pack of an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Environment {
     /// Scalar variable (e.g. `temperature`).
     pub variable: String,

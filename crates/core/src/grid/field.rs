@@ -9,6 +9,7 @@ use crate::geo::{GeoPoint, LonLat, deg_from_rad};
 
 /// Horizontal geometry of a regular geographic grid (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GridGeometry {
     /// Longitude axis (degrees east), increasing.
     pub lon: RegularAxis,
@@ -61,11 +62,13 @@ impl GridGeometry {
 
 /// A scalar field on a regular lon/lat grid (row-major, longitude fastest).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Grid2 {
     /// Horizontal geometry.
     pub geometry: GridGeometry,
     /// Values, `lat.len × lon.len`; NaN marks missing data.
     #[serde(with = "f32_values")]
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<Option<f64>>"))]
     pub values: Vec<f32>,
 }
 
@@ -141,6 +144,7 @@ impl Grid2 {
 /// Axes of a 4D field: time (s since the mission epoch), depth (m, positive down),
 /// and a regular lon/lat grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Axes4 {
     /// Times (s since the mission epoch), strictly increasing.
     pub time_s: PointsAxis,
@@ -152,6 +156,7 @@ pub struct Axes4 {
 
 /// Out-of-support policy per axis group.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SupportPolicy {
     /// Before the first or after the last time.
     pub time: Support,
@@ -344,11 +349,13 @@ pub struct Slice {
 
 /// A scalar field on 4D axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Field4 {
     /// Axes.
     pub axes: Axes4,
     /// Values in [`Axes4::index`] order; NaN marks missing data.
     #[serde(with = "f32_values")]
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<Option<f64>>"))]
     pub values: Vec<f32>,
 }
 

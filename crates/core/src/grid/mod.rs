@@ -78,6 +78,7 @@ pub enum GridError {
 
 /// What a sampler does outside an axis's support.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Support {
     /// Use the nearest edge value.

@@ -25,6 +25,7 @@ use crate::provenance::Provenance;
 /// The hidden reference scalar field of an OSSE. Constructible and serializable (episode
 /// packs carry it), but readable only by the observation operator and the evaluator.
 #[derive(Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ReferenceField {
     field: Field4,
     policy: SupportPolicy,

@@ -1,0 +1,66 @@
+//! The JSON Schemas in docs/schemas are derived from the types that read the files, so
+//! they cannot drift: each committed schema must equal a fresh derivation, and the
+//! committed episode packs and a fresh plan.json must validate against them.
+//! `GLIDER_BLESS=1 cargo test -p glider_tests --test schemas` rewrites the schemas.
+
+use glider_core::episode::EpisodePack;
+use glider_core::experiment::{RunOptions, run_planner};
+use glider_core::plan::FleetPlan;
+use glider_core::planners::{AStar, AStarKind};
+
+fn check(name: &str, schema: schemars::schema::RootSchema) -> serde_json::Value {
+    let text = serde_json::to_string_pretty(&schema).unwrap() + "\n";
+    let path = format!("{}/../docs/schemas/{name}", env!("CARGO_MANIFEST_DIR"));
+    if std::env::var_os("GLIDER_BLESS").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == text,
+        "docs/schemas/{name} is stale; rerun with GLIDER_BLESS=1"
+    );
+    serde_json::from_str(&text).unwrap()
+}
+
+fn validate(schema: &serde_json::Value, instance: &serde_json::Value, what: &str) {
+    let compiled = jsonschema::JSONSchema::compile(schema).expect("the schema compiles");
+    if let Err(errors) = compiled.validate(instance) {
+        let list: Vec<String> = errors
+            .take(5)
+            .map(|e| format!("{} at {}", e, e.instance_path))
+            .collect();
+        panic!("{what} does not validate: {}", list.join("; "));
+    }
+}
+
+#[test]
+fn episode_schema_is_current_and_the_packs_validate() {
+    let schema = check("episode.schema.json", schemars::schema_for!(EpisodePack));
+    for pack in [glider_tests::CSF_PACK, glider_tests::DSE_PACK] {
+        validate(
+            &schema,
+            &serde_json::from_str(pack).unwrap(),
+            "a committed episode pack",
+        );
+    }
+    // A pack missing its mission does not.
+    let mut broken: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    broken.as_object_mut().unwrap().remove("mission");
+    assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&broken));
+}
+
+#[test]
+fn plan_schema_is_current_and_plans_validate() {
+    let schema = check("plan.schema.json", schemars::schema_for!(FleetPlan));
+    let r = run_planner(
+        &glider_tests::csf(),
+        &AStar(AStarKind::Science),
+        1,
+        RunOptions::default(),
+    )
+    .unwrap();
+    let plan = r.export().unwrap().into_iter().find(|f| f.name == "plan.json").unwrap();
+    validate(&schema, &serde_json::from_slice(&plan.bytes).unwrap(), "plan.json");
+    let wrong = serde_json::json!({ "plans": [{ "glider_id": "g1", "waypoints": [{ "lon_deg": "west" }] }] });
+    assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&wrong));
+}
