@@ -146,6 +146,6 @@ fn every_generator_builds_an_environment_the_pipeline_scores() {
         assert!(r.metrics.dive.accepted_observations > 100);
         // Sampling value is σ scaled to [0, 1].
         let v = &ep.environment().sampling_value.field.values;
-        assert!(v.iter().all(|x| (0.0..=1.0).contains(x)) && v.iter().any(|x| *x == 1.0));
+        assert!(v.iter().all(|x| (0.0..=1.0).contains(x)) && v.contains(&1.0));
     }
 }
