@@ -75,6 +75,29 @@ pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, Exp
     )
 }
 
+/// Runs the matrix over `episodes` (id, episode) × `seeds` and lists one line per mission,
+/// `episode planner seed dive fingerprint`: the golden list's format, which the native and
+/// the wasm builds must both reproduce.
+pub fn fingerprint_lines(episodes: &[(&str, &Episode)], seeds: &[u64]) -> Result<String, ExperimentError> {
+    let ids: Vec<&str> = episodes.iter().map(|(id, _)| *id).collect();
+    let mut out = String::new();
+    for case in matrix(&ids, seeds) {
+        let Some((_, episode)) = episodes.iter().find(|(id, _)| *id == case.episode) else {
+            continue;
+        };
+        let r = run_case(episode, &case)?;
+        out.push_str(&format!(
+            "{} {} {} {} {}\n",
+            case.episode,
+            case.planner,
+            case.seed,
+            case.dive.name(),
+            r.fingerprint
+        ));
+    }
+    Ok(out)
+}
+
 /// Header of `summary.csv`.
 pub const SUMMARY_HEADER: &str = "episode,planner,seed,dive,executed_distance_km,through_water_distance_km,duration_h,completed,recovered,recovery_time_h,hard_violations,clearance_violations,waypoints_reached,dives,max_sampled_depth_m,mean_observation_depth_m,accepted_observations,total_observations,states,skill,rmse_prior,rmse_post,lattice_points,obs_to_lattice_ratio,fingerprint";
 

@@ -6,7 +6,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::benchmark::{matrix, run_case};
+use glider_core::benchmark::{fingerprint_lines, matrix, run_case};
 use glider_core::episode::Episode;
 
 const CSF: &str = include_str!("../../../episodes/csf/episode.json");
@@ -15,28 +15,19 @@ const GOLDEN: &str = include_str!("golden/benchmark-54.txt");
 
 #[test]
 fn all_54_missions_match_their_golden_fingerprints() {
-    let episodes = [
-        ("csf", Episode::from_json(CSF).unwrap()),
-        ("dse", Episode::from_json(DSE).unwrap()),
-    ];
+    let (csf, dse) = (Episode::from_json(CSF).unwrap(), Episode::from_json(DSE).unwrap());
+    let episodes = [("csf", &csf), ("dse", &dse)];
     let cases = matrix(&["csf", "dse"], &[1, 2, 3]);
     assert_eq!(cases.len(), 54);
-    let mut lines = String::new();
     for case in &cases {
-        let episode = &episodes.iter().find(|(id, _)| *id == case.episode).unwrap().1;
-        let r = run_case(episode, case).unwrap();
-        let o = &r.metrics.operational;
-        assert!(o.completed && o.recovered && o.hard_violations == 0, "{case:?}");
-        assert!(o.duration_h <= 60.0);
-        lines.push_str(&format!(
-            "{} {} {} {} {}\n",
-            case.episode,
-            case.planner,
-            case.seed,
-            case.dive.name(),
-            r.fingerprint
-        ));
+        let episode = if case.episode == "csf" { &csf } else { &dse };
+        let o = run_case(episode, case).unwrap().metrics.operational;
+        assert!(
+            o.completed && o.recovered && o.hard_violations == 0 && o.duration_h <= 60.0,
+            "{case:?}"
+        );
     }
+    let lines = fingerprint_lines(&episodes, &[1, 2, 3]).unwrap();
     #[cfg(not(target_arch = "wasm32"))]
     if std::env::var_os("GLIDER_BLESS").is_some() {
         std::fs::write(

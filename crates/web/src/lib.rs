@@ -174,25 +174,7 @@ impl WebBenchmark {
     /// Runs every mission and returns one line per mission,
     /// `episode planner seed dive fingerprint`, the golden list's format.
     pub fn run(&self) -> Result<String, JsError> {
-        let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
-        let mut out = String::new();
-        for case in glider_core::benchmark::matrix(&ids, &[1, 2, 3]) {
-            let episode = &self
-                .0
-                .iter()
-                .find(|(id, _)| *id == case.episode)
-                .ok_or_else(|| js("episode"))?
-                .1;
-            let r = glider_core::benchmark::run_case(episode, &case).map_err(js)?;
-            out.push_str(&format!(
-                "{} {} {} {} {}\n",
-                case.episode,
-                case.planner,
-                case.seed,
-                case.dive.name(),
-                r.fingerprint
-            ));
-        }
-        Ok(out)
+        let episodes: Vec<(&str, &Episode)> = self.0.iter().map(|(id, e)| (*id, e)).collect();
+        glider_core::benchmark::fingerprint_lines(&episodes, &[1, 2, 3]).map_err(js)
     }
 }
