@@ -75,27 +75,37 @@ pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, Exp
     )
 }
 
-/// Runs the matrix over `episodes` (id, episode) × `seeds` and lists one line per mission,
-/// `episode planner seed dive fingerprint`: the golden list's format, which the native and
-/// the wasm builds must both reproduce.
-pub fn fingerprint_lines(episodes: &[(&str, &Episode)], seeds: &[u64]) -> Result<String, ExperimentError> {
-    let ids: Vec<&str> = episodes.iter().map(|(id, _)| *id).collect();
-    let mut out = String::new();
+/// Runs the matrix over `episodes` (id, episode) × `seeds`.
+pub fn run_matrix<'a>(
+    episodes: &[(&'a str, &Episode)],
+    seeds: &[u64],
+) -> Result<Vec<(Case<'a>, MissionResult)>, ExperimentError> {
+    let ids: Vec<&'a str> = episodes.iter().map(|(id, _)| *id).collect();
+    let mut out = Vec::new();
     for case in matrix(&ids, seeds) {
-        let Some((_, episode)) = episodes.iter().find(|(id, _)| *id == case.episode) else {
-            continue;
-        };
-        let r = run_case(episode, &case)?;
-        out.push_str(&format!(
-            "{} {} {} {} {}\n",
-            case.episode,
-            case.planner,
-            case.seed,
-            case.dive.name(),
-            r.fingerprint
-        ));
+        if let Some((_, episode)) = episodes.iter().find(|(id, _)| *id == case.episode) {
+            out.push((case, run_case(episode, &case)?));
+        }
     }
     Ok(out)
+}
+
+/// One line per mission, `episode planner seed dive fingerprint`: the golden list's
+/// format, which the native and the wasm builds must both reproduce.
+pub fn fingerprint_lines(results: &[(Case<'_>, MissionResult)]) -> String {
+    results
+        .iter()
+        .map(|(c, r)| {
+            format!(
+                "{} {} {} {} {}\n",
+                c.episode,
+                c.planner,
+                c.seed,
+                c.dive.name(),
+                r.fingerprint
+            )
+        })
+        .collect()
 }
 
 /// Header of `summary.csv`.

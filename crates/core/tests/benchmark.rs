@@ -6,7 +6,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::benchmark::{fingerprint_lines, matrix, run_case};
+use glider_core::benchmark::{fingerprint_lines, run_matrix};
 use glider_core::episode::Episode;
 
 const CSF: &str = include_str!("../../../episodes/csf/episode.json");

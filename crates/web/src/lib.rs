@@ -175,6 +175,7 @@ impl WebBenchmark {
     /// `episode planner seed dive fingerprint`, the golden list's format.
     pub fn run(&self) -> Result<String, JsError> {
         let episodes: Vec<(&str, &Episode)> = self.0.iter().map(|(id, e)| (*id, e)).collect();
-        glider_core::benchmark::fingerprint_lines(&episodes, &[1, 2, 3]).map_err(js)
+        let results = glider_core::benchmark::run_matrix(&episodes, &[1, 2, 3]).map_err(js)?;
+        Ok(glider_core::benchmark::fingerprint_lines(&results))
     }
 }
