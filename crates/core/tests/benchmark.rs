@@ -16,18 +16,16 @@ const GOLDEN: &str = include_str!("golden/benchmark-54.txt");
 #[test]
 fn all_54_missions_match_their_golden_fingerprints() {
     let (csf, dse) = (Episode::from_json(CSF).unwrap(), Episode::from_json(DSE).unwrap());
-    let episodes = [("csf", &csf), ("dse", &dse)];
-    let cases = matrix(&["csf", "dse"], &[1, 2, 3]);
-    assert_eq!(cases.len(), 54);
-    for case in &cases {
-        let episode = if case.episode == "csf" { &csf } else { &dse };
-        let o = run_case(episode, case).unwrap().metrics.operational;
+    let results = run_matrix(&[("csf", &csf), ("dse", &dse)], &[1, 2, 3]).unwrap();
+    assert_eq!(results.len(), 54);
+    for (case, r) in &results {
+        let o = &r.metrics.operational;
         assert!(
             o.completed && o.recovered && o.hard_violations == 0 && o.duration_h <= 60.0,
             "{case:?}"
         );
     }
-    let lines = fingerprint_lines(&episodes, &[1, 2, 3]).unwrap();
+    let lines = fingerprint_lines(&results);
     #[cfg(not(target_arch = "wasm32"))]
     if std::env::var_os("GLIDER_BLESS").is_some() {
         std::fs::write(
