@@ -11,10 +11,16 @@ pub const GOM_ETOPO5: &[u8] = include_bytes!("../data/gom_etopo5.nc");
 /// Provenance note recorded for the ETOPO5 grid.
 pub const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
 
-/// The Gulf elevation grid and its provenance.
-pub fn gom_elevation() -> (Grid2, Provenance) {
-    glider_formats::read_elevation("gom_etopo5.nc", GOM_ETOPO5, "elevation", GOM_ETOPO5_NOTES)
-        .expect("the committed ETOPO5 file reads")
+/// The Gulf bathymetry as the importer reads it, with its provenance.
+pub fn gom_bathymetry() -> Bathymetry {
+    glider_formats::read_bathymetry(
+        "gom_etopo5.nc",
+        GOM_ETOPO5.to_vec(),
+        &Default::default(),
+        GOM_ETOPO5_NOTES,
+    )
+    .expect("the committed ETOPO5 file reads")
+    .bathymetry
 }
 
 /// The committed CSF pack text.

@@ -189,22 +189,34 @@ fn unknown_planner_lists_the_available_ones() {
 
 #[test]
 fn truncated_and_corrupt_netcdf_are_refused() {
+    let read = |name: &str, bytes: &[u8]| {
+        glider_formats::read_bathymetry(name, bytes.to_vec(), &Default::default(), "").map(|_| ())
+    };
     let bytes = glider_tests::GOM_ETOPO5;
-    let e = glider_formats::read_elevation("cut.nc", &bytes[..bytes.len() / 3], "elevation", "").unwrap_err();
-    assert!(e.to_string().contains("cut.nc"), "{e}");
+    let e = read("cut.nc", &bytes[..bytes.len() / 3]).unwrap_err();
+    assert!(
+        e.to_string().contains("cut.nc") && e.to_string().contains("elevation"),
+        "{e}"
+    );
     let mut bad = bytes.to_vec();
     bad[0] = b'X';
-    assert!(glider_formats::read_elevation("magic.nc", &bad, "elevation", "").is_err());
-    // A header claiming 2^30 latitudes: refused before anything is allocated.
+    let e = read("magic.nc", &bad).unwrap_err();
+    assert!(e.to_string().contains("magic.nc"), "{e}");
+    // A header claiming 2^30 latitudes: the variables' data would overlap, which
+    // netCDF-C rejects too; refused before anything is allocated.
     let mut huge = bytes.to_vec();
     let at = huge.windows(8).position(|w| w == b"lat\0\0\0\0\x9d").unwrap() + 4;
     huge[at..at + 4].copy_from_slice(&(1u32 << 30).to_be_bytes());
-    let e = glider_formats::read_elevation("huge.nc", &huge, "elevation", "").unwrap_err();
+    let e = read("huge.nc", &huge).unwrap_err();
     assert!(
-        e.to_string().contains("huge.nc") && e.to_string().contains("claims"),
+        e.to_string().contains("huge.nc") && e.to_string().contains("corrupt header"),
         "{e}"
     );
-    let e = glider_formats::read_elevation("gom_etopo5.nc", bytes, "salinity", "").unwrap_err();
+    let ov = glider_formats::import::Overrides {
+        variable: Some("salinity".into()),
+        ..Default::default()
+    };
+    let e = glider_formats::read_bathymetry("gom_etopo5.nc", bytes.to_vec(), &ov, "").unwrap_err();
     assert!(
         e.to_string().contains("salinity") && e.to_string().contains("elevation"),
         "{e}"

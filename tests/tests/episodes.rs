@@ -7,9 +7,9 @@ use glider_core::canonical::to_canonical_file;
 
 #[test]
 fn committed_packs_equal_a_fresh_build() {
-    let (elevation, provenance) = glider_tests::gom_elevation();
+    let bathymetry = glider_tests::gom_bathymetry();
     for id in EPISODES {
-        let fresh = to_canonical_file(&build(id, &elevation, provenance.clone()).unwrap()).unwrap();
+        let fresh = to_canonical_file(&build(id, &bathymetry).unwrap()).unwrap();
         let path = format!("{}/../episodes/{id}/episode.json", env!("CARGO_MANIFEST_DIR"));
         if std::env::var_os("GLIDER_BLESS").is_some() {
             std::fs::write(&path, &fresh).unwrap();

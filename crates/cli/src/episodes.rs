@@ -18,6 +18,12 @@ const BUILT_IN: [(&str, &str); 2] = [
 const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
 const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
 
+/// The Gulf bathymetry, imported from the ETOPO5 relief (or another copy of it).
+fn gom_bathymetry(name: &str, bytes: Vec<u8>) -> Result<glider_core::bathymetry::Bathymetry> {
+    let imported = glider_formats::read_bathymetry(name, bytes, &Default::default(), GOM_ETOPO5_NOTES)?;
+    Ok(imported.bathymetry)
+}
+
 /// Loads an episode by built-in name or path.
 pub fn load(spec: &str) -> Result<Episode> {
     if let Some((_, text)) = BUILT_IN.iter().find(|(id, _)| *id == spec) {
@@ -60,8 +66,8 @@ pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
         }
         None => ("gom_etopo5.nc", GOM_ETOPO5),
     };
-    let (grid, provenance) = glider_formats::read_elevation(name, bytes, "elevation", GOM_ETOPO5_NOTES)?;
-    let pack = build::build(id, &grid, provenance)?;
+    let bathymetry = gom_bathymetry(name, bytes.to_vec())?;
+    let pack = build::build(id, &bathymetry)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = out.join("episode.json");
     std::fs::write(&path, to_canonical_file(&pack)?).with_context(|| format!("writing {}", path.display()))?;

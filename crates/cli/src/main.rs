@@ -105,6 +105,19 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Describe a NetCDF (classic, 64-bit offset, CDF-5, NetCDF-4) or GeoTIFF file:
+    /// format, dimensions, and per variable or band its shape, type and valid-value
+    /// statistics after CF masking and scaling.
+    Inspect {
+        /// The file.
+        file: PathBuf,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Most values one read may produce (guards against headers that claim too much).
+        #[arg(long, default_value_t = glider_formats::Limits::default().max_cells)]
+        max_cells: u64,
+    },
     /// Re-read a result directory, check every checksum and the fingerprint.
     Verify {
         /// Directory written by `run`.
@@ -304,6 +317,14 @@ fn main() -> Result<()> {
         Command::Planners => {
             for id in planners::ids() {
                 println!("{id}");
+            }
+        }
+        Command::Inspect { file, json, max_cells } => {
+            let report = glider_formats::inspect::inspect_path(&file, glider_formats::Limits { max_cells })?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
             }
         }
         Command::Verify { dir } => {

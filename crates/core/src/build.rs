@@ -20,7 +20,7 @@ use crate::environment::osse::{EddyParams, FrontParams, OsseOptions, OsseSpec, e
 use crate::environment::{EnvironmentError, Kernel, Lattice, Objective, ObjectiveKind, QcSpec};
 use crate::episode::{EPISODE_FORMAT, EpisodePack};
 use crate::geo::{BoundingBox, GeoError, GeoPoint};
-use crate::grid::{Axes4, Grid2, GridError, GridGeometry, PointsAxis, RegularAxis, Support, SupportPolicy};
+use crate::grid::{Axes4, GridError, GridGeometry, PointsAxis, RegularAxis, Support, SupportPolicy};
 use crate::mission::MissionSpec;
 use crate::provenance::Provenance;
 use crate::segments::SegmentSpec;
@@ -32,7 +32,7 @@ pub enum BuildError {
     #[error("unknown episode `{0}`; available: csf, dse")]
     Unknown(String),
     /// The source grid does not cover the mission window.
-    #[error("the elevation grid does not cover the {0} mission window")]
+    #[error("the bathymetry grid does not cover the {0} mission window")]
     NotCovered(&'static str),
     /// A grid could not be built.
     #[error(transparent)]
@@ -75,14 +75,15 @@ struct Design {
     shallow_threshold_m: f64,
 }
 
-/// Builds episode `id` from the Gulf elevation grid (m, positive up) and its provenance.
-pub fn build(id: &str, elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError> {
+/// Builds episode `id` from the imported Gulf bathymetry (depth positive down, with the
+/// provenance the importer recorded).
+pub fn build(id: &str, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     let design = match id {
         "csf" => csf()?,
         "dse" => dse()?,
         _ => return Err(BuildError::Unknown(id.to_owned())),
     };
-    assemble(design, elevation, source)
+    assemble(design, source)
 }
 
 fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
@@ -143,13 +144,15 @@ fn currents_at_times(
     Ok(GriddedCurrent::new(axes, u, v, policy, provenance)?)
 }
 
-fn assemble(d: Design, elevation: &Grid2, source: Provenance) -> Result<EpisodePack, BuildError> {
-    let source = match source {
+fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    let source = match imported.provenance.clone() {
         Provenance::Source {
             source,
             variable,
             sha256,
             notes,
+            attributes,
+            conversions,
             ..
         } => Provenance::Source {
             source,
@@ -157,10 +160,12 @@ fn assemble(d: Design, elevation: &Grid2, source: Provenance) -> Result<EpisodeP
             window: Some(d.domain),
             sha256,
             notes,
+            attributes,
+            conversions,
         },
         other => other,
     };
-    let src = Bathymetry::from_elevation(elevation.clone(), source)?;
+    let src = Bathymetry::new(imported.depth_m.clone(), source)?;
     let g = src.geometry();
     let dom = &d.domain;
     if g.lon.start > dom.west_deg

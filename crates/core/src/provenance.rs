@@ -2,6 +2,8 @@
 //! with its window, or a derivation from other provenances. Every gridded or analytic
 //! field in the core carries one, and it travels into every artifact.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use crate::geo::BoundingBox;
@@ -30,6 +32,12 @@ pub enum Provenance {
         sha256: Option<String>,
         /// Licence and origin notes.
         notes: String,
+        /// Attributes the import read, with their values (`units`, `positive`, ...).
+        #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+        attributes: BTreeMap<String, String>,
+        /// Each conversion applied, in order (`negated elevation to depth`, ...).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        conversions: Vec<String>,
     },
     /// Derived from other fields by an operation.
     Derived {

@@ -1,63 +1,59 @@
 //! # glider_formats
 //!
-//! Turns files into the core's types, with provenance: NetCDF classic lon/lat grids
-//! (GEBCO/ETOPO-style bathymetry) and imported plans (plan.json, GeoJSON, CSV). Everything reads from in-memory byte buffers,
-//! because the page has no filesystem; native callers read the file first.
+//! Turns researchers' files into the core's types, with provenance:
+//!
+//! * [`netcdf`]: NetCDF classic (CDF-1/2/5) and NetCDF-4/HDF5, read by window;
+//! * [`cf`]: CF conventions (axes, units, `positive`, time units and calendars);
+//! * [`import`]: bathymetry and currents under CF, HYCOM/RTOFS, Copernicus, GlobCurrent,
+//!   relief (ETOPO/GEBCO/GMT) conventions, detected and overridable;
+//! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
+//! * [`plan_import`]: plans from plan.json, GeoJSON and CSV.
+//!
+//! Everything reads through a random-access storage: bytes in memory (the page), a file
+//! natively, or range requests. Every read is held to [`Limits`] before it allocates.
 
-pub mod netcdf_classic;
+pub mod cf;
+pub mod import;
+pub mod inspect;
+pub mod netcdf;
 pub mod plan_import;
 
-use glider_core::bathymetry::{Bathymetry, BathymetryError};
-use glider_core::grid::GridError;
-use glider_core::provenance::Provenance;
 use sha2::{Digest, Sha256};
+
+pub use cf::ConventionError;
+pub use netcdf::NetCdfError;
+
+/// Bounds on what a read may allocate, checked before allocating.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Most values one read may produce.
+    pub max_cells: u64,
+}
+
+impl Default for Limits {
+    /// 64 Mi values: 256 MiB as f32, which a browser tab can hold twice over.
+    fn default() -> Self {
+        Self { max_cells: 64 << 20 }
+    }
+}
 
 /// Errors reading files.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FormatError {
-    /// The NetCDF library rejected the file (corrupt, truncated, or not NetCDF classic).
-    #[error("{file}: not a readable NetCDF classic file ({reason})")]
-    NetCdf {
+    /// A NetCDF file could not be opened or read.
+    #[error(transparent)]
+    NetCdf(#[from] NetCdfError),
+    /// A file's conventions could not be applied.
+    #[error(transparent)]
+    Convention(#[from] ConventionError),
+    /// The bytes are no format this crate reads.
+    #[error("{file}: unknown format (first bytes {magic}); expected NetCDF, HDF5 or GeoTIFF")]
+    UnknownFormat {
         /// File name.
         file: String,
-        /// Library message.
-        reason: String,
+        /// The first bytes, in hex.
+        magic: String,
     },
-    /// No coordinate variable for an axis.
-    #[error("no {0} coordinate variable found (by standard_name, units or name)")]
-    MissingCoordinate(&'static str),
-    /// The requested variable does not exist.
-    #[error("variable `{variable}` not found; the file has: {}", available.join(", "))]
-    UnknownVariable {
-        /// Requested name.
-        variable: String,
-        /// Names in the file.
-        available: Vec<String>,
-    },
-    /// The variable has the wrong dimensions.
-    #[error("variable `{variable}` has dimensions {dims:?}; expected {expected}")]
-    Shape {
-        /// Variable name.
-        variable: String,
-        /// Its dimensions.
-        dims: Vec<String>,
-        /// What was expected.
-        expected: String,
-    },
-    /// A coordinate axis is not regular.
-    #[error("{axis} axis is not regular: {reason}")]
-    Irregular {
-        /// Axis.
-        axis: &'static str,
-        /// Why.
-        reason: String,
-    },
-    /// The grid is invalid.
-    #[error(transparent)]
-    Grid(GridError),
-    /// Bathymetry could not be built.
-    #[error(transparent)]
-    Bathymetry(#[from] BathymetryError),
     /// A plan file is malformed.
     #[error("plan {file}: {reason}")]
     Plan {
@@ -73,27 +69,27 @@ pub fn sha256(bytes: &[u8]) -> String {
     format!("sha256:{}", hex::encode(Sha256::digest(bytes)))
 }
 
-/// Reads an elevation grid (m, positive up, as GEBCO and ETOPO store it) from a NetCDF
-/// classic buffer and returns it with provenance naming the file, variable and checksum.
-pub fn read_elevation(
-    name: &str,
-    bytes: &[u8],
-    variable: &str,
-    notes: &str,
-) -> Result<(glider_core::grid::Grid2, Provenance), FormatError> {
-    let g = netcdf_classic::read_lonlat_grid(name, bytes, variable)?;
-    let provenance = Provenance::Source {
-        source: name.to_owned(),
-        variable: variable.to_owned(),
-        window: None,
-        sha256: Some(sha256(bytes)),
-        notes: notes.to_owned(),
-    };
-    Ok((g.grid, provenance))
+/// `sha256:<hex>` of everything a storage holds, read in 4 MiB pieces.
+pub(crate) fn storage_sha256(storage: &dyn netcdf::Storage) -> Result<String, String> {
+    const PIECE: u64 = 4 << 20;
+    let mut h = Sha256::new();
+    let mut at = 0u64;
+    while at < storage.len() {
+        let n = PIECE.min(storage.len() - at) as usize;
+        let buf = storage.read_range(at, n).map_err(|e| e.to_string())?;
+        h.update(buf.as_ref());
+        at += n as u64;
+    }
+    Ok(format!("sha256:{}", hex::encode(h.finalize())))
 }
 
-/// Reads bathymetry (depth positive down) from an elevation variable.
-pub fn read_bathymetry(name: &str, bytes: &[u8], variable: &str, notes: &str) -> Result<Bathymetry, FormatError> {
-    let (grid, provenance) = read_elevation(name, bytes, variable, notes)?;
-    Ok(Bathymetry::from_elevation(grid, provenance)?)
+/// Opens a NetCDF file held in memory and imports its whole bathymetry grid.
+pub fn read_bathymetry(
+    name: &str,
+    bytes: Vec<u8>,
+    overrides: &import::Overrides,
+    notes: &str,
+) -> Result<import::bathymetry::ImportedBathymetry, FormatError> {
+    let nc = netcdf::NetCdf::from_bytes(name, bytes, Limits::default())?;
+    Ok(import::bathymetry::import_bathymetry(&nc, None, overrides, notes)?)
 }

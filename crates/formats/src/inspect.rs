@@ -1,0 +1,313 @@
+//! `glider-range inspect`: what a file is and holds. The format kind, dimensions, and for
+//! each numeric variable or band its shape, type, count of valid values after CF masking
+//! and scaling, minimum, maximum and mean; for rasters the geotransform, EPSG and nodata.
+//! The page shows the same report when a file is dropped on it.
+//!
+//! Statistics stream the variable block by block, so inspecting a large file holds one
+//! block, not the variable.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
+
+use crate::netcdf::{Decode, DynStorage, NetCdf};
+use crate::{FormatError, Limits};
+
+/// Statistics and shape of one variable or band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariableReport {
+    /// Dimension lengths.
+    pub shape: Vec<u64>,
+    /// Type name (`float`, `short`, `compound {..}`).
+    pub dtype: String,
+    /// Values left after masking; `None` where the type holds no numbers.
+    pub valid: Option<u64>,
+    /// Smallest valid value.
+    pub min: Option<f64>,
+    /// Largest valid value.
+    pub max: Option<f64>,
+    /// Mean of the valid values.
+    pub mean: Option<f64>,
+    /// Why there are no statistics, or what the importers make of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+/// Running statistics over streamed blocks.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Stats {
+    count: u64,
+    sum: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Stats {
+    pub(crate) fn add(&mut self, block: &[f64]) {
+        for &v in block.iter().filter(|v| !v.is_nan()) {
+            if self.count == 0 {
+                (self.min, self.max) = (v, v);
+            } else {
+                self.min = self.min.min(v);
+                self.max = self.max.max(v);
+            }
+            self.count += 1;
+            self.sum += v;
+        }
+    }
+
+    pub(crate) fn report(self, shape: Vec<u64>, dtype: String) -> VariableReport {
+        let some = self.count > 0;
+        VariableReport {
+            shape,
+            dtype,
+            valid: Some(self.count),
+            min: some.then_some(self.min),
+            max: some.then_some(self.max),
+            mean: some.then(|| self.sum / self.count as f64),
+            note: None,
+        }
+    }
+}
+
+/// Serializes `(name, value)` pairs as a JSON object in their order.
+fn as_map<S: Serializer, V: Serialize>(pairs: &[(String, V)], s: S) -> Result<S::Ok, S::Error> {
+    let mut m = s.serialize_map(Some(pairs.len()))?;
+    for (k, v) in pairs {
+        m.serialize_entry(k, v)?;
+    }
+    m.end()
+}
+
+/// What `inspect` reports about one file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// File name.
+    pub file: String,
+    /// Size in bytes.
+    pub bytes: u64,
+    /// `sha256:<hex>` of the file.
+    pub sha256: String,
+    /// `classic`, `64-bit offset`, `cdf5`, `netCDF-4`, `netCDF-4 classic model`, `GeoTIFF`, `COG`.
+    pub format: String,
+    /// Dimension names and lengths, in file order.
+    #[serde(serialize_with = "as_map")]
+    pub dimensions: Vec<(String, u64)>,
+    /// Variables (or `band_1`, ...), in file order.
+    #[serde(serialize_with = "as_map")]
+    pub variables: Vec<(String, VariableReport)>,
+    /// Things a reader should know (metadata fallbacks, refused constructs).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    /// The report as aligned text for a terminal.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{}  {}  {} bytes  {}",
+            self.file, self.format, self.bytes, self.sha256
+        );
+        let dims: Vec<String> = self.dimensions.iter().map(|(n, l)| format!("{n}={l}")).collect();
+        let _ = writeln!(
+            s,
+            "dimensions: {}",
+            if dims.is_empty() {
+                "none".into()
+            } else {
+                dims.join(", ")
+            }
+        );
+        let width = self.variables.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+        let num = |x: Option<f64>| x.map_or_else(|| "-".to_owned(), |v| format!("{v:.6}"));
+        for (name, v) in &self.variables {
+            let shape: Vec<String> = v.shape.iter().map(u64::to_string).collect();
+            let _ = write!(s, "  {name:<width$}  [{}] {}", shape.join("x"), v.dtype);
+            if let Some(valid) = v.valid {
+                let _ = write!(
+                    s,
+                    "  valid {valid}  min {}  max {}  mean {}",
+                    num(v.min),
+                    num(v.max),
+                    num(v.mean)
+                );
+            }
+            if let Some(n) = &v.note {
+                let _ = write!(s, "  ({n})");
+            }
+            s.push('\n');
+        }
+        for n in &self.notes {
+            let _ = writeln!(s, "note: {n}");
+        }
+        s
+    }
+}
+
+fn outline_report(
+    name: &str,
+    datasets: Vec<crate::netcdf::Hdf5Dataset>,
+    reason: String,
+) -> (Vec<(String, VariableReport)>, Vec<String>) {
+    let notes = vec![format!(
+        "NetCDF metadata could not be rebuilt ({reason}); the HDF5 datasets of {name} are listed instead"
+    )];
+    let variables = datasets
+        .into_iter()
+        .map(|d| {
+            let refused = ["compound", "vlen", "opaque", "enum", "array"]
+                .iter()
+                .any(|k| d.dtype.starts_with(k));
+            let note = if refused {
+                format!("{} type: the importers cannot use it", d.dtype)
+            } else {
+                "statistics need the NetCDF metadata".into()
+            };
+            let r = VariableReport {
+                shape: d.shape,
+                dtype: d.dtype,
+                valid: None,
+                min: None,
+                max: None,
+                mean: None,
+                note: Some(note),
+            };
+            (d.path, r)
+        })
+        .collect();
+    (variables, notes)
+}
+
+/// Objects whose headers the HDF5 reader cannot parse (hdf5-reader 0.12.1 lacks shared
+/// datatypes in attributes, as a compound `_FillValue` has) are named with the
+/// construct, so the user knows what to convert.
+fn unlistable(reason: &str) -> (Vec<(String, VariableReport)>, Vec<String>) {
+    (Vec::new(), vec![format!("HDF5 content cannot be listed: {reason}")])
+}
+
+fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
+    let mut notes = Vec::new();
+    let mut variables = Vec::new();
+    let dimensions = nc.dimensions().unwrap_or_default();
+    match nc.variables() {
+        Ok(vars) => {
+            for v in vars {
+                let mut r = if v.numeric {
+                    let mut st = Stats::default();
+                    match nc.stream(&v.path, None, Decode::Cf, &mut |b| st.add(b)) {
+                        Ok(()) => st.report(v.shape(), v.dtype.clone()),
+                        Err(e) => VariableReport {
+                            note: Some(e.to_string()),
+                            ..Stats::default().report(v.shape(), v.dtype.clone())
+                        },
+                    }
+                } else {
+                    VariableReport {
+                        shape: v.shape(),
+                        dtype: v.dtype.clone(),
+                        valid: None,
+                        min: None,
+                        max: None,
+                        mean: None,
+                        note: Some(format!("{}: not numeric; not imported", v.dtype)),
+                    }
+                };
+                if r.valid == Some(0) && r.note.is_none() {
+                    r.note = Some("all values are fill or missing".into());
+                }
+                variables.push((v.path, r));
+            }
+        }
+        Err(e) => {
+            (variables, notes) = match nc.hdf5_outline() {
+                Ok(outline) => outline_report(nc.name(), outline, e.to_string()),
+                Err(_) => unlistable(&e.to_string()),
+            };
+        }
+    }
+    Ok(Report {
+        file: nc.name().to_owned(),
+        bytes,
+        sha256: nc.sha256()?,
+        format: nc.kind().label().to_owned(),
+        dimensions,
+        variables,
+        notes,
+    })
+}
+
+/// Which reader a file's first bytes call for.
+fn sniff(head: &[u8]) -> Option<&'static str> {
+    match head {
+        [b'C', b'D', b'F', 1 | 2 | 5, ..] => Some("classic"),
+        [0x89, b'H', b'D', b'F', ..] => Some("hdf5"),
+        _ => None,
+    }
+}
+
+/// Inspects a file through any storage.
+pub fn inspect_storage(name: &str, storage: DynStorage, limits: Limits) -> Result<Report, FormatError> {
+    let len = storage.len();
+    let head = storage
+        .read_range(0, len.min(8) as usize)
+        .map_err(|e| crate::NetCdfError::Open {
+            file: name.to_owned(),
+            reason: e.to_string(),
+        })?;
+    match sniff(head.as_ref()) {
+        Some("hdf5") => match NetCdf::open(name, Arc::clone(&storage), limits) {
+            Ok(nc) => netcdf_report(&nc, len),
+            // netCDF-C opens HDF5 files whose metadata this reader cannot rebuild; they are
+            // still described, dataset by dataset.
+            Err(e) => {
+                let (variables, notes) = match crate::netcdf::hdf5_outline(Arc::clone(&storage)) {
+                    Ok(outline) => outline_report(name, outline, e.to_string()),
+                    Err(_) => unlistable(&e.to_string()),
+                };
+                Ok(Report {
+                    file: name.to_owned(),
+                    bytes: len,
+                    sha256: crate::storage_sha256(storage.as_ref()).map_err(|reason| crate::NetCdfError::Open {
+                        file: name.to_owned(),
+                        reason,
+                    })?,
+                    format: "netCDF-4".into(),
+                    dimensions: Vec::new(),
+                    variables,
+                    notes,
+                })
+            }
+        },
+        Some(_) => netcdf_report(&NetCdf::open(name, storage, limits)?, len),
+        // netCDF-C also finds HDF5 signatures past a user block; the reader does the same.
+        None => match NetCdf::open(name, Arc::clone(&storage), limits) {
+            Ok(nc) => netcdf_report(&nc, len),
+            Err(_) => Err(FormatError::UnknownFormat {
+                file: name.to_owned(),
+                magic: hex::encode(head.as_ref()),
+            }),
+        },
+    }
+}
+
+/// Inspects a file held in memory.
+pub fn inspect_bytes(name: &str, bytes: Vec<u8>, limits: Limits) -> Result<Report, FormatError> {
+    inspect_storage(name, Arc::new(netcdf_reader::BytesStorage::new(bytes)), limits)
+}
+
+/// Inspects a file on disk without reading it whole.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn inspect_path(path: &std::path::Path, limits: Limits) -> Result<Report, FormatError> {
+    let name = path
+        .file_name()
+        .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let storage = netcdf_reader::FileStorage::open(path).map_err(|e| crate::NetCdfError::Open {
+        file: name.clone(),
+        reason: e.to_string(),
+    })?;
+    inspect_storage(&name, Arc::new(storage), limits)
+}
