@@ -12,7 +12,8 @@ use std::sync::Arc;
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-use crate::netcdf::{Decode, DynStorage, NetCdf};
+use crate::netcdf::{Decode, NetCdf};
+use crate::source::{BytesSource, Source, StorageAdapter};
 use crate::{FormatError, Limits};
 
 /// Statistics and shape of one variable or band.
@@ -98,9 +99,30 @@ pub struct Report {
     /// Variables (or `band_1`, ...), in file order.
     #[serde(serialize_with = "as_map")]
     pub variables: Vec<(String, VariableReport)>,
+    /// Georeferencing of a raster.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub raster: Option<RasterInfo>,
     /// Things a reader should know (metadata fallbacks, refused constructs).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+}
+
+/// What a raster's georeferencing says.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RasterInfo {
+    /// GDAL's geotransform: origin x, pixel width, row rotation, origin y, column
+    /// rotation, pixel height (negative for north-up).
+    pub geotransform: Option<[f64; 6]>,
+    /// EPSG code of the CRS, where the file gives one.
+    pub epsg: Option<u32>,
+    /// The CRS as this reader classifies it (geographic, UTM, Web Mercator, unsupported).
+    pub crs: crate::geotiff::Crs,
+    /// `GDAL_NODATA`.
+    pub nodata: Option<f64>,
+    /// Overview sizes, largest first.
+    pub overviews: Vec<[usize; 2]>,
+    /// GDAL's `gdalinfo -checksum` of each band.
+    pub checksums: Vec<u32>,
 }
 
 impl Report {
@@ -140,6 +162,20 @@ impl Report {
                 let _ = write!(s, "  ({n})");
             }
             s.push('\n');
+        }
+        if let Some(r) = &self.raster {
+            let gt = r.geotransform.map_or_else(|| "none".to_owned(), |g| format!("{g:?}"));
+            let _ = writeln!(s, "geotransform: {gt}");
+            let _ = writeln!(s, "crs: {}", serde_json::to_string(&r.crs).unwrap_or_default());
+            if let Some(n) = r.nodata {
+                let _ = writeln!(s, "nodata: {n}");
+            }
+            if !r.overviews.is_empty() {
+                let o: Vec<String> = r.overviews.iter().map(|[w, h]| format!("{w}x{h}")).collect();
+                let _ = writeln!(s, "overviews: {}", o.join(", "));
+            }
+            let c: Vec<String> = r.checksums.iter().map(u32::to_string).collect();
+            let _ = writeln!(s, "checksums: {}", c.join(", "));
         }
         for n in &self.notes {
             let _ = writeln!(s, "note: {n}");
@@ -236,7 +272,50 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
         format: nc.kind().label().to_owned(),
         dimensions,
         variables,
+        raster: None,
         notes,
+    })
+}
+
+fn geotiff_report(name: &str, source: Source, limits: Limits) -> Result<Report, FormatError> {
+    let gt = crate::geotiff::GeoTiff::open(name, Arc::clone(&source), limits)?;
+    let base = gt.levels()[0];
+    let mut variables = Vec::new();
+    let mut checksums = Vec::new();
+    for band in 0..gt.band_count() {
+        let mut st = Stats::default();
+        let mut sum = crate::geotiff::Checksum::new(gt.is_float());
+        gt.stream_band(0, band, true, &mut |b| sum.add(b))?;
+        checksums.push(sum.value());
+        gt.stream_band(0, band, false, &mut |b| st.add(b))?;
+        variables.push((
+            format!("band_{}", band + 1),
+            st.report(vec![base.height as u64, base.width as u64], gt.dtype()),
+        ));
+    }
+    Ok(Report {
+        file: name.to_owned(),
+        bytes: source.len(),
+        sha256: crate::storage_sha256(source.as_ref()).map_err(|reason| crate::geotiff::GeoTiffError::Read {
+            file: name.to_owned(),
+            reason,
+        })?,
+        format: gt.kind().to_owned(),
+        dimensions: vec![
+            ("x".into(), base.width as u64),
+            ("y".into(), base.height as u64),
+            ("band".into(), gt.band_count() as u64),
+        ],
+        variables,
+        raster: Some(RasterInfo {
+            geotransform: gt.geotransform(),
+            epsg: gt.crs().epsg(),
+            crs: gt.crs().clone(),
+            nodata: gt.nodata(),
+            overviews: gt.levels()[1..].iter().map(|l| [l.width, l.height]).collect(),
+            checksums,
+        }),
+        notes: Vec::new(),
     })
 }
 
@@ -245,29 +324,31 @@ fn sniff(head: &[u8]) -> Option<&'static str> {
     match head {
         [b'C', b'D', b'F', 1 | 2 | 5, ..] => Some("classic"),
         [0x89, b'H', b'D', b'F', ..] => Some("hdf5"),
+        [b'I', b'I', 42 | 43, 0, ..] | [b'M', b'M', 0, 42 | 43, ..] => Some("tiff"),
         _ => None,
     }
 }
 
-/// Inspects a file through any storage.
-pub fn inspect_storage(name: &str, storage: DynStorage, limits: Limits) -> Result<Report, FormatError> {
+/// Inspects a file through any source.
+pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Report, FormatError> {
     let len = storage.len();
     let head = storage
-        .read_range(0, len.min(8) as usize)
-        .map_err(|e| crate::NetCdfError::Open {
+        .read_at(0, len.min(8) as usize)
+        .map_err(|reason| crate::NetCdfError::Open {
             file: name.to_owned(),
-            reason: e.to_string(),
+            reason,
         })?;
-    match sniff(head.as_ref()) {
+    match sniff(&head) {
         Some("hdf5") => match NetCdf::open(name, Arc::clone(&storage), limits) {
             Ok(nc) => netcdf_report(&nc, len),
             // netCDF-C opens HDF5 files whose metadata this reader cannot rebuild; they are
             // still described, dataset by dataset.
             Err(e) => {
-                let (variables, notes) = match crate::netcdf::hdf5_outline(Arc::clone(&storage)) {
-                    Ok(outline) => outline_report(name, outline, e.to_string()),
-                    Err(_) => unlistable(&e.to_string()),
-                };
+                let (variables, notes) =
+                    match crate::netcdf::hdf5_outline(Arc::new(StorageAdapter(Arc::clone(&storage)))) {
+                        Ok(outline) => outline_report(name, outline, e.to_string()),
+                        Err(_) => unlistable(&e.to_string()),
+                    };
                 Ok(Report {
                     file: name.to_owned(),
                     bytes: len,
@@ -278,17 +359,19 @@ pub fn inspect_storage(name: &str, storage: DynStorage, limits: Limits) -> Resul
                     format: "netCDF-4".into(),
                     dimensions: Vec::new(),
                     variables,
+                    raster: None,
                     notes,
                 })
             }
         },
+        Some("tiff") => geotiff_report(name, storage, limits),
         Some(_) => netcdf_report(&NetCdf::open(name, storage, limits)?, len),
         // netCDF-C also finds HDF5 signatures past a user block; the reader does the same.
         None => match NetCdf::open(name, Arc::clone(&storage), limits) {
             Ok(nc) => netcdf_report(&nc, len),
             Err(_) => Err(FormatError::UnknownFormat {
                 file: name.to_owned(),
-                magic: hex::encode(head.as_ref()),
+                magic: hex::encode(&head),
             }),
         },
     }
@@ -296,18 +379,15 @@ pub fn inspect_storage(name: &str, storage: DynStorage, limits: Limits) -> Resul
 
 /// Inspects a file held in memory.
 pub fn inspect_bytes(name: &str, bytes: Vec<u8>, limits: Limits) -> Result<Report, FormatError> {
-    inspect_storage(name, Arc::new(netcdf_reader::BytesStorage::new(bytes)), limits)
+    inspect_source(name, Arc::new(BytesSource::new(bytes)), limits)
 }
 
 /// Inspects a file on disk without reading it whole.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn inspect_path(path: &std::path::Path, limits: Limits) -> Result<Report, FormatError> {
-    let name = path
-        .file_name()
-        .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-    let storage = netcdf_reader::FileStorage::open(path).map_err(|e| crate::NetCdfError::Open {
-        file: name.clone(),
-        reason: e.to_string(),
+    let (name, source) = crate::source::open_path(path).map_err(|reason| crate::NetCdfError::Open {
+        file: path.display().to_string(),
+        reason,
     })?;
-    inspect_storage(&name, Arc::new(storage), limits)
+    inspect_source(&name, source, limits)
 }

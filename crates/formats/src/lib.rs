@@ -13,10 +13,12 @@
 //! natively, or range requests. Every read is held to [`Limits`] before it allocates.
 
 pub mod cf;
+pub mod geotiff;
 pub mod import;
 pub mod inspect;
 pub mod netcdf;
 pub mod plan_import;
+pub mod source;
 
 use sha2::{Digest, Sha256};
 
@@ -43,6 +45,9 @@ pub enum FormatError {
     /// A NetCDF file could not be opened or read.
     #[error(transparent)]
     NetCdf(#[from] NetCdfError),
+    /// A GeoTIFF could not be opened or read.
+    #[error(transparent)]
+    GeoTiff(#[from] geotiff::GeoTiffError),
     /// A file's conventions could not be applied.
     #[error(transparent)]
     Convention(#[from] ConventionError),
@@ -69,15 +74,14 @@ pub fn sha256(bytes: &[u8]) -> String {
     format!("sha256:{}", hex::encode(Sha256::digest(bytes)))
 }
 
-/// `sha256:<hex>` of everything a storage holds, read in 4 MiB pieces.
-pub(crate) fn storage_sha256(storage: &dyn netcdf::Storage) -> Result<String, String> {
+/// `sha256:<hex>` of everything a source holds, read in 4 MiB pieces.
+pub(crate) fn storage_sha256(storage: &dyn source::RangeSource) -> Result<String, String> {
     const PIECE: u64 = 4 << 20;
     let mut h = Sha256::new();
     let mut at = 0u64;
     while at < storage.len() {
         let n = PIECE.min(storage.len() - at) as usize;
-        let buf = storage.read_range(at, n).map_err(|e| e.to_string())?;
-        h.update(buf.as_ref());
+        h.update(storage.read_at(at, n)?);
         at += n as u64;
     }
     Ok(format!("sha256:{}", hex::encode(h.finalize())))

@@ -22,6 +22,9 @@ pub enum ConventionError {
     /// Reading the file failed.
     #[error(transparent)]
     NetCdf(#[from] NetCdfError),
+    /// Reading a raster failed.
+    #[error(transparent)]
+    GeoTiff(#[from] crate::geotiff::GeoTiffError),
     /// No coordinate could be found for an axis the import needs.
     #[error("{file}: no {axis} coordinate for `{variable}` (looked for {looked_for})")]
     MissingCoordinate {

@@ -7,6 +7,7 @@
 //! and every choice, detected or overridden, is reported in [`Detected`].
 
 pub mod bathymetry;
+pub mod raster;
 pub mod window;
 
 use std::collections::BTreeMap;

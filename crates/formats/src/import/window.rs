@@ -104,7 +104,12 @@ pub fn horizontal_window(
                 )
                 .0;
             let r = covering(lon.start + shift, lon.step, lon.len, b.west_deg, b.east_deg).ok_or_else(|| outside(b))?;
-            (lon.start + shift + r.start as f64 * lon.step, r.len(), shift, std::iter::once(r).collect())
+            (
+                lon.start + shift + r.start as f64 * lon.step,
+                r.len(),
+                shift,
+                std::iter::once(r).collect(),
+            )
         }
     };
     let lat_axis = RegularAxis {

@@ -24,9 +24,10 @@ use serde::Serialize;
 
 pub use decode::{CfDecode, Decode};
 pub use describe::{Hdf5Dataset, hdf5_outline};
-pub use netcdf_reader::{DynStorage, Storage};
+pub(crate) use netcdf_reader::DynStorage;
 
 use crate::Limits;
+use crate::source::{BytesSource, Source, StorageAdapter};
 
 /// Chunk cache for NetCDF-4 reads: big enough that a windowed read decompresses each
 /// chunk once, small next to the windows the importers read.
@@ -171,7 +172,7 @@ impl VariableInfo {
 pub struct NetCdf {
     name: String,
     file: NcFile,
-    storage: DynStorage,
+    source: Source,
     limits: Limits,
 }
 
@@ -252,35 +253,32 @@ impl NetCdf {
     /// assert_eq!(nc.variable_info("elevation").unwrap().shape(), vec![157, 216]);
     /// ```
     pub fn from_bytes(name: &str, bytes: Vec<u8>, limits: Limits) -> Result<Self, NetCdfError> {
-        Self::open(name, Arc::new(netcdf_reader::BytesStorage::new(bytes)), limits)
+        Self::open(name, Arc::new(BytesSource::new(bytes)), limits)
     }
 
     /// Opens a file natively without reading it whole: only the header and the windows
     /// asked for are read.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn open_path(path: &std::path::Path, limits: Limits) -> Result<Self, NetCdfError> {
-        let name = path
-            .file_name()
-            .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        let storage = netcdf_reader::FileStorage::open(path).map_err(|e| NetCdfError::Open {
-            file: name.clone(),
-            reason: e.to_string(),
+        let (name, source) = crate::source::open_path(path).map_err(|reason| NetCdfError::Open {
+            file: path.display().to_string(),
+            reason,
         })?;
-        Self::open(&name, Arc::new(storage), limits)
+        Self::open(&name, source, limits)
     }
 
-    /// Opens a file from any random-access storage (bytes, a file, range requests).
-    pub fn open(name: &str, storage: DynStorage, limits: Limits) -> Result<Self, NetCdfError> {
+    /// Opens a file from any random-access source (bytes, a file, range requests).
+    pub fn open(name: &str, source: Source, limits: Limits) -> Result<Self, NetCdfError> {
         let open_err = |reason: String| NetCdfError::Open {
             file: name.to_owned(),
             reason,
         };
-        let file = NcFile::from_storage_with_options(Arc::clone(&storage), options(&limits))
-            .map_err(|e| open_err(e.to_string()))?;
+        let storage: DynStorage = Arc::new(StorageAdapter(Arc::clone(&source)));
+        let file = NcFile::from_storage_with_options(storage, options(&limits)).map_err(|e| open_err(e.to_string()))?;
         let nc = Self {
             name: name.to_owned(),
             file,
-            storage,
+            source,
             limits,
         };
         if nc.file.as_classic().is_some() {
@@ -302,12 +300,12 @@ impl NetCdf {
     /// The HDF5 datasets of a NetCDF-4 file, for describing one whose NetCDF metadata
     /// cannot be rebuilt.
     pub fn hdf5_outline(&self) -> Result<Vec<Hdf5Dataset>, String> {
-        hdf5_outline(Arc::clone(&self.storage))
+        hdf5_outline(Arc::new(StorageAdapter(Arc::clone(&self.source))))
     }
 
     /// `sha256:<hex>` of the whole file, read through the storage in pieces.
     pub fn sha256(&self) -> Result<String, NetCdfError> {
-        crate::storage_sha256(self.storage.as_ref()).map_err(|e| self.read_err("(checksum)", e))
+        crate::storage_sha256(self.source.as_ref()).map_err(|e| self.read_err("(checksum)", e))
     }
 
     /// Which of the five kinds.
