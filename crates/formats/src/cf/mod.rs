@@ -160,7 +160,16 @@ pub fn length_scale_m(units: &str) -> Option<f64> {
 
 /// Metres per second per unit of a speed unit, if it is one.
 pub fn speed_scale_mps(units: &str) -> Option<f64> {
-    let u = units.trim().to_ascii_lowercase().replace(' ', "");
+    // ROMS writes `meter second-1`; UDUNITS spellings reduce to the short forms.
+    let u = units
+        .trim()
+        .to_ascii_lowercase()
+        .replace("meters", "m")
+        .replace("metres", "m")
+        .replace("meter", "m")
+        .replace("seconds", "s")
+        .replace("second", "s")
+        .replace(' ', "");
     match u.as_str() {
         "m/s" | "ms-1" | "m.s-1" | "ms^-1" | "m*s-1" | "meter/second" | "meters/second" | "meterspersecond"
         | "metres/second" => Some(1.0),
@@ -199,6 +208,7 @@ mod tests {
         assert_eq!(speed_scale_mps("m s-1"), Some(1.0));
         assert_eq!(speed_scale_mps("m/s"), Some(1.0));
         assert_eq!(speed_scale_mps("cm/s"), Some(0.01));
+        assert_eq!(speed_scale_mps("meter second-1"), Some(1.0));
         assert_eq!(speed_scale_mps("degC"), None);
         assert_eq!(length_scale_m("meters"), Some(1.0));
         assert_eq!(length_scale_m("km"), Some(1000.0));

@@ -7,7 +7,13 @@
 //! and every choice, detected or overridden, is reported in [`Detected`].
 
 pub mod bathymetry;
+pub mod currents;
+pub mod curvilinear;
+pub mod glider_dac;
+pub mod nemo;
 pub mod raster;
+mod regrid;
+pub mod roms;
 pub mod window;
 
 use std::collections::BTreeMap;

@@ -2,7 +2,7 @@
 //! NetCDF-4 classic model (HDF5 with chunking, deflate, shuffle, groups, dense attributes).
 //!
 //! **Reader choice.** `netcdf-reader` 0.12.1 (pinned) reads all five kinds in pure Rust,
-//! builds for wasm32, and opens a file through a random-access [`Storage`] so only the
+//! builds for wasm32, and opens a file through a random-access `Storage` so only the
 //! header and the hyperslab asked for are read: a 500 MB file need not sit in memory,
 //! natively ([`NetCdf::open_path`]) or in the page (a `Storage` over a `File` blob).
 //! `netcdf3` 0.6 reads only CDF-1/2, allocates a variable whole before reading it, and
@@ -480,6 +480,17 @@ impl NetCdf {
     /// A numeric attribute of a variable, as f64 values.
     pub fn attr_numbers(&self, variable: &str, attr: &str) -> Option<Vec<f64>> {
         self.resolve(variable)?.1.attribute(attr)?.value.as_f64_vec()
+    }
+
+    /// A character or string variable as text (trailing NULs and spaces dropped).
+    pub fn read_text(&self, variable: &str) -> Option<String> {
+        let (stored, _) = self.resolve(variable)?;
+        let text = self
+            .file
+            .read_variable_as_string(&stored)
+            .ok()
+            .or_else(|| self.file.read_variable_as_strings(&stored).ok().map(|v| v.join(" ")))?;
+        Some(text.trim_end_matches(['\0', ' ']).to_owned())
     }
 
     /// A global text attribute, if present.

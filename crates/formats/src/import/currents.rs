@@ -1,0 +1,446 @@
+//! Regular-grid ocean currents to the core's [`GriddedCurrent`]: CF
+//! (`eastward_sea_water_velocity`), HYCOM/RTOFS (`water_u`/`water_v`, `depth`, `MT` or
+//! `time`), Copernicus Marine (`uo`/`vo`) and GlobCurrent (`eastward_eulerian_...`).
+//! Variables are (time, depth, lat, lon) with any of time and depth absent; a missing
+//! axis becomes one level (constant in time, or a surface field applied at all depths),
+//! and says so. Times become seconds since the mission epoch; depths metres positive
+//! down; speeds m/s. Values masked in the file (land, below the seabed) become zero
+//! current unless asked to stay missing, and the count is recorded.
+//!
+//! Staggered ROMS/CROCO and curvilinear NEMO grids have their own importers
+//! ([`super::roms`], [`super::nemo`]); a file of either kind is refused here by name.
+
+use std::ops::Range;
+
+use glider_core::currents::GriddedCurrent;
+use glider_core::geo::BoundingBox;
+use glider_core::grid::{Axes4, PointsAxis, SupportPolicy};
+
+use super::window::horizontal_window;
+use super::{Convention, Detected, Overrides, SourceRecord};
+use crate::cf::{self, AxisRole, ConventionError, TimeUnits, find_dim_axes, regular_coords};
+use crate::netcdf::{Decode, NetCdf};
+
+/// What part of a current file to import, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurrentRequest {
+    /// Geographic window (the whole grid if `None`).
+    pub bbox: Option<BoundingBox>,
+    /// The mission epoch (Unix seconds, UTC) that times are counted from.
+    pub epoch_unix_s: i64,
+    /// Seconds since the epoch to cover (one time step of margin is added each side);
+    /// all times if `None`.
+    pub time_window_s: Option<(f64, f64)>,
+    /// Deepest level needed (m); the first level at or below it is kept. All if `None`.
+    pub max_depth_m: Option<f64>,
+    /// What sampling outside the imported support does.
+    pub policy: SupportPolicy,
+    /// Masked values become 0 m/s (`true`, the default) or stay missing.
+    pub missing_as_zero: bool,
+    /// Grid that curvilinear files (ROMS, NEMO) are regridded onto; by default a regular
+    /// grid over the box (or the file) at the file's own spacing.
+    pub target: Option<glider_core::grid::GridGeometry>,
+    /// Depths (m) that s-coordinate files are interpolated to; by default standard
+    /// levels down to the deepest seabed in the window.
+    pub depths_m: Option<Vec<f64>>,
+}
+
+impl CurrentRequest {
+    /// The whole file, counted from `epoch_unix_s`, clamped outside, masked values zero.
+    pub fn whole(epoch_unix_s: i64) -> Self {
+        Self {
+            bbox: None,
+            epoch_unix_s,
+            time_window_s: None,
+            max_depth_m: None,
+            policy: SupportPolicy::default(),
+            missing_as_zero: true,
+            target: None,
+            depths_m: None,
+        }
+    }
+}
+
+/// Currents read from a file, with what was detected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedCurrent {
+    /// The field, with provenance.
+    pub current: GriddedCurrent,
+    /// Convention, variables, axes and reasons.
+    pub detected: Detected,
+}
+
+const PAIRS: [(&str, &str, Convention); 6] = [
+    ("water_u", "water_v", Convention::Hycom),
+    ("uo", "vo", Convention::Copernicus),
+    (
+        "eastward_eulerian_current_velocity",
+        "northward_eulerian_current_velocity",
+        Convention::GlobCurrent,
+    ),
+    ("u", "v", Convention::Cf),
+    ("ugos", "vgos", Convention::Copernicus),
+    ("east_vel", "north_vel", Convention::Cf),
+];
+
+/// Finds the u/v pair: override, CF standard names, then the names conventions use.
+fn pick_pair(nc: &NetCdf, ov: &Overrides, det: &mut Detected) -> Result<(String, String), ConventionError> {
+    if let (Some(u), Some(v)) = (&ov.u, &ov.v) {
+        nc.variable_info(u)?;
+        nc.variable_info(v)?;
+        det.choose("u", u, "override");
+        det.choose("v", v, "override");
+        return Ok((u.clone(), v.clone()));
+    }
+    let vars = nc.variables()?;
+    let by_sn = |want: &[&str]| {
+        vars.iter()
+            .filter(|v| v.numeric && v.dims.len() >= 2)
+            .find(|v| cf::standard_name(nc, &v.path).is_some_and(|sn| want.contains(&sn.as_str())))
+            .map(|v| v.path.clone())
+    };
+    let u = by_sn(&[
+        "eastward_sea_water_velocity",
+        "surface_eastward_sea_water_velocity",
+        "sea_water_x_velocity",
+    ]);
+    let v = by_sn(&[
+        "northward_sea_water_velocity",
+        "surface_northward_sea_water_velocity",
+        "sea_water_y_velocity",
+    ]);
+    if let (Some(u), Some(v)) = (u, v) {
+        let conv = PAIRS
+            .iter()
+            .find(|p| p.0 == u.rsplit('/').next().unwrap_or(&u))
+            .map_or(Convention::Cf, |p| p.2);
+        det.convention = conv;
+        det.choose("u", &u, "standard_name eastward_sea_water_velocity");
+        det.choose("v", &v, "standard_name northward_sea_water_velocity");
+        return Ok((u, v));
+    }
+    for (u, v, conv) in PAIRS {
+        if nc.has_variable(u) && nc.has_variable(v) {
+            det.convention = conv;
+            det.choose("u", u, format!("name `{u}` ({conv:?})"));
+            det.choose("v", v, format!("name `{v}` ({conv:?})"));
+            return Ok((u.to_owned(), v.to_owned()));
+        }
+    }
+    Err(ConventionError::NotFound {
+        file: nc.name().to_owned(),
+        what: "eastward/northward current variables",
+        hint: "name them with u and v (standard_name eastward_sea_water_velocity, water_u, uo, ...)".into(),
+    })
+}
+
+/// Index range of sorted `values` covering `lo..=hi` with one point of margin.
+fn cover(values: &[f64], lo: f64, hi: f64) -> Range<usize> {
+    let first = values.iter().rposition(|&t| t <= lo).unwrap_or(0);
+    let last = values.iter().position(|&t| t >= hi).unwrap_or(values.len() - 1);
+    first..(last.max(first) + 1)
+}
+
+/// Reads a regular-grid current.
+pub fn import_currents(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Result<ImportedCurrent, ConventionError> {
+    refuse_unstructured(nc)?;
+    if nc.has_variable("lon_rho") || nc.has_variable("nav_lon") {
+        let which = if nc.has_variable("lon_rho") {
+            "ROMS/CROCO staggered grid"
+        } else {
+            "NEMO curvilinear grid"
+        };
+        return Err(ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: which.into(),
+            reason: "use the ROMS or NEMO importer, which regrids to the mission grid".into(),
+        });
+    }
+    let mut det = Detected::new(ov.convention.unwrap_or(Convention::Cf));
+    let (u, v) = pick_pair(nc, ov, &mut det)?;
+    let axes = find_dim_axes(nc, &u)?;
+    if nc.variable_info(&v)?.dims != nc.variable_info(&u)?.dims {
+        return Err(ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: format!("`{u}` and `{v}` on different grids"),
+            reason: "a staggered grid needs the ROMS importer".into(),
+        });
+    }
+    let n = axes.len();
+    let role_at = |k: usize| axes.get(k).map(|a| a.role);
+    let missing = |axis| ConventionError::MissingCoordinate {
+        file: nc.name().to_owned(),
+        variable: u.clone(),
+        axis,
+        looked_for: "standard_name, units, axis or the usual names",
+    };
+    if n < 2 || role_at(n - 1) != Some(AxisRole::Lon) || role_at(n - 2) != Some(AxisRole::Lat) {
+        let found: Vec<String> = axes.iter().map(|a| format!("{} ({:?})", a.dim, a.role)).collect();
+        return Err(ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: format!("`{u}` with dimensions {}", found.join(", ")),
+            reason: "currents need (time, depth, lat, lon) in that order, time and depth optional".into(),
+        });
+    }
+    let outer = &axes[..n - 2];
+    let time_ax = outer.iter().position(|a| a.role == AxisRole::Time);
+    let depth_ax = outer.iter().position(|a| a.role == AxisRole::Depth);
+    if let Some(a) = outer
+        .iter()
+        .find(|a| a.len > 1 && !matches!(a.role, AxisRole::Time | AxisRole::Depth))
+    {
+        return Err(ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: format!("dimension `{}` of `{u}`", a.dim),
+            reason: format!("it is neither time nor depth ({})", a.reason),
+        });
+    }
+    for a in &axes {
+        det.choose(
+            &format!("{:?}", a.role).to_lowercase(),
+            a.coord.clone().unwrap_or_else(|| a.dim.clone()),
+            &a.reason,
+        );
+    }
+    let mut rec = SourceRecord {
+        source: nc.name().to_owned(),
+        sha256: Some(nc.sha256()?),
+        variables: vec![u.clone(), v.clone()],
+        window: req.bbox,
+        ..SourceRecord::default()
+    };
+
+    let coord = |k: usize| {
+        axes[k]
+            .coord
+            .clone()
+            .ok_or_else(|| missing(if k == n - 1 { "longitude" } else { "latitude" }))
+    };
+    let (lon_name, lat_name) = (coord(n - 1)?, coord(n - 2)?);
+    let lon = regular_coords(nc, &lon_name, "longitude", &nc.read(&lon_name, None, Decode::Cf)?)?;
+    let lat = regular_coords(nc, &lat_name, "latitude", &nc.read(&lat_name, None, Decode::Cf)?)?;
+    let win = horizontal_window(nc, lon, lat, req.bbox.as_ref())?;
+
+    // Time: seconds since the mission epoch.
+    let mut ranges: Vec<Range<u64>> = outer.iter().map(|a| 0..a.len).collect();
+    let time_s = match time_ax {
+        None => {
+            det.warnings
+                .push(format!("`{u}` has no time axis; the field is constant in time"));
+            vec![0.0]
+        }
+        Some(k) => {
+            let name = outer[k].coord.clone().ok_or_else(|| missing("time"))?;
+            let (t, r) = time_axis(nc, &name, req, ov, &mut rec)?;
+            ranges[k] = r.start as u64..r.end as u64;
+            t
+        }
+    };
+    // Depth: metres, positive down.
+    let (depth_m, depth_reversed) = match depth_ax {
+        None => {
+            det.warnings.push(format!(
+                "`{u}` has no depth axis; the surface field applies at every depth"
+            ));
+            (vec![0.0], false)
+        }
+        Some(k) => {
+            let name = outer[k].coord.clone().ok_or_else(|| missing("depth"))?;
+            let units = cf::units(nc, &name).unwrap_or_else(|| "m".into());
+            let scale = cf::length_scale_m(&units).ok_or_else(|| ConventionError::Units {
+                file: nc.name().to_owned(),
+                variable: name.clone(),
+                units: units.clone(),
+                expected: "a length (m)",
+            })?;
+            let up = ov.positive_up.or_else(|| cf::positive_up(nc, &name)).unwrap_or(false);
+            let sign = if up { -scale } else { scale };
+            let mut z: Vec<f64> = nc.read(&name, None, Decode::Cf)?.iter().map(|&d| d * sign).collect();
+            let reversed = z.len() > 1 && z[1] < z[0];
+            if reversed {
+                z.reverse();
+            }
+            regular_or_increasing(nc, &name, "depth", &z)?;
+            let keep = req
+                .max_depth_m
+                .map_or(z.len(), |m| z.iter().position(|&d| d >= m).map_or(z.len(), |i| i + 1));
+            let r = if reversed { z.len() - keep..z.len() } else { 0..keep };
+            ranges[k] = r.start as u64..r.end as u64;
+            rec.conversion(format!(
+                "depth `{name}` in {units}, positive {} , to metres positive down",
+                if up { "up" } else { "down" }
+            ));
+            (z[..keep].to_vec(), reversed)
+        }
+    };
+
+    let mut read = |var: &str| -> Result<Vec<f32>, ConventionError> {
+        let units = cf::units(nc, var);
+        let scale = match units.as_deref() {
+            Some(s) => cf::speed_scale_mps(s).ok_or_else(|| ConventionError::Units {
+                file: nc.name().to_owned(),
+                variable: var.to_owned(),
+                units: s.to_owned(),
+                expected: "a speed (m/s, cm/s, knots)",
+            })?,
+            None => {
+                det.warnings.push(format!("`{var}` has no units; read as m/s"));
+                1.0
+            }
+        };
+        for attr in [
+            "units",
+            "standard_name",
+            "_FillValue",
+            "missing_value",
+            "scale_factor",
+            "add_offset",
+        ] {
+            let text = nc
+                .attr_text(var, attr)
+                .or_else(|| nc.attr_numbers(var, attr).map(|x| format!("{x:?}")));
+            rec.attribute(var, attr, text);
+        }
+        let mut values = win.read(nc, var, &ranges, Decode::Cf)?;
+        if depth_reversed {
+            reverse_levels(&mut values, &ranges, depth_ax, win.geometry.cells());
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        let s = scale as f32;
+        values.iter_mut().for_each(|x| *x *= s);
+        if scale != 1.0 {
+            rec.conversion(format!("`{var}` times {scale} to m/s"));
+        }
+        Ok(values)
+    };
+    let mut uu = read(&u)?;
+    let mut vv = read(&v)?;
+    let masked = uu.iter().chain(&vv).filter(|x| x.is_nan()).count();
+    if masked == uu.len() + vv.len() {
+        return Err(ConventionError::AllFill {
+            file: nc.name().to_owned(),
+            variable: format!("{u}, {v}"),
+        });
+    }
+    if req.missing_as_zero && masked > 0 {
+        uu.iter_mut()
+            .chain(vv.iter_mut())
+            .filter(|x| x.is_nan())
+            .for_each(|x| *x = 0.0);
+        rec.conversion(format!("{masked} masked values (land, below the seabed) set to 0 m/s"));
+    }
+    if win.lat_descending {
+        rec.conversion("latitude reversed to run south to north");
+    }
+    if win.lon_shift_deg != 0.0 {
+        rec.conversion(format!("longitude shifted by {} degrees", win.lon_shift_deg));
+    }
+    let grid_err = |e: glider_core::grid::GridError| ConventionError::Unsupported {
+        file: nc.name().to_owned(),
+        construct: "current grid".into(),
+        reason: e.to_string(),
+    };
+    let axes4 = Axes4 {
+        time_s: PointsAxis::new("time", time_s).map_err(grid_err)?,
+        depth_m: PointsAxis::new("depth", depth_m).map_err(grid_err)?,
+        geometry: win.geometry,
+    };
+    let current = GriddedCurrent::new(axes4, uu, vv, req.policy, rec.provenance()).map_err(grid_err)?;
+    Ok(ImportedCurrent { current, detected: det })
+}
+
+/// Refuses unstructured (FVCOM, UGRID) meshes, which need a regular or curvilinear grid.
+pub(crate) fn refuse_unstructured(nc: &NetCdf) -> Result<(), ConventionError> {
+    let dims = nc.dimensions().unwrap_or_default();
+    let has_dim = |n: &str| dims.iter().any(|(d, _)| d == n);
+    let ugrid = nc
+        .variables()
+        .unwrap_or_default()
+        .iter()
+        .any(|v| nc.attr_text(&v.path, "cf_role").as_deref() == Some("mesh_topology"));
+    if (has_dim("node") && has_dim("nele") && nc.has_variable("nv")) || ugrid {
+        return Err(ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: if ugrid { "a UGRID unstructured mesh".into() } else { "an unstructured FVCOM triangle grid (node, nele, nv)".into() },
+            reason: "the range needs a regular or curvilinear grid; interpolate it to one first (e.g. with pyfvcom or xESMF)".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Times of a coordinate in seconds since the mission epoch, and the index range the
+/// request covers; the units and calendar go into the provenance.
+pub(crate) fn time_axis(
+    nc: &NetCdf,
+    name: &str,
+    req: &CurrentRequest,
+    ov: &Overrides,
+    rec: &mut SourceRecord,
+) -> Result<(Vec<f64>, Range<usize>), ConventionError> {
+    let time_err = |reason: String| ConventionError::Time {
+        file: nc.name().to_owned(),
+        variable: name.to_owned(),
+        reason,
+    };
+    let units = ov
+        .time_units
+        .clone()
+        .or_else(|| cf::units(nc, name))
+        .ok_or_else(|| time_err("no units; give time_units such as `hours since 2024-01-01`".into()))?;
+    let calendar = ov.calendar.clone().or_else(|| nc.attr_text(name, "calendar"));
+    let tu = TimeUnits::parse(&units, calendar.as_deref()).map_err(|e| {
+        time_err(format!(
+            "{e}; give time_units such as `seconds since 2016-01-01` if the file lacks a reference date"
+        ))
+    })?;
+    let raw = nc.read(name, None, Decode::Cf)?;
+    let mut t = Vec::with_capacity(raw.len());
+    for &x in &raw {
+        t.push(tu.to_unix_s(x).map_err(time_err)? - req.epoch_unix_s as f64);
+    }
+    regular_or_increasing(nc, name, "time", &t)?;
+    let r = req.time_window_s.map_or(0..t.len(), |(a, b)| cover(&t, a, b));
+    rec.attribute(name, "units", Some(units.clone()));
+    rec.attribute(name, "calendar", calendar);
+    rec.conversion(format!(
+        "time `{units}` to seconds since the mission epoch (Unix {})",
+        req.epoch_unix_s
+    ));
+    Ok((t[r.clone()].to_vec(), r))
+}
+
+/// Strictly increasing, or an error naming where it is not.
+pub(crate) fn regular_or_increasing(
+    nc: &NetCdf,
+    var: &str,
+    axis: &'static str,
+    values: &[f64],
+) -> Result<(), ConventionError> {
+    for (i, w) in values.windows(2).enumerate() {
+        if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
+            return Err(ConventionError::NonMonotonic {
+                file: nc.name().to_owned(),
+                variable: var.to_owned(),
+                axis,
+                reason: format!("value {} ({}) does not follow value {i} ({})", i + 1, w[1], w[0]),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Reverses the depth levels of (time, depth, plane) data read from a file stored
+/// bottom-up.
+fn reverse_levels(values: &mut [f32], ranges: &[Range<u64>], depth_ax: Option<usize>, plane: usize) {
+    let Some(k) = depth_ax else { return };
+    let nz = (ranges[k].end - ranges[k].start) as usize;
+    let block = nz * plane;
+    for chunk in values.chunks_mut(block) {
+        for z in 0..nz / 2 {
+            let (a, b) = (z * plane, (nz - 1 - z) * plane);
+            for c in 0..plane {
+                chunk.swap(a + c, b + c);
+            }
+        }
+    }
+}
