@@ -17,6 +17,13 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "native tests"
 cargo test --workspace
 
+step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
+if cargo +nightly --version >/dev/null 2>&1; then
+  ./scripts/fuzz.sh 10
+else
+  echo "no nightly toolchain: the stable mutation smoke test (tests/tests/fuzz_smoke.rs) ran instead"
+fi
+
 step "glider_core builds for wasm32 and pulls in no platform crate"
 cargo check -p glider_core --target wasm32-unknown-unknown
 if cargo tree -p glider_core -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys|wgpu) '; then

@@ -1,6 +1,8 @@
 //! Shared fixtures for the cross-crate tests: the real ETOPO5 Gulf grid, the committed
 //! episode packs, and small synthetic worlds for known-answer cases.
 
+pub mod fuzzing;
+
 use glider_core::episode::Episode;
 use glider_core::grid::Grid2;
 use glider_core::provenance::Provenance;

@@ -254,3 +254,23 @@ fn glider_dac_files_give_their_samples_flags_and_depth_averaged_current() {
         );
     }
 }
+
+/// Regression: a fuzzed WCOFS header once made the ROMS importer build a target grid of
+/// millions of nodes before failing; target grids are now held to the cell limit first.
+#[test]
+fn an_oversized_target_grid_is_refused_before_it_is_allocated() {
+    use glider_core::grid::{GridGeometry, RegularAxis};
+    use glider_formats::import::roms::import_roms;
+    let nc = NetCdf::open_path(
+        &formats().join("currents/WCOFS_subset.nc"),
+        Limits { max_cells: 1 << 20 },
+    )
+    .unwrap();
+    let mut req = CurrentRequest::whole(0);
+    req.target = Some(GridGeometry {
+        lon: RegularAxis::new("lon", -125.0, 1e-4, 20_000).unwrap(),
+        lat: RegularAxis::new("lat", 40.0, 1e-4, 20_000).unwrap(),
+    });
+    let err = import_roms(&nc, &req, &Overrides::default()).unwrap_err().to_string();
+    assert!(err.contains("target grid") && err.contains("400000000 values"), "{err}");
+}

@@ -23,19 +23,25 @@ pub struct CurvilinearGrid {
     bounds: [f64; 4],
 }
 
-/// Where a target node falls: cell (j, i) and its bilinear weights' coordinates.
+/// Where a target node falls: cell (j, i) and its bilinear weights' coordinates. Kept to
+/// 16 bytes (f32 weights are ample for f32 output) because the importers hold one per
+/// target node for each of the rho, u and v grids.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Location {
-    j: usize,
-    i: usize,
-    s: f64,
-    t: f64,
+    j: u32,
+    i: u32,
+    s: f32,
+    t: f32,
 }
 
 impl Location {
     /// The cell's lower-left node (j, i).
     pub fn cell(&self) -> (usize, usize) {
-        (self.j, self.i)
+        (self.j as usize, self.i as usize)
+    }
+
+    fn parts(self) -> (usize, usize, f64, f64) {
+        (self.j as usize, self.i as usize, f64::from(self.s), f64::from(self.t))
     }
 }
 
@@ -134,7 +140,13 @@ impl CurvilinearGrid {
             let (j, i) = (c as usize / self.nx, c as usize % self.nx);
             let p = self.corners(j, i).map(|(x, y)| ((x - lon) * kx, y - lat));
             if let Some((s, t)) = inverse_bilinear(p) {
-                return Some(Location { j, i, s, t });
+                #[allow(clippy::cast_possible_truncation)]
+                return Some(Location {
+                    j: u32::try_from(j).ok()?,
+                    i: u32::try_from(i).ok()?,
+                    s: s as f32,
+                    t: t as f32,
+                });
             }
         }
         None
@@ -143,7 +155,7 @@ impl CurvilinearGrid {
     /// Bilinear value of a node field at a location; missing if a corner is.
     pub fn sample(&self, field: &[f32], at: Location) -> f32 {
         let k = |jj: usize, ii: usize| f64::from(field[jj * self.nx + ii]);
-        let Location { j, i, s, t } = at;
+        let (j, i, s, t) = at.parts();
         let v =
             (1.0 - t) * ((1.0 - s) * k(j, i) + s * k(j, i + 1)) + t * ((1.0 - s) * k(j + 1, i) + s * k(j + 1, i + 1));
         #[allow(clippy::cast_possible_truncation)]
@@ -155,7 +167,7 @@ impl CurvilinearGrid {
     /// column are `r0`, `c0` and whose width is `width`.
     pub fn sample_window(&self, window: &[f32], at: Location, r0: usize, c0: usize, width: usize) -> f32 {
         let k = |jj: usize, ii: usize| f64::from(window[(jj - r0) * width + (ii - c0)]);
-        let Location { j, i, s, t } = at;
+        let (j, i, s, t) = at.parts();
         let v =
             (1.0 - t) * ((1.0 - s) * k(j, i) + s * k(j, i + 1)) + t * ((1.0 - s) * k(j + 1, i) + s * k(j + 1, i + 1));
         #[allow(clippy::cast_possible_truncation)]
@@ -165,10 +177,12 @@ impl CurvilinearGrid {
 
     /// Locations of every node of a regular grid (row-major, south to north).
     pub fn locate_grid(&self, geometry: &GridGeometry) -> Vec<Option<Location>> {
-        (0..geometry.lat.len)
-            .flat_map(|j| (0..geometry.lon.len).map(move |i| (geometry.lon.value(i), geometry.lat.value(j))))
-            .map(|(x, y)| self.locate(x, y))
-            .collect()
+        let mut out = Vec::with_capacity(geometry.lat.len * geometry.lon.len);
+        for j in 0..geometry.lat.len {
+            let y = geometry.lat.value(j);
+            out.extend((0..geometry.lon.len).map(|i| self.locate(geometry.lon.value(i), y)));
+        }
+        out
     }
 }
 

@@ -6,7 +6,7 @@
 //! from the coordinates (NEMO's `geo2ocean` does the same from its mesh).
 
 use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
-use super::regrid::{finish, place, read_grid, rotate, target_geometry};
+use super::regrid::{check_cells, finish, place, read_grid, rotate, target_geometry};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, AxisRole, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -160,6 +160,11 @@ pub fn import_nemo(
         win.push(p.cols.clone());
         Ok::<Vec<f32>, ConventionError>(nc.read_f32(var, Some(&win), Decode::Cf)?)
     };
+    check_cells(
+        u_nc,
+        "regridded current",
+        time_s.len() as u128 * depths.len() as u128 * plane as u128,
+    )?;
     let mut out_u = Vec::with_capacity(time_s.len() * depths.len() * plane);
     let mut out_v = Vec::with_capacity(out_u.capacity());
     for t in trange {

@@ -47,14 +47,32 @@ pub(crate) fn read_grid(nc: &NetCdf, lon: &str, lat: &str) -> Result<Curvilinear
     CurvilinearGrid::new(x, y, ny, nx).ok_or_else(|| unsupported("fewer than 2x2 valid nodes".into()))
 }
 
+/// Refuses an output of `cells` values over the file's cell limit, before allocating it:
+/// a corrupt coordinate can make the target grid or the level count absurd.
+pub(crate) fn check_cells(nc: &NetCdf, what: &str, cells: u128) -> Result<(), ConventionError> {
+    let limit = nc.limits().max_cells;
+    if cells > u128::from(limit) {
+        return Err(crate::NetCdfError::TooLarge {
+            file: nc.name().to_owned(),
+            variable: what.to_owned(),
+            cells,
+            limit,
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// The target grid: the request's, or a regular grid over the box (or the file's
-/// extent) at the file's own spacing.
+/// extent) at the file's own spacing; refused if it has more nodes than the cell limit.
 pub(crate) fn target_geometry(
     req: &CurrentRequest,
     grid: &CurvilinearGrid,
     nc: &NetCdf,
 ) -> Result<GridGeometry, ConventionError> {
+    let nodes = |g: &GridGeometry| g.lon.len as u128 * g.lat.len as u128;
     if let Some(g) = req.target {
+        check_cells(nc, "target grid", nodes(&g))?;
         return Ok(g);
     }
     let [w, s, e, n] = match req.bbox {
@@ -73,11 +91,14 @@ pub(crate) fn target_geometry(
             reason: "the file's grid spacing could not be measured".into(),
         }));
     }
-    let len = |lo: f64, hi: f64| (((hi - lo) / step).floor() as usize + 1).max(2);
-    Ok(GridGeometry {
-        lon: RegularAxis::new("lon", w, step, len(w, e)).map_err(err)?,
-        lat: RegularAxis::new("lat", s, step, len(s, n)).map_err(err)?,
-    })
+    let len = |lo: f64, hi: f64| ((hi - lo) / step).floor().max(0.0) + 1.0;
+    check_cells(nc, "target grid", (len(w, e) * len(s, n)).min(u128::MAX as f64) as u128)?;
+    let geometry = GridGeometry {
+        lon: RegularAxis::new("lon", w, step, (len(w, e) as usize).max(2)).map_err(err)?,
+        lat: RegularAxis::new("lat", s, step, (len(s, n) as usize).max(2)).map_err(err)?,
+    };
+    check_cells(nc, "target grid", nodes(&geometry))?;
+    Ok(geometry)
 }
 
 /// Located target nodes and the file index window (rows, cols) their cells need.
@@ -178,8 +199,10 @@ pub(crate) fn finish(
     GriddedCurrent::new(axes, u, v, req.policy, rec.provenance()).map_err(err)
 }
 
-/// Standard z levels (m) down to `deepest_m`, as model output archives commonly use.
+/// Standard z levels (m) down to `deepest_m` (at most the 11 km of the deepest trench, so
+/// a corrupt `h` cannot ask for millions of levels), as model output archives commonly use.
 pub(crate) fn standard_depths(deepest_m: f64) -> Vec<f64> {
+    let deepest_m = deepest_m.min(11_000.0);
     const LEVELS: [f64; 24] = [
         0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0, 75.0, 100.0, 125.0, 150.0, 200.0, 250.0, 300.0, 400.0, 500.0,
         600.0, 700.0, 800.0, 900.0, 1000.0, 1250.0, 1500.0,
@@ -198,4 +221,25 @@ pub(crate) fn standard_depths(deepest_m: f64) -> Vec<f64> {
         out.push(deepest_m);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::standard_depths;
+
+    #[test]
+    fn standard_depths_follow_the_archive_levels_and_stop_at_the_seabed() {
+        assert_eq!(standard_depths(12.0), vec![0.0, 5.0, 10.0, 12.0]);
+        let deep = standard_depths(3_100.0);
+        assert_eq!(&deep[deep.len() - 4..], &[2000.0, 2500.0, 3000.0, 3100.0]);
+    }
+
+    /// Regression: a corrupt `h` of 1e30 m once asked for ~2e27 levels.
+    #[test]
+    fn an_absurd_seabed_depth_gives_a_bounded_level_list() {
+        let levels = standard_depths(1e30);
+        assert!(levels.len() < 60, "{}", levels.len());
+        assert_eq!(levels.last(), Some(&11_000.0));
+        assert!(standard_depths(f64::NAN).len() < 60);
+    }
 }

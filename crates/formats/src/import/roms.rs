@@ -14,7 +14,7 @@
 
 use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
 use super::curvilinear::CurvilinearGrid;
-use super::regrid::{Placement, finish, place, read_grid, rotate, standard_depths, target_geometry};
+use super::regrid::{Placement, check_cells, finish, place, read_grid, rotate, standard_depths, target_geometry};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -273,6 +273,11 @@ pub fn import_roms(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Result<
             depths.len()
         ));
         let ns = s.len();
+        check_cells(
+            nc,
+            "regridded current",
+            time_s.len() as u128 * depths.len() as u128 * plane as u128,
+        )?;
         (out_u, out_v) = (
             Vec::with_capacity(time_s.len() * depths.len() * plane),
             Vec::with_capacity(time_s.len() * depths.len() * plane),

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Coverage-guided fuzzing of the formats parsers with cargo fuzz (libFuzzer, nightly).
+#   ./scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; the documented long run is 1800)
+# Seeds each corpus with the real files under 320 KiB (tests/data/formats, tests/data/plans;
+# bigger ones slow libFuzzer to a few executions a second, and the stable smoke test
+# covers them), runs the netcdf, geotiff and plan targets with a 2 GiB RSS cap and a
+# 256 MiB single-allocation cap (so an unbounded allocation is a crash, not a slow run),
+# and prints each target's executions and any crash files. Needs a nightly toolchain and cargo-fuzz 0.13.1; the
+# stable test run covers the same bodies with tests/tests/fuzz_smoke.rs instead.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:-60}
+if ! cargo +nightly --version >/dev/null 2>&1; then
+  echo "fuzz.sh: no nightly toolchain (rustup toolchain install nightly)" >&2
+  exit 2
+fi
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --version 0.13.1 --locked
+
+seed() {
+  local target=$1; shift
+  mkdir -p "fuzz/corpus/$target"
+  find "$@" -type f -size -320k -not -path '*/oracle/*' -print0 | while IFS= read -r -d '' f; do
+    cp "$f" "fuzz/corpus/$target/seed-$(basename "$f")"
+  done
+}
+seed netcdf tests/data/formats -name '*.nc'
+seed geotiff tests/data/formats -name '*.tif'
+seed plan tests/data/plans
+
+cd fuzz
+for target in netcdf geotiff plan; do
+  log="target/fuzz-$target.log"
+  mkdir -p target
+  set +e
+  cargo +nightly fuzz run -O "$target" "corpus/$target" -- \
+    -max_total_time="$secs" -rss_limit_mb=2048 -malloc_limit_mb=256 -timeout=20 \
+    -max_len=327680 -print_final_stats=1 >"$log" 2>&1
+  rc=$?
+  set -e
+  runs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')
+  echo "$target: exit $rc, ${runs:-?} executions in ${secs}s, $(ls "artifacts/$target" 2>/dev/null | wc -l) crash files"
+  if [ "$rc" -ne 0 ]; then
+    grep -E 'ERROR|panicked|SUMMARY' "$log" | head -5
+    exit "$rc"
+  fi
+done

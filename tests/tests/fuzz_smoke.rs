@@ -1,0 +1,113 @@
+//! Stable smoke run of the fuzz bodies (`glider_tests::fuzzing`): every real file under
+//! `tests/data/formats` and the plan fixtures, plus deterministic mutants of each, go
+//! through the parser that owns it. Guards against panics on malformed input and against
+//! unbounded allocation: an instrumented allocator records the peak bytes live while each
+//! case runs, and no case may go past [`PEAK_BOUND`]. Longer coverage-guided runs are
+//! `cargo fuzz` (fuzz/README.md); this is what every test run does without nightly.
+
+use glider_tests::fuzzing;
+use peakmem_alloc::{INSTRUMENTED_SYSTEM, PeakMemAlloc, PeakMemAllocTrait};
+use std::alloc::System;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+#[global_allocator]
+static GLOBAL: &PeakMemAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// The allocator's peak is process-wide, so cases run one at a time.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// Most bytes one case may add to what was live before it: the fuzz cell limit is 1 Mi
+/// values, so reads stay near 8 MiB each, and inputs are at most 4 MiB (copied a few times).
+const PEAK_BOUND: usize = 128 << 20;
+
+/// Runs `body` on `input` and returns the peak bytes it added.
+fn peak_of(body: fn(&[u8]), input: &[u8]) -> usize {
+    GLOBAL.reset_peak_memory();
+    body(input);
+    GLOBAL.get_peak_memory()
+}
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            files(&p, out);
+        } else {
+            out.push(p);
+        }
+    }
+}
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(rel)
+}
+
+/// Mutants per seed: fewer for big files, which take longest to inspect.
+fn mutant_count(len: usize) -> usize {
+    if len > 1 << 20 { 4 } else { 24 }
+}
+
+fn run_corpus(body: fn(&[u8]), seeds: &[(String, Vec<u8>)]) -> (usize, usize) {
+    let _serial = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let mut cases = 0;
+    let mut worst = 0;
+    for (k, (name, seed)) in seeds.iter().enumerate() {
+        let inputs = std::iter::once(seed.clone()).chain(fuzzing::mutants(seed, mutant_count(seed.len()), k as u64));
+        for (m, input) in inputs.enumerate() {
+            let peak = peak_of(body, &input);
+            assert!(
+                peak <= PEAK_BOUND,
+                "{name} mutant {m}: peak allocation {peak} bytes exceeds {PEAK_BOUND}"
+            );
+            worst = worst.max(peak);
+            cases += 1;
+        }
+    }
+    (cases, worst)
+}
+
+fn seeds_with(ext: &str) -> Vec<(String, Vec<u8>)> {
+    let mut all = Vec::new();
+    files(&data("formats"), &mut all);
+    all.into_iter()
+        .filter(|p| !p.components().any(|c| c.as_os_str() == "oracle"))
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+        .collect()
+}
+
+#[test]
+fn netcdf_parsers_survive_real_files_and_their_mutants_within_the_allocation_bound() {
+    let seeds = seeds_with("nc");
+    assert!(seeds.len() >= 25, "the NetCDF corpus is all there ({})", seeds.len());
+    let (cases, worst) = run_corpus(fuzzing::netcdf, &seeds);
+    eprintln!("netcdf: {cases} cases, worst peak {worst} bytes");
+}
+
+#[test]
+fn geotiff_parser_survives_real_files_and_their_mutants_within_the_allocation_bound() {
+    let seeds = seeds_with("tif");
+    assert!(seeds.len() >= 10, "the GeoTIFF corpus is all there ({})", seeds.len());
+    let (cases, worst) = run_corpus(fuzzing::geotiff, &seeds);
+    eprintln!("geotiff: {cases} cases, worst peak {worst} bytes");
+}
+
+#[test]
+fn plan_readers_survive_plan_files_and_their_mutants() {
+    let mut seeds: Vec<(String, Vec<u8>)> = ["two_gliders.geojson", "two_gliders.csv"]
+        .iter()
+        .map(|n| (n.to_string(), std::fs::read(data("plans").join(n)).unwrap()))
+        .collect();
+    let geojson = &seeds[0].1;
+    let defaults = glider_core::mission::WaypointDefaults {
+        acceptance_radius_m: 500.0,
+        dwell_s: 0.0,
+    };
+    let plan = glider_formats::plan_import::read_plan("two_gliders.geojson", geojson, "g1", &defaults).unwrap();
+    assert_eq!(plan.plans.len(), 2, "the seed plan is a real two-glider plan");
+    seeds.push(("plan.json".into(), serde_json::to_vec(&plan).unwrap()));
+    let (cases, _) = run_corpus(fuzzing::plan, &seeds);
+    assert_eq!(cases, 3 * 25);
+}
