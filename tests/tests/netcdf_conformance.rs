@@ -205,3 +205,43 @@ fn a_windowed_read_equals_the_same_cells_of_a_full_read() {
         }
     }
 }
+
+/// Regression for the f32 fast path of `read_f32` (float variables read as stored and
+/// masked in place, in chunk-aligned blocks): it gives exactly the general f64 path's
+/// values, narrowed, for every float variable of every file, whole and windowed.
+#[test]
+fn read_f32_equals_the_f64_read_narrowed_for_every_float_variable() {
+    let mut checked = 0;
+    for (file, _, _) in oracles() {
+        let Ok(nc) = NetCdf::open_path(&file, Limits::default()) else {
+            continue;
+        };
+        for v in nc.variables().unwrap_or_default() {
+            if v.dtype != "float" || v.dims.is_empty() {
+                continue;
+            }
+            let Ok(wide) = nc.read(&v.path, None, Decode::Cf) else {
+                continue;
+            };
+            let narrow = nc.read_f32(&v.path, None, Decode::Cf).unwrap();
+            let same = |a: &[f64], b: &[f32]| {
+                a.len() == b.len()
+                    && a.iter()
+                        .zip(b)
+                        .all(|(x, y)| (*x as f32).to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+            };
+            assert!(same(&wide, &narrow), "{}: {}", file.display(), v.path);
+            // A window that starts and ends inside the first and last cells of each axis.
+            let window: Vec<_> = v
+                .dims
+                .iter()
+                .map(|d| (d.1 / 3)..(d.1 - d.1 / 4).max(d.1 / 3 + 1))
+                .collect();
+            let wide = nc.read(&v.path, Some(&window), Decode::Cf).unwrap();
+            let narrow = nc.read_f32(&v.path, Some(&window), Decode::Cf).unwrap();
+            assert!(same(&wide, &narrow), "{}: {} window {window:?}", file.display(), v.path);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "float variables checked: {checked}");
+}

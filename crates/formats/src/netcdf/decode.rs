@@ -17,6 +17,11 @@ use netcdf_reader::{NcSliceInfo, NcSliceInfoElem, NcType, NcVariable};
 /// Values per block when a window is streamed (8 MiB of f64).
 pub(crate) const BLOCK_CELLS: u64 = 1 << 20;
 
+/// Largest block when growing one to whole chunks along the split dimension: a chunked
+/// variable is then decompressed once per chunk without a cache large enough to hold a
+/// band of chunks (32 MiB of f64).
+pub(crate) const ALIGNED_BLOCK_CELLS: u64 = 4 << 20;
+
 /// How raw values become numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Decode {
@@ -173,17 +178,52 @@ impl CfDecode {
             && self.offset.is_none_or(|o| o == 0.0)
     }
 
+    /// Whether decoding only masks (no `_Unsigned`, no unpacking), so it can run on f32
+    /// values without changing any that survive.
+    pub fn masks_only(&self) -> bool {
+        self.unsigned_bits.is_none() && self.scale.is_none_or(|s| s == 1.0) && self.offset.is_none_or(|o| o == 0.0)
+    }
+
+    /// Masks a block of f32 values in place, with the same rules as [`CfDecode::apply`]
+    /// (f32 to f64 is exact); only for decodings that [`CfDecode::masks_only`].
+    pub fn apply_f32(&self, block: &mut [f32]) {
+        debug_assert!(self.masks_only());
+        if self.is_identity() {
+            return;
+        }
+        for x in block {
+            let v = f64::from(*x);
+            if (self.mask_nan && v.is_nan())
+                || self.equal_masks.contains(&v)
+                || self.valid_min.is_some_and(|m| v < m)
+                || self.valid_max.is_some_and(|m| v > m)
+            {
+                *x = f32::NAN;
+            }
+        }
+    }
+
     /// Decodes a block in place; masked values become NaN.
     pub fn apply(&self, block: &mut [f64]) {
         if self.is_identity() {
             return;
         }
-        let (scale, offset) = match (self.scale, self.offset) {
-            (Some(s), Some(o)) if s != 1.0 || o != 0.0 => (s, o),
-            (Some(s), None) if s != 1.0 => (s, 0.0),
-            (None, Some(o)) if o != 0.0 => (1.0, o),
-            _ => (1.0, 0.0),
-        };
+        // The common case, a float variable masked by one fill value, as a loop the
+        // compiler vectorises (masking NaN to NaN changes nothing, so `mask_nan` is moot).
+        if let [fill] = self.equal_masks[..]
+            && self.masks_only()
+            && self.valid_min.is_none()
+            && self.valid_max.is_none()
+        {
+            for x in block {
+                *x = if *x == fill { f64::NAN } else { *x };
+            }
+            return;
+        }
+        // As netCDF4-python: multiply only by a scale that is not 1, add only an offset that
+        // is not 0, so unpacked-free values (and the sign of a zero) pass unchanged.
+        let scale = self.scale.filter(|&s| s != 1.0);
+        let offset = self.offset.filter(|&o| o != 0.0);
         for x in block {
             let mut v = *x;
             if let Some(bits) = self.unsigned_bits
@@ -195,15 +235,27 @@ impl CfDecode {
                 || self.equal_masks.contains(&v)
                 || self.valid_min.is_some_and(|m| v < m)
                 || self.valid_max.is_some_and(|m| v > m);
-            *x = if masked { f64::NAN } else { v * scale + offset };
+            if masked {
+                *x = f64::NAN;
+                continue;
+            }
+            if let Some(s) = scale {
+                v *= s;
+            }
+            if let Some(o) = offset {
+                v += o;
+            }
+            *x = v;
         }
     }
 }
 
 /// Splits a window into hyperslabs of at most [`BLOCK_CELLS`] values whose
 /// concatenation is the window in C order: the outer dimensions are walked one index at
-/// a time until the rest fits, and that dimension is cut into runs.
-pub(crate) fn blocks(ranges: &[std::ops::Range<u64>]) -> Vec<NcSliceInfo> {
+/// a time until the rest fits, and that dimension is cut into runs. With the variable's
+/// `chunks`, runs start and end on chunk boundaries (growing to at most
+/// [`ALIGNED_BLOCK_CELLS`]) so that no chunk is decompressed for two blocks.
+pub(crate) fn blocks(ranges: &[std::ops::Range<u64>], chunks: Option<&[u64]>) -> Vec<NcSliceInfo> {
     let n = ranges.len();
     let lens: Vec<u64> = ranges.iter().map(|r| r.end - r.start).collect();
     // The outermost dimension d whose inner product (dims after d) fits a block.
@@ -213,13 +265,23 @@ pub(crate) fn blocks(ranges: &[std::ops::Range<u64>]) -> Vec<NcSliceInfo> {
         inner *= lens[d];
         d -= 1;
     }
-    let run = (BLOCK_CELLS / inner.max(1)).max(1);
+    let mut run = (BLOCK_CELLS / inner.max(1)).max(1);
+    let chunk = chunks.and_then(|c| c.get(d).copied()).filter(|&c| c > 1);
+    let chunk = chunk.filter(|&c| c.saturating_mul(inner) <= ALIGNED_BLOCK_CELLS && run < lens[d]);
+    if let Some(c) = chunk {
+        run = run.div_ceil(c) * c;
+    }
+    // Next run end: `run` on, pulled back to a chunk boundary when aligning.
+    let next_end = |start: u64| match chunk {
+        Some(c) => ((start + run) / c * c).max(start + 1),
+        None => start + run,
+    };
     let mut out = Vec::new();
     let mut idx: Vec<u64> = ranges[..d].iter().map(|r| r.start).collect();
     loop {
         let mut start = ranges[d].start;
         while start < ranges[d].end {
-            let end = (start + run).min(ranges[d].end);
+            let end = next_end(start).min(ranges[d].end);
             let mut sel: Vec<NcSliceInfoElem> = idx
                 .iter()
                 .map(|&i| NcSliceInfoElem::Slice {
@@ -270,7 +332,7 @@ mod tests {
     #[test]
     fn blocks_cover_a_large_window_in_c_order_within_the_block_limit() {
         let ranges = [2..5, 0..3, 10..1034, 0..1500];
-        let b = blocks(&ranges);
+        let b = blocks(&ranges, None);
         let total: u64 = b.iter().map(cells).sum();
         assert_eq!(total, 3 * 3 * 1024 * 1500);
         assert!(b.iter().all(|s| cells(s) <= BLOCK_CELLS));
@@ -301,9 +363,31 @@ mod tests {
 
     #[test]
     fn a_small_window_is_one_block() {
-        let b = blocks(&[0..157, 0..216]);
+        let b = blocks(&[0..157, 0..216], Some(&[64, 64]));
         assert_eq!(b.len(), 1);
         assert_eq!(cells(&b[0]), 157 * 216);
+    }
+
+    fn row_range(s: &NcSliceInfo) -> (u64, u64) {
+        let NcSliceInfoElem::Slice { start, end, .. } = s.selections[0] else {
+            panic!()
+        };
+        (start, end)
+    }
+
+    #[test]
+    fn blocks_of_a_chunked_variable_break_only_on_chunk_boundaries() {
+        // 16384 columns: 64 rows fit 1 Mi cells; chunks of 256 rows grow each run to 256.
+        let b = blocks(&[100..2000, 0..16384], Some(&[256, 256]));
+        let rows: Vec<(u64, u64)> = b.iter().map(row_range).collect();
+        assert_eq!(rows[0], (100, 256), "the first run ends at the first chunk boundary");
+        assert_eq!(rows[1], (256, 512));
+        assert_eq!(rows.last(), Some(&(1792, 2000)));
+        assert!(rows.windows(2).all(|w| w[0].1 == w[1].0), "runs tile the window");
+        assert!(b.iter().all(|s| cells(s) <= ALIGNED_BLOCK_CELLS));
+        // A chunk band too big to align falls back to plain runs.
+        let wide = blocks(&[0..4096, 0..16384], Some(&[4096, 1]));
+        assert!(wide.iter().all(|s| cells(s) <= BLOCK_CELLS));
     }
 
     #[test]

@@ -29,9 +29,11 @@ pub(crate) use netcdf_reader::DynStorage;
 use crate::Limits;
 use crate::source::{BytesSource, Source, StorageAdapter};
 
-/// Chunk cache for NetCDF-4 reads: big enough that a windowed read decompresses each
-/// chunk once, small next to the windows the importers read.
-const CHUNK_CACHE_BYTES: usize = 16 * 1024 * 1024;
+/// Chunk cache for NetCDF-4 reads. Reads walk chunk-aligned blocks (see
+/// `decode::blocks`), so each chunk is decompressed once without the cache; it only
+/// serves small re-reads (coordinates, neighbouring windows) and stays small next to the
+/// windows the importers read.
+const CHUNK_CACHE_BYTES: usize = 2 * 1024 * 1024;
 
 /// Errors opening or reading a NetCDF file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -172,6 +174,9 @@ impl VariableInfo {
 pub struct NetCdf {
     name: String,
     file: NcFile,
+    /// The same file seen as HDF5 (NetCDF-4 kinds only), for the chunk layout that
+    /// `netcdf-reader` does not expose.
+    hdf5: Option<hdf5_reader::Hdf5File>,
     source: Source,
     limits: Limits,
 }
@@ -274,10 +279,17 @@ impl NetCdf {
             reason,
         };
         let storage: DynStorage = Arc::new(StorageAdapter(Arc::clone(&source)));
-        let file = NcFile::from_storage_with_options(storage, options(&limits)).map_err(|e| open_err(e.to_string()))?;
+        let file = NcFile::from_storage_with_options(Arc::clone(&storage), options(&limits))
+            .map_err(|e| open_err(e.to_string()))?;
+        let hdf5 = if file.as_classic().is_none() {
+            hdf5_reader::Hdf5File::from_storage(storage).ok()
+        } else {
+            None
+        };
         let nc = Self {
             name: name.to_owned(),
             file,
+            hdf5,
             source,
             limits,
         };
@@ -290,6 +302,14 @@ impl NetCdf {
     /// File name, as given.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Chunk shape of a chunked NetCDF-4 variable (`None` for contiguous and classic ones).
+    pub fn chunk_shape(&self, variable: &str) -> Option<Vec<u64>> {
+        let (stored, v) = self.raw_variable(variable).ok()?;
+        let chunks = self.hdf5.as_ref()?.dataset(&stored).ok()?.chunks()?;
+        // HDF5 layout messages may append the element size as one more "dimension".
+        Some(chunks.iter().take(v.dimensions.len()).map(|&c| u64::from(c)).collect())
     }
 
     /// The limits reads are held to.
@@ -520,6 +540,9 @@ impl NetCdf {
         decode: Decode,
     ) -> Result<Vec<f32>, NetCdfError> {
         let cells = self.window_cells(variable, window)?;
+        if let Some(out) = self.read_f32_direct(variable, window, decode)? {
+            return Ok(out);
+        }
         let mut out = Vec::with_capacity(usize::try_from(cells).unwrap_or(0));
         #[allow(clippy::cast_possible_truncation)]
         self.stream(variable, window, decode, &mut |block| {
@@ -573,6 +596,49 @@ impl NetCdf {
         Ok(w.to_vec())
     }
 
+    /// `read_f32` for float variables whose decoding only masks: blocks are read as f32
+    /// and masked in place, and a window of one block is returned without a copy, so the
+    /// peak stays near the output's own size. `None` where the general path applies.
+    fn read_f32_direct(
+        &self,
+        variable: &str,
+        window: Option<&[Range<u64>]>,
+        decode: Decode,
+    ) -> Result<Option<Vec<f32>>, NetCdfError> {
+        let (stored, v) = self.raw_variable(variable)?;
+        let cf = CfDecode::new(v, decode);
+        if v.dtype != NcType::Float || !cf.masks_only() || v.dimensions.is_empty() {
+            return Ok(None);
+        }
+        let shape: Vec<u64> = v.dimensions.iter().map(|d| d.size).collect();
+        let ranges = self.resolve_window(variable, &shape, window)?;
+        if ranges.iter().any(|r| r.is_empty()) {
+            return Ok(None);
+        }
+        let blocks = decode::blocks(&ranges, self.chunk_shape(&stored).as_deref());
+        let read = |selection| -> Result<Vec<f32>, NetCdfError> {
+            let data = self
+                .file
+                .read_variable_slice::<f32>(&stored, selection)
+                .map_err(|e| self.read_err(variable, e))?;
+            let mut block = match data.into_raw_vec_and_offset() {
+                (vec, Some(0) | None) => vec,
+                (vec, Some(offset)) => vec[offset..].to_vec(),
+            };
+            cf.apply_f32(&mut block);
+            Ok(block)
+        };
+        if let [only] = blocks.as_slice() {
+            return read(only).map(Some);
+        }
+        let cells = self.window_cells(variable, window)?;
+        let mut out = Vec::with_capacity(usize::try_from(cells).unwrap_or(0));
+        for selection in &blocks {
+            out.extend_from_slice(&read(selection)?);
+        }
+        Ok(Some(out))
+    }
+
     /// Streams a window block by block (C order), so statistics over a large variable
     /// never hold it whole.
     pub fn stream(
@@ -606,10 +672,29 @@ impl NetCdf {
             }
             return Ok(());
         }
-        for selection in decode::blocks(&ranges) {
+        let blocks = decode::blocks(&ranges, self.chunk_shape(&stored).as_deref());
+        if v.dtype == NcType::Float {
+            // Read as stored and widen here: cheaper than the crate's per-element f64 map.
+            let mut wide = Vec::new();
+            for selection in &blocks {
+                let data = self
+                    .file
+                    .read_variable_slice::<f32>(&stored, selection)
+                    .map_err(|e| self.read_err(variable, e))?;
+                wide.clear();
+                match data.as_slice() {
+                    Some(flat) => wide.extend(flat.iter().map(|&x| f64::from(x))),
+                    None => wide.extend(data.iter().map(|&x| f64::from(x))),
+                }
+                cf.apply(&mut wide);
+                sink(&wide);
+            }
+            return Ok(());
+        }
+        for selection in &blocks {
             let mut data = self
                 .file
-                .read_variable_slice_as_f64(&stored, &selection)
+                .read_variable_slice_as_f64(&stored, selection)
                 .map_err(|e| self.read_err(variable, e))?;
             let mut owned;
             let block = if let Some(s) = data.as_slice_mut() {
