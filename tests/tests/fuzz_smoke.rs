@@ -111,3 +111,24 @@ fn plan_readers_survive_plan_files_and_their_mutants() {
     let (cases, _) = run_corpus(fuzzing::plan, &seeds);
     assert_eq!(cases, 3 * 25);
 }
+
+#[test]
+fn committed_fuzz_findings_stay_fixed() {
+    let mut found = Vec::new();
+    files(&data("fuzz"), &mut found);
+    let mut replayed = 0;
+    for p in found.iter().filter(|p| p.extension().is_some_and(|e| e != "md")) {
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        let body: fn(&[u8]) = match name.split('-').next() {
+            Some("netcdf") => fuzzing::netcdf,
+            Some("geotiff") => fuzzing::geotiff,
+            Some("plan") => fuzzing::plan,
+            _ => panic!("{name}: name it after its fuzz target"),
+        };
+        let _serial = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let peak = peak_of(body, &std::fs::read(p).unwrap());
+        assert!(peak <= PEAK_BOUND, "{name}: peak {peak}");
+        replayed += 1;
+    }
+    assert!(replayed >= 1, "the committed findings are there");
+}

@@ -3,9 +3,9 @@
 //!
 //! `cargo bench -p glider_formats --bench decode -- FILE VARIABLE [ROUNDS]` prints one JSON
 //! line per measurement:
-//! - `full`: every value of VARIABLE streamed through CF decoding from the file on disk,
-//!   as MB/s of f32 output values, with the values' sum so another reader can be checked
-//!   against the same numbers;
+//! - `full`: every value of VARIABLE streamed through CF decoding from the file on disk
+//!   into `inspect`'s statistics ([`variable_stats`]), as MB/s of f32 output values, with
+//!   the valid count and mean so the other readers can be checked against the same numbers;
 //! - `window`: a 2048 x 2048 window from the middle read to an f32 array, with the peak
 //!   heap bytes live during the read over the window's own bytes.
 //!
@@ -13,6 +13,7 @@
 //! with `performance.now()` (scripts/bench/wasm_decode.cjs).
 
 use glider_formats::Limits;
+use glider_formats::inspect::variable_stats;
 use glider_formats::netcdf::{Decode, NetCdf};
 use peakmem_alloc::{INSTRUMENTED_SYSTEM, PeakMemAlloc, PeakMemAllocTrait};
 use std::alloc::System;
@@ -56,16 +57,13 @@ fn main() {
     drop(values);
     for round in 1..=rounds {
         let t0 = Instant::now();
-        let (mut count, mut sum) = (0u64, 0f64);
-        nc.stream(var, None, Decode::Cf, &mut |block| {
-            count += block.len() as u64;
-            sum += block.iter().filter(|v| !v.is_nan()).sum::<f64>();
-        })
-        .expect("the variable decodes");
+        let stats = variable_stats(&nc, var).expect("the variable decodes");
         let secs = t0.elapsed().as_secs_f64();
-        let mbps = count as f64 * 4.0 / secs / 1e6;
+        let values: u64 = stats.shape.iter().product();
+        let mbps = values as f64 * 4.0 / secs / 1e6;
+        let (valid, mean) = (stats.valid.unwrap_or(0), stats.mean.unwrap_or(f64::NAN));
         println!(
-            "{{\"round\":{round},\"reader\":\"native\",\"kind\":\"full\",\"values\":{count},\"seconds\":{secs:.4},\"mb_per_s\":{mbps:.1},\"sum\":{sum:.6e}}}"
+            "{{\"round\":{round},\"reader\":\"native\",\"kind\":\"full\",\"values\":{values},\"valid\":{valid},\"mean\":{mean:.9e},\"seconds\":{secs:.4},\"mb_per_s\":{mbps:.1}}}"
         );
     }
 }

@@ -225,6 +225,28 @@ fn unlistable(reason: &str) -> (Vec<(String, VariableReport)>, Vec<String>) {
     (Vec::new(), vec![format!("HDF5 content cannot be listed: {reason}")])
 }
 
+/// Streams one numeric variable through CF decoding and returns its statistics: what
+/// `inspect` reports per variable, and what the decode benchmark times.
+///
+/// ```
+/// use glider_formats::{Limits, inspect::variable_stats, netcdf::NetCdf};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/gom_etopo5.nc");
+/// let nc = NetCdf::open_path(std::path::Path::new(path), Limits::default()).unwrap();
+/// let r = variable_stats(&nc, "elevation").unwrap();
+/// assert_eq!(r.shape, vec![157, 216]);
+/// assert!(r.min.unwrap() < -3000.0 && r.max.unwrap() > 0.0);
+/// ```
+pub fn variable_stats(nc: &NetCdf, variable: &str) -> Result<VariableReport, crate::NetCdfError> {
+    let v = nc.variable_info(variable)?;
+    let mut st = Stats::default();
+    nc.stream(variable, None, Decode::Cf, &mut |b| st.add(b))?;
+    let mut r = st.report(v.shape(), v.dtype.clone());
+    if r.valid == Some(0) {
+        r.note = Some("all values are fill or missing".into());
+    }
+    Ok(r)
+}
+
 fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
     let mut notes = Vec::new();
     let mut variables = Vec::new();
@@ -232,10 +254,9 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
     match nc.variables() {
         Ok(vars) => {
             for v in vars {
-                let mut r = if v.numeric {
-                    let mut st = Stats::default();
-                    match nc.stream(&v.path, None, Decode::Cf, &mut |b| st.add(b)) {
-                        Ok(()) => st.report(v.shape(), v.dtype.clone()),
+                let r = if v.numeric {
+                    match variable_stats(nc, &v.path) {
+                        Ok(r) => r,
                         Err(e) => VariableReport {
                             note: Some(e.to_string()),
                             ..Stats::default().report(v.shape(), v.dtype.clone())
@@ -252,9 +273,6 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
                         note: Some(format!("{}: not numeric; not imported", v.dtype)),
                     }
                 };
-                if r.valid == Some(0) && r.note.is_none() {
-                    r.note = Some("all values are fill or missing".into());
-                }
                 variables.push((v.path, r));
             }
         }

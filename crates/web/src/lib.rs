@@ -12,6 +12,9 @@ use glider_core::mission::DivePreset;
 use glider_core::planners;
 use wasm_bindgen::prelude::*;
 
+mod files;
+pub use files::{WebNetCdf, inspect_file_bytes, inspect_file_range};
+
 /// The frozen episodes compiled into the module, so the page works with nothing to fetch;
 /// the first is the default.
 const BUILT_IN: [(&str, &str); 2] = [

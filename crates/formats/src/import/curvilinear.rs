@@ -11,6 +11,12 @@
 
 use glider_core::grid::GridGeometry;
 
+/// Most bucket entries per grid cell before a grid is refused as overlapping.
+pub const INDEX_BUDGET: u64 = 16;
+
+/// Most candidate cells tested per target node, on average, before regridding is refused.
+pub const SEARCH_BUDGET: u64 = 256;
+
 /// A curvilinear grid of `ny × nx` nodes, row-major (j slow, i fast).
 #[derive(Debug, Clone)]
 pub struct CurvilinearGrid {
@@ -47,9 +53,12 @@ impl Location {
 
 impl CurvilinearGrid {
     /// Indexes a grid; non-finite coordinates (land in some files) leave their cells out.
-    pub fn new(lon: Vec<f64>, lat: Vec<f64>, ny: usize, nx: usize) -> Option<Self> {
+    /// Refused, with the reason, if it has fewer than 2×2 valid nodes or if its cells
+    /// overlap so much (a corrupt coordinate stretching cells across the domain) that the
+    /// index would pass [`INDEX_BUDGET`] entries per cell.
+    pub fn new(lon: Vec<f64>, lat: Vec<f64>, ny: usize, nx: usize) -> Result<Self, String> {
         if ny < 2 || nx < 2 || lon.len() != ny * nx || lat.len() != ny * nx {
-            return None;
+            return Err(format!("a {ny} x {nx} grid has fewer than 2 x 2 nodes"));
         }
         let finite = |k: usize| lon[k].is_finite() && lat[k].is_finite();
         let (mut w, mut e, mut s, mut n) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -57,7 +66,7 @@ impl CurvilinearGrid {
             (w, e, s, n) = (w.min(lon[k]), e.max(lon[k]), s.min(lat[k]), n.max(lat[k]));
         }
         if w >= e || s >= n {
-            return None;
+            return Err("fewer than 2 x 2 valid nodes".into());
         }
         let bucket_n = ((ny * nx) as f64).sqrt().ceil().clamp(1.0, 512.0) as usize;
         let mut g = Self {
@@ -69,6 +78,8 @@ impl CurvilinearGrid {
             bucket_n,
             bounds: [w, s, e, n],
         };
+        let budget = INDEX_BUDGET * (ny * nx) as u64 + (1 << 20);
+        let mut entries = 0u64;
         for j in 0..ny - 1 {
             for i in 0..nx - 1 {
                 let corners = g.corners(j, i);
@@ -83,6 +94,14 @@ impl CurvilinearGrid {
                     corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max),
                     corners.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max),
                 );
+                entries += ((by1 - by0 + 1) * (bx1 - bx0 + 1)) as u64;
+                if entries > budget {
+                    return Err(format!(
+                        "its cells overlap (cell ({j}, {i}) spans lon {:.3}..{:.3}): the coordinates look corrupt",
+                        corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
+                        corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max)
+                    ));
+                }
                 for by in by0..=by1 {
                     for bx in bx0..=bx1 {
                         g.buckets[by * bucket_n + bx].push((j * nx + i) as u32);
@@ -90,7 +109,7 @@ impl CurvilinearGrid {
                 }
             }
         }
-        Some(g)
+        Ok(g)
     }
 
     /// Extent (west, south, east, north) of the finite nodes.
@@ -130,13 +149,20 @@ impl CurvilinearGrid {
 
     /// The cell containing (lon, lat), if any.
     pub fn locate(&self, lon: f64, lat: f64) -> Option<Location> {
+        self.locate_counting(lon, lat, &mut 0)
+    }
+
+    /// [`CurvilinearGrid::locate`], adding the cells it tested to `tests`.
+    fn locate_counting(&self, lon: f64, lat: f64, tests: &mut u64) -> Option<Location> {
         let [w, s, e, n] = self.bounds;
         if !(lon >= w && lon <= e && lat >= s && lat <= n) {
             return None;
         }
         let (bx, by) = self.bucket(lon, lat);
         let kx = libm::cos(lat.to_radians());
-        for &c in &self.buckets[by * self.bucket_n + bx] {
+        let candidates = &self.buckets[by * self.bucket_n + bx];
+        *tests += candidates.len() as u64;
+        for &c in candidates {
             let (j, i) = (c as usize / self.nx, c as usize % self.nx);
             let p = self.corners(j, i).map(|(x, y)| ((x - lon) * kx, y - lat));
             if let Some((s, t)) = inverse_bilinear(p) {
@@ -175,14 +201,26 @@ impl CurvilinearGrid {
         out
     }
 
-    /// Locations of every node of a regular grid (row-major, south to north).
-    pub fn locate_grid(&self, geometry: &GridGeometry) -> Vec<Option<Location>> {
-        let mut out = Vec::with_capacity(geometry.lat.len * geometry.lon.len);
+    /// Locations of every node of a regular grid (row-major, south to north). Refused if
+    /// the search would test more than [`SEARCH_BUDGET`] cells per node on average (cells
+    /// piled into a few buckets by corrupt coordinates), so a bad file cannot stall a tab.
+    pub fn locate_grid(&self, geometry: &GridGeometry) -> Result<Vec<Option<Location>>, String> {
+        let nodes = geometry.lat.len * geometry.lon.len;
+        let budget = SEARCH_BUDGET * nodes as u64 + (1 << 20);
+        let mut tests = 0u64;
+        let mut out = Vec::with_capacity(nodes);
         for j in 0..geometry.lat.len {
             let y = geometry.lat.value(j);
-            out.extend((0..geometry.lon.len).map(|i| self.locate(geometry.lon.value(i), y)));
+            for i in 0..geometry.lon.len {
+                out.push(self.locate_counting(geometry.lon.value(i), y, &mut tests));
+            }
+            if tests > budget {
+                return Err(format!(
+                    "locating {nodes} target nodes needed over {budget} cell tests: the grid's cells pile up, the coordinates look corrupt"
+                ));
+            }
         }
-        out
+        Ok(out)
     }
 }
 
@@ -240,7 +278,7 @@ mod tests {
             lat: RegularAxis::new("lat", 50.3, 0.02, 40).unwrap(),
         };
         let mut found = 0;
-        for (k, loc) in g.locate_grid(&geometry).into_iter().enumerate() {
+        for (k, loc) in g.locate_grid(&geometry).unwrap().into_iter().enumerate() {
             let Some(loc) = loc else { continue };
             let (x, y) = (geometry.lon.value(k % 60), geometry.lat.value(k / 60));
             let expected = 2.0 * x - 3.0 * y;
@@ -249,5 +287,27 @@ mod tests {
         }
         assert!(found > 1500, "{found}");
         assert!(g.locate(0.0, 0.0).is_none());
+    }
+
+    /// Regression (fuzz finding): one corrupt node stretched the index over a wide box and
+    /// piled every other cell into a few buckets, so regridding tested millions of cells.
+    #[test]
+    fn cells_piled_up_by_a_corrupt_node_are_refused_not_searched() {
+        let n = 200;
+        let (mut lon, mut lat) = (Vec::new(), Vec::new());
+        for j in 0..n {
+            for i in 0..n {
+                lon.push(i as f64 * 1e-4);
+                lat.push(j as f64 * 1e-4);
+            }
+        }
+        (lon[0], lat[0]) = (100.0, 80.0);
+        let g = CurvilinearGrid::new(lon, lat, n, n).unwrap();
+        let geometry = GridGeometry {
+            lon: RegularAxis::new("lon", 0.001, 1e-4, 100).unwrap(),
+            lat: RegularAxis::new("lat", 0.001, 1e-4, 100).unwrap(),
+        };
+        let err = g.locate_grid(&geometry).unwrap_err();
+        assert!(err.contains("pile up"), "{err}");
     }
 }

@@ -44,7 +44,7 @@ pub(crate) fn read_grid(nc: &NetCdf, lon: &str, lat: &str) -> Result<Curvilinear
             }
         })
         .unzip();
-    CurvilinearGrid::new(x, y, ny, nx).ok_or_else(|| unsupported("fewer than 2x2 valid nodes".into()))
+    CurvilinearGrid::new(x, y, ny, nx).map_err(unsupported)
 }
 
 /// Refuses an output of `cells` values over the file's cell limit, before allocating it:
@@ -114,7 +114,13 @@ pub(crate) fn place(
     nc: &NetCdf,
     what: &str,
 ) -> Result<Placement, ConventionError> {
-    let locs = grid.locate_grid(target);
+    let locs = grid
+        .locate_grid(target)
+        .map_err(|reason| ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: format!("{what} grid"),
+            reason,
+        })?;
     let (mut r0, mut r1, mut c0, mut c1) = (usize::MAX, 0, usize::MAX, 0);
     for l in locs.iter().flatten() {
         let (j, i) = l.cell();

@@ -78,10 +78,10 @@ fn midway(nc: &NetCdf, along_xi: bool) -> Result<CurvilinearGrid, ConventionErro
             lat.push(0.5 * (y[a] + y[b]));
         }
     }
-    CurvilinearGrid::new(lon, lat, my, mx).ok_or_else(|| ConventionError::Unsupported {
+    CurvilinearGrid::new(lon, lat, my, mx).map_err(|reason| ConventionError::Unsupported {
         file: nc.name().to_owned(),
         construct: "staggered grid".into(),
-        reason: "too few rho points".into(),
+        reason,
     })
 }
 
