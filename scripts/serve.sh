@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/build-web.sh
 port="${PORT:-8080}"
-echo "glider-range is served at http://127.0.0.1:${port}/"
-exec python3 -m http.server "$port" --bind 127.0.0.1 --directory web
+# Node's server, not python's http.server: the page reads COG windows by HTTP Range.
+exec node scripts/static-server.mjs web "$port"

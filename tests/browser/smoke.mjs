@@ -1,30 +1,16 @@
 // Loads the page in Debian's headless Chromium, runs the reference mission in the wasm
 // worker, and checks the fingerprint against the native golden digest. Also checks that
-// bad input is reported on the page. Writes target/browser/*.png screenshots.
+// bad input is reported on the page, that a dropped NetCDF-4 file is inspected with
+// netCDF-C's statistics, and that a COG window is read by HTTP range requests without
+// downloading the file. Writes target/browser/*.png screenshots.
 import { chromium } from "playwright-core";
-import { createServer } from "node:http";
-import { readFile, mkdir } from "node:fs/promises";
-import { extname, join, normalize } from "node:path";
+import { readFile, mkdir, writeFile } from "node:fs/promises";
+import { join } from "node:path";
 import { fileURLToPath } from "node:url";
+import { startStaticServer } from "../../scripts/static-server.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
-const web = join(root, "web");
-const types = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".wasm": "application/wasm", ".json": "application/json" };
-
-const server = createServer(async (req, res) => {
-  let path = normalize(decodeURIComponent(new URL(req.url, "http://x").pathname)).replace(/^(\.\.[/\\])+/, "");
-  if (path.endsWith("/")) path += "index.html";
-  try {
-    const body = await readFile(join(web, path));
-    res.writeHead(200, { "content-type": types[extname(path)] || "application/octet-stream" });
-    res.end(body);
-  } catch {
-    res.writeHead(404);
-    res.end();
-  }
-});
-await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
-const url = `http://127.0.0.1:${server.address().port}/`;
+const { server, url } = await startStaticServer(join(root, "web"));
 
 const golden = (await readFile(join(root, "crates/core/tests/golden/csf-direct-seed1-fixed.txt"), "utf8")).match(/^fingerprint (\S+)/m)[1];
 const browser = await chromium.launch({
@@ -75,6 +61,38 @@ try {
   await page.click("#run");
   check((await page.textContent("#status")).includes("Seed must be a whole number"), "a bad seed is reported on the page");
   check(await page.isVisible("#results"), "the previous result stays on the page after bad input");
+  // Your data: a NetCDF-4 file chosen in the file input, checked against netCDF4-python.
+  const ncPath = join(root, "tests/data/formats/conformance/gom_etopo5_nc4.nc");
+  const oracle = JSON.parse(await readFile(join(root, "tests/data/formats/oracle/conformance__gom_etopo5_nc4.nc.json"), "utf8")).variables.elevation;
+  await page.setInputFiles("#file-input", ncPath);
+  await page.waitForFunction(() => document.getElementById("file-status").textContent.startsWith("Inspected"), null, { timeout: 60_000 });
+  check((await page.textContent("#report-format")) === "netCDF-4", "a dropped NetCDF-4 file is recognised as netCDF-4 (ncdump -k's name)");
+  const row = await page.$$eval("#report-variables tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)).find((r) => r[0] === "elevation"));
+  check(row && Number(row[3]) === oracle.valid && Number(row[4]) === oracle.min && Number(row[5]) === oracle.max
+    && Math.abs(Number(row[6]) - oracle.mean) < 1e-3, `elevation in the page: valid ${row && row[3]}, min ${row && row[4]}, max ${row && row[5]}, mean ${row && row[6]} match netCDF-C (${oracle.valid}, ${oracle.min}, ${oracle.max}, ${oracle.mean})`);
+  // A truncated copy: a typed error naming the problem, and the report stays.
+  const bad = join(root, "target/browser/truncated.nc");
+  await writeFile(bad, (await readFile(ncPath)).subarray(0, 3000));
+  await page.setInputFiles("#file-input", bad);
+  await page.waitForFunction(() => document.getElementById("file-status").className === "error", null, { timeout: 60_000 });
+  const why = await page.textContent("#file-status");
+  check(why.includes("truncated.nc"), `a truncated file is refused with a message naming it: ${why}`);
+  const kept = await page.textContent("#report-format");
+  check(kept === "netCDF-4", `the previous report stays after a bad file (${kept})`);
+  // A window of the COG over HTTP range requests, at full resolution and from an overview.
+  await page.click("#cog-open");
+  await page.waitForFunction(() => !document.getElementById("cog-read").disabled, null, { timeout: 60_000 });
+  check((await page.textContent("#cog-info")).includes("2160×1570, 1080×785"), `the COG's levels are listed: ${await page.textContent("#cog-info")}`);
+  await page.click("#cog-read");
+  await page.waitForFunction(() => document.getElementById("file-status").textContent === "Window read.", null, { timeout: 60_000 });
+  const summary = await page.textContent("#cog-summary");
+  const [, fetched, total] = summary.match(/fetched (\d+) of (\d+) bytes/).map(Number);
+  // 3° x 2° at 1/120°: 361 x 241 nodes, plus the one-pixel margin the cut keeps each side.
+  const [, cols, rows] = summary.match(/^(\d+)×(\d+) nodes/).map(Number);
+  check(cols >= 361 && cols <= 365 && rows >= 241 && rows <= 245 && fetched < total / 4, `a 3°×2° window reads ${fetched} of ${total} bytes: ${summary}`);
+  await page.$eval("#data", (el) => el.scrollIntoView());
+  await page.screenshot({ path: join(root, "target/browser/smoke-data.png"), fullPage: true });
+
   const real = consoleErrors.filter((e) => !e.includes("favicon"));
   check(real.length === 0, `no console errors (${real.join(" | ")})`);
 } finally {

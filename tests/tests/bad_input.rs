@@ -222,3 +222,18 @@ fn truncated_and_corrupt_netcdf_are_refused() {
         "{e}"
     );
 }
+
+/// Regression: `inspect` once described a NetCDF-4 file cut short as an empty file with a
+/// note (and the CLI exited 0); a truncated file is an error that says so.
+#[test]
+fn inspect_refuses_a_truncated_netcdf4_file() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/formats/conformance/gom_etopo5_nc4.nc");
+    let bytes = std::fs::read(path).unwrap();
+    for cut in [3000, bytes.len() / 2, bytes.len() - 100] {
+        let err =
+            glider_formats::inspect::inspect_bytes("cut.nc", bytes[..cut].to_vec(), glider_formats::Limits::default())
+                .expect_err("a truncated file is refused");
+        let text = err.to_string();
+        assert!(text.contains("cut.nc") && text.contains("truncated"), "{cut}: {text}");
+    }
+}

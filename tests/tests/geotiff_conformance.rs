@@ -31,7 +31,7 @@ fn oracle(rel: &str) -> Value {
     serde_json::from_str(&text).unwrap()
 }
 
-const ALL: [&str; 13] = [
+const ALL: [&str; 14] = [
     "bathymetry/gom_etopo5.tif",
     "conformance/rasterio_byte.tif",
     "conformance/rasterio_float_nan.tif",
@@ -40,6 +40,7 @@ const ALL: [&str; 13] = [
     "geotiff/rasterio_RGB.byte.tif",
     "geotiff/rasterio_cogeo.tif",
     "geotiff-derived/gom_cog.tif",
+    "geotiff-derived/gom_cog_large.tif",
     "geotiff-derived/gom_float32_deflate_pred3.tif",
     "geotiff-derived/gom_int16_lzw_strips.tif",
     "geotiff-derived/gom_int32_deflate_tiles.tif",

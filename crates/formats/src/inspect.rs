@@ -257,6 +257,13 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
                 let r = if v.numeric {
                     match variable_stats(nc, &v.path) {
                         Ok(r) => r,
+                        Err(e) if is_truncation(&e.to_string()) => {
+                            return Err(crate::NetCdfError::Open {
+                                file: nc.name().to_owned(),
+                                reason: format!("the file is truncated ({bytes} bytes): {e}"),
+                            }
+                            .into());
+                        }
                         Err(e) => VariableReport {
                             note: Some(e.to_string()),
                             ..Stats::default().report(v.shape(), v.dtype.clone())
@@ -279,6 +286,13 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
         Err(e) => {
             (variables, notes) = match nc.hdf5_outline() {
                 Ok(outline) => outline_report(nc.name(), outline, e.to_string()),
+                Err(why) if is_truncation(&why) || is_truncation(&e.to_string()) => {
+                    return Err(crate::NetCdfError::Open {
+                        file: nc.name().to_owned(),
+                        reason: format!("the file is truncated ({bytes} bytes): {e}"),
+                    }
+                    .into());
+                }
                 Err(_) => unlistable(&e.to_string()),
             };
         }
@@ -347,6 +361,11 @@ fn sniff(head: &[u8]) -> Option<&'static str> {
     }
 }
 
+/// Whether a reader's message says it ran out of bytes (hdf5-reader's wording, or ours).
+fn is_truncation(message: &str) -> bool {
+    message.contains("unexpected end of data") || message.contains("truncated")
+}
+
 /// Inspects a file through any source.
 pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Report, FormatError> {
     let len = storage.len();
@@ -365,6 +384,15 @@ pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Rep
                 let (variables, notes) =
                     match crate::netcdf::hdf5_outline(Arc::new(StorageAdapter(Arc::clone(&storage)))) {
                         Ok(outline) => outline_report(name, outline, e.to_string()),
+                        // A file cut short is an error, not a description: nothing in it
+                        // can be trusted to be complete.
+                        Err(why) if is_truncation(&why) || is_truncation(&e.to_string()) => {
+                            return Err(crate::NetCdfError::Open {
+                                file: name.to_owned(),
+                                reason: format!("the file is truncated ({len} bytes): {why}"),
+                            }
+                            .into());
+                        }
                         Err(_) => unlistable(&e.to_string()),
                     };
                 Ok(Report {

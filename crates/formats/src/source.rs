@@ -18,6 +18,12 @@ pub trait RangeSource: Send + Sync {
 
     /// Exactly `len` bytes from `offset`, or why not.
     fn read_at(&self, offset: u64, len: usize) -> Result<Vec<u8>, String>;
+
+    /// Whether every byte costs a network request (a COG on a web server): importers
+    /// then skip hashing the whole object, which would download it, and say so.
+    fn is_remote(&self) -> bool {
+        false
+    }
 }
 
 /// A shared source.
@@ -121,6 +127,10 @@ impl RangeSource for CountingSource {
         self.bytes.fetch_add(len as u64, Ordering::Relaxed);
         self.requests.fetch_add(1, Ordering::Relaxed);
         self.inner.read_at(offset, len)
+    }
+
+    fn is_remote(&self) -> bool {
+        self.inner.is_remote()
     }
 }
 

@@ -12,10 +12,14 @@ use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use glider_core::geo::BoundingBox;
 use glider_formats::Limits;
+use glider_formats::geotiff::GeoTiff;
+use glider_formats::import::Overrides;
+use glider_formats::import::raster::{Target, import_geotiff_bathymetry};
 use glider_formats::inspect::{inspect_bytes, inspect_source, variable_stats};
 use glider_formats::netcdf::NetCdf;
-use glider_formats::source::{RangeSource, Source};
+use glider_formats::source::{CountingSource, RangeSource, Source};
 use wasm_bindgen::prelude::*;
 
 use crate::js;
@@ -29,10 +33,11 @@ thread_local! {
 struct JsRangeSource {
     id: u32,
     len: u64,
+    remote: bool,
 }
 
 impl JsRangeSource {
-    fn source(len: f64, read: js_sys::Function) -> Result<Source, JsError> {
+    fn source(len: f64, read: js_sys::Function, remote: bool) -> Result<Source, JsError> {
         if !(len.is_finite() && len >= 0.0 && len <= 2f64.powi(53)) {
             return Err(js(format!("file length {len} is not a byte count")));
         }
@@ -43,7 +48,11 @@ impl JsRangeSource {
         });
         READERS.with(|r| r.borrow_mut().insert(id, read));
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        Ok(Arc::new(Self { id, len: len as u64 }))
+        Ok(Arc::new(Self {
+            id,
+            len: len as u64,
+            remote,
+        }))
     }
 }
 
@@ -56,6 +65,10 @@ impl Drop for JsRangeSource {
 impl RangeSource for JsRangeSource {
     fn len(&self) -> u64 {
         self.len
+    }
+
+    fn is_remote(&self) -> bool {
+        self.remote
     }
 
     fn read_at(&self, offset: u64, len: usize) -> Result<Vec<u8>, String> {
@@ -114,7 +127,7 @@ pub fn inspect_file_range(
     read: js_sys::Function,
     max_cells: Option<f64>,
 ) -> Result<String, JsError> {
-    let source = JsRangeSource::source(len, read)?;
+    let source = JsRangeSource::source(len, read, false)?;
     let report = inspect_source(name, source, limits(max_cells)).map_err(js)?;
     serde_json::to_string(&report).map_err(js)
 }
@@ -133,7 +146,7 @@ impl WebNetCdf {
         read: js_sys::Function,
         max_cells: Option<f64>,
     ) -> Result<WebNetCdf, JsError> {
-        let source = JsRangeSource::source(len, read)?;
+        let source = JsRangeSource::source(len, read, false)?;
         NetCdf::open(name, source, limits(max_cells)).map(Self).map_err(js)
     }
 
@@ -147,5 +160,83 @@ impl WebNetCdf {
     pub fn stats(&self, variable: &str) -> Result<String, JsError> {
         let r = variable_stats(&self.0, variable).map_err(js)?;
         serde_json::to_string(&r).map_err(js)
+    }
+}
+
+/// An open GeoTIFF or Cloud-Optimized GeoTIFF, read through a range reader: for a COG on
+/// a static host, `read` issues synchronous HTTP `Range` requests from the worker, and a
+/// mission window reads only the header and the tiles it covers, at the overview its
+/// resolution needs.
+#[wasm_bindgen]
+pub struct WebGeoTiff {
+    tiff: GeoTiff,
+    counted: Arc<CountingSource>,
+}
+
+#[wasm_bindgen]
+impl WebGeoTiff {
+    /// Opens a GeoTIFF through `read(offset, length)`; `remote` marks a file behind HTTP,
+    /// which imports then do not hash whole.
+    #[wasm_bindgen(js_name = openRange)]
+    pub fn open_range(
+        name: &str,
+        len: f64,
+        read: js_sys::Function,
+        remote: bool,
+        max_cells: Option<f64>,
+    ) -> Result<WebGeoTiff, JsError> {
+        let counted = Arc::new(CountingSource::new(JsRangeSource::source(len, read, remote)?));
+        let source: Source = counted.clone();
+        let tiff = GeoTiff::open(name, source, limits(max_cells)).map_err(js)?;
+        Ok(Self { tiff, counted })
+    }
+
+    /// Kind, levels (full resolution, then overviews), geotransform, CRS and nodata, as JSON.
+    pub fn info(&self) -> Result<String, JsError> {
+        let t = &self.tiff;
+        let info = serde_json::json!({
+            "kind": t.kind(),
+            "levels": t.levels(),
+            "geotransform": t.geotransform(),
+            "crs": t.crs(),
+            "nodata": t.nodata(),
+            "dtype": t.dtype(),
+        });
+        serde_json::to_string(&info).map_err(js)
+    }
+
+    /// Imports the relief in a lon/lat box at the coarsest overview no coarser than
+    /// `resolution_deg`, and returns the grid's size, depth range, provenance and the bytes
+    /// fetched so far, as JSON.
+    #[wasm_bindgen(js_name = readWindow)]
+    pub fn read_window(
+        &self,
+        west_deg: f64,
+        south_deg: f64,
+        east_deg: f64,
+        north_deg: f64,
+        resolution_deg: Option<f64>,
+    ) -> Result<String, JsError> {
+        let bbox = BoundingBox::new(west_deg, south_deg, east_deg, north_deg).map_err(js)?;
+        let target = Target::Native {
+            bbox: Some(bbox),
+            resolution_deg,
+        };
+        let imported = import_geotiff_bathymetry(&self.tiff, target, &Overrides::default(), "").map_err(js)?;
+        let grid = &imported.bathymetry.depth_m;
+        let finite = grid.values.iter().copied().filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let summary = serde_json::json!({
+            "cols": grid.geometry.lon.len,
+            "rows": grid.geometry.lat.len,
+            "step_deg": grid.geometry.lon.step,
+            "min_depth_m": lo,
+            "max_depth_m": hi,
+            "provenance": imported.bathymetry.provenance,
+            "bytes_fetched": self.counted.bytes_read(),
+            "requests": self.counted.requests(),
+            "file_bytes": self.counted.len(),
+        });
+        serde_json::to_string(&summary).map_err(js)
     }
 }

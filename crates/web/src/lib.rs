@@ -13,7 +13,7 @@ use glider_core::planners;
 use wasm_bindgen::prelude::*;
 
 mod files;
-pub use files::{WebNetCdf, inspect_file_bytes, inspect_file_range};
+pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};
 
 /// The frozen episodes compiled into the module, so the page works with nothing to fetch;
 /// the first is the default.

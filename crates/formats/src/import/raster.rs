@@ -225,11 +225,21 @@ pub fn import_geotiff_bathymetry(
     let rotated = t.skew_x != 0.0 || t.skew_y != 0.0;
     let mut rec = SourceRecord {
         source: gt.name().to_owned(),
-        sha256: Some(crate::storage_sha256(gt.source().as_ref()).map_err(|reason| unsupported(gt, "file", reason))?),
+        sha256: if gt.source().is_remote() {
+            None
+        } else {
+            Some(crate::storage_sha256(gt.source().as_ref()).map_err(|reason| unsupported(gt, "file", reason))?)
+        },
         variables: vec!["band_1".into()],
         notes: notes.to_owned(),
         ..SourceRecord::default()
     };
+    if gt.source().is_remote() {
+        rec.conversion(format!(
+            "remote file of {} bytes read by range requests: not hashed, which would download it whole",
+            gt.source().len()
+        ));
+    }
     rec.attribute(
         "raster",
         "crs",

@@ -1,0 +1,60 @@
+// The files worker: reads dropped files and remote COGs with the wasm formats reader, off
+// the main thread. Files are read where they are, in slices: a dropped File through
+// FileReaderSync on blob.slice, a URL through synchronous HTTP Range requests (allowed in
+// workers), so a large file is never loaded whole into the tab.
+import init, { WebGeoTiff, inspectRange } from "./pkg/glider_web.js";
+
+const ready = init();
+let cog = null;
+
+const message = (e) => String(e && e.message ? e.message : e);
+
+function fileReader(file) {
+  const frs = new FileReaderSync();
+  return (offset, length) => new Uint8Array(frs.readAsArrayBuffer(file.slice(offset, offset + length)));
+}
+
+function httpReader(url) {
+  return (offset, length) => {
+    const xhr = new XMLHttpRequest();
+    xhr.open("GET", url, false);
+    xhr.responseType = "arraybuffer";
+    xhr.setRequestHeader("Range", `bytes=${offset}-${offset + length - 1}`);
+    xhr.send();
+    if (xhr.status !== 206) throw new Error(`${url}: the server answered ${xhr.status} to a range request (it must support HTTP Range)`);
+    return new Uint8Array(xhr.response);
+  };
+}
+
+function httpLength(url) {
+  const xhr = new XMLHttpRequest();
+  xhr.open("HEAD", url, false);
+  xhr.send();
+  const len = Number(xhr.getResponseHeader("content-length"));
+  if (xhr.status !== 200 || !Number.isFinite(len)) throw new Error(`${url}: HEAD gave status ${xhr.status} and no length`);
+  return len;
+}
+
+onmessage = async (event) => {
+  const msg = event.data;
+  await ready;
+  try {
+    if (msg.type === "inspect") {
+      const t0 = performance.now();
+      const report = JSON.parse(inspectRange(msg.file.name, msg.file.size, fileReader(msg.file)));
+      postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });
+    } else if (msg.type === "open-cog") {
+      if (cog) cog.free();
+      cog = null;
+      cog = WebGeoTiff.openRange(msg.url.split("/").pop(), httpLength(msg.url), httpReader(msg.url), true);
+      postMessage({ type: "cog", info: JSON.parse(cog.info()) });
+    } else if (msg.type === "cog-window") {
+      if (!cog) throw new Error("open a COG first");
+      const t0 = performance.now();
+      const w = JSON.parse(cog.readWindow(msg.west, msg.south, msg.east, msg.north, msg.resolution));
+      postMessage({ type: "cog-window", window: w, elapsedMs: performance.now() - t0 });
+    }
+  } catch (e) {
+    postMessage({ type: "error", for: msg.type, message: message(e) });
+  }
+};

@@ -1,0 +1,77 @@
+// "Your data": drop a NetCDF (classic or NetCDF-4/HDF5) or GeoTIFF/COG file to see what
+// `glider-range inspect` reports, or read a mission window from a Cloud-Optimized GeoTIFF
+// on a web server without downloading it. All reading happens in files-worker.js.
+const $ = (id) => document.getElementById(id);
+const worker = new Worker(new URL("./files-worker.js", import.meta.url), { type: "module" });
+const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+const num = (x) => (x == null ? "—" : Math.abs(x) >= 1e5 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(4) : Number(x.toFixed(4)));
+
+function setFileStatus(text, isError = false) {
+  $("file-status").textContent = text;
+  $("file-status").className = isError ? "error" : "muted";
+}
+
+function showReport(r, ms) {
+  const dims = Object.entries(r.dimensions).map(([k, v]) => `${esc(k)} = ${v}`).join(", ") || "—";
+  const rows = Object.entries(r.variables).map(([name, v]) =>
+    `<tr><td>${esc(name)}</td><td>[${v.shape.join(", ")}]</td><td>${esc(v.dtype)}</td><td>${v.valid ?? "—"}</td>` +
+    `<td>${num(v.min)}</td><td>${num(v.max)}</td><td>${num(v.mean)}</td><td class="muted">${esc(v.note ?? "")}</td></tr>`);
+  let raster = "";
+  if (r.raster) {
+    const g = r.raster;
+    raster = `<p>Geotransform <code>${esc(JSON.stringify(g.geotransform))}</code>, EPSG <code>${esc(g.epsg ?? "none")}</code>,
+      nodata <code>${esc(g.nodata ?? "none")}</code>${(g.overviews || []).length ? `, overviews ${esc(JSON.stringify(g.overviews))}` : ""}</p>`;
+  }
+  $("report").innerHTML =
+    `<p><strong>${esc(r.file)}</strong>: <span id="report-format">${esc(r.format)}</span>, ${r.bytes} bytes, <code>${esc(r.sha256)}</code> (read in ${ms.toFixed(0)} ms)</p>
+     <p>Dimensions: ${dims}</p>${raster}
+     <table id="report-variables"><thead><tr><th>variable</th><th>shape</th><th>type</th><th>valid</th><th>min</th><th>max</th><th>mean</th><th></th></tr></thead>
+     <tbody>${rows.join("")}</tbody></table>
+     ${(r.notes || []).length ? `<ul>${r.notes.map((n) => `<li>${esc(n)}</li>`).join("")}</ul>` : ""}`;
+}
+
+function inspect(file) {
+  setFileStatus(`Reading ${file.name} (${file.size} bytes)…`);
+  worker.postMessage({ type: "inspect", file });
+}
+
+worker.onmessage = (event) => {
+  const m = event.data;
+  if (m.type === "report") {
+    showReport(m.report, m.elapsedMs);
+    setFileStatus(`Inspected ${m.report.file}.`);
+  } else if (m.type === "cog") {
+    const levels = m.info.levels.map((l) => `${l.width}×${l.height}`).join(", ");
+    $("cog-info").textContent = `${m.info.kind}, ${m.info.dtype}, levels ${levels}, nodata ${m.info.nodata ?? "none"}`;
+    $("cog-read").disabled = false;
+    setFileStatus("COG header read; choose a window.");
+  } else if (m.type === "cog-window") {
+    const w = m.window;
+    $("cog-result").innerHTML = `<span id="cog-summary">${w.cols}×${w.rows} nodes at ${num(w.step_deg)}°, depth ${num(w.min_depth_m)} to ${num(w.max_depth_m)} m;
+      fetched ${w.bytes_fetched} of ${w.file_bytes} bytes in ${w.requests} range requests (${m.elapsedMs.toFixed(0)} ms)</span>
+      <details><summary>provenance</summary><pre>${esc(JSON.stringify(w.provenance, null, 1))}</pre></details>`;
+    setFileStatus("Window read.");
+  } else if (m.type === "error") {
+    // A bad file never clears what was shown before: only the status line changes.
+    setFileStatus(m.message, true);
+  }
+};
+
+const zone = $("drop-zone");
+zone.addEventListener("dragover", (e) => { e.preventDefault(); zone.classList.add("over"); });
+zone.addEventListener("dragleave", () => zone.classList.remove("over"));
+zone.addEventListener("drop", (e) => {
+  e.preventDefault();
+  zone.classList.remove("over");
+  if (e.dataTransfer.files.length) inspect(e.dataTransfer.files[0]);
+});
+$("file-input").addEventListener("change", (e) => e.target.files.length && inspect(e.target.files[0]));
+$("cog-open").addEventListener("click", () => {
+  setFileStatus("Reading the COG header…");
+  worker.postMessage({ type: "open-cog", url: new URL($("cog-url").value, location.href).href });
+});
+$("cog-read").addEventListener("click", () => {
+  const v = (id) => Number($(id).value);
+  const res = $("cog-res").value === "" ? undefined : v("cog-res");
+  worker.postMessage({ type: "cog-window", west: v("cog-w"), south: v("cog-s"), east: v("cog-e"), north: v("cog-n"), resolution: res });
+});
