@@ -4,8 +4,11 @@
 #   1. the reference mission natively and in wasm under node (three alternating rounds),
 #   2. the 54-mission planner benchmark natively and in wasm under node,
 #   3. criterion's view of the mission and its parts, and A* on 1000 x 1000 against pathfinding,
-#   4. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1).
-# Results go to target/bench/.
+#   4. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1),
+#   5. NetCDF-4 decode throughput natively, in wasm under node and in netCDF-C (through
+#      netCDF4-python) on one 250 MB deflate file, and the peak memory of a windowed read.
+# Results go to target/bench/. `./scripts/bench.sh formats` runs section 5 alone.
+
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -14,8 +17,48 @@ mkdir -p "$out"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(uname -sr)" | tee "$out/machine.txt"
 echo "node $(node --version), $(rustc --version)" | tee -a "$out/machine.txt"
 
+only="${1:-all}"
+want() { [ "$only" = all ] || [ "$only" = "$1" ]; }
+
 cargo build --release -p glider_cli
 ./scripts/build-web.sh node
+
+if want formats; then
+  echo "== NetCDF-4 decode: native, wasm (node) and netCDF-C on one 250 MB deflate file, three rounds"
+  venv="${HOME}/.cache/glider-range/oracle-venv"
+  if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import netCDF4' 2>/dev/null; then
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q netCDF4==1.7.5.1.post1 numpy==2.4.6 cftime==1.6.5
+  fi
+  big="$out/big_deflate.nc"
+  [ -s "$big" ] || "$venv/bin/python" scripts/bench/make_big_netcdf.py "$big"
+  ls -l "$big" | awk '{print "file: " $5 " bytes"}' | tee "$out/decode.txt"
+  : > "$out/decode.jsonl"
+  cargo bench -p glider_formats --bench decode --no-run -q
+  for round in 1 2 3; do
+    cargo bench -q -p glider_formats --bench decode -- "$PWD/$big" elevation 1 | sed "s/\"round\":1,/\"round\":$round,/" | tee -a "$out/decode.jsonl"
+    node scripts/bench/wasm_decode.cjs target/wasm-node "$big" elevation 1 | sed "s/\"round\":1,/\"round\":$round,/" | tee -a "$out/decode.jsonl"
+    "$venv/bin/python" scripts/bench/netcdf_c_decode.py "$big" elevation 1 | sed "s/\"round\": 1,/\"round\": $round,/" | tee -a "$out/decode.jsonl"
+  done
+  python3 - "$out/decode.jsonl" <<'PY' | tee -a "$out/decode.txt"
+import json, statistics, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+full = [r for r in rows if r["kind"] == "full"]
+def reader(r):
+    return r["reader"].split(" ")[0]
+by = {k: [r for r in full if reader(r) == k] for k in ("native", "wasm", "netCDF-C")}
+assert len({(r["valid"], float(r["mean"])) for r in full}) == 1, "the three readers disagree on the values"
+for k, rs in by.items():
+    print(f"{k:9s} MB/s per round: " + ", ".join(f"{r['mb_per_s']:.1f}" for r in rs))
+for rnd in (1, 2, 3):
+    n, w, c = (next(r for r in by[k] if r["round"] == rnd)["mb_per_s"] for k in ("native", "wasm", "netCDF-C"))
+    print(f"round {rnd}: native/netCDF-C {n / c:.2f}, wasm/native {w / n:.2f}")
+win = [r for r in rows if r["kind"] == "window"]
+print("windowed read peak / window bytes: " + ", ".join(f"{r['peak_over_window']:.3f}" for r in win))
+print(f"all readers: {full[0]['valid']} valid values, mean {full[0]['mean']}")
+PY
+fi
+[ "$only" = formats ] && exit 0
 
 echo "== reference mission: native vs wasm (node), median of 300 runs, 3 rounds"
 : > "$out/mission.jsonl"

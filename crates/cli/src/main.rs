@@ -3,6 +3,7 @@
 mod bench;
 mod drift_bench;
 mod episodes;
+mod import;
 
 use std::path::{Path, PathBuf};
 
@@ -138,8 +139,58 @@ enum EpisodeCommand {
         #[arg(long)]
         source: Option<PathBuf>,
     },
+    /// A new episode from a base one with its bathymetry and/or currents imported from
+    /// files (NetCDF of any kind, GeoTIFF/COG), cut to its domain, with provenance.
+    Import(Box<ImportCommand>),
     /// List built-in episodes.
     List,
+}
+
+/// Arguments of `episode import`.
+#[derive(clap::Args)]
+struct ImportCommand {
+    /// Id of the new episode.
+    id: String,
+    /// Episode to start from: a built-in id or a pack path.
+    #[arg(long, default_value = "csf")]
+    base: String,
+    /// Output directory (episode.json is written there).
+    #[arg(long)]
+    out: PathBuf,
+    /// Relief or seabed-depth file (NetCDF or GeoTIFF).
+    #[arg(long)]
+    bathymetry: Option<PathBuf>,
+    /// Current file (NetCDF: CF, HYCOM/RTOFS, Copernicus, GlobCurrent, ROMS, NEMO U file).
+    #[arg(long)]
+    currents: Option<PathBuf>,
+    /// NEMO V-point file, when u and v are in separate files.
+    #[arg(long)]
+    currents_v: Option<PathBuf>,
+    /// Relief variable, instead of detecting it.
+    #[arg(long)]
+    variable: Option<String>,
+    /// Eastward current variable, instead of detecting it.
+    #[arg(long)]
+    u: Option<String>,
+    /// Northward current variable, instead of detecting it.
+    #[arg(long)]
+    v: Option<String>,
+    /// Relief is positive up (`true`, elevation) or down (`false`, depth).
+    #[arg(long)]
+    positive_up: Option<bool>,
+    /// Time units where the file's are missing or wrong (`hours since 2000-01-01`).
+    #[arg(long)]
+    time_units: Option<String>,
+    /// Calendar instead of the file's (`standard`, `noleap`, `360_day`, ...).
+    #[arg(long)]
+    calendar: Option<String>,
+    /// The file's instant (RFC 3339 UTC) to take as the mission start, to replay an
+    /// archived field as a scenario.
+    #[arg(long)]
+    file_time_at_start: Option<String>,
+    /// Notes kept with the provenance (licence, origin).
+    #[arg(long, default_value = "")]
+    notes: String,
 }
 
 fn parse_dive(dive: Option<&str>) -> Result<Option<DivePreset>> {
@@ -290,6 +341,50 @@ fn main() -> Result<()> {
             command: EpisodeCommand::Build { id, out, source },
         } => {
             let path = episodes::build(&id, &out, source.as_deref())?;
+            println!("wrote {}", path.display());
+        }
+        Command::Episode {
+            command: EpisodeCommand::Import(cmd),
+        } => {
+            let ImportCommand {
+                id,
+                base,
+                out,
+                bathymetry,
+                currents,
+                currents_v,
+                variable,
+                u,
+                v,
+                positive_up,
+                time_units,
+                calendar,
+                file_time_at_start,
+                notes,
+            } = *cmd;
+            let args = import::ImportArgs {
+                base: &base,
+                id: &id,
+                bathymetry: bathymetry.as_deref(),
+                currents: currents.as_deref(),
+                currents_v: currents_v.as_deref(),
+                overrides: glider_formats::import::Overrides {
+                    variable,
+                    u,
+                    v,
+                    positive_up,
+                    time_units,
+                    calendar,
+                    convention: None,
+                },
+                file_time_at_start: file_time_at_start.as_deref(),
+                notes: &notes,
+                out: &out,
+            };
+            let (path, lines) = import::import(&args)?;
+            for l in lines {
+                println!("{l}");
+            }
             println!("wrote {}", path.display());
         }
         Command::Episode {

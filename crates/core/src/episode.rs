@@ -192,6 +192,26 @@ impl Episode {
         &self.pack
     }
 
+    /// Provenance of the pack's inputs (bathymetry, currents unless off, environment), as
+    /// every result of this episode reports them.
+    pub fn sources(&self) -> Vec<crate::artifact::InputSource> {
+        use crate::artifact::InputSource;
+        use crate::currents::CurrentSpec;
+        use crate::provenance::Provenance;
+        let source = |role: &str, provenance: Provenance| InputSource {
+            role: role.to_owned(),
+            provenance,
+        };
+        let mut out = vec![source("bathymetry", self.pack.bathymetry.provenance.clone())];
+        match &self.pack.currents {
+            CurrentSpec::Off => {}
+            CurrentSpec::Analytic { field } => out.push(source("currents", Provenance::generator("analytic", field))),
+            CurrentSpec::Gridded { field } => out.push(source("currents", field.provenance.clone())),
+        }
+        out.push(source("environment", self.pack.environment.provenance.clone()));
+        out
+    }
+
     /// Episode id.
     pub fn id(&self) -> &str {
         &self.pack.id

@@ -113,6 +113,7 @@ pub fn run_plan(
             id: episode.id().to_owned(),
             digest: episode.digest().to_owned(),
         },
+        sources: episode.sources(),
         mission,
         planner,
         preflight,

@@ -64,4 +64,26 @@ impl Provenance {
             from,
         }
     }
+
+    /// Records a conversion applied after import: appended to a source's list, or, for a
+    /// generated or derived field, made a derivation of what it was.
+    ///
+    /// ```
+    /// use glider_core::provenance::Provenance;
+    /// let mut p = Provenance::generator("uniform", &1.0);
+    /// p.record_conversion("shifted one day".into());
+    /// assert!(matches!(p, Provenance::Derived { ref operation, .. } if operation == "shifted one day"));
+    /// ```
+    pub fn record_conversion(&mut self, what: String) {
+        match self {
+            Self::Source { conversions, .. } => conversions.push(what),
+            _ => {
+                let from = std::mem::replace(self, Self::derived("", Vec::new()));
+                *self = Self::Derived {
+                    operation: what,
+                    from: vec![from],
+                };
+            }
+        }
+    }
 }

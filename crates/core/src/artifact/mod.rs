@@ -65,11 +65,24 @@ pub struct EpisodeRef {
     pub digest: String,
 }
 
+/// Where one of the episode's frozen inputs came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InputSource {
+    /// The input's role: `bathymetry`, `currents` or `environment`.
+    pub role: String,
+    /// Its provenance, as the episode pack records it.
+    pub provenance: crate::provenance::Provenance,
+}
+
 /// Everything one mission produced.
 #[derive(Clone, PartialEq)]
 pub struct MissionResult {
     /// Episode.
     pub episode: EpisodeRef,
+    /// Provenance of the episode's inputs (files with their SHA-256, windows and
+    /// conversions, or generators). Not part of the fingerprint: the episode digest
+    /// already covers the pack they are read from.
+    pub sources: Vec<InputSource>,
     /// Mission as flown (after overrides such as the dive preset).
     pub mission: MissionSpec,
     /// Planner.
@@ -133,6 +146,8 @@ struct ResultFile {
     format: String,
     fingerprint: String,
     episode: EpisodeRef,
+    #[serde(default)]
+    sources: Vec<InputSource>,
     mission: MissionSpec,
     planner: PlannerRef,
     preflight: Vec<GliderPreflight>,
@@ -216,6 +231,7 @@ impl MissionResult {
             format: RESULT_FORMAT.to_owned(),
             fingerprint: self.fingerprint.clone(),
             episode: self.episode.clone(),
+            sources: self.sources.clone(),
             mission: self.mission.clone(),
             planner: self.planner.clone(),
             preflight: self.preflight.clone(),
@@ -346,6 +362,7 @@ impl MissionResult {
             .collect();
         let out = Self {
             episode: result.episode,
+            sources: result.sources,
             mission: result.mission,
             planner: result.planner,
             preflight: result.preflight,

@@ -1,0 +1,174 @@
+//! `glider-range episode import` end to end: a HYCOM-style NetCDF current written here
+//! with a closed-form field is imported into the CSF episode, a mission is flown on it,
+//! and the executed states report exactly the file's current where they were, while the
+//! file's name, SHA-256 and conversions travel into `result.json`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
+use sha2::{Digest, Sha256};
+
+/// Eastward current (m/s): linear in longitude, so bilinear interpolation is exact.
+fn east(lon_deg: f64) -> f64 {
+    0.02 + 0.05 * (lon_deg + 88.2)
+}
+
+const NORTH: f64 = -0.05;
+
+fn text(s: &str) -> NcAttrValue {
+    NcAttrValue::Chars(s.to_owned())
+}
+
+/// HYCOM's layout: water_u/water_v (MT, depth, lat, lon), MT in days since 1900-12-31.
+fn hycom_file() -> Vec<u8> {
+    let lons: Vec<f64> = (0..=16).map(|i| -88.2 + 0.1 * f64::from(i)).collect();
+    let lats: Vec<f64> = (0..=20).map(|j| 29.0 + 0.1 * f64::from(j)).collect();
+    let depths = [0.0, 50.0, 500.0, 3000.0];
+    // 2024-06-01 is day 45078 since 1900-12-31; four days cover the 60 h mission.
+    let days = [45078.0, 45079.0, 45080.0, 45081.0];
+    let mut b = NcFileBuilder::new();
+    let t = b.add_dimension("MT", days.len() as u64).unwrap();
+    let z = b.add_dimension("Depth", depths.len() as u64).unwrap();
+    let y = b.add_dimension("Latitude", lats.len() as u64).unwrap();
+    let x = b.add_dimension("Longitude", lons.len() as u64).unwrap();
+    for (name, dim, values, units) in [
+        ("MT", t, &days[..], "days since 1900-12-31 00:00:00"),
+        ("Depth", z, &depths[..], "m"),
+        ("Latitude", y, &lats[..], "degrees_north"),
+        ("Longitude", x, &lons[..], "degrees_east"),
+    ] {
+        let v = b.add_variable::<f64>(name, &[dim]).unwrap();
+        b.add_variable_attribute(v, "units", text(units)).unwrap();
+        if name == "Depth" {
+            b.add_variable_attribute(v, "positive", text("down")).unwrap();
+        }
+        b.write_variable(v, values).unwrap();
+    }
+    let n = days.len() * depths.len() * lats.len() * lons.len();
+    let u: Vec<f32> = (0..n).map(|k| east(lons[k % lons.len()]) as f32).collect();
+    let v = vec![NORTH as f32; n];
+    for (name, values, sn) in [
+        ("water_u", u, "eastward_sea_water_velocity"),
+        ("water_v", v, "northward_sea_water_velocity"),
+    ] {
+        let id = b.add_variable::<f32>(name, &[t, z, y, x]).unwrap();
+        b.add_variable_attribute(id, "units", text("m/s")).unwrap();
+        b.add_variable_attribute(id, "standard_name", text(sn)).unwrap();
+        b.add_variable_attribute(id, "_FillValue", NcAttrValue::Floats(vec![1.267_650_6e30]))
+            .unwrap();
+        b.write_variable(id, &values).unwrap();
+    }
+    b.to_vec(NcWriteOptions::classic()).unwrap().1
+}
+
+fn cli(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}{}",
+        text,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn an_imported_hycom_current_drives_the_mission_and_its_provenance_reaches_the_result() {
+    let dir = scratch("episode-import");
+    let file = dir.join("hycom_gulf.nc");
+    let bytes = hycom_file();
+    std::fs::write(&file, &bytes).unwrap();
+    let episode = dir.join("episode");
+    let said = cli(&[
+        "episode",
+        "import",
+        "csf-hycom",
+        "--base",
+        "csf",
+        "--currents",
+        file.to_str().unwrap(),
+        "--notes",
+        "synthetic HYCOM layout, closed-form field",
+        "--out",
+        episode.to_str().unwrap(),
+    ]);
+    assert!(said.contains("as Hycom") && said.contains("water_u"), "{said}");
+    let run = dir.join("run");
+    cli(&[
+        "run",
+        "--episode",
+        episode.to_str().unwrap(),
+        "--planner",
+        "direct",
+        "--seed",
+        "1",
+        "--dive",
+        "fixed",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("result.json")).unwrap()).unwrap();
+    assert_eq!(
+        result["metrics"]["recovered"], true,
+        "the mission flies on the imported current"
+    );
+    let currents = result["sources"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["role"] == "currents")
+        .expect("the currents' provenance is in result.json");
+    let p = &currents["provenance"];
+    assert_eq!(p["source"], "hycom_gulf.nc");
+    assert_eq!(p["sha256"], format!("sha256:{}", hex::encode(Sha256::digest(&bytes))));
+    assert_eq!(p["notes"], "synthetic HYCOM layout, closed-form field");
+    assert!(p["window"].is_object(), "{p}");
+    // Every executed state reports the file's current at its own position.
+    let csv = std::fs::read_to_string(run.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (lon, u, v) = (col("lon_deg"), col("current_u_mps"), col("current_v_mps"));
+    let mut checked = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let (x, cu, cv): (f64, f64, f64) = (f[lon].parse().unwrap(), f[u].parse().unwrap(), f[v].parse().unwrap());
+        assert!((cu - east(x)).abs() < 1e-6, "u {cu} at lon {x}, expected {}", east(x));
+        assert!((cv - NORTH).abs() < 1e-6, "v {cv}");
+        checked += 1;
+    }
+    assert!(checked >= 100, "{checked} states");
+}
+
+#[test]
+fn an_import_that_puts_the_deployment_outside_the_file_is_refused_by_name() {
+    let dir = scratch("episode-import-bad");
+    let wrong = dir.join("wrong_region.nc");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/formats/currents/wa_RTOFS_global.nc"),
+        &wrong,
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(["episode", "import", "x", "--currents", wrong.to_str().unwrap(), "--out"])
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("wrong_region.nc"), "{err}");
+    assert!(!dir.join("out/episode.json").exists(), "nothing is written");
+}
