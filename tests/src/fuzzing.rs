@@ -5,7 +5,7 @@
 //! A body passes when it returns: every result, `Ok` or `Err`, is fine; a panic, an abort
 //! on allocation or a hang is the bug. The bodies drive the whole path a dropped file takes
 //! in the page: open, `inspect` (every variable streamed through CF decoding), and each
-//! importer that could apply. The cell limit is small so a fuzzed header cannot make a
+//! importer that could apply (bathymetry, currents, ROMS, NEMO, glider DAC, scalar fields). The cell limit is small so a fuzzed header cannot make a
 //! legitimate-looking read that is merely slow.
 
 use glider_core::mission::WaypointDefaults;
@@ -36,6 +36,7 @@ pub fn netcdf(data: &[u8]) {
     let _ = glider_formats::import::roms::import_roms(&nc, &req, &ov);
     let _ = glider_formats::import::nemo::import_nemo(&nc, &nc, &req, &ov);
     let _ = glider_formats::import::glider_dac::import_glider_dac(&nc);
+    let _ = glider_formats::import::scalar::import_scalar(&nc, &req, &ov, Some("degC"));
 }
 
 /// A GeoTIFF or COG: open, inspect, import its relief at full and overview resolution.

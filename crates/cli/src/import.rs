@@ -1,5 +1,5 @@
-//! `glider-range episode import`: a new episode from a base one, with its bathymetry and
-//! or currents replaced by fields imported from the user's files (NetCDF of any kind,
+//! `glider-range episode import`: a new episode from a base one, with its bathymetry,
+//! currents, hidden reference and/or prior replaced by fields imported from the user's files (NetCDF of any kind,
 //! GeoTIFF/COG; CF, HYCOM/RTOFS, Copernicus, GlobCurrent, ROMS/CROCO, NEMO). The imports
 //! are cut to the base episode's domain and, for curvilinear models, regridded onto its
 //! mission grid; each keeps its provenance in the pack, so it travels into every run's
@@ -11,12 +11,17 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use glider_core::canonical::to_canonical_file;
 use glider_core::currents::CurrentSpec;
-use glider_core::episode::Episode;
+use glider_core::environment::ScalarField;
+use glider_core::episode::{Episode, EpisodePack};
+use glider_core::grid::Field4;
 use glider_core::mission::parse_utc;
+use glider_core::provenance::Provenance;
+use glider_core::truth::ReferenceField;
 use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::currents::{CurrentRequest, import_currents};
 use glider_formats::import::raster::{Target, import_geotiff_bathymetry};
+use glider_formats::import::scalar::{ImportedScalar, import_scalar};
 use glider_formats::import::{
     Detected, Overrides, bathymetry::import_bathymetry, nemo::import_nemo, roms::import_roms,
 };
@@ -36,6 +41,13 @@ pub struct ImportArgs<'a> {
     pub currents: Option<&'a Path>,
     /// NEMO's V-point file, where u and v are in separate files.
     pub currents_v: Option<&'a Path>,
+    /// A scalar field (NetCDF) to become the hidden reference the evaluator scores against.
+    pub reference: Option<&'a Path>,
+    /// A scalar field (NetCDF) to become the planner's prior; by default, with an imported
+    /// reference, the reference's horizontal mean at each depth and time.
+    pub prior: Option<&'a Path>,
+    /// Variable of the reference and prior files, instead of detecting it.
+    pub field_variable: Option<&'a str>,
     /// Variable names, axis sign, time units and calendar, instead of detecting them.
     pub overrides: Overrides,
     /// The file's instant (RFC 3339 UTC) to take as the mission start, for archived
@@ -45,6 +57,87 @@ pub struct ImportArgs<'a> {
     pub notes: &'a str,
     /// Output directory.
     pub out: &'a Path,
+}
+
+/// The horizontal mean of each (time, depth) level, spread over the level: a
+/// climatological prior with the reference's profile and none of its horizontal structure.
+fn level_means(f: &Field4) -> Result<Field4> {
+    let plane = f.axes.geometry.cells().max(1);
+    let mut values = f.values.clone();
+    for level in values.chunks_mut(plane) {
+        let finite: Vec<f64> = level.iter().filter(|v| v.is_finite()).map(|&v| f64::from(v)).collect();
+        #[allow(clippy::cast_possible_truncation)]
+        let mean = if finite.is_empty() {
+            f32::NAN
+        } else {
+            (finite.iter().sum::<f64>() / finite.len() as f64) as f32
+        };
+        level.iter_mut().for_each(|v| *v = mean);
+    }
+    Ok(Field4::new("prior", f.axes.clone(), values)?)
+}
+
+/// Replaces the environment's reference and/or prior with imported fields.
+fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec<String>) -> Result<()> {
+    let epoch = match args.file_time_at_start {
+        Some(t) => parse_utc(t).with_context(|| format!("--file-time-at-start `{t}` is not an RFC 3339 time"))?,
+        None => parse_utc(&pack.mission.clock.start_utc).context("the base mission's start time")?,
+    };
+    let req = CurrentRequest {
+        bbox: Some(pack.domain),
+        time_window_s: Some((0.0, pack.mission.clock.horizon_s)),
+        ..CurrentRequest::whole(epoch)
+    };
+    let ov = Overrides {
+        variable: args.field_variable.map(str::to_owned),
+        ..args.overrides.clone()
+    };
+    let env = &pack.environment;
+    let read = |path: &Path, lines: &mut Vec<String>| -> Result<ImportedScalar> {
+        let nc = NetCdf::open_path(path, Limits::default())?;
+        let mut s = import_scalar(&nc, &req, &ov, Some(&env.units))?;
+        if let Provenance::Source { notes, .. } = &mut s.provenance {
+            args.notes.clone_into(notes);
+        }
+        describe(&format!("{} field", env.variable), path, &s.detected, lines);
+        Ok(s)
+    };
+    let reference = args.reference.map(|p| read(p, lines)).transpose()?;
+    let prior = args.prior.map(|p| read(p, lines)).transpose()?;
+    let mut from = vec![env.provenance.clone()];
+    let mut environment = env.clone();
+    let mut what = Vec::new();
+    let prior_field = match (&prior, &reference) {
+        (Some(p), _) => {
+            what.push("prior imported");
+            from.push(p.provenance.clone());
+            Some((p.field.clone(), p.provenance.clone()))
+        }
+        (None, Some(r)) => {
+            what.push("prior = the imported reference's horizontal mean per depth and time");
+            Some((
+                level_means(&r.field)?,
+                Provenance::derived("horizontal mean per depth and time", vec![r.provenance.clone()]),
+            ))
+        }
+        (None, None) => None,
+    };
+    if let Some((field, _)) = prior_field {
+        environment.prior = ScalarField {
+            field,
+            policy: environment.prior.policy,
+        };
+    }
+    if let Some(r) = reference {
+        what.insert(0, "reference imported");
+        from.push(r.provenance.clone());
+        let sealed = ReferenceField::new(r.field, environment.prior.policy, r.provenance)?;
+        environment = environment.with_reference(sealed)?;
+    }
+    environment.provenance = Provenance::derived(&what.join("; "), from);
+    environment.validate()?;
+    pack.environment = environment;
+    Ok(())
 }
 
 fn is_tiff(path: &Path) -> Result<bool> {
@@ -66,8 +159,8 @@ fn describe(what: &str, path: &Path, d: &Detected, lines: &mut Vec<String>) {
 
 /// Builds and writes the new pack; returns its path and what was detected, line by line.
 pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
-    if args.bathymetry.is_none() && args.currents.is_none() {
-        bail!("nothing to import: give --bathymetry and/or --currents");
+    if args.bathymetry.is_none() && args.currents.is_none() && args.reference.is_none() && args.prior.is_none() {
+        bail!("nothing to import: give --bathymetry, --currents, --reference and/or --prior");
     }
     let base = episodes::load(args.base)?;
     let mut pack = base.pack().clone();
@@ -114,7 +207,7 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         } else {
             import_currents(&nc, &req, &args.overrides)?
         };
-        if let glider_core::provenance::Provenance::Source { notes, .. } = &mut imported.current.provenance {
+        if let Provenance::Source { notes, .. } = &mut imported.current.provenance {
             args.notes.clone_into(notes);
         }
         if let Some(t) = args.file_time_at_start {
@@ -127,6 +220,9 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         pack.currents = CurrentSpec::Gridded {
             field: Box::new(imported.current),
         };
+    }
+    if args.reference.is_some() || args.prior.is_some() {
+        import_environment(args, &mut pack, &mut lines)?;
     }
     let episode = Episode::from_pack(pack).context("the episode with the imported data")?;
     std::fs::create_dir_all(args.out).with_context(|| format!("creating {}", args.out.display()))?;

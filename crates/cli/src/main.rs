@@ -166,6 +166,16 @@ struct ImportCommand {
     /// NEMO V-point file, when u and v are in separate files.
     #[arg(long)]
     currents_v: Option<PathBuf>,
+    /// Scalar field (NetCDF, the episode's variable) to become the hidden reference.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Scalar field to become the planner's prior (default with --reference: the
+    /// reference's horizontal mean per depth and time).
+    #[arg(long)]
+    prior: Option<PathBuf>,
+    /// Variable of the --reference/--prior files, instead of detecting it.
+    #[arg(long)]
+    field_variable: Option<String>,
     /// Relief variable, instead of detecting it.
     #[arg(long)]
     variable: Option<String>,
@@ -353,6 +363,9 @@ fn main() -> Result<()> {
                 bathymetry,
                 currents,
                 currents_v,
+                reference,
+                prior,
+                field_variable,
                 variable,
                 u,
                 v,
@@ -368,6 +381,9 @@ fn main() -> Result<()> {
                 bathymetry: bathymetry.as_deref(),
                 currents: currents.as_deref(),
                 currents_v: currents_v.as_deref(),
+                reference: reference.as_deref(),
+                prior: prior.as_deref(),
+                field_variable: field_variable.as_deref(),
                 overrides: glider_formats::import::Overrides {
                     variable,
                     u,

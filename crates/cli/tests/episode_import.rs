@@ -172,3 +172,118 @@ fn an_import_that_puts_the_deployment_outside_the_file_is_refused_by_name() {
     assert!(err.contains("wrong_region.nc"), "{err}");
     assert!(!dir.join("out/episode.json").exists(), "nothing is written");
 }
+
+/// Sea temperature in kelvin, linear in longitude and depth so interpolation is exact.
+fn temperature_k(lon_deg: f64, depth_m: f64) -> f64 {
+    300.15 + 0.5 * (lon_deg + 88.0) - 0.02 * depth_m
+}
+
+/// A CF file: sea_water_temperature (time, depth, lat, lon) in K, time in days.
+fn cf_temperature_file() -> Vec<u8> {
+    let lons: Vec<f64> = (0..=30).map(|i| -88.2 + 0.05 * f64::from(i)).collect();
+    let lats: Vec<f64> = (0..=36).map(|j| 29.0 + 0.05 * f64::from(j)).collect();
+    let depths = [0.0, 10.0, 50.0, 100.0, 200.0, 1000.0];
+    let days = [0.0, 1.0, 2.0, 3.0];
+    let mut b = NcFileBuilder::new();
+    let t = b.add_dimension("time", days.len() as u64).unwrap();
+    let z = b.add_dimension("depth", depths.len() as u64).unwrap();
+    let y = b.add_dimension("lat", lats.len() as u64).unwrap();
+    let x = b.add_dimension("lon", lons.len() as u64).unwrap();
+    for (name, dim, values, units) in [
+        ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
+        ("depth", z, &depths[..], "m"),
+        ("lat", y, &lats[..], "degrees_north"),
+        ("lon", x, &lons[..], "degrees_east"),
+    ] {
+        let v = b.add_variable::<f64>(name, &[dim]).unwrap();
+        b.add_variable_attribute(v, "units", text(units)).unwrap();
+        b.write_variable(v, values).unwrap();
+    }
+    let mut values = Vec::new();
+    for _ in &days {
+        for &d in &depths {
+            for _ in &lats {
+                for &l in &lons {
+                    values.push(temperature_k(l, d) as f32);
+                }
+            }
+        }
+    }
+    let id = b.add_variable::<f32>("thetao_k", &[t, z, y, x]).unwrap();
+    b.add_variable_attribute(id, "units", text("K")).unwrap();
+    b.add_variable_attribute(id, "standard_name", text("sea_water_temperature"))
+        .unwrap();
+    b.write_variable(id, &values).unwrap();
+    b.to_vec(NcWriteOptions::classic()).unwrap().1
+}
+
+#[test]
+fn an_imported_temperature_becomes_the_hidden_reference_the_glider_observes() {
+    let dir = scratch("episode-import-reference");
+    let file = dir.join("model_temperature.nc");
+    std::fs::write(&file, cf_temperature_file()).unwrap();
+    let episode = dir.join("episode");
+    let said = cli(&[
+        "episode",
+        "import",
+        "csf-model",
+        "--reference",
+        file.to_str().unwrap(),
+        "--out",
+        episode.to_str().unwrap(),
+    ]);
+    assert!(said.contains("standard_name sea_water_temperature"), "{said}");
+    let run = dir.join("run");
+    cli(&[
+        "run",
+        "--episode",
+        episode.to_str().unwrap(),
+        "--planner",
+        "direct",
+        "--seed",
+        "1",
+        "--dive",
+        "fixed",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    // The CSF sensor is noiseless: every accepted observation is the imported field, in
+    // degC, at the executed position and depth.
+    let csv = std::fs::read_to_string(run.join("observations.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (lon, depth, value, qc) = (col("lon_deg"), col("depth_m"), col("value"), col("qc"));
+    let mut checked = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[qc] != "pass" {
+            continue;
+        }
+        let (x, d, v): (f64, f64, f64) = (
+            f[lon].parse().unwrap(),
+            f[depth].parse().unwrap(),
+            f[value].parse().unwrap(),
+        );
+        let expected = temperature_k(x, d) - 273.15;
+        assert!(
+            (v - expected).abs() < 1e-3,
+            "observed {v} at lon {x}, depth {d}; the file says {expected}"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 100, "{checked} observations");
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("result.json")).unwrap()).unwrap();
+    let env = result["sources"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["role"] == "environment")
+        .unwrap();
+    let text = env["provenance"].to_string();
+    assert!(
+        text.contains("reference imported") && text.contains("model_temperature.nc") && text.contains("kelvin to degC"),
+        "{text}"
+    );
+}

@@ -14,11 +14,11 @@ use std::ops::Range;
 
 use glider_core::currents::GriddedCurrent;
 use glider_core::geo::BoundingBox;
-use glider_core::grid::{Axes4, PointsAxis, SupportPolicy};
+use glider_core::grid::SupportPolicy;
 
-use super::window::horizontal_window;
+use super::gridded::{Regular, read_regular};
 use super::{Convention, Detected, Overrides, SourceRecord};
-use crate::cf::{self, AxisRole, ConventionError, TimeUnits, find_dim_axes, regular_coords};
+use crate::cf::{self, ConventionError, TimeUnits};
 use crate::netcdf::{Decode, NetCdf};
 
 /// What part of a current file to import, and how.
@@ -158,163 +158,31 @@ pub fn import_currents(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Res
     }
     let mut det = Detected::new(ov.convention.unwrap_or(Convention::Cf));
     let (u, v) = pick_pair(nc, ov, &mut det)?;
-    let axes = find_dim_axes(nc, &u)?;
-    if nc.variable_info(&v)?.dims != nc.variable_info(&u)?.dims {
-        return Err(ConventionError::Unsupported {
-            file: nc.name().to_owned(),
-            construct: format!("`{u}` and `{v}` on different grids"),
-            reason: "a staggered grid needs the ROMS importer".into(),
-        });
-    }
-    let n = axes.len();
-    let role_at = |k: usize| axes.get(k).map(|a| a.role);
-    let missing = |axis| ConventionError::MissingCoordinate {
-        file: nc.name().to_owned(),
-        variable: u.clone(),
-        axis,
-        looked_for: "standard_name, units, axis or the usual names",
-    };
-    if n < 2 || role_at(n - 1) != Some(AxisRole::Lon) || role_at(n - 2) != Some(AxisRole::Lat) {
-        let found: Vec<String> = axes.iter().map(|a| format!("{} ({:?})", a.dim, a.role)).collect();
-        return Err(ConventionError::Unsupported {
-            file: nc.name().to_owned(),
-            construct: format!("`{u}` with dimensions {}", found.join(", ")),
-            reason: "currents need (time, depth, lat, lon) in that order, time and depth optional".into(),
-        });
-    }
-    let outer = &axes[..n - 2];
-    let time_ax = outer.iter().position(|a| a.role == AxisRole::Time);
-    let depth_ax = outer.iter().position(|a| a.role == AxisRole::Depth);
-    if let Some(a) = outer
-        .iter()
-        .find(|a| a.len > 1 && !matches!(a.role, AxisRole::Time | AxisRole::Depth))
-    {
-        return Err(ConventionError::Unsupported {
-            file: nc.name().to_owned(),
-            construct: format!("dimension `{}` of `{u}`", a.dim),
-            reason: format!("it is neither time nor depth ({})", a.reason),
-        });
-    }
-    for a in &axes {
-        det.choose(
-            &format!("{:?}", a.role).to_lowercase(),
-            a.coord.clone().unwrap_or_else(|| a.dim.clone()),
-            &a.reason,
-        );
-    }
-    let mut rec = SourceRecord {
-        source: nc.name().to_owned(),
-        sha256: Some(nc.sha256()?),
-        variables: vec![u.clone(), v.clone()],
-        window: req.bbox,
-        ..SourceRecord::default()
-    };
-
-    let coord = |k: usize| {
-        axes[k]
-            .coord
-            .clone()
-            .ok_or_else(|| missing(if k == n - 1 { "longitude" } else { "latitude" }))
-    };
-    let (lon_name, lat_name) = (coord(n - 1)?, coord(n - 2)?);
-    let lon = regular_coords(nc, &lon_name, "longitude", &nc.read(&lon_name, None, Decode::Cf)?)?;
-    let lat = regular_coords(nc, &lat_name, "latitude", &nc.read(&lat_name, None, Decode::Cf)?)?;
-    let win = horizontal_window(nc, lon, lat, req.bbox.as_ref())?;
-
-    // Time: seconds since the mission epoch.
-    let mut ranges: Vec<Range<u64>> = outer.iter().map(|a| 0..a.len).collect();
-    let time_s = match time_ax {
-        None => {
-            det.warnings
-                .push(format!("`{u}` has no time axis; the field is constant in time"));
-            vec![0.0]
-        }
-        Some(k) => {
-            let name = outer[k].coord.clone().ok_or_else(|| missing("time"))?;
-            let (t, r) = time_axis(nc, &name, req, ov, &mut rec)?;
-            ranges[k] = r.start as u64..r.end as u64;
-            t
-        }
-    };
-    // Depth: metres, positive down.
-    let (depth_m, depth_reversed) = match depth_ax {
-        None => {
-            det.warnings.push(format!(
-                "`{u}` has no depth axis; the surface field applies at every depth"
-            ));
-            (vec![0.0], false)
-        }
-        Some(k) => {
-            let name = outer[k].coord.clone().ok_or_else(|| missing("depth"))?;
-            let units = cf::units(nc, &name).unwrap_or_else(|| "m".into());
-            let scale = cf::length_scale_m(&units).ok_or_else(|| ConventionError::Units {
-                file: nc.name().to_owned(),
-                variable: name.clone(),
-                units: units.clone(),
-                expected: "a length (m)",
-            })?;
-            let up = ov.positive_up.or_else(|| cf::positive_up(nc, &name)).unwrap_or(false);
-            let sign = if up { -scale } else { scale };
-            let mut z: Vec<f64> = nc.read(&name, None, Decode::Cf)?.iter().map(|&d| d * sign).collect();
-            let reversed = z.len() > 1 && z[1] < z[0];
-            if reversed {
-                z.reverse();
-            }
-            regular_or_increasing(nc, &name, "depth", &z)?;
-            let keep = req
-                .max_depth_m
-                .map_or(z.len(), |m| z.iter().position(|&d| d >= m).map_or(z.len(), |i| i + 1));
-            let r = if reversed { z.len() - keep..z.len() } else { 0..keep };
-            ranges[k] = r.start as u64..r.end as u64;
-            rec.conversion(format!(
-                "depth `{name}` in {units}, positive {} , to metres positive down",
-                if up { "up" } else { "down" }
-            ));
-            (z[..keep].to_vec(), reversed)
-        }
-    };
-
-    let mut read = |var: &str| -> Result<Vec<f32>, ConventionError> {
-        let units = cf::units(nc, var);
-        let scale = match units.as_deref() {
-            Some(s) => cf::speed_scale_mps(s).ok_or_else(|| ConventionError::Units {
-                file: nc.name().to_owned(),
-                variable: var.to_owned(),
-                units: s.to_owned(),
-                expected: "a speed (m/s, cm/s, knots)",
-            })?,
-            None => {
-                det.warnings.push(format!("`{var}` has no units; read as m/s"));
-                1.0
-            }
+    let speed =
+        |var: &str, units: Option<&str>, det: &mut Detected| -> Result<(f64, f64, Option<String>), ConventionError> {
+            let scale = match units {
+                Some(s) => cf::speed_scale_mps(s).ok_or_else(|| ConventionError::Units {
+                    file: nc.name().to_owned(),
+                    variable: var.to_owned(),
+                    units: s.to_owned(),
+                    expected: "a speed (m/s, cm/s, knots)",
+                })?,
+                None => {
+                    det.warnings.push(format!("`{var}` has no units; read as m/s"));
+                    1.0
+                }
+            };
+            Ok((
+                scale,
+                0.0,
+                (scale != 1.0).then(|| format!("`{var}` times {scale} to m/s")),
+            ))
         };
-        for attr in [
-            "units",
-            "standard_name",
-            "_FillValue",
-            "missing_value",
-            "scale_factor",
-            "add_offset",
-        ] {
-            let text = nc
-                .attr_text(var, attr)
-                .or_else(|| nc.attr_numbers(var, attr).map(|x| format!("{x:?}")));
-            rec.attribute(var, attr, text);
-        }
-        let mut values = win.read(nc, var, &ranges, Decode::Cf)?;
-        if depth_reversed {
-            reverse_levels(&mut values, &ranges, depth_ax, win.geometry.cells());
-        }
-        #[allow(clippy::cast_possible_truncation)]
-        let s = scale as f32;
-        values.iter_mut().for_each(|x| *x *= s);
-        if scale != 1.0 {
-            rec.conversion(format!("`{var}` times {scale} to m/s"));
-        }
-        Ok(values)
-    };
-    let mut uu = read(&u)?;
-    let mut vv = read(&v)?;
+    let Regular { axes, values, mut rec } =
+        read_regular(nc, &[u.clone(), v.clone()], req, ov, &mut det, "currents", &mut {
+            speed
+        })?;
+    let [mut uu, mut vv]: [Vec<f32>; 2] = values.try_into().unwrap_or_default();
     let masked = uu.iter().chain(&vv).filter(|x| x.is_nan()).count();
     if masked == uu.len() + vv.len() {
         return Err(ConventionError::AllFill {
@@ -329,23 +197,12 @@ pub fn import_currents(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Res
             .for_each(|x| *x = 0.0);
         rec.conversion(format!("{masked} masked values (land, below the seabed) set to 0 m/s"));
     }
-    if win.lat_descending {
-        rec.conversion("latitude reversed to run south to north");
-    }
-    if win.lon_shift_deg != 0.0 {
-        rec.conversion(format!("longitude shifted by {} degrees", win.lon_shift_deg));
-    }
-    let grid_err = |e: glider_core::grid::GridError| ConventionError::Unsupported {
-        file: nc.name().to_owned(),
-        construct: "current grid".into(),
-        reason: e.to_string(),
-    };
-    let axes4 = Axes4 {
-        time_s: PointsAxis::new("time", time_s).map_err(grid_err)?,
-        depth_m: PointsAxis::new("depth", depth_m).map_err(grid_err)?,
-        geometry: win.geometry,
-    };
-    let current = GriddedCurrent::new(axes4, uu, vv, req.policy, rec.provenance()).map_err(grid_err)?;
+    let current =
+        GriddedCurrent::new(axes, uu, vv, req.policy, rec.provenance()).map_err(|e| ConventionError::Unsupported {
+            file: nc.name().to_owned(),
+            construct: "current grid".into(),
+            reason: e.to_string(),
+        })?;
     Ok(ImportedCurrent { current, detected: det })
 }
 
@@ -431,7 +288,7 @@ pub(crate) fn regular_or_increasing(
 
 /// Reverses the depth levels of (time, depth, plane) data read from a file stored
 /// bottom-up.
-fn reverse_levels(values: &mut [f32], ranges: &[Range<u64>], depth_ax: Option<usize>, plane: usize) {
+pub(crate) fn reverse_levels(values: &mut [f32], ranges: &[Range<u64>], depth_ax: Option<usize>, plane: usize) {
     let Some(k) = depth_ax else { return };
     let nz = (ranges[k].end - ranges[k].start) as usize;
     let block = nz * plane;

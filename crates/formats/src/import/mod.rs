@@ -10,10 +10,12 @@ pub mod bathymetry;
 pub mod currents;
 pub mod curvilinear;
 pub mod glider_dac;
+mod gridded;
 pub mod nemo;
 pub mod raster;
 mod regrid;
 pub mod roms;
+pub mod scalar;
 pub mod window;
 
 use std::collections::BTreeMap;
