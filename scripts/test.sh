@@ -35,6 +35,10 @@ step "glider_core tests and golden digest in wasm under node"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test -p glider_core --target wasm32-unknown-unknown --lib --tests
 
+step "glider_formats import digests in wasm under node equal the native golden"
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden
+
 step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs
