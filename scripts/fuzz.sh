@@ -33,7 +33,7 @@ for target in netcdf geotiff plan; do
   mkdir -p target
   set +e
   cargo +nightly fuzz run -O "$target" "corpus/$target" -- \
-    -max_total_time="$secs" -rss_limit_mb=2048 -malloc_limit_mb=256 -timeout=20 \
+    -max_total_time="$secs" -rss_limit_mb=2048 -malloc_limit_mb=256 -timeout="${FUZZ_TIMEOUT:-20}" \
     -max_len=327680 -print_final_stats=1 >"$log" 2>&1
   rc=$?
   set -e

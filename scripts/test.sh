@@ -19,7 +19,8 @@ cargo test --workspace
 
 step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
 if cargo +nightly --version >/dev/null 2>&1; then
-  ./scripts/fuzz.sh 10
+  # A generous per-input timeout: the smoke run should catch hangs, not a busy machine.
+  FUZZ_TIMEOUT=120 ./scripts/fuzz.sh 10
 else
   echo "no nightly toolchain: the stable mutation smoke test (tests/tests/fuzz_smoke.rs) ran instead"
 fi

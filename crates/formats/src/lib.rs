@@ -2,15 +2,19 @@
 //!
 //! Turns researchers' files into the core's types, with provenance:
 //!
+//! * [`source`]: the random-access byte sources every reader opens through;
 //! * [`netcdf`]: NetCDF classic (CDF-1/2/5) and NetCDF-4/HDF5, read by window;
 //! * [`cf`]: CF conventions (axes, units, `positive`, time units and calendars);
-//! * [`import`]: bathymetry and currents under CF, HYCOM/RTOFS, Copernicus, GlobCurrent,
-//!   relief (ETOPO/GEBCO/GMT) conventions, detected and overridable;
+//! * [`geotiff`]: GeoTIFF and Cloud-Optimized GeoTIFF, overviews, CRS to lon/lat;
+//! * [`import`]: bathymetry, currents and scalar environment fields under CF,
+//!   HYCOM/RTOFS, Copernicus, GlobCurrent, ROMS/CROCO, NEMO and relief (ETOPO/GEBCO/GMT)
+//!   conventions, and IOOS glider DAC files, detected and overridable, with provenance;
 //! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
 //! * [`plan_import`]: plans from plan.json, GeoJSON and CSV.
 //!
 //! Everything reads through a random-access storage: bytes in memory (the page), a file
 //! natively, or range requests. Every read is held to [`Limits`] before it allocates.
+//! The user guide is `docs/data-import.md`.
 
 pub mod cf;
 pub mod geotiff;
