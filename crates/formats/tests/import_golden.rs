@@ -48,7 +48,9 @@ fn imports_from_bytes_are_golden() {
         let b = import_geotiff_bathymetry(&cog, target, &ov, "").unwrap().bathymetry;
         lines.push(format!("bathymetry {label} {}", digest(&b.depth_m)));
     }
-    let c = import_currents(&nc("rtofs", RTOFS), &CurrentRequest::whole(0), &ov).unwrap().current;
+    let c = import_currents(&nc("rtofs", RTOFS), &CurrentRequest::whole(0), &ov)
+        .unwrap()
+        .current;
     lines.push(format!("currents rtofs {}", digest(&c)));
     let text = lines.join("\n") + "\n";
     #[cfg(not(target_arch = "wasm32"))]
