@@ -59,6 +59,15 @@ pub struct ImportArgs<'a> {
     pub out: &'a Path,
 }
 
+/// The Unix time that file times are counted against: the mission start, or the file's
+/// instant that `--file-time-at-start` maps onto it.
+fn epoch(args: &ImportArgs, pack: &EpisodePack) -> Result<i64> {
+    match args.file_time_at_start {
+        Some(t) => parse_utc(t).with_context(|| format!("--file-time-at-start `{t}` is not an RFC 3339 time")),
+        None => parse_utc(&pack.mission.clock.start_utc).context("the base mission's start time"),
+    }
+}
+
 /// The horizontal mean of each (time, depth) level, spread over the level: a
 /// climatological prior with the reference's profile and none of its horizontal structure.
 fn level_means(f: &Field4) -> Result<Field4> {
@@ -79,10 +88,7 @@ fn level_means(f: &Field4) -> Result<Field4> {
 
 /// Replaces the environment's reference and/or prior with imported fields.
 fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec<String>) -> Result<()> {
-    let epoch = match args.file_time_at_start {
-        Some(t) => parse_utc(t).with_context(|| format!("--file-time-at-start `{t}` is not an RFC 3339 time"))?,
-        None => parse_utc(&pack.mission.clock.start_utc).context("the base mission's start time")?,
-    };
+    let epoch = epoch(args, pack)?;
     let req = CurrentRequest {
         bbox: Some(pack.domain),
         time_window_s: Some((0.0, pack.mission.clock.horizon_s)),
@@ -185,10 +191,7 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         pack.bathymetry = imported.bathymetry;
     }
     if let Some(path) = args.currents {
-        let epoch = match args.file_time_at_start {
-            Some(t) => parse_utc(t).with_context(|| format!("--file-time-at-start `{t}` is not an RFC 3339 time"))?,
-            None => parse_utc(&pack.mission.clock.start_utc).context("the base mission's start time")?,
-        };
+        let epoch = epoch(args, &pack)?;
         let req = CurrentRequest {
             bbox: Some(pack.domain),
             time_window_s: Some((0.0, pack.mission.clock.horizon_s)),

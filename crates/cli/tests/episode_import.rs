@@ -20,6 +20,18 @@ fn text(s: &str) -> NcAttrValue {
     NcAttrValue::Chars(s.to_owned())
 }
 
+/// Coordinate variables (name, dimension, values, units); depths are positive down.
+fn coordinates(b: &mut NcFileBuilder, axes: [(&str, netcdf_writer::DimensionId, &[f64], &str); 4]) {
+    for (name, dim, values, units) in axes {
+        let v = b.add_variable::<f64>(name, &[dim]).unwrap();
+        b.add_variable_attribute(v, "units", text(units)).unwrap();
+        if units == "m" {
+            b.add_variable_attribute(v, "positive", text("down")).unwrap();
+        }
+        b.write_variable(v, values).unwrap();
+    }
+}
+
 /// HYCOM's layout: water_u/water_v (MT, depth, lat, lon), MT in days since 1900-12-31.
 fn hycom_file() -> Vec<u8> {
     let lons: Vec<f64> = (0..=16).map(|i| -88.2 + 0.1 * f64::from(i)).collect();
@@ -32,19 +44,15 @@ fn hycom_file() -> Vec<u8> {
     let z = b.add_dimension("Depth", depths.len() as u64).unwrap();
     let y = b.add_dimension("Latitude", lats.len() as u64).unwrap();
     let x = b.add_dimension("Longitude", lons.len() as u64).unwrap();
-    for (name, dim, values, units) in [
-        ("MT", t, &days[..], "days since 1900-12-31 00:00:00"),
-        ("Depth", z, &depths[..], "m"),
-        ("Latitude", y, &lats[..], "degrees_north"),
-        ("Longitude", x, &lons[..], "degrees_east"),
-    ] {
-        let v = b.add_variable::<f64>(name, &[dim]).unwrap();
-        b.add_variable_attribute(v, "units", text(units)).unwrap();
-        if name == "Depth" {
-            b.add_variable_attribute(v, "positive", text("down")).unwrap();
-        }
-        b.write_variable(v, values).unwrap();
-    }
+    coordinates(
+        &mut b,
+        [
+            ("MT", t, &days[..], "days since 1900-12-31 00:00:00"),
+            ("Depth", z, &depths[..], "m"),
+            ("Latitude", y, &lats[..], "degrees_north"),
+            ("Longitude", x, &lons[..], "degrees_east"),
+        ],
+    );
     let n = days.len() * depths.len() * lats.len() * lons.len();
     let u: Vec<f32> = (0..n).map(|k| east(lons[k % lons.len()]) as f32).collect();
     let v = vec![NORTH as f32; n];
@@ -189,16 +197,15 @@ fn cf_temperature_file() -> Vec<u8> {
     let z = b.add_dimension("depth", depths.len() as u64).unwrap();
     let y = b.add_dimension("lat", lats.len() as u64).unwrap();
     let x = b.add_dimension("lon", lons.len() as u64).unwrap();
-    for (name, dim, values, units) in [
-        ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
-        ("depth", z, &depths[..], "m"),
-        ("lat", y, &lats[..], "degrees_north"),
-        ("lon", x, &lons[..], "degrees_east"),
-    ] {
-        let v = b.add_variable::<f64>(name, &[dim]).unwrap();
-        b.add_variable_attribute(v, "units", text(units)).unwrap();
-        b.write_variable(v, values).unwrap();
-    }
+    coordinates(
+        &mut b,
+        [
+            ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
+            ("depth", z, &depths[..], "m"),
+            ("lat", y, &lats[..], "degrees_north"),
+            ("lon", x, &lons[..], "degrees_east"),
+        ],
+    );
     let mut values = Vec::new();
     for _ in &days {
         for &d in &depths {

@@ -237,20 +237,7 @@ pub fn import_bathymetry(
         notes: notes.to_owned(),
         ..SourceRecord::default()
     };
-    for attr in [
-        "units",
-        "positive",
-        "standard_name",
-        "_FillValue",
-        "missing_value",
-        "scale_factor",
-        "add_offset",
-    ] {
-        let text = nc
-            .attr_text(&var, attr)
-            .or_else(|| nc.attr_numbers(&var, attr).map(|n| format!("{n:?}")));
-        rec.attribute(&var, attr, text);
-    }
+    rec.cf_attributes(nc, &var);
     rec.conversion(format!("CF decode of `{var}` (fill/missing to NaN, scale/offset)"));
     if win.lat_descending {
         rec.conversion("latitude reversed to run south to north");

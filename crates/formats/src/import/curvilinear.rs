@@ -180,25 +180,13 @@ impl CurvilinearGrid {
 
     /// Bilinear value of a node field at a location; missing if a corner is.
     pub fn sample(&self, field: &[f32], at: Location) -> f32 {
-        let k = |jj: usize, ii: usize| f64::from(field[jj * self.nx + ii]);
-        let (j, i, s, t) = at.parts();
-        let v =
-            (1.0 - t) * ((1.0 - s) * k(j, i) + s * k(j, i + 1)) + t * ((1.0 - s) * k(j + 1, i) + s * k(j + 1, i + 1));
-        #[allow(clippy::cast_possible_truncation)]
-        let out = v as f32;
-        out
+        bilinear(at, |jj, ii| f64::from(field[jj * self.nx + ii]))
     }
 
     /// Like [`CurvilinearGrid::sample`] on a field read for the window whose first row and
     /// column are `r0`, `c0` and whose width is `width`.
     pub fn sample_window(&self, window: &[f32], at: Location, r0: usize, c0: usize, width: usize) -> f32 {
-        let k = |jj: usize, ii: usize| f64::from(window[(jj - r0) * width + (ii - c0)]);
-        let (j, i, s, t) = at.parts();
-        let v =
-            (1.0 - t) * ((1.0 - s) * k(j, i) + s * k(j, i + 1)) + t * ((1.0 - s) * k(j + 1, i) + s * k(j + 1, i + 1));
-        #[allow(clippy::cast_possible_truncation)]
-        let out = v as f32;
-        out
+        bilinear(at, |jj, ii| f64::from(window[(jj - r0) * width + (ii - c0)]))
     }
 
     /// Locations of every node of a regular grid (row-major, south to north). Refused if
@@ -222,6 +210,15 @@ impl CurvilinearGrid {
         }
         Ok(out)
     }
+}
+
+/// The bilinear blend of node values `k(j, i)` at a location's cell and weights.
+fn bilinear(at: Location, k: impl Fn(usize, usize) -> f64) -> f32 {
+    let (j, i, s, t) = at.parts();
+    let v = (1.0 - t) * ((1.0 - s) * k(j, i) + s * k(j, i + 1)) + t * ((1.0 - s) * k(j + 1, i) + s * k(j + 1, i + 1));
+    #[allow(clippy::cast_possible_truncation)]
+    let out = v as f32;
+    out
 }
 
 /// (s, t) in [0, 1]² with p00·(1-s)(1-t) + p01·s(1-t) + p10·(1-s)t + p11·st = 0, the

@@ -165,19 +165,7 @@ pub(crate) fn read_regular(
     let mut values = Vec::with_capacity(vars.len());
     for var in vars {
         let (scale, offset, conversion) = units_rule(var, cf::units(nc, var).as_deref(), det)?;
-        for attr in [
-            "units",
-            "standard_name",
-            "_FillValue",
-            "missing_value",
-            "scale_factor",
-            "add_offset",
-        ] {
-            let text = nc
-                .attr_text(var, attr)
-                .or_else(|| nc.attr_numbers(var, attr).map(|x| format!("{x:?}")));
-            rec.attribute(var, attr, text);
-        }
+        rec.cf_attributes(nc, var);
         let mut v = win.read(nc, var, &ranges, Decode::Cf)?;
         if depth_reversed {
             reverse_levels(&mut v, &ranges, depth_ax, win.geometry.cells());

@@ -127,6 +127,25 @@ impl SourceRecord {
         }
     }
 
+    /// Records the CF attributes of `variable` that decoding reads (units, `positive`,
+    /// standard name, fills, packing), text or numbers, where present.
+    pub(crate) fn cf_attributes(&mut self, nc: &crate::netcdf::NetCdf, variable: &str) {
+        for attr in [
+            "units",
+            "positive",
+            "standard_name",
+            "_FillValue",
+            "missing_value",
+            "scale_factor",
+            "add_offset",
+        ] {
+            let text = nc
+                .attr_text(variable, attr)
+                .or_else(|| nc.attr_numbers(variable, attr).map(|n| format!("{n:?}")));
+            self.attribute(variable, attr, text);
+        }
+    }
+
     pub(crate) fn conversion(&mut self, text: impl Into<String>) {
         self.conversions.push(text.into());
     }
