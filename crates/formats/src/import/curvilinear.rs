@@ -14,8 +14,11 @@ use glider_core::grid::GridGeometry;
 /// Most bucket entries per grid cell before a grid is refused as overlapping.
 pub const INDEX_BUDGET: u64 = 16;
 
-/// Most candidate cells tested per target node, on average, before regridding is refused.
-pub const SEARCH_BUDGET: u64 = 256;
+/// Most candidate cells tested per target node, on average, before regridding is refused,
+/// in units of the index's mean bucket size (at least this many cells): a sound grid
+/// tests about half a bucket per node; a fuzzed one that piles its cells into a few
+/// buckets tests thousands.
+pub const SEARCH_BUDGET: u64 = 16;
 
 /// A curvilinear grid of `ny × nx` nodes, row-major (j slow, i fast).
 #[derive(Debug, Clone)]
@@ -26,6 +29,8 @@ pub struct CurvilinearGrid {
     nx: usize,
     buckets: Vec<Vec<u32>>,
     bucket_n: usize,
+    /// Mean entries per bucket, rounded up: the unit of the search budget.
+    mean_bucket: u64,
     bounds: [f64; 4],
 }
 
@@ -76,6 +81,7 @@ impl CurvilinearGrid {
             nx,
             buckets: vec![Vec::new(); bucket_n * bucket_n],
             bucket_n,
+            mean_bucket: 1,
             bounds: [w, s, e, n],
         };
         let budget = INDEX_BUDGET * (ny * nx) as u64 + (1 << 20);
@@ -109,6 +115,7 @@ impl CurvilinearGrid {
                 }
             }
         }
+        g.mean_bucket = entries.div_ceil((bucket_n * bucket_n) as u64).max(1);
         Ok(g)
     }
 
@@ -194,7 +201,7 @@ impl CurvilinearGrid {
     /// piled into a few buckets by corrupt coordinates), so a bad file cannot stall a tab.
     pub fn locate_grid(&self, geometry: &GridGeometry) -> Result<Vec<Option<Location>>, String> {
         let nodes = geometry.lat.len * geometry.lon.len;
-        let budget = SEARCH_BUDGET * nodes as u64 + (1 << 20);
+        let budget = SEARCH_BUDGET * self.mean_bucket * nodes as u64 + (1 << 20);
         let mut tests = 0u64;
         let mut out = Vec::with_capacity(nodes);
         for j in 0..geometry.lat.len {
