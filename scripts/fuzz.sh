@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-60}
-if ! cargo +nightly --version >/dev/null 2>&1; then
+if ! rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
   echo "fuzz.sh: no nightly toolchain (rustup toolchain install nightly)" >&2
   exit 2
 fi

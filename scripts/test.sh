@@ -18,7 +18,7 @@ step "native tests"
 cargo test --workspace
 
 step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
-if cargo +nightly --version >/dev/null 2>&1; then
+if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
   # A generous per-input timeout: the smoke run should catch hangs, not a busy machine.
   FUZZ_TIMEOUT=120 ./scripts/fuzz.sh 10
 else
