@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing of the formats parsers with cargo fuzz (libFuzzer, nightly).
-#   ./scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; the documented long run is 1800)
+#   ./scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; the reported runs used 600)
 # Seeds each corpus with the real files under 320 KiB (tests/data/formats, tests/data/plans;
 # bigger ones slow libFuzzer to a few executions a second, and the stable smoke test
 # covers them), runs the netcdf, geotiff and plan targets with a 2 GiB RSS cap and a
 # 256 MiB single-allocation cap (so an unbounded allocation is a crash, not a slow run),
-# and prints each target's executions and any crash files. Needs a nightly toolchain and cargo-fuzz 0.13.1; the
+# and prints each target's executions and any crash files. FUZZ_TIMEOUT sets libFuzzer's
+# per-input timeout (default 20 s). Needs a nightly toolchain and cargo-fuzz 0.13.1; the
 # stable test run covers the same bodies with tests/tests/fuzz_smoke.rs instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
