@@ -36,9 +36,9 @@ step "glider_core tests and golden digest in wasm under node"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test -p glider_core --target wasm32-unknown-unknown --lib --tests
 
-step "glider_formats import digests in wasm under node equal the native golden"
+step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden
+  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden
 
 step "page in headless Chromium"
 ./scripts/build-web.sh

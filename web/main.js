@@ -82,6 +82,14 @@ function showDownloads(files) {
   $("downloads").innerHTML = `Artifacts: ${links.join("")}`;
 }
 
+async function showBundle(bytes, name) {
+  const url = URL.createObjectURL(new Blob([bytes], { type: "application/zip" }));
+  const hash = new Uint8Array(await crypto.subtle.digest("SHA-256", bytes));
+  const hex = [...hash].map((b) => b.toString(16).padStart(2, "0")).join("");
+  $("bundle").innerHTML = `Bundle: <a id="bundle-link" href="${url}" download="${name}">${name}</a>
+    (${bytes.length} bytes, <code id="bundle-digest">sha256:${hex}</code>)`;
+}
+
 const PLANNER_NOTES = {
   "direct": "deployment and recovery only",
   "transect": "three seeded cross-track waypoints",
@@ -116,13 +124,28 @@ worker.onmessage = (event) => {
     drawMap(track, JSON.parse(msg.files["plan.json"]));
     drawProfile(track);
     showDownloads(msg.files);
+    showBundle(msg.bundle, msg.bundleName);
     $("run").disabled = false;
     setStatus(`Mission simulated, observed and scored in ${msg.elapsedMs.toFixed(1)} ms.`);
+  } else if (msg.type === "bundle-verified") {
+    const b = msg.summary;
+    $("bundle-check").className = "";
+    $("bundle-check").textContent = `${msg.name}: verified — episode ${b.episode}, checksums, episode digest and fingerprint ${b.fingerprint} hold.`;
+  } else if (msg.type === "bundle-error") {
+    $("bundle-check").className = "error";
+    $("bundle-check").textContent = msg.message;
   } else if (msg.type === "error") {
     $("run").disabled = false;
     setStatus(`Error: ${msg.message}`, true);
   }
 };
+
+$("bundle-input").addEventListener("change", (e) => {
+  if (!e.target.files.length) return;
+  $("bundle-check").className = "muted";
+  $("bundle-check").textContent = `Checking ${e.target.files[0].name}…`;
+  worker.postMessage({ type: "verify-bundle", file: e.target.files[0] });
+});
 
 $("episode-select").addEventListener("change", () => {
   $("run").disabled = true;

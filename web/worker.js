@@ -1,5 +1,5 @@
 // The science worker: loads the wasm core and runs missions off the main thread.
-import init, { WebEpisode, builtin_episodes, planner_ids } from "./pkg/glider_web.js";
+import init, { WebEpisode, builtin_episodes, planner_ids, verifyBundle } from "./pkg/glider_web.js";
 
 let episode = null;
 
@@ -33,6 +33,15 @@ onmessage = (event) => {
     }
     return;
   }
+  if (msg.type === "verify-bundle") {
+    try {
+      const bytes = new Uint8Array(new FileReaderSync().readAsArrayBuffer(msg.file));
+      postMessage({ type: "bundle-verified", name: msg.file.name, summary: JSON.parse(verifyBundle(msg.file.name, bytes)) });
+    } catch (e) {
+      postMessage({ type: "bundle-error", message: String(e && e.message ? e.message : e) });
+    }
+    return;
+  }
   if (msg.type !== "run") return;
   try {
     const t0 = performance.now();
@@ -40,7 +49,10 @@ onmessage = (event) => {
     const elapsedMs = performance.now() - t0;
     const files = {};
     for (const name of result.file_names()) files[name] = result.file(name);
+    const bundle = episode.bundle(result);
     postMessage({
+      bundle,
+      bundleName: `${episode.id()}-${msg.planner}-seed${msg.seed}-${msg.dive}.zip`,
       type: "result",
       fingerprint: result.fingerprint(),
       metrics: JSON.parse(result.metrics()),

@@ -39,7 +39,27 @@ try {
   const metrics = await page.textContent("#metrics");
   check(metrics.includes("true / true") && metrics.includes("121"), "metrics show a completed, recovered mission with 121 states");
   const links = await page.$$eval("#downloads a", (as) => as.map((a) => a.textContent));
-  check(["result.json", "plan.json", "trajectory.csv", "track.csv", "observations.csv", "manifest.json"].every((n) => links.includes(n)), "all six artifacts are offered for download");
+  check(["result.json", "plan.json", "trajectory.csv", "track.csv", "observations.csv", "report.md", "manifest.json"].every((n) => links.includes(n)), "all seven artifacts are offered for download");
+  // The bundle made in the page's wasm is the CLI's and the native golden, byte for byte.
+  const bundleGolden = (await readFile(join(root, "crates/formats/tests/golden/bundle-csf-direct-seed1-fixed.txt"), "utf8")).split(" ")[1];
+  await page.waitForSelector("#bundle-digest");
+  const bundleDigest = await page.textContent("#bundle-digest");
+  check(bundleDigest === bundleGolden, `the page's artifact bundle ${bundleDigest} equals the native golden ${bundleGolden}`);
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#bundle-link")]);
+  await mkdir(join(root, "target/browser"), { recursive: true });
+  const saved = join(root, "target/browser/page-bundle.zip");
+  await download.saveAs(saved);
+  await page.setInputFiles("#bundle-input", saved);
+  await page.waitForFunction(() => /verified|Error|not/.test(document.getElementById("bundle-check").textContent) && !document.getElementById("bundle-check").textContent.startsWith("Checking"), null, { timeout: 60_000 });
+  const verified = await page.textContent("#bundle-check");
+  check(verified.includes("verified") && verified.includes(fingerprint), `the downloaded bundle re-imports and verifies: ${verified}`);
+  const edited = Buffer.from(await readFile(saved));
+  edited[edited.length >> 1] ^= 0x40;
+  const editedPath = join(root, "target/browser/edited-bundle.zip");
+  await writeFile(editedPath, edited);
+  await page.setInputFiles("#bundle-input", editedPath);
+  await page.waitForFunction(() => document.getElementById("bundle-check").className === "error", null, { timeout: 60_000 });
+  check((await page.textContent("#bundle-check")).includes("edited-bundle.zip"), `an edited bundle is refused by name: ${await page.textContent("#bundle-check")}`);
   await mkdir(join(root, "target/browser"), { recursive: true });
   await page.screenshot({ path: join(root, "target/browser/smoke-result.png"), fullPage: true });
 

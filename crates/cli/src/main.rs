@@ -52,6 +52,10 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+        /// Also write the artifact bundle (zip of episode.json and every artifact), the
+        /// same bytes the page downloads for the same inputs.
+        #[arg(long)]
+        bundle: Option<PathBuf>,
     },
     /// Check a mission against its episode and print separations and lower bounds.
     Preflight {
@@ -119,9 +123,10 @@ enum Command {
         #[arg(long, default_value_t = glider_formats::Limits::default().max_cells)]
         max_cells: u64,
     },
-    /// Re-read a result directory, check every checksum and the fingerprint.
+    /// Re-read a result directory or an artifact bundle (.zip), check every checksum, the
+    /// fingerprint and (for a bundle) the episode digest.
     Verify {
-        /// Directory written by `run`.
+        /// Directory written by `run`, or a bundle written by `run --bundle` or the page.
         dir: PathBuf,
     },
 }
@@ -300,6 +305,7 @@ fn main() -> Result<()> {
             dive,
             no_plan_check,
             out,
+            bundle,
         } => {
             let episode = episodes::load(&episode)?;
             let options = RunOptions {
@@ -325,6 +331,16 @@ fn main() -> Result<()> {
             };
             write_result(&result, &out)?;
             print_summary(&result, &out);
+            if let Some(path) = bundle {
+                let bytes = glider_formats::bundle::write_bundle(&episode, &result)?;
+                std::fs::write(&path, &bytes).with_context(|| format!("writing {}", path.display()))?;
+                println!(
+                    "bundle {} ({} bytes, {})",
+                    path.display(),
+                    bytes.len(),
+                    glider_core::canonical::sha256_hex(&bytes)
+                );
+            }
         }
         Command::Preflight { episode, dive } => {
             let episode = episodes::load(&episode)?;
@@ -438,6 +454,21 @@ fn main() -> Result<()> {
                 print!("{}", report.to_text());
             }
         }
+        Command::Verify { dir } if dir.is_file() => {
+            let bytes = std::fs::read(&dir).with_context(|| format!("reading {}", dir.display()))?;
+            let name = dir.display().to_string();
+            let back = glider_formats::bundle::read_bundle(&name, &bytes)?;
+            let again = glider_formats::bundle::write_bundle(&back.episode, &back.result)?;
+            if again != bytes {
+                bail!("{name} does not re-export to the same bytes");
+            }
+            println!(
+                "ok: bundle of episode {} verified: checksums, episode digest {} and fingerprint {}",
+                back.episode.id(),
+                back.episode.digest(),
+                back.result.fingerprint
+            );
+        }
         Command::Verify { dir } => {
             let names = [
                 "result.json",
@@ -445,6 +476,7 @@ fn main() -> Result<()> {
                 "trajectory.csv",
                 "track.csv",
                 "observations.csv",
+                "report.md",
                 "manifest.json",
             ];
             let mut files = Vec::new();

@@ -1,6 +1,6 @@
-//! The `glider-range` binary end to end: a run writes the six artifacts with the
-//! documented metrics, `verify` accepts them and rejects a tampered file, and bad input
-//! fails with a message that names the problem.
+//! The `glider-range` binary end to end: a run writes the seven artifacts with the
+//! documented metrics and the bundle, `verify` accepts them and rejects a tampered file,
+//! and bad input fails with a message that names the problem.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -264,4 +264,41 @@ fn imported_geojson_and_csv_plans_fly() {
     ]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("line 3"), "{}", stderr(&o));
+}
+
+#[test]
+fn run_bundle_is_the_golden_zip_and_verifies() {
+    let dir = temp_dir("bundle");
+    let zip = dir.join("csf.zip");
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--planner",
+        "direct",
+        "--seed",
+        "1",
+        "--dive",
+        "fixed",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--bundle",
+        zip.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let golden = include_str!("../../formats/tests/golden/bundle-csf-direct-seed1-fixed.txt");
+    let said = String::from_utf8_lossy(&o.stdout);
+    let digest = golden.split(' ').nth(1).unwrap();
+    assert!(
+        said.contains(digest),
+        "the CLI's bundle is the golden one ({digest}): {said}"
+    );
+    let o = glider_range(&["verify", zip.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut bytes = std::fs::read(&zip).unwrap();
+    let at = bytes.len() / 3;
+    bytes[at] ^= 1;
+    std::fs::write(&zip, bytes).unwrap();
+    let o = glider_range(&["verify", zip.to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("csf.zip"), "{}", stderr(&o));
 }

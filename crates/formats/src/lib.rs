@@ -10,12 +10,14 @@
 //!   HYCOM/RTOFS, Copernicus, GlobCurrent, ROMS/CROCO, NEMO and relief (ETOPO/GEBCO/GMT)
 //!   conventions, and IOOS glider DAC files, detected and overridable, with provenance;
 //! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
-//! * [`plan_import`]: plans from plan.json, GeoJSON and CSV.
+//! * [`plan_import`]: plans from plan.json, GeoJSON and CSV;
+//! * [`bundle`]: the artifact bundle (zip), byte-identical natively and in wasm.
 //!
 //! Everything reads through a random-access storage: bytes in memory (the page), a file
 //! natively, or range requests. Every read is held to [`Limits`] before it allocates.
 //! The user guide is `docs/data-import.md`.
 
+pub mod bundle;
 pub mod cf;
 pub mod geotiff;
 pub mod import;

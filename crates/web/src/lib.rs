@@ -98,6 +98,12 @@ impl WebEpisode {
         Ok(fingerprint)
     }
 
+    /// The artifact bundle (zip) of `result`, run on this episode: the same bytes as
+    /// `glider-range run --bundle` for the same inputs.
+    pub fn bundle(&self, result: &WebResult) -> Result<Vec<u8>, JsError> {
+        glider_formats::bundle::write_bundle(&self.0, &result.0).map_err(js)
+    }
+
     /// Plans with a built-in planner and runs the mission.
     pub fn run(&self, planner: &str, seed: u32, dive: Option<String>) -> Result<WebResult, JsError> {
         let planner = planners::by_id(planner).map_err(js)?;
@@ -143,6 +149,20 @@ impl WebResult {
             .ok_or_else(|| js(format!("no artifact named `{name}`")))?;
         String::from_utf8(f.bytes).map_err(js)
     }
+}
+
+/// Reads an artifact bundle back and checks it (manifest, fingerprint, episode digest,
+/// report); returns `{episode, title, fingerprint, metrics}` as JSON, or why not.
+#[wasm_bindgen(js_name = verifyBundle)]
+pub fn verify_bundle(name: &str, bytes: &[u8]) -> Result<String, JsError> {
+    let b = glider_formats::bundle::read_bundle(name, bytes).map_err(js)?;
+    let summary = serde_json::json!({
+        "episode": b.episode.id(),
+        "title": b.episode.pack().title,
+        "fingerprint": b.result.fingerprint,
+        "metrics": b.result.metrics,
+    });
+    Ok(summary.to_string())
 }
 
 /// Ids of the embedded episodes.

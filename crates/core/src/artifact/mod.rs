@@ -11,6 +11,7 @@
 pub mod csv;
 pub mod fingerprint;
 pub mod metrics;
+mod report;
 
 use serde::{Deserialize, Serialize};
 
@@ -276,6 +277,10 @@ impl MissionResult {
             ArtifactFile {
                 name: "observations.csv",
                 bytes: csv::write_observations(epoch, &self.observations).into_bytes(),
+            },
+            ArtifactFile {
+                name: "report.md",
+                bytes: self.report().into_bytes(),
             },
         ];
         let manifest = Manifest {
