@@ -3,7 +3,7 @@
 #   ./scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; the reported runs used 600)
 # Seeds each corpus with the real files under 320 KiB (tests/data/formats, tests/data/plans;
 # bigger ones slow libFuzzer to a few executions a second, and the stable smoke test
-# covers them), runs the netcdf, geotiff and plan targets with a 2 GiB RSS cap and a
+# covers them), runs the netcdf, geotiff, plan and bundle targets with a 2 GiB RSS cap and a
 # 256 MiB single-allocation cap (so an unbounded allocation is a crash, not a slow run),
 # and prints each target's executions and any crash files. FUZZ_TIMEOUT sets libFuzzer's
 # per-input timeout (default 20 s). Needs a nightly toolchain and cargo-fuzz 0.13.1; the
@@ -27,9 +27,12 @@ seed() {
 seed netcdf tests/data/formats -name '*.nc'
 seed geotiff tests/data/formats -name '*.tif'
 seed plan tests/data/plans
+mkdir -p fuzz/corpus/bundle
+[ -s fuzz/corpus/bundle/seed-csf.zip ] || cargo run -q --release -p glider_cli -- run --episode csf --planner direct \
+  --seed 1 --out target/fuzz-seed-run --bundle fuzz/corpus/bundle/seed-csf.zip >/dev/null
 
 cd fuzz
-for target in netcdf geotiff plan; do
+for target in netcdf geotiff plan bundle; do
   log="target/fuzz-$target.log"
   mkdir -p target
   set +e

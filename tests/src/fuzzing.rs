@@ -1,4 +1,4 @@
-//! What the parsers are fuzzed with: one body per parser, called by the `cargo fuzz`
+//! What the parsers are fuzzed with: one body per parser (NetCDF, GeoTIFF, plans, bundles), called by the `cargo fuzz`
 //! targets in `fuzz/` and by the stable mutation smoke test (`tests/tests/fuzz_smoke.rs`),
 //! so the nightly fuzzer and the ordinary test run exercise exactly the same code.
 //!
@@ -65,6 +65,11 @@ pub fn plan(data: &[u8]) {
     for name in ["fuzz.json", "fuzz.geojson", "fuzz.csv"] {
         let _ = glider_formats::plan_import::read_plan(name, data, "g1", &defaults);
     }
+}
+
+/// An artifact bundle (zip), as the page's "Check a bundle" and `verify` read one.
+pub fn bundle(data: &[u8]) {
+    let _ = glider_formats::bundle::read_bundle("fuzz.zip", data);
 }
 
 /// Values that make headers lie: zero, all ones, sign bits, and sizes near 2^31, 2^32, 2^40.

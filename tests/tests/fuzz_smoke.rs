@@ -113,6 +113,25 @@ fn plan_readers_survive_plan_files_and_their_mutants() {
 }
 
 #[test]
+fn the_bundle_reader_survives_a_real_bundle_and_its_mutants() {
+    let episode = glider_tests::csf();
+    let result = glider_core::experiment::run_planner(
+        &episode,
+        &glider_core::planners::Direct,
+        1,
+        glider_core::experiment::RunOptions::default(),
+    )
+    .unwrap();
+    let zip = glider_formats::bundle::write_bundle(&episode, &result).unwrap();
+    assert!(
+        glider_formats::bundle::read_bundle("seed.zip", &zip).is_ok(),
+        "the seed bundle reads"
+    );
+    let (cases, worst) = run_corpus(fuzzing::bundle, &[("csf.zip".into(), zip)]);
+    eprintln!("bundle: {cases} cases, worst peak {worst} bytes");
+}
+
+#[test]
 fn committed_fuzz_findings_stay_fixed() {
     let mut found = Vec::new();
     files(&data("fuzz"), &mut found);
@@ -123,6 +142,7 @@ fn committed_fuzz_findings_stay_fixed() {
             Some("netcdf") => fuzzing::netcdf,
             Some("geotiff") => fuzzing::geotiff,
             Some("plan") => fuzzing::plan,
+            Some("bundle") => fuzzing::bundle,
             _ => panic!("{name}: name it after its fuzz target"),
         };
         let _serial = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
