@@ -28,7 +28,7 @@ seed netcdf tests/data/formats -name '*.nc'
 seed geotiff tests/data/formats -name '*.tif'
 seed plan tests/data/plans
 mkdir -p fuzz/corpus/bundle
-[ -s fuzz/corpus/bundle/seed-csf.zip ] || cargo run -q --release -p glider_cli -- run --episode csf --planner direct \
+[ -s fuzz/corpus/bundle/seed-csf.zip ] || cargo run -q -p glider_cli -- run --episode csf --planner direct \
   --seed 1 --out target/fuzz-seed-run --bundle fuzz/corpus/bundle/seed-csf.zip >/dev/null
 
 cd fuzz
