@@ -1,13 +1,38 @@
 #!/usr/bin/env bash
-# Builds the wasm core for the page (web/pkg) and for node benchmarks (target/wasm-node).
+# Builds the static site into web/dist/ (ignored by git): the wasm core (release,
+# wasm-bindgen 0.2.130 --target web, then npm binaryen's wasm-opt -O3; never Debian's
+# binaryen, see ../shared/TOOLCHAIN.md), the page's modules and styles, and a COG the page
+# reads by range requests. Records the wasm size, raw and gzip, in web/dist/build-info.json.
+# `build-web.sh node` also writes the nodejs-target module for benchmarks (target/wasm-node).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p glider_web --target wasm32-unknown-unknown
 wasm=target/wasm32-unknown-unknown/release/glider_web.wasm
-wasm-bindgen --target web --no-typescript --out-dir web/pkg "$wasm"
-# A Cloud-Optimized GeoTIFF the page can read windows of by HTTP range requests.
-mkdir -p web/data
-cp tests/data/formats/geotiff-derived/gom_cog_large.tif web/data/
+dist=web/dist
+rm -rf "$dist"
+mkdir -p "$dist/pkg" "$dist/data"
+wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg" "$wasm"
+bg="$dist/pkg/glider_web_bg.wasm"
+bindgen_bytes=$(stat -c %s "$bg")
+node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+  --enable-mutable-globals "$bg" -o "$bg.opt"
+mv "$bg.opt" "$bg"
+cp web/index.html web/*.js web/style.css "$dist/"
+cp tests/data/formats/geotiff-derived/gom_cog_large.tif "$dist/data/"
+node -e '
+  const fs = require("fs"), zlib = require("zlib");
+  const [bg, before, out] = process.argv.slice(1);
+  const bytes = fs.readFileSync(bg);
+  const info = {
+    wasm_bytes_before_wasm_opt: Number(before),
+    wasm_bytes: bytes.length,
+    wasm_gzip_bytes: zlib.gzipSync(bytes, { level: 9 }).length,
+    wasm_bindgen: "0.2.130",
+    wasm_opt: "binaryen 132 -O3",
+  };
+  fs.writeFileSync(out, JSON.stringify(info, null, 2) + "\n");
+  console.log(`wasm: ${info.wasm_bytes} bytes (${info.wasm_gzip_bytes} gzip; ${before} before wasm-opt)`);
+' "$bg" "$bindgen_bytes" "$dist/build-info.json"
 if [ "${1:-}" = "node" ]; then
   wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$wasm"
 fi

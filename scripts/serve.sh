@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 ./scripts/build-web.sh
 port="${PORT:-8080}"
 # Node's server, not python's http.server: the page reads COG windows by HTTP Range.
-exec node scripts/static-server.mjs web "$port"
+exec node scripts/static-server.mjs web/dist "$port"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what the build and tests need, only when missing, at pinned versions.
 # Safe to run repeatedly: on a warm machine it checks and returns in seconds.
-#   scripts/setup.sh           Rust wasm target and wasm-bindgen CLI
-#   scripts/setup.sh browser   also npm tools (playwright-core) and Debian's chromium
+#   scripts/setup.sh           Rust wasm target, wasm-bindgen CLI, npm tools (binaryen's
+#                              wasm-opt, playwright-core; package-lock.json pins them)
+#   scripts/setup.sh browser   also Debian's chromium
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,13 +18,15 @@ if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $WASM_BIND
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if [ "${1:-}" = "browser" ]; then
-  pinned=$(node -p 'require("./package.json").devDependencies["playwright-core"]')
-  installed=$(node -p 'try { require("./node_modules/playwright-core/package.json").version } catch { "" }')
-  if [ "$installed" != "$pinned" ]; then
-    npm ci --no-audit --no-fund
-  fi
-  if [ ! -x /usr/bin/chromium ]; then
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-  fi
+# npm tools: reinstall when any pinned version differs from what node_modules holds.
+stale=$(node -e '
+  const want = require("./package.json").devDependencies;
+  const have = (n) => { try { return require("./node_modules/" + n + "/package.json").version; } catch { return ""; } };
+  console.log(Object.entries(want).some(([n, v]) => have(n) !== v) ? "yes" : "no");')
+if [ "$stale" = yes ]; then
+  npm ci --no-audit --no-fund
+fi
+
+if [ "${1:-}" = "browser" ] && [ ! -x /usr/bin/chromium ]; then
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 fi

@@ -10,7 +10,7 @@ import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
-const { server, url } = await startStaticServer(join(root, "web"));
+const { server, url } = await startStaticServer(join(root, "web/dist"));
 
 const golden = (await readFile(join(root, "crates/core/tests/golden/csf-direct-seed1-fixed.txt"), "utf8")).match(/^fingerprint (\S+)/m)[1];
 const browser = await chromium.launch({
@@ -112,6 +112,18 @@ try {
   check(cols >= 361 && cols <= 365 && rows >= 241 && rows <= 245 && fetched < total / 4, `a 3°×2° window reads ${fetched} of ${total} bytes: ${summary}`);
   await page.$eval("#data", (el) => el.scrollIntoView());
   await page.screenshot({ path: join(root, "target/browser/smoke-data.png"), fullPage: true });
+
+  // The site works from a sub-path: served one level up, it loads from /dist/.
+  const parent = await startStaticServer(join(root, "web"));
+  try {
+    const sub = await browser.newPage();
+    await sub.goto(`${parent.url}dist/`);
+    await sub.waitForFunction(() => document.getElementById("status").textContent === "Ready.", null, { timeout: 60_000 });
+    check((await sub.textContent("#episode-title")).includes("(csf)"), "the page works from a sub-path (/dist/)");
+    await sub.close();
+  } finally {
+    parent.server.close();
+  }
 
   const real = consoleErrors.filter((e) => !e.includes("favicon"));
   check(real.length === 0, `no console errors (${real.join(" | ")})`);
