@@ -7,7 +7,9 @@
 #   4. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1),
 #   5. NetCDF-4 decode throughput natively, in wasm under node and in netCDF-C (through
 #      netCDF4-python) on one 250 MB deflate file, and the peak memory of a windowed read.
-# Results go to target/bench/. `./scripts/bench.sh formats` runs section 5 alone.
+#   6. the page in headless Chromium: time to interactive, the reference mission in the
+#      page's worker, against the native CLI in the same run.
+# Results go to target/bench/. `./scripts/bench.sh formats` or `page` runs that section alone.
 
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -59,6 +61,15 @@ print(f"all readers: {full[0]['valid']} valid values, mean {full[0]['mean']}")
 PY
 fi
 [ "$only" = formats ] && exit 0
+
+if want page; then
+  echo "== the page in headless Chromium: time to interactive and the reference mission, against native"
+  ./scripts/setup.sh browser
+  ./scripts/build-web.sh
+  node scripts/bench/page.mjs 5 20 | tee "$out/page.jsonl"
+  ./target/release/glider-range bench-mission --runs 300 | tee -a "$out/page.jsonl"
+fi
+[ "$only" = page ] && exit 0
 
 echo "== reference mission: native vs wasm (node), median of 300 runs, 3 rounds"
 : > "$out/mission.jsonl"

@@ -1,0 +1,49 @@
+// Page timings in Debian's headless Chromium, measured in the page (performance.now()):
+// time to interactive (navigation start until the worker has loaded the wasm core and the
+// embedded episode and the status reads "Ready.") over fresh page loads, and the reference
+// mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs.
+// usage: node scripts/bench/page.mjs [LOADS] [RUNS]   (serves web/dist; build it first)
+import { chromium } from "playwright-core";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { startStaticServer } from "../static-server.mjs";
+
+const root = fileURLToPath(new URL("../../", import.meta.url));
+const [loads = 5, runs = 20] = process.argv.slice(2).map(Number);
+const { server, url } = await startStaticServer(join(root, "web/dist"));
+const browser = await chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+});
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+try {
+  const tti = [];
+  for (let i = 0; i < loads; i++) {
+    const context = await browser.newContext(); // a cold cache each time
+    const page = await context.newPage();
+    await page.goto(url);
+    await page.waitForFunction(() => document.getElementById("status").textContent === "Ready.", null, { polling: 5, timeout: 60_000 });
+    tti.push(await page.evaluate(() => performance.now()));
+    await context.close();
+  }
+  console.log(JSON.stringify({ workload: "time_to_interactive", loads, median_ms: median(tti), all_ms: tti.map((x) => Math.round(x)) }));
+  const page = await browser.newPage();
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById("status").textContent === "Ready.", null, { timeout: 60_000 });
+  await page.selectOption("#dive", "fixed");
+  await page.fill("#seed", "1");
+  const times = [];
+  let fingerprint = "";
+  for (let i = 0; i < runs; i++) {
+    await page.click("#run");
+    await page.waitForFunction(() => document.getElementById("status").textContent.startsWith("Mission simulated") && !document.getElementById("run").disabled, null, { timeout: 60_000 });
+    const status = await page.textContent("#status");
+    times.push(Number(status.match(/in ([0-9.]+) ms/)[1]));
+    fingerprint = await page.textContent("#fingerprint");
+    await page.evaluate(() => { document.getElementById("status").textContent = ""; });
+  }
+  console.log(JSON.stringify({ workload: "reference_mission_in_page", runs, median_ms: median(times), fingerprint }));
+} finally {
+  await browser.close();
+  server.close();
+}
