@@ -17,7 +17,7 @@ bindgen_bytes=$(stat -c %s "$bg")
 node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
   --enable-mutable-globals "$bg" -o "$bg.opt"
 mv "$bg.opt" "$bg"
-cp web/index.html web/*.js web/style.css "$dist/"
+cp web/*.html web/*.js web/style.css "$dist/"
 cp tests/data/formats/geotiff-derived/gom_cog_large.tif "$dist/data/"
 node -e '
   const fs = require("fs"), zlib = require("zlib");

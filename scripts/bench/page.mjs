@@ -1,9 +1,12 @@
 // Page timings in Debian's headless Chromium, measured in the page (performance.now()):
 // time to interactive (navigation start until the worker has loaded the wasm core and the
 // embedded episode and the status reads "Ready.") over fresh page loads, and the reference
-// mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs.
+// mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs,
+// and the 54-mission benchmark (web/bench.html) on one worker and on a pool of one worker
+// per core, each checked line by line against the native golden list.
 // usage: node scripts/bench/page.mjs [LOADS] [RUNS]   (serves web/dist; build it first)
 import { chromium } from "playwright-core";
+import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../static-server.mjs";
@@ -43,6 +46,16 @@ try {
     await page.evaluate(() => { document.getElementById("status").textContent = ""; });
   }
   console.log(JSON.stringify({ workload: "reference_mission_in_page", runs, median_ms: median(times), fingerprint }));
+  const golden = await readFile(join(root, "crates/core/tests/golden/benchmark-54.txt"), "utf8");
+  for (const workers of [1, 2]) {
+    const b = await browser.newPage();
+    await b.goto(`${url}bench.html?workers=${workers}`);
+    await b.waitForFunction(() => window.benchResult, null, { timeout: 600_000 });
+    const r = await b.evaluate(() => window.benchResult);
+    console.log(JSON.stringify({ workload: "benchmark_54_in_page", workers: r.workers, missions: r.missions, ms: Math.round(r.ms), worker_ms: r.worker_ms.map(Math.round), fingerprints_equal_golden: r.lines === golden }));
+    if (r.lines !== golden) process.exitCode = 1;
+    await b.close();
+  }
 } finally {
   await browser.close();
   server.close();

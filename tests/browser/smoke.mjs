@@ -113,6 +113,14 @@ try {
   await page.$eval("#data", (el) => el.scrollIntoView());
   await page.screenshot({ path: join(root, "target/browser/smoke-data.png"), fullPage: true });
 
+  // The 54-mission benchmark split over a pool of two page workers gives the golden list.
+  const benchPage = await browser.newPage();
+  await benchPage.goto(`${url}bench.html?workers=2`);
+  await benchPage.waitForFunction(() => window.benchResult, null, { timeout: 300_000 });
+  const pool = await benchPage.evaluate(() => window.benchResult);
+  check(pool.missions === 54 && pool.lines === bench, `54 missions over ${pool.workers} page workers give the benchmark's golden fingerprints (${Math.round(pool.ms)} ms)`);
+  await benchPage.close();
+
   // The site works from a sub-path: served one level up, it loads from /dist/.
   const parent = await startStaticServer(join(root, "web"));
   try {

@@ -201,4 +201,31 @@ impl WebBenchmark {
         let results = glider_core::benchmark::run_matrix(&episodes, &[1, 2, 3]).map_err(js)?;
         Ok(glider_core::benchmark::fingerprint_lines(&results))
     }
+
+    /// Missions in the matrix (54 for the two embedded episodes and seeds 1, 2, 3).
+    pub fn mission_count(&self) -> usize {
+        let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
+        glider_core::benchmark::matrix(&ids, &[1, 2, 3]).len()
+    }
+
+    /// Runs missions `start..end` of the matrix, in its run order, and returns their lines
+    /// as [`WebBenchmark::run`] does: a pool of workers splits the matrix this way and
+    /// concatenates the parts in order.
+    pub fn run_range(&self, start: usize, end: usize) -> Result<String, JsError> {
+        let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
+        let cases = glider_core::benchmark::matrix(&ids, &[1, 2, 3]);
+        let part = cases
+            .get(start..end.min(cases.len()))
+            .ok_or_else(|| js(format!("missions {start}..{end} are outside the {} of the matrix", cases.len())))?;
+        let mut results = Vec::with_capacity(part.len());
+        for case in part {
+            let (_, episode) = self
+                .0
+                .iter()
+                .find(|(id, _)| *id == case.episode)
+                .ok_or_else(|| js(format!("no episode `{}`", case.episode)))?;
+            results.push((*case, glider_core::benchmark::run_case(episode, case).map_err(js)?));
+        }
+        Ok(glider_core::benchmark::fingerprint_lines(&results))
+    }
 }
