@@ -214,9 +214,12 @@ impl WebBenchmark {
     pub fn run_range(&self, start: usize, end: usize) -> Result<String, JsError> {
         let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
         let cases = glider_core::benchmark::matrix(&ids, &[1, 2, 3]);
-        let part = cases
-            .get(start..end.min(cases.len()))
-            .ok_or_else(|| js(format!("missions {start}..{end} are outside the {} of the matrix", cases.len())))?;
+        let part = cases.get(start..end.min(cases.len())).ok_or_else(|| {
+            js(format!(
+                "missions {start}..{end} are outside the {} of the matrix",
+                cases.len()
+            ))
+        })?;
         let mut results = Vec::with_capacity(part.len());
         for case in part {
             let (_, episode) = self
