@@ -85,6 +85,42 @@ fn cli(args: &[&str]) -> String {
     text
 }
 
+/// Flies the reference mission (direct planner, seed 1, fixed dive) on `episode` into
+/// `run` and returns its result.json.
+fn fly(episode: &Path, run: &Path) -> serde_json::Value {
+    cli(&[
+        "run",
+        "--episode",
+        episode.to_str().unwrap(),
+        "--planner",
+        "direct",
+        "--seed",
+        "1",
+        "--dive",
+        "fixed",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    serde_json::from_str(&std::fs::read_to_string(run.join("result.json")).unwrap()).unwrap()
+}
+
+/// The named columns of every row of an artifact CSV.
+fn columns(path: &Path, names: &[&str]) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at: Vec<usize> = names
+        .iter()
+        .map(|n| header.iter().position(|h| h == n).unwrap())
+        .collect();
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            at.iter().map(|&k| f[k].to_owned()).collect()
+        })
+        .collect()
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&d);
@@ -114,21 +150,7 @@ fn an_imported_hycom_current_drives_the_mission_and_its_provenance_reaches_the_r
     ]);
     assert!(said.contains("as Hycom") && said.contains("water_u"), "{said}");
     let run = dir.join("run");
-    cli(&[
-        "run",
-        "--episode",
-        episode.to_str().unwrap(),
-        "--planner",
-        "direct",
-        "--seed",
-        "1",
-        "--dive",
-        "fixed",
-        "--out",
-        run.to_str().unwrap(),
-    ]);
-    let result: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run.join("result.json")).unwrap()).unwrap();
+    let result = fly(&episode, &run);
     assert_eq!(
         result["metrics"]["recovered"], true,
         "the mission flies on the imported current"
@@ -145,15 +167,12 @@ fn an_imported_hycom_current_drives_the_mission_and_its_provenance_reaches_the_r
     assert_eq!(p["notes"], "synthetic HYCOM layout, closed-form field");
     assert!(p["window"].is_object(), "{p}");
     // Every executed state reports the file's current at its own position.
-    let csv = std::fs::read_to_string(run.join("trajectory.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (lon, u, v) = (col("lon_deg"), col("current_u_mps"), col("current_v_mps"));
     let mut checked = 0;
-    for line in lines {
-        let f: Vec<&str> = line.split(',').collect();
-        let (x, cu, cv): (f64, f64, f64) = (f[lon].parse().unwrap(), f[u].parse().unwrap(), f[v].parse().unwrap());
+    for f in columns(
+        &run.join("trajectory.csv"),
+        &["lon_deg", "current_u_mps", "current_v_mps"],
+    ) {
+        let (x, cu, cv): (f64, f64, f64) = (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap());
         assert!((cu - east(x)).abs() < 1e-6, "u {cu} at lon {x}, expected {}", east(x));
         assert!((cv - NORTH).abs() < 1e-6, "v {cv}");
         checked += 1;
@@ -241,37 +260,15 @@ fn an_imported_temperature_becomes_the_hidden_reference_the_glider_observes() {
     ]);
     assert!(said.contains("standard_name sea_water_temperature"), "{said}");
     let run = dir.join("run");
-    cli(&[
-        "run",
-        "--episode",
-        episode.to_str().unwrap(),
-        "--planner",
-        "direct",
-        "--seed",
-        "1",
-        "--dive",
-        "fixed",
-        "--out",
-        run.to_str().unwrap(),
-    ]);
+    let result = fly(&episode, &run);
     // The CSF sensor is noiseless: every accepted observation is the imported field, in
     // degC, at the executed position and depth.
-    let csv = std::fs::read_to_string(run.join("observations.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (lon, depth, value, qc) = (col("lon_deg"), col("depth_m"), col("value"), col("qc"));
     let mut checked = 0;
-    for line in lines {
-        let f: Vec<&str> = line.split(',').collect();
-        if f[qc] != "pass" {
+    for f in columns(&run.join("observations.csv"), &["lon_deg", "depth_m", "value", "qc"]) {
+        if f[3] != "pass" {
             continue;
         }
-        let (x, d, v): (f64, f64, f64) = (
-            f[lon].parse().unwrap(),
-            f[depth].parse().unwrap(),
-            f[value].parse().unwrap(),
-        );
+        let (x, d, v): (f64, f64, f64) = (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap());
         let expected = temperature_k(x, d) - 273.15;
         assert!(
             (v - expected).abs() < 1e-3,
@@ -280,8 +277,6 @@ fn an_imported_temperature_becomes_the_hidden_reference_the_glider_observes() {
         checked += 1;
     }
     assert!(checked >= 100, "{checked} observations");
-    let result: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run.join("result.json")).unwrap()).unwrap();
     let env = result["sources"]
         .as_array()
         .unwrap()

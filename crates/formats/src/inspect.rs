@@ -257,13 +257,7 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
                 let r = if v.numeric {
                     match variable_stats(nc, &v.path) {
                         Ok(r) => r,
-                        Err(e) if is_truncation(&e.to_string()) => {
-                            return Err(crate::NetCdfError::Open {
-                                file: nc.name().to_owned(),
-                                reason: format!("the file is truncated ({bytes} bytes): {e}"),
-                            }
-                            .into());
-                        }
+                        Err(e) if is_truncation(&e.to_string()) => return Err(truncated(nc.name(), bytes, &e)),
                         Err(e) => VariableReport {
                             note: Some(e.to_string()),
                             ..Stats::default().report(v.shape(), v.dtype.clone())
@@ -287,11 +281,7 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
             (variables, notes) = match nc.hdf5_outline() {
                 Ok(outline) => outline_report(nc.name(), outline, e.to_string()),
                 Err(why) if is_truncation(&why) || is_truncation(&e.to_string()) => {
-                    return Err(crate::NetCdfError::Open {
-                        file: nc.name().to_owned(),
-                        reason: format!("the file is truncated ({bytes} bytes): {e}"),
-                    }
-                    .into());
+                    return Err(truncated(nc.name(), bytes, &e));
                 }
                 Err(_) => unlistable(&e.to_string()),
             };
@@ -366,6 +356,15 @@ fn is_truncation(message: &str) -> bool {
     message.contains("unexpected end of data") || message.contains("truncated")
 }
 
+/// The error for a file that ran out of bytes, with the reader's own words.
+fn truncated(file: &str, bytes: u64, why: &dyn std::fmt::Display) -> FormatError {
+    crate::NetCdfError::Open {
+        file: file.to_owned(),
+        reason: format!("the file is truncated ({bytes} bytes): {why}"),
+    }
+    .into()
+}
+
 /// Inspects a file through any source.
 pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Report, FormatError> {
     let len = storage.len();
@@ -387,11 +386,7 @@ pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Rep
                         // A file cut short is an error, not a description: nothing in it
                         // can be trusted to be complete.
                         Err(why) if is_truncation(&why) || is_truncation(&e.to_string()) => {
-                            return Err(crate::NetCdfError::Open {
-                                file: name.to_owned(),
-                                reason: format!("the file is truncated ({len} bytes): {why}"),
-                            }
-                            .into());
+                            return Err(truncated(name, len, &why));
                         }
                         Err(_) => unlistable(&e.to_string()),
                     };

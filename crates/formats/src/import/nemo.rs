@@ -6,7 +6,7 @@
 //! from the coordinates (NEMO's `geo2ocean` does the same from its mesh).
 
 use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
-use super::regrid::{check_cells, finish, place, read_grid, rotate, target_geometry};
+use super::regrid::{check_cells, finish, grid_angle, place, read_grid, rotate, target_geometry};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, AxisRole, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -115,16 +115,7 @@ pub fn import_nemo(
     // Angle of the grid's i direction from east, from the U-point coordinates.
     let lon = u_nc.read_f32(&ux, Some(&[pu.rows.clone(), pu.cols.clone()]), Decode::Unpack)?;
     let lat = u_nc.read_f32(&uy, Some(&[pu.rows.clone(), pu.cols.clone()]), Decode::Unpack)?;
-    let w = (pu.cols.end - pu.cols.start) as usize;
-    let angle: Vec<f32> = (0..lon.len())
-        .map(|k| {
-            let (k0, k1) = if (k + 1) % w == 0 { (k - 1, k) } else { (k, k + 1) };
-            let dx = f64::from(lon[k1] - lon[k0]) * libm::cos(f64::from(lat[k]).to_radians());
-            #[allow(clippy::cast_possible_truncation)]
-            let a = libm::atan2(f64::from(lat[k1] - lat[k0]), dx) as f32;
-            a
-        })
-        .collect();
+    let angle = grid_angle(&lon, &lat, (pu.cols.end - pu.cols.start) as usize);
     let angle = pu.sample(&gu, &angle);
     let cos_a: Vec<f32> = angle.iter().map(|&a| libm::cosf(a)).collect();
     let sin_a: Vec<f32> = angle.iter().map(|&a| libm::sinf(a)).collect();

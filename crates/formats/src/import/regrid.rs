@@ -155,6 +155,21 @@ impl Placement {
     }
 }
 
+/// Angle (radians, counter-clockwise from east) of the grid's i direction at every node
+/// of a row-major window `width` nodes wide, from its longitudes and latitudes: forward
+/// differences along i, backward at the last column, in a local metric frame.
+pub(crate) fn grid_angle(lon: &[f32], lat: &[f32], width: usize) -> Vec<f32> {
+    (0..lon.len())
+        .map(|k| {
+            let (k0, k1) = if (k + 1) % width == 0 { (k - 1, k) } else { (k, k + 1) };
+            let dx = f64::from(lon[k1] - lon[k0]) * libm::cos(f64::from(lat[k]).to_radians());
+            #[allow(clippy::cast_possible_truncation)]
+            let a = libm::atan2(f64::from(lat[k1] - lat[k0]), dx) as f32;
+            a
+        })
+        .collect()
+}
+
 /// Rotates grid-relative (along-i, along-j) velocity by the grid angle (radians,
 /// counter-clockwise from east to the i axis) into east/north, in place.
 pub(crate) fn rotate(u: &mut [f32], v: &mut [f32], cos_a: &[f32], sin_a: &[f32], plane: usize) {

@@ -14,7 +14,9 @@
 
 use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
 use super::curvilinear::CurvilinearGrid;
-use super::regrid::{Placement, check_cells, finish, place, read_grid, rotate, standard_depths, target_geometry};
+use super::regrid::{
+    Placement, check_cells, finish, grid_angle, place, read_grid, rotate, standard_depths, target_geometry,
+};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -194,16 +196,7 @@ pub fn import_roms(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Result<
         det.choose("angle", "(from lon_rho/lat_rho)", "no angle variable");
         let lon = read_plane(nc, "lon_rho", &[], &pr, Decode::Unpack)?;
         let lat = read_plane(nc, "lat_rho", &[], &pr, Decode::Unpack)?;
-        let w = (pr.cols.end - pr.cols.start) as usize;
-        let a: Vec<f32> = (0..lon.len())
-            .map(|k| {
-                let (k0, k1) = if (k + 1) % w == 0 { (k - 1, k) } else { (k, k + 1) };
-                let dx = f64::from(lon[k1] - lon[k0]) * libm::cos(f64::from(lat[k]).to_radians());
-                #[allow(clippy::cast_possible_truncation)]
-                let r = libm::atan2(f64::from(lat[k1] - lat[k0]), dx) as f32;
-                r
-            })
-            .collect();
+        let a = grid_angle(&lon, &lat, (pr.cols.end - pr.cols.start) as usize);
         pr.sample(&rho, &a)
     };
     let cos_a: Vec<f32> = angle.iter().map(|&a| libm::cosf(a)).collect();

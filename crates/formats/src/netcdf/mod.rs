@@ -164,6 +164,19 @@ pub struct VariableInfo {
 }
 
 impl VariableInfo {
+    fn of(path: String, v: &NcVariable) -> Self {
+        Self {
+            path,
+            dims: v
+                .dimensions
+                .iter()
+                .map(|d| (clean_name(&d.name).to_owned(), d.size))
+                .collect(),
+            dtype: type_name(&v.dtype),
+            numeric: is_numeric(&v.dtype),
+        }
+    }
+
     /// Lengths of the dimensions.
     pub fn shape(&self) -> Vec<u64> {
         self.dims.iter().map(|d| d.1).collect()
@@ -422,16 +435,7 @@ impl NetCdf {
         Ok(self
             .all_variables()?
             .into_iter()
-            .map(|(path, _, v)| VariableInfo {
-                path,
-                dims: v
-                    .dimensions
-                    .iter()
-                    .map(|d| (clean_name(&d.name).to_owned(), d.size))
-                    .collect(),
-                dtype: type_name(&v.dtype),
-                numeric: is_numeric(&v.dtype),
-            })
+            .map(|(path, _, v)| VariableInfo::of(path, v))
             .collect())
     }
 
@@ -476,16 +480,7 @@ impl NetCdf {
     /// Dimensions and type of one variable.
     pub fn variable_info(&self, name: &str) -> Result<VariableInfo, NetCdfError> {
         let (_, v) = self.raw_variable(name)?;
-        Ok(VariableInfo {
-            path: name.to_owned(),
-            dims: v
-                .dimensions
-                .iter()
-                .map(|d| (clean_name(&d.name).to_owned(), d.size))
-                .collect(),
-            dtype: type_name(&v.dtype),
-            numeric: is_numeric(&v.dtype),
-        })
+        Ok(VariableInfo::of(name.to_owned(), v))
     }
 
     /// A text attribute of a variable (trimmed), if present.
