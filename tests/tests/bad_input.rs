@@ -135,9 +135,9 @@ fn a_plan_across_land_is_refused_by_default() {
             e,
             ExperimentError::Plan(PlanError::WaypointNotInOcean {
                 index: 1,
-                class: "on land",
+                ref class,
                 ..
-            })
+            }) if class == "on land"
         ),
         "{e}"
     );

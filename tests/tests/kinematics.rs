@@ -277,9 +277,9 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
             e,
             glider_core::plan::PlanError::LegBlocked {
                 leg: 0,
-                class: "land",
+                ref class,
                 ..
-            }
+            } if class == "land"
         ),
         "{e}"
     );
@@ -327,9 +327,9 @@ fn entering_a_no_go_zone_ends_the_run_naming_the_zone() {
             e,
             glider_core::plan::PlanError::LegBlocked {
                 leg: 0,
-                class: "a no-go zone",
+                ref class,
                 ..
-            }
+            } if class == "the no-go zone `firing range`"
         ),
         "{e}"
     );

@@ -76,6 +76,12 @@ impl Bathymetry {
     /// Resamples bilinearly onto another grid (the mission grid). Nodes outside the
     /// source become NaN (no data).
     pub fn resample(&self, geometry: GridGeometry) -> Result<Self, BathymetryError> {
+        self.resample_with(geometry, Reconstruction::Bilinear)
+    }
+
+    /// Resamples onto another grid with the chosen reconstruction. Nodes outside the
+    /// source, or whose stencil touches missing data, become NaN (no data).
+    pub fn resample_with(&self, geometry: GridGeometry, method: Reconstruction) -> Result<Self, BathymetryError> {
         geometry.validate("mission grid")?;
         let mut values = Vec::with_capacity(geometry.cells());
         for j in 0..geometry.lat.len {
@@ -86,14 +92,42 @@ impl Bathymetry {
                         source,
                     }
                 })?;
-                values.push(self.depth_at(p).map_or(f32::NAN, |d| d as f32));
+                let d = match method {
+                    Reconstruction::Bilinear => self.depth_at(p),
+                    Reconstruction::Bicubic => {
+                        let (fi, fj) = self.depth_m.geometry.fractional_index(p);
+                        self.depth_m.bicubic_fractional(fi, fj)
+                    }
+                };
+                values.push(d.map_or(f32::NAN, |d| d as f32));
             }
         }
         Ok(Self {
             depth_m: Grid2::new("bathymetry", geometry, values)?,
-            provenance: Provenance::derived("bilinear resample to the mission grid", vec![self.provenance.clone()]),
+            provenance: Provenance::derived(
+                match method {
+                    Reconstruction::Bilinear => "bilinear resample to the mission grid",
+                    Reconstruction::Bicubic => "bicubic (Catmull-Rom) resample to the mission grid",
+                },
+                vec![self.provenance.clone()],
+            ),
         })
     }
+}
+
+/// How the mission grid is reconstructed from the source relief. Both interpolate the
+/// source nodes; neither adds detail the source does not have (ETOPO5's 5′ cells stay
+/// 5′ features however fine the mission grid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum Reconstruction {
+    /// Bilinear: continuous, exact for planes, never overshoots the source.
+    #[default]
+    Bilinear,
+    /// Catmull-Rom bicubic: smooth slopes, exact for quadratics; may overshoot at
+    /// steep breaks by a few percent of the step.
+    Bicubic,
 }
 
 /// A named polygon the vehicle must not enter.

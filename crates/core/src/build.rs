@@ -86,17 +86,31 @@ pub fn build(id: &str, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     assemble(design, source)
 }
 
-fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
+pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
     RegularAxis::new(name, start, step, len)
 }
 
 /// A grid of `step` degrees covering the box (the last node at or beyond its edge).
-fn geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridError> {
+pub(crate) fn geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridError> {
     let nx = ((domain.east_deg - domain.west_deg) / step - 1e-9).ceil() as usize + 1;
     let ny = ((domain.north_deg - domain.south_deg) / step - 1e-9).ceil() as usize + 1;
     Ok(GridGeometry {
         lon: axis("lon", domain.west_deg, step, nx)?,
         lat: axis("lat", domain.south_deg, step, ny)?,
+    })
+}
+
+/// The evaluation lattice of a domain: 44 × 16 nodes inset 0.05° from its edges.
+pub(crate) fn lattice_for(dom: &BoundingBox, depths_m: Vec<f64>, time_s: f64) -> Result<Lattice, GridError> {
+    let (lon_step, lat_step) = (
+        (dom.east_deg - dom.west_deg - 0.1) / 43.0,
+        (dom.north_deg - dom.south_deg - 0.1) / 15.0,
+    );
+    Ok(Lattice {
+        lon: axis("lon", dom.west_deg + 0.05, lon_step, 44)?,
+        lat: axis("lat", dom.south_deg + 0.05, lat_step, 16)?,
+        depths_m,
+        time_s,
     })
 }
 
@@ -182,18 +196,9 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
         depth_m: PointsAxis::new("depth", d.science_depths_m.clone())?,
         geometry: geometry(dom, 0.04)?,
     };
-    let (lon_step, lat_step) = (
-        (dom.east_deg - dom.west_deg - 0.1) / 43.0,
-        (dom.north_deg - dom.south_deg - 0.1) / 15.0,
-    );
     let objective = Objective {
         kind: ObjectiveKind::Reconstruction,
-        lattice: Lattice {
-            lon: axis("lon", dom.west_deg + 0.05, lon_step, 44)?,
-            lat: axis("lat", dom.south_deg + 0.05, lat_step, 16)?,
-            depths_m: d.lattice_depths_m.clone(),
-            time_s: 0.5 * HORIZON_S,
-        },
+        lattice: lattice_for(dom, d.lattice_depths_m.clone(), 0.5 * HORIZON_S)?,
         kernel: d.kernel,
     };
     let qc = QcSpec {

@@ -70,16 +70,28 @@ pub fn run_planner(
     options: RunOptions,
 ) -> Result<MissionResult, ExperimentError> {
     let mission = mission_for(episode, options);
-    episode.preflight(&mission)?;
-    let segments = episode.segmentation(&mission)?;
-    let view: PlannerView<'_> = episode.planner_view(&mission, &segments);
+    let (plan, planner_ref) = plan_mission(episode, &mission, planner, seed)?;
+    run_plan(episode, mission, plan, planner_ref, options)
+}
+
+/// Preflights `mission` and plans every glider through the [`PlannerView`], without
+/// running it: what the page's Routes tab shows before a run.
+pub fn plan_mission(
+    episode: &Episode,
+    mission: &MissionSpec,
+    planner: &dyn Planner,
+    seed: u64,
+) -> Result<(FleetPlan, PlannerRef), ExperimentError> {
+    episode.preflight(mission)?;
+    let segments = episode.segmentation(mission)?;
+    let view: PlannerView<'_> = episode.planner_view(mission, &segments);
     let plan = plan_fleet(planner, &view, seed)?;
     let planner_ref = PlannerRef {
         id: planner.id().to_owned(),
         version: planner.version().to_owned(),
         seed,
     };
-    run_plan(episode, mission, plan, planner_ref, options)
+    Ok((plan, planner_ref))
 }
 
 /// Runs a given fleet plan (manual, imported, or from [`run_planner`]).

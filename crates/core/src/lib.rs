@@ -45,6 +45,7 @@ pub mod benchmark;
 pub mod build;
 pub mod canonical;
 pub mod currents;
+pub mod design;
 pub mod engine;
 pub mod environment;
 pub mod episode;

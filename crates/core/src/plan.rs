@@ -105,8 +105,8 @@ pub enum PlanError {
         lon_deg: f64,
         /// Latitude (degrees).
         lat_deg: f64,
-        /// `on land`, `in a no-go zone`, or `outside the mission grid`.
-        class: &'static str,
+        /// `on land`, ``in the no-go zone `name` ``, or `outside the mission grid`.
+        class: String,
     },
     /// The straight leg between two waypoints crosses land or a no-go zone.
     #[error("plan for glider `{glider}`: leg {leg} (waypoint {leg} to {next}) crosses {class} near ({lon_deg:.5}, {lat_deg:.5})", next = leg + 1)]
@@ -119,19 +119,23 @@ pub enum PlanError {
         lon_deg: f64,
         /// Where the leg first leaves open water (degrees).
         lat_deg: f64,
-        /// `land`, `a no-go zone`, or `the grid edge`.
-        class: &'static str,
+        /// `land`, ``the no-go zone `name` ``, or `the grid edge`.
+        class: String,
     },
     /// The fleet plan does not match the fleet.
     #[error("fleet plan: {0}")]
     FleetMismatch(String),
 }
 
-fn blocked(class: PointClass) -> Option<&'static str> {
+/// What blocks a point, naming the no-go zone so the user knows which polygon to move.
+fn blocked(class: PointClass, masks: &OperationalMasks) -> Option<String> {
     match class {
-        PointClass::Land => Some("land"),
-        PointClass::NoGo(_) => Some("a no-go zone"),
-        PointClass::OutOfDomain => Some("the grid edge"),
+        PointClass::Land => Some("land".to_owned()),
+        PointClass::NoGo(k) => Some(match masks.spec().no_go.get(k) {
+            Some(z) => format!("the no-go zone `{}`", z.name),
+            None => "a no-go zone".to_owned(),
+        }),
+        PointClass::OutOfDomain => Some("the grid edge".to_owned()),
         PointClass::Ocean | PointClass::Shallow => None,
     }
 }
@@ -166,16 +170,16 @@ impl Plan {
                     reason: format!("dwell_s = {} must be ≥ 0", w.dwell_s),
                 });
             }
-            if let Some(class) = blocked(masks.classify(bathy, p)) {
+            if let Some(class) = blocked(masks.classify(bathy, p), masks) {
                 return Err(PlanError::WaypointNotInOcean {
                     glider: glider(),
                     index,
                     lon_deg: w.lon_deg,
                     lat_deg: w.lat_deg,
-                    class: match class {
-                        "land" => "on land",
-                        "a no-go zone" => "in a no-go zone",
-                        _ => "outside the mission grid",
+                    class: match class.as_str() {
+                        "land" => "on land".to_owned(),
+                        "the grid edge" => "outside the mission grid".to_owned(),
+                        zone => format!("in {zone}"),
                     },
                 });
             }
@@ -207,7 +211,7 @@ fn first_blocked_on_leg(
     spacing_m: f64,
     bathy: &Bathymetry,
     masks: &OperationalMasks,
-) -> Option<(LonLat, &'static str)> {
+) -> Option<(LonLat, String)> {
     let length_m = inverse(a, b).map(|g| g.distance_m).unwrap_or(0.0);
     let n = ((length_m / spacing_m).ceil() as usize).clamp(1, 1_000_000);
     (1..n).find_map(|k| {
@@ -216,7 +220,7 @@ fn first_blocked_on_leg(
             a.lon_rad + f * (b.lon_rad - a.lon_rad),
             a.lat_rad + f * (b.lat_rad - a.lat_rad),
         );
-        blocked(masks.classify(bathy, p)).map(|c| (p, c))
+        blocked(masks.classify(bathy, p), masks).map(|c| (p, c))
     })
 }
 

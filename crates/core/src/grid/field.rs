@@ -139,6 +139,61 @@ impl Grid2 {
         let v = (1.0 - wy) * ((1.0 - wx) * v00 + wx * v10) + wy * ((1.0 - wx) * v01 + wx * v11);
         v.is_finite().then_some(v)
     }
+
+    /// Bicubic (Catmull-Rom, Keys a = −½) sample at a fractional index: interpolating,
+    /// C¹, and exact for quadratics. Edge nodes are repeated beyond the grid; `None`
+    /// outside it or when any of the 16 nodes is missing.
+    ///
+    /// ```
+    /// use glider_core::grid::{Grid2, GridGeometry, RegularAxis};
+    /// let geometry = GridGeometry { lon: RegularAxis::new("lon", 0.0, 1.0, 5).unwrap(), lat: RegularAxis::new("lat", 0.0, 1.0, 5).unwrap() };
+    /// let values = (0..25).map(|k| { let (i, j) = ((k % 5) as f32, (k / 5) as f32); i * i + 2.0 * j }).collect();
+    /// let g = Grid2::new("q", geometry, values).unwrap();
+    /// let v = g.bicubic_fractional(1.5, 2.25).unwrap();
+    /// assert!((v - (1.5f64 * 1.5 + 4.5)).abs() < 1e-9);
+    /// ```
+    pub fn bicubic_fractional(&self, fi: f64, fj: f64) -> Option<f64> {
+        let (nx, ny) = (self.geometry.lon.len, self.geometry.lat.len);
+        let inside = |f: f64, n: usize| f.is_finite() && f >= -1e-9 && f <= (n - 1) as f64 + 1e-9;
+        if !inside(fi, nx) || !inside(fj, ny) {
+            return None;
+        }
+        let (i0, wx) = cell(fi, nx);
+        let (j0, wy) = cell(fj, ny);
+        let (kx, ky) = (keys_weights(wx), keys_weights(wy));
+        let clamp = |k: isize, n: usize| k.clamp(0, n as isize - 1) as usize;
+        let mut v = 0.0;
+        for (b, wyb) in ky.iter().enumerate() {
+            let j = clamp(j0 as isize + b as isize - 1, ny);
+            let mut row = 0.0;
+            for (a, wxa) in kx.iter().enumerate() {
+                let i = clamp(i0 as isize + a as isize - 1, nx);
+                row += wxa * f64::from(self.values[j * nx + i]);
+            }
+            v += wyb * row;
+        }
+        v.is_finite().then_some(v)
+    }
+}
+
+/// The lower node and weight of a fractional index known to lie in the grid.
+fn cell(f: f64, n: usize) -> (usize, f64) {
+    if n == 1 {
+        return (0, 0.0);
+    }
+    let i0 = (f.floor().max(0.0) as usize).min(n - 2);
+    (i0, (f - i0 as f64).clamp(0.0, 1.0))
+}
+
+/// Catmull-Rom weights of the nodes at −1, 0, 1, 2 for a weight `t` in [0, 1].
+fn keys_weights(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        0.5 * (-t3 + 2.0 * t2 - t),
+        0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+        0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+        0.5 * (t3 - t2),
+    ]
 }
 
 /// Axes of a 4D field: time (s since the mission epoch), depth (m, positive down),

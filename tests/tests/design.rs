@@ -1,0 +1,267 @@
+//! The experiment spec the page's tabs edit: a spec that changes nothing rebuilds its
+//! base pack and flies to the golden fingerprint; each stage's change reaches the
+//! episode it builds (window, grid, reconstruction, masks, currents, science, segments,
+//! route); bad choices are refused with errors that name them.
+
+use glider_core::bathymetry::{Bathymetry, NoGoZone, Reconstruction};
+use glider_core::currents::AnalyticCurrent;
+use glider_core::design::{
+    CurrentsChoice, DesignError, ExperimentSpec, RouteChoice, ScienceChoice, current_preset, science_preset,
+};
+use glider_core::episode::{Episode, EpisodePack};
+use glider_core::experiment::ExperimentError;
+use glider_core::geo::{BoundingBox, GeoPoint};
+use glider_core::mission::DivePreset;
+use glider_core::plan::{FleetPlan, Plan, PlanError, PlanProvenance, Waypoint};
+
+const CSF: &str = include_str!("../../episodes/csf/episode.json");
+const GOLDEN: &str = include_str!("../../crates/core/tests/golden/csf-direct-seed1-fixed.txt");
+
+fn base() -> EpisodePack {
+    serde_json::from_str(CSF).unwrap()
+}
+
+fn etopo5() -> Bathymetry {
+    let bytes = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/data/gom_etopo5.nc")).unwrap();
+    glider_formats::read_bathymetry("gom_etopo5.nc", bytes, &Default::default(), "ETOPO5")
+        .unwrap()
+        .bathymetry
+}
+
+fn fixed(base: &EpisodePack) -> ExperimentSpec {
+    let mut spec = ExperimentSpec::from_pack(base);
+    spec.mission = spec.mission.with_dive(DivePreset::Fixed);
+    spec
+}
+
+fn fly(spec: &ExperimentSpec, base: &EpisodePack) -> glider_core::artifact::MissionResult {
+    let pack = spec.build(base, &etopo5()).unwrap();
+    spec.run(&Episode::from_pack(pack).unwrap()).unwrap()
+}
+
+fn golden(key: &str) -> &'static str {
+    GOLDEN
+        .lines()
+        .find_map(|l| l.strip_prefix(key).map(str::trim))
+        .unwrap()
+}
+
+#[test]
+fn unchanged_spec_rebuilds_the_base_pack_and_the_golden_fingerprint() {
+    let base = base();
+    let spec = fixed(&base);
+    let pack = spec.build(&base, &etopo5()).unwrap();
+    assert_eq!(pack, base);
+    let episode = Episode::from_pack(pack).unwrap();
+    assert_eq!(episode.digest(), golden("episode"));
+    assert_eq!(spec.run(&episode).unwrap().fingerprint, golden("fingerprint"));
+    // The spec round-trips through JSON (the URL hash and IndexedDB carry it).
+    let text = serde_json::to_string(&spec).unwrap();
+    assert_eq!(ExperimentSpec::from_json(&text).unwrap(), spec);
+}
+
+#[test]
+fn a_new_window_is_cut_from_the_source_relief_at_its_nodes() {
+    let base = base();
+    let source = etopo5();
+    let mut spec = fixed(&base);
+    spec.region.domain = BoundingBox::new(-88.2, 29.0, -87.0, 30.4).unwrap();
+    spec.region.resolution_deg = 0.02;
+    let pack = spec.build(&base, &source).unwrap();
+    let g = pack.bathymetry.geometry();
+    assert_eq!((g.lon.len, g.lat.len), (61, 71));
+    for (i, j) in [(0, 0), (30, 35), (60, 70), (7, 52)] {
+        let p = g.node(i, j);
+        let want = source.depth_at(p.to_lonlat("node").unwrap()).unwrap();
+        let got = f64::from(pack.bathymetry.depth_m.values[j * g.lon.len + i]);
+        assert!((got - want).abs() < 1e-3, "node {i},{j}: {got} vs {want}");
+    }
+    let prov = serde_json::to_value(&pack.bathymetry.provenance).unwrap();
+    assert!(prov.to_string().contains("bilinear resample"), "{prov}");
+    assert!(prov.to_string().contains("-88.2"), "window recorded: {prov}");
+    assert!(pack.title.contains("edited: mission grid"), "{}", pack.title);
+    let r = spec.run(&Episode::from_pack(pack).unwrap()).unwrap();
+    assert!(r.metrics.operational.recovered);
+    assert_ne!(r.fingerprint, golden("fingerprint"));
+}
+
+#[test]
+fn bicubic_interpolates_the_source_nodes_and_smooths_between_them() {
+    let base = base();
+    let source = etopo5();
+    let sg = source.geometry().clone();
+    // A window whose nodes are the source's own 5′ nodes: both methods return them.
+    let (i0, j0) = (
+        ((-88.0 - sg.lon.start) / sg.lon.step).ceil(),
+        ((29.2 - sg.lat.start) / sg.lat.step).ceil(),
+    );
+    let west = sg.lon.start + i0 * sg.lon.step;
+    let south = sg.lat.start + j0 * sg.lat.step;
+    let mut spec = fixed(&base);
+    spec.region.domain = BoundingBox::new(west, south, west + 10.0 * sg.lon.step, south + 10.0 * sg.lat.step).unwrap();
+    spec.region.resolution_deg = sg.lon.step;
+    let mut cubic = spec.clone();
+    cubic.region.reconstruction = Reconstruction::Bicubic;
+    let lin = spec.build(&base, &source).unwrap().bathymetry;
+    let cub = cubic.build(&base, &source).unwrap().bathymetry;
+    for (a, b) in lin.depth_m.values.iter().zip(&cub.depth_m.values) {
+        assert!((a - b).abs() < 1e-2, "{a} vs {b}");
+    }
+    // Halfway between nodes the cubic differs and its provenance says which method ran.
+    spec.region.resolution_deg = 0.5 * sg.lon.step;
+    cubic.region.resolution_deg = 0.5 * sg.lon.step;
+    let lin = spec.build(&base, &source).unwrap().bathymetry;
+    let cub = cubic.build(&base, &source).unwrap().bathymetry;
+    let differ = lin.depth_m.values.iter().zip(&cub.depth_m.values).filter(|(a, b)| (**a - **b).abs() > 0.5);
+    assert!(differ.count() > 10);
+    assert!(serde_json::to_string(&cub.provenance).unwrap().contains("bicubic"));
+}
+
+#[test]
+fn currents_off_and_analytic_reach_every_executed_state() {
+    let base = base();
+    let mut spec = fixed(&base);
+    spec.currents = CurrentsChoice::Off;
+    let still = fly(&spec, &base);
+    let states = &still.runs[0].states;
+    assert!(states.iter().all(|s| s.current_u_mps == Some(0.0) && s.current_v_mps == Some(0.0)));
+    spec.currents = CurrentsChoice::Analytic {
+        field: current_preset("uniform", &spec.region.domain).unwrap(),
+    };
+    let drift = fly(&spec, &base);
+    let AnalyticCurrent::Uniform { u_mps, v_mps } = current_preset("uniform", &spec.region.domain).unwrap() else {
+        unreachable!()
+    };
+    assert!(
+        drift.runs[0]
+            .states
+            .iter()
+            .all(|s| s.current_u_mps == Some(u_mps) && s.current_v_mps == Some(v_mps))
+    );
+    assert_ne!(still.fingerprint, drift.fingerprint);
+}
+
+#[test]
+fn science_off_leaves_skill_undefined_and_a_generated_field_scores() {
+    let base = base();
+    let mut spec = fixed(&base);
+    spec.science = ScienceChoice::Off;
+    let off = fly(&spec, &base);
+    assert_eq!(off.metrics.science.skill, None);
+    assert_eq!(off.metrics.science.rmse_prior, 0.0);
+    spec.science = ScienceChoice::Osse {
+        spec: science_preset("eddy", &spec.region.domain, 5).unwrap(),
+        roughness: None,
+    };
+    let eddy = fly(&spec, &base);
+    let s = eddy.metrics.science.skill.unwrap();
+    assert!(s.is_finite() && s != 0.0, "{s}");
+    assert!(eddy.metrics.dive.accepted_observations > 100);
+}
+
+#[test]
+fn a_manual_route_flies_with_its_provenance() {
+    let base = base();
+    let mut spec = fixed(&base);
+    let g = &spec.mission.fleet[0];
+    let wp = |lon, lat| Waypoint::at(GeoPoint::new(lon, lat), &spec.mission.waypoints);
+    spec.route = RouteChoice::Plan {
+        plan: FleetPlan {
+            plans: vec![Plan {
+                glider_id: g.id.clone(),
+                waypoints: vec![wp(-87.35, 29.75), wp(-87.55, 29.55), wp(g.recovery.lon_deg, g.recovery.lat_deg)],
+                provenance: PlanProvenance {
+                    planner: "manual".to_owned(),
+                    version: "page".to_owned(),
+                    seed: 0,
+                    params: serde_json::Value::Null,
+                },
+            }],
+        },
+    };
+    let r = fly(&spec, &base);
+    assert_eq!(r.planner.id, "manual");
+    assert_eq!(r.plan.plans[0].waypoints.len(), 3);
+    assert!(r.metrics.operational.recovered);
+}
+
+#[test]
+fn a_no_go_zone_over_the_route_is_refused_by_name() {
+    let base = base();
+    let mut spec = fixed(&base);
+    spec.region.no_go = vec![NoGoZone {
+        name: "exercise area".to_owned(),
+        polygon: vec![
+            GeoPoint::new(-87.50, 29.55),
+            GeoPoint::new(-87.38, 29.55),
+            GeoPoint::new(-87.38, 29.70),
+            GeoPoint::new(-87.50, 29.70),
+        ],
+    }];
+    let pack = spec.build(&base, &etopo5()).unwrap();
+    let err = spec.run(&Episode::from_pack(pack).unwrap()).unwrap_err();
+    assert!(
+        matches!(&err, DesignError::Experiment(ExperimentError::Plan(PlanError::LegBlocked { .. }))),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("exercise area"), "{err}");
+}
+
+#[test]
+fn bad_choices_are_refused_with_what_is_wrong() {
+    let base = base();
+    let source = etopo5();
+    let try_build = |edit: &dyn Fn(&mut ExperimentSpec)| {
+        let mut spec = fixed(&base);
+        edit(&mut spec);
+        spec.build(&base, &source).unwrap_err()
+    };
+    let e = try_build(&|s| s.region.domain = BoundingBox::new(-88.0, 29.0, -87.9, 29.5).unwrap());
+    assert!(matches!(e, DesignError::WindowTooSmall { .. }), "{e}");
+    let e = try_build(&|s| s.region.resolution_deg = 0.0001);
+    assert!(matches!(e, DesignError::Resolution(_)) && e.to_string().contains("0.0001"), "{e}");
+    let e = try_build(&|s| s.region.resolution_deg = f64::NAN);
+    assert!(matches!(e, DesignError::Resolution(_)), "{e}");
+    let e = try_build(&|s| {
+        s.region.domain = BoundingBox::new(-97.0, 19.0, -82.0, 30.5).unwrap();
+        s.region.resolution_deg = 0.005;
+    });
+    assert!(matches!(e, DesignError::TooManyCells { .. }), "{e}");
+    let e = try_build(&|s| s.region.domain = BoundingBox::new(-70.0, 40.0, -69.0, 41.0).unwrap());
+    assert!(matches!(e, DesignError::NotCovered { .. }), "{e}");
+    let e = try_build(&|s| s.base = "dse".to_owned());
+    assert!(matches!(e, DesignError::WrongBase { .. }), "{e}");
+    let e = try_build(&|s| {
+        s.currents = CurrentsChoice::Analytic {
+            field: AnalyticCurrent::Uniform {
+                u_mps: f64::NAN,
+                v_mps: 0.0,
+            },
+        }
+    });
+    assert!(matches!(e, DesignError::Currents(_)), "{e}");
+    assert!(matches!(
+        ExperimentSpec::from_json(r#"{"format":"other/1"}"#),
+        Err(DesignError::Parse(_))
+    ));
+    let mut text = serde_json::to_value(fixed(&base)).unwrap();
+    text["format"] = "glider-range-experiment/0".into();
+    assert!(matches!(
+        ExperimentSpec::from_json(&text.to_string()),
+        Err(DesignError::Format(_))
+    ));
+    let mut spec = fixed(&base);
+    spec.route = RouteChoice::Planner {
+        planner: "teleport".to_owned(),
+        seed: 1,
+    };
+    let episode = Episode::from_pack(base.clone()).unwrap();
+    assert!(matches!(spec.run(&episode), Err(DesignError::Planner(_))));
+    spec.route = RouteChoice::Planner {
+        planner: "direct".to_owned(),
+        seed: 1,
+    };
+    spec.mission.clock.horizon_s = 12.0 * 3600.0;
+    let e = spec.run(&episode).unwrap_err();
+    assert!(e.to_string().contains("lower bound"), "{e}");
+}
