@@ -40,10 +40,7 @@ fn fly(spec: &ExperimentSpec, base: &EpisodePack) -> glider_core::artifact::Miss
 }
 
 fn golden(key: &str) -> &'static str {
-    GOLDEN
-        .lines()
-        .find_map(|l| l.strip_prefix(key).map(str::trim))
-        .unwrap()
+    GOLDEN.lines().find_map(|l| l.strip_prefix(key).map(str::trim)).unwrap()
 }
 
 #[test]
@@ -112,7 +109,12 @@ fn bicubic_interpolates_the_source_nodes_and_smooths_between_them() {
     cubic.region.resolution_deg = 0.5 * sg.lon.step;
     let lin = spec.build(&base, &source).unwrap().bathymetry;
     let cub = cubic.build(&base, &source).unwrap().bathymetry;
-    let differ = lin.depth_m.values.iter().zip(&cub.depth_m.values).filter(|(a, b)| (**a - **b).abs() > 0.5);
+    let differ = lin
+        .depth_m
+        .values
+        .iter()
+        .zip(&cub.depth_m.values)
+        .filter(|(a, b)| (**a - **b).abs() > 0.5);
     assert!(differ.count() > 10);
     assert!(serde_json::to_string(&cub.provenance).unwrap().contains("bicubic"));
 }
@@ -124,7 +126,11 @@ fn currents_off_and_analytic_reach_every_executed_state() {
     spec.currents = CurrentsChoice::Off;
     let still = fly(&spec, &base);
     let states = &still.runs[0].states;
-    assert!(states.iter().all(|s| s.current_u_mps == Some(0.0) && s.current_v_mps == Some(0.0)));
+    assert!(
+        states
+            .iter()
+            .all(|s| s.current_u_mps == Some(0.0) && s.current_v_mps == Some(0.0))
+    );
     spec.currents = CurrentsChoice::Analytic {
         field: current_preset("uniform", &spec.region.domain).unwrap(),
     };
@@ -169,7 +175,11 @@ fn a_manual_route_flies_with_its_provenance() {
         plan: FleetPlan {
             plans: vec![Plan {
                 glider_id: g.id.clone(),
-                waypoints: vec![wp(-87.35, 29.75), wp(-87.55, 29.55), wp(g.recovery.lon_deg, g.recovery.lat_deg)],
+                waypoints: vec![
+                    wp(-87.35, 29.75),
+                    wp(-87.55, 29.55),
+                    wp(g.recovery.lon_deg, g.recovery.lat_deg),
+                ],
                 provenance: PlanProvenance {
                     planner: "manual".to_owned(),
                     version: "page".to_owned(),
@@ -201,7 +211,10 @@ fn a_no_go_zone_over_the_route_is_refused_by_name() {
     let pack = spec.build(&base, &etopo5()).unwrap();
     let err = spec.run(&Episode::from_pack(pack).unwrap()).unwrap_err();
     assert!(
-        matches!(&err, DesignError::Experiment(ExperimentError::Plan(PlanError::LegBlocked { .. }))),
+        matches!(
+            &err,
+            DesignError::Experiment(ExperimentError::Plan(PlanError::LegBlocked { .. }))
+        ),
         "{err:?}"
     );
     assert!(err.to_string().contains("exercise area"), "{err}");
@@ -219,7 +232,10 @@ fn bad_choices_are_refused_with_what_is_wrong() {
     let e = try_build(&|s| s.region.domain = BoundingBox::new(-88.0, 29.0, -87.9, 29.5).unwrap());
     assert!(matches!(e, DesignError::WindowTooSmall { .. }), "{e}");
     let e = try_build(&|s| s.region.resolution_deg = 0.0001);
-    assert!(matches!(e, DesignError::Resolution(_)) && e.to_string().contains("0.0001"), "{e}");
+    assert!(
+        matches!(e, DesignError::Resolution(_)) && e.to_string().contains("0.0001"),
+        "{e}"
+    );
     let e = try_build(&|s| s.region.resolution_deg = f64::NAN);
     assert!(matches!(e, DesignError::Resolution(_)), "{e}");
     let e = try_build(&|s| {

@@ -4,9 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use glider_core::artifact::MissionResult;
 use glider_core::build;
 use glider_core::canonical::to_canonical_file;
-use glider_core::episode::Episode;
+use glider_core::design::ExperimentSpec;
+use glider_core::episode::{Episode, EpisodePack};
 
 /// Frozen packs compiled in: (id, episode.json).
 const BUILT_IN: [(&str, &str); 2] = [
@@ -72,4 +74,21 @@ pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
     let path = out.join("episode.json");
     std::fs::write(&path, to_canonical_file(&pack)?).with_context(|| format!("writing {}", path.display()))?;
     Ok(path)
+}
+
+/// Builds an experiment spec on its built-in base (cutting a new window from the
+/// embedded ETOPO5 relief when the spec asks for one) and flies it.
+pub fn run_spec(spec: &ExperimentSpec) -> Result<(Episode, MissionResult)> {
+    let (_, text) = BUILT_IN.iter().find(|(id, _)| *id == spec.base).with_context(|| {
+        format!(
+            "the spec's base `{}` is not a built-in episode ({})",
+            spec.base,
+            BUILT_IN.map(|(id, _)| id).join(", ")
+        )
+    })?;
+    let base: EpisodePack = serde_json::from_str(text)?;
+    let source = gom_bathymetry("gom_etopo5.nc", GOM_ETOPO5.to_vec())?;
+    let episode = Episode::from_pack(spec.build(&base, &source)?)?;
+    let result = spec.run(&episode)?;
+    Ok((episode, result))
 }

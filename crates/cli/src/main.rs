@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use glider_core::artifact::MissionResult;
+use glider_core::episode::Episode;
 use glider_core::experiment::{RunOptions, mission_for, run_plan, run_planner};
 use glider_core::mission::DivePreset;
 use glider_core::planners::{self, PlannerRef};
@@ -36,6 +37,10 @@ enum Command {
         /// Planner id (see `glider-range planners`).
         #[arg(long, default_value = "direct")]
         planner: String,
+        /// Run an experiment spec instead (from `glider-range spec` or the page's
+        /// "Download spec"): it names its base episode, its edits, mission and route.
+        #[arg(long, conflicts_with_all = ["plan", "dive", "no_plan_check"])]
+        spec: Option<PathBuf>,
         /// Fly this plan instead of running a planner: plan.json, a GeoJSON LineString,
         /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
         #[arg(long, conflicts_with = "planner")]
@@ -56,6 +61,16 @@ enum Command {
         /// same bytes the page downloads for the same inputs.
         #[arg(long)]
         bundle: Option<PathBuf>,
+    },
+    /// Print the experiment spec that changes nothing of a built-in episode (direct
+    /// planner, seed 1): the starting point the page's tabs edit, for `run --spec`.
+    Spec {
+        /// Built-in base episode.
+        #[arg(long, default_value = "csf")]
+        base: String,
+        /// Dive policy preset written into the spec's mission.
+        #[arg(long)]
+        dive: Option<String>,
     },
     /// Check a mission against its episode and print separations and lower bounds.
     Preflight {
@@ -294,10 +309,48 @@ fn bench_mission(runs: usize) -> Result<()> {
     Ok(())
 }
 
+/// Writes the artifact bundle and prints its size and digest.
+fn write_bundle(episode: &Episode, result: &MissionResult, path: &Path) -> Result<()> {
+    let bytes = glider_formats::bundle::write_bundle(episode, result)?;
+    std::fs::write(path, &bytes).with_context(|| format!("writing {}", path.display()))?;
+    println!(
+        "bundle {} ({} bytes, {})",
+        path.display(),
+        bytes.len(),
+        glider_core::canonical::sha256_hex(&bytes)
+    );
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run {
+            spec: Some(path),
+            out,
+            bundle,
+            ..
+        } => {
+            let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+            let spec = glider_core::design::ExperimentSpec::from_json(&text)
+                .with_context(|| format!("loading {}", path.display()))?;
+            let (episode, result) = episodes::run_spec(&spec)?;
+            write_result(&result, &out)?;
+            print_summary(&result, &out);
+            if let Some(path) = bundle {
+                write_bundle(&episode, &result, &path)?;
+            }
+        }
+        Command::Spec { base, dive } => {
+            let pack = episodes::load(&base)?.pack().clone();
+            let mut spec = glider_core::design::ExperimentSpec::from_pack(&pack);
+            if let Some(d) = parse_dive(dive.as_deref())? {
+                spec.mission = spec.mission.with_dive(d);
+            }
+            print!("{}", glider_core::canonical::to_canonical_file(&spec)?);
+        }
+        Command::Run {
+            spec: None,
             episode,
             planner,
             plan,
@@ -332,14 +385,7 @@ fn main() -> Result<()> {
             write_result(&result, &out)?;
             print_summary(&result, &out);
             if let Some(path) = bundle {
-                let bytes = glider_formats::bundle::write_bundle(&episode, &result)?;
-                std::fs::write(&path, &bytes).with_context(|| format!("writing {}", path.display()))?;
-                println!(
-                    "bundle {} ({} bytes, {})",
-                    path.display(),
-                    bytes.len(),
-                    glider_core::canonical::sha256_hex(&bytes)
-                );
+                write_bundle(&episode, &result, &path)?;
             }
         }
         Command::Preflight { episode, dive } => {

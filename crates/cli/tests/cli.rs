@@ -302,3 +302,49 @@ fn run_bundle_is_the_golden_zip_and_verifies() {
     let o = glider_range(&["verify", zip.to_str().unwrap()]);
     assert!(!o.status.success() && stderr(&o).contains("csf.zip"), "{}", stderr(&o));
 }
+
+#[test]
+fn an_unchanged_spec_runs_to_the_golden_bundle_and_an_edited_one_differs() {
+    let dir = temp_dir("spec");
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = glider_range(&["spec", "--base", "csf", "--dive", "fixed"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let spec_path = dir.join("spec.json");
+    std::fs::write(&spec_path, &o.stdout).unwrap();
+    let run = |spec: &Path, name: &str| {
+        glider_range(&[
+            "run",
+            "--spec",
+            spec.to_str().unwrap(),
+            "--out",
+            dir.join(name).to_str().unwrap(),
+            "--bundle",
+            dir.join(format!("{name}.zip")).to_str().unwrap(),
+        ])
+    };
+    let o = run(&spec_path, "same");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let golden = include_str!("../../formats/tests/golden/bundle-csf-direct-seed1-fixed.txt");
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains(golden.split(' ').nth(1).unwrap()), "{said}");
+    // Change one thing (the currents off): a different, verifiable result.
+    let mut spec: serde_json::Value = serde_json::from_slice(&std::fs::read(&spec_path).unwrap()).unwrap();
+    spec["currents"] = serde_json::json!({ "source": "off" });
+    let edited = dir.join("still.json");
+    std::fs::write(&edited, spec.to_string()).unwrap();
+    let o = run(&edited, "still");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!String::from_utf8_lossy(&o.stdout).contains(golden.split(' ').nth(1).unwrap()));
+    let o = glider_range(&["verify", dir.join("still.zip").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A window off the relief is refused by name.
+    spec["region"]["domain"] =
+        serde_json::json!({"west_deg": -70.0, "south_deg": 40.0, "east_deg": -69.0, "north_deg": 41.0});
+    std::fs::write(&edited, spec.to_string()).unwrap();
+    let o = run(&edited, "off");
+    assert!(
+        !o.status.success() && stderr(&o).contains("does not cover the mission window"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -208,7 +208,9 @@ pub enum DesignError {
     #[error("grid resolution {0}° is outside {min}°..{max}°", min = RESOLUTION_RANGE_DEG.0, max = RESOLUTION_RANGE_DEG.1)]
     Resolution(f64),
     /// The grid would be too large.
-    #[error("the mission grid would have {cells} nodes (limit {MAX_REGION_CELLS}); choose a coarser resolution or a smaller window")]
+    #[error(
+        "the mission grid would have {cells} nodes (limit {MAX_REGION_CELLS}); choose a coarser resolution or a smaller window"
+    )]
     TooManyCells {
         /// Nodes asked for.
         cells: usize,
@@ -314,8 +316,7 @@ impl ExperimentSpec {
         if !self.keeps_base_grid(base) {
             edits.push("mission grid");
         }
-        if self.region.shallow_threshold_m != base.masks.shallow_threshold_m || self.region.no_go != base.masks.no_go
-        {
+        if self.region.shallow_threshold_m != base.masks.shallow_threshold_m || self.region.no_go != base.masks.no_go {
             edits.push("masks");
         }
         if self.currents != CurrentsChoice::Frozen {
@@ -360,7 +361,12 @@ impl ExperimentSpec {
             return Ok(base.bathymetry.clone());
         }
         let r = &self.region;
-        let d = BoundingBox::new(r.domain.west_deg, r.domain.south_deg, r.domain.east_deg, r.domain.north_deg)?;
+        let d = BoundingBox::new(
+            r.domain.west_deg,
+            r.domain.south_deg,
+            r.domain.east_deg,
+            r.domain.north_deg,
+        )?;
         let (w, h) = (d.east_deg - d.west_deg, d.north_deg - d.south_deg);
         if w < MIN_WINDOW_DEG || h < MIN_WINDOW_DEG {
             return Err(DesignError::WindowTooSmall {
@@ -377,7 +383,10 @@ impl ExperimentSpec {
             return Err(DesignError::TooManyCells { cells });
         }
         let g = source.geometry();
-        if g.lon.start > d.west_deg || g.lon.end() < d.east_deg || g.lat.start > d.south_deg || g.lat.end() < d.north_deg
+        if g.lon.start > d.west_deg
+            || g.lon.end() < d.east_deg
+            || g.lat.start > d.south_deg
+            || g.lat.end() < d.north_deg
         {
             return Err(DesignError::NotCovered {
                 source_box: format!(

@@ -118,10 +118,7 @@ pub fn science_preset(name: &str, domain: &BoundingBox, seed: u64) -> Result<Oss
 pub fn current_preset(name: &str, domain: &BoundingBox) -> Result<AnalyticCurrent, DesignError> {
     let c = centre(domain);
     Ok(match name {
-        "uniform" => AnalyticCurrent::Uniform {
-            u_mps: 0.1,
-            v_mps: 0.0,
-        },
+        "uniform" => AnalyticCurrent::Uniform { u_mps: 0.1, v_mps: 0.0 },
         "linear-shear" => AnalyticCurrent::LinearShear {
             center: c,
             u0_mps: 0.0,
