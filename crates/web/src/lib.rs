@@ -13,7 +13,9 @@ use glider_core::planners;
 use wasm_bindgen::prelude::*;
 
 mod files;
+mod studio;
 pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};
+pub use studio::{WebBuilt, WebStudio};
 
 /// The frozen episodes compiled into the module, so the page works with nothing to fetch;
 /// the first is the default.
@@ -115,7 +117,7 @@ impl WebEpisode {
 
 /// A mission result and its artifacts.
 #[wasm_bindgen]
-pub struct WebResult(MissionResult);
+pub struct WebResult(pub(crate) MissionResult);
 
 #[wasm_bindgen]
 impl WebResult {

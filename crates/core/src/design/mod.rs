@@ -102,6 +102,10 @@ pub struct RegionSpec {
     /// Named polygons the vehicle must not enter.
     #[serde(default)]
     pub no_go: Vec<NoGoZone>,
+    /// A relief imported from the user's file (NetCDF or GeoTIFF, with its provenance)
+    /// to cut the window from, instead of the base's source relief.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relief: Option<Box<Bathymetry>>,
 }
 
 /// Where the currents come from.
@@ -262,6 +266,7 @@ impl ExperimentSpec {
                 reconstruction: Reconstruction::Bilinear,
                 shallow_threshold_m: base.masks.shallow_threshold_m,
                 no_go: base.masks.no_go.clone(),
+                relief: None,
             },
             currents: CurrentsChoice::Frozen,
             science: ScienceChoice::Frozen,
@@ -286,13 +291,15 @@ impl ExperimentSpec {
 
     /// Whether the mission grid is the base pack's own (same window, step and method).
     pub fn keeps_base_grid(&self, base: &EpisodePack) -> bool {
-        self.region.domain == base.domain
+        self.region.relief.is_none()
+            && self.region.domain == base.domain
             && self.region.resolution_deg == base.bathymetry.geometry().lon.step
             && self.region.reconstruction == Reconstruction::Bilinear
     }
 
     /// Builds the frozen inputs. `source` is the relief the window is cut from (the
-    /// Gulf ETOPO5 grid for the built-in bases); it is read only when the grid changes.
+    /// Gulf ETOPO5 grid for the built-in bases) unless the spec carries its own; it is
+    /// read only when the grid changes.
     pub fn build(&self, base: &EpisodePack, source: &Bathymetry) -> Result<EpisodePack, DesignError> {
         if self.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(self.format.clone()));
@@ -382,6 +389,7 @@ impl ExperimentSpec {
         if cells > MAX_REGION_CELLS {
             return Err(DesignError::TooManyCells { cells });
         }
+        let source = self.region.relief.as_deref().unwrap_or(source);
         let g = source.geometry();
         if g.lon.start > d.west_deg
             || g.lon.end() < d.east_deg

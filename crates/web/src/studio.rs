@@ -1,0 +1,380 @@
+//! The guided page's science surface: [`WebStudio`] holds the frozen bases and the
+//! source relief, turns an experiment spec (JSON, see `glider_core::design`) into a
+//! [`WebBuilt`] episode, and answers what each tab shows — the depth grid and masks,
+//! current vectors at a time/depth slice, the planner-visible science roles, segments,
+//! the plan and preflight — before running it. Files the user drops (relief, currents,
+//! plans) are imported here with `glider_formats`, so the page and the CLI read them
+//! the same way.
+
+use glider_core::bathymetry::{Bathymetry, PointClass};
+use glider_core::canonical::{digest, to_canonical_json};
+use glider_core::currents::CurrentField;
+use glider_core::design::{ExperimentSpec, current_preset, science_preset};
+use glider_core::episode::{Episode, EpisodePack};
+use glider_core::geo::GeoPoint;
+use glider_core::grid::GridGeometry;
+use glider_formats::Limits;
+use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::netcdf::NetCdf;
+use serde_json::{Value, json};
+use wasm_bindgen::prelude::*;
+
+use crate::{BUILT_IN, WebResult, js};
+
+/// The ETOPO5 Gulf grid the built-in bases were cut from (tests/data/PROVENANCE.md).
+const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
+const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
+
+/// Most samples per side of a slice the page asks for.
+const MAX_SLICE: usize = 256;
+
+fn geometry_json(g: &GridGeometry) -> Value {
+    json!({
+        "lon": { "start": g.lon.start, "step": g.lon.step, "len": g.lon.len },
+        "lat": { "start": g.lat.start, "step": g.lat.step, "len": g.lat.len },
+    })
+}
+
+fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
+    ExperimentSpec::from_json(text).map_err(js)
+}
+
+/// The bases and the source relief, loaded once per worker.
+#[wasm_bindgen]
+pub struct WebStudio {
+    bases: Vec<EpisodePack>,
+    source: Bathymetry,
+}
+
+#[wasm_bindgen]
+impl WebStudio {
+    /// Parses the embedded bases and imports the embedded ETOPO5 relief.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<WebStudio, JsError> {
+        let bases = BUILT_IN
+            .iter()
+            .map(|(_, text)| serde_json::from_str(text).map_err(js))
+            .collect::<Result<_, _>>()?;
+        let source = glider_formats::read_bathymetry(
+            "gom_etopo5.nc",
+            GOM_ETOPO5.to_vec(),
+            &Default::default(),
+            GOM_ETOPO5_NOTES,
+        )
+        .map_err(js)?
+        .bathymetry;
+        Ok(Self { bases, source })
+    }
+
+    fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
+        self.bases
+            .iter()
+            .find(|b| b.id == id)
+            .ok_or_else(|| js(format!("no built-in episode `{id}`")))
+    }
+
+    /// The spec that changes nothing of base `id`, with a dive preset if given.
+    pub fn default_spec(&self, id: &str, dive: Option<String>) -> Result<String, JsError> {
+        let mut spec = ExperimentSpec::from_pack(self.base(id)?);
+        if let Some(d) = crate::options(dive)?.dive {
+            spec.mission = spec.mission.with_dive(d);
+        }
+        to_canonical_json(&spec).map_err(js)
+    }
+
+    /// The source relief's geometry (JSON) for the regional map.
+    pub fn relief_geometry(&self) -> String {
+        geometry_json(self.source.geometry()).to_string()
+    }
+
+    /// The source relief's depths (m, positive down, NaN where missing), row-major.
+    pub fn relief_depths(&self) -> Vec<f32> {
+        self.source.depth_m.values.clone()
+    }
+
+    /// Parameters of a science generator placed in the spec's window.
+    pub fn science_preset(&self, kind: &str, spec: &str, seed: u32) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let s = science_preset(kind, &spec.region.domain, u64::from(seed)).map_err(js)?;
+        to_canonical_json(&s).map_err(js)
+    }
+
+    /// Parameters of a current generator placed in the spec's window.
+    pub fn current_preset(&self, kind: &str, spec: &str) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        to_canonical_json(&current_preset(kind, &spec.region.domain).map_err(js)?).map_err(js)
+    }
+
+    /// Builds the spec's episode.
+    pub fn build(&self, spec: &str) -> Result<WebBuilt, JsError> {
+        let spec = parse_spec(spec)?;
+        let pack = spec.build(self.base(&spec.base)?, &self.source).map_err(js)?;
+        let episode = Episode::from_pack(pack).map_err(js)?;
+        Ok(WebBuilt { spec, episode })
+    }
+
+    /// Imports a relief (NetCDF elevation/depth or GeoTIFF/COG) from a dropped file:
+    /// `{relief, detected}` as JSON, `relief` ready for the spec's `region.relief`.
+    pub fn import_relief(&self, name: &str, bytes: Vec<u8>) -> Result<String, JsError> {
+        let is_tiff = matches!(bytes.get(..4), Some(b"II*\0" | b"MM\0*" | b"II+\0" | b"MM\0+"));
+        let (bathymetry, convention) = if is_tiff {
+            let source = glider_formats::source::BytesSource::new(bytes);
+            let gt = glider_formats::geotiff::GeoTiff::open(name, std::sync::Arc::new(source), Limits::default()).map_err(js)?;
+            let target = glider_formats::import::raster::Target::Native {
+                bbox: None,
+                resolution_deg: None,
+            };
+            let b = glider_formats::import::raster::import_geotiff_bathymetry(
+                &gt,
+                target,
+                &Default::default(),
+                "dropped in the page",
+            )
+            .map_err(js)?;
+            (b.bathymetry, format!("{:?}", b.detected.convention))
+        } else {
+            let b = glider_formats::read_bathymetry(name, bytes, &Default::default(), "dropped in the page")
+                .map_err(js)?;
+            (b.bathymetry, format!("{:?}", b.detected.convention))
+        };
+        let g = bathymetry.geometry();
+        Ok(json!({
+            "geometry": geometry_json(g),
+            "convention": convention,
+            "relief": bathymetry,
+        })
+        .to_string())
+    }
+
+    /// Imports currents from a dropped NetCDF/HDF5 file, cut to the spec's window and
+    /// horizon: `{field, lines}` as JSON, `field` ready for `currents.field`.
+    pub fn import_currents(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
+            .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
+        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
+        let req = CurrentRequest {
+            bbox: Some(spec.region.domain),
+            time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
+            ..CurrentRequest::whole(epoch)
+        };
+        let imported = import_currents(&nc, &req, &Default::default()).map_err(js)?;
+        let d = &imported.detected;
+        let mut lines = vec![format!("{name} read as {:?}", d.convention)];
+        lines.extend(d.choices.iter().map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)));
+        lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
+        Ok(json!({ "field": imported.current, "lines": lines }).to_string())
+    }
+
+    /// Reads a plan file (plan.json, GeoJSON LineString, CSV) for the spec's first
+    /// glider: the `FleetPlan` as JSON, or the line or vertex that is wrong.
+    pub fn import_plan(&self, name: &str, bytes: &[u8], spec: &str) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let first = spec.mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
+        let plan = glider_formats::plan_import::read_plan(name, bytes, &first, &spec.mission.waypoints).map_err(js)?;
+        to_canonical_json(&plan).map_err(js)
+    }
+}
+
+/// A built episode and the spec it came from.
+#[wasm_bindgen]
+pub struct WebBuilt {
+    spec: ExperimentSpec,
+    episode: Episode,
+}
+
+#[wasm_bindgen]
+impl WebBuilt {
+    /// The pack digest.
+    pub fn digest(&self) -> String {
+        self.episode.digest().to_owned()
+    }
+
+    /// What each stage persisted: its object, provenance and checksum, plus the sizes
+    /// the tabs show (JSON).
+    pub fn summary(&self) -> Result<String, JsError> {
+        let p = self.episode.pack();
+        let part = |stage: &str, object: &str, value: Value, provenance: Value| -> Result<Value, JsError> {
+            Ok(json!({ "stage": stage, "object": object, "sha256": digest(&value).map_err(js)?, "provenance": provenance }))
+        };
+        let env = &p.environment;
+        let env_public = json!({
+            "variable": env.variable, "units": env.units, "prior": env.prior, "uncertainty": env.uncertainty,
+            "sampling_value": env.sampling_value, "objective": env.objective, "qc": env.qc,
+        });
+        let g = p.bathymetry.geometry();
+        let counts = self.class_counts();
+        let currents = match &p.currents {
+            glider_core::currents::CurrentSpec::Off => json!({ "mode": "off" }),
+            glider_core::currents::CurrentSpec::Analytic { field } => json!({ "mode": "analytic", "field": field }),
+            glider_core::currents::CurrentSpec::Gridded { field } => json!({
+                "mode": "gridded",
+                "times_s": field.axes.time_s.values,
+                "depths_m": field.axes.depth_m.values,
+                "geometry": geometry_json(&field.axes.geometry),
+                "policy": field.policy,
+            }),
+        };
+        let ea = &env.prior.field.axes;
+        Ok(json!({
+            "title": p.title,
+            "digest": self.episode.digest(),
+            "domain": p.domain,
+            "grid": geometry_json(g),
+            "cells": counts,
+            "currents": currents,
+            "science": {
+                "variable": env.variable, "units": env.units,
+                "times_s": ea.time_s.values, "depths_m": ea.depth_m.values,
+                "geometry": geometry_json(&ea.geometry),
+                "lattice_points": env.objective.lattice.lon.len * env.objective.lattice.lat.len * env.objective.lattice.depths_m.len(),
+                "kernel": env.objective.kernel,
+            },
+            "parts": [
+                part("Bathymetry", "mission depth grid", serde_json::to_value(&p.bathymetry).map_err(js)?, serde_json::to_value(&p.bathymetry.provenance).map_err(js)?)?,
+                part("Bathymetry", "operational masks", serde_json::to_value(&p.masks).map_err(js)?, json!("user-defined"))?,
+                part("Currents", "current field", serde_json::to_value(&p.currents).map_err(js)?, serde_json::to_value(self.episode.currents().provenance()).map_err(js)?)?,
+                part("Science", "planner-visible roles (reference sealed)", env_public, serde_json::to_value(&env.provenance).map_err(js)?)?,
+                part("Segments", "task contract", serde_json::to_value(&p.segments).map_err(js)?, json!("user-defined"))?,
+                part("Mission", "mission specification", serde_json::to_value(&self.spec.mission).map_err(js)?, json!("user-defined"))?,
+            ],
+        })
+        .to_string())
+    }
+
+    fn classes(&self) -> Vec<u8> {
+        let b = self.episode.bathymetry();
+        let masks = self.episode.masks();
+        let g = b.geometry();
+        let mut out = Vec::with_capacity(g.cells());
+        for j in 0..g.lat.len {
+            for i in 0..g.lon.len {
+                let c = match g.node(i, j).to_lonlat("node") {
+                    Ok(q) => masks.classify(b, q),
+                    Err(_) => PointClass::OutOfDomain,
+                };
+                out.push(match c {
+                    PointClass::Ocean => 0,
+                    PointClass::Shallow => 1,
+                    PointClass::Land => 2,
+                    PointClass::NoGo(_) => 3,
+                    PointClass::OutOfDomain => 4,
+                });
+            }
+        }
+        out
+    }
+
+    fn class_counts(&self) -> Value {
+        let mut n = [0usize; 5];
+        for c in self.classes() {
+            n[usize::from(c)] += 1;
+        }
+        json!({ "ocean": n[0], "shallow": n[1], "land": n[2], "no_go": n[3], "no_data": n[4] })
+    }
+
+    /// Mission grid geometry (JSON).
+    pub fn grid_geometry(&self) -> String {
+        geometry_json(self.episode.bathymetry().geometry()).to_string()
+    }
+
+    /// Mission grid depths (m, positive down), row-major.
+    pub fn depths(&self) -> Vec<f32> {
+        self.episode.bathymetry().depth_m.values.clone()
+    }
+
+    /// Per mission-grid node: 0 ocean, 1 shallow, 2 land, 3 no-go, 4 no data.
+    pub fn mask_classes(&self) -> Vec<u8> {
+        self.classes()
+    }
+
+    /// Current vectors on an `n × n` lattice over the window at time `t_s` and depth
+    /// `depth_m`: `{lon, lat, u, v}` as JSON (m/s; null where unsupported).
+    pub fn current_slice(&self, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
+        let n = n.clamp(2, MAX_SLICE);
+        let d = self.episode.pack().domain;
+        let (mut lon, mut lat, mut u, mut v) = (vec![], vec![], vec![], vec![]);
+        for j in 0..n {
+            for i in 0..n {
+                let x = d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64;
+                let y = d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64;
+                let q = GeoPoint::new(x, y).to_lonlat("slice").map_err(js)?;
+                let c = self.episode.currents().velocity(q, depth_m, t_s).ok();
+                lon.push(x);
+                lat.push(y);
+                u.push(c.map(|c| c[0]));
+                v.push(c.map(|c| c[1]));
+            }
+        }
+        Ok(json!({ "lon": lon, "lat": lat, "u": u, "v": v }).to_string())
+    }
+
+    /// A planner-visible role (`prior`, `uncertainty`, `sampling_value`) on an `n × n`
+    /// lattice at `t_s`, `depth_m`: `{lon, lat, values}` as JSON. The reference is not a
+    /// role this can show.
+    pub fn science_slice(&self, role: &str, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
+        let env = self.episode.environment();
+        let field = match role {
+            "prior" => &env.prior,
+            "uncertainty" => &env.uncertainty,
+            "sampling_value" => &env.sampling_value,
+            other => {
+                return Err(js(format!(
+                    "`{other}` is not a planner-visible role (prior, uncertainty, sampling_value)"
+                )));
+            }
+        };
+        let n = n.clamp(2, MAX_SLICE);
+        let d = self.episode.pack().domain;
+        let mut values = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                let x = d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64;
+                let y = d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64;
+                let q = GeoPoint::new(x, y).to_lonlat("slice").map_err(js)?;
+                values.push(field.sample(q, depth_m, t_s).ok());
+            }
+        }
+        Ok(json!({ "n": n, "domain": d, "values": values }).to_string())
+    }
+
+    /// The segmentation on the mission grid: `{names, cell, targets}` as JSON, `cell`
+    /// the index of the first segment holding each node (−1 for none).
+    pub fn segments(&self) -> Result<String, JsError> {
+        let s = self.episode.segmentation(&self.spec.mission).map_err(js)?;
+        let cells = s.geometry.cells();
+        let cell: Vec<i32> = (0..cells)
+            .map(|k| {
+                s.segments
+                    .iter()
+                    .position(|seg| seg.mask.get(k).copied().unwrap_or(false))
+                    .map_or(-1, |p| p as i32)
+            })
+            .collect();
+        let names: Vec<&str> = s.segments.iter().map(|g| g.name.as_str()).collect();
+        let targets: Vec<Value> = s.targets.iter().map(|(n, p)| json!({ "name": n, "at": p })).collect();
+        Ok(json!({ "geometry": geometry_json(&s.geometry), "names": names, "cell": cell, "targets": targets }).to_string())
+    }
+
+    /// Preflight per glider (JSON), or why the mission is infeasible.
+    pub fn preflight(&self) -> Result<String, JsError> {
+        let r = self.episode.preflight(&self.spec.mission).map_err(js)?;
+        to_canonical_json(&r).map_err(js)
+    }
+
+    /// The route stage's plan, without running it: `{plan, planner, sha256}` as JSON.
+    pub fn plan(&self) -> Result<String, JsError> {
+        let (plan, planner) = self.spec.plan(&self.episode).map_err(js)?;
+        Ok(json!({ "sha256": digest(&plan).map_err(js)?, "plan": plan, "planner": planner }).to_string())
+    }
+
+    /// Plans (or takes the given plan), flies, observes and scores the mission.
+    pub fn run(&self) -> Result<WebResult, JsError> {
+        self.spec.run(&self.episode).map(WebResult).map_err(js)
+    }
+
+    /// The artifact bundle of `result`: the bytes `glider-range run --spec` writes.
+    pub fn bundle(&self, result: &WebResult) -> Result<Vec<u8>, JsError> {
+        glider_formats::bundle::write_bundle(&self.episode, &result.0).map_err(js)
+    }
+}
