@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the static site into web/dist/ (ignored by git): the wasm core (release,
 # wasm-bindgen 0.2.130 --target web, then npm binaryen's wasm-opt -O3; never Debian's
-# binaryen, see ../shared/TOOLCHAIN.md), the page's modules and styles, and a COG the page
-# reads by range requests. Records the wasm size, raw and gzip, in web/dist/build-info.json.
+# binaryen, see ../shared/TOOLCHAIN.md), the page's modules, styles, vendored uPlot, the
+# service worker, the coastline, and a COG the page reads by range requests. Records the wasm size, raw and gzip, in web/dist/build-info.json.
 # `build-web.sh node` also writes the nodejs-target module for benchmarks (target/wasm-node).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +10,7 @@ cargo build --release -p glider_web --target wasm32-unknown-unknown
 wasm=target/wasm32-unknown-unknown/release/glider_web.wasm
 dist=web/dist
 rm -rf "$dist"
-mkdir -p "$dist/pkg" "$dist/data"
+mkdir -p "$dist/pkg" "$dist/data" "$dist/app" "$dist/vendor"
 wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg" "$wasm"
 bg="$dist/pkg/glider_web_bg.wasm"
 bindgen_bytes=$(stat -c %s "$bg")
@@ -18,7 +18,12 @@ node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-t
   --enable-mutable-globals "$bg" -o "$bg.opt"
 mv "$bg.opt" "$bg"
 cp web/*.html web/*.js web/style.css "$dist/"
-cp tests/data/formats/geotiff-derived/gom_cog_large.tif "$dist/data/"
+cp web/app/*.js "$dist/app/"
+cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
+cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson "$dist/data/"
+# The service worker's cache is named after the wasm, so each build replaces it.
+build=$(sha256sum "$bg" | cut -c1-16)
+sed -i "s/__BUILD__/$build/" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");
   const [bg, before, out] = process.argv.slice(1);

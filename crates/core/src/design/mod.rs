@@ -481,7 +481,9 @@ impl ExperimentSpec {
     }
 
     /// The plan the route stage gives for `episode` (built from this spec), without
-    /// running it, and who made it.
+    /// running it, and who made it. A given plan is preflighted and checked against land
+    /// and no-go zones (unless `check_plan` is off), so a waypoint on land is refused
+    /// here, before anything flies.
     pub fn plan(&self, episode: &Episode) -> Result<(FleetPlan, PlannerRef), DesignError> {
         match &self.route {
             RouteChoice::Planner { planner, seed } => {
@@ -489,6 +491,11 @@ impl ExperimentSpec {
                 Ok(plan_mission(episode, &self.mission, p.as_ref(), *seed)?)
             }
             RouteChoice::Plan { plan } => {
+                episode.preflight(&self.mission).map_err(ExperimentError::from)?;
+                if self.check_plan {
+                    plan.validate(&self.mission, episode.bathymetry(), episode.masks())
+                        .map_err(ExperimentError::from)?;
+                }
                 let p = plan.plans.first().map(|p| &p.provenance);
                 Ok((
                     plan.clone(),

@@ -1,0 +1,239 @@
+// The guided page: session state, the tab strip, the map layers and the "persisted
+// object" card. Every edit goes through `commit`, which asks the science worker to build
+// the edited spec and keeps the previous valid one when the core refuses it. Forms and
+// their handlers live in stages.js (tabs 1–6) and results.js (tabs 7–8).
+import { ScienceClient } from "./protocol.js";
+import { MissionMap } from "./map.js";
+import { loadSession, saveSession, specFromHash } from "./store.js";
+import { addPolygon, bindStages, fillStages, setWaypoints, setWindow } from "./stages.js";
+import { bindResults, showRun, showSession } from "./results.js";
+
+export const $ = (id) => document.getElementById(id);
+export const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+export const workerUrl = new URL("../science-worker.js", import.meta.url);
+
+export const state = {
+  client: new ScienceClient(workerUrl),
+  session: null, // {version, spec, kept, runs, compare}: what is autosaved
+  built: null, // the worker's description of the current spec's episode
+  plan: null, // the current route's plan preview
+  result: null, // the last run's artifacts (not saved: rerun to get them back)
+  tab: "bathymetry",
+};
+
+export function status(text, isError = false) {
+  $("session-status").textContent = text;
+  $("session-status").className = isError ? "error" : "muted";
+}
+
+export const map = new MissionMap($("map"), {
+  onStatus: (t) => { $("map-status").textContent = t; },
+  onWindow: (box) => setWindow(box),
+  onPolygon: (pts) => addPolygon(pts),
+  onWaypoints: (wps, how) => setWaypoints(wps, how),
+});
+
+export function specText() {
+  return JSON.stringify(state.session.spec);
+}
+
+export function save() {
+  return saveSession(state.session);
+}
+
+/**
+ * Applies `mutate` to a copy of the spec and builds it. On success the copy becomes the
+ * spec and the page refreshes; on failure `errorId` says why and nothing changes.
+ */
+export async function commit(mutate, errorId, what = "setting") {
+  const next = structuredClone(state.session.spec);
+  mutate(next);
+  const el = errorId ? $(errorId) : null;
+  try {
+    const text = JSON.stringify(next);
+    const built = await state.client.request("build", { spec: text }, progress);
+    // A spec whose route cannot be planned or flown (waypoint on land, infeasible
+    // horizon) is refused as a whole, so the page always holds a runnable experiment.
+    const plan = await state.client.request("plan", { spec: text }, progress);
+    state.session.spec = next;
+    state.built = built;
+    state.plan = plan;
+    if (el) el.textContent = "";
+    $("routes-error").textContent = "";
+    refresh();
+    await save();
+    return true;
+  } catch (e) {
+    if (el) el.textContent = `Not applied: ${e.message}. The previous ${what} is kept.`;
+    return false;
+  } finally {
+    progress(null);
+  }
+}
+
+export function progress(p) {
+  $("progress").value = p ? (p.total ? (p.done + 0.5) / p.total : 0.5) : 0;
+  $("progress-text").textContent = p ? p.stage : "";
+}
+
+function grid(geometry, values, stamp) {
+  return { geometry, values, stamp };
+}
+
+/** Redraws the map layers, the forms and the card from the state. */
+export function refresh() {
+  const s = state.session.spec, b = state.built;
+  const g1 = s.mission.fleet[0];
+  map.layers.window = s.region.domain;
+  map.layers.noGo = s.region.no_go;
+  map.layers.deployment = [g1.deployment.lon_deg, g1.deployment.lat_deg];
+  map.layers.recovery = [g1.recovery.lon_deg, g1.recovery.lat_deg];
+  if (b) {
+    const stamp = b.summary.digest;
+    map.layers.mission = grid(b.grid, b.depths, stamp);
+    map.layers.classes = grid(b.grid, b.classes, stamp);
+    map.layers.segments = b.segments && b.segments.names.length > 1 || (b.segments?.targets || []).length
+      ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
+  }
+  map.layers.plan = state.plan ? state.plan.plan.plans[0].waypoints.map((w) => ({ ...w })) : null;
+  showLayers();
+  fillStages();
+  showCard();
+}
+
+/** Which layers each tab shows. */
+function showLayers() {
+  const t = state.tab;
+  const keep = {
+    currents: ["currents"], science: ["science"], segments: ["segments"],
+    simulate: ["tracks", "observations"], validate: ["tracks", "observations"],
+  }[t] || [];
+  for (const name of ["currents", "science", "segments", "tracks", "observations"]) {
+    if (!keep.includes(name)) map.layers[`hidden_${name}`] = map.layers[name], map.layers[name] = null;
+    else if (!map.layers[name] && map.layers[`hidden_${name}`]) map.layers[name] = map.layers[`hidden_${name}`];
+  }
+  map.draw();
+}
+
+export function setLayer(name, value) {
+  map.layers[`hidden_${name}`] = value;
+  map.layers[name] = value;
+  showLayers();
+}
+
+function short(v) {
+  const t = typeof v === "string" ? v : JSON.stringify(v);
+  return t.length > 420 ? `${t.slice(0, 420)}…` : t;
+}
+
+function showCard() {
+  const b = state.built;
+  if (!b) return;
+  const stage = { bathymetry: "Bathymetry", currents: "Currents", science: "Science", segments: "Segments", mission: "Mission" }[state.tab];
+  const rows = [];
+  if (stage) {
+    for (const p of b.summary.parts.filter((p) => p.stage === stage)) {
+      rows.push(["object", p.object], ["sha256", `<code>${esc(p.sha256)}</code>`], ["provenance", `<code>${esc(short(p.provenance))}</code>`]);
+    }
+    if (stage === "Bathymetry") {
+      const g = b.summary.grid, c = b.summary.cells;
+      rows.push(["grid", `${g.lon.len} × ${g.lat.len} nodes at ${g.lon.step}°`],
+        ["cells", `ocean ${c.ocean}, shallow ${c.shallow}, land ${c.land}, no-go ${c.no_go}, no data ${c.no_data}`]);
+    }
+    if (stage === "Currents") rows.push(["support", `<code>${esc(short(b.summary.currents))}</code>`]);
+    if (stage === "Science") {
+      const sc = b.summary.science;
+      rows.push(["variable", `${esc(sc.variable)} (${esc(sc.units)})`], ["depths", sc.depths_m.join(", ") + " m"],
+        ["times", sc.times_s.map((t) => (t / 3600).toFixed(0)).join(", ") + " h"], ["evaluation lattice", `${sc.lattice_points} points`],
+        ["reference", "sealed: evaluator-only, never shown before scoring"]);
+    }
+  } else if (state.tab === "routes" && state.plan) {
+    rows.push(["object", "ordered waypoint plan"], ["sha256", `<code>${esc(state.plan.sha256)}</code>`],
+      ["planner", `${esc(state.plan.planner.id)} ${esc(state.plan.planner.version)}, seed ${state.plan.planner.seed}`],
+      ["provenance", `<code>${esc(short(state.plan.plan.plans[0].provenance))}</code>`]);
+  } else if ((state.tab === "simulate" || state.tab === "validate") && state.result) {
+    rows.push(["object", state.tab === "simulate" ? "executed 4D trajectory (lon, lat, depth, time)" : "MissionResult, plan, trajectory, observations, report, manifest"],
+      ["fingerprint", `<code>${esc(state.result.fingerprint)}</code>`], ["episode", `<code>${esc(state.result.digest)}</code>`]);
+  }
+  rows.push(["episode digest", `<code>${esc(b.summary.digest)}</code>`]);
+  $("card-title").textContent = `Persisted object — ${$(`tab-${state.tab}`).textContent.replace(/^\d /, "")}`;
+  $("card-body").innerHTML = rows.map(([k, v]) => `<dt>${esc(k)}</dt><dd>${v}</dd>`).join("");
+}
+
+export function selectTab(name, focus = false) {
+  state.tab = name;
+  for (const t of document.querySelectorAll('[role="tab"]')) {
+    const on = t.id === `tab-${name}`;
+    t.setAttribute("aria-selected", String(on));
+    t.tabIndex = on ? 0 : -1;
+    $(t.getAttribute("aria-controls")).hidden = !on;
+    if (on && focus) t.focus();
+  }
+  map.setMode("none");
+  for (const id of ["draw-window", "nogo-draw", "route-draw"]) $(id).setAttribute("aria-pressed", "false");
+  showLayers();
+  showCard();
+}
+
+function bindTabs() {
+  const tabs = [...document.querySelectorAll('[role="tab"]')];
+  tabs.forEach((t, k) => {
+    t.addEventListener("click", () => selectTab(t.id.slice(4)));
+    t.addEventListener("keydown", (e) => {
+      const step = { ArrowRight: 1, ArrowLeft: -1 }[e.key];
+      if (step) selectTab(tabs[(k + step + tabs.length) % tabs.length].id.slice(4), true);
+      if (e.key === "Home") selectTab(tabs[0].id.slice(4), true);
+      if (e.key === "End") selectTab(tabs[tabs.length - 1].id.slice(4), true);
+    });
+  });
+  $("map-view").addEventListener("click", () => {
+    const whole = map.view === "window";
+    map.setView(whole ? "region" : "window");
+    $("map-view").textContent = whole ? "Zoom to the mission window" : "Show the whole Gulf";
+  });
+}
+
+async function loadCoast() {
+  try {
+    const gj = await (await fetch(new URL("../data/gulf_gshhg_h.geojson", import.meta.url))).json();
+    map.layers.coast = gj.features.flatMap((f) => (f.geometry.type === "MultiLineString" ? f.geometry.coordinates : [f.geometry.coordinates]));
+    map.draw();
+  } catch (e) {
+    status(`The coastline could not be loaded (${e.message}); the relief still shows the shore.`, true);
+  }
+}
+
+async function start() {
+  bindTabs();
+  bindStages();
+  bindResults();
+  const hello = await state.client.request("hello");
+  map.layers.relief = grid(hello.relief.geometry, hello.relief.depths, "etopo5");
+  state.planners = hello.planners;
+  loadCoast();
+  const saved = await loadSession();
+  let spec = saved?.spec ?? null, note = saved ? "Your saved session was restored." : "";
+  try {
+    const shared = await specFromHash(location.hash);
+    if (shared) { spec = JSON.parse(shared); note = "Opened the experiment from the shared link."; }
+  } catch (e) {
+    note = e.message;
+  }
+  history.replaceState(null, "", location.pathname + location.search);
+  state.session = { version: 1, kept: [], runs: [], compare: null, ...(saved || {}), spec };
+  if (!spec) state.session.spec = JSON.parse(await state.client.request("defaultSpec", { base: "csf", dive: "fixed" }));
+  if (!(await commit(() => {}, "bathymetry-error", "session"))) {
+    note = `The restored experiment could not be built (${$("bathymetry-error").textContent}); starting from the default.`;
+    state.session.spec = JSON.parse(await state.client.request("defaultSpec", { base: "csf", dive: "fixed" }));
+    await commit(() => {}, null);
+  }
+  showSession();
+  if (state.session.last) showRun(state.session.last, false);
+  status(`Ready (science worker protocol ${hello.protocol}). ${note}`);
+  document.body.dataset.ready = "true";
+}
+
+if ("serviceWorker" in navigator) {
+  navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});
+}
+start().catch((e) => status(`The page could not start: ${e.message}`, true));

@@ -1,0 +1,304 @@
+// The 2D map every tab draws on: a plate carrée canvas (aspect corrected by cos φ) with
+// relief colouring, isobath contours (marching squares), the GSHHG coastline, and the
+// layers a tab adds — mission window, masks, no-go polygons, current vectors, a science
+// field, segments, the plan and the executed track. Our own canvas rather than MapLibre:
+// the page must work offline from a static host, with no tile server, and every layer
+// is a grid or a few polylines we already hold.
+const ISOBATHS_M = [20, 50, 100, 200, 500, 1000, 2000, 3000];
+const OCEAN = [[0, [214, 240, 246]], [50, [160, 210, 228]], [200, [104, 170, 206]], [1000, [55, 110, 170]], [3500, [30, 50, 110]]];
+const LAND = [[0, [196, 214, 160]], [200, [170, 160, 110]], [1500, [150, 120, 90]]];
+
+function ramp(stops, x) {
+  if (x <= stops[0][0]) return stops[0][1];
+  for (let k = 1; k < stops.length; k++) {
+    const [x1, c1] = stops[k], [x0, c0] = stops[k - 1];
+    if (x <= x1) { const f = (x - x0) / (x1 - x0); return c0.map((c, i) => c + f * (c1[i] - c)); }
+  }
+  return stops[stops.length - 1][1];
+}
+
+/** A colour for a value in [0, 1] on a perceptual blue–yellow ramp (viridis-like). */
+export function valueColour(f) {
+  const stops = [[0, [68, 1, 84]], [0.25, [59, 82, 139]], [0.5, [33, 145, 140]], [0.75, [94, 201, 98]], [1, [253, 231, 37]]];
+  return ramp(stops, Math.min(1, Math.max(0, f)));
+}
+
+/** Contour segments of `values` (row-major nx × ny) at `level`, in fractional grid indices. */
+export function contourSegments(values, nx, ny, level) {
+  const segs = [];
+  const at = (i, j) => values[j * nx + i];
+  for (let j = 0; j < ny - 1; j++) {
+    for (let i = 0; i < nx - 1; i++) {
+      const v = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+      if (v.some((x) => !Number.isFinite(x))) continue;
+      const corners = [[i, j], [i + 1, j], [i + 1, j + 1], [i, j + 1]];
+      const pts = [];
+      for (let e = 0; e < 4; e++) {
+        const a = v[e], b = v[(e + 1) % 4];
+        if ((a < level) !== (b < level)) {
+          const t = (level - a) / (b - a), [x0, y0] = corners[e], [x1, y1] = corners[(e + 1) % 4];
+          pts.push([x0 + t * (x1 - x0), y0 + t * (y1 - y0)]);
+        }
+      }
+      if (pts.length === 2) segs.push(pts);
+      else if (pts.length === 4) segs.push([pts[0], pts[1]], [pts[2], pts[3]]);
+    }
+  }
+  return segs;
+}
+
+export class MissionMap {
+  constructor(canvas, { onWindow, onPolygon, onWaypoints, onStatus }) {
+    this.canvas = canvas;
+    this.g = canvas.getContext("2d");
+    this.cb = { onWindow, onPolygon, onWaypoints, onStatus };
+    this.layers = {};
+    this.mode = "none";
+    this.view = "window";
+    this.draft = [];
+    this.selected = -1;
+    canvas.addEventListener("mousedown", (e) => this.down(e));
+    canvas.addEventListener("mousemove", (e) => this.move(e));
+    canvas.addEventListener("mouseup", (e) => this.up(e));
+    canvas.addEventListener("dblclick", (e) => { e.preventDefault(); this.closePolygon(); });
+    canvas.addEventListener("keydown", (e) => this.key(e));
+  }
+
+  set(name, value) { this.layers[name] = value; this.draw(); }
+  setMode(mode) { this.mode = mode; this.draft = []; this.selected = -1; this.draw(); }
+  setView(view) { this.view = view; this.draw(); }
+
+  extent() {
+    const w = this.layers.window;
+    if (this.view === "window" && w) {
+      const mx = 0.12 * (w.east_deg - w.west_deg), my = 0.12 * (w.north_deg - w.south_deg);
+      return [w.west_deg - mx, w.south_deg - my, w.east_deg + mx, w.north_deg + my];
+    }
+    const r = this.layers.relief?.geometry;
+    if (!r) return [-98, 18, -80, 31];
+    return [r.lon.start, r.lat.start, r.lon.start + r.lon.step * (r.lon.len - 1), r.lat.start + r.lat.step * (r.lat.len - 1)];
+  }
+
+  projection() {
+    const [x0, y0, x1, y1] = this.extent();
+    const c = this.canvas, k0 = Math.cos(((y0 + y1) / 2) * Math.PI / 180);
+    const k = Math.min((c.width - 20) / ((x1 - x0) * k0), (c.height - 20) / (y1 - y0));
+    const ox = (c.width - (x1 - x0) * k0 * k) / 2, oy = (c.height - (y1 - y0) * k) / 2;
+    const X = (lon) => ox + (lon - x0) * k0 * k, Y = (lat) => c.height - oy - (lat - y0) * k;
+    const inv = (px, py) => [x0 + (px - ox) / (k0 * k), y0 + (c.height - oy - py) / k];
+    return { X, Y, inv, metresPerPx: 111320 / k };
+  }
+
+  gridImage(grid, colour) {
+    const { lon, lat } = grid.geometry;
+    const img = new ImageData(lon.len, lat.len);
+    for (let j = 0; j < lat.len; j++) {
+      for (let i = 0; i < lon.len; i++) {
+        const c = colour(grid.values[j * lon.len + i], j * lon.len + i);
+        const o = ((lat.len - 1 - j) * lon.len + i) * 4;
+        if (!c) continue;
+        img.data[o] = c[0]; img.data[o + 1] = c[1]; img.data[o + 2] = c[2]; img.data[o + 3] = c[3] ?? 255;
+      }
+    }
+    const off = new OffscreenCanvas(lon.len, lat.len);
+    off.getContext("2d").putImageData(img, 0, 0);
+    return off;
+  }
+
+  drawGrid(grid, colour, smooth = true) {
+    const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
+    const key = `${colour.name}:${grid.values.length}:${grid.stamp ?? ""}`;
+    if (!grid.cache || grid.cacheKey !== key) { grid.cache = this.gridImage(grid, colour); grid.cacheKey = key; }
+    const x0 = X(lon.start - lon.step / 2), x1 = X(lon.start + lon.step * (lon.len - 0.5));
+    const y1 = Y(lat.start - lat.step / 2), y0 = Y(lat.start + lat.step * (lat.len - 0.5));
+    g.imageSmoothingEnabled = smooth;
+    g.drawImage(grid.cache, x0, y0, x1 - x0, y1 - y0);
+  }
+
+  drawContours(grid) {
+    const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
+    if (!grid.contours) {
+      grid.contours = ISOBATHS_M.map((z) => [z, contourSegments(grid.values, lon.len, lat.len, z)]);
+    }
+    g.lineWidth = 0.6;
+    for (const [z, segs] of grid.contours) {
+      g.strokeStyle = z >= 1000 ? "rgba(20,40,90,0.45)" : "rgba(20,60,110,0.35)";
+      g.beginPath();
+      for (const [[i0, j0], [i1, j1]] of segs) {
+        g.moveTo(X(lon.start + i0 * lon.step), Y(lat.start + j0 * lat.step));
+        g.lineTo(X(lon.start + i1 * lon.step), Y(lat.start + j1 * lat.step));
+      }
+      g.stroke();
+    }
+  }
+
+  line(points, style, width = 1.5, dash = []) {
+    const { X, Y } = this.projection(), g = this.g;
+    g.strokeStyle = style; g.lineWidth = width; g.setLineDash(dash); g.beginPath();
+    points.forEach(([lon, lat], k) => (k ? g.lineTo(X(lon), Y(lat)) : g.moveTo(X(lon), Y(lat))));
+    g.stroke(); g.setLineDash([]);
+  }
+
+  dot([lon, lat], fill, r = 5, label) {
+    const { X, Y } = this.projection(), g = this.g;
+    g.fillStyle = fill; g.beginPath(); g.arc(X(lon), Y(lat), r, 0, 2 * Math.PI); g.fill();
+    if (label) { g.fillStyle = "#0c1c30"; g.font = "12px system-ui"; g.fillText(label, X(lon) + 7, Y(lat) - 6); }
+  }
+
+  draw() {
+    const g = this.g, c = this.canvas, L = this.layers;
+    g.clearRect(0, 0, c.width, c.height);
+    g.fillStyle = "#eef3f8"; g.fillRect(0, 0, c.width, c.height);
+    const { X, Y } = this.projection();
+    const relief = this.view === "window" && L.mission ? L.mission : L.relief;
+    if (relief) {
+      this.drawGrid(relief, function relief(d) { return Number.isFinite(d) ? (d > 0 ? ramp(OCEAN, d) : ramp(LAND, -d)) : [220, 220, 220]; });
+      this.drawContours(relief);
+    }
+    if (L.classes && this.view === "window") {
+      const tint = { 1: [240, 170, 60, 120], 2: [120, 100, 70, 90], 3: [200, 30, 30, 130] };
+      this.drawGrid(L.classes, function classes(k) { return tint[k]; }, false);
+    }
+    if (L.science) this.drawGrid(L.science, function science(v) { return v == null ? null : [...valueColour(v), 150]; });
+    if (L.segments) {
+      const pal = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]];
+      this.drawGrid(L.segments, function segments(k) { return k < 0 ? null : [...pal[k % pal.length], 70]; }, false);
+    }
+    for (const part of L.coast || []) this.line(part, "#3b3b3b", 0.8);
+    for (const zone of L.noGo || []) {
+      this.line([...zone.polygon, zone.polygon[0]].map((p) => [p.lon_deg, p.lat_deg]), "#c81e1e", 2);
+      const p = zone.polygon[0];
+      this.dot([p.lon_deg, p.lat_deg], "#c81e1e", 3, zone.name);
+    }
+    if (this.draft.length) this.line(this.draft, "#c81e1e", 1.5, [4, 3]);
+    if (L.window) {
+      const w = L.window;
+      this.line([[w.west_deg, w.south_deg], [w.east_deg, w.south_deg], [w.east_deg, w.north_deg], [w.west_deg, w.north_deg], [w.west_deg, w.south_deg]], "#111", 1.5, [6, 4]);
+    }
+    if (this.dragBox) {
+      const [a, b] = this.dragBox;
+      this.line([a, [b[0], a[1]], b, [a[0], b[1]], a], "#0b6bcb", 2);
+    }
+    if (L.currents) this.drawVectors(L.currents);
+    for (const t of L.tracks || []) this.line(t.points, t.colour, t.width || 2);
+    if (L.observations) {
+      for (const o of L.observations) this.dot(o, "rgba(120,40,160,0.7)", 2);
+    }
+    if (L.plan) {
+      const pts = L.plan.map((w) => [w.lon_deg, w.lat_deg]);
+      if (L.deployment) pts.unshift(L.deployment);
+      this.line(pts, "#44546a", 1.5, [6, 4]);
+      const { metresPerPx } = this.projection();
+      L.plan.forEach((w, k) => {
+        g.strokeStyle = k === this.selected ? "#c2410c" : "#44546a";
+        g.beginPath(); g.arc(X(w.lon_deg), Y(w.lat_deg), Math.max(3, w.acceptance_radius_m / metresPerPx), 0, 2 * Math.PI); g.stroke();
+        this.dot([w.lon_deg, w.lat_deg], k === this.selected ? "#c2410c" : "#44546a", 3, `${k + 1}`);
+      });
+    }
+    if (L.deployment) this.dot(L.deployment, "#1a8f3c", 6, "deployment");
+    if (L.recovery) this.dot(L.recovery, "#c2410c", 6, "recovery");
+    this.drawScale();
+  }
+
+  drawVectors(v) {
+    const { X, Y } = this.projection(), g = this.g, c = this.canvas;
+    const scalePx = 80; // pixels per 1 m/s
+    g.strokeStyle = g.fillStyle = "#0a3d62"; g.lineWidth = 1.2;
+    const arrow = (x, y, dx, dy) => {
+      g.beginPath(); g.moveTo(x, y); g.lineTo(x + dx, y + dy); g.stroke();
+      const a = Math.atan2(dy, dx);
+      g.beginPath(); g.moveTo(x + dx, y + dy);
+      g.lineTo(x + dx - 5 * Math.cos(a - 0.4), y + dy - 5 * Math.sin(a - 0.4));
+      g.lineTo(x + dx - 5 * Math.cos(a + 0.4), y + dy - 5 * Math.sin(a + 0.4)); g.closePath(); g.fill();
+    };
+    for (let k = 0; k < v.lon.length; k++) {
+      if (v.u[k] == null) continue;
+      arrow(X(v.lon[k]), Y(v.lat[k]), v.u[k] * scalePx, -v.v[k] * scalePx);
+    }
+    g.fillStyle = "rgba(255,255,255,0.85)"; g.fillRect(c.width - 150, c.height - 28, 142, 20);
+    g.fillStyle = g.strokeStyle = "#0a3d62";
+    arrow(c.width - 144, c.height - 18, 0.5 * scalePx, 0);
+    g.font = "12px system-ui"; g.fillText("0.5 m/s", c.width - 60, c.height - 14);
+  }
+
+  drawScale() {
+    const { metresPerPx } = this.projection(), g = this.g, c = this.canvas;
+    const km = [1, 2, 5, 10, 20, 50, 100, 200, 500].find((k) => (k * 1000) / metresPerPx > 60) || 500;
+    const px = (km * 1000) / metresPerPx;
+    g.fillStyle = "rgba(255,255,255,0.8)"; g.fillRect(8, c.height - 28, px + 50, 20);
+    g.strokeStyle = "#111"; g.lineWidth = 2; g.beginPath(); g.moveTo(14, c.height - 14); g.lineTo(14 + px, c.height - 14); g.stroke();
+    g.fillStyle = "#111"; g.font = "12px system-ui"; g.fillText(`${km} km`, 20 + px, c.height - 10);
+  }
+
+  at(e) {
+    const r = this.canvas.getBoundingClientRect();
+    const px = ((e.clientX - r.left) * this.canvas.width) / r.width, py = ((e.clientY - r.top) * this.canvas.height) / r.height;
+    return this.projection().inv(px, py);
+  }
+
+  nearest(p) {
+    const { X, Y } = this.projection(), plan = this.layers.plan || [];
+    let best = -1, bestD = 10;
+    plan.forEach((w, k) => {
+      const d = Math.hypot(X(w.lon_deg) - X(p[0]), Y(w.lat_deg) - Y(p[1]));
+      if (d < bestD) { best = k; bestD = d; }
+    });
+    return best;
+  }
+
+  down(e) {
+    const p = this.at(e);
+    this.canvas.focus();
+    if (this.mode === "window") this.dragBox = [p, p];
+    else if (this.mode === "waypoints") {
+      const k = this.nearest(p);
+      if (k >= 0) { this.selected = k; this.dragging = k; this.draw(); }
+    }
+  }
+
+  move(e) {
+    const p = this.at(e);
+    this.cb.onStatus?.(`${p[0].toFixed(3)}°E ${p[1].toFixed(3)}°N`);
+    if (this.dragBox) { this.dragBox[1] = p; this.draw(); }
+    if (this.dragging != null && this.dragging >= 0) {
+      const plan = this.layers.plan;
+      plan[this.dragging] = { ...plan[this.dragging], lon_deg: p[0], lat_deg: p[1] };
+      this.moved = true; this.draw();
+    }
+  }
+
+  up(e) {
+    const p = this.at(e);
+    if (this.dragBox) {
+      const [a, b] = this.dragBox; this.dragBox = null;
+      const box = { west_deg: Math.min(a[0], b[0]), south_deg: Math.min(a[1], b[1]), east_deg: Math.max(a[0], b[0]), north_deg: Math.max(a[1], b[1]) };
+      if (box.east_deg - box.west_deg > 0.01 && box.north_deg - box.south_deg > 0.01) this.cb.onWindow?.(box);
+      this.draw();
+    } else if (this.mode === "nogo") {
+      this.draft.push(p); this.draw();
+    } else if (this.mode === "waypoints") {
+      if (this.dragging >= 0 && this.moved) this.cb.onWaypoints?.(this.layers.plan, "moved");
+      else if (this.dragging < 0 || this.dragging == null) {
+        this.cb.onWaypoints?.([...(this.layers.plan || []), { lon_deg: p[0], lat_deg: p[1] }], "added");
+      }
+      this.dragging = null; this.moved = false;
+    }
+  }
+
+  closePolygon() {
+    if (this.mode !== "nogo") return;
+    const pts = this.draft.slice(0, this.draft.length - (this.draft.length > 3 ? 1 : 0));
+    this.draft = [];
+    if (pts.length >= 3) this.cb.onPolygon?.(pts);
+    this.draw();
+  }
+
+  key(e) {
+    if (this.mode === "nogo" && e.key === "Enter") this.closePolygon();
+    if (this.mode === "nogo" && e.key === "Escape") { this.draft = []; this.draw(); }
+    if (this.mode === "waypoints" && (e.key === "Delete" || e.key === "Backspace") && this.selected >= 0) {
+      const plan = [...this.layers.plan]; plan.splice(this.selected, 1); this.selected = -1;
+      this.cb.onWaypoints?.(plan, "deleted");
+    }
+  }
+}

@@ -1,0 +1,114 @@
+// The science worker: the wasm core behind a small, versioned message protocol.
+//
+// Request  {v: 1, id, op, args}
+// Replies  {v: 1, id, kind: "progress", stage, done, total}
+//          {v: 1, id, kind: "ok", value, transfer?}
+//          {v: 1, id, kind: "error", message}
+// A request with another protocol version is answered with an error naming both. The
+// page cancels a long request by terminating this worker and starting a fresh one, the
+// only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
+import init, { WebStudio, planner_ids, verifyBundle } from "./pkg/glider_web.js";
+
+export const PROTOCOL = 1;
+
+let studio = null;
+let built = null; // [specText, WebBuilt]: the last spec built, reused while it is unchanged
+
+function progress(id, stage, done, total) {
+  postMessage({ v: PROTOCOL, id, kind: "progress", stage, done, total });
+}
+
+function episodeFor(spec) {
+  if (built && built[0] === spec) return built[1];
+  const next = studio.build(spec);
+  if (built) built[1].free();
+  built = [spec, next];
+  return next;
+}
+
+function describe(b) {
+  const out = { summary: JSON.parse(b.summary()), grid: JSON.parse(b.grid_geometry()) };
+  out.depths = b.depths();
+  out.classes = b.mask_classes();
+  try { out.preflight = JSON.parse(b.preflight()); } catch (e) { out.preflightError = String(e.message || e); }
+  try { out.segments = JSON.parse(b.segments()); } catch (e) { out.segmentsError = String(e.message || e); }
+  return out;
+}
+
+function runOne(id, spec, stage, done, total) {
+  progress(id, `${stage}: building the episode`, done, total);
+  const b = episodeFor(spec);
+  progress(id, `${stage}: planning, flying, observing, scoring`, done, total);
+  const t0 = performance.now();
+  const result = b.run();
+  const elapsedMs = performance.now() - t0;
+  const files = {};
+  for (const name of result.file_names()) files[name] = result.file(name);
+  const bundle = b.bundle(result);
+  const value = {
+    fingerprint: result.fingerprint(),
+    metrics: JSON.parse(result.metrics()),
+    digest: b.digest(),
+    files,
+    bundle,
+    elapsedMs,
+  };
+  result.free();
+  return value;
+}
+
+const OPS = {
+  hello: () => ({
+    protocol: PROTOCOL,
+    planners: planner_ids(),
+    relief: { geometry: JSON.parse(studio.relief_geometry()), depths: studio.relief_depths() },
+  }),
+  defaultSpec: ({ base, dive }) => studio.default_spec(base, dive ?? null),
+  sciencePreset: ({ kind, spec, seed }) => studio.science_preset(kind, spec, seed),
+  currentPreset: ({ kind, spec }) => studio.current_preset(kind, spec),
+  build: ({ spec }, id) => {
+    progress(id, "building the episode", 0, 1);
+    return describe(episodeFor(spec));
+  },
+  currentSlice: ({ spec, t_s, depth_m, n }) => JSON.parse(episodeFor(spec).current_slice(t_s, depth_m, n)),
+  scienceSlice: ({ spec, role, t_s, depth_m, n }) =>
+    JSON.parse(episodeFor(spec).science_slice(role, t_s, depth_m, n)),
+  plan: ({ spec }, id) => {
+    progress(id, "planning", 0, 1);
+    return JSON.parse(episodeFor(spec).plan());
+  },
+  run: ({ spec }, id) => runOne(id, spec, "run", 0, 1),
+  batch: ({ specs }, id) => specs.map((spec, k) => {
+    const r = runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length);
+    delete r.bundle;
+    delete r.files;
+    return r;
+  }),
+  importRelief: ({ file }) => JSON.parse(studio.import_relief(file.name, read(file))),
+  importCurrents: ({ file, spec }) => JSON.parse(studio.import_currents(file.name, read(file), spec)),
+  importPlan: ({ file, spec }) => JSON.parse(studio.import_plan(file.name, read(file), spec)),
+  verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),
+};
+
+function read(file) {
+  return new Uint8Array(new FileReaderSync().readAsArrayBuffer(file));
+}
+
+const ready = init().then(() => { studio = new WebStudio(); });
+
+onmessage = async (event) => {
+  const { v, id, op, args } = event.data || {};
+  if (v !== PROTOCOL) {
+    postMessage({ v: PROTOCOL, id, kind: "error", message: `protocol version ${v} is not ${PROTOCOL}` });
+    return;
+  }
+  try {
+    await ready;
+    const fn = OPS[op];
+    if (!fn) throw new Error(`unknown request \`${op}\``);
+    const value = fn(args || {}, id);
+    postMessage({ v: PROTOCOL, id, kind: "ok", value });
+  } catch (e) {
+    postMessage({ v: PROTOCOL, id, kind: "error", message: String(e && e.message ? e.message : e) });
+  }
+};

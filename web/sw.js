@@ -1,0 +1,32 @@
+// Offline use: the first visit caches the site (same-origin GETs, wasm included) under a
+// name that changes with each build, so a new build replaces the old cache; later visits
+// are served from the cache first and work without a network.
+const CACHE = "glider-range-__BUILD__";
+const SHELL = [
+  "./", "index.html", "style.css", "app/main.js", "app/stages.js", "app/results.js", "app/map.js", "app/plots.js",
+  "app/protocol.js", "app/store.js", "science-worker.js", "files.js", "files-worker.js", "pkg/glider_web.js",
+  "pkg/glider_web_bg.wasm", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
+];
+
+self.addEventListener("install", (e) => {
+  e.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => self.skipWaiting()));
+});
+
+self.addEventListener("activate", (e) => {
+  e.waitUntil(caches.keys()
+    .then((keys) => Promise.all(keys.filter((k) => k.startsWith("glider-range-") && k !== CACHE).map((k) => caches.delete(k))))
+    .then(() => self.clients.claim()));
+});
+
+self.addEventListener("fetch", (e) => {
+  const req = e.request;
+  // Range requests (COG windows) and other origins go to the network untouched.
+  if (req.method !== "GET" || req.headers.has("range") || new URL(req.url).origin !== location.origin) return;
+  e.respondWith(caches.open(CACHE).then(async (c) => {
+    const hit = await c.match(req, { ignoreSearch: true });
+    if (hit) return hit;
+    const res = await fetch(req);
+    if (res.ok && res.status === 200) c.put(req, res.clone());
+    return res;
+  }));
+});
