@@ -126,7 +126,7 @@ function short(v) {
   return t.length > 420 ? `${t.slice(0, 420)}…` : t;
 }
 
-function showCard() {
+export function showCard() {
   const b = state.built;
   if (!b) return;
   const stage = { bathymetry: "Bathymetry", currents: "Currents", science: "Science", segments: "Segments", mission: "Mission" }[state.tab];
@@ -232,6 +232,9 @@ async function start() {
   status(`Ready (science worker protocol ${hello.protocol}). ${note}`);
   document.body.dataset.ready = "true";
 }
+
+// A handle for the browser tests and the devtools console; nothing in the page reads it.
+window.gliderRange = { state, map };
 
 if ("serviceWorker" in navigator) {
   navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});

@@ -279,7 +279,10 @@ export class MissionMap {
     } else if (this.mode === "waypoints") {
       if (this.dragging >= 0 && this.moved) this.cb.onWaypoints?.(this.layers.plan, "moved");
       else if (this.dragging < 0 || this.dragging == null) {
-        this.cb.onWaypoints?.([...(this.layers.plan || []), { lon_deg: p[0], lat_deg: p[1] }], "added");
+        // A click adds a waypoint before the last one, which is the recovery leg's end.
+        const plan = [...(this.layers.plan || [])];
+        plan.splice(Math.max(plan.length - 1, 0), 0, { lon_deg: p[0], lat_deg: p[1] });
+        this.cb.onWaypoints?.(plan, "added");
       }
       this.dragging = null; this.moved = false;
     }

@@ -2,7 +2,7 @@
 // depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
-import { $, esc, map, progress, save, setLayer, specText, state, status, workerUrl } from "./main.js";
+import { $, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
 import { depthTime, skillScatter } from "./plots.js";
 import { runPool } from "./protocol.js";
 import { MAX_HASH_CHARS, hashFor } from "./store.js";
@@ -73,6 +73,7 @@ export async function showRun(r, fresh = true) {
   $("playback").max = String(Math.ceil(hours));
   $("playback").value = String(Math.ceil(hours));
   $("playback").disabled = false;
+  showCard();
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === track[0].glider_id), obs.filter((o) => o.glider_id === track[0].glider_id),
     Math.min(700, $("depth-plot").clientWidth || 640));
 }

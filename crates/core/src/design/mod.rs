@@ -481,32 +481,31 @@ impl ExperimentSpec {
     }
 
     /// The plan the route stage gives for `episode` (built from this spec), without
-    /// running it, and who made it. A given plan is preflighted and checked against land
-    /// and no-go zones (unless `check_plan` is off), so a waypoint on land is refused
-    /// here, before anything flies.
+    /// running it, and who made it. The plan is preflighted and checked against land and
+    /// no-go zones (unless `check_plan` is off), so a waypoint on land or a direct leg
+    /// through a new no-go zone is refused here, before anything flies.
     pub fn plan(&self, episode: &Episode) -> Result<(FleetPlan, PlannerRef), DesignError> {
-        match &self.route {
+        let (plan, planner) = match &self.route {
             RouteChoice::Planner { planner, seed } => {
                 let p = planners::by_id(planner)?;
-                Ok(plan_mission(episode, &self.mission, p.as_ref(), *seed)?)
+                plan_mission(episode, &self.mission, p.as_ref(), *seed)?
             }
             RouteChoice::Plan { plan } => {
                 episode.preflight(&self.mission).map_err(ExperimentError::from)?;
-                if self.check_plan {
-                    plan.validate(&self.mission, episode.bathymetry(), episode.masks())
-                        .map_err(ExperimentError::from)?;
-                }
                 let p = plan.plans.first().map(|p| &p.provenance);
-                Ok((
-                    plan.clone(),
-                    PlannerRef {
-                        id: p.map_or_else(|| "manual".to_owned(), |p| p.planner.clone()),
-                        version: p.map_or_else(String::new, |p| p.version.clone()),
-                        seed: p.map_or(0, |p| p.seed),
-                    },
-                ))
+                let planner = PlannerRef {
+                    id: p.map_or_else(|| "manual".to_owned(), |p| p.planner.clone()),
+                    version: p.map_or_else(String::new, |p| p.version.clone()),
+                    seed: p.map_or(0, |p| p.seed),
+                };
+                (plan.clone(), planner)
             }
+        };
+        if self.check_plan {
+            plan.validate(&self.mission, episode.bathymetry(), episode.masks())
+                .map_err(ExperimentError::from)?;
         }
+        Ok((plan, planner))
     }
 
     /// Plans (or takes the given plan) and flies the mission on `episode`, which must

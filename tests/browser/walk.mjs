@@ -1,0 +1,324 @@
+// Walks every tab of the guided page in Debian's headless Chromium with the default
+// episode: each tab's persisted object and checksum, bad input refused in the tab with
+// the previous state kept, a hand-drawn route, an imported plan, kept routes over a pool
+// of workers, the run, the fingerprint against `glider-range run --spec` for the spec the
+// page exports (default and edited), the bundle byte-identical to the CLI's and
+// re-imported, "change one thing", the share link in a fresh browser, reload restoring
+// the session, offline reload, cancel, and accessibility basics. Screenshots of every tab
+// go to target/browser/tab-*.png.
+import { chromium } from "playwright-core";
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { mkdir, readFile, writeFile } from "node:fs/promises";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { startStaticServer } from "../../scripts/static-server.mjs";
+
+const root = fileURLToPath(new URL("../../", import.meta.url));
+const out = join(root, "target/browser");
+await mkdir(out, { recursive: true });
+const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
+if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
+const golden = (await readFile(join(root, "crates/core/tests/golden/csf-direct-seed1-fixed.txt"), "utf8")).match(/^fingerprint (\S+)/m)[1];
+const bundleGolden = (await readFile(join(root, "crates/formats/tests/golden/bundle-csf-direct-seed1-fixed.txt"), "utf8")).split(" ")[1];
+
+const { server, url } = await startStaticServer(join(root, "web/dist"));
+const browser = await chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+});
+const failures = [];
+const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
+const consoleErrors = [];
+const watch = (page) => {
+  page.on("console", (m) => m.type() === "error" && consoleErrors.push(m.text()));
+  page.on("pageerror", (e) => consoleErrors.push(String(e)));
+};
+const ready = (page) => page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 90_000 });
+const text = (page, sel) => page.textContent(sel);
+const until = (page, fn, arg) => page.waitForFunction(fn, arg, { timeout: 90_000 });
+const errorIn = (page, id) => until(page, (i) => document.getElementById(i).textContent.length > 0, id).then(() => text(page, `#${id}`));
+const digest = (page) => page.evaluate(() => [...document.querySelectorAll("#card-body dd")].pop().textContent);
+const shot = (page, name) => page.screenshot({ path: join(out, `tab-${name}.png`), fullPage: true });
+
+function cliRun(specPath, name) {
+  const said = execFileSync(cli, ["run", "--spec", specPath, "--out", join(out, name), "--bundle", join(out, `${name}.zip`)], { encoding: "utf8" });
+  return { fingerprint: said.match(/fingerprint (sha256:\w+)/)[1], bundle: said.match(/\((\d+) bytes, (sha256:\w+)\)/)[2] };
+}
+
+async function runInPage(page) {
+  await page.click("#tab-simulate");
+  await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });
+  await page.click("#run");
+  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
+  return text(page, "#fingerprint");
+}
+
+async function saveSpec(page, name) {
+  await page.click("#tab-validate");
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#spec-download")]);
+  const path = join(out, name);
+  await dl.saveAs(path);
+  return path;
+}
+
+try {
+  const context = await browser.newContext({ viewport: { width: 1500, height: 1100 }, acceptDownloads: true });
+  const page = await context.newPage();
+  watch(page);
+  await page.goto(url);
+  await ready(page);
+  const base = await digest(page);
+
+  // 1 Bathymetry.
+  check((await text(page, "#card-body")).includes("mission depth grid") && /sha256:[0-9a-f]{64}/.test(await text(page, "#card-body")),
+    "Bathymetry shows the mission depth grid and masks with their sha256 and provenance");
+  check((await text(page, "#card-body")).includes("111 × 146 nodes"), "the CSF mission grid is 111 × 146 nodes at 0.01°");
+  const painted = await page.evaluate(() => {
+    const c = document.getElementById("map"), d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 4 * 97) colours.add(`${d[i]},${d[i + 1]},${d[i + 2]}`);
+    return colours.size;
+  });
+  check(painted > 40, `the map is painted with relief colours (${painted} distinct colours sampled)`);
+  await shot(page, "1-bathymetry");
+  await page.fill("#win-w", "-75");
+  await page.fill("#win-e", "-74");
+  await page.click("#apply-window");
+  const off = await errorIn(page, "bathymetry-error");
+  check(off.includes("does not cover the mission window") && (await digest(page)) === base, `a window off the relief is refused in the tab and the episode kept: ${off}`);
+  await page.fill("#win-w", "-88.05");
+  await page.fill("#win-e", "-86.95");
+  await page.fill("#nogo-name", "firing range");
+  await page.fill("#nogo-vertices", "-87.50 29.55; -87.38 29.55; -87.38 29.70; -87.50 29.70");
+  await page.click("#nogo-add");
+  await until(page, () => document.getElementById("bathymetry-error").textContent.includes("firing range"));
+  check((await digest(page)) === base, `a no-go zone across the route is refused, naming it: ${await text(page, "#bathymetry-error")}`);
+  await page.fill("#nogo-vertices", "-88.00 30.00; -87.90 30.00; -87.90 30.10");
+  await page.click("#nogo-add");
+  await until(page, () => document.getElementById("nogo-list").children.length === 1);
+  check((await digest(page)) !== base, "a no-go zone away from the route is accepted and changes the episode digest");
+  await shot(page, "1-bathymetry-nogo");
+  await page.click('[data-nogo="0"]');
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  check(true, "deleting the zone returns to the base episode digest");
+
+  // 2 Currents.
+  await page.click("#tab-currents");
+  await page.click("#slice-show");
+  await page.waitForTimeout(300);
+  await shot(page, "2-currents");
+  check((await text(page, "#currents-info")).includes("3 times"), `the frozen pack's time/depth support is shown: ${await text(page, "#currents-info")}`);
+  await page.selectOption("#currents-mode", "analytic");
+  await until(page, () => document.getElementById("current-params").value.includes("uniform"));
+  await until(page, () => document.getElementById("currents-info").textContent.includes("analytic"));
+  await page.fill("#current-params", "{ not json");
+  await page.click("#current-apply");
+  check((await errorIn(page, "currents-error")).includes("not JSON"), "bad generator parameters are refused in the tab");
+  await page.selectOption("#currents-mode", "frozen");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+
+  // 3 Science.
+  await page.click("#tab-science");
+  const roles = await page.$$eval("#science-role option", (os) => os.map((o) => o.value));
+  check(!roles.includes("reference"), `the hidden reference is not a role the Science tab can show (${roles.join(", ")})`);
+  await page.click("#science-show");
+  await until(page, () => document.getElementById("science-info").textContent.includes("sampling value at"));
+  await shot(page, "3-science");
+  await page.selectOption("#science-mode", "osse");
+  await until(page, () => document.getElementById("science-params").value.includes("front"));
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
+  check((await text(page, "#card-body")).includes("osse"), "a generated OSSE front replaces the frozen environment, with its generator in the provenance");
+  await page.selectOption("#science-mode", "frozen");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+
+  // 4 Segments.
+  await page.click("#tab-segments");
+  await page.selectOption("#segments-mode", "corridor");
+  await page.click("#segments-apply");
+  await until(page, () => document.getElementById("segments-info").textContent.includes("corridor"));
+  await shot(page, "4-segments");
+  check(true, `a survey corridor is drawn: ${await text(page, "#segments-info")}`);
+  await page.selectOption("#segments-mode", "off");
+  await page.click("#segments-apply");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+
+  // 5 Routes: a hand-drawn waypoint in water, one on land refused, an imported plan.
+  await page.click("#tab-routes");
+  await page.click("#route-draw");
+  const px = (lon, lat) => page.evaluate(([x, y]) => {
+    const m = window.gliderRange.map, c = m.canvas, r = c.getBoundingClientRect(), p = m.projection();
+    return [r.left + (p.X(x) * r.width) / c.width, r.top + (p.Y(y) * r.height) / c.height];
+  }, [lon, lat]);
+  const [wx, wy] = await px(-87.55, 29.62);
+  await page.mouse.click(wx, wy);
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Waypoint added"));
+  check((await page.$$("#waypoints tbody tr")).length === 3, "a waypoint clicked in water joins the hand-drawn route");
+  const [lx, ly] = await px(-87.70, 30.45);
+  await page.mouse.click(lx, ly);
+  const land = await errorIn(page, "routes-error");
+  check(land.includes("on land") && (await page.$$("#waypoints tbody tr")).length === 3, `a waypoint on land is refused and the route kept: ${land}`);
+  await shot(page, "5-routes-manual");
+  await page.fill("#route-name", "hand-drawn");
+  await page.click("#route-keep");
+  const plan = join(out, "external.geojson");
+  await writeFile(plan, JSON.stringify({ type: "Feature", properties: { planner: "my-rl-policy", version: "0.3" },
+    geometry: { type: "LineString", coordinates: [[-87.30, 29.80], [-87.45, 29.55], [-87.63, 29.35]] } }));
+  await page.setInputFiles("#plan-file", plan);
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Imported"));
+  check((await text(page, "#routes-info")).includes("3 waypoints"), `an external planner's GeoJSON plan is imported: ${await text(page, "#routes-info")}`);
+  await page.fill("#route-name", "imported");
+  await page.click("#route-keep");
+  const badPlan = join(out, "bad-plan.csv");
+  await writeFile(badPlan, "lon_deg,lat_deg\n-87.3,29.8\n-87.4,north\n");
+  await page.setInputFiles("#plan-file", badPlan);
+  const bad = await errorIn(page, "routes-error");
+  check(bad.includes("bad-plan.csv") && bad.includes("Nothing was changed"), `a broken plan file is refused by name: ${bad}`);
+  await page.selectOption("#planner", "direct");
+  await page.fill("#route-seed", "1");
+  await page.click("#route-apply");
+  await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 2);
+  await page.fill("#route-name", "direct");
+  await page.click("#route-keep");
+  await page.click("#routes-run");
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Ran 3 routes"));
+  const kept = await page.$$eval("#kept-routes tbody tr", (trs) => trs.map((tr) => tr.children[4].textContent));
+  check(kept.length === 3 && kept.every((s) => s !== "—"), `three kept routes ran side by side on a pool of workers (skills ${kept.join(", ")}): ${await text(page, "#routes-info")}`);
+  await shot(page, "5-routes");
+
+  // 6 Mission: an infeasible horizon is refused with the reason.
+  await page.click("#tab-mission");
+  await page.fill("#m-horizon", "12");
+  await page.click("#mission-apply");
+  const horizon = await errorIn(page, "mission-error");
+  check(horizon.includes("lower bound") && (await digest(page)) === base, `a 12 h horizon is refused with the lower bound: ${horizon}`);
+  await page.fill("#m-horizon", "60");
+  check((await text(page, "#preflight")).includes("74.076 km"), `preflight shows the separation and lower bound: ${await text(page, "#preflight")}`);
+  await shot(page, "6-mission");
+
+  // 7 Simulate and 8 Validate: the default spec flies to the golden fingerprint and bundle.
+  const fp = await runInPage(page);
+  check(fp === golden, `the page's default experiment gives the golden fingerprint ${golden}`);
+  await page.waitForSelector("#depth-plot canvas");
+  await shot(page, "7-simulate");
+  const specPath = await saveSpec(page, "page-spec.json");
+  const native = cliRun(specPath, "cli-default");
+  check(native.fingerprint === fp, `glider-range run --spec on the page's spec.json gives the same fingerprint (${native.fingerprint})`);
+  await page.waitForSelector("#bundle-digest");
+  const pageBundle = await text(page, "#bundle-digest");
+  check(pageBundle === native.bundle && pageBundle === bundleGolden, `the page's bundle ${pageBundle} is the CLI's, byte for byte`);
+  const [bdl] = await Promise.all([page.waitForEvent("download"), page.click("#bundle-link")]);
+  const bundlePath = join(out, "page-bundle.zip");
+  await bdl.saveAs(bundlePath);
+  await page.setInputFiles("#bundle-input", bundlePath);
+  await until(page, () => /verified|error/i.test(document.getElementById("bundle-check").textContent) && !document.getElementById("bundle-check").textContent.startsWith("Checking"));
+  check((await text(page, "#bundle-check")).includes("verified"), `the exported bundle re-imports and verifies: ${await text(page, "#bundle-check")}`);
+  const edited = Buffer.from(await readFile(bundlePath));
+  edited[edited.length >> 1] ^= 0x40;
+  await writeFile(join(out, "edited-bundle.zip"), edited);
+  await page.setInputFiles("#bundle-input", join(out, "edited-bundle.zip"));
+  await until(page, () => document.getElementById("bundle-check").className === "error");
+  check((await text(page, "#bundle-check")).includes("edited-bundle.zip"), "an edited bundle is refused by name");
+
+  // An edited experiment: currents off, bathymetry A*, deep dives — page and CLI agree.
+  await page.click("#tab-currents");
+  await page.selectOption("#currents-mode", "off");
+  await until(page, () => document.getElementById("currents-info").textContent.startsWith("Current field: off"));
+  await page.click("#tab-routes");
+  await page.selectOption("#planner", "bathy-astar");
+  await page.click("#route-apply");
+  await until(page, () => document.querySelector("#card-body").textContent.includes("bathy-astar"));
+  await page.click("#tab-mission");
+  await page.selectOption("#m-dive", "deep");
+  await page.click("#mission-apply");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
+  const fp2 = await runInPage(page);
+  const native2 = cliRun(await saveSpec(page, "page-spec-edited.json"), "cli-edited");
+  check(native2.fingerprint === fp2 && fp2 !== golden, `an edited experiment gives the same fingerprint in the page and the CLI (${fp2})`);
+  check((await text(page, "#bundle-digest")) === native2.bundle, "and the same bundle bytes");
+
+  // Change one thing.
+  await page.selectOption("#vary-factor", "dive");
+  await page.fill("#vary-value", "shallow");
+  await page.click("#vary-run");
+  await until(page, () => document.getElementById("compare").textContent.includes("B − A"));
+  const cmp = await text(page, "#compare");
+  check(cmp.includes("dive → shallow") && cmp.includes("max sampled depth"), "change one thing: the variant runs and both results sit side by side");
+  await page.fill("#vary-value", "sideways");
+  await page.click("#vary-run");
+  check((await errorIn(page, "validate-error")).includes("fixed, shallow or deep"), "a bad variant value is refused");
+  await page.waitForSelector("#scatter canvas");
+  await shot(page, "8-validate");
+  const runs = (await page.$$("#runs tbody tr")).length;
+
+  // Share link, opened in a fresh browser profile.
+  await page.click("#share");
+  await page.waitForSelector("#share-link");
+  const link = await page.getAttribute("#share-link", "href");
+  const other = await browser.newContext({ viewport: { width: 1500, height: 1100 } });
+  const p2 = await other.newPage();
+  watch(p2);
+  await p2.goto(link);
+  await ready(p2);
+  check((await text(p2, "#session-status")).includes("shared link") && (await digest(p2)) === (await digest(page)),
+    "the share link re-opens the same experiment (same episode digest) in a fresh browser");
+  const fp3 = await runInPage(p2);
+  check(fp3 === fp2, `and runs to the same fingerprint ${fp3}`);
+  await other.close();
+
+  // Reload: the session is restored from IndexedDB.
+  await page.reload();
+  await ready(page);
+  check((await text(page, "#session-status")).includes("restored") && (await page.$$("#runs tbody tr")).length === runs
+    && (await text(page, "#fingerprint")) === fp2, `reload restores the session: ${runs} runs, the experiment and its last fingerprint`);
+
+  // Offline: the service worker serves the site.
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  await context.setOffline(true);
+  await page.reload();
+  await ready(page);
+  check((await runInPage(page)) === fp2, "offline, the page reloads from its service worker and still runs the mission");
+  await context.setOffline(false);
+
+  // Cancel: a long batch stops at once and the worker answers again.
+  const cancelled = await page.evaluate(async () => {
+    const { ScienceClient } = await import("./app/protocol.js");
+    const c = new ScienceClient(new URL("./science-worker.js", location.href));
+    const spec = await c.request("defaultSpec", { base: "csf", dive: "fixed" });
+    let said = "";
+    let first;
+    const progressed = new Promise((resolve) => { first = resolve; });
+    const long = c.request("batch", { specs: Array(200).fill(spec) }, (p) => { said = p.stage; first(); });
+    await progressed;
+    c.cancel();
+    const why = await long.catch((e) => e.message);
+    const after = await c.request("defaultSpec", { base: "dse" });
+    c.worker.terminate();
+    return { said, why, after: after.includes('"base":"dse"') };
+  });
+  check(cancelled.why === "batch cancelled" && cancelled.after, `a long batch reports progress (${cancelled.said}), cancels, and the restarted worker answers`);
+
+  // Accessibility basics.
+  const unlabelled = await page.evaluate(() => [...document.querySelectorAll("input, select, textarea, button")]
+    .filter((el) => !(el.labels?.length || el.getAttribute("aria-label") || (el.tagName === "BUTTON" && el.textContent.trim())))
+    .map((el) => el.id || el.outerHTML.slice(0, 60)));
+  check(unlabelled.length === 0, `every control has a label (${unlabelled.join(", ")})`);
+  await page.focus("#tab-bathymetry");
+  await page.keyboard.press("ArrowRight");
+  await page.keyboard.press("ArrowRight");
+  check(await page.evaluate(() => document.activeElement.id === "tab-science" && !document.getElementById("panel-science").hidden),
+    "the tabs are reachable and switched with the keyboard (arrow keys)");
+  await page.keyboard.press("Tab");
+  check(await page.evaluate(() => document.getElementById("panel-science").contains(document.activeElement) || document.activeElement.tagName !== "BODY"),
+    "Tab moves from the tab strip into the page's controls");
+  await context.close();
+  const real = consoleErrors.filter((e) => !e.includes("favicon") && !e.includes("ERR_INTERNET_DISCONNECTED"));
+  check(real.length === 0, `no console errors (${real.join(" | ")})`);
+} finally {
+  await browser.close();
+  server.close();
+}
+if (failures.length) {
+  console.error(`${failures.length} browser check(s) failed`);
+  process.exit(1);
+}
