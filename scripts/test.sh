@@ -43,3 +43,4 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs
+node tests/browser/walk.mjs

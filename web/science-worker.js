@@ -13,6 +13,7 @@ export const PROTOCOL = 1;
 
 let studio = null;
 let built = null; // [specText, WebBuilt]: the last spec built, reused while it is unchanged
+let scored = null; // [specText, WebResult]: the last single run, the proof of scoring for revealReference
 
 function progress(id, stage, done, total) {
   postMessage({ v: PROTOCOL, id, kind: "progress", stage, done, total });
@@ -35,7 +36,7 @@ function describe(b) {
   return out;
 }
 
-function runOne(id, spec, stage, done, total) {
+function runOne(id, spec, stage, done, total, keep = false) {
   progress(id, `${stage}: building the episode`, done, total);
   const b = episodeFor(spec);
   progress(id, `${stage}: planning, flying, observing, scoring`, done, total);
@@ -53,7 +54,12 @@ function runOne(id, spec, stage, done, total) {
     bundle,
     elapsedMs,
   };
-  result.free();
+  if (keep) {
+    if (scored) scored[1].free();
+    scored = [spec, result];
+  } else {
+    result.free();
+  }
   return value;
 }
 
@@ -77,7 +83,11 @@ const OPS = {
     progress(id, "planning", 0, 1);
     return JSON.parse(episodeFor(spec).plan());
   },
-  run: ({ spec }, id) => runOne(id, spec, "run", 0, 1),
+  run: ({ spec }, id) => runOne(id, spec, "run", 0, 1, true),
+  revealReference: ({ spec, t_s, depth_m, n }) => {
+    if (!scored || scored[0] !== spec) throw new Error("run this experiment first: the reference is shown only after it is scored");
+    return JSON.parse(episodeFor(spec).reference_slice(scored[1], t_s, depth_m, n));
+  },
   batch: ({ specs }, id) => specs.map((spec, k) => {
     const r = runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length);
     delete r.bundle;

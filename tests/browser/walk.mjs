@@ -186,6 +186,11 @@ try {
   check(kept.length === 3 && kept.every((s) => s !== "—"), `three kept routes ran side by side on a pool of workers (skills ${kept.join(", ")}): ${await text(page, "#routes-info")}`);
   await shot(page, "5-routes");
 
+  await page.click("#tab-validate");
+  await page.click("#ref-show");
+  check((await errorIn(page, "validate-error")).includes("only after it is scored"), "before a run, the hidden reference is refused");
+  await page.evaluate(() => { document.getElementById("validate-error").textContent = ""; });
+
   // 6 Mission: an infeasible horizon is refused with the reason.
   await page.click("#tab-mission");
   await page.fill("#m-horizon", "12");
@@ -236,6 +241,12 @@ try {
   const native2 = cliRun(await saveSpec(page, "page-spec-edited.json"), "cli-edited");
   check(native2.fingerprint === fp2 && fp2 !== golden, `an edited experiment gives the same fingerprint in the page and the CLI (${fp2})`);
   check((await text(page, "#bundle-digest")) === native2.bundle, "and the same bundle bytes");
+
+  // The reference: refused before the current experiment is scored, shown after.
+  await page.click("#tab-validate");
+  await page.click("#ref-show");
+  await until(page, () => document.getElementById("ref-info").textContent.startsWith("Evaluator-only"));
+  check(true, `after scoring, the hidden reference is shown labelled evaluator-only: ${await text(page, "#ref-info")}`);
 
   // Change one thing.
   await page.selectOption("#vary-factor", "dive");

@@ -64,3 +64,21 @@ fn plan_schema_is_current_and_plans_validate() {
     let wrong = serde_json::json!({ "plans": [{ "glider_id": "g1", "waypoints": [{ "lon_deg": "west" }] }] });
     assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&wrong));
 }
+
+#[test]
+fn experiment_schema_is_current_and_specs_validate() {
+    use glider_core::design::{CurrentsChoice, ExperimentSpec, ScienceChoice, science_preset};
+    let schema = check("experiment.schema.json", schemars::schema_for!(ExperimentSpec));
+    let pack: EpisodePack = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    let mut spec = ExperimentSpec::from_pack(&pack);
+    validate(&schema, &serde_json::to_value(&spec).unwrap(), "the unchanged spec");
+    spec.currents = CurrentsChoice::Off;
+    spec.science = ScienceChoice::Osse {
+        spec: science_preset("plume", &spec.region.domain, 3).unwrap(),
+        roughness: None,
+    };
+    validate(&schema, &serde_json::to_value(&spec).unwrap(), "an edited spec");
+    let mut wrong = serde_json::to_value(&spec).unwrap();
+    wrong["route"] = serde_json::json!({ "source": "teleport" });
+    assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&wrong));
+}

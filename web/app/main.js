@@ -61,7 +61,7 @@ export async function commit(mutate, errorId, what = "setting") {
     if (el) el.textContent = "";
     $("routes-error").textContent = "";
     refresh();
-    await save();
+    save();
     return true;
   } catch (e) {
     if (el) el.textContent = `Not applied: ${e.message}. The previous ${what} is kept.`;
@@ -106,9 +106,9 @@ function showLayers() {
   const t = state.tab;
   const keep = {
     currents: ["currents"], science: ["science"], segments: ["segments"],
-    simulate: ["tracks", "observations"], validate: ["tracks", "observations"],
+    simulate: ["tracks", "observations"], validate: ["reference", "tracks", "observations"],
   }[t] || [];
-  for (const name of ["currents", "science", "segments", "tracks", "observations"]) {
+  for (const name of ["currents", "science", "reference", "segments", "tracks", "observations"]) {
     if (!keep.includes(name)) map.layers[`hidden_${name}`] = map.layers[name], map.layers[name] = null;
     else if (!map.layers[name] && map.layers[`hidden_${name}`]) map.layers[name] = map.layers[`hidden_${name}`];
   }
@@ -208,10 +208,11 @@ async function start() {
   bindStages();
   bindResults();
   const hello = await state.client.request("hello");
+  performance.mark("worker-ready");
   map.layers.relief = grid(hello.relief.geometry, hello.relief.depths, "etopo5");
   state.planners = hello.planners;
-  loadCoast();
   const saved = await loadSession();
+  performance.mark("session-loaded");
   let spec = saved?.spec ?? null, note = saved ? "Your saved session was restored." : "";
   try {
     const shared = await specFromHash(location.hash);
@@ -227,16 +228,18 @@ async function start() {
     state.session.spec = JSON.parse(await state.client.request("defaultSpec", { base: "csf", dive: "fixed" }));
     await commit(() => {}, null);
   }
+  performance.mark("experiment-built");
   showSession();
   if (state.session.last) showRun(state.session.last, false);
   status(`Ready (science worker protocol ${hello.protocol}). ${note}`);
   document.body.dataset.ready = "true";
+  // The coastline (630 KB of GeoJSON) and the offline cache (the whole site again) are
+  // fetched once the page is usable, so they do not slow its start.
+  loadCoast();
+  navigator.serviceWorker?.register(new URL("../sw.js", import.meta.url)).catch(() => {});
 }
 
 // A handle for the browser tests and the devtools console; nothing in the page reads it.
 window.gliderRange = { state, map };
 
-if ("serviceWorker" in navigator) {
-  navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});
-}
 start().catch((e) => status(`The page could not start: ${e.message}`, true));

@@ -139,10 +139,13 @@ export class MissionMap {
     g.stroke(); g.setLineDash([]);
   }
 
-  dot([lon, lat], fill, r = 5, label) {
+  dot([lon, lat], fill, r = 5, label, left = false) {
     const { X, Y } = this.projection(), g = this.g;
     g.fillStyle = fill; g.beginPath(); g.arc(X(lon), Y(lat), r, 0, 2 * Math.PI); g.fill();
-    if (label) { g.fillStyle = "#0c1c30"; g.font = "12px system-ui"; g.fillText(label, X(lon) + 7, Y(lat) - 6); }
+    if (label) {
+      g.fillStyle = "#0c1c30"; g.font = "12px system-ui";
+      g.fillText(label, left ? X(lon) - 9 - g.measureText(label).width : X(lon) + 7, Y(lat) - 6);
+    }
   }
 
   draw() {
@@ -160,6 +163,11 @@ export class MissionMap {
       this.drawGrid(L.classes, function classes(k) { return tint[k]; }, false);
     }
     if (L.science) this.drawGrid(L.science, function science(v) { return v == null ? null : [...valueColour(v), 150]; });
+    if (L.reference) {
+      this.drawGrid(L.reference, function reference(v) { return v == null ? null : [...valueColour(v), 170]; });
+      g.fillStyle = "rgba(160,20,20,0.9)"; g.font = "bold 13px system-ui";
+      g.fillText("EVALUATOR-ONLY REFERENCE (shown after scoring)", 12, 20);
+    }
     if (L.segments) {
       const pal = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]];
       this.drawGrid(L.segments, function segments(k) { return k < 0 ? null : [...pal[k % pal.length], 70]; }, false);
@@ -192,7 +200,7 @@ export class MissionMap {
       L.plan.forEach((w, k) => {
         g.strokeStyle = k === this.selected ? "#c2410c" : "#44546a";
         g.beginPath(); g.arc(X(w.lon_deg), Y(w.lat_deg), Math.max(3, w.acceptance_radius_m / metresPerPx), 0, 2 * Math.PI); g.stroke();
-        this.dot([w.lon_deg, w.lat_deg], k === this.selected ? "#c2410c" : "#44546a", 3, `${k + 1}`);
+        this.dot([w.lon_deg, w.lat_deg], k === this.selected ? "#c2410c" : "#44546a", 3, `${k + 1}`, true);
       });
     }
     if (L.deployment) this.dot(L.deployment, "#1a8f3c", 6, "deployment");

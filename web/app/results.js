@@ -217,6 +217,20 @@ async function share() {
   $("share-info").innerHTML = `Share link (${hash.length} characters): <a id="share-link" href="${esc(url)}">open this experiment</a>`;
 }
 
+async function revealReference() {
+  try {
+    const f = await state.client.request("revealReference", { spec: specText(), t_s: Number($("ref-t").value) * 3600, depth_m: Number($("ref-z").value), n: 64 });
+    const vals = f.values.filter((v) => v != null), lo = Math.min(...vals), hi = Math.max(...vals);
+    const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
+    setLayer("reference", {
+      geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
+      values: f.values.map((v) => (v == null ? null : hi > lo ? (v - lo) / (hi - lo) : 0)), stamp: `ref${Math.random()}`,
+    });
+    $("ref-info").textContent = `Evaluator-only reference at ${$("ref-t").value} h, ${$("ref-z").value} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
+    $("validate-error").textContent = "";
+  } catch (e) { $("validate-error").textContent = e.message; }
+}
+
 export function bindResults() {
   $("run").addEventListener("click", run);
   $("cancel").addEventListener("click", () => state.client.cancel());
@@ -234,6 +248,7 @@ export function bindResults() {
     await save();
   });
   $("share").addEventListener("click", share);
+  $("ref-show").addEventListener("click", revealReference);
   $("spec-download").addEventListener("click", () => {
     const a = document.createElement("a");
     a.href = URL.createObjectURL(new Blob([specText()], { type: "application/json" }));

@@ -70,8 +70,8 @@ export async function setWaypoints(wps, how) {
       }] },
     };
   }, "routes-error", "route");
-  if (ok) $("routes-info").textContent = `Waypoint ${how}.`;
-  else map.set("plan", currentWaypoints());
+  $("routes-info").textContent = ok ? `Waypoint ${how}.` : "";
+  if (!ok) map.set("plan", currentWaypoints());
 }
 
 function fillSelect(id, values, label = (v) => v) {

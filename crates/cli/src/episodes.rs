@@ -88,7 +88,7 @@ pub fn run_spec(spec: &ExperimentSpec) -> Result<(Episode, MissionResult)> {
     })?;
     let base: EpisodePack = serde_json::from_str(text)?;
     let source = gom_bathymetry("gom_etopo5.nc", GOM_ETOPO5.to_vec())?;
-    let episode = Episode::from_pack(spec.build(&base, &source)?)?;
+    let episode = spec.episode(&base, &source)?;
     let result = spec.run(&episode)?;
     Ok((episode, result))
 }

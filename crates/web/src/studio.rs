@@ -11,6 +11,7 @@ use glider_core::canonical::{digest, to_canonical_json};
 use glider_core::currents::CurrentField;
 use glider_core::design::{ExperimentSpec, current_preset, science_preset};
 use glider_core::episode::{Episode, EpisodePack};
+
 use glider_core::geo::GeoPoint;
 use glider_core::grid::GridGeometry;
 use glider_formats::Limits;
@@ -39,10 +40,10 @@ fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
     ExperimentSpec::from_json(text).map_err(js)
 }
 
-/// The bases and the source relief, loaded once per worker.
+/// The bases (parsed on first use: each is a 1.1 MB pack) and the source relief.
 #[wasm_bindgen]
 pub struct WebStudio {
-    bases: Vec<EpisodePack>,
+    bases: Vec<(&'static str, std::cell::OnceCell<EpisodePack>)>,
     source: Bathymetry,
 }
 
@@ -51,10 +52,7 @@ impl WebStudio {
     /// Parses the embedded bases and imports the embedded ETOPO5 relief.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebStudio, JsError> {
-        let bases = BUILT_IN
-            .iter()
-            .map(|(_, text)| serde_json::from_str(text).map_err(js))
-            .collect::<Result<_, _>>()?;
+        let bases = BUILT_IN.iter().map(|(id, _)| (*id, std::cell::OnceCell::new())).collect();
         let source = glider_formats::read_bathymetry(
             "gom_etopo5.nc",
             GOM_ETOPO5.to_vec(),
@@ -67,10 +65,16 @@ impl WebStudio {
     }
 
     fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
-        self.bases
+        let k = self
+            .bases
             .iter()
-            .find(|b| b.id == id)
-            .ok_or_else(|| js(format!("no built-in episode `{id}`")))
+            .position(|(b, _)| *b == id)
+            .ok_or_else(|| js(format!("no built-in episode `{id}`")))?;
+        if let Some(pack) = self.bases[k].1.get() {
+            return Ok(pack);
+        }
+        let pack: EpisodePack = serde_json::from_str(BUILT_IN[k].1).map_err(js)?;
+        Ok(self.bases[k].1.get_or_init(|| pack))
     }
 
     /// The spec that changes nothing of base `id`, with a dive preset if given.
@@ -108,8 +112,7 @@ impl WebStudio {
     /// Builds the spec's episode.
     pub fn build(&self, spec: &str) -> Result<WebBuilt, JsError> {
         let spec = parse_spec(spec)?;
-        let pack = spec.build(self.base(&spec.base)?, &self.source).map_err(js)?;
-        let episode = Episode::from_pack(pack).map_err(js)?;
+        let episode = spec.episode(self.base(&spec.base)?, &self.source).map_err(js)?;
         Ok(WebBuilt { spec, episode })
     }
 
@@ -335,6 +338,33 @@ impl WebBuilt {
                 values.push(field.sample(q, depth_m, t_s).ok());
             }
         }
+        Ok(json!({ "n": n, "domain": d, "values": values }).to_string())
+    }
+
+    /// The hidden reference on an `n × n` lattice, only for a result scored on this
+    /// episode: `{n, domain, values}` as JSON, for the page to show labelled
+    /// evaluator-only after scoring.
+    pub fn reference_slice(&self, scored: &WebResult, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
+        let n = n.clamp(2, MAX_SLICE);
+        let d = self.episode.pack().domain;
+        let points: Vec<GeoPoint> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k % n, k / n);
+                GeoPoint::new(
+                    d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64,
+                    d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64,
+                )
+            })
+            .collect();
+        let values = glider_core::truth::evaluate::revealed_reference(
+            self.episode.environment(),
+            self.episode.digest(),
+            &scored.0,
+            &points,
+            depth_m,
+            t_s,
+        )
+        .ok_or_else(|| js("that result was scored on another episode"))?;
         Ok(json!({ "n": n, "domain": d, "values": values }).to_string())
     }
 

@@ -297,7 +297,8 @@ impl ExperimentSpec {
             && self.region.reconstruction == Reconstruction::Bilinear
     }
 
-    /// Builds the frozen inputs. `source` is the relief the window is cut from (the
+    /// Builds the frozen inputs (unvalidated; [`ExperimentSpec::episode`] validates and
+    /// compiles them). `source` is the relief the window is cut from (the
     /// Gulf ETOPO5 grid for the built-in bases) unless the spec carries its own; it is
     /// read only when the grid changes.
     pub fn build(&self, base: &EpisodePack, source: &Bathymetry) -> Result<EpisodePack, DesignError> {
@@ -359,8 +360,13 @@ impl ExperimentSpec {
             mission: base.mission.clone(),
             segments: self.segments.clone(),
         };
-        Episode::from_pack(pack.clone())?;
         Ok(pack)
+    }
+
+    /// [`ExperimentSpec::build`], then validated and compiled into an [`Episode`] ready to
+    /// plan and run.
+    pub fn episode(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Episode, DesignError> {
+        Ok(Episode::from_pack(self.build(base, source)?)?)
     }
 
     fn bathymetry(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Bathymetry, DesignError> {

@@ -259,3 +259,29 @@ pub fn evaluate_on_lattice(
     };
     (metrics, lattice, post)
 }
+
+/// The hidden reference at `points` (degrees) and (`depth_m`, `t_s`), for showing *after*
+/// a run is scored, labelled evaluator-only. It asks for the scored result as the proof
+/// of scoring and refuses one from another episode; planners never hold an
+/// [`Environment`], so this does not open the information boundary.
+pub fn revealed_reference(
+    env: &Environment,
+    episode_digest: &str,
+    scored: &crate::artifact::MissionResult,
+    points: &[GeoPoint],
+    depth_m: f64,
+    t_s: f64,
+) -> Option<Vec<Option<f64>>> {
+    if scored.episode.digest != episode_digest {
+        return None;
+    }
+    Some(
+        points
+            .iter()
+            .map(|p| {
+                let q = p.to_lonlat("reveal").ok()?;
+                env.reference().sample(q, depth_m, t_s).ok()
+            })
+            .collect(),
+    )
+}
