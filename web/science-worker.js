@@ -96,6 +96,7 @@ const OPS = {
   }),
   importRelief: ({ file }) => JSON.parse(studio.import_relief(file.name, read(file))),
   importCurrents: ({ file, spec }) => JSON.parse(studio.import_currents(file.name, read(file), spec)),
+  importScience: ({ file, spec }) => JSON.parse(studio.import_science(file.name, read(file), spec)),
   importPlan: ({ file, spec }) => JSON.parse(studio.import_plan(file.name, read(file), spec)),
   verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),
 };

@@ -13,6 +13,7 @@ import { mkdir, readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
+import { axis, grid4, writeCdf1 } from "./cdf1.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 const out = join(root, "target/browser");
@@ -103,6 +104,19 @@ try {
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
   check(true, "deleting the zone returns to the base episode digest");
 
+  // A dropped COG relief replaces ETOPO5; a truncated one is refused and nothing changes.
+  await page.setInputFiles("#relief-file", join(root, "tests/data/formats/geotiff-derived/gom_cog_large.tif"));
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
+  check((await text(page, "#card-body")).includes("gom_cog_large.tif"), "a dropped COG relief is cut to the window, with the file in the grid's provenance");
+  const withCog = await digest(page);
+  await writeFile(join(out, "truncated.tif"), (await readFile(join(root, "tests/data/formats/geotiff-derived/gom_cog_large.tif"))).subarray(0, 4096));
+  await page.setInputFiles("#relief-file", join(out, "truncated.tif"));
+  const trunc = await errorIn(page, "bathymetry-error");
+  check(trunc.includes("truncated.tif") && (await digest(page)) === withCog, `a truncated relief is refused by name and the grid kept: ${trunc}`);
+  await page.click("#relief-reset");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  await page.evaluate(() => { document.getElementById("bathymetry-error").textContent = ""; });
+
   // 2 Currents.
   await page.click("#tab-currents");
   await page.click("#slice-show");
@@ -115,6 +129,31 @@ try {
   await page.fill("#current-params", "{ not json");
   await page.click("#current-apply");
   check((await errorIn(page, "currents-error")).includes("not JSON"), "bad generator parameters are refused in the tab");
+  // A dropped HYCOM-layout file over the window: u grows 0.05 m/s per degree east.
+  const lons = axis(-88.2, 0.1, 16), lats = axis(29.0, 0.1, 18), depths = [0, 100], hours = [0, 72];
+  const u = (x) => 0.1 + 0.05 * (x + 88.2);
+  const hycom = writeCdf1([["time", 2], ["depth", 2], ["lat", 18], ["lon", 16]], [
+    { name: "time", dims: ["time"], data: hours, atts: { units: "hours since 2024-06-01 00:00:00" } },
+    { name: "depth", dims: ["depth"], data: depths, atts: { units: "m", positive: "down" } },
+    { name: "lat", dims: ["lat"], data: lats, atts: { units: "degrees_north" } },
+    { name: "lon", dims: ["lon"], data: lons, atts: { units: "degrees_east" } },
+    { name: "water_u", dims: ["time", "depth", "lat", "lon"], type: "float", atts: { units: "m/s" }, data: grid4(hours, depths, lats, lons, (t, z, y, x) => u(x)) },
+    { name: "water_v", dims: ["time", "depth", "lat", "lon"], type: "float", atts: { units: "m/s" }, data: grid4(hours, depths, lats, lons, () => -0.05) },
+  ]);
+  await writeFile(join(out, "gulf_hycom.nc"), hycom);
+  await page.setInputFiles("#current-file", join(out, "gulf_hycom.nc"));
+  await until(page, () => document.getElementById("currents-info").textContent.includes("read as"));
+  const slice = await page.evaluate(() => {
+    const st = window.gliderRange.state;
+    return st.client.request("currentSlice", { spec: JSON.stringify(st.session.spec), t_s: 36000, depth_m: 20, n: 4 });
+  });
+  const worst = Math.max(...slice.lon.map((x, k) => Math.max(Math.abs(slice.u[k] - u(x)), Math.abs(slice.v[k] + 0.05))));
+  check(worst < 1e-6, `a dropped HYCOM-layout NetCDF becomes the current: the page samples u = 0.1 + 0.05·Δlon within ${worst.toExponential(1)} m/s`);
+  await page.click("#slice-show");
+  await shot(page, "2-currents-imported");
+  await page.setInputFiles("#current-file", join(root, "tests/data/formats/currents/wa_RTOFS_global.nc"));
+  const far = await errorIn(page, "currents-error");
+  check(far.includes("wa_RTOFS_global.nc") && far.includes("Nothing was changed"), `a current file that misses the window is refused by name: ${far}`);
   await page.selectOption("#currents-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 
@@ -129,6 +168,24 @@ try {
   await until(page, () => document.getElementById("science-params").value.includes("front"));
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
   check((await text(page, "#card-body")).includes("osse"), "a generated OSSE front replaces the frozen environment, with its generator in the provenance");
+  // A dropped CF temperature in kelvin becomes the hidden reference, in °C.
+  const kelvin = writeCdf1([["time", 2], ["depth", 2], ["lat", 18], ["lon", 16]], [
+    { name: "time", dims: ["time"], data: hours, atts: { units: "hours since 2024-06-01 00:00:00" } },
+    { name: "depth", dims: ["depth"], data: [0, 200], atts: { units: "m", positive: "down" } },
+    { name: "lat", dims: ["lat"], data: lats, atts: { units: "degrees_north" } },
+    { name: "lon", dims: ["lon"], data: lons, atts: { units: "degrees_east" } },
+    { name: "temperature", dims: ["time", "depth", "lat", "lon"], type: "float", atts: { standard_name: "sea_water_temperature", units: "K" },
+      data: grid4(hours, [0, 200], lats, lons, (t, z, y, x) => 300.15 + 0.5 * (x + 88.2) - 0.01 * z) },
+  ]);
+  await writeFile(join(out, "gulf_temperature.nc"), kelvin);
+  await page.setInputFiles("#science-file", join(out, "gulf_temperature.nc"));
+  await until(page, () => document.getElementById("science-info").textContent.includes("read as"));
+  check((await text(page, "#card-body")).includes("gulf_temperature.nc"), `a dropped CF temperature (K) becomes the hidden reference, with its file in the provenance: ${await text(page, "#science-info")}`);
+  await page.selectOption("#science-role", "prior");
+  await page.click("#science-show");
+  await until(page, () => document.getElementById("science-info").textContent.startsWith("prior at"));
+  const [lo, hi] = (await text(page, "#science-info")).match(/(-?[0-9.]+) \(dark\) to (-?[0-9.]+)/).slice(1).map(Number);
+  check(Math.abs(hi - lo) < 1e-3 && lo > 26 && lo < 28, `its prior is the level mean, flat across the window in °C: ${await text(page, "#science-info")}`);
   await page.selectOption("#science-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 

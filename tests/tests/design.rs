@@ -86,7 +86,7 @@ fn a_new_window_is_cut_from_the_source_relief_at_its_nodes() {
 fn bicubic_interpolates_the_source_nodes_and_smooths_between_them() {
     let base = base();
     let source = etopo5();
-    let sg = source.geometry().clone();
+    let sg = *source.geometry();
     // A window whose nodes are the source's own 5′ nodes: both methods return them.
     let (i0, j0) = (
         ((-88.0 - sg.lon.start) / sg.lon.step).ceil(),
@@ -280,4 +280,44 @@ fn bad_choices_are_refused_with_what_is_wrong() {
     spec.mission.clock.horizon_s = 12.0 * 3600.0;
     let e = spec.run(&episode).unwrap_err();
     assert!(e.to_string().contains("lower bound"), "{e}");
+}
+
+#[test]
+fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_prior() {
+    use glider_core::design::ImportedField;
+    use glider_core::grid::{Axes4, Field4, PointsAxis, RegularAxis};
+    use glider_core::provenance::Provenance;
+    let base = base();
+    let mut spec = fixed(&base);
+    let d = spec.region.domain;
+    let axes = Axes4 {
+        time_s: PointsAxis::new("time", vec![0.0, 216_000.0]).unwrap(),
+        depth_m: PointsAxis::new("depth", vec![0.0, 50.0, 200.0]).unwrap(),
+        geometry: glider_core::grid::GridGeometry {
+            lon: RegularAxis::new("lon", d.west_deg, 0.05, 23).unwrap(),
+            lat: RegularAxis::new("lat", d.south_deg, 0.05, 30).unwrap(),
+        },
+    };
+    // Linear in lon and depth: multilinear interpolation reproduces it exactly.
+    let truth = |lon: f64, z: f64| 26.0 + 2.0 * (lon - d.west_deg) - 0.02 * z;
+    let field = Field4::from_fn("temperature", axes, |q, z, _| {
+        truth(glider_core::geo::deg_from_rad(q.lon_rad), z)
+    })
+    .unwrap();
+    spec.science = ScienceChoice::Imported {
+        reference: Box::new(ImportedField {
+            field,
+            provenance: Provenance::generator("test_field", &serde_json::json!({ "truth": "26 + 2 Δlon − 0.02 z" })),
+        }),
+        prior: None,
+    };
+    let r = fly(&spec, &base);
+    let accepted: Vec<_> = r.observations.iter().filter(|o| o.value.is_some()).collect();
+    assert!(accepted.len() > 100);
+    for o in accepted {
+        let want = truth(o.lon_deg, o.depth_m.min(200.0));
+        assert!((o.value.unwrap() - want).abs() < 1e-3, "{} vs {want}", o.value.unwrap());
+    }
+    let s = r.metrics.science.skill.unwrap();
+    assert!(s > 0.0, "observing a field the flat prior lacks helps: {s}");
 }

@@ -71,9 +71,11 @@ export async function commit(mutate, errorId, what = "setting") {
   }
 }
 
+/** Shows a request's progress in the header; `null` when it is over. */
 export function progress(p) {
   $("progress").value = p ? (p.total ? (p.done + 0.5) / p.total : 0.5) : 0;
   $("progress-text").textContent = p ? p.stage : "";
+  $("cancel").disabled = !p;
 }
 
 function grid(geometry, values, stamp) {
@@ -126,6 +128,19 @@ function short(v) {
   return t.length > 420 ? `${t.slice(0, 420)}…` : t;
 }
 
+/** A provenance record in words: files with their checksum and window, operations, generators. */
+function provenance(p) {
+  if (!p || typeof p !== "object") return esc(String(p));
+  if (p.kind === "source") {
+    const w = p.window ? `, window ${p.window.west_deg}..${p.window.east_deg}°E ${p.window.south_deg}..${p.window.north_deg}°N` : "";
+    const conv = (p.conversions || []).length ? `; ${p.conversions.map(esc).join("; ")}` : "";
+    return `file <strong>${esc(p.source)}</strong> (${esc(p.variable)}, <code>${esc(p.sha256)}</code>${w})${conv}`;
+  }
+  if (p.kind === "derived") return `${esc(p.operation)} ← ${p.from.map(provenance).join(" + ")}`;
+  if (p.kind === "generator") return `generator <code>${esc(p.name)}</code> <code>${esc(short(p.params))}</code>`;
+  return `<code>${esc(short(p))}</code>`;
+}
+
 export function showCard() {
   const b = state.built;
   if (!b) return;
@@ -133,14 +148,19 @@ export function showCard() {
   const rows = [];
   if (stage) {
     for (const p of b.summary.parts.filter((p) => p.stage === stage)) {
-      rows.push(["object", p.object], ["sha256", `<code>${esc(p.sha256)}</code>`], ["provenance", `<code>${esc(short(p.provenance))}</code>`]);
+      rows.push(["object", p.object], ["sha256", `<code>${esc(p.sha256)}</code>`], ["provenance", provenance(p.provenance)]);
     }
     if (stage === "Bathymetry") {
       const g = b.summary.grid, c = b.summary.cells;
       rows.push(["grid", `${g.lon.len} × ${g.lat.len} nodes at ${g.lon.step}°`],
         ["cells", `ocean ${c.ocean}, shallow ${c.shallow}, land ${c.land}, no-go ${c.no_go}, no data ${c.no_data}`]);
     }
-    if (stage === "Currents") rows.push(["support", `<code>${esc(short(b.summary.currents))}</code>`]);
+    if (stage === "Currents") {
+      const c = b.summary.currents;
+      rows.push(["support", c.mode !== "gridded" ? esc(c.mode === "off" ? "still water" : "analytic: exact everywhere")
+        : `${c.times_s.length} times (${c.times_s.map((t) => (t / 3600).toFixed(1)).join(", ")} h), depths ${c.depths_m.join(", ")} m, `
+          + `${c.geometry.lon.len} × ${c.geometry.lat.len} nodes at ${Number(c.geometry.lon.step.toPrecision(6))}°; outside: time ${c.policy.time}, depth ${c.policy.depth}, horizontal ${c.policy.horizontal}; multilinear inside`]);
+    }
     if (stage === "Science") {
       const sc = b.summary.science;
       rows.push(["variable", `${esc(sc.variable)} (${esc(sc.units)})`], ["depths", sc.depths_m.join(", ") + " m"],

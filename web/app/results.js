@@ -100,7 +100,6 @@ function record(value, spec, label) {
 
 async function run() {
   $("run").disabled = true;
-  $("cancel").disabled = false;
   $("simulate-error").textContent = "";
   $("run-status").textContent = "Running…";
   try {
@@ -118,7 +117,6 @@ async function run() {
     $(e.cancelled ? "run-status" : "simulate-error").textContent = e.cancelled ? "Cancelled; the experiment is unchanged." : `The run failed: ${e.message}`;
   } finally {
     $("run").disabled = false;
-    $("cancel").disabled = true;
     progress(null);
   }
 }

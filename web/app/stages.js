@@ -239,7 +239,14 @@ export function bindStages() {
   $("science-mode").addEventListener("change", () => {
     const mode = $("science-mode").value;
     if (mode === "osse") return presetScience();
+    if (mode === "imported") { $("science-file").click(); return; }
     commit((s) => { s.science = { source: mode }; }, "science-error", "science field");
+  });
+  $("science-file").addEventListener("change", async (e) => {
+    const got = await dropped(e.target, "science-error", "importScience", { spec: specText() });
+    if (!got) return fillStages();
+    const ok = await commit((s) => { s.science = { source: "imported", reference: got[1].reference, prior: null }; }, "science-error", "science field");
+    if (ok) $("science-info").textContent = got[1].lines.join(" · ");
   });
   $("science-generator").addEventListener("change", presetScience);
   $("science-seed").addEventListener("change", presetScience);

@@ -13,7 +13,6 @@ use glider_core::canonical::to_canonical_file;
 use glider_core::currents::CurrentSpec;
 use glider_core::environment::ScalarField;
 use glider_core::episode::{Episode, EpisodePack};
-use glider_core::grid::Field4;
 use glider_core::mission::parse_utc;
 use glider_core::provenance::Provenance;
 use glider_core::truth::ReferenceField;
@@ -68,24 +67,6 @@ fn epoch(args: &ImportArgs, pack: &EpisodePack) -> Result<i64> {
     }
 }
 
-/// The horizontal mean of each (time, depth) level, spread over the level: a
-/// climatological prior with the reference's profile and none of its horizontal structure.
-fn level_means(f: &Field4) -> Result<Field4> {
-    let plane = f.axes.geometry.cells().max(1);
-    let mut values = f.values.clone();
-    for level in values.chunks_mut(plane) {
-        let finite: Vec<f64> = level.iter().filter(|v| v.is_finite()).map(|&v| f64::from(v)).collect();
-        #[allow(clippy::cast_possible_truncation)]
-        let mean = if finite.is_empty() {
-            f32::NAN
-        } else {
-            (finite.iter().sum::<f64>() / finite.len() as f64) as f32
-        };
-        level.iter_mut().for_each(|v| *v = mean);
-    }
-    Ok(Field4::new("prior", f.axes.clone(), values)?)
-}
-
 /// Replaces the environment's reference and/or prior with imported fields.
 fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec<String>) -> Result<()> {
     let epoch = epoch(args, pack)?;
@@ -122,7 +103,7 @@ fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec
         (None, Some(r)) => {
             what.push("prior = the imported reference's horizontal mean per depth and time");
             Some((
-                level_means(&r.field)?,
+                glider_core::design::level_means(&r.field)?,
                 Provenance::derived("horizontal mean per depth and time", vec![r.provenance.clone()]),
             ))
         }

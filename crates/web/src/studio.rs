@@ -52,7 +52,10 @@ impl WebStudio {
     /// Parses the embedded bases and imports the embedded ETOPO5 relief.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebStudio, JsError> {
-        let bases = BUILT_IN.iter().map(|(id, _)| (*id, std::cell::OnceCell::new())).collect();
+        let bases = BUILT_IN
+            .iter()
+            .map(|(id, _)| (*id, std::cell::OnceCell::new()))
+            .collect();
         let source = glider_formats::read_bathymetry(
             "gom_etopo5.nc",
             GOM_ETOPO5.to_vec(),
@@ -122,7 +125,8 @@ impl WebStudio {
         let is_tiff = matches!(bytes.get(..4), Some(b"II*\0" | b"MM\0*" | b"II+\0" | b"MM\0+"));
         let (bathymetry, convention) = if is_tiff {
             let source = glider_formats::source::BytesSource::new(bytes);
-            let gt = glider_formats::geotiff::GeoTiff::open(name, std::sync::Arc::new(source), Limits::default()).map_err(js)?;
+            let gt = glider_formats::geotiff::GeoTiff::open(name, std::sync::Arc::new(source), Limits::default())
+                .map_err(js)?;
             let target = glider_formats::import::raster::Target::Native {
                 bbox: None,
                 resolution_deg: None,
@@ -136,8 +140,8 @@ impl WebStudio {
             .map_err(js)?;
             (b.bathymetry, format!("{:?}", b.detected.convention))
         } else {
-            let b = glider_formats::read_bathymetry(name, bytes, &Default::default(), "dropped in the page")
-                .map_err(js)?;
+            let b =
+                glider_formats::read_bathymetry(name, bytes, &Default::default(), "dropped in the page").map_err(js)?;
             (b.bathymetry, format!("{:?}", b.detected.convention))
         };
         let g = bathymetry.geometry();
@@ -164,9 +168,42 @@ impl WebStudio {
         let imported = import_currents(&nc, &req, &Default::default()).map_err(js)?;
         let d = &imported.detected;
         let mut lines = vec![format!("{name} read as {:?}", d.convention)];
-        lines.extend(d.choices.iter().map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)));
+        lines.extend(
+            d.choices
+                .iter()
+                .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
+        );
         lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
         Ok(json!({ "field": imported.current, "lines": lines }).to_string())
+    }
+
+    /// Imports a scalar field (temperature, salinity, …; CF, HYCOM, Copernicus) from a
+    /// dropped NetCDF/HDF5 file as the hidden reference, cut to the spec's window and
+    /// horizon and converted to the base environment's units: `{reference, lines}` as
+    /// JSON, `reference` ready for `science.reference`.
+    pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let units = self.base(&spec.base)?.environment.units.clone();
+        let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
+            .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
+        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
+        let req = CurrentRequest {
+            bbox: Some(spec.region.domain),
+            time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
+            missing_as_zero: false,
+            ..CurrentRequest::whole(epoch)
+        };
+        let s =
+            glider_formats::import::scalar::import_scalar(&nc, &req, &Default::default(), Some(&units)).map_err(js)?;
+        let d = &s.detected;
+        let mut lines = vec![format!("{name} read as {:?}, in {}", d.convention, s.units)];
+        lines.extend(
+            d.choices
+                .iter()
+                .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
+        );
+        lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
+        Ok(json!({ "reference": { "field": s.field, "provenance": s.provenance }, "lines": lines }).to_string())
     }
 
     /// Reads a plan file (plan.json, GeoJSON LineString, CSV) for the spec's first
@@ -198,7 +235,9 @@ impl WebBuilt {
     pub fn summary(&self) -> Result<String, JsError> {
         let p = self.episode.pack();
         let part = |stage: &str, object: &str, value: Value, provenance: Value| -> Result<Value, JsError> {
-            Ok(json!({ "stage": stage, "object": object, "sha256": digest(&value).map_err(js)?, "provenance": provenance }))
+            Ok(
+                json!({ "stage": stage, "object": object, "sha256": digest(&value).map_err(js)?, "provenance": provenance }),
+            )
         };
         let env = &p.environment;
         let env_public = json!({
@@ -383,7 +422,10 @@ impl WebBuilt {
             .collect();
         let names: Vec<&str> = s.segments.iter().map(|g| g.name.as_str()).collect();
         let targets: Vec<Value> = s.targets.iter().map(|(n, p)| json!({ "name": n, "at": p })).collect();
-        Ok(json!({ "geometry": geometry_json(&s.geometry), "names": names, "cell": cell, "targets": targets }).to_string())
+        Ok(
+            json!({ "geometry": geometry_json(&s.geometry), "names": names, "cell": cell, "targets": targets })
+                .to_string(),
+        )
     }
 
     /// Preflight per glider (JSON), or why the mission is infeasible.

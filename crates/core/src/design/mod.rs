@@ -140,6 +140,17 @@ pub enum ScienceChoice {
     /// No science objective: a flat field, so only operational and dive metrics mean
     /// anything (skill is undefined, reported as none).
     Off,
+    /// A field imported from a file (NetCDF/HDF5) as the hidden reference, with the
+    /// prior imported too or, by default, the reference's horizontal mean per depth and
+    /// time (its profile without its horizontal structure). Uncertainty and sampling value
+    /// stay the base's, as `glider-range episode import` keeps them.
+    Imported {
+        /// The reference, with its provenance.
+        reference: Box<ImportedField>,
+        /// The prior; `None` for the reference's level means.
+        #[serde(default)]
+        prior: Option<Box<ImportedField>>,
+    },
     /// A controlled OSSE generated on the mission window.
     Osse {
         /// Generator and parameters.
@@ -150,6 +161,43 @@ pub enum ScienceChoice {
         #[cfg_attr(feature = "schema", schemars(with = "Option<serde_json::Value>"))]
         roughness: Option<Roughness>,
     },
+}
+
+/// A scalar field read from a file, with where it came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ImportedField {
+    /// Values on (time, depth, lat, lon), in the environment's units.
+    pub field: Field4,
+    /// File, SHA-256, variable, window and conversions.
+    pub provenance: Provenance,
+}
+
+/// The horizontal mean of each (time, depth) level spread over the level: a climatological
+/// prior with the field's profile and none of its horizontal structure.
+///
+/// ```
+/// use glider_core::design::level_means;
+/// use glider_core::grid::{Axes4, Field4, GridGeometry, PointsAxis, RegularAxis};
+/// let geometry = GridGeometry { lon: RegularAxis::new("lon", 0.0, 1.0, 2).unwrap(), lat: RegularAxis::new("lat", 0.0, 1.0, 1).unwrap() };
+/// let axes = Axes4 { time_s: PointsAxis::single(0.0), depth_m: PointsAxis::new("depth", vec![0.0, 10.0]).unwrap(), geometry };
+/// let f = Field4::new("t", axes, vec![1.0, 3.0, 10.0, f32::NAN]).unwrap();
+/// assert_eq!(level_means(&f).unwrap().values, vec![2.0, 2.0, 10.0, 10.0]);
+/// ```
+pub fn level_means(f: &Field4) -> Result<Field4, GridError> {
+    let plane = f.axes.geometry.cells().max(1);
+    let mut values = f.values.clone();
+    for level in values.chunks_mut(plane) {
+        let finite: Vec<f64> = level.iter().filter(|v| v.is_finite()).map(|&v| f64::from(v)).collect();
+        #[allow(clippy::cast_possible_truncation)]
+        let mean = if finite.is_empty() {
+            f32::NAN
+        } else {
+            (finite.iter().sum::<f64>() / finite.len() as f64) as f32
+        };
+        level.iter_mut().for_each(|v| *v = mean);
+    }
+    Field4::new("prior", f.axes.clone(), values)
 }
 
 /// Where the route comes from.
@@ -440,6 +488,31 @@ impl ExperimentSpec {
         };
         Ok(match &self.science {
             ScienceChoice::Frozen => env.clone(),
+            ScienceChoice::Imported { reference, prior } => {
+                let grid = |role| move |source| EnvironmentError::Grid { role, source };
+                let policy = env.prior.policy;
+                let (prior_field, prior_from) = match prior {
+                    Some(p) => (p.field.clone(), p.provenance.clone()),
+                    None => (
+                        level_means(&reference.field).map_err(grid("prior"))?,
+                        Provenance::derived("horizontal mean per depth and time", vec![reference.provenance.clone()]),
+                    ),
+                };
+                let sealed = ReferenceField::new(reference.field.clone(), policy, reference.provenance.clone())
+                    .map_err(grid("reference"))?;
+                let mut e = env.clone().with_reference(sealed)?;
+                e.prior = ScalarField {
+                    field: prior_field,
+                    policy,
+                };
+                e.objective = objective;
+                e.provenance = Provenance::derived(
+                    "reference imported; prior imported or its level means",
+                    vec![env.provenance.clone(), reference.provenance.clone(), prior_from],
+                );
+                e.validate()?;
+                e
+            }
             ScienceChoice::Osse { spec, roughness } => environment(
                 spec,
                 &OsseOptions {
