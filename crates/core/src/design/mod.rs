@@ -11,7 +11,7 @@
 //!
 //! ```
 //! use glider_core::{design::ExperimentSpec, episode::{Episode, EpisodePack}};
-//! # let json = include_str!("../../../episodes/csf/episode.json");
+//! # let json = include_str!("../../../../episodes/csf/episode.json");
 //! let base: EpisodePack = serde_json::from_str(json).unwrap();
 //! let spec = ExperimentSpec::from_pack(&base);
 //! // Unchanged stages reuse the base's frozen objects, so no source relief is needed.
@@ -23,14 +23,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::artifact::MissionResult;
 use crate::bathymetry::{Bathymetry, BathymetryError, MaskSpec, NoGoZone, Reconstruction};
-use crate::build::{geometry, lattice_for};
+use crate::build::geometry;
 use crate::currents::{AnalyticCurrent, CurrentError, CurrentModel, CurrentSpec, GriddedCurrent};
-use crate::environment::osse::{OsseOptions, OsseSpec, Roughness, environment};
-use crate::environment::{Environment, EnvironmentError, Objective, ReferenceField, ScalarField};
+use crate::environment::EnvironmentError;
+use crate::environment::osse::{OsseSpec, Roughness};
 use crate::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
 use crate::experiment::{ExperimentError, RunOptions, plan_mission, run_plan};
 use crate::geo::{BoundingBox, GeoError};
-use crate::grid::{Axes4, Field4, GridError, GridGeometry};
+use crate::grid::GridError;
 use crate::mission::MissionSpec;
 use crate::plan::FleetPlan;
 use crate::planners::{self, PlannerError, PlannerRef};
@@ -38,7 +38,9 @@ use crate::provenance::Provenance;
 use crate::segments::SegmentSpec;
 
 mod presets;
+mod science;
 pub use presets::{CURRENT_PRESETS, SCIENCE_PRESETS, current_preset, science_preset};
+pub use science::{ImportedField, level_means};
 
 /// Format tag of an experiment spec.
 pub const EXPERIMENT_FORMAT: &str = "glider-range-experiment/1";
@@ -51,9 +53,6 @@ pub const RESOLUTION_RANGE_DEG: (f64, f64) = (0.002, 0.25);
 
 /// Narrowest mission window side (degrees): the evaluation lattice is inset 0.05°.
 pub const MIN_WINDOW_DEG: f64 = 0.2;
-
-/// Step of the science grid generated for a window (degrees), as the frozen episodes use.
-const SCIENCE_STEP_DEG: f64 = 0.04;
 
 /// Everything a user chose, stage by stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -161,43 +160,6 @@ pub enum ScienceChoice {
         #[cfg_attr(feature = "schema", schemars(with = "Option<serde_json::Value>"))]
         roughness: Option<Roughness>,
     },
-}
-
-/// A scalar field read from a file, with where it came from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct ImportedField {
-    /// Values on (time, depth, lat, lon), in the environment's units.
-    pub field: Field4,
-    /// File, SHA-256, variable, window and conversions.
-    pub provenance: Provenance,
-}
-
-/// The horizontal mean of each (time, depth) level spread over the level: a climatological
-/// prior with the field's profile and none of its horizontal structure.
-///
-/// ```
-/// use glider_core::design::level_means;
-/// use glider_core::grid::{Axes4, Field4, GridGeometry, PointsAxis, RegularAxis};
-/// let geometry = GridGeometry { lon: RegularAxis::new("lon", 0.0, 1.0, 2).unwrap(), lat: RegularAxis::new("lat", 0.0, 1.0, 1).unwrap() };
-/// let axes = Axes4 { time_s: PointsAxis::single(0.0), depth_m: PointsAxis::new("depth", vec![0.0, 10.0]).unwrap(), geometry };
-/// let f = Field4::new("t", axes, vec![1.0, 3.0, 10.0, f32::NAN]).unwrap();
-/// assert_eq!(level_means(&f).unwrap().values, vec![2.0, 2.0, 10.0, 10.0]);
-/// ```
-pub fn level_means(f: &Field4) -> Result<Field4, GridError> {
-    let plane = f.axes.geometry.cells().max(1);
-    let mut values = f.values.clone();
-    for level in values.chunks_mut(plane) {
-        let finite: Vec<f64> = level.iter().filter(|v| v.is_finite()).map(|&v| f64::from(v)).collect();
-        #[allow(clippy::cast_possible_truncation)]
-        let mean = if finite.is_empty() {
-            f32::NAN
-        } else {
-            (finite.iter().sum::<f64>() / finite.len() as f64) as f32
-        };
-        level.iter_mut().for_each(|v| *v = mean);
-    }
-    Field4::new("prior", f.axes.clone(), values)
 }
 
 /// Where the route comes from.
@@ -367,7 +329,7 @@ impl ExperimentSpec {
             CurrentsChoice::Imported { field } => CurrentSpec::Gridded { field: field.clone() },
         };
         CurrentModel::new(currents.clone())?;
-        let environment = self.environment(base, &bathymetry)?;
+        let environment = science::environment(self, base, &bathymetry)?;
         let mut edits = Vec::new();
         if !self.keeps_base_grid(base) {
             edits.push("mission grid");
@@ -469,94 +431,6 @@ impl ExperimentSpec {
             provenance: with_window(source.provenance.clone(), d),
         };
         Ok(windowed.resample_with(geometry(&d, step)?, r.reconstruction)?)
-    }
-
-    fn environment(&self, base: &EpisodePack, bathymetry: &Bathymetry) -> Result<Environment, DesignError> {
-        let env = &base.environment;
-        let axes = |g: GridGeometry| Axes4 {
-            time_s: env.prior.field.axes.time_s.clone(),
-            depth_m: env.prior.field.axes.depth_m.clone(),
-            geometry: g,
-        };
-        let objective = Objective {
-            lattice: lattice_for(
-                &self.region.domain,
-                env.objective.lattice.depths_m.clone(),
-                env.objective.lattice.time_s,
-            )?,
-            ..env.objective.clone()
-        };
-        Ok(match &self.science {
-            ScienceChoice::Frozen => env.clone(),
-            ScienceChoice::Imported { reference, prior } => {
-                let grid = |role| move |source| EnvironmentError::Grid { role, source };
-                let policy = env.prior.policy;
-                let (prior_field, prior_from) = match prior {
-                    Some(p) => (p.field.clone(), p.provenance.clone()),
-                    None => (
-                        level_means(&reference.field).map_err(grid("prior"))?,
-                        Provenance::derived("horizontal mean per depth and time", vec![reference.provenance.clone()]),
-                    ),
-                };
-                let sealed = ReferenceField::new(reference.field.clone(), policy, reference.provenance.clone())
-                    .map_err(grid("reference"))?;
-                let mut e = env.clone().with_reference(sealed)?;
-                e.prior = ScalarField {
-                    field: prior_field,
-                    policy,
-                };
-                e.objective = objective;
-                e.provenance = Provenance::derived(
-                    "reference imported; prior imported or its level means",
-                    vec![env.provenance.clone(), reference.provenance.clone(), prior_from],
-                );
-                e.validate()?;
-                e
-            }
-            ScienceChoice::Osse { spec, roughness } => environment(
-                spec,
-                &OsseOptions {
-                    roughness: roughness.clone(),
-                },
-                bathymetry,
-                axes(geometry(&self.region.domain, SCIENCE_STEP_DEG)?),
-                objective,
-                env.qc,
-                &env.variable,
-                &env.units,
-            )?,
-            ScienceChoice::Off => {
-                let a = axes(geometry(&self.region.domain, 4.0 * SCIENCE_STEP_DEG)?);
-                let flat = |name: &str, v: f64| Field4::from_fn(name, a.clone(), |_, _, _| v);
-                let grid = |role| move |source| EnvironmentError::Grid { role, source };
-                let provenance = Provenance::generator("science_off", &serde_json::json!({ "value": 0.0 }));
-                let policy = env.prior.policy;
-                Environment::new(
-                    env.variable.clone(),
-                    env.units.clone(),
-                    ReferenceField::new(flat("reference", 0.0)?, policy, provenance.clone())
-                        .map_err(grid("reference"))?,
-                    ScalarField {
-                        field: flat("prior", 0.0)?,
-                        policy,
-                    },
-                    ScalarField {
-                        field: flat("uncertainty", 0.0)?,
-                        policy,
-                    },
-                    ScalarField {
-                        field: flat("sampling_value", 0.0)?,
-                        policy,
-                    },
-                    objective,
-                    crate::environment::QcSpec {
-                        valid_min: -1.0,
-                        valid_max: 1.0,
-                    },
-                    provenance,
-                )?
-            }
-        })
     }
 
     /// The plan the route stage gives for `episode` (built from this spec), without
