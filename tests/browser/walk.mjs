@@ -258,6 +258,27 @@ try {
   check((await text(page, "#preflight")).includes("74.076 km"), `preflight shows the separation and lower bound: ${await text(page, "#preflight")}`);
   await shot(page, "6-mission");
 
+  // A fleet of two with responsibility partitions: both gliders fly and are scored.
+  await page.fill("#m-fleet", "2");
+  await page.click("#mission-apply");
+  await until(page, () => document.getElementById("preflight").textContent.includes("Preflight g2"));
+  await page.click("#tab-segments");
+  await page.selectOption("#segments-mode", "partition");
+  await page.click("#segments-apply");
+  await until(page, () => document.getElementById("segments-info").textContent.includes("responsibility of g2"));
+  await shot(page, "4-segments-partition");
+  await runInPage(page);
+  const tracks = await page.evaluate(() => window.gliderRange.map.layers.tracks.length);
+  check(tracks === 2, `a fleet of two with a Voronoi partition flies two executed tracks (${await text(page, "#segments-info")})`);
+  await page.click("#tab-segments");
+  await page.selectOption("#segments-mode", "off");
+  await page.click("#segments-apply");
+  await page.click("#tab-mission");
+  await page.fill("#m-fleet", "1");
+  await page.click("#mission-apply");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  await until(page, () => !document.getElementById("preflight").textContent.includes("Preflight g2"));
+
   // 7 Simulate and 8 Validate: the default spec flies to the golden fingerprint and bundle.
   const fp = await runInPage(page);
   check(fp === golden, `the page's default experiment gives the golden fingerprint ${golden}`);

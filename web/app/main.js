@@ -98,6 +98,12 @@ export function refresh() {
       ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
   }
   map.layers.plan = state.plan ? state.plan.plan.plans[0].waypoints.map((w) => ({ ...w })) : null;
+  // Gliders after the first: their points and plans, drawn but edited only through the forms.
+  map.layers.otherGliders = s.mission.fleet.slice(1).map((g) => [[g.deployment.lon_deg, g.deployment.lat_deg], [g.recovery.lon_deg, g.recovery.lat_deg]]);
+  map.layers.otherPlans = state.plan ? state.plan.plan.plans.slice(1).map((p, k) => {
+    const d = s.mission.fleet[k + 1]?.deployment;
+    return [...(d ? [[d.lon_deg, d.lat_deg]] : []), ...p.waypoints.map((w) => [w.lon_deg, w.lat_deg])];
+  }) : [];
   showLayers();
   fillStages();
   showCard();

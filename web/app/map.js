@@ -188,10 +188,12 @@ export class MissionMap {
       this.line([a, [b[0], a[1]], b, [a[0], b[1]], a], "#0b6bcb", 2);
     }
     if (L.currents) this.drawVectors(L.currents);
-    for (const t of L.tracks || []) this.line(t.points, t.colour, t.width || 2);
     if (L.observations) {
-      for (const o of L.observations) this.dot(o, "rgba(120,40,160,0.7)", 2);
+      for (const o of L.observations) this.dot(o, "rgba(120,40,160,0.45)", 1.5);
     }
+    for (const t of L.tracks || []) this.line(t.points, t.colour, t.width || 2);
+    for (const other of L.otherPlans || []) this.line(other, "#7a8799", 1.2, [3, 4]);
+    for (const [dep, rec] of L.otherGliders || []) { this.dot(dep, "#1a8f3c", 4); this.dot(rec, "#c2410c", 4); }
     if (L.plan) {
       const pts = L.plan.map((w) => [w.lon_deg, w.lat_deg]);
       if (L.deployment) pts.unshift(L.deployment);
