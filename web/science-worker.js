@@ -67,6 +67,7 @@ const OPS = {
   hello: () => ({
     protocol: PROTOCOL,
     planners: planner_ids(),
+    divePresets: JSON.parse(studio.dive_presets()),
     relief: { geometry: JSON.parse(studio.relief_geometry()), depths: studio.relief_depths() },
   }),
   defaultSpec: ({ base, dive }) => studio.default_spec(base, dive ?? null),

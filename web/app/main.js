@@ -237,6 +237,7 @@ async function start() {
   performance.mark("worker-ready");
   map.layers.relief = grid(hello.relief.geometry, hello.relief.depths, "etopo5");
   state.planners = hello.planners;
+  state.divePresets = hello.divePresets;
   const saved = await loadSession();
   performance.mark("session-loaded");
   let spec = saved?.spec ?? null, note = saved ? "Your saved session was restored." : "";

@@ -23,6 +23,21 @@ export function valueColour(f) {
   return ramp(stops, Math.min(1, Math.max(0, f)));
 }
 
+/**
+ * A slice `{n, domain, values}` from the worker as a map layer, values scaled to [0, 1];
+ * returns the layer and the range it was scaled from.
+ */
+export function sliceLayer(f, stamp) {
+  const vals = f.values.filter((v) => v != null), lo = Math.min(...vals), hi = Math.max(...vals);
+  const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
+  const layer = {
+    geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
+    values: f.values.map((v) => (v == null ? null : hi > lo ? (v - lo) / (hi - lo) : 0)),
+    stamp,
+  };
+  return { layer, lo, hi };
+}
+
 /** Contour segments of `values` (row-major nx × ny) at `level`, in fractional grid indices. */
 export function contourSegments(values, nx, ny, level) {
   const segs = [];

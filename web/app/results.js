@@ -3,6 +3,7 @@
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
 import { $, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
+import { sliceLayer } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
 import { runPool } from "./protocol.js";
 import { MAX_HASH_CHARS, hashFor } from "./store.js";
@@ -129,9 +130,9 @@ function variant(spec, factor, value) {
     if (s.route.source !== "planner") throw new Error("the seed only changes a built-in planner's route");
     s.route.seed = Number(v);
   } else if (factor === "dive") {
-    const depth = { fixed: 100, shallow: 40, deep: 200 }[v];
-    if (!depth) throw new Error("the dive policy is fixed, shallow or deep");
-    for (const g of s.mission.fleet) g.dive = { name: v, target_depth_m: depth, min_altitude_m: 5, surface_interval_s: 7200, surface_duration_s: 300, dive_rate_mps: 0.15, climb_rate_mps: 0.15 };
+    const preset = state.divePresets[v];
+    if (!preset) throw new Error("the dive policy is fixed, shallow or deep");
+    for (const g of s.mission.fleet) g.dive = { ...preset };
   } else if (factor === "currents") s.currents = s.currents.source === "off" ? { source: "frozen" } : { source: "off" };
   else if (factor === "speed") {
     const x = Number(v);
@@ -218,12 +219,8 @@ async function share() {
 async function revealReference() {
   try {
     const f = await state.client.request("revealReference", { spec: specText(), t_s: Number($("ref-t").value) * 3600, depth_m: Number($("ref-z").value), n: 64 });
-    const vals = f.values.filter((v) => v != null), lo = Math.min(...vals), hi = Math.max(...vals);
-    const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
-    setLayer("reference", {
-      geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
-      values: f.values.map((v) => (v == null ? null : hi > lo ? (v - lo) / (hi - lo) : 0)), stamp: `ref${Math.random()}`,
-    });
+    const { layer, lo, hi } = sliceLayer(f, `ref${Math.random()}`);
+    setLayer("reference", layer);
     $("ref-info").textContent = `Evaluator-only reference at ${$("ref-t").value} h, ${$("ref-z").value} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
     $("validate-error").textContent = "";
   } catch (e) { $("validate-error").textContent = e.message; }

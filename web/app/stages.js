@@ -2,15 +2,15 @@
 // Segments, Routes, Mission). Each handler edits a copy through `commit`, so a refused
 // value leaves the previous valid spec, and says why in the tab.
 import { $, commit, esc, map, setLayer, specText, state } from "./main.js";
+import { sliceLayer } from "./map.js";
 
 const MAX_FILE_BYTES = 256 * 1024 * 1024;
 const PRESETS = {
   currents: ["uniform", "linear-shear", "depth-shear", "eddy", "jet", "tidal"],
   science: ["front", "eddy", "plume", "multiscale", "bathymetry-linked"],
 };
-const DIVES = {
-  fixed: 100, shallow: 40, deep: 200,
-};
+/** Turnaround depth of each dive preset, from the core (`hello`). */
+const presetDepth = (name) => state.divePresets?.[name]?.target_depth_m;
 const PLANNER_NOTES = {
   "direct": "deployment and recovery only",
   "transect": "three seeded cross-track waypoints",
@@ -122,7 +122,7 @@ function fillMission(m, g) {
   set("m-dep-lon", g.deployment.lon_deg); set("m-dep-lat", g.deployment.lat_deg);
   set("m-rec-lon", g.recovery.lon_deg); set("m-rec-lat", g.recovery.lat_deg); set("m-rec-r", g.recovery_radius_m);
   set("m-speed", g.vehicle.speed_mps); set("m-turn", g.vehicle.max_turn_rate_deg_s); set("m-vert", g.vehicle.max_vertical_speed_mps);
-  set("m-dive", DIVES[g.dive.name] === g.dive.target_depth_m ? g.dive.name : "custom");
+  set("m-dive", presetDepth(g.dive.name) === g.dive.target_depth_m ? g.dive.name : "custom");
   set("m-target", g.dive.target_depth_m); set("m-clear", g.dive.min_altitude_m); set("m-surf", g.dive.surface_interval_s / 3600);
   set("m-accept", m.waypoints.acceptance_radius_m); set("m-dwell", m.waypoints.dwell_s);
   set("m-obs", m.observation.interval_s); set("m-obs-min", m.observation.min_depth_m); set("m-noise", m.observation.noise_std);
@@ -156,9 +156,10 @@ function missionEdit(s) {
   first.recovery_radius_m = num("m-rec-r");
   first.vehicle = { speed_mps: num("m-speed"), max_turn_rate_deg_s: num("m-turn"), max_vertical_speed_mps: num("m-vert") };
   const preset = $("m-dive").value;
-  const asPreset = preset !== "custom" && num("m-target") === DIVES[preset] && num("m-clear") === 5 && num("m-surf") === 2;
+  const p = state.divePresets[preset];
+  const asPreset = p && num("m-target") === p.target_depth_m && num("m-clear") === p.min_altitude_m && num("m-surf") * 3600 === p.surface_interval_s;
   first.dive = asPreset
-    ? { name: preset, target_depth_m: DIVES[preset], min_altitude_m: 5, surface_interval_s: 7200, surface_duration_s: 300, dive_rate_mps: 0.15, climb_rate_mps: 0.15 }
+    ? { ...p }
     : { ...first.dive, name: "custom", target_depth_m: num("m-target"), min_altitude_m: num("m-clear"), surface_interval_s: num("m-surf") * 3600 };
   const n = Math.max(1, Math.min(6, Math.round(num("m-fleet")) || 1));
   // Extra gliders start 0.03° east of each other and share the recovery point.
@@ -261,12 +262,8 @@ export function bindStages() {
     try {
       const role = $("science-role").value;
       const f = await state.client.request("scienceSlice", { spec: specText(), role, t_s: num("science-t") * 3600, depth_m: num("science-z"), n: 64 });
-      const vals = f.values.filter((v) => v != null), lo = Math.min(...vals), hi = Math.max(...vals);
-      const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
-      setLayer("science", {
-        geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
-        values: f.values.map((v) => (v == null ? null : hi > lo ? (v - lo) / (hi - lo) : 0)), stamp: `${role}${Math.random()}`,
-      });
+      const { layer, lo, hi } = sliceLayer(f, `${role}${Math.random()}`);
+      setLayer("science", layer);
       $("science-info").textContent = `${role.replace("_", " ")} at ${num("science-t")} h, ${num("science-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
       $("science-error").textContent = "";
     } catch (e) { $("science-error").textContent = e.message; }
@@ -327,8 +324,8 @@ export function bindStages() {
     if (ok) $("routes-info").textContent = `Imported ${got[0].name}: ${got[1].plans[0].waypoints.length} waypoints from \`${got[1].plans[0].provenance.planner}\`.`;
   });
   $("m-dive").addEventListener("change", () => {
-    const d = DIVES[$("m-dive").value];
-    if (d) { $("m-target").value = d; $("m-clear").value = 5; $("m-surf").value = 2; }
+    const p = state.divePresets[$("m-dive").value];
+    if (p) { $("m-target").value = p.target_depth_m; $("m-clear").value = p.min_altitude_m; $("m-surf").value = p.surface_interval_s / 3600; }
   });
   $("mission-apply").addEventListener("click", () => commit(missionEdit, "mission-error", "mission"));
 }

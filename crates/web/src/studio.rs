@@ -40,6 +40,42 @@ fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
     ExperimentSpec::from_json(text).map_err(js)
 }
 
+/// What to cut from a dropped file: the spec's window and horizon, counted from its start.
+fn request_for(spec: &ExperimentSpec) -> Result<CurrentRequest, JsError> {
+    let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
+        .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
+    Ok(CurrentRequest {
+        bbox: Some(spec.region.domain),
+        time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
+        ..CurrentRequest::whole(epoch)
+    })
+}
+
+/// What the importer detected, one line per choice and warning, for the tab to show.
+fn detected_lines(first: String, d: &glider_formats::import::Detected) -> Vec<String> {
+    let mut lines = vec![first];
+    lines.extend(
+        d.choices
+            .iter()
+            .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
+    );
+    lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
+    lines
+}
+
+/// Cell centres of an `n × n` lattice over `d`, row by row from the south-west.
+fn slice_points(d: &glider_core::geo::BoundingBox, n: usize) -> Vec<GeoPoint> {
+    (0..n * n)
+        .map(|k| {
+            let (i, j) = (k % n, k / n);
+            GeoPoint::new(
+                d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64,
+                d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64,
+            )
+        })
+        .collect()
+}
+
 /// The bases (parsed on first use: each is a 1.1 MB pack) and the source relief.
 #[wasm_bindgen]
 pub struct WebStudio {
@@ -87,6 +123,22 @@ impl WebStudio {
             spec.mission = spec.mission.with_dive(d);
         }
         to_canonical_json(&spec).map_err(js)
+    }
+
+    /// The dive presets' policies (`fixed`, `shallow`, `deep`) as JSON, so the page's
+    /// forms write exactly what `DivePolicy::preset` writes.
+    pub fn dive_presets(&self) -> Result<String, JsError> {
+        use glider_core::mission::{DivePolicy, DivePreset};
+        let map: serde_json::Map<String, Value> = [DivePreset::Fixed, DivePreset::Shallow, DivePreset::Deep]
+            .into_iter()
+            .map(|p| {
+                Ok((
+                    p.name().to_owned(),
+                    serde_json::to_value(DivePolicy::preset(p)).map_err(js)?,
+                ))
+            })
+            .collect::<Result<_, JsError>>()?;
+        Ok(Value::Object(map).to_string())
     }
 
     /// The source relief's geometry (JSON) for the regional map.
@@ -156,24 +208,11 @@ impl WebStudio {
     /// Imports currents from a dropped NetCDF/HDF5 file, cut to the spec's window and
     /// horizon: `{field, lines}` as JSON, `field` ready for `currents.field`.
     pub fn import_currents(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
-        let spec = parse_spec(spec)?;
-        let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
-            .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
+        let req = request_for(&parse_spec(spec)?)?;
         let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
-        let req = CurrentRequest {
-            bbox: Some(spec.region.domain),
-            time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
-            ..CurrentRequest::whole(epoch)
-        };
         let imported = import_currents(&nc, &req, &Default::default()).map_err(js)?;
         let d = &imported.detected;
-        let mut lines = vec![format!("{name} read as {:?}", d.convention)];
-        lines.extend(
-            d.choices
-                .iter()
-                .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
-        );
-        lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
+        let lines = detected_lines(format!("{name} read as {:?}", d.convention), d);
         Ok(json!({ "field": imported.current, "lines": lines }).to_string())
     }
 
@@ -184,25 +223,17 @@ impl WebStudio {
     pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
         let spec = parse_spec(spec)?;
         let units = self.base(&spec.base)?.environment.units.clone();
-        let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
-            .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
-        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
         let req = CurrentRequest {
-            bbox: Some(spec.region.domain),
-            time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
             missing_as_zero: false,
-            ..CurrentRequest::whole(epoch)
+            ..request_for(&spec)?
         };
+        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
         let s =
             glider_formats::import::scalar::import_scalar(&nc, &req, &Default::default(), Some(&units)).map_err(js)?;
-        let d = &s.detected;
-        let mut lines = vec![format!("{name} read as {:?}, in {}", d.convention, s.units)];
-        lines.extend(
-            d.choices
-                .iter()
-                .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
+        let lines = detected_lines(
+            format!("{name} read as {:?}, in {}", s.detected.convention, s.units),
+            &s.detected,
         );
-        lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
         Ok(json!({ "reference": { "field": s.field, "provenance": s.provenance }, "lines": lines }).to_string())
     }
 
@@ -333,21 +364,19 @@ impl WebBuilt {
     /// Current vectors on an `n × n` lattice over the window at time `t_s` and depth
     /// `depth_m`: `{lon, lat, u, v}` as JSON (m/s; null where unsupported).
     pub fn current_slice(&self, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
-        let n = n.clamp(2, MAX_SLICE);
-        let d = self.episode.pack().domain;
-        let (mut lon, mut lat, mut u, mut v) = (vec![], vec![], vec![], vec![]);
-        for j in 0..n {
-            for i in 0..n {
-                let x = d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64;
-                let y = d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64;
-                let q = GeoPoint::new(x, y).to_lonlat("slice").map_err(js)?;
-                let c = self.episode.currents().velocity(q, depth_m, t_s).ok();
-                lon.push(x);
-                lat.push(y);
-                u.push(c.map(|c| c[0]));
-                v.push(c.map(|c| c[1]));
-            }
+        let points = slice_points(&self.episode.pack().domain, n.clamp(2, MAX_SLICE));
+        let (mut u, mut v) = (Vec::with_capacity(points.len()), Vec::with_capacity(points.len()));
+        for p in &points {
+            let c = self
+                .episode
+                .currents()
+                .velocity(p.to_lonlat("slice").map_err(js)?, depth_m, t_s)
+                .ok();
+            u.push(c.map(|c| c[0]));
+            v.push(c.map(|c| c[1]));
         }
+        let lon: Vec<f64> = points.iter().map(|p| p.lon_deg).collect();
+        let lat: Vec<f64> = points.iter().map(|p| p.lat_deg).collect();
         Ok(json!({ "lon": lon, "lat": lat, "u": u, "v": v }).to_string())
     }
 
@@ -368,15 +397,10 @@ impl WebBuilt {
         };
         let n = n.clamp(2, MAX_SLICE);
         let d = self.episode.pack().domain;
-        let mut values = Vec::with_capacity(n * n);
-        for j in 0..n {
-            for i in 0..n {
-                let x = d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64;
-                let y = d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64;
-                let q = GeoPoint::new(x, y).to_lonlat("slice").map_err(js)?;
-                values.push(field.sample(q, depth_m, t_s).ok());
-            }
-        }
+        let values = slice_points(&d, n)
+            .iter()
+            .map(|p| Ok(field.sample(p.to_lonlat("slice").map_err(js)?, depth_m, t_s).ok()))
+            .collect::<Result<Vec<_>, JsError>>()?;
         Ok(json!({ "n": n, "domain": d, "values": values }).to_string())
     }
 
@@ -386,15 +410,7 @@ impl WebBuilt {
     pub fn reference_slice(&self, scored: &WebResult, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
         let n = n.clamp(2, MAX_SLICE);
         let d = self.episode.pack().domain;
-        let points: Vec<GeoPoint> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k % n, k / n);
-                GeoPoint::new(
-                    d.west_deg + (d.east_deg - d.west_deg) * (i as f64 + 0.5) / n as f64,
-                    d.south_deg + (d.north_deg - d.south_deg) * (j as f64 + 0.5) / n as f64,
-                )
-            })
-            .collect();
+        let points = slice_points(&d, n);
         let values = glider_core::truth::evaluate::revealed_reference(
             self.episode.environment(),
             self.episode.digest(),
