@@ -216,6 +216,25 @@ try {
   const land = await errorIn(page, "routes-error");
   check(land.includes("on land") && (await page.$$("#waypoints tbody tr")).length === 3, `a waypoint on land is refused and the route kept: ${land}`);
   await shot(page, "5-routes-manual");
+  // With the plan check off, the land waypoint is accepted and the run reports the violation.
+  await page.click("#tab-simulate");
+  await page.uncheck("#check-plan");
+  await until(page, () => window.gliderRange.state.session.spec.check_plan === false);
+  await page.click("#tab-routes");
+  await page.click("#route-draw");
+  await page.mouse.click(lx, ly);
+  await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 4);
+  await runInPage(page);
+  const rows = await page.$$eval("#metrics tr", (trs) => trs.map((tr) => tr.textContent));
+  const done = rows.find((t) => t.includes("completed / recovered")), hard = rows.find((t) => t.includes("hard violations"));
+  check(done.endsWith("false / false") || !hard.endsWith("0"), `with the plan check off, a route over land is flown and fails visibly (${done}; ${hard})`);
+  await page.click("#tab-routes");
+  await page.click('[data-wp-del="2"]');
+  await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 3);
+  await page.click("#tab-simulate");
+  await page.check("#check-plan");
+  await until(page, () => window.gliderRange.state.session.spec.check_plan === true);
+  await page.click("#tab-routes");
   await page.fill("#route-name", "hand-drawn");
   await page.click("#route-keep");
   const plan = join(out, "external.geojson");

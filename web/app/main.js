@@ -171,6 +171,8 @@ export function showCard() {
       const sc = b.summary.science;
       rows.push(["variable", `${esc(sc.variable)} (${esc(sc.units)})`], ["depths", sc.depths_m.join(", ") + " m"],
         ["times", sc.times_s.map((t) => (t / 3600).toFixed(0)).join(", ") + " h"], ["evaluation lattice", `${sc.lattice_points} points`],
+        ["QC", `values outside ${sc.qc.valid_min}..${sc.qc.valid_max} ${esc(sc.units)} fail`],
+        ["kernel", `Lh ${sc.kernel.horizontal_scale_m / 1000} km, Lz ${sc.kernel.vertical_scale_m} m, prior weight ${sc.kernel.prior_weight}`],
         ["reference", "sealed: evaluator-only, never shown before scoring"]);
     }
   } else if (state.tab === "routes" && state.plan) {

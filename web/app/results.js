@@ -2,7 +2,7 @@
 // depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
-import { $, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
+import { $, commit, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
 import { sliceLayer } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
 import { runPool } from "./protocol.js";
@@ -228,6 +228,11 @@ async function revealReference() {
 
 export function bindResults() {
   $("run").addEventListener("click", run);
+  $("check-plan").addEventListener("change", async () => {
+    const on = $("check-plan").checked;
+    const ok = await commit((s) => { s.check_plan = on; }, "simulate-error", "constraint policy");
+    if (!ok) $("check-plan").checked = !on;
+  });
   $("cancel").addEventListener("click", () => state.client.cancel());
   $("vary-run").addEventListener("click", varyRun);
   $("vary-factor").addEventListener("change", () => {

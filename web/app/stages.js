@@ -98,6 +98,7 @@ export function fillStages() {
   if (s.route.source === "planner") { $("planner").value = s.route.planner; $("route-seed").value = s.route.seed; }
   fillWaypoints();
   fillMission(s.mission, g);
+  $("check-plan").checked = s.check_plan !== false;
   const pf = state.built?.preflight;
   $("preflight").textContent = pf
     ? pf.map((p) => `Preflight ${p.glider_id}: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.`).join(" ")

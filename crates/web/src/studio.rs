@@ -302,6 +302,7 @@ impl WebBuilt {
                 "geometry": geometry_json(&ea.geometry),
                 "lattice_points": env.objective.lattice.lon.len * env.objective.lattice.lat.len * env.objective.lattice.depths_m.len(),
                 "kernel": env.objective.kernel,
+                "qc": env.qc,
             },
             "parts": [
                 part("Bathymetry", "mission depth grid", serde_json::to_value(&p.bathymetry).map_err(js)?, serde_json::to_value(&p.bathymetry.provenance).map_err(js)?)?,
