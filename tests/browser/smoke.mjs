@@ -10,6 +10,7 @@ import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
+await mkdir(join(root, "target/browser"), { recursive: true });
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 
 const browser = await chromium.launch({

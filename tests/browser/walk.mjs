@@ -419,6 +419,14 @@ try {
   await page.keyboard.press("Tab");
   check(await page.evaluate(() => document.getElementById("panel-science").contains(document.activeElement) || document.activeElement.tagName !== "BODY"),
     "Tab moves from the tab strip into the page's controls");
+  const view = () => page.evaluate(() => window.gliderRange.map.extent());
+  const before = await view();
+  await page.focus("#map");
+  await page.keyboard.press("+");
+  await page.keyboard.press("ArrowLeft");
+  const after = await view();
+  check(after[2] - after[0] < before[2] - before[0] && after[0] < before[0] + 0.1 * (before[2] - before[0]),
+    `the map zooms and pans from the keyboard (${before.map((x) => x.toFixed(2))} → ${after.map((x) => x.toFixed(2))})`);
   await context.close();
   const real = consoleErrors.filter((e) => !e.includes("favicon") && !e.includes("ERR_INTERNET_DISCONNECTED"));
   check(real.length === 0, `no console errors (${real.join(" | ")})`);

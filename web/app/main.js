@@ -214,6 +214,8 @@ function bindTabs() {
       if (e.key === "End") selectTab(tabs[tabs.length - 1].id.slice(4), true);
     });
   });
+  $("map-in").addEventListener("click", () => map.zoomBy(0.8));
+  $("map-out").addEventListener("click", () => map.zoomBy(1.25));
   $("map-view").addEventListener("click", () => {
     const whole = map.view === "window";
     map.setView(whole ? "region" : "window");

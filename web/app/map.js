@@ -77,13 +77,32 @@ export class MissionMap {
     canvas.addEventListener("mouseup", (e) => this.up(e));
     canvas.addEventListener("dblclick", (e) => { e.preventDefault(); this.closePolygon(); });
     canvas.addEventListener("keydown", (e) => this.key(e));
+    canvas.addEventListener("wheel", (e) => { e.preventDefault(); this.zoomBy(e.deltaY > 0 ? 1.25 : 0.8, this.at(e)); }, { passive: false });
   }
 
   set(name, value) { this.layers[name] = value; this.draw(); }
   setMode(mode) { this.mode = mode; this.draft = []; this.selected = -1; this.draw(); }
-  setView(view) { this.view = view; this.draw(); }
+  setView(view) { this.view = view; this.zoom = null; this.draw(); }
+
+  /** Zooms by `factor` (< 1 zooms in) about a lon/lat point, or the view's centre. */
+  zoomBy(factor, at) {
+    const [x0, y0, x1, y1] = this.extent();
+    const [cx, cy] = at || [(x0 + x1) / 2, (y0 + y1) / 2];
+    const w = Math.min(20, Math.max(0.02, (x1 - x0) * factor)), h = (w * (y1 - y0)) / (x1 - x0);
+    const fx = (cx - x0) / (x1 - x0), fy = (cy - y0) / (y1 - y0);
+    this.zoom = [cx - fx * w, cy - fy * h, cx + (1 - fx) * w, cy + (1 - fy) * h];
+    this.draw();
+  }
+
+  /** Moves the view by a fraction of its size east and north. */
+  panBy(fx, fy) {
+    const [x0, y0, x1, y1] = this.extent(), dx = fx * (x1 - x0), dy = fy * (y1 - y0);
+    this.zoom = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];
+    this.draw();
+  }
 
   extent() {
+    if (this.zoom) return this.zoom;
     const w = this.layers.window;
     if (this.view === "window" && w) {
       const mx = 0.12 * (w.east_deg - w.west_deg), my = 0.12 * (w.north_deg - w.south_deg);
@@ -274,6 +293,7 @@ export class MissionMap {
   down(e) {
     const p = this.at(e);
     this.canvas.focus();
+    if (this.mode === "none") this.panFrom = p;
     if (this.mode === "window") this.dragBox = [p, p];
     else if (this.mode === "waypoints") {
       const k = this.nearest(p);
@@ -284,6 +304,12 @@ export class MissionMap {
   move(e) {
     const p = this.at(e);
     this.cb.onStatus?.(`${p[0].toFixed(3)}°E ${p[1].toFixed(3)}°N`);
+    if (this.panFrom && e.buttons) {
+      const [x0, y0, x1, y1] = this.extent(), dx = this.panFrom[0] - p[0], dy = this.panFrom[1] - p[1];
+      this.zoom = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];
+      this.draw();
+      return;
+    }
     if (this.dragBox) { this.dragBox[1] = p; this.draw(); }
     if (this.dragging != null && this.dragging >= 0) {
       const plan = this.layers.plan;
@@ -294,6 +320,7 @@ export class MissionMap {
 
   up(e) {
     const p = this.at(e);
+    this.panFrom = null;
     if (this.dragBox) {
       const [a, b] = this.dragBox; this.dragBox = null;
       const box = { west_deg: Math.min(a[0], b[0]), south_deg: Math.min(a[1], b[1]), east_deg: Math.max(a[0], b[0]), north_deg: Math.max(a[1], b[1]) };
@@ -322,6 +349,10 @@ export class MissionMap {
   }
 
   key(e) {
+    const zoomKey = { "+": 0.8, "=": 0.8, "-": 1.25 }[e.key];
+    if (zoomKey) { e.preventDefault(); this.zoomBy(zoomKey); }
+    const pan = { ArrowLeft: [-0.1, 0], ArrowRight: [0.1, 0], ArrowUp: [0, 0.1], ArrowDown: [0, -0.1] }[e.key];
+    if (pan) { e.preventDefault(); this.panBy(...pan); }
     if (this.mode === "nogo" && e.key === "Enter") this.closePolygon();
     if (this.mode === "nogo" && e.key === "Escape") { this.draft = []; this.draw(); }
     if (this.mode === "waypoints" && (e.key === "Delete" || e.key === "Backspace") && this.selected >= 0) {
