@@ -7,7 +7,7 @@
 use glider_core::artifact::MissionResult;
 use glider_core::canonical::to_canonical_json;
 use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, mission_for, run_planner};
+use glider_core::experiment::{RunOptions, run_planner};
 use glider_core::mission::DivePreset;
 use glider_core::planners;
 use wasm_bindgen::prelude::*;
@@ -41,7 +41,8 @@ fn options(dive: Option<String>) -> Result<RunOptions, JsError> {
     })
 }
 
-/// A loaded, validated episode.
+/// A loaded, validated episode, for node benchmarks and scripts; the page works through
+/// [`WebStudio`] and experiment specs.
 #[wasm_bindgen]
 pub struct WebEpisode(Episode);
 
@@ -58,32 +59,6 @@ impl WebEpisode {
         Self::new(BUILT_IN[0].1)
     }
 
-    /// An embedded episode by id (`csf`, `dse`).
-    pub fn named(id: &str) -> Result<WebEpisode, JsError> {
-        let (_, text) = BUILT_IN
-            .iter()
-            .find(|(k, _)| *k == id)
-            .ok_or_else(|| js(format!("no built-in episode `{id}`")))?;
-        Self::new(text)
-    }
-
-    /// Episode id.
-    pub fn id(&self) -> String {
-        self.0.id().to_owned()
-    }
-
-    /// Episode title.
-    pub fn title(&self) -> String {
-        self.0.pack().title.clone()
-    }
-
-    /// Preflight report as JSON (separation, lower bound, slack per glider).
-    pub fn preflight(&self, dive: Option<String>) -> Result<String, JsError> {
-        let mission = mission_for(&self.0, options(dive)?);
-        let report = self.0.preflight(&mission).map_err(js)?;
-        to_canonical_json(&report).map_err(js)
-    }
-
     /// Runs the reference mission (direct planner, seed 1, fixed dive) `n` times and
     /// returns the last fingerprint: the workload of the wasm-versus-native benchmark.
     pub fn bench_reference_mission(&self, n: u32) -> Result<String, JsError> {
@@ -98,20 +73,6 @@ impl WebEpisode {
                 .fingerprint;
         }
         Ok(fingerprint)
-    }
-
-    /// The artifact bundle (zip) of `result`, run on this episode: the same bytes as
-    /// `glider-range run --bundle` for the same inputs.
-    pub fn bundle(&self, result: &WebResult) -> Result<Vec<u8>, JsError> {
-        glider_formats::bundle::write_bundle(&self.0, &result.0).map_err(js)
-    }
-
-    /// Plans with a built-in planner and runs the mission.
-    pub fn run(&self, planner: &str, seed: u32, dive: Option<String>) -> Result<WebResult, JsError> {
-        let planner = planners::by_id(planner).map_err(js)?;
-        run_planner(&self.0, planner.as_ref(), u64::from(seed), options(dive)?)
-            .map(WebResult)
-            .map_err(js)
     }
 }
 
@@ -165,12 +126,6 @@ pub fn verify_bundle(name: &str, bytes: &[u8]) -> Result<String, JsError> {
         "metrics": b.result.metrics,
     });
     Ok(summary.to_string())
-}
-
-/// Ids of the embedded episodes.
-#[wasm_bindgen]
-pub fn builtin_episodes() -> Vec<String> {
-    BUILT_IN.iter().map(|(id, _)| (*id).to_owned()).collect()
 }
 
 /// Ids of the built-in planners.
