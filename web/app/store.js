@@ -40,15 +40,22 @@ export async function loadSession() {
 }
 
 let timer = null;
-/** Saves the session soon (coalescing bursts of edits); resolves when written. */
+let waiting = [];
+/**
+ * Saves the session soon, coalescing bursts of edits into one write; every call's promise
+ * resolves when the write that includes it has finished.
+ */
 export function saveSession(session) {
   clearTimeout(timer);
   return new Promise((resolve) => {
+    waiting.push(resolve);
     timer = setTimeout(async () => {
+      const done = waiting;
+      waiting = [];
       try {
         await tx("readwrite", (s) => s.put(structuredClone(session), KEY));
       } finally {
-        resolve();
+        done.forEach((r) => r());
       }
     }, 150);
   });
