@@ -168,7 +168,12 @@ impl WebStudio {
     pub fn build(&self, spec: &str) -> Result<WebBuilt, JsError> {
         let spec = parse_spec(spec)?;
         let episode = spec.episode(self.base(&spec.base)?, &self.source).map_err(js)?;
-        Ok(WebBuilt { spec, episode })
+        Ok(WebBuilt {
+            spec,
+            episode,
+            planned: std::cell::OnceCell::new(),
+            classes: std::cell::OnceCell::new(),
+        })
     }
 
     /// Imports a relief (NetCDF elevation/depth or GeoTIFF/COG) from a dropped file:
@@ -252,6 +257,10 @@ impl WebStudio {
 pub struct WebBuilt {
     spec: ExperimentSpec,
     episode: Episode,
+    /// The route stage's plan, made once and shared by the Routes tab and the run.
+    planned: std::cell::OnceCell<(glider_core::plan::FleetPlan, glider_core::planners::PlannerRef)>,
+    /// Point class per mission-grid node, made once for the masks layer and the counts.
+    classes: std::cell::OnceCell<Vec<u8>>,
 }
 
 #[wasm_bindgen]
@@ -316,7 +325,11 @@ impl WebBuilt {
         .to_string())
     }
 
-    fn classes(&self) -> Vec<u8> {
+    fn classes(&self) -> &[u8] {
+        self.classes.get_or_init(|| self.classify())
+    }
+
+    fn classify(&self) -> Vec<u8> {
         let b = self.episode.bathymetry();
         let masks = self.episode.masks();
         let g = b.geometry();
@@ -341,7 +354,7 @@ impl WebBuilt {
 
     fn class_counts(&self) -> Value {
         let mut n = [0usize; 5];
-        for c in self.classes() {
+        for &c in self.classes() {
             n[usize::from(c)] += 1;
         }
         json!({ "ocean": n[0], "shallow": n[1], "land": n[2], "no_go": n[3], "no_data": n[4] })
@@ -359,7 +372,7 @@ impl WebBuilt {
 
     /// Per mission-grid node: 0 ocean, 1 shallow, 2 land, 3 no-go, 4 no data.
     pub fn mask_classes(&self) -> Vec<u8> {
-        self.classes()
+        self.classes().to_vec()
     }
 
     /// Current vectors on an `n × n` lattice over the window at time `t_s` and depth
@@ -453,13 +466,22 @@ impl WebBuilt {
 
     /// The route stage's plan, without running it: `{plan, planner, sha256}` as JSON.
     pub fn plan(&self) -> Result<String, JsError> {
-        let (plan, planner) = self.spec.plan(&self.episode).map_err(js)?;
-        Ok(json!({ "sha256": digest(&plan).map_err(js)?, "plan": plan, "planner": planner }).to_string())
+        let (plan, planner) = self.planned()?;
+        Ok(json!({ "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner }).to_string())
+    }
+
+    fn planned(&self) -> Result<&(glider_core::plan::FleetPlan, glider_core::planners::PlannerRef), JsError> {
+        if let Some(p) = self.planned.get() {
+            return Ok(p);
+        }
+        let p = self.spec.plan(&self.episode).map_err(js)?;
+        Ok(self.planned.get_or_init(|| p))
     }
 
     /// Plans (or takes the given plan), flies, observes and scores the mission.
     pub fn run(&self) -> Result<WebResult, JsError> {
-        self.spec.run(&self.episode).map(WebResult).map_err(js)
+        let (plan, planner) = self.planned()?.clone();
+        self.spec.fly(&self.episode, plan, planner).map(WebResult).map_err(js)
     }
 
     /// The artifact bundle of `result`: the bytes `glider-range run --spec` writes.

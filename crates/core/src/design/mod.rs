@@ -465,6 +465,12 @@ impl ExperimentSpec {
     /// be [`ExperimentSpec::build`]'s output.
     pub fn run(&self, episode: &Episode) -> Result<MissionResult, DesignError> {
         let (plan, planner) = self.plan(episode)?;
+        self.fly(episode, plan, planner)
+    }
+
+    /// Flies a plan that [`ExperimentSpec::plan`] already made for `episode`, so a
+    /// caller that showed the plan first does not plan twice.
+    pub fn fly(&self, episode: &Episode, plan: FleetPlan, planner: PlannerRef) -> Result<MissionResult, DesignError> {
         let options = RunOptions {
             dive: None,
             check_plan: self.check_plan,
