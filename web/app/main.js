@@ -109,24 +109,17 @@ export function refresh() {
   showCard();
 }
 
-/** Which layers each tab shows. */
+/** Which of the tab-scoped layers each tab shows. */
 function showLayers() {
-  const t = state.tab;
-  const keep = {
+  map.shown = new Set({
     currents: ["currents"], science: ["science"], segments: ["segments"],
     simulate: ["tracks", "observations"], validate: ["reference", "tracks", "observations"],
-  }[t] || [];
-  for (const name of ["currents", "science", "reference", "segments", "tracks", "observations"]) {
-    if (!keep.includes(name)) map.layers[`hidden_${name}`] = map.layers[name], map.layers[name] = null;
-    else if (!map.layers[name] && map.layers[`hidden_${name}`]) map.layers[name] = map.layers[`hidden_${name}`];
-  }
+  }[state.tab] || []);
   map.draw();
 }
 
 export function setLayer(name, value) {
-  map.layers[`hidden_${name}`] = value;
-  map.layers[name] = value;
-  showLayers();
+  map.set(name, value);
 }
 
 function short(v) {

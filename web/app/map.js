@@ -4,6 +4,8 @@
 // field, segments, the plan and the executed track. Our own canvas rather than MapLibre:
 // the page must work offline from a static host, with no tile server, and every layer
 // is a grid or a few polylines we already hold.
+/** Layers a tab turns on (`MissionMap.shown`); the rest are always drawn. */
+const TAB_LAYERS = new Set(["currents", "science", "reference", "segments", "tracks", "observations"]);
 const ISOBATHS_M = [20, 50, 100, 200, 500, 1000, 2000, 3000];
 const OCEAN = [[0, [214, 240, 246]], [50, [160, 210, 228]], [200, [104, 170, 206]], [1000, [55, 110, 170]], [3500, [30, 50, 110]]];
 const LAND = [[0, [196, 214, 160]], [200, [170, 160, 110]], [1500, [150, 120, 90]]];
@@ -68,6 +70,7 @@ export class MissionMap {
     this.g = canvas.getContext("2d");
     this.cb = { onWindow, onPolygon, onWaypoints, onStatus };
     this.layers = {};
+    this.shown = new Set();
     this.mode = "none";
     this.view = "window";
     this.draft = [];
@@ -183,7 +186,8 @@ export class MissionMap {
   }
 
   draw() {
-    const g = this.g, c = this.canvas, L = this.layers;
+    const g = this.g, c = this.canvas;
+    const L = Object.fromEntries(Object.entries(this.layers).filter(([k]) => !TAB_LAYERS.has(k) || this.shown.has(k)));
     g.clearRect(0, 0, c.width, c.height);
     g.fillStyle = "#eef3f8"; g.fillRect(0, 0, c.width, c.height);
     const { X, Y } = this.projection();
