@@ -6,19 +6,16 @@
 // and the 54-mission benchmark (web/bench.html) on one worker and on a pool of one worker
 // per core, each checked line by line against the native golden list.
 // usage: node scripts/bench/page.mjs [LOADS] [RUNS]   (serves web/dist; build it first)
-import { chromium } from "playwright-core";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../static-server.mjs";
+import { launch } from "../../tests/browser/harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 const [loads = 5, runs = 20] = process.argv.slice(2).map(Number);
 const { server, url } = await startStaticServer(join(root, "web/dist"));
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
+const browser = await launch();
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 try {
   const tti = [];

@@ -3,28 +3,21 @@
 // window is read by HTTP range requests without downloading the file, the 54-mission
 // benchmark over a pool of page workers gives the golden list, and the site works from a
 // sub-path. The guided tabs are walked by walk.mjs. Writes target/browser/smoke-*.png.
-import { chromium } from "playwright-core";
 import { readFile, mkdir, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
+import { checks, launch } from "./harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 await mkdir(join(root, "target/browser"), { recursive: true });
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-});
-const failures = [];
-const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
+const browser = await launch(["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]);
+const { check, watch, consoleErrors, finish } = checks();
 try {
   const page = await browser.newPage({ viewport: { width: 1100, height: 1300 } });
-  const consoleErrors = [];
-  page.on("console", (m) => m.type() === "error" && consoleErrors.push(m.text()));
-  page.on("pageerror", (e) => consoleErrors.push(String(e)));
+  watch(page);
   await page.goto(url);
   await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
   await page.click("#tab-files");
@@ -80,13 +73,10 @@ try {
     parent.server.close();
   }
 
-  const real = consoleErrors.filter((e) => !e.includes("favicon"));
+  const real = consoleErrors();
   check(real.length === 0, `no console errors (${real.join(" | ")})`);
 } finally {
   await browser.close();
   server.close();
 }
-if (failures.length) {
-  console.error(`${failures.length} browser check(s) failed`);
-  process.exit(1);
-}
+finish();

@@ -6,7 +6,6 @@
 // re-imported, "change one thing", the share link in a fresh browser, reload restoring
 // the session, offline reload, cancel, and accessibility basics. Screenshots of every tab
 // go to target/browser/tab-*.png.
-import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
 import { mkdir, readFile, writeFile } from "node:fs/promises";
@@ -14,6 +13,7 @@ import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
 import { axis, grid4, writeCdf1 } from "./cdf1.mjs";
+import { checks, launch } from "./harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 const out = join(root, "target/browser");
@@ -24,17 +24,8 @@ const golden = (await readFile(join(root, "crates/core/tests/golden/csf-direct-s
 const bundleGolden = (await readFile(join(root, "crates/formats/tests/golden/bundle-csf-direct-seed1-fixed.txt"), "utf8")).split(" ")[1];
 
 const { server, url } = await startStaticServer(join(root, "web/dist"));
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
-const failures = [];
-const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
-const consoleErrors = [];
-const watch = (page) => {
-  page.on("console", (m) => m.type() === "error" && consoleErrors.push(m.text()));
-  page.on("pageerror", (e) => consoleErrors.push(String(e)));
-};
+const browser = await launch();
+const { check, watch, consoleErrors, finish } = checks();
 const ready = (page) => page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 90_000 });
 const text = (page, sel) => page.textContent(sel);
 const until = (page, fn, arg) => page.waitForFunction(fn, arg, { timeout: 90_000 });
@@ -428,13 +419,10 @@ try {
   check(after[2] - after[0] < before[2] - before[0] && after[0] < before[0] + 0.1 * (before[2] - before[0]),
     `the map zooms and pans from the keyboard (${before.map((x) => x.toFixed(2))} → ${after.map((x) => x.toFixed(2))})`);
   await context.close();
-  const real = consoleErrors.filter((e) => !e.includes("favicon") && !e.includes("ERR_INTERNET_DISCONNECTED"));
+  const real = consoleErrors(["ERR_INTERNET_DISCONNECTED"]);
   check(real.length === 0, `no console errors (${real.join(" | ")})`);
 } finally {
   await browser.close();
   server.close();
 }
-if (failures.length) {
-  console.error(`${failures.length} browser check(s) failed`);
-  process.exit(1);
-}
+finish();
