@@ -1,0 +1,55 @@
+//! Renders a fixture scene to a PNG: `cargo run -p glider_view --example snapshot --
+//! <terrain|trajectory|fields|bench-N> <top|oblique|along> OUT.png [exaggeration]`.
+
+use glider_view::{FieldMode, MissionView, Preset, ViewSettings, fixtures};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (Some(name), Some(preset), Some(out)) = (args.get(1), args.get(2), args.get(3)) else {
+        eprintln!("usage: snapshot <terrain|trajectory|fields|bench-N> <top|oblique|along> OUT.png [exaggeration]");
+        std::process::exit(2);
+    };
+    let Some(scene) = fixtures::by_name(name) else {
+        eprintln!("unknown fixture {name:?}");
+        std::process::exit(2);
+    };
+    let preset = match preset.as_str() {
+        "top" => Preset::Top,
+        "along" => Preset::AlongTrack,
+        _ => Preset::Oblique,
+    };
+    let exaggeration = args
+        .get(4)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(ViewSettings::default().exaggeration);
+    let result = pollster::block_on(async {
+        let mut view = MissionView::offscreen(960, 640).await?;
+        view.set_settings(ViewSettings {
+            exaggeration,
+            field_mode: FieldMode::Drape,
+            ..ViewSettings::default()
+        });
+        view.set_scene(scene)?;
+        view.preset(preset);
+        let image = view.render_image()?;
+        Ok::<_, glider_view::ViewError>((image, view.last_frame()))
+    });
+    match result {
+        Ok((image, stats)) => {
+            let file = std::fs::File::create(out).expect("create the PNG");
+            let mut enc = png::Encoder::new(std::io::BufWriter::new(file), image.width, image.height);
+            enc.set_color(png::ColorType::Rgba);
+            enc.write_header()
+                .and_then(|mut w| w.write_image_data(&image.rgba))
+                .expect("write the PNG");
+            println!(
+                "{out}: {} tiles, {} triangles, {} draw calls",
+                stats.tiles, stats.triangles, stats.draw_calls
+            );
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}

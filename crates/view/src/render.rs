@@ -1,0 +1,631 @@
+//! The renderer: device and target, the five pipelines, the scene's GPU resources, and one
+//! frame (tile selection, uniform, passes). Native code renders offscreen and reads the
+//! pixels back; the page renders to an OffscreenCanvas surface ([`crate::web`]).
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::camera::{Camera, FOV_Y_RAD, Preset};
+use crate::geometry::{Geometry, Rect, Segment, Sprite, ValueVertex, value_range};
+use crate::lod::{LodView, Placement, Pyramid, TILE_CELLS, TILE_TRIANGLES, TRIANGLE_BUDGET};
+use crate::pipelines::Pipelines;
+use crate::scene::{LocalFrame, Scene};
+use crate::settings::{FieldMode, ViewSettings};
+use crate::{Colormap, ViewError};
+
+/// The colour format of offscreen frames (and the preferred surface format): not sRGB,
+/// because the colour tables already hold display values.
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Counts for one frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Draw calls issued.
+    pub draw_calls: u32,
+    /// Triangles submitted.
+    pub triangles: u64,
+    /// Terrain tiles drawn.
+    pub tiles: u32,
+}
+
+/// An RGBA8 image read back from an offscreen frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Rows top first, 4 bytes per pixel.
+    pub rgba: Vec<u8>,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct FrameUniform {
+    view_proj: [[f32; 4]; 4],
+    rows: [[f32; 4]; 10],
+}
+
+pub(crate) enum Target {
+    Offscreen(wgpu::Texture),
+    #[cfg(target_arch = "wasm32")]
+    Surface(wgpu::Surface<'static>, wgpu::SurfaceConfiguration),
+}
+
+struct SceneGpu {
+    scene: Scene,
+    frame: LocalFrame,
+    pyramid: Pyramid,
+    placement: Placement,
+    max_depth_m: f32,
+    max_land_m: f32,
+    field_range: Option<(f32, f32)>,
+    bind_group: wgpu::BindGroup,
+    geometry: Geometry,
+    segments: Option<wgpu::Buffer>,
+    sprites: Option<wgpu::Buffer>,
+    mesh: Option<(wgpu::Buffer, wgpu::Buffer)>,
+}
+
+/// The Mission View: owns the device, the target and the scene's GPU resources.
+pub struct MissionView {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: String,
+    target: Target,
+    width: u32,
+    height: u32,
+    depth: wgpu::TextureView,
+    pipes: Pipelines,
+    uniform: wgpu::Buffer,
+    cmaps: wgpu::TextureView,
+    tile_mesh: (wgpu::Buffer, wgpu::Buffer, u32),
+    tiles: wgpu::Buffer,
+    rects: wgpu::Buffer,
+    max_texture: u32,
+    state: Option<SceneGpu>,
+    settings: ViewSettings,
+    /// The camera; move it freely, then call [`MissionView::render`].
+    pub camera: Camera,
+    framing: Camera,
+    last: FrameStats,
+}
+
+const MAX_TILES: u64 = (TRIANGLE_BUDGET / TILE_TRIANGLES) as u64 + 4;
+const MAX_RECTS: u64 = 16;
+
+impl MissionView {
+    /// A view that renders offscreen (native tests, figures, benchmarks): Vulkan first
+    /// (lavapipe on a machine without a GPU), then GL.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub async fn offscreen(width: u32, height: u32) -> Result<Self, ViewError> {
+        // GL is only asked when there is no Vulkan adapter: probing EGL prints noise.
+        let mut adapter = Err(ViewError::NoAdapter("no Vulkan or GL adapter".into()));
+        for backends in [wgpu::Backends::VULKAN, wgpu::Backends::GL] {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            adapter = instance.request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: None, ..Default::default() }).await.map_err(|e| ViewError::NoAdapter(e.to_string()));
+            if adapter.is_ok() {
+                break;
+            }
+        }
+        let adapter = adapter?;
+        let (device, queue) = Self::device(&adapter).await?;
+        let texture = Self::colour_texture(&device, width, height);
+        Self::with_target(device, queue, &adapter, Target::Offscreen(texture), width, height)
+    }
+
+    pub(crate) async fn device(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), ViewError> {
+        // The adapter's own limits: WebGL2's defaults cap textures at 2048, too small for
+        // a 4096² terrain.
+        let limits = adapter.limits();
+        adapter
+            .request_device(&wgpu::DeviceDescriptor { label: Some("mission-view"), required_limits: limits, ..Default::default() })
+            .await
+            .map_err(|e| ViewError::Device(e.to_string()))
+    }
+
+    fn colour_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("frame"),
+            size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOUR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        })
+    }
+
+    fn depth_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureView {
+        device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("depth"),
+                size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    }
+
+    pub(crate) fn with_target(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter, target: Target, width: u32, height: u32) -> Result<Self, ViewError> {
+        let format = match &target {
+            Target::Offscreen(_) => COLOUR_FORMAT,
+            #[cfg(target_arch = "wasm32")]
+            Target::Surface(_, config) => config.format,
+        };
+        let pipes = Pipelines::new(&device, format);
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame-uniform"),
+            size: size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let cmaps = texture_r(&device, &queue, "colour-maps", wgpu::TextureFormat::Rgba8Unorm, 256, Colormap::ALL.len() as u32, &crate::colormap::texture_bytes(), 4);
+        let (vertices, indices) = tile_mesh();
+        let tile_mesh = (
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("tile-vertices"), contents: bytemuck::cast_slice(&vertices), usage: wgpu::BufferUsages::VERTEX }),
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("tile-indices"), contents: bytemuck::cast_slice(&indices), usage: wgpu::BufferUsages::INDEX }),
+            indices.len() as u32,
+        );
+        let dynamic = |label, size| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+        let tiles = dynamic("tiles", MAX_TILES * 16);
+        let rects = dynamic("rects", MAX_RECTS * size_of::<Rect>() as u64);
+        let info = adapter.get_info();
+        let max_texture = device.limits().max_texture_dimension_2d;
+        let framing = Camera::framing(Vec3::ZERO, [1.0, 1.0]);
+        Ok(MissionView {
+            depth: Self::depth_texture(&device, width, height),
+            device,
+            queue,
+            adapter: format!("{} ({:?})", info.name, info.backend),
+            target,
+            width,
+            height,
+            pipes,
+            uniform,
+            cmaps: cmaps.create_view(&Default::default()),
+            tile_mesh,
+            tiles,
+            rects,
+            max_texture,
+            state: None,
+            settings: ViewSettings::default(),
+            camera: framing,
+            framing,
+            last: FrameStats::default(),
+        })
+    }
+
+    /// The adapter's name and backend, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)".
+    pub fn adapter(&self) -> &str {
+        &self.adapter
+    }
+
+    /// The frame size in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Counts of the last frame.
+    pub fn last_frame(&self) -> FrameStats {
+        self.last
+    }
+
+    /// The scene drawn, if one is set.
+    pub fn scene(&self) -> Option<&Scene> {
+        self.state.as_ref().map(|s| &s.scene)
+    }
+
+    /// The display settings.
+    pub fn settings(&self) -> ViewSettings {
+        self.settings
+    }
+
+    /// Changes the display settings (brought into range first).
+    pub fn set_settings(&mut self, settings: ViewSettings) {
+        let settings = settings.sanitised();
+        let rebuild = settings != self.settings;
+        self.settings = settings;
+        if rebuild && let Some(st) = &mut self.state {
+            st.geometry = Geometry::build(&st.scene, &self.settings, &st.frame);
+            (st.segments, st.sprites, st.mesh) = upload_geometry(&self.device, &st.geometry);
+        }
+    }
+
+    /// Resizes the frame.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let (width, height) = (width.clamp(1, self.max_texture), height.clamp(1, self.max_texture));
+        self.width = width;
+        self.height = height;
+        self.depth = Self::depth_texture(&self.device, width, height);
+        match &mut self.target {
+            Target::Offscreen(t) => *t = Self::colour_texture(&self.device, width, height),
+            #[cfg(target_arch = "wasm32")]
+            Target::Surface(surface, config) => {
+                config.width = width;
+                config.height = height;
+                surface.configure(&self.device, config);
+            }
+        }
+    }
+
+    /// Checks and uploads a scene, builds its LOD pyramid and frames the camera on it.
+    pub fn set_scene(&mut self, scene: Scene) -> Result<(), ViewError> {
+        scene.check()?;
+        let g = &scene.terrain.grid;
+        let frame = LocalFrame::for_grid(g);
+        let z: Vec<f32> = scene.terrain.depth_m.iter().map(|d| -d).collect();
+        let pyramid = Pyramid::build(g.nx, g.ny, &z);
+        let [x0, y0] = frame.to_xy(g.lon0_deg, g.lat0_deg);
+        let placement = Placement { x0_m: x0 as f32, y0_m: y0 as f32, dx_m: (g.dlon_deg * frame.m_per_deg_lon) as f32, dy_m: (g.dlat_deg * frame.m_per_deg_lat) as f32, exaggeration: 1.0 };
+        let heights = self.height_texture(&pyramid)?;
+        let field_range = scene.field.as_ref().and_then(|f| value_range(f.values.iter().copied()));
+        let field = match &scene.field {
+            Some(f) => {
+                let (w, h) = (f.grid.nx as u32, f.grid.ny as u32);
+                if w.max(h) > self.max_texture {
+                    return Err(ViewError::TooLarge { what: "the field", side: w.max(h), max: self.max_texture });
+                }
+                let v: Vec<f32> = f.values.iter().map(|v| if v.is_finite() { *v } else { -1e30 }).collect();
+                texture_r(&self.device, &self.queue, "field", wgpu::TextureFormat::R32Float, w, h, bytemuck::cast_slice(&v), 4)
+            }
+            None => texture_r(&self.device, &self.queue, "field", wgpu::TextureFormat::R32Float, 2, 2, &[0; 16], 4),
+        };
+        let bind_group = self.pipes.bind_group(&self.device, &self.uniform, &heights.create_view(&Default::default()), &self.cmaps, &field.create_view(&Default::default()));
+        let finite = || scene.terrain.depth_m.iter().copied().filter(|d| d.is_finite());
+        let max_depth_m = finite().fold(1.0f32, f32::max);
+        let max_land_m = finite().fold(0.0f32, |m, d| m.max(-d));
+        let geometry = Geometry::build(&scene, &self.settings, &frame);
+        let (segments, sprites, mesh) = upload_geometry(&self.device, &geometry);
+        let half = [placement.dx_m * (g.nx - 1) as f32 / 2.0, placement.dy_m * (g.ny - 1) as f32 / 2.0];
+        self.framing = Camera::framing(Vec3::new(0.0, 0.0, -0.5 * max_depth_m * self.settings.exaggeration), half);
+        self.camera = self.framing;
+        self.state = Some(SceneGpu { scene, frame, pyramid, placement, max_depth_m, max_land_m, field_range, bind_group, geometry, segments, sprites, mesh });
+        Ok(())
+    }
+
+    /// Moves the camera to a preset view of the scene (reset is [`Preset::Oblique`]).
+    pub fn preset(&mut self, preset: Preset) {
+        let ex = self.settings.exaggeration;
+        let track = self.state.as_ref().and_then(|st| {
+            let run = st.scene.runs.first()?;
+            let (a, b) = (run.track.first()?, run.track.get(run.track.len() / 4)?);
+            let w = |p: &crate::scene::TrackPoint| {
+                let [x, y] = st.frame.to_xy(p.lon_deg, p.lat_deg);
+                Vec3::new(x as f32, y as f32, -p.depth_m as f32 * ex)
+            };
+            Some([w(a), w(b)])
+        });
+        self.camera.preset(preset, self.framing, track);
+    }
+
+    fn height_texture(&self, pyramid: &Pyramid) -> Result<wgpu::Texture, ViewError> {
+        // Mip L of a W-wide texture is W >> L wide; pad level 0 so every decimated level fits.
+        let r = pyramid.root_level;
+        let pad = |n: usize| (((n - 1).max(1)).div_ceil(1 << r) + 1) << r;
+        let (w, h) = (pad(pyramid.nx) as u32, pad(pyramid.ny) as u32);
+        if w.max(h) > self.max_texture {
+            return Err(ViewError::TooLarge { what: "the terrain", side: w.max(h), max: self.max_texture });
+        }
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("heights"),
+            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            mip_level_count: r + 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (l, level) in pyramid.levels.iter().enumerate() {
+            let (lw, lh) = ((w >> l).max(1) as usize, (h >> l).max(1) as usize);
+            let mut padded = Vec::with_capacity(lw * lh);
+            for j in 0..lh {
+                let row = &level.z_m[j.min(level.height - 1) * level.width..][..level.width];
+                padded.extend((0..lw).map(|i| row[i.min(level.width - 1)]));
+            }
+            self.queue.write_texture(
+                wgpu::TexelCopyTextureInfo { texture: &texture, mip_level: l as u32, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+                bytemuck::cast_slice(&padded),
+                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(lw as u32 * 4), rows_per_image: Some(lh as u32) },
+                wgpu::Extent3d { width: lw as u32, height: lh as u32, depth_or_array_layers: 1 },
+            );
+        }
+        Ok(texture)
+    }
+
+    fn uniform(&self, st: &SceneGpu) -> FrameUniform {
+        let s = &self.settings;
+        let aspect = self.width as f32 / self.height as f32;
+        let eye = self.camera.eye();
+        let p = &st.placement;
+        let (field_xy, field_n) = match (&st.scene.field, st.field_range) {
+            (Some(f), Some((lo, hi))) => {
+                let [x, y] = st.frame.to_xy(f.grid.lon0_deg, f.grid.lat0_deg);
+                let (dx, dy) = (f.grid.dlon_deg * st.frame.m_per_deg_lon, f.grid.dlat_deg * st.frame.m_per_deg_lat);
+                ([x as f32, y as f32, dx as f32, dy as f32], [f.grid.nx as f32, f.grid.ny as f32, lo, hi])
+            }
+            _ => ([0.0, 0.0, 1.0, 1.0], [2.0, 2.0, 0.0, 1.0]),
+        };
+        let drape = (s.field_mode == FieldMode::Drape && st.field_range.is_some()) as u8 as f32;
+        let topo = (s.terrain_colormap == Colormap::Topo) as u8 as f32;
+        let depth_hi = if topo > 0.5 { st.max_depth_m.max(st.max_land_m) } else { st.max_depth_m };
+        let time = s.time_s.map_or(f32::MAX, |t| t as f32);
+        let sun = Vec3::new(-0.5, 0.5, std::f32::consts::FRAC_1_SQRT_2).normalize();
+        FrameUniform {
+            view_proj: self.camera.view_proj(aspect).to_cols_array_2d(),
+            rows: [
+                [eye.x, eye.y, eye.z, s.exaggeration],
+                [self.width as f32, self.height as f32, time, 0.0],
+                [p.x0_m, p.y0_m, p.dx_m, p.dy_m],
+                [st.pyramid.nx as f32, st.pyramid.ny as f32, 0.5 * p.dx_m.max(p.dy_m) * s.exaggeration.sqrt(), 0.0],
+                [0.0, depth_hi, s.contour_interval_m, s.hillshade as u8 as f32],
+                [s.terrain_colormap.row() as f32, s.field_colormap.row() as f32, drape, topo],
+                field_xy,
+                field_n,
+                [sun.x, sun.y, sun.z, 0.45],
+                [0.0; 4],
+            ],
+        }
+    }
+
+    /// The legend bar and scale bar, in pixels.
+    fn overlay(&self, st: &SceneGpu) -> (Vec<Rect>, crate::pick::ScaleBar) {
+        let bar = crate::pick::scale_bar(&self.camera, self.width, self.height);
+        let (w, h) = (self.width as f32, self.height as f32);
+        let frame_colour = [0.05, 0.06, 0.09, 0.9];
+        let white = [0.95, 0.95, 0.95, 1.0];
+        let mut rects = Vec::new();
+        // Legend: the seabed colour ramp, top left.
+        let (x0, y0, x1, y1) = (12.0, 12.0, 12.0 + (w * 0.25).min(180.0), 24.0);
+        rects.push(Rect { rect: [x0 - 2.0, y0 - 2.0, x1 + 2.0, y1 + 2.0], colour: frame_colour, params: [-1.0; 4] });
+        let row = if self.settings.field_mode != FieldMode::Off && st.field_range.is_some() { self.settings.field_colormap } else { self.settings.terrain_colormap };
+        rects.push(Rect { rect: [x0, y0, x1, y1], colour: white, params: [row.row() as f32, 0.0, 0.0, 0.0] });
+        // Scale bar, bottom left.
+        let (bx, by) = (12.0, h - 18.0);
+        rects.push(Rect { rect: [bx - 2.0, by - 2.0, bx + bar.pixels + 2.0, by + 6.0], colour: frame_colour, params: [-1.0; 4] });
+        rects.push(Rect { rect: [bx, by, bx + bar.pixels, by + 4.0], colour: white, params: [-1.0; 4] });
+        (rects, bar)
+    }
+
+    /// Draws one frame into `view`; returns its counts.
+    fn encode(&mut self, colour: &wgpu::TextureView) -> Result<FrameStats, ViewError> {
+        let st = self.state.as_ref().ok_or(ViewError::NoScene)?;
+        let aspect = self.width as f32 / self.height as f32;
+        let lod = LodView {
+            eye: self.camera.eye(),
+            planes: self.camera.frustum(aspect),
+            px_per_rad: self.height as f32 / (2.0 * (FOV_Y_RAD / 2.0).tan()),
+            max_error_px: 1.5,
+        };
+        let placement = Placement { exaggeration: self.settings.exaggeration, ..st.placement };
+        let selected = st.pyramid.select(&lod, &placement);
+        let instances: Vec<[f32; 4]> = selected
+            .iter()
+            .take(MAX_TILES as usize)
+            .map(|t| [(t.tx as usize * TILE_CELLS) as f32, (t.ty as usize * TILE_CELLS) as f32, (1u32 << t.level) as f32, t.level as f32])
+            .collect();
+        self.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.uniform(st)));
+        if !instances.is_empty() {
+            self.queue.write_buffer(&self.tiles, 0, bytemuck::cast_slice(&instances));
+        }
+        let (rects, _) = self.overlay(st);
+        self.queue.write_buffer(&self.rects, 0, bytemuck::cast_slice(&rects));
+        let mut stats = FrameStats { tiles: instances.len() as u32, ..FrameStats::default() };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("mission-view"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: colour,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.043, g: 0.063, b: 0.098, a: 1.0 }), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &st.bind_group, &[]);
+            if !instances.is_empty() {
+                pass.set_pipeline(&self.pipes.terrain);
+                pass.set_vertex_buffer(0, self.tile_mesh.0.slice(..));
+                pass.set_vertex_buffer(1, self.tiles.slice(..));
+                pass.set_index_buffer(self.tile_mesh.1.slice(..), wgpu::IndexFormat::Uint16);
+                pass.draw_indexed(0..self.tile_mesh.2, 0, 0..instances.len() as u32);
+                stats.draw_calls += 1;
+                stats.triangles += (instances.len() * TILE_TRIANGLES) as u64;
+            }
+            let mut instanced = |pass: &mut wgpu::RenderPass<'_>, pipe: &wgpu::RenderPipeline, buf: &Option<wgpu::Buffer>, count: usize| {
+                if let Some(buf) = buf {
+                    pass.set_pipeline(pipe);
+                    pass.set_vertex_buffer(0, buf.slice(..));
+                    pass.draw(0..6, 0..count as u32);
+                    stats.draw_calls += 1;
+                    stats.triangles += 2 * count as u64;
+                }
+            };
+            instanced(&mut pass, &self.pipes.lines, &st.segments, st.geometry.segments.len());
+            instanced(&mut pass, &self.pipes.sprites, &st.sprites, st.geometry.sprites.len());
+            if let Some((vb, ib)) = &st.mesh {
+                pass.set_pipeline(&self.pipes.mesh);
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..st.geometry.mesh_indices.len() as u32, 0, 0..1);
+                stats.draw_calls += 1;
+                stats.triangles += st.geometry.mesh_indices.len() as u64 / 3;
+            }
+            pass.set_pipeline(&self.pipes.overlay);
+            pass.set_vertex_buffer(0, self.rects.slice(..));
+            pass.draw(0..6, 0..rects.len() as u32);
+            stats.draw_calls += 1;
+            stats.triangles += 2 * rects.len() as u64;
+        }
+        self.queue.submit([encoder.finish()]);
+        self.last = stats;
+        Ok(stats)
+    }
+
+    /// Draws one frame to the target (presenting it on a surface).
+    pub fn render(&mut self) -> Result<FrameStats, ViewError> {
+        match &self.target {
+            Target::Offscreen(t) => {
+                let view = t.create_view(&Default::default());
+                self.encode(&view)
+            }
+            #[cfg(target_arch = "wasm32")]
+            Target::Surface(surface, _) => {
+                let frame = match surface.get_current_texture() {
+                    wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+                    other => return Err(ViewError::Readback(format!("no surface texture: {other:?}"))),
+                };
+                let view = frame.texture.create_view(&Default::default());
+                let stats = self.encode(&view)?;
+                frame.present();
+                Ok(stats)
+            }
+        }
+    }
+
+    /// Renders one frame offscreen and reads it back (native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn render_image(&mut self) -> Result<Image, ViewError> {
+        self.render()?;
+        let Target::Offscreen(texture) = &self.target;
+        let (w, h) = (self.width, self.height);
+        let row = (w * 4).div_ceil(256) * 256;
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor { label: Some("readback"), size: (row * h) as u64, usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ, mapped_at_creation: false });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: Some(h) } },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        self.queue.submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ViewError::Readback(e.to_string()))?;
+        rx.recv().map_err(|e| ViewError::Readback(e.to_string()))?.map_err(|e| ViewError::Readback(e.to_string()))?;
+        let data = buffer.slice(..).get_mapped_range().map_err(|e| ViewError::Readback(e.to_string()))?;
+        let mut rgba = Vec::with_capacity((w * h * 4) as usize);
+        for y in 0..h as usize {
+            rgba.extend_from_slice(&data[y * row as usize..][..(w * 4) as usize]);
+        }
+        Ok(Image { width: w, height: h, rgba })
+    }
+
+    /// Waits until the GPU has finished every submitted frame (native; for benchmarks).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn finish(&self) -> Result<(), ViewError> {
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map(|_| ()).map_err(|e| ViewError::Readback(e.to_string()))
+    }
+
+    /// What is under pixel (px, py): the seabed, a track state or an observation.
+    pub fn pick(&self, px: f32, py: f32) -> Option<crate::Pick> {
+        let st = self.state.as_ref()?;
+        crate::pick::pick(&st.scene, &st.frame, &st.pyramid, &Placement { exaggeration: self.settings.exaggeration, ..st.placement }, &self.camera, px, py, self.width, self.height)
+    }
+
+    /// The legend entries and scale bar of the current frame, for labels drawn by the page.
+    pub fn legend(&self) -> Option<crate::pick::Legend> {
+        let st = self.state.as_ref()?;
+        let (_, bar) = self.overlay(st);
+        let field = if self.settings.field_mode != FieldMode::Off { st.scene.field.as_ref().zip(st.field_range) } else { None };
+        Some(match field {
+            Some((f, (lo, hi))) => crate::pick::Legend { label: f.label.clone(), colormap: self.settings.field_colormap.name(), min: lo as f64, max: hi as f64, scale: bar },
+            None => crate::pick::Legend { label: "seabed depth (m)".into(), colormap: self.settings.terrain_colormap.name(), min: 0.0, max: st.max_depth_m as f64, scale: bar },
+        })
+    }
+}
+
+/// A one-level 2D texture of `format` (`bpp` bytes a texel) filled with `bytes`.
+#[allow(clippy::too_many_arguments)]
+fn texture_r(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format: wgpu::TextureFormat, w: u32, h: u32, bytes: &[u8], bpp: u32) -> wgpu::Texture {
+    device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &bytes[..(w * h * bpp) as usize],
+    )
+}
+
+type GeometryBuffers = (Option<wgpu::Buffer>, Option<wgpu::Buffer>, Option<(wgpu::Buffer, wgpu::Buffer)>);
+
+fn upload_geometry(device: &wgpu::Device, g: &Geometry) -> GeometryBuffers {
+    let buffer = |label, bytes: &[u8], usage| {
+        (!bytes.is_empty()).then(|| device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytes, usage }))
+    };
+    let segments = buffer("segments", bytemuck::cast_slice::<Segment, u8>(&g.segments), wgpu::BufferUsages::VERTEX);
+    let sprites = buffer("sprites", bytemuck::cast_slice::<Sprite, u8>(&g.sprites), wgpu::BufferUsages::VERTEX);
+    let mesh = buffer("mesh-vertices", bytemuck::cast_slice::<ValueVertex, u8>(&g.mesh_vertices), wgpu::BufferUsages::VERTEX)
+        .zip(buffer("mesh-indices", bytemuck::cast_slice::<u32, u8>(&g.mesh_indices), wgpu::BufferUsages::INDEX));
+    (segments, sprites, mesh)
+}
+
+/// The shared tile mesh: (TILE_CELLS + 1)² grid vertices, then a skirt copy of the edge.
+fn tile_mesh() -> (Vec<[f32; 3]>, Vec<u16>) {
+    let n = TILE_CELLS as u16 + 1;
+    let mut vertices: Vec<[f32; 3]> = (0..n).flat_map(|j| (0..n).map(move |i| [i as f32, j as f32, 0.0])).collect();
+    let mut indices = Vec::with_capacity(TILE_TRIANGLES * 3);
+    let at = |i: u16, j: u16| j * n + i;
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            indices.extend_from_slice(&[a, b, c, a, c, d]);
+        }
+    }
+    let edges: [Vec<(u16, u16)>; 4] = [
+        (0..n).map(|i| (i, 0)).collect(),
+        (0..n).map(|i| (i, n - 1)).collect(),
+        (0..n).map(|j| (0, j)).collect(),
+        (0..n).map(|j| (n - 1, j)).collect(),
+    ];
+    for edge in edges {
+        let base = vertices.len() as u16;
+        vertices.extend(edge.iter().map(|&(i, j)| [i as f32, j as f32, 1.0]));
+        for k in 0..edge.len() as u16 - 1 {
+            let (a, b) = (at(edge[k as usize].0, edge[k as usize].1), at(edge[k as usize + 1].0, edge[k as usize + 1].1));
+            let (sa, sb) = (base + k, base + k + 1);
+            indices.extend_from_slice(&[a, b, sb, a, sb, sa]);
+        }
+    }
+    (vertices, indices)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tile_mesh_has_the_triangles_the_budget_counts() {
+        let (v, i) = tile_mesh();
+        assert_eq!(i.len() / 3, TILE_TRIANGLES);
+        assert_eq!(v.len(), 65 * 65 + 4 * 65);
+        assert!(i.iter().all(|&k| (k as usize) < v.len()));
+    }
+}
