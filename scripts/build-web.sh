@@ -6,17 +6,24 @@
 # `build-web.sh node` also writes the nodejs-target module for benchmarks (target/wasm-node).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p glider_web --target wasm32-unknown-unknown
+cargo build --release -p glider_web -p glider_view --target wasm32-unknown-unknown
 wasm=target/wasm32-unknown-unknown/release/glider_web.wasm
 dist=web/dist
 rm -rf "$dist"
-mkdir -p "$dist/pkg" "$dist/data" "$dist/app" "$dist/vendor"
+mkdir -p "$dist/pkg" "$dist/pkg-view" "$dist/data" "$dist/app" "$dist/vendor"
+opt() {
+  node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    --enable-mutable-globals "$1" -o "$1.opt"
+  mv "$1.opt" "$1"
+}
 wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg" "$wasm"
 bg="$dist/pkg/glider_web_bg.wasm"
 bindgen_bytes=$(stat -c %s "$bg")
-node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-  --enable-mutable-globals "$bg" -o "$bg.opt"
-mv "$bg.opt" "$bg"
+opt "$bg"
+# The Mission View is a second module (wgpu), loaded by view-worker.js only when shown.
+wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg-view" target/wasm32-unknown-unknown/release/glider_view.wasm
+view_bg="$dist/pkg-view/glider_view_bg.wasm"
+opt "$view_bg"
 cp web/*.html web/*.js web/style.css "$dist/"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
@@ -26,18 +33,22 @@ build=$(sha256sum "$bg" | cut -c1-16)
 sed -i "s/__BUILD__/$build/" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");
-  const [bg, before, out] = process.argv.slice(1);
+  const [bg, before, out, viewBg] = process.argv.slice(1);
   const bytes = fs.readFileSync(bg);
+  const view = fs.readFileSync(viewBg);
   const info = {
     wasm_bytes_before_wasm_opt: Number(before),
     wasm_bytes: bytes.length,
     wasm_gzip_bytes: zlib.gzipSync(bytes, { level: 9 }).length,
     wasm_bindgen: "0.2.130",
     wasm_opt: "binaryen 132 -O3",
+    view_wasm_bytes: view.length,
+    view_wasm_gzip_bytes: zlib.gzipSync(view, { level: 9 }).length,
   };
   fs.writeFileSync(out, JSON.stringify(info, null, 2) + "\n");
   console.log(`wasm: ${info.wasm_bytes} bytes (${info.wasm_gzip_bytes} gzip; ${before} before wasm-opt)`);
-' "$bg" "$bindgen_bytes" "$dist/build-info.json"
+  console.log(`view wasm: ${info.view_wasm_bytes} bytes (${info.view_wasm_gzip_bytes} gzip)`);
+' "$bg" "$bindgen_bytes" "$dist/build-info.json" "$view_bg"
 if [ "${1:-}" = "node" ]; then
   wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$wasm"
 fi

@@ -16,6 +16,7 @@ use crate::{Colormap, ViewError};
 
 /// The colour format of offscreen frames (and the preferred surface format): not sRGB,
 /// because the colour tables already hold display values.
+#[cfg(not(target_arch = "wasm32"))]
 pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -49,6 +50,7 @@ struct FrameUniform {
 }
 
 pub(crate) enum Target {
+    #[cfg(not(target_arch = "wasm32"))]
     Offscreen(wgpu::Texture),
     #[cfg(target_arch = "wasm32")]
     Surface(wgpu::Surface<'static>, wgpu::SurfaceConfiguration),
@@ -128,6 +130,7 @@ impl MissionView {
             .map_err(|e| ViewError::Device(e.to_string()))
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn colour_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some("frame"),
@@ -158,6 +161,7 @@ impl MissionView {
 
     pub(crate) fn with_target(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter, target: Target, width: u32, height: u32) -> Result<Self, ViewError> {
         let format = match &target {
+            #[cfg(not(target_arch = "wasm32"))]
             Target::Offscreen(_) => COLOUR_FORMAT,
             #[cfg(target_arch = "wasm32")]
             Target::Surface(_, config) => config.format,
@@ -248,6 +252,7 @@ impl MissionView {
         self.height = height;
         self.depth = Self::depth_texture(&self.device, width, height);
         match &mut self.target {
+            #[cfg(not(target_arch = "wasm32"))]
             Target::Offscreen(t) => *t = Self::colour_texture(&self.device, width, height),
             #[cfg(target_arch = "wasm32")]
             Target::Surface(surface, config) => {
@@ -483,6 +488,7 @@ impl MissionView {
     /// Draws one frame to the target (presenting it on a surface).
     pub fn render(&mut self) -> Result<FrameStats, ViewError> {
         match &self.target {
+            #[cfg(not(target_arch = "wasm32"))]
             Target::Offscreen(t) => {
                 let view = t.create_view(&Default::default());
                 self.encode(&view)
@@ -491,11 +497,11 @@ impl MissionView {
             Target::Surface(surface, _) => {
                 let frame = match surface.get_current_texture() {
                     wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-                    other => return Err(ViewError::Readback(format!("no surface texture: {other:?}"))),
+                    _ => return Err(ViewError::Readback("the canvas gave no frame (lost, outdated or timed out)".into())),
                 };
                 let view = frame.texture.create_view(&Default::default());
                 let stats = self.encode(&view)?;
-                frame.present();
+                self.queue.present(frame);
                 Ok(stats)
             }
         }

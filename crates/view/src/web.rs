@@ -1,0 +1,316 @@
+//! wasm-bindgen API of the Mission View, used by the page's `view-worker.js`: a
+//! [`WebView`] renders to an OffscreenCanvas with WebGPU or WebGL2. It is a wasm module of
+//! its own (`pkg-view/`) so the page's start-up never loads wgpu; the worker loads it when
+//! the view is first shown. Scenes arrive as JSON plus typed arrays for the big grids.
+//! Errors become `JsError` here, once.
+
+use serde::Deserialize;
+use wasm_bindgen::prelude::*;
+
+use crate::render::Target;
+use crate::scene::{CurrentSlice, FieldRole, FieldSlice, GridGeometry, MissionRun, ObservationPoint, Scene, Terrain, TrackPoint, Waypoint};
+use crate::{Colormap, FieldMode, MissionView, Preset, TrackColour, ViewError, ViewSettings, fixtures};
+
+fn js(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+#[derive(Deserialize)]
+struct GridWire {
+    lon0_deg: f64,
+    lat0_deg: f64,
+    dlon_deg: f64,
+    dlat_deg: f64,
+    nx: usize,
+    ny: usize,
+}
+
+impl From<GridWire> for GridGeometry {
+    fn from(g: GridWire) -> Self {
+        GridGeometry { lon0_deg: g.lon0_deg, lat0_deg: g.lat0_deg, dlon_deg: g.dlon_deg, dlat_deg: g.dlat_deg, nx: g.nx, ny: g.ny }
+    }
+}
+
+#[derive(Deserialize)]
+struct RunWire {
+    label: String,
+    #[serde(default)]
+    waypoints: Vec<[f64; 3]>,
+    /// [t_s, lon, lat, depth_m] per state.
+    #[serde(default)]
+    track: Vec<[f64; 4]>,
+    /// [t_s, lon, lat, depth_m, value] per observation.
+    #[serde(default)]
+    observations: Vec<[f64; 5]>,
+    deploy: Option<[f64; 2]>,
+    recover: Option<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(default)]
+struct SettingsWire {
+    exaggeration: f32,
+    terrain_colormap: String,
+    hillshade: bool,
+    contour_interval_m: f32,
+    field_mode: String,
+    field_colormap: String,
+    show_currents: bool,
+    show_plan: bool,
+    show_observations: bool,
+    show_curtain: bool,
+    track_colour: String,
+    time_s: Option<f64>,
+    line_width_px: f32,
+}
+
+impl Default for SettingsWire {
+    fn default() -> Self {
+        let d = ViewSettings::default();
+        SettingsWire {
+            exaggeration: d.exaggeration,
+            terrain_colormap: d.terrain_colormap.name().into(),
+            hillshade: d.hillshade,
+            contour_interval_m: d.contour_interval_m,
+            field_mode: "off".into(),
+            field_colormap: d.field_colormap.name().into(),
+            show_currents: d.show_currents,
+            show_plan: d.show_plan,
+            show_observations: d.show_observations,
+            show_curtain: d.show_curtain,
+            track_colour: "depth".into(),
+            time_s: None,
+            line_width_px: d.line_width_px,
+        }
+    }
+}
+
+/// The Mission View on an OffscreenCanvas.
+#[wasm_bindgen]
+pub struct WebView {
+    view: MissionView,
+    scene: Option<Scene>,
+}
+
+#[wasm_bindgen]
+impl WebView {
+    /// Opens a view on `canvas` with `backend` "webgpu" or "webgl2".
+    pub async fn create(canvas: web_sys::OffscreenCanvas, backend: String) -> Result<WebView, JsError> {
+        let (w, h) = (canvas.width().max(1), canvas.height().max(1));
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = match backend.as_str() {
+            "webgpu" => wgpu::Backends::BROWSER_WEBGPU,
+            "webgl2" => wgpu::Backends::GL,
+            other => return Err(js(format!("unknown backend {other:?}: use webgpu or webgl2"))),
+        };
+        let instance = wgpu::Instance::new(desc);
+        let surface = instance.create_surface(wgpu::SurfaceTarget::OffscreenCanvas(canvas)).map_err(js)?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: Some(&surface), ..Default::default() })
+            .await
+            .map_err(|e| js(ViewError::NoAdapter(format!("{backend}: {e}"))))?;
+        let (device, queue) = MissionView::device(&adapter).await.map_err(js)?;
+        let mut config = surface.get_default_config(&adapter, w, h).ok_or_else(|| js("the canvas cannot be drawn by this adapter"))?;
+        // The colour tables hold display values already: draw to a non-sRGB format.
+        let caps = surface.get_capabilities(&adapter);
+        if let Some(f) = caps.formats.iter().find(|f| !f.is_srgb()) {
+            config.format = *f;
+        }
+        surface.configure(&device, &config);
+        let view = MissionView::with_target(device, queue, &adapter, Target::Surface(surface, config), w, h).map_err(js)?;
+        Ok(WebView { view, scene: None })
+    }
+
+    /// The adapter's name and backend.
+    pub fn adapter(&self) -> String {
+        self.view.adapter().to_owned()
+    }
+
+    /// Resizes the drawing buffer.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.view.resize(width, height);
+    }
+
+    /// Starts a new scene from a mission grid: `grid` is JSON
+    /// `{lon0_deg, lat0_deg, dlon_deg, dlat_deg, nx, ny}`, `depth_m` row-major.
+    pub fn set_terrain(&mut self, grid: &str, depth_m: Vec<f32>) -> Result<(), JsError> {
+        let grid: GridWire = serde_json::from_str(grid).map_err(|e| js(format!("terrain grid: {e}")))?;
+        self.commit(Scene::new(Terrain { grid: grid.into(), depth_m }), true)
+    }
+
+    /// A field slice: `meta` is `{role, label, grid, depth_m, t_s}`; None clears it.
+    pub fn set_field(&mut self, meta: Option<String>, values: Vec<f32>) -> Result<(), JsError> {
+        let mut scene = self.scene()?;
+        scene.field = match meta {
+            None => None,
+            Some(meta) => {
+                let v: serde_json::Value = serde_json::from_str(&meta).map_err(|e| js(format!("field: {e}")))?;
+                let grid: GridWire = serde_json::from_value(v["grid"].clone()).map_err(|e| js(format!("field grid: {e}")))?;
+                let role = match v["role"].as_str().unwrap_or("sampling_value") {
+                    "prior" => FieldRole::Prior,
+                    "uncertainty" => FieldRole::Uncertainty,
+                    "reference" => FieldRole::Reference,
+                    _ => FieldRole::SamplingValue,
+                };
+                Some(FieldSlice {
+                    role,
+                    label: v["label"].as_str().unwrap_or("field").to_owned(),
+                    grid: grid.into(),
+                    depth_m: v["depth_m"].as_f64().unwrap_or(0.0),
+                    t_s: v["t_s"].as_f64().unwrap_or(0.0),
+                    values,
+                })
+            }
+        };
+        self.commit(scene, false)
+    }
+
+    /// Current vectors: JSON `{depth_m, t_s, vectors: [[lon, lat, u, v], …]}`; "null" clears.
+    pub fn set_currents(&mut self, json: &str) -> Result<(), JsError> {
+        let mut scene = self.scene()?;
+        let v: serde_json::Value = serde_json::from_str(json).map_err(|e| js(format!("currents: {e}")))?;
+        scene.currents = if v.is_null() {
+            None
+        } else {
+            let vectors: Vec<[f64; 4]> = serde_json::from_value(v["vectors"].clone()).map_err(|e| js(format!("current vectors: {e}")))?;
+            Some(CurrentSlice { depth_m: v["depth_m"].as_f64().unwrap_or(0.0), t_s: v["t_s"].as_f64().unwrap_or(0.0), vectors })
+        };
+        self.commit(scene, false)
+    }
+
+    /// The runs to draw: JSON array of `{label, waypoints: [[lon, lat, radius_m]],
+    /// track: [[t_s, lon, lat, depth_m]], observations: [[t_s, lon, lat, depth_m, value]],
+    /// deploy: [lon, lat], recover: [lon, lat]}`.
+    pub fn set_runs(&mut self, json: &str) -> Result<(), JsError> {
+        let mut scene = self.scene()?;
+        let runs: Vec<RunWire> = serde_json::from_str(json).map_err(|e| js(format!("runs: {e}")))?;
+        let point = |p: [f64; 4]| TrackPoint { t_s: p[0], lon_deg: p[1], lat_deg: p[2], depth_m: p[3] };
+        scene.runs = runs
+            .into_iter()
+            .map(|r| MissionRun {
+                label: r.label,
+                waypoints: r.waypoints.iter().map(|w| Waypoint { lon_deg: w[0], lat_deg: w[1], radius_m: w[2] }).collect(),
+                track: r.track.into_iter().map(point).collect(),
+                observations: r.observations.iter().map(|o| ObservationPoint { at: point([o[0], o[1], o[2], o[3]]), value: o[4] }).collect(),
+                deploy: r.deploy,
+                recover: r.recover,
+            })
+            .collect();
+        self.commit(scene, false)
+    }
+
+    /// Loads a fixed scene (see `glider_view::fixtures::by_name`): the browser test draws
+    /// the same scenes as the native golden images.
+    pub fn load_fixture(&mut self, name: &str) -> Result<(), JsError> {
+        let scene = fixtures::by_name(name).ok_or_else(|| js(format!("unknown fixture {name:?}")))?;
+        self.commit(scene, true)
+    }
+
+    /// Display settings as JSON (any subset of the fields of `ViewSettings`).
+    pub fn set_settings(&mut self, json: &str) -> Result<(), JsError> {
+        let w: SettingsWire = serde_json::from_str(json).map_err(|e| js(format!("view settings: {e}")))?;
+        let field_mode = match w.field_mode.as_str() {
+            "off" => FieldMode::Off,
+            "drape" => FieldMode::Drape,
+            "slice" => FieldMode::Slice,
+            other => return Err(js(format!("unknown field mode {other:?}: use off, drape or slice"))),
+        };
+        let track_colour = match w.track_colour.as_str() {
+            "depth" => TrackColour::Depth,
+            "time" => TrackColour::Time,
+            "run" => TrackColour::Run,
+            other => return Err(js(format!("unknown track colour {other:?}: use depth, time or run"))),
+        };
+        self.view.set_settings(ViewSettings {
+            exaggeration: w.exaggeration,
+            terrain_colormap: Colormap::from_name(&w.terrain_colormap).map_err(js)?,
+            hillshade: w.hillshade,
+            contour_interval_m: w.contour_interval_m,
+            field_mode,
+            field_colormap: Colormap::from_name(&w.field_colormap).map_err(js)?,
+            show_currents: w.show_currents,
+            show_plan: w.show_plan,
+            show_observations: w.show_observations,
+            show_curtain: w.show_curtain,
+            track_colour,
+            time_s: w.time_s,
+            line_width_px: w.line_width_px,
+        });
+        Ok(())
+    }
+
+    /// Orbits by the given angles (radians).
+    pub fn orbit(&mut self, d_heading_rad: f32, d_elevation_rad: f32) {
+        self.view.camera.orbit(d_heading_rad, d_elevation_rad);
+    }
+
+    /// Pans by fractions of the view.
+    pub fn pan(&mut self, right_frac: f32, up_frac: f32) {
+        self.view.camera.pan(right_frac, up_frac);
+    }
+
+    /// Zooms by `factor` (> 1 closer).
+    pub fn zoom(&mut self, factor: f32) {
+        self.view.camera.zoom(factor);
+    }
+
+    /// A preset view: "top", "oblique" (also reset) or "along".
+    pub fn preset(&mut self, name: &str) -> Result<(), JsError> {
+        let preset = match name {
+            "top" => Preset::Top,
+            "oblique" | "reset" => Preset::Oblique,
+            "along" => Preset::AlongTrack,
+            other => return Err(js(format!("unknown view {other:?}: use top, oblique, along or reset"))),
+        };
+        self.view.preset(preset);
+        Ok(())
+    }
+
+    /// Draws a frame; returns `{draw_calls, triangles, tiles}` as JSON.
+    pub fn render(&mut self) -> Result<String, JsError> {
+        let s = self.view.render().map_err(js)?;
+        Ok(serde_json::json!({ "draw_calls": s.draw_calls, "triangles": s.triangles, "tiles": s.tiles }).to_string())
+    }
+
+    /// What is under pixel (px, py), as JSON, or "null".
+    pub fn pick(&self, px: f32, py: f32) -> String {
+        match self.view.pick(px, py) {
+            None => "null".into(),
+            Some(p) => serde_json::json!({
+                "kind": p.kind, "lon_deg": p.lon_deg, "lat_deg": p.lat_deg, "depth_m": p.depth_m,
+                "t_s": p.t_s, "value": p.value, "run": p.run,
+            })
+            .to_string(),
+        }
+    }
+
+    /// Legend and scale bar of the current frame as JSON.
+    pub fn legend(&self) -> String {
+        match self.view.legend() {
+            None => "null".into(),
+            Some(l) => serde_json::json!({
+                "label": l.label, "colormap": l.colormap, "min": l.min, "max": l.max,
+                "scale_m": l.scale.metres, "scale_px": l.scale.pixels,
+                "time_span_s": self.scene.as_ref().and_then(|s| s.time_span_s()),
+            })
+            .to_string(),
+        }
+    }
+}
+
+impl WebView {
+    fn scene(&self) -> Result<Scene, JsError> {
+        self.scene.clone().ok_or_else(|| js(ViewError::NoScene))
+    }
+
+    /// Sets the scene; the camera is reframed only for a new terrain.
+    fn commit(&mut self, scene: Scene, reframe: bool) -> Result<(), JsError> {
+        let camera = self.view.camera;
+        self.view.set_scene(scene.clone()).map_err(js)?;
+        if !reframe {
+            self.view.camera = camera;
+        }
+        self.scene = Some(scene);
+        Ok(())
+    }
+}

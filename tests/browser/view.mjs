@@ -1,0 +1,55 @@
+// The Mission View in headless Chromium: the fixed scenes of glider_view::fixtures drawn by
+// the page's view worker on WebGL2 and on WebGPU (SwiftShader), screenshot, checked not
+// blank and near the native golden image (crates/view/tests/golden, rendered on lavapipe).
+// Screenshots: target/browser/view-<backend>-<scene>.png.
+import { readFile, mkdir, writeFile } from "node:fs/promises";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { startStaticServer } from "../../scripts/static-server.mjs";
+import { checks, launch } from "./harness.mjs";
+import { comparePixels, decodePng, nonBlank } from "./png.mjs";
+
+const root = fileURLToPath(new URL("../../", import.meta.url));
+const out = join(root, "target/browser");
+await mkdir(out, { recursive: true });
+const { server, url } = await startStaticServer(join(root, "web/dist"));
+const base = url.replace(/\/$/, "");
+const { check, watch, consoleErrors, finish } = checks();
+const browser = await launch(["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]);
+
+try {
+  for (const backend of ["webgl2", "webgpu"]) {
+    for (const scene of ["terrain", "trajectory"]) {
+      const page = await browser.newPage({ viewport: { width: 600, height: 500 }, deviceScaleFactor: 1 });
+      watch(page);
+      await page.goto(`${base}/view.html?fixture=${scene}&backend=${backend}&w=480&h=320`);
+      const info = await page.evaluate(() => window.viewReady);
+      check(!info.error, `${backend}: the view opens and draws the ${scene} scene${info.error ? ` (${info.error})` : ` on ${info.adapter}`}`);
+      if (info.error) { await page.close(); continue; }
+      // Let the compositor show the frame, then screenshot the canvas itself.
+      await page.waitForTimeout(300);
+      const shot = await page.locator("#view").screenshot();
+      await writeFile(join(out, `view-${backend}-${scene}.png`), shot);
+      const img = decodePng(shot);
+      const golden = decodePng(await readFile(join(root, `crates/view/tests/golden/${scene}.png`)));
+      check(img.width === 480 && img.height === 320, `${backend} ${scene}: the screenshot is 480 × 320 (${img.width} × ${img.height})`);
+      const lit = nonBlank(img.rgba);
+      check(lit > 0.15, `${backend} ${scene}: not blank (${(lit * 100).toFixed(1)}% of pixels differ from the background)`);
+      const { matching, mean } = comparePixels(img.rgba, golden.rgba);
+      check(matching >= 0.95 && mean < 4, `${backend} ${scene}: near the native golden image (${(matching * 100).toFixed(2)}% of pixels within 24, mean difference ${mean.toFixed(2)}; want ≥ 95% and < 4)`);
+      if (scene === "trajectory") {
+        check(info.tiles > 0 && info.draw_calls >= 4, `${backend}: ${info.tiles} terrain tiles, ${info.draw_calls} draw calls, ${info.triangles} triangles`);
+        const pick = await page.evaluate(() => window.viewClient.request("pick", { x: 240, y: 160 }));
+        check(pick && Number.isFinite(pick.lon_deg) && Number.isFinite(pick.depth_m), `${backend}: hover picking reads out lon ${pick?.lon_deg?.toFixed(3)}, lat ${pick?.lat_deg?.toFixed(3)}, depth ${pick?.depth_m?.toFixed(0)} m (${pick?.kind})`);
+        const bad = await page.evaluate(() => window.viewClient.request("settings", { settings: { terrain_colormap: "jet" } }).then(() => "accepted", (e) => e.message));
+        check(bad.includes("unknown colour map"), `${backend}: a bad setting is refused by name (${bad})`);
+      }
+      check(consoleErrors().length === 0, `${backend} ${scene}: no console errors ${JSON.stringify(consoleErrors())}`);
+      await page.close();
+    }
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
+finish();

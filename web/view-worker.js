@@ -1,0 +1,70 @@
+// The Mission View worker: owns the OffscreenCanvas and the glider_view wasm module
+// (pkg-view/, loaded only when a view is first shown). Protocol: the page posts
+// {id, type, ...}; the worker answers {id, ok, value} or {id, ok: false, error}.
+// Frames are drawn on demand, at most one per animation frame.
+import init, { WebView } from "./pkg-view/glider_view.js";
+
+let view = null;
+let pending = false;
+let lastStats = null;
+
+function frame() {
+  pending = false;
+  if (!view) return;
+  const t0 = performance.now();
+  lastStats = JSON.parse(view.render());
+  lastStats.frame_ms = performance.now() - t0;
+}
+
+function schedule() {
+  if (pending) return;
+  pending = true;
+  (self.requestAnimationFrame || ((f) => setTimeout(f, 16)))(frame);
+}
+
+const handlers = {
+  async init({ canvas, backend }) {
+    await init();
+    view = await WebView.create(canvas, backend);
+    return { adapter: view.adapter(), backend };
+  },
+  terrain({ grid, depths }) { view.set_terrain(JSON.stringify(grid), depths); },
+  field({ meta, values }) { view.set_field(meta ? JSON.stringify(meta) : undefined, values || new Float32Array(0)); },
+  currents({ slice }) { view.set_currents(JSON.stringify(slice ?? null)); },
+  runs({ runs }) { view.set_runs(JSON.stringify(runs)); },
+  fixture({ name }) { view.load_fixture(name); },
+  settings({ settings }) { view.set_settings(JSON.stringify(settings)); },
+  resize({ width, height }) { view.resize(width, height); },
+  orbit({ dh, de }) { view.orbit(dh, de); },
+  pan({ dx, dy }) { view.pan(dx, dy); },
+  zoom({ factor }) { view.zoom(factor); },
+  preset({ name }) { view.preset(name); },
+  pick({ x, y }) { return JSON.parse(view.pick(x, y)); },
+  legend() { return JSON.parse(view.legend()); },
+  // Draws now (not at the next animation frame) and reports the frame's counts.
+  draw() { frame(); return lastStats; },
+  // Frame time: `frames` frames, each orbiting a little so tile selection reruns.
+  bench({ frames, orbit }) {
+    const times = [];
+    let stats = null;
+    for (let k = 0; k < frames; k++) {
+      if (orbit) view.orbit(0.02, 0);
+      const t0 = performance.now();
+      stats = JSON.parse(view.render());
+      times.push(performance.now() - t0);
+    }
+    times.sort((a, b) => a - b);
+    return { ...stats, median_ms: times[Math.floor(times.length / 2)], min_ms: times[0], frames };
+  },
+};
+
+self.onmessage = async (e) => {
+  const { id, type, ...args } = e.data;
+  try {
+    const value = await handlers[type](args);
+    if (!["pick", "legend", "draw", "bench"].includes(type)) schedule();
+    self.postMessage({ id, ok: true, value });
+  } catch (err) {
+    self.postMessage({ id, ok: false, error: String(err?.message ?? err) });
+  }
+};
