@@ -4,6 +4,7 @@
 #   scripts/setup.sh           Rust wasm target, wasm-bindgen CLI, npm tools (binaryen's
 #                              wasm-opt, playwright-core; package-lock.json pins them)
 #   scripts/setup.sh browser   also Debian's chromium
+#   (always) Mesa's Vulkan drivers (lavapipe) for the Mission View's offscreen tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,6 +26,11 @@ stale=$(node -e '
   console.log(Object.entries(want).some(([n, v]) => have(n) !== v) ? "yes" : "no");')
 if [ "$stale" = yes ]; then
   npm ci --no-audit --no-fund
+fi
+
+# The Mission View's native tests render offscreen through Vulkan: Mesa's lavapipe.
+if [ ! -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] && [ ! -e /usr/share/vulkan/icd.d/lvp_icd.json ]; then
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers >/dev/null
 fi
 
 if [ "${1:-}" = "browser" ] && [ ! -x /usr/bin/chromium ]; then

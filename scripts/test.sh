@@ -14,7 +14,7 @@ cargo fmt --all -- --check
 step "cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
-step "native tests"
+step "native tests (the Mission View's golden images render on lavapipe)"
 cargo test --workspace
 
 step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
@@ -44,3 +44,4 @@ step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs
 node tests/browser/walk.mjs
+node tests/browser/view.mjs

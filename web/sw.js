@@ -4,7 +4,7 @@
 const CACHE = "glider-range-__BUILD__";
 const SHELL = [
   "./", "index.html", "style.css", "app/main.js", "app/stages.js", "app/results.js", "app/map.js", "app/plots.js",
-  "app/protocol.js", "app/store.js", "science-worker.js", "files.js", "files-worker.js", "pkg/glider_web.js",
+  "app/protocol.js", "app/store.js", "app/view.js", "app/viewclient.js", "science-worker.js", "files.js", "files-worker.js", "pkg/glider_web.js",
   "pkg/glider_web_bg.wasm", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
 ];
 

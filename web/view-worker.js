@@ -1,7 +1,7 @@
 // The Mission View worker: owns the OffscreenCanvas and the glider_view wasm module
 // (pkg-view/, loaded only when a view is first shown). Protocol: the page posts
 // {id, type, ...}; the worker answers {id, ok, value} or {id, ok: false, error}.
-// Frames are drawn on demand, at most one per animation frame.
+// Frames are drawn on demand; messages that arrive together share one frame.
 import init, { WebView } from "./pkg-view/glider_view.js";
 
 let view = null;
@@ -12,14 +12,21 @@ function frame() {
   pending = false;
   if (!view) return;
   const t0 = performance.now();
-  lastStats = JSON.parse(view.render());
-  lastStats.frame_ms = performance.now() - t0;
+  try {
+    lastStats = JSON.parse(view.render());
+    lastStats.frame_ms = performance.now() - t0;
+  } catch (err) {
+    // No scene yet, or a lost canvas: report it with the next draw, never as an uncaught error.
+    lastStats = { error: String(err?.message ?? err) };
+  }
 }
 
 function schedule() {
   if (pending) return;
   pending = true;
-  (self.requestAnimationFrame || ((f) => setTimeout(f, 16)))(frame);
+  // A task, not requestAnimationFrame: headless Chromium does not tick a worker's
+  // animation frames for a canvas it is not compositing.
+  setTimeout(frame, 0);
 }
 
 const handlers = {
@@ -44,7 +51,7 @@ const handlers = {
   // Draws now (not at the next animation frame) and reports the frame's counts.
   draw() { frame(); return lastStats; },
   // Frame time: `frames` frames, each orbiting a little so tile selection reruns.
-  bench({ frames, orbit }) {
+  async bench({ frames, orbit }) {
     const times = [];
     let stats = null;
     for (let k = 0; k < frames; k++) {
@@ -54,7 +61,21 @@ const handlers = {
       times.push(performance.now() - t0);
     }
     times.sort((a, b) => a - b);
-    return { ...stats, median_ms: times[Math.floor(times.length / 2)], min_ms: times[0], frames };
+    // Submitting is not finishing: also time frames paced by requestAnimationFrame, whose
+    // period stretches when the GPU (SwiftShader here) is behind.
+    const ticks = await new Promise((done) => {
+      const at = [];
+      const tick = () => {
+        view.orbit(0.02, 0);
+        view.render();
+        at.push(performance.now());
+        if (at.length > frames) done(at);
+        else (self.requestAnimationFrame || ((f) => setTimeout(f, 0)))(tick);
+      };
+      tick();
+    });
+    const periods = ticks.slice(1).map((t, k) => t - ticks[k]).sort((a, b) => a - b);
+    return { ...stats, submit_median_ms: times[Math.floor(times.length / 2)], paced_median_ms: periods[Math.floor(periods.length / 2)], frames };
   },
 };
 

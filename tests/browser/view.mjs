@@ -48,6 +48,37 @@ try {
       await page.close();
     }
   }
+  // The page's own view: the built experiment and a run, on WebGL2; display changes leave
+  // the fingerprint as it was.
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1400 }, deviceScaleFactor: 1 });
+  watch(page);
+  await page.goto(`${base}/index.html`);
+  await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
+  await page.click("#tab-simulate");
+  await page.click("#run");
+  await page.waitForFunction(() => document.getElementById("run-status").textContent.startsWith("Mission simulated"), null, { timeout: 120_000 });
+  const fingerprint = await page.textContent("#fingerprint");
+  await page.selectOption("#view3d-backend", "webgl2");
+  await page.click("#view3d-open");
+  await page.waitForFunction(() => document.getElementById("view3d-legend").textContent.includes("seabed depth"), null, { timeout: 60_000 });
+  await page.waitForTimeout(400);
+  const shot = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page.png") }));
+  check(nonBlank(shot.rgba) > 0.15, `the page's 3D view draws the built mission grid and the run (${(nonBlank(shot.rgba) * 100).toFixed(1)}% lit; ${await page.textContent("#view3d-status")})`);
+  await page.fill("#view3d-exaggeration", "60");
+  await page.dispatchEvent("#view3d-exaggeration", "input");
+  await page.selectOption("#view3d-colormap", "topo");
+  await page.selectOption("#view3d-contours", "50");
+  await page.selectOption("#view3d-track", "time");
+  await page.click("#view3d-top");
+  await page.fill("#view3d-time", "400");
+  await page.dispatchEvent("#view3d-time", "input");
+  await page.waitForTimeout(400);
+  await page.mouse.move(700, 300);
+  await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });
+  await page.click("#run");
+  await page.waitForFunction(() => document.getElementById("run-status").textContent.startsWith("Mission simulated"), null, { timeout: 120_000 });
+  check((await page.textContent("#fingerprint")) === fingerprint, `display settings leave the fingerprint as it was (${fingerprint.slice(0, 23)}…)`);
+  check(consoleErrors().length === 0, `the page: no console errors ${JSON.stringify(consoleErrors())}`);
 } finally {
   await browser.close();
   server.close();

@@ -7,6 +7,7 @@ import { MissionMap } from "./map.js";
 import { loadSession, saveSession, specFromHash } from "./store.js";
 import { addPolygon, bindStages, fillStages, setWaypoints, setWindow } from "./stages.js";
 import { bindResults, showRun, showSession } from "./results.js";
+import { bindView, updateView } from "./view.js";
 
 export const $ = (id) => document.getElementById(id);
 export const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
@@ -107,6 +108,7 @@ export function refresh() {
   showLayers();
   fillStages();
   showCard();
+  updateView();
 }
 
 /** Which of the tab-scoped layers each tab shows. */
@@ -230,6 +232,7 @@ async function start() {
   bindTabs();
   bindStages();
   bindResults();
+  bindView();
   const hello = await state.client.request("hello");
   performance.mark("worker-ready");
   map.layers.relief = grid(hello.relief.geometry, hello.relief.depths, "etopo5");

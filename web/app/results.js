@@ -2,6 +2,7 @@
 // depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
+import { updateView } from "./view.js";
 import { $, commit, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
 import { sliceLayer } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
@@ -65,6 +66,7 @@ export async function showRun(r, fresh = true) {
   const track = parseCsv(files["track.csv"]);
   const obs = parseCsv(files["observations.csv"]);
   state.track = track;
+  state.observations = obs;
   const byGlider = {};
   for (const s of track) (byGlider[s.glider_id] ||= []).push([Number(s.lon_deg), Number(s.lat_deg)]);
   const colours = ["#0b6bcb", "#c2410c", "#1a8f3c", "#7b2cbf", "#b8860b", "#444"];
@@ -75,6 +77,7 @@ export async function showRun(r, fresh = true) {
   $("playback").value = String(Math.ceil(hours));
   $("playback").disabled = false;
   showCard();
+  updateView();
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === track[0].glider_id), obs.filter((o) => o.glider_id === track[0].glider_id),
     Math.min(700, $("depth-plot").clientWidth || 640));
 }

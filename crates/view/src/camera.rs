@@ -38,7 +38,12 @@ impl Camera {
     /// The oblique view that frames a box of `half_extent_m` (x, y) around `centre`.
     pub fn framing(centre: Vec3, half_extent_m: [f32; 2]) -> Self {
         let radius = half_extent_m[0].hypot(half_extent_m[1]).max(1.0);
-        Camera { target: centre, heading_rad: 0.6, elevation_rad: 0.62, distance_m: radius / (FOV_Y_RAD / 2.0).tan() * 1.05 }
+        Camera {
+            target: centre,
+            heading_rad: 0.6,
+            elevation_rad: 0.62,
+            distance_m: radius / (FOV_Y_RAD / 2.0).tan() * 1.05,
+        }
     }
 
     /// Moves to a preset. `track` is the track's start and the point a quarter along it (world
@@ -100,7 +105,11 @@ impl Camera {
     /// The view-projection matrix for an aspect ratio (width / height).
     pub fn view_proj(&self, aspect: f32) -> Mat4 {
         let eye = self.eye();
-        let up = if self.elevation_rad > 1.5 { Vec3::new(self.heading_rad.sin(), self.heading_rad.cos(), 0.0) } else { Vec3::Z };
+        let up = if self.elevation_rad > 1.5 {
+            Vec3::new(self.heading_rad.sin(), self.heading_rad.cos(), 0.0)
+        } else {
+            Vec3::Z
+        };
         let view = Mat4::look_at_rh(eye, self.target, up);
         let near = (self.distance_m * 0.002).max(0.5);
         let proj = Mat4::perspective_rh(FOV_Y_RAD, aspect.max(1e-3), near, self.distance_m * 20.0 + 1.0);
@@ -131,7 +140,12 @@ impl Camera {
     /// Pixel position of a world point, or None behind the camera.
     pub fn to_pixel(&self, p: Vec3, width: f32, height: f32) -> Option<[f32; 2]> {
         let clip = self.view_proj(width / height) * p.extend(1.0);
-        (clip.w > 1e-6).then(|| [(clip.x / clip.w + 1.0) * 0.5 * width, (1.0 - clip.y / clip.w) * 0.5 * height])
+        (clip.w > 1e-6).then(|| {
+            [
+                (clip.x / clip.w + 1.0) * 0.5 * width,
+                (1.0 - clip.y / clip.w) * 0.5 * height,
+            ]
+        })
     }
 }
 
@@ -141,8 +155,16 @@ mod tests {
 
     #[test]
     fn heading_is_clockwise_from_north() {
-        let mut c = Camera { target: Vec3::ZERO, heading_rad: 0.0, elevation_rad: 0.3, distance_m: 100.0 };
-        assert!(c.forward().y > 0.9 && c.eye().y < 0.0, "heading 0 looks north from the south");
+        let mut c = Camera {
+            target: Vec3::ZERO,
+            heading_rad: 0.0,
+            elevation_rad: 0.3,
+            distance_m: 100.0,
+        };
+        assert!(
+            c.forward().y > 0.9 && c.eye().y < 0.0,
+            "heading 0 looks north from the south"
+        );
         c.heading_rad = std::f32::consts::FRAC_PI_2;
         assert!(c.forward().x > 0.9, "heading π/2 looks east");
         assert!(c.eye().z > 0.0, "the eye is above the target");
@@ -156,7 +178,11 @@ mod tests {
         let (o, d) = c.ray(400.0, 300.0, 800.0, 600.0);
         let along = (c.target - o).dot(d);
         assert!((o + d * along - c.target).length() < 0.5);
-        assert!(c.frustum(800.0 / 600.0).iter().all(|p| p[0] * c.target.x + p[1] * c.target.y + p[2] * c.target.z + p[3] > 0.0));
+        assert!(c.frustum(800.0 / 600.0).iter().all(|p| p[0] * c.target.x
+            + p[1] * c.target.y
+            + p[2] * c.target.z
+            + p[3]
+            > 0.0));
     }
 
     #[test]
@@ -169,8 +195,15 @@ mod tests {
         assert_eq!(c.distance_m, 1.0);
         c.zoom(f32::NAN);
         assert_eq!(c.distance_m, 1.0);
-        c.preset(Preset::AlongTrack, framing, Some([Vec3::ZERO, Vec3::new(100.0, 0.0, 0.0)]));
-        assert!((c.heading_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-6, "looks east along an eastward leg");
+        c.preset(
+            Preset::AlongTrack,
+            framing,
+            Some([Vec3::ZERO, Vec3::new(100.0, 0.0, 0.0)]),
+        );
+        assert!(
+            (c.heading_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-6,
+            "looks east along an eastward leg"
+        );
         c.preset(Preset::Top, framing, None);
         assert!(c.forward().z < -0.99);
     }

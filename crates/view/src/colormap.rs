@@ -4,6 +4,8 @@
 //! The renderer uploads every table as one row of a 256 × [`Colormap::ALL`] RGBA8 texture
 //! and looks colours up by row in the shaders, so a display choice is one integer.
 
+use std::sync::OnceLock;
+
 use crate::ViewError;
 
 /// One of the colour tables the view draws with.
@@ -83,7 +85,10 @@ impl Colormap {
 
     /// The colour at `s` in [0, 1] (clamped), nearest entry: what the shaders compute.
     pub fn at(self, s: f32) -> [u8; 3] {
-        let table = self.table();
+        // Parsed once: tracks and glyphs look colours up per vertex.
+        static TABLES: OnceLock<Vec<Vec<[u8; 3]>>> = OnceLock::new();
+        let tables = TABLES.get_or_init(|| Self::ALL.iter().map(|c| c.table()).collect());
+        let table = &tables[self.row() as usize];
         let i = (s.clamp(0.0, 1.0) * 255.0).round() as usize;
         table[i.min(table.len() - 1)]
     }

@@ -74,20 +74,34 @@ pub struct Geometry {
 }
 
 /// Distinct run colours (Okabe–Ito, colour-blind safe).
-pub const RUN_COLOURS: [[f32; 3]; 6] =
-    [[0.90, 0.62, 0.0], [0.34, 0.71, 0.91], [0.0, 0.62, 0.45], [0.94, 0.89, 0.26], [0.0, 0.45, 0.70], [0.80, 0.47, 0.65]];
+pub const RUN_COLOURS: [[f32; 3]; 6] = [
+    [0.90, 0.62, 0.0],
+    [0.34, 0.71, 0.91],
+    [0.0, 0.62, 0.45],
+    [0.94, 0.89, 0.26],
+    [0.0, 0.45, 0.70],
+    [0.80, 0.47, 0.65],
+];
 
 fn rgba(c: [u8; 3], alpha: f32) -> [f32; 4] {
     [c[0] as f32 / 255.0, c[1] as f32 / 255.0, c[2] as f32 / 255.0, alpha]
 }
 
 fn unit(v: f64, lo: f64, hi: f64) -> f32 {
-    if hi > lo { ((v - lo) / (hi - lo)).clamp(0.0, 1.0) as f32 } else { 0.5 }
+    if hi > lo {
+        ((v - lo) / (hi - lo)).clamp(0.0, 1.0) as f32
+    } else {
+        0.5
+    }
 }
 
 /// The depth range the track colours span: 0 to the deepest track point.
 pub fn track_depth_range(scene: &Scene) -> (f64, f64) {
-    let deepest = scene.runs.iter().flat_map(|r| r.track.iter().map(|p| p.depth_m)).fold(0.0, f64::max);
+    let deepest = scene
+        .runs
+        .iter()
+        .flat_map(|r| r.track.iter().map(|p| p.depth_m))
+        .fold(0.0, f64::max);
     (0.0, deepest.max(1.0))
 }
 
@@ -118,7 +132,13 @@ impl Geometry {
                 TrackColour::Run => [run_rgb[0], run_rgb[1], run_rgb[2], 1.0],
             };
             for pair in run.track.windows(2) {
-                g.segments.push(Segment { a: at(&pair[0]), b: at(&pair[1]), colour_a: colour(&pair[0]), colour_b: colour(&pair[1]), params: [width, 0.0, 0.0, 0.0] });
+                g.segments.push(Segment {
+                    a: at(&pair[0]),
+                    b: at(&pair[1]),
+                    colour_a: colour(&pair[0]),
+                    colour_b: colour(&pair[1]),
+                    params: [width, 0.0, 0.0, 0.0],
+                });
             }
             if settings.show_plan {
                 g.plan(run, frame, [run_rgb[0], run_rgb[1], run_rgb[2], 0.9], width);
@@ -127,12 +147,20 @@ impl Geometry {
                 let range = value_range(run.observations.iter().map(|o| o.value as f32)).unwrap_or((0.0, 1.0));
                 for o in &run.observations {
                     let c = Colormap::Thermal.at(unit(o.value, range.0 as f64, range.1 as f64));
-                    g.sprites.push(Sprite { centre: at(&o.at), colour: rgba(c, 1.0), params: [width * 1.8, 0.0, 0.0, 0.0] });
+                    g.sprites.push(Sprite {
+                        centre: at(&o.at),
+                        colour: rgba(c, 1.0),
+                        params: [width * 1.8, 0.0, 0.0, 0.0],
+                    });
                 }
             }
             let marker = |lonlat: [f64; 2], colour: [f32; 4]| {
                 let [x, y] = frame.to_xy(lonlat[0], lonlat[1]);
-                Sprite { centre: [x as f32, y as f32, 0.0, -1.0], colour, params: [width * 6.0, 2.0, 0.0, 0.0] }
+                Sprite {
+                    centre: [x as f32, y as f32, 0.0, -1.0],
+                    colour,
+                    params: [width * 6.0, 2.0, 0.0, 0.0],
+                }
             };
             if let Some(d) = run.deploy {
                 g.sprites.push(marker(d, [0.1, 0.85, 0.3, 1.0]));
@@ -141,7 +169,11 @@ impl Geometry {
                 g.sprites.push(marker(r, [0.95, 0.2, 0.2, 1.0]));
             }
             if let Some(p) = settings.time_s.and_then(|t| position_at(&run.track, t, frame)) {
-                g.sprites.push(Sprite { centre: [p[0], p[1], p[2], -1.0], colour: [1.0, 1.0, 1.0, 1.0], params: [width * 4.0, 1.0, 0.0, 0.0] });
+                g.sprites.push(Sprite {
+                    centre: [p[0], p[1], p[2], -1.0],
+                    colour: [1.0, 1.0, 1.0, 1.0],
+                    params: [width * 4.0, 1.0, 0.0, 0.0],
+                });
             }
         }
         if settings.show_currents {
@@ -162,18 +194,40 @@ impl Geometry {
             [x as f32, y as f32, 0.0, -1.0]
         };
         for pair in run.waypoints.windows(2) {
-            let (a, b) = (xy(pair[0].lon_deg, pair[0].lat_deg), xy(pair[1].lon_deg, pair[1].lat_deg));
-            self.segments.push(Segment { a, b, colour_a: colour, colour_b: colour, params: [width * 0.6, 0.0, 0.0, 0.0] });
+            let (a, b) = (
+                xy(pair[0].lon_deg, pair[0].lat_deg),
+                xy(pair[1].lon_deg, pair[1].lat_deg),
+            );
+            self.segments.push(Segment {
+                a,
+                b,
+                colour_a: colour,
+                colour_b: colour,
+                params: [width * 0.6, 0.0, 0.0, 0.0],
+            });
         }
         for w in &run.waypoints {
             let c = xy(w.lon_deg, w.lat_deg);
-            self.sprites.push(Sprite { centre: c, colour, params: [width * 3.0, 1.0, 0.0, 0.0] });
+            self.sprites.push(Sprite {
+                centre: c,
+                colour,
+                params: [width * 3.0, 1.0, 0.0, 0.0],
+            });
             let r = w.radius_m as f32;
             let n = 48;
             for k in 0..n {
-                let (a0, a1) = (k as f32 / n as f32 * std::f32::consts::TAU, (k + 1) as f32 / n as f32 * std::f32::consts::TAU);
+                let (a0, a1) = (
+                    k as f32 / n as f32 * std::f32::consts::TAU,
+                    (k + 1) as f32 / n as f32 * std::f32::consts::TAU,
+                );
                 let p = |a: f32| [c[0] + r * a.sin(), c[1] + r * a.cos(), 0.0, -1.0];
-                self.segments.push(Segment { a: p(a0), b: p(a1), colour_a: colour, colour_b: colour, params: [width * 0.5, 0.0, 0.0, 0.0] });
+                self.segments.push(Segment {
+                    a: p(a0),
+                    b: p(a1),
+                    colour_a: colour,
+                    colour_b: colour,
+                    params: [width * 0.5, 0.0, 0.0, 0.0],
+                });
             }
         }
     }
@@ -184,9 +238,15 @@ impl Geometry {
             return;
         }
         let g = &scene.terrain.grid;
-        let area = (g.dlon_deg * (g.nx - 1) as f64 * frame.m_per_deg_lon) * (g.dlat_deg * (g.ny - 1) as f64 * frame.m_per_deg_lat);
+        let area = (g.dlon_deg * (g.nx - 1) as f64 * frame.m_per_deg_lon)
+            * (g.dlat_deg * (g.ny - 1) as f64 * frame.m_per_deg_lat);
         let spacing = (area / slice.vectors.len() as f64).sqrt() as f32;
-        let top = slice.vectors.iter().map(|v| v[2].hypot(v[3])).fold(0.0, f64::max).max(1e-6) as f32;
+        let top = slice
+            .vectors
+            .iter()
+            .map(|v| v[2].hypot(v[3]))
+            .fold(0.0, f64::max)
+            .max(1e-6) as f32;
         let z = -slice.depth_m as f32;
         for v in &slice.vectors {
             let [x, y] = frame.to_xy(v[0], v[1]);
@@ -196,7 +256,13 @@ impl Geometry {
             let (dx, dy) = (v[2] as f32 / speed.max(1e-9) * len, v[3] as f32 / speed.max(1e-9) * len);
             let colour = rgba(Colormap::Speed.at(speed / top), 1.0);
             let tip = [x + dx, y + dy, z, -1.0];
-            let seg = |a: [f32; 4], b: [f32; 4]| Segment { a, b, colour_a: colour, colour_b: colour, params: [width * 0.7, 0.0, 0.0, 0.0] };
+            let seg = |a: [f32; 4], b: [f32; 4]| Segment {
+                a,
+                b,
+                colour_a: colour,
+                colour_b: colour,
+                params: [width * 0.7, 0.0, 0.0, 0.0],
+            };
             self.segments.push(seg([x, y, z, -1.0], tip));
             // Arrow head: two barbs at ±150° from the shaft, a third of its length.
             for side in [-1.0f32, 1.0] {
@@ -209,7 +275,9 @@ impl Geometry {
 
     fn field_slice(&mut self, scene: &Scene, settings: &ViewSettings, frame: &LocalFrame) {
         let Some(field) = &scene.field else { return };
-        let Some((lo, hi)) = value_range(field.values.iter().copied()) else { return };
+        let Some((lo, hi)) = value_range(field.values.iter().copied()) else {
+            return;
+        };
         let g = &field.grid;
         let base = self.mesh_vertices.len() as u32;
         let row = settings.field_colormap.row() as f32;
@@ -217,7 +285,10 @@ impl Geometry {
             for i in 0..g.nx {
                 let [x, y] = frame.to_xy(g.lon0_deg + i as f64 * g.dlon_deg, g.lat0_deg + j as f64 * g.dlat_deg);
                 let v = field.values[j * g.nx + i];
-                self.mesh_vertices.push(ValueVertex { pos: [x as f32, y as f32, -field.depth_m as f32, v], style: [lo, hi, row, 0.85] });
+                self.mesh_vertices.push(ValueVertex {
+                    pos: [x as f32, y as f32, -field.depth_m as f32, v],
+                    style: [lo, hi, row, 0.85],
+                });
             }
         }
         for j in 0..g.ny - 1 {
@@ -234,7 +305,9 @@ impl Geometry {
 
     fn curtain(&mut self, scene: &Scene, settings: &ViewSettings, frame: &LocalFrame) {
         let Some(c) = &scene.curtain else { return };
-        let Some((lo, hi)) = value_range(c.values.iter().copied()) else { return };
+        let Some((lo, hi)) = value_range(c.values.iter().copied()) else {
+            return;
+        };
         let (nc, nd) = (c.path.len(), c.depths_m.len());
         if nc < 2 || nd < 2 {
             return;
@@ -245,7 +318,10 @@ impl Geometry {
             let [x, y] = frame.to_xy(p[0], p[1]);
             for (r, d) in c.depths_m.iter().enumerate() {
                 let v = c.values[col * nd + r];
-                self.mesh_vertices.push(ValueVertex { pos: [x as f32, y as f32, -*d as f32, v], style: [lo, hi, row, 0.9] });
+                self.mesh_vertices.push(ValueVertex {
+                    pos: [x as f32, y as f32, -*d as f32, v],
+                    style: [lo, hi, row, 0.9],
+                });
             }
         }
         for col in 0..nc - 1 {
@@ -274,7 +350,11 @@ pub fn position_at(track: &[TrackPoint], t_s: f64, frame: &LocalFrame) -> Option
         (None, Some(b)) => (b, b),
         (None, None) => return None,
     };
-    let w = if b.t_s > a.t_s { ((t_s - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0) } else { 0.0 };
+    let w = if b.t_s > a.t_s {
+        ((t_s - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let (pa, pb) = (world(a), world(b));
     Some([0, 1, 2].map(|k| (pa[k] + (pb[k] - pa[k]) * w) as f32))
 }

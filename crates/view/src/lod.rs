@@ -100,7 +100,11 @@ impl Pyramid {
         while (TILE_CELLS << root_level) < cells {
             root_level += 1;
         }
-        let mut levels = vec![Level { width: nx, height: ny, z_m: base }];
+        let mut levels = vec![Level {
+            width: nx,
+            height: ny,
+            z_m: base,
+        }];
         for l in 1..=root_level as usize {
             let prev = &levels[l - 1];
             let width = (prev.width - 1).div_ceil(2) + 1;
@@ -114,13 +118,22 @@ impl Pyramid {
             levels.push(Level { width, height, z_m: z });
         }
         let bounds = tile_bounds(&levels[0], root_level);
-        Pyramid { nx, ny, levels, root_level, bounds }
+        Pyramid {
+            nx,
+            ny,
+            levels,
+            root_level,
+            bounds,
+        }
     }
 
     /// Tiles along x and y at `level`.
     pub fn tiles_at(&self, level: u32) -> (u32, u32) {
         let span = TILE_CELLS << level;
-        (((self.nx - 1).max(1)).div_ceil(span) as u32, ((self.ny - 1).max(1)).div_ceil(span) as u32)
+        (
+            ((self.nx - 1).max(1)).div_ceil(span) as u32,
+            ((self.ny - 1).max(1)).div_ceil(span) as u32,
+        )
     }
 
     /// Height bounds of a tile (over the full-resolution nodes it covers).
@@ -131,7 +144,11 @@ impl Pyramid {
 
     /// The tiles to draw this frame, coarse to fine by error, under [`TRIANGLE_BUDGET`].
     pub fn select(&self, view: &LodView, at: &Placement) -> Vec<TileKey> {
-        let root = TileKey { level: self.root_level, tx: 0, ty: 0 };
+        let root = TileKey {
+            level: self.root_level,
+            tx: 0,
+            ty: 0,
+        };
         let (rw, rh) = self.tiles_at(self.root_level);
         let mut open: Vec<(f32, TileKey)> = Vec::new();
         let mut done = Vec::new();
@@ -144,7 +161,12 @@ impl Pyramid {
             }
         }
         // Split the worst tile while its error is too large and the budget allows.
-        while let Some(worst) = open.iter().enumerate().max_by(|a, b| a.1.0.total_cmp(&b.1.0)).map(|(i, _)| i) {
+        while let Some(worst) = open
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
+            .map(|(i, _)| i)
+        {
             let (err, key) = open[worst];
             let drawn = (open.len() + done.len() + 3) * TILE_TRIANGLES;
             if key.level == 0 || err <= view.max_error_px || drawn > TRIANGLE_BUDGET {
@@ -155,7 +177,11 @@ impl Pyramid {
             open.swap_remove(worst);
             let (cw, ch) = self.tiles_at(key.level - 1);
             for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                let child = TileKey { level: key.level - 1, tx: key.tx * 2 + dx, ty: key.ty * 2 + dy };
+                let child = TileKey {
+                    level: key.level - 1,
+                    tx: key.tx * 2 + dx,
+                    ty: key.ty * 2 + dy,
+                };
                 if child.tx < cw && child.ty < ch && self.visible(child, view, at) {
                     open.push((self.error_px(child, view, at), child));
                 }
@@ -173,13 +199,20 @@ impl Pyramid {
         let x1 = (x0 + span * at.dx_m).min(at.x0_m + (self.nx - 1) as f32 * at.dx_m);
         let y1 = (y0 + span * at.dy_m).min(at.y0_m + (self.ny - 1) as f32 * at.dy_m);
         let skirt = span * at.dx_m.max(at.dy_m) * 0.02;
-        (Vec3::new(x0, y0, zmin * at.exaggeration - skirt), Vec3::new(x1, y1, zmax * at.exaggeration))
+        (
+            Vec3::new(x0, y0, zmin * at.exaggeration - skirt),
+            Vec3::new(x1, y1, zmax * at.exaggeration),
+        )
     }
 
     fn visible(&self, key: TileKey, view: &LodView, at: &Placement) -> bool {
         let (lo, hi) = self.aabb(key, at);
         view.planes.iter().all(|p| {
-            let v = Vec3::new(if p[0] >= 0.0 { hi.x } else { lo.x }, if p[1] >= 0.0 { hi.y } else { lo.y }, if p[2] >= 0.0 { hi.z } else { lo.z });
+            let v = Vec3::new(
+                if p[0] >= 0.0 { hi.x } else { lo.x },
+                if p[1] >= 0.0 { hi.y } else { lo.y },
+                if p[2] >= 0.0 { hi.z } else { lo.z },
+            );
             p[0] * v.x + p[1] * v.y + p[2] * v.z + p[3] >= 0.0
         })
     }
@@ -261,19 +294,36 @@ mod tests {
     use super::*;
 
     fn everything_visible(eye: Vec3, max_error_px: f32) -> LodView {
-        LodView { eye, planes: [[0.0, 0.0, 0.0, 1.0]; 6], px_per_rad: 800.0, max_error_px }
+        LodView {
+            eye,
+            planes: [[0.0, 0.0, 0.0, 1.0]; 6],
+            px_per_rad: 800.0,
+            max_error_px,
+        }
     }
 
-    const AT: Placement = Placement { x0_m: 0.0, y0_m: 0.0, dx_m: 100.0, dy_m: 100.0, exaggeration: 1.0 };
+    const AT: Placement = Placement {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        dx_m: 100.0,
+        dy_m: 100.0,
+        exaggeration: 1.0,
+    };
 
     #[test]
     fn pyramid_levels_decimate_and_bounds_cover_every_node() {
         let n = 257;
-        let z: Vec<f32> = (0..n * n).map(|k| ((k % n) as f32 * 0.1).sin() * 50.0 - (k / n) as f32).collect();
+        let z: Vec<f32> = (0..n * n)
+            .map(|k| ((k % n) as f32 * 0.1).sin() * 50.0 - (k / n) as f32)
+            .collect();
         let p = Pyramid::build(n, n, &z);
         assert_eq!(p.root_level, 2);
         assert_eq!((p.levels[1].width, p.levels[2].width), (129, 65));
-        assert_eq!(p.levels[2].z_m[3 * 65 + 5], z[12 * n + 20], "level 2 node (5,3) is level-0 node (20,12)");
+        assert_eq!(
+            p.levels[2].z_m[3 * 65 + 5],
+            z[12 * n + 20],
+            "level 2 node (5,3) is level-0 node (20,12)"
+        );
         for level in 0..=p.root_level {
             let (tw, th) = p.tiles_at(level);
             let span = TILE_CELLS << level;
@@ -309,7 +359,11 @@ mod tests {
         let p = Pyramid::build(n, n, &vec![-100.0; n * n]);
         for height in [10.0, 1_000.0, 100_000.0, 1e7] {
             let tiles = p.select(&everything_visible(Vec3::new(200_000.0, 200_000.0, height), 0.5), &AT);
-            assert!(tiles.len() * TILE_TRIANGLES <= TRIANGLE_BUDGET, "{} tiles at {height} m", tiles.len());
+            assert!(
+                tiles.len() * TILE_TRIANGLES <= TRIANGLE_BUDGET,
+                "{} tiles at {height} m",
+                tiles.len()
+            );
             assert!(!tiles.is_empty());
         }
     }
@@ -322,7 +376,11 @@ mod tests {
         let mut view = everything_visible(Vec3::new(0.0, 0.0, 500.0), 1.0);
         view.planes[0] = [-1.0, 0.0, 0.0, 10_000.0];
         let tiles = p.select(&view, &AT);
-        assert!(tiles.iter().all(|t| (t.tx as usize * (TILE_CELLS << t.level)) as f32 * 100.0 <= 10_000.0));
+        assert!(
+            tiles
+                .iter()
+                .all(|t| (t.tx as usize * (TILE_CELLS << t.level)) as f32 * 100.0 <= 10_000.0)
+        );
     }
 
     #[test]

@@ -65,8 +65,15 @@ pub fn scale_bar(camera: &Camera, width: u32, height: u32) -> ScaleBar {
     let px_per_m = height as f64 / (2.0 * (FOV_Y_RAD as f64 / 2.0).tan()) / camera.distance_m.max(1.0) as f64;
     let max_m = width as f64 / 4.0 / px_per_m;
     let decade = 10f64.powf(max_m.log10().floor());
-    let metres = [5.0, 2.0, 1.0].iter().map(|m| m * decade).find(|m| *m <= max_m).unwrap_or(decade);
-    ScaleBar { metres, pixels: (metres * px_per_m) as f32 }
+    let metres = [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * decade)
+        .find(|m| *m <= max_m)
+        .unwrap_or(decade);
+    ScaleBar {
+        metres,
+        pixels: (metres * px_per_m) as f32,
+    }
 }
 
 /// Height (z up, unexaggerated) of the terrain at world (x, y), bilinear; None outside.
@@ -96,7 +103,11 @@ fn ray_terrain(p: &Pyramid, at: &Placement, origin: Vec3, dir: Vec3) -> Option<V
             let (mut lo, mut hi) = (prev, t);
             for _ in 0..24 {
                 let mid = 0.5 * (lo + hi);
-                if below(origin + dir * mid) == Some(true) { hi = mid } else { lo = mid }
+                if below(origin + dir * mid) == Some(true) {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
             }
             return Some(origin + dir * hi);
         }
@@ -108,7 +119,17 @@ fn ray_terrain(p: &Pyramid, at: &Placement, origin: Vec3, dir: Vec3) -> Option<V
 /// What is under pixel (px, py): the nearest track state or observation within 8 pixels
 /// and in front of the seabed, else the seabed.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pick(scene: &Scene, frame: &LocalFrame, pyramid: &Pyramid, at: &Placement, camera: &Camera, px: f32, py: f32, width: u32, height: u32) -> Option<Pick> {
+pub(crate) fn pick(
+    scene: &Scene,
+    frame: &LocalFrame,
+    pyramid: &Pyramid,
+    at: &Placement,
+    camera: &Camera,
+    px: f32,
+    py: f32,
+    width: u32,
+    height: u32,
+) -> Option<Pick> {
     let (w, h) = (width as f32, height as f32);
     let (origin, dir) = camera.ray(px, py, w, h);
     let hit = ray_terrain(pyramid, at, origin, dir);
@@ -123,11 +144,21 @@ pub(crate) fn pick(scene: &Scene, frame: &LocalFrame, pyramid: &Pyramid, at: &Pl
         let obs = run.observations.iter().map(|o| (&o.at, Some(o.value), "observation"));
         for (p, value, kind) in states.chain(obs) {
             let q = world(p.lon_deg, p.lat_deg, p.depth_m);
-            let Some([sx, sy]) = camera.to_pixel(q, w, h) else { continue };
+            let Some([sx, sy]) = camera.to_pixel(q, w, h) else {
+                continue;
+            };
             // Observations win ties: they are drawn over the track.
             let d = (sx - px).hypot(sy - py) - if value.is_some() { 1.0 } else { 0.0 };
             if d <= 8.0 && (q - origin).length() <= hit_distance * 1.001 && best.as_ref().is_none_or(|b| d < b.0) {
-                let pick = Pick { kind, lon_deg: p.lon_deg, lat_deg: p.lat_deg, depth_m: p.depth_m, t_s: Some(p.t_s), value, run: Some(run.label.clone()) };
+                let pick = Pick {
+                    kind,
+                    lon_deg: p.lon_deg,
+                    lat_deg: p.lat_deg,
+                    depth_m: p.depth_m,
+                    t_s: Some(p.t_s),
+                    value,
+                    run: Some(run.label.clone()),
+                };
                 best = Some((d, pick));
             }
         }
@@ -140,11 +171,23 @@ pub(crate) fn pick(scene: &Scene, frame: &LocalFrame, pyramid: &Pyramid, at: &Pl
     let depth_m = -height_at(pyramid, at, q.x, q.y)? as f64;
     let value = scene.field.as_ref().and_then(|f| {
         let g = &f.grid;
-        let (i, j) = (((lon_deg - g.lon0_deg) / g.dlon_deg).round(), ((lat_deg - g.lat0_deg) / g.dlat_deg).round());
+        let (i, j) = (
+            ((lon_deg - g.lon0_deg) / g.dlon_deg).round(),
+            ((lat_deg - g.lat0_deg) / g.dlat_deg).round(),
+        );
         let ok = i >= 0.0 && j >= 0.0 && (i as usize) < g.nx && (j as usize) < g.ny;
-        ok.then(|| f.values[j as usize * g.nx + i as usize] as f64).filter(|v| v.is_finite())
+        ok.then(|| f.values[j as usize * g.nx + i as usize] as f64)
+            .filter(|v| v.is_finite())
     });
-    Some(Pick { kind: "seabed", lon_deg, lat_deg, depth_m, t_s: None, value, run: None })
+    Some(Pick {
+        kind: "seabed",
+        lon_deg,
+        lat_deg,
+        depth_m,
+        t_s: None,
+        value,
+        run: None,
+    })
 }
 
 #[cfg(test)]
@@ -153,11 +196,27 @@ mod tests {
     use crate::scene::{GridGeometry, MissionRun, Terrain, TrackPoint};
 
     fn setup(depth: f32) -> (Scene, LocalFrame, Pyramid, Placement) {
-        let grid = GridGeometry { lon0_deg: -88.0, lat0_deg: 28.0, dlon_deg: 0.01, dlat_deg: 0.01, nx: 101, ny: 101 };
-        let scene = Scene::new(Terrain { grid: grid.clone(), depth_m: vec![depth; 101 * 101] });
+        let grid = GridGeometry {
+            lon0_deg: -88.0,
+            lat0_deg: 28.0,
+            dlon_deg: 0.01,
+            dlat_deg: 0.01,
+            nx: 101,
+            ny: 101,
+        };
+        let scene = Scene::new(Terrain {
+            grid: grid.clone(),
+            depth_m: vec![depth; 101 * 101],
+        });
         let frame = LocalFrame::for_grid(&grid);
         let [x0, y0] = frame.to_xy(-88.0, 28.0);
-        let at = Placement { x0_m: x0 as f32, y0_m: y0 as f32, dx_m: (0.01 * frame.m_per_deg_lon) as f32, dy_m: (0.01 * frame.m_per_deg_lat) as f32, exaggeration: 10.0 };
+        let at = Placement {
+            x0_m: x0 as f32,
+            y0_m: y0 as f32,
+            dx_m: (0.01 * frame.m_per_deg_lon) as f32,
+            dy_m: (0.01 * frame.m_per_deg_lat) as f32,
+            exaggeration: 10.0,
+        };
         let z: Vec<f32> = scene.terrain.depth_m.iter().map(|d| -d).collect();
         (scene, frame, Pyramid::build(101, 101, &z), at)
     }
@@ -165,12 +224,20 @@ mod tests {
     #[test]
     fn a_flat_seabed_is_picked_at_its_depth_under_the_centre() {
         let (scene, frame, pyr, at) = setup(500.0);
-        let cam = Camera { target: Vec3::new(0.0, 0.0, -5000.0), heading_rad: 0.3, elevation_rad: 0.8, distance_m: 60_000.0 };
+        let cam = Camera {
+            target: Vec3::new(0.0, 0.0, -5000.0),
+            heading_rad: 0.3,
+            elevation_rad: 0.8,
+            distance_m: 60_000.0,
+        };
         let p = pick(&scene, &frame, &pyr, &at, &cam, 400.0, 300.0, 800, 600).unwrap();
         assert_eq!(p.kind, "seabed");
         assert!((p.depth_m - 500.0).abs() < 1e-3, "{p:?}");
         // The camera looks at (0, 0, −5000) = the seabed at the centre (500 m × 10).
-        assert!((p.lon_deg - -87.5).abs() < 1e-3 && (p.lat_deg - 28.5).abs() < 1e-3, "{p:?}");
+        assert!(
+            (p.lon_deg - -87.5).abs() < 1e-3 && (p.lat_deg - 28.5).abs() < 1e-3,
+            "{p:?}"
+        );
     }
 
     #[test]
@@ -178,13 +245,26 @@ mod tests {
         let (mut scene, frame, pyr, at) = setup(1000.0);
         scene.runs.push(MissionRun {
             label: "run-a".into(),
-            track: vec![TrackPoint { t_s: 3600.0, lon_deg: -87.5, lat_deg: 28.5, depth_m: 200.0 }],
+            track: vec![TrackPoint {
+                t_s: 3600.0,
+                lon_deg: -87.5,
+                lat_deg: 28.5,
+                depth_m: 200.0,
+            }],
             ..MissionRun::default()
         });
-        let cam = Camera { target: Vec3::new(0.0, 0.0, -2000.0), heading_rad: 0.0, elevation_rad: 1.2, distance_m: 30_000.0 };
+        let cam = Camera {
+            target: Vec3::new(0.0, 0.0, -2000.0),
+            heading_rad: 0.0,
+            elevation_rad: 1.2,
+            distance_m: 30_000.0,
+        };
         let [sx, sy] = cam.to_pixel(Vec3::new(0.0, 0.0, -2000.0), 800.0, 600.0).unwrap();
         let p = pick(&scene, &frame, &pyr, &at, &cam, sx + 3.0, sy, 800, 600).unwrap();
-        assert_eq!((p.kind, p.t_s, p.depth_m, p.run.as_deref()), ("track", Some(3600.0), 200.0, Some("run-a")));
+        assert_eq!(
+            (p.kind, p.t_s, p.depth_m, p.run.as_deref()),
+            ("track", Some(3600.0), 200.0, Some("run-a"))
+        );
         let far = pick(&scene, &frame, &pyr, &at, &cam, sx + 40.0, sy, 800, 600).unwrap();
         assert_eq!(far.kind, "seabed");
     }

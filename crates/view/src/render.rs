@@ -109,7 +109,13 @@ impl MissionView {
             let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
             desc.backends = backends;
             let instance = wgpu::Instance::new(desc);
-            adapter = instance.request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: None, ..Default::default() }).await.map_err(|e| ViewError::NoAdapter(e.to_string()));
+            adapter = instance
+                .request_adapter(&wgpu::RequestAdapterOptions {
+                    compatible_surface: None,
+                    ..Default::default()
+                })
+                .await
+                .map_err(|e| ViewError::NoAdapter(e.to_string()));
             if adapter.is_ok() {
                 break;
             }
@@ -125,7 +131,11 @@ impl MissionView {
         // a 4096² terrain.
         let limits = adapter.limits();
         adapter
-            .request_device(&wgpu::DeviceDescriptor { label: Some("mission-view"), required_limits: limits, ..Default::default() })
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("mission-view"),
+                required_limits: limits,
+                ..Default::default()
+            })
             .await
             .map_err(|e| ViewError::Device(e.to_string()))
     }
@@ -134,7 +144,11 @@ impl MissionView {
     fn colour_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some("frame"),
-            size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: width.max(1),
+                height: height.max(1),
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -148,7 +162,11 @@ impl MissionView {
         device
             .create_texture(&wgpu::TextureDescriptor {
                 label: Some("depth"),
-                size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width: width.max(1),
+                    height: height.max(1),
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -159,7 +177,14 @@ impl MissionView {
             .create_view(&Default::default())
     }
 
-    pub(crate) fn with_target(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter, target: Target, width: u32, height: u32) -> Result<Self, ViewError> {
+    pub(crate) fn with_target(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: &wgpu::Adapter,
+        target: Target,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, ViewError> {
         let format = match &target {
             #[cfg(not(target_arch = "wasm32"))]
             Target::Offscreen(_) => COLOUR_FORMAT,
@@ -173,14 +198,38 @@ impl MissionView {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let cmaps = texture_r(&device, &queue, "colour-maps", wgpu::TextureFormat::Rgba8Unorm, 256, Colormap::ALL.len() as u32, &crate::colormap::texture_bytes(), 4);
+        let cmaps = texture_r(
+            &device,
+            &queue,
+            "colour-maps",
+            wgpu::TextureFormat::Rgba8Unorm,
+            256,
+            Colormap::ALL.len() as u32,
+            &crate::colormap::texture_bytes(),
+            4,
+        );
         let (vertices, indices) = tile_mesh();
         let tile_mesh = (
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("tile-vertices"), contents: bytemuck::cast_slice(&vertices), usage: wgpu::BufferUsages::VERTEX }),
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("tile-indices"), contents: bytemuck::cast_slice(&indices), usage: wgpu::BufferUsages::INDEX }),
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("tile-vertices"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("tile-indices"),
+                contents: bytemuck::cast_slice(&indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
             indices.len() as u32,
         );
-        let dynamic = |label, size| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+        let dynamic = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
         let tiles = dynamic("tiles", MAX_TILES * 16);
         let rects = dynamic("rects", MAX_RECTS * size_of::<Rect>() as u64);
         let info = adapter.get_info();
@@ -271,30 +320,87 @@ impl MissionView {
         let z: Vec<f32> = scene.terrain.depth_m.iter().map(|d| -d).collect();
         let pyramid = Pyramid::build(g.nx, g.ny, &z);
         let [x0, y0] = frame.to_xy(g.lon0_deg, g.lat0_deg);
-        let placement = Placement { x0_m: x0 as f32, y0_m: y0 as f32, dx_m: (g.dlon_deg * frame.m_per_deg_lon) as f32, dy_m: (g.dlat_deg * frame.m_per_deg_lat) as f32, exaggeration: 1.0 };
+        let placement = Placement {
+            x0_m: x0 as f32,
+            y0_m: y0 as f32,
+            dx_m: (g.dlon_deg * frame.m_per_deg_lon) as f32,
+            dy_m: (g.dlat_deg * frame.m_per_deg_lat) as f32,
+            exaggeration: 1.0,
+        };
         let heights = self.height_texture(&pyramid)?;
         let field_range = scene.field.as_ref().and_then(|f| value_range(f.values.iter().copied()));
         let field = match &scene.field {
             Some(f) => {
                 let (w, h) = (f.grid.nx as u32, f.grid.ny as u32);
                 if w.max(h) > self.max_texture {
-                    return Err(ViewError::TooLarge { what: "the field", side: w.max(h), max: self.max_texture });
+                    return Err(ViewError::TooLarge {
+                        what: "the field",
+                        side: w.max(h),
+                        max: self.max_texture,
+                    });
                 }
-                let v: Vec<f32> = f.values.iter().map(|v| if v.is_finite() { *v } else { -1e30 }).collect();
-                texture_r(&self.device, &self.queue, "field", wgpu::TextureFormat::R32Float, w, h, bytemuck::cast_slice(&v), 4)
+                let v: Vec<f32> = f
+                    .values
+                    .iter()
+                    .map(|v| if v.is_finite() { *v } else { -1e30 })
+                    .collect();
+                texture_r(
+                    &self.device,
+                    &self.queue,
+                    "field",
+                    wgpu::TextureFormat::R32Float,
+                    w,
+                    h,
+                    bytemuck::cast_slice(&v),
+                    4,
+                )
             }
-            None => texture_r(&self.device, &self.queue, "field", wgpu::TextureFormat::R32Float, 2, 2, &[0; 16], 4),
+            None => texture_r(
+                &self.device,
+                &self.queue,
+                "field",
+                wgpu::TextureFormat::R32Float,
+                2,
+                2,
+                &[0; 16],
+                4,
+            ),
         };
-        let bind_group = self.pipes.bind_group(&self.device, &self.uniform, &heights.create_view(&Default::default()), &self.cmaps, &field.create_view(&Default::default()));
+        let bind_group = self.pipes.bind_group(
+            &self.device,
+            &self.uniform,
+            &heights.create_view(&Default::default()),
+            &self.cmaps,
+            &field.create_view(&Default::default()),
+        );
         let finite = || scene.terrain.depth_m.iter().copied().filter(|d| d.is_finite());
         let max_depth_m = finite().fold(1.0f32, f32::max);
         let max_land_m = finite().fold(0.0f32, |m, d| m.max(-d));
         let geometry = Geometry::build(&scene, &self.settings, &frame);
         let (segments, sprites, mesh) = upload_geometry(&self.device, &geometry);
-        let half = [placement.dx_m * (g.nx - 1) as f32 / 2.0, placement.dy_m * (g.ny - 1) as f32 / 2.0];
-        self.framing = Camera::framing(Vec3::new(0.0, 0.0, -0.5 * max_depth_m * self.settings.exaggeration), half);
+        let half = [
+            placement.dx_m * (g.nx - 1) as f32 / 2.0,
+            placement.dy_m * (g.ny - 1) as f32 / 2.0,
+        ];
+        self.framing = Camera::framing(
+            Vec3::new(0.0, 0.0, -0.5 * max_depth_m * self.settings.exaggeration),
+            half,
+        );
         self.camera = self.framing;
-        self.state = Some(SceneGpu { scene, frame, pyramid, placement, max_depth_m, max_land_m, field_range, bind_group, geometry, segments, sprites, mesh });
+        self.state = Some(SceneGpu {
+            scene,
+            frame,
+            pyramid,
+            placement,
+            max_depth_m,
+            max_land_m,
+            field_range,
+            bind_group,
+            geometry,
+            segments,
+            sprites,
+            mesh,
+        });
         Ok(())
     }
 
@@ -319,11 +425,19 @@ impl MissionView {
         let pad = |n: usize| (((n - 1).max(1)).div_ceil(1 << r) + 1) << r;
         let (w, h) = (pad(pyramid.nx) as u32, pad(pyramid.ny) as u32);
         if w.max(h) > self.max_texture {
-            return Err(ViewError::TooLarge { what: "the terrain", side: w.max(h), max: self.max_texture });
+            return Err(ViewError::TooLarge {
+                what: "the terrain",
+                side: w.max(h),
+                max: self.max_texture,
+            });
         }
         let texture = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("heights"),
-            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: r + 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -339,10 +453,23 @@ impl MissionView {
                 padded.extend((0..lw).map(|i| row[i.min(level.width - 1)]));
             }
             self.queue.write_texture(
-                wgpu::TexelCopyTextureInfo { texture: &texture, mip_level: l as u32, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: l as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
                 bytemuck::cast_slice(&padded),
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(lw as u32 * 4), rows_per_image: Some(lh as u32) },
-                wgpu::Extent3d { width: lw as u32, height: lh as u32, depth_or_array_layers: 1 },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(lw as u32 * 4),
+                    rows_per_image: Some(lh as u32),
+                },
+                wgpu::Extent3d {
+                    width: lw as u32,
+                    height: lh as u32,
+                    depth_or_array_layers: 1,
+                },
             );
         }
         Ok(texture)
@@ -356,14 +483,24 @@ impl MissionView {
         let (field_xy, field_n) = match (&st.scene.field, st.field_range) {
             (Some(f), Some((lo, hi))) => {
                 let [x, y] = st.frame.to_xy(f.grid.lon0_deg, f.grid.lat0_deg);
-                let (dx, dy) = (f.grid.dlon_deg * st.frame.m_per_deg_lon, f.grid.dlat_deg * st.frame.m_per_deg_lat);
-                ([x as f32, y as f32, dx as f32, dy as f32], [f.grid.nx as f32, f.grid.ny as f32, lo, hi])
+                let (dx, dy) = (
+                    f.grid.dlon_deg * st.frame.m_per_deg_lon,
+                    f.grid.dlat_deg * st.frame.m_per_deg_lat,
+                );
+                (
+                    [x as f32, y as f32, dx as f32, dy as f32],
+                    [f.grid.nx as f32, f.grid.ny as f32, lo, hi],
+                )
             }
             _ => ([0.0, 0.0, 1.0, 1.0], [2.0, 2.0, 0.0, 1.0]),
         };
         let drape = (s.field_mode == FieldMode::Drape && st.field_range.is_some()) as u8 as f32;
         let topo = (s.terrain_colormap == Colormap::Topo) as u8 as f32;
-        let depth_hi = if topo > 0.5 { st.max_depth_m.max(st.max_land_m) } else { st.max_depth_m };
+        let depth_hi = if topo > 0.5 {
+            st.max_depth_m.max(st.max_land_m)
+        } else {
+            st.max_depth_m
+        };
         let time = s.time_s.map_or(f32::MAX, |t| t as f32);
         let sun = Vec3::new(-0.5, 0.5, std::f32::consts::FRAC_1_SQRT_2).normalize();
         FrameUniform {
@@ -372,9 +509,19 @@ impl MissionView {
                 [eye.x, eye.y, eye.z, s.exaggeration],
                 [self.width as f32, self.height as f32, time, 0.0],
                 [p.x0_m, p.y0_m, p.dx_m, p.dy_m],
-                [st.pyramid.nx as f32, st.pyramid.ny as f32, 0.5 * p.dx_m.max(p.dy_m) * s.exaggeration.sqrt(), 0.0],
+                [
+                    st.pyramid.nx as f32,
+                    st.pyramid.ny as f32,
+                    0.5 * p.dx_m.max(p.dy_m) * s.exaggeration.sqrt(),
+                    0.0,
+                ],
                 [0.0, depth_hi, s.contour_interval_m, s.hillshade as u8 as f32],
-                [s.terrain_colormap.row() as f32, s.field_colormap.row() as f32, drape, topo],
+                [
+                    s.terrain_colormap.row() as f32,
+                    s.field_colormap.row() as f32,
+                    drape,
+                    topo,
+                ],
                 field_xy,
                 field_n,
                 [sun.x, sun.y, sun.z, 0.45],
@@ -392,13 +539,33 @@ impl MissionView {
         let mut rects = Vec::new();
         // Legend: the seabed colour ramp, top left.
         let (x0, y0, x1, y1) = (12.0, 12.0, 12.0 + (w * 0.25).min(180.0), 24.0);
-        rects.push(Rect { rect: [x0 - 2.0, y0 - 2.0, x1 + 2.0, y1 + 2.0], colour: frame_colour, params: [-1.0; 4] });
-        let row = if self.settings.field_mode != FieldMode::Off && st.field_range.is_some() { self.settings.field_colormap } else { self.settings.terrain_colormap };
-        rects.push(Rect { rect: [x0, y0, x1, y1], colour: white, params: [row.row() as f32, 0.0, 0.0, 0.0] });
+        rects.push(Rect {
+            rect: [x0 - 2.0, y0 - 2.0, x1 + 2.0, y1 + 2.0],
+            colour: frame_colour,
+            params: [-1.0; 4],
+        });
+        let row = if self.settings.field_mode != FieldMode::Off && st.field_range.is_some() {
+            self.settings.field_colormap
+        } else {
+            self.settings.terrain_colormap
+        };
+        rects.push(Rect {
+            rect: [x0, y0, x1, y1],
+            colour: white,
+            params: [row.row() as f32, 0.0, 0.0, 0.0],
+        });
         // Scale bar, bottom left.
         let (bx, by) = (12.0, h - 18.0);
-        rects.push(Rect { rect: [bx - 2.0, by - 2.0, bx + bar.pixels + 2.0, by + 6.0], colour: frame_colour, params: [-1.0; 4] });
-        rects.push(Rect { rect: [bx, by, bx + bar.pixels, by + 4.0], colour: white, params: [-1.0; 4] });
+        rects.push(Rect {
+            rect: [bx - 2.0, by - 2.0, bx + bar.pixels + 2.0, by + 6.0],
+            colour: frame_colour,
+            params: [-1.0; 4],
+        });
+        rects.push(Rect {
+            rect: [bx, by, bx + bar.pixels, by + 4.0],
+            colour: white,
+            params: [-1.0; 4],
+        });
         (rects, bar)
     }
 
@@ -412,20 +579,35 @@ impl MissionView {
             px_per_rad: self.height as f32 / (2.0 * (FOV_Y_RAD / 2.0).tan()),
             max_error_px: 1.5,
         };
-        let placement = Placement { exaggeration: self.settings.exaggeration, ..st.placement };
+        let placement = Placement {
+            exaggeration: self.settings.exaggeration,
+            ..st.placement
+        };
         let selected = st.pyramid.select(&lod, &placement);
         let instances: Vec<[f32; 4]> = selected
             .iter()
             .take(MAX_TILES as usize)
-            .map(|t| [(t.tx as usize * TILE_CELLS) as f32, (t.ty as usize * TILE_CELLS) as f32, (1u32 << t.level) as f32, t.level as f32])
+            .map(|t| {
+                [
+                    (t.tx as usize * TILE_CELLS) as f32,
+                    (t.ty as usize * TILE_CELLS) as f32,
+                    (1u32 << t.level) as f32,
+                    t.level as f32,
+                ]
+            })
             .collect();
-        self.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.uniform(st)));
+        self.queue
+            .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.uniform(st)));
         if !instances.is_empty() {
-            self.queue.write_buffer(&self.tiles, 0, bytemuck::cast_slice(&instances));
+            self.queue
+                .write_buffer(&self.tiles, 0, bytemuck::cast_slice(&instances));
         }
         let (rects, _) = self.overlay(st);
         self.queue.write_buffer(&self.rects, 0, bytemuck::cast_slice(&rects));
-        let mut stats = FrameStats { tiles: instances.len() as u32, ..FrameStats::default() };
+        let mut stats = FrameStats {
+            tiles: instances.len() as u32,
+            ..FrameStats::default()
+        };
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -434,11 +616,22 @@ impl MissionView {
                     view: colour,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.043, g: 0.063, b: 0.098, a: 1.0 }), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: 0.043,
+                            g: 0.063,
+                            b: 0.098,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &self.depth,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -455,7 +648,10 @@ impl MissionView {
                 stats.draw_calls += 1;
                 stats.triangles += (instances.len() * TILE_TRIANGLES) as u64;
             }
-            let mut instanced = |pass: &mut wgpu::RenderPass<'_>, pipe: &wgpu::RenderPipeline, buf: &Option<wgpu::Buffer>, count: usize| {
+            let mut instanced = |pass: &mut wgpu::RenderPass<'_>,
+                                 pipe: &wgpu::RenderPipeline,
+                                 buf: &Option<wgpu::Buffer>,
+                                 count: usize| {
                 if let Some(buf) = buf {
                     pass.set_pipeline(pipe);
                     pass.set_vertex_buffer(0, buf.slice(..));
@@ -497,7 +693,11 @@ impl MissionView {
             Target::Surface(surface, _) => {
                 let frame = match surface.get_current_texture() {
                     wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-                    _ => return Err(ViewError::Readback("the canvas gave no frame (lost, outdated or timed out)".into())),
+                    _ => {
+                        return Err(ViewError::Readback(
+                            "the canvas gave no frame (lost, outdated or timed out)".into(),
+                        ));
+                    }
                 };
                 let view = frame.texture.create_view(&Default::default());
                 let stats = self.encode(&view)?;
@@ -514,60 +714,137 @@ impl MissionView {
         let Target::Offscreen(texture) = &self.target;
         let (w, h) = (self.width, self.height);
         let row = (w * 4).div_ceil(256) * 256;
-        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor { label: Some("readback"), size: (row * h) as u64, usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ, mapped_at_creation: false });
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (row * h) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
         let mut encoder = self.device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
-            wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: Some(h) } },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         self.queue.submit([encoder.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
         buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ViewError::Readback(e.to_string()))?;
-        rx.recv().map_err(|e| ViewError::Readback(e.to_string()))?.map_err(|e| ViewError::Readback(e.to_string()))?;
-        let data = buffer.slice(..).get_mapped_range().map_err(|e| ViewError::Readback(e.to_string()))?;
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| ViewError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| ViewError::Readback(e.to_string()))?
+            .map_err(|e| ViewError::Readback(e.to_string()))?;
+        let data = buffer
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| ViewError::Readback(e.to_string()))?;
         let mut rgba = Vec::with_capacity((w * h * 4) as usize);
         for y in 0..h as usize {
             rgba.extend_from_slice(&data[y * row as usize..][..(w * 4) as usize]);
         }
-        Ok(Image { width: w, height: h, rgba })
+        Ok(Image {
+            width: w,
+            height: h,
+            rgba,
+        })
     }
 
     /// Waits until the GPU has finished every submitted frame (native; for benchmarks).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn finish(&self) -> Result<(), ViewError> {
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map(|_| ()).map_err(|e| ViewError::Readback(e.to_string()))
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| ViewError::Readback(e.to_string()))
     }
 
     /// What is under pixel (px, py): the seabed, a track state or an observation.
     pub fn pick(&self, px: f32, py: f32) -> Option<crate::Pick> {
         let st = self.state.as_ref()?;
-        crate::pick::pick(&st.scene, &st.frame, &st.pyramid, &Placement { exaggeration: self.settings.exaggeration, ..st.placement }, &self.camera, px, py, self.width, self.height)
+        crate::pick::pick(
+            &st.scene,
+            &st.frame,
+            &st.pyramid,
+            &Placement {
+                exaggeration: self.settings.exaggeration,
+                ..st.placement
+            },
+            &self.camera,
+            px,
+            py,
+            self.width,
+            self.height,
+        )
     }
 
     /// The legend entries and scale bar of the current frame, for labels drawn by the page.
     pub fn legend(&self) -> Option<crate::pick::Legend> {
         let st = self.state.as_ref()?;
         let (_, bar) = self.overlay(st);
-        let field = if self.settings.field_mode != FieldMode::Off { st.scene.field.as_ref().zip(st.field_range) } else { None };
+        let field = if self.settings.field_mode != FieldMode::Off {
+            st.scene.field.as_ref().zip(st.field_range)
+        } else {
+            None
+        };
         Some(match field {
-            Some((f, (lo, hi))) => crate::pick::Legend { label: f.label.clone(), colormap: self.settings.field_colormap.name(), min: lo as f64, max: hi as f64, scale: bar },
-            None => crate::pick::Legend { label: "seabed depth (m)".into(), colormap: self.settings.terrain_colormap.name(), min: 0.0, max: st.max_depth_m as f64, scale: bar },
+            Some((f, (lo, hi))) => crate::pick::Legend {
+                label: f.label.clone(),
+                colormap: self.settings.field_colormap.name(),
+                min: lo as f64,
+                max: hi as f64,
+                scale: bar,
+            },
+            None => crate::pick::Legend {
+                label: "seabed depth (m)".into(),
+                colormap: self.settings.terrain_colormap.name(),
+                min: 0.0,
+                max: st.max_depth_m as f64,
+                scale: bar,
+            },
         })
     }
 }
 
 /// A one-level 2D texture of `format` (`bpp` bytes a texel) filled with `bytes`.
 #[allow(clippy::too_many_arguments)]
-fn texture_r(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format: wgpu::TextureFormat, w: u32, h: u32, bytes: &[u8], bpp: u32) -> wgpu::Texture {
+fn texture_r(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+    bytes: &[u8],
+    bpp: u32,
+) -> wgpu::Texture {
     device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {
             label: Some(label),
-            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -580,23 +857,51 @@ fn texture_r(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format: wg
     )
 }
 
-type GeometryBuffers = (Option<wgpu::Buffer>, Option<wgpu::Buffer>, Option<(wgpu::Buffer, wgpu::Buffer)>);
+type GeometryBuffers = (
+    Option<wgpu::Buffer>,
+    Option<wgpu::Buffer>,
+    Option<(wgpu::Buffer, wgpu::Buffer)>,
+);
 
 fn upload_geometry(device: &wgpu::Device, g: &Geometry) -> GeometryBuffers {
     let buffer = |label, bytes: &[u8], usage| {
-        (!bytes.is_empty()).then(|| device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytes, usage }))
+        (!bytes.is_empty()).then(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage,
+            })
+        })
     };
-    let segments = buffer("segments", bytemuck::cast_slice::<Segment, u8>(&g.segments), wgpu::BufferUsages::VERTEX);
-    let sprites = buffer("sprites", bytemuck::cast_slice::<Sprite, u8>(&g.sprites), wgpu::BufferUsages::VERTEX);
-    let mesh = buffer("mesh-vertices", bytemuck::cast_slice::<ValueVertex, u8>(&g.mesh_vertices), wgpu::BufferUsages::VERTEX)
-        .zip(buffer("mesh-indices", bytemuck::cast_slice::<u32, u8>(&g.mesh_indices), wgpu::BufferUsages::INDEX));
+    let segments = buffer(
+        "segments",
+        bytemuck::cast_slice::<Segment, u8>(&g.segments),
+        wgpu::BufferUsages::VERTEX,
+    );
+    let sprites = buffer(
+        "sprites",
+        bytemuck::cast_slice::<Sprite, u8>(&g.sprites),
+        wgpu::BufferUsages::VERTEX,
+    );
+    let mesh = buffer(
+        "mesh-vertices",
+        bytemuck::cast_slice::<ValueVertex, u8>(&g.mesh_vertices),
+        wgpu::BufferUsages::VERTEX,
+    )
+    .zip(buffer(
+        "mesh-indices",
+        bytemuck::cast_slice::<u32, u8>(&g.mesh_indices),
+        wgpu::BufferUsages::INDEX,
+    ));
     (segments, sprites, mesh)
 }
 
 /// The shared tile mesh: (TILE_CELLS + 1)² grid vertices, then a skirt copy of the edge.
 fn tile_mesh() -> (Vec<[f32; 3]>, Vec<u16>) {
     let n = TILE_CELLS as u16 + 1;
-    let mut vertices: Vec<[f32; 3]> = (0..n).flat_map(|j| (0..n).map(move |i| [i as f32, j as f32, 0.0])).collect();
+    let mut vertices: Vec<[f32; 3]> = (0..n)
+        .flat_map(|j| (0..n).map(move |i| [i as f32, j as f32, 0.0]))
+        .collect();
     let mut indices = Vec::with_capacity(TILE_TRIANGLES * 3);
     let at = |i: u16, j: u16| j * n + i;
     for j in 0..n - 1 {
@@ -615,7 +920,10 @@ fn tile_mesh() -> (Vec<[f32; 3]>, Vec<u16>) {
         let base = vertices.len() as u16;
         vertices.extend(edge.iter().map(|&(i, j)| [i as f32, j as f32, 1.0]));
         for k in 0..edge.len() as u16 - 1 {
-            let (a, b) = (at(edge[k as usize].0, edge[k as usize].1), at(edge[k as usize + 1].0, edge[k as usize + 1].1));
+            let (a, b) = (
+                at(edge[k as usize].0, edge[k as usize].1),
+                at(edge[k as usize + 1].0, edge[k as usize + 1].1),
+            );
             let (sa, sb) = (base + k, base + k + 1);
             indices.extend_from_slice(&[a, b, sb, a, sb, sa]);
         }

@@ -29,15 +29,26 @@ pub struct GridGeometry {
 
 impl GridGeometry {
     fn check(&self, what: &'static str, values: usize) -> Result<(), ViewError> {
-        let finite = [self.lon0_deg, self.lat0_deg, self.dlon_deg, self.dlat_deg].iter().all(|v| v.is_finite());
+        let finite = [self.lon0_deg, self.lat0_deg, self.dlon_deg, self.dlat_deg]
+            .iter()
+            .all(|v| v.is_finite());
         if !finite || self.dlon_deg <= 0.0 || self.dlat_deg <= 0.0 || self.lat0_deg.abs() > 90.0 {
             return Err(ViewError::BadGeometry(what));
         }
         if self.nx < 2 || self.ny < 2 || self.nx > MAX_TERRAIN_SIDE || self.ny > MAX_TERRAIN_SIDE {
-            return Err(ViewError::GridSize { what, nx: self.nx, ny: self.ny, max: MAX_TERRAIN_SIDE });
+            return Err(ViewError::GridSize {
+                what,
+                nx: self.nx,
+                ny: self.ny,
+                max: MAX_TERRAIN_SIDE,
+            });
         }
         if values != self.nx * self.ny {
-            return Err(ViewError::Length { what, expected: self.nx * self.ny, got: values });
+            return Err(ViewError::Length {
+                what,
+                expected: self.nx * self.ny,
+                got: values,
+            });
         }
         Ok(())
     }
@@ -174,7 +185,13 @@ pub struct Scene {
 impl Scene {
     /// A scene of the terrain alone.
     pub fn new(terrain: Terrain) -> Self {
-        Scene { terrain, field: None, currents: None, runs: Vec::new(), curtain: None }
+        Scene {
+            terrain,
+            field: None,
+            currents: None,
+            runs: Vec::new(),
+            curtain: None,
+        }
     }
 
     /// Checks sizes, geometry and coordinates; the renderer only takes checked scenes.
@@ -198,10 +215,17 @@ impl Scene {
         let lonlat_ok = |lon: f64, lat: f64| lon.is_finite() && lat.is_finite() && lat.abs() <= 90.0;
         for run in &self.runs {
             let points = run.track.iter().chain(run.observations.iter().map(|o| &o.at));
-            if points.clone().any(|p| !lonlat_ok(p.lon_deg, p.lat_deg) || !p.depth_m.is_finite() || !p.t_s.is_finite()) {
+            if points
+                .clone()
+                .any(|p| !lonlat_ok(p.lon_deg, p.lat_deg) || !p.depth_m.is_finite() || !p.t_s.is_finite())
+            {
                 return Err(ViewError::BadCoordinate(format!("run {}", run.label)));
             }
-            if run.waypoints.iter().any(|w| !lonlat_ok(w.lon_deg, w.lat_deg) || !w.radius_m.is_finite()) {
+            if run
+                .waypoints
+                .iter()
+                .any(|w| !lonlat_ok(w.lon_deg, w.lat_deg) || !w.radius_m.is_finite())
+            {
                 return Err(ViewError::BadCoordinate(format!("run {}", run.label)));
             }
         }
@@ -213,7 +237,11 @@ impl Scene {
         if let Some(c) = &self.curtain
             && c.values.len() != c.path.len() * c.depths_m.len()
         {
-            return Err(ViewError::Length { what: "curtain", expected: c.path.len() * c.depths_m.len(), got: c.values.len() });
+            return Err(ViewError::Length {
+                what: "curtain",
+                expected: c.path.len() * c.depths_m.len(),
+                got: c.values.len(),
+            });
         }
         Ok(())
     }
@@ -250,17 +278,28 @@ impl LocalFrame {
     pub fn for_grid(grid: &GridGeometry) -> Self {
         let lon_c_deg = grid.lon0_deg + grid.dlon_deg * (grid.nx - 1) as f64 / 2.0;
         let lat_c_deg = grid.lat0_deg + grid.dlat_deg * (grid.ny - 1) as f64 / 2.0;
-        LocalFrame { lon_c_deg, lat_c_deg, m_per_deg_lon: M_PER_DEG * lat_c_deg.to_radians().cos(), m_per_deg_lat: M_PER_DEG }
+        LocalFrame {
+            lon_c_deg,
+            lat_c_deg,
+            m_per_deg_lon: M_PER_DEG * lat_c_deg.to_radians().cos(),
+            m_per_deg_lat: M_PER_DEG,
+        }
     }
 
     /// (x east, y north) in metres of a lon/lat.
     pub fn to_xy(&self, lon_deg: f64, lat_deg: f64) -> [f64; 2] {
-        [(lon_deg - self.lon_c_deg) * self.m_per_deg_lon, (lat_deg - self.lat_c_deg) * self.m_per_deg_lat]
+        [
+            (lon_deg - self.lon_c_deg) * self.m_per_deg_lon,
+            (lat_deg - self.lat_c_deg) * self.m_per_deg_lat,
+        ]
     }
 
     /// The lon/lat (degrees) of (x, y) metres.
     pub fn to_lonlat(&self, x_m: f64, y_m: f64) -> [f64; 2] {
-        [self.lon_c_deg + x_m / self.m_per_deg_lon, self.lat_c_deg + y_m / self.m_per_deg_lat]
+        [
+            self.lon_c_deg + x_m / self.m_per_deg_lon,
+            self.lat_c_deg + y_m / self.m_per_deg_lat,
+        ]
     }
 }
 
@@ -269,7 +308,14 @@ mod tests {
     use super::*;
 
     fn grid(nx: usize, ny: usize) -> GridGeometry {
-        GridGeometry { lon0_deg: -88.0, lat0_deg: 28.0, dlon_deg: 0.01, dlat_deg: 0.01, nx, ny }
+        GridGeometry {
+            lon0_deg: -88.0,
+            lat0_deg: 28.0,
+            dlon_deg: 0.01,
+            dlat_deg: 0.01,
+            nx,
+            ny,
+        }
     }
 
     #[test]
@@ -287,19 +333,43 @@ mod tests {
 
     #[test]
     fn absurd_or_broken_scenes_are_refused_by_name() {
-        let huge = Scene::new(Terrain { grid: grid(100_000, 2), depth_m: vec![] });
+        let huge = Scene::new(Terrain {
+            grid: grid(100_000, 2),
+            depth_m: vec![],
+        });
         assert!(matches!(huge.check(), Err(ViewError::GridSize { .. })));
-        let nan = Scene::new(Terrain { grid: grid(2, 2), depth_m: vec![f32::NAN; 4] });
+        let nan = Scene::new(Terrain {
+            grid: grid(2, 2),
+            depth_m: vec![f32::NAN; 4],
+        });
         assert!(matches!(nan.check(), Err(ViewError::NoFiniteValues("terrain"))));
-        let mut bad_track = Scene::new(Terrain { grid: grid(2, 2), depth_m: vec![10.0; 4] });
+        let mut bad_track = Scene::new(Terrain {
+            grid: grid(2, 2),
+            depth_m: vec![10.0; 4],
+        });
         bad_track.runs.push(MissionRun {
             label: "r1".into(),
-            track: vec![TrackPoint { t_s: 0.0, lon_deg: f64::NAN, lat_deg: 28.0, depth_m: 0.0 }],
+            track: vec![TrackPoint {
+                t_s: 0.0,
+                lon_deg: f64::NAN,
+                lat_deg: 28.0,
+                depth_m: 0.0,
+            }],
             ..MissionRun::default()
         });
-        assert_eq!(bad_track.check().unwrap_err().to_string(), "run r1 has a NaN or out-of-range coordinate");
+        assert_eq!(
+            bad_track.check().unwrap_err().to_string(),
+            "run r1 has a NaN or out-of-range coordinate"
+        );
         let mut g = grid(2, 2);
         g.dlat_deg = -0.1;
-        assert!(matches!(Scene::new(Terrain { grid: g, depth_m: vec![1.0; 4] }).check(), Err(ViewError::BadGeometry("terrain"))));
+        assert!(matches!(
+            Scene::new(Terrain {
+                grid: g,
+                depth_m: vec![1.0; 4]
+            })
+            .check(),
+            Err(ViewError::BadGeometry("terrain"))
+        ));
     }
 }

@@ -8,7 +8,10 @@ use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
 use crate::render::Target;
-use crate::scene::{CurrentSlice, FieldRole, FieldSlice, GridGeometry, MissionRun, ObservationPoint, Scene, Terrain, TrackPoint, Waypoint};
+use crate::scene::{
+    CurrentSlice, FieldRole, FieldSlice, GridGeometry, MissionRun, ObservationPoint, Scene, Terrain, TrackPoint,
+    Waypoint,
+};
 use crate::{Colormap, FieldMode, MissionView, Preset, TrackColour, ViewError, ViewSettings, fixtures};
 
 fn js(e: impl std::fmt::Display) -> JsError {
@@ -27,7 +30,14 @@ struct GridWire {
 
 impl From<GridWire> for GridGeometry {
     fn from(g: GridWire) -> Self {
-        GridGeometry { lon0_deg: g.lon0_deg, lat0_deg: g.lat0_deg, dlon_deg: g.dlon_deg, dlat_deg: g.dlat_deg, nx: g.nx, ny: g.ny }
+        GridGeometry {
+            lon0_deg: g.lon0_deg,
+            lat0_deg: g.lat0_deg,
+            dlon_deg: g.dlon_deg,
+            dlat_deg: g.dlat_deg,
+            nx: g.nx,
+            ny: g.ny,
+        }
     }
 }
 
@@ -104,20 +114,28 @@ impl WebView {
             other => return Err(js(format!("unknown backend {other:?}: use webgpu or webgl2"))),
         };
         let instance = wgpu::Instance::new(desc);
-        let surface = instance.create_surface(wgpu::SurfaceTarget::OffscreenCanvas(canvas)).map_err(js)?;
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::OffscreenCanvas(canvas))
+            .map_err(js)?;
         let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: Some(&surface), ..Default::default() })
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                compatible_surface: Some(&surface),
+                ..Default::default()
+            })
             .await
             .map_err(|e| js(ViewError::NoAdapter(format!("{backend}: {e}"))))?;
         let (device, queue) = MissionView::device(&adapter).await.map_err(js)?;
-        let mut config = surface.get_default_config(&adapter, w, h).ok_or_else(|| js("the canvas cannot be drawn by this adapter"))?;
+        let mut config = surface
+            .get_default_config(&adapter, w, h)
+            .ok_or_else(|| js("the canvas cannot be drawn by this adapter"))?;
         // The colour tables hold display values already: draw to a non-sRGB format.
         let caps = surface.get_capabilities(&adapter);
         if let Some(f) = caps.formats.iter().find(|f| !f.is_srgb()) {
             config.format = *f;
         }
         surface.configure(&device, &config);
-        let view = MissionView::with_target(device, queue, &adapter, Target::Surface(surface, config), w, h).map_err(js)?;
+        let view =
+            MissionView::with_target(device, queue, &adapter, Target::Surface(surface, config), w, h).map_err(js)?;
         Ok(WebView { view, scene: None })
     }
 
@@ -135,7 +153,13 @@ impl WebView {
     /// `{lon0_deg, lat0_deg, dlon_deg, dlat_deg, nx, ny}`, `depth_m` row-major.
     pub fn set_terrain(&mut self, grid: &str, depth_m: Vec<f32>) -> Result<(), JsError> {
         let grid: GridWire = serde_json::from_str(grid).map_err(|e| js(format!("terrain grid: {e}")))?;
-        self.commit(Scene::new(Terrain { grid: grid.into(), depth_m }), true)
+        self.commit(
+            Scene::new(Terrain {
+                grid: grid.into(),
+                depth_m,
+            }),
+            true,
+        )
     }
 
     /// A field slice: `meta` is `{role, label, grid, depth_m, t_s}`; None clears it.
@@ -145,7 +169,8 @@ impl WebView {
             None => None,
             Some(meta) => {
                 let v: serde_json::Value = serde_json::from_str(&meta).map_err(|e| js(format!("field: {e}")))?;
-                let grid: GridWire = serde_json::from_value(v["grid"].clone()).map_err(|e| js(format!("field grid: {e}")))?;
+                let grid: GridWire =
+                    serde_json::from_value(v["grid"].clone()).map_err(|e| js(format!("field grid: {e}")))?;
                 let role = match v["role"].as_str().unwrap_or("sampling_value") {
                     "prior" => FieldRole::Prior,
                     "uncertainty" => FieldRole::Uncertainty,
@@ -172,8 +197,13 @@ impl WebView {
         scene.currents = if v.is_null() {
             None
         } else {
-            let vectors: Vec<[f64; 4]> = serde_json::from_value(v["vectors"].clone()).map_err(|e| js(format!("current vectors: {e}")))?;
-            Some(CurrentSlice { depth_m: v["depth_m"].as_f64().unwrap_or(0.0), t_s: v["t_s"].as_f64().unwrap_or(0.0), vectors })
+            let vectors: Vec<[f64; 4]> =
+                serde_json::from_value(v["vectors"].clone()).map_err(|e| js(format!("current vectors: {e}")))?;
+            Some(CurrentSlice {
+                depth_m: v["depth_m"].as_f64().unwrap_or(0.0),
+                t_s: v["t_s"].as_f64().unwrap_or(0.0),
+                vectors,
+            })
         };
         self.commit(scene, false)
     }
@@ -184,14 +214,34 @@ impl WebView {
     pub fn set_runs(&mut self, json: &str) -> Result<(), JsError> {
         let mut scene = self.scene()?;
         let runs: Vec<RunWire> = serde_json::from_str(json).map_err(|e| js(format!("runs: {e}")))?;
-        let point = |p: [f64; 4]| TrackPoint { t_s: p[0], lon_deg: p[1], lat_deg: p[2], depth_m: p[3] };
+        let point = |p: [f64; 4]| TrackPoint {
+            t_s: p[0],
+            lon_deg: p[1],
+            lat_deg: p[2],
+            depth_m: p[3],
+        };
         scene.runs = runs
             .into_iter()
             .map(|r| MissionRun {
                 label: r.label,
-                waypoints: r.waypoints.iter().map(|w| Waypoint { lon_deg: w[0], lat_deg: w[1], radius_m: w[2] }).collect(),
+                waypoints: r
+                    .waypoints
+                    .iter()
+                    .map(|w| Waypoint {
+                        lon_deg: w[0],
+                        lat_deg: w[1],
+                        radius_m: w[2],
+                    })
+                    .collect(),
                 track: r.track.into_iter().map(point).collect(),
-                observations: r.observations.iter().map(|o| ObservationPoint { at: point([o[0], o[1], o[2], o[3]]), value: o[4] }).collect(),
+                observations: r
+                    .observations
+                    .iter()
+                    .map(|o| ObservationPoint {
+                        at: point([o[0], o[1], o[2], o[3]]),
+                        value: o[4],
+                    })
+                    .collect(),
                 deploy: r.deploy,
                 recover: r.recover,
             })

@@ -1,0 +1,146 @@
+// The 3D Mission View beside the map: glider_view in its own worker (view-worker.js) on an
+// OffscreenCanvas, WebGPU where the browser has it, else WebGL2. It is opened on demand so
+// the page's start-up never loads wgpu. It shows the built mission grid, the plan, and the
+// last run's executed track and observations; its settings are display only and are not
+// saved in the experiment.
+import { $, esc, state } from "./main.js";
+import { ViewClient, bestBackend } from "./viewclient.js";
+
+let client = null;
+export const viewClient = () => client;
+let shownDigest = null;
+let span = null;
+const settings = { exaggeration: 10, terrain_colormap: "deep", contour_interval_m: 200, track_colour: "depth", time_s: null };
+
+function gridOf(g) {
+  return { lon0_deg: g.lon.start, lat0_deg: g.lat.start, dlon_deg: g.lon.step, dlat_deg: g.lat.step, nx: g.lon.len, ny: g.lat.len };
+}
+
+/** The runs the view draws: every glider's plan, and the last run's track and observations. */
+function runs() {
+  const plans = state.plan ? state.plan.plan.plans : [];
+  const fleet = state.session.spec.mission.fleet;
+  return plans.map((p, k) => {
+    const id = p.glider_id;
+    const track = (state.track || []).filter((s) => s.glider_id === id).map((s) => [Number(s.t_s), Number(s.lon_deg), Number(s.lat_deg), Number(s.depth_m)]);
+    const obs = (state.observations || []).filter((o) => o.glider_id === id && o.qc_flag === "1" && o.value !== "")
+      .map((o) => [Number(o.t_s), Number(o.lon_deg), Number(o.lat_deg), Number(o.depth_m), Number(o.value)]);
+    const g = fleet[k];
+    return {
+      label: `${state.plan.planner.id} / ${id}`,
+      waypoints: p.waypoints.map((w) => [w.lon_deg, w.lat_deg, w.acceptance_radius_m]),
+      track, observations: obs,
+      deploy: g ? [g.deployment.lon_deg, g.deployment.lat_deg] : null,
+      recover: track.length && g ? [g.recovery.lon_deg, g.recovery.lat_deg] : null,
+    };
+  });
+}
+
+async function legend() {
+  const l = await client.request("legend");
+  if (!l) return;
+  span = l.time_span_s;
+  $("view3d-legend").innerHTML = `${esc(l.label)}: ${l.min.toFixed(0)} to ${l.max.toFixed(0)} (cmocean ${esc(l.colormap)}) ·
+    scale bar ${l.scale_m >= 1000 ? `${l.scale_m / 1000} km` : `${l.scale_m} m`}`;
+  $("view3d-time").disabled = !span;
+}
+
+/** Sends the current grid, plans and track to the view (the grid only when it changed). */
+export async function updateView() {
+  if (!client || !state.built) return;
+  try {
+    if (shownDigest !== state.built.summary.digest) {
+      await client.request("terrain", { grid: gridOf(state.built.grid), depths: new Float32Array(state.built.depths) });
+      shownDigest = state.built.summary.digest;
+    }
+    await client.request("runs", { runs: runs() });
+    await legend();
+    $("view3d-error").textContent = "";
+  } catch (e) {
+    $("view3d-error").textContent = `The 3D view could not show this: ${e.message}`;
+  }
+}
+
+async function open() {
+  const choice = $("view3d-backend").value;
+  const backend = choice === "auto" ? await bestBackend() : choice;
+  if (client) client.close();
+  // A canvas can be handed to one worker only: a new backend gets a new canvas.
+  const canvas = document.createElement("canvas");
+  canvas.id = "view3d-canvas";
+  canvas.width = 560;
+  canvas.height = 420;
+  canvas.tabIndex = 0;
+  canvas.setAttribute("role", "img");
+  canvas.setAttribute("aria-label", "3D Mission View: seabed, plan, executed track and observations");
+  $("view3d-holder").replaceChildren(canvas);
+  client = new ViewClient("../");
+  shownDigest = null;
+  $("view3d-status").textContent = "starting the 3D view…";
+  try {
+    const info = await client.open(canvas, backend);
+    $("view3d-status").textContent = `${backend === "webgpu" ? "WebGPU" : "WebGL2"}: ${info.adapter}`;
+    $("view3d-controls").hidden = false;
+    await client.request("settings", { settings });
+    await updateView();
+    bindPointer(canvas);
+  } catch (e) {
+    $("view3d-status").textContent = "";
+    $("view3d-error").textContent = `The 3D view could not start on ${backend}: ${e.message}`;
+  }
+}
+
+function bindPointer(canvas) {
+  let drag = null;
+  let picking = false;
+  canvas.addEventListener("pointerdown", (e) => { drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 2 }; canvas.setPointerCapture(e.pointerId); });
+  canvas.addEventListener("pointerup", () => { drag = null; });
+  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+  canvas.addEventListener("pointermove", async (e) => {
+    if (drag) {
+      const [dx, dy] = [e.clientX - drag.x, e.clientY - drag.y];
+      drag.x = e.clientX; drag.y = e.clientY;
+      if (drag.pan) client.request("pan", { dx: -dx / canvas.clientWidth, dy: dy / canvas.clientHeight });
+      else client.request("orbit", { dh: dx * 0.01, de: dy * 0.01 });
+      return;
+    }
+    if (picking) return;
+    picking = true;
+    const r = canvas.getBoundingClientRect();
+    const p = await client.request("pick", { x: (e.clientX - r.left) * canvas.width / r.width, y: (e.clientY - r.top) * canvas.height / r.height }).catch(() => null);
+    picking = false;
+    $("view3d-pick").textContent = p ? `${p.kind}: ${p.lon_deg.toFixed(4)}°, ${p.lat_deg.toFixed(4)}°, ${p.depth_m.toFixed(0)} m`
+      + (p.t_s != null ? `, t ${(p.t_s / 3600).toFixed(2)} h` : "") + (p.value != null ? `, value ${p.value.toFixed(3)}` : "") : "—";
+  });
+  canvas.addEventListener("wheel", (e) => { e.preventDefault(); client.request("zoom", { factor: Math.exp(-e.deltaY * 0.0015) }); }, { passive: false });
+}
+
+async function setting(key, value) {
+  settings[key] = value;
+  if (!client) return;
+  try {
+    await client.request("settings", { settings });
+    await legend();
+  } catch (e) {
+    $("view3d-error").textContent = `Not applied: ${e.message}`;
+  }
+}
+
+/** Wires the view's controls. */
+export function bindView() {
+  $("view3d-open").addEventListener("click", open);
+  for (const name of ["top", "oblique", "along", "reset"]) {
+    $(`view3d-${name}`).addEventListener("click", () => client?.request("preset", { name }).then(legend));
+  }
+  $("view3d-exaggeration").addEventListener("input", (e) => {
+    $("view3d-exaggeration-value").textContent = `${e.target.value}×`;
+    setting("exaggeration", Number(e.target.value));
+  });
+  $("view3d-colormap").addEventListener("change", (e) => setting("terrain_colormap", e.target.value));
+  $("view3d-contours").addEventListener("change", (e) => setting("contour_interval_m", Number(e.target.value)));
+  $("view3d-track").addEventListener("change", (e) => setting("track_colour", e.target.value));
+  $("view3d-time").addEventListener("input", (e) => {
+    const f = Number(e.target.value) / 1000;
+    setting("time_s", span && f < 1 ? span[0] + f * (span[1] - span[0]) : null);
+  });
+}
