@@ -4,12 +4,12 @@
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../static-server.mjs";
-import { launch } from "../../tests/browser/harness.mjs";
+import { WEBGPU, launch } from "../../tests/browser/harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 const frames = Number(process.argv[2] || 20);
 const { server, url } = await startStaticServer(join(root, "web/dist"));
-const browser = await launch(["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]);
+const browser = await launch(WEBGPU);
 try {
   for (const backend of ["webgl2", "webgpu"]) {
     for (const cells of [1024, 4096]) {

@@ -5,6 +5,9 @@ import { chromium } from "playwright-core";
 
 const ARGS = ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"];
 
+/** The flags WebGPU needs on SwiftShader (../shared/TOOLCHAIN.md); WebGL2 works under them too. */
+export const WEBGPU = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
+
 /** Launches headless chromium with `extra` flags after the common ones. */
 export function launch(extra = []) {
   return chromium.launch({ executablePath: "/usr/bin/chromium", args: [...ARGS, ...extra] });

@@ -7,13 +7,13 @@ import { readFile, mkdir, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
-import { checks, launch } from "./harness.mjs";
+import { WEBGPU, checks, launch } from "./harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
 await mkdir(join(root, "target/browser"), { recursive: true });
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 
-const browser = await launch(["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]);
+const browser = await launch(WEBGPU);
 const { check, watch, consoleErrors, finish } = checks();
 try {
   const page = await browser.newPage({ viewport: { width: 1100, height: 1300 } });

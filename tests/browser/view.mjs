@@ -6,7 +6,7 @@ import { readFile, mkdir, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
-import { checks, launch } from "./harness.mjs";
+import { WEBGPU, checks, launch } from "./harness.mjs";
 import { comparePixels, decodePng, nonBlank } from "./png.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
@@ -15,7 +15,7 @@ await mkdir(out, { recursive: true });
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 const base = url.replace(/\/$/, "");
 const { check, watch, consoleErrors, finish } = checks();
-const browser = await launch(["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]);
+const browser = await launch(WEBGPU);
 
 try {
   for (const backend of ["webgl2", "webgpu"]) {

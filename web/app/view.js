@@ -74,7 +74,7 @@ async function open() {
   canvas.setAttribute("role", "img");
   canvas.setAttribute("aria-label", "3D Mission View: seabed, plan, executed track and observations");
   $("view3d-holder").replaceChildren(canvas);
-  client = new ViewClient("../");
+  client = new ViewClient();
   shownDigest = null;
   $("view3d-status").textContent = "starting the 3D view…";
   try {

@@ -1,8 +1,8 @@
 // Talks to view-worker.js: one worker per canvas (a canvas can be transferred once, so a
 // backend change makes a new canvas and a new worker).
 export class ViewClient {
-  constructor(base = "") {
-    this.worker = new Worker(new URL(`${base}view-worker.js`, import.meta.url), { type: "module" });
+  constructor() {
+    this.worker = new Worker(new URL("../view-worker.js", import.meta.url), { type: "module" });
     this.next = 1;
     this.waiting = new Map();
     this.worker.onmessage = (e) => {

@@ -36,12 +36,14 @@ fn main() {
     });
     match result {
         Ok((image, stats)) => {
-            let file = std::fs::File::create(out).expect("create the PNG");
-            let mut enc = png::Encoder::new(std::io::BufWriter::new(file), image.width, image.height);
-            enc.set_color(png::ColorType::Rgba);
-            enc.write_header()
-                .and_then(|mut w| w.write_image_data(&image.rgba))
-                .expect("write the PNG");
+            if let Err(e) = image
+                .to_png()
+                .map_err(|e| e.to_string())
+                .and_then(|png| std::fs::write(out, png).map_err(|e| e.to_string()))
+            {
+                eprintln!("error: {out}: {e}");
+                std::process::exit(1);
+            }
             println!(
                 "{out}: {} tiles, {} triangles, {} draw calls",
                 stats.tiles, stats.triangles, stats.draw_calls

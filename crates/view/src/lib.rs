@@ -104,6 +104,9 @@ pub enum ViewError {
     /// Reading the rendered image back failed.
     #[error("reading the frame back failed: {0}")]
     Readback(String),
+    /// Encoding an image failed.
+    #[error("encoding the image failed: {0}")]
+    Encode(String),
     /// No scene has been set.
     #[error("no scene to draw: set one first")]
     NoScene,

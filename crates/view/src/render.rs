@@ -42,11 +42,26 @@ pub struct Image {
     pub rgba: Vec<u8>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
+impl Image {
+    /// The image as PNG bytes (8-bit RGBA), what the golden images and figures are.
+    pub fn to_png(&self) -> Result<Vec<u8>, ViewError> {
+        let mut bytes = Vec::new();
+        let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.write_header()
+            .and_then(|mut w| w.write_image_data(&self.rgba))
+            .map_err(|e| ViewError::Encode(e.to_string()))?;
+        Ok(bytes)
+    }
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct FrameUniform {
     view_proj: [[f32; 4]; 4],
-    rows: [[f32; 4]; 10],
+    rows: [[f32; 4]; 9],
 }
 
 pub(crate) enum Target {
@@ -56,13 +71,19 @@ pub(crate) enum Target {
     Surface(wgpu::Surface<'static>, wgpu::SurfaceConfiguration),
 }
 
-struct SceneGpu {
-    scene: Scene,
+/// What a terrain needs on the GPU: kept while only the runs or the field change.
+struct TerrainGpu {
     frame: LocalFrame,
     pyramid: Pyramid,
     placement: Placement,
+    heights: wgpu::TextureView,
     max_depth_m: f32,
     max_land_m: f32,
+}
+
+struct SceneGpu {
+    scene: Scene,
+    terrain: TerrainGpu,
     field_range: Option<(f32, f32)>,
     bind_group: wgpu::BindGroup,
     geometry: Geometry,
@@ -140,10 +161,17 @@ impl MissionView {
             .map_err(|e| ViewError::Device(e.to_string()))
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
-    fn colour_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
+    /// A one-level texture the size of the frame (colour or depth attachment).
+    fn frame_texture(
+        device: &wgpu::Device,
+        label: &str,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+        width: u32,
+        height: u32,
+    ) -> wgpu::Texture {
         device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("frame"),
+            label: Some(label),
             size: wgpu::Extent3d {
                 width: width.max(1),
                 height: height.max(1),
@@ -152,29 +180,28 @@ impl MissionView {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: COLOUR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            format,
+            usage,
             view_formats: &[],
         })
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
+    fn colour_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        Self::frame_texture(device, "frame", COLOUR_FORMAT, usage, width, height)
+    }
+
     fn depth_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureView {
-        device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("depth"),
-                size: wgpu::Extent3d {
-                    width: width.max(1),
-                    height: height.max(1),
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: DEPTH_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
-            .create_view(&Default::default())
+        Self::frame_texture(
+            device,
+            "depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            width,
+            height,
+        )
+        .create_view(&Default::default())
     }
 
     pub(crate) fn with_target(
@@ -289,7 +316,7 @@ impl MissionView {
         let rebuild = settings != self.settings;
         self.settings = settings;
         if rebuild && let Some(st) = &mut self.state {
-            st.geometry = Geometry::build(&st.scene, &self.settings, &st.frame);
+            st.geometry = Geometry::build(&st.scene, &self.settings, &st.terrain.frame);
             (st.segments, st.sprites, st.mesh) = upload_geometry(&self.device, &st.geometry);
         }
     }
@@ -312,22 +339,18 @@ impl MissionView {
         }
     }
 
-    /// Checks and uploads a scene, builds its LOD pyramid and frames the camera on it.
+    /// Checks and uploads a scene. A new terrain gets its LOD pyramid built and the camera
+    /// framed on it; a scene with the same terrain keeps both. On an error the previous
+    /// scene stays.
     pub fn set_scene(&mut self, scene: Scene) -> Result<(), ViewError> {
         scene.check()?;
-        let g = &scene.terrain.grid;
-        let frame = LocalFrame::for_grid(g);
-        let z: Vec<f32> = scene.terrain.depth_m.iter().map(|d| -d).collect();
-        let pyramid = Pyramid::build(g.nx, g.ny, &z);
-        let [x0, y0] = frame.to_xy(g.lon0_deg, g.lat0_deg);
-        let placement = Placement {
-            x0_m: x0 as f32,
-            y0_m: y0 as f32,
-            dx_m: (g.dlon_deg * frame.m_per_deg_lon) as f32,
-            dy_m: (g.dlat_deg * frame.m_per_deg_lat) as f32,
-            exaggeration: 1.0,
+        // The same terrain (new runs, a new field) keeps its pyramid, texture and camera.
+        let reframe = self.state.as_ref().is_none_or(|st| st.scene.terrain != scene.terrain);
+        let built = if reframe {
+            Some(self.terrain_gpu(&scene.terrain)?)
+        } else {
+            None
         };
-        let heights = self.height_texture(&pyramid)?;
         let field_range = scene.field.as_ref().and_then(|f| value_range(f.values.iter().copied()));
         let field = match &scene.field {
             Some(f) => {
@@ -366,34 +389,33 @@ impl MissionView {
                 4,
             ),
         };
+        // Nothing can fail from here: only now is the previous scene replaced.
+        let terrain = match (built, self.state.take()) {
+            (Some(t), _) => t,
+            (None, Some(st)) => st.terrain,
+            (None, None) => self.terrain_gpu(&scene.terrain)?,
+        };
         let bind_group = self.pipes.bind_group(
             &self.device,
             &self.uniform,
-            &heights.create_view(&Default::default()),
+            &terrain.heights,
             &self.cmaps,
             &field.create_view(&Default::default()),
         );
-        let finite = || scene.terrain.depth_m.iter().copied().filter(|d| d.is_finite());
-        let max_depth_m = finite().fold(1.0f32, f32::max);
-        let max_land_m = finite().fold(0.0f32, |m, d| m.max(-d));
-        let geometry = Geometry::build(&scene, &self.settings, &frame);
+        let geometry = Geometry::build(&scene, &self.settings, &terrain.frame);
         let (segments, sprites, mesh) = upload_geometry(&self.device, &geometry);
-        let half = [
-            placement.dx_m * (g.nx - 1) as f32 / 2.0,
-            placement.dy_m * (g.ny - 1) as f32 / 2.0,
-        ];
-        self.framing = Camera::framing(
-            Vec3::new(0.0, 0.0, -0.5 * max_depth_m * self.settings.exaggeration),
-            half,
-        );
-        self.camera = self.framing;
+        if reframe {
+            let (g, p) = (&scene.terrain.grid, &terrain.placement);
+            let half = [p.dx_m * (g.nx - 1) as f32 / 2.0, p.dy_m * (g.ny - 1) as f32 / 2.0];
+            self.framing = Camera::framing(
+                Vec3::new(0.0, 0.0, -0.5 * terrain.max_depth_m * self.settings.exaggeration),
+                half,
+            );
+            self.camera = self.framing;
+        }
         self.state = Some(SceneGpu {
             scene,
-            frame,
-            pyramid,
-            placement,
-            max_depth_m,
-            max_land_m,
+            terrain,
             field_range,
             bind_group,
             geometry,
@@ -404,6 +426,32 @@ impl MissionView {
         Ok(())
     }
 
+    /// The pyramid, height texture and frame of a terrain.
+    fn terrain_gpu(&self, terrain: &crate::scene::Terrain) -> Result<TerrainGpu, ViewError> {
+        let g = &terrain.grid;
+        let frame = LocalFrame::for_grid(g);
+        let z: Vec<f32> = terrain.depth_m.iter().map(|d| -d).collect();
+        let pyramid = Pyramid::build(g.nx, g.ny, &z);
+        let [x0, y0] = frame.to_xy(g.lon0_deg, g.lat0_deg);
+        let placement = Placement {
+            x0_m: x0 as f32,
+            y0_m: y0 as f32,
+            dx_m: (g.dlon_deg * frame.m_per_deg_lon) as f32,
+            dy_m: (g.dlat_deg * frame.m_per_deg_lat) as f32,
+            exaggeration: 1.0,
+        };
+        let heights = self.height_texture(&pyramid)?.create_view(&Default::default());
+        let finite = || terrain.depth_m.iter().copied().filter(|d| d.is_finite());
+        Ok(TerrainGpu {
+            frame,
+            pyramid,
+            placement,
+            heights,
+            max_depth_m: finite().fold(1.0f32, f32::max),
+            max_land_m: finite().fold(0.0f32, |m, d| m.max(-d)),
+        })
+    }
+
     /// Moves the camera to a preset view of the scene (reset is [`Preset::Oblique`]).
     pub fn preset(&mut self, preset: Preset) {
         let ex = self.settings.exaggeration;
@@ -411,7 +459,7 @@ impl MissionView {
             let run = st.scene.runs.first()?;
             let (a, b) = (run.track.first()?, run.track.get(run.track.len() / 4)?);
             let w = |p: &crate::scene::TrackPoint| {
-                let [x, y] = st.frame.to_xy(p.lon_deg, p.lat_deg);
+                let [x, y] = st.terrain.frame.to_xy(p.lon_deg, p.lat_deg);
                 Vec3::new(x as f32, y as f32, -p.depth_m as f32 * ex)
             };
             Some([w(a), w(b)])
@@ -479,13 +527,13 @@ impl MissionView {
         let s = &self.settings;
         let aspect = self.width as f32 / self.height as f32;
         let eye = self.camera.eye();
-        let p = &st.placement;
+        let p = &st.terrain.placement;
         let (field_xy, field_n) = match (&st.scene.field, st.field_range) {
             (Some(f), Some((lo, hi))) => {
-                let [x, y] = st.frame.to_xy(f.grid.lon0_deg, f.grid.lat0_deg);
+                let [x, y] = st.terrain.frame.to_xy(f.grid.lon0_deg, f.grid.lat0_deg);
                 let (dx, dy) = (
-                    f.grid.dlon_deg * st.frame.m_per_deg_lon,
-                    f.grid.dlat_deg * st.frame.m_per_deg_lat,
+                    f.grid.dlon_deg * st.terrain.frame.m_per_deg_lon,
+                    f.grid.dlat_deg * st.terrain.frame.m_per_deg_lat,
                 );
                 (
                     [x as f32, y as f32, dx as f32, dy as f32],
@@ -497,9 +545,9 @@ impl MissionView {
         let drape = (s.field_mode == FieldMode::Drape && st.field_range.is_some()) as u8 as f32;
         let topo = (s.terrain_colormap == Colormap::Topo) as u8 as f32;
         let depth_hi = if topo > 0.5 {
-            st.max_depth_m.max(st.max_land_m)
+            st.terrain.max_depth_m.max(st.terrain.max_land_m)
         } else {
-            st.max_depth_m
+            st.terrain.max_depth_m
         };
         let time = s.time_s.map_or(f32::MAX, |t| t as f32);
         let sun = Vec3::new(-0.5, 0.5, std::f32::consts::FRAC_1_SQRT_2).normalize();
@@ -510,8 +558,8 @@ impl MissionView {
                 [self.width as f32, self.height as f32, time, 0.0],
                 [p.x0_m, p.y0_m, p.dx_m, p.dy_m],
                 [
-                    st.pyramid.nx as f32,
-                    st.pyramid.ny as f32,
+                    st.terrain.pyramid.nx as f32,
+                    st.terrain.pyramid.ny as f32,
                     0.5 * p.dx_m.max(p.dy_m) * s.exaggeration.sqrt(),
                     0.0,
                 ],
@@ -525,7 +573,6 @@ impl MissionView {
                 field_xy,
                 field_n,
                 [sun.x, sun.y, sun.z, 0.45],
-                [0.0; 4],
             ],
         }
     }
@@ -581,9 +628,9 @@ impl MissionView {
         };
         let placement = Placement {
             exaggeration: self.settings.exaggeration,
-            ..st.placement
+            ..st.terrain.placement
         };
-        let selected = st.pyramid.select(&lod, &placement);
+        let selected = st.terrain.pyramid.select(&lod, &placement);
         let instances: Vec<[f32; 4]> = selected
             .iter()
             .take(MAX_TILES as usize)
@@ -782,11 +829,11 @@ impl MissionView {
         let st = self.state.as_ref()?;
         crate::pick::pick(
             &st.scene,
-            &st.frame,
-            &st.pyramid,
+            &st.terrain.frame,
+            &st.terrain.pyramid,
             &Placement {
                 exaggeration: self.settings.exaggeration,
-                ..st.placement
+                ..st.terrain.placement
             },
             &self.camera,
             px,
@@ -817,7 +864,7 @@ impl MissionView {
                 label: "seabed depth (m)".into(),
                 colormap: self.settings.terrain_colormap.name(),
                 min: 0.0,
-                max: st.max_depth_m as f64,
+                max: st.terrain.max_depth_m as f64,
                 scale: bar,
             },
         })

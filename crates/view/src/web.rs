@@ -99,7 +99,6 @@ impl Default for SettingsWire {
 #[wasm_bindgen]
 pub struct WebView {
     view: MissionView,
-    scene: Option<Scene>,
 }
 
 #[wasm_bindgen]
@@ -136,7 +135,7 @@ impl WebView {
         surface.configure(&device, &config);
         let view =
             MissionView::with_target(device, queue, &adapter, Target::Surface(surface, config), w, h).map_err(js)?;
-        Ok(WebView { view, scene: None })
+        Ok(WebView { view })
     }
 
     /// The adapter's name and backend.
@@ -153,13 +152,11 @@ impl WebView {
     /// `{lon0_deg, lat0_deg, dlon_deg, dlat_deg, nx, ny}`, `depth_m` row-major.
     pub fn set_terrain(&mut self, grid: &str, depth_m: Vec<f32>) -> Result<(), JsError> {
         let grid: GridWire = serde_json::from_str(grid).map_err(|e| js(format!("terrain grid: {e}")))?;
-        self.commit(
-            Scene::new(Terrain {
-                grid: grid.into(),
-                depth_m,
-            }),
-            true,
-        )
+        let terrain = Terrain {
+            grid: grid.into(),
+            depth_m,
+        };
+        self.view.set_scene(Scene::new(terrain)).map_err(js)
     }
 
     /// A field slice: `meta` is `{role, label, grid, depth_m, t_s}`; None clears it.
@@ -187,7 +184,7 @@ impl WebView {
                 })
             }
         };
-        self.commit(scene, false)
+        self.view.set_scene(scene).map_err(js)
     }
 
     /// Current vectors: JSON `{depth_m, t_s, vectors: [[lon, lat, u, v], …]}`; "null" clears.
@@ -205,7 +202,7 @@ impl WebView {
                 vectors,
             })
         };
-        self.commit(scene, false)
+        self.view.set_scene(scene).map_err(js)
     }
 
     /// The runs to draw: JSON array of `{label, waypoints: [[lon, lat, radius_m]],
@@ -246,14 +243,14 @@ impl WebView {
                 recover: r.recover,
             })
             .collect();
-        self.commit(scene, false)
+        self.view.set_scene(scene).map_err(js)
     }
 
     /// Loads a fixed scene (see `glider_view::fixtures::by_name`): the browser test draws
     /// the same scenes as the native golden images.
     pub fn load_fixture(&mut self, name: &str) -> Result<(), JsError> {
         let scene = fixtures::by_name(name).ok_or_else(|| js(format!("unknown fixture {name:?}")))?;
-        self.commit(scene, true)
+        self.view.set_scene(scene).map_err(js)
     }
 
     /// Display settings as JSON (any subset of the fields of `ViewSettings`).
@@ -341,7 +338,7 @@ impl WebView {
             Some(l) => serde_json::json!({
                 "label": l.label, "colormap": l.colormap, "min": l.min, "max": l.max,
                 "scale_m": l.scale.metres, "scale_px": l.scale.pixels,
-                "time_span_s": self.scene.as_ref().and_then(|s| s.time_span_s()),
+                "time_span_s": self.view.scene().and_then(|s| s.time_span_s()),
             })
             .to_string(),
         }
@@ -349,18 +346,8 @@ impl WebView {
 }
 
 impl WebView {
+    /// A copy of the scene drawn, to change one layer of.
     fn scene(&self) -> Result<Scene, JsError> {
-        self.scene.clone().ok_or_else(|| js(ViewError::NoScene))
-    }
-
-    /// Sets the scene; the camera is reframed only for a new terrain.
-    fn commit(&mut self, scene: Scene, reframe: bool) -> Result<(), JsError> {
-        let camera = self.view.camera;
-        self.view.set_scene(scene.clone()).map_err(js)?;
-        if !reframe {
-            self.view.camera = camera;
-        }
-        self.scene = Some(scene);
-        Ok(())
+        self.view.scene().cloned().ok_or_else(|| js(ViewError::NoScene))
     }
 }

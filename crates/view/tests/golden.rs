@@ -20,16 +20,6 @@ fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, buf[..info.buffer_size()].to_vec())
 }
 
-fn encode(path: &std::path::Path, w: u32, h: u32, rgba: &[u8]) {
-    let file = std::fs::File::create(path).expect("create PNG");
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.write_header()
-        .and_then(|mut wr| wr.write_image_data(rgba))
-        .expect("write PNG");
-}
-
 /// (fraction of matching pixels, mean absolute channel difference).
 fn compare(a: &[u8], b: &[u8]) -> (f64, f64) {
     let mut matching = 0usize;
@@ -59,10 +49,11 @@ fn check(name: &str, scene: glider_view::Scene, settings: ViewSettings) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/view");
     std::fs::create_dir_all(&out).expect("target/view");
-    encode(&out.join(format!("{name}.png")), W, H, &image.rgba);
+    let png = image.to_png().expect("encode PNG");
+    std::fs::write(out.join(format!("{name}.png")), &png).expect("write target/view PNG");
     let golden = dir.join(format!("{name}.png"));
     if std::env::var_os("GLIDER_VIEW_BLESS").is_some() {
-        encode(&golden, W, H, &image.rgba);
+        std::fs::write(&golden, &png).expect("write the golden PNG");
         return;
     }
     let (gw, gh, expected) = decode(&std::fs::read(&golden).expect("golden PNG: bless it first"));

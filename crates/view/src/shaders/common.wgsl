@@ -36,3 +36,13 @@ fn cmap(row: f32, s: f32) -> vec3<f32> {
 fn exaggerated(p: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(p.xy, p.z * frame.eye.w, 1.0);
 }
+
+// Corner `i` (0..6) of a unit quad as two triangles, (0, 0) to (1, 1): lines, sprites and
+// overlays each stretch it to their own shape.
+fn quad_corner(i: u32) -> vec2<f32> {
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 1.0), vec2<f32>(0.0, 1.0),
+    );
+    return corners[i % 6u];
+}

@@ -15,17 +15,11 @@ struct LineOut {
     @location(1) t_s: f32,
 };
 
-fn quad_corner(i: u32) -> vec2<f32> {
-    var corners = array<vec2<f32>, 6>(
-        vec2<f32>(0.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(0.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(0.0, 1.0),
-    );
-    return corners[i];
-}
-
 @vertex
 fn vs_line(@builtin(vertex_index) vi: u32, s: SegmentIn) -> LineOut {
-    let c = quad_corner(vi % 6u);
+    let unit = quad_corner(vi);
+    // x picks the end, y the side of the line.
+    let c = vec2<f32>(unit.x, unit.y * 2.0 - 1.0);
     let pa = frame.view_proj * exaggerated(s.a.xyz);
     let pb = frame.view_proj * exaggerated(s.b.xyz);
     let half_vp = frame.viewport.xy * 0.5;

@@ -14,11 +14,7 @@ struct RectOut {
 
 @vertex
 fn vs_rect(@builtin(vertex_index) vi: u32, r: RectIn) -> RectOut {
-    var corners = array<vec2<f32>, 6>(
-        vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 1.0), vec2<f32>(0.0, 1.0),
-    );
-    let c = corners[vi % 6u];
+    let c = quad_corner(vi);
     let px = mix(r.rect.xy, r.rect.zw, c);
     var out: RectOut;
     out.clip = vec4<f32>(px.x / frame.viewport.x * 2.0 - 1.0, 1.0 - px.y / frame.viewport.y * 2.0, 0.0, 1.0);

@@ -14,17 +14,9 @@ struct SpriteOut {
     @location(2) shape_t: vec2<f32>,
 };
 
-fn sprite_corner(i: u32) -> vec2<f32> {
-    var corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
-    return corners[i];
-}
-
 @vertex
 fn vs_sprite(@builtin(vertex_index) vi: u32, s: SpriteIn) -> SpriteOut {
-    let c = sprite_corner(vi % 6u);
+    let c = quad_corner(vi) * 2.0 - vec2<f32>(1.0);
     let p = frame.view_proj * exaggerated(s.centre.xyz);
     var out: SpriteOut;
     out.clip = vec4<f32>(p.xy + c * s.params.x * 0.5 / (frame.viewport.xy * 0.5) * p.w, p.zw);
