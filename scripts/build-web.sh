@@ -7,7 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p glider_web -p glider_view --target wasm32-unknown-unknown
-wasm=target/wasm32-unknown-unknown/release/glider_web.wasm
+target_dir=${CARGO_TARGET_DIR:-target}
+wasm=$target_dir/wasm32-unknown-unknown/release/glider_web.wasm
 dist=web/dist
 rm -rf "$dist"
 mkdir -p "$dist/pkg" "$dist/pkg-view" "$dist/data" "$dist/app" "$dist/vendor"
@@ -21,7 +22,7 @@ bg="$dist/pkg/glider_web_bg.wasm"
 bindgen_bytes=$(stat -c %s "$bg")
 opt "$bg"
 # The Mission View is a second module (wgpu), loaded by view-worker.js only when shown.
-wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg-view" target/wasm32-unknown-unknown/release/glider_view.wasm
+wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg-view" "$target_dir/wasm32-unknown-unknown/release/glider_view.wasm"
 view_bg="$dist/pkg-view/glider_view_bg.wasm"
 opt "$view_bg"
 cp web/*.html web/*.js web/style.css "$dist/"
