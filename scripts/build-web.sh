@@ -29,8 +29,9 @@ cp web/*.html web/*.js web/style.css "$dist/"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
 cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson "$dist/data/"
-# The service worker's cache is named after the wasm, so each build replaces it.
-build=$(sha256sum "$bg" | cut -c1-16)
+# The service worker's cache is named after every file it may serve, so a build that
+# changes any of them (a page module, the view's wasm) replaces it, not only a new core wasm.
+build=$(find "$dist" -type f ! -name sw.js -print0 | sort -z | xargs -0 cat | sha256sum | cut -c1-16)
 sed -i "s/__BUILD__/$build/" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");

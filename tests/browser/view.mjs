@@ -73,6 +73,8 @@ try {
   await page.fill("#view3d-time", "400");
   await page.dispatchEvent("#view3d-time", "input");
   await page.waitForTimeout(400);
+  const changed = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-changed.png") }));
+  check(comparePixels(shot.rgba, changed.rgba).matching < 0.9, "every display setting changes the picture (exaggeration, colours, isobaths, track colour, top view, playback)");
   await page.mouse.move(700, 300);
   await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });
   await page.click("#run");
