@@ -50,32 +50,22 @@ const handlers = {
   legend() { return JSON.parse(view.legend()); },
   // Draws now (not at the next animation frame) and reports the frame's counts.
   draw() { frame(); return lastStats; },
-  // Frame time: `frames` frames, each orbiting a little so tile selection reruns.
+  // Frame time: `frames` frames, each orbiting a little so tile selection reruns and each
+  // timed until the GPU reports the frame finished (submitting alone returns at once).
   async bench({ frames, orbit }) {
-    const times = [];
+    const times = [], submits = [];
     let stats = null;
     for (let k = 0; k < frames; k++) {
       if (orbit) view.orbit(0.02, 0);
       const t0 = performance.now();
       stats = JSON.parse(view.render());
+      submits.push(performance.now() - t0);
+      view.request_done();
+      while (!view.work_done()) await new Promise((r) => setTimeout(r, 0));
       times.push(performance.now() - t0);
     }
-    times.sort((a, b) => a - b);
-    // Submitting is not finishing: also time frames paced by requestAnimationFrame, whose
-    // period stretches when the GPU (SwiftShader here) is behind.
-    const ticks = await new Promise((done) => {
-      const at = [];
-      const tick = () => {
-        view.orbit(0.02, 0);
-        view.render();
-        at.push(performance.now());
-        if (at.length > frames) done(at);
-        else (self.requestAnimationFrame || ((f) => setTimeout(f, 0)))(tick);
-      };
-      tick();
-    });
-    const periods = ticks.slice(1).map((t, k) => t - ticks[k]).sort((a, b) => a - b);
-    return { ...stats, submit_median_ms: times[Math.floor(times.length / 2)], paced_median_ms: periods[Math.floor(periods.length / 2)], frames };
+    const median = (v) => v.sort((a, b) => a - b)[Math.floor(v.length / 2)];
+    return { ...stats, frame_median_ms: median(times), submit_median_ms: median(submits), frames };
   },
 };
 

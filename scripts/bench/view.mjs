@@ -20,7 +20,7 @@ try {
       if (info.error) { console.log(`${backend} ${cells}²: ${info.error}`); await page.close(); continue; }
       const ready_ms = Date.now() - t0;
       const b = await page.evaluate((n) => window.viewClient.request("bench", { frames: n, orbit: true }), frames);
-      console.log(`${backend} ${cells}²: open + scene ${ready_ms} ms; submit ${b.submit_median_ms.toFixed(1)} ms, paced frame ${b.paced_median_ms.toFixed(1)} ms (medians of ${frames}); ${b.draw_calls} draw calls, ${b.tiles} tiles, ${b.triangles} triangles`);
+      console.log(`${backend} ${cells}²: open + scene ${ready_ms} ms; frame ${b.frame_median_ms.toFixed(1)} ms to GPU completion (submit ${b.submit_median_ms.toFixed(1)} ms; medians of ${frames}); ${b.draw_calls} draw calls, ${b.tiles} tiles, ${b.triangles} triangles`);
       await page.close();
     }
   }

@@ -75,7 +75,19 @@ try {
   await page.waitForTimeout(400);
   const changed = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-changed.png") }));
   check(comparePixels(shot.rgba, changed.rgba).matching < 0.9, "every display setting changes the picture (exaggeration, colours, isobaths, track colour, top view, playback)");
+  // A science slice shown in the Science tab drapes in the view; current vectors follow.
+  await page.click("#tab-science");
+  await page.click("#science-show");
+  await page.waitForFunction(() => document.getElementById("view3d-legend").textContent.includes("sampling value"), null, { timeout: 60_000 });
+  check((await page.inputValue("#view3d-field")) === "drape", `the Science tab's slice is draped in the view (${await page.textContent("#view3d-legend")})`);
+  await page.click("#tab-currents");
+  await page.click("#slice-show");
+  await page.waitForTimeout(600);
+  const fields = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-fields.png") }));
+  check(comparePixels(changed.rgba, fields.rgba).matching < 0.9, "the draped field and the current vectors show in the view");
+  check((await page.textContent("#view3d-error")) === "", `no view error (${await page.textContent("#view3d-error")})`);
   await page.mouse.move(700, 300);
+  await page.click("#tab-simulate");
   await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });
   await page.click("#run");
   await page.waitForFunction(() => document.getElementById("run-status").textContent.startsWith("Mission simulated"), null, { timeout: 120_000 });

@@ -2,7 +2,7 @@
 // depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
-import { updateView } from "./view.js";
+import { updateView, viewField } from "./view.js";
 import { $, commit, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
 import { sliceLayer } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
@@ -224,6 +224,7 @@ async function revealReference() {
     const f = await state.client.request("revealReference", { spec: specText(), t_s: Number($("ref-t").value) * 3600, depth_m: Number($("ref-z").value), n: 64 });
     const { layer, lo, hi } = sliceLayer(f, `ref${Math.random()}`);
     setLayer("reference", layer);
+    viewField(f, "reference", "evaluator-only reference", Number($("ref-t").value) * 3600, Number($("ref-z").value));
     $("ref-info").textContent = `Evaluator-only reference at ${$("ref-t").value} h, ${$("ref-z").value} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
     $("validate-error").textContent = "";
   } catch (e) { $("validate-error").textContent = e.message; }

@@ -3,6 +3,7 @@
 // value leaves the previous valid spec, and says why in the tab.
 import { $, commit, esc, map, setLayer, specText, state } from "./main.js";
 import { sliceLayer } from "./map.js";
+import { viewCurrents, viewField } from "./view.js";
 
 const MAX_FILE_BYTES = 256 * 1024 * 1024;
 const PRESETS = {
@@ -234,6 +235,7 @@ export function bindStages() {
     try {
       const v = await state.client.request("currentSlice", { spec: specText(), t_s: num("slice-t") * 3600, depth_m: num("slice-z"), n: 18 });
       setLayer("currents", v);
+      viewCurrents(v, num("slice-t") * 3600, num("slice-z"));
       $("currents-error").textContent = "";
     } catch (e) { $("currents-error").textContent = e.message; }
   });
@@ -265,6 +267,7 @@ export function bindStages() {
       const f = await state.client.request("scienceSlice", { spec: specText(), role, t_s: num("science-t") * 3600, depth_m: num("science-z"), n: 64 });
       const { layer, lo, hi } = sliceLayer(f, `${role}${Math.random()}`);
       setLayer("science", layer);
+      viewField(f, role, role.replace("_", " "), num("science-t") * 3600, num("science-z"));
       $("science-info").textContent = `${role.replace("_", " ")} at ${num("science-t")} h, ${num("science-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
       $("science-error").textContent = "";
     } catch (e) { $("science-error").textContent = e.message; }

@@ -7,10 +7,12 @@ import { $, esc, state } from "./main.js";
 import { ViewClient, bestBackend } from "./viewclient.js";
 
 let client = null;
+// The last field slice and current slice the tabs showed, with the build they belong to.
+const layers = { field: null, currents: null };
 export const viewClient = () => client;
 let shownDigest = null;
 let span = null;
-const settings = { exaggeration: 10, terrain_colormap: "deep", contour_interval_m: 200, track_colour: "depth", time_s: null };
+const settings = { exaggeration: 10, terrain_colormap: "deep", contour_interval_m: 200, track_colour: "depth", time_s: null, field_mode: "off" };
 
 function gridOf(g) {
   return { lon0_deg: g.lon.start, lat0_deg: g.lat.start, dlon_deg: g.lon.step, dlat_deg: g.lat.step, nx: g.lon.len, ny: g.lat.len };
@@ -45,15 +47,44 @@ async function legend() {
   $("view3d-time").disabled = !span;
 }
 
-/** Sends the current grid, plans and track to the view (the grid only when it changed). */
+/**
+ * A science slice `{n, domain, values}` (from the Science or Validate tab) for the view:
+ * draped on the seabed unless the user chose otherwise. The reference arrives only from
+ * the Validate tab, after scoring.
+ */
+export function viewField(f, role, label, t_s, depth_m) {
+  const d = f.domain, dlon = (d.east_deg - d.west_deg) / f.n, dlat = (d.north_deg - d.south_deg) / f.n;
+  const grid = { lon0_deg: d.west_deg + dlon / 2, lat0_deg: d.south_deg + dlat / 2, dlon_deg: dlon, dlat_deg: dlat, nx: f.n, ny: f.n };
+  layers.field = { digest: state.built?.summary.digest, meta: { role, label, grid, depth_m, t_s }, values: Float32Array.from(f.values, (v) => (v == null ? NaN : v)) };
+  if (settings.field_mode === "off") {
+    settings.field_mode = "drape";
+    $("view3d-field").value = "drape";
+  }
+  updateView();
+}
+
+/** A current slice `{lon, lat, u, v}` (from the Currents tab) for the view. */
+export function viewCurrents(c, t_s, depth_m) {
+  const vectors = c.lon.map((lon, k) => [lon, c.lat[k], c.u[k], c.v[k]]).filter((v) => v[2] != null && v[3] != null);
+  layers.currents = { digest: state.built?.summary.digest, slice: { t_s, depth_m, vectors } };
+  updateView();
+}
+
+/** Sends the current grid, plans, track and slices to the view (the grid only when it changed). */
 export async function updateView() {
   if (!client || !state.built) return;
+  const digest = state.built.summary.digest;
+  // A slice of another build would sit on the wrong window: drop it.
+  for (const k of ["field", "currents"]) if (layers[k] && layers[k].digest !== digest) layers[k] = null;
   try {
-    if (shownDigest !== state.built.summary.digest) {
+    if (shownDigest !== digest) {
       await client.request("terrain", { grid: gridOf(state.built.grid), depths: new Float32Array(state.built.depths) });
-      shownDigest = state.built.summary.digest;
+      shownDigest = digest;
     }
     await client.request("runs", { runs: runs() });
+    await client.request("field", layers.field ? { meta: layers.field.meta, values: layers.field.values } : { meta: null });
+    await client.request("currents", { slice: layers.currents?.slice ?? null });
+    await client.request("settings", { settings });
     await legend();
     $("view3d-error").textContent = "";
   } catch (e) {
@@ -139,6 +170,7 @@ export function bindView() {
   $("view3d-colormap").addEventListener("change", (e) => setting("terrain_colormap", e.target.value));
   $("view3d-contours").addEventListener("change", (e) => setting("contour_interval_m", Number(e.target.value)));
   $("view3d-track").addEventListener("change", (e) => setting("track_colour", e.target.value));
+  $("view3d-field").addEventListener("change", (e) => setting("field_mode", e.target.value));
   $("view3d-time").addEventListener("input", (e) => {
     const f = Number(e.target.value) / 1000;
     setting("time_s", span && f < 1 ? span[0] + f * (span[1] - span[0]) : null);

@@ -824,6 +824,22 @@ impl MissionView {
             .map_err(|e| ViewError::Readback(e.to_string()))
     }
 
+    /// A flag that turns true when the GPU has finished every frame submitted so far.
+    /// On WebGPU the browser sets it between tasks; elsewhere [`MissionView::poll`] drives it.
+    pub fn work_done_flag(&self) -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+        let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let set = flag.clone();
+        self.queue
+            .on_submitted_work_done(move || set.store(true, std::sync::atomic::Ordering::Release));
+        flag
+    }
+
+    /// Lets the device run finished-work callbacks without blocking.
+    pub fn poll(&self) {
+        // A poll error is a lost device, which the next render reports.
+        let _ = self.device.poll(wgpu::PollType::Poll);
+    }
+
     /// What is under pixel (px, py): the seabed, a track state or an observation.
     pub fn pick(&self, px: f32, py: f32) -> Option<crate::Pick> {
         let st = self.state.as_ref()?;

@@ -99,6 +99,7 @@ impl Default for SettingsWire {
 #[wasm_bindgen]
 pub struct WebView {
     view: MissionView,
+    done: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 #[wasm_bindgen]
@@ -135,7 +136,7 @@ impl WebView {
         surface.configure(&device, &config);
         let view =
             MissionView::with_target(device, queue, &adapter, Target::Surface(surface, config), w, h).map_err(js)?;
-        Ok(WebView { view })
+        Ok(WebView { view, done: None })
     }
 
     /// The adapter's name and backend.
@@ -317,6 +318,20 @@ impl WebView {
     pub fn render(&mut self) -> Result<String, JsError> {
         let s = self.view.render().map_err(js)?;
         Ok(serde_json::json!({ "draw_calls": s.draw_calls, "triangles": s.triangles, "tiles": s.tiles }).to_string())
+    }
+
+    /// Starts waiting for the GPU to finish the frames submitted so far (benchmarks).
+    pub fn request_done(&mut self) {
+        self.done = Some(self.view.work_done_flag());
+    }
+
+    /// Whether the GPU has finished the frames submitted before [`WebView::request_done`];
+    /// call it from a loop that yields to the browser between calls.
+    pub fn work_done(&self) -> bool {
+        self.view.poll();
+        self.done
+            .as_ref()
+            .is_none_or(|d| d.load(std::sync::atomic::Ordering::Acquire))
     }
 
     /// What is under pixel (px, py), as JSON, or "null".

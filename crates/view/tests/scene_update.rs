@@ -35,6 +35,12 @@ fn same_terrain_keeps_the_camera_and_a_refused_scene_keeps_the_previous_one() {
         "the previous scene stays"
     );
     view.render().expect("the previous scene still draws");
+    let done = view.work_done_flag();
+    view.finish().expect("wait for the GPU");
+    assert!(
+        done.load(std::sync::atomic::Ordering::Acquire),
+        "the finished-work flag is set once the frame is done"
+    );
 
     view.set_scene(fixtures::benchmark(129, 100)).expect("a new terrain");
     assert_ne!(view.camera, moved, "a new terrain is framed afresh");
