@@ -92,6 +92,17 @@ try {
   await page.click("#run");
   await page.waitForFunction(() => document.getElementById("run-status").textContent.startsWith("Mission simulated"), null, { timeout: 120_000 });
   check((await page.textContent("#fingerprint")) === fingerprint, `display settings leave the fingerprint as it was (${fingerprint.slice(0, 23)}…)`);
+  await page.selectOption("#view3d-compare", "history");
+  const two = await page.waitForFunction(() => document.getElementById("view3d-runs").textContent.startsWith("2 glider runs"), null, { timeout: 30_000 })
+    .then(() => true, () => false);
+  check(two, `comparing: the session's two runs over this grid are drawn together (${await page.textContent("#view3d-runs")})`);
+  await page.fill("#view3d-time", "0");
+  await page.dispatchEvent("#view3d-time", "input");
+  await page.click("#view3d-play");
+  await page.waitForTimeout(800);
+  const played = Number(await page.inputValue("#view3d-time"));
+  check(played > 0 && played < 1000 && (await page.textContent("#view3d-play")) === "Pause", `Play moves the playback time forward (${played / 10}% after 0.8 s)`);
+  await page.click("#view3d-play");
   check(consoleErrors().length === 0, `the page: no console errors ${JSON.stringify(consoleErrors())}`);
 } finally {
   await browser.close();

@@ -2,7 +2,7 @@
 // depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
 // "change one thing" comparison, kept routes run over a pool of workers, share links,
 // and bundle re-import.
-import { updateView, viewField } from "./view.js";
+import { keepRunForView, viewField } from "./view.js";
 import { $, commit, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
 import { sliceLayer } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
@@ -77,7 +77,7 @@ export async function showRun(r, fresh = true) {
   $("playback").value = String(Math.ceil(hours));
   $("playback").disabled = false;
   showCard();
-  updateView();
+  keepRunForView(r.label);
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === track[0].glider_id), obs.filter((o) => o.glider_id === track[0].glider_id),
     Math.min(700, $("depth-plot").clientWidth || 640));
 }

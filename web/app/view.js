@@ -18,8 +18,29 @@ function gridOf(g) {
   return { lon0_deg: g.lon.start, lat0_deg: g.lat.start, dlon_deg: g.lon.step, dlat_deg: g.lat.step, nx: g.lon.len, ny: g.lat.len };
 }
 
-/** The runs the view draws: every glider's plan, and the last run's track and observations. */
+// Earlier runs of this session over the same build, for "compare": {digest, runs} each.
+const history = [];
+const HISTORY = 3;
+
+/** Keeps the run just shown (its plans, tracks and observations) for comparison. */
+export function keepRunForView(label) {
+  if (!state.built) return;
+  history.push({ digest: state.built.summary.digest, runs: current().map((r) => ({ ...r, label: `${label} / ${r.label.split(" / ").pop()}` })) });
+  if (history.length > HISTORY) history.shift();
+  updateView();
+}
+
+/** The runs the view draws: the current runs, or the session's last runs over this build. */
 function runs() {
+  if ($("view3d-compare").value === "history") {
+    const same = history.filter((h) => h.digest === state.built.summary.digest).flatMap((h) => h.runs);
+    if (same.length) return same;
+  }
+  return current();
+}
+
+/** Every glider's current plan, and the last run's track and observations. */
+function current() {
   const plans = state.plan ? state.plan.plan.plans : [];
   const fleet = state.session.spec.mission.fleet;
   return plans.map((p, k) => {
@@ -81,7 +102,9 @@ export async function updateView() {
       await client.request("terrain", { grid: gridOf(state.built.grid), depths: new Float32Array(state.built.depths) });
       shownDigest = digest;
     }
-    await client.request("runs", { runs: runs() });
+    const shown = runs();
+    await client.request("runs", { runs: shown });
+    $("view3d-runs").textContent = `${shown.length} glider run${shown.length === 1 ? "" : "s"} drawn`;
     await client.request("field", layers.field ? { meta: layers.field.meta, values: layers.field.values } : { meta: null });
     await client.request("currents", { slice: layers.currents?.slice ?? null });
     await client.request("settings", { settings });
@@ -157,6 +180,27 @@ async function setting(key, value) {
   }
 }
 
+let playing = null;
+
+/** Plays the tracks back over 10 s, or stops. */
+function play() {
+  const slider = $("view3d-time");
+  if (playing) {
+    clearInterval(playing);
+    playing = null;
+    $("view3d-play").textContent = "Play";
+    return;
+  }
+  if (!span) return;
+  if (Number(slider.value) >= 1000) slider.value = "0";
+  $("view3d-play").textContent = "Pause";
+  playing = setInterval(() => {
+    slider.value = String(Math.min(1000, Number(slider.value) + 10));
+    slider.dispatchEvent(new Event("input"));
+    if (Number(slider.value) >= 1000) play();
+  }, 100);
+}
+
 /** Wires the view's controls. */
 export function bindView() {
   $("view3d-open").addEventListener("click", open);
@@ -171,6 +215,8 @@ export function bindView() {
   $("view3d-contours").addEventListener("change", (e) => setting("contour_interval_m", Number(e.target.value)));
   $("view3d-track").addEventListener("change", (e) => setting("track_colour", e.target.value));
   $("view3d-field").addEventListener("change", (e) => setting("field_mode", e.target.value));
+  $("view3d-compare").addEventListener("change", () => updateView());
+  $("view3d-play").addEventListener("click", play);
   $("view3d-time").addEventListener("input", (e) => {
     const f = Number(e.target.value) / 1000;
     setting("time_s", span && f < 1 ? span[0] + f * (span[1] - span[0]) : null);
