@@ -80,6 +80,8 @@ const OPS = {
   currentSlice: ({ spec, t_s, depth_m, n }) => JSON.parse(episodeFor(spec).current_slice(t_s, depth_m, n)),
   scienceSlice: ({ spec, role, t_s, depth_m, n }) =>
     JSON.parse(episodeFor(spec).science_slice(role, t_s, depth_m, n)),
+  scienceCurtain: ({ spec, role, path, depths_m }) =>
+    JSON.parse(episodeFor(spec).science_curtain(role, JSON.stringify(path), Float64Array.from(depths_m))),
   plan: ({ spec }, id) => {
     progress(id, "planning", 0, 1);
     return JSON.parse(episodeFor(spec).plan());

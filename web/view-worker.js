@@ -37,6 +37,7 @@ const handlers = {
   },
   terrain({ grid, depths }) { view.set_terrain(JSON.stringify(grid), depths); },
   field({ meta, values }) { view.set_field(meta ? JSON.stringify(meta) : undefined, values || new Float32Array(0)); },
+  curtain({ meta, values }) { view.set_curtain(meta ? JSON.stringify(meta) : undefined, values || new Float32Array(0)); },
   currents({ slice }) { view.set_currents(JSON.stringify(slice ?? null)); },
   runs({ runs }) { view.set_runs(JSON.stringify(runs)); },
   fixture({ name }) { view.load_fixture(name); },

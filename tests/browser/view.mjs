@@ -86,6 +86,24 @@ try {
   const fields = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-fields.png") }));
   check(comparePixels(changed.rgba, fields.rgba).matching < 0.9, "the draped field and the current vectors show in the view");
   check((await page.textContent("#view3d-error")) === "", `no view error (${await page.textContent("#view3d-error")})`);
+  // A curtain of the prior along the executed track: the csf dives reach 100 m, so the
+  // curtain is a thin band (about 0.4% of the frame); an unchanged frame differs by 0.
+  await page.selectOption("#view3d-field", "off");
+  await page.evaluate(() => { const e = document.getElementById("view3d-exaggeration"); e.value = "100"; e.dispatchEvent(new Event("input")); });
+  await page.click("#view3d-oblique");
+  // The csf track runs along the oblique view's line of sight: drag a quarter turn to see the curtain side-on.
+  const box = await page.locator("#view3d-canvas").boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 157, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForTimeout(400);
+  const flat = decodePng(await page.locator("#view3d-canvas").screenshot());
+  await page.selectOption("#view3d-curtain", "prior");
+  await page.waitForTimeout(800);
+  const curtainShot = decodePng(await page.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-curtain.png") }));
+  check(comparePixels(flat.rgba, curtainShot.rgba).matching < 0.999 && (await page.textContent("#view3d-error")) === "",
+    `a curtain of the prior along the track shows (${(100 * (1 - comparePixels(flat.rgba, curtainShot.rgba).matching)).toFixed(2)}% of pixels change; ${await page.textContent("#view3d-curtain-info")})`);
   await page.mouse.move(700, 300);
   await page.click("#tab-simulate");
   await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });

@@ -3,12 +3,12 @@
 // the page's start-up never loads wgpu. It shows the built mission grid, the plan, and the
 // last run's executed track and observations; its settings are display only and are not
 // saved in the experiment.
-import { $, esc, state } from "./main.js";
+import { $, esc, specText, state } from "./main.js";
 import { ViewClient, bestBackend } from "./viewclient.js";
 
 let client = null;
 // The last field slice and current slice the tabs showed, with the build they belong to.
-const layers = { field: null, currents: null };
+const layers = { field: null, currents: null, curtain: null };
 export const viewClient = () => client;
 let shownDigest = null;
 let span = null;
@@ -25,6 +25,7 @@ const HISTORY = 3;
 /** Keeps the run just shown (its plans, tracks and observations) for comparison. */
 export function keepRunForView(label) {
   if (!state.built) return;
+  curtain();
   history.push({ digest: state.built.summary.digest, runs: current().map((r) => ({ ...r, label: `${label} / ${r.label.split(" / ").pop()}` })) });
   if (history.length > HISTORY) history.shift();
   updateView();
@@ -84,6 +85,39 @@ export function viewField(f, role, label, t_s, depth_m) {
   updateView();
 }
 
+/**
+ * The curtain: the chosen planner-visible role sampled along the first glider's executed
+ * track (at most 150 columns) from the surface to its deepest point (21 rows).
+ */
+async function curtain() {
+  const role = $("view3d-curtain").value;
+  const id = state.plan?.plan.plans[0]?.glider_id;
+  const track = (state.track || []).filter((s) => s.glider_id === id);
+  if (role === "off" || track.length < 2) {
+    layers.curtain = null;
+    $("view3d-curtain-info").textContent = "";
+    return updateView();
+  }
+  const stride = Math.ceil(track.length / 150);
+  const cols = track.filter((_, k) => k % stride === 0).map((s) => [Number(s.t_s), Number(s.lon_deg), Number(s.lat_deg)]);
+  const deepest = Math.max(10, ...track.map((s) => Number(s.depth_m)));
+  const depths_m = Array.from({ length: 21 }, (_, k) => (deepest * k) / 20);
+  try {
+    const got = await state.client.request("scienceCurtain", { spec: specText(), role, path: cols, depths_m });
+    layers.curtain = {
+      digest: state.built?.summary.digest,
+      meta: { label: `${role.replace("_", " ")} along the track`, path: cols.map((c) => [c[1], c[2]]), depths_m },
+      values: Float32Array.from(got.values, (v) => (v == null ? NaN : v)),
+    };
+    const defined = got.values.filter((v) => v != null).length;
+    $("view3d-curtain-info").textContent = `${cols.length} columns × ${depths_m.length} depths to ${deepest.toFixed(0)} m, ${defined} values defined`;
+  } catch (e) {
+    $("view3d-error").textContent = `No curtain: ${e.message}`;
+    layers.curtain = null;
+  }
+  return updateView();
+}
+
 /** A current slice `{lon, lat, u, v}` (from the Currents tab) for the view. */
 export function viewCurrents(c, t_s, depth_m) {
   const vectors = c.lon.map((lon, k) => [lon, c.lat[k], c.u[k], c.v[k]]).filter((v) => v[2] != null && v[3] != null);
@@ -96,7 +130,7 @@ export async function updateView() {
   if (!client || !state.built) return;
   const digest = state.built.summary.digest;
   // A slice of another build would sit on the wrong window: drop it.
-  for (const k of ["field", "currents"]) if (layers[k] && layers[k].digest !== digest) layers[k] = null;
+  for (const k of ["field", "currents", "curtain"]) if (layers[k] && layers[k].digest !== digest) layers[k] = null;
   try {
     if (shownDigest !== digest) {
       await client.request("terrain", { grid: gridOf(state.built.grid), depths: new Float32Array(state.built.depths) });
@@ -107,6 +141,7 @@ export async function updateView() {
     $("view3d-runs").textContent = `${shown.length} glider run${shown.length === 1 ? "" : "s"} drawn`;
     await client.request("field", layers.field ? { meta: layers.field.meta, values: layers.field.values } : { meta: null });
     await client.request("currents", { slice: layers.currents?.slice ?? null });
+    await client.request("curtain", layers.curtain ? { meta: layers.curtain.meta, values: layers.curtain.values } : { meta: null });
     await client.request("settings", { settings });
     await legend();
     $("view3d-error").textContent = "";
@@ -216,6 +251,7 @@ export function bindView() {
   $("view3d-track").addEventListener("change", (e) => setting("track_colour", e.target.value));
   $("view3d-field").addEventListener("change", (e) => setting("field_mode", e.target.value));
   $("view3d-compare").addEventListener("change", () => updateView());
+  $("view3d-curtain").addEventListener("change", curtain);
   $("view3d-play").addEventListener("click", play);
   $("view3d-time").addEventListener("input", (e) => {
     const f = Number(e.target.value) / 1000;

@@ -9,8 +9,8 @@ use wasm_bindgen::prelude::*;
 
 use crate::render::Target;
 use crate::scene::{
-    CurrentSlice, FieldRole, FieldSlice, GridGeometry, MissionRun, ObservationPoint, Scene, Terrain, TrackPoint,
-    Waypoint,
+    CurrentSlice, Curtain, FieldRole, FieldSlice, GridGeometry, MissionRun, ObservationPoint, Scene, Terrain,
+    TrackPoint, Waypoint,
 };
 use crate::{Colormap, FieldMode, MissionView, Preset, TrackColour, ViewError, ViewSettings, fixtures};
 
@@ -39,6 +39,13 @@ impl From<GridWire> for GridGeometry {
             ny: g.ny,
         }
     }
+}
+
+#[derive(Deserialize)]
+struct CurtainWire {
+    label: String,
+    path: Vec<[f64; 2]>,
+    depths_m: Vec<f64>,
 }
 
 #[derive(Deserialize)]
@@ -202,6 +209,25 @@ impl WebView {
                 t_s: v["t_s"].as_f64().unwrap_or(0.0),
                 vectors,
             })
+        };
+        self.view.set_scene(scene).map_err(js)
+    }
+
+    /// A curtain along a track: `meta` is `{label, path: [[lon, lat], …], depths_m: […]}`,
+    /// `values` one column of `depths_m.len()` per path point (NaN where none); None clears it.
+    pub fn set_curtain(&mut self, meta: Option<String>, values: Vec<f32>) -> Result<(), JsError> {
+        let mut scene = self.scene()?;
+        scene.curtain = match meta {
+            None => None,
+            Some(meta) => {
+                let w: CurtainWire = serde_json::from_str(&meta).map_err(|e| js(format!("curtain: {e}")))?;
+                Some(Curtain {
+                    label: w.label,
+                    path: w.path,
+                    depths_m: w.depths_m,
+                    values,
+                })
+            }
         };
         self.view.set_scene(scene).map_err(js)
     }

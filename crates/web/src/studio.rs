@@ -394,21 +394,24 @@ impl WebBuilt {
         Ok(json!({ "lon": lon, "lat": lat, "u": u, "v": v }).to_string())
     }
 
+    /// The planner-visible field of `role`; the reference is not one.
+    fn visible_role(&self, role: &str) -> Result<&glider_core::environment::ScalarField, JsError> {
+        let env = self.episode.environment();
+        match role {
+            "prior" => Ok(&env.prior),
+            "uncertainty" => Ok(&env.uncertainty),
+            "sampling_value" => Ok(&env.sampling_value),
+            other => Err(js(format!(
+                "`{other}` is not a planner-visible role (prior, uncertainty, sampling_value)"
+            ))),
+        }
+    }
+
     /// A planner-visible role (`prior`, `uncertainty`, `sampling_value`) on an `n × n`
     /// lattice at `t_s`, `depth_m`: `{lon, lat, values}` as JSON. The reference is not a
     /// role this can show.
     pub fn science_slice(&self, role: &str, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
-        let env = self.episode.environment();
-        let field = match role {
-            "prior" => &env.prior,
-            "uncertainty" => &env.uncertainty,
-            "sampling_value" => &env.sampling_value,
-            other => {
-                return Err(js(format!(
-                    "`{other}` is not a planner-visible role (prior, uncertainty, sampling_value)"
-                )));
-            }
-        };
+        let field = self.visible_role(role)?;
         let n = n.clamp(2, MAX_SLICE);
         let d = self.episode.pack().domain;
         let values = slice_points(&d, n)
@@ -416,6 +419,28 @@ impl WebBuilt {
             .map(|p| Ok(field.sample(p.to_lonlat("slice").map_err(js)?, depth_m, t_s).ok()))
             .collect::<Result<Vec<_>, JsError>>()?;
         Ok(json!({ "n": n, "domain": d, "values": values }).to_string())
+    }
+
+    /// A planner-visible role along a path against depth (the Mission View's curtain):
+    /// `path` is JSON `[[t_s, lon_deg, lat_deg], …]`; returns `{values}` with one column of
+    /// `depths_m.len()` values per path point, null where the field has no value.
+    pub fn science_curtain(&self, role: &str, path: &str, depths_m: Vec<f64>) -> Result<String, JsError> {
+        let field = self.visible_role(role)?;
+        let path: Vec<[f64; 3]> = serde_json::from_str(path).map_err(|e| js(format!("curtain path: {e}")))?;
+        if path.len() * depths_m.len() > MAX_SLICE * MAX_SLICE {
+            return Err(js(format!(
+                "a curtain of {} × {} values is too large (at most {})",
+                path.len(),
+                depths_m.len(),
+                MAX_SLICE * MAX_SLICE
+            )));
+        }
+        let mut values = Vec::with_capacity(path.len() * depths_m.len());
+        for [t_s, lon_deg, lat_deg] in path {
+            let at = GeoPoint::new(lon_deg, lat_deg).to_lonlat("curtain").map_err(js)?;
+            values.extend(depths_m.iter().map(|d| field.sample(at, *d, t_s).ok()));
+        }
+        Ok(json!({ "values": values }).to_string())
     }
 
     /// The hidden reference on an `n × n` lattice, only for a result scored on this
