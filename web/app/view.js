@@ -1,15 +1,17 @@
 // The 3D Mission View beside the map: glider_view in its own worker (view-worker.js) on an
 // OffscreenCanvas, WebGPU where the browser has it, else WebGL2. It is opened on demand so
-// the page's start-up never loads wgpu. It shows the built mission grid, the plan, and the
-// last run's executed track and observations; its settings are display only and are not
-// saved in the experiment.
+// the page's start-up never loads wgpu. It shows the built mission grid, the plans, the last
+// run's (or the last three runs') executed tracks and observations, and the slices and
+// curtain the tabs asked for; its settings are display only and are not saved in the
+// experiment.
 import { $, esc, specText, state } from "./main.js";
 import { ViewClient, bestBackend } from "./viewclient.js";
 
 let client = null;
-// The last field slice and current slice the tabs showed, with the build they belong to.
+// The last field slice, current slice and curtain, with the build they belong to, and the
+// ones the view holds (sent again only when they change or the terrain is new).
 const layers = { field: null, currents: null, curtain: null };
-export const viewClient = () => client;
+let sent = {};
 let shownDigest = null;
 let span = null;
 const settings = { exaggeration: 10, terrain_colormap: "deep", contour_interval_m: 200, track_colour: "depth", time_s: null, field_mode: "off" };
@@ -25,10 +27,10 @@ const HISTORY = 3;
 /** Keeps the run just shown (its plans, tracks and observations) for comparison. */
 export function keepRunForView(label) {
   if (!state.built) return;
-  curtain();
   history.push({ digest: state.built.summary.digest, runs: current().map((r) => ({ ...r, label: `${label} / ${r.label.split(" / ").pop()}` })) });
   if (history.length > HISTORY) history.shift();
-  updateView();
+  // The curtain follows the new track; it updates the view when it has its values.
+  curtain();
 }
 
 /** The runs the view draws: the current runs, or the session's last runs over this build. */
@@ -135,13 +137,19 @@ export async function updateView() {
     if (shownDigest !== digest) {
       await client.request("terrain", { grid: gridOf(state.built.grid), depths: new Float32Array(state.built.depths) });
       shownDigest = digest;
+      sent = {};
     }
     const shown = runs();
     await client.request("runs", { runs: shown });
     $("view3d-runs").textContent = `${shown.length} glider run${shown.length === 1 ? "" : "s"} drawn`;
-    await client.request("field", layers.field ? { meta: layers.field.meta, values: layers.field.values } : { meta: null });
-    await client.request("currents", { slice: layers.currents?.slice ?? null });
-    await client.request("curtain", layers.curtain ? { meta: layers.curtain.meta, values: layers.curtain.values } : { meta: null });
+    const unsent = (k) => {
+      if (sent[k] === layers[k]) return false;
+      sent[k] = layers[k];
+      return true;
+    };
+    if (unsent("field")) await client.request("field", layers.field ? { meta: layers.field.meta, values: layers.field.values } : { meta: null });
+    if (unsent("currents")) await client.request("currents", { slice: layers.currents?.slice ?? null });
+    if (unsent("curtain")) await client.request("curtain", layers.curtain ? { meta: layers.curtain.meta, values: layers.curtain.values } : { meta: null });
     await client.request("settings", { settings });
     await legend();
     $("view3d-error").textContent = "";
@@ -165,6 +173,7 @@ async function open() {
   $("view3d-holder").replaceChildren(canvas);
   client = new ViewClient();
   shownDigest = null;
+  sent = {};
   $("view3d-status").textContent = "starting the 3D view…";
   try {
     const info = await client.open(canvas, backend);
