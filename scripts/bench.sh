@@ -9,7 +9,9 @@
 #      netCDF4-python) on one 250 MB deflate file, and the peak memory of a windowed read.
 #   6. the page in headless Chromium: time to interactive, the reference mission in the
 #      page's worker, against the native CLI in the same run.
-# Results go to target/bench/. `./scripts/bench.sh formats` or `page` runs that section alone.
+#   7. the Mission View: LOD build, frame time and draw calls for 1024² and 4096² terrain
+#      natively on lavapipe, then in headless Chromium on WebGL2 and WebGPU (SwiftShader).
+# Results go to target/bench/. `./scripts/bench.sh formats`, `page` or `view` runs that section alone.
 
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -70,6 +72,15 @@ if want page; then
   ./target/release/glider-range bench-mission --runs 300 | tee -a "$out/page.jsonl"
 fi
 [ "$only" = page ] && exit 0
+
+if want view; then
+  echo "== the Mission View: native (lavapipe) then headless Chromium (SwiftShader), one after the other"
+  ./scripts/setup.sh browser
+  cargo run --release -q -p glider_view --example bench | tee "$out/view.txt"
+  [ -f web/dist/pkg-view/glider_view_bg.wasm ] || ./scripts/build-web.sh
+  node scripts/bench/view.mjs 10 | tee -a "$out/view.txt"
+fi
+[ "$only" = view ] && exit 0
 
 echo "== reference mission: native vs wasm (node), median of 300 runs, 3 rounds"
 : > "$out/mission.jsonl"
