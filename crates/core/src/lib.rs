@@ -2,7 +2,8 @@
 //!
 //! The pure, deterministic science core of glider-range: domain and geodesy, bathymetry
 //! and masks, currents, the environment contract, plans and planners, the mission spec,
-//! the kinematic engine, the observation operator, the evaluator and the artifacts.
+//! the kinematic engine, the Slocum flight model, the observation operator, the evaluator
+//! and the artifacts.
 //!
 //! ## Conventions
 //!
@@ -50,6 +51,7 @@ pub mod engine;
 pub mod environment;
 pub mod episode;
 pub mod experiment;
+pub mod flight;
 pub mod geo;
 pub mod grid;
 pub mod mission;

@@ -11,7 +11,9 @@
 //!   conventions, and IOOS glider DAC files, detected and overridable, with provenance;
 //! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
 //! * [`plan_import`]: plans from plan.json, GeoJSON and CSV;
-//! * [`bundle`]: the artifact bundle (zip), byte-identical natively and in wasm.
+//! * [`bundle`]: the artifact bundle (zip), byte-identical natively and in wasm;
+//! * [`flight_csv`]: flight-model records and results as CSV;
+//! * [`slocum`]: Slocum glider binary data (`.sbd/.tbd/.dbd/.ebd`, compressed `.scd/.tcd`) with `.cac` caches.
 //!
 //! Everything reads through a random-access storage: bytes in memory (the page), a file
 //! natively, or range requests. Every read is held to [`Limits`] before it allocates.
@@ -19,6 +21,7 @@
 
 pub mod bundle;
 pub mod cf;
+pub mod flight_csv;
 pub mod geotiff;
 pub mod import;
 pub mod inspect;
