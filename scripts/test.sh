@@ -17,6 +17,10 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "native tests (the Mission View's golden images render on lavapipe)"
 cargo test --workspace
 
+step "gliderflight 1.2.1 and dbdreader 0.6.3 themselves (PyPI, pinned venv) against the CLI"
+cargo build -p glider_cli
+tests/gliderflight/run.sh "${CARGO_TARGET_DIR:-target}/debug/glider-range"
+
 step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
 if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
   # A generous per-input timeout: the smoke run should catch hangs, not a busy machine.

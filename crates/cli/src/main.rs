@@ -3,6 +3,7 @@
 mod bench;
 mod drift_bench;
 mod episodes;
+mod flight;
 mod import;
 
 use std::path::{Path, PathBuf};
@@ -138,6 +139,12 @@ enum Command {
         #[arg(long, default_value_t = glider_formats::Limits::default().max_cells)]
         max_cells: u64,
     },
+    /// Run a Slocum flight model (steady or dynamic, gliderflight 1.2.1's physics) on a
+    /// CSV record with gliderflight's params.json layout; write t,u,w,U,alpha,pitch,ww,depth.
+    Flight(flight::FlightArgs),
+    /// Fit Cd0, Vg and/or mg of a flight model to the record's measured depth rate and
+    /// print the fitted values and the residual as JSON.
+    FlightCalibrate(flight::CalibrateArgs),
     /// Re-read a result directory or an artifact bundle (.zip), check every checksum, the
     /// fingerprint and (for a bundle) the episode digest.
     Verify {
@@ -500,6 +507,8 @@ fn main() -> Result<()> {
                 print!("{}", report.to_text());
             }
         }
+        Command::Flight(args) => flight::run(&args)?,
+        Command::FlightCalibrate(args) => flight::calibrate(&args)?,
         Command::Verify { dir } if dir.is_file() => {
             let bytes = std::fs::read(&dir).with_context(|| format!("reading {}", dir.display()))?;
             let name = dir.display().to_string();
