@@ -42,7 +42,7 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 
 step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden
+  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden --test slocum_real
 
 step "page in headless Chromium"
 ./scripts/build-web.sh

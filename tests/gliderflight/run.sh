@@ -16,3 +16,4 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import gliderflight, 
 fi
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
 "$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work"
+"$venv/bin/python" tests/gliderflight/check_slocum.py "$bin"

@@ -126,9 +126,9 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Describe a NetCDF (classic, 64-bit offset, CDF-5, NetCDF-4) or GeoTIFF file:
-    /// format, dimensions, and per variable or band its shape, type and valid-value
-    /// statistics after CF masking and scaling.
+    /// Describe a NetCDF (classic, 64-bit offset, CDF-5, NetCDF-4), GeoTIFF or Slocum
+    /// (.sbd/.tbd/.dbd/.ebd) file: format, dimensions, and per variable, band or sensor
+    /// its shape, type and valid-value statistics after CF masking and scaling.
     Inspect {
         /// The file.
         file: PathBuf,
@@ -138,6 +138,10 @@ enum Command {
         /// Most values one read may produce (guards against headers that claim too much).
         #[arg(long, default_value_t = glider_formats::Limits::default().max_cells)]
         max_cells: u64,
+        /// Folder of Slocum sensor-list caches (`<crc>.cac`) for .sbd/.tbd/.dbd/.ebd files
+        /// whose list is factored out; default: a `cac` folder beside the file.
+        #[arg(long)]
+        cache: Option<PathBuf>,
     },
     /// Run a Slocum flight model (steady or dynamic, gliderflight 1.2.1's physics) on a
     /// CSV record with gliderflight's params.json layout; write t,u,w,U,alpha,pitch,ww,depth.
@@ -499,8 +503,20 @@ fn main() -> Result<()> {
                 println!("{id}");
             }
         }
-        Command::Inspect { file, json, max_cells } => {
-            let report = glider_formats::inspect::inspect_path(&file, glider_formats::Limits { max_cells })?;
+        Command::Inspect {
+            file,
+            json,
+            max_cells,
+            cache,
+        } => {
+            let head = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
+            let report = if glider_formats::slocum::sniff(&head) {
+                let name = file.display().to_string();
+                let dbd = glider_formats::slocum::read_dbd_path(&file, cache.as_deref())?;
+                glider_formats::slocum::report(&name, &head, &dbd)
+            } else {
+                glider_formats::inspect::inspect_path(&file, glider_formats::Limits { max_cells })?
+            };
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {

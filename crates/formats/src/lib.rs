@@ -27,6 +27,7 @@ pub mod import;
 pub mod inspect;
 pub mod netcdf;
 pub mod plan_import;
+pub mod slocum;
 pub mod source;
 
 use sha2::{Digest, Sha256};
@@ -60,6 +61,12 @@ pub enum FormatError {
     /// A file's conventions could not be applied.
     #[error(transparent)]
     Convention(#[from] ConventionError),
+    /// A Slocum glider binary could not be read.
+    #[error(transparent)]
+    Slocum(#[from] slocum::SlocumError),
+    /// A file could not be read from disk.
+    #[error("{0}")]
+    Io(String),
     /// The bytes are no format this crate reads.
     #[error("{file}: unknown format (first bytes {magic}); expected NetCDF, HDF5 or GeoTIFF")]
     UnknownFormat {
