@@ -5,25 +5,16 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use glider_core::flight::calibrate::{self, Model, Parameter};
-use glider_core::flight::{FlightParams, FlightRecord, dynamic, steady};
+use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, ModelKind, dynamic, steady};
 use glider_formats::flight_csv;
-
-/// Which flight model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModelKind {
-    /// Steady state: equilibrium glide at every sample.
-    Steady,
-    /// Dynamic: inertia and added mass, integrated with RK45.
-    Dynamic,
-}
 
 /// Arguments of `flight`.
 #[derive(Debug, Args)]
 pub struct FlightArgs {
-    /// Flight model.
-    #[arg(long, value_enum)]
+    /// Flight model: steady (equilibrium glide) or dynamic (inertia, added mass, RK45).
+    #[arg(long, value_parser = ModelKind::parse)]
     model: ModelKind,
     /// Input CSV: time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kgm3.
     #[arg(long)]
@@ -45,8 +36,8 @@ pub struct FlightArgs {
 /// Arguments of `flight-calibrate`.
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {
-    /// Flight model.
-    #[arg(long, value_enum)]
+    /// Flight model: steady (equilibrium glide) or dynamic (inertia, added mass, RK45).
+    #[arg(long, value_parser = ModelKind::parse)]
     model: ModelKind,
     /// Input CSV (as for `flight`).
     #[arg(long)]
@@ -86,7 +77,7 @@ pub fn run(args: &FlightArgs) -> Result<()> {
     let out = match args.model {
         ModelKind::Steady => steady::solve(&record, &c, params.steady_state.rho0)?,
         ModelKind::Dynamic => {
-            let s = glider_core::flight::DynamicSettings {
+            let s = DynamicSettings {
                 rtol: args.rtol,
                 atol: args.atol,
                 ..params.dynamic_settings()?
@@ -150,5 +141,47 @@ pub fn calibrate(args: &CalibrateArgs) -> Result<()> {
         "converged": result.converged,
     });
     println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+/// Arguments of `bench-flight`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Input CSV (as for `flight`).
+    #[arg(long)]
+    input: PathBuf,
+    /// Coefficients (params.json layout).
+    #[arg(long)]
+    params: PathBuf,
+    /// Timed runs of each model after three warm-up runs.
+    #[arg(long, default_value_t = 50)]
+    runs: usize,
+}
+
+/// Times both models on one record; prints one JSON line per model (the same workload
+/// as `flight_bench` in wasm).
+pub fn bench(args: &BenchArgs) -> Result<()> {
+    let (record, params) = read_inputs(&args.input, &args.params)?;
+    for kind in [ModelKind::Steady, ModelKind::Dynamic] {
+        for _ in 0..3 {
+            glider_core::flight::run(kind, &record, &params, None)?;
+        }
+        let mut samples = Vec::with_capacity(args.runs);
+        let mut last = None;
+        for _ in 0..args.runs {
+            let t0 = std::time::Instant::now();
+            last = Some(glider_core::flight::run(kind, &record, &params, None)?);
+            samples.push(t0.elapsed().as_secs_f64() * 1000.0);
+        }
+        let csv = last.map(|r| flight_csv::write_result(&r)).unwrap_or_default();
+        samples.sort_by(f64::total_cmp);
+        let median = samples.get(args.runs / 2).copied().unwrap_or(f64::NAN);
+        let json = serde_json::json!({
+            "workload": format!("flight_{kind:?}").to_lowercase(), "rows": record.len(), "runs": args.runs,
+            "median_ms": median, "us_per_sample": median * 1000.0 / record.len() as f64,
+            "digest": glider_core::canonical::sha256_hex(csv.as_bytes()),
+        });
+        println!("{json}");
+    }
     Ok(())
 }

@@ -149,6 +149,8 @@ enum Command {
     /// Fit Cd0, Vg and/or mg of a flight model to the record's measured depth rate and
     /// print the fitted values and the residual as JSON.
     FlightCalibrate(flight::CalibrateArgs),
+    /// Time both flight models on one record (see BENCHMARKS.md).
+    BenchFlight(flight::BenchArgs),
     /// Re-read a result directory or an artifact bundle (.zip), check every checksum, the
     /// fingerprint and (for a bundle) the episode digest.
     Verify {
@@ -525,6 +527,7 @@ fn main() -> Result<()> {
         }
         Command::Flight(args) => flight::run(&args)?,
         Command::FlightCalibrate(args) => flight::calibrate(&args)?,
+        Command::BenchFlight(args) => flight::bench(&args)?,
         Command::Verify { dir } if dir.is_file() => {
             let bytes = std::fs::read(&dir).with_context(|| format!("reading {}", dir.display()))?;
             let name = dir.display().to_string();

@@ -189,3 +189,41 @@ impl WebBenchmark {
         Ok(glider_core::benchmark::fingerprint_lines(&results))
     }
 }
+
+/// Runs a Slocum flight model (`steady` or `dynamic`) on a CSV record
+/// (`time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kgm3`) with a params.json in
+/// the gliderflight reference layout; returns the CSV `t,u,w,U,alpha,pitch,ww,depth`.
+#[wasm_bindgen]
+pub fn flight_run(model: &str, input_csv: &str, params_json: &str) -> Result<String, JsError> {
+    let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
+    let out = glider_core::flight::run(kind, &record, &params, None).map_err(js)?;
+    Ok(glider_formats::flight_csv::write_result(&out))
+}
+
+/// Runs a flight model `n` times (parsing once) and returns the sha256 of the last
+/// output's CSV (written once, after the runs): the workload of the wasm-versus-native flight benchmark.
+#[wasm_bindgen]
+pub fn flight_bench(model: &str, input_csv: &str, params_json: &str, n: u32) -> Result<String, JsError> {
+    let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
+    let mut last = None;
+    for _ in 0..n {
+        last = Some(glider_core::flight::run(kind, &record, &params, None).map_err(js)?);
+    }
+    let csv = last
+        .map(|r| glider_formats::flight_csv::write_result(&r))
+        .unwrap_or_default();
+    Ok(glider_core::canonical::sha256_hex(csv.as_bytes()))
+}
+
+type FlightInputs = (
+    glider_core::flight::ModelKind,
+    glider_core::flight::FlightRecord,
+    glider_core::flight::FlightParams,
+);
+
+fn flight_inputs(model: &str, input_csv: &str, params_json: &str) -> Result<FlightInputs, JsError> {
+    let kind = glider_core::flight::ModelKind::parse(model).map_err(js)?;
+    let record = glider_formats::flight_csv::read_record(input_csv).map_err(js)?;
+    let params = glider_core::flight::FlightParams::from_json(params_json).map_err(js)?;
+    Ok((kind, record, params))
+}

@@ -30,6 +30,8 @@ pub mod steady;
 
 pub use params::{Coefficients, DynamicSettings, FlightParams};
 
+use serde::{Deserialize, Serialize};
+
 /// Gravitational acceleration gliderflight fixes (`GliderModel.G`), m s⁻².
 pub const G_MPS2: f64 = 9.81;
 
@@ -240,4 +242,56 @@ pub(crate) fn net_buoyancy_n(record: &FlightRecord, c: &Coefficients, mg_kg: f64
             fb - mg_kg * G_MPS2
         })
         .collect()
+}
+
+/// Which flight model to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// Equilibrium glide at every sample ([`steady`]).
+    Steady,
+    /// Inertia and added mass, integrated from rest ([`dynamic`]).
+    Dynamic,
+}
+
+impl ModelKind {
+    /// Parses `steady` or `dynamic`.
+    pub fn parse(name: &str) -> Result<Self, FlightError> {
+        match name {
+            "steady" => Ok(Self::Steady),
+            "dynamic" => Ok(Self::Dynamic),
+            other => Err(FlightError::Params(format!(
+                "unknown flight model `{other}`: choose steady or dynamic"
+            ))),
+        }
+    }
+}
+
+/// Runs a model on a record with the parameter file's settings (the dynamic model's
+/// integrator tolerances from `settings` where given).
+///
+/// ```
+/// use glider_core::flight::{FlightParams, FlightRecord, ModelKind, run};
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let rec = FlightRecord { time_s: vec![0., 4.], pressure_bar: vec![1., 1.05], pitch_rad: vec![-0.4; 2],
+///     buoyancy_change_cc: vec![-200.; 2], density_kgm3: vec![1025.; 2] };
+/// assert_eq!(run(ModelKind::Steady, &rec, &p, None).unwrap().len(), 2);
+/// ```
+pub fn run(
+    kind: ModelKind,
+    record: &FlightRecord,
+    params: &FlightParams,
+    settings: Option<DynamicSettings>,
+) -> Result<FlightResult, FlightError> {
+    let c = params.coefficients()?;
+    match kind {
+        ModelKind::Steady => steady::solve(record, &c, params.steady_state.rho0),
+        ModelKind::Dynamic => {
+            let s = match settings {
+                Some(s) => s,
+                None => params.dynamic_settings()?,
+            };
+            Ok(dynamic::solve(record, &c, &s)?.0)
+        }
+    }
 }

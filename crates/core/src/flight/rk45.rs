@@ -16,7 +16,8 @@
 //! sums below reproduce the summation order and fused multiply-adds of the OpenBLAS
 //! 0.3.31 Haswell kernels numpy wheels ship for these shapes (found by matching numpy on
 //! random inputs: `dgemv_n` with 3 rows, `dgemm` 3×7·7×4, `dgemv_t` 4×3, `ddot` of 3),
-//! with `libm::fma` so that wasm gives the same bits.
+//! with an exactly rounded `fma` ([`ddmath::fma`](super::ddmath::fma)) so that wasm gives the
+//! same bits.
 
 use super::FlightError;
 
@@ -139,7 +140,6 @@ pub fn integrate<const N: usize>(
         out.resize(t_eval.len(), y);
         return Ok((out, stats));
     }
-    let error_exponent = -1. / 5.;
     let sqrt_n = libm::sqrt(N as f64);
     while t < t_bound {
         let min_step = 10. * (next_up(t) - t).abs();
@@ -176,14 +176,14 @@ pub fn integrate<const N: usize>(
             for i in 0..N {
                 let scale = tol.atol + y[i].abs().max(y_new[i].abs()) * tol.rtol;
                 let e = gemv_n_row(&k, i, &E) * h / scale;
-                sum_sq = libm::fma(e, e, sum_sq);
+                sum_sq = super::ddmath::fma(e, e, sum_sq);
             }
             let error_norm = libm::sqrt(sum_sq) / sqrt_n;
             if error_norm < 1. {
                 let mut factor = if error_norm == 0. {
                     MAX_FACTOR
                 } else {
-                    MAX_FACTOR.min(SAFETY * super::ddmath::pow(error_norm, error_exponent))
+                    MAX_FACTOR.min(SAFETY * super::ddmath::pow_neg_fifth(error_norm))
                 };
                 if rejected {
                     factor = factor.min(1.);
@@ -192,7 +192,7 @@ pub fn integrate<const N: usize>(
                 stats.accepted += 1;
                 break (t_new, y_new, f_new, h);
             }
-            h_abs *= MIN_FACTOR.max(SAFETY * super::ddmath::pow(error_norm, error_exponent));
+            h_abs *= MIN_FACTOR.max(SAFETY * super::ddmath::pow_neg_fifth(error_norm));
             rejected = true;
             stats.rejected += 1;
         };
@@ -204,7 +204,7 @@ pub fn integrate<const N: usize>(
                 for (c, qic) in qi.iter_mut().enumerate() {
                     let mut dot = 0.;
                     for j in 0..=STAGES {
-                        dot = libm::fma(k[j][i], P[j][c], dot);
+                        dot = super::ddmath::fma(k[j][i], P[j][c], dot);
                     }
                     *qic = dot;
                 }
@@ -236,12 +236,12 @@ fn gemv_n_row<const N: usize>(k: &[[f64; N]], i: usize, a: &[f64]) -> f64 {
     let mut t = 0.;
     let mut j = 0;
     while j + 4 <= n {
-        t += libm::fma(k[j][i], a[j], k[j + 1][i] * a[j + 1]);
-        t += libm::fma(k[j + 2][i], a[j + 2], k[j + 3][i] * a[j + 3]);
+        t += super::ddmath::fma(k[j][i], a[j], k[j + 1][i] * a[j + 1]);
+        t += super::ddmath::fma(k[j + 2][i], a[j + 2], k[j + 3][i] * a[j + 3]);
         j += 4;
     }
     while j < n {
-        t = libm::fma(k[j][i], a[j], t);
+        t = super::ddmath::fma(k[j][i], a[j], t);
         j += 1;
     }
     t
