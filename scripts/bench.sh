@@ -11,7 +11,10 @@
 #      page's worker, against the native CLI in the same run.
 #   7. the Mission View: LOD build, frame time and draw calls for 1024² and 4096² terrain
 #      natively on lavapipe, then in headless Chromium on WebGL2 and WebGPU (SwiftShader).
-# Results go to target/bench/. `./scripts/bench.sh formats`, `page` or `view` runs that section alone.
+#   8. the Slocum flight models on the real bass_2014 record natively, in wasm under node
+#      and in gliderflight 1.2.1 itself (three alternating rounds).
+# Results go to target/bench/. `./scripts/bench.sh formats`, `page`, `view` or `flight` runs
+# that section alone.
 
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +29,40 @@ want() { [ "$only" = all ] || [ "$only" = "$1" ]; }
 
 cargo build --release -p glider_cli
 ./scripts/build-web.sh node
+
+if want flight; then
+  echo "== flight models: native vs wasm (node) vs gliderflight 1.2.1, bass_2014 (1241 samples), 3 rounds"
+  venv="${HOME}/.cache/glider-range/gliderflight-venv"
+  if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import gliderflight' 2>/dev/null; then
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q gliderflight==1.2.1 dbdreader==0.6.3 numpy==2.4.6 scipy==1.17.1
+  fi
+  case_dir=tests/data/gliderflight
+  : > "$out/flight.jsonl"
+  for round in 1 2 3; do
+    ./target/release/glider-range bench-flight --input $case_dir/bass_2014/input.csv --params $case_dir/params.json --runs 200 \
+      | sed "s/^{/{\"round\":$round,\"target\":\"native\",/" | tee -a "$out/flight.jsonl"
+    node scripts/bench/wasm_flight.cjs target/wasm-node $case_dir/bass_2014/input.csv $case_dir/params.json 50 \
+      | sed "s/^{/{\"round\":$round,\"target\":\"wasm-node\",/" | tee -a "$out/flight.jsonl"
+    "$venv/bin/python" scripts/bench/gliderflight_time.py $case_dir/bass_2014/input.csv $case_dir/params.json 3 \
+      | sed "s/^{/{\"round\":$round,\"target\":\"gliderflight\",/" | tee -a "$out/flight.jsonl"
+  done
+  python3 - "$out/flight.jsonl" <<'PY' | tee "$out/flight.txt"
+import json, sys, statistics
+rows = [json.loads(l) for l in open(sys.argv[1])]
+def pick(r, target, w):
+    return next(x for x in rows if x["round"] == r and x["target"] == target and x["workload"] == w)
+for w in ("flight_steady", "flight_dynamic"):
+    wasm_ratio, speedup = [], []
+    for r in (1, 2, 3):
+        n, m, g = pick(r, "native", w), pick(r, "wasm-node", w), pick(r, "gliderflight", w)
+        assert n["digest"] == m["digest"], "wasm and native flight outputs differ"
+        wasm_ratio.append(m["median_ms"] / n["median_ms"]); speedup.append(g["median_ms"] / n["median_ms"])
+        print(f"{w} round {r}: native {n['median_ms']:.3f} ms, wasm {m['median_ms']:.3f} ms, gliderflight {g['median_ms']:.1f} ms")
+    print(f"{w}: median wasm/native {statistics.median(wasm_ratio):.2f}, gliderflight/native {statistics.median(speedup):.0f}x, same digest")
+PY
+fi
+[ "$only" = flight ] && exit 0
 
 if want formats; then
   echo "== NetCDF-4 decode: native, wasm (node) and netCDF-C on one 250 MB deflate file, three rounds"

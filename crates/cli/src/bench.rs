@@ -1,59 +1,29 @@
 //! `glider-range bench`: the controlled planner benchmark (`glider_core::benchmark`),
 //! with a progress bar on a terminal, `summary.csv` (one row per mission),
 //! `dataset.jsonl` (one record per mission: input fingerprints, plan, metrics as labels),
-//! and the per-method and dive-policy tables printed.
+//! and the per-method and dive-policy tables printed; and `bench-fidelity`, the same
+//! matrix at every flight tier with the planners' rankings compared.
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use glider_core::artifact::MissionResult;
 use glider_core::benchmark::{self, Case, SUMMARY_HEADER};
+use glider_core::episode::Episode;
+use glider_core::flight::vehicle::FlightTier;
 
 use crate::episodes;
 
-/// Runs the matrix over `episode_ids` × `seeds` and writes `out/summary.csv` and
-/// `out/dataset.jsonl`.
-pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool) -> Result<()> {
-    let loaded = episode_ids
-        .iter()
-        .map(|id| Ok((id.as_str(), episodes::load(id)?)))
-        .collect::<Result<Vec<_>>>()?;
+/// Runs the matrix over `episode_ids` × `seeds` at a flight tier and writes
+/// `out/summary.csv` and `out/dataset.jsonl`.
+pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool, tier: FlightTier) -> Result<()> {
+    let loaded = load(episode_ids)?;
     let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
     let cases = benchmark::matrix(&ids, seeds);
-    let bar = indicatif::ProgressBar::new(cases.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
     let start = Instant::now();
-    let mut results = Vec::with_capacity(cases.len());
-    for case in &cases {
-        bar.set_message(format!(
-            "{} {} seed {} {}",
-            case.episode,
-            case.planner,
-            case.seed,
-            case.dive.name()
-        ));
-        let episode = &loaded
-            .iter()
-            .find(|(id, _)| *id == case.episode)
-            .context("episode loaded")?
-            .1;
-        let r = benchmark::run_case(episode, case).with_context(|| {
-            format!(
-                "{} {} seed {} {}",
-                case.episode,
-                case.planner,
-                case.seed,
-                case.dive.name()
-            )
-        })?;
-        results.push(r);
-        bar.inc(1);
-    }
+    let results = run_cases(&loaded, &cases, tier)?;
     let elapsed = start.elapsed().as_secs_f64();
-    bar.finish_and_clear();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut summary = format!("{SUMMARY_HEADER}\n");
     let mut dataset = String::new();
@@ -78,7 +48,7 @@ pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool) -
     }
     std::fs::write(out.join("summary.csv"), summary)?;
     std::fs::write(out.join("dataset.jsonl"), dataset)?;
-    let rows: Vec<(Case<'_>, &glider_core::artifact::MissionResult)> = cases.iter().copied().zip(&results).collect();
+    let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
     report(&rows, elapsed);
     println!(
         "wrote {} and {}",
@@ -104,7 +74,98 @@ pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool) -
     Ok(())
 }
 
-fn report(rows: &[(Case<'_>, &glider_core::artifact::MissionResult)], elapsed: f64) {
+fn load(episode_ids: &[String]) -> Result<Vec<(&str, Episode)>> {
+    episode_ids
+        .iter()
+        .map(|id| Ok((id.as_str(), episodes::load(id)?)))
+        .collect()
+}
+
+/// Runs every case at a tier, with a progress bar.
+fn run_cases(loaded: &[(&str, Episode)], cases: &[Case<'_>], tier: FlightTier) -> Result<Vec<MissionResult>> {
+    let bar = indicatif::ProgressBar::new(cases.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut results = Vec::with_capacity(cases.len());
+    for case in cases {
+        let label = format!(
+            "{} {} seed {} {} {}",
+            case.episode,
+            case.planner,
+            case.seed,
+            case.dive.name(),
+            tier.name()
+        );
+        bar.set_message(label.clone());
+        let episode = &loaded
+            .iter()
+            .find(|(id, _)| *id == case.episode)
+            .context("episode loaded")?
+            .1;
+        results.push(benchmark::run_case_at(episode, case, tier).with_context(|| label)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+/// Runs the matrix at every flight tier and prints, per episode, the planners ranked by
+/// mean S_rec at each tier, Kendall's τ against the kinematic ranking, and the fleet's
+/// distance, recovery and pump work per tier.
+pub fn fidelity(episode_ids: &[String], seeds: &[u64]) -> Result<()> {
+    let loaded = load(episode_ids)?;
+    let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
+    let cases = benchmark::matrix(&ids, seeds);
+    let mut by_tier = Vec::new();
+    for tier in FlightTier::ALL {
+        let start = Instant::now();
+        let results = run_cases(&loaded, &cases, tier)?;
+        let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
+        let clean = rows
+            .iter()
+            .filter(|(_, r)| r.metrics.operational.recovered && r.metrics.operational.hard_violations == 0)
+            .count();
+        let recovery: Vec<f64> = rows
+            .iter()
+            .filter_map(|(_, r)| r.metrics.operational.recovery_time_h)
+            .collect();
+        let pump = rows
+            .iter()
+            .filter_map(|(_, r)| r.metrics.dive.pump_work_j)
+            .reduce(|a, b| a + b);
+        println!(
+            "{:<15} {} missions in {:.2} s: {clean} recovered cleanly, mean recovery {:.2} h, pump work {} in all",
+            tier.name(),
+            rows.len(),
+            start.elapsed().as_secs_f64(),
+            recovery.iter().sum::<f64>() / recovery.len().max(1) as f64,
+            pump.map_or("n/a (kinematic)".to_string(), |j| format!("{:.1} kJ", j / 1000.))
+        );
+        by_tier.push((tier, benchmark::rankings(&rows)));
+    }
+    println!("\nPlanners ranked by mean S_rec (fixed dive), best first");
+    let kinematic = by_tier[0].1.clone();
+    for (tier, ranks) in &by_tier {
+        for (episode, order) in ranks {
+            let base = kinematic
+                .iter()
+                .find(|(e, _)| e == episode)
+                .map(|(_, o)| o.as_slice())
+                .unwrap_or(&[]);
+            println!(
+                "{episode:<6} {:<15} τ vs kinematic {:+.2}  {}",
+                tier.name(),
+                benchmark::kendall_tau(base, order),
+                order.join(" > ")
+            );
+        }
+    }
+    Ok(())
+}
+
+fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) {
     let clean = rows
         .iter()
         .filter(|(_, r)| {

@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand};
 use glider_core::artifact::MissionResult;
 use glider_core::episode::Episode;
 use glider_core::experiment::{RunOptions, mission_for, run_plan, run_planner};
+use glider_core::flight::vehicle::FlightTier;
 use glider_core::mission::DivePreset;
 use glider_core::planners::{self, PlannerRef};
 
@@ -40,7 +41,7 @@ enum Command {
         planner: String,
         /// Run an experiment spec instead (from `glider-range spec` or the page's
         /// "Download spec"): it names its base episode, its edits, mission and route.
-        #[arg(long, conflicts_with_all = ["plan", "dive", "no_plan_check"])]
+        #[arg(long, conflicts_with_all = ["plan", "dive", "no_plan_check", "flight"])]
         spec: Option<PathBuf>,
         /// Fly this plan instead of running a planner: plan.json, a GeoJSON LineString,
         /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
@@ -55,6 +56,10 @@ enum Command {
         /// Fly plans that cross land or no-go zones and report the violation.
         #[arg(long)]
         no_plan_check: bool,
+        /// Flight tier for every glider: kinematic (fixed speeds), steady-flight or
+        /// dynamic-flight (the Slocum flight model, reference coefficients; see docs/flight.md).
+        #[arg(long, value_parser = parse_flight)]
+        flight: Option<FlightTier>,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -103,6 +108,19 @@ enum Command {
         /// Also write every mission's artifacts to a subdirectory.
         #[arg(long)]
         artifacts: bool,
+        /// Fly every mission at this flight tier.
+        #[arg(long, value_parser = parse_flight, default_value = "kinematic")]
+        flight: FlightTier,
+    },
+    /// Run the planner benchmark at every flight tier (kinematic, steady-flight,
+    /// dynamic-flight) and compare the planners' rankings (Kendall's τ against kinematic).
+    BenchFidelity {
+        /// Episodes, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
+        episodes: Vec<String>,
+        /// Seeds, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+        seeds: Vec<u64>,
     },
     /// Time the reference mission (CSF, direct, seed 1, fixed dive) end to end, the same
     /// loop the wasm benchmark runs under node (see BENCHMARKS.md).
@@ -234,6 +252,11 @@ struct ImportCommand {
     /// Notes kept with the provenance (licence, origin).
     #[arg(long, default_value = "")]
     notes: String,
+}
+
+fn parse_flight(tier: &str) -> Result<FlightTier, String> {
+    FlightTier::parse(tier)
+        .ok_or_else(|| format!("unknown flight tier `{tier}`; use kinematic, steady-flight or dynamic-flight"))
 }
 
 fn parse_dive(dive: Option<&str>) -> Result<Option<DivePreset>> {
@@ -370,6 +393,7 @@ fn main() -> Result<()> {
             seed,
             dive,
             no_plan_check,
+            flight,
             out,
             bundle,
         } => {
@@ -377,6 +401,7 @@ fn main() -> Result<()> {
             let options = RunOptions {
                 dive: parse_dive(dive.as_deref())?,
                 check_plan: !no_plan_check,
+                flight,
             };
             let result = match plan {
                 Some(path) => {
@@ -491,7 +516,9 @@ fn main() -> Result<()> {
             episodes,
             seeds,
             artifacts,
-        } => bench::run(&episodes, &seeds, &out, artifacts)?,
+            flight,
+        } => bench::run(&episodes, &seeds, &out, artifacts, flight)?,
+        Command::BenchFidelity { episodes, seeds } => bench::fidelity(&episodes, &seeds)?,
         Command::DriftBench {
             particles,
             hours,

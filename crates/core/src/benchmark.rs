@@ -4,6 +4,7 @@
 //! science A* on every episode and seed. With two episodes and three seeds that is
 //! 30 + 24 = 54 missions. Pure: the CLI writes the files, the wasm build reruns it.
 
+use crate::flight::vehicle::FlightTier;
 use serde::Serialize;
 
 use crate::artifact::MissionResult;
@@ -63,6 +64,11 @@ pub fn matrix<'a>(episodes: &[&'a str], seeds: &[u64]) -> Vec<Case<'a>> {
 
 /// Runs one case.
 pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, ExperimentError> {
+    run_case_at(episode, case, FlightTier::Kinematic)
+}
+
+/// Runs one case with every glider flown at a flight tier.
+pub fn run_case_at(episode: &Episode, case: &Case<'_>, tier: FlightTier) -> Result<MissionResult, ExperimentError> {
     let planner = planners::by_id(case.planner).map_err(|e: PlannerError| ExperimentError::Planner(e))?;
     run_planner(
         episode,
@@ -70,9 +76,53 @@ pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, Exp
         case.seed,
         RunOptions {
             dive: Some(case.dive),
+            flight: Some(tier),
             ..RunOptions::default()
         },
     )
+}
+
+/// Planners of each episode ranked by mean `S_rec` over seeds (fixed dive), best first.
+pub fn rankings(rows: &[(Case<'_>, &MissionResult)]) -> Vec<(String, Vec<String>)> {
+    let means = method_means(rows);
+    let mut episodes: Vec<String> = means.iter().map(|m| m.episode.to_string()).collect();
+    episodes.dedup();
+    episodes
+        .into_iter()
+        .map(|e| {
+            let mut ms: Vec<&MethodMean> = means.iter().filter(|m| m.episode == e).collect();
+            ms.sort_by(|a, b| b.skill.total_cmp(&a.skill).then_with(|| a.planner.cmp(&b.planner)));
+            (e, ms.iter().map(|m| m.planner.clone()).collect())
+        })
+        .collect()
+}
+
+/// Kendall's τ between two rankings of the same items (1 identical, −1 reversed).
+///
+/// ```
+/// use glider_core::benchmark::kendall_tau;
+/// let a = ["x", "y", "z"].map(String::from);
+/// assert_eq!(kendall_tau(&a, &a), 1.0);
+/// assert_eq!(kendall_tau(&a, &["z", "y", "x"].map(String::from)), -1.0);
+/// ```
+pub fn kendall_tau(a: &[String], b: &[String]) -> f64 {
+    let pos = |x: &String| b.iter().position(|y| y == x);
+    let (mut concordant, mut discordant) = (0i64, 0i64);
+    for i in 0..a.len() {
+        for j in i + 1..a.len() {
+            match (pos(&a[i]), pos(&a[j])) {
+                (Some(pi), Some(pj)) if pi < pj => concordant += 1,
+                (Some(_), Some(_)) => discordant += 1,
+                _ => {}
+            }
+        }
+    }
+    let pairs = concordant + discordant;
+    if pairs == 0 {
+        1.0
+    } else {
+        (concordant - discordant) as f64 / pairs as f64
+    }
 }
 
 /// Runs the matrix over `episodes` (id, episode) × `seeds`.

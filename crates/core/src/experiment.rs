@@ -5,6 +5,7 @@
 use crate::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
 use crate::engine::{EngineError, World, run_fleet};
 use crate::episode::{Episode, PreflightError};
+use crate::flight::vehicle::FlightTier;
 use crate::mission::{DivePreset, MissionSpec};
 use crate::plan::{FleetPlan, PlanError};
 use crate::planners::{Planner, PlannerError, PlannerRef, PlannerView, plan_fleet};
@@ -19,6 +20,8 @@ pub struct RunOptions {
     /// Refuse plans whose waypoints or legs leave open water (on by default). Off, the
     /// engine flies the plan and reports the violation as a vehicle state.
     pub check_plan: bool,
+    /// Fly every glider at this flight tier (the reference Slocum for the flight tiers).
+    pub flight: Option<FlightTier>,
 }
 
 impl Default for RunOptions {
@@ -26,6 +29,7 @@ impl Default for RunOptions {
         Self {
             dive: None,
             check_plan: true,
+            flight: None,
         }
     }
 }
@@ -56,8 +60,12 @@ pub enum ExperimentError {
 /// The episode's mission with options applied.
 pub fn mission_for(episode: &Episode, options: RunOptions) -> MissionSpec {
     let m = episode.mission().clone();
-    match options.dive {
+    let m = match options.dive {
         Some(d) => m.with_dive(d),
+        None => m,
+    };
+    match options.flight {
+        Some(tier) => m.with_flight(tier),
         None => m,
     }
 }

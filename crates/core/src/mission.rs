@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::flight::vehicle::{FlightTier, FlightVehicle};
 use crate::geo::{GeoError, GeoPoint, LonLat, rad_from_deg};
 
 /// Errors in a mission specification. Each names the field at fault.
@@ -65,16 +66,21 @@ pub struct Clock {
     pub integration_dt_s: f64,
 }
 
-/// Vehicle limits, constant through the mission (the kinematic tier).
+/// Vehicle limits, constant through the mission. Without `flight` (or with its tier
+/// `kinematic`) the engine flies `speed_mps` and the dive policy's rates; with a flight
+/// tier the speeds come from the flight model ([`crate::flight::vehicle`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Vehicle {
-    /// Horizontal through-water speed while gliding (m/s).
+    /// Horizontal through-water speed while gliding (m/s; the kinematic tier).
     pub speed_mps: f64,
     /// Largest heading change rate (degrees per second).
     pub max_turn_rate_deg_s: f64,
-    /// Largest vertical speed the vehicle can hold (m/s).
+    /// Largest vertical speed the vehicle can hold (m/s; the kinematic tier).
     pub max_vertical_speed_mps: f64,
+    /// The flight-model vehicle, for the steady- and dynamic-flight tiers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<FlightVehicle>,
 }
 
 impl Vehicle {
@@ -84,6 +90,7 @@ impl Vehicle {
             speed_mps: 0.42,
             max_turn_rate_deg_s: 1.0,
             max_vertical_speed_mps: 0.3,
+            flight: None,
         }
     }
 }
@@ -366,6 +373,10 @@ impl MissionSpec {
             positive(f("vehicle.speed_mps"), g.vehicle.speed_mps)?;
             positive(f("vehicle.max_turn_rate_deg_s"), g.vehicle.max_turn_rate_deg_s)?;
             positive(f("vehicle.max_vertical_speed_mps"), g.vehicle.max_vertical_speed_mps)?;
+            if let Some(fv) = &g.vehicle.flight {
+                fv.check(g.dive.target_depth_m)
+                    .map_err(|(field, value, reason)| bad(f(&format!("vehicle.flight.{field}")), value, reason))?;
+            }
             let d = &g.dive;
             positive(f("dive.target_depth_m"), d.target_depth_m)?;
             non_negative(f("dive.min_altitude_m"), d.min_altitude_m)?;
@@ -387,6 +398,15 @@ impl MissionSpec {
     /// Number of reported states: one every `output_dt_s` from 0 to the horizon.
     pub fn output_states(&self) -> usize {
         (self.clock.horizon_s / self.clock.output_dt_s + 1e-9).floor() as usize + 1
+    }
+
+    /// Flies every glider at a flight tier: the reference Slocum ([`FlightVehicle::slocum`])
+    /// for the flight tiers, none for `kinematic`.
+    pub fn with_flight(mut self, tier: FlightTier) -> Self {
+        for g in &mut self.fleet {
+            g.vehicle.flight = (tier != FlightTier::Kinematic).then(|| FlightVehicle::slocum(tier));
+        }
+        self
     }
 
     /// Applies a dive preset to every glider.

@@ -40,3 +40,36 @@ fn csf_reference_mission_fingerprint_is_golden() {
     }
     assert_eq!(digest, GOLDEN);
 }
+
+const FLIGHT_GOLDEN: &str = include_str!("golden/csf-direct-seed1-fixed-flight-tiers.txt");
+
+/// The same mission at the steady- and dynamic-flight tiers: the flight model inside the
+/// engine gives the same bits natively and in wasm.
+#[test]
+fn csf_reference_mission_at_the_flight_tiers_is_golden() {
+    use glider_core::flight::vehicle::FlightTier;
+    let episode = Episode::from_json(PACK).unwrap();
+    let mut digest = String::new();
+    for tier in [FlightTier::SteadyFlight, FlightTier::DynamicFlight] {
+        let options = RunOptions {
+            dive: Some(DivePreset::Fixed),
+            flight: Some(tier),
+            ..RunOptions::default()
+        };
+        let result = run_planner(&episode, &Direct, 1, options).unwrap();
+        digest.push_str(&format!("{} {}\n", tier.name(), result.fingerprint));
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    if std::env::var_os("GLIDER_BLESS").is_some() {
+        std::fs::write(
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/golden/csf-direct-seed1-fixed-flight-tiers.txt"
+            ),
+            &digest,
+        )
+        .unwrap();
+        return;
+    }
+    assert_eq!(digest, FLIGHT_GOLDEN);
+}

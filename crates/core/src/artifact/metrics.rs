@@ -52,6 +52,9 @@ pub struct DiveMetrics {
     pub accepted_observations: usize,
     /// Observations scheduled while in the water.
     pub total_observations: usize,
+    /// Hydraulic work of the buoyancy pumps (J), the flight tiers' energy proxy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pump_work_j: Option<f64>,
 }
 
 /// Fleet metrics: the three groups side by side (flattened in JSON).
@@ -99,7 +102,7 @@ fn operational(run: &GliderRun) -> OperationalMetrics {
     }
 }
 
-fn dive<'a>(dives: u32, obs: impl Iterator<Item = &'a Observation>) -> DiveMetrics {
+fn dive<'a>(dives: u32, pump_work_j: Option<f64>, obs: impl Iterator<Item = &'a Observation>) -> DiveMetrics {
     let (mut total, mut accepted, mut depth_sum) = (0usize, 0usize, 0.0);
     let mut max_depth: Option<f64> = None;
     for o in obs {
@@ -116,6 +119,7 @@ fn dive<'a>(dives: u32, obs: impl Iterator<Item = &'a Observation>) -> DiveMetri
         mean_observation_depth_m: (accepted > 0).then(|| depth_sum / accepted as f64),
         accepted_observations: accepted,
         total_observations: total,
+        pump_work_j,
     }
 }
 
@@ -127,6 +131,7 @@ pub fn glider_metrics(runs: &[GliderRun], observations: &[Observation]) -> Vec<G
             operational: operational(r),
             dive: dive(
                 r.summary.dives,
+                r.summary.pump_work_j,
                 observations.iter().filter(|o| o.glider_id == r.glider_id),
             ),
         })
@@ -155,7 +160,11 @@ pub fn fleet_metrics(runs: &[GliderRun], observations: &[Observation], science: 
             shallow_time_h: per.iter().map(|m| m.shallow_time_h).sum(),
             states: per.first().map_or(0, |m| m.states),
         },
-        dive: dive(runs.iter().map(|r| r.summary.dives).sum(), observations.iter()),
+        dive: dive(
+            runs.iter().map(|r| r.summary.dives).sum(),
+            runs.iter().filter_map(|r| r.summary.pump_work_j).reduce(|a, b| a + b),
+            observations.iter(),
+        ),
         science,
     }
 }

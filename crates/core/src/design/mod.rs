@@ -471,9 +471,11 @@ impl ExperimentSpec {
     /// Flies a plan that [`ExperimentSpec::plan`] already made for `episode`, so a
     /// caller that showed the plan first does not plan twice.
     pub fn fly(&self, episode: &Episode, plan: FleetPlan, planner: PlannerRef) -> Result<MissionResult, DesignError> {
+        // The spec's mission already carries each vehicle's flight tier.
         let options = RunOptions {
             dive: None,
             check_plan: self.check_plan,
+            flight: None,
         };
         Ok(run_plan(episode, self.mission.clone(), plan, planner, options)?)
     }

@@ -2,6 +2,7 @@
 //! look-ahead clearance, RK4 advection, waypoint acceptance and dwell, recovery, and
 //! the checks that end a run.
 
+use super::flight::{Command, FlightModel};
 use super::{DivePhase, EngineError, Event, EventKind, GliderRun, RunSummary, State, VehicleStatus, World};
 use crate::bathymetry::PointClass;
 use crate::currents::CurrentField;
@@ -24,6 +25,10 @@ struct Glider<'a, C: CurrentField> {
     recovery: LonLat,
     turn_rate_rad_s: f64,
     cell_m: f64,
+    /// The flight model of a flight tier; `None` flies the kinematic tier.
+    flight: Option<FlightModel>,
+    /// Climb rate the clearance look-ahead assumes (m/s).
+    climb_rate_mps: f64,
     // Dynamic state.
     pos: LonLat,
     /// The local metric at `pos`, refreshed whenever the position moves.
@@ -79,6 +84,10 @@ pub fn run_glider<C: CurrentField>(
     let g = world.bathymetry.geometry();
     let cell_m = 111_000.0 * g.lat.step.min(g.lon.step);
     let (dx, dy) = local_offset_m(working.deployment, targets[0].0);
+    let flight = spec.vehicle.flight.as_ref().and_then(FlightModel::new);
+    let climb_rate_mps = flight
+        .as_ref()
+        .map_or(spec.dive.climb_rate_mps, FlightModel::climb_rate_mps);
     let mut glider = Glider {
         world,
         spec,
@@ -87,6 +96,8 @@ pub fn run_glider<C: CurrentField>(
         recovery: working.recovery,
         turn_rate_rad_s: working.max_turn_rate_rad_s,
         cell_m,
+        flight,
+        climb_rate_mps,
         pos: working.deployment,
         metric: LocalMetric::new(working.deployment.lat_rad),
         seabed_m: world.bathymetry.depth_at(working.deployment),
@@ -115,6 +126,7 @@ pub fn run_glider<C: CurrentField>(
             min_altitude_m: None,
             shallow_time_s: 0.0,
             waypoints_reached: 0,
+            pump_work_j: None,
         },
         events: Vec::new(),
     };
@@ -158,6 +170,7 @@ impl<C: CurrentField> Glider<'_, C> {
         track.push(self.state(c_end));
         self.summary.status = self.status;
         self.summary.end_time_s = self.t_s;
+        self.summary.pump_work_j = self.flight.as_ref().map(FlightModel::pump_work_j);
         GliderRun {
             glider_id: self.spec.id.clone(),
             states: output_states(&track, clock.output_dt_s, self.world.mission.output_states()),
@@ -218,12 +231,13 @@ impl<C: CurrentField> Glider<'_, C> {
         // ends at the surface still does; only a step spent wholly at the surface drifts.
         let z0 = self.depth_m;
         let heading_now = [libm::sin(self.heading_rad), libm::cos(self.heading_rad)];
-        let speed_if_gliding = self.spec.vehicle.speed_mps;
+        let (speed_if_gliding, rates) = self.speeds(dt);
         let z1 = self.next_depth(
             dt,
             [speed_if_gliding * heading_now[0], speed_if_gliding * heading_now[1]],
             c0,
             &metric,
+            rates,
         );
         if self.status.is_terminal() {
             return;
@@ -265,6 +279,39 @@ impl<C: CurrentField> Glider<'_, C> {
         }
     }
 
+    /// Horizontal through-water speed for this step and the (descent, ascent) rates the
+    /// controller applies: the vehicle's and dive policy's constants in the kinematic
+    /// tier, the flight model's answer to this step's command otherwise. The ascent rate
+    /// may be negative in the dynamic tier: just after an inflection the glider is still
+    /// sinking.
+    fn speeds(&mut self, dt: f64) -> (f64, (f64, f64)) {
+        let Some(f) = self.flight.as_mut() else {
+            return (
+                self.spec.vehicle.speed_mps,
+                (self.dive.dive_rate_mps, self.dive.climb_rate_mps),
+            );
+        };
+        let command = match self.phase {
+            DivePhase::Descending => Command::Dive,
+            DivePhase::Climbing => Command::Climb,
+            DivePhase::Surface if self.surface_left_s > 0.0 || self.recovery_pending => Command::Surface,
+            DivePhase::Surface => Command::Dive,
+        };
+        let s = f.advance(command, self.depth_m, dt);
+        (s.horizontal_mps, (s.down_mps.max(0.0), -s.down_mps))
+    }
+
+    /// Switches a descending glider to climbing: the bottom inflection, where a flight
+    /// tier's pump does its work.
+    fn begin_climb(&mut self, depth_m: f64) {
+        if self.phase == DivePhase::Descending
+            && let Some(f) = self.flight.as_mut()
+        {
+            f.inflect_at_bottom(depth_m);
+        }
+        self.phase = DivePhase::Climbing;
+    }
+
     /// Deepest depth at the end of this step that keeps the minimum altitude ahead,
     /// given the glider can climb at its climb rate afterwards: the minimum over
     /// look-ahead points s, reached after τ(s), of floor(s) + w·max(τ(s) − dt, 0).
@@ -274,7 +321,7 @@ impl<C: CurrentField> Glider<'_, C> {
         let bathy = self.world.bathymetry;
         let min_alt = self.dive.min_altitude_m;
         let floor_here = self.seabed_m.unwrap_or(0.0) - min_alt;
-        let w = self.dive.climb_rate_mps;
+        let w = self.climb_rate_mps;
         let vg = [vw[0] + c0[0], vw[1] + c0[1]];
         let speed = (vg[0] * vg[0] + vg[1] * vg[1]).sqrt();
         if speed == 0.0 {
@@ -309,11 +356,12 @@ impl<C: CurrentField> Glider<'_, C> {
     }
 
     /// Advances the sawtooth controller by one step and returns the depth at its end.
-    fn next_depth(&mut self, dt: f64, vw: [f64; 2], c0: [f64; 2], metric: &LocalMetric) -> f64 {
+    fn next_depth(&mut self, dt: f64, vw: [f64; 2], c0: [f64; 2], metric: &LocalMetric, rates: (f64, f64)) -> f64 {
         let d = self.dive;
+        let (dive_rate, climb_rate) = rates;
         let z0 = self.depth_m;
         if self.recovery_pending && self.phase != DivePhase::Surface {
-            self.phase = DivePhase::Climbing;
+            self.begin_climb(z0);
         }
         if self.phase == DivePhase::Surface {
             if self.surface_left_s > 0.0 || self.recovery_pending {
@@ -340,16 +388,17 @@ impl<C: CurrentField> Glider<'_, C> {
         match self.phase {
             DivePhase::Descending => {
                 let turnaround = self.clearance_ceiling(dt, vw, c0, metric).min(d.target_depth_m);
-                let down = z0 + d.dive_rate_mps * dt;
+                let down = z0 + dive_rate * dt;
                 if down < turnaround {
                     down
                 } else {
-                    self.phase = DivePhase::Climbing;
-                    turnaround.clamp(z0 - d.climb_rate_mps * dt, down).max(0.0)
+                    let z = turnaround.clamp(z0 - climb_rate.abs() * dt, down).max(0.0);
+                    self.begin_climb(z);
+                    z
                 }
             }
             DivePhase::Climbing => {
-                let up = (z0 - d.climb_rate_mps * dt).max(0.0);
+                let up = (z0 - climb_rate * dt).max(0.0);
                 if up <= 0.0 {
                     let due = self.t_s + dt - self.submerged_since_s >= d.surface_interval_s - 1e-9;
                     if due || self.recovery_pending {
@@ -400,7 +449,7 @@ impl<C: CurrentField> Glider<'_, C> {
             if altitude < self.dive.min_altitude_m - 1e-6 {
                 self.summary.clearance_violations += 1;
                 self.event(EventKind::ClearanceViolation { altitude_m: altitude });
-                self.phase = DivePhase::Climbing;
+                self.begin_climb(self.depth_m);
             }
         }
     }

@@ -12,6 +12,7 @@
 //! horizon reached — are [`VehicleStatus`] values on the trajectory, never errors.
 
 mod drift;
+mod flight;
 mod kinematic;
 
 use serde::{Deserialize, Serialize};
@@ -186,6 +187,9 @@ pub struct RunSummary {
     pub shallow_time_s: f64,
     /// Waypoints reached.
     pub waypoints_reached: usize,
+    /// Hydraulic work of the buoyancy pump (J); flight tiers only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pump_work_j: Option<f64>,
 }
 
 /// The executed run of one glider.

@@ -27,6 +27,7 @@ pub mod interp;
 pub mod params;
 pub mod rk45;
 pub mod steady;
+pub mod vehicle;
 
 pub use params::{Coefficients, DynamicSettings, FlightParams};
 

@@ -105,9 +105,36 @@ pub fn solve(record: &FlightRecord, c: &Coefficients, rho0_kgm3: f64) -> Result<
     Ok(solve_with_table(record, c, rho0_kgm3, &AoaTable::new(c)))
 }
 
+/// The equilibrium glide at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Glide {
+    /// Horizontal speed through water (m/s).
+    pub u_mps: f64,
+    /// Vertical speed through water (m/s, positive up).
+    pub w_up_mps: f64,
+    /// Incident speed (m/s).
+    pub speed_mps: f64,
+    /// Angle of attack (rad).
+    pub alpha_rad: f64,
+}
+
+/// The steady glide for a pitch, a net buoyancy `FB − Fg` (N) and a density.
+pub fn glide(c: &Coefficients, table: &AoaTable, pitch_rad: f64, net_buoyancy_n: f64, rho_kgm3: f64) -> Glide {
+    let alpha = table.alpha(pitch_rad);
+    let (sin, cos) = (libm::sin(pitch_rad + alpha), libm::cos(pitch_rad + alpha));
+    let q = net_buoyancy_n * sin / (c.cd0 + c.cd1_per_rad2 * alpha * alpha);
+    let u2 = 2. * q / rho_kgm3 / c.s_m2;
+    let speed = if u2 < 0. { 0. } else { u2.sqrt() };
+    Glide {
+        u_mps: cos * speed,
+        w_up_mps: sin * speed,
+        speed_mps: speed,
+        alpha_rad: alpha,
+    }
+}
+
 /// Runs the steady model with a table already built for `c`.
 pub fn solve_with_table(record: &FlightRecord, c: &Coefficients, rho0_kgm3: f64, table: &AoaTable) -> FlightResult {
-    let n = record.len();
     let dhdt = record.depth_rate_up_mps(rho0_kgm3);
     let fbg = net_buoyancy_n(record, c, c.mg_kg, c.vg_m3);
     let mut out = FlightResult {
@@ -115,19 +142,13 @@ pub fn solve_with_table(record: &FlightRecord, c: &Coefficients, rho0_kgm3: f64,
         pitch_rad: record.pitch_rad.clone(),
         ..FlightResult::default()
     };
-    for i in 0..n {
-        let pitch = record.pitch_rad[i];
-        let alpha = table.alpha(pitch);
-        let (sin, cos) = (libm::sin(pitch + alpha), libm::cos(pitch + alpha));
-        let q = fbg[i] * sin / (c.cd0 + c.cd1_per_rad2 * alpha * alpha);
-        let u2 = 2. * q / record.density_kgm3[i] / c.s_m2;
-        let speed = if u2 < 0. { 0. } else { u2.sqrt() };
-        let wg = sin * speed;
-        let ww = dhdt[i] - wg;
-        out.u_mps.push(cos * speed);
-        out.w_up_mps.push(wg);
-        out.speed_mps.push(speed);
-        out.alpha_rad.push(alpha);
+    for i in 0..record.len() {
+        let g = glide(c, table, record.pitch_rad[i], fbg[i], record.density_kgm3[i]);
+        let ww = dhdt[i] - g.w_up_mps;
+        out.u_mps.push(g.u_mps);
+        out.w_up_mps.push(g.w_up_mps);
+        out.speed_mps.push(g.speed_mps);
+        out.alpha_rad.push(g.alpha_rad);
         out.water_w_up_mps.push(ww);
         // gliderflight reports `ww * 0`, keeping the sign of zero.
         out.height_m.push(ww * 0.);
