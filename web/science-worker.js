@@ -68,6 +68,7 @@ const OPS = {
     protocol: PROTOCOL,
     planners: planner_ids(),
     divePresets: JSON.parse(studio.dive_presets()),
+    slocumVehicle: JSON.parse(studio.slocum_vehicle()),
     relief: { geometry: JSON.parse(studio.relief_geometry()), depths: studio.relief_depths() },
   }),
   defaultSpec: ({ base, dive }) => studio.default_spec(base, dive ?? null),

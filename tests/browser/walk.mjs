@@ -330,6 +330,28 @@ try {
   check(native2.fingerprint === fp2 && fp2 !== golden, `an edited experiment gives the same fingerprint in the page and the CLI (${fp2})`);
   check((await text(page, "#bundle-digest")) === native2.bundle, "and the same bundle bytes");
 
+  // The flight tier: the Slocum flight model flies the same experiment in the page and the CLI.
+  await page.click("#tab-mission");
+  const tierOf = () => window.gliderRange.state.session.spec.mission.fleet[0].vehicle.flight?.tier ?? "kinematic";
+  await page.selectOption("#m-flight", "dynamic-flight");
+  check(!(await page.isDisabled("#m-pump")), "choosing a flight tier enables its pitch and pump inputs");
+  await page.fill("#m-pump", "250");
+  await page.click("#mission-apply");
+  await until(page, (f) => new Function(`return (${f})()`)() === "dynamic-flight"
+    || document.getElementById("mission-error").textContent !== "", tierOf.toString());
+  check((await text(page, "#mission-error")) === "", `the flight vehicle is accepted: ${await text(page, "#mission-error")}`);
+  const fpFlight = await runInPage(page);
+  const pump = await page.evaluate(() => [...document.querySelectorAll("#metrics tr")].find((r) => r.textContent.includes("pump work"))?.textContent || "");
+  await shot(page, "7-simulate-dynamic-flight");
+  const nativeFlight = cliRun(await saveSpec(page, "page-spec-flight.json"), "cli-flight");
+  check(nativeFlight.fingerprint === fpFlight && fpFlight !== fp2 && /kJ/.test(pump),
+    `dynamic flight (250 cm³ pump) gives the same fingerprint in the page and the CLI (${fpFlight}); ${pump.trim()}`);
+  await page.click("#tab-mission");
+  await page.selectOption("#m-flight", "kinematic");
+  await page.click("#mission-apply");
+  await until(page, (f) => new Function(`return (${f})()`)() === "kinematic", tierOf.toString());
+  check((await runInPage(page)) === fp2, "back to kinematic, the edited experiment's fingerprint returns");
+
   // The reference: refused before the current experiment is scored, shown after.
   await page.click("#tab-validate");
   await page.click("#ref-show");

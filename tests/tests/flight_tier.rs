@@ -99,3 +99,13 @@ fn vehicle_too_light_to_dive_is_refused_by_field() {
         "{e}"
     );
 }
+
+#[test]
+fn mission_model_doc_example_vehicle_is_the_reference_slocum() {
+    let doc = include_str!("../../docs/mission-model.md");
+    let start = doc.find("```json\n").unwrap() + 8;
+    let end = start + doc[start..].find("```").unwrap();
+    let wrapped: serde_json::Value = serde_json::from_str(&format!("{{{}}}", &doc[start..end])).unwrap();
+    let vehicle: glider_core::mission::Vehicle = serde_json::from_value(wrapped["vehicle"].clone()).unwrap();
+    assert_eq!(vehicle.flight, Some(FlightVehicle::slocum(FlightTier::SteadyFlight)));
+}

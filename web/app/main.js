@@ -238,6 +238,7 @@ async function start() {
   map.layers.relief = grid(hello.relief.geometry, hello.relief.depths, "etopo5");
   state.planners = hello.planners;
   state.divePresets = hello.divePresets;
+  state.slocumVehicle = hello.slocumVehicle;
   const saved = await loadSession();
   performance.mark("session-loaded");
   let spec = saved?.spec ?? null, note = saved ? "Your saved session was restored." : "";

@@ -32,6 +32,7 @@ function metricRows(m) {
     ["dive", "mean observation depth", m.mean_observation_depth_m == null ? "—" : `${m.mean_observation_depth_m.toFixed(1)} m`],
     ["dive", "min altitude", m.min_altitude_m == null ? "—" : `${m.min_altitude_m.toFixed(1)} m`],
     ["dive", "accepted observations", `${m.accepted_observations} of ${m.total_observations}`],
+    ["dive", "pump work (energy proxy)", m.pump_work_j == null ? "— (kinematic tier)" : `${(m.pump_work_j / 1000).toFixed(1)} kJ`],
     ["science", "skill S_rec", m.skill == null ? "— (no science objective)" : m.skill.toFixed(6)],
     ["science", "RMSE prior → posterior", `${fmt(m.rmse_prior, 4)} → ${fmt(m.rmse_post, 4)}`],
     ["science", "observations per lattice point", fmt(m.obs_to_lattice_ratio)],

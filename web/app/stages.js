@@ -124,6 +124,10 @@ function fillMission(m, g) {
   set("m-dep-lon", g.deployment.lon_deg); set("m-dep-lat", g.deployment.lat_deg);
   set("m-rec-lon", g.recovery.lon_deg); set("m-rec-lat", g.recovery.lat_deg); set("m-rec-r", g.recovery_radius_m);
   set("m-speed", g.vehicle.speed_mps); set("m-turn", g.vehicle.max_turn_rate_deg_s); set("m-vert", g.vehicle.max_vertical_speed_mps);
+  const flight = g.vehicle.flight;
+  set("m-flight", flight ? flight.tier : "kinematic");
+  set("m-pitch", (flight || state.slocumVehicle)?.pitch_deg ?? 26); set("m-pump", (flight || state.slocumVehicle)?.pump_cc ?? 200);
+  for (const id of ["m-pitch", "m-pump"]) $(id).disabled = !flight;
   set("m-dive", presetDepth(g.dive.name) === g.dive.target_depth_m ? g.dive.name : "custom");
   set("m-target", g.dive.target_depth_m); set("m-clear", g.dive.min_altitude_m); set("m-surf", g.dive.surface_interval_s / 3600);
   set("m-accept", m.waypoints.acceptance_radius_m); set("m-dwell", m.waypoints.dwell_s);
@@ -156,7 +160,10 @@ function missionEdit(s) {
   first.deployment = { lon_deg: num("m-dep-lon"), lat_deg: num("m-dep-lat") };
   first.recovery = { lon_deg: num("m-rec-lon"), lat_deg: num("m-rec-lat") };
   first.recovery_radius_m = num("m-rec-r");
-  first.vehicle = { speed_mps: num("m-speed"), max_turn_rate_deg_s: num("m-turn"), max_vertical_speed_mps: num("m-vert") };
+  const tier = $("m-flight").value;
+  const flight = tier === "kinematic" ? undefined
+    : { ...(first.vehicle.flight || state.slocumVehicle), tier, pitch_deg: num("m-pitch"), pump_cc: num("m-pump") };
+  first.vehicle = { speed_mps: num("m-speed"), max_turn_rate_deg_s: num("m-turn"), max_vertical_speed_mps: num("m-vert"), ...(flight ? { flight } : {}) };
   const preset = $("m-dive").value;
   const p = state.divePresets[preset];
   const asPreset = p && num("m-target") === p.target_depth_m && num("m-clear") === p.min_altitude_m && num("m-surf") * 3600 === p.surface_interval_s;
@@ -330,6 +337,9 @@ export function bindStages() {
   $("m-dive").addEventListener("change", () => {
     const p = state.divePresets[$("m-dive").value];
     if (p) { $("m-target").value = p.target_depth_m; $("m-clear").value = p.min_altitude_m; $("m-surf").value = p.surface_interval_s / 3600; }
+  });
+  $("m-flight").addEventListener("change", () => {
+    for (const id of ["m-pitch", "m-pump"]) $(id).disabled = $("m-flight").value === "kinematic";
   });
   $("mission-apply").addEventListener("click", () => commit(missionEdit, "mission-error", "mission"));
 }

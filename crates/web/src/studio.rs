@@ -125,6 +125,13 @@ impl WebStudio {
         to_canonical_json(&spec).map_err(js)
     }
 
+    /// The reference Slocum flight vehicle (`FlightVehicle::slocum`, steady-flight tier) as
+    /// JSON: what the Mission tab writes when a flight tier is chosen.
+    pub fn slocum_vehicle(&self) -> Result<String, JsError> {
+        use glider_core::flight::vehicle::{FlightTier, FlightVehicle};
+        to_canonical_json(&FlightVehicle::slocum(FlightTier::SteadyFlight)).map_err(js)
+    }
+
     /// The dive presets' policies (`fixed`, `shallow`, `deep`) as JSON, so the page's
     /// forms write exactly what `DivePolicy::preset` writes.
     pub fn dive_presets(&self) -> Result<String, JsError> {
