@@ -8,10 +8,10 @@
 //! (numpy `linspace`) interpolated linearly, and is 0 outside it. gliderflight fills the
 //! table with `scipy.optimize.fsolve` started at θ/50 and keeps fsolve's last iterate
 //! where it fails to converge (low pitch); this module fills it with the true root,
-//! bracketed on (−θ, π/2 − θ) where the balance changes sign once, and bisected to the
-//! last bit, so on converged nodes both agree to round-off and on the others this one is
-//! right. The bisection is written here rather than taken from a crate because it is ten
-//! lines and its result must not depend on a solver's stopping rule.
+//! bracketed on (−θ, π/2 − θ) where the balance changes sign once, and solved to the
+//! last bits, so on converged nodes both agree to round-off and on the others this one is
+//! right. The safeguarded Newton is written here rather than taken from a crate because it
+//! is twenty lines and its bracket is the model's own (−θ, π/2 − θ).
 
 use super::{Coefficients, FlightError, FlightRecord, FlightResult, interp, net_buoyancy_n};
 
@@ -56,7 +56,9 @@ pub fn balance(c: &Coefficients, alpha_rad: f64, pitch_rad: f64) -> f64 {
         - alpha_rad
 }
 
-/// The root of [`balance`] on (−θ, π/2 − θ) for a pitch θ in (0, π/2), by bisection.
+/// The root of [`balance`] on (−θ, π/2 − θ) for a pitch θ in (0, π/2): safeguarded
+/// Newton inside a shrinking bracket (a bisection step whenever Newton would leave it),
+/// stopped when the bracket is a few ulps wide or the step is below round-off.
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, steady};
@@ -66,22 +68,31 @@ pub fn balance(c: &Coefficients, alpha_rad: f64, pitch_rad: f64) -> f64 {
 /// assert!(steady::balance(&c, alpha, 0.4).abs() < 1e-12);
 /// ```
 pub fn angle_of_attack_root(c: &Coefficients, pitch_rad: f64) -> f64 {
-    let (mut lo, mut hi) = (-pitch_rad, core::f64::consts::FRAC_PI_2 - pitch_rad);
+    let k = c.ah_per_rad + c.aw_per_rad;
     // balance > 0 just above −θ (tan → 0⁺) and < 0 just below π/2 − θ (tan → ∞).
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
+    let (mut lo, mut hi) = (-pitch_rad, core::f64::consts::FRAC_PI_2 - pitch_rad);
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..200 {
+        let (sin, cos) = (libm::sin(x + pitch_rad), libm::cos(x + pitch_rad));
+        let drag = c.cd0 + c.cd1_per_rad2 * x * x;
+        let f = drag * cos / (k * sin) - x;
+        if f == 0. {
+            return x;
         }
-        let f = balance(c, mid, pitch_rad);
         if f > 0. {
-            lo = mid;
+            lo = x;
         } else {
-            hi = mid;
+            hi = x;
         }
+        let df = 2. * c.cd1_per_rad2 * x * cos / (k * sin) - drag / (k * sin * sin) - 1.;
+        let newton = x - f / df;
+        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if (next - x).abs() <= 4. * f64::EPSILON * x.abs().max(1e-300) || hi - lo <= 4. * f64::EPSILON * hi.abs() {
+            return next;
+        }
+        x = next;
     }
-    let (flo, fhi) = (balance(c, lo, pitch_rad).abs(), balance(c, hi, pitch_rad).abs());
-    if flo <= fhi { lo } else { hi }
+    x
 }
 
 /// Runs the steady model on a record.
