@@ -2,7 +2,7 @@
 // the main thread. Files are read where they are, in slices: a dropped File through
 // FileReaderSync on blob.slice, a URL through synchronous HTTP Range requests (allowed in
 // workers), so a large file is never loaded whole into the tab.
-import init, { WebGeoTiff, inspectRange } from "./pkg/glider_web.js";
+import init, { WebGeoTiff, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
 
 const ready = init();
 let cog = null;
@@ -35,11 +35,21 @@ function httpLength(url) {
   return len;
 }
 
+const SLOCUM = /\.[sdte][bc]d$/i;
+
 onmessage = async (event) => {
   const msg = event.data;
   await ready;
   try {
-    if (msg.type === "inspect") {
+    if (msg.type === "inspect" && SLOCUM.test(msg.file.name)) {
+      // Slocum binaries are small: read whole, with any .cac caches dropped beside them.
+      const t0 = performance.now();
+      const caches = msg.caches || [];
+      const texts = await Promise.all(caches.map((c) => c.text()));
+      const bytes = new Uint8Array(await msg.file.arrayBuffer());
+      const report = JSON.parse(inspectSlocum(msg.file.name, bytes, caches.map((c) => c.name), texts));
+      postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });
+    } else if (msg.type === "inspect") {
       const t0 = performance.now();
       const report = JSON.parse(inspectRange(msg.file.name, msg.file.size, fileReader(msg.file)));
       postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });

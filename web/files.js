@@ -1,4 +1,5 @@
-// "Your data": drop a NetCDF (classic or NetCDF-4/HDF5) or GeoTIFF/COG file to see what
+// "Your data": drop a NetCDF (classic or NetCDF-4/HDF5), GeoTIFF/COG or Slocum file (with its
+// .cac caches) to see what
 // `glider-range inspect` reports, or read a mission window from a Cloud-Optimized GeoTIFF
 // on a web server without downloading it. All reading happens in files-worker.js.
 const $ = (id) => document.getElementById(id);
@@ -30,9 +31,14 @@ function showReport(r, ms) {
      ${(r.notes || []).length ? `<ul>${r.notes.map((n) => `<li>${esc(n)}</li>`).join("")}</ul>` : ""}`;
 }
 
-function inspect(file) {
+/** Inspects the first data file of a drop; Slocum sensor-list caches (.cac) travel with it. */
+function inspect(files) {
+  const all = [...files];
+  const caches = all.filter((f) => /\.cac$/i.test(f.name));
+  const file = all.find((f) => !/\.cac$/i.test(f.name));
+  if (!file) return setFileStatus("Only .cac caches were dropped: drop them together with the Slocum file they describe.", true);
   setFileStatus(`Reading ${file.name} (${file.size} bytes)…`);
-  worker.postMessage({ type: "inspect", file });
+  worker.postMessage({ type: "inspect", file, caches });
 }
 
 worker.onmessage = (event) => {
@@ -63,9 +69,9 @@ zone.addEventListener("dragleave", () => zone.classList.remove("over"));
 zone.addEventListener("drop", (e) => {
   e.preventDefault();
   zone.classList.remove("over");
-  if (e.dataTransfer.files.length) inspect(e.dataTransfer.files[0]);
+  if (e.dataTransfer.files.length) inspect(e.dataTransfer.files);
 });
-$("file-input").addEventListener("change", (e) => e.target.files.length && inspect(e.target.files[0]));
+$("file-input").addEventListener("change", (e) => e.target.files.length && inspect(e.target.files));
 $("cog-open").addEventListener("click", () => {
   setFileStatus("Reading the COG header…");
   worker.postMessage({ type: "open-cog", url: new URL($("cog-url").value, location.href).href });

@@ -40,6 +40,21 @@ try {
   check(why.includes("truncated.nc"), `a truncated file is refused with a message naming it: ${why}`);
   const kept = await page.textContent("#report-format");
   check(kept === "netCDF-4", `the previous report stays after a bad file (${kept})`);
+  // A real Slocum flight file whose sensor list is factored out: refused without its cache,
+  // read with it (checked against dbdreader's count for m_depth).
+  const sbd = join(root, "tests/data/slocum/usf-bass-2014-048-1-2.sbd");
+  await page.setInputFiles("#file-input", sbd);
+  await page.waitForFunction(() => document.getElementById("file-status").className === "error", null, { timeout: 60_000 });
+  const noCache = await page.textContent("#file-status");
+  check(noCache.includes("0b7d8ab7.cac"), `a factored Slocum file without its cache is refused naming it: ${noCache}`);
+  await page.setInputFiles("#file-input", [join(root, "tests/data/slocum/usf-bass-2014-048-1-0.sbd"), join(root, "tests/data/slocum/cac/0b7d8ab7.cac")]);
+  await page.waitForFunction(() => document.getElementById("file-status").textContent.startsWith("Inspected usf-bass-2014-048-1-0"), null, { timeout: 60_000 });
+  const depthRow = await page.$$eval("#report-variables tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)).find((r) => r[0] === "m_depth"));
+  check((await page.textContent("#report-format")).startsWith("Slocum sbd") && depthRow && Number(depthRow[3]) === 180,
+    `a Slocum .sbd with its .cac is read in the page: m_depth ${depthRow && depthRow[3]} values (dbdreader: 180)`);
+  await page.screenshot({ path: join(root, "target/browser/files-slocum.png") });
+  await page.setInputFiles("#file-input", ncPath);
+  await page.waitForFunction(() => document.getElementById("report-format").textContent === "netCDF-4", null, { timeout: 60_000 });
   // A window of the COG over HTTP range requests, at full resolution and from an overview.
   await page.click("#cog-open");
   await page.waitForFunction(() => !document.getElementById("cog-read").disabled, null, { timeout: 60_000 });

@@ -119,6 +119,26 @@ pub fn inspect_file_bytes(name: &str, bytes: Vec<u8>, max_cells: Option<f64>) ->
     serde_json::to_string(&report).map_err(js)
 }
 
+/// `glider-range inspect --json` of a Slocum `.sbd/.tbd/.dbd/.ebd` file held in memory,
+/// with the sensor-list caches (`<crc>.cac`) dropped beside it: `cache_names[i]` names
+/// the text `cache_texts[i]`.
+#[wasm_bindgen(js_name = inspectSlocum)]
+pub fn inspect_slocum(
+    name: &str,
+    bytes: Vec<u8>,
+    cache_names: Vec<String>,
+    cache_texts: Vec<String>,
+) -> Result<String, JsError> {
+    let cache = |crc: &str| {
+        cache_names
+            .iter()
+            .position(|n| n.strip_suffix(".cac").unwrap_or(n).eq_ignore_ascii_case(crc))
+            .and_then(|i| cache_texts.get(i).cloned())
+    };
+    let file = glider_formats::slocum::read_dbd(name, &bytes, &cache).map_err(js)?;
+    serde_json::to_string(&glider_formats::slocum::report(name, &bytes, &file)).map_err(js)
+}
+
 /// `glider-range inspect --json` of a file read through `read(offset, length)`.
 #[wasm_bindgen(js_name = inspectRange)]
 pub fn inspect_file_range(

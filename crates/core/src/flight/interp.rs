@@ -52,6 +52,30 @@ pub fn np_interp(x: f64, xp: &[f64], fp: &[f64]) -> f64 {
     slope * (x - xp[j]) + fp[j]
 }
 
+/// [`np_interp`] with a guess of the interval (an index near the largest `j` with
+/// `xp[j] <= x`), corrected by walking: the same answer, without the binary search.
+pub fn np_interp_from(x: f64, xp: &[f64], fp: &[f64], guess: usize) -> f64 {
+    let n = xp.len();
+    if x >= xp[n - 1] {
+        return fp[n - 1];
+    }
+    if x <= xp[0] {
+        return fp[0];
+    }
+    let mut j = guess.min(n - 2);
+    while xp[j] > x {
+        j -= 1;
+    }
+    while xp[j + 1] <= x {
+        j += 1;
+    }
+    if x == xp[j] {
+        return fp[j];
+    }
+    let slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]);
+    slope * (x - xp[j]) + fp[j]
+}
+
 /// Linear interpolation with extrapolation over a shared abscissa, as
 /// `scipy.interpolate.interp1d(x, y, fill_value="extrapolate")`.
 #[derive(Debug, Clone, Copy)]
@@ -102,6 +126,22 @@ mod tests {
         assert_eq!(np_interp(0.7, &xp, &fp), 2.);
         assert_eq!(np_interp(0.0, &xp, &fp), 3.);
         assert!((np_interp(0.45, &xp, &fp) - 1.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn np_interp_from_any_guess_equals_np_interp() {
+        let xp: Vec<f64> = (0..10).map(|i| 0.1 * i as f64 + 0.01 * (i * i) as f64).collect();
+        let fp: Vec<f64> = xp.iter().map(|x| libm::sin(*x)).collect();
+        for k in 0..200 {
+            let x = -0.1 + k as f64 * 0.011;
+            for guess in [0, 3, 8, 20] {
+                assert_eq!(
+                    np_interp_from(x, &xp, &fp, guess).to_bits(),
+                    np_interp(x, &xp, &fp).to_bits(),
+                    "{x} {guess}"
+                );
+            }
+        }
     }
 
     #[test]

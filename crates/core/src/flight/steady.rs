@@ -45,7 +45,10 @@ impl AoaTable {
         if !(TABLE_MIN_RAD..=TABLE_MAX_RAD).contains(&a) {
             return 0.;
         }
-        interp::np_interp(a, &self.pitch_rad, &self.alpha_rad) * sign(pitch_rad)
+        // The nodes are evenly spaced: start the search at the right node, not by bisection.
+        let step = (TABLE_MAX_RAD - TABLE_MIN_RAD) / (TABLE_NODES - 1) as f64;
+        let guess = (((a - TABLE_MIN_RAD) / step) as usize).min(TABLE_NODES - 1);
+        interp::np_interp_from(a, &self.pitch_rad, &self.alpha_rad, guess) * sign(pitch_rad)
     }
 }
 
@@ -73,7 +76,7 @@ pub fn angle_of_attack_root(c: &Coefficients, pitch_rad: f64) -> f64 {
     let (mut lo, mut hi) = (-pitch_rad, core::f64::consts::FRAC_PI_2 - pitch_rad);
     let mut x = 0.5 * (lo + hi);
     for _ in 0..200 {
-        let (sin, cos) = (libm::sin(x + pitch_rad), libm::cos(x + pitch_rad));
+        let (sin, cos) = libm::sincos(x + pitch_rad);
         let drag = c.cd0 + c.cd1_per_rad2 * x * x;
         let f = drag * cos / (k * sin) - x;
         if f == 0. {
@@ -86,7 +89,11 @@ pub fn angle_of_attack_root(c: &Coefficients, pitch_rad: f64) -> f64 {
         }
         let df = 2. * c.cd1_per_rad2 * x * cos / (k * sin) - drag / (k * sin * sin) - 1.;
         let newton = x - f / df;
-        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        let next = if newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         if (next - x).abs() <= 4. * f64::EPSILON * x.abs().max(1e-300) || hi - lo <= 4. * f64::EPSILON * hi.abs() {
             return next;
         }
@@ -132,7 +139,7 @@ pub struct Glide {
 /// The steady glide for a pitch, a net buoyancy `FB − Fg` (N) and a density.
 pub fn glide(c: &Coefficients, table: &AoaTable, pitch_rad: f64, net_buoyancy_n: f64, rho_kgm3: f64) -> Glide {
     let alpha = table.alpha(pitch_rad);
-    let (sin, cos) = (libm::sin(pitch_rad + alpha), libm::cos(pitch_rad + alpha));
+    let (sin, cos) = libm::sincos(pitch_rad + alpha);
     let q = net_buoyancy_n * sin / (c.cd0 + c.cd1_per_rad2 * alpha * alpha);
     let u2 = 2. * q / rho_kgm3 / c.s_m2;
     let speed = if u2 < 0. { 0. } else { u2.sqrt() };
