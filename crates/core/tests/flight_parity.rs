@@ -211,3 +211,28 @@ fn flight_outputs_are_bit_identical_to_the_golden_digest() {
     }
     assert_eq!(d, GOLDEN);
 }
+
+/// DynamicCalibrate's job on a known answer: a record whose pressure is the dynamic model's
+/// own trajectory with mg = 60 kg; started at 61.5 kg, the fit of mg comes back to 60.
+#[test]
+fn dynamic_calibration_recovers_the_mass_that_made_the_record() {
+    use glider_core::flight::calibrate::{Model, Parameter, calibrate};
+    let p = FlightParams::from_json(PARAMS).unwrap();
+    let truth = p.coefficients().unwrap();
+    let s = settings(&p);
+    let mut rec = record();
+    let (flown, _) = dynamic::solve(&rec, &truth, &s).unwrap();
+    let p0 = rec.pressure_bar[0];
+    for (p, h) in rec.pressure_bar.iter_mut().zip(&flown.height_m) {
+        *p = (p0 - h * s.rho0_kgm3 * glider_core::flight::G_MPS2 / 1e5).max(0.06);
+    }
+    // Keep the samples away from the surface and the inflections, as a pilot would mask.
+    let exclude: Vec<bool> = (0..rec.len())
+        .map(|i| rec.pressure_bar[i] < 0.2 || rec.pitch_rad[i].abs() < 0.17)
+        .collect();
+    let start = truth.with(61.5, truth.vg_m3, truth.cd0);
+    let fit = calibrate(&rec, &start, &[Parameter::Mg], Model::Dynamic(s), &exclude, 1e-3).unwrap();
+    let mg = fit.fitted[0].1;
+    assert!((mg - 60.).abs() < 0.05, "fitted mg {mg}");
+    assert!(fit.rms_after_mps < fit.rms_before_mps, "{fit:?}");
+}
