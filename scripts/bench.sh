@@ -32,11 +32,7 @@ cargo build --release -p glider_cli
 
 if want flight; then
   echo "== flight models: native vs wasm (node) vs gliderflight 1.2.1, bass_2014 (1241 samples), 3 rounds"
-  venv="${HOME}/.cache/glider-range/gliderflight-venv"
-  if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import gliderflight' 2>/dev/null; then
-    python3 -m venv "$venv"
-    "$venv/bin/pip" install -q gliderflight==1.2.1 dbdreader==0.6.3 numpy==2.4.6 scipy==1.17.1
-  fi
+  venv="$(tests/gliderflight/venv.sh)"
   case_dir=tests/data/gliderflight
   : > "$out/flight.jsonl"
   for round in 1 2 3; do

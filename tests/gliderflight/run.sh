@@ -8,12 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bin="${1:-target/release/glider-range}"
 [ -x "$bin" ] || cargo build --release -p glider_cli
-venv="${HOME}/.cache/glider-range/gliderflight-venv"
-pins=(gliderflight==1.2.1 dbdreader==0.6.3 numpy==2.4.6 scipy==1.17.1)
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import gliderflight, dbdreader' 2>/dev/null; then
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install -q "${pins[@]}"
-fi
+venv="$(tests/gliderflight/venv.sh)"
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
 "$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work"
 "$venv/bin/python" tests/gliderflight/check_slocum.py "$bin"

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glider_core::flight::calibrate::{self, Model, Parameter};
-use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, ModelKind, dynamic, steady};
+use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, ModelKind};
 use glider_formats::flight_csv;
 
-/// Arguments of `flight`.
+/// The model, record and coefficients every flight command takes.
 #[derive(Debug, Args)]
-pub struct FlightArgs {
+pub struct RecordArgs {
     /// Flight model: steady (equilibrium glide) or dynamic (inertia, added mass, RK45).
     #[arg(long, value_parser = ModelKind::parse)]
     model: ModelKind,
@@ -22,6 +22,31 @@ pub struct FlightArgs {
     /// Coefficients in the gliderflight reference folder's params.json layout.
     #[arg(long)]
     params: PathBuf,
+}
+
+impl RecordArgs {
+    /// Reads and checks the record and the coefficients.
+    fn read(&self) -> Result<(FlightRecord, FlightParams)> {
+        read_inputs(&self.input, &self.params)
+    }
+}
+
+fn read_inputs(input: &Path, params: &Path) -> Result<(FlightRecord, FlightParams)> {
+    let text = std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
+    let record = flight_csv::read_record(&text).with_context(|| format!("reading {}", input.display()))?;
+    record
+        .validate()
+        .with_context(|| format!("checking {}", input.display()))?;
+    let p = std::fs::read_to_string(params).with_context(|| format!("reading {}", params.display()))?;
+    let params = FlightParams::from_json(&p).with_context(|| format!("reading {}", params.display()))?;
+    Ok((record, params))
+}
+
+/// Arguments of `flight`.
+#[derive(Debug, Args)]
+pub struct FlightArgs {
+    #[command(flatten)]
+    record: RecordArgs,
     /// Output CSV: t,u,w,U,alpha,pitch,ww,depth.
     #[arg(long)]
     out: PathBuf,
@@ -36,15 +61,9 @@ pub struct FlightArgs {
 /// Arguments of `flight-calibrate`.
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {
-    /// Flight model: steady (equilibrium glide) or dynamic (inertia, added mass, RK45).
-    #[arg(long, value_parser = ModelKind::parse)]
-    model: ModelKind,
-    /// Input CSV (as for `flight`).
-    #[arg(long)]
-    input: PathBuf,
-    /// Starting coefficients (params.json layout).
-    #[arg(long)]
-    params: PathBuf,
+    /// The model, the record and the starting coefficients.
+    #[command(flatten)]
+    record: RecordArgs,
     /// Coefficients to fit, comma-separated: Cd0, Vg, mg.
     #[arg(long, value_delimiter = ',', default_value = "Cd0,mg")]
     fit: Vec<String>,
@@ -59,37 +78,21 @@ pub struct CalibrateArgs {
     xtol: Option<f64>,
 }
 
-fn read_inputs(input: &Path, params: &Path) -> Result<(FlightRecord, FlightParams)> {
-    let text = std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
-    let record = flight_csv::read_record(&text).with_context(|| format!("reading {}", input.display()))?;
-    record
-        .validate()
-        .with_context(|| format!("checking {}", input.display()))?;
-    let p = std::fs::read_to_string(params).with_context(|| format!("reading {}", params.display()))?;
-    let params = FlightParams::from_json(&p).with_context(|| format!("reading {}", params.display()))?;
-    Ok((record, params))
-}
-
 /// Runs `flight`.
 pub fn run(args: &FlightArgs) -> Result<()> {
-    let (record, params) = read_inputs(&args.input, &args.params)?;
-    let c = params.coefficients()?;
-    let out = match args.model {
-        ModelKind::Steady => steady::solve(&record, &c, params.steady_state.rho0)?,
-        ModelKind::Dynamic => {
-            let s = DynamicSettings {
-                rtol: args.rtol,
-                atol: args.atol,
-                ..params.dynamic_settings()?
-            };
-            let (out, stats) = dynamic::solve(&record, &c, &s)?;
-            eprintln!(
-                "dynamic model: {} accepted steps, {} rejected, {} right-hand-side evaluations",
-                stats.accepted, stats.rejected, stats.evaluations
-            );
-            out
-        }
+    let (record, params) = args.record.read()?;
+    let settings = DynamicSettings {
+        rtol: args.rtol,
+        atol: args.atol,
+        ..params.dynamic_settings()?
     };
+    let (out, stats) = glider_core::flight::run(args.record.model, &record, &params, Some(settings))?;
+    if let Some(stats) = stats {
+        eprintln!(
+            "dynamic model: {} accepted steps, {} rejected, {} right-hand-side evaluations",
+            stats.accepted, stats.rejected, stats.evaluations
+        );
+    }
     std::fs::write(&args.out, flight_csv::write_result(&out))
         .with_context(|| format!("writing {}", args.out.display()))?;
     println!("wrote {} rows to {}", out.len(), args.out.display());
@@ -98,7 +101,7 @@ pub fn run(args: &FlightArgs) -> Result<()> {
 
 /// Runs `flight-calibrate` and prints the fit as JSON.
 pub fn calibrate(args: &CalibrateArgs) -> Result<()> {
-    let (record, params) = read_inputs(&args.input, &args.params)?;
+    let (record, params) = args.record.read()?;
     let start = params.coefficients()?;
     let fit: Vec<Parameter> = args
         .fit
@@ -114,7 +117,7 @@ pub fn calibrate(args: &CalibrateArgs) -> Result<()> {
                 || record.pitch_rad[i].abs() < args.min_abs_pitch_deg.to_radians()
         })
         .collect();
-    let (model, xtol) = match args.model {
+    let (model, xtol) = match args.record.model {
         ModelKind::Steady => (
             Model::Steady {
                 rho0_kgm3: params.steady_state.rho0,
@@ -130,7 +133,7 @@ pub fn calibrate(args: &CalibrateArgs) -> Result<()> {
         .map(|(p, v)| (p.name().to_string(), serde_json::json!(v)))
         .collect();
     let report = serde_json::json!({
-        "model": format!("{:?}", args.model).to_lowercase(),
+        "model": format!("{:?}", args.record.model).to_lowercase(),
         "fitted": fitted,
         "rms_before_mps": result.rms_before_mps,
         "rms_after_mps": result.rms_after_mps,
@@ -170,7 +173,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         let mut last = None;
         for _ in 0..args.runs {
             let t0 = std::time::Instant::now();
-            last = Some(glider_core::flight::run(kind, &record, &params, None)?);
+            last = Some(glider_core::flight::run(kind, &record, &params, None)?.0);
             samples.push(t0.elapsed().as_secs_f64() * 1000.0);
         }
         let csv = last.map(|r| flight_csv::write_result(&r)).unwrap_or_default();

@@ -196,7 +196,7 @@ impl WebBenchmark {
 #[wasm_bindgen]
 pub fn flight_run(model: &str, input_csv: &str, params_json: &str) -> Result<String, JsError> {
     let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
-    let out = glider_core::flight::run(kind, &record, &params, None).map_err(js)?;
+    let (out, _) = glider_core::flight::run(kind, &record, &params, None).map_err(js)?;
     Ok(glider_formats::flight_csv::write_result(&out))
 }
 
@@ -207,7 +207,7 @@ pub fn flight_bench(model: &str, input_csv: &str, params_json: &str, n: u32) -> 
     let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
     let mut last = None;
     for _ in 0..n {
-        last = Some(glider_core::flight::run(kind, &record, &params, None).map_err(js)?);
+        last = Some(glider_core::flight::run(kind, &record, &params, None).map_err(js)?.0);
     }
     let csv = last
         .map(|r| glider_formats::flight_csv::write_result(&r))

@@ -16,10 +16,11 @@
 //! the ambient pressure, `W = ρ g z · 2 V` (the return to heavy at the top is done by
 //! the ambient pressure, for free). In-situ density is the vehicle's constant.
 
+use crate::flight::G_MPS2;
+use crate::flight::dynamic::{acceleration, inverted_mass_matrix};
 use crate::flight::rk45::{self, Tolerances};
-use crate::flight::steady::{AoaTable, glide};
+use crate::flight::steady::AoaTable;
 use crate::flight::vehicle::{FlightTier, FlightVehicle};
-use crate::flight::{G_MPS2, dynamic::inverted_mass_matrix};
 
 /// What the controller commands for a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +31,17 @@ pub(crate) enum Command {
     Climb,
     /// At the surface, at rest.
     Surface,
+}
+
+impl Command {
+    /// −1 nose down and heavy, +1 nose up and light; none at the surface.
+    fn sign(self) -> Option<f64> {
+        match self {
+            Self::Dive => Some(-1.),
+            Self::Climb => Some(1.),
+            Self::Surface => None,
+        }
+    }
 }
 
 /// Through-water speeds for one step.
@@ -72,28 +84,11 @@ impl FlightModel {
         self.steady(Command::Climb, 0.).1.max(1e-3)
     }
 
-    /// The equilibrium (u, w up) for a command at a depth.
+    /// The equilibrium (u, w up) for a command at a depth; rest at the surface.
     fn steady(&self, command: Command, depth_m: f64) -> (f64, f64) {
-        let Some((pitch, fbg)) = self.forcing(command, depth_m) else {
-            return (0., 0.);
-        };
-        let g = glide(&self.cfg.coefficients, &self.table, pitch, fbg, self.cfg.density_kgm3);
+        let Some(sign) = command.sign() else { return (0., 0.) };
+        let g = self.cfg.glide(&self.table, sign, depth_m);
         (g.u_mps, g.w_up_mps)
-    }
-
-    /// Commanded pitch (rad) and net buoyancy (N) at a depth.
-    fn forcing(&self, command: Command, depth_m: f64) -> Option<(f64, f64)> {
-        let sign = match command {
-            Command::Dive => -1.,
-            Command::Climb => 1.,
-            Command::Surface => return None,
-        };
-        let c = &self.cfg.coefficients;
-        let rho = self.cfg.density_kgm3;
-        let pressure_pa = rho * G_MPS2 * depth_m.max(0.);
-        let vbp_m3 = sign * self.cfg.pump_cc * 1e-6;
-        let fb = G_MPS2 * rho * (c.vg_m3 * (1. - c.epsilon_per_pa * pressure_pa) + vbp_m3);
-        Some((sign * self.cfg.pitch_deg.to_radians(), fb - c.mg_kg * G_MPS2))
     }
 
     /// Speeds for a step of `dt_s` under `command`, starting at `depth_m`.
@@ -146,23 +141,16 @@ impl FlightModel {
         }
     }
 
-    /// d(u, w)/dt of the dynamic model (gliderflight's right-hand side) for a command.
+    /// d(u, w)/dt of the dynamic model for a command (no stall, as gliderflight's default);
+    /// at the surface the velocity relaxes with a 5 s time scale.
     fn acceleration(&self, command: Command, y: [f64; 2], depth_m: f64) -> [f64; 2] {
-        let Some((pitch, fbg)) = self.forcing(command, depth_m) else {
+        let Some(sign) = command.sign() else {
             return [-y[0] / 5., -y[1] / 5.];
         };
+        let (pitch, fbg) = self.cfg.forcing(sign, depth_m);
         let c = &self.cfg.coefficients;
-        let (u, w) = (y[0], y[1]);
-        let speed = (u * u + w * w).sqrt();
-        let alpha = libm::atan2(w, u) - pitch;
-        let q = 0.5 * self.cfg.density_kgm3 * c.s_m2 * (speed * speed);
-        let lift = q * (c.aw_per_rad + c.ah_per_rad) * alpha;
-        let drag = q * (c.cd0 + c.cd1_per_rad2 * (alpha * alpha));
-        let (sin, cos) = (libm::sin(pitch + alpha), libm::cos(pitch + alpha));
-        let fx = -cos * drag + sin * lift;
-        let fy = -cos * lift - sin * drag + fbg;
         let m = inverted_mass_matrix(c.mg_kg, self.cfg.k1, self.cfg.k2, pitch);
-        [m[0] * fx + m[1] * fy, m[2] * fx + m[3] * fy]
+        acceleration(c, pitch, fbg, self.cfg.density_kgm3, m, y, |_| 1.)
     }
 
     /// The bottom inflection at `depth_m`: the pump moves 2 V against the ambient pressure.

@@ -12,7 +12,7 @@
 
 use super::interp::Interval;
 use super::rk45::{self, Stats, Tolerances};
-use super::{Coefficients, DynamicSettings, FlightError, FlightRecord, FlightResult, net_buoyancy_n};
+use super::{Coefficients, DynamicSettings, FlightError, FlightRecord, FlightResult, record_net_buoyancy_n};
 
 /// Forcing columns sampled at the record's times.
 struct Forcing<'a> {
@@ -36,6 +36,30 @@ pub fn inverted_mass_matrix(mg_kg: f64, k1: f64, k2: f64, pitch_rad: f64) -> [f6
     let a12 = ((m22 - m11) * cs) / denom;
     let a22 = (-(m22 - m11) * c2 + m22 + mg_kg) / denom;
     [a11, a12, a12, a22]
+}
+
+/// d(u, w)/dt of the dynamic model (gliderflight's right-hand side) at through-water
+/// velocity `uw` (w positive up): lift and drag at `α = atan2(w, u) − θ`, the net buoyancy,
+/// and the inverted mass matrix `m`; `stall(α)` scales the lift (1 with stall disabled).
+pub fn acceleration(
+    c: &Coefficients,
+    pitch_rad: f64,
+    net_buoyancy_n: f64,
+    rho_kgm3: f64,
+    m: [f64; 4],
+    uw: [f64; 2],
+    stall: impl Fn(f64) -> f64,
+) -> [f64; 2] {
+    let (u, w) = (uw[0], uw[1]);
+    let speed = (u * u + w * w).sqrt();
+    let alpha = libm::atan2(w, u) - pitch_rad;
+    let q = 0.5 * rho_kgm3 * c.s_m2 * (speed * speed);
+    let lift = q * (c.aw_per_rad + c.ah_per_rad) * alpha * stall(alpha);
+    let drag = q * (c.cd0 + c.cd1_per_rad2 * (alpha * alpha));
+    let (sin, cos) = (libm::sin(pitch_rad + alpha), libm::cos(pitch_rad + alpha));
+    let fx = -cos * drag + sin * lift;
+    let fy = -cos * lift - sin * drag + net_buoyancy_n;
+    [m[0] * fx + m[1] * fy, m[2] * fx + m[3] * fy]
 }
 
 fn stall_factor(s: &DynamicSettings, alpha_rad: f64) -> f64 {
@@ -91,7 +115,7 @@ pub fn solve(
     }
     let forcing = Forcing {
         time_s: &record.time_s,
-        fbg_n: net_buoyancy_n(record, c, c.mg_kg, c.vg_m3),
+        fbg_n: record_net_buoyancy_n(record, c),
         pitch_rad: &record.pitch_rad,
         rho_kgm3: &record.density_kgm3,
         m,
@@ -107,19 +131,16 @@ pub fn solve(
         if at.eval(f.time_s, &f.at_surface) != 0. {
             return [-y[0] / 5., -y[1] / 5., -y[2] / 5.];
         }
-        let (u, w) = (y[0], y[1]);
-        let speed = (u * u + w * w).sqrt();
-        let pitch = at.eval(f.time_s, f.pitch_rad);
-        let alpha = libm::atan2(w, u) - pitch;
-        let rho = at.eval(f.time_s, f.rho_kgm3);
-        let q = 0.5 * rho * c.s_m2 * (speed * speed);
-        let lift = q * (c.aw_per_rad + c.ah_per_rad) * alpha * stall_factor(s, alpha);
-        let drag = q * (c.cd0 + c.cd1_per_rad2 * (alpha * alpha));
-        let (sin, cos) = (libm::sin(pitch + alpha), libm::cos(pitch + alpha));
-        let fx = -cos * drag + sin * lift;
-        let fy = -cos * lift - sin * drag + at.eval(f.time_s, &f.fbg_n);
-        let mm = [0, 1, 2, 3].map(|k| at.eval(f.time_s, &f.m[k]));
-        [mm[0] * fx + mm[1] * fy, mm[2] * fx + mm[3] * fy, w]
+        let a = acceleration(
+            c,
+            at.eval(f.time_s, f.pitch_rad),
+            at.eval(f.time_s, &f.fbg_n),
+            at.eval(f.time_s, f.rho_kgm3),
+            [0, 1, 2, 3].map(|k| at.eval(f.time_s, &f.m[k])),
+            [y[0], y[1]],
+            |alpha| stall_factor(s, alpha),
+        );
+        [a[0], a[1], y[1]]
     };
     let (ys, stats) = rk45::integrate(rhs, [0.; 3], &record.time_s, tolerances)?;
     let dhdt = record.depth_rate_up_mps(s.rho0_kgm3);

@@ -36,20 +36,9 @@ pub fn gradient(f: &[f64]) -> Vec<f64> {
 /// assert_eq!(y, 20.);
 /// ```
 pub fn np_interp(x: f64, xp: &[f64], fp: &[f64]) -> f64 {
-    let n = xp.len();
-    if x >= xp[n - 1] {
-        return fp[n - 1];
-    }
-    if x <= xp[0] {
-        return fp[0];
-    }
-    // Largest j with xp[j] <= x.
-    let j = xp.partition_point(|&v| v <= x) - 1;
-    if x == xp[j] {
-        return fp[j];
-    }
-    let slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]);
-    slope * (x - xp[j]) + fp[j]
+    // Largest j with xp[j] <= x, by bisection.
+    let guess = xp.partition_point(|&v| v <= x).saturating_sub(1);
+    np_interp_from(x, xp, fp, guess)
 }
 
 /// [`np_interp`] with a guess of the interval (an index near the largest `j` with

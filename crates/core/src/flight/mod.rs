@@ -232,15 +232,23 @@ impl FlightResult {
     }
 }
 
-/// Net vertical force `FB - Fg` (N, positive up) per sample: buoyancy of the compressible
-/// hull plus the pumped volume, minus weight.
-pub(crate) fn net_buoyancy_n(record: &FlightRecord, c: &Coefficients, mg_kg: f64, vg_m3: f64) -> Vec<f64> {
+/// Net vertical force `FB − Fg` (N, positive up): buoyancy of the compressible hull at
+/// `pressure_pa` plus the pumped volume, minus weight.
+pub fn net_buoyancy_n(c: &Coefficients, rho_kgm3: f64, pressure_pa: f64, vbp_m3: f64) -> f64 {
+    let fb = G_MPS2 * rho_kgm3 * (c.vg_m3 * (1. - c.epsilon_per_pa * pressure_pa) + vbp_m3);
+    fb - c.mg_kg * G_MPS2
+}
+
+/// [`net_buoyancy_n`] at every sample of a record.
+pub(crate) fn record_net_buoyancy_n(record: &FlightRecord, c: &Coefficients) -> Vec<f64> {
     (0..record.len())
         .map(|i| {
-            let pressure_pa = record.pressure_bar[i] * 1e5;
-            let vbp_m3 = record.buoyancy_change_cc[i] * 1e-6;
-            let fb = G_MPS2 * record.density_kgm3[i] * (vg_m3 * (1. - c.epsilon_per_pa * pressure_pa) + vbp_m3);
-            fb - mg_kg * G_MPS2
+            net_buoyancy_n(
+                c,
+                record.density_kgm3[i],
+                record.pressure_bar[i] * 1e5,
+                record.buoyancy_change_cc[i] * 1e-6,
+            )
         })
         .collect()
 }
@@ -269,30 +277,32 @@ impl ModelKind {
 }
 
 /// Runs a model on a record with the parameter file's settings (the dynamic model's
-/// integrator tolerances from `settings` where given).
+/// integrator tolerances from `settings` where given); the dynamic model also returns its
+/// integrator's counters.
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, FlightRecord, ModelKind, run};
 /// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
 /// let rec = FlightRecord { time_s: vec![0., 4.], pressure_bar: vec![1., 1.05], pitch_rad: vec![-0.4; 2],
 ///     buoyancy_change_cc: vec![-200.; 2], density_kgm3: vec![1025.; 2] };
-/// assert_eq!(run(ModelKind::Steady, &rec, &p, None).unwrap().len(), 2);
+/// assert_eq!(run(ModelKind::Steady, &rec, &p, None).unwrap().0.len(), 2);
 /// ```
 pub fn run(
     kind: ModelKind,
     record: &FlightRecord,
     params: &FlightParams,
     settings: Option<DynamicSettings>,
-) -> Result<FlightResult, FlightError> {
+) -> Result<(FlightResult, Option<rk45::Stats>), FlightError> {
     let c = params.coefficients()?;
     match kind {
-        ModelKind::Steady => steady::solve(record, &c, params.steady_state.rho0),
+        ModelKind::Steady => Ok((steady::solve(record, &c, params.steady_state.rho0)?, None)),
         ModelKind::Dynamic => {
             let s = match settings {
                 Some(s) => s,
                 None => params.dynamic_settings()?,
             };
-            Ok(dynamic::solve(record, &c, &s)?.0)
+            let (out, stats) = dynamic::solve(record, &c, &s)?;
+            Ok((out, Some(stats)))
         }
     }
 }

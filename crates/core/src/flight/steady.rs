@@ -13,7 +13,7 @@
 //! right. The safeguarded Newton is written here rather than taken from a crate because it
 //! is twenty lines and its bracket is the model's own (−θ, π/2 − θ).
 
-use super::{Coefficients, FlightError, FlightRecord, FlightResult, interp, net_buoyancy_n};
+use super::{Coefficients, FlightError, FlightRecord, FlightResult, interp, record_net_buoyancy_n};
 
 /// Number of table nodes.
 pub const TABLE_NODES: usize = 100;
@@ -154,7 +154,7 @@ pub fn glide(c: &Coefficients, table: &AoaTable, pitch_rad: f64, net_buoyancy_n:
 /// Runs the steady model with a table already built for `c`.
 pub fn solve_with_table(record: &FlightRecord, c: &Coefficients, rho0_kgm3: f64, table: &AoaTable) -> FlightResult {
     let dhdt = record.depth_rate_up_mps(rho0_kgm3);
-    let fbg = net_buoyancy_n(record, c, c.mg_kg, c.vg_m3);
+    let fbg = record_net_buoyancy_n(record, c);
     let mut out = FlightResult {
         t_s: record.time_s.clone(),
         pitch_rad: record.pitch_rad.clone(),

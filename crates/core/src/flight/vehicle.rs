@@ -6,8 +6,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::{aw_estimate, cd1_estimate};
-use super::steady::{AoaTable, glide};
-use super::{Coefficients, G_MPS2};
+use super::steady::{AoaTable, Glide, glide};
+use super::{Coefficients, G_MPS2, net_buoyancy_n};
 
 /// How the engine moves a glider through the water.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -96,20 +96,30 @@ impl FlightVehicle {
         }
     }
 
+    /// Commanded pitch (rad) and net buoyancy (N) at a depth, for `sign` −1 (dive: nose
+    /// down, heavy) or +1 (climb: nose up, light).
+    pub fn forcing(&self, sign: f64, depth_m: f64) -> (f64, f64) {
+        let pressure_pa = self.density_kgm3 * G_MPS2 * depth_m.max(0.);
+        let fbg = net_buoyancy_n(
+            &self.coefficients,
+            self.density_kgm3,
+            pressure_pa,
+            sign * self.pump_cc * 1e-6,
+        );
+        (sign * self.pitch_deg.to_radians(), fbg)
+    }
+
+    /// The steady glide for `sign` (as [`Self::forcing`]) at a depth, on a table built for
+    /// the vehicle's coefficients.
+    pub fn glide(&self, table: &AoaTable, sign: f64, depth_m: f64) -> Glide {
+        let (pitch, fbg) = self.forcing(sign, depth_m);
+        glide(&self.coefficients, table, pitch, fbg, self.density_kgm3)
+    }
+
     /// Steady descent and ascent rates (m/s, both positive when the glider can dive and
     /// climb) at a depth.
     pub fn steady_rates_mps(&self, depth_m: f64) -> (f64, f64) {
-        let table = AoaTable::new(&self.coefficients);
-        let rate = |sign: f64| {
-            let c = &self.coefficients;
-            let pressure_pa = self.density_kgm3 * G_MPS2 * depth_m;
-            let fb = G_MPS2
-                * self.density_kgm3
-                * (c.vg_m3 * (1. - c.epsilon_per_pa * pressure_pa) + sign * self.pump_cc * 1e-6);
-            let pitch = sign * self.pitch_deg * core::f64::consts::PI / 180.;
-            glide(c, &table, pitch, fb - c.mg_kg * G_MPS2, self.density_kgm3).w_up_mps
-        };
-        (-rate(-1.), rate(1.))
+        rates(self, &AoaTable::new(&self.coefficients), depth_m)
     }
 
     /// Checks the vehicle for dives to `max_depth_m`; on failure names the field (under
@@ -170,8 +180,9 @@ impl FlightVehicle {
         }
         // The trim must let the glider dive at the surface and climb from its deepest
         // turnaround (the hull's compression makes it heavier with depth).
-        let (down, _) = self.steady_rates_mps(0.);
-        let (_, up) = self.steady_rates_mps(max_depth_m);
+        let table = AoaTable::new(c);
+        let (down, _) = rates(self, &table, 0.);
+        let (_, up) = rates(self, &table, max_depth_m);
         if down.is_nan() || down <= 0.01 {
             return Err((
                 "pump_cc",
@@ -188,4 +199,11 @@ impl FlightVehicle {
         }
         Ok(())
     }
+}
+
+fn rates(v: &FlightVehicle, table: &AoaTable, depth_m: f64) -> (f64, f64) {
+    (
+        -v.glide(table, -1., depth_m).w_up_mps,
+        v.glide(table, 1., depth_m).w_up_mps,
+    )
 }
