@@ -1,8 +1,15 @@
 //! The five render pipelines and their one bind group layout (frame uniform, height
-//! pyramid, colour maps, field), shared so every pass binds the same group.
+//! pyramid, colour maps, field), shared so every pass binds the same group, and the
+//! attachment formats they are built for (here, so the renderer depends on the pipelines
+//! and not the other way round).
 
-use crate::render::DEPTH_FORMAT;
 use crate::shaders;
+
+/// The colour format of offscreen frames (and the preferred surface format): not sRGB,
+/// because the colour tables already hold display values.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 pub(crate) struct Pipelines {
     layout: wgpu::BindGroupLayout,

@@ -9,16 +9,12 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Camera, FOV_Y_RAD, Preset};
 use crate::geometry::{Geometry, Rect, Segment, Sprite, ValueVertex, value_range};
 use crate::lod::{LodView, Placement, Pyramid, TILE_CELLS, TILE_TRIANGLES, TRIANGLE_BUDGET};
-use crate::pipelines::Pipelines;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::pipelines::COLOUR_FORMAT;
+use crate::pipelines::{DEPTH_FORMAT, Pipelines};
 use crate::scene::{LocalFrame, Scene};
 use crate::settings::{FieldMode, ViewSettings};
 use crate::{Colormap, ViewError};
-
-/// The colour format of offscreen frames (and the preferred surface format): not sRGB,
-/// because the colour tables already hold display values.
-#[cfg(not(target_arch = "wasm32"))]
-pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Counts for one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
