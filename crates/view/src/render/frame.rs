@@ -1,7 +1,7 @@
 //! One frame and what is read from it: the frame uniform the shaders share, the overlay
-//! (legend ramp and scale bar), the tile selection and the passes ([`MissionView::render`]),
-//! the offscreen readback and GPU-completion waits, and the legend and pick the page labels
-//! the frame with.
+//! (legend ramp and scale bar), the tile selection and the passes
+//! ([`MissionView::render`]), the offscreen readback and GPU-completion waits, and the
+//! legend and pick the page labels the frame with.
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;

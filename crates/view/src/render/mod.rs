@@ -1,7 +1,7 @@
 //! The renderer's view and its public API: [`MissionView`] (device, target, pipelines and
-//! the scene's GPU state), opening it offscreen or on a surface, settings, resizing, setting
-//! a scene and camera presets. Native code renders offscreen and reads the pixels back; the
-//! page renders to an OffscreenCanvas surface ([`crate::web`]).
+//! the scene's GPU state), opening it offscreen or on a surface, settings, resizing,
+//! setting a scene and camera presets. Native code renders offscreen and reads the pixels
+//! back; the page renders to an OffscreenCanvas surface (`crate::web`, wasm32 only).
 //!
 //! The GPU resources and their uploads are in [`resources`]; one frame (uniform, overlay,
 //! passes, readback, legend and picking) is in [`frame`].
