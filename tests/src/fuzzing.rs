@@ -8,7 +8,7 @@
 //! importer that could apply (bathymetry, currents, ROMS, NEMO, glider DAC, scalar fields). The cell limit is small so a fuzzed header cannot make a
 //! legitimate-looking read that is merely slow.
 
-use glider_core::mission::WaypointDefaults;
+use glider_core::vehicle::mission::WaypointDefaults;
 use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::Overrides;

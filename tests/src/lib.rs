@@ -3,9 +3,9 @@
 
 pub mod fuzzing;
 
-use glider_core::episode::Episode;
-use glider_core::grid::Grid2;
-use glider_core::provenance::Provenance;
+use glider_core::foundation::grid::Grid2;
+use glider_core::foundation::provenance::Provenance;
+use glider_core::pipeline::episode::Episode;
 
 /// The ETOPO5 Gulf of Mexico cut (see `tests/data/PROVENANCE.md`).
 pub const GOM_ETOPO5: &[u8] = include_bytes!("../data/gom_etopo5.nc");
@@ -41,13 +41,13 @@ pub fn csf() -> Episode {
     Episode::from_json(CSF_PACK).expect("the committed CSF pack loads")
 }
 
-use glider_core::bathymetry::{Bathymetry, MaskSpec, OperationalMasks};
-use glider_core::currents::{AnalyticCurrent, CurrentModel, CurrentSpec};
-use glider_core::engine::{GliderRun, World, run_glider};
-use glider_core::geo::GeoPoint;
-use glider_core::grid::{GridGeometry, RegularAxis};
-use glider_core::mission::MissionSpec;
-use glider_core::plan::{Plan, PlanProvenance, Waypoint};
+use glider_core::foundation::geo::GeoPoint;
+use glider_core::foundation::grid::{GridGeometry, RegularAxis};
+use glider_core::vehicle::engine::{GliderRun, World, run_glider};
+use glider_core::vehicle::mission::MissionSpec;
+use glider_core::vehicle::plan::{Plan, PlanProvenance, Waypoint};
+use glider_core::world::bathymetry::{Bathymetry, MaskSpec, OperationalMasks};
+use glider_core::world::currents::{AnalyticCurrent, CurrentModel, CurrentSpec};
 
 /// A synthetic world for known-answer cases: bathymetry from a function of
 /// (lon_deg, lat_deg), a mask spec, and an analytic current.
@@ -89,10 +89,11 @@ impl Synthetic {
     /// An episode around this world: a constant environment (the prior 20, the reference
     /// 21, uniform uncertainty and value) on its grid, and `mission`.
     pub fn episode(&self, mission: MissionSpec) -> Episode {
-        use glider_core::environment::{
-            Environment, Kernel, Lattice, Objective, ObjectiveKind, QcSpec, ReferenceField, ScalarField,
+        use glider_core::foundation::grid::{Axes4, Field4, PointsAxis, SupportPolicy};
+        use glider_core::science::environment::{
+            Environment, Kernel, Lattice, Objective, ObjectiveKind, QcSpec, ScalarField,
         };
-        use glider_core::grid::{Axes4, Field4, PointsAxis, SupportPolicy};
+        use glider_core::science::reference::ReferenceField;
         let geometry = *self.bathymetry.geometry();
         let axes = Axes4 {
             time_s: PointsAxis::single(0.0),
@@ -135,12 +136,13 @@ impl Synthetic {
         )
         .unwrap();
         let g = geometry;
-        let pack = glider_core::episode::EpisodePack {
-            format: glider_core::episode::EPISODE_FORMAT.into(),
+        let pack = glider_core::pipeline::episode::EpisodePack {
+            format: glider_core::pipeline::episode::EPISODE_FORMAT.into(),
             id: "synthetic".into(),
             title: "synthetic test world".into(),
             description: String::new(),
-            domain: glider_core::geo::BoundingBox::new(g.lon.start, g.lat.start, g.lon.end(), g.lat.end()).unwrap(),
+            domain: glider_core::foundation::geo::BoundingBox::new(g.lon.start, g.lat.start, g.lon.end(), g.lat.end())
+                .unwrap(),
             bathymetry: self.bathymetry.clone(),
             masks: self.masks.spec().clone(),
             currents: self.currents.spec().clone(),

@@ -1,9 +1,9 @@
 //! The flat-array A* against the `pathfinding` crate (same grid, same integer costs),
 //! and the planners' routes against their contracts.
 
-use glider_core::grid::{GridGeometry, RegularAxis};
-use glider_core::planners::astar::{CostField, Geodesic, NEIGHBOURS, SearchGrid, astar, edge_cost, string_pull};
-use glider_core::rng::{Purpose, stream, uniform};
+use glider_core::foundation::grid::{GridGeometry, RegularAxis};
+use glider_core::foundation::rng::{Purpose, stream, uniform};
+use glider_core::planning::astar::{CostField, Geodesic, NEIGHBOURS, SearchGrid, astar, edge_cost, string_pull};
 
 /// A 120 × 90 grid with seeded random obstacles and a seeded random rate field.
 fn grid(seed: u64) -> (SearchGrid, Vec<f64>) {

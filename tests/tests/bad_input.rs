@@ -2,14 +2,15 @@
 //! numbers agree with geographiclib.
 
 use geographiclib_rs::{Geodesic, InverseGeodesic};
-use glider_core::episode::{Episode, EpisodeError, PreflightError};
-use glider_core::experiment::{ExperimentError, RunOptions, run_plan, run_planner};
-use glider_core::geo::GeoPoint;
-use glider_core::mission::MissionError;
-use glider_core::plan::{FleetPlan, PlanError};
-use glider_core::planners::{Direct, Planner, PlannerRef};
+use glider_core::foundation::geo::GeoPoint;
+use glider_core::pipeline::episode::{Episode, EpisodeError, PreflightError};
+use glider_core::pipeline::run::{ExperimentError, RunOptions, run_plan, run_planner};
+use glider_core::planning::planners::{Direct, Planner};
+use glider_core::vehicle::mission::MissionError;
+use glider_core::vehicle::plan::PlannerRef;
+use glider_core::vehicle::plan::{FleetPlan, PlanError};
 
-fn preflight_err(edit: impl FnOnce(&mut glider_core::mission::MissionSpec)) -> PreflightError {
+fn preflight_err(edit: impl FnOnce(&mut glider_core::vehicle::mission::MissionSpec)) -> PreflightError {
     let ep = glider_tests::csf();
     let mut m = ep.mission().clone();
     edit(&mut m);
@@ -108,7 +109,7 @@ fn a_plan_across_land_is_refused_by_default() {
     // A detour to a waypoint ashore, north of Pensacola.
     plan.waypoints.insert(
         1,
-        glider_core::plan::Waypoint {
+        glider_core::vehicle::plan::Waypoint {
             lon_deg: -87.70,
             lat_deg: 30.50,
             acceptance_radius_m: 500.0,
@@ -181,7 +182,7 @@ fn corrupt_and_truncated_episodes_are_refused() {
 
 #[test]
 fn unknown_planner_lists_the_available_ones() {
-    let e = glider_core::planners::by_id("teleport").err().unwrap();
+    let e = glider_core::planning::planners::by_id("teleport").err().unwrap();
     assert!(e.to_string().contains("teleport") && e.to_string().contains("direct"));
     let ep = glider_tests::csf();
     assert!(run_planner(&ep, &Direct, 1, RunOptions::default()).is_ok());

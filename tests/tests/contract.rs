@@ -1,16 +1,16 @@
 //! The plan-to-observation contract: the information boundary, artifact round trips,
 //! and fleets.
 
-use glider_core::artifact::MissionResult;
-use glider_core::environment::ReferenceField;
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::geo::GeoPoint;
-use glider_core::grid::SupportPolicy;
-use glider_core::planners::Direct;
-use glider_core::provenance::Provenance;
+use glider_core::foundation::geo::GeoPoint;
+use glider_core::foundation::grid::SupportPolicy;
+use glider_core::foundation::provenance::Provenance;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::science::reference::ReferenceField;
 
-fn file<'a>(files: &'a [glider_core::artifact::ArtifactFile], name: &str) -> &'a [u8] {
+fn file<'a>(files: &'a [glider_core::pipeline::artifact::ArtifactFile], name: &str) -> &'a [u8] {
     &files.iter().find(|f| f.name == name).unwrap().bytes
 }
 

@@ -5,7 +5,7 @@
 //! speed units; and the typed errors for non-monotonic, duplicated, missing and all-fill
 //! coordinates and data, unknown variables and reads over the cell limit.
 
-use glider_core::geo::BoundingBox;
+use glider_core::foundation::geo::BoundingBox;
 use glider_formats::import::bathymetry::import_bathymetry;
 use glider_formats::import::currents::{CurrentRequest, import_currents};
 use glider_formats::import::{Convention, Overrides};
@@ -152,7 +152,7 @@ fn a_0_to_360_file_reads_west_of_greenwich_in_minus_180_to_180() {
             "lon {lon}"
         );
     }
-    let glider_core::provenance::Provenance::Source { conversions, .. } = &b.bathymetry.provenance else {
+    let glider_core::foundation::provenance::Provenance::Source { conversions, .. } = &b.bathymetry.provenance else {
         panic!()
     };
     assert!(
@@ -361,7 +361,7 @@ fn current_file(
 
 #[test]
 fn model_calendars_height_axes_and_speed_units_convert() {
-    let epoch = glider_core::mission::parse_utc("2001-02-01T00:00:00Z").unwrap();
+    let epoch = glider_core::vehicle::mission::parse_utc("2001-02-01T00:00:00Z").unwrap();
     // 360_day: day 1 after 2001-02-01 is 2001-02-02.
     let bytes = current_file(
         Some("days since 2001-02-01"),

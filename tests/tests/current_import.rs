@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glider_core::mission::parse_utc;
+use glider_core::vehicle::mission::parse_utc;
 use glider_formats::Limits;
 use glider_formats::import::currents::{CurrentRequest, import_currents};
 use glider_formats::import::{Convention, Overrides};
@@ -85,7 +85,7 @@ fn regular_grid_currents_keep_every_sampled_value() {
                 );
             }
         }
-        let glider_core::provenance::Provenance::Source {
+        let glider_core::foundation::provenance::Provenance::Source {
             sha256, conversions, ..
         } = &c.provenance
         else {
@@ -177,7 +177,7 @@ fn the_nemo_u_and_v_files_import_on_their_own_levels() {
     .unwrap();
     let mut req = CurrentRequest::whole(parse_utc("2000-01-01T00:00:00Z").unwrap());
     req.max_depth_m = Some(100.0);
-    req.bbox = Some(glider_core::geo::BoundingBox::new(0.0, 52.0, 8.0, 58.0).unwrap());
+    req.bbox = Some(glider_core::foundation::geo::BoundingBox::new(0.0, 52.0, 8.0, 58.0).unwrap());
     let c = import_nemo(&u, &v, &req, &Overrides::default()).unwrap().current;
     let depthu = nc_levels(&u);
     assert_eq!(c.axes.depth_m.values, depthu[..c.axes.depth_m.len()].to_vec());
@@ -259,7 +259,7 @@ fn glider_dac_files_give_their_samples_flags_and_depth_averaged_current() {
 /// millions of nodes before failing; target grids are now held to the cell limit first.
 #[test]
 fn an_oversized_target_grid_is_refused_before_it_is_allocated() {
-    use glider_core::grid::{GridGeometry, RegularAxis};
+    use glider_core::foundation::grid::{GridGeometry, RegularAxis};
     use glider_formats::import::roms::import_roms;
     let nc = NetCdf::open_path(
         &formats().join("currents/WCOFS_subset.nc"),

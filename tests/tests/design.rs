@@ -3,16 +3,16 @@
 //! episode it builds (window, grid, reconstruction, masks, currents, science, segments,
 //! route); bad choices are refused with errors that name them.
 
-use glider_core::bathymetry::{Bathymetry, NoGoZone, Reconstruction};
-use glider_core::currents::AnalyticCurrent;
-use glider_core::design::{
+use glider_core::foundation::geo::{BoundingBox, GeoPoint};
+use glider_core::pipeline::episode::{Episode, EpisodePack};
+use glider_core::pipeline::experiment::{
     CurrentsChoice, DesignError, ExperimentSpec, RouteChoice, ScienceChoice, current_preset, science_preset,
 };
-use glider_core::episode::{Episode, EpisodePack};
-use glider_core::experiment::ExperimentError;
-use glider_core::geo::{BoundingBox, GeoPoint};
-use glider_core::mission::DivePreset;
-use glider_core::plan::{FleetPlan, Plan, PlanError, PlanProvenance, Waypoint};
+use glider_core::pipeline::run::ExperimentError;
+use glider_core::vehicle::mission::DivePreset;
+use glider_core::vehicle::plan::{FleetPlan, Plan, PlanError, PlanProvenance, Waypoint};
+use glider_core::world::bathymetry::{Bathymetry, NoGoZone, Reconstruction};
+use glider_core::world::currents::AnalyticCurrent;
 
 const CSF: &str = include_str!("../../episodes/csf/episode.json");
 const GOLDEN: &str = include_str!("../../crates/core/tests/golden/csf-direct-seed1-fixed.txt");
@@ -34,7 +34,7 @@ fn fixed(base: &EpisodePack) -> ExperimentSpec {
     spec
 }
 
-fn fly(spec: &ExperimentSpec, base: &EpisodePack) -> glider_core::artifact::MissionResult {
+fn fly(spec: &ExperimentSpec, base: &EpisodePack) -> glider_core::pipeline::artifact::MissionResult {
     let pack = spec.build(base, &etopo5()).unwrap();
     spec.run(&Episode::from_pack(pack).unwrap()).unwrap()
 }
@@ -284,16 +284,16 @@ fn bad_choices_are_refused_with_what_is_wrong() {
 
 #[test]
 fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_prior() {
-    use glider_core::design::ImportedField;
-    use glider_core::grid::{Axes4, Field4, PointsAxis, RegularAxis};
-    use glider_core::provenance::Provenance;
+    use glider_core::foundation::grid::{Axes4, Field4, PointsAxis, RegularAxis};
+    use glider_core::foundation::provenance::Provenance;
+    use glider_core::pipeline::experiment::ImportedField;
     let base = base();
     let mut spec = fixed(&base);
     let d = spec.region.domain;
     let axes = Axes4 {
         time_s: PointsAxis::new("time", vec![0.0, 216_000.0]).unwrap(),
         depth_m: PointsAxis::new("depth", vec![0.0, 50.0, 200.0]).unwrap(),
-        geometry: glider_core::grid::GridGeometry {
+        geometry: glider_core::foundation::grid::GridGeometry {
             lon: RegularAxis::new("lon", d.west_deg, 0.05, 23).unwrap(),
             lat: RegularAxis::new("lat", d.south_deg, 0.05, 30).unwrap(),
         },
@@ -301,7 +301,7 @@ fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_pri
     // Linear in lon and depth: multilinear interpolation reproduces it exactly.
     let truth = |lon: f64, z: f64| 26.0 + 2.0 * (lon - d.west_deg) - 0.02 * z;
     let field = Field4::from_fn("temperature", axes, |q, z, _| {
-        truth(glider_core::geo::deg_from_rad(q.lon_rad), z)
+        truth(glider_core::foundation::geo::deg_from_rad(q.lon_rad), z)
     })
     .unwrap();
     spec.science = ScienceChoice::Imported {

@@ -2,9 +2,11 @@
 //! eddy and the decaying moving eddy, Fabbroni 2009), with the tolerance Parcels' own
 //! tests demand of RK4: relative error ≤ 1e-5.
 
-use glider_core::currents::{AnalyticCurrent, CurrentField, CurrentModel, CurrentSpec};
-use glider_core::engine::{DrifterStatus, Drifters, FnFlow, Geographic, Planar, Scheme, advect, geographic_velocity};
-use glider_core::geo::{GeoPoint, LonLat, inverse};
+use glider_core::foundation::geo::{GeoPoint, LonLat, inverse};
+use glider_core::vehicle::engine::{
+    DrifterStatus, Drifters, FnFlow, Geographic, Planar, Scheme, advect, geographic_velocity,
+};
+use glider_core::world::currents::{AnalyticCurrent, CurrentField, CurrentModel, CurrentSpec};
 
 const F: f64 = 1e-4;
 const U0: f64 = 0.3;

@@ -2,8 +2,8 @@
 //! `GLIDER_BLESS=1 cargo test -p glider_tests --test episodes` rewrites them after an
 //! intentional change to a builder (review the diff before committing).
 
-use glider_core::build::{EPISODES, build};
-use glider_core::canonical::to_canonical_file;
+use glider_core::foundation::canonical::to_canonical_file;
+use glider_core::pipeline::frozen::{EPISODES, build};
 
 #[test]
 fn committed_packs_equal_a_fresh_build() {

@@ -1,11 +1,11 @@
 //! The evaluator against its closed forms: prior-only skill 0, perfect posterior skill
 //! 1, and the kernel update at and near a single observation.
 
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::geo::{GeoPoint, LocalFrame};
-use glider_core::planners::Direct;
-use glider_core::truth::evaluate::{LatticeTruth, evaluate, posterior, skill};
-use glider_core::truth::observe::{Observation, QcReason};
+use glider_core::foundation::geo::{GeoPoint, LocalFrame};
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::science::evaluate::{LatticeTruth, evaluate, posterior, skill};
+use glider_core::science::observe::{Observation, QcReason};
 
 #[test]
 fn prior_only_control_scores_exactly_zero() {
@@ -98,13 +98,13 @@ fn observation_noise_is_seeded() {
     let ep = glider_tests::csf();
     let mut pack = ep.pack().clone();
     pack.mission.observation.noise_std = 0.2;
-    let noisy = glider_core::episode::Episode::from_pack(pack.clone()).unwrap();
+    let noisy = glider_core::pipeline::episode::Episode::from_pack(pack.clone()).unwrap();
     let a = run_planner(&noisy, &Direct, 1, RunOptions::default()).unwrap();
     let b = run_planner(&noisy, &Direct, 1, RunOptions::default()).unwrap();
     assert_eq!(a.fingerprint, b.fingerprint);
     pack.mission.observation.noise_seed = 7;
     let c = run_planner(
-        &glider_core::episode::Episode::from_pack(pack).unwrap(),
+        &glider_core::pipeline::episode::Episode::from_pack(pack).unwrap(),
         &Direct,
         1,
         RunOptions::default(),

@@ -4,15 +4,15 @@
 //! against physics), runs are reproducible, and a vehicle that cannot dive is refused
 //! by field name.
 
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::flight::vehicle::{FlightTier, FlightVehicle};
-use glider_core::mission::DivePreset;
-use glider_core::planners::Direct;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
+use glider_core::vehicle::mission::DivePreset;
 
 const PACK: &str = include_str!("../../episodes/csf/episode.json");
 
-fn run(tier: FlightTier) -> glider_core::artifact::MissionResult {
+fn run(tier: FlightTier) -> glider_core::pipeline::artifact::MissionResult {
     let episode = Episode::from_json(PACK).unwrap();
     let options = RunOptions {
         dive: Some(DivePreset::Fixed),
@@ -106,6 +106,6 @@ fn mission_model_doc_example_vehicle_is_the_reference_slocum() {
     let start = doc.find("```json\n").unwrap() + 8;
     let end = start + doc[start..].find("```").unwrap();
     let wrapped: serde_json::Value = serde_json::from_str(&format!("{{{}}}", &doc[start..end])).unwrap();
-    let vehicle: glider_core::mission::Vehicle = serde_json::from_value(wrapped["vehicle"].clone()).unwrap();
+    let vehicle: glider_core::vehicle::mission::Vehicle = serde_json::from_value(wrapped["vehicle"].clone()).unwrap();
     assert_eq!(vehicle.flight, Some(FlightVehicle::slocum(FlightTier::SteadyFlight)));
 }

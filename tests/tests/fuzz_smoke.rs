@@ -101,7 +101,7 @@ fn plan_readers_survive_plan_files_and_their_mutants() {
         .map(|n| (n.to_string(), std::fs::read(data("plans").join(n)).unwrap()))
         .collect();
     let geojson = &seeds[0].1;
-    let defaults = glider_core::mission::WaypointDefaults {
+    let defaults = glider_core::vehicle::mission::WaypointDefaults {
         acceptance_radius_m: 500.0,
         dwell_s: 0.0,
     };
@@ -115,11 +115,11 @@ fn plan_readers_survive_plan_files_and_their_mutants() {
 #[test]
 fn the_bundle_reader_survives_a_real_bundle_and_its_mutants() {
     let episode = glider_tests::csf();
-    let result = glider_core::experiment::run_planner(
+    let result = glider_core::pipeline::run::run_planner(
         &episode,
-        &glider_core::planners::Direct,
+        &glider_core::planning::planners::Direct,
         1,
-        glider_core::experiment::RunOptions::default(),
+        glider_core::pipeline::run::RunOptions::default(),
     )
     .unwrap();
     let zip = glider_formats::bundle::write_bundle(&episode, &result).unwrap();

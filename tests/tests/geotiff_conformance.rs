@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use glider_core::grid::{GridGeometry, RegularAxis};
+use glider_core::foundation::grid::{GridGeometry, RegularAxis};
 use glider_formats::Limits;
 use glider_formats::geotiff::{Checksum, Crs, GeoTiff};
 use glider_formats::import::Overrides;
@@ -313,7 +313,7 @@ fn a_cog_window_is_read_by_range_without_the_whole_file() {
     let gt = GeoTiff::open("gom_cog.tif", src, Limits::default()).unwrap();
     let after_open = counting.bytes_read();
     // A mission box of about 2 x 1.5 degrees near the Mississippi delta.
-    let bbox = glider_core::geo::BoundingBox::new(-89.5, 28.5, -87.5, 30.0).unwrap();
+    let bbox = glider_core::foundation::geo::BoundingBox::new(-89.5, 28.5, -87.5, 30.0).unwrap();
     let b = import_geotiff_bathymetry(
         &gt,
         Target::Native {

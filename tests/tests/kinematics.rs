@@ -2,10 +2,10 @@
 //! closed-form solutions or geographiclib's geodesics.
 
 use geographiclib_rs::{Geodesic, InverseGeodesic};
-use glider_core::currents::AnalyticCurrent;
-use glider_core::engine::{DivePhase, EventKind, State, VehicleStatus};
-use glider_core::geo::{GeoPoint, metres_per_rad, rad_from_deg};
-use glider_core::mission::DivePolicy;
+use glider_core::foundation::geo::{GeoPoint, metres_per_rad, rad_from_deg};
+use glider_core::vehicle::engine::{DivePhase, EventKind, State, VehicleStatus};
+use glider_core::vehicle::mission::DivePolicy;
+use glider_core::world::currents::AnalyticCurrent;
 use glider_tests::{Synthetic, mission, plan};
 
 const C: GeoPoint = GeoPoint::new(-88.0, 29.0);
@@ -275,7 +275,7 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
     assert!(
         matches!(
             e,
-            glider_core::plan::PlanError::LegBlocked {
+            glider_core::vehicle::plan::PlanError::LegBlocked {
                 leg: 0,
                 ref class,
                 ..
@@ -292,7 +292,7 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
 
 #[test]
 fn entering_a_no_go_zone_ends_the_run_naming_the_zone() {
-    use glider_core::bathymetry::{MaskSpec, NoGoZone, OperationalMasks};
+    use glider_core::world::bathymetry::{MaskSpec, NoGoZone, OperationalMasks};
     let mut w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
     let zone = NoGoZone {
         name: "firing range".into(),
@@ -325,7 +325,7 @@ fn entering_a_no_go_zone_ends_the_run_naming_the_zone() {
     assert!(
         matches!(
             e,
-            glider_core::plan::PlanError::LegBlocked {
+            glider_core::vehicle::plan::PlanError::LegBlocked {
                 leg: 0,
                 ref class,
                 ..

@@ -2,14 +2,14 @@
 //! whose prior differs from its reference, and the harder options make the evaluator's
 //! job harder, as they promise.
 
-use glider_core::environment::osse::{
+use glider_core::foundation::geo::GeoPoint;
+use glider_core::foundation::provenance::Provenance;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::science::environment::osse::{
     BathyLinkedParams, EddyParams, MultiscaleParams, OsseOptions, OsseSpec, PlumeParams, Roughness, environment,
 };
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::geo::GeoPoint;
-use glider_core::planners::Direct;
-use glider_core::provenance::Provenance;
 
 /// The CSF episode with its environment rebuilt from `spec` and `options`.
 fn csf_with(spec: &OsseSpec, options: &OsseOptions) -> Episode {

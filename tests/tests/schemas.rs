@@ -3,10 +3,10 @@
 //! committed episode packs and a fresh plan.json must validate against them.
 //! `GLIDER_BLESS=1 cargo test -p glider_tests --test schemas` rewrites the schemas.
 
-use glider_core::episode::EpisodePack;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::plan::FleetPlan;
-use glider_core::planners::{AStar, AStarKind};
+use glider_core::pipeline::episode::EpisodePack;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::{AStar, AStarKind};
+use glider_core::vehicle::plan::FleetPlan;
 
 fn check(name: &str, schema: schemars::schema::RootSchema) -> serde_json::Value {
     let text = serde_json::to_string_pretty(&schema).unwrap() + "\n";
@@ -67,7 +67,7 @@ fn plan_schema_is_current_and_plans_validate() {
 
 #[test]
 fn experiment_schema_is_current_and_specs_validate() {
-    use glider_core::design::{CurrentsChoice, ExperimentSpec, ScienceChoice, science_preset};
+    use glider_core::pipeline::experiment::{CurrentsChoice, ExperimentSpec, ScienceChoice, science_preset};
     let schema = check("experiment.schema.json", schemars::schema_for!(ExperimentSpec));
     let pack: EpisodePack = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
     let mut spec = ExperimentSpec::from_pack(&pack);

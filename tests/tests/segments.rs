@@ -1,11 +1,11 @@
 //! Segmentation: each mode builds the regions it promises, planners stay inside the
 //! regions they are given, and the score is reported per segment.
 
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::geo::{GeoPoint, LocalFrame};
-use glider_core::planners::{self, AStar, AStarKind, Direct};
-use glider_core::segments::{PartitionMethod, Region, SegmentSpec};
+use glider_core::foundation::geo::{GeoPoint, LocalFrame};
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::{self, AStar, AStarKind, Direct};
+use glider_core::planning::segments::{PartitionMethod, Region, SegmentSpec};
 
 fn with_segments(spec: SegmentSpec) -> Episode {
     let mut pack = glider_tests::csf().pack().clone();

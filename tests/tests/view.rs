@@ -2,10 +2,10 @@
 //! reaches the science. Every display setting and camera move changes the picture and
 //! leaves the result, and the rerun's fingerprint, exactly as they were.
 
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::mission::DivePreset;
-use glider_core::planners;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners;
+use glider_core::vehicle::mission::DivePreset;
 use glider_view::{Colormap, FieldMode, MissionView, Preset, TrackColour, ViewSettings, from_core};
 
 fn golden_fingerprint() -> &'static str {
@@ -16,7 +16,7 @@ fn golden_fingerprint() -> &'static str {
         .expect("golden fingerprint line")
 }
 
-fn fly(episode: &Episode) -> glider_core::artifact::MissionResult {
+fn fly(episode: &Episode) -> glider_core::pipeline::artifact::MissionResult {
     let planner = planners::by_id("direct").expect("direct planner");
     let options = RunOptions {
         dive: Some(DivePreset::Fixed),

@@ -8,11 +8,11 @@
 //!   G(σ) = (σ√(1+σ²) + asinh σ)/2,
 //! and the optimal time T solves x(T) = X, y(T) = Y for (s₀, T).
 
-use glider_core::currents::AnalyticCurrent;
-use glider_core::engine::EventKind;
-use glider_core::geo::{GeoPoint, LocalFrame};
-use glider_core::mission::DivePolicy;
-use glider_core::planners::{AStar, AStarKind, Planner};
+use glider_core::foundation::geo::{GeoPoint, LocalFrame};
+use glider_core::planning::planners::{AStar, AStarKind, Planner};
+use glider_core::vehicle::engine::EventKind;
+use glider_core::vehicle::mission::DivePolicy;
+use glider_core::world::currents::AnalyticCurrent;
 use glider_tests::{Synthetic, mission};
 
 const C: GeoPoint = GeoPoint::new(-88.0, 29.0);
@@ -114,7 +114,7 @@ fn current_aware_route_against_the_zermelo_optimum() {
     let episode = w.episode(m.clone());
     let segments = episode.segmentation(&m).unwrap();
     let view = episode.planner_view(&m, &segments);
-    let arrival = |plan: &glider_core::plan::Plan| {
+    let arrival = |plan: &glider_core::vehicle::plan::Plan| {
         let run = w.run(&m, plan);
         let last = plan.waypoints.len() - 1;
         run.events

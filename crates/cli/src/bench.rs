@@ -1,4 +1,4 @@
-//! `glider-range bench`: the controlled planner benchmark (`glider_core::benchmark`),
+//! `glider-range bench`: the controlled planner benchmark (`glider_core::pipeline::benchmark`),
 //! with a progress bar on a terminal, `summary.csv` (one row per mission),
 //! `dataset.jsonl` (one record per mission: input fingerprints, plan, metrics as labels),
 //! and the per-method and dive-policy tables printed; and `bench-fidelity`, the same
@@ -8,10 +8,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use glider_core::artifact::MissionResult;
-use glider_core::benchmark::{self, Case, SUMMARY_HEADER};
-use glider_core::episode::Episode;
-use glider_core::flight::vehicle::FlightTier;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::benchmark::{self, Case, SUMMARY_HEADER};
+use glider_core::pipeline::episode::Episode;
+use glider_core::vehicle::flight::vehicle::FlightTier;
 
 use crate::episodes;
 

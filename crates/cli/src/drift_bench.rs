@@ -8,10 +8,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use glider_core::currents::{AnalyticCurrent, CurrentSlice, GriddedCurrent};
-use glider_core::engine::{BatchFlow, Drifters, Planar, Sampler, Scheme, advect};
-use glider_core::geo::{GeoPoint, LonLat};
-use glider_core::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis, SupportPolicy};
+use glider_core::foundation::geo::{GeoPoint, LonLat};
+use glider_core::foundation::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis, SupportPolicy};
+use glider_core::vehicle::engine::{BatchFlow, Drifters, Planar, Sampler, Scheme, advect};
+use glider_core::world::currents::{AnalyticCurrent, CurrentSlice, GriddedCurrent};
 
 /// Runs the workload and writes final positions; returns particle-steps per second.
 pub fn run(particles: usize, hours: f64, dt_s: f64, out: Option<&Path>) -> Result<f64> {

@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use glider_core::artifact::MissionResult;
-use glider_core::build;
-use glider_core::canonical::to_canonical_file;
-use glider_core::design::ExperimentSpec;
-use glider_core::episode::{Episode, EpisodePack};
+use glider_core::foundation::canonical::to_canonical_file;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::{Episode, EpisodePack};
+use glider_core::pipeline::experiment::ExperimentSpec;
+use glider_core::pipeline::frozen;
 
 /// Frozen packs compiled in: (id, episode.json).
 const BUILT_IN: [(&str, &str); 2] = [
@@ -21,7 +21,7 @@ const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
 const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
 
 /// The Gulf bathymetry, imported from the ETOPO5 relief (or another copy of it).
-fn gom_bathymetry(name: &str, bytes: Vec<u8>) -> Result<glider_core::bathymetry::Bathymetry> {
+fn gom_bathymetry(name: &str, bytes: Vec<u8>) -> Result<glider_core::world::bathymetry::Bathymetry> {
     let imported = glider_formats::read_bathymetry(name, bytes, &Default::default(), GOM_ETOPO5_NOTES)?;
     Ok(imported.bathymetry)
 }
@@ -69,7 +69,7 @@ pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
         None => ("gom_etopo5.nc", GOM_ETOPO5),
     };
     let bathymetry = gom_bathymetry(name, bytes.to_vec())?;
-    let pack = build::build(id, &bathymetry)?;
+    let pack = frozen::build(id, &bathymetry)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = out.join("episode.json");
     std::fs::write(&path, to_canonical_file(&pack)?).with_context(|| format!("writing {}", path.display()))?;

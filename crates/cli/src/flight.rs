@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use glider_core::flight::calibrate::{self, Model, Parameter};
-use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, ModelKind};
+use glider_core::vehicle::flight::calibrate::{self, Model, Parameter};
+use glider_core::vehicle::flight::{DynamicSettings, FlightParams, FlightRecord, ModelKind};
 use glider_formats::flight_csv;
 
 /// The model, record and coefficients every flight command takes.
@@ -86,7 +86,7 @@ pub fn run(args: &FlightArgs) -> Result<()> {
         atol: args.atol,
         ..params.dynamic_settings()?
     };
-    let (out, stats) = glider_core::flight::run(args.record.model, &record, &params, Some(settings))?;
+    let (out, stats) = glider_core::vehicle::flight::run(args.record.model, &record, &params, Some(settings))?;
     if let Some(stats) = stats {
         eprintln!(
             "dynamic model: {} accepted steps, {} rejected, {} right-hand-side evaluations",
@@ -167,13 +167,13 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     let (record, params) = read_inputs(&args.input, &args.params)?;
     for kind in [ModelKind::Steady, ModelKind::Dynamic] {
         for _ in 0..3 {
-            glider_core::flight::run(kind, &record, &params, None)?;
+            glider_core::vehicle::flight::run(kind, &record, &params, None)?;
         }
         let mut samples = Vec::with_capacity(args.runs);
         let mut last = None;
         for _ in 0..args.runs {
             let t0 = std::time::Instant::now();
-            last = Some(glider_core::flight::run(kind, &record, &params, None)?.0);
+            last = Some(glider_core::vehicle::flight::run(kind, &record, &params, None)?.0);
             samples.push(t0.elapsed().as_secs_f64() * 1000.0);
         }
         let csv = last.map(|r| flight_csv::write_result(&r)).unwrap_or_default();
@@ -182,7 +182,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         let json = serde_json::json!({
             "workload": format!("flight_{kind:?}").to_lowercase(), "rows": record.len(), "runs": args.runs,
             "median_ms": median, "us_per_sample": median * 1000.0 / record.len() as f64,
-            "digest": glider_core::canonical::sha256_hex(csv.as_bytes()),
+            "digest": glider_core::foundation::canonical::sha256_hex(csv.as_bytes()),
         });
         println!("{json}");
     }

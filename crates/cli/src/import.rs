@@ -9,13 +9,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use glider_core::canonical::to_canonical_file;
-use glider_core::currents::CurrentSpec;
-use glider_core::environment::ScalarField;
-use glider_core::episode::{Episode, EpisodePack};
-use glider_core::mission::parse_utc;
-use glider_core::provenance::Provenance;
-use glider_core::truth::ReferenceField;
+use glider_core::foundation::canonical::to_canonical_file;
+use glider_core::foundation::provenance::Provenance;
+use glider_core::pipeline::episode::{Episode, EpisodePack};
+use glider_core::science::environment::ScalarField;
+use glider_core::science::reference::ReferenceField;
+use glider_core::vehicle::mission::parse_utc;
+use glider_core::world::currents::CurrentSpec;
 use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::currents::{CurrentRequest, import_currents};
@@ -103,7 +103,7 @@ fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec
         (None, Some(r)) => {
             what.push("prior = the imported reference's horizontal mean per depth and time");
             Some((
-                glider_core::design::level_means(&r.field)?,
+                glider_core::pipeline::experiment::level_means(&r.field)?,
                 Provenance::derived("horizontal mean per depth and time", vec![r.provenance.clone()]),
             ))
         }

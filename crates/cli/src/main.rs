@@ -10,12 +10,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use glider_core::artifact::MissionResult;
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, mission_for, run_plan, run_planner};
-use glider_core::flight::vehicle::FlightTier;
-use glider_core::mission::DivePreset;
-use glider_core::planners::{self, PlannerRef};
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner};
+use glider_core::planning::planners;
+use glider_core::vehicle::flight::vehicle::FlightTier;
+use glider_core::vehicle::mission::DivePreset;
+use glider_core::vehicle::plan::PlannerRef;
 
 #[derive(Parser)]
 #[command(
@@ -353,7 +354,7 @@ fn write_bundle(episode: &Episode, result: &MissionResult, path: &Path) -> Resul
         "bundle {} ({} bytes, {})",
         path.display(),
         bytes.len(),
-        glider_core::canonical::sha256_hex(&bytes)
+        glider_core::foundation::canonical::sha256_hex(&bytes)
     );
     Ok(())
 }
@@ -368,7 +369,7 @@ fn main() -> Result<()> {
             ..
         } => {
             let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-            let spec = glider_core::design::ExperimentSpec::from_json(&text)
+            let spec = glider_core::pipeline::experiment::ExperimentSpec::from_json(&text)
                 .with_context(|| format!("loading {}", path.display()))?;
             let (episode, result) = episodes::run_spec(&spec)?;
             write_result(&result, &out)?;
@@ -379,11 +380,11 @@ fn main() -> Result<()> {
         }
         Command::Spec { base, dive } => {
             let pack = episodes::load(&base)?.pack().clone();
-            let mut spec = glider_core::design::ExperimentSpec::from_pack(&pack);
+            let mut spec = glider_core::pipeline::experiment::ExperimentSpec::from_pack(&pack);
             if let Some(d) = parse_dive(dive.as_deref())? {
                 spec.mission = spec.mission.with_dive(d);
             }
-            print!("{}", glider_core::canonical::to_canonical_file(&spec)?);
+            print!("{}", glider_core::foundation::canonical::to_canonical_file(&spec)?);
         }
         Command::Run {
             spec: None,

@@ -5,9 +5,9 @@
 //! so the search floods much of the grid). Run with `cargo bench -p glider_core --bench astar`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glider_core::grid::{GridGeometry, RegularAxis};
-use glider_core::planners::astar::{CostField, Geodesic, SearchGrid, astar, edge_cost};
-use glider_core::rng::{Purpose, stream, uniform};
+use glider_core::foundation::grid::{GridGeometry, RegularAxis};
+use glider_core::foundation::rng::{Purpose, stream, uniform};
+use glider_core::planning::astar::{CostField, Geodesic, SearchGrid, astar, edge_cost};
 use std::hint::black_box;
 
 struct Rates(Vec<f64>);

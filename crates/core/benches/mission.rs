@@ -3,12 +3,12 @@
 //! parts. Run with `cargo bench -p glider_core --bench mission`; see BENCHMARKS.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glider_core::engine::{World, run_fleet};
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::mission::DivePreset;
-use glider_core::planners::Direct;
-use glider_core::truth::{evaluate, observe};
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::science::{evaluate, observe};
+use glider_core::vehicle::engine::{World, run_fleet};
+use glider_core::vehicle::mission::DivePreset;
 use std::hint::black_box;
 
 const PACK: &str = include_str!("../../../episodes/csf/episode.json");

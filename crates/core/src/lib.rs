@@ -27,12 +27,27 @@
 //!
 //! ## Information boundary
 //!
-//! Planners receive a [`planners::PlannerView`], which holds the permitted roles only.
-//! The hidden reference lives in [`truth::ReferenceField`], readable only inside
-//! [`truth`] by the observation operator and the evaluator.
+//! Planners receive a [`planning::planners::PlannerView`], which holds the permitted roles
+//! only. The hidden reference lives in [`science::reference::ReferenceField`], readable
+//! only inside [`science`], by the observation operator and the evaluator.
+//!
+//! ## Layers
+//!
+//! The modules are grouped in six layers; each uses only the layers before it, and no
+//! two modules of a layer use each other both ways (`scripts/check-cycles.py`):
+//!
+//! 1. [`foundation`]: geodesy, grids and fields, canonical JSON, provenance, seeded streams;
+//! 2. [`world`]: bathymetry and masks, currents;
+//! 3. [`vehicle`]: the mission contract, plans, the Slocum flight model, the engine;
+//! 4. [`science`]: the environment and its OSSE generators, the sealed reference, the
+//!    observation operator, the evaluator;
+//! 5. [`planning`]: A* on the mission grid, segments, the planners and their view;
+//! 6. [`pipeline`]: episodes, the plan-to-observation run, artifacts, experiment specs,
+//!    the frozen episodes and the benchmark.
 //!
 //! ```
-//! use glider_core::{episode::Episode, experiment::{run_planner, RunOptions}, planners};
+//! use glider_core::pipeline::{episode::Episode, run::{run_planner, RunOptions}};
+//! use glider_core::planning::planners;
 //! # let json = include_str!("../../../episodes/csf/episode.json");
 //! let episode = Episode::from_json(json).unwrap();
 //! let result = run_planner(&episode, planners::by_id("direct").unwrap().as_ref(), 1, RunOptions::default()).unwrap();
@@ -40,26 +55,9 @@
 //! assert!(result.fingerprint.starts_with("sha256:"));
 //! ```
 
-pub mod artifact;
-pub mod bathymetry;
-pub mod benchmark;
-pub mod build;
-pub mod canonical;
-pub mod currents;
-pub mod design;
-pub mod engine;
-pub mod environment;
-pub mod episode;
-pub mod experiment;
-pub mod flight;
-pub mod geo;
-pub mod grid;
-pub mod mission;
-pub mod plan;
-pub mod planners;
-pub mod provenance;
-pub mod rng;
-pub mod segments;
-pub mod truth;
-
-pub use truth::{evaluate, observe};
+pub mod foundation;
+pub mod pipeline;
+pub mod planning;
+pub mod science;
+pub mod vehicle;
+pub mod world;

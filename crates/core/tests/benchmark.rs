@@ -6,8 +6,8 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::benchmark::{fingerprint_lines, run_matrix};
-use glider_core::episode::Episode;
+use glider_core::pipeline::benchmark::{fingerprint_lines, run_matrix};
+use glider_core::pipeline::episode::Episode;
 
 const CSF: &str = include_str!("../../../episodes/csf/episode.json");
 const DSE: &str = include_str!("../../../episodes/dse/episode.json");

@@ -7,7 +7,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, FlightResult, dynamic, steady};
+use glider_core::vehicle::flight::{DynamicSettings, FlightParams, FlightRecord, FlightResult, dynamic, steady};
 
 const PARAMS: &str = include_str!("../../../tests/data/gliderflight/params.json");
 const INPUT: &str = include_str!("../../../tests/data/gliderflight/bass_2014/input.csv");
@@ -189,8 +189,8 @@ fn digest() -> String {
     };
     format!(
         "steady {}\ndynamic {}\ndynamic steps accepted {} rejected {} evaluations {}\n",
-        glider_core::canonical::sha256_hex(&bytes(&st)),
-        glider_core::canonical::sha256_hex(&bytes(&dy)),
+        glider_core::foundation::canonical::sha256_hex(&bytes(&st)),
+        glider_core::foundation::canonical::sha256_hex(&bytes(&dy)),
         stats.accepted,
         stats.rejected,
         stats.evaluations
@@ -216,7 +216,7 @@ fn flight_outputs_are_bit_identical_to_the_golden_digest() {
 /// own trajectory with mg = 60 kg; started at 61.5 kg, the fit of mg comes back to 60.
 #[test]
 fn dynamic_calibration_recovers_the_mass_that_made_the_record() {
-    use glider_core::flight::calibrate::{Model, Parameter, calibrate};
+    use glider_core::vehicle::flight::calibrate::{Model, Parameter, calibrate};
     let p = FlightParams::from_json(PARAMS).unwrap();
     let truth = p.coefficients().unwrap();
     let s = settings(&p);
@@ -224,7 +224,7 @@ fn dynamic_calibration_recovers_the_mass_that_made_the_record() {
     let (flown, _) = dynamic::solve(&rec, &truth, &s).unwrap();
     let p0 = rec.pressure_bar[0];
     for (p, h) in rec.pressure_bar.iter_mut().zip(&flown.height_m) {
-        *p = (p0 - h * s.rho0_kgm3 * glider_core::flight::G_MPS2 / 1e5).max(0.06);
+        *p = (p0 - h * s.rho0_kgm3 * glider_core::vehicle::flight::G_MPS2 / 1e5).max(0.06);
     }
     // Keep the samples away from the surface and the inflections, as a pilot would mask.
     let exclude: Vec<bool> = (0..rec.len())

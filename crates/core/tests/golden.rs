@@ -6,10 +6,10 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::mission::DivePreset;
-use glider_core::planners::Direct;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::vehicle::mission::DivePreset;
 
 const PACK: &str = include_str!("../../../episodes/csf/episode.json");
 const GOLDEN: &str = include_str!("golden/csf-direct-seed1-fixed.txt");
@@ -26,7 +26,7 @@ fn csf_reference_mission_fingerprint_is_golden() {
     let digest = format!(
         "fingerprint {}\nmanifest {}\nepisode {}\n",
         result.fingerprint,
-        glider_core::canonical::sha256_hex(&manifest.bytes),
+        glider_core::foundation::canonical::sha256_hex(&manifest.bytes),
         episode.digest()
     );
     #[cfg(not(target_arch = "wasm32"))]
@@ -47,7 +47,7 @@ const FLIGHT_GOLDEN: &str = include_str!("golden/csf-direct-seed1-fixed-flight-t
 /// engine gives the same bits natively and in wasm.
 #[test]
 fn csf_reference_mission_at_the_flight_tiers_is_golden() {
-    use glider_core::flight::vehicle::FlightTier;
+    use glider_core::vehicle::flight::vehicle::FlightTier;
     let episode = Episode::from_json(PACK).unwrap();
     let mut digest = String::new();
     for tier in [FlightTier::SteadyFlight, FlightTier::DynamicFlight] {

@@ -11,9 +11,9 @@
 
 use std::io::{Cursor, Read, Write};
 
-use glider_core::artifact::{ArtifactError, MissionResult};
-use glider_core::canonical::to_canonical_file;
-use glider_core::episode::Episode;
+use glider_core::foundation::canonical::to_canonical_file;
+use glider_core::pipeline::artifact::{ArtifactError, MissionResult};
+use glider_core::pipeline::episode::Episode;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
@@ -68,7 +68,7 @@ fn options() -> SimpleFileOptions {
 /// Writes the bundle of `result`, run on `episode`.
 ///
 /// ```
-/// # use glider_core::{episode::Episode, experiment::{RunOptions, run_planner}, planners::Direct};
+/// # use glider_core::{pipeline::episode::Episode, pipeline::run::{RunOptions, run_planner}, planning::planners::Direct};
 /// let episode = Episode::from_json(include_str!("../../../episodes/csf/episode.json")).unwrap();
 /// let result = run_planner(&episode, &Direct, 1, RunOptions::default()).unwrap();
 /// let zip = glider_formats::bundle::write_bundle(&episode, &result).unwrap();

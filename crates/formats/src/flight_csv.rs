@@ -3,7 +3,7 @@
 //! order, extra columns ignored) and output `t,u,w,U,alpha,pitch,ww,depth`. Numbers are
 //! written with the shortest text that reads back to the same f64.
 
-use glider_core::flight::{FlightRecord, FlightResult};
+use glider_core::vehicle::flight::{FlightRecord, FlightResult};
 
 /// Errors reading a flight CSV.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -116,7 +116,7 @@ fn read_columns<const K: usize>(text: &str, want: [&'static str; K]) -> Result<[
 /// Writes a flight result as CSV (`t,u,w,U,alpha,pitch,ww,depth`).
 ///
 /// ```
-/// use glider_core::flight::FlightResult;
+/// use glider_core::vehicle::flight::FlightResult;
 /// let r = FlightResult { t_s: vec![0.], u_mps: vec![0.25], w_up_mps: vec![-0.1], speed_mps: vec![0.3],
 ///     alpha_rad: vec![0.01], pitch_rad: vec![-0.4], water_w_up_mps: vec![0.0], height_m: vec![-0.0] };
 /// let csv = glider_formats::flight_csv::write_result(&r);

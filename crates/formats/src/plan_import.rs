@@ -9,11 +9,11 @@
 //! CSV: a header naming `lon_deg` and `lat_deg` and optionally `glider_id`,
 //! `acceptance_radius_m` and `dwell_s`; one row per waypoint, in visiting order.
 //!
-//! Parsing checks structure and finiteness; [`glider_core::plan::FleetPlan::validate`]
+//! Parsing checks structure and finiteness; [`glider_core::vehicle::plan::FleetPlan::validate`]
 //! then checks the plan against the episode (on the grid, in open water).
 
-use glider_core::mission::WaypointDefaults;
-use glider_core::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
+use glider_core::vehicle::mission::WaypointDefaults;
+use glider_core::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
 use serde_json::Value;
 
 use crate::{FormatError, sha256};

@@ -7,11 +7,11 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use glider_core::canonical::sha256_hex;
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::mission::DivePreset;
-use glider_core::planners::Direct;
+use glider_core::foundation::canonical::sha256_hex;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners::Direct;
+use glider_core::vehicle::mission::DivePreset;
 use glider_formats::bundle::{read_bundle, write_bundle};
 
 const PACK: &str = include_str!("../../../episodes/csf/episode.json");

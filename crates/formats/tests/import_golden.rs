@@ -10,7 +10,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use std::sync::Arc;
 
-use glider_core::canonical::{sha256_hex, to_canonical_json};
+use glider_core::foundation::canonical::{sha256_hex, to_canonical_json};
 use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::Overrides;

@@ -2,8 +2,8 @@
 //! executed tracks and observations of a scored [`MissionResult`]. Only copies leave the
 //! core; nothing here can reach the hidden reference.
 
-use glider_core::artifact::MissionResult;
-use glider_core::bathymetry::Bathymetry;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::world::bathymetry::Bathymetry;
 
 use crate::scene::{GridGeometry, MissionRun, ObservationPoint, Scene, Terrain, TrackPoint, Waypoint};
 

@@ -12,7 +12,7 @@ use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use glider_core::geo::BoundingBox;
+use glider_core::foundation::geo::BoundingBox;
 use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::Overrides;

@@ -4,12 +4,12 @@
 //! the page's Web Workers (and from node for benchmarks). Errors become `JsError` here,
 //! once, with the core's message.
 
-use glider_core::artifact::MissionResult;
-use glider_core::canonical::to_canonical_json;
-use glider_core::episode::Episode;
-use glider_core::experiment::{RunOptions, run_planner};
-use glider_core::mission::DivePreset;
-use glider_core::planners;
+use glider_core::foundation::canonical::to_canonical_json;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners;
+use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
 mod files;
@@ -155,14 +155,14 @@ impl WebBenchmark {
     /// `episode planner seed dive fingerprint`, the golden list's format.
     pub fn run(&self) -> Result<String, JsError> {
         let episodes: Vec<(&str, &Episode)> = self.0.iter().map(|(id, e)| (*id, e)).collect();
-        let results = glider_core::benchmark::run_matrix(&episodes, &[1, 2, 3]).map_err(js)?;
-        Ok(glider_core::benchmark::fingerprint_lines(&results))
+        let results = glider_core::pipeline::benchmark::run_matrix(&episodes, &[1, 2, 3]).map_err(js)?;
+        Ok(glider_core::pipeline::benchmark::fingerprint_lines(&results))
     }
 
     /// Missions in the matrix (54 for the two embedded episodes and seeds 1, 2, 3).
     pub fn mission_count(&self) -> usize {
         let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
-        glider_core::benchmark::matrix(&ids, &[1, 2, 3]).len()
+        glider_core::pipeline::benchmark::matrix(&ids, &[1, 2, 3]).len()
     }
 
     /// Runs missions `start..end` of the matrix, in its run order, and returns their lines
@@ -170,7 +170,7 @@ impl WebBenchmark {
     /// concatenates the parts in order.
     pub fn run_range(&self, start: usize, end: usize) -> Result<String, JsError> {
         let ids: Vec<&str> = self.0.iter().map(|(id, _)| *id).collect();
-        let cases = glider_core::benchmark::matrix(&ids, &[1, 2, 3]);
+        let cases = glider_core::pipeline::benchmark::matrix(&ids, &[1, 2, 3]);
         let part = cases.get(start..end.min(cases.len())).ok_or_else(|| {
             js(format!(
                 "missions {start}..{end} are outside the {} of the matrix",
@@ -184,9 +184,12 @@ impl WebBenchmark {
                 .iter()
                 .find(|(id, _)| *id == case.episode)
                 .ok_or_else(|| js(format!("no episode `{}`", case.episode)))?;
-            results.push((*case, glider_core::benchmark::run_case(episode, case).map_err(js)?));
+            results.push((
+                *case,
+                glider_core::pipeline::benchmark::run_case(episode, case).map_err(js)?,
+            ));
         }
-        Ok(glider_core::benchmark::fingerprint_lines(&results))
+        Ok(glider_core::pipeline::benchmark::fingerprint_lines(&results))
     }
 }
 
@@ -196,7 +199,7 @@ impl WebBenchmark {
 #[wasm_bindgen]
 pub fn flight_run(model: &str, input_csv: &str, params_json: &str) -> Result<String, JsError> {
     let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
-    let (out, _) = glider_core::flight::run(kind, &record, &params, None).map_err(js)?;
+    let (out, _) = glider_core::vehicle::flight::run(kind, &record, &params, None).map_err(js)?;
     Ok(glider_formats::flight_csv::write_result(&out))
 }
 
@@ -207,23 +210,27 @@ pub fn flight_bench(model: &str, input_csv: &str, params_json: &str, n: u32) -> 
     let (kind, record, params) = flight_inputs(model, input_csv, params_json)?;
     let mut last = None;
     for _ in 0..n {
-        last = Some(glider_core::flight::run(kind, &record, &params, None).map_err(js)?.0);
+        last = Some(
+            glider_core::vehicle::flight::run(kind, &record, &params, None)
+                .map_err(js)?
+                .0,
+        );
     }
     let csv = last
         .map(|r| glider_formats::flight_csv::write_result(&r))
         .unwrap_or_default();
-    Ok(glider_core::canonical::sha256_hex(csv.as_bytes()))
+    Ok(glider_core::foundation::canonical::sha256_hex(csv.as_bytes()))
 }
 
 type FlightInputs = (
-    glider_core::flight::ModelKind,
-    glider_core::flight::FlightRecord,
-    glider_core::flight::FlightParams,
+    glider_core::vehicle::flight::ModelKind,
+    glider_core::vehicle::flight::FlightRecord,
+    glider_core::vehicle::flight::FlightParams,
 );
 
 fn flight_inputs(model: &str, input_csv: &str, params_json: &str) -> Result<FlightInputs, JsError> {
-    let kind = glider_core::flight::ModelKind::parse(model).map_err(js)?;
+    let kind = glider_core::vehicle::flight::ModelKind::parse(model).map_err(js)?;
     let record = glider_formats::flight_csv::read_record(input_csv).map_err(js)?;
-    let params = glider_core::flight::FlightParams::from_json(params_json).map_err(js)?;
+    let params = glider_core::vehicle::flight::FlightParams::from_json(params_json).map_err(js)?;
     Ok((kind, record, params))
 }

@@ -1,19 +1,19 @@
 //! The guided page's science surface: [`WebStudio`] holds the frozen bases and the
-//! source relief, turns an experiment spec (JSON, see `glider_core::design`) into a
+//! source relief, turns an experiment spec (JSON, see `glider_core::pipeline::experiment`) into a
 //! [`WebBuilt`] episode, and answers what each tab shows — the depth grid and masks,
 //! current vectors at a time/depth slice, the planner-visible science roles, segments,
 //! the plan and preflight — before running it. Files the user drops (relief, currents,
 //! plans) are imported here with `glider_formats`, so the page and the CLI read them
 //! the same way.
 
-use glider_core::bathymetry::{Bathymetry, PointClass};
-use glider_core::canonical::{digest, to_canonical_json};
-use glider_core::currents::CurrentField;
-use glider_core::design::{ExperimentSpec, current_preset, science_preset};
-use glider_core::episode::{Episode, EpisodePack};
+use glider_core::foundation::canonical::{digest, to_canonical_json};
+use glider_core::pipeline::episode::{Episode, EpisodePack};
+use glider_core::pipeline::experiment::{ExperimentSpec, current_preset, science_preset};
+use glider_core::world::bathymetry::{Bathymetry, PointClass};
+use glider_core::world::currents::CurrentField;
 
-use glider_core::geo::GeoPoint;
-use glider_core::grid::GridGeometry;
+use glider_core::foundation::geo::GeoPoint;
+use glider_core::foundation::grid::GridGeometry;
 use glider_formats::Limits;
 use glider_formats::import::currents::{CurrentRequest, import_currents};
 use glider_formats::netcdf::NetCdf;
@@ -42,7 +42,7 @@ fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
 
 /// What to cut from a dropped file: the spec's window and horizon, counted from its start.
 fn request_for(spec: &ExperimentSpec) -> Result<CurrentRequest, JsError> {
-    let epoch = glider_core::mission::parse_utc(&spec.mission.clock.start_utc)
+    let epoch = glider_core::vehicle::mission::parse_utc(&spec.mission.clock.start_utc)
         .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
     Ok(CurrentRequest {
         bbox: Some(spec.region.domain),
@@ -64,7 +64,7 @@ fn detected_lines(first: String, d: &glider_formats::import::Detected) -> Vec<St
 }
 
 /// Cell centres of an `n × n` lattice over `d`, row by row from the south-west.
-fn slice_points(d: &glider_core::geo::BoundingBox, n: usize) -> Vec<GeoPoint> {
+fn slice_points(d: &glider_core::foundation::geo::BoundingBox, n: usize) -> Vec<GeoPoint> {
     (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
@@ -128,14 +128,14 @@ impl WebStudio {
     /// The reference Slocum flight vehicle (`FlightVehicle::slocum`, steady-flight tier) as
     /// JSON: what the Mission tab writes when a flight tier is chosen.
     pub fn slocum_vehicle(&self) -> Result<String, JsError> {
-        use glider_core::flight::vehicle::{FlightTier, FlightVehicle};
+        use glider_core::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
         to_canonical_json(&FlightVehicle::slocum(FlightTier::SteadyFlight)).map_err(js)
     }
 
     /// The dive presets' policies (`fixed`, `shallow`, `deep`) as JSON, so the page's
     /// forms write exactly what `DivePolicy::preset` writes.
     pub fn dive_presets(&self) -> Result<String, JsError> {
-        use glider_core::mission::{DivePolicy, DivePreset};
+        use glider_core::vehicle::mission::{DivePolicy, DivePreset};
         let map: serde_json::Map<String, Value> = [DivePreset::Fixed, DivePreset::Shallow, DivePreset::Deep]
             .into_iter()
             .map(|p| {
@@ -265,7 +265,10 @@ pub struct WebBuilt {
     spec: ExperimentSpec,
     episode: Episode,
     /// The route stage's plan, made once and shared by the Routes tab and the run.
-    planned: std::cell::OnceCell<(glider_core::plan::FleetPlan, glider_core::planners::PlannerRef)>,
+    planned: std::cell::OnceCell<(
+        glider_core::vehicle::plan::FleetPlan,
+        glider_core::vehicle::plan::PlannerRef,
+    )>,
     /// Point class per mission-grid node, made once for the masks layer and the counts.
     classes: std::cell::OnceCell<Vec<u8>>,
 }
@@ -294,9 +297,11 @@ impl WebBuilt {
         let g = p.bathymetry.geometry();
         let counts = self.class_counts();
         let currents = match &p.currents {
-            glider_core::currents::CurrentSpec::Off => json!({ "mode": "off" }),
-            glider_core::currents::CurrentSpec::Analytic { field } => json!({ "mode": "analytic", "field": field }),
-            glider_core::currents::CurrentSpec::Gridded { field } => json!({
+            glider_core::world::currents::CurrentSpec::Off => json!({ "mode": "off" }),
+            glider_core::world::currents::CurrentSpec::Analytic { field } => {
+                json!({ "mode": "analytic", "field": field })
+            }
+            glider_core::world::currents::CurrentSpec::Gridded { field } => json!({
                 "mode": "gridded",
                 "times_s": field.axes.time_s.values,
                 "depths_m": field.axes.depth_m.values,
@@ -402,7 +407,7 @@ impl WebBuilt {
     }
 
     /// The planner-visible field of `role`; the reference is not one.
-    fn visible_role(&self, role: &str) -> Result<&glider_core::environment::ScalarField, JsError> {
+    fn visible_role(&self, role: &str) -> Result<&glider_core::science::environment::ScalarField, JsError> {
         let env = self.episode.environment();
         match role {
             "prior" => Ok(&env.prior),
@@ -457,7 +462,7 @@ impl WebBuilt {
         let n = n.clamp(2, MAX_SLICE);
         let d = self.episode.pack().domain;
         let points = slice_points(&d, n);
-        let values = glider_core::truth::evaluate::revealed_reference(
+        let values = glider_core::science::evaluate::revealed_reference(
             self.episode.environment(),
             self.episode.digest(),
             &scored.0,
@@ -502,7 +507,15 @@ impl WebBuilt {
         Ok(json!({ "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner }).to_string())
     }
 
-    fn planned(&self) -> Result<&(glider_core::plan::FleetPlan, glider_core::planners::PlannerRef), JsError> {
+    fn planned(
+        &self,
+    ) -> Result<
+        &(
+            glider_core::vehicle::plan::FleetPlan,
+            glider_core::vehicle::plan::PlannerRef,
+        ),
+        JsError,
+    > {
         if let Some(p) = self.planned.get() {
             return Ok(p);
         }

@@ -6,9 +6,9 @@
 //! (`sea_floor_depth...` is down, `altitude`/`height` up), then the name (`elevation`,
 //! `z`, `topo` up; `depth`, `h` down); a guess is reported as a warning.
 
-use glider_core::bathymetry::Bathymetry;
-use glider_core::geo::BoundingBox;
-use glider_core::grid::Grid2;
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::grid::Grid2;
+use glider_core::world::bathymetry::Bathymetry;
 
 use super::window::horizontal_window;
 use super::{Convention, Detected, Overrides, SourceRecord};
@@ -147,7 +147,7 @@ fn sign(nc: &NetCdf, var: &str, ov: &Overrides, det: &mut Detected) -> bool {
 ///
 /// ```
 /// use glider_formats::{Limits, import::{Overrides, bathymetry::import_bathymetry}, netcdf::NetCdf};
-/// use glider_core::geo::{BoundingBox, GeoPoint};
+/// use glider_core::foundation::geo::{BoundingBox, GeoPoint};
 /// let bytes = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/gom_etopo5.nc")).unwrap();
 /// let nc = NetCdf::from_bytes("gom_etopo5.nc", bytes, Limits::default()).unwrap();
 /// let bbox = BoundingBox::new(-89.0, 28.0, -87.0, 30.0).unwrap();

@@ -12,9 +12,9 @@
 
 use std::ops::Range;
 
-use glider_core::currents::GriddedCurrent;
-use glider_core::geo::BoundingBox;
-use glider_core::grid::SupportPolicy;
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::grid::SupportPolicy;
+use glider_core::world::currents::GriddedCurrent;
 
 use super::gridded::{Regular, read_regular};
 use super::{Convention, Detected, Overrides, SourceRecord};
@@ -39,7 +39,7 @@ pub struct CurrentRequest {
     pub missing_as_zero: bool,
     /// Grid that curvilinear files (ROMS, NEMO) are regridded onto; by default a regular
     /// grid over the box (or the file) at the file's own spacing.
-    pub target: Option<glider_core::grid::GridGeometry>,
+    pub target: Option<glider_core::foundation::grid::GridGeometry>,
     /// Depths (m) that s-coordinate files are interpolated to; by default standard
     /// levels down to the deepest seabed in the window.
     pub depths_m: Option<Vec<f64>>,

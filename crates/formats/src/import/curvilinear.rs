@@ -9,7 +9,7 @@
 //! ESMF are Python/Fortran. The method is the one Parcels and OpenDrift use for the
 //! same grids (search, then inverse bilinear).
 
-use glider_core::grid::GridGeometry;
+use glider_core::foundation::grid::GridGeometry;
 
 /// Most bucket entries per grid cell before a grid is refused as overlapping.
 pub const INDEX_BUDGET: u64 = 16;
@@ -261,7 +261,7 @@ fn inverse_bilinear(p: [(f64, f64); 4]) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glider_core::grid::RegularAxis;
+    use glider_core::foundation::grid::RegularAxis;
 
     /// A rotated, sheared grid on which a linear field is reproduced exactly.
     #[test]

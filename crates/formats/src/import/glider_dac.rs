@@ -61,7 +61,7 @@ pub struct GliderDeployment {
     /// Depth-averaged current, where the file has a valid one.
     pub depth_averaged: Option<DepthAveragedCurrent>,
     /// Where it came from.
-    pub provenance: glider_core::provenance::Provenance,
+    pub provenance: glider_core::foundation::provenance::Provenance,
     /// What was detected.
     #[serde(skip)]
     pub detected: Detected,

@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use glider_core::grid::{Axes4, PointsAxis};
+use glider_core::foundation::grid::{Axes4, PointsAxis};
 
 use super::currents::{CurrentRequest, regular_or_increasing, reverse_levels, time_axis};
 use super::window::horizontal_window;
@@ -185,7 +185,7 @@ pub(crate) fn read_regular(
     if win.lon_shift_deg != 0.0 {
         rec.conversion(format!("longitude shifted by {} degrees", win.lon_shift_deg));
     }
-    let grid_err = |e: glider_core::grid::GridError| ConventionError::Unsupported {
+    let grid_err = |e: glider_core::foundation::grid::GridError| ConventionError::Unsupported {
         file: nc.name().to_owned(),
         construct: format!("{what} grid"),
         reason: e.to_string(),

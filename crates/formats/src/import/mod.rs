@@ -20,8 +20,8 @@ pub mod window;
 
 use std::collections::BTreeMap;
 
-use glider_core::geo::BoundingBox;
-use glider_core::provenance::Provenance;
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::provenance::Provenance;
 use serde::{Deserialize, Serialize};
 
 /// The convention a file was read under.

@@ -5,9 +5,9 @@
 //! the raster and sampled bilinearly between pixel centres, as `gdalwarp -r bilinear
 //! -et 0` does. A CRS that cannot be converted is refused with its name.
 
-use glider_core::bathymetry::Bathymetry;
-use glider_core::geo::BoundingBox;
-use glider_core::grid::{Grid2, GridGeometry, RegularAxis};
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::grid::{Grid2, GridGeometry, RegularAxis};
+use glider_core::world::bathymetry::Bathymetry;
 
 use super::bathymetry::ImportedBathymetry;
 use super::{Convention, Detected, Overrides, SourceRecord};
@@ -67,7 +67,7 @@ fn footprint_grid(gt: &GeoTiff) -> Result<GridGeometry, ConventionError> {
             (((hi - lo) / step).floor() as usize).max(2),
         )
     };
-    let grid_err = |e: glider_core::grid::GridError| unsupported(gt, "footprint grid", e.to_string());
+    let grid_err = |e: glider_core::foundation::grid::GridError| unsupported(gt, "footprint grid", e.to_string());
     Ok(GridGeometry {
         lon: axis("lon", w, e).map_err(grid_err)?,
         lat: axis("lat", s, n.min(90.0)).map_err(grid_err)?,

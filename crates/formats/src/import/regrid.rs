@@ -3,8 +3,8 @@
 //! from the bounding window of the located cells only, rotating grid-relative velocity
 //! to east/north, and assembling the [`GriddedCurrent`].
 
-use glider_core::currents::GriddedCurrent;
-use glider_core::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis};
+use glider_core::foundation::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis};
+use glider_core::world::currents::GriddedCurrent;
 
 use super::SourceRecord;
 use super::currents::CurrentRequest;
@@ -80,13 +80,13 @@ pub(crate) fn target_geometry(
         None => grid.bounds(),
     };
     let step = grid.typical_step_deg();
-    let err = |e: glider_core::grid::GridError| ConventionError::Unsupported {
+    let err = |e: glider_core::foundation::grid::GridError| ConventionError::Unsupported {
         file: nc.name().to_owned(),
         construct: "target grid".into(),
         reason: e.to_string(),
     };
     if step.is_nan() || step <= 0.0 {
-        return Err(err(glider_core::grid::GridError::BadAxis {
+        return Err(err(glider_core::foundation::grid::GridError::BadAxis {
             axis: "lon",
             reason: "the file's grid spacing could not be measured".into(),
         }));
@@ -207,7 +207,7 @@ pub(crate) fn finish(
             "{masked} values masked, on land, below the seabed or outside the source grid, set to 0 m/s"
         ));
     }
-    let err = |e: glider_core::grid::GridError| ConventionError::Unsupported {
+    let err = |e: glider_core::foundation::grid::GridError| ConventionError::Unsupported {
         file: nc.name().to_owned(),
         construct: "current grid".into(),
         reason: e.to_string(),

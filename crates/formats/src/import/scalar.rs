@@ -9,8 +9,8 @@
 //! Curvilinear model grids are refused by name here; regrid them first (the current
 //! importers regrid velocities only).
 
-use glider_core::grid::Field4;
-use glider_core::provenance::Provenance;
+use glider_core::foundation::grid::Field4;
+use glider_core::foundation::provenance::Provenance;
 
 use super::currents::{CurrentRequest, refuse_unstructured};
 use super::gridded::{Regular, read_regular};

@@ -6,8 +6,8 @@
 
 use std::ops::Range;
 
-use glider_core::geo::BoundingBox;
-use glider_core::grid::{GridGeometry, RegularAxis};
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::grid::{GridGeometry, RegularAxis};
 
 use crate::cf::{ConventionError, RegularCoords};
 use crate::netcdf::{Decode, NetCdf};

@@ -1,0 +1,360 @@
+//! The controlled planner benchmark of the design paper ("Controlled Benchmark Design and
+//! Results"): every episode × the five Track A planners × every seed with the fixed dive
+//! policy, plus the shallow and deep policies for matched cases — direct transit and
+//! science A* on every episode and seed. With two episodes and three seeds that is
+//! 30 + 24 = 54 missions. Pure: the CLI writes the files, the wasm build reruns it.
+
+use crate::vehicle::flight::vehicle::FlightTier;
+use serde::Serialize;
+
+use crate::pipeline::artifact::MissionResult;
+use crate::pipeline::episode::Episode;
+use crate::pipeline::run::{ExperimentError, RunOptions, run_planner};
+use crate::planning::planners::{self, PlannerError};
+use crate::vehicle::mission::DivePreset;
+
+/// The design paper's five planners, in its table's order.
+pub const TRACK_A: [&str; 5] = ["direct", "transect", "bathy-astar", "current-astar", "science-astar"];
+/// Planners also flown with the shallow and deep dive policies.
+pub const MATCHED: [&str; 2] = ["direct", "science-astar"];
+
+/// One mission of the matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Case<'a> {
+    /// Episode id.
+    pub episode: &'a str,
+    /// Planner id.
+    pub planner: &'static str,
+    /// Seed.
+    pub seed: u64,
+    /// Dive policy.
+    pub dive: DivePreset,
+}
+
+/// The matrix in run order: per episode, the fixed-dive cases (planner-major, then seed),
+/// then the matched shallow and deep cases.
+pub fn matrix<'a>(episodes: &[&'a str], seeds: &[u64]) -> Vec<Case<'a>> {
+    let mut cases = Vec::new();
+    for &episode in episodes {
+        for planner in TRACK_A {
+            for &seed in seeds {
+                cases.push(Case {
+                    episode,
+                    planner,
+                    seed,
+                    dive: DivePreset::Fixed,
+                });
+            }
+        }
+        for dive in [DivePreset::Shallow, DivePreset::Deep] {
+            for planner in MATCHED {
+                for &seed in seeds {
+                    cases.push(Case {
+                        episode,
+                        planner,
+                        seed,
+                        dive,
+                    });
+                }
+            }
+        }
+    }
+    cases
+}
+
+/// Runs one case.
+pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, ExperimentError> {
+    run_case_at(episode, case, FlightTier::Kinematic)
+}
+
+/// Runs one case with every glider flown at a flight tier.
+pub fn run_case_at(episode: &Episode, case: &Case<'_>, tier: FlightTier) -> Result<MissionResult, ExperimentError> {
+    let planner = planners::by_id(case.planner).map_err(|e: PlannerError| ExperimentError::Planner(e))?;
+    run_planner(
+        episode,
+        planner.as_ref(),
+        case.seed,
+        RunOptions {
+            dive: Some(case.dive),
+            flight: Some(tier),
+            ..RunOptions::default()
+        },
+    )
+}
+
+/// Planners of each episode ranked by mean `S_rec` over seeds (fixed dive), best first.
+pub fn rankings(rows: &[(Case<'_>, &MissionResult)]) -> Vec<(String, Vec<String>)> {
+    let means = method_means(rows);
+    let mut episodes: Vec<String> = means.iter().map(|m| m.episode.to_string()).collect();
+    episodes.dedup();
+    episodes
+        .into_iter()
+        .map(|e| {
+            let mut ms: Vec<&MethodMean> = means.iter().filter(|m| m.episode == e).collect();
+            ms.sort_by(|a, b| b.skill.total_cmp(&a.skill).then_with(|| a.planner.cmp(&b.planner)));
+            (e, ms.iter().map(|m| m.planner.clone()).collect())
+        })
+        .collect()
+}
+
+/// Kendall's τ between two rankings of the same items (1 identical, −1 reversed).
+///
+/// ```
+/// use glider_core::pipeline::benchmark::kendall_tau;
+/// let a = ["x", "y", "z"].map(String::from);
+/// assert_eq!(kendall_tau(&a, &a), 1.0);
+/// assert_eq!(kendall_tau(&a, &["z", "y", "x"].map(String::from)), -1.0);
+/// ```
+pub fn kendall_tau(a: &[String], b: &[String]) -> f64 {
+    let pos = |x: &String| b.iter().position(|y| y == x);
+    let (mut concordant, mut discordant) = (0i64, 0i64);
+    for i in 0..a.len() {
+        for j in i + 1..a.len() {
+            match (pos(&a[i]), pos(&a[j])) {
+                (Some(pi), Some(pj)) if pi < pj => concordant += 1,
+                (Some(_), Some(_)) => discordant += 1,
+                _ => {}
+            }
+        }
+    }
+    let pairs = concordant + discordant;
+    if pairs == 0 {
+        1.0
+    } else {
+        (concordant - discordant) as f64 / pairs as f64
+    }
+}
+
+/// Runs the matrix over `episodes` (id, episode) × `seeds`.
+pub fn run_matrix<'a>(
+    episodes: &[(&'a str, &Episode)],
+    seeds: &[u64],
+) -> Result<Vec<(Case<'a>, MissionResult)>, ExperimentError> {
+    let ids: Vec<&'a str> = episodes.iter().map(|(id, _)| *id).collect();
+    let mut out = Vec::new();
+    for case in matrix(&ids, seeds) {
+        if let Some((_, episode)) = episodes.iter().find(|(id, _)| *id == case.episode) {
+            out.push((case, run_case(episode, &case)?));
+        }
+    }
+    Ok(out)
+}
+
+/// One line per mission, `episode planner seed dive fingerprint`: the golden list's
+/// format, which the native and the wasm builds must both reproduce.
+pub fn fingerprint_lines(results: &[(Case<'_>, MissionResult)]) -> String {
+    results
+        .iter()
+        .map(|(c, r)| {
+            format!(
+                "{} {} {} {} {}\n",
+                c.episode,
+                c.planner,
+                c.seed,
+                c.dive.name(),
+                r.fingerprint
+            )
+        })
+        .collect()
+}
+
+/// Header of `summary.csv`.
+pub const SUMMARY_HEADER: &str = "episode,planner,seed,dive,executed_distance_km,through_water_distance_km,duration_h,completed,recovered,recovery_time_h,hard_violations,clearance_violations,waypoints_reached,dives,max_sampled_depth_m,mean_observation_depth_m,accepted_observations,total_observations,states,skill,rmse_prior,rmse_post,lattice_points,obs_to_lattice_ratio,fingerprint";
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+/// One `summary.csv` row (no newline).
+pub fn summary_row(case: &Case<'_>, r: &MissionResult) -> String {
+    let (o, d, s) = (&r.metrics.operational, &r.metrics.dive, &r.metrics.science);
+    [
+        case.episode.to_owned(),
+        case.planner.to_owned(),
+        case.seed.to_string(),
+        case.dive.name().to_owned(),
+        o.executed_distance_km.to_string(),
+        o.through_water_distance_km.to_string(),
+        o.duration_h.to_string(),
+        o.completed.to_string(),
+        o.recovered.to_string(),
+        opt(o.recovery_time_h),
+        o.hard_violations.to_string(),
+        o.clearance_violations.to_string(),
+        o.waypoints_reached.to_string(),
+        d.dives.to_string(),
+        opt(d.max_sampled_depth_m),
+        opt(d.mean_observation_depth_m),
+        d.accepted_observations.to_string(),
+        d.total_observations.to_string(),
+        o.states.to_string(),
+        opt(s.skill),
+        s.rmse_prior.to_string(),
+        s.rmse_post.to_string(),
+        s.lattice_points.to_string(),
+        s.obs_to_lattice_ratio.to_string(),
+        r.fingerprint.clone(),
+    ]
+    .join(",")
+}
+
+/// One `dataset.jsonl` record: inputs by fingerprint, the decision (plan), labels (metrics).
+#[derive(Serialize)]
+pub struct DatasetRecord<'a> {
+    /// Episode id and digest.
+    pub episode: &'a crate::pipeline::artifact::EpisodeRef,
+    /// Dive policy name.
+    pub dive: &'a str,
+    /// SHA-256 of the mission as flown.
+    pub mission_digest: String,
+    /// Planner id, version, seed.
+    pub planner: &'a crate::vehicle::plan::PlannerRef,
+    /// The plan: ordered waypoints per glider.
+    pub plan: &'a crate::vehicle::plan::FleetPlan,
+    /// Operational, dive and science metrics.
+    pub labels: &'a crate::pipeline::artifact::Metrics,
+    /// Result fingerprint.
+    pub fingerprint: &'a str,
+}
+
+/// The dataset record of a result, as canonical JSON.
+pub fn dataset_line(
+    case: &Case<'_>,
+    r: &MissionResult,
+) -> Result<String, crate::foundation::canonical::CanonicalError> {
+    crate::foundation::canonical::to_canonical_json(&DatasetRecord {
+        episode: &r.episode,
+        dive: case.dive.name(),
+        mission_digest: crate::foundation::canonical::digest(&r.mission)?,
+        planner: &r.planner,
+        plan: &r.plan,
+        labels: &r.metrics,
+        fingerprint: &r.fingerprint,
+    })
+}
+
+/// Mean of the fixed-dive runs of one episode and planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodMean {
+    /// Episode id.
+    pub episode: String,
+    /// Planner id.
+    pub planner: String,
+    /// Runs averaged.
+    pub runs: usize,
+    /// Mean executed distance (km).
+    pub distance_km: f64,
+    /// Mean S_rec.
+    pub skill: f64,
+    /// Mean recovery time (h) over recovered runs.
+    pub recovery_h: f64,
+}
+
+/// Per-episode, per-method means over the fixed-dive runs.
+pub fn method_means(rows: &[(Case<'_>, &MissionResult)]) -> Vec<MethodMean> {
+    let mut out: Vec<MethodMean> = Vec::new();
+    for (case, r) in rows.iter().filter(|(c, _)| c.dive == DivePreset::Fixed) {
+        let k = match out
+            .iter()
+            .position(|m| m.episode == case.episode && m.planner == case.planner)
+        {
+            Some(k) => k,
+            None => {
+                out.push(MethodMean {
+                    episode: case.episode.into(),
+                    planner: case.planner.into(),
+                    runs: 0,
+                    distance_km: 0.0,
+                    skill: 0.0,
+                    recovery_h: 0.0,
+                });
+                out.len() - 1
+            }
+        };
+        let m = &mut out[k];
+        m.runs += 1;
+        m.distance_km += r.metrics.operational.executed_distance_km;
+        m.skill += r.metrics.science.skill.unwrap_or(0.0);
+        m.recovery_h += r.metrics.operational.recovery_time_h.unwrap_or(f64::NAN);
+    }
+    for m in &mut out {
+        let n = m.runs as f64;
+        m.distance_km /= n;
+        m.skill /= n;
+        m.recovery_h /= n;
+    }
+    out
+}
+
+/// Mean deep-minus-shallow changes over matched (episode, planner, seed) pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiveEffect {
+    /// Episode id.
+    pub episode: String,
+    /// Planner id.
+    pub planner: String,
+    /// Pairs averaged.
+    pub pairs: usize,
+    /// Δ maximum sampled depth (m).
+    pub max_depth_m: f64,
+    /// Δ mean observation depth (m).
+    pub mean_depth_m: f64,
+    /// Δ accepted observations.
+    pub accepted: f64,
+    /// Δ executed distance (km).
+    pub distance_km: f64,
+    /// Δ S_rec.
+    pub skill: f64,
+}
+
+/// Deep minus shallow, per episode and planner.
+pub fn dive_effects(rows: &[(Case<'_>, &MissionResult)]) -> Vec<DiveEffect> {
+    let mut out: Vec<DiveEffect> = Vec::new();
+    for (deep, rd) in rows.iter().filter(|(c, _)| c.dive == DivePreset::Deep) {
+        let Some((_, rs)) = rows.iter().find(|(c, _)| {
+            c.dive == DivePreset::Shallow
+                && c.episode == deep.episode
+                && c.planner == deep.planner
+                && c.seed == deep.seed
+        }) else {
+            continue;
+        };
+        let k = match out
+            .iter()
+            .position(|e| e.episode == deep.episode && e.planner == deep.planner)
+        {
+            Some(k) => k,
+            None => {
+                out.push(DiveEffect {
+                    episode: deep.episode.into(),
+                    planner: deep.planner.into(),
+                    pairs: 0,
+                    max_depth_m: 0.0,
+                    mean_depth_m: 0.0,
+                    accepted: 0.0,
+                    distance_km: 0.0,
+                    skill: 0.0,
+                });
+                out.len() - 1
+            }
+        };
+        let (a, b) = (&rd.metrics, &rs.metrics);
+        let e = &mut out[k];
+        e.pairs += 1;
+        e.max_depth_m += a.dive.max_sampled_depth_m.unwrap_or(0.0) - b.dive.max_sampled_depth_m.unwrap_or(0.0);
+        e.mean_depth_m +=
+            a.dive.mean_observation_depth_m.unwrap_or(0.0) - b.dive.mean_observation_depth_m.unwrap_or(0.0);
+        e.accepted += a.dive.accepted_observations as f64 - b.dive.accepted_observations as f64;
+        e.distance_km += a.operational.executed_distance_km - b.operational.executed_distance_km;
+        e.skill += a.science.skill.unwrap_or(0.0) - b.science.skill.unwrap_or(0.0);
+    }
+    for e in &mut out {
+        let n = e.pairs as f64;
+        e.max_depth_m /= n;
+        e.mean_depth_m /= n;
+        e.accepted /= n;
+        e.distance_km /= n;
+        e.skill /= n;
+    }
+    out
+}

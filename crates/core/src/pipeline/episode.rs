@@ -1,0 +1,348 @@
+//! Episodes: the frozen inputs of an experiment (domain, bathymetry, masks, currents,
+//! environment, mission), the JSON pack they are stored as, the preflight check, and
+//! construction of the [`PlannerView`] — where the information boundary is drawn.
+
+use serde::{Deserialize, Serialize};
+
+use crate::foundation::canonical::{CanonicalError, digest};
+use crate::foundation::geo::{BoundingBox, GeoError, inverse};
+use crate::foundation::grid::Support;
+use crate::foundation::provenance::{InputSource, Provenance};
+use crate::planning::planners::PlannerView;
+use crate::planning::segments::{SegmentError, SegmentSpec, Segmentation};
+use crate::science::environment::{Environment, EnvironmentError};
+use crate::vehicle::mission::{GliderPreflight, MissionError, MissionSpec};
+use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, OperationalMasks, PointClass};
+use crate::world::currents::{CurrentError, CurrentModel, CurrentSpec};
+
+/// Pack format tag written into every episode.
+pub const EPISODE_FORMAT: &str = "glider-range-episode/1";
+
+/// An episode as stored on disk (`episode.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct EpisodePack {
+    /// Must equal [`EPISODE_FORMAT`].
+    pub format: String,
+    /// Short id (`csf`).
+    pub id: String,
+    /// Human title.
+    pub title: String,
+    /// What the episode is for.
+    pub description: String,
+    /// Analysis domain.
+    pub domain: BoundingBox,
+    /// Mission depth grid.
+    pub bathymetry: Bathymetry,
+    /// Operational masks.
+    pub masks: MaskSpec,
+    /// Currents.
+    pub currents: CurrentSpec,
+    /// Environment (reference sealed).
+    pub environment: Environment,
+    /// The mission.
+    pub mission: MissionSpec,
+    /// Task decomposition (default: off).
+    #[serde(default)]
+    pub segments: SegmentSpec,
+}
+
+/// Errors loading or checking an episode.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EpisodeError {
+    /// Not JSON, or JSON of the wrong shape.
+    #[error("episode is not a valid pack: {0}")]
+    Parse(String),
+    /// Wrong format tag.
+    #[error("episode format `{0}` is not supported (expected `{EPISODE_FORMAT}`)")]
+    Format(String),
+    /// Bad domain box.
+    #[error("episode domain: {0}")]
+    Domain(#[from] GeoError),
+    /// Bad bathymetry or masks.
+    #[error(transparent)]
+    Bathymetry(#[from] BathymetryError),
+    /// Bad currents.
+    #[error(transparent)]
+    Currents(#[from] CurrentError),
+    /// Bad environment.
+    #[error(transparent)]
+    Environment(#[from] EnvironmentError),
+    /// Bad mission.
+    #[error(transparent)]
+    Mission(#[from] MissionError),
+    /// Canonical encoding failed.
+    #[error(transparent)]
+    Canonical(#[from] CanonicalError),
+    /// Bad segmentation.
+    #[error(transparent)]
+    Segments(#[from] SegmentError),
+}
+
+/// Why a mission cannot be flown in an episode, found before the engine starts.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PreflightError {
+    /// The mission spec is invalid.
+    #[error(transparent)]
+    Mission(#[from] MissionError),
+    /// Deployment or recovery is not in open water.
+    #[error("glider `{glider}`: {which} point ({lon_deg:.5}, {lat_deg:.5}) is {class}")]
+    PointNotInWater {
+        /// Glider id.
+        glider: String,
+        /// `deployment` or `recovery`.
+        which: &'static str,
+        /// Longitude (degrees).
+        lon_deg: f64,
+        /// Latitude (degrees).
+        lat_deg: f64,
+        /// `on land`, `in a no-go zone`, or `outside the bathymetry grid`.
+        class: &'static str,
+    },
+    /// Even flying straight at full speed without current cannot reach recovery in time.
+    #[error(
+        "glider `{glider}`: horizon {horizon_h:.3} h is shorter than the no-current lower bound {lower_bound_h:.3} h ({separation_km:.3} km at {speed_mps} m/s)"
+    )]
+    HorizonTooShort {
+        /// Glider id.
+        glider: String,
+        /// Mission horizon (h).
+        horizon_h: f64,
+        /// Separation / speed (h).
+        lower_bound_h: f64,
+        /// Deployment-to-recovery geodesic (km).
+        separation_km: f64,
+        /// Through-water speed (m/s).
+        speed_mps: f64,
+    },
+    /// The sensor variable is not the environment's.
+    #[error(
+        "mission field `observation.variable` = `{asked}` is not in this episode; its environment provides `{available}`"
+    )]
+    UnknownVariable {
+        /// Variable the mission asks for.
+        asked: String,
+        /// Variable the environment has.
+        available: String,
+    },
+    /// The current field ends before the horizon and its time policy is `error`.
+    #[error("currents end at {end_s} s but the horizon is {horizon_s} s and the time policy is `error`")]
+    CurrentsTooShort {
+        /// Last forcing time (s).
+        end_s: f64,
+        /// Mission horizon (s).
+        horizon_s: f64,
+    },
+}
+
+/// A loaded, validated episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Episode {
+    pack: EpisodePack,
+    masks: OperationalMasks,
+    currents: CurrentModel,
+    digest: String,
+}
+
+impl Episode {
+    /// Parses and validates an `episode.json`.
+    pub fn from_json(text: &str) -> Result<Self, EpisodeError> {
+        let pack: EpisodePack = serde_json::from_str(text).map_err(|e| EpisodeError::Parse(e.to_string()))?;
+        Self::from_pack(pack)
+    }
+
+    /// Validates a pack.
+    pub fn from_pack(pack: EpisodePack) -> Result<Self, EpisodeError> {
+        if pack.format != EPISODE_FORMAT {
+            return Err(EpisodeError::Format(pack.format));
+        }
+        pack.domain.validate()?;
+        pack.bathymetry
+            .depth_m
+            .validate("bathymetry")
+            .map_err(BathymetryError::from)?;
+        let masks = OperationalMasks::new(pack.masks.clone())?;
+        let currents = CurrentModel::new(pack.currents.clone())?;
+        pack.environment.validate()?;
+        pack.mission.validate()?;
+        Segmentation::new(&pack.segments, &pack.bathymetry, &masks, &currents, &pack.mission)?;
+        let digest = digest(&pack)?;
+        Ok(Self {
+            pack,
+            masks,
+            currents,
+            digest,
+        })
+    }
+
+    /// The stored pack.
+    pub fn pack(&self) -> &EpisodePack {
+        &self.pack
+    }
+
+    /// Provenance of the pack's inputs (bathymetry, currents unless off, environment), as
+    /// every result of this episode reports them.
+    pub fn sources(&self) -> Vec<InputSource> {
+        use crate::world::currents::CurrentSpec;
+        let source = |role: &str, provenance: Provenance| InputSource {
+            role: role.to_owned(),
+            provenance,
+        };
+        let mut out = vec![source("bathymetry", self.pack.bathymetry.provenance.clone())];
+        match &self.pack.currents {
+            CurrentSpec::Off => {}
+            CurrentSpec::Analytic { field } => out.push(source("currents", Provenance::generator("analytic", field))),
+            CurrentSpec::Gridded { field } => out.push(source("currents", field.provenance.clone())),
+        }
+        out.push(source("environment", self.pack.environment.provenance.clone()));
+        out
+    }
+
+    /// Episode id.
+    pub fn id(&self) -> &str {
+        &self.pack.id
+    }
+
+    /// SHA-256 of the canonical pack: the input fingerprint.
+    pub fn digest(&self) -> &str {
+        &self.digest
+    }
+
+    /// Bathymetry.
+    pub fn bathymetry(&self) -> &Bathymetry {
+        &self.pack.bathymetry
+    }
+
+    /// Masks.
+    pub fn masks(&self) -> &OperationalMasks {
+        &self.masks
+    }
+
+    /// Currents.
+    pub fn currents(&self) -> &CurrentModel {
+        &self.currents
+    }
+
+    /// Environment (the evaluator side reads the reference through [`crate::science`]).
+    pub fn environment(&self) -> &Environment {
+        &self.pack.environment
+    }
+
+    /// The episode's mission.
+    pub fn mission(&self) -> &MissionSpec {
+        &self.pack.mission
+    }
+
+    /// The same episode with a different environment (a new reference, say).
+    pub fn with_environment(&self, environment: Environment) -> Result<Self, EpisodeError> {
+        let mut pack = self.pack.clone();
+        pack.environment = environment;
+        Self::from_pack(pack)
+    }
+
+    /// What a planner may see for `mission`. The view borrows the permitted roles only.
+    /// Compiles the episode's segmentation for a mission (the fleet decides partitions,
+    /// the dive policy and horizon the reachable region).
+    pub fn segmentation(&self, mission: &MissionSpec) -> Result<Segmentation, SegmentError> {
+        Segmentation::new(
+            &self.pack.segments,
+            &self.pack.bathymetry,
+            &self.masks,
+            &self.currents,
+            mission,
+        )
+    }
+
+    /// What a planner may see for `mission` under `segments`. The view borrows the
+    /// permitted roles only.
+    pub fn planner_view<'a>(&'a self, mission: &'a MissionSpec, segments: &'a Segmentation) -> PlannerView<'a> {
+        let env = &self.pack.environment;
+        PlannerView {
+            domain: &self.pack.domain,
+            bathymetry: &self.pack.bathymetry,
+            masks: &self.masks,
+            currents: &self.currents,
+            variable: &env.variable,
+            prior: &env.prior,
+            uncertainty: &env.uncertainty,
+            sampling_value: &env.sampling_value,
+            objective: &env.objective,
+            mission,
+            segments,
+        }
+    }
+
+    /// Checks a mission against this episode and reports separations and lower bounds.
+    ///
+    /// The lower bound is the deployment-to-recovery geodesic at full through-water speed
+    /// with no current; a horizon shorter than that is infeasible for any plan.
+    pub fn preflight(&self, mission: &MissionSpec) -> Result<Vec<GliderPreflight>, PreflightError> {
+        mission.validate()?;
+        let env = &self.pack.environment;
+        if mission.observation.variable != env.variable {
+            return Err(PreflightError::UnknownVariable {
+                asked: mission.observation.variable.clone(),
+                available: env.variable.clone(),
+            });
+        }
+        if let (Some((_, end)), CurrentSpec::Gridded { field }) = (self.currents.time_support_s(), &self.pack.currents)
+            && field.policy.time == Support::Error
+            && end < mission.clock.horizon_s
+        {
+            return Err(PreflightError::CurrentsTooShort {
+                end_s: end,
+                horizon_s: mission.clock.horizon_s,
+            });
+        }
+        let mut out = Vec::with_capacity(mission.fleet.len());
+        for g in &mission.fleet {
+            let w = g.working().map_err(|source| MissionError::BadPoint {
+                field: format!("glider {}", g.id),
+                source,
+            })?;
+            for (which, p, geo) in [
+                ("deployment", w.deployment, g.deployment),
+                ("recovery", w.recovery, g.recovery),
+            ] {
+                let class = match self.masks.classify(&self.pack.bathymetry, p) {
+                    PointClass::Land => Some("on land"),
+                    PointClass::NoGo(_) => Some("in a no-go zone"),
+                    PointClass::OutOfDomain => Some("outside the bathymetry grid"),
+                    PointClass::Ocean | PointClass::Shallow => None,
+                };
+                if let Some(class) = class {
+                    return Err(PreflightError::PointNotInWater {
+                        glider: g.id.clone(),
+                        which,
+                        lon_deg: geo.lon_deg,
+                        lat_deg: geo.lat_deg,
+                        class,
+                    });
+                }
+            }
+            let separation_m = inverse(w.deployment, w.recovery)
+                .map_err(|source| MissionError::BadPoint {
+                    field: format!("glider {}", g.id),
+                    source,
+                })?
+                .distance_m;
+            let lower_bound_s = separation_m / g.vehicle.speed_mps;
+            if mission.clock.horizon_s < lower_bound_s {
+                return Err(PreflightError::HorizonTooShort {
+                    glider: g.id.clone(),
+                    horizon_h: mission.clock.horizon_s / 3600.0,
+                    lower_bound_h: lower_bound_s / 3600.0,
+                    separation_km: separation_m / 1000.0,
+                    speed_mps: g.vehicle.speed_mps,
+                });
+            }
+            out.push(GliderPreflight {
+                glider_id: g.id.clone(),
+                separation_km: separation_m / 1000.0,
+                lower_bound_h: lower_bound_s / 3600.0,
+                slack_h: (mission.clock.horizon_s - lower_bound_s) / 3600.0,
+            });
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,506 @@
+//! The experiment a user builds tab by tab: an [`ExperimentSpec`] names a frozen base
+//! episode and says, stage by stage, what to keep and what to change — the mission
+//! window and its grid (Bathymetry), the currents, the science field, the segments, the
+//! mission, and the route. [`ExperimentSpec::build`] turns it into an [`EpisodePack`]
+//! (the frozen inputs, with a digest), and [`ExperimentSpec::run`] flies it through the
+//! common engine, sensor and evaluator.
+//!
+//! The page, the URL hash and `glider-range run --spec` all carry this one document, so
+//! the same spec gives the same pack digest and the same fingerprint everywhere. A spec
+//! that changes nothing ([`ExperimentSpec::from_pack`]) rebuilds its base pack exactly.
+//!
+//! ```
+//! use glider_core::pipeline::{experiment::ExperimentSpec, episode::{Episode, EpisodePack}};
+//! # let json = include_str!("../../../../../episodes/csf/episode.json");
+//! let base: EpisodePack = serde_json::from_str(json).unwrap();
+//! let spec = ExperimentSpec::from_pack(&base);
+//! // Unchanged stages reuse the base's frozen objects, so no source relief is needed.
+//! let pack = spec.build(&base, &base.bathymetry).unwrap();
+//! assert_eq!(pack, base);
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::foundation::geo::{BoundingBox, GeoError};
+use crate::foundation::grid::GridError;
+use crate::foundation::provenance::Provenance;
+use crate::pipeline::artifact::MissionResult;
+use crate::pipeline::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
+use crate::pipeline::frozen::geometry;
+use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_plan};
+use crate::planning::planners::{self, PlannerError};
+use crate::planning::segments::SegmentSpec;
+use crate::science::environment::EnvironmentError;
+use crate::science::environment::osse::{OsseSpec, Roughness};
+use crate::vehicle::mission::MissionSpec;
+use crate::vehicle::plan::{FleetPlan, PlannerRef};
+use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, NoGoZone, Reconstruction};
+use crate::world::currents::{AnalyticCurrent, CurrentError, CurrentModel, CurrentSpec, GriddedCurrent};
+
+mod presets;
+mod science;
+pub use presets::{CURRENT_PRESETS, SCIENCE_PRESETS, current_preset, science_preset};
+pub use science::{ImportedField, level_means};
+
+/// Format tag of an experiment spec.
+pub const EXPERIMENT_FORMAT: &str = "glider-range-experiment/1";
+
+/// Most nodes a mission depth grid may have (a 4° box at 0.002°).
+pub const MAX_REGION_CELLS: usize = 4_000_000;
+
+/// Finest and coarsest mission grid steps (degrees).
+pub const RESOLUTION_RANGE_DEG: (f64, f64) = (0.002, 0.25);
+
+/// Narrowest mission window side (degrees): the evaluation lattice is inset 0.05°.
+pub const MIN_WINDOW_DEG: f64 = 0.2;
+
+/// Everything a user chose, stage by stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ExperimentSpec {
+    /// Must equal [`EXPERIMENT_FORMAT`].
+    pub format: String,
+    /// The frozen episode this experiment starts from (`csf`, `dse`).
+    pub base: String,
+    /// Bathymetry tab: mission window, grid and masks.
+    pub region: RegionSpec,
+    /// Currents tab.
+    pub currents: CurrentsChoice,
+    /// Science tab.
+    pub science: ScienceChoice,
+    /// Segments tab.
+    #[serde(default)]
+    pub segments: SegmentSpec,
+    /// Mission tab: clock, fleet, vehicle, dive policy, sensor schedule.
+    pub mission: MissionSpec,
+    /// Routes tab.
+    pub route: RouteChoice,
+    /// Refuse plans that cross land or no-go zones (on by default); off, the engine
+    /// flies them and reports the violation.
+    #[serde(default = "default_true")]
+    pub check_plan: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// The mission window and how its depth grid and masks are made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct RegionSpec {
+    /// Mission window (degrees).
+    pub domain: BoundingBox,
+    /// Grid step of the mission depth grid (degrees).
+    pub resolution_deg: f64,
+    /// How the grid is resampled from the source relief.
+    #[serde(default)]
+    pub reconstruction: Reconstruction,
+    /// Water shallower than this is off limits (m).
+    pub shallow_threshold_m: f64,
+    /// Named polygons the vehicle must not enter.
+    #[serde(default)]
+    pub no_go: Vec<NoGoZone>,
+    /// A relief imported from the user's file (NetCDF or GeoTIFF, with its provenance)
+    /// to cut the window from, instead of the base's source relief.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relief: Option<Box<Bathymetry>>,
+}
+
+/// Where the currents come from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(tag = "source", rename_all = "snake_case")]
+pub enum CurrentsChoice {
+    /// The base episode's frozen current pack, unchanged (its own grid, times, depths
+    /// and support policy).
+    Frozen,
+    /// Still water.
+    Off,
+    /// A closed-form generator, evaluated exactly where the glider is.
+    Analytic {
+        /// The generator and its parameters.
+        field: AnalyticCurrent,
+    },
+    /// A gridded field imported from a file (NetCDF/HDF5), with its provenance.
+    Imported {
+        /// The grid.
+        field: Box<GriddedCurrent>,
+    },
+}
+
+/// Where the science field comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(tag = "source", rename_all = "snake_case")]
+pub enum ScienceChoice {
+    /// The base episode's environment, unchanged.
+    Frozen,
+    /// No science objective: a flat field, so only operational and dive metrics mean
+    /// anything (skill is undefined, reported as none).
+    Off,
+    /// A field imported from a file (NetCDF/HDF5) as the hidden reference, with the
+    /// prior imported too or, by default, the reference's horizontal mean per depth and
+    /// time (its profile without its horizontal structure). Uncertainty and sampling value
+    /// stay the base's, as `glider-range episode import` keeps them.
+    Imported {
+        /// The reference, with its provenance.
+        reference: Box<ImportedField>,
+        /// The prior; `None` for the reference's level means.
+        #[serde(default)]
+        prior: Option<Box<ImportedField>>,
+    },
+    /// A controlled OSSE generated on the mission window.
+    Osse {
+        /// Generator and parameters.
+        #[cfg_attr(feature = "schema", schemars(with = "serde_json::Value"))]
+        spec: OsseSpec,
+        /// Structure in the reference the prior lacks.
+        #[serde(default)]
+        #[cfg_attr(feature = "schema", schemars(with = "Option<serde_json::Value>"))]
+        roughness: Option<Roughness>,
+    },
+}
+
+/// Where the route comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(tag = "source", rename_all = "snake_case")]
+pub enum RouteChoice {
+    /// A built-in planner.
+    Planner {
+        /// Planner id (`direct`, `science-astar`, ...).
+        planner: String,
+        /// Seed.
+        seed: u64,
+    },
+    /// A given plan: drawn by hand or imported from an external planner; its
+    /// provenance says which.
+    Plan {
+        /// One plan per glider.
+        plan: FleetPlan,
+    },
+}
+
+/// Why a spec cannot be built or run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// Not JSON, or JSON of the wrong shape.
+    #[error("experiment spec is not valid: {0}")]
+    Parse(String),
+    /// Wrong format tag.
+    #[error("experiment format `{0}` is not supported (expected `{EXPERIMENT_FORMAT}`)")]
+    Format(String),
+    /// The spec names a different base than the pack it is built on.
+    #[error("the spec starts from episode `{spec}`, not `{pack}`")]
+    WrongBase {
+        /// Base named in the spec.
+        spec: String,
+        /// Pack given.
+        pack: String,
+    },
+    /// The window is invalid.
+    #[error("mission window: {0}")]
+    Window(#[from] GeoError),
+    /// The window is too narrow for the evaluation lattice.
+    #[error("mission window is {width_deg:.3}° × {height_deg:.3}°; each side must be at least {MIN_WINDOW_DEG}°")]
+    WindowTooSmall {
+        /// East–west extent.
+        width_deg: f64,
+        /// North–south extent.
+        height_deg: f64,
+    },
+    /// The source relief does not cover the window.
+    #[error("the relief ({source_box}) does not cover the mission window ({window})")]
+    NotCovered {
+        /// Source extent.
+        source_box: String,
+        /// Requested window.
+        window: String,
+    },
+    /// Grid step out of range.
+    #[error("grid resolution {0}° is outside {min}°..{max}°", min = RESOLUTION_RANGE_DEG.0, max = RESOLUTION_RANGE_DEG.1)]
+    Resolution(f64),
+    /// The grid would be too large.
+    #[error(
+        "the mission grid would have {cells} nodes (limit {MAX_REGION_CELLS}); choose a coarser resolution or a smaller window"
+    )]
+    TooManyCells {
+        /// Nodes asked for.
+        cells: usize,
+    },
+    /// Unknown preset name.
+    #[error("unknown {kind} preset `{name}`; available: {available}")]
+    UnknownPreset {
+        /// `science` or `currents`.
+        kind: &'static str,
+        /// Name given.
+        name: String,
+        /// Names known.
+        available: String,
+    },
+    /// A grid could not be built.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// Bathymetry or masks could not be built.
+    #[error(transparent)]
+    Bathymetry(#[from] BathymetryError),
+    /// The currents are invalid.
+    #[error("currents: {0}")]
+    Currents(#[from] CurrentError),
+    /// The science field could not be built.
+    #[error(transparent)]
+    Environment(#[from] EnvironmentError),
+    /// The assembled pack is invalid.
+    #[error(transparent)]
+    Episode(#[from] EpisodeError),
+    /// Unknown planner.
+    #[error(transparent)]
+    Planner(#[from] PlannerError),
+    /// Preflight, planning, the plan or the run failed.
+    #[error(transparent)]
+    Experiment(#[from] ExperimentError),
+}
+
+impl ExperimentSpec {
+    /// The spec that changes nothing: every stage as the base pack has it, the
+    /// direct planner with seed 1.
+    pub fn from_pack(base: &EpisodePack) -> Self {
+        let g = base.bathymetry.geometry();
+        Self {
+            format: EXPERIMENT_FORMAT.to_owned(),
+            base: base.id.clone(),
+            region: RegionSpec {
+                domain: base.domain,
+                resolution_deg: g.lon.step,
+                reconstruction: Reconstruction::Bilinear,
+                shallow_threshold_m: base.masks.shallow_threshold_m,
+                no_go: base.masks.no_go.clone(),
+                relief: None,
+            },
+            currents: CurrentsChoice::Frozen,
+            science: ScienceChoice::Frozen,
+            segments: base.segments.clone(),
+            mission: base.mission.clone(),
+            route: RouteChoice::Planner {
+                planner: "direct".to_owned(),
+                seed: 1,
+            },
+            check_plan: true,
+        }
+    }
+
+    /// Parses a spec and checks its format tag.
+    pub fn from_json(text: &str) -> Result<Self, DesignError> {
+        let spec: Self = serde_json::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
+        if spec.format != EXPERIMENT_FORMAT {
+            return Err(DesignError::Format(spec.format));
+        }
+        Ok(spec)
+    }
+
+    /// Whether the mission grid is the base pack's own (same window, step and method).
+    pub fn keeps_base_grid(&self, base: &EpisodePack) -> bool {
+        self.region.relief.is_none()
+            && self.region.domain == base.domain
+            && self.region.resolution_deg == base.bathymetry.geometry().lon.step
+            && self.region.reconstruction == Reconstruction::Bilinear
+    }
+
+    /// Builds the frozen inputs (unvalidated; [`ExperimentSpec::episode`] validates and
+    /// compiles them). `source` is the relief the window is cut from (the
+    /// Gulf ETOPO5 grid for the built-in bases) unless the spec carries its own; it is
+    /// read only when the grid changes.
+    pub fn build(&self, base: &EpisodePack, source: &Bathymetry) -> Result<EpisodePack, DesignError> {
+        if self.format != EXPERIMENT_FORMAT {
+            return Err(DesignError::Format(self.format.clone()));
+        }
+        if self.base != base.id {
+            return Err(DesignError::WrongBase {
+                spec: self.base.clone(),
+                pack: base.id.clone(),
+            });
+        }
+        let bathymetry = self.bathymetry(base, source)?;
+        let currents = match &self.currents {
+            CurrentsChoice::Frozen => base.currents.clone(),
+            CurrentsChoice::Off => CurrentSpec::Off,
+            CurrentsChoice::Analytic { field } => CurrentSpec::Analytic { field: field.clone() },
+            CurrentsChoice::Imported { field } => CurrentSpec::Gridded { field: field.clone() },
+        };
+        CurrentModel::new(currents.clone())?;
+        let environment = science::environment(self, base, &bathymetry)?;
+        let mut edits = Vec::new();
+        if !self.keeps_base_grid(base) {
+            edits.push("mission grid");
+        }
+        if self.region.shallow_threshold_m != base.masks.shallow_threshold_m || self.region.no_go != base.masks.no_go {
+            edits.push("masks");
+        }
+        if self.currents != CurrentsChoice::Frozen {
+            edits.push("currents");
+        }
+        if self.science != ScienceChoice::Frozen {
+            edits.push("science");
+        }
+        if self.segments != base.segments {
+            edits.push("segments");
+        }
+        let (title, description) = if edits.is_empty() {
+            (base.title.clone(), base.description.clone())
+        } else {
+            (
+                format!("{} — edited: {}", base.title, edits.join(", ")),
+                format!("{} Edited in an experiment: {}.", base.description, edits.join(", ")),
+            )
+        };
+        let pack = EpisodePack {
+            format: EPISODE_FORMAT.to_owned(),
+            id: base.id.clone(),
+            title,
+            description,
+            domain: self.region.domain,
+            bathymetry,
+            masks: MaskSpec {
+                shallow_threshold_m: self.region.shallow_threshold_m,
+                no_go: self.region.no_go.clone(),
+            },
+            currents,
+            environment,
+            mission: base.mission.clone(),
+            segments: self.segments.clone(),
+        };
+        Ok(pack)
+    }
+
+    /// [`ExperimentSpec::build`], then validated and compiled into an [`Episode`] ready to
+    /// plan and run.
+    pub fn episode(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Episode, DesignError> {
+        Ok(Episode::from_pack(self.build(base, source)?)?)
+    }
+
+    fn bathymetry(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Bathymetry, DesignError> {
+        if self.keeps_base_grid(base) {
+            return Ok(base.bathymetry.clone());
+        }
+        let r = &self.region;
+        let d = BoundingBox::new(
+            r.domain.west_deg,
+            r.domain.south_deg,
+            r.domain.east_deg,
+            r.domain.north_deg,
+        )?;
+        let (w, h) = (d.east_deg - d.west_deg, d.north_deg - d.south_deg);
+        if w < MIN_WINDOW_DEG || h < MIN_WINDOW_DEG {
+            return Err(DesignError::WindowTooSmall {
+                width_deg: w,
+                height_deg: h,
+            });
+        }
+        let step = r.resolution_deg;
+        if !(step.is_finite() && (RESOLUTION_RANGE_DEG.0..=RESOLUTION_RANGE_DEG.1).contains(&step)) {
+            return Err(DesignError::Resolution(step));
+        }
+        let cells = ((w / step).ceil() as usize + 1) * ((h / step).ceil() as usize + 1);
+        if cells > MAX_REGION_CELLS {
+            return Err(DesignError::TooManyCells { cells });
+        }
+        let source = self.region.relief.as_deref().unwrap_or(source);
+        let g = source.geometry();
+        if g.lon.start > d.west_deg
+            || g.lon.end() < d.east_deg
+            || g.lat.start > d.south_deg
+            || g.lat.end() < d.north_deg
+        {
+            return Err(DesignError::NotCovered {
+                source_box: format!(
+                    "{:.3}..{:.3}°E, {:.3}..{:.3}°N",
+                    g.lon.start,
+                    g.lon.end(),
+                    g.lat.start,
+                    g.lat.end()
+                ),
+                window: format!(
+                    "{:.3}..{:.3}°E, {:.3}..{:.3}°N",
+                    d.west_deg, d.east_deg, d.south_deg, d.north_deg
+                ),
+            });
+        }
+        let windowed = Bathymetry {
+            depth_m: source.depth_m.clone(),
+            provenance: with_window(source.provenance.clone(), d),
+        };
+        Ok(windowed.resample_with(geometry(&d, step)?, r.reconstruction)?)
+    }
+
+    /// The plan the route stage gives for `episode` (built from this spec), without
+    /// running it, and who made it. The plan is preflighted and checked against land and
+    /// no-go zones (unless `check_plan` is off), so a waypoint on land or a direct leg
+    /// through a new no-go zone is refused here, before anything flies.
+    pub fn plan(&self, episode: &Episode) -> Result<(FleetPlan, PlannerRef), DesignError> {
+        let (plan, planner) = match &self.route {
+            RouteChoice::Planner { planner, seed } => {
+                let p = planners::by_id(planner)?;
+                plan_mission(episode, &self.mission, p.as_ref(), *seed)?
+            }
+            RouteChoice::Plan { plan } => {
+                episode.preflight(&self.mission).map_err(ExperimentError::from)?;
+                let p = plan.plans.first().map(|p| &p.provenance);
+                let planner = PlannerRef {
+                    id: p.map_or_else(|| "manual".to_owned(), |p| p.planner.clone()),
+                    version: p.map_or_else(String::new, |p| p.version.clone()),
+                    seed: p.map_or(0, |p| p.seed),
+                };
+                (plan.clone(), planner)
+            }
+        };
+        if self.check_plan {
+            plan.validate(&self.mission, episode.bathymetry(), episode.masks())
+                .map_err(ExperimentError::from)?;
+        }
+        Ok((plan, planner))
+    }
+
+    /// Plans (or takes the given plan) and flies the mission on `episode`, which must
+    /// be [`ExperimentSpec::build`]'s output.
+    pub fn run(&self, episode: &Episode) -> Result<MissionResult, DesignError> {
+        let (plan, planner) = self.plan(episode)?;
+        self.fly(episode, plan, planner)
+    }
+
+    /// Flies a plan that [`ExperimentSpec::plan`] already made for `episode`, so a
+    /// caller that showed the plan first does not plan twice.
+    pub fn fly(&self, episode: &Episode, plan: FleetPlan, planner: PlannerRef) -> Result<MissionResult, DesignError> {
+        // The spec's mission already carries each vehicle's flight tier.
+        let options = RunOptions {
+            dive: None,
+            check_plan: self.check_plan,
+            flight: None,
+        };
+        Ok(run_plan(episode, self.mission.clone(), plan, planner, options)?)
+    }
+}
+
+/// Records the mission window in a source provenance (as the episode builders do).
+fn with_window(p: Provenance, window: BoundingBox) -> Provenance {
+    match p {
+        Provenance::Source {
+            source,
+            variable,
+            sha256,
+            notes,
+            attributes,
+            conversions,
+            ..
+        } => Provenance::Source {
+            source,
+            variable,
+            window: Some(window),
+            sha256,
+            notes,
+            attributes,
+            conversions,
+        },
+        other => other,
+    }
+}

@@ -1,0 +1,351 @@
+//! Builders of the frozen episodes. Each turns the real ETOPO5 Gulf of Mexico elevation
+//! grid (`tests/data/gom_etopo5.nc`) into a complete [`EpisodePack`]: a mission window on
+//! the northern Gulf shelf and slope, its depth grid resampled to 0.01°, currents frozen at
+//! three times and three depths, an OSSE environment, and the reference mission (one
+//! glider, 60 h, 0.42 m/s, 30 min output) between points about 75 km apart.
+//! `glider-range episode build <id>` calls these; the committed packs must equal them.
+//!
+//! * **CSF**, cross-shelf front: from the shelf south of Pensacola (40 m) across the shelf
+//!   break to the upper slope east of DeSoto Canyon (about 230 m); a meandering temperature
+//!   front across the track and a front-parallel jet.
+//! * **DSE**, depth-shear eddy: along the slope south of the Mississippi–Alabama shelf,
+//!   from 600 m to 2000 m of water; a drifting warm-core eddy whose clockwise upper-layer
+//!   flow reverses below 150 m, and its temperature anomaly as the reference.
+
+use serde::Serialize;
+
+use crate::foundation::geo::{BoundingBox, GeoError, GeoPoint};
+use crate::foundation::grid::{Axes4, GridError, GridGeometry, PointsAxis, RegularAxis, Support, SupportPolicy};
+use crate::foundation::provenance::Provenance;
+use crate::pipeline::episode::{EPISODE_FORMAT, EpisodePack};
+use crate::planning::segments::SegmentSpec;
+use crate::science::environment::osse::{EddyParams, FrontParams, OsseOptions, OsseSpec, environment};
+use crate::science::environment::{EnvironmentError, Kernel, Lattice, Objective, ObjectiveKind, QcSpec};
+use crate::vehicle::mission::MissionSpec;
+use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec};
+use crate::world::currents::{AnalyticCurrent, CurrentSpec, GriddedCurrent, MaterializeError};
+
+/// Errors building an episode.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    /// Unknown episode id.
+    #[error("unknown episode `{0}`; available: csf, dse")]
+    Unknown(String),
+    /// The source grid does not cover the mission window.
+    #[error("the bathymetry grid does not cover the {0} mission window")]
+    NotCovered(&'static str),
+    /// A grid could not be built.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// Bathymetry could not be built.
+    #[error(transparent)]
+    Bathymetry(#[from] BathymetryError),
+    /// A current could not be frozen.
+    #[error(transparent)]
+    Currents(#[from] MaterializeError),
+    /// The environment could not be built.
+    #[error(transparent)]
+    Environment(#[from] EnvironmentError),
+    /// A coordinate was invalid.
+    #[error(transparent)]
+    Geo(#[from] GeoError),
+}
+
+/// Ids of the episodes that can be built.
+pub const EPISODES: [&str; 2] = ["csf", "dse"];
+
+const HORIZON_S: f64 = 60.0 * 3600.0;
+const FORCING_TIMES_S: [f64; 3] = [0.0, 0.5 * HORIZON_S, HORIZON_S];
+
+/// What distinguishes one episode from another.
+struct Design {
+    id: &'static str,
+    title: &'static str,
+    description: &'static str,
+    domain: BoundingBox,
+    deployment: GeoPoint,
+    recovery: GeoPoint,
+    current_depths_m: [f64; 3],
+    /// One generator per forcing time.
+    currents: [AnalyticCurrent; 3],
+    science: OsseSpec,
+    science_depths_m: Vec<f64>,
+    lattice_depths_m: Vec<f64>,
+    kernel: Kernel,
+    shallow_threshold_m: f64,
+}
+
+/// Builds episode `id` from the imported Gulf bathymetry (depth positive down, with the
+/// provenance the importer recorded).
+pub fn build(id: &str, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    let design = match id {
+        "csf" => csf()?,
+        "dse" => dse()?,
+        _ => return Err(BuildError::Unknown(id.to_owned())),
+    };
+    assemble(design, source)
+}
+
+pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
+    RegularAxis::new(name, start, step, len)
+}
+
+/// A grid of `step` degrees covering the box (the last node at or beyond its edge).
+pub(crate) fn geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridError> {
+    let nx = ((domain.east_deg - domain.west_deg) / step - 1e-9).ceil() as usize + 1;
+    let ny = ((domain.north_deg - domain.south_deg) / step - 1e-9).ceil() as usize + 1;
+    Ok(GridGeometry {
+        lon: axis("lon", domain.west_deg, step, nx)?,
+        lat: axis("lat", domain.south_deg, step, ny)?,
+    })
+}
+
+/// The evaluation lattice of a domain: 44 × 16 nodes inset 0.05° from its edges.
+pub(crate) fn lattice_for(dom: &BoundingBox, depths_m: Vec<f64>, time_s: f64) -> Result<Lattice, GridError> {
+    let (lon_step, lat_step) = (
+        (dom.east_deg - dom.west_deg - 0.1) / 43.0,
+        (dom.north_deg - dom.south_deg - 0.1) / 15.0,
+    );
+    Ok(Lattice {
+        lon: axis("lon", dom.west_deg + 0.05, lon_step, 44)?,
+        lat: axis("lat", dom.south_deg + 0.05, lat_step, 16)?,
+        depths_m,
+        time_s,
+    })
+}
+
+#[derive(Serialize)]
+struct Snapshot<'a> {
+    t_s: f64,
+    field: &'a AnalyticCurrent,
+}
+
+/// Freezes one analytic generator per forcing time onto shared axes.
+fn currents_at_times(
+    geometry: GridGeometry,
+    depths_m: &[f64],
+    snapshots: &[AnalyticCurrent; 3],
+) -> Result<GriddedCurrent, BuildError> {
+    let policy = SupportPolicy {
+        time: Support::Clamp,
+        depth: Support::Clamp,
+        horizontal: Support::Clamp,
+    };
+    let axes = Axes4 {
+        time_s: PointsAxis::new("time", FORCING_TIMES_S.to_vec())?,
+        depth_m: PointsAxis::new("depth", depths_m.to_vec())?,
+        geometry,
+    };
+    let (mut u, mut v) = (Vec::with_capacity(axes.cells()), Vec::with_capacity(axes.cells()));
+    let mut sources = Vec::new();
+    for (t, generator) in FORCING_TIMES_S.iter().zip(snapshots) {
+        let slice_axes = Axes4 {
+            time_s: PointsAxis::single(*t),
+            ..axes.clone()
+        };
+        let slice = generator.materialize(slice_axes, policy)?;
+        u.extend_from_slice(&slice.u_mps);
+        v.extend_from_slice(&slice.v_mps);
+        sources.push(Provenance::generator(
+            "analytic_current",
+            &Snapshot {
+                t_s: *t,
+                field: generator,
+            },
+        ));
+    }
+    let provenance = Provenance::derived("analytic snapshots sampled at three times and three depths", sources);
+    Ok(GriddedCurrent::new(axes, u, v, policy, provenance)?)
+}
+
+fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    let source = match imported.provenance.clone() {
+        Provenance::Source {
+            source,
+            variable,
+            sha256,
+            notes,
+            attributes,
+            conversions,
+            ..
+        } => Provenance::Source {
+            source,
+            variable,
+            window: Some(d.domain),
+            sha256,
+            notes,
+            attributes,
+            conversions,
+        },
+        other => other,
+    };
+    let src = Bathymetry::new(imported.depth_m.clone(), source)?;
+    let g = src.geometry();
+    let dom = &d.domain;
+    if g.lon.start > dom.west_deg
+        || g.lon.end() < dom.east_deg
+        || g.lat.start > dom.south_deg
+        || g.lat.end() < dom.north_deg
+    {
+        return Err(BuildError::NotCovered(d.id));
+    }
+    let bathymetry = src.resample(geometry(dom, 0.01)?)?;
+    let currents = currents_at_times(geometry(dom, 0.05)?, &d.current_depths_m, &d.currents)?;
+    let env_axes = Axes4 {
+        time_s: PointsAxis::new("time", FORCING_TIMES_S.to_vec())?,
+        depth_m: PointsAxis::new("depth", d.science_depths_m.clone())?,
+        geometry: geometry(dom, 0.04)?,
+    };
+    let objective = Objective {
+        kind: ObjectiveKind::Reconstruction,
+        lattice: lattice_for(dom, d.lattice_depths_m.clone(), 0.5 * HORIZON_S)?,
+        kernel: d.kernel,
+    };
+    let qc = QcSpec {
+        valid_min: -2.0,
+        valid_max: 40.0,
+    };
+    let environment = environment(
+        &d.science,
+        &OsseOptions::default(),
+        &bathymetry,
+        env_axes,
+        objective,
+        qc,
+        "temperature",
+        "degC",
+    )?;
+    Ok(EpisodePack {
+        format: EPISODE_FORMAT.to_owned(),
+        id: d.id.to_owned(),
+        title: d.title.to_owned(),
+        description: d.description.to_owned(),
+        domain: d.domain,
+        bathymetry,
+        masks: MaskSpec {
+            shallow_threshold_m: d.shallow_threshold_m,
+            no_go: vec![],
+        },
+        currents: CurrentSpec::Gridded {
+            field: Box::new(currents),
+        },
+        environment,
+        mission: MissionSpec::reference(d.deployment, d.recovery),
+        segments: SegmentSpec::Off,
+    })
+}
+
+fn csf() -> Result<Design, BuildError> {
+    let front_center = GeoPoint::new(-87.45, 29.62);
+    let jet = |speed: f64, dir: f64| AnalyticCurrent::Sum {
+        parts: vec![
+            AnalyticCurrent::Jet {
+                center: front_center,
+                direction_deg: dir,
+                width_m: 12_000.0,
+                max_speed_mps: speed,
+                depth_efold_m: Some(120.0),
+            },
+            AnalyticCurrent::Uniform {
+                u_mps: 0.02,
+                v_mps: -0.03,
+            },
+        ],
+    };
+    Ok(Design {
+        id: "csf",
+        title: "Cross-shelf front (northern Gulf of Mexico)",
+        description: "A meandering cross-shelf temperature front over real ETOPO5 bathymetry, from the shelf south of Pensacola across the shelf break to the upper slope east of DeSoto Canyon, with a front-parallel jet at three times and three depths. One glider, 60 h, 0.42 m/s.",
+        domain: BoundingBox::new(-88.05, 29.10, -86.95, 30.55)?,
+        deployment: GeoPoint::new(-87.25, 29.93),
+        recovery: GeoPoint::new(-87.63, 29.35),
+        current_depths_m: [0.0, 50.0, 150.0],
+        currents: [jet(0.18, 245.0), jet(0.26, 250.0), jet(0.14, 240.0)],
+        science: OsseSpec::Front(FrontParams {
+            center: front_center,
+            offshore_direction_deg: 160.0,
+            offset_m: 0.0,
+            width_m: 8000.0,
+            mean: 27.0,
+            delta: 2.0,
+            vertical_gradient_per_m: -0.04,
+            efold_depth_m: 60.0,
+            meander_amplitude_m: 5000.0,
+            meander_wavelength_m: 50_000.0,
+            meander_speed_mps: 0.05,
+            sigma_floor: 0.1,
+            seed: 20_240_601,
+        }),
+        science_depths_m: vec![0.0, 10.0, 25.0, 50.0, 100.0, 200.0],
+        lattice_depths_m: vec![5.0, 25.0, 60.0],
+        kernel: Kernel {
+            horizontal_scale_m: 6000.0,
+            vertical_scale_m: 20.0,
+            time_scale_s: None,
+            prior_weight: 0.5,
+        },
+        shallow_threshold_m: 20.0,
+    })
+}
+
+fn dse() -> Result<Design, BuildError> {
+    // The eddy drifts west at 0.035 m/s (3 km/day), so its centre moves with the forcing times.
+    let drift = -0.035;
+    let center_at = |t: f64| {
+        let c0 = GeoPoint::new(-88.02, 28.78);
+        let (e, _) = crate::foundation::geo::metres_per_rad(crate::foundation::geo::rad_from_deg(c0.lat_deg));
+        GeoPoint::new(
+            c0.lon_deg + crate::foundation::geo::deg_from_rad(drift * t / e),
+            c0.lat_deg,
+        )
+    };
+    let eddy = |t: f64| AnalyticCurrent::Layered {
+        upper: Box::new(AnalyticCurrent::GaussianEddy {
+            center: center_at(t),
+            radius_m: 25_000.0,
+            max_speed_mps: 0.35,
+            anticlockwise: false,
+            depth_efold_m: Some(200.0),
+        }),
+        lower: Box::new(AnalyticCurrent::GaussianEddy {
+            center: center_at(t),
+            radius_m: 30_000.0,
+            max_speed_mps: 0.12,
+            anticlockwise: true,
+            depth_efold_m: None,
+        }),
+        interface_depth_m: 150.0,
+        transition_m: 40.0,
+    };
+    Ok(Design {
+        id: "dse",
+        title: "Depth-shear eddy (northern Gulf of Mexico slope)",
+        description: "A drifting warm-core eddy on the continental slope south of the Mississippi-Alabama shelf, over real ETOPO5 bathymetry: clockwise upper-layer flow that reverses below 150 m, frozen at three times and three depths, and the eddy's temperature anomaly as the hidden reference. One glider, 60 h, 0.42 m/s.",
+        domain: BoundingBox::new(-88.90, 28.45, -87.25, 29.45)?,
+        deployment: GeoPoint::new(-88.45, 29.00),
+        recovery: GeoPoint::new(-87.70, 28.85),
+        current_depths_m: [0.0, 150.0, 400.0],
+        currents: FORCING_TIMES_S.map(eddy),
+        science: OsseSpec::Eddy(EddyParams {
+            center: center_at(0.0),
+            radius_m: 25_000.0,
+            amplitude: 2.5,
+            mean: 28.5,
+            vertical_gradient_per_m: -0.035,
+            efold_depth_m: 150.0,
+            drift_u_mps: drift,
+            drift_v_mps: 0.0,
+            sigma_floor: 0.1,
+            seed: 20_240_602,
+        }),
+        science_depths_m: vec![0.0, 25.0, 50.0, 100.0, 200.0, 400.0],
+        lattice_depths_m: vec![10.0, 60.0, 150.0],
+        kernel: Kernel {
+            horizontal_scale_m: 6000.0,
+            vertical_scale_m: 30.0,
+            time_scale_s: None,
+            prior_weight: 0.5,
+        },
+        shallow_threshold_m: 20.0,
+    })
+}

@@ -1,0 +1,150 @@
+//! The plan-to-observation pipeline: preflight → planner (through the [`PlannerView`]) →
+//! engine → observation operator → evaluator → [`MissionResult`]. Manual and imported
+//! plans enter at [`run_plan`] and meet the same engine, sensor and evaluator.
+
+use crate::pipeline::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
+use crate::pipeline::episode::{Episode, PreflightError};
+use crate::planning::planners::{Planner, PlannerError, PlannerView, plan_fleet};
+use crate::planning::segments::SegmentError;
+use crate::science::{evaluate, observe};
+use crate::vehicle::engine::{EngineError, World, run_fleet};
+use crate::vehicle::flight::vehicle::FlightTier;
+use crate::vehicle::mission::{DivePreset, MissionSpec};
+use crate::vehicle::plan::{FleetPlan, PlanError, PlannerRef};
+
+/// Options of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Replace every glider's dive policy with a preset.
+    pub dive: Option<DivePreset>,
+    /// Refuse plans whose waypoints or legs leave open water (on by default). Off, the
+    /// engine flies the plan and reports the violation as a vehicle state.
+    pub check_plan: bool,
+    /// Fly every glider at this flight tier (the reference Slocum for the flight tiers).
+    pub flight: Option<FlightTier>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            dive: None,
+            check_plan: true,
+            flight: None,
+        }
+    }
+}
+
+/// Errors that stop an experiment (inputs, not vehicle outcomes).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExperimentError {
+    /// Preflight refused the mission.
+    #[error("preflight: {0}")]
+    Preflight(#[from] PreflightError),
+    /// The planner failed.
+    #[error(transparent)]
+    Planner(#[from] PlannerError),
+    /// The plan is invalid.
+    #[error("plan: {0}")]
+    Plan(#[from] PlanError),
+    /// The engine refused its inputs.
+    #[error("engine: {0}")]
+    Engine(#[from] EngineError),
+    /// The segmentation could not be built for this mission.
+    #[error(transparent)]
+    Segments(#[from] SegmentError),
+    /// The result could not be encoded.
+    #[error(transparent)]
+    Artifact(#[from] ArtifactError),
+}
+
+/// The episode's mission with options applied.
+pub fn mission_for(episode: &Episode, options: RunOptions) -> MissionSpec {
+    let m = episode.mission().clone();
+    let m = match options.dive {
+        Some(d) => m.with_dive(d),
+        None => m,
+    };
+    match options.flight {
+        Some(tier) => m.with_flight(tier),
+        None => m,
+    }
+}
+
+/// Plans every glider with a built-in or custom planner and runs the mission.
+pub fn run_planner(
+    episode: &Episode,
+    planner: &dyn Planner,
+    seed: u64,
+    options: RunOptions,
+) -> Result<MissionResult, ExperimentError> {
+    let mission = mission_for(episode, options);
+    let (plan, planner_ref) = plan_mission(episode, &mission, planner, seed)?;
+    run_plan(episode, mission, plan, planner_ref, options)
+}
+
+/// Preflights `mission` and plans every glider through the [`PlannerView`], without
+/// running it: what the page's Routes tab shows before a run.
+pub fn plan_mission(
+    episode: &Episode,
+    mission: &MissionSpec,
+    planner: &dyn Planner,
+    seed: u64,
+) -> Result<(FleetPlan, PlannerRef), ExperimentError> {
+    episode.preflight(mission)?;
+    let segments = episode.segmentation(mission)?;
+    let view: PlannerView<'_> = episode.planner_view(mission, &segments);
+    let plan = plan_fleet(planner, &view, seed)?;
+    let planner_ref = PlannerRef {
+        id: planner.id().to_owned(),
+        version: planner.version().to_owned(),
+        seed,
+    };
+    Ok((plan, planner_ref))
+}
+
+/// Runs a given fleet plan (manual, imported, or from [`run_planner`]).
+pub fn run_plan(
+    episode: &Episode,
+    mission: MissionSpec,
+    plan: FleetPlan,
+    planner: PlannerRef,
+    options: RunOptions,
+) -> Result<MissionResult, ExperimentError> {
+    let preflight = episode.preflight(&mission)?;
+    if options.check_plan {
+        plan.validate(&mission, episode.bathymetry(), episode.masks())?;
+    }
+    let world = World {
+        bathymetry: episode.bathymetry(),
+        masks: episode.masks(),
+        currents: episode.currents(),
+        mission: &mission,
+    };
+    let runs = run_fleet(world, &plan)?;
+    let observations = observe::observe(&runs, &mission.observation, episode.environment());
+    let segmentation = episode.segmentation(&mission)?;
+    let (science, lattice, posterior) =
+        evaluate::evaluate_on_lattice(episode.environment(), episode.bathymetry(), &observations);
+    let segments = metrics::segment_metrics(&segmentation, &lattice, &posterior, &runs, &observations);
+    let per_glider = metrics::glider_metrics(&runs, &observations);
+    let fleet = metrics::fleet_metrics(&runs, &observations, science);
+    let mut result = MissionResult {
+        episode: EpisodeRef {
+            id: episode.id().to_owned(),
+            digest: episode.digest().to_owned(),
+        },
+        sources: episode.sources(),
+        mission,
+        planner,
+        preflight,
+        plan,
+        runs,
+        observations,
+        metrics: fleet,
+        per_glider,
+        segments,
+        fingerprint: String::new(),
+    };
+    result.fingerprint = result.compute_fingerprint().map_err(ArtifactError::from)?;
+    Ok(result)
+}

@@ -1,0 +1,155 @@
+//! Planners and what they may see. A [`Planner`] receives a [`PlannerView`] — bathymetry,
+//! masks, currents, prior, uncertainty, sampling value, objective and mission — and
+//! returns a [`Plan`]. The view holds no reference to the hidden reference field, so no
+//! planner, built-in or external, can condition on the truth it is scored against.
+//!
+//! ```compile_fail,E0609
+//! # fn f(view: &glider_core::planning::planners::PlannerView<'_>) {
+//! let _ = view.reference; // no such field: the boundary is a type
+//! # }
+//! ```
+
+pub mod costs;
+mod direct;
+mod routes;
+
+pub use direct::Direct;
+pub use routes::{AStar, AStarKind, SCIENCE_DWELL_S, SCIENCE_WAYPOINTS, Transect};
+
+use crate::foundation::geo::BoundingBox;
+use crate::planning::segments::Segmentation;
+use crate::science::environment::{Objective, ScalarField};
+use crate::vehicle::mission::{GliderSpec, MissionSpec};
+use crate::vehicle::plan::Plan;
+use crate::world::bathymetry::{Bathymetry, OperationalMasks};
+use crate::world::currents::CurrentModel;
+
+/// Everything a planner is permitted to see.
+#[derive(Debug, Clone, Copy)]
+pub struct PlannerView<'a> {
+    /// Analysis domain.
+    pub domain: &'a BoundingBox,
+    /// Mission depth grid.
+    pub bathymetry: &'a Bathymetry,
+    /// Operational masks.
+    pub masks: &'a OperationalMasks,
+    /// Permitted currents.
+    pub currents: &'a CurrentModel,
+    /// Variable name of the science objective.
+    pub variable: &'a str,
+    /// Planner prior.
+    pub prior: &'a ScalarField,
+    /// Prior uncertainty σ.
+    pub uncertainty: &'a ScalarField,
+    /// Sampling value V.
+    pub sampling_value: &'a ScalarField,
+    /// Declared objective (lattice and kernel).
+    pub objective: &'a Objective,
+    /// Mission constraints.
+    pub mission: &'a MissionSpec,
+    /// Task decomposition: where each glider may route, and targets to visit.
+    pub segments: &'a Segmentation,
+}
+
+impl PlannerView<'_> {
+    /// Cells glider `id` may route through, if its segment restricts it.
+    pub fn allowed_for(&self, id: &str) -> Option<&[bool]> {
+        let k = self.mission.fleet.iter().position(|g| g.id == id)?;
+        self.segments.allowed(k)
+    }
+}
+
+/// Why a planner could not produce a plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlannerError {
+    /// No route exists under the planner's constraints.
+    #[error("planner `{planner}` found no route for glider `{glider}`: {reason}")]
+    NoRoute {
+        /// Planner id.
+        planner: String,
+        /// Glider id.
+        glider: String,
+        /// Why.
+        reason: String,
+    },
+    /// The planner id is unknown.
+    #[error("unknown planner `{0}`; available: {ids}", ids = ids().join(", "))]
+    Unknown(String),
+}
+
+/// A route planner.
+pub trait Planner {
+    /// Stable id (used on the command line and in provenance).
+    fn id(&self) -> &'static str;
+    /// Version, bumped whenever the planner's output for a given input changes.
+    fn version(&self) -> &'static str;
+    /// Plans a route for one glider; deterministic given the view and the seed.
+    fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError>;
+}
+
+/// Ids of the built-in planners: the design paper's five in its order, then additions.
+pub fn ids() -> Vec<&'static str> {
+    vec![
+        "direct",
+        "transect",
+        "bathy-astar",
+        "current-astar",
+        "science-astar",
+        "fastest-astar",
+    ]
+}
+
+/// Looks up a built-in planner by id.
+///
+/// ```
+/// assert_eq!(glider_core::planning::planners::by_id("direct").unwrap().id(), "direct");
+/// assert!(glider_core::planning::planners::by_id("teleport").is_err());
+/// ```
+pub fn by_id(id: &str) -> Result<Box<dyn Planner>, PlannerError> {
+    match id {
+        "direct" => Ok(Box::new(Direct)),
+        "transect" => Ok(Box::new(Transect)),
+        "bathy-astar" => Ok(Box::new(AStar(AStarKind::Bathymetry))),
+        "current-astar" => Ok(Box::new(AStar(AStarKind::Current))),
+        "science-astar" => Ok(Box::new(AStar(AStarKind::Science))),
+        "fastest-astar" => Ok(Box::new(AStar(AStarKind::Time))),
+        _ => Err(PlannerError::Unknown(id.to_owned())),
+    }
+}
+
+/// Plans every glider of the view's mission. Where the segmentation names target
+/// regions, each glider's route is planned leg by leg — deployment, each target centroid
+/// in track order, recovery — with the same planner, and the targets become waypoints.
+pub fn plan_fleet(
+    planner: &dyn Planner,
+    view: &PlannerView<'_>,
+    seed: u64,
+) -> Result<crate::vehicle::plan::FleetPlan, PlannerError> {
+    let targets = &view.segments.targets;
+    let mut plans = Vec::with_capacity(view.mission.fleet.len());
+    for glider in &view.mission.fleet {
+        if targets.is_empty() {
+            plans.push(planner.plan(view, glider, seed)?);
+            continue;
+        }
+        let stops: Vec<crate::foundation::geo::GeoPoint> = core::iter::once(glider.deployment)
+            .chain(targets.iter().map(|(_, p)| *p))
+            .chain(core::iter::once(glider.recovery))
+            .collect();
+        let mut whole: Option<Plan> = None;
+        for leg in stops.windows(2) {
+            let leg_glider = GliderSpec {
+                deployment: leg[0],
+                recovery: leg[1],
+                ..glider.clone()
+            };
+            let part = planner.plan(view, &leg_glider, seed)?;
+            match whole.as_mut() {
+                None => whole = Some(part),
+                Some(w) => w.waypoints.extend(part.waypoints.into_iter().skip(1)),
+            }
+        }
+        plans.extend(whole);
+    }
+    Ok(crate::vehicle::plan::FleetPlan { plans })
+}

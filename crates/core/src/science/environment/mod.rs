@@ -1,0 +1,269 @@
+//! The environment contract: a hidden reference scalar field (evaluator-only), the
+//! planner-visible prior, uncertainty and sampling value, the declared objective
+//! (evaluation lattice and reconstruction kernel), QC limits and provenance.
+//!
+//! The reference is stored here but sealed: [`ReferenceField`] has no public way to read
+//! its values. Only the observation operator and the evaluator, in [`crate::science`],
+//! can sample it. Planners see the other roles through
+//! [`crate::planning::planners::PlannerView`], which has no path to the reference at all.
+
+pub mod osse;
+
+use serde::{Deserialize, Serialize};
+
+use crate::foundation::geo::LonLat;
+use crate::foundation::grid::{Field4, GridError, RegularAxis, SampleError, SupportPolicy};
+use crate::foundation::provenance::Provenance;
+use crate::science::reference::ReferenceField;
+
+/// A planner-visible scalar field with its out-of-support policy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ScalarField {
+    /// Values on 4D axes.
+    pub field: Field4,
+    /// Out-of-support policy.
+    pub policy: SupportPolicy,
+}
+
+impl ScalarField {
+    /// Samples the field (linear in each axis).
+    #[inline]
+    pub fn sample(&self, p: LonLat, depth_m: f64, t_s: f64) -> Result<f64, SampleError> {
+        self.field.sample(p, depth_m, t_s, self.policy)
+    }
+}
+
+/// What the evaluator scores.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectiveKind {
+    /// Reconstruct the reference on the lattice from the prior and the observations.
+    Reconstruction,
+}
+
+/// The evaluation lattice: a regular lon/lat grid at several depths, at one analysis time.
+/// Points below the seabed are left out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Lattice {
+    /// Longitudes (degrees).
+    pub lon: RegularAxis,
+    /// Latitudes (degrees).
+    pub lat: RegularAxis,
+    /// Depths (m).
+    pub depths_m: Vec<f64>,
+    /// Analysis time (s since the mission epoch).
+    pub time_s: f64,
+}
+
+/// The distance-weighted local-kernel (Barnes-type) update used by the evaluator:
+/// post = prior + Σ wᵢ dᵢ / (prior_weight + Σ wᵢ), with dᵢ the observation minus the prior
+/// at the observation and wᵢ = exp(−½(Δh/Lh)² − ½(Δz/Lz)² − ½(Δt/Lt)²).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Kernel {
+    /// Horizontal length scale Lh (m).
+    pub horizontal_scale_m: f64,
+    /// Vertical length scale Lz (m).
+    pub vertical_scale_m: f64,
+    /// Time scale Lt (s); `None` ignores time separation.
+    pub time_scale_s: Option<f64>,
+    /// Weight of the prior against the summed observation weights (> 0 keeps far
+    /// points at the prior).
+    pub prior_weight: f64,
+}
+
+/// The declared scientific objective.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Objective {
+    /// Kind of objective.
+    pub kind: ObjectiveKind,
+    /// Where skill is measured.
+    pub lattice: Lattice,
+    /// Reconstruction kernel.
+    pub kernel: Kernel,
+}
+
+/// QC limits for observations.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct QcSpec {
+    /// Smallest plausible value.
+    pub valid_min: f64,
+    /// Largest plausible value.
+    pub valid_max: f64,
+}
+
+/// Errors in an environment.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvironmentError {
+    /// A role's grid is invalid.
+    #[error("environment `{role}`: {source}")]
+    Grid {
+        /// Which role.
+        role: &'static str,
+        /// What is wrong.
+        source: GridError,
+    },
+    /// A kernel, lattice or QC parameter is invalid.
+    #[error("environment field `{field}` = {value}: {reason}")]
+    BadValue {
+        /// Dotted field path.
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+}
+
+/// The environment pack of an episode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Environment {
+    /// Scalar variable (e.g. `temperature`).
+    pub variable: String,
+    /// Its units (e.g. `degC`).
+    pub units: String,
+    reference: ReferenceField,
+    /// Planner prior (the background the evaluator updates).
+    pub prior: ScalarField,
+    /// Prior uncertainty σ (variable units).
+    pub uncertainty: ScalarField,
+    /// Planner-visible sampling value V (dimensionless, 0..1).
+    pub sampling_value: ScalarField,
+    /// Declared objective.
+    pub objective: Objective,
+    /// QC limits.
+    pub qc: QcSpec,
+    /// How the environment was made.
+    pub provenance: Provenance,
+}
+
+fn check(field: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), EnvironmentError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(EnvironmentError::BadValue { field, value, reason })
+    }
+}
+
+impl Environment {
+    /// Assembles and validates an environment.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        variable: String,
+        units: String,
+        reference: ReferenceField,
+        prior: ScalarField,
+        uncertainty: ScalarField,
+        sampling_value: ScalarField,
+        objective: Objective,
+        qc: QcSpec,
+        provenance: Provenance,
+    ) -> Result<Self, EnvironmentError> {
+        let env = Self {
+            variable,
+            units,
+            reference,
+            prior,
+            uncertainty,
+            sampling_value,
+            objective,
+            qc,
+            provenance,
+        };
+        env.validate()?;
+        Ok(env)
+    }
+
+    /// Checks every role and parameter.
+    pub fn validate(&self) -> Result<(), EnvironmentError> {
+        self.reference.validate().map_err(|source| EnvironmentError::Grid {
+            role: "reference",
+            source,
+        })?;
+        for (role, f) in [
+            ("prior", &self.prior),
+            ("uncertainty", &self.uncertainty),
+            ("sampling_value", &self.sampling_value),
+        ] {
+            f.field
+                .validate(role)
+                .map_err(|source| EnvironmentError::Grid { role, source })?;
+        }
+        let k = &self.objective.kernel;
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        check(
+            "objective.kernel.horizontal_scale_m",
+            k.horizontal_scale_m,
+            pos(k.horizontal_scale_m),
+            "must be positive",
+        )?;
+        check(
+            "objective.kernel.vertical_scale_m",
+            k.vertical_scale_m,
+            pos(k.vertical_scale_m),
+            "must be positive",
+        )?;
+        if let Some(t) = k.time_scale_s {
+            check("objective.kernel.time_scale_s", t, pos(t), "must be positive")?;
+        }
+        check(
+            "objective.kernel.prior_weight",
+            k.prior_weight,
+            k.prior_weight.is_finite() && k.prior_weight >= 0.0,
+            "must be ≥ 0",
+        )?;
+        let l = &self.objective.lattice;
+        l.lon.validate("lattice.lon").map_err(|source| EnvironmentError::Grid {
+            role: "lattice",
+            source,
+        })?;
+        l.lat.validate("lattice.lat").map_err(|source| EnvironmentError::Grid {
+            role: "lattice",
+            source,
+        })?;
+        crate::foundation::grid::check_cells("lattice", &[l.lon.len, l.lat.len, l.depths_m.len()]).map_err(
+            |source| EnvironmentError::Grid {
+                role: "lattice",
+                source,
+            },
+        )?;
+        check(
+            "objective.lattice.depths_m",
+            l.depths_m.len() as f64,
+            !l.depths_m.is_empty() && l.depths_m.iter().all(|d| d.is_finite() && *d >= 0.0),
+            "needs at least one finite depth ≥ 0",
+        )?;
+        check(
+            "objective.lattice.time_s",
+            l.time_s,
+            l.time_s.is_finite(),
+            "must be finite",
+        )?;
+        check(
+            "qc.valid_max",
+            self.qc.valid_max,
+            self.qc.valid_min.is_finite() && self.qc.valid_max.is_finite() && self.qc.valid_min < self.qc.valid_max,
+            "must exceed a finite qc.valid_min",
+        )?;
+        Ok(())
+    }
+
+    /// The sealed reference (no values are readable through it outside the evaluator).
+    pub fn reference(&self) -> &ReferenceField {
+        &self.reference
+    }
+
+    /// The same environment with another reference: the knob the information-boundary
+    /// test turns to show that plans and trajectories do not depend on the reference.
+    pub fn with_reference(mut self, reference: ReferenceField) -> Result<Self, EnvironmentError> {
+        self.reference = reference;
+        self.validate()?;
+        Ok(self)
+    }
+}

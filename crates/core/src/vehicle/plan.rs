@@ -1,0 +1,264 @@
+//! Plans: ordered waypoints with acceptance radius and dwell, and the provenance of the
+//! planner that made them; validation against the grid and masks.
+//!
+//! A plan is the only thing a planner hands to the engine, whichever planner it is:
+//! hand-drawn, built-in, or imported from an external method.
+
+use serde::{Deserialize, Serialize};
+
+use crate::foundation::geo::{GeoPoint, LonLat, inverse};
+use crate::vehicle::mission::{MissionSpec, WaypointDefaults};
+use crate::world::bathymetry::{Bathymetry, OperationalMasks, PointClass};
+
+/// One waypoint of a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Waypoint {
+    /// Longitude (degrees east).
+    pub lon_deg: f64,
+    /// Latitude (degrees north).
+    pub lat_deg: f64,
+    /// The waypoint is reached within this horizontal distance (m).
+    pub acceptance_radius_m: f64,
+    /// Time to loiter at the waypoint once reached (s).
+    pub dwell_s: f64,
+}
+
+impl Waypoint {
+    /// A waypoint at a point with the mission's default acceptance radius and dwell.
+    pub fn at(p: GeoPoint, defaults: &WaypointDefaults) -> Self {
+        Self {
+            lon_deg: p.lon_deg,
+            lat_deg: p.lat_deg,
+            acceptance_radius_m: defaults.acceptance_radius_m,
+            dwell_s: defaults.dwell_s,
+        }
+    }
+
+    /// The waypoint position.
+    pub fn point(&self) -> GeoPoint {
+        GeoPoint::new(self.lon_deg, self.lat_deg)
+    }
+}
+
+/// Who made a plan and how.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct PlanProvenance {
+    /// Planner id (`direct`, `manual`, an external method's name, ...).
+    pub planner: String,
+    /// Planner version.
+    pub version: String,
+    /// Seed the planner was run with.
+    pub seed: u64,
+    /// Planner parameters.
+    pub params: serde_json::Value,
+}
+
+/// The ordered waypoints for one glider.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Plan {
+    /// The glider this plan is for.
+    pub glider_id: String,
+    /// Waypoints in the order they are visited.
+    pub waypoints: Vec<Waypoint>,
+    /// Origin of the plan.
+    pub provenance: PlanProvenance,
+}
+
+/// One plan per glider of the fleet.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct FleetPlan {
+    /// Plans, in fleet order.
+    pub plans: Vec<Plan>,
+}
+
+/// Why a plan cannot be flown.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// No waypoints.
+    #[error("plan for glider `{glider}` has no waypoints")]
+    Empty {
+        /// Glider id.
+        glider: String,
+    },
+    /// A waypoint coordinate or parameter is not finite or out of range.
+    #[error("plan for glider `{glider}`, waypoint {index}: {reason}")]
+    BadWaypoint {
+        /// Glider id.
+        glider: String,
+        /// Waypoint index.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A waypoint lies on land, in a no-go zone, or off the grid.
+    #[error("plan for glider `{glider}`, waypoint {index} at ({lon_deg:.5}, {lat_deg:.5}) is {class}")]
+    WaypointNotInOcean {
+        /// Glider id.
+        glider: String,
+        /// Waypoint index.
+        index: usize,
+        /// Longitude (degrees).
+        lon_deg: f64,
+        /// Latitude (degrees).
+        lat_deg: f64,
+        /// `on land`, ``in the no-go zone `name` ``, or `outside the mission grid`.
+        class: String,
+    },
+    /// The straight leg between two waypoints crosses land or a no-go zone.
+    #[error("plan for glider `{glider}`: leg {leg} (waypoint {leg} to {next}) crosses {class} near ({lon_deg:.5}, {lat_deg:.5})", next = leg + 1)]
+    LegBlocked {
+        /// Glider id.
+        glider: String,
+        /// Index of the leg's first waypoint.
+        leg: usize,
+        /// Where the leg first leaves open water (degrees).
+        lon_deg: f64,
+        /// Where the leg first leaves open water (degrees).
+        lat_deg: f64,
+        /// `land`, ``the no-go zone `name` ``, or `the grid edge`.
+        class: String,
+    },
+    /// The fleet plan does not match the fleet.
+    #[error("fleet plan: {0}")]
+    FleetMismatch(String),
+}
+
+/// What blocks a point, naming the no-go zone so the user knows which polygon to move.
+fn blocked(class: PointClass, masks: &OperationalMasks) -> Option<String> {
+    match class {
+        PointClass::Land => Some("land".to_owned()),
+        PointClass::NoGo(k) => Some(match masks.spec().no_go.get(k) {
+            Some(z) => format!("the no-go zone `{}`", z.name),
+            None => "a no-go zone".to_owned(),
+        }),
+        PointClass::OutOfDomain => Some("the grid edge".to_owned()),
+        PointClass::Ocean | PointClass::Shallow => None,
+    }
+}
+
+impl Plan {
+    /// Checks coordinates, parameters, and that waypoints and straight legs stay in water
+    /// (shallow water is allowed: it is a planning cost, not a wall). Legs are sampled
+    /// every 100 m or at a quarter of a grid cell, whichever is finer.
+    pub fn validate(&self, bathy: &Bathymetry, masks: &OperationalMasks) -> Result<(), PlanError> {
+        let glider = || self.glider_id.clone();
+        if self.waypoints.is_empty() {
+            return Err(PlanError::Empty { glider: glider() });
+        }
+        let mut points: Vec<LonLat> = Vec::with_capacity(self.waypoints.len());
+        for (index, w) in self.waypoints.iter().enumerate() {
+            let p = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
+                glider: glider(),
+                index,
+                reason: e.to_string(),
+            })?;
+            if !(w.acceptance_radius_m.is_finite() && w.acceptance_radius_m > 0.0) {
+                return Err(PlanError::BadWaypoint {
+                    glider: glider(),
+                    index,
+                    reason: format!("acceptance_radius_m = {} must be positive", w.acceptance_radius_m),
+                });
+            }
+            if !(w.dwell_s.is_finite() && w.dwell_s >= 0.0) {
+                return Err(PlanError::BadWaypoint {
+                    glider: glider(),
+                    index,
+                    reason: format!("dwell_s = {} must be ≥ 0", w.dwell_s),
+                });
+            }
+            if let Some(class) = blocked(masks.classify(bathy, p), masks) {
+                return Err(PlanError::WaypointNotInOcean {
+                    glider: glider(),
+                    index,
+                    lon_deg: w.lon_deg,
+                    lat_deg: w.lat_deg,
+                    class: match class.as_str() {
+                        "land" => "on land".to_owned(),
+                        "the grid edge" => "outside the mission grid".to_owned(),
+                        zone => format!("in {zone}"),
+                    },
+                });
+            }
+            points.push(p);
+        }
+        let g = bathy.geometry();
+        let cell_m = 0.25 * 111_000.0 * g.lat.step.min(g.lon.step);
+        let spacing_m = cell_m.min(100.0);
+        for (leg, pair) in points.windows(2).enumerate() {
+            if let Some((p, class)) = first_blocked_on_leg(pair[0], pair[1], spacing_m, bathy, masks) {
+                let q = p.to_geo();
+                return Err(PlanError::LegBlocked {
+                    glider: glider(),
+                    leg,
+                    lon_deg: q.lon_deg,
+                    lat_deg: q.lat_deg,
+                    class,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// First sample along the straight (lon/lat-linear) leg that is not open water.
+fn first_blocked_on_leg(
+    a: LonLat,
+    b: LonLat,
+    spacing_m: f64,
+    bathy: &Bathymetry,
+    masks: &OperationalMasks,
+) -> Option<(LonLat, String)> {
+    let length_m = inverse(a, b).map(|g| g.distance_m).unwrap_or(0.0);
+    let n = ((length_m / spacing_m).ceil() as usize).clamp(1, 1_000_000);
+    (1..n).find_map(|k| {
+        let f = k as f64 / n as f64;
+        let p = LonLat::new(
+            a.lon_rad + f * (b.lon_rad - a.lon_rad),
+            a.lat_rad + f * (b.lat_rad - a.lat_rad),
+        );
+        blocked(masks.classify(bathy, p), masks).map(|c| (p, c))
+    })
+}
+
+impl FleetPlan {
+    /// Checks there is exactly one plan per glider, in fleet order, and each is valid.
+    pub fn validate(
+        &self,
+        mission: &MissionSpec,
+        bathy: &Bathymetry,
+        masks: &OperationalMasks,
+    ) -> Result<(), PlanError> {
+        if self.plans.len() != mission.fleet.len() {
+            return Err(PlanError::FleetMismatch(format!(
+                "{} plans for {} gliders",
+                self.plans.len(),
+                mission.fleet.len()
+            )));
+        }
+        for (plan, glider) in self.plans.iter().zip(&mission.fleet) {
+            if plan.glider_id != glider.id {
+                return Err(PlanError::FleetMismatch(format!(
+                    "plan for `{}` where glider `{}` was expected",
+                    plan.glider_id, glider.id
+                )));
+            }
+            plan.validate(bathy, masks)?;
+        }
+        Ok(())
+    }
+}
+
+/// Identity of the planner that made a result.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlannerRef {
+    /// Planner id.
+    pub id: String,
+    /// Planner version.
+    pub version: String,
+    /// Seed.
+    pub seed: u64,
+}
