@@ -1,0 +1,98 @@
+// Small DOM helpers the page's modules share: elements by id (a missing or mistyped id
+// throws at once instead of failing later on null), form values, HTML escaping, select
+// options, the tab's alert paragraph for a commit's outcome, and where focus goes when a
+// row it sat on is deleted. Nothing here knows the experiment.
+
+/** The element with `id`; throws when there is none. */
+export function $(/** @type {string} */ id) {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`the page has no element #${id}`);
+  return el;
+}
+
+/** @typedef {HTMLInputElement | HTMLSelectElement | HTMLTextAreaElement} Field */
+
+/** The form control with `id` (input, select or textarea). */
+export function field(/** @type {string} */ id) {
+  const el = $(id);
+  if (!(el instanceof HTMLInputElement || el instanceof HTMLSelectElement || el instanceof HTMLTextAreaElement)) {
+    throw new Error(`#${id} is a ${el.tagName}, not a form control`);
+  }
+  return /** @type {Field} */ (el);
+}
+
+/** The `<input>` with `id` (checkboxes, ranges, files). */
+export function input(/** @type {string} */ id) {
+  const el = $(id);
+  if (!(el instanceof HTMLInputElement)) throw new Error(`#${id} is a ${el.tagName}, not an input`);
+  return el;
+}
+
+/** The `<button>` with `id`. */
+export function button(/** @type {string} */ id) {
+  const el = $(id);
+  if (!(el instanceof HTMLButtonElement)) throw new Error(`#${id} is a ${el.tagName}, not a button`);
+  return el;
+}
+
+/** A control's value as text. */
+export const value = (/** @type {string} */ id) => field(id).value;
+
+/** A control's value as a number (`Number("")` is 0, as the forms have always read it). */
+export const num = (/** @type {string} */ id) => Number(field(id).value);
+
+/** Text for HTML: `&`, `<`, `>` and `"` escaped. */
+export const esc = (/** @type {unknown} */ s) =>
+  String(s).replace(/[&<>"]/g, (c) => /** @type {Record<string, string>} */ ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+
+/** Sets the text of the element `id`. */
+export function say(/** @type {string} */ id, /** @type {string} */ text) {
+  $(id).textContent = text;
+}
+
+/**
+ * Fills a select with `values` (shown through `label`) unless it already holds that many
+ * options, so a chosen value survives a refresh.
+ * @param {string} id
+ * @param {readonly string[]} values
+ * @param {(v: string) => string} [label]
+ */
+export function fillSelect(id, values, label = (v) => v) {
+  const el = $(id);
+  if (!(el instanceof HTMLSelectElement)) throw new Error(`#${id} is not a select`);
+  if (el.options.length === values.length) return;
+  el.innerHTML = values.map((v) => `<option value="${esc(v)}">${esc(label(v))}</option>`).join("");
+}
+
+/** The `data-*` attribute `key` of the element an event hit, or undefined. */
+export function dataOf(/** @type {Event} */ e, /** @type {string} */ key) {
+  return e.target instanceof HTMLElement ? e.target.dataset[key] : undefined;
+}
+
+/**
+ * Shows a commit's outcome in the tab's alert paragraph `errorId`: cleared when the edit
+ * was applied, the reason when it was refused. Returns whether it was applied.
+ * @param {import("./store.js").Store} store
+ * @param {(copy: import("./types.js").Spec) => import("./types.js").Spec | void} edit
+ * @param {string | null} errorId
+ * @param {string} [what]  what the refusal says is kept ("window", "route", …)
+ */
+export async function commitIn(store, edit, errorId, what) {
+  const outcome = await store.commit(edit, what);
+  if (errorId) say(errorId, outcome.ok ? "" : outcome.message);
+  return outcome.ok;
+}
+
+/**
+ * After deleting row `k` of a list re-rendered from the spec, focus stays in the list: on
+ * the delete button (`[data-key="…"]`) now at `k`, else the last one, else `fallbackId`.
+ * @param {string} containerId
+ * @param {string} key  the data attribute's name as in HTML (`wp-del`)
+ * @param {number} k
+ * @param {string} fallbackId
+ */
+export function focusAfterDelete(containerId, key, k, fallbackId) {
+  const buttons = [...$(containerId).querySelectorAll(`[data-${key}]`)];
+  const next = /** @type {HTMLElement | undefined} */ (buttons[Math.min(k, buttons.length - 1)]);
+  (next ?? $(fallbackId)).focus();
+}

@@ -1,0 +1,85 @@
+// The page's view of the science core's wasm module (web/dist/pkg/glider_web.js, made by
+// wasm-bindgen with --no-typescript): the exports the workers use, from crates/web/src/
+// lib.rs, studio.rs and files.rs. Written by hand, so tsc checks the workers' calls
+// against this file, not against the Rust: change both together. Methods returning
+// `string` return JSON unless their doc comment in Rust says otherwise; every one may
+// throw the core's error.
+
+/** Loads and instantiates the wasm module; resolves once it can be used. */
+export default function init(): Promise<unknown>;
+
+/** The built-in planners' ids. */
+export function planner_ids(): string[];
+/** Verifies a bundle: `{episode, title, fingerprint, metrics}`. */
+export function verifyBundle(name: string, bytes: Uint8Array): string;
+/** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */
+export function inspectSlocum(name: string, bytes: Uint8Array, cache_names: string[], cache_texts: string[]): string;
+/** `glider-range inspect --json` of a file read through `read(offset, length)`. */
+export function inspectRange(name: string, len: number, read: (offset: number, length: number) => Uint8Array, max_cells?: number): string;
+
+interface Freeable {
+  free(): void;
+}
+
+export class WebStudio implements Freeable {
+  constructor();
+  free(): void;
+  default_spec(id: string, dive: string | null): string;
+  slocum_vehicle(): string;
+  dive_presets(): string;
+  relief_geometry(): string;
+  /** m, positive down, NaN where missing, row-major. */
+  relief_depths(): Float32Array;
+  science_preset(kind: string, spec: string, seed: number): string;
+  current_preset(kind: string, spec: string): string;
+  build(spec: string): WebBuilt;
+  import_relief(name: string, bytes: Uint8Array): string;
+  import_currents(name: string, bytes: Uint8Array, spec: string): string;
+  import_science(name: string, bytes: Uint8Array, spec: string): string;
+  import_plan(name: string, bytes: Uint8Array, spec: string): string;
+}
+
+export class WebBuilt implements Freeable {
+  free(): void;
+  /** The episode digest (plain text). */
+  digest(): string;
+  summary(): string;
+  grid_geometry(): string;
+  depths(): Float32Array;
+  mask_classes(): Uint8Array;
+  current_slice(t_s: number, depth_m: number, n: number): string;
+  science_slice(role: string, t_s: number, depth_m: number, n: number): string;
+  science_curtain(role: string, path: string, depths_m: Float64Array): string;
+  reference_slice(scored: WebResult, t_s: number, depth_m: number, n: number): string;
+  segments(): string;
+  preflight(): string;
+  plan(): string;
+  run(): WebResult;
+  /** The bytes `glider-range run --bundle` writes. */
+  bundle(result: WebResult): Uint8Array;
+}
+
+export class WebResult implements Freeable {
+  free(): void;
+  /** The scientific fingerprint (plain text). */
+  fingerprint(): string;
+  metrics(): string;
+  file_names(): string[];
+  /** An artifact's text. */
+  file(name: string): string;
+}
+
+export class WebGeoTiff implements Freeable {
+  free(): void;
+  static openRange(name: string, len: number, read: (offset: number, length: number) => Uint8Array, remote: boolean, max_cells?: number): WebGeoTiff;
+  info(): string;
+  readWindow(west_deg: number, south_deg: number, east_deg: number, north_deg: number, resolution_deg?: number | null): string;
+}
+
+export class WebBenchmark implements Freeable {
+  constructor();
+  free(): void;
+  mission_count(): number;
+  /** Fingerprint lines of missions `start..end` of the benchmark matrix (plain text). */
+  run_range(start: number, end: number): string;
+}
