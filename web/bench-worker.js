@@ -15,6 +15,6 @@ onmessage = async (event) => {
     const t0 = performance.now();
     postMessage({ type: "done", start, lines: bench.run_range(start, end), ms: performance.now() - t0 });
   } catch (e) {
-    postMessage({ type: "error", message: String(e && e.message ? e.message : e) });
+    postMessage({ type: "error", message: String(/** @type {any} */ (e)?.message || e) });
   }
 };

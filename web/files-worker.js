@@ -5,16 +5,21 @@
 import init, { WebGeoTiff, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
 
 const ready = init();
+/** @type {import("./pkg/glider_web.js").WebGeoTiff | null} */
 let cog = null;
 
-const message = (e) => String(e && e.message ? e.message : e);
+const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e);
 
-function fileReader(file) {
+/** @typedef {(offset: number, length: number) => Uint8Array} RangeReader */
+
+/** @returns {RangeReader} */
+function fileReader(/** @type {File} */ file) {
   const frs = new FileReaderSync();
   return (offset, length) => new Uint8Array(frs.readAsArrayBuffer(file.slice(offset, offset + length)));
 }
 
-function httpReader(url) {
+/** @returns {RangeReader} */
+function httpReader(/** @type {string} */ url) {
   return (offset, length) => {
     const xhr = new XMLHttpRequest();
     xhr.open("GET", url, false);
@@ -26,7 +31,7 @@ function httpReader(url) {
   };
 }
 
-function httpLength(url) {
+function httpLength(/** @type {string} */ url) {
   const xhr = new XMLHttpRequest();
   xhr.open("HEAD", url, false);
   xhr.send();
@@ -38,6 +43,8 @@ function httpLength(url) {
 const SLOCUM = /\.[sdte][bc]d$/i;
 
 onmessage = async (event) => {
+  /** @type {{type: "inspect", file: File, caches?: File[]} | {type: "open-cog", url: string}
+   *   | {type: "cog-window", west: number, south: number, east: number, north: number, resolution?: number}} */
   const msg = event.data;
   await ready;
   try {
@@ -56,7 +63,7 @@ onmessage = async (event) => {
     } else if (msg.type === "open-cog") {
       if (cog) cog.free();
       cog = null;
-      cog = WebGeoTiff.openRange(msg.url.split("/").pop(), httpLength(msg.url), httpReader(msg.url), true);
+      cog = WebGeoTiff.openRange(msg.url.split("/").pop() ?? "", httpLength(msg.url), httpReader(msg.url), true);
       postMessage({ type: "cog", info: JSON.parse(cog.info()) });
     } else if (msg.type === "cog-window") {
       if (!cog) throw new Error("open a COG first");

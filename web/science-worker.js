@@ -11,31 +11,67 @@ import init, { WebStudio, planner_ids, verifyBundle } from "./pkg/glider_web.js"
 
 export const PROTOCOL = 1;
 
-let studio = null;
-let built = null; // [specText, WebBuilt]: the last spec built, reused while it is unchanged
-let scored = null; // [specText, WebResult]: the last single run, the proof of scoring for revealReference
+/** @typedef {import("./pkg/glider_web.js").WebBuilt} WebBuilt */
+/** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
+/** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
+ *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[]}} Args  every op's arguments, by name */
 
+/** @type {WebStudio | null} */
+let studio = null;
+/** @type {[string, WebBuilt] | null} the last spec built, reused while it is unchanged */
+let built = null;
+/** @type {[string, WebResult] | null} the last single run, the proof of scoring for revealReference */
+let scored = null;
+
+/** The studio, once the wasm module is ready (every request waits for it). */
+function core() {
+  if (!studio) throw new Error("the science core is not loaded");
+  return studio;
+}
+
+/**
+ * @param {number} id
+ * @param {string} stage
+ * @param {number} done
+ * @param {number} total
+ */
 function progress(id, stage, done, total) {
   postMessage({ v: PROTOCOL, id, kind: "progress", stage, done, total });
 }
 
-function episodeFor(spec) {
+function episodeFor(/** @type {string} */ spec) {
   if (built && built[0] === spec) return built[1];
-  const next = studio.build(spec);
+  const next = core().build(spec);
   if (built) built[1].free();
   built = [spec, next];
   return next;
 }
 
+/** Why a request failed, as the page shows it (wasm errors are Errors, others as they are). */
+const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e);
+
+/**
+ * The answer to `build` (types.js `Built`).
+ * @param {WebBuilt} b
+ * @returns {import("./app/types.js").Built}
+ */
 function describe(b) {
-  const out = { summary: JSON.parse(b.summary()), grid: JSON.parse(b.grid_geometry()) };
-  out.depths = b.depths();
-  out.classes = b.mask_classes();
-  try { out.preflight = JSON.parse(b.preflight()); } catch (e) { out.preflightError = String(e.message || e); }
-  try { out.segments = JSON.parse(b.segments()); } catch (e) { out.segmentsError = String(e.message || e); }
+  /** @type {import("./app/types.js").Built} */
+  const out = { summary: JSON.parse(b.summary()), grid: JSON.parse(b.grid_geometry()), depths: b.depths(), classes: b.mask_classes() };
+  try { out.preflight = JSON.parse(b.preflight()); } catch (e) { out.preflightError = message(e); }
+  try { out.segments = JSON.parse(b.segments()); } catch (e) { out.segmentsError = message(e); }
   return out;
 }
 
+/**
+ * Builds (or reuses), runs and exports one spec (types.js `RunValue`).
+ * @param {number} id
+ * @param {string} spec
+ * @param {string} stage
+ * @param {number} done
+ * @param {number} total
+ * @returns {import("./app/types.js").RunValue}
+ */
 function runOne(id, spec, stage, done, total, keep = false) {
   progress(id, `${stage}: building the episode`, done, total);
   const b = episodeFor(spec);
@@ -43,6 +79,7 @@ function runOne(id, spec, stage, done, total, keep = false) {
   const t0 = performance.now();
   const result = b.run();
   const elapsedMs = performance.now() - t0;
+  /** @type {Record<string, string>} */
   const files = {};
   for (const name of result.file_names()) files[name] = result.file(name);
   const bundle = b.bundle(result);
@@ -63,17 +100,18 @@ function runOne(id, spec, stage, done, total, keep = false) {
   return value;
 }
 
+/** @type {Record<string, (args: Args, id: number) => unknown>} */
 const OPS = {
   hello: () => ({
     protocol: PROTOCOL,
     planners: planner_ids(),
-    divePresets: JSON.parse(studio.dive_presets()),
-    slocumVehicle: JSON.parse(studio.slocum_vehicle()),
-    relief: { geometry: JSON.parse(studio.relief_geometry()), depths: studio.relief_depths() },
+    divePresets: JSON.parse(core().dive_presets()),
+    slocumVehicle: JSON.parse(core().slocum_vehicle()),
+    relief: { geometry: JSON.parse(core().relief_geometry()), depths: core().relief_depths() },
   }),
-  defaultSpec: ({ base, dive }) => studio.default_spec(base, dive ?? null),
-  sciencePreset: ({ kind, spec, seed }) => studio.science_preset(kind, spec, seed),
-  currentPreset: ({ kind, spec }) => studio.current_preset(kind, spec),
+  defaultSpec: ({ base, dive }) => core().default_spec(base, dive ?? null),
+  sciencePreset: ({ kind, spec, seed }) => core().science_preset(kind, spec, seed),
+  currentPreset: ({ kind, spec }) => core().current_preset(kind, spec),
   build: ({ spec }, id) => {
     progress(id, "building the episode", 0, 1);
     return describe(episodeFor(spec));
@@ -93,26 +131,25 @@ const OPS = {
     return JSON.parse(episodeFor(spec).reference_slice(scored[1], t_s, depth_m, n));
   },
   batch: ({ specs }, id) => specs.map((spec, k) => {
-    const r = runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length);
-    delete r.bundle;
-    delete r.files;
+    const { bundle, files, ...r } = runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length);
     return r;
   }),
-  importRelief: ({ file }) => JSON.parse(studio.import_relief(file.name, read(file))),
-  importCurrents: ({ file, spec }) => JSON.parse(studio.import_currents(file.name, read(file), spec)),
-  importScience: ({ file, spec }) => JSON.parse(studio.import_science(file.name, read(file), spec)),
-  importPlan: ({ file, spec }) => JSON.parse(studio.import_plan(file.name, read(file), spec)),
+  importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
+  importCurrents: ({ file, spec }) => JSON.parse(core().import_currents(file.name, read(file), spec)),
+  importScience: ({ file, spec }) => JSON.parse(core().import_science(file.name, read(file), spec)),
+  importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
   verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),
 };
 
-function read(file) {
+function read(/** @type {File} */ file) {
   return new Uint8Array(new FileReaderSync().readAsArrayBuffer(file));
 }
 
 const ready = init().then(() => { studio = new WebStudio(); });
 
 onmessage = async (event) => {
-  const { v, id, op, args } = event.data || {};
+  /** @type {{v?: number, id?: number, op?: string, args?: Args}} */
+  const { v, id = 0, op = "", args } = event.data || {};
   if (v !== PROTOCOL) {
     postMessage({ v: PROTOCOL, id, kind: "error", message: `protocol version ${v} is not ${PROTOCOL}` });
     return;
@@ -121,9 +158,9 @@ onmessage = async (event) => {
     await ready;
     const fn = OPS[op];
     if (!fn) throw new Error(`unknown request \`${op}\``);
-    const value = fn(args || {}, id);
+    const value = fn(args || /** @type {Args} */ ({}), id);
     postMessage({ v: PROTOCOL, id, kind: "ok", value });
   } catch (e) {
-    postMessage({ v: PROTOCOL, id, kind: "error", message: String(e && e.message ? e.message : e) });
+    postMessage({ v: PROTOCOL, id, kind: "error", message: message(e) });
   }
 };

@@ -2,23 +2,26 @@
 // name that changes with each build, so a new build replaces the old cache; later visits
 // are served from the cache first and work without a network.
 const CACHE = "glider-range-__BUILD__";
+// Every page module (app/*.js): scripts/build-web.sh writes their names in place of the
+// marker, so a module added or renamed cannot be missing offline.
+const APP_MODULES = ["__APP_MODULES__"];
 const SHELL = [
-  "./", "index.html", "style.css", "app/main.js", "app/stages.js", "app/results.js", "app/map.js", "app/plots.js",
-  "app/protocol.js", "app/store.js", "app/view.js", "app/viewclient.js", "science-worker.js", "files.js", "files-worker.js", "pkg/glider_web.js",
+  "./", "index.html", "style.css", ...APP_MODULES, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
   "pkg/glider_web_bg.wasm", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
 ];
+const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));
 
-self.addEventListener("install", (e) => {
-  e.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => self.skipWaiting()));
+sw.addEventListener("install", (e) => {
+  e.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => sw.skipWaiting()));
 });
 
-self.addEventListener("activate", (e) => {
+sw.addEventListener("activate", (e) => {
   e.waitUntil(caches.keys()
     .then((keys) => Promise.all(keys.filter((k) => k.startsWith("glider-range-") && k !== CACHE).map((k) => caches.delete(k))))
-    .then(() => self.clients.claim()));
+    .then(() => sw.clients.claim()));
 });
 
-self.addEventListener("fetch", (e) => {
+sw.addEventListener("fetch", (e) => {
   const req = e.request;
   // Range requests (COG windows) and other origins go to the network untouched.
   if (req.method !== "GET" || req.headers.has("range") || new URL(req.url).origin !== location.origin) return;

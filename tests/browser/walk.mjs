@@ -135,8 +135,8 @@ try {
   await page.setInputFiles("#current-file", join(out, "gulf_hycom.nc"));
   await until(page, () => document.getElementById("currents-info").textContent.includes("read as"));
   const slice = await page.evaluate(() => {
-    const st = window.gliderRange.state;
-    return st.client.request("currentSlice", { spec: JSON.stringify(st.session.spec), t_s: 36000, depth_m: 20, n: 4 });
+    const { client, state } = window.gliderRange;
+    return client.request("currentSlice", { spec: JSON.stringify(state.session.spec), t_s: 36000, depth_m: 20, n: 4 });
   });
   const worst = Math.max(...slice.lon.map((x, k) => Math.max(Math.abs(slice.u[k] - u(x)), Math.abs(slice.v[k] + 0.05))));
   check(worst < 1e-6, `a dropped HYCOM-layout NetCDF becomes the current: the page samples u = 0.1 + 0.05·Δlon within ${worst.toExponential(1)} m/s`);

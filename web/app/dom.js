@@ -1,7 +1,8 @@
 // Small DOM helpers the page's modules share: elements by id (a missing or mistyped id
 // throws at once instead of failing later on null), form values, HTML escaping, select
-// options, the tab's alert paragraph for a commit's outcome, and where focus goes when a
-// row it sat on is deleted. Nothing here knows the experiment.
+// options, a dropped file read by the worker (refused by size before reading), the tab's
+// alert paragraph for a commit's outcome, and where focus goes when a row it sat on is
+// deleted. Nothing here knows the experiment.
 
 /** The element with `id`; throws when there is none. */
 export function $(/** @type {string} */ id) {
@@ -9,6 +10,8 @@ export function $(/** @type {string} */ id) {
   if (!el) throw new Error(`the page has no element #${id}`);
   return el;
 }
+
+const MAX_FILE_BYTES = 256 * 1024 * 1024;
 
 /** @typedef {HTMLInputElement | HTMLSelectElement | HTMLTextAreaElement} Field */
 
@@ -95,4 +98,32 @@ export function focusAfterDelete(containerId, key, k, fallbackId) {
   const buttons = [...$(containerId).querySelectorAll(`[data-${key}]`)];
   const next = /** @type {HTMLElement | undefined} */ (buttons[Math.min(k, buttons.length - 1)]);
   (next ?? $(fallbackId)).focus();
+}
+
+/**
+ * Reads a dropped file in the worker with `op`; refuses oversized files before reading
+ * them. Returns the file and the worker's answer, or null after saying why in `errorId`.
+ * @template {"importRelief" | "importCurrents" | "importScience" | "importPlan"} K
+ * @param {import("./store.js").Store} store
+ * @param {string} inputId
+ * @param {string} errorId
+ * @param {K} op
+ * @param {object} [extra]  more arguments for the worker (the spec)
+ * @returns {Promise<[File, import("./types.js").Replies[K]] | null>}
+ */
+export async function dropped(store, inputId, errorId, op, extra = {}) {
+  const el = input(inputId);
+  const file = el.files?.[0];
+  el.value = "";
+  if (!file) return null;
+  if (file.size > MAX_FILE_BYTES) {
+    say(errorId, `${file.name} is ${(file.size / 1048576).toFixed(0)} MiB; the page reads files up to ${MAX_FILE_BYTES / 1048576} MiB. Cut it with ncks or gdal_translate first. Nothing was changed.`);
+    return null;
+  }
+  try {
+    return [file, await store.client.request(op, { file, ...extra })];
+  } catch (e) {
+    say(errorId, `${file.name} was not read: ${e instanceof Error ? e.message : e}. Nothing was changed.`);
+    return null;
+  }
 }

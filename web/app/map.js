@@ -4,12 +4,56 @@
 // field, segments, the plan and the executed track. Our own canvas rather than MapLibre:
 // the page must work offline from a static host, with no tile server, and every layer
 // is a grid or a few polylines we already hold.
+/** @typedef {[number, number]} LonLat  degrees */
+/**
+ * A grid layer: values on a regular lon/lat grid (row-major, longitude fastest), with a
+ * stamp that changes when the values do; the map caches its image and contours on it.
+ * @typedef {{geometry: import("./types.js").Geometry, values: ArrayLike<number | null>, stamp?: string,
+ *   cache?: OffscreenCanvas, cacheKey?: string, contours?: [number, LonLat[][]][]}} GridLayer
+ */
+/**
+ * What the map can draw; every layer is optional.
+ * @typedef {object} Layers
+ * @property {GridLayer} [relief]  the source relief (m, positive down)
+ * @property {GridLayer} [mission]  the mission grid's depths
+ * @property {GridLayer} [classes]  point classes (1 shallow, 2 land, 3 no-go)
+ * @property {GridLayer | null} [segments]  segment index per node, −1 for none
+ * @property {GridLayer} [science]  a planner-visible role, scaled to [0, 1]
+ * @property {GridLayer} [reference]  the evaluator-only reference, scaled to [0, 1]
+ * @property {LonLat[][]} [coast]
+ * @property {import("./types.js").Region[]} [noGo]
+ * @property {import("./types.js").BoundingBox} [window]
+ * @property {LonLat} [deployment]
+ * @property {LonLat} [recovery]
+ * @property {import("./types.js").CurrentSlice} [currents]
+ * @property {LonLat[]} [observations]
+ * @property {{points: LonLat[], colour: string, width?: number}[]} [tracks]
+ * @property {number[][][]} [otherPlans]
+ * @property {LonLat[][]} [otherGliders]
+ * @property {(Partial<import("./types.js").Waypoint> & {lon_deg: number, lat_deg: number})[] | null} [plan]  the first glider's waypoints
+ */
+/**
+ * What the map tells its owner.
+ * @typedef {object} MapCallbacks
+ * @property {(box: import("./types.js").BoundingBox) => void} [onWindow]  a window dragged
+ * @property {(pts: LonLat[]) => void} [onPolygon]  a no-go polygon closed
+ * @property {(wps: NonNullable<Layers["plan"]>, how: string) => void} [onWaypoints]  waypoints added, moved or deleted
+ * @property {(text: string) => void} [onStatus]  the position under the pointer
+ */
+
 /** Layers a tab turns on (`MissionMap.shown`); the rest are always drawn. */
 const TAB_LAYERS = new Set(["currents", "science", "reference", "segments", "tracks", "observations"]);
 const ISOBATHS_M = [20, 50, 100, 200, 500, 1000, 2000, 3000];
+/** @type {[number, number[]][]} */
 const OCEAN = [[0, [214, 240, 246]], [50, [160, 210, 228]], [200, [104, 170, 206]], [1000, [55, 110, 170]], [3500, [30, 50, 110]]];
+/** @type {[number, number[]][]} */
 const LAND = [[0, [196, 214, 160]], [200, [170, 160, 110]], [1500, [150, 120, 90]]];
 
+/**
+ * @param {[number, number[]][]} stops
+ * @param {number} x
+ * @returns {number[]}
+ */
 function ramp(stops, x) {
   if (x <= stops[0][0]) return stops[0][1];
   for (let k = 1; k < stops.length; k++) {
@@ -20,17 +64,26 @@ function ramp(stops, x) {
 }
 
 /** A colour for a value in [0, 1] on a perceptual blue–yellow ramp (viridis-like). */
-export function valueColour(f) {
+export function valueColour(/** @type {number} */ f) {
+  /** @type {[number, number[]][]} */
   const stops = [[0, [68, 1, 84]], [0.25, [59, 82, 139]], [0.5, [33, 145, 140]], [0.75, [94, 201, 98]], [1, [253, 231, 37]]];
   return ramp(stops, Math.min(1, Math.max(0, f)));
+}
+
+/** The smallest and largest defined value of a slice: the range its colours span. */
+export function valueRange(/** @type {(number | null)[]} */ values) {
+  const defined = /** @type {number[]} */ (values.filter((v) => v != null));
+  return [Math.min(...defined), Math.max(...defined)];
 }
 
 /**
  * A slice `{n, domain, values}` from the worker as a map layer, values scaled to [0, 1];
  * returns the layer and the range it was scaled from.
+ * @param {import("./types.js").FieldSlice} f
+ * @param {string} stamp
  */
 export function sliceLayer(f, stamp) {
-  const vals = f.values.filter((v) => v != null), lo = Math.min(...vals), hi = Math.max(...vals);
+  const [lo, hi] = valueRange(f.values);
   const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
   const layer = {
     geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
@@ -40,15 +93,23 @@ export function sliceLayer(f, stamp) {
   return { layer, lo, hi };
 }
 
-/** Contour segments of `values` (row-major nx × ny) at `level`, in fractional grid indices. */
+/**
+ * Contour segments of `values` (row-major nx × ny) at `level`, in fractional grid indices.
+ * @param {ArrayLike<number | null>} values
+ * @param {number} nx
+ * @param {number} ny
+ * @param {number} level
+ */
 export function contourSegments(values, nx, ny, level) {
+  /** @type {LonLat[][]} */
   const segs = [];
-  const at = (i, j) => values[j * nx + i];
+  const at = (/** @type {number} */ i, /** @type {number} */ j) => Number(values[j * nx + i] ?? NaN);
   for (let j = 0; j < ny - 1; j++) {
     for (let i = 0; i < nx - 1; i++) {
       const v = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
       if (v.some((x) => !Number.isFinite(x))) continue;
       const corners = [[i, j], [i + 1, j], [i + 1, j + 1], [i, j + 1]];
+      /** @type {LonLat[]} */
       const pts = [];
       for (let e = 0; e < 4; e++) {
         const a = v[e], b = v[(e + 1) % 4];
@@ -65,16 +126,36 @@ export function contourSegments(values, nx, ny, level) {
 }
 
 export class MissionMap {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {MapCallbacks} callbacks
+   */
   constructor(canvas, { onWindow, onPolygon, onWaypoints, onStatus }) {
     this.canvas = canvas;
-    this.g = canvas.getContext("2d");
+    const g = canvas.getContext("2d");
+    if (!g) throw new Error("the map's canvas has no 2D context");
+    this.g = g;
     this.cb = { onWindow, onPolygon, onWaypoints, onStatus };
+    /** @type {Layers} */
     this.layers = {};
+    /** @type {Set<string>} */
     this.shown = new Set();
+    /** @type {"none" | "window" | "nogo" | "waypoints"} */
     this.mode = "none";
+    /** @type {"window" | "region"} */
     this.view = "window";
+    /** @type {LonLat[]} */
     this.draft = [];
     this.selected = -1;
+    /** @type {[number, number, number, number] | null} west, south, east, north */
+    this.zoom = null;
+    /** @type {LonLat | null} */
+    this.panFrom = null;
+    /** @type {[LonLat, LonLat] | null} */
+    this.dragBox = null;
+    /** @type {number | null} */
+    this.dragging = null;
+    this.moved = false;
     canvas.addEventListener("mousedown", (e) => this.down(e));
     canvas.addEventListener("mousemove", (e) => this.move(e));
     canvas.addEventListener("mouseup", (e) => this.up(e));
@@ -83,14 +164,19 @@ export class MissionMap {
     canvas.addEventListener("wheel", (e) => { e.preventDefault(); this.zoomBy(e.deltaY > 0 ? 1.25 : 0.8, this.at(e)); }, { passive: false });
   }
 
+  /**
+   * @template {keyof Layers} K
+   * @param {K} name
+   * @param {Layers[K]} value
+   */
   set(name, value) { this.layers[name] = value; this.draw(); }
-  setMode(mode) { this.mode = mode; this.draft = []; this.selected = -1; this.draw(); }
-  setView(view) { this.view = view; this.zoom = null; this.draw(); }
+  setMode(/** @type {MissionMap["mode"]} */ mode) { this.mode = mode; this.draft = []; this.selected = -1; this.draw(); }
+  setView(/** @type {MissionMap["view"]} */ view) { this.view = view; this.zoom = null; this.draw(); }
 
   /** Zooms by `factor` (< 1 zooms in) about a lon/lat point, or the view's centre. */
-  zoomBy(factor, at) {
+  zoomBy(/** @type {number} */ factor, /** @type {LonLat} */ [cx0, cy0] = [NaN, NaN]) {
     const [x0, y0, x1, y1] = this.extent();
-    const [cx, cy] = at || [(x0 + x1) / 2, (y0 + y1) / 2];
+    const [cx, cy] = Number.isFinite(cx0) ? [cx0, cy0] : [(x0 + x1) / 2, (y0 + y1) / 2];
     const w = Math.min(20, Math.max(0.02, (x1 - x0) * factor)), h = (w * (y1 - y0)) / (x1 - x0);
     const fx = (cx - x0) / (x1 - x0), fy = (cy - y0) / (y1 - y0);
     this.zoom = [cx - fx * w, cy - fy * h, cx + (1 - fx) * w, cy + (1 - fy) * h];
@@ -98,12 +184,13 @@ export class MissionMap {
   }
 
   /** Moves the view by a fraction of its size east and north. */
-  panBy(fx, fy) {
+  panBy(/** @type {number} */ fx, /** @type {number} */ fy) {
     const [x0, y0, x1, y1] = this.extent(), dx = fx * (x1 - x0), dy = fy * (y1 - y0);
     this.zoom = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];
     this.draw();
   }
 
+  /** @returns {[number, number, number, number]} west, south, east, north (degrees) */
   extent() {
     if (this.zoom) return this.zoom;
     const w = this.layers.window;
@@ -121,11 +208,16 @@ export class MissionMap {
     const c = this.canvas, k0 = Math.cos(((y0 + y1) / 2) * Math.PI / 180);
     const k = Math.min((c.width - 20) / ((x1 - x0) * k0), (c.height - 20) / (y1 - y0));
     const ox = (c.width - (x1 - x0) * k0 * k) / 2, oy = (c.height - (y1 - y0) * k) / 2;
-    const X = (lon) => ox + (lon - x0) * k0 * k, Y = (lat) => c.height - oy - (lat - y0) * k;
-    const inv = (px, py) => [x0 + (px - ox) / (k0 * k), y0 + (c.height - oy - py) / k];
+    const X = (/** @type {number} */ lon) => ox + (lon - x0) * k0 * k, Y = (/** @type {number} */ lat) => c.height - oy - (lat - y0) * k;
+    /** @returns {LonLat} */
+    const inv = (/** @type {number} */ px, /** @type {number} */ py) => [x0 + (px - ox) / (k0 * k), y0 + (c.height - oy - py) / k];
     return { X, Y, inv, metresPerPx: 111320 / k };
   }
 
+  /**
+   * @param {GridLayer} grid
+   * @param {(v: any, k: number) => number[] | null | undefined} colour  RGB(A) of a value, or nothing
+   */
   gridImage(grid, colour) {
     const { lon, lat } = grid.geometry;
     const img = new ImageData(lon.len, lat.len);
@@ -138,10 +230,14 @@ export class MissionMap {
       }
     }
     const off = new OffscreenCanvas(lon.len, lat.len);
-    off.getContext("2d").putImageData(img, 0, 0);
+    off.getContext("2d")?.putImageData(img, 0, 0);
     return off;
   }
 
+  /**
+   * @param {GridLayer} grid
+   * @param {(v: any, k: number) => number[] | null | undefined} colour
+   */
   drawGrid(grid, colour, smooth = true) {
     const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
     const key = `${colour.name}:${grid.values.length}:${grid.stamp ?? ""}`;
@@ -152,7 +248,7 @@ export class MissionMap {
     g.drawImage(grid.cache, x0, y0, x1 - x0, y1 - y0);
   }
 
-  drawContours(grid) {
+  drawContours(/** @type {GridLayer} */ grid) {
     const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
     if (!grid.contours) {
       grid.contours = ISOBATHS_M.map((z) => [z, contourSegments(grid.values, lon.len, lat.len, z)]);
@@ -169,6 +265,11 @@ export class MissionMap {
     }
   }
 
+  /**
+   * @param {number[][]} points  [lon, lat] each
+   * @param {string} style
+   * @param {number[]} [dash]
+   */
   line(points, style, width = 1.5, dash = []) {
     const { X, Y } = this.projection(), g = this.g;
     g.strokeStyle = style; g.lineWidth = width; g.setLineDash(dash); g.beginPath();
@@ -176,6 +277,11 @@ export class MissionMap {
     g.stroke(); g.setLineDash([]);
   }
 
+  /**
+   * @param {number[]} at  [lon, lat]
+   * @param {string} fill
+   * @param {string} [label]
+   */
   dot([lon, lat], fill, r = 5, label, left = false) {
     const { X, Y } = this.projection(), g = this.g;
     g.fillStyle = fill; g.beginPath(); g.arc(X(lon), Y(lat), r, 0, 2 * Math.PI); g.fill();
@@ -187,7 +293,7 @@ export class MissionMap {
 
   draw() {
     const g = this.g, c = this.canvas;
-    const L = Object.fromEntries(Object.entries(this.layers).filter(([k]) => !TAB_LAYERS.has(k) || this.shown.has(k)));
+    const L = /** @type {Layers} */ (Object.fromEntries(Object.entries(this.layers).filter(([k]) => !TAB_LAYERS.has(k) || this.shown.has(k))));
     g.clearRect(0, 0, c.width, c.height);
     g.fillStyle = "#eef3f8"; g.fillRect(0, 0, c.width, c.height);
     const { X, Y } = this.projection();
@@ -197,6 +303,7 @@ export class MissionMap {
       this.drawContours(relief);
     }
     if (L.classes && this.view === "window") {
+      /** @type {Record<number, number[]>} */
       const tint = { 1: [240, 170, 60, 120], 2: [120, 100, 70, 90], 3: [200, 30, 30, 130] };
       this.drawGrid(L.classes, function classes(k) { return tint[k]; }, false);
     }
@@ -239,7 +346,7 @@ export class MissionMap {
       const { metresPerPx } = this.projection();
       L.plan.forEach((w, k) => {
         g.strokeStyle = k === this.selected ? "#c2410c" : "#44546a";
-        g.beginPath(); g.arc(X(w.lon_deg), Y(w.lat_deg), Math.max(3, w.acceptance_radius_m / metresPerPx), 0, 2 * Math.PI); g.stroke();
+        g.beginPath(); g.arc(X(w.lon_deg), Y(w.lat_deg), Math.max(3, (w.acceptance_radius_m ?? 0) / metresPerPx), 0, 2 * Math.PI); g.stroke();
         this.dot([w.lon_deg, w.lat_deg], k === this.selected ? "#c2410c" : "#44546a", 3, `${k + 1}`, true);
       });
     }
@@ -248,11 +355,11 @@ export class MissionMap {
     this.drawScale();
   }
 
-  drawVectors(v) {
+  drawVectors(/** @type {import("./types.js").CurrentSlice} */ v) {
     const { X, Y } = this.projection(), g = this.g, c = this.canvas;
     const scalePx = 80; // pixels per 1 m/s
     g.strokeStyle = g.fillStyle = "#0a3d62"; g.lineWidth = 1.2;
-    const arrow = (x, y, dx, dy) => {
+    const arrow = (/** @type {number} */ x, /** @type {number} */ y, /** @type {number} */ dx, /** @type {number} */ dy) => {
       g.beginPath(); g.moveTo(x, y); g.lineTo(x + dx, y + dy); g.stroke();
       const a = Math.atan2(dy, dx);
       g.beginPath(); g.moveTo(x + dx, y + dy);
@@ -260,8 +367,9 @@ export class MissionMap {
       g.lineTo(x + dx - 5 * Math.cos(a + 0.4), y + dy - 5 * Math.sin(a + 0.4)); g.closePath(); g.fill();
     };
     for (let k = 0; k < v.lon.length; k++) {
-      if (v.u[k] == null) continue;
-      arrow(X(v.lon[k]), Y(v.lat[k]), v.u[k] * scalePx, -v.v[k] * scalePx);
+      const u = v.u[k], w = v.v[k];
+      if (u == null || w == null) continue;
+      arrow(X(v.lon[k]), Y(v.lat[k]), u * scalePx, -w * scalePx);
     }
     g.fillStyle = "rgba(255,255,255,0.85)"; g.fillRect(c.width - 150, c.height - 28, 142, 20);
     g.fillStyle = g.strokeStyle = "#0a3d62";
@@ -278,13 +386,15 @@ export class MissionMap {
     g.fillStyle = "#111"; g.font = "12px system-ui"; g.fillText(`${km} km`, 20 + px, c.height - 10);
   }
 
-  at(e) {
+  /** The lon/lat under a mouse event. */
+  at(/** @type {MouseEvent} */ e) {
     const r = this.canvas.getBoundingClientRect();
     const px = ((e.clientX - r.left) * this.canvas.width) / r.width, py = ((e.clientY - r.top) * this.canvas.height) / r.height;
     return this.projection().inv(px, py);
   }
 
-  nearest(p) {
+  /** The index of the waypoint within 10 px of `p`, or −1. */
+  nearest(/** @type {LonLat} */ p) {
     const { X, Y } = this.projection(), plan = this.layers.plan || [];
     let best = -1, bestD = 10;
     plan.forEach((w, k) => {
@@ -294,7 +404,7 @@ export class MissionMap {
     return best;
   }
 
-  down(e) {
+  down(/** @type {MouseEvent} */ e) {
     const p = this.at(e);
     this.canvas.focus();
     if (this.mode === "none") this.panFrom = p;
@@ -305,7 +415,7 @@ export class MissionMap {
     }
   }
 
-  move(e) {
+  move(/** @type {MouseEvent} */ e) {
     const p = this.at(e);
     this.cb.onStatus?.(`${p[0].toFixed(3)}°E ${p[1].toFixed(3)}°N`);
     if (this.panFrom && e.buttons) {
@@ -316,13 +426,13 @@ export class MissionMap {
     }
     if (this.dragBox) { this.dragBox[1] = p; this.draw(); }
     if (this.dragging != null && this.dragging >= 0) {
-      const plan = this.layers.plan;
+      const plan = this.layers.plan || [];
       plan[this.dragging] = { ...plan[this.dragging], lon_deg: p[0], lat_deg: p[1] };
       this.moved = true; this.draw();
     }
   }
 
-  up(e) {
+  up(/** @type {MouseEvent} */ e) {
     const p = this.at(e);
     this.panFrom = null;
     if (this.dragBox) {
@@ -333,8 +443,8 @@ export class MissionMap {
     } else if (this.mode === "nogo") {
       this.draft.push(p); this.draw();
     } else if (this.mode === "waypoints") {
-      if (this.dragging >= 0 && this.moved) this.cb.onWaypoints?.(this.layers.plan, "moved");
-      else if (this.dragging < 0 || this.dragging == null) {
+      if (this.dragging != null && this.dragging >= 0 && this.moved) this.cb.onWaypoints?.(this.layers.plan || [], "moved");
+      else if (this.dragging == null || this.dragging < 0) {
         // A click adds a waypoint before the last one, which is the recovery leg's end.
         const plan = [...(this.layers.plan || [])];
         plan.splice(Math.max(plan.length - 1, 0), 0, { lon_deg: p[0], lat_deg: p[1] });
@@ -352,15 +462,15 @@ export class MissionMap {
     this.draw();
   }
 
-  key(e) {
-    const zoomKey = { "+": 0.8, "=": 0.8, "-": 1.25 }[e.key];
+  key(/** @type {KeyboardEvent} */ e) {
+    const zoomKey = /** @type {Record<string, number>} */ ({ "+": 0.8, "=": 0.8, "-": 1.25 })[e.key];
     if (zoomKey) { e.preventDefault(); this.zoomBy(zoomKey); }
-    const pan = { ArrowLeft: [-0.1, 0], ArrowRight: [0.1, 0], ArrowUp: [0, 0.1], ArrowDown: [0, -0.1] }[e.key];
+    const pan = /** @type {Record<string, [number, number]>} */ ({ ArrowLeft: [-0.1, 0], ArrowRight: [0.1, 0], ArrowUp: [0, 0.1], ArrowDown: [0, -0.1] })[e.key];
     if (pan) { e.preventDefault(); this.panBy(...pan); }
     if (this.mode === "nogo" && e.key === "Enter") this.closePolygon();
     if (this.mode === "nogo" && e.key === "Escape") { this.draft = []; this.draw(); }
     if (this.mode === "waypoints" && (e.key === "Delete" || e.key === "Backspace") && this.selected >= 0) {
-      const plan = [...this.layers.plan]; plan.splice(this.selected, 1); this.selected = -1;
+      const plan = [...(this.layers.plan || [])]; plan.splice(this.selected, 1); this.selected = -1;
       this.cb.onWaypoints?.(plan, "deleted");
     }
   }

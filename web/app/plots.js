@@ -2,8 +2,16 @@
 // with the seabed and the observations, and the session's skill-versus-distance scatter.
 import uPlot from "../vendor/uPlot.esm.js";
 
+/** @typedef {import("./types.js").TrackRow} TrackRow */
+
+/** @type {Map<HTMLElement, uPlot>} */
 const charts = new Map();
 
+/**
+ * @param {HTMLElement} el
+ * @param {uPlot.Options} opts
+ * @param {uPlot.AlignedData} data
+ */
 function mount(el, opts, data) {
   charts.get(el)?.destroy();
   el.innerHTML = "";
@@ -12,12 +20,18 @@ function mount(el, opts, data) {
   return chart;
 }
 
-/** Executed depth against time (h), seabed below it, accepted observations as dots. */
+/**
+ * Executed depth against time (h), seabed below it, accepted observations as dots.
+ * @param {HTMLElement} el
+ * @param {TrackRow[]} track  rows of track.csv
+ * @param {TrackRow[]} observations  rows of observations.csv
+ */
 export function depthTime(el, track, observations, width = 640) {
   const t = track.map((s) => Number(s.t_s) / 3600);
   const depth = track.map((s) => -Number(s.depth_m));
   const seabed = track.map((s) => (s.altitude_m === "" ? null : -(Number(s.altitude_m) + Number(s.depth_m))));
   // Observations sit on the same x axis: place each at the nearest track time.
+  /** @type {(number | null)[]} */
   const obs = new Array(t.length).fill(null);
   for (const o of observations) {
     if (o.qc_flag !== "1") continue;
@@ -40,10 +54,13 @@ export function depthTime(el, track, observations, width = 640) {
   }, [t, depth, seabed, obs]);
 }
 
-/** Skill against executed distance for every run in the session, one series per planner. */
+/**
+ * Skill against executed distance for every run in the session, one series per planner.
+ * @param {HTMLElement} el
+ * @param {import("./types.js").RunRecord[]} runs
+ */
 export function skillScatter(el, runs, width = 640) {
-  const rows = runs.filter((r) => r.metrics.skill != null)
-    .map((r) => ({ x: r.metrics.executed_distance_km, y: r.metrics.skill, planner: r.planner }))
+  const rows = runs.flatMap((r) => (r.metrics.skill == null ? [] : [{ x: r.metrics.executed_distance_km, y: r.metrics.skill, planner: r.planner }]))
     .sort((a, b) => a.x - b.x);
   const planners = [...new Set(rows.map((r) => r.planner))].sort();
   const palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2"];

@@ -2,25 +2,42 @@
 // requests with ids, progress callbacks, and cancel by restarting the worker.
 const PROTOCOL = 1;
 
+/** @typedef {import("./types.js").Replies} Replies */
+/** @typedef {import("./types.js").Progress} Progress */
+/**
+ * @typedef {{resolve: (v: any) => void, reject: (e: Error) => void, onProgress?: (p: Progress) => void, op: string}} Pending
+ * @typedef {{v: number, id: number, kind: "progress", stage: string, done: number, total: number}
+ *   | {v: number, id: number, kind: "ok", value: unknown}
+ *   | {v: number, id: number, kind: "error", message: string}} Reply
+ */
+
+/** A request that failed because Cancel stopped the worker. */
+export class Cancelled extends Error {
+  cancelled = true;
+}
+
 export class ScienceClient {
+  /** @param {URL} url  the worker's module */
   constructor(url) {
     this.url = url;
     this.next = 1;
+    /** @type {Map<number, Pending>} */
     this.pending = new Map();
-    this.start();
+    this.worker = this.start();
   }
 
   start() {
-    this.worker = new Worker(this.url, { type: "module" });
-    this.worker.onmessage = (e) => this.receive(e.data);
-    this.worker.onerror = (e) => {
+    const worker = new Worker(this.url, { type: "module" });
+    worker.onmessage = (e) => this.receive(e.data);
+    worker.onerror = (e) => {
       const message = `the science worker failed: ${e.message || "could not load"}`;
       for (const p of this.pending.values()) p.reject(new Error(message));
       this.pending.clear();
     };
+    return worker;
   }
 
-  receive(msg) {
+  receive(/** @type {Reply} */ msg) {
     const p = this.pending.get(msg.id);
     if (!p) return;
     if (msg.v !== PROTOCOL) {
@@ -35,7 +52,14 @@ export class ScienceClient {
     }
   }
 
-  /** Sends `op` with `args`; resolves with the value or rejects with the core's message. */
+  /**
+   * Sends `op` with `args`; resolves with the value or rejects with the core's message.
+   * @template {keyof Replies} K
+   * @param {K} op
+   * @param {object} [args]
+   * @param {(p: Progress) => void} [onProgress]
+   * @returns {Promise<Replies[K]>}
+   */
   request(op, args = {}, onProgress) {
     const id = this.next++;
     return new Promise((resolve, reject) => {
@@ -52,19 +76,22 @@ export class ScienceClient {
   /** Stops whatever runs: every pending request rejects with `cancelled`. */
   cancel() {
     this.worker.terminate();
-    for (const p of this.pending.values()) {
-      const e = new Error(`${p.op} cancelled`);
-      e.cancelled = true;
-      p.reject(e);
-    }
+    for (const p of this.pending.values()) p.reject(new Cancelled(`${p.op} cancelled`));
     this.pending.clear();
-    this.start();
+    this.worker = this.start();
   }
 }
 
-/** A pool of workers for batches: splits `specs` across `size` workers, keeps order. */
+/**
+ * A pool of workers for batches: splits `specs` (JSON text) across `size` workers, keeps order.
+ * @param {URL} url
+ * @param {string[]} specs
+ * @param {number} size
+ * @param {(p: {stage: string, done: number, total: number}) => void} [onProgress]
+ */
 export async function runPool(url, specs, size, onProgress) {
   const clients = Array.from({ length: Math.max(1, Math.min(size, specs.length)) }, () => new ScienceClient(url));
+  /** @type {import("./types.js").BatchValue[]} */
   const results = new Array(specs.length);
   let nextIndex = 0, done = 0;
   try {

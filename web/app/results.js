@@ -1,23 +1,33 @@
-// Tabs 7–8: run the mission (progress, cancel), play the executed trajectory back, the
-// depth–time plot, metrics, artifacts and bundle, the session's runs and scatter, the
-// "change one thing" comparison, kept routes run over a pool of workers, share links,
-// and bundle re-import.
-import { keepRunForView, viewField } from "./view.js";
-import { $, commit, esc, map, progress, save, setLayer, showCard, specText, state, status, workerUrl } from "./main.js";
-import { sliceLayer } from "./map.js";
+// Tabs 7–8, the run and what it gives: Simulate (the constraint policy, run, playback of the
+// executed track against the plan, the depth–time plot) and Validate (metrics by kind,
+// artifacts and the bundle, every run of the session in a table and a scatter, "change one
+// thing", spec.json, the share link, the evaluator-only reference after scoring, and bundle
+// re-import). A run's artifacts go into the store; the tables and plots follow it.
+import { $, button, commitIn, esc, field, input, say, value } from "./dom.js";
+import { runLabel, runRecord, variant } from "./edits.js";
+import { valueRange } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
-import { runPool } from "./protocol.js";
-import { MAX_HASH_CHARS, hashFor } from "./store.js";
+import { hashFor } from "./share.js";
 
-function parseCsv(text) {
+/** @typedef {import("./store.js").Store} Store */
+/** @typedef {import("./store.js").State} State */
+/** @typedef {import("./map.js").MissionMap} MissionMap */
+/** @typedef {import("./types.js").Metrics} Metrics */
+/** @typedef {import("./types.js").RunRecord} RunRecord */
+
+const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
+
+/** Rows of a CSV artifact (track.csv, observations.csv) by column name. */
+function parseCsv(/** @type {string} */ text) {
   const [header, ...rows] = text.trim().split("\n");
   const keys = header.split(",");
   return rows.map((r) => Object.fromEntries(r.split(",").map((v, i) => [keys[i], v])));
 }
 
-const fmt = (v, d = 3) => (v == null ? "—" : typeof v === "number" ? v.toFixed(d) : String(v));
+const fmt = (/** @type {unknown} */ v, d = 3) => (v == null ? "—" : typeof v === "number" ? v.toFixed(d) : String(v));
 
-function metricRows(m) {
+/** @returns {[string, string, string | number][]} */
+function metricRows(/** @type {Metrics} */ m) {
   return [
     ["operational", "completed / recovered", `${m.completed} / ${m.recovered}`],
     ["operational", "recovery time", m.recovery_time_h == null ? "—" : `${m.recovery_time_h.toFixed(2)} h`],
@@ -39,180 +49,126 @@ function metricRows(m) {
   ];
 }
 
-function download(name, data, type) {
+function download(/** @type {string} */ name, /** @type {BlobPart} */ data, /** @type {string} */ type) {
   const url = URL.createObjectURL(new Blob([data], { type }));
   return `<a href="${url}" download="${esc(name)}">${esc(name)}</a>`;
 }
 
-async function sha256(bytes) {
-  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", bytes));
+async function sha256(/** @type {Uint8Array} */ bytes) {
+  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", /** @type {Uint8Array<ArrayBuffer>} */ (bytes)));
   return [...h].map((b) => b.toString(16).padStart(2, "0")).join("");
 }
 
-/** Shows a run's result; `fresh` when its artifacts are in hand (not just restored). */
-export async function showRun(r, fresh = true) {
-  $("fingerprint").textContent = r.fingerprint;
-  $("episode-digest").textContent = r.digest;
-  $("metrics").querySelector("tbody").innerHTML = metricRows(r.metrics)
-    .map(([g, k, v]) => `<tr><td>${g}</td><td>${k}</td><td>${esc(v)}</td></tr>`).join("");
-  if (!fresh) {
-    $("run-status").textContent = `Restored from your saved session: fingerprint ${r.fingerprint}. Run again to get the artifacts and the trajectory.`;
-    return;
-  }
-  const files = state.result.files;
+/** The fingerprint, episode and metrics of a run (a restored one has nothing more). */
+function showMetrics(/** @type {RunRecord} */ r) {
+  say("fingerprint", r.fingerprint);
+  say("episode-digest", r.digest);
+  const body = $("metrics").querySelector("tbody");
+  if (body) body.innerHTML = metricRows(r.metrics).map(([g, k, v]) => `<tr><td>${g}</td><td>${k}</td><td>${esc(v)}</td></tr>`).join("");
+}
+
+/** A fresh run in full: metrics, artifacts, the bundle with its digest, playback and the depth–time plot. */
+function showRun(/** @type {State} */ st) {
+  const r = st.session?.last, result = st.result, track = st.track || [], obs = st.observations || [];
+  if (!r || !result || !st.session) return;
+  showMetrics(r);
+  const files = result.files;
   $("downloads").innerHTML = `Artifacts: ${Object.entries(files).map(([n, t]) => download(n, t, n.endsWith(".json") ? "application/json" : "text/plain")).join(" ")}`;
-  const name = `${state.session.spec.base}-${r.planner}-${r.fingerprint.slice(7, 15)}.zip`;
-  $("bundle").innerHTML = `Bundle: <a id="bundle-link" href="${URL.createObjectURL(new Blob([state.result.bundle], { type: "application/zip" }))}" download="${name}">${name}</a>
-    (${state.result.bundle.length} bytes, <code id="bundle-digest">sha256:${await sha256(state.result.bundle)}</code>)`;
-  const track = parseCsv(files["track.csv"]);
-  const obs = parseCsv(files["observations.csv"]);
-  state.track = track;
-  state.observations = obs;
-  const byGlider = {};
-  for (const s of track) (byGlider[s.glider_id] ||= []).push([Number(s.lon_deg), Number(s.lat_deg)]);
-  const colours = ["#0b6bcb", "#c2410c", "#1a8f3c", "#7b2cbf", "#b8860b", "#444"];
-  setLayer("tracks", Object.values(byGlider).map((points, k) => ({ points, colour: colours[k % colours.length] })));
-  setLayer("observations", obs.filter((o) => o.qc_flag === "1").map((o) => [Number(o.lon_deg), Number(o.lat_deg)]));
+  const name = `${st.session.spec.base}-${r.planner}-${r.fingerprint.slice(7, 15)}.zip`;
+  $("bundle").innerHTML = `Bundle: <a id="bundle-link" href="${URL.createObjectURL(new Blob([/** @type {Uint8Array<ArrayBuffer>} */ (result.bundle)], { type: "application/zip" }))}" download="${name}">${name}</a>
+    (${result.bundle.length} bytes, <code id="bundle-digest">sha256:${st.bundleSha}</code>)`;
   const hours = Number(track[track.length - 1].t_s) / 3600;
-  $("playback").max = String(Math.ceil(hours));
-  $("playback").value = String(Math.ceil(hours));
-  $("playback").disabled = false;
-  showCard();
-  keepRunForView(r.label);
-  depthTime($("depth-plot"), track.filter((s) => s.glider_id === track[0].glider_id), obs.filter((o) => o.glider_id === track[0].glider_id),
+  const playback = input("playback");
+  playback.max = String(Math.ceil(hours));
+  playback.value = String(Math.ceil(hours));
+  playback.disabled = false;
+  const first = track[0].glider_id;
+  depthTime($("depth-plot"), track.filter((s) => s.glider_id === first), obs.filter((o) => o.glider_id === first),
     Math.min(700, $("depth-plot").clientWidth || 640));
 }
 
-/** The runs table and the scatter. */
-export function showSession() {
-  const runs = state.session.runs;
-  $("runs").querySelector("tbody").innerHTML = runs.map((r, k) => `<tr><td>${k + 1}</td><td>${esc(r.label)}</td><td>${esc(r.planner)}</td>
-    <td>${fmt(r.metrics.skill, 4)}</td><td>${r.metrics.executed_distance_km.toFixed(2)}</td><td>${r.metrics.recovered}</td><td><code>${esc(r.fingerprint.slice(0, 19))}…</code></td></tr>`).join("");
+/** The runs table, the scatter, and the last comparison. */
+function showSession(/** @type {State} */ st) {
+  if (!st.session) return;
+  const runs = st.session.runs;
+  const body = $("runs").querySelector("tbody");
+  if (body) {
+    body.innerHTML = runs.map((r, k) => `<tr><td>${k + 1}</td><td>${esc(r.label)}</td><td>${esc(r.planner)}</td>
+      <td>${fmt(r.metrics.skill, 4)}</td><td>${r.metrics.executed_distance_km.toFixed(2)}</td><td>${r.metrics.recovered}</td><td><code>${esc(r.fingerprint.slice(0, 19))}…</code></td></tr>`).join("");
+  }
   if (runs.some((r) => r.metrics.skill != null)) skillScatter($("scatter"), runs, Math.min(700, $("scatter").clientWidth || 640));
-  showKept();
-  if (state.session.compare) showCompare(state.session.compare);
+  if (st.session.compare) showCompare(st.session.compare);
 }
 
-function plannerOf(spec) {
-  return spec.route.source === "planner" ? spec.route.planner : spec.route.plan.plans[0].provenance.planner;
-}
-
-function record(value, spec, label) {
-  const r = { label, planner: plannerOf(spec), fingerprint: value.fingerprint, digest: value.digest, metrics: value.metrics, spec };
-  state.session.runs.push(r);
-  return r;
-}
-
-async function run() {
-  $("run").disabled = true;
-  $("simulate-error").textContent = "";
-  $("run-status").textContent = "Running…";
-  try {
-    const spec = structuredClone(state.session.spec);
-    const value = await state.client.request("run", { spec: specText() }, progress);
-    state.result = value;
-    const g = spec.mission.fleet[0];
-    const r = record(value, spec, `${plannerOf(spec)}, ${g.dive.name} dive, ${g.vehicle.speed_mps} m/s`);
-    state.session.last = r;
-    await showRun(r);
-    showSession();
-    await save();
-    $("run-status").textContent = `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms.`;
-  } catch (e) {
-    $(e.cancelled ? "run-status" : "simulate-error").textContent = e.cancelled ? "Cancelled; the experiment is unchanged." : `The run failed: ${e.message}`;
-  } finally {
-    $("run").disabled = false;
-    progress(null);
-  }
-}
-
-function variant(spec, factor, value) {
-  const s = structuredClone(spec);
-  const v = String(value).trim();
-  if (factor === "planner") s.route = { source: "planner", planner: v, seed: s.route.seed ?? 1 };
-  else if (factor === "seed") {
-    if (s.route.source !== "planner") throw new Error("the seed only changes a built-in planner's route");
-    s.route.seed = Number(v);
-  } else if (factor === "dive") {
-    const preset = state.divePresets[v];
-    if (!preset) throw new Error("the dive policy is fixed, shallow or deep");
-    for (const g of s.mission.fleet) g.dive = { ...preset };
-  } else if (factor === "currents") s.currents = s.currents.source === "off" ? { source: "frozen" } : { source: "off" };
-  else if (factor === "speed") {
-    const x = Number(v);
-    if (!(x > 0)) throw new Error("the speed must be a positive number of m/s");
-    for (const g of s.mission.fleet) g.vehicle.speed_mps = x;
-  }
-  return s;
-}
-
-function showCompare(c) {
+function showCompare(/** @type {import("./types.js").Comparison} */ c) {
   const a = c.a.metrics, b = c.b.metrics;
+  /** @type {[string, keyof Metrics][]} */
   const rows = [["executed distance (km)", "executed_distance_km"], ["recovery time (h)", "recovery_time_h"], ["hard violations", "hard_violations"],
     ["accepted observations", "accepted_observations"], ["max sampled depth (m)", "max_sampled_depth_m"], ["mean observation depth (m)", "mean_observation_depth_m"], ["skill S_rec", "skill"]];
+  const diff = (/** @type {keyof Metrics} */ k) => {
+    const x = a[k], y = b[k];
+    return typeof x === "number" && typeof y === "number" ? fmt(y - x) : "—";
+  };
   $("compare").innerHTML = `<caption>Change one thing: ${esc(c.factor)} → ${esc(c.value)}</caption>
     <thead><tr><th>metric</th><th>A: ${esc(c.a.label)}</th><th>B: ${esc(c.b.label)}</th><th>B − A</th></tr></thead><tbody>${rows.map(([name, k]) =>
-    `<tr><td>${name}</td><td>${fmt(a[k])}</td><td>${fmt(b[k])}</td><td>${a[k] == null || b[k] == null ? "—" : fmt(b[k] - a[k])}</td></tr>`).join("")}
+    `<tr><td>${name}</td><td>${fmt(a[k])}</td><td>${fmt(b[k])}</td><td>${diff(k)}</td></tr>`).join("")}
     <tr><td>fingerprint</td><td><code>${esc(c.a.fingerprint.slice(0, 15))}…</code></td><td><code>${esc(c.b.fingerprint.slice(0, 15))}…</code></td><td></td></tr></tbody>`;
 }
 
-async function varyRun() {
-  $("validate-error").textContent = "";
-  const a = state.session.last;
-  if (!a) { $("validate-error").textContent = "Run a mission first: the variant duplicates the last run."; return; }
-  let spec;
-  try { spec = variant(a.spec, $("vary-factor").value, $("vary-value").value); } catch (e) { $("validate-error").textContent = `Not run: ${e.message}.`; return; }
+/** Runs the current experiment: its artifacts go into the store, its record into the session. */
+async function run(/** @type {Store} */ store) {
+  const session = store.state.session;
+  if (!session) return;
+  button("run").disabled = true;
+  say("simulate-error", "");
+  say("run-status", "Running…");
   try {
-    const value = await state.client.request("run", { spec: JSON.stringify(spec) }, progress);
-    const b = record(value, spec, `variant: ${$("vary-factor").value} = ${$("vary-value").value}`);
-    state.session.compare = { a, b, factor: $("vary-factor").value, value: $("vary-value").value };
-    showSession();
-    await save();
+    const spec = structuredClone(session.spec);
+    const value = await store.client.request("run", { spec: JSON.stringify(spec) }, store.progress);
+    // The bundle's digest is ready before the run is shown, so a shown run is complete.
+    const bundleSha = await sha256(value.bundle);
+    const r = runRecord(value, spec, runLabel(spec));
+    session.runs.push(r);
+    session.last = r;
+    store.set({ result: value, bundleSha, track: parseCsv(value.files["track.csv"]), observations: parseCsv(value.files["observations.csv"]) }, "run");
+    store.changed("session");
+    await store.save();
+    say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms.`);
   } catch (e) {
-    $("validate-error").textContent = `The variant was not run: ${e.message}. Your experiment is unchanged.`;
-  } finally { progress(null); }
+    const cancelled = e instanceof Error && "cancelled" in e;
+    say(cancelled ? "run-status" : "simulate-error", cancelled ? "Cancelled; the experiment is unchanged." : `The run failed: ${message(e)}`);
+  } finally {
+    button("run").disabled = false;
+    store.progress(null);
+  }
 }
 
-function showKept() {
-  $("kept-routes").querySelector("tbody").innerHTML = state.session.kept.map((k, i) => `<tr><td>${esc(k.name)}</td><td>${esc(k.source)}</td><td>${k.waypoints}</td>
-    <td><code>${esc(k.sha.slice(0, 19))}…</code></td><td>${fmt(k.skill, 4)}</td><td>${k.distance == null ? "—" : k.distance.toFixed(2)}</td>
-    <td><button type="button" class="small" data-kept="${i}" aria-label="Delete kept route ${esc(k.name)}">delete</button></td></tr>`).join("");
-}
-
-async function keepRoute() {
-  if (!state.plan) return;
-  const s = state.session.spec;
-  state.session.kept.push({ name: $("route-name").value.trim() || `route ${state.session.kept.length + 1}`, route: structuredClone(s.route),
-    source: plannerOf(s), waypoints: state.plan.plan.plans[0].waypoints.length, sha: state.plan.sha256, skill: null, distance: null });
-  $("route-name").value = `route ${String.fromCharCode(65 + state.session.kept.length)}`;
-  showKept();
-  await save();
-}
-
-async function runKept() {
-  const kept = state.session.kept;
-  if (!kept.length) { $("routes-error").textContent = "Keep a route first."; return; }
-  const specs = kept.map((k) => JSON.stringify({ ...state.session.spec, route: k.route }));
-  const workers = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
-  $("routes-info").textContent = `Running ${specs.length} routes on ${workers} workers…`;
+async function varyRun(/** @type {Store} */ store) {
+  say("validate-error", "");
+  const session = store.state.session, hello = store.state.hello;
+  const a = session?.last;
+  if (!session || !hello || !a || !a.spec) { say("validate-error", "Run a mission first: the variant duplicates the last run."); return; }
+  const factor = value("vary-factor"), v = value("vary-value");
+  let spec;
+  try { spec = variant(a.spec, factor, v, hello.divePresets); } catch (e) { say("validate-error", `Not run: ${message(e)}.`); return; }
   try {
-    const t0 = performance.now();
-    const results = await runPool(workerUrl, specs, workers, (p) => { $("routes-info").textContent = `${p.stage} (${workers} workers)…`; });
-    results.forEach((v, i) => {
-      kept[i].skill = v.metrics.skill; kept[i].distance = v.metrics.executed_distance_km;
-      record(v, JSON.parse(specs[i]), `kept route: ${kept[i].name}`);
-    });
-    $("routes-info").textContent = `Ran ${specs.length} routes on ${workers} workers in ${(performance.now() - t0).toFixed(0)} ms.`;
-    showSession();
-    await save();
-  } catch (e) { $("routes-error").textContent = `The kept routes did not run: ${e.message}`; }
+    const got = await store.client.request("run", { spec: JSON.stringify(spec) }, store.progress);
+    const b = runRecord(got, spec, `variant: ${factor} = ${v}`);
+    session.runs.push(b);
+    session.compare = { a, b, factor, value: v };
+    store.changed("session");
+    await store.save();
+  } catch (e) {
+    say("validate-error", `The variant was not run: ${message(e)}. Your experiment is unchanged.`);
+  } finally { store.progress(null); }
 }
 
-async function share() {
-  const text = specText();
-  const hash = await hashFor(text);
-  if (hash.length > MAX_HASH_CHARS) {
-    $("share-info").textContent = `This experiment holds imported grids (${(text.length / 1024).toFixed(0)} KiB of spec); a link would be too long. Download spec.json or the bundle instead.`;
+async function share(/** @type {Store} */ store) {
+  let hash;
+  try {
+    hash = await hashFor(store.specText());
+  } catch (e) {
+    say("share-info", message(e));
     return;
   }
   const url = `${location.origin}${location.pathname}${hash}`;
@@ -220,72 +176,90 @@ async function share() {
   $("share-info").innerHTML = `Share link (${hash.length} characters): <a id="share-link" href="${esc(url)}">open this experiment</a>`;
 }
 
-async function revealReference() {
+async function revealReference(/** @type {Store} */ store) {
   try {
-    const f = await state.client.request("revealReference", { spec: specText(), t_s: Number($("ref-t").value) * 3600, depth_m: Number($("ref-z").value), n: 64 });
-    const { layer, lo, hi } = sliceLayer(f, `ref${Math.random()}`);
-    setLayer("reference", layer);
-    viewField(f, "reference", "evaluator-only reference", Number($("ref-t").value) * 3600, Number($("ref-z").value));
-    $("ref-info").textContent = `Evaluator-only reference at ${$("ref-t").value} h, ${$("ref-z").value} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`;
-    $("validate-error").textContent = "";
-  } catch (e) { $("validate-error").textContent = e.message; }
+    const t_h = Number(value("ref-t")), depth_m = Number(value("ref-z"));
+    const f = await store.client.request("revealReference", { spec: store.specText(), t_s: t_h * 3600, depth_m, n: 64 });
+    store.set({ slice: { kind: "reference", value: f, role: "reference", label: "evaluator-only reference", t_s: t_h * 3600, depth_m } }, "slice");
+    const [lo, hi] = valueRange(f.values);
+    say("ref-info", `Evaluator-only reference at ${value("ref-t")} h, ${value("ref-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`);
+    say("validate-error", "");
+  } catch (e) { say("validate-error", message(e)); }
 }
 
-export function bindResults() {
-  $("run").addEventListener("click", run);
+/** Plays the first glider's track back to the slider's time, with a dot where it is. */
+function playback(/** @type {State} */ st, /** @type {MissionMap} */ map) {
+  if (!st.track) return;
+  const t = Number(value("playback")) * 3600;
+  const first = st.track[0].glider_id;
+  /** @type {[number, number][]} */
+  const pts = st.track.filter((s) => s.glider_id === first && Number(s.t_s) <= t).map((s) => [Number(s.lon_deg), Number(s.lat_deg)]);
+  map.set("tracks", [{ points: pts, colour: "#0b6bcb" }]);
+  const at = pts[pts.length - 1];
+  if (at) map.dot(at, "#ffcc00", 6, `${value("playback")} h`);
+}
+
+async function checkBundle(/** @type {Store} */ store) {
+  const el = input("bundle-input");
+  const file = el.files?.[0];
+  el.value = "";
+  if (!file || !store.state.session) return;
+  const session = store.state.session;
+  $("bundle-check").className = "muted";
+  say("bundle-check", `Checking ${file.name}…`);
+  try {
+    const b = await store.client.request("verifyBundle", { file });
+    $("bundle-check").className = "";
+    say("bundle-check", `${file.name}: verified — episode ${b.episode}, checksums, episode digest and fingerprint ${b.fingerprint} hold. Added to this session's runs.`);
+    session.runs.push({ label: `imported bundle ${file.name}`, planner: "bundle", fingerprint: b.fingerprint, digest: "", metrics: b.metrics, spec: null });
+    store.changed("session");
+    await store.save();
+  } catch (err) {
+    $("bundle-check").className = "error";
+    say("bundle-check", message(err));
+  }
+}
+
+/**
+ * Wires tabs 7–8 and keeps them in step with the store.
+ * @param {Store} store
+ * @param {MissionMap} map  for the playback
+ */
+export function bindResults(store, map) {
+  const st = store.state;
+  $("run").addEventListener("click", () => run(store));
   $("check-plan").addEventListener("change", async () => {
-    const on = $("check-plan").checked;
-    const ok = await commit((s) => { s.check_plan = on; }, "simulate-error", "constraint policy");
-    if (!ok) $("check-plan").checked = !on;
+    const on = input("check-plan").checked;
+    const ok = await commitIn(store, (s) => { s.check_plan = on; }, "simulate-error", "constraint policy");
+    if (!ok) input("check-plan").checked = !on;
   });
-  $("cancel").addEventListener("click", () => state.client.cancel());
-  $("vary-run").addEventListener("click", varyRun);
+  $("vary-run").addEventListener("click", () => varyRun(store));
   $("vary-factor").addEventListener("change", () => {
-    $("vary-value").value = { planner: "science-astar", dive: "deep", currents: "toggle", speed: "0.3", seed: "2" }[$("vary-factor").value];
+    /** @type {Record<string, string>} */
+    const defaults = { planner: "science-astar", dive: "deep", currents: "toggle", speed: "0.3", seed: "2" };
+    field("vary-value").value = defaults[value("vary-factor")];
   });
-  $("route-keep").addEventListener("click", keepRoute);
-  $("routes-run").addEventListener("click", runKept);
-  $("kept-routes").addEventListener("click", async (e) => {
-    const k = e.target.dataset.kept;
-    if (k == null) return;
-    state.session.kept.splice(Number(k), 1);
-    showKept();
-    await save();
-  });
-  $("share").addEventListener("click", share);
-  $("ref-show").addEventListener("click", revealReference);
+  $("share").addEventListener("click", () => share(store));
+  $("ref-show").addEventListener("click", () => revealReference(store));
   $("spec-download").addEventListener("click", () => {
     const a = document.createElement("a");
-    a.href = URL.createObjectURL(new Blob([specText()], { type: "application/json" }));
+    a.href = URL.createObjectURL(new Blob([store.specText()], { type: "application/json" }));
     a.download = "spec.json";
     a.click();
   });
-  $("playback").addEventListener("input", () => {
-    if (!state.track) return;
-    const t = Number($("playback").value) * 3600;
-    const first = state.track[0].glider_id;
-    const pts = state.track.filter((s) => s.glider_id === first && Number(s.t_s) <= t).map((s) => [Number(s.lon_deg), Number(s.lat_deg)]);
-    setLayer("tracks", [{ points: pts, colour: "#0b6bcb" }]);
-    const at = pts[pts.length - 1];
-    if (at) map.dot(at, "#ffcc00", 6, `${$("playback").value} h`);
-  });
-  $("bundle-input").addEventListener("change", async (e) => {
-    const file = e.target.files[0];
-    e.target.value = "";
-    if (!file) return;
-    $("bundle-check").className = "muted";
-    $("bundle-check").textContent = `Checking ${file.name}…`;
-    try {
-      const b = await state.client.request("verifyBundle", { file });
-      $("bundle-check").className = "";
-      $("bundle-check").textContent = `${file.name}: verified — episode ${b.episode}, checksums, episode digest and fingerprint ${b.fingerprint} hold. Added to this session's runs.`;
-      state.session.runs.push({ label: `imported bundle ${file.name}`, planner: "bundle", fingerprint: b.fingerprint, digest: "", metrics: b.metrics, spec: null });
-      showSession();
-      await save();
-    } catch (err) {
-      $("bundle-check").className = "error";
-      $("bundle-check").textContent = err.message;
+  $("playback").addEventListener("input", () => playback(st, map));
+  $("bundle-input").addEventListener("change", () => checkBundle(store));
+  store.subscribe((change, state) => {
+    if (change === "spec" && state.session) input("check-plan").checked = state.session.spec.check_plan !== false;
+    if (change === "run") showRun(state);
+    if (change === "session") showSession(state);
+    if (change === "restored") {
+      showSession(state);
+      const last = state.session?.last;
+      if (last) {
+        showMetrics(last);
+        say("run-status", `Restored from your saved session: fingerprint ${last.fingerprint}. Run again to get the artifacts and the trajectory.`);
+      }
     }
   });
-  window.addEventListener("error", (e) => status(`Unexpected error: ${e.message}`, true));
 }

@@ -4,6 +4,7 @@ export class ViewClient {
   constructor() {
     this.worker = new Worker(new URL("../view-worker.js", import.meta.url), { type: "module" });
     this.next = 1;
+    /** @type {Map<number, {resolve: (v: any) => void, reject: (e: Error) => void}>} */
     this.waiting = new Map();
     this.worker.onmessage = (e) => {
       const { id, ok, value, error } = e.data;
@@ -17,6 +18,13 @@ export class ViewClient {
     };
   }
 
+  /**
+   * Sends a message of `type` to the view worker; resolves with its answer.
+   * @param {string} type
+   * @param {object} [args]
+   * @param {Transferable[]} [transfer]
+   * @returns {Promise<any>}
+   */
   request(type, args = {}, transfer = []) {
     const id = this.next++;
     return new Promise((resolve, reject) => {
@@ -26,7 +34,7 @@ export class ViewClient {
   }
 
   /** Opens the view on `canvas` with "webgpu" or "webgl2". */
-  async open(canvas, backend) {
+  async open(/** @type {HTMLCanvasElement} */ canvas, /** @type {string} */ backend) {
     const offscreen = canvas.transferControlToOffscreen();
     return this.request("init", { canvas: offscreen, backend }, [offscreen]);
   }

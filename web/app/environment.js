@@ -1,0 +1,177 @@
+// Tabs 1–3, the environment the glider meets: Bathymetry (base episode, window and grid,
+// no-go zones typed or drawn, a dropped relief), Currents (off, frozen, an analytic
+// generator with editable parameters, a dropped NetCDF/HDF5 file; vector slices) and
+// Science (frozen, off, an OSSE generator, a dropped field as the hidden reference; slices
+// of the planner-visible roles). Each handler reads its form, edits a copy of the spec
+// through the store's commit, and says in the tab's alert paragraph why a value was
+// refused; the forms are refilled from the spec whenever it changes.
+import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
+import { parseVertices, withDraggedWindow, withNoGo, withWindow, withoutNoGo } from "./edits.js";
+import { valueRange } from "./map.js";
+
+/** @typedef {import("./store.js").Store} Store */
+/** @typedef {import("./store.js").State} State */
+
+const PRESETS = {
+  currents: ["uniform", "linear-shear", "depth-shear", "eddy", "jet", "tidal"],
+  science: ["front", "eddy", "plume", "multiscale", "bathymetry-linked"],
+};
+
+/** A window dragged on the map (map.js calls this through main.js). */
+export function setWindow(/** @type {Store} */ store, /** @type {import("./types.js").BoundingBox} */ box) {
+  return commitIn(store, (s) => withDraggedWindow(s, box), "bathymetry-error", "window");
+}
+
+/** A no-go polygon drawn on the map or typed in, as `[lon, lat]` vertices. */
+export function addPolygon(/** @type {Store} */ store, /** @type {[number, number][]} */ pts) {
+  return commitIn(store, (s) => withNoGo(s, value("nogo-name"), pts), "bathymetry-error", "set of no-go zones");
+}
+
+/** Puts the spec's values into the forms of tabs 1–3. */
+function fill(/** @type {State} */ st) {
+  if (!st.session) return;
+  const s = st.session.spec, r = s.region;
+  field("base").value = s.base;
+  field("win-w").value = String(r.domain.west_deg); field("win-s").value = String(r.domain.south_deg);
+  field("win-e").value = String(r.domain.east_deg); field("win-n").value = String(r.domain.north_deg);
+  field("resolution").value = String(r.resolution_deg); field("reconstruction").value = r.reconstruction;
+  field("shallow").value = String(r.shallow_threshold_m);
+  $("nogo-list").innerHTML = r.no_go.map((z, k) => `<li>${esc(z.name)} (${z.polygon.length} vertices)
+    <button type="button" class="small" data-nogo="${k}" aria-label="Delete no-go zone ${esc(z.name)}">delete</button></li>`).join("");
+  field("currents-mode").value = s.currents.source;
+  field("science-mode").value = s.science.source;
+  const b = st.built?.summary;
+  if (b) {
+    const c = b.currents;
+    say("currents-info", `Current field: ${c.mode}` + (c.mode === "gridded"
+      ? `, ${c.times_s.length} times (${c.times_s.map((t) => (t / 3600).toFixed(1)).join(", ")} h), depths ${c.depths_m.join(", ")} m, outside support: ${JSON.stringify(c.policy)}; linear in time, depth and space.`
+      : c.mode === "analytic" ? ", evaluated exactly wherever the glider is." : "."));
+    say("science-info", `${b.science.variable} (${b.science.units}) on ${b.science.depths_m.length} depths × ${b.science.times_s.length} times; evaluated on ${b.science.lattice_points} lattice points.`);
+  }
+}
+
+function bindBathymetry(/** @type {Store} */ store) {
+  $("base").addEventListener("change", async () => {
+    const next = JSON.parse(await store.client.request("defaultSpec", { base: value("base"), dive: "fixed" }));
+    commitIn(store, (s) => Object.assign(s, next), "bathymetry-error", "base episode");
+  });
+  $("apply-window").addEventListener("click", () => {
+    const values = {
+      domain: { west_deg: num("win-w"), south_deg: num("win-s"), east_deg: num("win-e"), north_deg: num("win-n") },
+      resolution_deg: num("resolution"),
+      reconstruction: /** @type {"bilinear" | "bicubic"} */ (value("reconstruction")),
+      shallow_threshold_m: num("shallow"),
+    };
+    commitIn(store, (s) => withWindow(s, values), "bathymetry-error", "window and grid");
+  });
+  $("nogo-add").addEventListener("click", () => {
+    try {
+      const pts = parseVertices(value("nogo-vertices"));
+      addPolygon(store, pts.map((p) => [p.lon_deg, p.lat_deg]));
+    } catch (e) { say("bathymetry-error", `Not applied: ${e instanceof Error ? e.message : e}.`); }
+  });
+  $("nogo-list").addEventListener("click", async (e) => {
+    const k = dataOf(e, "nogo");
+    if (k == null) return;
+    if (await commitIn(store, (s) => withoutNoGo(s, Number(k)), "bathymetry-error", "set of no-go zones")) {
+      focusAfterDelete("nogo-list", "nogo", Number(k), "nogo-add");
+    }
+  });
+  $("relief-file").addEventListener("change", async () => {
+    const got = await dropped(store, "relief-file", "bathymetry-error", "importRelief");
+    if (got) commitIn(store, (s) => { s.region.relief = got[1].relief; }, "bathymetry-error", "relief");
+  });
+  $("relief-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.region.relief; }, "bathymetry-error", "relief"));
+}
+
+async function presetCurrent(/** @type {Store} */ store) {
+  try {
+    const text = await store.client.request("currentPreset", { kind: value("current-generator"), spec: store.specText() });
+    field("current-params").value = JSON.stringify(JSON.parse(text), null, 1);
+    $("current-apply").click();
+  } catch (e) { say("currents-error", e instanceof Error ? e.message : String(e)); }
+}
+
+function bindCurrents(/** @type {Store} */ store) {
+  fillSelect("current-generator", PRESETS.currents);
+  $("currents-mode").addEventListener("change", async () => {
+    const mode = value("currents-mode");
+    if (mode === "imported") { $("current-file").click(); return; }
+    if (mode === "analytic") { presetCurrent(store); return; }
+    if (mode === "frozen" || mode === "off") commitIn(store, (s) => { s.currents = { source: mode }; }, "currents-error", "current");
+  });
+  $("current-generator").addEventListener("change", () => presetCurrent(store));
+  $("current-apply").addEventListener("click", () => {
+    /** @type {unknown} */
+    let params;
+    try { params = JSON.parse(value("current-params")); } catch (e) { say("currents-error", `Not applied: the parameters are not JSON (${e instanceof Error ? e.message : e}).`); return; }
+    commitIn(store, (s) => { s.currents = { source: "analytic", field: params }; }, "currents-error", "current");
+  });
+  $("current-file").addEventListener("change", async () => {
+    const got = await dropped(store, "current-file", "currents-error", "importCurrents", { spec: store.specText() });
+    if (!got) { fill(store.state); return; }
+    const ok = await commitIn(store, (s) => { s.currents = { source: "imported", field: got[1].field }; }, "currents-error", "current");
+    if (ok) say("currents-info", got[1].lines.join(" · "));
+  });
+  $("slice-show").addEventListener("click", async () => {
+    try {
+      const t_s = num("slice-t") * 3600, depth_m = num("slice-z");
+      const v = await store.client.request("currentSlice", { spec: store.specText(), t_s, depth_m, n: 18 });
+      store.set({ slice: { kind: "currents", value: v, t_s, depth_m } }, "slice");
+      say("currents-error", "");
+    } catch (e) { say("currents-error", e instanceof Error ? e.message : String(e)); }
+  });
+}
+
+async function presetScience(/** @type {Store} */ store) {
+  try {
+    const text = await store.client.request("sciencePreset", { kind: value("science-generator"), spec: store.specText(), seed: num("science-seed") });
+    field("science-params").value = JSON.stringify(JSON.parse(text), null, 1);
+    $("science-apply").click();
+  } catch (e) { say("science-error", e instanceof Error ? e.message : String(e)); }
+}
+
+function bindScience(/** @type {Store} */ store) {
+  fillSelect("science-generator", PRESETS.science);
+  $("science-mode").addEventListener("change", () => {
+    const mode = value("science-mode");
+    if (mode === "osse") { presetScience(store); return; }
+    if (mode === "imported") { $("science-file").click(); return; }
+    if (mode === "frozen" || mode === "off") commitIn(store, (s) => { s.science = { source: mode }; }, "science-error", "science field");
+  });
+  $("science-file").addEventListener("change", async () => {
+    const got = await dropped(store, "science-file", "science-error", "importScience", { spec: store.specText() });
+    if (!got) { fill(store.state); return; }
+    const ok = await commitIn(store, (s) => { s.science = { source: "imported", reference: got[1].reference, prior: null }; }, "science-error", "science field");
+    if (ok) say("science-info", got[1].lines.join(" · "));
+  });
+  $("science-generator").addEventListener("change", () => presetScience(store));
+  $("science-seed").addEventListener("change", () => presetScience(store));
+  $("science-rough").addEventListener("change", () => $("science-apply").click());
+  $("science-apply").addEventListener("click", () => {
+    /** @type {unknown} */
+    let spec;
+    try { spec = JSON.parse(value("science-params")); } catch (e) { say("science-error", `Not applied: the parameters are not JSON (${e instanceof Error ? e.message : e}).`); return; }
+    const roughness = input("science-rough").checked ? { std: 0.3, min_wavelength_m: 2000, max_wavelength_m: 12000, modes: 16, seed: num("science-seed") } : null;
+    commitIn(store, (s) => { s.science = { source: "osse", spec, roughness }; }, "science-error", "science field");
+  });
+  $("science-show").addEventListener("click", async () => {
+    try {
+      const role = value("science-role"), t_s = num("science-t") * 3600, depth_m = num("science-z");
+      const f = await store.client.request("scienceSlice", { spec: store.specText(), role, t_s, depth_m, n: 64 });
+      const label = role.replace("_", " ");
+      store.set({ slice: { kind: "science", value: f, role, label, t_s, depth_m } }, "slice");
+      const [lo, hi] = valueRange(f.values);
+      say("science-info", `${label} at ${num("science-t")} h, ${num("science-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`);
+      say("science-error", "");
+    } catch (e) { say("science-error", e instanceof Error ? e.message : String(e)); }
+  });
+}
+
+/** Wires tabs 1–3 and keeps their forms in step with the spec. */
+export function bindEnvironment(/** @type {Store} */ store) {
+  bindBathymetry(store);
+  bindCurrents(store);
+  bindScience(store);
+  store.subscribe((change, st) => { if (change === "spec") fill(st); });
+}

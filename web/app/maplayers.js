@@ -1,0 +1,105 @@
+// The map's side of the session: the layers drawn from the spec and its build (window,
+// no-go zones, deployment and recovery, the mission grid and its masks, segments, every
+// glider's plan), from the last run (tracks, observations) and from the last slice a tab
+// asked for (current vectors, a science role, the evaluator-only reference); which of the
+// tab-scoped layers each tab shows; and the three "on the map" buttons (drag a window, draw
+// a no-go zone, click waypoints) that switch the map's editing mode.
+import { $ } from "./dom.js";
+import { sliceLayer } from "./map.js";
+import { planWaypoints } from "./edits.js";
+
+/** @typedef {import("./store.js").Store} Store */
+/** @typedef {import("./store.js").State} State */
+/** @typedef {import("./map.js").MissionMap} MissionMap */
+
+/** The tab-scoped layers (map.js `TAB_LAYERS`) each tab shows. */
+const SHOWN_IN = /** @type {Record<string, string[]>} */ ({
+  currents: ["currents"], science: ["science"], segments: ["segments"],
+  simulate: ["tracks", "observations"], validate: ["reference", "tracks", "observations"],
+});
+/** The buttons that put the map in an editing mode, and the mode each one turns on. */
+const DRAW_BUTTONS = /** @type {const} */ ([["draw-window", "window"], ["nogo-draw", "nogo"], ["route-draw", "waypoints"]]);
+const TRACK_COLOURS = ["#0b6bcb", "#c2410c", "#1a8f3c", "#7b2cbf", "#b8860b", "#444"];
+
+/**
+ * @param {import("./types.js").Geometry} geometry
+ * @param {ArrayLike<number>} values
+ * @param {string} stamp  changes whenever the values do (the map caches the grid's image)
+ */
+const grid = (geometry, values, stamp) => ({ geometry, values, stamp });
+
+/** The layers that follow the spec and its build. */
+function specLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
+  if (!st.session) return;
+  const s = st.session.spec, b = st.built, L = map.layers;
+  const g1 = s.mission.fleet[0];
+  L.window = s.region.domain;
+  L.noGo = s.region.no_go;
+  L.deployment = [g1.deployment.lon_deg, g1.deployment.lat_deg];
+  L.recovery = [g1.recovery.lon_deg, g1.recovery.lat_deg];
+  if (b) {
+    const stamp = b.summary.digest;
+    L.mission = grid(b.grid, b.depths, stamp);
+    L.classes = grid(b.grid, b.classes, stamp);
+    L.segments = b.segments && (b.segments.names.length > 1 || b.segments.targets.length)
+      ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
+  }
+  L.plan = st.plan ? planWaypoints(st.plan) : null;
+  // Gliders after the first: their points and plans, drawn but edited only through the forms.
+  L.otherGliders = s.mission.fleet.slice(1).map((g) => [[g.deployment.lon_deg, g.deployment.lat_deg], [g.recovery.lon_deg, g.recovery.lat_deg]]);
+  L.otherPlans = st.plan ? st.plan.plan.plans.slice(1).map((p, k) => {
+    const d = s.mission.fleet[k + 1]?.deployment;
+    return [...(d ? [[d.lon_deg, d.lat_deg]] : []), ...p.waypoints.map((w) => [w.lon_deg, w.lat_deg])];
+  }) : [];
+}
+
+/** The last run's executed tracks (one colour per glider) and accepted observations. */
+function runLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
+  /** @type {Record<string, [number, number][]>} */
+  const byGlider = {};
+  for (const s of st.track || []) (byGlider[s.glider_id] ||= []).push([Number(s.lon_deg), Number(s.lat_deg)]);
+  map.layers.tracks = Object.values(byGlider).map((points, k) => ({ points, colour: TRACK_COLOURS[k % TRACK_COLOURS.length] }));
+  map.layers.observations = (st.observations || []).filter((o) => o.qc_flag === "1").map((o) => [Number(o.lon_deg), Number(o.lat_deg)]);
+}
+
+/** The last slice shown, as the layer of its kind. */
+function sliceLayers(/** @type {MissionMap} */ map, /** @type {State} */ st, /** @type {number} */ count) {
+  const sl = st.slice;
+  if (!sl) return;
+  if (sl.kind === "currents") map.layers.currents = sl.value;
+  else map.layers[sl.kind] = sliceLayer(sl.value, `${sl.kind}-${count}`).layer;
+}
+
+function resetDrawButtons() {
+  for (const [id] of DRAW_BUTTONS) $(id).setAttribute("aria-pressed", "false");
+}
+
+/**
+ * Keeps the map's layers in step with the store, and wires the "on the map" buttons.
+ * @param {Store} store
+ * @param {MissionMap} map
+ */
+export function bindMapLayers(store, map) {
+  let slices = 0;
+  store.subscribe((change, st) => {
+    if (change === "spec") specLayers(map, st);
+    else if (change === "run") runLayers(map, st);
+    else if (change === "slice") sliceLayers(map, st, ++slices);
+    else if (change === "tab") {
+      map.setMode("none");
+      resetDrawButtons();
+    } else return;
+    map.shown = new Set(SHOWN_IN[st.tab] || []);
+    map.draw();
+  });
+  for (const [id, mode] of DRAW_BUTTONS) {
+    $(id).addEventListener("click", () => {
+      const on = $(id).getAttribute("aria-pressed") !== "true";
+      resetDrawButtons();
+      $(id).setAttribute("aria-pressed", String(on));
+      map.setMode(on ? mode : "none");
+      if (on && mode === "waypoints") map.set("plan", planWaypoints(store.state.plan));
+      $("map").focus();
+    });
+  }
+}

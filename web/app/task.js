@@ -1,0 +1,262 @@
+// Tabs 4–6, the task and its rules: Segments (off, sectors, a corridor along the
+// deployment–recovery line, a target region, the reachable region, a partition per glider),
+// Routes (a built-in planner and seed, hand-drawn waypoints from the map or the table, an
+// imported plan, and routes kept side by side and run together over a pool of workers) and
+// Mission (clock, fleet, deployment and recovery, vehicle and flight model, dive policy,
+// sensor; preflight). Handlers read their forms into values, turn them into spec edits with
+// edits.js and commit them; the forms follow the spec through the store.
+import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
+import {
+  diveChoice, keptRoute, missionEdit, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
+  waypointDeleted, waypointEdited, withManualRoute, withRoute,
+} from "./edits.js";
+
+/** @typedef {import("./store.js").Store} Store */
+/** @typedef {import("./store.js").State} State */
+/** @typedef {import("./map.js").MissionMap} MissionMap */
+/** @typedef {import("./types.js").Waypoint} Waypoint */
+/**
+ * Runs specs (JSON text) over a pool of workers, in order (protocol.js `runPool`, bound to
+ * the science worker by main.js).
+ * @typedef {(specs: string[], size: number, onProgress: (p: {stage: string}) => void) => Promise<import("./types.js").BatchValue[]>} Pool
+ */
+
+/** @type {Record<string, string>} */
+const PLANNER_NOTES = {
+  "direct": "deployment and recovery only",
+  "transect": "three seeded cross-track waypoints",
+  "bathy-astar": "A* avoiding shallow water",
+  "current-astar": "A* avoiding adverse and cross currents",
+  "science-astar": "A* toward sampling value",
+  "fastest-astar": "A* on travel time over mean currents",
+};
+
+const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
+
+/**
+ * Edits of the hand-drawn route, from the map or the table: a waypoint on land is refused
+ * and the previous route kept (and redrawn, since a drag has already moved it on the map).
+ * @param {Store} store
+ * @param {MissionMap} map
+ * @param {(Partial<Waypoint> & {lon_deg: number, lat_deg: number})[]} wps
+ * @param {string} how  "added", "moved", "deleted", …
+ */
+export async function setWaypoints(store, map, wps, how) {
+  const ok = await commitIn(store, (s) => withManualRoute(s, wps), "routes-error", "route");
+  say("routes-info", ok ? `Waypoint ${how}.` : "");
+  if (!ok) map.set("plan", planWaypoints(store.state.plan));
+  return ok;
+}
+
+/** The Mission form's values (edits.js `missionEdit` turns them into the mission). */
+function missionValues() {
+  return {
+    start_utc: value("m-start"), horizon_h: num("m-horizon"), output_dt_s: num("m-output"), integration_dt_s: num("m-dt"),
+    fleet: num("m-fleet"),
+    deployment: { lon_deg: num("m-dep-lon"), lat_deg: num("m-dep-lat") },
+    recovery: { lon_deg: num("m-rec-lon"), lat_deg: num("m-rec-lat") },
+    recovery_radius_m: num("m-rec-r"),
+    speed_mps: num("m-speed"), max_turn_rate_deg_s: num("m-turn"), max_vertical_speed_mps: num("m-vert"),
+    flight: value("m-flight"), pitch_deg: num("m-pitch"), pump_cc: num("m-pump"),
+    dive: value("m-dive"), target_depth_m: num("m-target"), min_altitude_m: num("m-clear"), surface_interval_h: num("m-surf"),
+    acceptance_radius_m: num("m-accept"), dwell_s: num("m-dwell"),
+    interval_s: num("m-obs"), min_depth_m: num("m-obs-min"), noise_std: num("m-noise"),
+  };
+}
+
+/** Puts the mission into its form, leaving alone the control being typed in. */
+function fillMission(/** @type {State} */ st) {
+  if (!st.session || !st.hello) return;
+  const m = st.session.spec.mission, g = m.fleet[0], hello = st.hello;
+  const set = (/** @type {string} */ id, /** @type {string | number} */ v) => { if (document.activeElement !== $(id)) field(id).value = String(v); };
+  set("m-start", m.clock.start_utc); set("m-horizon", m.clock.horizon_s / 3600);
+  set("m-output", m.clock.output_dt_s); set("m-dt", m.clock.integration_dt_s);
+  set("m-fleet", m.fleet.length);
+  set("m-dep-lon", g.deployment.lon_deg); set("m-dep-lat", g.deployment.lat_deg);
+  set("m-rec-lon", g.recovery.lon_deg); set("m-rec-lat", g.recovery.lat_deg); set("m-rec-r", g.recovery_radius_m);
+  set("m-speed", g.vehicle.speed_mps); set("m-turn", g.vehicle.max_turn_rate_deg_s); set("m-vert", g.vehicle.max_vertical_speed_mps);
+  const flight = g.vehicle.flight;
+  set("m-flight", flight ? flight.tier : "kinematic");
+  set("m-pitch", (flight || hello.slocumVehicle)?.pitch_deg ?? 26); set("m-pump", (flight || hello.slocumVehicle)?.pump_cc ?? 200);
+  for (const id of ["m-pitch", "m-pump"]) input(id).disabled = !flight;
+  set("m-dive", diveChoice(g, hello.divePresets));
+  set("m-target", g.dive.target_depth_m); set("m-clear", g.dive.min_altitude_m); set("m-surf", g.dive.surface_interval_s / 3600);
+  set("m-accept", m.waypoints.acceptance_radius_m); set("m-dwell", m.waypoints.dwell_s);
+  set("m-obs", m.observation.interval_s); set("m-obs-min", m.observation.min_depth_m); set("m-noise", m.observation.noise_std);
+}
+
+function fillWaypoints(/** @type {State} */ st) {
+  const wps = planWaypoints(st.plan);
+  const body = $("waypoints").querySelector("tbody");
+  if (!body) return;
+  body.innerHTML = wps.map((w, k) => `<tr>
+    <td>${k + 1}</td>
+    <td><input aria-label="waypoint ${k + 1} longitude" data-wp="${k}" data-f="lon_deg" type="number" step="0.001" value="${w.lon_deg.toFixed(4)}"></td>
+    <td><input aria-label="waypoint ${k + 1} latitude" data-wp="${k}" data-f="lat_deg" type="number" step="0.001" value="${w.lat_deg.toFixed(4)}"></td>
+    <td><input aria-label="waypoint ${k + 1} acceptance radius" data-wp="${k}" data-f="acceptance_radius_m" type="number" step="50" value="${w.acceptance_radius_m}"></td>
+    <td><input aria-label="waypoint ${k + 1} dwell" data-wp="${k}" data-f="dwell_s" type="number" step="60" value="${w.dwell_s}"></td>
+    <td><button type="button" class="small" data-wp-del="${k}" aria-label="Delete waypoint ${k + 1}">delete</button></td></tr>`).join("");
+}
+
+/** Puts the spec's segmentation, route, mission and preflight into tabs 4–6. */
+function fill(/** @type {State} */ st) {
+  if (!st.session) return;
+  const s = st.session.spec;
+  field("segments-mode").value = s.segments.mode;
+  fillSelect("planner", st.hello?.planners || [], (v) => `${v} — ${PLANNER_NOTES[v] || ""}`);
+  field("route-mode").value = routeMode(s);
+  if (s.route.source === "planner") { field("planner").value = s.route.planner; field("route-seed").value = String(s.route.seed); }
+  fillWaypoints(st);
+  fillMission(st);
+  const pf = st.built?.preflight;
+  say("preflight", pf
+    ? pf.map((p) => `Preflight ${p.glider_id}: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.`).join(" ")
+    : `Preflight refuses this mission: ${st.built?.preflightError ?? "not built"}`);
+  $("preflight").className = pf ? "" : "error";
+  const seg = st.built?.segments;
+  if (st.built) {
+    say("segments-info", seg ? `Segments: ${seg.names.join(", ")}${seg.targets.length ? `; targets ${seg.targets.map((t) => t.name).join(", ")}` : ""}.` : `Segments: ${st.built.segmentsError}`);
+  }
+}
+
+function bindSegments(/** @type {Store} */ store) {
+  $("segments-apply").addEventListener("click", () => {
+    const session = store.state.session;
+    if (!session) return;
+    let seg;
+    try {
+      seg = segmentSpec(session.spec, value("segments-mode"), {
+        count: num("seg-count"), half_width_km: num("seg-width"),
+        method: /** @type {"voronoi" | "strips"} */ (value("seg-method")), target: value("seg-target"),
+      });
+    } catch (e) { say("segments-error", `Not applied: ${message(e)}.`); return; }
+    commitIn(store, (s) => { s.segments = seg; }, "segments-error", "segmentation");
+  });
+}
+
+function showKept(/** @type {State} */ st) {
+  const body = $("kept-routes").querySelector("tbody");
+  if (!body || !st.session) return;
+  const fmt = (/** @type {number | null} */ v, /** @type {number} */ d) => (v == null ? "—" : v.toFixed(d));
+  body.innerHTML = st.session.kept.map((k, i) => `<tr><td>${esc(k.name)}</td><td>${esc(k.source)}</td><td>${k.waypoints}</td>
+    <td><code>${esc(k.sha.slice(0, 19))}…</code></td><td>${fmt(k.skill, 4)}</td><td>${fmt(k.distance, 2)}</td>
+    <td><button type="button" class="small" data-kept="${i}" aria-label="Delete kept route ${esc(k.name)}">delete</button></td></tr>`).join("");
+}
+
+/**
+ * @param {Store} store
+ * @param {MissionMap} map
+ * @param {Pool} pool
+ */
+function bindRoutes(store, map, pool) {
+  const st = store.state;
+  $("route-apply").addEventListener("click", () => {
+    const seed = num("route-seed");
+    if (!Number.isInteger(seed) || seed < 0 || seed > 4294967295) { say("routes-error", "Seed must be a whole number from 0 to 4294967295."); return; }
+    const planner = value("planner");
+    commitIn(store, (s) => { s.route = { source: "planner", planner, seed }; }, "routes-error", "route");
+  });
+  $("route-mode").addEventListener("change", () => {
+    const mode = value("route-mode");
+    if (mode === "imported") $("plan-file").click();
+    if (mode === "manual") setWaypoints(store, map, planWaypoints(st.plan), "kept from the current plan, now editable");
+    if (mode === "planner") $("route-apply").click();
+  });
+  $("waypoints").addEventListener("change", (e) => {
+    const k = dataOf(e, "wp"), key = dataOf(e, "f");
+    if (k == null || !(e.target instanceof HTMLInputElement)) return;
+    setWaypoints(store, map, waypointEdited(planWaypoints(st.plan), Number(k), /** @type {keyof Waypoint} */ (key), Number(e.target.value)), "edited");
+  });
+  $("waypoints").addEventListener("click", async (e) => {
+    const k = dataOf(e, "wpDel");
+    if (k == null) return;
+    if (await setWaypoints(store, map, waypointDeleted(planWaypoints(st.plan), Number(k)), "deleted")) {
+      focusAfterDelete("waypoints", "wp-del", Number(k), "wp-add");
+    }
+  });
+  $("wp-add").addEventListener("click", () => {
+    if (!st.session) return;
+    setWaypoints(store, map, waypointAdded(st.session.spec, planWaypoints(st.plan)), "added");
+  });
+  $("plan-file").addEventListener("change", async () => {
+    const got = await dropped(store, "plan-file", "routes-error", "importPlan", { spec: store.specText() });
+    if (!got) { fill(st); return; }
+    const [file, plan] = got;
+    const ok = await commitIn(store, (s) => { s.route = { source: "plan", plan }; }, "routes-error", "route");
+    if (ok) say("routes-info", `Imported ${file.name}: ${plan.plans[0].waypoints.length} waypoints from \`${plan.plans[0].provenance.planner}\`.`);
+  });
+  $("route-keep").addEventListener("click", async () => {
+    if (!st.plan || !st.session) return;
+    st.session.kept.push(keptRoute(st.session.spec, st.plan, value("route-name"), st.session.kept.length));
+    field("route-name").value = `route ${String.fromCharCode(65 + st.session.kept.length)}`;
+    store.changed("session");
+    await store.save();
+  });
+  $("routes-run").addEventListener("click", () => runKept(store, pool));
+  $("kept-routes").addEventListener("click", async (e) => {
+    const k = dataOf(e, "kept");
+    if (k == null || !st.session) return;
+    st.session.kept.splice(Number(k), 1);
+    store.changed("session");
+    focusAfterDelete("kept-routes", "kept", Number(k), "route-keep");
+    await store.save();
+  });
+}
+
+/** Runs every kept route on the current experiment, over a pool of workers. */
+async function runKept(/** @type {Store} */ store, /** @type {Pool} */ pool) {
+  const session = store.state.session;
+  if (!session) return;
+  const kept = session.kept;
+  if (!kept.length) { say("routes-error", "Keep a route first."); return; }
+  const specs = kept.map((k) => withRoute(session.spec, k.route));
+  const workers = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
+  say("routes-info", `Running ${specs.length} routes on ${workers} workers…`);
+  try {
+    const t0 = performance.now();
+    const results = await pool(specs.map((s) => JSON.stringify(s)), workers, (p) => say("routes-info", `${p.stage} (${workers} workers)…`));
+    results.forEach((v, i) => {
+      kept[i].skill = v.metrics.skill; kept[i].distance = v.metrics.executed_distance_km;
+      session.runs.push(runRecord(v, specs[i], `kept route: ${kept[i].name}`));
+    });
+    say("routes-info", `Ran ${specs.length} routes on ${workers} workers in ${(performance.now() - t0).toFixed(0)} ms.`);
+    store.changed("session");
+    await store.save();
+  } catch (e) { say("routes-error", `The kept routes did not run: ${message(e)}`); }
+}
+
+function bindMission(/** @type {Store} */ store) {
+  $("m-dive").addEventListener("change", () => {
+    const p = store.state.hello?.divePresets[value("m-dive")];
+    if (p) { field("m-target").value = String(p.target_depth_m); field("m-clear").value = String(p.min_altitude_m); field("m-surf").value = String(p.surface_interval_s / 3600); }
+  });
+  $("m-flight").addEventListener("change", () => {
+    for (const id of ["m-pitch", "m-pump"]) input(id).disabled = value("m-flight") === "kinematic";
+  });
+  $("mission-apply").addEventListener("click", () => {
+    const hello = store.state.hello;
+    if (!hello) return;
+    const values = missionValues();
+    commitIn(store, (s) => missionEdit(s, values, hello), "mission-error", "mission");
+  });
+}
+
+/**
+ * Wires tabs 4–6 and keeps their forms in step with the store.
+ * @param {Store} store
+ * @param {MissionMap} map
+ * @param {Pool} pool  runs the kept routes
+ */
+export function bindTask(store, map, pool) {
+  bindSegments(store);
+  bindRoutes(store, map, pool);
+  bindMission(store);
+  store.subscribe((change, st) => {
+    if (change === "spec") {
+      // Any accepted edit clears the Routes tab's last refusal (the route it named is gone).
+      say("routes-error", "");
+      fill(st);
+    }
+    if (change === "session" || change === "restored") showKept(st);
+  });
+}
