@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test: formatting, lints, native tests (unit, known-answer, cross-crate, doc),
-# the wasm build check, the core's tests and golden digest under node, and the page in
-# headless Chromium. This is what CI runs (.ci/run).
+# the wasm build check, the core's tests and golden digest under node, the page's unit
+# tests, types and module graph, and the page in headless Chromium. This is what CI runs
+# (.ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh browser
@@ -43,6 +44,11 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden --test slocum_real
+
+step "the page's unit tests (node --test), types (tsc --checkJs) and module graph (no import cycle)"
+node --test tests/page/
+node_modules/.bin/tsc -p tsconfig.json --noEmit
+python3 scripts/check-cycles.py --page-only
 
 step "page in headless Chromium"
 ./scripts/build-web.sh
