@@ -30,6 +30,8 @@ const ready = (page) => page.waitForFunction(() => document.body.dataset.ready =
 const text = (page, sel) => page.textContent(sel);
 const until = (page, fn, arg) => page.waitForFunction(fn, arg, { timeout: 90_000 });
 const errorIn = (page, id) => until(page, (i) => document.getElementById(i).textContent.length > 0, id).then(() => text(page, `#${id}`));
+// Like `until`, but a condition that never holds is a failed check, not a thrown timeout.
+const within = (page, fn, arg) => page.waitForFunction(fn, arg, { timeout: 30_000 }).then(() => true, () => false);
 const digest = (page) => page.evaluate(() => [...document.querySelectorAll("#card-body dd")].pop().textContent);
 const shot = (page, name) => page.screenshot({ path: join(out, `tab-${name}.png`), fullPage: true });
 
@@ -92,8 +94,9 @@ try {
   check((await digest(page)) !== base, "a no-go zone away from the route is accepted and changes the episode digest");
   await shot(page, "1-bathymetry-nogo");
   await page.click('[data-nogo="0"]');
-  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
-  check(true, "deleting the zone returns to the base episode digest");
+  await within(page, () => document.getElementById("nogo-list").children.length === 0);
+  const afterDelete = await digest(page);
+  check(afterDelete === base, `deleting the zone returns to the base episode digest (${afterDelete.slice(0, 23)}…)`);
 
   // A dropped COG relief replaces ETOPO5; a truncated one is refused and nothing changes.
   await page.setInputFiles("#relief-file", join(root, "tests/data/formats/geotiff-derived/gom_cog_large.tif"));
@@ -181,15 +184,48 @@ try {
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 
   // 4 Segments.
+  // The corridor is drawn when the map shows a tinted band along the deployment–recovery
+  // line: the pixels that change when it is switched off all lie within its 8 km half-width
+  // (plus a grid cell), the band reaches from one end of the line to the other, and the map
+  // holds it as the segments layer, cell by cell.
   await page.click("#tab-segments");
   await page.selectOption("#segments-mode", "corridor");
   await page.click("#segments-apply");
   await until(page, () => document.getElementById("segments-info").textContent.includes("corridor"));
   await shot(page, "4-segments");
-  check(true, `a survey corridor is drawn: ${await text(page, "#segments-info")}`);
+  const corridorInfo = await text(page, "#segments-info");
+  const layer = await page.evaluate(() => {
+    const m = window.gliderRange.map, seg = m.layers.segments;
+    window.corridorPixels = Array.from(m.canvas.getContext("2d").getImageData(0, 0, m.canvas.width, m.canvas.height).data);
+    return seg && { shown: m.shown.has("segments"), inside: seg.values.filter((k) => k >= 0).length, outside: seg.values.filter((k) => k < 0).length };
+  });
   await page.selectOption("#segments-mode", "off");
   await page.click("#segments-apply");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  const band = await page.evaluate(() => {
+    const m = window.gliderRange.map, c = m.canvas, p = m.projection(), g = window.gliderRange.state.session.spec.mission.fleet[0];
+    const now = c.getContext("2d").getImageData(0, 0, c.width, c.height).data, before = window.corridorPixels;
+    const k0 = Math.cos(((g.deployment.lat_deg + g.recovery.lat_deg) / 2) * Math.PI / 180), km = 111.32;
+    const a = [g.deployment.lon_deg * k0 * km, g.deployment.lat_deg * km], b = [g.recovery.lon_deg * k0 * km, g.recovery.lat_deg * km];
+    const along = (x, y) => ((x - a[0]) * (b[0] - a[0]) + (y - a[1]) * (b[1] - a[1])) / ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2);
+    let changed = 0, farthest = 0, first = 1, last = 0;
+    for (let py = 0; py < c.height; py++) {
+      for (let px = 0; px < c.width; px++) {
+        const o = (py * c.width + px) * 4;
+        if (now[o] === before[o] && now[o + 1] === before[o + 1] && now[o + 2] === before[o + 2]) continue;
+        const [lon, lat] = p.inv(px + 0.5, py + 0.5), x = lon * k0 * km, y = lat * km;
+        const t = Math.max(0, Math.min(1, along(x, y)));
+        farthest = Math.max(farthest, Math.hypot(x - (a[0] + t * (b[0] - a[0])), y - (a[1] + t * (b[1] - a[1]))));
+        first = Math.min(first, along(x, y)); last = Math.max(last, along(x, y));
+        changed++;
+      }
+    }
+    return { changed, farthest, first, last };
+  });
+  check(layer && layer.shown && layer.inside > 0 && layer.outside > layer.inside && band.changed > 1000 && band.farthest < 8 + 1.5
+    && band.first < 0.05 && band.last > 0.95,
+    `a survey corridor is drawn: ${corridorInfo} ${layer ? `${layer.inside} of ${layer.inside + layer.outside} cells inside` : "no segments layer"}; `
+    + `${band.changed} map pixels tinted, all within ${band.farthest.toFixed(2)} km of the line, from ${band.first.toFixed(2)} to ${band.last.toFixed(2)} along it`);
 
   // 5 Routes: a hand-drawn waypoint in water, one on land refused, an imported plan.
   await page.click("#tab-routes");
@@ -219,9 +255,18 @@ try {
   const rows = await page.$$eval("#metrics tr", (trs) => trs.map((tr) => tr.textContent));
   const done = rows.find((t) => t.includes("completed / recovered")), hard = rows.find((t) => t.includes("hard violations"));
   check(done.endsWith("false / false") || !hard.endsWith("0"), `with the plan check off, a route over land is flown and fails visibly (${done}; ${hard})`);
+  // Deleting a waypoint from the keyboard: the row goes, and focus moves to the delete
+  // button of the row now in its place, not to the page's body.
   await page.click("#tab-routes");
-  await page.click('[data-wp-del="2"]');
+  await page.focus('[data-wp-del="2"]');
+  await page.keyboard.press("Enter");
   await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 3);
+  const focused = await page.evaluate(() => {
+    const el = document.activeElement;
+    return { inTable: document.getElementById("waypoints").contains(el), row: el.dataset.wpDel, label: el.getAttribute("aria-label") };
+  });
+  check(focused.inTable && focused.row === "2" && focused.label === "Delete waypoint 3",
+    `a waypoint deleted from the keyboard leaves focus on the next row's delete button (${focused.label ?? "none"}, in the table: ${focused.inTable})`);
   await page.click("#tab-simulate");
   await page.check("#check-plan");
   await until(page, () => window.gliderRange.state.session.spec.check_plan === true);
@@ -283,10 +328,12 @@ try {
   await page.click("#tab-segments");
   await page.selectOption("#segments-mode", "off");
   await page.click("#segments-apply");
+  // Segments are part of the episode: off, its digest is the base one again.
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
   await page.click("#tab-mission");
   await page.fill("#m-fleet", "1");
   await page.click("#mission-apply");
-  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  // A mission edit leaves the episode digest alone: wait for the preflight it changes.
   await until(page, () => !document.getElementById("preflight").textContent.includes("Preflight g2"));
 
   // 7 Simulate and 8 Validate: the default spec flies to the golden fingerprint and bundle.
@@ -324,7 +371,8 @@ try {
   await page.click("#tab-mission");
   await page.selectOption("#m-dive", "deep");
   await page.click("#mission-apply");
-  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
+  // A mission edit leaves the episode digest alone: wait for the spec it changes.
+  await until(page, () => window.gliderRange.state.session.spec.mission.fleet[0].dive.name === "deep");
   const fp2 = await runInPage(page);
   const native2 = cliRun(await saveSpec(page, "page-spec-edited.json"), "cli-edited");
   check(native2.fingerprint === fp2 && fp2 !== golden, `an edited experiment gives the same fingerprint in the page and the CLI (${fp2})`);
@@ -353,10 +401,29 @@ try {
   check((await runInPage(page)) === fp2, "back to kinematic, the edited experiment's fingerprint returns");
 
   // The reference: refused before the current experiment is scored, shown after.
+  // The reference shows when the map changes over the mission window and carries its
+  // evaluator-only label (red text in the map's top-left corner, absent before).
   await page.click("#tab-validate");
+  const mapPixels = () => page.evaluate(() => {
+    const m = window.gliderRange.map, c = m.canvas, d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let red = 0;
+    for (let y = 6; y < 26; y++) for (let x = 10; x < 420; x++) {
+      const o = (y * c.width + x) * 4;
+      if (d[o] > 120 && d[o + 1] < 70 && d[o + 2] < 70) red++;
+    }
+    window.mapBefore ??= Array.from(d);
+    let changed = 0;
+    for (let o = 0; o < d.length; o += 4) if (d[o] !== window.mapBefore[o] || d[o + 1] !== window.mapBefore[o + 1] || d[o + 2] !== window.mapBefore[o + 2]) changed++;
+    return { red, changed, layer: Boolean(m.layers.reference) && m.shown.has("reference") };
+  });
+  const unrevealed = await mapPixels();
   await page.click("#ref-show");
   await until(page, () => document.getElementById("ref-info").textContent.startsWith("Evaluator-only"));
-  check(true, `after scoring, the hidden reference is shown labelled evaluator-only: ${await text(page, "#ref-info")}`);
+  const revealed = await mapPixels();
+  const refInfo = await text(page, "#ref-info");
+  check(!unrevealed.layer && unrevealed.red === 0 && revealed.layer && revealed.red > 50 && revealed.changed > 20000 && refInfo.startsWith("Evaluator-only reference at"),
+    `after scoring, the hidden reference is shown labelled evaluator-only: ${refInfo} (${revealed.changed} map pixels redrawn, label ${revealed.red} red pixels)`);
+  await shot(page, "8-validate-reference");
 
   // Change one thing.
   await page.selectOption("#vary-factor", "dive");
@@ -430,8 +497,8 @@ try {
   check(await page.evaluate(() => document.activeElement.id === "tab-science" && !document.getElementById("panel-science").hidden),
     "the tabs are reachable and switched with the keyboard (arrow keys)");
   await page.keyboard.press("Tab");
-  check(await page.evaluate(() => document.getElementById("panel-science").contains(document.activeElement) || document.activeElement.tagName !== "BODY"),
-    "Tab moves from the tab strip into the page's controls");
+  const next = await page.evaluate(() => document.activeElement.id);
+  check(next === "science-mode", `Tab moves from the tab strip to the open panel's first control (#${next})`);
   const view = () => page.evaluate(() => window.gliderRange.map.extent());
   const before = await view();
   await page.focus("#map");

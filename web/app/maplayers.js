@@ -41,8 +41,9 @@ function specLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
     const stamp = b.summary.digest;
     L.mission = grid(b.grid, b.depths, stamp);
     L.classes = grid(b.grid, b.classes, stamp);
-    L.segments = b.segments && (b.segments.names.length > 1 || b.segments.targets.length)
-      ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
+    // Any segmentation but "off" (one segment, the whole grid) is drawn: cells outside
+    // every segment (−1) stay clear, so a corridor or a reachable region shows as a band.
+    L.segments = b.segments && s.segments.mode !== "off" ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
   }
   L.plan = st.plan ? planWaypoints(st.plan) : null;
   // Gliders after the first: their points and plans, drawn but edited only through the forms.
