@@ -7,14 +7,14 @@
 // A request with another protocol version is answered with an error naming both. The
 // page cancels a long request by terminating this worker and starting a fresh one, the
 // only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
-import init, { WebStudio, planner_ids, verifyBundle } from "./pkg/glider_web.js";
+import init, { WebStudio, planners, verifyBundle } from "./pkg/glider_web.js";
 
 export const PROTOCOL = 1;
 
 /** @typedef {import("./pkg/glider_web.js").WebBuilt} WebBuilt */
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
- *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[]}} Args  every op's arguments, by name */
+ *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
@@ -104,7 +104,7 @@ function runOne(id, spec, stage, done, total, keep = false) {
 const OPS = {
   hello: () => ({
     protocol: PROTOCOL,
-    planners: planner_ids(),
+    planners: JSON.parse(planners()),
     divePresets: JSON.parse(core().dive_presets()),
     slocumVehicle: JSON.parse(core().slocum_vehicle()),
     relief: { geometry: JSON.parse(core().relief_geometry()), depths: core().relief_depths() },
@@ -135,7 +135,8 @@ const OPS = {
     return r;
   }),
   importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
-  importCurrents: ({ file, spec }) => JSON.parse(core().import_currents(file.name, read(file), spec)),
+  importCurrents: ({ file, spec, vFile }) =>
+    JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
   importScience: ({ file, spec }) => JSON.parse(core().import_science(file.name, read(file), spec)),
   importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
   verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),

@@ -7,7 +7,8 @@
 
 use glider_core::foundation::geo::BoundingBox;
 use glider_formats::import::bathymetry::import_bathymetry;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::import::currents::import_currents;
+use glider_formats::import::request::ImportRequest;
 use glider_formats::import::{Convention, Overrides};
 use glider_formats::netcdf::NetCdf;
 use glider_formats::{ConventionError, Limits, NetCdfError};
@@ -372,7 +373,7 @@ fn model_calendars_height_axes_and_speed_units_convert() {
     );
     let c = import_currents(
         &open("model.nc", bytes),
-        &CurrentRequest::whole(epoch),
+        &ImportRequest::whole(epoch),
         &Overrides::default(),
     )
     .unwrap();
@@ -384,7 +385,7 @@ fn model_calendars_height_axes_and_speed_units_convert() {
     // A time axis without units names what to supply.
     let e = import_currents(
         &open("nounits.nc", current_file(None, None, "down", &[0.0, 10.0], "m/s")),
-        &CurrentRequest::whole(epoch),
+        &ImportRequest::whole(epoch),
         &Overrides::default(),
     )
     .unwrap_err();
@@ -398,7 +399,7 @@ fn model_calendars_height_axes_and_speed_units_convert() {
             "degc.nc",
             current_file(Some("hours since 2001-02-01"), None, "down", &[0.0, 10.0], "degC"),
         ),
-        &CurrentRequest::whole(epoch),
+        &ImportRequest::whole(epoch),
         &Overrides::default(),
     )
     .unwrap_err();

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use glider_core::vehicle::mission::parse_utc;
 use glider_formats::Limits;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::import::currents::import_currents;
+use glider_formats::import::request::ImportRequest;
 use glider_formats::import::{Convention, Overrides};
 use glider_formats::netcdf::NetCdf;
 use serde_json::Value;
@@ -51,7 +52,7 @@ fn regular_grid_currents_keep_every_sampled_value() {
     ] {
         let nc = NetCdf::open_path(&formats().join(rel), Limits::default()).unwrap();
         let epoch = parse_utc(epoch).unwrap();
-        let imported = import_currents(&nc, &CurrentRequest::whole(epoch), &Overrides::default()).unwrap();
+        let imported = import_currents(&nc, &ImportRequest::whole(epoch), &Overrides::default()).unwrap();
         assert_eq!(imported.detected.convention, conv, "{rel}");
         let c = &imported.current;
         assert!(
@@ -113,7 +114,7 @@ fn real_roms_croco_and_wcofs_files_import_with_their_times_and_speeds() {
             time_units: units.map(str::to_owned),
             ..Overrides::default()
         };
-        let imported = import_roms(&nc, &CurrentRequest::whole(0), &ov).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let imported = import_roms(&nc, &ImportRequest::whole(0), &ov).unwrap_or_else(|e| panic!("{rel}: {e}"));
         assert_eq!(imported.detected.convention, Convention::Roms);
         let c = &imported.current;
         assert!(
@@ -156,7 +157,7 @@ fn real_roms_croco_and_wcofs_files_import_with_their_times_and_speeds() {
     }
     // CROCO writes `second` with no reference date: refused until one is given.
     let nc = NetCdf::open_path(&formats().join("currents/opendrift_croco_his.nc"), Limits::default()).unwrap();
-    let e = import_roms(&nc, &CurrentRequest::whole(0), &Overrides::default())
+    let e = import_roms(&nc, &ImportRequest::whole(0), &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("time_units") && e.contains("second"), "{e}");
@@ -175,7 +176,7 @@ fn the_nemo_u_and_v_files_import_on_their_own_levels() {
         Limits::default(),
     )
     .unwrap();
-    let mut req = CurrentRequest::whole(parse_utc("2000-01-01T00:00:00Z").unwrap());
+    let mut req = ImportRequest::whole(parse_utc("2000-01-01T00:00:00Z").unwrap());
     req.max_depth_m = Some(100.0);
     req.bbox = Some(glider_core::foundation::geo::BoundingBox::new(0.0, 52.0, 8.0, 58.0).unwrap());
     let c = import_nemo(&u, &v, &req, &Overrides::default()).unwrap().current;
@@ -208,7 +209,7 @@ fn an_unstructured_fvcom_grid_is_refused_by_name() {
         Limits::default(),
     )
     .unwrap();
-    let e = import_currents(&nc, &CurrentRequest::whole(0), &Overrides::default())
+    let e = import_currents(&nc, &ImportRequest::whole(0), &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("FVCOM") && e.contains("triangle"), "{e}");
@@ -266,7 +267,7 @@ fn an_oversized_target_grid_is_refused_before_it_is_allocated() {
         Limits { max_cells: 1 << 20 },
     )
     .unwrap();
-    let mut req = CurrentRequest::whole(0);
+    let mut req = ImportRequest::whole(0);
     req.target = Some(GridGeometry {
         lon: RegularAxis::new("lon", -125.0, 1e-4, 20_000).unwrap(),
         lat: RegularAxis::new("lat", 40.0, 1e-4, 20_000).unwrap(),

@@ -7,8 +7,8 @@
 use glider_core::foundation::grid::{GridGeometry, RegularAxis};
 use glider_formats::Limits;
 use glider_formats::import::Overrides;
-use glider_formats::import::currents::CurrentRequest;
 use glider_formats::import::nemo::import_nemo;
+use glider_formats::import::request::ImportRequest;
 use glider_formats::import::roms::import_roms;
 use glider_formats::netcdf::NetCdf;
 use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
@@ -160,7 +160,7 @@ fn target() -> GridGeometry {
 fn roms_s_levels_regrid_and_rotate_to_the_closed_form() {
     for (with_angle, staggered, tol) in [(true, true, 2e-5), (true, false, 2e-5), (false, true, 2e-3)] {
         let nc = NetCdf::from_bytes("synthetic_roms.nc", roms_file(with_angle, staggered), Limits::default()).unwrap();
-        let mut req = CurrentRequest::whole(glider_core::vehicle::mission::parse_utc("2020-01-01T00:00:00Z").unwrap());
+        let mut req = ImportRequest::whole(glider_core::vehicle::mission::parse_utc("2020-01-01T00:00:00Z").unwrap());
         req.target = Some(target());
         req.depths_m = Some(vec![0.0, 15.0, 40.0, 80.0]);
         req.missing_as_zero = false;
@@ -243,7 +243,7 @@ fn nemo_file(u_file: bool) -> Vec<u8> {
 fn nemo_u_and_v_points_regrid_and_rotate_to_the_closed_form() {
     let u = NetCdf::from_bytes("synthetic_U.nc", nemo_file(true), Limits::default()).unwrap();
     let v = NetCdf::from_bytes("synthetic_V.nc", nemo_file(false), Limits::default()).unwrap();
-    let mut req = CurrentRequest::whole(glider_core::vehicle::mission::parse_utc("2000-01-01T00:00:00Z").unwrap());
+    let mut req = ImportRequest::whole(glider_core::vehicle::mission::parse_utc("2000-01-01T00:00:00Z").unwrap());
     req.target = Some(target());
     let c = import_nemo(&u, &v, &req, &Overrides::default()).unwrap().current;
     assert_eq!(c.axes.depth_m.values, vec![1.0, 10.0, 50.0]);

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use glider_formats::Limits;
 use glider_formats::import::Overrides;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::import::currents::import_currents;
+use glider_formats::import::request::ImportRequest;
 use glider_formats::import::scalar::import_scalar;
 use glider_formats::netcdf::NetCdf;
 
@@ -21,9 +22,9 @@ fn open(rel: &str) -> NetCdf {
 #[test]
 fn a_real_rtofs_variable_reads_as_a_scalar_exactly_as_the_current_importer_reads_it() {
     let nc = open("currents/wa_RTOFS_global.nc");
-    let req = CurrentRequest {
+    let req = ImportRequest {
         missing_as_zero: false,
-        ..CurrentRequest::whole(0)
+        ..ImportRequest::whole(0)
     };
     let ov = Overrides {
         variable: Some("water_u".into()),
@@ -53,7 +54,7 @@ fn a_temperature_on_a_croco_grid_is_refused_by_name() {
         time_units: Some("seconds since 2000-01-01".into()),
         ..Overrides::default()
     };
-    let err = import_scalar(&nc, &CurrentRequest::whole(0), &ov, Some("degC"))
+    let err = import_scalar(&nc, &ImportRequest::whole(0), &ov, Some("degC"))
         .unwrap_err()
         .to_string();
     assert!(err.contains("ROMS/CROCO staggered grid"), "{err}");

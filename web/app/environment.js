@@ -108,7 +108,9 @@ function bindCurrents(/** @type {Store} */ store) {
     commitIn(store, (s) => { s.currents = { source: "analytic", field: params }; }, "currents-error", "current");
   });
   $("current-file").addEventListener("change", async () => {
-    const got = await dropped(store, "current-file", "currents-error", "importCurrents", { spec: store.specText() });
+    // NEMO keeps u and v in two files: the second one chosen is the V file.
+    const vFile = input("current-file").files?.[1] ?? null;
+    const got = await dropped(store, "current-file", "currents-error", "importCurrents", { spec: store.specText(), vFile });
     if (!got) { fill(store.state); return; }
     const ok = await commitIn(store, (s) => { s.currents = { source: "imported", field: got[1].field }; }, "currents-error", "current");
     if (ok) say("currents-info", got[1].lines.join(" · "));

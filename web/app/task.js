@@ -22,15 +22,6 @@ import {
  */
 
 /** @type {Record<string, string>} */
-const PLANNER_NOTES = {
-  "direct": "deployment and recovery only",
-  "transect": "three seeded cross-track waypoints",
-  "bathy-astar": "A* avoiding shallow water",
-  "current-astar": "A* avoiding adverse and cross currents",
-  "science-astar": "A* toward sampling value",
-  "fastest-astar": "A* on travel time over mean currents",
-};
-
 const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
 
 /**
@@ -103,7 +94,8 @@ function fill(/** @type {State} */ st) {
   if (!st.session) return;
   const s = st.session.spec;
   field("segments-mode").value = s.segments.mode;
-  fillSelect("planner", st.hello?.planners || [], (v) => `${v} — ${PLANNER_NOTES[v] || ""}`);
+  const planners = st.hello?.planners || [];
+  fillSelect("planner", planners.map((p) => p.id), (v) => `${v} — ${planners.find((p) => p.id === v)?.description ?? ""}`);
   field("route-mode").value = routeMode(s);
   if (s.route.source === "planner") { field("planner").value = s.route.planner; field("route-seed").value = String(s.route.seed); }
   fillWaypoints(st);

@@ -115,10 +115,12 @@
 
 /** @typedef {{v: number, id: number, kind: "progress", stage: string, done: number, total: number}} Progress */
 
+/** @typedef {{id: string, version: string, description: string}} PlannerInfo */
+
 /**
  * @typedef {object} Hello
  * @property {number} protocol
- * @property {string[]} planners
+ * @property {PlannerInfo[]} planners  the core's registry, in its order
  * @property {Record<string, DivePolicy>} divePresets  fixed, shallow, deep
  * @property {FlightVehicle} slocumVehicle
  * @property {{geometry: Geometry, depths: Float32Array}} relief  the ETOPO5 source relief

@@ -1,24 +1,69 @@
 //! `glider-range bench`: the controlled planner benchmark (`glider_core::pipeline::benchmark`),
 //! with a progress bar on a terminal, `summary.csv` (one row per mission),
 //! `dataset.jsonl` (one record per mission: input fingerprints, plan, metrics as labels),
-//! and the per-method and dive-policy tables printed; and `bench-fidelity`, the same
-//! matrix at every flight tier with the planners' rankings compared.
+//! and the per-method and dive-policy tables printed; `bench-fidelity`, the same matrix at
+//! every flight tier with the planners' rankings compared; and `bench-mission`, the timed
+//! reference mission.
 
-use std::path::Path;
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use clap::Args;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::{self, Case, SUMMARY_HEADER};
 use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, run_planner};
+use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
+use glider_core::vehicle::mission::DivePreset;
 
-use crate::episodes;
+use crate::{choices, episodes};
 
-/// Runs the matrix over `episode_ids` × `seeds` at a flight tier and writes
+/// Arguments of `bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Output directory for summary.csv and dataset.jsonl.
+    #[arg(long)]
+    out: PathBuf,
+    /// Episodes, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
+    episodes: Vec<String>,
+    /// Seeds, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    seeds: Vec<u64>,
+    /// Also write every mission's artifacts to a subdirectory.
+    #[arg(long)]
+    artifacts: bool,
+    /// Fly every mission at this flight tier.
+    #[arg(long, value_parser = choices::flight(), default_value = "kinematic")]
+    flight: FlightTier,
+}
+
+/// Arguments of `bench-fidelity`.
+#[derive(Debug, Args)]
+pub struct FidelityArgs {
+    /// Episodes, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
+    episodes: Vec<String>,
+    /// Seeds, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    seeds: Vec<u64>,
+}
+
+/// Arguments of `bench-mission`.
+#[derive(Debug, Args)]
+pub struct MissionArgs {
+    /// Timed runs after five warm-up runs.
+    #[arg(long, default_value_t = 300)]
+    runs: usize,
+}
+
+/// Runs the matrix over the episodes × seeds at a flight tier and writes
 /// `out/summary.csv` and `out/dataset.jsonl`.
-pub fn run(episode_ids: &[String], seeds: &[u64], out: &Path, artifacts: bool, tier: FlightTier) -> Result<()> {
-    let loaded = load(episode_ids)?;
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let (seeds, out, artifacts, tier) = (&args.seeds, args.out.as_path(), args.artifacts, args.flight);
+    let loaded = load(&args.episodes)?;
     let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
     let cases = benchmark::matrix(&ids, seeds);
     let start = Instant::now();
@@ -114,8 +159,9 @@ fn run_cases(loaded: &[(&str, Episode)], cases: &[Case<'_>], tier: FlightTier) -
 /// Runs the matrix at every flight tier and prints, per episode, the planners ranked by
 /// mean S_rec at each tier, Kendall's τ against the kinematic ranking, and the fleet's
 /// distance, recovery and pump work per tier.
-pub fn fidelity(episode_ids: &[String], seeds: &[u64]) -> Result<()> {
-    let loaded = load(episode_ids)?;
+pub fn fidelity(args: &FidelityArgs) -> Result<()> {
+    let seeds = &args.seeds;
+    let loaded = load(&args.episodes)?;
     let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
     let cases = benchmark::matrix(&ids, seeds);
     let mut by_tier = Vec::new();
@@ -162,6 +208,36 @@ pub fn fidelity(episode_ids: &[String], seeds: &[u64]) -> Result<()> {
             );
         }
     }
+    Ok(())
+}
+
+/// Median and mean of timed reference missions (CSF, direct, seed 1, fixed dive), as JSON
+/// like the node benchmark's: the loop the wasm benchmark runs (see BENCHMARKS.md).
+pub fn mission(args: &MissionArgs) -> Result<()> {
+    let runs = args.runs;
+    let episode = episodes::load("csf")?;
+    let options = RunOptions {
+        dive: Some(DivePreset::Fixed),
+        ..RunOptions::default()
+    };
+    let planner = planners::Direct;
+    let mut fingerprint = String::new();
+    for _ in 0..5 {
+        fingerprint = run_planner(&episode, &planner, 1, options)?.fingerprint;
+    }
+    let mut samples = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let t0 = Instant::now();
+        run_planner(&episode, &planner, 1, options)?;
+        samples.push(t0.elapsed().as_secs_f64() * 1000.0);
+    }
+    samples.sort_by(f64::total_cmp);
+    let median = samples.get(runs / 2).copied().unwrap_or(f64::NAN);
+    let mean = samples.iter().sum::<f64>() / runs.max(1) as f64;
+    let json = serde_json::json!({
+        "workload": "reference_mission", "runs": runs, "median_ms": median, "mean_ms": mean, "fingerprint": fingerprint,
+    });
+    println!("{json}");
     Ok(())
 }
 

@@ -4,7 +4,7 @@
 //! through the same 4D interpolator the engine uses; N drifters are advected with RK4
 //! in a flat metric plane, like Parcels' `mesh="flat"`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -13,8 +13,30 @@ use glider_core::foundation::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis
 use glider_core::vehicle::engine::{BatchFlow, Drifters, Planar, Sampler, Scheme, advect};
 use glider_core::world::currents::{AnalyticCurrent, CurrentSlice, GriddedCurrent};
 
+/// Arguments of `drift-bench`.
+#[derive(Debug, clap::Args)]
+pub struct DriftArgs {
+    /// Number of drifters.
+    #[arg(long, default_value_t = 100_000)]
+    particles: usize,
+    /// Simulated hours.
+    #[arg(long, default_value_t = 24.0)]
+    hours: f64,
+    /// RK4 step (s).
+    #[arg(long, default_value_t = 300.0)]
+    dt: f64,
+    /// Write final positions (x_m,y_m) here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// `glider-range drift-bench`.
+pub fn drift(args: &DriftArgs) -> Result<()> {
+    run(args.particles, args.hours, args.dt, args.out.as_deref()).map(|_| ())
+}
+
 /// Runs the workload and writes final positions; returns particle-steps per second.
-pub fn run(particles: usize, hours: f64, dt_s: f64, out: Option<&Path>) -> Result<f64> {
+fn run(particles: usize, hours: f64, dt_s: f64, out: Option<&Path>) -> Result<f64> {
     let minutes = (hours * 60.0).ceil() as usize + 60;
     let axes = Axes4 {
         time_s: PointsAxis::new("time", (0..minutes).map(|k| k as f64 * 60.0).collect())?,

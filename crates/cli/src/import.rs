@@ -17,51 +17,89 @@ use glider_core::science::reference::ReferenceField;
 use glider_core::vehicle::mission::parse_utc;
 use glider_core::world::currents::CurrentSpec;
 use glider_formats::Limits;
-use glider_formats::geotiff::GeoTiff;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
-use glider_formats::import::raster::{Target, import_geotiff_bathymetry};
+use glider_formats::import::request::ImportRequest;
 use glider_formats::import::scalar::{ImportedScalar, import_scalar};
-use glider_formats::import::{
-    Detected, Overrides, bathymetry::import_bathymetry, nemo::import_nemo, roms::import_roms,
-};
+use glider_formats::import::{Detected, Overrides, import_currents_any, import_relief_any};
 use glider_formats::netcdf::NetCdf;
 
 use crate::episodes;
 
-/// What to import, from the command line.
-pub struct ImportArgs<'a> {
-    /// Built-in id or pack path of the episode to start from.
-    pub base: &'a str,
-    /// New episode id.
-    pub id: &'a str,
-    /// Relief or depth file (NetCDF or GeoTIFF).
-    pub bathymetry: Option<&'a Path>,
-    /// Current file (NetCDF); for NEMO the U-point file.
-    pub currents: Option<&'a Path>,
-    /// NEMO's V-point file, where u and v are in separate files.
-    pub currents_v: Option<&'a Path>,
-    /// A scalar field (NetCDF) to become the hidden reference the evaluator scores against.
-    pub reference: Option<&'a Path>,
-    /// A scalar field (NetCDF) to become the planner's prior; by default, with an imported
-    /// reference, the reference's horizontal mean at each depth and time.
-    pub prior: Option<&'a Path>,
-    /// Variable of the reference and prior files, instead of detecting it.
-    pub field_variable: Option<&'a str>,
-    /// Variable names, axis sign, time units and calendar, instead of detecting them.
-    pub overrides: Overrides,
-    /// The file's instant (RFC 3339 UTC) to take as the mission start, for archived
-    /// fields replayed as a scenario; by default file times are real times.
-    pub file_time_at_start: Option<&'a str>,
-    /// Notes recorded with each import (licence, where the file came from).
-    pub notes: &'a str,
-    /// Output directory.
-    pub out: &'a Path,
+/// Arguments of `episode import`.
+#[derive(Debug, clap::Args)]
+pub struct ImportArgs {
+    /// Id of the new episode.
+    id: String,
+    /// Episode to start from: a built-in id or a pack path.
+    #[arg(long, default_value = "csf")]
+    base: String,
+    /// Output directory (episode.json is written there).
+    #[arg(long)]
+    out: PathBuf,
+    /// Relief or seabed-depth file (NetCDF or GeoTIFF).
+    #[arg(long)]
+    bathymetry: Option<PathBuf>,
+    /// Current file (NetCDF: CF, HYCOM/RTOFS, Copernicus, GlobCurrent, ROMS, NEMO U file).
+    #[arg(long)]
+    currents: Option<PathBuf>,
+    /// NEMO V-point file, when u and v are in separate files.
+    #[arg(long)]
+    currents_v: Option<PathBuf>,
+    /// Scalar field (NetCDF, the episode's variable) to become the hidden reference.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Scalar field to become the planner's prior (default with --reference: the
+    /// reference's horizontal mean per depth and time).
+    #[arg(long)]
+    prior: Option<PathBuf>,
+    /// Variable of the --reference/--prior files, instead of detecting it.
+    #[arg(long)]
+    field_variable: Option<String>,
+    /// Relief variable, instead of detecting it.
+    #[arg(long)]
+    variable: Option<String>,
+    /// Eastward current variable, instead of detecting it.
+    #[arg(long)]
+    u: Option<String>,
+    /// Northward current variable, instead of detecting it.
+    #[arg(long)]
+    v: Option<String>,
+    /// Relief is positive up (`true`, elevation) or down (`false`, depth).
+    #[arg(long)]
+    positive_up: Option<bool>,
+    /// Time units where the file's are missing or wrong (`hours since 2000-01-01`).
+    #[arg(long)]
+    time_units: Option<String>,
+    /// Calendar instead of the file's (`standard`, `noleap`, `360_day`, ...).
+    #[arg(long)]
+    calendar: Option<String>,
+    /// The file's instant (RFC 3339 UTC) to take as the mission start, to replay an
+    /// archived field as a scenario; by default file times are real times.
+    #[arg(long)]
+    file_time_at_start: Option<String>,
+    /// Notes kept with the provenance (licence, origin).
+    #[arg(long, default_value = "")]
+    notes: String,
+}
+
+impl ImportArgs {
+    /// Variable names, axis sign, time units and calendar given instead of detection.
+    fn overrides(&self) -> Overrides {
+        Overrides {
+            variable: self.variable.clone(),
+            u: self.u.clone(),
+            v: self.v.clone(),
+            positive_up: self.positive_up,
+            time_units: self.time_units.clone(),
+            calendar: self.calendar.clone(),
+            convention: None,
+        }
+    }
 }
 
 /// The Unix time that file times are counted against: the mission start, or the file's
 /// instant that `--file-time-at-start` maps onto it.
 fn epoch(args: &ImportArgs, pack: &EpisodePack) -> Result<i64> {
-    match args.file_time_at_start {
+    match args.file_time_at_start.as_deref() {
         Some(t) => parse_utc(t).with_context(|| format!("--file-time-at-start `{t}` is not an RFC 3339 time")),
         None => parse_utc(&pack.mission.clock.start_utc).context("the base mission's start time"),
     }
@@ -70,14 +108,10 @@ fn epoch(args: &ImportArgs, pack: &EpisodePack) -> Result<i64> {
 /// Replaces the environment's reference and/or prior with imported fields.
 fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec<String>) -> Result<()> {
     let epoch = epoch(args, pack)?;
-    let req = CurrentRequest {
-        bbox: Some(pack.domain),
-        time_window_s: Some((0.0, pack.mission.clock.horizon_s)),
-        ..CurrentRequest::whole(epoch)
-    };
+    let req = ImportRequest::for_mission(pack.domain, pack.mission.clock.horizon_s, epoch, None);
     let ov = Overrides {
-        variable: args.field_variable.map(str::to_owned),
-        ..args.overrides.clone()
+        variable: args.field_variable.clone(),
+        ..args.overrides()
     };
     let env = &pack.environment;
     let read = |path: &Path, lines: &mut Vec<String>| -> Result<ImportedScalar> {
@@ -89,8 +123,8 @@ fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec
         describe(&format!("{} field", env.variable), path, &s.detected, lines);
         Ok(s)
     };
-    let reference = args.reference.map(|p| read(p, lines)).transpose()?;
-    let prior = args.prior.map(|p| read(p, lines)).transpose()?;
+    let reference = args.reference.as_deref().map(|p| read(p, lines)).transpose()?;
+    let prior = args.prior.as_deref().map(|p| read(p, lines)).transpose()?;
     let mut from = vec![env.provenance.clone()];
     let mut environment = env.clone();
     let mut what = Vec::new();
@@ -127,13 +161,6 @@ fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec
     Ok(())
 }
 
-fn is_tiff(path: &Path) -> Result<bool> {
-    let mut head = [0u8; 4];
-    let mut f = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    std::io::Read::read(&mut f, &mut head).with_context(|| format!("reading {}", path.display()))?;
-    Ok(matches!(&head, b"II*\0" | b"MM\0*" | b"II+\0" | b"MM\0+"))
-}
-
 fn describe(what: &str, path: &Path, d: &Detected, lines: &mut Vec<String>) {
     lines.push(format!("{what}: {} as {:?}", path.display(), d.convention));
     for c in &d.choices {
@@ -149,52 +176,37 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
     if args.bathymetry.is_none() && args.currents.is_none() && args.reference.is_none() && args.prior.is_none() {
         bail!("nothing to import: give --bathymetry, --currents, --reference and/or --prior");
     }
-    let base = episodes::load(args.base)?;
+    let base = episodes::load(&args.base)?;
     let mut pack = base.pack().clone();
     let mut lines = Vec::new();
-    pack.id = args.id.to_owned();
+    pack.id.clone_from(&args.id);
     pack.title = format!("{} with imported data", pack.title);
     let limits = Limits::default();
-    if let Some(path) = args.bathymetry {
-        let imported = if is_tiff(path)? {
-            let (name, source) = glider_formats::source::open_path(path).map_err(anyhow::Error::msg)?;
-            let gt = GeoTiff::open(&name, source, limits)?;
-            let target = Target::Native {
-                bbox: Some(pack.domain),
-                resolution_deg: None,
-            };
-            import_geotiff_bathymetry(&gt, target, &args.overrides, args.notes)?
-        } else {
-            let nc = NetCdf::open_path(path, limits)?;
-            import_bathymetry(&nc, Some(&pack.domain), &args.overrides, args.notes)?
-        };
+    if let Some(path) = &args.bathymetry {
+        let (name, source) = glider_formats::source::open_path(path).map_err(anyhow::Error::msg)?;
+        let imported = import_relief_any(&name, source, Some(pack.domain), &args.overrides(), &args.notes, limits)?;
         describe("bathymetry", path, &imported.detected, &mut lines);
         pack.bathymetry = imported.bathymetry;
     }
-    if let Some(path) = args.currents {
+    if let Some(path) = &args.currents {
         let epoch = epoch(args, &pack)?;
-        let req = CurrentRequest {
-            bbox: Some(pack.domain),
-            time_window_s: Some((0.0, pack.mission.clock.horizon_s)),
-            target: Some(pack.bathymetry.depth_m.geometry),
-            ..CurrentRequest::whole(epoch)
-        };
+        let req = ImportRequest::for_mission(
+            pack.domain,
+            pack.mission.clock.horizon_s,
+            epoch,
+            Some(pack.bathymetry.depth_m.geometry),
+        );
         let nc = NetCdf::open_path(path, limits)?;
-        let mut imported = if nc.has_variable("lon_rho") {
-            import_roms(&nc, &req, &args.overrides)?
-        } else if nc.has_variable("nav_lon") {
-            let v_nc = match args.currents_v {
-                Some(v) => NetCdf::open_path(v, limits)?,
-                None => NetCdf::open_path(path, limits)?,
-            };
-            import_nemo(&nc, &v_nc, &req, &args.overrides)?
-        } else {
-            import_currents(&nc, &req, &args.overrides)?
-        };
+        let v_nc = args
+            .currents_v
+            .as_deref()
+            .map(|v| NetCdf::open_path(v, limits))
+            .transpose()?;
+        let mut imported = import_currents_any(&nc, v_nc.as_ref(), &req, &args.overrides())?;
         if let Provenance::Source { notes, .. } = &mut imported.current.provenance {
             args.notes.clone_into(notes);
         }
-        if let Some(t) = args.file_time_at_start {
+        if let Some(t) = &args.file_time_at_start {
             imported.current.provenance.record_conversion(format!(
                 "file time {t} taken as the mission start ({}): an archived field replayed as a scenario",
                 pack.mission.clock.start_utc
@@ -209,7 +221,7 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         import_environment(args, &mut pack, &mut lines)?;
     }
     let episode = Episode::from_pack(pack).context("the episode with the imported data")?;
-    std::fs::create_dir_all(args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let path = args.out.join("episode.json");
     std::fs::write(&path, to_canonical_file(episode.pack())?).with_context(|| format!("writing {}", path.display()))?;
     Ok((path, lines))

@@ -114,11 +114,11 @@ fn bad_input_fails_with_a_named_problem() {
     let cases: [(&[&str], &str); 4] = [
         (
             &["run", "--dive", "abyssal", "--out", out],
-            "unknown dive policy `abyssal`",
+            "invalid value 'abyssal' for '--dive <DIVE>'\n  [possible values: fixed, shallow, deep]",
         ),
         (
             &["run", "--planner", "teleport", "--out", out],
-            "unknown planner `teleport`",
+            "invalid value 'teleport' for '--planner <PLANNER>'",
         ),
         (
             &["run", "--episode", "/nonexistent/pack", "--out", out],

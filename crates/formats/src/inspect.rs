@@ -13,6 +13,7 @@ use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::netcdf::{Decode, NetCdf};
+use crate::sniff::FileKind;
 use crate::source::{BytesSource, Source, StorageAdapter};
 use crate::{FormatError, Limits};
 
@@ -341,16 +342,6 @@ fn geotiff_report(name: &str, source: Source, limits: Limits) -> Result<Report, 
     })
 }
 
-/// Which reader a file's first bytes call for.
-fn sniff(head: &[u8]) -> Option<&'static str> {
-    match head {
-        [b'C', b'D', b'F', 1 | 2 | 5, ..] => Some("classic"),
-        [0x89, b'H', b'D', b'F', ..] => Some("hdf5"),
-        [b'I', b'I', 42 | 43, 0, ..] | [b'M', b'M', 0, 42 | 43, ..] => Some("tiff"),
-        _ => None,
-    }
-}
-
 /// Whether a reader's message says it ran out of bytes (hdf5-reader's wording, or ours).
 fn is_truncation(message: &str) -> bool {
     message.contains("unexpected end of data") || message.contains("truncated")
@@ -369,13 +360,13 @@ fn truncated(file: &str, bytes: u64, why: &dyn std::fmt::Display) -> FormatError
 pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Report, FormatError> {
     let len = storage.len();
     let head = storage
-        .read_at(0, len.min(8) as usize)
+        .read_at(0, len.min(crate::sniff::HEAD_BYTES as u64) as usize)
         .map_err(|reason| crate::NetCdfError::Open {
             file: name.to_owned(),
             reason,
         })?;
-    match sniff(&head) {
-        Some("hdf5") => match NetCdf::open(name, Arc::clone(&storage), limits) {
+    match crate::sniff::sniff(&head) {
+        FileKind::Hdf5 => match NetCdf::open(name, Arc::clone(&storage), limits) {
             Ok(nc) => netcdf_report(&nc, len),
             // netCDF-C opens HDF5 files whose metadata this reader cannot rebuild; they are
             // still described, dataset by dataset.
@@ -405,16 +396,18 @@ pub fn inspect_source(name: &str, storage: Source, limits: Limits) -> Result<Rep
                 })
             }
         },
-        Some("tiff") => geotiff_report(name, storage, limits),
-        Some(_) => netcdf_report(&NetCdf::open(name, storage, limits)?, len),
+        FileKind::GeoTiff => geotiff_report(name, storage, limits),
+        FileKind::NetCdfClassic => netcdf_report(&NetCdf::open(name, storage, limits)?, len),
         // netCDF-C also finds HDF5 signatures past a user block; the reader does the same.
-        None => match NetCdf::open(name, Arc::clone(&storage), limits) {
-            Ok(nc) => netcdf_report(&nc, len),
-            Err(_) => Err(FormatError::UnknownFormat {
-                file: name.to_owned(),
-                magic: hex::encode(&head),
-            }),
-        },
+        FileKind::Slocum | FileKind::Zip | FileKind::Unknown => {
+            match NetCdf::open(name, Arc::clone(&storage), limits) {
+                Ok(nc) => netcdf_report(&nc, len),
+                Err(_) => Err(FormatError::UnknownFormat {
+                    file: name.to_owned(),
+                    magic: hex::encode(&head),
+                }),
+            }
+        }
     }
 }
 

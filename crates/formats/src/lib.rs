@@ -11,14 +11,17 @@
 //!   conventions, and IOOS glider DAC files, detected and overridable, with provenance;
 //! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
 //! * [`plan_import`]: plans from plan.json, GeoJSON and CSV;
+//! * [`builtin`]: the frozen episode packs and the ETOPO5 relief compiled into the CLI and the page;
 //! * [`bundle`]: the artifact bundle (zip), byte-identical natively and in wasm;
 //! * [`flight_csv`]: flight-model records and results as CSV;
+//! * [`sniff`]: what a file is, from its first bytes;
 //! * [`slocum`]: Slocum glider binary data (`.sbd/.tbd/.dbd/.ebd`, compressed `.scd/.tcd`) with `.cac` caches.
 //!
 //! Everything reads through a random-access storage: bytes in memory (the page), a file
 //! natively, or range requests. Every read is held to [`Limits`] before it allocates.
 //! The user guide is `docs/data-import.md`.
 
+pub mod builtin;
 pub mod bundle;
 pub mod cf;
 pub mod flight_csv;
@@ -28,9 +31,8 @@ pub mod inspect;
 pub mod netcdf;
 pub mod plan_import;
 pub mod slocum;
+pub mod sniff;
 pub mod source;
-
-use sha2::{Digest, Sha256};
 
 pub use cf::ConventionError;
 pub use netcdf::NetCdfError;
@@ -85,22 +87,17 @@ pub enum FormatError {
     },
 }
 
-/// `sha256:<hex>` of a buffer, for provenance.
-pub fn sha256(bytes: &[u8]) -> String {
-    format!("sha256:{}", hex::encode(Sha256::digest(bytes)))
-}
-
 /// `sha256:<hex>` of everything a source holds, read in 4 MiB pieces.
 pub(crate) fn storage_sha256(storage: &dyn source::RangeSource) -> Result<String, String> {
     const PIECE: u64 = 4 << 20;
-    let mut h = Sha256::new();
+    let mut h = glider_core::foundation::canonical::Sha256Stream::new();
     let mut at = 0u64;
     while at < storage.len() {
         let n = PIECE.min(storage.len() - at) as usize;
-        h.update(storage.read_at(at, n)?);
+        h.update(&storage.read_at(at, n)?);
         at += n as u64;
     }
-    Ok(format!("sha256:{}", hex::encode(h.finalize())))
+    Ok(h.finish())
 }
 
 /// Opens a NetCDF file held in memory and imports its whole bathymetry grid.

@@ -16,7 +16,8 @@ use glider_core::vehicle::mission::WaypointDefaults;
 use glider_core::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
 use serde_json::Value;
 
-use crate::{FormatError, sha256};
+use crate::FormatError;
+use glider_core::foundation::canonical::sha256_hex;
 
 fn bad(file: &str, reason: impl Into<String>) -> FormatError {
     FormatError::Plan {
@@ -30,7 +31,7 @@ fn provenance(planner: &str, version: &str, file: &str, bytes: &[u8]) -> PlanPro
         planner: planner.to_owned(),
         version: version.to_owned(),
         seed: 0,
-        params: serde_json::json!({ "source": file, "sha256": sha256(bytes) }),
+        params: serde_json::json!({ "source": file, "sha256": sha256_hex(bytes) }),
     }
 }
 

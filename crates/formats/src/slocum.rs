@@ -435,11 +435,6 @@ pub fn read_dbd_path(
     Ok(read_dbd(&name, &bytes, &cache)?)
 }
 
-/// Whether bytes look like a Slocum DBD file.
-pub fn sniff(bytes: &[u8]) -> bool {
-    bytes.starts_with(b"dbd_label:")
-}
-
 /// The `inspect` report of a decoded file: per sensor its new values (count, range, mean)
 /// with dbdreader's conventions, and the header as notes.
 pub fn report(name: &str, bytes: &[u8], f: &DbdFile) -> crate::inspect::Report {
@@ -478,7 +473,7 @@ pub fn report(name: &str, bytes: &[u8], f: &DbdFile) -> crate::inspect::Report {
     crate::inspect::Report {
         file: name.to_string(),
         bytes: bytes.len() as u64,
-        sha256: crate::sha256(bytes),
+        sha256: glider_core::foundation::canonical::sha256_hex(bytes),
         format: format!("Slocum {kind} (DBD encoding {})", f.tag("encoding_ver").unwrap_or("?")),
         dimensions: vec![("cycles".into(), f.cycles as u64)],
         variables,

@@ -15,8 +15,9 @@ use glider_formats::Limits;
 use glider_formats::geotiff::GeoTiff;
 use glider_formats::import::Overrides;
 use glider_formats::import::bathymetry::import_bathymetry;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::import::currents::import_currents;
 use glider_formats::import::raster::{Target, import_geotiff_bathymetry};
+use glider_formats::import::request::ImportRequest;
 use glider_formats::netcdf::NetCdf;
 use glider_formats::source::BytesSource;
 
@@ -48,7 +49,7 @@ fn imports_from_bytes_are_golden() {
         let b = import_geotiff_bathymetry(&cog, target, &ov, "").unwrap().bathymetry;
         lines.push(format!("bathymetry {label} {}", digest(&b.depth_m)));
     }
-    let c = import_currents(&nc("rtofs", RTOFS), &CurrentRequest::whole(0), &ov)
+    let c = import_currents(&nc("rtofs", RTOFS), &ImportRequest::whole(0), &ov)
         .unwrap()
         .current;
     lines.push(format!("currents rtofs {}", digest(&c)));

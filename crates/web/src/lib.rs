@@ -17,13 +17,6 @@ mod studio;
 pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};
 pub use studio::{WebBuilt, WebStudio};
 
-/// The frozen episodes compiled into the module, so the page works with nothing to fetch;
-/// the first is the default.
-const BUILT_IN: [(&str, &str); 2] = [
-    ("csf", include_str!("../../../episodes/csf/episode.json")),
-    ("dse", include_str!("../../../episodes/dse/episode.json")),
-];
-
 fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
@@ -31,9 +24,7 @@ fn js(e: impl core::fmt::Display) -> JsError {
 fn options(dive: Option<String>) -> Result<RunOptions, JsError> {
     let dive = match dive.as_deref() {
         None | Some("") => None,
-        Some(d) => Some(
-            DivePreset::parse(d).ok_or_else(|| js(format!("unknown dive policy `{d}`; use fixed, shallow or deep")))?,
-        ),
+        Some(d) => Some(d.parse::<DivePreset>().map_err(js)?),
     };
     Ok(RunOptions {
         dive,
@@ -56,7 +47,7 @@ impl WebEpisode {
 
     /// The embedded default episode (CSF).
     pub fn builtin() -> Result<WebEpisode, JsError> {
-        Self::new(BUILT_IN[0].1)
+        Self::new(glider_formats::builtin::EPISODES[0].1)
     }
 
     /// Runs the reference mission (direct planner, seed 1, fixed dive) `n` times and
@@ -128,10 +119,15 @@ pub fn verify_bundle(name: &str, bytes: &[u8]) -> Result<String, JsError> {
     Ok(summary.to_string())
 }
 
-/// Ids of the built-in planners.
+/// The built-in planners, from the core's registry: a JSON array of
+/// `{id, version, description}`, for the page's planner list.
 #[wasm_bindgen]
-pub fn planner_ids() -> Vec<String> {
-    planners::ids().into_iter().map(str::to_owned).collect()
+pub fn planners() -> String {
+    let list: Vec<_> = planners::built_in()
+        .iter()
+        .map(|p| serde_json::json!({"id": p.id(), "version": p.version(), "description": p.description()}))
+        .collect();
+    serde_json::Value::Array(list).to_string()
 }
 
 /// The 54-mission benchmark on the embedded episodes, parsed once so that timing
@@ -144,7 +140,7 @@ impl WebBenchmark {
     /// Parses the embedded episodes.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebBenchmark, JsError> {
-        BUILT_IN
+        glider_formats::builtin::EPISODES
             .iter()
             .map(|(id, text)| Ok((*id, Episode::from_json(text).map_err(js)?)))
             .collect::<Result<_, JsError>>()

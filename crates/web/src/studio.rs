@@ -14,17 +14,14 @@ use glider_core::world::currents::CurrentField;
 
 use glider_core::foundation::geo::GeoPoint;
 use glider_core::foundation::grid::GridGeometry;
-use glider_formats::Limits;
-use glider_formats::import::currents::{CurrentRequest, import_currents};
+use glider_formats::import::request::ImportRequest;
+use glider_formats::import::{import_currents_any, import_relief_any};
 use glider_formats::netcdf::NetCdf;
+use glider_formats::{Limits, builtin};
 use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
 
-use crate::{BUILT_IN, WebResult, js};
-
-/// The ETOPO5 Gulf grid the built-in bases were cut from (tests/data/PROVENANCE.md).
-const GOM_ETOPO5: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
-const GOM_ETOPO5_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
+use crate::{WebResult, js};
 
 /// Most samples per side of a slice the page asks for.
 const MAX_SLICE: usize = 256;
@@ -41,14 +38,15 @@ fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
 }
 
 /// What to cut from a dropped file: the spec's window and horizon, counted from its start.
-fn request_for(spec: &ExperimentSpec) -> Result<CurrentRequest, JsError> {
+fn request_for(spec: &ExperimentSpec) -> Result<ImportRequest, JsError> {
     let epoch = glider_core::vehicle::mission::parse_utc(&spec.mission.clock.start_utc)
         .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
-    Ok(CurrentRequest {
-        bbox: Some(spec.region.domain),
-        time_window_s: Some((0.0, spec.mission.clock.horizon_s)),
-        ..CurrentRequest::whole(epoch)
-    })
+    Ok(ImportRequest::for_mission(
+        spec.region.domain,
+        spec.mission.clock.horizon_s,
+        epoch,
+        None,
+    ))
 }
 
 /// What the importer detected, one line per choice and warning, for the tab to show.
@@ -88,32 +86,26 @@ impl WebStudio {
     /// Parses the embedded bases and imports the embedded ETOPO5 relief.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebStudio, JsError> {
-        let bases = BUILT_IN
+        let bases = builtin::EPISODES
             .iter()
             .map(|(id, _)| (*id, std::cell::OnceCell::new()))
             .collect();
-        let source = glider_formats::read_bathymetry(
-            "gom_etopo5.nc",
-            GOM_ETOPO5.to_vec(),
-            &Default::default(),
-            GOM_ETOPO5_NOTES,
-        )
-        .map_err(js)?
-        .bathymetry;
+        let source = builtin::source_relief().map_err(js)?;
         Ok(Self { bases, source })
     }
 
     fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
-        let k = self
-            .bases
-            .iter()
-            .position(|(b, _)| *b == id)
-            .ok_or_else(|| js(format!("no built-in episode `{id}`")))?;
-        if let Some(pack) = self.bases[k].1.get() {
+        // The cells are made from `builtin::EPISODES`, so an id without one is unknown.
+        let Some((_, cell)) = self.bases.iter().find(|(b, _)| *b == id) else {
+            return builtin::episode_json(id)
+                .map_err(js)
+                .and(Err(js("no built-in episode")));
+        };
+        if let Some(pack) = cell.get() {
             return Ok(pack);
         }
-        let pack: EpisodePack = serde_json::from_str(BUILT_IN[k].1).map_err(js)?;
-        Ok(self.bases[k].1.get_or_init(|| pack))
+        let pack: EpisodePack = serde_json::from_str(builtin::episode_json(id).map_err(js)?).map_err(js)?;
+        Ok(cell.get_or_init(|| pack))
     }
 
     /// The spec that changes nothing of base `id`, with a dive preset if given.
@@ -186,43 +178,54 @@ impl WebStudio {
     /// Imports a relief (NetCDF elevation/depth or GeoTIFF/COG) from a dropped file:
     /// `{relief, detected}` as JSON, `relief` ready for the spec's `region.relief`.
     pub fn import_relief(&self, name: &str, bytes: Vec<u8>) -> Result<String, JsError> {
-        let is_tiff = matches!(bytes.get(..4), Some(b"II*\0" | b"MM\0*" | b"II+\0" | b"MM\0+"));
-        let (bathymetry, convention) = if is_tiff {
-            let source = glider_formats::source::BytesSource::new(bytes);
-            let gt = glider_formats::geotiff::GeoTiff::open(name, std::sync::Arc::new(source), Limits::default())
-                .map_err(js)?;
-            let target = glider_formats::import::raster::Target::Native {
-                bbox: None,
-                resolution_deg: None,
-            };
-            let b = glider_formats::import::raster::import_geotiff_bathymetry(
-                &gt,
-                target,
-                &Default::default(),
-                "dropped in the page",
-            )
-            .map_err(js)?;
-            (b.bathymetry, format!("{:?}", b.detected.convention))
-        } else {
-            let b =
-                glider_formats::read_bathymetry(name, bytes, &Default::default(), "dropped in the page").map_err(js)?;
-            (b.bathymetry, format!("{:?}", b.detected.convention))
-        };
-        let g = bathymetry.geometry();
+        let source = std::sync::Arc::new(glider_formats::source::BytesSource::new(bytes));
+        let b = import_relief_any(
+            name,
+            source,
+            None,
+            &Default::default(),
+            "dropped in the page",
+            Limits::default(),
+        )
+        .map_err(js)?;
         Ok(json!({
-            "geometry": geometry_json(g),
-            "convention": convention,
-            "relief": bathymetry,
+            "geometry": geometry_json(b.bathymetry.geometry()),
+            "convention": format!("{:?}", b.detected.convention),
+            "relief": b.bathymetry,
         })
         .to_string())
     }
 
-    /// Imports currents from a dropped NetCDF/HDF5 file, cut to the spec's window and
-    /// horizon: `{field, lines}` as JSON, `field` ready for `currents.field`.
-    pub fn import_currents(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
-        let req = request_for(&parse_spec(spec)?)?;
+    /// Imports currents from a dropped NetCDF/HDF5 file — regular grids (CF, HYCOM/RTOFS,
+    /// Copernicus, GlobCurrent), ROMS/CROCO or NEMO, as `glider-range episode import`
+    /// reads them — cut to the spec's window and horizon, curvilinear models regridded
+    /// onto its mission grid. A NEMO model whose v is in a separate V-point file takes it
+    /// as `v_name`/`v_bytes`. Returns `{field, lines}` as JSON, `field` ready for
+    /// `currents.field`.
+    pub fn import_currents(
+        &self,
+        name: &str,
+        bytes: Vec<u8>,
+        spec: &str,
+        v_name: Option<String>,
+        v_bytes: Option<Vec<u8>>,
+    ) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let grid = *spec
+            .episode(self.base(&spec.base)?, &self.source)
+            .map_err(js)?
+            .bathymetry()
+            .geometry();
+        let req = ImportRequest {
+            target: Some(grid),
+            ..request_for(&spec)?
+        };
         let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
-        let imported = import_currents(&nc, &req, &Default::default()).map_err(js)?;
+        let v_nc = match (v_name, v_bytes) {
+            (Some(n), Some(b)) => Some(NetCdf::from_bytes(&n, b, Limits::default()).map_err(js)?),
+            _ => None,
+        };
+        let imported = import_currents_any(&nc, v_nc.as_ref(), &req, &Default::default()).map_err(js)?;
         let d = &imported.detected;
         let lines = detected_lines(format!("{name} read as {:?}", d.convention), d);
         Ok(json!({ "field": imported.current, "lines": lines }).to_string())
@@ -235,7 +238,7 @@ impl WebStudio {
     pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
         let spec = parse_spec(spec)?;
         let units = self.base(&spec.base)?.environment.units.clone();
-        let req = CurrentRequest {
+        let req = ImportRequest {
             missing_as_zero: false,
             ..request_for(&spec)?
         };

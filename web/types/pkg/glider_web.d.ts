@@ -8,8 +8,8 @@
 /** Loads and instantiates the wasm module; resolves once it can be used. */
 export default function init(): Promise<unknown>;
 
-/** The built-in planners' ids. */
-export function planner_ids(): string[];
+/** The built-in planners as a JSON array of `{id, version, description}`. */
+export function planners(): string;
 /** Verifies a bundle: `{episode, title, fingerprint, metrics}`. */
 export function verifyBundle(name: string, bytes: Uint8Array): string;
 /** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */
@@ -34,7 +34,8 @@ export class WebStudio implements Freeable {
   current_preset(kind: string, spec: string): string;
   build(spec: string): WebBuilt;
   import_relief(name: string, bytes: Uint8Array): string;
-  import_currents(name: string, bytes: Uint8Array, spec: string): string;
+  /** `v_name`/`v_bytes`: the NEMO V-point file, when u and v are in two files. */
+  import_currents(name: string, bytes: Uint8Array, spec: string, v_name: string | null, v_bytes: Uint8Array | null): string;
   import_science(name: string, bytes: Uint8Array, spec: string): string;
   import_plan(name: string, bytes: Uint8Array, spec: string): string;
 }

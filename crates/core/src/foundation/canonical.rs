@@ -70,9 +70,32 @@ pub fn to_canonical_file<T: Serialize + ?Sized>(value: &T) -> Result<String, Can
     Ok(s)
 }
 
-/// `sha256:<hex>` of bytes.
+/// `sha256:<hex>` of bytes: the one form every checksum of the project takes (artifacts,
+/// manifests, packs, provenance of imported files, bundles).
 pub fn sha256_hex(bytes: &[u8]) -> String {
     format!("sha256:{}", hex::encode(Sha256::digest(bytes)))
+}
+
+/// [`sha256_hex`] of data that arrives in pieces (a file read in windows, a fingerprint
+/// stream), without holding it whole.
+#[derive(Debug, Clone, Default)]
+pub struct Sha256Stream(Sha256);
+
+impl Sha256Stream {
+    /// An empty stream.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends bytes.
+    pub fn update(&mut self, bytes: &[u8]) {
+        self.0.update(bytes);
+    }
+
+    /// `sha256:<hex>` of everything appended.
+    pub fn finish(self) -> String {
+        format!("sha256:{}", hex::encode(self.0.finalize()))
+    }
 }
 
 /// `sha256:<hex>` of a value's canonical JSON.
@@ -102,5 +125,9 @@ mod tests {
             sha256_hex(b"abc"),
             "sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+        let mut s = Sha256Stream::new();
+        s.update(b"a");
+        s.update(b"bc");
+        assert_eq!(s.finish(), sha256_hex(b"abc"));
     }
 }

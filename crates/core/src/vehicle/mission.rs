@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::{GeoError, GeoPoint, LonLat, rad_from_deg};
+use crate::foundation::names::UnknownName;
 use crate::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
 
 /// Errors in a mission specification. Each names the field at fault.
@@ -108,15 +109,8 @@ pub enum DivePreset {
 }
 
 impl DivePreset {
-    /// Parses `fixed`, `shallow` or `deep`.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "fixed" => Some(Self::Fixed),
-            "shallow" => Some(Self::Shallow),
-            "deep" => Some(Self::Deep),
-            _ => None,
-        }
-    }
+    /// Every preset, in the order lists show them.
+    pub const ALL: [Self; 3] = [Self::Fixed, Self::Shallow, Self::Deep];
 
     /// The preset's name.
     pub fn name(self) -> &'static str {
@@ -125,6 +119,24 @@ impl DivePreset {
             Self::Shallow => "shallow",
             Self::Deep => "deep",
         }
+    }
+}
+
+impl core::str::FromStr for DivePreset {
+    type Err = UnknownName;
+
+    /// `fixed`, `shallow` or `deep`.
+    ///
+    /// ```
+    /// use glider_core::vehicle::mission::DivePreset;
+    /// assert_eq!("deep".parse::<DivePreset>(), Ok(DivePreset::Deep));
+    /// assert!("abyssal".parse::<DivePreset>().unwrap_err().to_string().contains("fixed, shallow or deep"));
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| UnknownName::new("dive policy", s, Self::ALL.map(Self::name)))
     }
 }
 

@@ -262,3 +262,23 @@ pub struct PlannerRef {
     /// Seed.
     pub seed: u64,
 }
+
+impl FleetPlan {
+    /// The planner a given plan names: its first plan's provenance (a drawn route says
+    /// `manual`, an imported one its method), or `manual` for a plan with no gliders.
+    /// `glider-range run --plan` and an experiment spec's plan route both record this.
+    pub fn planner_ref(&self) -> PlannerRef {
+        self.plans.first().map_or_else(
+            || PlannerRef {
+                id: "manual".to_owned(),
+                version: String::new(),
+                seed: 0,
+            },
+            |p| PlannerRef {
+                id: p.provenance.planner.clone(),
+                version: p.provenance.version.clone(),
+                seed: p.provenance.seed,
+            },
+        )
+    }
+}

@@ -162,7 +162,7 @@ pub fn import_bathymetry(
     ov: &Overrides,
     notes: &str,
 ) -> Result<ImportedBathymetry, ConventionError> {
-    super::currents::refuse_unstructured(nc)?;
+    super::checks::refuse_unstructured(nc)?;
     let mut det = Detected::new(Convention::Relief);
     let var = pick_variable(nc, ov, &mut det)?;
     let axes = find_dim_axes(nc, &var)?;

@@ -10,7 +10,8 @@ use std::ops::Range;
 
 use glider_core::foundation::grid::{Axes4, PointsAxis};
 
-use super::currents::{CurrentRequest, regular_or_increasing, reverse_levels, time_axis};
+use super::checks::{regular_or_increasing, reverse_levels};
+use super::request::{ImportRequest, time_axis};
 use super::window::horizontal_window;
 use super::{Detected, Overrides, SourceRecord};
 use crate::cf::{self, AxisRole, ConventionError, find_dim_axes, regular_coords};
@@ -37,7 +38,7 @@ pub(crate) type UnitsRule<'a> =
 pub(crate) fn read_regular(
     nc: &NetCdf,
     vars: &[String],
-    req: &CurrentRequest,
+    req: &ImportRequest,
     ov: &Overrides,
     det: &mut Detected,
     what: &str,

@@ -7,6 +7,7 @@
 //! and every choice, detected or overridden, is reported in [`Detected`].
 
 pub mod bathymetry;
+mod checks;
 pub mod currents;
 pub mod curvilinear;
 pub mod glider_dac;
@@ -14,6 +15,7 @@ mod gridded;
 pub mod nemo;
 pub mod raster;
 mod regrid;
+pub mod request;
 pub mod roms;
 pub mod scalar;
 pub mod window;
@@ -23,6 +25,12 @@ use std::collections::BTreeMap;
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::foundation::provenance::Provenance;
 use serde::{Deserialize, Serialize};
+
+use crate::cf::ConventionError;
+use crate::netcdf::NetCdf;
+use crate::sniff::{FileKind, HEAD_BYTES, sniff};
+use crate::source::Source;
+use crate::{FormatError, Limits};
 
 /// The convention a file was read under.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -108,6 +116,55 @@ impl Detected {
     }
 }
 
+/// Currents from any gridded model file, the importer chosen by what the file holds (or
+/// by `ov.convention`): ROMS/CROCO staggered grids (`lon_rho`), NEMO curvilinear grids
+/// (`nav_lon`; `v_file` is the V-point file where u and v are in separate files, else `nc`
+/// holds both), and otherwise the regular-grid importer (CF, HYCOM/RTOFS, Copernicus,
+/// GlobCurrent). `glider-range episode import` and the page's Currents tab both call this.
+pub fn import_currents_any(
+    nc: &NetCdf,
+    v_file: Option<&NetCdf>,
+    req: &request::ImportRequest,
+    ov: &Overrides,
+) -> Result<currents::ImportedCurrent, ConventionError> {
+    let roms = nc.has_variable("lon_rho");
+    let nemo = nc.has_variable("nav_lon");
+    match ov.convention {
+        Some(Convention::Roms) => roms::import_roms(nc, req, ov),
+        Some(Convention::Nemo) => nemo::import_nemo(nc, v_file.unwrap_or(nc), req, ov),
+        None if roms => roms::import_roms(nc, req, ov),
+        None if nemo => nemo::import_nemo(nc, v_file.unwrap_or(nc), req, ov),
+        _ => currents::import_currents(nc, req, ov),
+    }
+}
+
+/// Relief (elevation or seabed depth) from a NetCDF (any kind) or GeoTIFF/COG source,
+/// told apart by its first bytes, cut to `bbox` (the whole grid if `None`) at the file's
+/// own resolution. `glider-range episode import --bathymetry` and the page's Bathymetry
+/// tab both call this.
+pub fn import_relief_any(
+    name: &str,
+    source: Source,
+    bbox: Option<BoundingBox>,
+    ov: &Overrides,
+    notes: &str,
+    limits: Limits,
+) -> Result<bathymetry::ImportedBathymetry, FormatError> {
+    let head = source
+        .read_at(0, (source.len() as usize).min(HEAD_BYTES))
+        .map_err(FormatError::Io)?;
+    if sniff(&head) == FileKind::GeoTiff {
+        let gt = crate::geotiff::GeoTiff::open(name, source, limits)?;
+        let target = raster::Target::Native {
+            bbox,
+            resolution_deg: None,
+        };
+        return Ok(raster::import_geotiff_bathymetry(&gt, target, ov, notes)?);
+    }
+    let nc = NetCdf::open(name, source, limits)?;
+    Ok(bathymetry::import_bathymetry(&nc, bbox.as_ref(), ov, notes)?)
+}
+
 /// Builds the provenance of an import.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SourceRecord {
@@ -129,7 +186,7 @@ impl SourceRecord {
 
     /// Records the CF attributes of `variable` that decoding reads (units, `positive`,
     /// standard name, fills, packing), text or numbers, where present.
-    pub(crate) fn cf_attributes(&mut self, nc: &crate::netcdf::NetCdf, variable: &str) {
+    pub(crate) fn cf_attributes(&mut self, nc: &NetCdf, variable: &str) {
         for attr in [
             "units",
             "positive",

@@ -5,8 +5,9 @@
 //! it is rotated to east/north by the angle the U-point rows make with east, measured
 //! from the coordinates (NEMO's `geo2ocean` does the same from its mesh).
 
-use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
+use super::currents::ImportedCurrent;
 use super::regrid::{check_cells, finish, grid_angle, place, read_grid, rotate, target_geometry};
+use super::request::{ImportRequest, time_axis};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, AxisRole, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -49,7 +50,7 @@ fn levels(nc: &NetCdf, var: &str) -> Result<(Option<usize>, Vec<f64>), Conventio
 pub fn import_nemo(
     u_nc: &NetCdf,
     v_nc: &NetCdf,
-    req: &CurrentRequest,
+    req: &ImportRequest,
     ov: &Overrides,
 ) -> Result<ImportedCurrent, ConventionError> {
     let mut det = Detected::new(Convention::Nemo);

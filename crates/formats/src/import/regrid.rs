@@ -7,8 +7,8 @@ use glider_core::foundation::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis
 use glider_core::world::currents::GriddedCurrent;
 
 use super::SourceRecord;
-use super::currents::CurrentRequest;
 use super::curvilinear::{CurvilinearGrid, Location};
+use super::request::ImportRequest;
 use crate::cf::ConventionError;
 use crate::netcdf::{Decode, NetCdf};
 
@@ -66,7 +66,7 @@ pub(crate) fn check_cells(nc: &NetCdf, what: &str, cells: u128) -> Result<(), Co
 /// The target grid: the request's, or a regular grid over the box (or the file's
 /// extent) at the file's own spacing; refused if it has more nodes than the cell limit.
 pub(crate) fn target_geometry(
-    req: &CurrentRequest,
+    req: &ImportRequest,
     grid: &CurvilinearGrid,
     nc: &NetCdf,
 ) -> Result<GridGeometry, ConventionError> {
@@ -184,7 +184,7 @@ pub(crate) fn rotate(u: &mut [f32], v: &mut [f32], cos_a: &[f32], sin_a: &[f32],
 /// Builds the current, zeroing masked values if the request says so.
 pub(crate) fn finish(
     nc: &NetCdf,
-    req: &CurrentRequest,
+    req: &ImportRequest,
     geometry: GridGeometry,
     (time_s, depth_m): (Vec<f64>, Vec<f64>),
     mut u: Vec<f32>,

@@ -12,11 +12,12 @@
 //! Above the top s-level the top value holds; below the bottom one the current is
 //! missing (the seabed), which the request turns to zero by default.
 
-use super::currents::{CurrentRequest, ImportedCurrent, time_axis};
+use super::currents::ImportedCurrent;
 use super::curvilinear::CurvilinearGrid;
 use super::regrid::{
     Placement, check_cells, finish, grid_angle, place, read_grid, rotate, standard_depths, target_geometry,
 };
+use super::request::{ImportRequest, time_axis};
 use super::{Convention, Detected, Overrides, SourceRecord};
 use crate::cf::{self, ConventionError, find_dim_axes};
 use crate::netcdf::{Decode, NetCdf};
@@ -106,7 +107,7 @@ fn read_plane(
 }
 
 /// Reads ROMS or CROCO currents onto the mission grid.
-pub fn import_roms(nc: &NetCdf, req: &CurrentRequest, ov: &Overrides) -> Result<ImportedCurrent, ConventionError> {
+pub fn import_roms(nc: &NetCdf, req: &ImportRequest, ov: &Overrides) -> Result<ImportedCurrent, ConventionError> {
     let mut det = Detected::new(Convention::Roms);
     if !nc.has_variable("lon_rho") || !nc.has_variable("lat_rho") {
         return Err(ConventionError::NotFound {

@@ -12,8 +12,9 @@
 use glider_core::foundation::grid::Field4;
 use glider_core::foundation::provenance::Provenance;
 
-use super::currents::{CurrentRequest, refuse_unstructured};
+use super::checks::refuse_unstructured;
 use super::gridded::{Regular, read_regular};
+use super::request::ImportRequest;
 use super::{Convention, Detected, Overrides};
 use crate::cf::{self, ConventionError};
 use crate::netcdf::NetCdf;
@@ -102,7 +103,7 @@ fn pick(nc: &NetCdf, ov: &Overrides, det: &mut Detected) -> Result<String, Conve
 /// environment's units), else in the file's own.
 pub fn import_scalar(
     nc: &NetCdf,
-    req: &CurrentRequest,
+    req: &ImportRequest,
     ov: &Overrides,
     want_units: Option<&str>,
 ) -> Result<ImportedScalar, ConventionError> {

@@ -25,9 +25,8 @@
 //! recomputes the same fingerprint from the files.
 
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
-use crate::foundation::canonical::{CanonicalError, to_canonical_json};
+use crate::foundation::canonical::{CanonicalError, Sha256Stream, to_canonical_json};
 use crate::science::observe::{Observation, QcReason};
 use crate::vehicle::engine::{DivePhase, Event, EventKind, State, VehicleStatus};
 
@@ -68,14 +67,14 @@ fn qc_code(q: QcReason) -> u8 {
 /// Incremental fingerprint. Records are encoded into a buffer and hashed in one call per
 /// section: per-value hasher calls cost more than the hashing itself.
 pub struct Fingerprint {
-    hash: Sha256,
+    hash: Sha256Stream,
     buf: Vec<u8>,
 }
 
 impl Fingerprint {
     /// Starts a stream with the format tag and the canonical JSON head.
     pub fn new(head: &impl Serialize) -> Result<Self, CanonicalError> {
-        let mut hash = Sha256::new();
+        let mut hash = Sha256Stream::new();
         hash.update(b"glider-range-fingerprint/1\n");
         hash.update(to_canonical_json(head)?.as_bytes());
         hash.update(b"\n");
@@ -182,6 +181,6 @@ impl Fingerprint {
     /// `sha256:<hex>` of the stream.
     pub fn finish(mut self) -> String {
         self.flush();
-        format!("sha256:{}", hex::encode(self.hash.finalize()))
+        self.hash.finish()
     }
 }

@@ -56,6 +56,25 @@ pub enum ArtifactError {
     Inconsistent(String),
 }
 
+/// The result file (`result.json`): metrics, mission, planner, provenance.
+pub const RESULT: &str = "result.json";
+
+/// The manifest (`manifest.json`): every other artifact's size and SHA-256.
+pub const MANIFEST: &str = "manifest.json";
+
+/// The artifacts of a result, in the order [`MissionResult::export`] writes them and
+/// `glider-range verify` reads them: the result, the plan, the 30 s trajectory, the
+/// output-step track, the observations, the report, and the manifest last.
+pub const ARTIFACT_NAMES: [&str; 7] = [
+    RESULT,
+    "plan.json",
+    "trajectory.csv",
+    "track.csv",
+    "observations.csv",
+    "report.md",
+    MANIFEST,
+];
+
 /// Which episode a result came from.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct EpisodeRef {
@@ -221,7 +240,7 @@ impl MissionResult {
         parse_utc(&self.mission.clock.start_utc).unwrap_or(0)
     }
 
-    /// The artifact files, `manifest.json` last.
+    /// The artifact files, in [`ARTIFACT_NAMES`] order (`manifest.json` last).
     pub fn export(&self) -> Result<Vec<ArtifactFile>, ArtifactError> {
         let epoch = self.epoch();
         let result = ResultFile {
@@ -253,32 +272,19 @@ impl MissionResult {
             .runs
             .iter()
             .flat_map(|r| r.track.iter().map(move |s| (r.glider_id.as_str(), s)));
-        let mut files = vec![
-            ArtifactFile {
-                name: "result.json",
-                bytes: to_canonical_file(&result)?.into_bytes(),
-            },
-            ArtifactFile {
-                name: "plan.json",
-                bytes: to_canonical_file(&self.plan)?.into_bytes(),
-            },
-            ArtifactFile {
-                name: "trajectory.csv",
-                bytes: csv::write_states(epoch, states).into_bytes(),
-            },
-            ArtifactFile {
-                name: "track.csv",
-                bytes: csv::write_states(epoch, track).into_bytes(),
-            },
-            ArtifactFile {
-                name: "observations.csv",
-                bytes: csv::write_observations(epoch, &self.observations).into_bytes(),
-            },
-            ArtifactFile {
-                name: "report.md",
-                bytes: self.report().into_bytes(),
-            },
+        let contents = [
+            to_canonical_file(&result)?.into_bytes(),
+            to_canonical_file(&self.plan)?.into_bytes(),
+            csv::write_states(epoch, states).into_bytes(),
+            csv::write_states(epoch, track).into_bytes(),
+            csv::write_observations(epoch, &self.observations).into_bytes(),
+            self.report().into_bytes(),
         ];
+        let mut files: Vec<ArtifactFile> = ARTIFACT_NAMES
+            .into_iter()
+            .zip(contents)
+            .map(|(name, bytes)| ArtifactFile { name, bytes })
+            .collect();
         let manifest = Manifest {
             format: RESULT_FORMAT.to_owned(),
             fingerprint: self.fingerprint.clone(),
@@ -292,7 +298,7 @@ impl MissionResult {
                 .collect(),
         };
         files.push(ArtifactFile {
-            name: "manifest.json",
+            name: MANIFEST,
             bytes: to_canonical_file(&manifest)?.into_bytes(),
         });
         Ok(files)
@@ -314,8 +320,8 @@ impl MissionResult {
                 reason: e.to_string(),
             })
         };
-        let manifest: Manifest = serde_json::from_str(text("manifest.json")?).map_err(|e| ArtifactError::Json {
-            file: "manifest.json",
+        let manifest: Manifest = serde_json::from_str(text(MANIFEST)?).map_err(|e| ArtifactError::Json {
+            file: MANIFEST,
             reason: e.to_string(),
         })?;
         for entry in &manifest.files {
@@ -331,8 +337,8 @@ impl MissionResult {
                 )));
             }
         }
-        let result: ResultFile = serde_json::from_str(text("result.json")?).map_err(|e| ArtifactError::Json {
-            file: "result.json",
+        let result: ResultFile = serde_json::from_str(text(RESULT)?).map_err(|e| ArtifactError::Json {
+            file: RESULT,
             reason: e.to_string(),
         })?;
         let plan: FleetPlan = serde_json::from_str(text("plan.json")?).map_err(|e| ArtifactError::Json {

@@ -445,13 +445,7 @@ impl ExperimentSpec {
             }
             RouteChoice::Plan { plan } => {
                 episode.preflight(&self.mission).map_err(ExperimentError::from)?;
-                let p = plan.plans.first().map(|p| &p.provenance);
-                let planner = PlannerRef {
-                    id: p.map_or_else(|| "manual".to_owned(), |p| p.planner.clone()),
-                    version: p.map_or_else(String::new, |p| p.version.clone()),
-                    seed: p.map_or(0, |p| p.seed),
-                };
-                (plan.clone(), planner)
+                (plan.clone(), plan.planner_ref())
             }
         };
         if self.check_plan {

@@ -17,6 +17,10 @@ impl Planner for Direct {
         "1"
     }
 
+    fn description(&self) -> &'static str {
+        "Direct transit: the deployment and recovery points as the only waypoints."
+    }
+
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
         let defaults = &view.mission.waypoints;
         Ok(Plan {

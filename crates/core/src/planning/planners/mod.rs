@@ -17,6 +17,7 @@ pub use direct::Direct;
 pub use routes::{AStar, AStarKind, SCIENCE_DWELL_S, SCIENCE_WAYPOINTS, Transect};
 
 use crate::foundation::geo::BoundingBox;
+use crate::foundation::names::UnknownName;
 use crate::planning::segments::Segmentation;
 use crate::science::environment::{Objective, ScalarField};
 use crate::vehicle::mission::{GliderSpec, MissionSpec};
@@ -73,48 +74,59 @@ pub enum PlannerError {
         reason: String,
     },
     /// The planner id is unknown.
-    #[error("unknown planner `{0}`; available: {ids}", ids = ids().join(", "))]
-    Unknown(String),
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
 }
 
-/// A route planner.
+/// A route planner: built in (the [`BUILT_IN`] list), or your own type passed to
+/// [`crate::pipeline::run::run_planner`] (`crates/core/examples/custom_planner.rs`).
 pub trait Planner {
     /// Stable id (used on the command line and in provenance).
     fn id(&self) -> &'static str;
     /// Version, bumped whenever the planner's output for a given input changes.
     fn version(&self) -> &'static str;
+    /// One sentence for lists: the CLI's help and `glider-range planners`, the page's
+    /// planner menu.
+    fn description(&self) -> &'static str;
     /// Plans a route for one glider; deterministic given the view and the seed.
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError>;
 }
 
-/// Ids of the built-in planners: the design paper's five in its order, then additions.
+/// The built-in planners, in the order lists show them: the design paper's five, then
+/// additions. Adding a planner is its file in this folder and one line here; every list
+/// (`ids`, `by_id`, the CLI, the page) comes from this one.
+pub const BUILT_IN: [fn() -> Box<dyn Planner>; 6] = [
+    || Box::new(Direct),
+    || Box::new(Transect),
+    || Box::new(AStar(AStarKind::Bathymetry)),
+    || Box::new(AStar(AStarKind::Current)),
+    || Box::new(AStar(AStarKind::Science)),
+    || Box::new(AStar(AStarKind::Time)),
+];
+
+/// The built-in planners, in list order.
+pub fn built_in() -> Vec<Box<dyn Planner>> {
+    BUILT_IN.iter().map(|make| make()).collect()
+}
+
+/// Ids of the built-in planners, in list order.
 pub fn ids() -> Vec<&'static str> {
-    vec![
-        "direct",
-        "transect",
-        "bathy-astar",
-        "current-astar",
-        "science-astar",
-        "fastest-astar",
-    ]
+    built_in().iter().map(|p| p.id()).collect()
 }
 
 /// Looks up a built-in planner by id.
 ///
 /// ```
-/// assert_eq!(glider_core::planning::planners::by_id("direct").unwrap().id(), "direct");
-/// assert!(glider_core::planning::planners::by_id("teleport").is_err());
+/// use glider_core::planning::planners::by_id;
+/// assert_eq!(by_id("direct").unwrap().id(), "direct");
+/// let e = by_id("teleport").err().unwrap();
+/// assert!(e.to_string().starts_with("unknown planner `teleport`; use direct, transect"));
 /// ```
 pub fn by_id(id: &str) -> Result<Box<dyn Planner>, PlannerError> {
-    match id {
-        "direct" => Ok(Box::new(Direct)),
-        "transect" => Ok(Box::new(Transect)),
-        "bathy-astar" => Ok(Box::new(AStar(AStarKind::Bathymetry))),
-        "current-astar" => Ok(Box::new(AStar(AStarKind::Current))),
-        "science-astar" => Ok(Box::new(AStar(AStarKind::Science))),
-        "fastest-astar" => Ok(Box::new(AStar(AStarKind::Time))),
-        _ => Err(PlannerError::Unknown(id.to_owned())),
-    }
+    built_in()
+        .into_iter()
+        .find(|p| p.id() == id)
+        .ok_or_else(|| UnknownName::new("planner", id, ids()).into())
 }
 
 /// Plans every glider of the view's mission. Where the segmentation names target

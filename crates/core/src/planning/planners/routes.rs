@@ -236,6 +236,21 @@ impl Planner for AStar {
         "1"
     }
 
+    fn description(&self) -> &'static str {
+        match self.0 {
+            AStarKind::Bathymetry => "A* on geodesic cost plus strong shallow-water and inverse-depth penalties.",
+            AStarKind::Current => {
+                "A* on geodesic cost plus opposing- and cross-current penalties from the mean currents."
+            }
+            AStarKind::Science => {
+                "A* on geodesic cost minus 3500 (V + 0.15 σ) toward sampling value and uncertainty; five waypoints, 1800 s dwell at the middle one."
+            }
+            AStarKind::Time => {
+                "A* on travel time through the water plus the mean currents (an addition to the paper's five)."
+            }
+        }
+    }
+
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
         let route = self.route(view, glider, view.allowed_for(&glider.id))?;
         let inner = waypoints_along(self.0, &route, view);
@@ -265,6 +280,10 @@ impl Planner for Transect {
 
     fn version(&self) -> &'static str {
         "1"
+    }
+
+    fn description(&self) -> &'static str {
+        "Cross-shelf transect: waypoints at a quarter, half and three quarters of the way, 3 to 8 km to alternate sides (seeded)."
     }
 
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {

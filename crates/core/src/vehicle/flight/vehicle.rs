@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::params::{aw_estimate, cd1_estimate};
 use super::steady::{AoaTable, Glide, glide};
 use super::{Coefficients, G_MPS2, net_buoyancy_n};
+use crate::foundation::names::UnknownName;
 
 /// How the engine moves a glider through the water.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -26,11 +27,6 @@ impl FlightTier {
     /// Every tier, in order of fidelity.
     pub const ALL: [Self; 3] = [Self::Kinematic, Self::SteadyFlight, Self::DynamicFlight];
 
-    /// Parses `kinematic`, `steady-flight` or `dynamic-flight`.
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|t| t.name() == name)
-    }
-
     /// The tier's name.
     pub fn name(self) -> &'static str {
         match self {
@@ -38,6 +34,18 @@ impl FlightTier {
             Self::SteadyFlight => "steady-flight",
             Self::DynamicFlight => "dynamic-flight",
         }
+    }
+}
+
+impl core::str::FromStr for FlightTier {
+    type Err = UnknownName;
+
+    /// `kinematic`, `steady-flight` or `dynamic-flight`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| UnknownName::new("flight tier", s, Self::ALL.map(Self::name)))
     }
 }
 

@@ -1,0 +1,218 @@
+//! One mission: `glider-range run` (a built-in planner, a plan file, or an experiment
+//! spec, with the artifacts and optionally the bundle written), `glider-range spec` (the
+//! spec that changes nothing of a built-in episode) and `glider-range preflight`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use glider_core::foundation::canonical::{sha256_hex, to_canonical_file};
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::experiment::ExperimentSpec;
+use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner};
+use glider_core::planning::planners;
+use glider_core::vehicle::flight::vehicle::FlightTier;
+use glider_core::vehicle::mission::DivePreset;
+
+use crate::{choices, episodes};
+
+/// Arguments of `run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Episode: a built-in name (csf), a pack directory, or an episode.json file.
+    #[arg(long, default_value = "csf")]
+    episode: String,
+    /// Built-in planner.
+    #[arg(long, default_value = "direct", value_parser = choices::planner())]
+    planner: String,
+    /// Run an experiment spec instead (from `glider-range spec` or the page's
+    /// "Download spec"): it names its base episode, its edits, mission and route.
+    #[arg(long, conflicts_with_all = ["plan", "dive", "no_plan_check", "flight"])]
+    spec: Option<PathBuf>,
+    /// Fly this plan instead of running a planner: plan.json, a GeoJSON LineString,
+    /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
+    #[arg(long, conflicts_with = "planner")]
+    plan: Option<PathBuf>,
+    /// Planner seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Dive policy preset for every glider.
+    #[arg(long, value_parser = choices::dive())]
+    dive: Option<DivePreset>,
+    /// Fly plans that cross land or no-go zones and report the violation.
+    #[arg(long)]
+    no_plan_check: bool,
+    /// Flight tier for every glider: kinematic (fixed speeds), or the Slocum flight model
+    /// with its reference coefficients (see docs/flight.md).
+    #[arg(long, value_parser = choices::flight())]
+    flight: Option<FlightTier>,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+    /// Also write the artifact bundle (zip of episode.json and every artifact), the
+    /// same bytes the page downloads for the same inputs.
+    #[arg(long)]
+    bundle: Option<PathBuf>,
+}
+
+/// Arguments of `spec`.
+#[derive(Debug, Args)]
+pub struct SpecArgs {
+    /// Built-in base episode.
+    #[arg(long, default_value = "csf")]
+    base: String,
+    /// Dive policy preset written into the spec's mission.
+    #[arg(long, value_parser = choices::dive())]
+    dive: Option<DivePreset>,
+}
+
+/// Arguments of `preflight`.
+#[derive(Debug, Args)]
+pub struct PreflightArgs {
+    /// Episode: a built-in name, a pack directory, or an episode.json file.
+    #[arg(long, default_value = "csf")]
+    episode: String,
+    /// Dive policy preset.
+    #[arg(long, value_parser = choices::dive())]
+    dive: Option<DivePreset>,
+}
+
+/// `glider-range run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let (episode, result) = match &args.spec {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+            let spec = ExperimentSpec::from_json(&text).with_context(|| format!("loading {}", path.display()))?;
+            episodes::run_spec(&spec)?
+        }
+        None => {
+            let episode = episodes::load(&args.episode)?;
+            let options = RunOptions {
+                dive: args.dive,
+                check_plan: !args.no_plan_check,
+                flight: args.flight,
+            };
+            let result = match &args.plan {
+                Some(path) => fly_plan_file(&episode, path, options)?,
+                None => run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?,
+            };
+            (episode, result)
+        }
+    };
+    write_result(&result, &args.out)?;
+    print_summary(&result, &args.out);
+    if let Some(path) = &args.bundle {
+        write_bundle(&episode, &result, path)?;
+    }
+    Ok(())
+}
+
+/// Flies a plan file (plan.json, GeoJSON, CSV) under the planner its provenance names.
+fn fly_plan_file(episode: &Episode, path: &Path, options: RunOptions) -> Result<MissionResult> {
+    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("plan");
+    let mission = mission_for(episode, options);
+    let first = mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
+    let fleet = glider_formats::plan_import::read_plan(name, &bytes, &first, &mission.waypoints)?;
+    if fleet.plans.is_empty() {
+        anyhow::bail!("{} has no plans", path.display());
+    }
+    let planner = fleet.planner_ref();
+    Ok(run_plan(episode, mission, fleet, planner, options)?)
+}
+
+/// `glider-range spec`.
+pub fn spec(args: &SpecArgs) -> Result<()> {
+    let pack = episodes::load(&args.base)?.pack().clone();
+    let mut spec = ExperimentSpec::from_pack(&pack);
+    if let Some(d) = args.dive {
+        spec.mission = spec.mission.with_dive(d);
+    }
+    print!("{}", to_canonical_file(&spec)?);
+    Ok(())
+}
+
+/// `glider-range preflight`.
+pub fn preflight(args: &PreflightArgs) -> Result<()> {
+    let episode = episodes::load(&args.episode)?;
+    let options = RunOptions {
+        dive: args.dive,
+        ..RunOptions::default()
+    };
+    let mission = mission_for(&episode, options);
+    for p in episode.preflight(&mission)? {
+        println!(
+            "{}: separation {:.3} km, no-current lower bound {:.3} h at {} m/s, horizon {:.1} h, slack {:.3} h",
+            p.glider_id,
+            p.separation_km,
+            p.lower_bound_h,
+            mission.fleet[0].vehicle.speed_mps,
+            mission.clock.horizon_s / 3600.0,
+            p.slack_h
+        );
+    }
+    Ok(())
+}
+
+/// Writes every artifact of `result` into `out`.
+pub fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for f in result.export()? {
+        let path = out.join(f.name);
+        std::fs::write(&path, &f.bytes).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn print_summary(result: &MissionResult, out: &Path) {
+    let m = &result.metrics;
+    let o = &m.operational;
+    let dives: Vec<&str> = result.mission.fleet.iter().map(|g| g.dive.name.as_str()).collect();
+    println!(
+        "episode {} | planner {} seed {} | {}",
+        result.episode.id,
+        result.planner.id,
+        result.planner.seed,
+        dives.join(",")
+    );
+    for p in &result.preflight {
+        println!(
+            "preflight {}: separation {:.3} km, no-current lower bound {:.3} h, slack {:.3} h",
+            p.glider_id, p.separation_km, p.lower_bound_h, p.slack_h
+        );
+    }
+    println!(
+        "distance {:.3} km | duration {:.2} h | completed {} | recovered {} | hard violations {}",
+        o.executed_distance_km, o.duration_h, o.completed, o.recovered, o.hard_violations
+    );
+    println!(
+        "dives {} | observations {}/{} accepted | max sampled depth {} m",
+        m.dive.dives,
+        m.dive.accepted_observations,
+        m.dive.total_observations,
+        m.dive.max_sampled_depth_m.map_or("-".into(), |d| format!("{d:.1}"))
+    );
+    println!(
+        "skill {} | rmse prior {:.5} post {:.5} | lattice {}",
+        m.science.skill.map_or("-".into(), |s| format!("{s:.6}")),
+        m.science.rmse_prior,
+        m.science.rmse_post,
+        m.science.lattice_points
+    );
+    println!("fingerprint {}", result.fingerprint);
+    println!("wrote {}", out.display());
+}
+
+/// Writes the artifact bundle and prints its size and digest.
+fn write_bundle(episode: &Episode, result: &MissionResult, path: &Path) -> Result<()> {
+    let bytes = glider_formats::bundle::write_bundle(episode, result)?;
+    std::fs::write(path, &bytes).with_context(|| format!("writing {}", path.display()))?;
+    println!(
+        "bundle {} ({} bytes, {})",
+        path.display(),
+        bytes.len(),
+        sha256_hex(&bytes)
+    );
+    Ok(())
+}
