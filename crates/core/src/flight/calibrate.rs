@@ -150,7 +150,7 @@ fn cost(out: &FlightResult, dhdt: &[f64], exclude: &[bool]) -> f64 {
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, FlightRecord, calibrate, steady};
-/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
 /// let truth = p.coefficients().unwrap();
 /// // A record whose depth rate is exactly the steady model's with mg = 60 kg.
 /// let n = 120;

@@ -79,7 +79,7 @@ fn stall_factor(s: &DynamicSettings, alpha_rad: f64) -> f64 {
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, FlightRecord, dynamic};
-/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
 /// let n = 200;
 /// let rec = FlightRecord {
 ///     time_s: (0..n).map(|i| 4. * i as f64).collect(),

@@ -282,7 +282,7 @@ impl ModelKind {
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, FlightRecord, ModelKind, run};
-/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
 /// let rec = FlightRecord { time_s: vec![0., 4.], pressure_bar: vec![1., 1.05], pitch_rad: vec![-0.4; 2],
 ///     buoyancy_change_cc: vec![-200.; 2], density_kgm3: vec![1025.; 2] };
 /// assert_eq!(run(ModelKind::Steady, &rec, &p, None).unwrap().0.len(), 2);

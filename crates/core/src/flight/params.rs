@@ -109,7 +109,7 @@ impl FlightParams {
     ///
     /// ```
     /// let p = glider_core::flight::FlightParams::from_json(
-    ///     include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+    ///     include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
     /// let c = p.coefficients().unwrap();
     /// assert!((c.aw_per_rad - 3.7342698372847303).abs() < 1e-15);
     /// assert!((c.cd1_per_rad2 - 10.492635453419751).abs() < 1e-14);

@@ -65,7 +65,7 @@ pub fn balance(c: &Coefficients, alpha_rad: f64, pitch_rad: f64) -> f64 {
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, steady};
-/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
 /// let c = p.coefficients().unwrap();
 /// let alpha = steady::angle_of_attack_root(&c, 0.4);
 /// assert!(steady::balance(&c, alpha, 0.4).abs() < 1e-12);
@@ -106,7 +106,7 @@ pub fn angle_of_attack_root(c: &Coefficients, pitch_rad: f64) -> f64 {
 ///
 /// ```
 /// use glider_core::flight::{FlightParams, FlightRecord, steady};
-/// let p = FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json")).unwrap();
+/// let p = FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json")).unwrap();
 /// let rec = FlightRecord {
 ///     time_s: vec![0., 4., 8.],
 ///     pressure_bar: vec![1.0, 1.06, 1.12],
@@ -198,7 +198,7 @@ mod tests {
     use crate::flight::FlightParams;
 
     fn coefficients() -> Coefficients {
-        FlightParams::from_json(include_str!("../../../../tests/data/gliderflight/params.json"))
+        FlightParams::from_json(include_str!("../../../../tests/data/flight/slocum_params.json"))
             .unwrap()
             .coefficients()
             .unwrap()
