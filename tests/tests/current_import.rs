@@ -1,9 +1,8 @@
 //! Real current files import to the core's gridded current with their values intact:
 //! every node the netCDF4-python oracle sampled (tests/data/formats/oracle) is found at
 //! its place in the imported field, times are seconds since the mission epoch as cftime
-//! dates them, and masked values are zero current.
-
-use std::path::{Path, PathBuf};
+//! dates them, and masked values are zero current. The files come from ../shared/data
+//! (glider_testdata); a test skips, saying so, when its file is absent.
 
 use glider_core::mission::parse_utc;
 use glider_formats::Limits;
@@ -12,13 +11,15 @@ use glider_formats::import::{Convention, Overrides};
 use glider_formats::netcdf::NetCdf;
 use serde_json::Value;
 
-fn formats() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/formats")
+fn oracle(name: &str) -> Value {
+    let key = glider_testdata::oracle_key(name);
+    let path = glider_testdata::committed(&format!("formats/oracle/{key}.json"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-fn oracle(rel: &str) -> Value {
-    let key = rel.replace('/', "__");
-    serde_json::from_str(&std::fs::read_to_string(formats().join(format!("oracle/{key}.json"))).unwrap()).unwrap()
+/// The corpus file `name` opened, or `None` (printed as skipped) when it is absent.
+fn open(name: &str, limits: Limits) -> Option<NetCdf> {
+    glider_testdata::corpus(name).map(|p| NetCdf::open_path(&p, limits).unwrap())
 }
 
 #[test]
@@ -49,7 +50,9 @@ fn regular_grid_currents_keep_every_sampled_value() {
             0.0,
         ),
     ] {
-        let nc = NetCdf::open_path(&formats().join(rel), Limits::default()).unwrap();
+        let Some(nc) = open(rel, Limits::default()) else {
+            continue;
+        };
         let epoch = parse_utc(epoch).unwrap();
         let imported = import_currents(&nc, &CurrentRequest::whole(epoch), &Overrides::default()).unwrap();
         assert_eq!(imported.detected.convention, conv, "{rel}");
@@ -108,7 +111,9 @@ fn real_roms_croco_and_wcofs_files_import_with_their_times_and_speeds() {
         ),
         ("currents/WCOFS_subset.nc", None, 1_451_606_400.0, 1),
     ] {
-        let nc = NetCdf::open_path(&formats().join(rel), Limits::default()).unwrap();
+        let Some(nc) = open(rel, Limits::default()) else {
+            continue;
+        };
         let ov = Overrides {
             time_units: units.map(str::to_owned),
             ..Overrides::default()
@@ -155,7 +160,9 @@ fn real_roms_croco_and_wcofs_files_import_with_their_times_and_speeds() {
         );
     }
     // CROCO writes `second` with no reference date: refused until one is given.
-    let nc = NetCdf::open_path(&formats().join("currents/opendrift_croco_his.nc"), Limits::default()).unwrap();
+    let Some(nc) = open("currents/opendrift_croco_his.nc", Limits::default()) else {
+        return;
+    };
     let e = import_roms(&nc, &CurrentRequest::whole(0), &Overrides::default())
         .unwrap_err()
         .to_string();
@@ -165,16 +172,12 @@ fn real_roms_croco_and_wcofs_files_import_with_their_times_and_speeds() {
 #[test]
 fn the_nemo_u_and_v_files_import_on_their_own_levels() {
     use glider_formats::import::nemo::import_nemo;
-    let u = NetCdf::open_path(
-        &formats().join("currents/nemo_ORCA025-N06_20000104d05U.nc"),
-        Limits::default(),
-    )
-    .unwrap();
-    let v = NetCdf::open_path(
-        &formats().join("currents/nemo_ORCA025-N06_20000104d05V.nc"),
-        Limits::default(),
-    )
-    .unwrap();
+    let (Some(u), Some(v)) = (
+        open("currents/nemo_ORCA025-N06_20000104d05U.nc", Limits::default()),
+        open("currents/nemo_ORCA025-N06_20000104d05V.nc", Limits::default()),
+    ) else {
+        return;
+    };
     let mut req = CurrentRequest::whole(parse_utc("2000-01-01T00:00:00Z").unwrap());
     req.max_depth_m = Some(100.0);
     req.bbox = Some(glider_core::geo::BoundingBox::new(0.0, 52.0, 8.0, 58.0).unwrap());
@@ -203,11 +206,7 @@ fn nc_levels(nc: &NetCdf) -> Vec<f64> {
 
 #[test]
 fn an_unstructured_fvcom_grid_is_refused_by_name() {
-    let nc = NetCdf::open_path(
-        &formats().join("netcdf-edge/tri_grid_example-FVCOM.nc"),
-        Limits::default(),
-    )
-    .unwrap();
+    let nc = glider_testdata::or_skip!(open("netcdf-edge/tri_grid_example-FVCOM.nc", Limits::default()));
     let e = import_currents(&nc, &CurrentRequest::whole(0), &Overrides::default())
         .unwrap_err()
         .to_string();
@@ -227,7 +226,9 @@ fn glider_dac_files_give_their_samples_flags_and_depth_averaged_current() {
         ("glider/ru30-20140702T2335.nc", 10, false),
         ("glider/profile.nc", 111, false),
     ] {
-        let nc = NetCdf::open_path(&formats().join(rel), Limits::default()).unwrap();
+        let Some(nc) = open(rel, Limits::default()) else {
+            continue;
+        };
         let d = import_glider_dac(&nc).unwrap_or_else(|e| panic!("{rel}: {e}"));
         assert_eq!(d.samples.len(), n, "{rel}");
         assert!(!d.trajectory.is_empty(), "{rel}");
@@ -261,11 +262,7 @@ fn glider_dac_files_give_their_samples_flags_and_depth_averaged_current() {
 fn an_oversized_target_grid_is_refused_before_it_is_allocated() {
     use glider_core::grid::{GridGeometry, RegularAxis};
     use glider_formats::import::roms::import_roms;
-    let nc = NetCdf::open_path(
-        &formats().join("currents/WCOFS_subset.nc"),
-        Limits { max_cells: 1 << 20 },
-    )
-    .unwrap();
+    let nc = glider_testdata::or_skip!(open("currents/WCOFS_subset.nc", Limits { max_cells: 1 << 20 }));
     let mut req = CurrentRequest::whole(0);
     req.target = Some(GridGeometry {
         lon: RegularAxis::new("lon", -125.0, 1e-4, 20_000).unwrap(),

@@ -1,6 +1,7 @@
-//! Stable smoke run of the fuzz bodies (`glider_tests::fuzzing`): every real file under
-//! `tests/data/formats` and the plan fixtures, plus deterministic mutants of each, go
-//! through the parser that owns it. Guards against panics on malformed input and against
+//! Stable smoke run of the fuzz bodies (`glider_tests::fuzzing`): every real file of the
+//! format corpus (committed under `tests/data/formats` or read from `../shared/data`,
+//! glider_testdata; missing ones are skipped with a message) and the plan fixtures, plus
+//! deterministic mutants of each, go through the parser that owns it. Guards against panics on malformed input and against
 //! unbounded allocation: an instrumented allocator records the peak bytes live while each
 //! case runs, and no case may go past [`PEAK_BOUND`]. Longer coverage-guided runs are
 //! `cargo fuzz` (fuzz/README.md); this is what every test run does without nightly.
@@ -41,7 +42,7 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(rel)
+    glider_testdata::committed(rel)
 }
 
 /// Mutants per seed: fewer for big files, which take longest to inspect.
@@ -68,28 +69,34 @@ fn run_corpus(body: fn(&[u8]), seeds: &[(String, Vec<u8>)]) -> (usize, usize) {
     (cases, worst)
 }
 
-fn seeds_with(ext: &str) -> Vec<(String, Vec<u8>)> {
-    let mut all = Vec::new();
-    files(&data("formats"), &mut all);
-    all.into_iter()
-        .filter(|p| !p.components().any(|c| c.as_os_str() == "oracle"))
-        .filter(|p| p.extension().is_some_and(|e| e == ext))
+/// The corpus files with extension `ext` that are here, and how many the corpus names.
+fn seeds_with(ext: &str) -> (Vec<(String, Vec<u8>)>, usize) {
+    let names: Vec<String> = glider_testdata::corpus_names()
+        .into_iter()
+        .filter(|n| n.ends_with(&format!(".{ext}")))
+        .collect();
+    let seeds = names
+        .iter()
+        .filter_map(|n| glider_testdata::corpus(n))
         .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
-        .collect()
+        .collect();
+    (seeds, names.len())
 }
 
 #[test]
 fn netcdf_parsers_survive_real_files_and_their_mutants_within_the_allocation_bound() {
-    let seeds = seeds_with("nc");
-    assert!(seeds.len() >= 25, "the NetCDF corpus is all there ({})", seeds.len());
+    let (seeds, corpus) = seeds_with("nc");
+    assert!(corpus >= 25, "the NetCDF corpus is all named ({corpus})");
+    assert!(seeds.len() >= 6, "the committed NetCDF files are there ({})", seeds.len());
     let (cases, worst) = run_corpus(fuzzing::netcdf, &seeds);
     eprintln!("netcdf: {cases} cases, worst peak {worst} bytes");
 }
 
 #[test]
 fn geotiff_parser_survives_real_files_and_their_mutants_within_the_allocation_bound() {
-    let seeds = seeds_with("tif");
-    assert!(seeds.len() >= 10, "the GeoTIFF corpus is all there ({})", seeds.len());
+    let (seeds, corpus) = seeds_with("tif");
+    assert!(corpus >= 10, "the GeoTIFF corpus is all named ({corpus})");
+    assert!(seeds.len() >= 8, "the committed GeoTIFFs are there ({})", seeds.len());
     let (cases, worst) = run_corpus(fuzzing::geotiff, &seeds);
     eprintln!("geotiff: {cases} cases, worst peak {worst} bytes");
 }

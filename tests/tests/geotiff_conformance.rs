@@ -2,9 +2,9 @@
 //! -checksum`, `gdaltransform`, `gdalwarp -et 0 -r bilinear`; known answers in
 //! tests/data/formats/oracle from scripts/regen-oracles.sh): sizes, types, geotransforms,
 //! EPSG codes, nodata, overviews, per-band checksums and statistics, projections, and
-//! resampling to lon/lat. COG windows are read by range without the whole file.
-
-use std::path::{Path, PathBuf};
+//! resampling to lon/lat. COG windows are read by range without the whole file. The
+//! committed (Debian-derived and generated) GeoTIFFs are always checked; the others are
+//! read from ../shared/data (glider_testdata), skipped with a message when it is absent.
 use std::sync::Arc;
 
 use glider_core::grid::{GridGeometry, RegularAxis};
@@ -16,18 +16,16 @@ use glider_formats::netcdf::NetCdf;
 use glider_formats::source::{BytesSource, CountingSource, RangeSource, Source, open_path};
 use serde_json::Value;
 
-fn formats() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/formats")
-}
-
-fn open(rel: &str) -> GeoTiff {
-    let (name, src) = open_path(&formats().join(rel)).unwrap();
-    GeoTiff::open(&name, src, Limits::default()).unwrap()
+/// The corpus file `name` opened, or `None` (printed as skipped) when it is absent.
+fn open(name: &str) -> Option<GeoTiff> {
+    let (name, src) = open_path(&glider_testdata::corpus(name)?).unwrap();
+    Some(GeoTiff::open(&name, src, Limits::default()).unwrap())
 }
 
 fn oracle(rel: &str) -> Value {
-    let key = rel.replace('/', "__");
-    let text = std::fs::read_to_string(formats().join(format!("oracle/{key}.gdalinfo.json"))).unwrap();
+    let key = glider_testdata::oracle_key(rel);
+    let text = std::fs::read_to_string(glider_testdata::committed(&format!("formats/oracle/{key}.gdalinfo.json")))
+        .unwrap();
     serde_json::from_str(&text).unwrap()
 }
 
@@ -58,7 +56,9 @@ fn wkt_epsg(o: &Value) -> Option<u32> {
 #[test]
 fn every_geotiff_agrees_with_gdalinfo() {
     for rel in ALL {
-        let gt = open(rel);
+        let Some(gt) = open(rel) else {
+            continue;
+        };
         let o = oracle(rel);
         let base = gt.levels()[0];
         assert_eq!(
@@ -161,7 +161,7 @@ fn every_geotiff_agrees_with_gdalinfo() {
 
 #[test]
 fn projections_agree_with_gdaltransform() {
-    let text = std::fs::read_to_string(formats().join("oracle/projections.json")).unwrap();
+    let text = std::fs::read_to_string(glider_testdata::committed("formats/oracle/projections.json")).unwrap();
     let o: Value = serde_json::from_str(&text).unwrap();
     let cases = o["cases"].as_array().unwrap();
     assert!(cases.len() >= 14);
@@ -189,8 +189,11 @@ fn unconvertible_crs_are_refused_by_name() {
         ("conformance/rasterio_byte.tif", "NAD27"),
         ("conformance/rasterio_float_nan.tif", "no CRS"),
     ] {
+        let Some(gt) = open(rel) else {
+            continue;
+        };
         let e = import_geotiff_bathymetry(
-            &open(rel),
+            &gt,
             Target::Native {
                 bbox: None,
                 resolution_deg: None,
@@ -206,7 +209,7 @@ fn unconvertible_crs_are_refused_by_name() {
 
 #[test]
 fn the_gulf_grid_reads_the_same_from_geotiff_and_netcdf() {
-    let nc = NetCdf::open_path(&formats().join("../gom_etopo5.nc"), Limits::default()).unwrap();
+    let nc = NetCdf::open_path(&glider_testdata::committed("gom_etopo5.nc"), Limits::default()).unwrap();
     let from_nc = glider_formats::import::bathymetry::import_bathymetry(&nc, None, &Overrides::default(), "").unwrap();
     let reference = &from_nc.bathymetry.depth_m;
     for rel in [
@@ -221,7 +224,7 @@ fn the_gulf_grid_reads_the_same_from_geotiff_and_netcdf() {
             ..Overrides::default()
         };
         let b = import_geotiff_bathymetry(
-            &open(rel),
+            &open(rel).expect("committed"),
             Target::Native {
                 bbox: None,
                 resolution_deg: None,
@@ -278,8 +281,8 @@ fn projected_and_rotated_rasters_resample_as_gdalwarp_does() {
             positive_up: Some(false),
             ..Overrides::default()
         };
-        let ours = import_geotiff_bathymetry(&open(rel), Target::Grid(geometry), &ov, "").unwrap();
-        let gdal = open(warp);
+        let ours = import_geotiff_bathymetry(&open(rel).expect("committed"), Target::Grid(geometry), &ov, "").unwrap();
+        let gdal = open(warp).expect("committed");
         let reference = gdal.read_window(0, 0, 0..ny, 0..nx, false).unwrap();
         let (mut compared, mut gdal_valid) = (0, 0);
         for j in 0..ny {
@@ -306,7 +309,7 @@ fn projected_and_rotated_rasters_resample_as_gdalwarp_does() {
 
 #[test]
 fn a_cog_window_is_read_by_range_without_the_whole_file() {
-    let bytes = std::fs::read(formats().join("geotiff-derived/gom_cog.tif")).unwrap();
+    let bytes = std::fs::read(glider_testdata::committed("formats/geotiff-derived/gom_cog.tif")).unwrap();
     let total = bytes.len() as u64;
     let counting = Arc::new(CountingSource::new(Arc::new(BytesSource::new(bytes))));
     let src: Source = counting.clone();

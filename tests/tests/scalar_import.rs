@@ -1,8 +1,7 @@
 //! Scalar environment fields through the importer shared with currents: a real RTOFS
 //! variable read as a scalar gives exactly the values the (oracle-checked) current importer
 //! reads; units convert or are refused by name; curvilinear model fields are refused.
-
-use std::path::{Path, PathBuf};
+//! The files come from ../shared/data (glider_testdata), skipped with a message if absent.
 
 use glider_formats::Limits;
 use glider_formats::import::Overrides;
@@ -10,17 +9,13 @@ use glider_formats::import::currents::{CurrentRequest, import_currents};
 use glider_formats::import::scalar::import_scalar;
 use glider_formats::netcdf::NetCdf;
 
-fn formats() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/formats")
-}
-
-fn open(rel: &str) -> NetCdf {
-    NetCdf::open_path(&formats().join(rel), Limits::default()).unwrap()
+fn open(name: &str) -> Option<NetCdf> {
+    glider_testdata::corpus(name).map(|p| NetCdf::open_path(&p, Limits::default()).unwrap())
 }
 
 #[test]
 fn a_real_rtofs_variable_reads_as_a_scalar_exactly_as_the_current_importer_reads_it() {
-    let nc = open("currents/wa_RTOFS_global.nc");
+    let nc = glider_testdata::or_skip!(open("currents/wa_RTOFS_global.nc"));
     let req = CurrentRequest {
         missing_as_zero: false,
         ..CurrentRequest::whole(0)
@@ -47,7 +42,7 @@ fn a_real_rtofs_variable_reads_as_a_scalar_exactly_as_the_current_importer_reads
 
 #[test]
 fn a_temperature_on_a_croco_grid_is_refused_by_name() {
-    let nc = open("currents/opendrift_croco_his.nc");
+    let nc = glider_testdata::or_skip!(open("currents/opendrift_croco_his.nc"));
     let ov = Overrides {
         variable: Some("temp".into()),
         time_units: Some("seconds since 2000-01-01".into()),

@@ -182,13 +182,11 @@ fn an_imported_hycom_current_drives_the_mission_and_its_provenance_reaches_the_r
 
 #[test]
 fn an_import_that_puts_the_deployment_outside_the_file_is_refused_by_name() {
+    // A real current file off Washington State, far from the Gulf (../shared/data).
+    let rtofs = glider_testdata::or_skip!(glider_testdata::shared("currents/wa_RTOFS_global.nc"));
     let dir = scratch("episode-import-bad");
     let wrong = dir.join("wrong_region.nc");
-    std::fs::copy(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/formats/currents/wa_RTOFS_global.nc"),
-        &wrong,
-    )
-    .unwrap();
+    std::fs::copy(rtofs, &wrong).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
         .args(["episode", "import", "x", "--currents", wrong.to_str().unwrap(), "--out"])
         .arg(dir.join("out"))

@@ -1,21 +1,30 @@
 //! Parity of the flight models with gliderflight 1.2.1 on the real Slocum case in
-//! `tests/data/gliderflight/bass_2014` (see its README for the two quirks), natively and
-//! in wasm, plus a golden digest of our outputs so both targets give the same bits.
-//! After an intentional change, regenerate the digest natively with
+//! `../shared/reference/gliderflight/bass_2014` (see its README for the two quirks),
+//! natively and in wasm, plus a golden digest of our outputs so both targets give the same
+//! bits. The case is derived from SECOORA/GUTILS binaries, so it is not committed: build.rs
+//! finds the shared reference folder, and this file is compiled out, with a build warning,
+//! when it is absent. After an intentional change, regenerate the digest natively with
 //! `GLIDER_BLESS=1 cargo test -p glider_core --test flight_parity`.
+#![cfg(shared_reference)]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glider_core::flight::{DynamicSettings, FlightParams, FlightRecord, FlightResult, dynamic, steady};
 
-const PARAMS: &str = include_str!("../../../tests/data/gliderflight/params.json");
-const INPUT: &str = include_str!("../../../tests/data/gliderflight/bass_2014/input.csv");
-const STEADY: &str = include_str!("../../../tests/data/gliderflight/bass_2014/expected_steady.csv");
-const DYNAMIC: &str = include_str!("../../../tests/data/gliderflight/bass_2014/expected_dynamic.csv");
-const TIGHT: &str = include_str!("../../../tests/data/gliderflight/bass_2014/expected_dynamic_tight.csv");
-const TABLE: &str = include_str!("../../../tests/data/gliderflight/bass_2014/expected_steady_aoa_table.csv");
-const FLAGS: &str = include_str!("../../../tests/data/gliderflight/bass_2014/expected_steady_rowflags.csv");
+macro_rules! reference {
+    ($name:literal) => {
+        include_str!(concat!(env!("GLIDER_SHARED_REFERENCE_DIR"), "/gliderflight/", $name))
+    };
+}
+
+const PARAMS: &str = reference!("params.json");
+const INPUT: &str = reference!("bass_2014/input.csv");
+const STEADY: &str = reference!("bass_2014/expected_steady.csv");
+const DYNAMIC: &str = reference!("bass_2014/expected_dynamic.csv");
+const TIGHT: &str = reference!("bass_2014/expected_dynamic_tight.csv");
+const TABLE: &str = reference!("bass_2014/expected_steady_aoa_table.csv");
+const FLAGS: &str = reference!("bass_2014/expected_steady_rowflags.csv");
 const GOLDEN: &str = include_str!("golden/flight-bass_2014.txt");
 
 /// Columns of a numeric CSV by header name.
@@ -199,17 +208,11 @@ fn digest() -> String {
 
 #[test]
 fn flight_outputs_are_bit_identical_to_the_golden_digest() {
-    let d = digest();
-    #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(
-            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/flight-bass_2014.txt"),
-            &d,
-        )
-        .unwrap();
-        return;
-    }
-    assert_eq!(d, GOLDEN);
+    glider_testdata::golden::check(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/flight-bass_2014.txt"),
+        GOLDEN,
+        &digest(),
+    );
 }
 
 /// DynamicCalibrate's job on a known answer: a record whose pressure is the dynamic model's

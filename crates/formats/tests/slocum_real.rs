@@ -1,18 +1,27 @@
-//! The Slocum reader on real USF glider binaries (tests/data/slocum), against numbers
-//! dbdreader 0.6.3 gives for the same files (the full per-sensor cross-check runs
-//! dbdreader itself: tests/gliderflight/check_slocum.py). Reads from bytes, so it also
-//! runs in wasm.
+//! The Slocum reader on real USF glider binaries (SECOORA/GUTILS test files in
+//! ../shared/data/glider, embedded through build.rs), against numbers dbdreader 0.6.3
+//! gives for the same files (the full per-sensor cross-check runs dbdreader itself:
+//! tests/gliderflight/check_slocum.py). Reads from bytes, so it also runs in wasm.
+//! Compiled out, with a build warning, when the shared folder is absent.
+#![cfg(shared_data)]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glider_formats::slocum::{SlocumError, read_dbd};
 
-const SBD: &[u8] = include_bytes!("../../../tests/data/slocum/usf-bass-2014-048-1-0.sbd");
-const TBD: &[u8] = include_bytes!("../../../tests/data/slocum/usf-bass-2014-048-1-0.tbd");
-const FACTORED: &[u8] = include_bytes!("../../../tests/data/slocum/usf-bass-2014-048-1-2.sbd");
-const CAC_SBD: &str = include_str!("../../../tests/data/slocum/cac/0b7d8ab7.cac");
-const CAC_TBD: &str = include_str!("../../../tests/data/slocum/cac/a8855536.cac");
+/// `../shared/data/glider/<name>`, found by build.rs.
+macro_rules! glider {
+    ($name:literal) => {
+        concat!(env!("GLIDER_SHARED_DATA_DIR"), "/glider/", $name)
+    };
+}
+
+const SBD: &[u8] = include_bytes!(glider!("bass-20150407T1300/usf-bass-2014-048-1-0.sbd"));
+const TBD: &[u8] = include_bytes!(glider!("bass-20150407T1300/usf-bass-2014-048-1-0.tbd"));
+const FACTORED: &[u8] = include_bytes!(glider!("bass-20150407T1300/usf-bass-2014-048-1-2.sbd"));
+const CAC_SBD: &str = include_str!(glider!("bass-20160909T1733/cac/0b7d8ab7.cac"));
+const CAC_TBD: &str = include_str!(glider!("bass-20160909T1733/cac/a8855536.cac"));
 
 fn cache(crc: &str) -> Option<String> {
     match crc {
