@@ -33,7 +33,10 @@ cargo build --release -p glider_cli
 if want flight; then
   echo "== flight models: native vs wasm (node) vs gliderflight 1.2.1, bass_2014 (1241 samples), 3 rounds"
   venv="$(tests/gliderflight/venv.sh)"
-  case_dir=tests/data/gliderflight
+  # The gliderflight case is not committed (derived from GUTILS binaries): ../shared/reference.
+  source scripts/shared-data.sh
+  case_dir=$SHARED_REFERENCE/gliderflight
+  [ -d "$case_dir" ] || { echo "bench.sh flight: needs $case_dir (set GLIDER_SHARED_REFERENCE)" >&2; exit 1; }
   : > "$out/flight.jsonl"
   for round in 1 2 3; do
     ./target/release/glider-range bench-flight --input $case_dir/bass_2014/input.csv --params $case_dir/params.json --runs 200 \

@@ -10,6 +10,7 @@ import { startStaticServer } from "../../scripts/static-server.mjs";
 import { WEBGPU, checks, launch } from "./harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
+const shared = process.env.GLIDER_SHARED_DATA || join(root, "../shared/data"); // not committed: DEVELOPERS.md
 await mkdir(join(root, "target/browser"), { recursive: true });
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 
@@ -42,12 +43,12 @@ try {
   check(kept === "netCDF-4", `the previous report stays after a bad file (${kept})`);
   // A real Slocum flight file whose sensor list is factored out: refused without its cache,
   // read with it (checked against dbdreader's count for m_depth).
-  const sbd = join(root, "tests/data/slocum/usf-bass-2014-048-1-2.sbd");
+  const sbd = join(shared, "glider/bass-20150407T1300/usf-bass-2014-048-1-2.sbd");
   await page.setInputFiles("#file-input", sbd);
   await page.waitForFunction(() => document.getElementById("file-status").className === "error", null, { timeout: 60_000 });
   const noCache = await page.textContent("#file-status");
   check(noCache.includes("0b7d8ab7.cac"), `a factored Slocum file without its cache is refused naming it: ${noCache}`);
-  await page.setInputFiles("#file-input", [join(root, "tests/data/slocum/usf-bass-2014-048-1-0.sbd"), join(root, "tests/data/slocum/cac/0b7d8ab7.cac")]);
+  await page.setInputFiles("#file-input", [join(shared, "glider/bass-20150407T1300/usf-bass-2014-048-1-0.sbd"), join(shared, "glider/bass-20160909T1733/cac/0b7d8ab7.cac")]);
   await page.waitForFunction(() => document.getElementById("file-status").textContent.startsWith("Inspected usf-bass-2014-048-1-0"), null, { timeout: 60_000 });
   const depthRow = await page.$$eval("#report-variables tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)).find((r) => r[0] === "m_depth"));
   check((await page.textContent("#report-format")).startsWith("Slocum sbd") && depthRow && Number(depthRow[3]) === 180,

@@ -16,6 +16,7 @@ import { axis, grid4, writeCdf1 } from "./cdf1.mjs";
 import { checks, launch } from "./harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
+const shared = process.env.GLIDER_SHARED_DATA || join(root, "../shared/data"); // not committed: DEVELOPERS.md
 const out = join(root, "target/browser");
 await mkdir(out, { recursive: true });
 const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
@@ -142,7 +143,7 @@ try {
   check(worst < 1e-6, `a dropped HYCOM-layout NetCDF becomes the current: the page samples u = 0.1 + 0.05·Δlon within ${worst.toExponential(1)} m/s`);
   await page.click("#slice-show");
   await shot(page, "2-currents-imported");
-  await page.setInputFiles("#current-file", join(root, "tests/data/formats/currents/wa_RTOFS_global.nc"));
+  await page.setInputFiles("#current-file", join(shared, "currents/wa_RTOFS_global.nc"));
   const far = await errorIn(page, "currents-error");
   check(far.includes("wa_RTOFS_global.nc") && far.includes("Nothing was changed"), `a current file that misses the window is refused by name: ${far}`);
   await page.selectOption("#currents-mode", "frozen");

@@ -2,7 +2,9 @@
 a second, generated record (a 2 s time base, a different glider trim and surfacings),
 run by tests/gliderflight/run.sh inside a venv it creates with pinned versions.
 
-Usage: check_flight.py GLIDER_RANGE_BINARY WORKDIR
+Usage: check_flight.py GLIDER_RANGE_BINARY WORKDIR GLIDERFLIGHT_REFERENCE_DIR
+(the reference folder ../shared/reference/gliderflight: its params.json and the real
+bass_2014 record, which are not committed; run.sh finds it)
 Prints one line per check and exits non-zero on the first failure.
 """
 import json
@@ -18,10 +20,10 @@ from scipy.optimize import fsolve
 import gliderflight
 from gliderflight import gliderflight as gfmod
 
-BIN, WORK = sys.argv[1], Path(sys.argv[2])
+BIN, WORK, REFERENCE = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
 WORK.mkdir(parents=True, exist_ok=True)
-HERE = Path(__file__).resolve().parent
-PARAMS = HERE.parent / "data" / "gliderflight" / "params.json"
+PARAMS = REFERENCE / "params.json"
+BASS = REFERENCE / "bass_2014" / "input.csv"
 p = json.loads(PARAMS.read_text())
 m = p["model"]
 gfmod.DEBUG_PARALLEL_EXECUTION = True  # serial, one interval (max_CPUs=1)
@@ -137,7 +139,7 @@ check("dynamic model (default tolerances): error against the tight solution, our
       + f"; ours - gliderflight's at defaults: U {float(np.abs(mine['U'] - loose['U']).max()):.1e}")
 
 # Steady calibration of Cd0 and mg on the real bass_2014 record, same mask.
-real = np.genfromtxt(HERE.parent / "data" / "gliderflight" / "bass_2014" / "input.csv", delimiter=",", names=True)
+real = np.genfromtxt(BASS, delimiter=",", names=True)
 cal = gliderflight.SteadyStateCalibrate(rho0=p["steady_state"]["rho0"])
 define(cal)
 cal.set_input_data(real["time_s"], real["pressure_bar"], real["pitch_rad"], real["buoyancy_change_cc"], real["density_kgm3"])
@@ -145,7 +147,7 @@ cal.OR(real["pressure_bar"] * 10 < 2.0)
 cal.OR(np.abs(real["pitch_rad"]) < np.deg2rad(10.0))
 fit = cal.calibrate("Cd0", "mg")
 out = subprocess.run([BIN, "flight-calibrate", "--model", "steady", "--input",
-                      str(HERE.parent / "data" / "gliderflight" / "bass_2014" / "input.csv"),
+                      str(BASS),
                       "--params", str(PARAMS), "--fit", "Cd0,mg"], check=True, capture_output=True, text=True)
 mine = json.loads(out.stdout)["fitted"]
 ok = abs(mine["Cd0"] - fit["Cd0"]) < 1e-6 and abs(mine["mg"] - fit["mg"]) < 1e-4

@@ -1,9 +1,10 @@
-"""Cross-check `glider-range inspect` on the real Slocum binaries in tests/data/slocum
-against dbdreader 0.6.3 (PyPI): per file and sensor, the number of new values and their
+"""Cross-check `glider-range inspect` on six real USF Slocum binaries (SECOORA/GUTILS test
+files in ../shared/data/glider, not committed) against dbdreader 0.6.3 (PyPI): per file and sensor, the number of new values and their
 min, max and mean, which must agree to float round-off. Also checks that a factored file
 without its cache is refused by name.
 
-Usage: check_slocum.py GLIDER_RANGE_BINARY
+Usage: check_slocum.py GLIDER_RANGE_BINARY SHARED_GLIDER_DIR
+(SHARED_GLIDER_DIR is ../shared/data/glider; run.sh finds it)
 """
 import json
 import subprocess
@@ -13,11 +14,14 @@ from pathlib import Path
 import numpy as np
 import dbdreader
 
-BIN = sys.argv[1]
-DATA = Path(__file__).resolve().parent.parent / "data" / "slocum"
-CAC = DATA / "cac"
+BIN, GLIDER = sys.argv[1], Path(sys.argv[2])
+DATA = GLIDER / "bass-20150407T1300"
+CAC = GLIDER / "bass-20160909T1733" / "cac"
+# 2014-02-18 flight and science files, two of them with the sensor list factored out.
+FILES = ["usf-bass-2014-042-0-13.tbd", "usf-bass-2014-048-1-0.sbd", "usf-bass-2014-048-1-0.tbd",
+         "usf-bass-2014-048-1-1.sbd", "usf-bass-2014-048-1-2.sbd", "usf-bass-2014-048-1-2.tbd"]
 failures = 0
-for path in sorted(p for p in DATA.iterdir() if p.suffix in (".sbd", ".tbd", ".dbd", ".ebd")):
+for path in [DATA / f for f in FILES]:
     ours = json.loads(subprocess.run([BIN, "inspect", "--json", "--cache", str(CAC), str(path)],
                                      check=True, capture_output=True, text=True).stdout)["variables"]
     f = dbdreader.DBD(str(path), cacheDir=str(CAC))

@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
 # Cross-checks against the reference Python tools, each run unchanged from PyPI in a venv
 # created here at pinned versions (only when missing): gliderflight 1.2.1 on a generated
-# second flight record and in calibration (check_flight.py), dbdreader 0.6.3 on the real
-# Slocum binaries in tests/data/slocum (check_slocum.py).
+# second flight record and in calibration on the real bass_2014 record (check_flight.py,
+# with ../shared/reference/gliderflight), dbdreader 0.6.3 on real Slocum binaries
+# (check_slocum.py, with ../shared/data/glider). Neither folder is committed
+# (scripts/shared-data.sh finds them); a check whose folder is missing is skipped with a
+# message, or fails when GLIDER_REQUIRE_SHARED_DATA=1.
 # Usage: tests/gliderflight/run.sh [path/to/glider-range]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source scripts/shared-data.sh
 bin="${1:-target/release/glider-range}"
 [ -x "$bin" ] || cargo build --release -p glider_cli
 venv="$(tests/gliderflight/venv.sh)"
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
-"$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work"
-"$venv/bin/python" tests/gliderflight/check_slocum.py "$bin"
+if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/gliderflight"; then
+  "$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work" "$SHARED_REFERENCE/gliderflight"
+fi
+if shared_or_skip "tests/gliderflight/check_slocum.py" "$SHARED_DATA/glider/bass-20150407T1300"; then
+  "$venv/bin/python" tests/gliderflight/check_slocum.py "$bin" "$SHARED_DATA/glider"
+fi
