@@ -3,7 +3,8 @@
 //! The Mission View: a wgpu 3D view of the mission's bathymetry, science fields, current
 //! vectors, plans and executed 4D trajectories. It runs natively (Vulkan through lavapipe,
 //! or GL through EGL, for tests and figures) and in the page (WebGL2 everywhere, WebGPU
-//! where the browser has it) from an OffscreenCanvas in its own worker ([`web`]).
+//! where the browser has it) from an OffscreenCanvas in its own worker (the `web` module,
+//! built for wasm32 only).
 //!
 //! ## Frame
 //! A [`scene::Scene`] holds degrees and metres as the core writes them; the renderer draws

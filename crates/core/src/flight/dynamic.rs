@@ -5,7 +5,7 @@
 //!
 //! As in gliderflight 1.2.1 (`DynamicGliderModel`, one interval, `max_CPUs = 1`): the
 //! forcing is interpolated linearly between samples (`interp1d`, extrapolating), the
-//! record is integrated from rest with [`rk45`](super::rk45) (scipy's RK45) and read at
+//! record is integrated from rest with [`rk45`] (scipy's RK45) and read at
 //! the sample times, and while the interpolated surface flag is non-zero (pressure below
 //! `max_depth_considered_surface × 10⁴` Pa at either bracketing sample) the state relaxes
 //! to rest with a 5 s time scale, height included.

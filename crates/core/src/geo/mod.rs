@@ -1,5 +1,6 @@
 //! Geodesy on the WGS84 ellipsoid: positions, bounding boxes, radii of curvature, the
-//! local metric (east/north) frame, and geodesic distance and bearing ([`geodesic`]).
+//! local metric (east/north) frame, and geodesic distance and bearing (the private
+//! `geodesic` module).
 //!
 //! Positions inside the core are [`LonLat`] in radians; degrees appear only in the
 //! serialized I/O types ([`GeoPoint`], [`BoundingBox`]).

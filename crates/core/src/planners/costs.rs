@@ -3,7 +3,7 @@
 //! Each cost is a rate per metre of track, at least 1 (see [`CostField`]), so the
 //! search's straight-line heuristic stays admissible:
 //!
-//! * **bathymetry**: w = 1 + 20·[depth < shallow threshold] + 30 m / depth — strong
+//! * **bathymetry**: w = 1 + 20·\[depth < shallow threshold\] + 30 m / depth — strong
 //!   shallow-water and inverse-depth penalties;
 //! * **current**: 1 + 4·max(0, −c·ê)/U + 2·|c × ê|/U, with c the cell's permitted mean
 //!   current, ê the direction of travel and U the through-water speed — opposing- and

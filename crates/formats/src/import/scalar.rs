@@ -1,9 +1,9 @@
 //! Scalar environment fields on regular grids (temperature, salinity, chlorophyll,
 //! oxygen; CF, HYCOM `water_temp`/`salinity`, Copernicus `thetao`/`so`, ROMS-style names on
 //! a regular grid) to the core's [`Field4`], the form of an episode's reference and prior.
-//! Axes, windows and times are handled as for currents ([`super::gridded`]); units are
-//! converted to the ones the episode's environment declares (kelvin to degrees Celsius;
-//! the spellings of practical salinity), or refused with the units found. Masked values
+//! Axes, windows and times are handled as for currents (the private `import::gridded`
+//! module); units are converted to the ones the episode's environment declares (kelvin to
+//! degrees Celsius; the spellings of practical salinity), or refused with the units found. Masked values
 //! stay missing: the evaluator skips them, it does not read them as zero.
 //!
 //! Curvilinear model grids are refused by name here; regrid them first (the current
