@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # Every test: formatting, lints, native tests (unit, known-answer, cross-crate, doc),
 # the wasm build check, the core's tests and golden digest under node, and the page in
-# headless Chromium. This is what CI runs (.ci/run).
+# headless Chromium. This is what CI runs (.ci/run, with GLIDER_REQUIRE_SHARED_DATA=1 so
+# no test may skip for want of ../shared/data; DEVELOPERS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A bless variable left in the environment would rewrite goldens instead of checking them.
+unset GLIDER_BLESS GLIDER_VIEW_BLESS
+# Every golden file: the end of this script fails if any of them changed.
+GOLDENS=(crates/core/tests/golden crates/formats/tests/golden crates/view/tests/golden docs/schemas episodes)
 ./scripts/setup.sh browser
 
 step() { printf '\n== %s\n' "$*"; }
@@ -11,8 +16,14 @@ step() { printf '\n== %s\n' "$*"; }
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
+step "no tracked file is a copy of a repository-origin file under ../shared"
+scripts/check-no-shared-copies.py
+
 step "cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo doc -D warnings"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 
 step "native tests (the Mission View's golden images render on lavapipe)"
 cargo test --workspace
@@ -49,3 +60,10 @@ step "page in headless Chromium"
 node tests/browser/smoke.mjs
 node tests/browser/walk.mjs
 node tests/browser/view.mjs
+
+step "no golden file was rewritten (stage or commit a blessed golden before running this)"
+if ! git diff --exit-code --stat -- "${GOLDENS[@]}" || [ -n "$(git status --porcelain --untracked-files=all -- "${GOLDENS[@]}" | grep '^??' || true)" ]; then
+  git status --short -- "${GOLDENS[@]}" >&2
+  echo "golden files differ from the index: a test wrote them. Review, then commit them with a reason." >&2
+  exit 1
+fi
