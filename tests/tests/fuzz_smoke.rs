@@ -87,7 +87,11 @@ fn seeds_with(ext: &str) -> (Vec<(String, Vec<u8>)>, usize) {
 fn netcdf_parsers_survive_real_files_and_their_mutants_within_the_allocation_bound() {
     let (seeds, corpus) = seeds_with("nc");
     assert!(corpus >= 25, "the NetCDF corpus is all named ({corpus})");
-    assert!(seeds.len() >= 6, "the committed NetCDF files are there ({})", seeds.len());
+    assert!(
+        seeds.len() >= 6,
+        "the committed NetCDF files are there ({})",
+        seeds.len()
+    );
     let (cases, worst) = run_corpus(fuzzing::netcdf, &seeds);
     eprintln!("netcdf: {cases} cases, worst peak {worst} bytes");
 }

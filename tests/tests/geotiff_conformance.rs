@@ -24,8 +24,10 @@ fn open(name: &str) -> Option<GeoTiff> {
 
 fn oracle(rel: &str) -> Value {
     let key = glider_testdata::oracle_key(rel);
-    let text = std::fs::read_to_string(glider_testdata::committed(&format!("formats/oracle/{key}.gdalinfo.json")))
-        .unwrap();
+    let text = std::fs::read_to_string(glider_testdata::committed(&format!(
+        "formats/oracle/{key}.gdalinfo.json"
+    )))
+    .unwrap();
     serde_json::from_str(&text).unwrap()
 }
 

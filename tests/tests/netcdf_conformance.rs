@@ -19,7 +19,11 @@ fn oracles() -> (Vec<(PathBuf, Value, String)>, usize) {
         .into_iter()
         .filter(|n| n.ends_with(".nc"))
         .collect();
-    assert!(names.len() >= 30, "expected the committed oracles, found {}", names.len());
+    assert!(
+        names.len() >= 30,
+        "expected the committed oracles, found {}",
+        names.len()
+    );
     let mut out = Vec::new();
     for name in &names {
         let Some(file) = glider_testdata::corpus(name) else {
@@ -244,5 +248,8 @@ fn read_f32_equals_the_f64_read_narrowed_for_every_float_variable() {
         }
     }
     // The committed files alone hold 6 float variables (elevation; lat and lon are double).
-    assert!(checked >= if all_here { 40 } else { 5 }, "float variables checked: {checked}");
+    assert!(
+        checked >= if all_here { 40 } else { 5 },
+        "float variables checked: {checked}"
+    );
 }

@@ -59,7 +59,11 @@ fn bathymetry_imports_from_bytes_are_golden() {
     }
     // One grid read three ways is one grid, whatever the golden file says.
     for (label, d) in &same_grid[1..] {
-        assert_eq!(d, &same_grid[0].1, "{label} and {} import the same grid", same_grid[0].0);
+        assert_eq!(
+            d, &same_grid[0].1,
+            "{label} and {} import the same grid",
+            same_grid[0].0
+        );
     }
     let text = lines.join("\n") + "\n";
     glider_testdata::golden::check(

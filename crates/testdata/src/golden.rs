@@ -71,10 +71,7 @@ fn shown(path: &str) -> String {
 
 /// The failure message: which golden, a line diff (`-` committed, `+` now), and how to bless.
 fn report(var: &str, path: &str, committed: &str, actual: &str) -> String {
-    let mut out = format!(
-        "golden {} differs from this run (- committed, + now):\n",
-        shown(path)
-    );
+    let mut out = format!("golden {} differs from this run (- committed, + now):\n", shown(path));
     let (old, new): (Vec<&str>, Vec<&str>) = (committed.lines().collect(), actual.lines().collect());
     let changes = diff(&old, &new);
     for (k, (a, b)) in changes.iter().enumerate() {
@@ -164,7 +161,11 @@ fn cut(line: &str, at: usize) -> String {
     }
     let start = at.saturating_sub(WINDOW / 2).min(len.saturating_sub(WINDOW));
     let body: String = line.chars().skip(start).take(WINDOW).collect();
-    let head = if start > 0 { format!("[char {start}] …") } else { String::new() };
+    let head = if start > 0 {
+        format!("[char {start}] …")
+    } else {
+        String::new()
+    };
     let tail = if start + WINDOW < len { "…" } else { "" };
     format!("{head}{body}{tail}")
 }

@@ -75,7 +75,12 @@ pub fn shared(name: &str) -> Option<PathBuf> {
 
 /// A file or folder of the shared reference folder, or `None` after printing why.
 pub fn reference(name: &str) -> Option<PathBuf> {
-    found(shared_reference_root(), SHARED_REFERENCE_VAR, "../shared/reference", name)
+    found(
+        shared_reference_root(),
+        SHARED_REFERENCE_VAR,
+        "../shared/reference",
+        name,
+    )
 }
 
 /// The names of the format corpus: one per known answer in `tests/data/formats/oracle`
