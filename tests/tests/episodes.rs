@@ -10,14 +10,8 @@ fn committed_packs_equal_a_fresh_build() {
     let bathymetry = glider_tests::gom_bathymetry();
     for id in EPISODES {
         let fresh = to_canonical_file(&build(id, &bathymetry).unwrap()).unwrap();
-        let path = format!("{}/../episodes/{id}/episode.json", env!("CARGO_MANIFEST_DIR"));
-        if std::env::var_os("GLIDER_BLESS").is_some() {
-            std::fs::write(&path, &fresh).unwrap();
-        }
-        let committed = std::fs::read_to_string(&path).unwrap();
-        assert!(
-            committed == fresh,
-            "episodes/{id}/episode.json differs from a fresh build; rebuild with `glider-range episode build {id} --out episodes/{id}`"
-        );
+        // Also `glider-range episode build {id} --out episodes/{id}` rebuilds it.
+        let path = glider_testdata::repo_root().join(format!("episodes/{id}/episode.json"));
+        glider_testdata::golden::check_file(path, &fresh);
     }
 }

@@ -10,15 +10,7 @@ use glider_core::planners::{AStar, AStarKind};
 
 fn check(name: &str, schema: schemars::schema::RootSchema) -> serde_json::Value {
     let text = serde_json::to_string_pretty(&schema).unwrap() + "\n";
-    let path = format!("{}/../docs/schemas/{name}", env!("CARGO_MANIFEST_DIR"));
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(&path, &text).unwrap();
-    }
-    let committed = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        committed == text,
-        "docs/schemas/{name} is stale; rerun with GLIDER_BLESS=1"
-    );
+    glider_testdata::golden::check_file(glider_testdata::repo_root().join("docs/schemas").join(name), &text);
     serde_json::from_str(&text).unwrap()
 }
 

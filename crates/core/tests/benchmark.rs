@@ -26,14 +26,9 @@ fn all_54_missions_match_their_golden_fingerprints() {
         );
     }
     let lines = fingerprint_lines(&results);
-    #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(
-            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/benchmark-54.txt"),
-            &lines,
-        )
-        .unwrap();
-        return;
-    }
-    assert_eq!(lines, GOLDEN);
+    glider_testdata::golden::check(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/benchmark-54.txt"),
+        GOLDEN,
+        &lines,
+    );
 }

@@ -29,16 +29,11 @@ fn csf_reference_mission_fingerprint_is_golden() {
         glider_core::canonical::sha256_hex(&manifest.bytes),
         episode.digest()
     );
-    #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(
-            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/csf-direct-seed1-fixed.txt"),
-            &digest,
-        )
-        .unwrap();
-        return;
-    }
-    assert_eq!(digest, GOLDEN);
+    glider_testdata::golden::check(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/csf-direct-seed1-fixed.txt"),
+        GOLDEN,
+        &digest,
+    );
 }
 
 const FLIGHT_GOLDEN: &str = include_str!("golden/csf-direct-seed1-fixed-flight-tiers.txt");
@@ -59,17 +54,12 @@ fn csf_reference_mission_at_the_flight_tiers_is_golden() {
         let result = run_planner(&episode, &Direct, 1, options).unwrap();
         digest.push_str(&format!("{} {}\n", tier.name(), result.fingerprint));
     }
-    #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(
-            concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/tests/golden/csf-direct-seed1-fixed-flight-tiers.txt"
-            ),
-            &digest,
-        )
-        .unwrap();
-        return;
-    }
-    assert_eq!(digest, FLIGHT_GOLDEN);
+    glider_testdata::golden::check(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/csf-direct-seed1-fixed-flight-tiers.txt"
+        ),
+        FLIGHT_GOLDEN,
+        &digest,
+    );
 }

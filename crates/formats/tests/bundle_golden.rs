@@ -27,19 +27,14 @@ fn the_reference_bundle_is_golden_and_reads_back() {
     let result = run_planner(&episode, &Direct, 1, options).unwrap();
     let zip = write_bundle(&episode, &result).unwrap();
     let text = format!("bundle {} bytes {}\n", sha256_hex(&zip), zip.len());
-    #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var_os("GLIDER_BLESS").is_some() {
-        std::fs::write(
-            concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/tests/golden/bundle-csf-direct-seed1-fixed.txt"
-            ),
-            &text,
-        )
-        .unwrap();
-        return;
-    }
-    assert_eq!(text, GOLDEN);
+    glider_testdata::golden::check(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/bundle-csf-direct-seed1-fixed.txt"
+        ),
+        GOLDEN,
+        &text,
+    );
     let back = read_bundle("csf.zip", &zip).unwrap();
     assert_eq!(back.result.fingerprint, result.fingerprint);
     assert_eq!(back.episode.digest(), episode.digest());

@@ -3,8 +3,9 @@
 //! Tolerance: a pixel matches when every channel is within 24 of the golden's; at least
 //! 99% of pixels must match and the mean absolute channel difference must stay under 1.5.
 //! Rasterisers (lavapipe, llvmpipe GL, SwiftShader) differ on edge pixels, not on areas.
-//! `GLIDER_VIEW_BLESS=1 cargo test -p glider_view --test golden` rewrites the goldens;
-//! look at them before committing.
+//! `GLIDER_VIEW_BLESS=1 cargo test -p glider_view --test golden` rewrites the goldens
+//! (and says so); look at them before committing. scripts/test.sh unsets the variable and
+//! fails if a golden changed.
 
 use glider_view::{FieldMode, MissionView, Preset, TrackColour, ViewSettings, fixtures};
 
@@ -52,8 +53,8 @@ fn check(name: &str, scene: glider_view::Scene, settings: ViewSettings) {
     let png = image.to_png().expect("encode PNG");
     std::fs::write(out.join(format!("{name}.png")), &png).expect("write target/view PNG");
     let golden = dir.join(format!("{name}.png"));
-    if std::env::var_os("GLIDER_VIEW_BLESS").is_some() {
-        std::fs::write(&golden, &png).expect("write the golden PNG");
+    // Images compare with a tolerance (below); only the blessing is shared.
+    if glider_testdata::golden::bless(glider_testdata::golden::VIEW_BLESS_VAR, &golden.to_string_lossy(), &png) {
         return;
     }
     let (gw, gh, expected) = decode(&std::fs::read(&golden).expect("golden PNG: bless it first"));
