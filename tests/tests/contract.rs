@@ -6,7 +6,7 @@ use glider_core::environment::ReferenceField;
 use glider_core::episode::Episode;
 use glider_core::experiment::{RunOptions, run_planner};
 use glider_core::geo::GeoPoint;
-use glider_core::grid::SupportPolicy;
+use glider_core::grid::{Field4, SupportPolicy};
 use glider_core::planners::Direct;
 use glider_core::provenance::Provenance;
 
@@ -14,39 +14,117 @@ fn file<'a>(files: &'a [glider_core::artifact::ArtifactFile], name: &str) -> &'a
     &files.iter().find(|f| f.name == name).unwrap().bytes
 }
 
+/// A warm anomaly (°C): 0.5 everywhere plus a 1.5 °C Gaussian bump of 15 km radius at
+/// `center`, so that it has structure a planner could follow if it ever saw it.
+fn anomaly_c(lon_deg: f64, lat_deg: f64, center: GeoPoint) -> f64 {
+    0.5 + 1.5 * bump(lon_deg, lat_deg, center)
+}
+
+/// 1 at `center`, falling off over about 15 km.
+fn bump(lon_deg: f64, lat_deg: f64, center: GeoPoint) -> f64 {
+    let dx_km = (lon_deg - center.lon_deg) * 111.32 * center.lat_deg.to_radians().cos();
+    let dy_km = (lat_deg - center.lat_deg) * 110.57;
+    (-(dx_km * dx_km + dy_km * dy_km) / (2.0 * 15.0 * 15.0)).exp()
+}
+
+/// `field` with `f(old value, lon, lat)` applied at every node.
+fn map_field(field: &Field4, f: impl Fn(f64, f64, f64) -> f64) -> Field4 {
+    let mut out = field.clone();
+    let a = &field.axes;
+    for it in 0..a.time_s.len() {
+        for iz in 0..a.depth_m.len() {
+            for j in 0..a.geometry.lat.len {
+                for i in 0..a.geometry.lon.len {
+                    let k = a.index(it, iz, j, i);
+                    let v = f(
+                        f64::from(field.values[k]),
+                        a.geometry.lon.value(i),
+                        a.geometry.lat.value(j),
+                    );
+                    out.values[k] = v as f32;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Planners that read a scalar field of their view (prior, uncertainty, sampling value):
+/// the only way a leaked reference could reach a plan. Every registered planner is
+/// classified by the test below.
+const FIELD_READERS: [&str; 1] = ["science-astar"];
+
+/// The information boundary, for every registered planner: swapping the hidden reference
+/// for another (the prior plus a structured warm anomaly) changes what the evaluator
+/// scores (observations, result, fingerprint) and never the plan or the trajectory.
+///
+/// The plan half can only fail for a planner that reads something a leaked reference
+/// would show up in, so each planner also flies an episode where the same anomaly is put
+/// into the fields its view does hold (prior, uncertainty, sampling value): a simulated
+/// leak. science-astar routes by sampling value and uncertainty, and its plan must change
+/// under that leak, so its unchanged plan under the real swap is evidence the boundary
+/// held. The other planners read only bathymetry, masks, currents and the mission, so for
+/// them the plan half holds by construction and the swap tests their trajectories and the
+/// scoring; the test asserts that they ignore the leak too, so a planner that starts
+/// reading a field (or a new one) must be added to `FIELD_READERS` and so checked.
 #[test]
-fn changing_the_reference_changes_scores_but_never_plans_or_trajectories() {
+fn changing_the_reference_changes_scores_but_never_plans_or_trajectories_for_every_planner() {
     let ep = glider_tests::csf();
-    // A different truth: the prior plus a warm anomaly of 0.5 °C everywhere.
     let env = ep.environment().clone();
-    let mut field = env.prior.field.clone();
-    field.values.iter_mut().for_each(|v| *v += 0.5);
+    // 0.12° east of the middle of the deployment-recovery line, in water a science route
+    // can bend to.
+    let g = &ep.mission().fleet[0];
+    let center = GeoPoint::new(
+        0.5 * (g.deployment.lon_deg + g.recovery.lon_deg) + 0.12,
+        0.5 * (g.deployment.lat_deg + g.recovery.lat_deg),
+    );
     let reference = ReferenceField::new(
-        field,
+        map_field(&env.prior.field, |v, lon, lat| v + anomaly_c(lon, lat, center)),
         SupportPolicy::default(),
-        Provenance::generator("prior_plus_0.5", &()),
+        Provenance::generator("prior_plus_warm_anomaly", &()),
     )
     .unwrap();
-    let other = ep.with_environment(env.with_reference(reference).unwrap()).unwrap();
-    let a = run_planner(&ep, &Direct, 1, RunOptions::default())
-        .unwrap()
-        .export()
+    let swapped = ep
+        .with_environment(env.clone().with_reference(reference).unwrap())
         .unwrap();
-    let b = run_planner(&other, &Direct, 1, RunOptions::default())
-        .unwrap()
-        .export()
-        .unwrap();
-    for name in ["plan.json", "trajectory.csv", "track.csv"] {
-        assert_eq!(file(&a, name), file(&b, name), "{name} depends on the hidden reference");
+    let mut leak = env.clone();
+    leak.prior.field = map_field(&env.prior.field, |v, lon, lat| v + anomaly_c(lon, lat, center));
+    leak.uncertainty.field = map_field(&env.uncertainty.field, |v, lon, lat| v * (1.0 + bump(lon, lat, center)));
+    leak.sampling_value.field = map_field(&env.sampling_value.field, |v, lon, lat| {
+        v + (1.0 - v) * bump(lon, lat, center)
+    });
+    let leaky = ep.with_environment(leak).unwrap();
+
+    let ids = glider_core::planners::ids();
+    assert!(ids.len() >= 6, "{ids:?}");
+    for id in ids {
+        let planner = glider_core::planners::by_id(id).unwrap();
+        let fly = |episode: &Episode| run_planner(episode, planner.as_ref(), 1, RunOptions::default()).unwrap();
+        let (base, other) = (fly(&ep), fly(&swapped));
+        let (a, b) = (base.export().unwrap(), other.export().unwrap());
+        for name in ["plan.json", "trajectory.csv", "track.csv"] {
+            assert_eq!(
+                file(&a, name),
+                file(&b, name),
+                "{id}: {name} depends on the hidden reference"
+            );
+        }
+        assert_ne!(file(&a, "observations.csv"), file(&b, "observations.csv"), "{id}");
+        assert_ne!(file(&a, "result.json"), file(&b, "result.json"), "{id}");
+        assert_ne!(base.metrics.science.skill, other.metrics.science.skill, "{id}");
+        assert_ne!(base.fingerprint, other.fingerprint, "{id}");
+        let leaked = fly(&leaky);
+        assert_eq!(
+            leaked.plan != base.plan,
+            FIELD_READERS.contains(&id),
+            "{id}: its plan {} when the anomaly is in the fields it may see",
+            if leaked.plan != base.plan {
+                "changes"
+            } else {
+                "does not change"
+            }
+        );
     }
-    assert_ne!(file(&a, "observations.csv"), file(&b, "observations.csv"));
-    assert_ne!(file(&a, "result.json"), file(&b, "result.json"));
-    let (ra, rb) = (
-        run_planner(&ep, &Direct, 1, RunOptions::default()).unwrap(),
-        run_planner(&other, &Direct, 1, RunOptions::default()).unwrap(),
-    );
-    assert_ne!(ra.metrics.science.skill, rb.metrics.science.skill);
-    assert_ne!(ra.fingerprint, rb.fingerprint);
 }
 
 #[test]
