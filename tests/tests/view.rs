@@ -1,6 +1,13 @@
 //! The Mission View's boundary: it draws copies of a scored result and nothing it does
-//! reaches the science. Every display setting and camera move changes the picture and
-//! leaves the result, and the rerun's fingerprint, exactly as they were.
+//! reaches the science. Every display setting and camera move changes the picture.
+//!
+//! That the view cannot change the science is a property of the types, not something a
+//! run can show: `from_core::scene(&Bathymetry, &MissionResult)` reads shared references
+//! and returns an owned `Scene`, which is all the view ever holds. Comparing the result
+//! with a clone taken before drawing, or rerunning the mission and comparing
+//! fingerprints, could only fail through interior mutability in the core's types or
+//! global mutable state in the core (determinism itself is checked in contract.rs), so
+//! those assertions were removed; the premises are what is checked here instead.
 
 use glider_core::episode::Episode;
 use glider_core::experiment::{RunOptions, run_planner};
@@ -29,7 +36,11 @@ fn fly(episode: &Episode) -> glider_core::artifact::MissionResult {
 fn display_settings_never_change_a_fingerprint() {
     let episode = Episode::from_json(include_str!("../../episodes/csf/episode.json")).expect("csf pack");
     let result = fly(&episode);
-    let before = result.clone();
+    assert_eq!(
+        result.fingerprint,
+        golden_fingerprint(),
+        "the view draws the reference mission"
+    );
     let scene = from_core::scene(episode.bathymetry(), &result);
     assert_eq!(scene.runs.len(), result.runs.len());
     assert_eq!(scene.runs[0].track.len(), result.runs[0].track.len());
@@ -85,9 +96,54 @@ fn display_settings_never_change_a_fingerprint() {
             assert_ne!(a, b, "picture {i} repeats");
         }
     }
-    // …and none reached the science.
-    assert_eq!(result, before, "the result the view drew is unchanged");
-    let again = fly(&episode);
-    assert_eq!(again.fingerprint, result.fingerprint);
-    assert_eq!(result.fingerprint, golden_fingerprint());
+}
+
+/// The premises of the boundary: no `unsafe` anywhere (the workspace forbids it), and no
+/// interior mutability or global mutable state in glider_core's sources, so nothing that
+/// holds only `&` to core values (the view's `from_core`) can change them or a later run.
+#[test]
+fn the_core_has_no_interior_or_global_mutable_state_for_the_view_to_reach() {
+    let manifest = std::fs::read_to_string(glider_testdata::repo_root().join("Cargo.toml")).unwrap();
+    assert!(
+        manifest.contains("unsafe_code = \"forbid\""),
+        "the workspace forbids unsafe code"
+    );
+    let mut sources = Vec::new();
+    let mut dirs = vec![glider_testdata::repo_root().join("crates/core/src")];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|e| e == "rs") {
+                sources.push(p);
+            }
+        }
+    }
+    assert!(sources.len() > 20, "{} sources", sources.len());
+    let forbidden = [
+        "Cell<",
+        "RefCell",
+        "OnceCell",
+        "OnceLock",
+        "LazyLock",
+        "Mutex",
+        "RwLock",
+        "Atomic",
+        "static mut",
+        "thread_local!",
+    ];
+    for p in &sources {
+        let text = std::fs::read_to_string(p).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if let Some(word) = forbidden.iter().find(|w| code.contains(*w)) {
+                panic!(
+                    "{}:{}: `{word}` in glider_core: the view's boundary argument (view.rs) no longer holds",
+                    p.display(),
+                    n + 1
+                );
+            }
+        }
+    }
 }
