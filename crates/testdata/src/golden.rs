@@ -96,7 +96,9 @@ fn report(var: &str, path: &str, committed: &str, actual: &str) -> String {
     out
 }
 
-type Side<'a> = Option<(usize, &'a str)>;
+/// A line and its index.
+type Line<'a> = (usize, &'a str);
+type Side<'a> = Option<Line<'a>>;
 
 /// Changed lines of `old` → `new` as (removed, added) pairs, by longest common subsequence
 /// for goldens of up to a few thousand lines and line by line beyond.
@@ -121,8 +123,8 @@ fn diff<'a>(old: &[&'a str], new: &[&'a str]) -> Vec<(Side<'a>, Side<'a>)> {
         }
     }
     let (mut i, mut j, mut out) = (0, 0, Vec::new());
-    let (mut removed, mut added): (Vec<(usize, &str)>, Vec<(usize, &str)>) = (Vec::new(), Vec::new());
-    let flush = |removed: &mut Vec<(usize, &'a str)>, added: &mut Vec<(usize, &'a str)>, out: &mut Vec<_>| {
+    let (mut removed, mut added): (Vec<Line<'a>>, Vec<Line<'a>>) = (Vec::new(), Vec::new());
+    let flush = |removed: &mut Vec<Line<'a>>, added: &mut Vec<Line<'a>>, out: &mut Vec<_>| {
         let k = removed.len().max(added.len());
         for x in 0..k {
             out.push((removed.get(x).copied(), added.get(x).copied()));
