@@ -22,9 +22,7 @@ struct SharedFolder {
 fn emit_shared_folders(folders: &[SharedFolder]) {
     let manifest = std::path::PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap());
     let repo = manifest.join("../..");
-    for var in [SHARED_DATA_VAR, SHARED_REFERENCE_VAR, REQUIRE_VAR] {
-        println!("cargo:rerun-if-env-changed={var}");
-    }
+    println!("cargo:rerun-if-env-changed={REQUIRE_VAR}");
     println!("cargo:rerun-if-changed=build.rs");
     for f in folders {
         println!("cargo::rustc-check-cfg=cfg({})", f.cfg);
@@ -32,6 +30,8 @@ fn emit_shared_folders(folders: &[SharedFolder]) {
             "data" => (shared_data_root(&repo), SHARED_DATA_VAR),
             _ => (shared_reference_root(&repo), SHARED_REFERENCE_VAR),
         };
+        // Only this folder's variable: changing the other does not rebuild this crate.
+        println!("cargo:rerun-if-env-changed={var}");
         match root.canonicalize() {
             Ok(abs) if abs.is_dir() => {
                 // A folder: cargo reruns this when anything in it changes or it goes away.
