@@ -75,10 +75,9 @@ fn seeds_with(ext: &str) -> (Vec<(String, Vec<u8>)>, usize) {
         .into_iter()
         .filter(|n| n.ends_with(&format!(".{ext}")))
         .collect();
-    let seeds = names
-        .iter()
-        .filter_map(|n| glider_testdata::corpus(n))
-        .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+    let seeds = glider_testdata::corpus_each(&names)
+        .into_iter()
+        .map(|(_, p)| (p.display().to_string(), std::fs::read(&p).unwrap()))
         .collect();
     (seeds, names.len())
 }

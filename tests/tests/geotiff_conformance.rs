@@ -57,10 +57,11 @@ fn wkt_epsg(o: &Value) -> Option<u32> {
 
 #[test]
 fn every_geotiff_agrees_with_gdalinfo() {
-    for rel in ALL {
-        let Some(gt) = open(rel) else {
-            continue;
-        };
+    let names: Vec<String> = ALL.iter().map(|n| n.to_string()).collect();
+    for (rel, path) in glider_testdata::corpus_each(&names) {
+        let rel = rel.as_str();
+        let (name, src) = open_path(&path).unwrap();
+        let gt = GeoTiff::open(&name, src, Limits::default()).unwrap();
         let o = oracle(rel);
         let base = gt.levels()[0];
         assert_eq!(

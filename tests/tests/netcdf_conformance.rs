@@ -25,11 +25,8 @@ fn oracles() -> (Vec<(PathBuf, Value, String)>, usize) {
         names.len()
     );
     let mut out = Vec::new();
-    for name in &names {
-        let Some(file) = glider_testdata::corpus(name) else {
-            continue;
-        };
-        let key = glider_testdata::oracle_key(name);
+    for (name, file) in glider_testdata::corpus_each(&names) {
+        let key = glider_testdata::oracle_key(&name);
         let oracle: Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{key}.json"))).unwrap()).unwrap();
         let kind = std::fs::read_to_string(dir.join(format!("{key}.kind"))).unwrap();

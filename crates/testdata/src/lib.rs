@@ -57,6 +57,11 @@ pub fn shared_reference_root() -> PathBuf {
 /// committed copy under `tests/data/formats` (Debian-derived and generated files), else
 /// the shared folder's file. `None`, after printing why, when neither exists.
 pub fn corpus(name: &str) -> Option<PathBuf> {
+    resolve(name).or_else(|| shared(name))
+}
+
+/// [`corpus`] without the message.
+fn resolve(name: &str) -> Option<PathBuf> {
     let tree = repo_root().join("tests/data");
     if let Some((_, rel)) = COMMITTED_ELSEWHERE.iter().find(|(n, _)| *n == name) {
         return Some(tree.join(rel));
@@ -65,7 +70,31 @@ pub fn corpus(name: &str) -> Option<PathBuf> {
     if committed.is_file() {
         return Some(committed);
     }
-    shared(name)
+    Some(shared_data_root().join(name)).filter(|p| p.is_file())
+}
+
+/// The files of `names` that are here (see [`corpus`]), with one line for the running test
+/// naming those that are not (or a failure under `GLIDER_REQUIRE_SHARED_DATA=1`): for
+/// tests that loop over the corpus.
+pub fn corpus_each(names: &[String]) -> Vec<(String, PathBuf)> {
+    let (mut here, mut missing) = (Vec::new(), Vec::new());
+    for name in names {
+        match resolve(name) {
+            Some(p) => here.push((name.clone(), p)),
+            None => missing.push(name.as_str()),
+        }
+    }
+    if !missing.is_empty() {
+        let (shown, hint) = shown_root(SHARED_DATA_VAR, "../shared/data");
+        let list: Vec<String> = missing.iter().take(3).map(|n| format!("{shown}/{n}")).collect();
+        let more = match missing.len() {
+            n if n > 3 => format!(" and {} more", n - 3),
+            _ => String::new(),
+        };
+        let part = format!(" ({} of its {} files)", missing.len(), names.len());
+        skip_part(&part, &format!("{}{more}", list.join(", ")), &hint);
+    }
+    here
 }
 
 /// A file of the shared data folder by its name, or `None` after printing why.
@@ -111,11 +140,16 @@ pub fn oracle_key(name: &str) -> String {
 /// running test skips what needs `needs`, with a hint on how to provide it, or fails the
 /// test when `GLIDER_REQUIRE_SHARED_DATA=1`.
 pub fn skip(needs: &str, hint: &str) {
+    skip_part("", needs, hint);
+}
+
+/// [`skip`] for a part of the test (`part` says which, e.g. ` (6 of its 14 files)`).
+fn skip_part(part: &str, needs: &str, hint: &str) {
     let test = current_test();
     if shared_data_required() {
-        panic!("{test}: needs {needs}, which is missing, and {REQUIRE_VAR}=1 forbids skipping ({hint})");
+        panic!("{test}{part}: needs {needs}, which is missing, and {REQUIRE_VAR}=1 forbids skipping ({hint})");
     }
-    let _ = writeln!(std::io::stderr(), "skipped: {test}: needs {needs} ({hint})");
+    let _ = writeln!(std::io::stderr(), "skipped: {test}{part}: needs {needs} ({hint})");
 }
 
 /// Reports tests that a build script compiled out because the shared folder was missing
@@ -142,15 +176,17 @@ fn found(root: PathBuf, var: &str, default: &str, name: &str) -> Option<PathBuf>
     if p.exists() {
         return Some(p);
     }
-    let (shown, hint) = match std::env::var_os(var) {
-        Some(dir) if !dir.is_empty() => (
-            format!("{}/{name}", dir.to_string_lossy()),
-            format!("{var} points there"),
-        ),
-        _ => (format!("{default}/{name}"), format!("set {var}")),
-    };
-    skip(&shown, &hint);
+    let (shown, hint) = shown_root(var, default);
+    skip(&format!("{shown}/{name}"), &hint);
     None
+}
+
+/// How to name a shared folder in a message, and the hint to give.
+fn shown_root(var: &str, default: &str) -> (String, String) {
+    match std::env::var_os(var) {
+        Some(dir) if !dir.is_empty() => (dir.to_string_lossy().into_owned(), format!("{var} points there")),
+        _ => (default.to_owned(), format!("set {var}")),
+    }
 }
 
 /// `let p = or_skip!(glider_testdata::corpus("currents/x.nc"));`: the path, or return from
