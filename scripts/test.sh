@@ -2,9 +2,14 @@
 # Every test: formatting, lints, native tests (unit, known-answer, cross-crate, doc),
 # the wasm build check, the core's tests and golden digest under node, the page's unit
 # tests, types and module graph, and the page in headless Chromium. This is what CI runs
-# (.ci/run).
+# (.ci/run, with GLIDER_REQUIRE_SHARED_DATA=1 so no test may skip for want of
+# ../shared/data; DEVELOPERS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A bless variable left in the environment would rewrite goldens instead of checking them.
+unset GLIDER_BLESS GLIDER_VIEW_BLESS
+# Every golden file: the end of this script fails if any of them changed.
+GOLDENS=(crates/core/tests/golden crates/formats/tests/golden crates/view/tests/golden docs/schemas episodes)
 ./scripts/setup.sh browser
 
 step() { printf '\n== %s\n' "$*"; }
@@ -12,8 +17,14 @@ step() { printf '\n== %s\n' "$*"; }
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
+step "no tracked file is a copy of a repository-origin file under ../shared"
+scripts/check-no-shared-copies.py
+
 step "cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo doc -D warnings"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 
 step "native tests (the Mission View's golden images render on lavapipe)"
 cargo test --workspace
@@ -45,13 +56,20 @@ step "glider_formats import digests and the artifact bundle in wasm under node e
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden --test slocum_real
 
-step "the page's unit tests (node --test), types (tsc --checkJs) and module graph (no import cycle)"
+step "the page's unit tests (node --test), types (tsc --checkJs); no module cycle in the Rust crates or the page"
 node --test tests/page/
 node_modules/.bin/tsc -p tsconfig.json --noEmit
-python3 scripts/check-cycles.py --page-only
+python3 scripts/check-cycles.py
 
 step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs
 node tests/browser/walk.mjs
 node tests/browser/view.mjs
+
+step "no golden file was rewritten (stage or commit a blessed golden before running this)"
+if ! git diff --exit-code --stat -- "${GOLDENS[@]}" || [ -n "$(git status --porcelain --untracked-files=all -- "${GOLDENS[@]}" | grep '^??' || true)" ]; then
+  git status --short -- "${GOLDENS[@]}" >&2
+  echo "golden files differ from the index: a test wrote them. Review, then commit them with a reason." >&2
+  exit 1
+fi
