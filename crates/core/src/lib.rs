@@ -7,10 +7,10 @@
 //!
 //! ## Conventions
 //!
-//! * **Frame.** Positions are geodetic WGS84 [`geo::LonLat`] in radians inside the core;
+//! * **Frame.** Positions are geodetic WGS84 [`foundation::geo::LonLat`] in radians inside the core;
 //!   degrees (`lon_deg`, `lat_deg`) appear only in I/O types (specs, records, files).
 //!   Velocities are (u east, v north) in m/s. The local metric frame is east/north in
-//!   metres ([`geo::LocalFrame`], [`geo::metres_per_rad`]).
+//!   metres ([`foundation::geo::LocalFrame`], [`foundation::geo::metres_per_rad`]).
 //! * **Heading** is measured clockwise from true north: 0 = north, π/2 = east.
 //! * **Depth** is positive down from the sea surface, in metres; seabed depth is positive
 //!   in water and negative on land.
@@ -21,8 +21,8 @@
 //!
 //! The same inputs and seed give bit-identical artifacts natively and in wasm:
 //! transcendental functions go through `libm` (never `std`'s platform maths), every
-//! random choice comes from a seeded ChaCha stream ([`rng`]), nothing iterates a hash
-//! map, and JSON is written canonically ([`canonical`]). The core does no I/O, reads no
+//! random choice comes from a seeded ChaCha stream ([`foundation::rng`]), nothing iterates a hash
+//! map, and JSON is written canonically ([`foundation::canonical`]). The core does no I/O, reads no
 //! clock, spawns no threads and links no platform crate.
 //!
 //! ## Information boundary

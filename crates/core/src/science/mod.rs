@@ -1,5 +1,5 @@
 //! Layer 4, the science: the environment contract with its planner-visible roles and
-//! OSSE generators ([`environment`]), the sealed hidden reference ([`reference`]), the
+//! OSSE generators ([`environment`]), the sealed hidden reference ([`mod@reference`]), the
 //! observation operator that samples it along executed trajectories ([`observe`]) and
 //! the evaluator that scores reconstructions against it ([`evaluate`]).
 //!
