@@ -7,7 +7,7 @@
 // A request with another protocol version is answered with an error naming both. The
 // page cancels a long request by terminating this worker and starting a fresh one, the
 // only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
-import init, { WebStudio, planners, verifyBundle } from "./pkg/glider_web.js";
+import init, { WebStudio, current_generators, planners, science_generators, verifyBundle } from "./pkg/glider_web.js";
 
 export const PROTOCOL = 1;
 
@@ -105,6 +105,8 @@ const OPS = {
   hello: () => ({
     protocol: PROTOCOL,
     planners: JSON.parse(planners()),
+    scienceGenerators: JSON.parse(science_generators()),
+    currentGenerators: JSON.parse(current_generators()),
     divePresets: JSON.parse(core().dive_presets()),
     slocumVehicle: JSON.parse(core().slocum_vehicle()),
     relief: { geometry: JSON.parse(core().relief_geometry()), depths: core().relief_depths() },

@@ -119,11 +119,17 @@ try {
   await shot(page, "2-currents");
   check((await text(page, "#currents-info")).includes("3 times"), `the frozen pack's time/depth support is shown: ${await text(page, "#currents-info")}`);
   await page.selectOption("#currents-mode", "analytic");
-  await until(page, () => document.getElementById("current-params").value.includes("uniform"));
+  await until(page, () => document.querySelector("#current-params [data-param=u_mps]") !== null);
   await until(page, () => document.getElementById("currents-info").textContent.includes("analytic"));
-  await page.fill("#current-params", "{ not json");
+  const generators = await page.$$eval("#current-generator option", (os) => os.map((o) => o.value));
+  check(generators.join() === "uniform,linear-shear,depth-shear,eddy,jet,tidal", `the current generators are the core's list: ${generators}`);
+  await page.fill("#current-params-u_mps", "fast");
   await page.click("#current-apply");
-  check((await errorIn(page, "currents-error")).includes("not JSON"), "bad generator parameters are refused in the tab");
+  check((await errorIn(page, "currents-error")).includes("u (m/s) must be a number"), `a generator parameter that is not a number is refused by its label: ${await text(page, "#currents-error")}`);
+  await page.fill("#current-params-u_mps", "0.25");
+  await page.click("#current-apply");
+  check(await within(page, () => window.gliderRange.state.session.spec.currents.field?.u_mps === 0.25),
+    "a parameter typed in the generator's form reaches the spec");
   // A dropped HYCOM-layout file over the window: u grows 0.05 m/s per degree east.
   const lons = axis(-88.2, 0.1, 16), lats = axis(29.0, 0.1, 18), depths = [0, 100], hours = [0, 72];
   const u = (x) => 0.1 + 0.05 * (x + 88.2);
@@ -146,6 +152,39 @@ try {
   check(worst < 1e-6, `a dropped HYCOM-layout NetCDF becomes the current: the page samples u = 0.1 + 0.05·Δlon within ${worst.toExponential(1)} m/s`);
   await page.click("#slice-show");
   await shot(page, "2-currents-imported");
+  // A ROMS file over the window (2-D lon_rho/lat_rho, s-levels, staggered u and v) imports
+  // in the page as `glider-range episode import` imports it: one dispatch, one regridding.
+  const rx = axis(-88.2, 0.1, 16), ry = axis(29.0, 0.1, 18);
+  const mid = (a) => a.slice(1).map((x, k) => 0.5 * (x + a[k]));
+  const plane = (ys, xs, f) => ys.flatMap((y) => xs.map((x) => f(x, y)));
+  const twice = (a) => [...a, ...a, ...a, ...a];
+  const roms = writeCdf1([["ocean_time", 2], ["s_rho", 2], ["eta_rho", 18], ["xi_rho", 16], ["eta_u", 18], ["xi_u", 15], ["eta_v", 17], ["xi_v", 16]], [
+    { name: "ocean_time", dims: ["ocean_time"], data: [0, 259200], atts: { units: "seconds since 2024-06-01 00:00:00" } },
+    { name: "s_rho", dims: ["s_rho"], data: [-0.75, -0.25], atts: { long_name: "S-coordinate at RHO-points" } },
+    { name: "Cs_r", dims: ["s_rho"], data: [-0.75, -0.25], atts: {} },
+    { name: "hc", dims: [], data: [10], atts: {} },
+    { name: "Vtransform", dims: [], data: [2], atts: {} },
+    { name: "h", dims: ["eta_rho", "xi_rho"], data: plane(ry, rx, () => 200), atts: { units: "meter" } },
+    { name: "lon_rho", dims: ["eta_rho", "xi_rho"], data: plane(ry, rx, (x) => x), atts: { units: "degree_east" } },
+    { name: "lat_rho", dims: ["eta_rho", "xi_rho"], data: plane(ry, rx, (x, y) => y), atts: { units: "degree_north" } },
+    { name: "u", dims: ["ocean_time", "s_rho", "eta_u", "xi_u"], type: "float", atts: { units: "meter second-1" }, data: twice(plane(ry, mid(rx), (x) => u(x))) },
+    { name: "v", dims: ["ocean_time", "s_rho", "eta_v", "xi_v"], type: "float", atts: { units: "meter second-1" }, data: twice(plane(mid(ry), rx, () => -0.05)) },
+  ]);
+  const romsPath = join(out, "gulf_roms.nc");
+  await writeFile(romsPath, roms);
+  await page.setInputFiles("#current-file", romsPath);
+  await until(page, () => document.getElementById("currents-info").textContent.includes("gulf_roms.nc"));
+  const inPage = await page.evaluate(() => window.gliderRange.state.session.spec.currents.field);
+  execFileSync(cli, ["episode", "import", "gulf-roms", "--base", "csf", "--currents", romsPath, "--out", join(out, "gulf-roms")]);
+  const byCli = JSON.parse(await readFile(join(out, "gulf-roms/episode.json"), "utf8")).currents.field;
+  const same = ["axes", "u_mps", "v_mps"].every((k) => JSON.stringify(inPage?.[k]) === JSON.stringify(byCli[k]));
+  check(same, `a dropped ROMS file gives the page the current that episode import writes (axes, u, v): ${await text(page, "#currents-info")}`);
+  const romsSlice = await page.evaluate(() => {
+    const { client, state } = window.gliderRange;
+    return client.request("currentSlice", { spec: JSON.stringify(state.session.spec), t_s: 36000, depth_m: 20, n: 4 });
+  });
+  const romsWorst = Math.max(...romsSlice.lon.map((x, k) => Math.max(Math.abs(romsSlice.u[k] - u(x)), Math.abs(romsSlice.v[k] + 0.05))));
+  check(romsWorst < 1e-5, `the ROMS current is u = 0.1 + 0.05·Δlon, v = −0.05 within ${romsWorst.toExponential(1)} m/s`);
   await page.setInputFiles("#current-file", join(shared, "currents/wa_RTOFS_global.nc"));
   const far = await errorIn(page, "currents-error");
   check(far.includes("wa_RTOFS_global.nc") && far.includes("Nothing was changed"), `a current file that misses the window is refused by name: ${far}`);
@@ -160,8 +199,13 @@ try {
   await until(page, () => document.getElementById("science-info").textContent.includes("sampling value at"));
   await shot(page, "3-science");
   await page.selectOption("#science-mode", "osse");
-  await until(page, () => document.getElementById("science-params").value.includes("front"));
+  await until(page, () => document.querySelector("#science-params [data-param='center.lon_deg']") !== null);
+  const osseNames = await page.$$eval("#science-generator option", (os) => os.map((o) => o.value));
+  check(osseNames.join() === "front,eddy,plume,multiscale,bathymetry_linked", `the OSSE generators are the core's registry: ${osseNames}`);
+  const widthHelp = await page.getAttribute("label:has(#science-params-width_m)", "title");
+  check(Boolean(widthHelp?.includes("half-width")), `each parameter carries the core schema's description: width_m says “${widthHelp}”`);
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent !== b, base);
+  await shot(page, "3-science-osse");
   check((await text(page, "#card-body")).includes("osse"), "a generated OSSE front replaces the frozen environment, with its generator in the provenance");
   // A dropped CF temperature in kelvin becomes the hidden reference, in °C.
   const kelvin = writeCdf1([["time", 2], ["depth", 2], ["lat", 18], ["lon", 16]], [

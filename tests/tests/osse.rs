@@ -8,7 +8,8 @@ use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::run::{RunOptions, run_planner};
 use glider_core::planning::planners::Direct;
 use glider_core::science::environment::osse::{
-    BathyLinkedParams, EddyParams, MultiscaleParams, OsseOptions, OsseSpec, PlumeParams, Roughness, environment,
+    BathyLinkedGenerator, BathyLinkedParams, EddyGenerator, EddyParams, Generators, MultiscaleGenerator,
+    MultiscaleParams, OsseOptions, OsseSpec, PlumeGenerator, PlumeParams, Roughness, environment,
 };
 
 /// The CSF episode with its environment rebuilt from `spec` and `options`.
@@ -16,6 +17,7 @@ fn csf_with(spec: &OsseSpec, options: &OsseOptions) -> Episode {
     let ep = glider_tests::csf();
     let env = ep.environment();
     let rebuilt = environment(
+        &Generators::built_in(),
         spec,
         options,
         ep.bathymetry(),
@@ -75,7 +77,7 @@ fn roughness_and_noise_lower_the_skill() {
 fn every_generator_builds_an_environment_the_pipeline_scores() {
     let c = GeoPoint::new(-87.45, 29.62);
     let specs = [
-        OsseSpec::Eddy(EddyParams {
+        OsseSpec::of::<EddyGenerator>(&EddyParams {
             center: c,
             radius_m: 15_000.0,
             amplitude: 1.5,
@@ -87,7 +89,7 @@ fn every_generator_builds_an_environment_the_pipeline_scores() {
             sigma_floor: 0.1,
             seed: 1,
         }),
-        OsseSpec::Plume(PlumeParams {
+        OsseSpec::of::<PlumeGenerator>(&PlumeParams {
             source: GeoPoint::new(-87.30, 30.30),
             direction_deg: 200.0,
             turn_deg_per_h: 0.2,
@@ -101,7 +103,7 @@ fn every_generator_builds_an_environment_the_pipeline_scores() {
             sigma_floor: 0.1,
             seed: 2,
         }),
-        OsseSpec::Multiscale(MultiscaleParams {
+        OsseSpec::of::<MultiscaleGenerator>(&MultiscaleParams {
             center: c,
             mean: 27.0,
             vertical_gradient_per_m: -0.04,
@@ -117,7 +119,7 @@ fn every_generator_builds_an_environment_the_pipeline_scores() {
             sigma_floor: 0.05,
             seed: 3,
         }),
-        OsseSpec::BathymetryLinked(BathyLinkedParams {
+        OsseSpec::of::<BathyLinkedGenerator>(&BathyLinkedParams {
             isobath_m: 60.0,
             width_depth_m: 15.0,
             delta: 2.0,
@@ -135,7 +137,7 @@ fn every_generator_builds_an_environment_the_pipeline_scores() {
         assert!(s.rmse_prior > 0.0, "{spec:?}: the prior should err");
         let skill = s.skill.unwrap();
         println!("{}: S_rec {skill:.4}", serde_json::to_value(spec).unwrap()["generator"]);
-        if matches!(spec, OsseSpec::Multiscale(_)) {
+        if spec.generator == "multiscale" {
             // Unresolved scales shorter than the 6 km kernel, drifting 2 km between the
             // observations and the analysis time: the update can hurt, and that is a
             // finding, not a failure. It must still move the estimate.

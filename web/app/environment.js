@@ -8,14 +8,10 @@
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
 import { parseVertices, withDraggedWindow, withNoGo, withWindow, withoutNoGo } from "./edits.js";
 import { valueRange } from "./map.js";
+import { readParams, renderParams } from "./paramform.js";
 
 /** @typedef {import("./store.js").Store} Store */
 /** @typedef {import("./store.js").State} State */
-
-const PRESETS = {
-  currents: ["uniform", "linear-shear", "depth-shear", "eddy", "jet", "tidal"],
-  science: ["front", "eddy", "plume", "multiscale", "bathymetry-linked"],
-};
 
 /** A window dragged on the map (map.js calls this through main.js). */
 export function setWindow(/** @type {Store} */ store, /** @type {import("./types.js").BoundingBox} */ box) {
@@ -40,6 +36,18 @@ function fill(/** @type {State} */ st) {
     <button type="button" class="small" data-nogo="${k}" aria-label="Delete no-go zone ${esc(z.name)}">delete</button></li>`).join("");
   field("currents-mode").value = s.currents.source;
   field("science-mode").value = s.science.source;
+  // The generator lists and forms come from the core (the worker's hello).
+  const generators = st.hello?.scienceGenerators || [];
+  fillSelect("current-generator", st.hello?.currentGenerators || []);
+  fillSelect("science-generator", generators.map((g) => g.name), (v) => `${v} — ${generators.find((g) => g.name === v)?.description ?? ""}`);
+  if (s.currents.source === "analytic") showParams("current-params", s.currents.field, null);
+  if (s.science.source === "osse") {
+    const osse = s.science.spec;
+    field("science-generator").value = osse.generator;
+    showParams("science-params", osse, generators.find((g) => g.name === osse.generator)?.schema ?? null);
+  }
+  $("current-params-box").hidden = s.currents.source !== "analytic";
+  $("science-params-box").hidden = s.science.source !== "osse";
   const b = st.built?.summary;
   if (b) {
     const c = b.currents;
@@ -84,16 +92,22 @@ function bindBathymetry(/** @type {Store} */ store) {
   $("relief-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.region.relief; }, "bathymetry-error", "relief"));
 }
 
+/** Redraws a parameter form unless it already holds exactly these values. */
+function showParams(/** @type {string} */ id, /** @type {Record<string, unknown>} */ values, /** @type {import("./paramform.js").Schema | null} */ schema) {
+  const box = $(id);
+  if (box.dataset.template !== JSON.stringify(values)) renderParams(box, values, schema);
+}
+
 async function presetCurrent(/** @type {Store} */ store) {
   try {
     const text = await store.client.request("currentPreset", { kind: value("current-generator"), spec: store.specText() });
-    field("current-params").value = JSON.stringify(JSON.parse(text), null, 1);
+    renderParams($("current-params"), JSON.parse(text), null);
+    $("current-params-box").hidden = false;
     $("current-apply").click();
   } catch (e) { say("currents-error", e instanceof Error ? e.message : String(e)); }
 }
 
 function bindCurrents(/** @type {Store} */ store) {
-  fillSelect("current-generator", PRESETS.currents);
   $("currents-mode").addEventListener("change", async () => {
     const mode = value("currents-mode");
     if (mode === "imported") { $("current-file").click(); return; }
@@ -102,9 +116,9 @@ function bindCurrents(/** @type {Store} */ store) {
   });
   $("current-generator").addEventListener("change", () => presetCurrent(store));
   $("current-apply").addEventListener("click", () => {
-    /** @type {unknown} */
+    /** @type {Record<string, unknown>} */
     let params;
-    try { params = JSON.parse(value("current-params")); } catch (e) { say("currents-error", `Not applied: the parameters are not JSON (${e instanceof Error ? e.message : e}).`); return; }
+    try { params = readParams($("current-params")); } catch (e) { say("currents-error", `Not applied: ${e instanceof Error ? e.message : e}.`); return; }
     commitIn(store, (s) => { s.currents = { source: "analytic", field: params }; }, "currents-error", "current");
   });
   $("current-file").addEventListener("change", async () => {
@@ -127,14 +141,16 @@ function bindCurrents(/** @type {Store} */ store) {
 
 async function presetScience(/** @type {Store} */ store) {
   try {
-    const text = await store.client.request("sciencePreset", { kind: value("science-generator"), spec: store.specText(), seed: num("science-seed") });
-    field("science-params").value = JSON.stringify(JSON.parse(text), null, 1);
+    const name = value("science-generator");
+    const text = await store.client.request("sciencePreset", { kind: name, spec: store.specText(), seed: num("science-seed") });
+    const schema = store.state.hello?.scienceGenerators.find((g) => g.name === name)?.schema ?? null;
+    renderParams($("science-params"), JSON.parse(text), schema);
+    $("science-params-box").hidden = false;
     $("science-apply").click();
   } catch (e) { say("science-error", e instanceof Error ? e.message : String(e)); }
 }
 
 function bindScience(/** @type {Store} */ store) {
-  fillSelect("science-generator", PRESETS.science);
   $("science-mode").addEventListener("change", () => {
     const mode = value("science-mode");
     if (mode === "osse") { presetScience(store); return; }
@@ -151,11 +167,11 @@ function bindScience(/** @type {Store} */ store) {
   $("science-seed").addEventListener("change", () => presetScience(store));
   $("science-rough").addEventListener("change", () => $("science-apply").click());
   $("science-apply").addEventListener("click", () => {
-    /** @type {unknown} */
+    /** @type {Record<string, unknown>} */
     let spec;
-    try { spec = JSON.parse(value("science-params")); } catch (e) { say("science-error", `Not applied: the parameters are not JSON (${e instanceof Error ? e.message : e}).`); return; }
+    try { spec = readParams($("science-params")); } catch (e) { say("science-error", `Not applied: ${e instanceof Error ? e.message : e}.`); return; }
     const roughness = input("science-rough").checked ? { std: 0.3, min_wavelength_m: 2000, max_wavelength_m: 12000, modes: 16, seed: num("science-seed") } : null;
-    commitIn(store, (s) => { s.science = { source: "osse", spec, roughness }; }, "science-error", "science field");
+    commitIn(store, (s) => { s.science = { source: "osse", spec: /** @type {import("./types.js").OsseSpec} */ (spec), roughness }; }, "science-error", "science field");
   });
   $("science-show").addEventListener("click", async () => {
     try {

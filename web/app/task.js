@@ -21,7 +21,6 @@ import {
  * @typedef {(specs: string[], size: number, onProgress: (p: {stage: string}) => void) => Promise<import("./types.js").BatchValue[]>} Pool
  */
 
-/** @type {Record<string, string>} */
 const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
 
 /**

@@ -25,13 +25,13 @@
  */
 
 /**
- * @typedef {{source: "frozen"} | {source: "off"} | {source: "analytic", field: unknown}
+ * @typedef {{source: "frozen"} | {source: "off"} | {source: "analytic", field: Record<string, unknown>}
  *   | {source: "imported", field: unknown}} CurrentsChoice
  */
 
 /**
  * @typedef {{std: number, min_wavelength_m: number, max_wavelength_m: number, modes: number, seed: number}} Roughness
- * @typedef {{source: "frozen"} | {source: "off"} | {source: "osse", spec: unknown, roughness: Roughness | null}
+ * @typedef {{source: "frozen"} | {source: "off"} | {source: "osse", spec: OsseSpec, roughness: Roughness | null}
  *   | {source: "imported", reference: unknown, prior: unknown}} ScienceChoice
  */
 
@@ -116,11 +116,15 @@
 /** @typedef {{v: number, id: number, kind: "progress", stage: string, done: number, total: number}} Progress */
 
 /** @typedef {{id: string, version: string, description: string}} PlannerInfo */
+/** An OSSE generator's name with its parameters beside it (`OsseSpec` in glider_core). @typedef {{generator: string} & Record<string, unknown>} OsseSpec */
+/** @typedef {{name: string, description: string, schema: import("./paramform.js").Schema}} GeneratorInfo */
 
 /**
  * @typedef {object} Hello
  * @property {number} protocol
  * @property {PlannerInfo[]} planners  the core's registry, in its order
+ * @property {GeneratorInfo[]} scienceGenerators  the core's OSSE generators, in list order
+ * @property {string[]} currentGenerators  the analytic current generators' preset names
  * @property {Record<string, DivePolicy>} divePresets  fixed, shallow, deep
  * @property {FlightVehicle} slocumVehicle
  * @property {{geometry: Geometry, depths: Float32Array}} relief  the ETOPO5 source relief

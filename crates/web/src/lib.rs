@@ -9,6 +9,7 @@ use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::run::{RunOptions, run_planner};
 use glider_core::planning::planners;
+use glider_core::science::environment::osse::Generators;
 use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
@@ -128,6 +129,23 @@ pub fn planners() -> String {
         .map(|p| serde_json::json!({"id": p.id(), "version": p.version(), "description": p.description()}))
         .collect();
     serde_json::Value::Array(list).to_string()
+}
+
+/// The OSSE generators the Science tab offers, from the core's registry: a JSON array of
+/// `{name, description, schema}` (the parameters' JSON Schema, for the form).
+#[wasm_bindgen]
+pub fn science_generators() -> String {
+    let list: Vec<_> = Generators::built_in()
+        .iter()
+        .map(|g| serde_json::json!({"name": g.name(), "description": g.description(), "schema": g.params_schema()}))
+        .collect();
+    serde_json::Value::Array(list).to_string()
+}
+
+/// The analytic current generators the Currents tab offers (preset names), as JSON.
+#[wasm_bindgen]
+pub fn current_generators() -> String {
+    serde_json::json!(glider_core::pipeline::experiment::CURRENT_PRESETS).to_string()
 }
 
 /// The 54-mission benchmark on the embedded episodes, parsed once so that timing

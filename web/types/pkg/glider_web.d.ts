@@ -10,6 +10,10 @@ export default function init(): Promise<unknown>;
 
 /** The built-in planners as a JSON array of `{id, version, description}`. */
 export function planners(): string;
+/** The OSSE generators as a JSON array of `{name, description, schema}`. */
+export function science_generators(): string;
+/** The analytic current generators' preset names as a JSON array. */
+export function current_generators(): string;
 /** Verifies a bundle: `{episode, title, fingerprint, metrics}`. */
 export function verifyBundle(name: string, bytes: Uint8Array): string;
 /** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */

@@ -19,7 +19,9 @@ use crate::foundation::grid::{Axes4, GridError, GridGeometry, PointsAxis, Regula
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::episode::{EPISODE_FORMAT, EpisodePack};
 use crate::planning::segments::SegmentSpec;
-use crate::science::environment::osse::{EddyParams, FrontParams, OsseOptions, OsseSpec, environment};
+use crate::science::environment::osse::{
+    EddyGenerator, EddyParams, FrontGenerator, FrontParams, Generators, OsseOptions, OsseSpec, environment,
+};
 use crate::science::environment::{EnvironmentError, Kernel, Lattice, Objective, ObjectiveKind, QcSpec};
 use crate::vehicle::mission::MissionSpec;
 use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec};
@@ -206,6 +208,7 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
         valid_max: 40.0,
     };
     let environment = environment(
+        &Generators::built_in(),
         &d.science,
         &OsseOptions::default(),
         &bathymetry,
@@ -261,7 +264,7 @@ fn csf() -> Result<Design, BuildError> {
         recovery: GeoPoint::new(-87.63, 29.35),
         current_depths_m: [0.0, 50.0, 150.0],
         currents: [jet(0.18, 245.0), jet(0.26, 250.0), jet(0.14, 240.0)],
-        science: OsseSpec::Front(FrontParams {
+        science: OsseSpec::of::<FrontGenerator>(&FrontParams {
             center: front_center,
             offshore_direction_deg: 160.0,
             offset_m: 0.0,
@@ -326,7 +329,7 @@ fn dse() -> Result<Design, BuildError> {
         recovery: GeoPoint::new(-87.70, 28.85),
         current_depths_m: [0.0, 150.0, 400.0],
         currents: FORCING_TIMES_S.map(eddy),
-        science: OsseSpec::Eddy(EddyParams {
+        science: OsseSpec::of::<EddyGenerator>(&EddyParams {
             center: center_at(0.0),
             radius_m: 25_000.0,
             amplitude: 2.5,

@@ -78,8 +78,7 @@ pub enum GeoError {
 }
 
 /// A geographic point as it appears in files: longitude and latitude in degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct GeoPoint {
     /// Longitude east of Greenwich (degrees).
     pub lon_deg: f64,

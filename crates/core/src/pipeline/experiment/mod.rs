@@ -31,7 +31,7 @@ use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_plan};
 use crate::planning::planners::{self, PlannerError};
 use crate::planning::segments::SegmentSpec;
 use crate::science::environment::EnvironmentError;
-use crate::science::environment::osse::{OsseSpec, Roughness};
+use crate::science::environment::osse::{Generators, OsseSpec, Roughness};
 use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, PlannerRef};
 use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, NoGoZone, Reconstruction};
@@ -39,7 +39,7 @@ use crate::world::currents::{AnalyticCurrent, CurrentError, CurrentModel, Curren
 
 mod presets;
 mod science;
-pub use presets::{CURRENT_PRESETS, SCIENCE_PRESETS, current_preset, science_preset};
+pub use presets::{CURRENT_PRESETS, current_preset, science_preset};
 pub use science::{ImportedField, level_means};
 
 /// Format tag of an experiment spec.
@@ -312,6 +312,17 @@ impl ExperimentSpec {
     /// Gulf ETOPO5 grid for the built-in bases) unless the spec carries its own; it is
     /// read only when the grid changes.
     pub fn build(&self, base: &EpisodePack, source: &Bathymetry) -> Result<EpisodePack, DesignError> {
+        self.build_with(base, source, &Generators::built_in())
+    }
+
+    /// [`ExperimentSpec::build`] with the OSSE generators looked up in `generators`
+    /// (the built-in ones and any added with [`Generators::with`]).
+    pub fn build_with(
+        &self,
+        base: &EpisodePack,
+        source: &Bathymetry,
+        generators: &Generators,
+    ) -> Result<EpisodePack, DesignError> {
         if self.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(self.format.clone()));
         }
@@ -329,7 +340,7 @@ impl ExperimentSpec {
             CurrentsChoice::Imported { field } => CurrentSpec::Gridded { field: field.clone() },
         };
         CurrentModel::new(currents.clone())?;
-        let environment = science::environment(self, base, &bathymetry)?;
+        let environment = science::environment(self, base, &bathymetry, generators)?;
         let mut edits = Vec::new();
         if !self.keeps_base_grid(base) {
             edits.push("mission grid");
@@ -377,6 +388,16 @@ impl ExperimentSpec {
     /// plan and run.
     pub fn episode(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Episode, DesignError> {
         Ok(Episode::from_pack(self.build(base, source)?)?)
+    }
+
+    /// [`ExperimentSpec::episode`] with the OSSE generators of `generators`.
+    pub fn episode_with(
+        &self,
+        base: &EpisodePack,
+        source: &Bathymetry,
+        generators: &Generators,
+    ) -> Result<Episode, DesignError> {
+        Ok(Episode::from_pack(self.build_with(base, source, generators)?)?)
     }
 
     fn bathymetry(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Bathymetry, DesignError> {

@@ -10,7 +10,7 @@ use crate::foundation::grid::{Axes4, Field4, GridError, GridGeometry};
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::episode::EpisodePack;
 use crate::pipeline::frozen::{geometry, lattice_for};
-use crate::science::environment::osse::{OsseOptions, environment as osse_environment};
+use crate::science::environment::osse::{Generators, OsseOptions, environment as osse_environment};
 use crate::science::environment::{Environment, EnvironmentError, Objective, ScalarField};
 use crate::science::reference::ReferenceField;
 use crate::world::bathymetry::Bathymetry;
@@ -60,6 +60,7 @@ pub(super) fn environment(
     spec: &ExperimentSpec,
     base: &EpisodePack,
     bathymetry: &Bathymetry,
+    generators: &Generators,
 ) -> Result<Environment, DesignError> {
     let env = &base.environment;
     let axes = |g: GridGeometry| Axes4 {
@@ -103,6 +104,7 @@ pub(super) fn environment(
             e
         }
         ScienceChoice::Osse { spec: osse, roughness } => osse_environment(
+            generators,
             osse,
             &OsseOptions {
                 roughness: roughness.clone(),

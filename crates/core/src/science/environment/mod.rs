@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::LonLat;
 use crate::foundation::grid::{Field4, GridError, RegularAxis, SampleError, SupportPolicy};
+use crate::foundation::names::UnknownName;
 use crate::foundation::provenance::Provenance;
 use crate::science::reference::ReferenceField;
 
@@ -117,6 +118,17 @@ pub enum EnvironmentError {
         value: f64,
         /// What it must be.
         reason: &'static str,
+    },
+    /// The spec names an OSSE generator the registry does not hold.
+    #[error(transparent)]
+    UnknownGenerator(#[from] UnknownName),
+    /// A generator's parameters are not of its shape.
+    #[error("OSSE generator `{generator}`: {message}")]
+    Params {
+        /// The generator.
+        generator: String,
+        /// What is wrong, as the parser says it (names the field).
+        message: String,
     },
 }
 

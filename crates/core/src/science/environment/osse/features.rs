@@ -14,8 +14,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Generator, gradient_sigma};
-use crate::foundation::geo::{GeoPoint, LocalFrame, LonLat, rad_from_deg};
+use super::generator::{Generator, GeneratorContext, Truth};
+use super::gradient_sigma;
+use crate::foundation::geo::{BoundingBox, GeoPoint, LocalFrame, LonLat, rad_from_deg};
 use crate::foundation::rng::{Purpose, stream, uniform};
 use crate::science::environment::EnvironmentError;
 
@@ -42,7 +43,8 @@ fn frame(field: &'static str, p: GeoPoint) -> Result<LocalFrame, EnvironmentErro
 }
 
 /// Parameters of the eddy generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct EddyParams {
     /// Centre at t = 0.
     pub center: GeoPoint,
@@ -64,6 +66,34 @@ pub struct EddyParams {
     pub sigma_floor: f64,
     /// Seed of the prior's errors.
     pub seed: u64,
+}
+
+/// The `eddy` generator: a drifting warm-core eddy; the prior has it at a seeded wrong position.
+pub struct EddyGenerator;
+
+impl Generator for EddyGenerator {
+    type Params = EddyParams;
+    const NAME: &'static str = "eddy";
+    const DESCRIPTION: &'static str = "A drifting warm-core eddy; the prior has it at a seeded wrong position.";
+
+    fn preset(&self, domain: &BoundingBox, seed: u64) -> EddyParams {
+        EddyParams {
+            center: domain.center(),
+            radius_m: 25_000.0,
+            amplitude: 2.5,
+            mean: 28.5,
+            vertical_gradient_per_m: -0.035,
+            efold_depth_m: 150.0,
+            drift_u_mps: -0.035,
+            drift_v_mps: 0.0,
+            sigma_floor: 0.1,
+            seed,
+        }
+    }
+
+    fn truth(&self, p: EddyParams, _ctx: &GeneratorContext) -> Result<Box<dyn Truth>, EnvironmentError> {
+        Ok(Box::new(Eddy::new(&p)?))
+    }
 }
 
 pub(super) struct Eddy {
@@ -99,7 +129,7 @@ impl Eddy {
     }
 }
 
-impl Generator for Eddy {
+impl Truth for Eddy {
     fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
         self.blob(q, z, t, (0.0, 0.0), self.p.amplitude, self.p.radius_m)
     }
@@ -114,7 +144,8 @@ impl Generator for Eddy {
 }
 
 /// Parameters of the plume generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PlumeParams {
     /// River mouth.
     pub source: GeoPoint,
@@ -140,6 +171,38 @@ pub struct PlumeParams {
     pub sigma_floor: f64,
     /// Seed of the prior's errors.
     pub seed: u64,
+}
+
+/// The `plume` generator: a turning river plume in a thin surface layer; the prior points it the wrong way.
+pub struct PlumeGenerator;
+
+impl Generator for PlumeGenerator {
+    type Params = PlumeParams;
+    const NAME: &'static str = "plume";
+    const DESCRIPTION: &'static str =
+        "A turning river plume in a thin surface layer; the prior points it the wrong way.";
+
+    fn preset(&self, domain: &BoundingBox, seed: u64) -> PlumeParams {
+        let c = domain.center();
+        PlumeParams {
+            source: GeoPoint::new(c.lon_deg, 0.25 * domain.south_deg + 0.75 * domain.north_deg),
+            direction_deg: 200.0,
+            turn_deg_per_h: 0.2,
+            length_m: 40_000.0,
+            width_m: 6000.0,
+            spread: 0.2,
+            amplitude: -2.5,
+            mean: 28.0,
+            vertical_gradient_per_m: -0.03,
+            thickness_m: 8.0,
+            sigma_floor: 0.1,
+            seed,
+        }
+    }
+
+    fn truth(&self, p: PlumeParams, _ctx: &GeneratorContext) -> Result<Box<dyn Truth>, EnvironmentError> {
+        Ok(Box::new(Plume::new(&p)?))
+    }
 }
 
 pub(super) struct Plume {
@@ -183,7 +246,7 @@ impl Plume {
     }
 }
 
-impl Generator for Plume {
+impl Truth for Plume {
     fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
         self.field(q, z, t, 0.0, self.p.length_m)
     }

@@ -17,8 +17,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Generator;
-use crate::foundation::geo::{GeoPoint, LocalFrame, LonLat};
+use super::generator::{Generator, GeneratorContext, Truth};
+use crate::foundation::geo::{BoundingBox, GeoPoint, LocalFrame, LonLat};
 use crate::foundation::rng::{Purpose, stream, uniform};
 use crate::science::environment::EnvironmentError;
 use crate::world::bathymetry::Bathymetry;
@@ -119,7 +119,8 @@ impl Modes {
 }
 
 /// Parameters of the multiscale generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct MultiscaleParams {
     /// Origin of the mode phases.
     pub center: GeoPoint,
@@ -149,6 +150,38 @@ pub struct MultiscaleParams {
     pub sigma_floor: f64,
     /// Seed of the modes.
     pub seed: u64,
+}
+
+/// The `multiscale` generator: a sum of seeded drifting modes; the prior keeps only the long ones.
+pub struct MultiscaleGenerator;
+
+impl Generator for MultiscaleGenerator {
+    type Params = MultiscaleParams;
+    const NAME: &'static str = "multiscale";
+    const DESCRIPTION: &'static str = "A sum of seeded drifting modes; the prior keeps only the long ones.";
+
+    fn preset(&self, domain: &BoundingBox, seed: u64) -> MultiscaleParams {
+        MultiscaleParams {
+            center: domain.center(),
+            mean: 27.0,
+            vertical_gradient_per_m: -0.04,
+            efold_depth_m: 80.0,
+            std: 0.5,
+            min_wavelength_m: 5000.0,
+            max_wavelength_m: 80_000.0,
+            modes: 24,
+            spectral_slope: 1.0,
+            prior_cut_m: 30_000.0,
+            drift_u_mps: 0.02,
+            drift_v_mps: 0.0,
+            sigma_floor: 0.05,
+            seed,
+        }
+    }
+
+    fn truth(&self, p: MultiscaleParams, _ctx: &GeneratorContext) -> Result<Box<dyn Truth>, EnvironmentError> {
+        Ok(Box::new(Multiscale::new(&p)?))
+    }
 }
 
 pub(super) struct Multiscale {
@@ -188,7 +221,7 @@ impl Multiscale {
     }
 }
 
-impl Generator for Multiscale {
+impl Truth for Multiscale {
     fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
         self.background(z) + self.modes.value(q, t) * libm::exp(-z / self.p.efold_depth_m)
     }
@@ -205,7 +238,8 @@ impl Generator for Multiscale {
 }
 
 /// Parameters of the bathymetry-linked generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct BathyLinkedParams {
     /// The isobath the front follows (m).
     pub isobath_m: f64,
@@ -223,6 +257,32 @@ pub struct BathyLinkedParams {
     pub sigma_floor: f64,
     /// Seed of the prior's isobath error.
     pub seed: u64,
+}
+
+/// The `bathymetry_linked` generator: a front that follows an isobath; the prior puts it on a seeded wrong one.
+pub struct BathyLinkedGenerator;
+
+impl Generator for BathyLinkedGenerator {
+    type Params = BathyLinkedParams;
+    const NAME: &'static str = "bathymetry_linked";
+    const DESCRIPTION: &'static str = "A front that follows an isobath; the prior puts it on a seeded wrong one.";
+
+    fn preset(&self, _domain: &BoundingBox, seed: u64) -> BathyLinkedParams {
+        BathyLinkedParams {
+            isobath_m: 60.0,
+            width_depth_m: 15.0,
+            delta: 2.0,
+            mean: 27.0,
+            vertical_gradient_per_m: -0.04,
+            efold_depth_m: 60.0,
+            sigma_floor: 0.1,
+            seed,
+        }
+    }
+
+    fn truth(&self, p: BathyLinkedParams, ctx: &GeneratorContext) -> Result<Box<dyn Truth>, EnvironmentError> {
+        Ok(Box::new(BathyLinked::new(&p, ctx.bathymetry.clone())?))
+    }
 }
 
 pub(super) struct BathyLinked {
@@ -260,7 +320,7 @@ impl BathyLinked {
     }
 }
 
-impl Generator for BathyLinked {
+impl Truth for BathyLinked {
     fn reference(&self, q: LonLat, z: f64, _t: f64) -> f64 {
         self.front(q, z, self.p.isobath_m)
     }

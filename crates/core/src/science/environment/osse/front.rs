@@ -10,13 +10,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Generator;
-use crate::foundation::geo::{GeoPoint, LocalFrame, LonLat, rad_from_deg};
+use super::generator::{Generator, GeneratorContext, Truth};
+use crate::foundation::geo::{BoundingBox, GeoPoint, LocalFrame, LonLat, rad_from_deg};
 use crate::foundation::rng::{Purpose, stream, uniform};
 use crate::science::environment::EnvironmentError;
 
 /// Parameters of the cross-shelf front generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct FrontParams {
     /// Origin of the front's frame.
     pub center: GeoPoint,
@@ -44,6 +45,38 @@ pub struct FrontParams {
     pub sigma_floor: f64,
     /// Seed of the unknown parts.
     pub seed: u64,
+}
+
+/// The `front` generator: a meandering cross-shelf front; the prior misplaces and widens it and has no meander.
+pub struct FrontGenerator;
+
+impl Generator for FrontGenerator {
+    type Params = FrontParams;
+    const NAME: &'static str = "front";
+    const DESCRIPTION: &'static str =
+        "A meandering cross-shelf front; the prior misplaces and widens it and has no meander.";
+
+    fn preset(&self, domain: &BoundingBox, seed: u64) -> FrontParams {
+        FrontParams {
+            center: domain.center(),
+            offshore_direction_deg: 160.0,
+            offset_m: 0.0,
+            width_m: 8000.0,
+            mean: 27.0,
+            delta: 2.0,
+            vertical_gradient_per_m: -0.04,
+            efold_depth_m: 60.0,
+            meander_amplitude_m: 5000.0,
+            meander_wavelength_m: 50_000.0,
+            meander_speed_mps: 0.05,
+            sigma_floor: 0.1,
+            seed,
+        }
+    }
+
+    fn truth(&self, p: FrontParams, _ctx: &GeneratorContext) -> Result<Box<dyn Truth>, EnvironmentError> {
+        Ok(Box::new(Front::new(&p)?))
+    }
 }
 
 pub(super) struct Front {
@@ -124,7 +157,7 @@ impl Front {
     }
 }
 
-impl Generator for Front {
+impl Truth for Front {
     fn reference(&self, q: LonLat, z: f64, t: f64) -> f64 {
         self.reference_at(q, z, t)
     }

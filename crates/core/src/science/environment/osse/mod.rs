@@ -16,16 +16,22 @@
 //!
 //! The sampling value V is σ scaled to [0, 1] over the grid, so the planner-visible value
 //! is where the planner's own uncertainty is largest.
+//!
+//! Generators are looked up by name in a [`Generators`] registry ([`generator`]), which a
+//! generator defined outside this crate joins with [`Generators::with`].
 
 pub mod features;
 pub mod fields;
 pub mod front;
+pub mod generator;
 
 use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
 
-pub use features::{EddyParams, PlumeParams};
-pub use fields::{BathyLinkedParams, Modes, MultiscaleParams};
-pub use front::FrontParams;
+pub use features::{EddyGenerator, EddyParams, PlumeGenerator, PlumeParams};
+pub use fields::{BathyLinkedGenerator, BathyLinkedParams, Modes, MultiscaleGenerator, MultiscaleParams};
+pub use front::{FrontGenerator, FrontParams};
+pub use generator::{ErasedGenerator, Generator, GeneratorContext, Generators, Truth};
 
 use super::{Environment, EnvironmentError, Objective, QcSpec, ScalarField};
 use crate::foundation::geo::{LocalMetric, LonLat};
@@ -34,30 +40,52 @@ use crate::foundation::provenance::Provenance;
 use crate::science::reference::ReferenceField;
 use crate::world::bathymetry::Bathymetry;
 
-/// A closed-form truth and the planner's degraded view of it.
-pub(crate) trait Generator {
-    /// The hidden reference.
-    fn reference(&self, q: LonLat, z: f64, t: f64) -> f64;
-    /// The planner prior.
-    fn prior(&self, q: LonLat, z: f64, t: f64) -> f64;
-    /// The prior's uncertainty σ.
-    fn sigma(&self, q: LonLat, z: f64, t: f64) -> f64;
+impl Generators {
+    /// The five generators of this crate, in the order the page lists them: front,
+    /// eddy, plume, multiscale and bathymetry-linked.
+    pub fn built_in() -> Self {
+        Self::new(vec![
+            Box::new(FrontGenerator),
+            Box::new(EddyGenerator),
+            Box::new(PlumeGenerator),
+            Box::new(MultiscaleGenerator),
+            Box::new(BathyLinkedGenerator),
+        ])
+    }
 }
 
-/// Which generator, with its parameters (`"generator": "<name>"` in files).
+/// Which generator, with its parameters beside its name (`{"generator": "front",
+/// "width_m": 8000.0, ...}` in files); the generator parses and checks them when it builds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "generator", rename_all = "snake_case")]
-pub enum OsseSpec {
-    /// Cross-shelf front.
-    Front(FrontParams),
-    /// Drifting warm-core eddy.
-    Eddy(EddyParams),
-    /// River plume.
-    Plume(PlumeParams),
-    /// Sum of seeded modes.
-    Multiscale(MultiscaleParams),
-    /// Front following an isobath.
-    BathymetryLinked(BathyLinkedParams),
+pub struct OsseSpec {
+    /// A name in the [`Generators`] registry.
+    pub generator: String,
+    /// The generator's parameters.
+    #[serde(flatten)]
+    pub params: Map<String, Value>,
+}
+
+impl OsseSpec {
+    /// The spec of generator `G` with typed parameters.
+    ///
+    /// ```
+    /// use glider_core::foundation::geo::BoundingBox;
+    /// use glider_core::science::environment::osse::{EddyGenerator, Generator, OsseSpec};
+    /// let d = BoundingBox::new(-88.0, 29.0, -87.0, 30.0).unwrap();
+    /// let spec = OsseSpec::of::<EddyGenerator>(&EddyGenerator.preset(&d, 7));
+    /// assert_eq!(spec.generator, "eddy");
+    /// assert_eq!(spec.params["seed"], 7);
+    /// ```
+    pub fn of<G: Generator>(params: &G::Params) -> Self {
+        let params = match serde_json::to_value(params) {
+            Ok(Value::Object(m)) => m,
+            _ => Map::new(),
+        };
+        Self {
+            generator: G::NAME.to_owned(),
+            params,
+        }
+    }
 }
 
 /// Unresolved small-scale structure added to the reference only.
@@ -96,10 +124,11 @@ pub(crate) fn gradient_sigma(prior: impl Fn(LonLat) -> f64, q: LonLat, position_
     (floor * floor + spread * spread).sqrt()
 }
 
-/// Builds a complete environment from a generator on `axes`. `bathy` feeds the
-/// bathymetry-linked generator.
+/// Builds a complete environment on `axes` from the generator `spec` names in
+/// `generators`. `bathy` is what the generator may read of the seabed.
 #[allow(clippy::too_many_arguments)]
 pub fn environment(
+    generators: &Generators,
     spec: &OsseSpec,
     options: &OsseOptions,
     bathy: &Bathymetry,
@@ -109,14 +138,23 @@ pub fn environment(
     variable: &str,
     units: &str,
 ) -> Result<Environment, EnvironmentError> {
-    let generator: Box<dyn Generator> = match spec {
-        OsseSpec::Front(p) => Box::new(front::Front::new(p)?),
-        OsseSpec::Eddy(p) => Box::new(features::Eddy::new(p)?),
-        OsseSpec::Plume(p) => Box::new(features::Plume::new(p)?),
-        OsseSpec::Multiscale(p) => Box::new(fields::Multiscale::new(p)?),
-        OsseSpec::BathymetryLinked(p) => Box::new(fields::BathyLinked::new(p, bathy.clone())?),
-    };
     let g = &axes.geometry;
+    let domain = crate::foundation::geo::BoundingBox {
+        west_deg: g.lon.start,
+        south_deg: g.lat.start,
+        east_deg: g.lon.end(),
+        north_deg: g.lat.end(),
+    };
+    let ctx = GeneratorContext {
+        domain,
+        bathymetry: bathy,
+    };
+    let (params, generator) = generators.get(&spec.generator)?.build(&spec.params, &ctx)?;
+    // The provenance records the parameters as the generator writes them.
+    let spec = &OsseSpec {
+        generator: spec.generator.clone(),
+        params,
+    };
     let centre =
         crate::foundation::geo::GeoPoint::new(0.5 * (g.lon.start + g.lon.end()), 0.5 * (g.lat.start + g.lat.end()));
     let origin = centre
