@@ -17,7 +17,9 @@ use glider_core::world::bathymetry::Bathymetry;
 use crate::FormatError;
 
 /// The frozen episodes, the default (CSF) first: (id, canonical `episode.json`).
-pub const EPISODES: [(&str, &str); 2] = [
+/// `static`, not `const`: a const's bytes are copied into every crate that uses it, which
+/// put a second 2.2 MB of episodes into the page's wasm.
+pub static EPISODES: [(&str, &str); 2] = [
     ("csf", include_str!("../../../episodes/csf/episode.json")),
     ("dse", include_str!("../../../episodes/dse/episode.json")),
 ];
@@ -29,7 +31,7 @@ pub const RELIEF_NAME: &str = "gom_etopo5.nc";
 pub const RELIEF_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
 
 /// The ETOPO5 Gulf grid, NetCDF classic.
-pub const RELIEF_NETCDF: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
+pub static RELIEF_NETCDF: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
 
 /// No built-in episode has this id.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

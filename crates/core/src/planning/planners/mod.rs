@@ -165,3 +165,33 @@ pub fn plan_fleet(
     }
     Ok(crate::vehicle::plan::FleetPlan { plans })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn the_registry_is_consistent() {
+        let ids = ids();
+        assert_eq!(ids.len(), BUILT_IN.len());
+        let mut unique = ids.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), ids.len(), "ids are unique: {ids:?}");
+        for id in &ids {
+            let p = by_id(id).unwrap();
+            assert_eq!(p.id(), *id, "by_id({id}) gives the planner of that id");
+            assert!(!p.version().is_empty() && !p.description().is_empty(), "{id}");
+            assert!(
+                id.chars().all(|c| c.is_ascii_lowercase() || c == '-'),
+                "{id}: ids are kebab-case, for the command line"
+            );
+        }
+        assert!(
+            matches!(by_id("Direct"), Err(PlannerError::Unknown(_))),
+            "ids are exact"
+        );
+    }
+}

@@ -111,11 +111,7 @@ pub trait ErasedGenerator: Send + Sync {
     /// [`Generator::preset`] as a JSON object.
     fn preset_params(&self, domain: &BoundingBox, seed: u64) -> Map<String, Value>;
     /// Parses `params`, and returns them as the typed struct writes them, with the truth.
-    fn build(
-        &self,
-        params: &Map<String, Value>,
-        ctx: &GeneratorContext,
-    ) -> Result<Built, EnvironmentError>;
+    fn build(&self, params: &Map<String, Value>, ctx: &GeneratorContext) -> Result<Built, EnvironmentError>;
 }
 
 fn object(name: &str, v: Result<Value, serde_json::Error>) -> Result<Map<String, Value>, EnvironmentError> {
@@ -149,11 +145,7 @@ impl<G: Generator> ErasedGenerator for G {
         object(G::NAME, serde_json::to_value(self.preset(domain, seed))).unwrap_or_default()
     }
 
-    fn build(
-        &self,
-        params: &Map<String, Value>,
-        ctx: &GeneratorContext,
-    ) -> Result<Built, EnvironmentError> {
+    fn build(&self, params: &Map<String, Value>, ctx: &GeneratorContext) -> Result<Built, EnvironmentError> {
         let typed: G::Params =
             serde_json::from_value(Value::Object(params.clone())).map_err(|e| EnvironmentError::Params {
                 generator: G::NAME.to_owned(),
