@@ -11,14 +11,14 @@ import init, { WebStudio, current_generators, planners, science_generators, veri
 
 export const PROTOCOL = 1;
 
-/** @typedef {import("./pkg/glider_web.js").WebBuilt} WebBuilt */
+/** @typedef {import("./pkg/glider_web.js").WebExperiment} WebExperiment */
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
  *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
-/** @type {[string, WebBuilt] | null} the last spec built, reused while it is unchanged */
+/** @type {[string, WebExperiment] | null} the last spec built, reused while it is unchanged */
 let built = null;
 /** @type {[string, WebResult] | null} the last single run, the proof of scoring for revealReference */
 let scored = null;
@@ -52,7 +52,7 @@ const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e)
 
 /**
  * The answer to `build` (types.js `Built`).
- * @param {WebBuilt} b
+ * @param {WebExperiment} b
  * @returns {import("./app/types.js").Built}
  */
 function describe(b) {

@@ -1,7 +1,7 @@
 // The shapes the page works with, as JSDoc typedefs for `tsc --checkJs`; nothing here runs.
 // Three groups: the experiment spec (the core's `ExperimentSpec` JSON, `glider_core::design`,
 // as far as the page reads or writes it), what the science worker answers (mirroring today's
-// JSON exactly: `WebBuilt::summary`, `segments`, `preflight`, `plan` and the slices in
+// JSON exactly: `WebExperiment::summary`, `segments`, `preflight`, `plan` and the slices in
 // crates/web/src/studio.rs, `WebResult::metrics` in crates/web/src/lib.rs, and `describe`,
 // `runOne` and `hello` in web/science-worker.js), and the page's own session, autosaved to
 // IndexedDB. When the Rust side changes a shape, change it here.
@@ -160,7 +160,7 @@
  */
 
 /**
- * @typedef {object} BuildSummary  `WebBuilt::summary`
+ * @typedef {object} BuildSummary  `WebExperiment::summary`
  * @property {string} title
  * @property {string} digest  the episode digest
  * @property {BoundingBox} domain
@@ -174,7 +174,7 @@
 /** @typedef {{glider_id: string, separation_km: number, lower_bound_h: number, slack_h: number}} Preflight */
 
 /**
- * @typedef {object} Segments  `WebBuilt::segments`
+ * @typedef {object} Segments  `WebExperiment::segments`
  * @property {Geometry} geometry
  * @property {string[]} names
  * @property {number[]} cell  index of the first segment holding each node, −1 for none
@@ -194,7 +194,7 @@
  */
 
 /** @typedef {{id: string, version: string, seed: number}} PlannerRef */
-/** @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef}} PlanReply  `WebBuilt::plan` */
+/** @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef}} PlanReply  `WebExperiment::plan` */
 
 /**
  * @typedef {object} Metrics  `Metrics` (operational, dive and science flattened)

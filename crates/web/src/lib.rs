@@ -15,8 +15,9 @@ use wasm_bindgen::prelude::*;
 
 mod files;
 mod studio;
+mod summary;
 pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};
-pub use studio::{WebBuilt, WebStudio};
+pub use studio::{WebExperiment, WebStudio};
 
 fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())

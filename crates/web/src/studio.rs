@@ -1,6 +1,6 @@
 //! The guided page's science surface: [`WebStudio`] holds the frozen bases and the
 //! source relief, turns an experiment spec (JSON, see `glider_core::pipeline::experiment`) into a
-//! [`WebBuilt`] episode, and answers what each tab shows — the depth grid and masks,
+//! [`WebExperiment`] episode, and answers what each tab shows — the depth grid and masks,
 //! current vectors at a time/depth slice, the planner-visible science roles, segments,
 //! the plan and preflight — before running it. Files the user drops (relief, currents,
 //! plans) are imported here with `glider_formats`, so the page and the CLI read them
@@ -21,6 +21,7 @@ use glider_formats::{Limits, builtin};
 use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
 
+use crate::summary::BuildSummary;
 use crate::{WebResult, js};
 
 /// Most samples per side of a slice the page asks for.
@@ -164,10 +165,10 @@ impl WebStudio {
     }
 
     /// Builds the spec's episode.
-    pub fn build(&self, spec: &str) -> Result<WebBuilt, JsError> {
+    pub fn build(&self, spec: &str) -> Result<WebExperiment, JsError> {
         let spec = parse_spec(spec)?;
         let episode = spec.episode(self.base(&spec.base)?, &self.source).map_err(js)?;
-        Ok(WebBuilt {
+        Ok(WebExperiment {
             spec,
             episode,
             planned: std::cell::OnceCell::new(),
@@ -264,7 +265,7 @@ impl WebStudio {
 
 /// A built episode and the spec it came from.
 #[wasm_bindgen]
-pub struct WebBuilt {
+pub struct WebExperiment {
     spec: ExperimentSpec,
     episode: Episode,
     /// The route stage's plan, made once and shared by the Routes tab and the run.
@@ -277,7 +278,7 @@ pub struct WebBuilt {
 }
 
 #[wasm_bindgen]
-impl WebBuilt {
+impl WebExperiment {
     /// The pack digest.
     pub fn digest(&self) -> String {
         self.episode.digest().to_owned()
@@ -286,58 +287,8 @@ impl WebBuilt {
     /// What each stage persisted: its object, provenance and checksum, plus the sizes
     /// the tabs show (JSON).
     pub fn summary(&self) -> Result<String, JsError> {
-        let p = self.episode.pack();
-        let part = |stage: &str, object: &str, value: Value, provenance: Value| -> Result<Value, JsError> {
-            Ok(
-                json!({ "stage": stage, "object": object, "sha256": digest(&value).map_err(js)?, "provenance": provenance }),
-            )
-        };
-        let env = &p.environment;
-        let env_public = json!({
-            "variable": env.variable, "units": env.units, "prior": env.prior, "uncertainty": env.uncertainty,
-            "sampling_value": env.sampling_value, "objective": env.objective, "qc": env.qc,
-        });
-        let g = p.bathymetry.geometry();
-        let counts = self.class_counts();
-        let currents = match &p.currents {
-            glider_core::world::currents::CurrentSpec::Off => json!({ "mode": "off" }),
-            glider_core::world::currents::CurrentSpec::Analytic { field } => {
-                json!({ "mode": "analytic", "field": field })
-            }
-            glider_core::world::currents::CurrentSpec::Gridded { field } => json!({
-                "mode": "gridded",
-                "times_s": field.axes.time_s.values,
-                "depths_m": field.axes.depth_m.values,
-                "geometry": geometry_json(&field.axes.geometry),
-                "policy": field.policy,
-            }),
-        };
-        let ea = &env.prior.field.axes;
-        Ok(json!({
-            "title": p.title,
-            "digest": self.episode.digest(),
-            "domain": p.domain,
-            "grid": geometry_json(g),
-            "cells": counts,
-            "currents": currents,
-            "science": {
-                "variable": env.variable, "units": env.units,
-                "times_s": ea.time_s.values, "depths_m": ea.depth_m.values,
-                "geometry": geometry_json(&ea.geometry),
-                "lattice_points": env.objective.lattice.lon.len * env.objective.lattice.lat.len * env.objective.lattice.depths_m.len(),
-                "kernel": env.objective.kernel,
-                "qc": env.qc,
-            },
-            "parts": [
-                part("Bathymetry", "mission depth grid", serde_json::to_value(&p.bathymetry).map_err(js)?, serde_json::to_value(&p.bathymetry.provenance).map_err(js)?)?,
-                part("Bathymetry", "operational masks", serde_json::to_value(&p.masks).map_err(js)?, json!("user-defined"))?,
-                part("Currents", "current field", serde_json::to_value(&p.currents).map_err(js)?, serde_json::to_value(self.episode.currents().provenance()).map_err(js)?)?,
-                part("Science", "planner-visible roles (reference sealed)", env_public, serde_json::to_value(&env.provenance).map_err(js)?)?,
-                part("Segments", "task contract", serde_json::to_value(&p.segments).map_err(js)?, json!("user-defined"))?,
-                part("Mission", "mission specification", serde_json::to_value(&self.spec.mission).map_err(js)?, json!("user-defined"))?,
-            ],
-        })
-        .to_string())
+        let summary = BuildSummary::of(&self.spec, &self.episode, self.classes()).map_err(js)?;
+        serde_json::to_string(&summary).map_err(js)
     }
 
     fn classes(&self) -> &[u8] {
@@ -365,14 +316,6 @@ impl WebBuilt {
             }
         }
         out
-    }
-
-    fn class_counts(&self) -> Value {
-        let mut n = [0usize; 5];
-        for &c in self.classes() {
-            n[usize::from(c)] += 1;
-        }
-        json!({ "ocean": n[0], "shallow": n[1], "land": n[2], "no_go": n[3], "no_data": n[4] })
     }
 
     /// Mission grid geometry (JSON).

@@ -36,7 +36,7 @@ export class WebStudio implements Freeable {
   relief_depths(): Float32Array;
   science_preset(kind: string, spec: string, seed: number): string;
   current_preset(kind: string, spec: string): string;
-  build(spec: string): WebBuilt;
+  build(spec: string): WebExperiment;
   import_relief(name: string, bytes: Uint8Array): string;
   /** `v_name`/`v_bytes`: the NEMO V-point file, when u and v are in two files. */
   import_currents(name: string, bytes: Uint8Array, spec: string, v_name: string | null, v_bytes: Uint8Array | null): string;
@@ -44,7 +44,7 @@ export class WebStudio implements Freeable {
   import_plan(name: string, bytes: Uint8Array, spec: string): string;
 }
 
-export class WebBuilt implements Freeable {
+export class WebExperiment implements Freeable {
   free(): void;
   /** The episode digest (plain text). */
   digest(): string;

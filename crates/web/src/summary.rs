@@ -1,0 +1,233 @@
+//! What the page shows of a built experiment, as types: [`BuildSummary`] is the answer of
+//! `WebExperiment::summary`, serialised once here and described field by field in
+//! `web/app/types.js` (`BuildSummary`), so the page reads named fields of a known shape
+//! instead of keys of ad-hoc JSON. The object card's parts carry each persisted object's
+//! digest and provenance; the hidden reference is not among them (the Science part holds
+//! the planner-visible roles only).
+
+use glider_core::foundation::canonical::{CanonicalError, digest};
+use glider_core::foundation::geo::BoundingBox;
+use glider_core::foundation::grid::{GridGeometry, SupportPolicy};
+use glider_core::foundation::provenance::Provenance;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::experiment::ExperimentSpec;
+use glider_core::science::environment::{Kernel, QcSpec};
+use glider_core::world::currents::{AnalyticCurrent, CurrentSpec};
+use serde::Serialize;
+use serde_json::{Value, json};
+
+/// Mission-grid nodes per point class.
+#[derive(Debug, Serialize)]
+pub struct CellCounts {
+    /// Water deeper than the shallow threshold.
+    pub ocean: usize,
+    /// Water shallower than the threshold.
+    pub shallow: usize,
+    /// Land.
+    pub land: usize,
+    /// Inside a no-go zone.
+    pub no_go: usize,
+    /// No relief value.
+    pub no_data: usize,
+}
+
+impl CellCounts {
+    /// Counts of the classes the masks layer uses (0 ocean … 4 no data).
+    pub fn of(classes: &[u8]) -> Self {
+        let mut n = [0usize; 5];
+        for &c in classes {
+            n[usize::from(c).min(4)] += 1;
+        }
+        Self {
+            ocean: n[0],
+            shallow: n[1],
+            land: n[2],
+            no_go: n[3],
+            no_data: n[4],
+        }
+    }
+}
+
+/// The current field the episode holds, as the Currents tab describes it.
+#[derive(Debug, Serialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum CurrentsSummary<'a> {
+    /// Still water.
+    Off,
+    /// A closed-form generator, evaluated wherever the glider is.
+    Analytic {
+        /// The generator and its parameters.
+        field: &'a AnalyticCurrent,
+    },
+    /// A gridded field with its support.
+    Gridded {
+        /// Times (s since the mission start).
+        times_s: &'a [f64],
+        /// Depths (m).
+        depths_m: &'a [f64],
+        /// Horizontal grid.
+        geometry: &'a GridGeometry,
+        /// What happens outside the support.
+        policy: SupportPolicy,
+    },
+}
+
+/// The planner-visible science field and the evaluator's declared objective.
+#[derive(Debug, Serialize)]
+pub struct ScienceSummary<'a> {
+    /// Variable name.
+    pub variable: &'a str,
+    /// Its units.
+    pub units: &'a str,
+    /// Times of the roles (s).
+    pub times_s: &'a [f64],
+    /// Depths of the roles (m).
+    pub depths_m: &'a [f64],
+    /// Horizontal grid of the roles.
+    pub geometry: &'a GridGeometry,
+    /// Points of the evaluation lattice.
+    pub lattice_points: usize,
+    /// The reconstruction kernel.
+    pub kernel: &'a Kernel,
+    /// The QC bounds.
+    pub qc: &'a QcSpec,
+}
+
+/// One persisted object of the experiment: its stage, digest and provenance.
+#[derive(Debug, Serialize)]
+pub struct SummaryPart {
+    /// Tab it belongs to.
+    pub stage: &'static str,
+    /// What it is.
+    pub object: &'static str,
+    /// Canonical-JSON SHA-256 of the object.
+    pub sha256: String,
+    /// Where it came from (`"user-defined"` for edits made in the page).
+    pub provenance: Value,
+}
+
+/// Everything the page's object card and tab notes show of a built experiment.
+#[derive(Debug, Serialize)]
+pub struct BuildSummary<'a> {
+    /// The episode's title.
+    pub title: &'a str,
+    /// The episode digest.
+    pub digest: String,
+    /// The mission window.
+    pub domain: BoundingBox,
+    /// The mission grid.
+    pub grid: &'a GridGeometry,
+    /// Nodes per point class.
+    pub cells: CellCounts,
+    /// The current field.
+    pub currents: CurrentsSummary<'a>,
+    /// The science field.
+    pub science: ScienceSummary<'a>,
+    /// One per persisted object, in stage order.
+    pub parts: Vec<SummaryPart>,
+}
+
+fn part(
+    stage: &'static str,
+    object: &'static str,
+    value: &impl Serialize,
+    provenance: Option<&Provenance>,
+) -> Result<SummaryPart, CanonicalError> {
+    Ok(SummaryPart {
+        stage,
+        object,
+        sha256: digest(value)?,
+        provenance: provenance.map_or_else(|| json!("user-defined"), |p| json!(p)),
+    })
+}
+
+impl<'a> BuildSummary<'a> {
+    /// The summary of `episode`, built from `spec`, with its grid's point `classes`.
+    pub fn of(spec: &'a ExperimentSpec, episode: &'a Episode, classes: &[u8]) -> Result<Self, CanonicalError> {
+        let p = episode.pack();
+        let env = &p.environment;
+        // The planner-visible roles only: the reference never enters the card.
+        let env_public = json!({
+            "variable": env.variable, "units": env.units, "prior": env.prior, "uncertainty": env.uncertainty,
+            "sampling_value": env.sampling_value, "objective": env.objective, "qc": env.qc,
+        });
+        let currents = match &p.currents {
+            CurrentSpec::Off => CurrentsSummary::Off,
+            CurrentSpec::Analytic { field } => CurrentsSummary::Analytic { field },
+            CurrentSpec::Gridded { field } => CurrentsSummary::Gridded {
+                times_s: &field.axes.time_s.values,
+                depths_m: &field.axes.depth_m.values,
+                geometry: &field.axes.geometry,
+                policy: field.policy,
+            },
+        };
+        let axes = &env.prior.field.axes;
+        let lattice = &env.objective.lattice;
+        Ok(Self {
+            title: &p.title,
+            digest: episode.digest().to_owned(),
+            domain: p.domain,
+            grid: p.bathymetry.geometry(),
+            cells: CellCounts::of(classes),
+            currents,
+            science: ScienceSummary {
+                variable: &env.variable,
+                units: &env.units,
+                times_s: &axes.time_s.values,
+                depths_m: &axes.depth_m.values,
+                geometry: &axes.geometry,
+                lattice_points: lattice.lon.len * lattice.lat.len * lattice.depths_m.len(),
+                kernel: &env.objective.kernel,
+                qc: &env.qc,
+            },
+            parts: vec![
+                part(
+                    "Bathymetry",
+                    "mission depth grid",
+                    &p.bathymetry,
+                    Some(&p.bathymetry.provenance),
+                )?,
+                part("Bathymetry", "operational masks", &p.masks, None)?,
+                part(
+                    "Currents",
+                    "current field",
+                    &p.currents,
+                    Some(&episode.currents().provenance()),
+                )?,
+                part(
+                    "Science",
+                    "planner-visible roles (reference sealed)",
+                    &env_public,
+                    Some(&env.provenance),
+                )?,
+                part("Segments", "task contract", &p.segments, None)?,
+                part("Mission", "mission specification", &spec.mission, None)?,
+            ],
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_summary_of_csf_names_its_parts_and_holds_no_reference() {
+        let text = glider_formats::builtin::episode_json("csf").unwrap();
+        let episode = Episode::from_json(text).unwrap();
+        let spec = ExperimentSpec::from_pack(episode.pack());
+        let cells = episode.bathymetry().geometry().cells();
+        let classes: Vec<u8> = (0..cells).map(|k| (k % 5) as u8).collect();
+        let s = BuildSummary::of(&spec, &episode, &classes).unwrap();
+        let c = &s.cells;
+        assert_eq!(c.ocean + c.shallow + c.land + c.no_go + c.no_data, cells);
+        assert_eq!(s.digest, episode.digest());
+        assert_eq!(s.parts.len(), 6);
+        assert_eq!(s.parts[0].sha256, digest(&episode.pack().bathymetry).unwrap());
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["currents"]["mode"], "gridded");
+        assert_eq!(json["grid"]["lon"]["len"], episode.bathymetry().geometry().lon.len);
+        // The reference's values would appear under a `reference` key; none is there.
+        assert!(!serde_json::to_string(&s).unwrap().contains("\"reference\""));
+    }
+}
