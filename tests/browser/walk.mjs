@@ -287,6 +287,16 @@ try {
   await page.mouse.click(lx, ly);
   const land = await errorIn(page, "routes-error");
   check(land.includes("on land") && (await page.$$("#waypoints tbody tr")).length === 3, `a waypoint on land is refused and the route kept: ${land}`);
+  // The refusal is shown where the click was, under the map, inside the window.
+  const near = await page.evaluate(() => {
+    const p = document.querySelector("#map + .near-error");
+    const r = p?.getBoundingClientRect();
+    return { text: p?.textContent ?? "", inView: Boolean(r && r.top >= 0 && r.bottom <= innerHeight) };
+  });
+  check(near.text.includes("on land") && near.inView, `the refusal appears right under the map, in view (${near.inView}): ${near.text}`);
+  await page.mouse.move(wx, wy);
+  const readout = await text(page, "#map-status");
+  check(/^\d+\.\d{3}°N \d+\.\d{3}°W · depth \d+ m · (open|shallow) water$/.test(readout), `the pointer readout says °W and the depth under the pointer: ${readout}`);
   await shot(page, "5-routes-manual");
   // With the plan check off, the land waypoint is accepted and the run reports the violation.
   await page.click("#tab-simulate");
@@ -312,6 +322,9 @@ try {
   });
   check(focused.inTable && focused.row === "2" && focused.label === "Delete waypoint 3",
     `a waypoint deleted from the keyboard leaves focus on the next row's delete button (${focused.label ?? "none"}, in the table: ${focused.inTable})`);
+  await page.click("#tab-validate");
+  const stale = await page.$eval("#panel-validate [data-stale]", (p) => (p.hidden ? "" : p.textContent));
+  check(stale.startsWith("Out of date"), `after a route edit, Validate marks the shown run out of date: ${stale}`);
   await page.click("#tab-simulate");
   await page.check("#check-plan");
   await until(page, () => window.gliderRange.state.session.spec.check_plan === true);
@@ -346,6 +359,7 @@ try {
   await page.click("#tab-validate");
   await page.click("#ref-show");
   check((await errorIn(page, "validate-error")).includes("only after it is scored"), "before a run, the hidden reference is refused");
+  check((await text(page, "#ref-show + .near-error")).includes("only after it is scored"), "the refusal is shown beside the button that asked");
   await page.evaluate(() => { document.getElementById("validate-error").textContent = ""; });
 
   // 6 Mission: an infeasible horizon is refused with the reason.
@@ -354,6 +368,7 @@ try {
   await page.click("#mission-apply");
   const horizon = await errorIn(page, "mission-error");
   check(horizon.includes("lower bound") && (await digest(page)) === base, `a 12 h horizon is refused with the lower bound: ${horizon}`);
+  check(await page.inputValue("#m-horizon") === "60", `the refused horizon is reverted in its field to the kept 60 h (${await page.inputValue("#m-horizon")})`);
   await page.fill("#m-horizon", "60");
   check((await text(page, "#preflight")).includes("74.076 km"), `preflight shows the separation and lower bound: ${await text(page, "#preflight")}`);
   await shot(page, "6-mission");

@@ -111,13 +111,17 @@ test("a hand-drawn route takes the mission's acceptance radius and dwell where a
 
 const W = (/** @type {number} */ lon, /** @type {number} */ lat) => ({ lon_deg: lon, lat_deg: lat, acceptance_radius_m: 500, dwell_s: 0 });
 
-test("adding a waypoint puts it halfway from the deployment to the last one, before the last", () => {
+test("adding a waypoint puts it halfway along the route's longest leg, in that leg", () => {
+  // Deployment (-87.25, 29.93) → A is about 29 km, A → the recovery about 45 km.
   const wps = [W(-87.4, 29.7), W(-87.63, 29.35)];
   const got = waypointAdded(CSF, wps);
   assert.equal(got.length, 3);
   assert.deepEqual(got[0], wps[0]);
   assert.deepEqual(got[2], wps[1]);
-  assert.ok(Math.abs(got[1].lon_deg - (-87.25 + -87.63) / 2) < 1e-12 && Math.abs(got[1].lat_deg - (29.93 + 29.35) / 2) < 1e-12);
+  assert.ok(Math.abs(got[1].lon_deg - (-87.4 + -87.63) / 2) < 1e-12 && Math.abs(got[1].lat_deg - (29.7 + 29.35) / 2) < 1e-12);
+  // When the first leg is the longest, the new point goes first.
+  const early = waypointAdded(CSF, [W(-87.6, 29.4), W(-87.63, 29.35)]);
+  assert.ok(Math.abs(early[0].lon_deg - (-87.25 + -87.6) / 2) < 1e-12 && early[1].lon_deg === -87.6, JSON.stringify(early));
   assert.equal(got[1].acceptance_radius_m, undefined, "the mission's default is filled in by withManualRoute");
   const first = waypointAdded(CSF, []);
   assert.deepEqual(first.map((w) => [w.lon_deg, w.lat_deg]), [[(-87.25 + -87.63) / 2, (29.93 + 29.35) / 2]], "with none, halfway to the recovery");

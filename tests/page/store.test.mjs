@@ -75,7 +75,11 @@ test("a refused build keeps the previous spec and says why, naming what is kept"
   await store.commit(horizon(48));
   const before = structuredClone(store.state.session?.spec);
   const built = store.state.built;
+  /** @type {string[]} */
+  const heard = [];
+  store.subscribe((change) => { if (change !== "progress") heard.push(change); });
   const outcome = await store.commit(horizon(12), "mission");
+  assert.deepEqual(heard, ["refused"], "the forms are told to show the kept spec again, and only that");
   assert.deepEqual(outcome, {
     ok: false,
     message: "Not applied: horizon 12.0 h is shorter than the no-current lower bound 49.0 h. The previous mission is kept.",
@@ -153,13 +157,13 @@ test("listeners hear progress, its end, then the spec, in the order they subscri
   ]);
 });
 
-test("a refused commit notifies its progress but not a spec change", async () => {
+test("a refused commit notifies its progress and a refusal, never a spec change", async () => {
   const { store } = startedStore();
   /** @type {string[]} */
   const heard = [];
   store.subscribe((change) => heard.push(change));
   await store.commit(horizon(12));
-  assert.deepEqual(heard, ["progress", "progress"]);
+  assert.deepEqual(heard, ["progress", "refused", "progress"]);
 });
 
 test("an unsubscribed listener hears nothing more, and one dropped mid-notification is skipped", async () => {

@@ -81,9 +81,31 @@ export function dataOf(/** @type {Event} */ e, /** @type {string} */ key) {
  * @param {string} [what]  what the refusal says is kept ("window", "route", …)
  */
 export async function commitIn(store, edit, errorId, what) {
+  // The control that made the edit: a refusal is shown beside it too.
+  const origin = document.activeElement instanceof HTMLElement && document.activeElement !== document.body
+    ? document.activeElement : null;
   const outcome = await store.commit(edit, what);
   if (errorId) say(errorId, outcome.ok ? "" : outcome.message);
+  sayNear(origin, outcome.ok ? "" : outcome.message);
   return outcome.ok;
+}
+
+/**
+ * Shows `text` right after `origin` (its label, where it has one), where the eye is when
+ * a click or an entry is refused; an empty text removes it. The tab's alert paragraph
+ * says the same for screen readers, so this copy is hidden from them.
+ * @param {HTMLElement | null} origin
+ * @param {string} text
+ */
+export function sayNear(origin, text) {
+  for (const old of document.querySelectorAll(".near-error")) old.remove();
+  if (!origin || !text) return;
+  const anchor = origin.closest("label") ?? origin;
+  const p = document.createElement("p");
+  p.className = "near-error error";
+  p.setAttribute("aria-hidden", "true");
+  p.textContent = text;
+  anchor.insertAdjacentElement("afterend", p);
 }
 
 /**

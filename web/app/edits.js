@@ -120,19 +120,26 @@ export function withManualRoute(spec, wps) {
 }
 
 /**
- * "Add a waypoint": a new one halfway from the deployment to the last waypoint (or the
- * recovery point), placed before the last one, which ends the recovery leg.
+ * "Add a waypoint": a new one halfway along the longest leg of the route (deployment,
+ * then the waypoints), inserted in that leg, so the route gains a point to drag without a
+ * backtrack; with no waypoints, halfway from the deployment to the recovery point.
  * @param {Spec} spec
  * @param {Waypoint[]} wps
  * @returns {(Partial<Waypoint> & {lon_deg: number, lat_deg: number})[]}
  */
 export function waypointAdded(spec, wps) {
   const g = spec.mission.fleet[0];
-  /** @type {GeoPoint} */
-  const last = wps[wps.length - 1] || g.recovery;
   /** @type {(Partial<Waypoint> & GeoPoint)[]} */
   const out = wps.map((w) => ({ ...w }));
-  out.splice(Math.max(0, out.length - 1), 0, { lon_deg: (g.deployment.lon_deg + last.lon_deg) / 2, lat_deg: (g.deployment.lat_deg + last.lat_deg) / 2 });
+  /** @type {GeoPoint[]} */
+  const path = [g.deployment, ...(wps.length ? wps : [g.recovery])];
+  // Leg lengths in a local flat metric: enough to pick the longest.
+  const len = (/** @type {GeoPoint} */ a, /** @type {GeoPoint} */ b) =>
+    Math.hypot((b.lon_deg - a.lon_deg) * Math.cos((a.lat_deg * Math.PI) / 180), b.lat_deg - a.lat_deg);
+  let k = 0;
+  for (let i = 1; i + 1 < path.length; i++) if (len(path[i], path[i + 1]) > len(path[k], path[k + 1])) k = i;
+  const [a, b] = [path[k], path[k + 1]];
+  out.splice(Math.min(k, out.length), 0, { lon_deg: (a.lon_deg + b.lon_deg) / 2, lat_deg: (a.lat_deg + b.lat_deg) / 2 });
   return out;
 }
 

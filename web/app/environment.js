@@ -24,7 +24,7 @@ export function addPolygon(/** @type {Store} */ store, /** @type {[number, numbe
 }
 
 /** Puts the spec's values into the forms of tabs 1–3. */
-function fill(/** @type {State} */ st) {
+function fill(/** @type {State} */ st, refused = false) {
   if (!st.session) return;
   const s = st.session.spec, r = s.region;
   field("base").value = s.base;
@@ -40,11 +40,11 @@ function fill(/** @type {State} */ st) {
   const generators = st.hello?.scienceGenerators || [];
   fillSelect("current-generator", st.hello?.currentGenerators || []);
   fillSelect("science-generator", generators.map((g) => g.name), (v) => `${v} — ${generators.find((g) => g.name === v)?.description ?? ""}`);
-  if (s.currents.source === "analytic") showParams("current-params", s.currents.field, null);
+  if (s.currents.source === "analytic") showParams("current-params", s.currents.field, null, refused);
   if (s.science.source === "osse") {
     const osse = s.science.spec;
     field("science-generator").value = osse.generator;
-    showParams("science-params", osse, generators.find((g) => g.name === osse.generator)?.schema ?? null);
+    showParams("science-params", osse, generators.find((g) => g.name === osse.generator)?.schema ?? null, refused);
   }
   $("current-params-box").hidden = s.currents.source !== "analytic";
   $("science-params-box").hidden = s.science.source !== "osse";
@@ -92,10 +92,10 @@ function bindBathymetry(/** @type {Store} */ store) {
   $("relief-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.region.relief; }, "bathymetry-error", "relief"));
 }
 
-/** Redraws a parameter form unless it already holds exactly these values. */
-function showParams(/** @type {string} */ id, /** @type {Record<string, unknown>} */ values, /** @type {import("./paramform.js").Schema | null} */ schema) {
+/** Redraws a parameter form unless it already holds these values (`force` after a refusal, whose typed values must go). */
+function showParams(/** @type {string} */ id, /** @type {Record<string, unknown>} */ values, /** @type {import("./paramform.js").Schema | null} */ schema, force = false) {
   const box = $(id);
-  if (box.dataset.template !== JSON.stringify(values)) renderParams(box, values, schema);
+  if (force || box.dataset.template !== JSON.stringify(values)) renderParams(box, values, schema);
 }
 
 async function presetCurrent(/** @type {Store} */ store) {
@@ -191,5 +191,5 @@ export function bindEnvironment(/** @type {Store} */ store) {
   bindBathymetry(store);
   bindCurrents(store);
   bindScience(store);
-  store.subscribe((change, st) => { if (change === "spec") fill(st); });
+  store.subscribe((change, st) => { if (change === "spec" || change === "refused") fill(st, change === "refused"); });
 }

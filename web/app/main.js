@@ -17,6 +17,7 @@ import { bindResults } from "./results.js";
 import { specFromHash } from "./share.js";
 import { createStore } from "./store.js";
 import { bindTask, setWaypoints } from "./task.js";
+import { pointerText } from "./readout.js";
 import { bindView } from "./view.js";
 
 const workerUrl = new URL("../science-worker.js", import.meta.url);
@@ -25,7 +26,7 @@ const store = createStore({ client, save: saveSession });
 const canvas = $("map");
 if (!(canvas instanceof HTMLCanvasElement)) throw new Error("#map is not a canvas");
 const map = new MissionMap(canvas, {
-  onStatus: (t) => say("map-status", t),
+  onStatus: (lon, lat) => say("map-status", pointerText(store.state, lon, lat)),
   onWindow: (box) => setWindow(store, box),
   onPolygon: (pts) => addPolygon(store, pts),
   onWaypoints: (wps, how) => setWaypoints(store, map, wps, how),

@@ -38,7 +38,7 @@
  * @property {(box: import("./types.js").BoundingBox) => void} [onWindow]  a window dragged
  * @property {(pts: LonLat[]) => void} [onPolygon]  a no-go polygon closed
  * @property {(wps: NonNullable<Layers["plan"]>, how: string) => void} [onWaypoints]  waypoints added, moved or deleted
- * @property {(text: string) => void} [onStatus]  the position under the pointer
+ * @property {(lon: number, lat: number) => void} [onStatus]  the position under the pointer (degrees)
  */
 
 /** Layers a tab turns on (`MissionMap.shown`); the rest are always drawn. */
@@ -417,7 +417,7 @@ export class MissionMap {
 
   move(/** @type {MouseEvent} */ e) {
     const p = this.at(e);
-    this.cb.onStatus?.(`${p[0].toFixed(3)}°E ${p[1].toFixed(3)}°N`);
+    this.cb.onStatus?.(p[0], p[1]);
     if (this.panFrom && e.buttons) {
       const [x0, y0, x1, y1] = this.extent(), dx = this.panFrom[0] - p[0], dy = this.panFrom[1] - p[1];
       this.zoom = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];

@@ -32,6 +32,8 @@ const grid = (geometry, values, stamp) => ({ geometry, values, stamp });
 function specLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
   if (!st.session) return;
   const s = st.session.spec, b = st.built, L = map.layers;
+  // Vectors sampled from other currents than the spec's would mislead: they go.
+  if (L.currents && currentsDrawn !== JSON.stringify(s.currents)) delete L.currents;
   const g1 = s.mission.fleet[0];
   L.window = s.region.domain;
   L.noGo = s.region.no_go;
@@ -63,12 +65,17 @@ function runLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
   map.layers.observations = (st.observations || []).filter((o) => o.qc_flag === "1").map((o) => [Number(o.lon_deg), Number(o.lat_deg)]);
 }
 
+/** The currents (as JSON) the drawn vector slice was sampled from. */
+let currentsDrawn = "";
+
 /** The last slice shown, as the layer of its kind. */
 function sliceLayers(/** @type {MissionMap} */ map, /** @type {State} */ st, /** @type {number} */ count) {
   const sl = st.slice;
   if (!sl) return;
-  if (sl.kind === "currents") map.layers.currents = sl.value;
-  else map.layers[sl.kind] = sliceLayer(sl.value, `${sl.kind}-${count}`).layer;
+  if (sl.kind === "currents") {
+    map.layers.currents = sl.value;
+    currentsDrawn = JSON.stringify(st.session?.spec.currents);
+  } else map.layers[sl.kind] = sliceLayer(sl.value, `${sl.kind}-${count}`).layer;
 }
 
 function resetDrawButtons() {

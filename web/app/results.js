@@ -3,7 +3,7 @@
 // artifacts and the bundle, every run of the session in a table and a scatter, "change one
 // thing", spec.json, the share link, the evaluator-only reference after scoring, and bundle
 // re-import). A run's artifacts go into the store; the tables and plots follow it.
-import { $, button, commitIn, esc, field, input, say, value } from "./dom.js";
+import { $, button, commitIn, esc, field, input, say, sayNear, value } from "./dom.js";
 import { runLabel, runRecord, variant } from "./edits.js";
 import { valueRange } from "./map.js";
 import { depthTime, skillScatter } from "./plots.js";
@@ -85,6 +85,20 @@ function showRun(/** @type {State} */ st) {
   const first = track[0].glider_id;
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === first), obs.filter((o) => o.glider_id === first),
     Math.min(700, $("depth-plot").clientWidth || 640));
+}
+
+/**
+ * Marks the shown run out of date once the experiment has changed since it flew: its
+ * track, metrics and downloads stay (they are still that run's), but say so.
+ */
+function showStale(/** @type {State} */ st) {
+  const last = st.session?.last, spec = st.session?.spec;
+  const stale = Boolean(last && last.spec && spec && JSON.stringify(last.spec) !== JSON.stringify(spec));
+  for (const p of document.querySelectorAll("[data-stale]")) {
+    if (!(p instanceof HTMLElement)) continue;
+    p.hidden = !stale;
+    p.textContent = stale ? `Out of date: these results are from run “${last?.label}”, made before your last change to the experiment. Run it again (Simulate) to see the effect of the change.` : "";
+  }
 }
 
 /** The runs table, the scatter, and the last comparison. */
@@ -184,7 +198,11 @@ async function revealReference(/** @type {Store} */ store) {
     const [lo, hi] = valueRange(f.values);
     say("ref-info", `Evaluator-only reference at ${value("ref-t")} h, ${value("ref-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`);
     say("validate-error", "");
-  } catch (e) { say("validate-error", message(e)); }
+    sayNear($("ref-show"), "");
+  } catch (e) {
+    say("validate-error", message(e));
+    sayNear($("ref-show"), message(e));
+  }
 }
 
 /** Plays the first glider's track back to the slider's time, with a dot where it is. */
@@ -251,6 +269,7 @@ export function bindResults(store, map) {
   $("bundle-input").addEventListener("change", () => checkBundle(store));
   store.subscribe((change, state) => {
     if (change === "spec" && state.session) input("check-plan").checked = state.session.spec.check_plan !== false;
+    if (change === "spec" || change === "run" || change === "restored") showStale(state);
     if (change === "run") showRun(state);
     if (change === "session") showSession(state);
     if (change === "restored") {

@@ -97,6 +97,8 @@ export function createStore({ client, save = async () => {} }) {
       // horizon) is refused as a whole, so the page always holds a runnable experiment.
       answers = [built, await client.request("plan", { spec: text }, progress)];
     } catch (e) {
+      // The forms go back to the kept spec, so no refused value stays on screen.
+      changed("refused");
       return { ok: false, message: `Not applied: ${e instanceof Error ? e.message : String(e)}. The previous ${what} is kept.` };
     } finally {
       progress(null);

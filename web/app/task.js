@@ -248,6 +248,8 @@ export function bindTask(store, map, pool) {
       say("routes-error", "");
       fill(st);
     }
+    // A refused edit: the forms and the waypoint table show the kept spec again.
+    if (change === "refused") fill(st);
     if (change === "session" || change === "restored") showKept(st);
   });
 }

@@ -318,7 +318,7 @@
  */
 
 /**
- * @typedef {"spec" | "tab" | "run" | "session" | "restored" | "slice" | "progress"} Change
+ * @typedef {"spec" | "refused" | "tab" | "run" | "session" | "restored" | "slice" | "progress"} Change
  * What a notification says changed: `spec` a committed edit (spec, built, plan), `tab` the
  * selected tab, `run` a fresh run's artifacts, `session` the runs, kept routes or
  * comparison, `restored` the session once restored at start, `slice` the last slice shown,

@@ -171,7 +171,7 @@ fn a_plan_across_land_is_refused_then_flown_on_request() {
     let o = glider_range(&args);
     assert!(!o.status.success());
     assert!(
-        stderr(&o).contains("waypoint 1") && stderr(&o).contains("on land"),
+        stderr(&o).contains("waypoint 2 at") && stderr(&o).contains("on land"),
         "{}",
         stderr(&o)
     );

@@ -84,8 +84,10 @@ pub enum PlanError {
         /// Glider id.
         glider: String,
     },
-    /// A waypoint coordinate or parameter is not finite or out of range.
-    #[error("plan for glider `{glider}`, waypoint {index}: {reason}")]
+    /// A waypoint coordinate or parameter is not finite or out of range. Messages count
+    /// waypoints from 1 (the deployment), as the page's table and a pilot's list do;
+    /// `index` is the position in the plan, from 0.
+    #[error("plan for glider `{glider}`, waypoint {}: {reason}", index + 1)]
     BadWaypoint {
         /// Glider id.
         glider: String,
@@ -95,7 +97,7 @@ pub enum PlanError {
         reason: String,
     },
     /// A waypoint lies on land, in a no-go zone, or off the grid.
-    #[error("plan for glider `{glider}`, waypoint {index} at ({lon_deg:.5}, {lat_deg:.5}) is {class}")]
+    #[error("plan for glider `{glider}`, waypoint {} at ({lon_deg:.5}, {lat_deg:.5}) is {class}", index + 1)]
     WaypointNotInOcean {
         /// Glider id.
         glider: String,
@@ -109,7 +111,7 @@ pub enum PlanError {
         class: String,
     },
     /// The straight leg between two waypoints crosses land or a no-go zone.
-    #[error("plan for glider `{glider}`: leg {leg} (waypoint {leg} to {next}) crosses {class} near ({lon_deg:.5}, {lat_deg:.5})", next = leg + 1)]
+    #[error("plan for glider `{glider}`: the leg from waypoint {} to {} crosses {class} near ({lon_deg:.5}, {lat_deg:.5})", leg + 1, leg + 2)]
     LegBlocked {
         /// Glider id.
         glider: String,
