@@ -348,6 +348,7 @@ try {
   await page.fill("#route-seed", "1");
   await page.click("#route-apply");
   await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 2);
+  check((await text(page, "#routes-info")).startsWith("Planned with direct, seed 1: 2 waypoints."), `choosing a planner says what it planned: ${await text(page, "#routes-info")}`);
   await page.fill("#route-name", "direct");
   await page.click("#route-keep");
   await page.click("#routes-run");
@@ -399,6 +400,12 @@ try {
   // 7 Simulate and 8 Validate: the default spec flies to the golden fingerprint and bundle.
   const fp = await runInPage(page);
   check(fp === golden, `the page's default experiment gives the golden fingerprint ${golden}`);
+  const ended = await text(page, "#run-status");
+  check(/ended at 42\.2 h because the glider reached its recovery point, 17\.8 h before the 60 h horizon/.test(ended), `Simulate says why the run ended when it did: ${ended}`);
+  await page.click("#tab-routes");
+  const budget = await text(page, "#route-budget");
+  check(/^Route: 74\.\d km, 49\.0 h through still water at 0\.42 m\/s; 11\.0 h to spare in the 60 h horizon\.$/.test(budget), `the Routes tab gives the route's own budget: ${budget}`);
+  await page.click("#tab-simulate");
   await page.waitForSelector("#depth-plot canvas");
   await shot(page, "7-simulate");
   const specPath = await saveSpec(page, "page-spec.json");
@@ -514,9 +521,33 @@ try {
   check(fp3 === fp2, `and runs to the same fingerprint ${fp3}`);
   await other.close();
 
-  // Reload: the session is restored from IndexedDB.
+  // A narrow window (800×900): the map stays in view above the Routes form, so one can
+  // click waypoints and see the table together.
+  const narrow = await browser.newContext({ viewport: { width: 800, height: 900 } });
+  const p3 = await narrow.newPage();
+  watch(p3);
+  await p3.goto(url);
+  await ready(p3);
+  await p3.click("#tab-routes");
+  await p3.click("#route-draw");
+  await p3.evaluate(() => document.getElementById("route-budget").scrollIntoView({ block: "end" }));
+  const inView = await p3.evaluate(() => {
+    const mapBottom = document.getElementById("map").closest("figure").getBoundingClientRect().bottom;
+    return ["map", "wp-add", "route-budget"].map((id, k) => {
+      const r = document.getElementById(id).getBoundingClientRect();
+      return r.top >= (k ? mapBottom : 0) && r.bottom <= innerHeight + 1;
+    });
+  });
+  check(inView.every(Boolean), `at 800×900 the map, the waypoint table's button and the route budget are in view together, none under the map (${inView})`);
+  await p3.screenshot({ path: join(out, "tab-5-routes-narrow.png") });
+  await narrow.close();
+
+  // Reload: the session is restored from IndexedDB, on the tab that was open.
+  const openTab = await page.$eval('[role="tab"][aria-selected="true"]', (t) => t.id);
   await page.reload();
   await ready(page);
+  const reopened = await page.$eval('[role="tab"][aria-selected="true"]', (t) => t.id);
+  check(reopened === openTab && openTab !== "tab-bathymetry", `a reload comes back to the open tab (${openTab} → ${reopened})`);
   check((await text(page, "#session-status")).includes("restored") && (await page.$$("#runs tbody tr")).length === runs
     && (await text(page, "#fingerprint")) === fp2, `reload restores the session: ${runs} runs, the experiment and its last fingerprint`);
 

@@ -133,7 +133,7 @@ test("deleting and editing waypoints leave the other waypoints and the input alo
   assert.deepEqual(waypointDeleted(wps, 1), [wps[0], wps[2]]);
   assert.deepEqual(waypointEdited(wps, 2, "dwell_s", 600), [wps[0], wps[1], { ...wps[2], dwell_s: 600 }]);
   assert.deepEqual(wps, before);
-  const plan = { sha256: "s", planner: { id: "direct", version: "1", seed: 1 }, plan: { plans: [{ glider_id: "g1", waypoints: wps, provenance: { planner: "direct", version: "1", seed: 1, params: null } }] } };
+  const plan = { sha256: "s", budget: [], planner: { id: "direct", version: "1", seed: 1 }, plan: { plans: [{ glider_id: "g1", waypoints: wps, provenance: { planner: "direct", version: "1", seed: 1, params: null } }] } };
   const copy = planWaypoints(plan);
   copy[0].lon_deg = 0;
   assert.equal(wps[0].lon_deg, -87.4, "the plan's waypoints are copied");
@@ -217,7 +217,7 @@ test("runs and kept routes: labels, records, and a kept route flown on the curre
   const metrics = /** @type {import("../../web/app/types.js").Metrics} */ (/** @type {unknown} */ ({ skill: 0.5 }));
   assert.deepEqual(runRecord({ fingerprint: "sha256:f", digest: "sha256:d", metrics }, CSF, "a run"),
     { label: "a run", planner: "direct", fingerprint: "sha256:f", digest: "sha256:d", metrics, spec: CSF });
-  const plan = { sha256: "sha256:p", planner: { id: "direct", version: "1", seed: 1 }, plan: { plans: [{ glider_id: "g1", waypoints: [W(-87.63, 29.35)], provenance: { planner: "direct", version: "1", seed: 1, params: null } }] } };
+  const plan = { sha256: "sha256:p", budget: [], planner: { id: "direct", version: "1", seed: 1 }, plan: { plans: [{ glider_id: "g1", waypoints: [W(-87.63, 29.35)], provenance: { planner: "direct", version: "1", seed: 1, params: null } }] } };
   const kept = keptRoute(CSF, plan, " ", 2);
   assert.deepEqual(kept, { name: "route 3", route: CSF.route, source: "direct", waypoints: 1, sha: "sha256:p", skill: null, distance: null });
   assert.notEqual(kept.route, CSF.route, "the route is copied");

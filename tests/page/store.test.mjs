@@ -38,7 +38,7 @@ function fakeClient() {
       }
       if (op === "plan") {
         if (spec.route.source === "plan" && spec.route.plan.plans[0].waypoints.length === 0) throw new Error("a plan needs a waypoint");
-        return { sha256: "sha256:plan", plan: { plans: [] }, planner: { id: "direct", version: "1", seed: 1 } };
+        return { sha256: "sha256:plan", budget: [], plan: { plans: [] }, planner: { id: "direct", version: "1", seed: 1 } };
       }
       throw new Error(`no op ${op}`);
     },

@@ -105,6 +105,12 @@ function selectTab(/** @type {Store} */ store, /** @type {string} */ name, focus
     if (on && focus) t.focus();
   }
   store.set({ tab: name }, "tab");
+  // The open tab is part of the saved session, so a reload comes back to it.
+  const session = store.state.session;
+  if (session && session.tab !== name) {
+    session.tab = name;
+    store.save().catch(() => {});
+  }
 }
 
 /** Wires the header's Cancel, the tab strip, and the card and progress bar to the store. */
@@ -125,5 +131,6 @@ export function bindFrame(/** @type {Store} */ store) {
   store.subscribe((change, st) => {
     if (change === "progress") showProgress(st.progress);
     if (change === "spec" || change === "tab" || change === "run") showCard(st);
+    if (change === "restored" && st.session?.tab && $(`tab-${st.session.tab}`)) selectTab(store, st.session.tab);
   });
 }

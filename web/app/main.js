@@ -92,7 +92,7 @@ async function start() {
   }
   performance.mark("experiment-built");
   store.changed("restored");
-  status(`Ready (science worker protocol ${hello.protocol}). ${note}`);
+  status(`Ready. ${note}`);
   document.body.dataset.ready = "true";
   // The coastline (630 KB of GeoJSON) and the offline cache (the whole site again) are
   // fetched once the page is usable, so they do not slow its start.

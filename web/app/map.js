@@ -31,6 +31,7 @@
  * @property {number[][][]} [otherPlans]
  * @property {LonLat[][]} [otherGliders]
  * @property {(Partial<import("./types.js").Waypoint> & {lon_deg: number, lat_deg: number})[] | null} [plan]  the first glider's waypoints
+ * @property {boolean} [planOverBudget]  the route takes longer than the horizon through still water: drawn red
  */
 /**
  * What the map tells its owner.
@@ -342,7 +343,7 @@ export class MissionMap {
     if (L.plan) {
       const pts = L.plan.map((w) => [w.lon_deg, w.lat_deg]);
       if (L.deployment) pts.unshift(L.deployment);
-      this.line(pts, "#44546a", 1.5, [6, 4]);
+      this.line(pts, L.planOverBudget ? "#c2410c" : "#44546a", L.planOverBudget ? 2.5 : 1.5, [6, 4]);
       const { metresPerPx } = this.projection();
       L.plan.forEach((w, k) => {
         g.strokeStyle = k === this.selected ? "#c2410c" : "#44546a";

@@ -48,6 +48,7 @@ function specLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
     L.segments = b.segments && s.segments.mode !== "off" ? grid(b.segments.geometry, b.segments.cell, stamp) : null;
   }
   L.plan = st.plan ? planWaypoints(st.plan) : null;
+  L.planOverBudget = (st.plan?.budget?.[0]?.slack_h ?? 0) < 0;
   // Gliders after the first: their points and plans, drawn but edited only through the forms.
   L.otherGliders = s.mission.fleet.slice(1).map((g) => [[g.deployment.lon_deg, g.deployment.lat_deg], [g.recovery.lon_deg, g.recovery.lat_deg]]);
   L.otherPlans = st.plan ? st.plan.plan.plans.slice(1).map((p, k) => {

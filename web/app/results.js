@@ -129,6 +129,15 @@ function showCompare(/** @type {import("./types.js").Comparison} */ c) {
     <tr><td>fingerprint</td><td><code>${esc(c.a.fingerprint.slice(0, 15))}…</code></td><td><code>${esc(c.b.fingerprint.slice(0, 15))}…</code></td><td></td></tr></tbody>`;
 }
 
+/** Why the run ended when it did: on recovery (before the horizon), or at the horizon. */
+function howItEnded(/** @type {import("./types.js").RunRecord} */ r, /** @type {import("./types.js").Spec} */ spec) {
+  const horizon = spec.mission.clock.horizon_s / 3600, m = r.metrics;
+  if (m.recovered) {
+    return `It ended at ${m.duration_h.toFixed(1)} h because the glider reached its recovery point, ${(horizon - m.duration_h).toFixed(1)} h before the ${horizon.toFixed(0)} h horizon (the horizon is the latest a mission may end).`;
+  }
+  return `It ran until ${m.duration_h.toFixed(1)} h of the ${horizon.toFixed(0)} h horizon without being recovered: see Validate for why.`;
+}
+
 /** Runs the current experiment: its artifacts go into the store, its record into the session. */
 async function run(/** @type {Store} */ store) {
   const session = store.state.session;
@@ -147,7 +156,7 @@ async function run(/** @type {Store} */ store) {
     store.set({ result: value, bundleSha, track: parseCsv(value.files["track.csv"]), observations: parseCsv(value.files["observations.csv"]) }, "run");
     store.changed("session");
     await store.save();
-    say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms.`);
+    say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms. ${howItEnded(r, spec)}`);
   } catch (e) {
     const cancelled = e instanceof Error && "cancelled" in e;
     say(cancelled ? "run-status" : "simulate-error", cancelled ? "Cancelled; the experiment is unchanged." : `The run failed: ${message(e)}`);

@@ -88,6 +88,23 @@ function fillWaypoints(/** @type {State} */ st) {
     <td><button type="button" class="small" data-wp-del="${k}" aria-label="Delete waypoint ${k + 1}">delete</button></td></tr>`).join("");
 }
 
+/**
+ * The route's budget, in the Routes tab while it is drawn and in the Mission tab's
+ * preflight: length, still-water time at the set speed, slack in the horizon; red when
+ * the route cannot be flown in time without help from the currents.
+ */
+function showBudget(/** @type {State} */ st) {
+  const b = st.plan?.budget ?? [], s = st.session?.spec;
+  if (!s) return;
+  const horizon = s.mission.clock.horizon_s / 3600;
+  say("route-budget", b.map((r, k) => {
+    const speed = s.mission.fleet[k]?.vehicle.speed_mps ?? 0;
+    const verdict = r.slack_h < 0 ? `${(-r.slack_h).toFixed(1)} h more than the ${horizon.toFixed(0)} h horizon: shorten it, or count on the currents` : `${r.slack_h.toFixed(1)} h to spare in the ${horizon.toFixed(0)} h horizon`;
+    return `Route${b.length > 1 ? ` of ${r.glider_id}` : ""}: ${r.route_km.toFixed(1)} km, ${r.still_water_h.toFixed(1)} h through still water at ${speed} m/s; ${verdict}.`;
+  }).join(" "));
+  $("route-budget").className = b.some((r) => r.slack_h < 0) ? "error" : "";
+}
+
 /** Puts the spec's segmentation, route, mission and preflight into tabs 4–6. */
 function fill(/** @type {State} */ st) {
   if (!st.session) return;
@@ -99,11 +116,16 @@ function fill(/** @type {State} */ st) {
   if (s.route.source === "planner") { field("planner").value = s.route.planner; field("route-seed").value = String(s.route.seed); }
   fillWaypoints(st);
   fillMission(st);
+  showBudget(st);
   const pf = st.built?.preflight;
   say("preflight", pf
-    ? pf.map((p) => `Preflight ${p.glider_id}: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.`).join(" ")
+    ? pf.map((p, k) => {
+      const r = st.plan?.budget?.[k];
+      const route = r ? ` The route as planned: ${r.route_km.toFixed(3)} km, ${r.still_water_h.toFixed(2)} h through still water, slack ${r.slack_h.toFixed(2)} h.` : "";
+      return `Preflight ${p.glider_id}: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.${route}`;
+    }).join(" ")
     : `Preflight refuses this mission: ${st.built?.preflightError ?? "not built"}`);
-  $("preflight").className = pf ? "" : "error";
+  $("preflight").className = !pf || (st.plan?.budget ?? []).some((r) => r.slack_h < 0) ? "error" : "";
   const seg = st.built?.segments;
   if (st.built) {
     say("segments-info", seg ? `Segments: ${seg.names.join(", ")}${seg.targets.length ? `; targets ${seg.targets.map((t) => t.name).join(", ")}` : ""}.` : `Segments: ${st.built.segmentsError}`);
@@ -141,11 +163,24 @@ function showKept(/** @type {State} */ st) {
  */
 function bindRoutes(store, map, pool) {
   const st = store.state;
-  $("route-apply").addEventListener("click", () => {
+  $("route-apply").addEventListener("click", async () => {
     const seed = num("route-seed");
     if (!Number.isInteger(seed) || seed < 0 || seed > 4294967295) { say("routes-error", "Seed must be a whole number from 0 to 4294967295."); return; }
     const planner = value("planner");
-    commitIn(store, (s) => { s.route = { source: "planner", planner, seed }; }, "routes-error", "route");
+    // A hand-drawn route is never lost to a planner: it is kept for comparison first.
+    const session = st.session;
+    let keptNote = "";
+    if (session && st.plan && routeMode(session.spec) === "manual" && !session.kept.some((k) => k.sha === st.plan?.sha256)) {
+      session.kept.push(keptRoute(session.spec, st.plan, "hand-drawn (kept when the planner replaced it)", session.kept.length));
+      store.changed("session");
+      store.save().catch(() => {});
+      keptNote = " Your hand-drawn route is kept below, under Routes kept for comparison.";
+    }
+    const ok = await commitIn(store, (s) => { s.route = { source: "planner", planner, seed }; }, "routes-error", "route");
+    const n = st.plan?.plan.plans[0]?.waypoints.length ?? 0;
+    const straight = ok && planner !== "direct" && n === 2
+      ? ` \`${planner}\` returned the straight deployment–recovery line: under its cost no detour it can find is better here.` : "";
+    if (ok) say("routes-info", `Planned with ${planner}, seed ${seed}: ${n} waypoints.${straight}${keptNote}`);
   });
   $("route-mode").addEventListener("change", () => {
     const mode = value("route-mode");

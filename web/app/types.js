@@ -194,7 +194,13 @@
  */
 
 /** @typedef {{id: string, version: string, seed: number}} PlannerRef */
-/** @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef}} PlanReply  `WebExperiment::plan` */
+/**
+ * The route's own preflight (`RouteBudget` in glider_core::vehicle::plan): length from the
+ * deployment through every waypoint, its still-water time at the vehicle's speed with the
+ * dwells, and the horizon's slack over that.
+ * @typedef {{glider_id: string, route_km: number, still_water_h: number, slack_h: number}} RouteBudget
+ */
+/** @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef, budget: RouteBudget[]}} PlanReply  `WebExperiment::plan` */
 
 /**
  * @typedef {object} Metrics  `Metrics` (operational, dive and science flattened)
@@ -307,6 +313,7 @@
  * @property {RunRecord[]} runs
  * @property {Comparison | null} compare
  * @property {RunRecord} [last]  the last run of the current experiment
+ * @property {string} [tab]  the tab open when it was saved (display state, never in an artifact)
  */
 
 /** @typedef {Record<string, string>} TrackRow  a row of track.csv or observations.csv, by column */

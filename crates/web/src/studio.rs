@@ -447,10 +447,22 @@ impl WebExperiment {
         to_canonical_json(&r).map_err(js)
     }
 
-    /// The route stage's plan, without running it: `{plan, planner, sha256}` as JSON.
+    /// The route stage's plan, without running it: `{plan, planner, sha256, budget}` as
+    /// JSON, `budget` the route's own preflight per glider (`RouteBudget`).
     pub fn plan(&self) -> Result<String, JsError> {
         let (plan, planner) = self.planned()?;
-        Ok(json!({ "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner }).to_string())
+        let mission = &self.spec.mission;
+        let budget = plan
+            .plans
+            .iter()
+            .zip(&mission.fleet)
+            .map(|(p, g)| p.budget(g.deployment, g.vehicle.speed_mps, mission.clock.horizon_s))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(js)?;
+        Ok(
+            json!({ "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner, "budget": budget })
+                .to_string(),
+        )
     }
 
     fn planned(

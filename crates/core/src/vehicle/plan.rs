@@ -206,6 +206,69 @@ impl Plan {
     }
 }
 
+/// What a plan asks of its glider before any current helps or hinders: the route's length
+/// from the deployment through every waypoint, and the time that takes through still
+/// water at the vehicle's speed, dwells included (surfacings are not counted). The
+/// route's own preflight, beside [`crate::vehicle::mission::GliderPreflight`], which is
+/// the straight line's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RouteBudget {
+    /// Glider id.
+    pub glider_id: String,
+    /// Geodesic length of deployment → waypoint 1 → … → the last waypoint (km).
+    pub route_km: f64,
+    /// Route length / through-water speed + dwells: the no-current time of this route (h).
+    pub still_water_h: f64,
+    /// Horizon minus that time (h); negative when the route cannot be flown in time
+    /// without help from the currents.
+    pub slack_h: f64,
+}
+
+impl Plan {
+    /// The budget of this plan for `glider` in a mission of `horizon_s`.
+    ///
+    /// ```
+    /// use glider_core::foundation::geo::GeoPoint;
+    /// use glider_core::vehicle::mission::WaypointDefaults;
+    /// use glider_core::vehicle::plan::{Plan, PlanProvenance, Waypoint};
+    /// let d = WaypointDefaults { acceptance_radius_m: 500.0, dwell_s: 0.0 };
+    /// let at = |lon, lat| Waypoint::at(GeoPoint::new(lon, lat), &d);
+    /// let plan = Plan { glider_id: "g1".into(), waypoints: vec![at(0.0, 0.0), at(0.0, 1.0), at(1.0, 1.0)],
+    ///     provenance: PlanProvenance { planner: "manual".into(), version: "1".into(), seed: 0, params: serde_json::Value::Null } };
+    /// // From (0, 0): 110.574 km north along the meridian, then 111.302 km east along 1° N.
+    /// let b = plan.budget(GeoPoint::new(0.0, 0.0), 0.5, 3600.0 * 200.0).unwrap();
+    /// assert!((b.route_km - 221.876).abs() < 0.01, "{}", b.route_km);
+    /// assert!((b.still_water_h - 221_876.0 / 0.5 / 3600.0).abs() < 0.01);
+    /// assert!((b.slack_h - (200.0 - b.still_water_h)).abs() < 1e-9);
+    /// ```
+    pub fn budget(&self, deployment: GeoPoint, speed_mps: f64, horizon_s: f64) -> Result<RouteBudget, PlanError> {
+        let mut route_m = 0.0;
+        let mut dwell_s = 0.0;
+        let mut from = deployment.to_lonlat("deployment").map_err(|e| PlanError::BadWaypoint {
+            glider: self.glider_id.clone(),
+            index: 0,
+            reason: e.to_string(),
+        })?;
+        for (index, w) in self.waypoints.iter().enumerate() {
+            let to = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
+                glider: self.glider_id.clone(),
+                index,
+                reason: e.to_string(),
+            })?;
+            route_m += inverse(from, to).map(|g| g.distance_m).unwrap_or(0.0);
+            dwell_s += w.dwell_s;
+            from = to;
+        }
+        let still_water_s = route_m / speed_mps + dwell_s;
+        Ok(RouteBudget {
+            glider_id: self.glider_id.clone(),
+            route_km: route_m / 1000.0,
+            still_water_h: still_water_s / 3600.0,
+            slack_h: (horizon_s - still_water_s) / 3600.0,
+        })
+    }
+}
+
 /// First sample along the straight (lon/lat-linear) leg that is not open water.
 fn first_blocked_on_leg(
     a: LonLat,
