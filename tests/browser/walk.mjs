@@ -225,6 +225,7 @@ try {
   await until(page, () => document.getElementById("science-info").textContent.startsWith("prior at"));
   const [lo, hi] = (await text(page, "#science-info")).match(/(-?[0-9.]+) \(dark\) to (-?[0-9.]+)/).slice(1).map(Number);
   check(Math.abs(hi - lo) < 1e-3 && lo > 26 && lo < 28, `its prior is the level mean, flat across the window in °C: ${await text(page, "#science-info")}`);
+  check((await text(page, "#science-info")).endsWith("(yellow) degC."), `the slice's range says its unit: ${await text(page, "#science-info")}`);
   await page.selectOption("#science-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 
@@ -407,6 +408,12 @@ try {
   check(/^Route: 74\.\d km, 49\.0 h through still water at 0\.42 m\/s; 11\.0 h to spare in the 60 h horizon\.$/.test(budget), `the Routes tab gives the route's own budget: ${budget}`);
   await page.click("#tab-simulate");
   await page.waitForSelector("#depth-plot canvas");
+  check((await text(page, "#playback-time")) === "t = 43 h (the end of the run)", `the playback slider says its time: ${await text(page, "#playback-time")}`);
+  await page.fill("#playback", "20");
+  await page.dispatchEvent("#playback", "input");
+  check((await text(page, "#playback-time")) === "t = 20.0 h of 43 h", `moving it says the time shown: ${await text(page, "#playback-time")}`);
+  await page.fill("#playback", "43");
+  await page.dispatchEvent("#playback", "input");
   await shot(page, "7-simulate");
   const specPath = await saveSpec(page, "page-spec.json");
   const native = cliRun(specPath, "cli-default");

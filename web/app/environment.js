@@ -180,7 +180,9 @@ function bindScience(/** @type {Store} */ store) {
       const label = role.replace("_", " ");
       store.set({ slice: { kind: "science", value: f, role, label, t_s, depth_m } }, "slice");
       const [lo, hi] = valueRange(f.values);
-      say("science-info", `${label} at ${num("science-t")} h, ${num("science-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow).`);
+      // The prior and its uncertainty are in the variable's units; the sampling value is a 0–1 score.
+      const units = role === "sampling_value" ? "(0–1, no unit)" : store.state.built?.summary.science.units ?? "";
+      say("science-info", `${label} at ${num("science-t")} h, ${num("science-z")} m: ${lo.toFixed(3)} (dark) to ${hi.toFixed(3)} (yellow) ${units}.`);
       say("science-error", "");
     } catch (e) { say("science-error", e instanceof Error ? e.message : String(e)); }
   });

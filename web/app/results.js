@@ -82,6 +82,7 @@ function showRun(/** @type {State} */ st) {
   playback.max = String(Math.ceil(hours));
   playback.value = String(Math.ceil(hours));
   playback.disabled = false;
+  $("playback-time").textContent = `t = ${playback.value} h (the end of the run)`;
   const first = track[0].glider_id;
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === first), obs.filter((o) => o.glider_id === first),
     Math.min(700, $("depth-plot").clientWidth || 640));
@@ -224,6 +225,7 @@ function playback(/** @type {State} */ st, /** @type {MissionMap} */ map) {
   map.set("tracks", [{ points: pts, colour: "#0b6bcb" }]);
   const at = pts[pts.length - 1];
   if (at) map.dot(at, "#ffcc00", 6, `${value("playback")} h`);
+  $("playback-time").textContent = `t = ${Number(value("playback")).toFixed(1)} h of ${input("playback").max} h`;
 }
 
 async function checkBundle(/** @type {Store} */ store) {

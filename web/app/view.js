@@ -202,6 +202,8 @@ export function bindView(/** @type {Store} */ store) {
     canvas.setAttribute("role", "img");
     canvas.setAttribute("aria-label", "3D Mission View: seabed, plan, executed track and observations");
     $("view3d-holder").replaceChildren(canvas);
+    // The view opens where it can be seen, not below the fold.
+    canvas.scrollIntoView({ block: "nearest" });
     const c = new ViewClient();
     client = c;
     shownDigest = null;
