@@ -13,7 +13,6 @@ use glider_core::world::bathymetry::{Bathymetry, PointClass};
 use glider_core::world::currents::CurrentField;
 
 use glider_core::foundation::geo::GeoPoint;
-use glider_core::foundation::grid::GridGeometry;
 use glider_formats::import::request::ImportRequest;
 use glider_formats::import::{import_currents_any, import_relief_any};
 use glider_formats::netcdf::NetCdf;
@@ -26,13 +25,6 @@ use crate::{WebResult, js};
 
 /// Most samples per side of a slice the page asks for.
 const MAX_SLICE: usize = 256;
-
-fn geometry_json(g: &GridGeometry) -> Value {
-    json!({
-        "lon": { "start": g.lon.start, "step": g.lon.step, "len": g.lon.len },
-        "lat": { "start": g.lat.start, "step": g.lat.step, "len": g.lat.len },
-    })
-}
 
 fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
     ExperimentSpec::from_json(text).map_err(js)
@@ -143,7 +135,7 @@ impl WebStudio {
 
     /// The source relief's geometry (JSON) for the regional map.
     pub fn relief_geometry(&self) -> String {
-        geometry_json(self.source.geometry()).to_string()
+        json!(self.source.geometry()).to_string()
     }
 
     /// The source relief's depths (m, positive down, NaN where missing), row-major.
@@ -190,7 +182,7 @@ impl WebStudio {
         )
         .map_err(js)?;
         Ok(json!({
-            "geometry": geometry_json(b.bathymetry.geometry()),
+            "geometry": b.bathymetry.geometry(),
             "convention": format!("{:?}", b.detected.convention),
             "relief": b.bathymetry,
         })
@@ -320,7 +312,7 @@ impl WebExperiment {
 
     /// Mission grid geometry (JSON).
     pub fn grid_geometry(&self) -> String {
-        geometry_json(self.episode.bathymetry().geometry()).to_string()
+        json!(self.episode.bathymetry().geometry()).to_string()
     }
 
     /// Mission grid depths (m, positive down), row-major.
@@ -435,10 +427,7 @@ impl WebExperiment {
             .collect();
         let names: Vec<&str> = s.segments.iter().map(|g| g.name.as_str()).collect();
         let targets: Vec<Value> = s.targets.iter().map(|(n, p)| json!({ "name": n, "at": p })).collect();
-        Ok(
-            json!({ "geometry": geometry_json(&s.geometry), "names": names, "cell": cell, "targets": targets })
-                .to_string(),
-        )
+        Ok(json!({ "geometry": s.geometry, "names": names, "cell": cell, "targets": targets }).to_string())
     }
 
     /// Preflight per glider (JSON), or why the mission is infeasible.
