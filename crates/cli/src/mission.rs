@@ -186,6 +186,24 @@ fn print_summary(result: &MissionResult, out: &Path) {
         "distance {:.3} km | duration {:.2} h | completed {} | recovered {} | hard violations {}",
         o.executed_distance_km, o.duration_h, o.completed, o.recovered, o.hard_violations
     );
+    let t = &m.plan_track;
+    let speed = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:+.3}"));
+    println!(
+        "plan vs track: planned {:.3} km | off the plan max {:.3} km, mean {:.3} km | current along {} m/s, across {} m/s | {}",
+        t.planned_distance_km,
+        t.max_cross_track_km,
+        t.mean_cross_track_km,
+        speed(t.mean_along_track_current_mps),
+        speed(t.mean_cross_track_current_mps),
+        t.current_time_gain_h.map_or_else(
+            || format!("still-water duration {:.2} h", t.still_water_duration_h),
+            |g| format!(
+                "currents {} {:.2} h against still water",
+                if g >= 0.0 { "gained" } else { "cost" },
+                g.abs()
+            )
+        )
+    );
     println!(
         "dives {} | observations {}/{} accepted | max sampled depth {} m",
         m.dive.dives,

@@ -45,6 +45,8 @@ fn run_writes_the_artifacts_and_verify_accepts_them() {
         "trajectory.csv",
         "track.csv",
         "observations.csv",
+        "plan_track.csv",
+        "report.md",
         "manifest.json",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
@@ -65,9 +67,25 @@ fn run_writes_the_artifacts_and_verify_accepts_them() {
         "skill",
         "rmse_prior",
         "rmse_post",
+        "planned_distance_km",
+        "max_cross_track_km",
+        "mean_cross_track_km",
+        "mean_along_track_current_mps",
+        "mean_cross_track_current_mps",
+        "still_water_duration_h",
+        "still_water_recovery_time_h",
+        "current_time_gain_h",
     ] {
         assert!(!m[key].is_null(), "metrics.{key} missing or null");
     }
+    // The time gained is the still-water recovery time less this one, as printed.
+    let gain = m["current_time_gain_h"].as_f64().unwrap();
+    let (still, now) = (
+        m["still_water_recovery_time_h"].as_f64().unwrap(),
+        m["recovery_time_h"].as_f64().unwrap(),
+    );
+    assert!((gain - (still - now)).abs() < 1e-12, "{gain} vs {still} - {now}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("plan vs track: planned"));
     assert_eq!(m["states"], 121);
     let golden = include_str!("../../core/tests/golden/csf-direct-seed1-fixed.txt");
     let fingerprint = result["fingerprint"].as_str().unwrap();

@@ -1,5 +1,6 @@
 //! The plan-to-observation pipeline: preflight → planner (through the [`PlannerView`]) →
-//! engine → observation operator → evaluator → [`MissionResult`]. Manual and imported
+//! engine (and the same plan once more through still water, for the plan-versus-track
+//! metrics) → observation operator → evaluator → [`MissionResult`]. Manual and imported
 //! plans enter at [`run_plan`] and meet the same engine, sensor and evaluator.
 
 use crate::pipeline::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
@@ -11,6 +12,7 @@ use crate::vehicle::engine::{EngineError, World, run_fleet};
 use crate::vehicle::flight::vehicle::FlightTier;
 use crate::vehicle::mission::{DivePreset, MissionSpec};
 use crate::vehicle::plan::{FleetPlan, PlanError, PlannerRef};
+use crate::world::currents::CurrentModel;
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,13 +123,23 @@ pub fn run_plan(
         mission: &mission,
     };
     let runs = run_fleet(world, &plan)?;
+    // The same plan through still water: what the currents gained or cost.
+    let still_water = CurrentModel::off();
+    let still = run_fleet(
+        World {
+            currents: &still_water,
+            ..world
+        },
+        &plan,
+    )?;
+    let (fleet_track, glider_track) = metrics::plan_track_metrics(&mission, &plan, &runs, &still)?;
     let observations = observe::observe(&runs, &mission.observation, episode.environment());
     let segmentation = episode.segmentation(&mission)?;
     let (science, lattice, posterior) =
         evaluate::evaluate_on_lattice(episode.environment(), episode.bathymetry(), &observations);
     let segments = metrics::segment_metrics(&segmentation, &lattice, &posterior, &runs, &observations);
-    let per_glider = metrics::glider_metrics(&runs, &observations);
-    let fleet = metrics::fleet_metrics(&runs, &observations, science);
+    let per_glider = metrics::glider_metrics(&runs, &observations, glider_track);
+    let fleet = metrics::fleet_metrics(&runs, &observations, fleet_track, science);
     let mut result = MissionResult {
         episode: EpisodeRef {
             id: episode.id().to_owned(),

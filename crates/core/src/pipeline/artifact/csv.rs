@@ -1,4 +1,5 @@
-//! CSV encodings of trajectories and observations, and their exact inverses.
+//! CSV encodings of trajectories and observations, and their exact inverses, and of the
+//! plan-versus-track series (derived from the track and the plan, so only written).
 //!
 //! Floats are written with Rust's shortest round-trip decimal (no exponent), missing
 //! values as empty fields, enums in snake_case. Glider ids are restricted to
@@ -7,11 +8,15 @@
 
 use super::ArtifactError;
 use crate::science::observe::{Observation, QcReason};
+use crate::vehicle::deviation::PlanTrackSample;
 use crate::vehicle::engine::{DivePhase, State, VehicleStatus};
 use crate::vehicle::mission::format_utc;
 
 /// Header of `trajectory.csv` and `track.csv`.
 pub const STATE_HEADER: &str = "glider_id,t_s,time_utc,lon_deg,lat_deg,depth_m,heading_deg,altitude_m,current_u_mps,current_v_mps,phase,status,waypoint,in_shallow";
+/// Header of `plan_track.csv`.
+pub const PLAN_TRACK_HEADER: &str =
+    "glider_id,t_s,time_utc,leg,along_track_m,cross_track_m,along_current_mps,cross_current_mps";
 /// Header of `observations.csv`.
 pub const OBSERVATION_HEADER: &str = "glider_id,t_s,time_utc,lon_deg,lat_deg,depth_m,value,qc_flag,qc";
 
@@ -54,6 +59,27 @@ pub fn write_states<'a>(epoch_unix_s: i64, rows: impl Iterator<Item = (&'a str, 
             enum_name(&s.status),
             s.waypoint.to_string(),
             s.in_shallow.to_string(),
+        ];
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes plan-versus-track samples of several gliders.
+pub fn write_plan_track<'a>(epoch_unix_s: i64, rows: impl Iterator<Item = (&'a str, &'a PlanTrackSample)>) -> String {
+    let mut out = String::from(PLAN_TRACK_HEADER);
+    out.push('\n');
+    for (id, s) in rows {
+        let fields = [
+            id.to_owned(),
+            s.t_s.to_string(),
+            format_utc(epoch_unix_s, s.t_s),
+            s.leg.to_string(),
+            s.along_track_m.to_string(),
+            s.cross_track_m.to_string(),
+            opt(s.along_current_mps),
+            opt(s.cross_current_mps),
         ];
         out.push_str(&fields.join(","));
         out.push('\n');

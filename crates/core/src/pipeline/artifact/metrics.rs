@@ -1,6 +1,7 @@
-//! Mission metrics in three separate groups — operational, dive, science — per glider and
-//! for the fleet. Science metrics come only from the evaluator; the other two only from
-//! the executed trajectory and the observation records.
+//! Mission metrics in four separate groups — operational, plan versus track, dive,
+//! science — per glider and for the fleet. Science metrics come only from the evaluator;
+//! the others only from the plan, the executed trajectory (and the same plan flown in still
+//! water) and the observation records.
 
 use serde::{Deserialize, Serialize};
 
@@ -8,7 +9,10 @@ use crate::foundation::geo::{GeoPoint, local_offset_m};
 use crate::planning::segments::Segmentation;
 use crate::science::evaluate::{LatticeTruth, ScienceMetrics, skill};
 use crate::science::observe::Observation;
+use crate::vehicle::deviation::{Deviation, plan_track, planned_distance_m};
 use crate::vehicle::engine::GliderRun;
+use crate::vehicle::mission::MissionSpec;
+use crate::vehicle::plan::{FleetPlan, PlanError};
 
 /// Operational outcome.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,6 +43,93 @@ pub struct OperationalMetrics {
     pub states: usize,
 }
 
+/// Plan versus executed track ([`crate::vehicle::deviation`]): how far the current pushed
+/// the glider off its plan, how much of it ran along or across the route, and the time it
+/// gained or cost against the same plan flown through still water.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanTrackMetrics {
+    /// Geodesic length of deployment → waypoints → recovery (km).
+    pub planned_distance_km: f64,
+    /// Largest distance of the executed track from the leg being flown (km).
+    pub max_cross_track_km: f64,
+    /// Time-mean of that distance (km).
+    pub mean_cross_track_km: f64,
+    /// Time-mean current along the route (m/s): positive helped, negative hindered.
+    pub mean_along_track_current_mps: Option<f64>,
+    /// Time-mean current across the route (m/s): positive pushed to the right of it.
+    pub mean_cross_track_current_mps: Option<f64>,
+    /// Duration of the same plan flown with no current (h).
+    pub still_water_duration_h: f64,
+    /// Its recovery time (h), if it was recovered.
+    pub still_water_recovery_time_h: Option<f64>,
+    /// Still-water recovery time minus this recovery time (h): positive when the currents
+    /// shortened the mission; `None` unless both were recovered.
+    pub current_time_gain_h: Option<f64>,
+}
+
+impl PlanTrackMetrics {
+    fn new(
+        planned_m: f64,
+        d: &Deviation,
+        still_end_s: f64,
+        still_recovery_s: Option<f64>,
+        recovery_s: Option<f64>,
+    ) -> Self {
+        Self {
+            planned_distance_km: planned_m / 1000.0,
+            max_cross_track_km: d.max_cross_track_m / 1000.0,
+            mean_cross_track_km: d.mean_cross_track_m / 1000.0,
+            mean_along_track_current_mps: d.mean_along_current_mps,
+            mean_cross_track_current_mps: d.mean_cross_current_mps,
+            still_water_duration_h: still_end_s / 3600.0,
+            still_water_recovery_time_h: still_recovery_s.map(|t| t / 3600.0),
+            current_time_gain_h: still_recovery_s.zip(recovery_s).map(|(s, r)| (s - r) / 3600.0),
+        }
+    }
+}
+
+/// Plan-versus-track metrics of every glider and of the fleet, from the executed `runs`
+/// and the `still` runs of the same plan with no current. The fleet's planned distance is
+/// the sum, its deviation the largest and the time-weighted means, its still-water times
+/// the latest glider's (recovered only if every glider was).
+pub fn plan_track_metrics(
+    mission: &MissionSpec,
+    plan: &FleetPlan,
+    runs: &[GliderRun],
+    still: &[GliderRun],
+) -> Result<(PlanTrackMetrics, Vec<PlanTrackMetrics>), PlanError> {
+    let mut parts = Vec::with_capacity(runs.len());
+    let mut per = Vec::with_capacity(runs.len());
+    let mut planned_m = 0.0;
+    for ((glider, p), (run, calm)) in mission.fleet.iter().zip(&plan.plans).zip(runs.iter().zip(still)) {
+        let planned = planned_distance_m(glider.deployment, glider.recovery, p)?;
+        let d = Deviation::of(&plan_track(glider.deployment, glider.recovery, p, &run.track)?);
+        per.push(PlanTrackMetrics::new(
+            planned,
+            &d,
+            calm.summary.end_time_s,
+            calm.summary.recovery_time_s,
+            run.summary.recovery_time_s,
+        ));
+        planned_m += planned;
+        parts.push(d);
+    }
+    let latest = |rs: &[GliderRun]| -> Option<f64> {
+        rs.iter()
+            .map(|r| r.summary.recovery_time_s)
+            .try_fold(0.0_f64, |m, t| t.map(|t| m.max(t)))
+    };
+    let still_end_s = still.iter().map(|r| r.summary.end_time_s).fold(0.0, f64::max);
+    let fleet = PlanTrackMetrics::new(
+        planned_m,
+        &Deviation::combine(&parts),
+        still_end_s,
+        latest(still),
+        latest(runs),
+    );
+    Ok((fleet, per))
+}
+
 /// Dive-policy outcome.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DiveMetrics {
@@ -63,6 +154,9 @@ pub struct Metrics {
     /// Operational group.
     #[serde(flatten)]
     pub operational: OperationalMetrics,
+    /// Plan-versus-track group.
+    #[serde(flatten)]
+    pub plan_track: PlanTrackMetrics,
     /// Dive group.
     #[serde(flatten)]
     pub dive: DiveMetrics,
@@ -79,6 +173,9 @@ pub struct GliderMetrics {
     /// Operational group.
     #[serde(flatten)]
     pub operational: OperationalMetrics,
+    /// Plan-versus-track group.
+    #[serde(flatten)]
+    pub plan_track: PlanTrackMetrics,
     /// Dive group.
     #[serde(flatten)]
     pub dive: DiveMetrics,
@@ -123,12 +220,18 @@ fn dive<'a>(dives: u32, pump_work_j: Option<f64>, obs: impl Iterator<Item = &'a 
     }
 }
 
-/// Per-glider metrics.
-pub fn glider_metrics(runs: &[GliderRun], observations: &[Observation]) -> Vec<GliderMetrics> {
+/// Per-glider metrics, with each glider's plan-versus-track group.
+pub fn glider_metrics(
+    runs: &[GliderRun],
+    observations: &[Observation],
+    plan_track: Vec<PlanTrackMetrics>,
+) -> Vec<GliderMetrics> {
     runs.iter()
-        .map(|r| GliderMetrics {
+        .zip(plan_track)
+        .map(|(r, plan_track)| GliderMetrics {
             glider_id: r.glider_id.clone(),
             operational: operational(r),
+            plan_track,
             dive: dive(
                 r.summary.dives,
                 r.summary.pump_work_j,
@@ -140,7 +243,12 @@ pub fn glider_metrics(runs: &[GliderRun], observations: &[Observation]) -> Vec<G
 
 /// Fleet metrics: distances, counts and violations summed; duration and recovery time
 /// the latest glider's; completed and recovered only if every glider was.
-pub fn fleet_metrics(runs: &[GliderRun], observations: &[Observation], science: ScienceMetrics) -> Metrics {
+pub fn fleet_metrics(
+    runs: &[GliderRun],
+    observations: &[Observation],
+    plan_track: PlanTrackMetrics,
+    science: ScienceMetrics,
+) -> Metrics {
     let per: Vec<OperationalMetrics> = runs.iter().map(operational).collect();
     let all_recovered = per.iter().all(|m| m.recovered);
     let max_of = |f: fn(&OperationalMetrics) -> f64| per.iter().map(f).fold(0.0, f64::max);
@@ -160,6 +268,7 @@ pub fn fleet_metrics(runs: &[GliderRun], observations: &[Observation], science: 
             shallow_time_h: per.iter().map(|m| m.shallow_time_h).sum(),
             states: per.first().map_or(0, |m| m.states),
         },
+        plan_track,
         dive: dive(
             runs.iter().map(|r| r.summary.dives).sum(),
             runs.iter().filter_map(|r| r.summary.pump_work_j).reduce(|a, b| a + b),

@@ -1,6 +1,7 @@
 //! [`MissionResult`] and its artifacts: `result.json`, `plan.json`, `trajectory.csv`,
-//! `track.csv`, `observations.csv` and `manifest.json` (SHA-256 of every file), plus the
-//! scientific fingerprint over inputs, plan and outputs.
+//! `track.csv`, `observations.csv`, `plan_track.csv` (the track measured against the plan,
+//! derived), `report.md` and `manifest.json` (SHA-256 of every file), plus the scientific
+//! fingerprint over inputs, plan and outputs.
 //!
 //! The fingerprint ([`fingerprint`]) covers the episode digest, the mission, the planner
 //! identity, the plan, every state, event and observation, and the metrics. Display settings (camera,
@@ -15,11 +16,12 @@ mod report;
 
 use serde::{Deserialize, Serialize};
 
-pub use metrics::{DiveMetrics, GliderMetrics, Metrics, OperationalMetrics, SegmentMetrics};
+pub use metrics::{DiveMetrics, GliderMetrics, Metrics, OperationalMetrics, PlanTrackMetrics, SegmentMetrics};
 
 use crate::foundation::canonical::{CanonicalError, sha256_hex, to_canonical_file};
 use crate::foundation::provenance::InputSource;
 use crate::science::observe::Observation;
+use crate::vehicle::deviation::{PlanTrackSample, plan_track};
 use crate::vehicle::engine::{Event, GliderRun, RunSummary};
 use crate::vehicle::mission::{GliderPreflight, MissionSpec, parse_utc};
 use crate::vehicle::plan::{FleetPlan, PlannerRef};
@@ -59,18 +61,23 @@ pub enum ArtifactError {
 /// The result file (`result.json`): metrics, mission, planner, provenance.
 pub const RESULT: &str = "result.json";
 
+/// The executed track measured against the plan (`plan_track.csv`), every track state.
+pub const PLAN_TRACK: &str = "plan_track.csv";
+
 /// The manifest (`manifest.json`): every other artifact's size and SHA-256.
 pub const MANIFEST: &str = "manifest.json";
 
 /// The artifacts of a result, in the order [`MissionResult::export`] writes them and
 /// `glider-range verify` reads them: the result, the plan, the 30 s trajectory, the
-/// output-step track, the observations, the report, and the manifest last.
-pub const ARTIFACT_NAMES: [&str; 7] = [
+/// output-step track, the observations, the track against the plan, the report, and the
+/// manifest last.
+pub const ARTIFACT_NAMES: [&str; 8] = [
     RESULT,
     "plan.json",
     "trajectory.csv",
     "track.csv",
     "observations.csv",
+    PLAN_TRACK,
     "report.md",
     MANIFEST,
 ];
@@ -236,6 +243,33 @@ impl MissionResult {
         Ok(f.finish())
     }
 
+    /// Every glider's track measured against its plan ([`crate::vehicle::deviation`]),
+    /// fleet order.
+    pub fn plan_track(&self) -> Result<Vec<(&str, Vec<PlanTrackSample>)>, ArtifactError> {
+        self.runs
+            .iter()
+            .map(|r| {
+                let glider = self.mission.fleet.iter().find(|g| g.id == r.glider_id);
+                let plan = self.plan.plans.iter().find(|p| p.glider_id == r.glider_id);
+                let (Some(g), Some(p)) = (glider, plan) else {
+                    return Err(ArtifactError::Inconsistent(format!(
+                        "no plan or glider for run {}",
+                        r.glider_id
+                    )));
+                };
+                plan_track(g.deployment, g.recovery, p, &r.track)
+                    .map(|s| (r.glider_id.as_str(), s))
+                    .map_err(|e| ArtifactError::Inconsistent(e.to_string()))
+            })
+            .collect()
+    }
+
+    fn plan_track_csv(&self) -> Result<String, ArtifactError> {
+        let series = self.plan_track()?;
+        let rows = series.iter().flat_map(|(id, s)| s.iter().map(move |x| (*id, x)));
+        Ok(csv::write_plan_track(self.epoch(), rows))
+    }
+
     fn epoch(&self) -> i64 {
         parse_utc(&self.mission.clock.start_utc).unwrap_or(0)
     }
@@ -278,6 +312,7 @@ impl MissionResult {
             csv::write_states(epoch, states).into_bytes(),
             csv::write_states(epoch, track).into_bytes(),
             csv::write_observations(epoch, &self.observations).into_bytes(),
+            self.plan_track_csv()?.into_bytes(),
             self.report().into_bytes(),
         ];
         let mut files: Vec<ArtifactFile> = ARTIFACT_NAMES
@@ -385,6 +420,12 @@ impl MissionResult {
             return Err(ArtifactError::Inconsistent(
                 "the content does not match its fingerprint".into(),
             ));
+        }
+        // Derived from the track and the plan: it must say what they say.
+        if get(PLAN_TRACK)? != out.plan_track_csv()?.as_bytes() {
+            return Err(ArtifactError::Inconsistent(format!(
+                "{PLAN_TRACK} does not match the track and the plan"
+            )));
         }
         Ok(out)
     }

@@ -6,7 +6,7 @@
 
 use core::fmt::Write;
 
-use super::MissionResult;
+use super::{GliderMetrics, MissionResult};
 use crate::foundation::provenance::Provenance;
 
 /// A provenance record in one line.
@@ -46,6 +46,37 @@ fn value(v: &serde_json::Value) -> String {
         },
         other => other.to_string(),
     }
+}
+
+/// One glider's plan-versus-track group in a sentence.
+fn plan_versus_track(g: &GliderMetrics) -> String {
+    let (t, o) = (&g.plan_track, &g.operational);
+    let signed = |v: Option<f64>, plus: &str, minus: &str| match v {
+        Some(x) => format!("{x:+.3} m/s ({})", if x >= 0.0 { plus } else { minus }),
+        None => "—".into(),
+    };
+    let still = match (t.still_water_recovery_time_h, t.current_time_gain_h) {
+        (Some(s), Some(gain)) => format!(
+            "in still water the same plan is recovered at {s:.2} h, so the currents {} {:.2} h",
+            if gain >= 0.0 { "gained" } else { "cost" },
+            gain.abs()
+        ),
+        (Some(s), None) => format!("in still water the same plan is recovered at {s:.2} h; this run was not"),
+        (None, _) => format!(
+            "in still water the same plan is not recovered either (ends at {:.2} h)",
+            t.still_water_duration_h
+        ),
+    };
+    format!(
+        "planned {:.3} km; flew {:.3} km over ground and {:.3} km through water; at most {:.3} km off the plan (mean {:.3} km); current along the route {}, across it {}; {still}",
+        t.planned_distance_km,
+        o.executed_distance_km,
+        o.through_water_distance_km,
+        t.max_cross_track_km,
+        t.mean_cross_track_km,
+        signed(t.mean_along_track_current_mps, "helping", "hindering"),
+        signed(t.mean_cross_track_current_mps, "to the right", "to the left"),
+    )
 }
 
 impl MissionResult {
@@ -103,6 +134,10 @@ impl MissionResult {
                 s.clearance_violations,
                 r.events.len()
             );
+        }
+        let _ = writeln!(out, "\n## Plan versus track\n");
+        for g in &self.per_glider {
+            let _ = writeln!(out, "- {}: {}", g.glider_id, plan_versus_track(g));
         }
         let _ = writeln!(out, "\n## Metrics (fleet)\n");
         let _ = writeln!(out, "| metric | value |");
