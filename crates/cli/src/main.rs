@@ -73,6 +73,9 @@ enum Command {
     /// Re-read a result directory or an artifact bundle (.zip), check every checksum, the
     /// fingerprint and (for a bundle) the episode digest.
     Verify(verify::VerifyArgs),
+    /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
+    /// write both bundles with that table as one zip.
+    Compare(verify::CompareArgs),
 }
 
 /// `glider-range episode ...`.
@@ -139,5 +142,6 @@ fn main() -> Result<()> {
         Command::FlightCalibrate(args) => flight::calibrate(&args),
         Command::BenchFlight(args) => flight::bench(&args),
         Command::Verify(args) => verify::verify(&args),
+        Command::Compare(args) => verify::compare(&args),
     }
 }

@@ -1,6 +1,7 @@
 //! `glider-range verify`: re-reads a result directory or an artifact bundle, checks every
 //! checksum in the manifest, the fingerprint and (for a bundle) the episode digest, and
-//! that the artifacts re-export to the same bytes.
+//! that the artifacts re-export to the same bytes. `glider-range compare`: two verified
+//! bundles and their difference table in one zip (`glider_formats::comparison`).
 
 use std::path::{Path, PathBuf};
 
@@ -13,6 +14,40 @@ use glider_core::pipeline::artifact::{ARTIFACT_NAMES, MissionResult};
 pub struct VerifyArgs {
     /// Directory written by `run`, or a bundle written by `run --bundle` or the page.
     dir: PathBuf,
+}
+
+/// Arguments of `compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Bundle A (written by `run --bundle` or the page).
+    a: PathBuf,
+    /// Bundle B.
+    b: PathBuf,
+    /// The comparison zip to write.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// `glider-range compare`: prints the difference table and writes the comparison zip.
+pub fn compare(args: &CompareArgs) -> Result<()> {
+    let read = |p: &Path| std::fs::read(p).with_context(|| format!("reading {}", p.display()));
+    let name = |p: &Path| {
+        p.file_name()
+            .map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned())
+    };
+    let (a, b) = (read(&args.a)?, read(&args.b)?);
+    let zip = glider_formats::comparison::write_comparison(&name(&args.a), &a, &name(&args.b), &b)?;
+    let (ra, rb) = (
+        glider_formats::bundle::read_bundle(&name(&args.a), &a)?,
+        glider_formats::bundle::read_bundle(&name(&args.b), &b)?,
+    );
+    print!(
+        "{}",
+        glider_formats::comparison::difference_table(&ra.result, &rb.result)
+    );
+    std::fs::write(&args.out, &zip).with_context(|| format!("writing {}", args.out.display()))?;
+    println!("wrote {} ({} bytes)", args.out.display(), zip.len());
+    Ok(())
 }
 
 /// `glider-range verify`.

@@ -313,12 +313,42 @@ fn run_bundle_is_the_golden_zip_and_verifies() {
     );
     let o = glider_range(&["verify", zip.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // A bundle compared with itself: every numeric difference is zero.
+    let cmp = dir.join("cmp.zip");
+    let o = glider_range(&[
+        "compare",
+        zip.to_str().unwrap(),
+        zip.to_str().unwrap(),
+        "--out",
+        cmp.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.starts_with("metric,a,b,b_minus_a\n"), "{table}");
+    assert!(
+        table
+            .lines()
+            .any(|l| l == "current_time_gain_h,8.466666666666667,8.466666666666667,0"),
+        "{table}"
+    );
+    assert!(cmp.is_file());
     let mut bytes = std::fs::read(&zip).unwrap();
     let at = bytes.len() / 3;
     bytes[at] ^= 1;
     std::fs::write(&zip, bytes).unwrap();
     let o = glider_range(&["verify", zip.to_str().unwrap()]);
     assert!(!o.status.success() && stderr(&o).contains("csf.zip"), "{}", stderr(&o));
+    let o = glider_range(&[
+        "compare",
+        cmp.to_str().unwrap(),
+        zip.to_str().unwrap(),
+        "--out",
+        dir.join("no.zip").to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && !dir.join("no.zip").exists(),
+        "a comparison of unverified bundles is refused"
+    );
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The artifact bundle: one zip holding a run's frozen inputs (`episode.json`), its
 //! artifacts (`result.json`, `plan.json`, `trajectory.csv`, `track.csv`,
-//! `observations.csv`, `report.md`) and `manifest.json` with their SHA-256, written the
+//! `observations.csv`, `plan_track.csv`, `report.md`) and `manifest.json` with their SHA-256, written the
 //! same byte for byte by the CLI and by the page's wasm: entries in a fixed order,
 //! deflate (miniz_oxide, pure Rust) at a fixed level, the DOS epoch as every timestamp,
 //! no extra fields. Reading one back checks the manifest, the fingerprint and the

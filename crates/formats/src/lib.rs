@@ -24,6 +24,7 @@
 pub mod builtin;
 pub mod bundle;
 pub mod cf;
+pub mod comparison;
 pub mod flight_csv;
 pub mod geotiff;
 pub mod import;

@@ -121,6 +121,13 @@ pub fn verify_bundle(name: &str, bytes: &[u8]) -> Result<String, JsError> {
     Ok(summary.to_string())
 }
 
+/// Two bundles, verified, and their difference table as one zip
+/// (`glider_formats::comparison`, the bytes `glider-range compare` writes).
+#[wasm_bindgen(js_name = comparisonZip)]
+pub fn comparison_zip(a_name: &str, a: &[u8], b_name: &str, b: &[u8]) -> Result<Vec<u8>, JsError> {
+    glider_formats::comparison::write_comparison(a_name, a, b_name, b).map_err(js)
+}
+
 /// The built-in planners, from the core's registry: a JSON array of
 /// `{id, version, description}`, for the page's planner list.
 #[wasm_bindgen]
