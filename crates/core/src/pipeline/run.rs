@@ -12,7 +12,7 @@ use crate::vehicle::engine::{EngineError, World, run_fleet};
 use crate::vehicle::flight::vehicle::FlightTier;
 use crate::vehicle::mission::{DivePreset, MissionSpec};
 use crate::vehicle::plan::{FleetPlan, PlanError, PlannerRef};
-use crate::world::currents::CurrentModel;
+use crate::world::currents::{CurrentModel, CurrentSpec};
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,16 +123,21 @@ pub fn run_plan(
         mission: &mission,
     };
     let runs = run_fleet(world, &plan)?;
-    // The same plan through still water: what the currents gained or cost.
+    // The same plan through still water: what the currents gained or cost (with no
+    // current, the run itself).
     let still_water = CurrentModel::off();
-    let still = run_fleet(
-        World {
-            currents: &still_water,
-            ..world
-        },
-        &plan,
-    )?;
-    let (fleet_track, glider_track) = metrics::plan_track_metrics(&mission, &plan, &runs, &still)?;
+    let still = match episode.currents().spec() {
+        CurrentSpec::Off => None,
+        _ => Some(run_fleet(
+            World {
+                currents: &still_water,
+                ..world
+            },
+            &plan,
+        )?),
+    };
+    let (fleet_track, glider_track) =
+        metrics::plan_track_metrics(&mission, &plan, &runs, still.as_deref().unwrap_or(&runs))?;
     let observations = observe::observe(&runs, &mission.observation, episode.environment());
     let segmentation = episode.segmentation(&mission)?;
     let (science, lattice, posterior) =

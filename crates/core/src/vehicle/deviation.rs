@@ -6,19 +6,22 @@
 //! **leg `k`**, from route point `k` to route point `k + 1` (leg `n` is the homing leg to
 //! the recovery point), which is the leg a pilot's cross-track error refers to.
 //!
-//! Frame and signs: a state at geodesic distance `d` from the leg's start, at azimuth `θ`
-//! from it, with the leg's own azimuth `θ_leg` there, is `along_track_m = d·cos(θ − θ_leg)`
-//! made good along the leg and `cross_track_m = d·sin(θ − θ_leg)` off it, **positive to
-//! the right** (starboard) of the leg's direction, as in a pilot's cross-track error. Over
-//! a leg of tens of kilometres that plane triangle at the start differs from the
-//! ellipsoid's by parts per million (the geodesics themselves are exact,
-//! [`inverse`]); a tangent plane of constant radii would be wrong by parts per thousand.
-//! Current components use the same axes: `along_current_mps` is positive when the current
-//! runs with the leg (helping), `cross_current_mps` when it pushes to the right.
+//! Legs are straight in longitude and latitude, as the map draws a route and as
+//! [`FleetPlan::validate`](crate::vehicle::plan::FleetPlan::validate) checks it for land.
+//! A state is measured in the local east/north metric at its own latitude
+//! ([`metres_per_rad`]): `cross_track_m` is its perpendicular distance from the leg's
+//! line, **positive to the right** (starboard) of the leg's direction, as in a pilot's
+//! cross-track error, and `along_track_m` the distance made good along the leg from its
+//! start. The perpendicular is short and measured where the glider is, so the offset is
+//! accurate to about 1e-4 of itself for offsets of kilometres; the along-track distance
+//! uses one scale for the whole leg and is good to about 1e-3 over 50 km. (A geodesic per
+//! state would cost as much as the engine run itself.) Current components use the same
+//! axes: `along_current_mps` is positive when the current runs with the leg (helping),
+//! `cross_current_mps` when it pushes to the right.
 
 use serde::{Deserialize, Serialize};
 
-use crate::foundation::geo::{GeoPoint, LonLat, inverse, rad_from_deg};
+use crate::foundation::geo::{GeoPoint, LonLat, inverse, metres_per_rad, rad_from_deg, wrap_pi};
 use crate::vehicle::engine::State;
 use crate::vehicle::plan::{Plan, PlanError};
 
@@ -45,41 +48,50 @@ pub struct PlanTrackSample {
     pub cross_current_mps: Option<f64>,
 }
 
-/// One geodesic leg, seen from its start.
+/// One leg, straight in longitude and latitude.
 #[derive(Debug, Clone, Copy)]
 struct Leg {
     start: LonLat,
-    /// The leg's azimuth at its start (radians clockwise from north), or `None` for a leg
-    /// shorter than [`MIN_LEG_M`].
-    azimuth_rad: Option<f64>,
+    /// End minus start (radians of longitude, wrapped, and of latitude).
+    d_lon_rad: f64,
+    d_lat_rad: f64,
+    /// Whether the leg is at least [`MIN_LEG_M`] long (otherwise it has no direction).
+    directed: bool,
 }
 
 impl Leg {
     fn new(start: LonLat, end: LonLat) -> Self {
-        let azimuth_rad = inverse(start, end)
-            .ok()
-            .filter(|g| g.distance_m >= MIN_LEG_M)
-            .map(|g| g.azimuth1_rad);
-        Self { start, azimuth_rad }
+        let d_lon_rad = wrap_pi(end.lon_rad - start.lon_rad);
+        let d_lat_rad = end.lat_rad - start.lat_rad;
+        let (e, n) = metres_per_rad(0.5 * (start.lat_rad + end.lat_rad));
+        Self {
+            start,
+            d_lon_rad,
+            d_lat_rad,
+            directed: libm::hypot(d_lon_rad * e, d_lat_rad * n) >= MIN_LEG_M,
+        }
     }
 
     fn measure(&self, leg: usize, s: &State) -> PlanTrackSample {
         let p = LonLat::new(rad_from_deg(s.lon_deg), rad_from_deg(s.lat_deg));
-        let (d_m, theta_rad) = inverse(self.start, p).map_or((0.0, 0.0), |g| (g.distance_m, g.azimuth1_rad));
+        let (e, n) = metres_per_rad(p.lat_rad);
+        let (px, py) = (
+            wrap_pi(p.lon_rad - self.start.lon_rad) * e,
+            (p.lat_rad - self.start.lat_rad) * n,
+        );
+        let (lx, ly) = (self.d_lon_rad * e, self.d_lat_rad * n);
+        let len = libm::hypot(lx, ly);
         let current = s.current_u_mps.zip(s.current_v_mps);
-        let (along_track_m, cross_track_m, along, cross) = match self.azimuth_rad {
-            Some(leg_rad) => {
-                // The leg's unit vector, east and north, at the state (the current's axes).
-                let (ex, ey) = (libm::sin(leg_rad), libm::cos(leg_rad));
-                let off = theta_rad - leg_rad;
-                (
-                    d_m * libm::cos(off),
-                    d_m * libm::sin(off),
-                    current.map(|(u, v)| u * ex + v * ey),
-                    current.map(|(u, v)| u * ey - v * ex),
-                )
-            }
-            None => (0.0, d_m, None, None),
+        let (along_track_m, cross_track_m, along, cross) = if self.directed && len > 0.0 {
+            let (ex, ey) = (lx / len, ly / len);
+            (
+                px * ex + py * ey,
+                px * ey - py * ex,
+                current.map(|(u, v)| u * ex + v * ey),
+                current.map(|(u, v)| u * ey - v * ex),
+            )
+        } else {
+            (0.0, libm::hypot(px, py), None, None)
         };
         PlanTrackSample {
             t_s: s.t_s,
@@ -151,9 +163,9 @@ pub fn plan_track(
     let mut legs: Vec<Leg> = points.windows(2).map(|w| Leg::new(w[0], w[1])).collect();
     // A leg with no length (a waypoint on the recovery point, say) continues the line of
     // the leg before it, or else the one after, as a pilot would keep the course.
-    let directed: Vec<usize> = (0..legs.len()).filter(|&k| legs[k].azimuth_rad.is_some()).collect();
+    let directed: Vec<usize> = (0..legs.len()).filter(|&k| legs[k].directed).collect();
     for k in 0..legs.len() {
-        if legs[k].azimuth_rad.is_none()
+        if !legs[k].directed
             && let Some(&j) = directed.iter().rev().find(|&&j| j < k).or_else(|| directed.first())
         {
             legs[k] = legs[j];
@@ -291,27 +303,24 @@ mod tests {
         let west = state(1.0, -87.52, 29.25, 1, Some((0.3, 0.1)));
         let s = plan_track(dep, rec, &p, &[north, west]).unwrap();
         let geo = |a: (f64, f64), b: (f64, f64)| inverse(deg(a.0, a.1), deg(b.0, b.1)).unwrap().distance_m;
-        // North of an eastbound leg is to its left. The leg is a geodesic, which bows
-        // poleward of the parallel by L² tan φ / 8R at its middle (25.7 m here), so the
-        // offset is the meridian arc to 29.02° N less that sag.
+        // North of an eastbound leg (along the parallel, as the map draws it) is to its
+        // left, by the meridian arc to 29.02° N (a geodesic).
         let arc = geo((-87.75, 29.0), (-87.75, 29.02));
-        let l = geo((-88.0, 29.0), (-87.5, 29.0));
-        let sag = l * l * libm::tan(29f64.to_radians()) / (8.0 * 6_371_000.0);
         assert!(
-            (s[0].cross_track_m + arc - sag).abs() < 0.5,
-            "{} vs {arc} - {sag}",
+            (s[0].cross_track_m + arc).abs() < 1e-4 * arc,
+            "{} vs {arc}",
             s[0].cross_track_m
         );
-        assert!((s[0].along_track_m - geo((-88.0, 29.0), (-87.75, 29.0))).abs() < 2e-3 * 24_000.0);
-        // The geodesic leaves the start about 0.1° north of east, so the components are nearly u, −v.
-        let (a, c) = (s[0].along_current_mps.unwrap(), s[0].cross_current_mps.unwrap());
-        assert!((a - 0.3).abs() < 1e-3 && (c + 0.1).abs() < 1e-3, "{a} {c}");
-        // West of a northbound leg (a meridian, itself a geodesic) is to its left too, by
-        // the parallel's arc to within its curvature; the current runs north (along) and
-        // east (right).
+        assert!((s[0].along_track_m - geo((-88.0, 29.0), (-87.75, 29.0))).abs() < 1e-3 * 24_000.0);
+        assert_eq!(
+            (s[0].along_current_mps, s[0].cross_current_mps),
+            (Some(0.3), Some(-0.1))
+        );
+        // West of a northbound leg (a meridian) is to its left too, by the parallel's arc
+        // (a geodesic to within its curvature); the current runs north (along) and east (right).
         let chord = geo((-87.52, 29.25), (-87.5, 29.25));
         assert!(
-            (s[1].cross_track_m + chord).abs() < 1e-3 * chord,
+            (s[1].cross_track_m + chord).abs() < 1e-4 * chord,
             "{} vs {chord}",
             s[1].cross_track_m
         );
