@@ -29,12 +29,16 @@ cp web/*.html web/*.js web/style.css "$dist/"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
 cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson "$dist/data/"
+# The guided lessons (docs/lessons.md): web/lessons/index.json lists the built-in ones.
+mkdir -p "$dist/lessons"
+cp web/lessons/*.json "$dist/lessons/"
 # The service worker's cache is named after every file it may serve, so a build that
 # changes any of them (a page module, the view's wasm) replaces it, not only a new core wasm;
 # it caches every page module for offline use, listed here so the list cannot go stale.
 build=$(find "$dist" -type f ! -name sw.js -print0 | sort -z | xargs -0 cat | sha256sum | cut -c1-16)
 modules=$(cd "$dist" && printf '"%s", ' app/*.js)
-sed -i -e "s/__BUILD__/$build/" -e "s|\"__APP_MODULES__\"|${modules%, }|" "$dist/sw.js"
+lessons=$(cd "$dist" && printf '"%s", ' lessons/*.json)
+sed -i -e "s/__BUILD__/$build/" -e "s|\"__APP_MODULES__\"|${modules%, }|" -e "s|\"__LESSONS__\"|${lessons%, }|" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");
   const [bg, before, out, viewBg] = process.argv.slice(1);

@@ -65,6 +65,8 @@ step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs
 node tests/browser/walk.mjs
+node tests/browser/lessons.mjs
+node tests/browser/gallery.mjs
 node tests/browser/view.mjs
 
 step "no golden file was rewritten (stage or commit a blessed golden before running this)"

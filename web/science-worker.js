@@ -7,14 +7,15 @@
 // A request with another protocol version is answered with an error naming both. The
 // page cancels a long request by terminating this worker and starting a fresh one, the
 // only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
-import init, { WebStudio, current_generators, planners, science_generators, verifyBundle } from "./pkg/glider_web.js";
+import init, { WebStudio, comparisonZip, current_generators, planners, science_generators, verifyBundle } from "./pkg/glider_web.js";
 
 export const PROTOCOL = 1;
 
 /** @typedef {import("./pkg/glider_web.js").WebExperiment} WebExperiment */
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
- *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null}} Args  every op's arguments, by name */
+ *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
+ *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array}}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
@@ -132,16 +133,15 @@ const OPS = {
     if (!scored || scored[0] !== spec) throw new Error("run this experiment first: the reference is shown only after it is scored");
     return JSON.parse(episodeFor(spec).reference_slice(scored[1], t_s, depth_m, n));
   },
-  batch: ({ specs }, id) => specs.map((spec, k) => {
-    const { bundle, files, ...r } = runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length);
-    return r;
-  }),
+  // Each run of a batch comes back whole, so the gallery can show its track and bundle.
+  batch: ({ specs }, id) => specs.map((spec, k) => runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length)),
   importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
   importCurrents: ({ file, spec, vFile }) =>
     JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
   importScience: ({ file, spec }) => JSON.parse(core().import_science(file.name, read(file), spec)),
   importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
   verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),
+  compareBundles: ({ a, b }) => comparisonZip(a.name, a.bytes, b.name, b.bytes),
 };
 
 function read(/** @type {File} */ file) {

@@ -5,8 +5,10 @@ const CACHE = "glider-range-__BUILD__";
 // Every page module (app/*.js): scripts/build-web.sh writes their names in place of the
 // marker, so a module added or renamed cannot be missing offline.
 const APP_MODULES = ["__APP_MODULES__"];
+// The lesson files (web/lessons/*.json), written in by build-web.sh the same way.
+const LESSONS = ["__LESSONS__"];
 const SHELL = [
-  "./", "index.html", "style.css", ...APP_MODULES, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
+  "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
   "pkg/glider_web_bg.wasm", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));

@@ -42,7 +42,7 @@ function schedule() {
 /**
  * Every message's fields, by name (each handler reads its own).
  * @typedef {{canvas: OffscreenCanvas, backend: string, grid: object, depths: Float32Array, meta?: object,
- *   values?: Float32Array, slice?: object | null, runs: object[], name: string, settings: object, width: number,
+ *   values?: Float32Array, slice?: object | null, runs: object[], observed?: string, name: string, settings: object, width: number,
  *   height: number, dh: number, de: number, dx: number, dy: number, factor: number, x: number, y: number,
  *   frames: number, orbit: boolean}} Args
  */
@@ -58,7 +58,7 @@ const handlers = {
   field({ meta, values }) { theView().set_field(meta ? JSON.stringify(meta) : undefined, values || new Float32Array(0)); },
   curtain({ meta, values }) { theView().set_curtain(meta ? JSON.stringify(meta) : undefined, values || new Float32Array(0)); },
   currents({ slice }) { theView().set_currents(JSON.stringify(slice ?? null)); },
-  runs({ runs }) { theView().set_runs(JSON.stringify(runs)); },
+  runs({ runs, observed }) { theView().set_runs(JSON.stringify(runs), observed); },
   fixture({ name }) { theView().load_fixture(name); },
   settings({ settings }) { theView().set_settings(JSON.stringify(settings)); },
   resize({ width, height }) { theView().resize(width, height); },
@@ -68,6 +68,7 @@ const handlers = {
   preset({ name }) { theView().preset(name); },
   pick({ x, y }) { return JSON.parse(theView().pick(x, y)); },
   legend() { return JSON.parse(theView().legend()); },
+  camera() { return JSON.parse(theView().camera()); },
   // Draws now (not at the next animation frame) and reports the frame's counts.
   draw() { frame(); return lastStats; },
   // Frame time: `frames` frames, each orbiting a little so tile selection reruns and each
@@ -95,7 +96,7 @@ self.onmessage = async (e) => {
   const { id, type, ...args } = e.data;
   try {
     const value = await handlers[type](args);
-    if (!["pick", "legend", "draw", "bench"].includes(type)) schedule();
+    if (!["pick", "legend", "camera", "draw", "bench"].includes(type)) schedule();
     self.postMessage({ id, ok: true, value });
   } catch (err) {
     self.postMessage({ id, ok: false, error: message(err) });

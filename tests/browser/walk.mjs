@@ -63,6 +63,12 @@ try {
   watch(page);
   await page.goto(url);
   await ready(page);
+  // A first visit opens in learning mode; this walk is a researcher's, through every field.
+  check((await page.getAttribute("body", "data-mode")) === "learning" && !(await page.isVisible("#m-start")),
+    "a first visit opens in learning mode, with the rarely changed mission fields folded away");
+  await page.click("#mode-switch");
+  check(await page.isVisible("#card-body dd.researcher") && (await page.getAttribute("#mode-switch", "aria-pressed")) === "true",
+    "the researcher view shows the checksums and provenance");
   const base = await digest(page);
 
   // 1 Bathymetry.
@@ -254,11 +260,14 @@ try {
     const k0 = Math.cos(((g.deployment.lat_deg + g.recovery.lat_deg) / 2) * Math.PI / 180), km = 111.32;
     const a = [g.deployment.lon_deg * k0 * km, g.deployment.lat_deg * km], b = [g.recovery.lon_deg * k0 * km, g.recovery.lat_deg * km];
     const along = (x, y) => ((x - a[0]) * (b[0] - a[0]) + (y - a[1]) * (b[1] - a[1])) / ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2);
-    let changed = 0, farthest = 0, first = 1, last = 0;
+    let changed = 0, darkened = 0, farthest = 0, first = 1, last = 0;
     for (let py = 0; py < c.height; py++) {
       for (let px = 0; px < c.width; px++) {
         const o = (py * c.width + px) * 4;
         if (now[o] === before[o] && now[o + 1] === before[o + 1] && now[o + 2] === before[o + 2]) continue;
+        // `before` is the corridor drawn, `now` without it: inside, the warm tint had raised
+        // red on the blue sea; outside, everything had been darkened.
+        if (now[o] >= before[o]) { darkened++; continue; }
         const [lon, lat] = p.inv(px + 0.5, py + 0.5), x = lon * k0 * km, y = lat * km;
         const t = Math.max(0, Math.min(1, along(x, y)));
         farthest = Math.max(farthest, Math.hypot(x - (a[0] + t * (b[0] - a[0])), y - (a[1] + t * (b[1] - a[1]))));
@@ -266,12 +275,12 @@ try {
         changed++;
       }
     }
-    return { changed, farthest, first, last };
+    return { changed, darkened, farthest, first, last };
   });
-  check(layer && layer.shown && layer.inside > 0 && layer.outside > layer.inside && band.changed > 1000 && band.farthest < 8 + 1.5
+  check(layer && layer.shown && layer.inside > 0 && layer.outside > layer.inside && band.changed > 1000 && band.darkened > band.changed && band.farthest < 8 + 1.5
     && band.first < 0.05 && band.last > 0.95,
     `a survey corridor is drawn: ${corridorInfo} ${layer ? `${layer.inside} of ${layer.inside + layer.outside} cells inside` : "no segments layer"}; `
-    + `${band.changed} map pixels tinted, all within ${band.farthest.toFixed(2)} km of the line, from ${band.first.toFixed(2)} to ${band.last.toFixed(2)} along it`);
+    + `${band.changed} map pixels tinted, all within ${band.farthest.toFixed(2)} km of the line, from ${band.first.toFixed(2)} to ${band.last.toFixed(2)} along it; ${band.darkened} outside darkened`);
 
   // 5 Routes: a hand-drawn waypoint in water, one on land refused, an imported plan.
   await page.click("#tab-routes");
@@ -378,7 +387,7 @@ try {
   // A fleet of two with responsibility partitions: both gliders fly and are scored.
   await page.fill("#m-fleet", "2");
   await page.click("#mission-apply");
-  await until(page, () => document.getElementById("preflight").textContent.includes("Preflight g2"));
+  await until(page, () => document.getElementById("preflight").textContent.includes("glider 2 ("));
   await page.click("#tab-segments");
   await page.selectOption("#segments-mode", "partition");
   await page.click("#segments-apply");
@@ -396,7 +405,7 @@ try {
   await page.fill("#m-fleet", "1");
   await page.click("#mission-apply");
   // A mission edit leaves the episode digest alone: wait for the preflight it changes.
-  await until(page, () => !document.getElementById("preflight").textContent.includes("Preflight g2"));
+  await until(page, () => !document.getElementById("preflight").textContent.includes("glider 2 ("));
 
   // 7 Simulate and 8 Validate: the default spec flies to the golden fingerprint and bundle.
   const fp = await runInPage(page);
@@ -595,8 +604,17 @@ try {
   check(await page.evaluate(() => document.activeElement.id === "tab-science" && !document.getElementById("panel-science").hidden),
     "the tabs are reachable and switched with the keyboard (arrow keys)");
   await page.keyboard.press("Tab");
+  // The panel's explanation comes first, and its glossary terms are controls: Enter explains one.
+  const term = await page.evaluate(() => document.activeElement.dataset.term);
+  await page.keyboard.press("Enter");
+  const said = await page.textContent("#glossary-pop");
+  check(term === "prior" && said.startsWith("prior: What is believed") && await page.isVisible("#glossary-pop"),
+    `Tab moves from the tab strip into the open panel, to its first glossary term; Enter explains it (${said.slice(0, 40)}…)`);
+  await page.keyboard.press("Escape");
+  check(!(await page.isVisible("#glossary-pop")) && (await page.evaluate(() => document.activeElement.dataset.term)) === "prior", "Escape closes the explanation and keeps the focus on the term");
+  for (let k = 0; k < 3; k++) await page.keyboard.press("Tab");
   const next = await page.evaluate(() => document.activeElement.id);
-  check(next === "science-mode", `Tab moves from the tab strip to the open panel's first control (#${next})`);
+  check(next === "science-mode", `past the terms, Tab reaches the panel's first form control (#${next})`);
   const view = () => page.evaluate(() => window.gliderRange.map.extent());
   const before = await view();
   await page.focus("#map");

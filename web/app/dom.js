@@ -109,6 +109,18 @@ export function sayNear(origin, text) {
 }
 
 /**
+ * A refusal that is not an edit (a button asked for something it cannot have yet): in the
+ * tab's alert paragraph, and beside the control that asked, where the eye is.
+ * @param {string} alertId
+ * @param {HTMLElement | null} origin
+ * @param {string} text
+ */
+export function refuse(alertId, origin, text) {
+  say(alertId, text);
+  sayNear(origin, text);
+}
+
+/**
  * After deleting row `k` of a list re-rendered from the spec, focus stays in the list: on
  * the delete button (`[data-key="…"]`) now at `k`, else the last one, else `fallbackId`.
  * @param {string} containerId

@@ -91,7 +91,12 @@ function cardRows(/** @type {State} */ st) {
 function showCard(/** @type {State} */ st) {
   if (!st.built) return;
   $("card-title").textContent = `Persisted object — ${($(`tab-${st.tab}`).textContent || "").replace(/^\d /, "")}`;
-  $("card-body").innerHTML = cardRows(st).map(([k, v]) => `<dt>${esc(k)}</dt><dd>${v}</dd>`).join("");
+  // Checksums and provenance records are for researchers; learning mode folds them away.
+  const technical = new Set(["sha256", "provenance", "fingerprint", "episode", "episode digest"]);
+  $("card-body").innerHTML = cardRows(st).map(([k, v]) => {
+    const c = technical.has(k) ? ' class="researcher"' : "";
+    return `<dt${c}>${esc(k)}</dt><dd${c}>${v}</dd>`;
+  }).join("");
 }
 
 /** Shows tab `name`'s panel, tells the store, and moves focus to its tab when asked. */

@@ -9,6 +9,9 @@ import { $, say } from "./dom.js";
 import { addPolygon, bindEnvironment, setWindow } from "./environment.js";
 import { bindFiles } from "./files.js";
 import { bindFrame, status } from "./frame.js";
+import { bindGallery } from "./gallery.js";
+import { bindGlossary } from "./glossary.js";
+import { bindLessons } from "./lessonpanel.js";
 import { MissionMap } from "./map.js";
 import { bindMapLayers } from "./maplayers.js";
 import { loadSession, saveSession } from "./persist.js";
@@ -19,6 +22,7 @@ import { createStore } from "./store.js";
 import { bindTask, setWaypoints } from "./task.js";
 import { pointerText } from "./readout.js";
 import { bindView } from "./view.js";
+import { bindPlanTrack, predicted } from "./plantrack.js";
 
 const workerUrl = new URL("../science-worker.js", import.meta.url);
 const client = new ScienceClient(workerUrl);
@@ -30,6 +34,7 @@ const map = new MissionMap(canvas, {
   onWindow: (box) => setWindow(store, box),
   onPolygon: (pts) => addPolygon(store, pts),
   onWaypoints: (wps, how) => setWaypoints(store, map, wps, how),
+  onPredict: (at) => predicted(map, at),
 });
 
 function bind() {
@@ -38,8 +43,12 @@ function bind() {
   bindEnvironment(store);
   bindTask(store, map, (specs, size, onProgress) => runPool(workerUrl, specs, size, onProgress));
   bindResults(store, map);
+  bindPlanTrack(store, map);
+  bindGlossary();
+  bindGallery(store, map);
   bindView(store);
   bindFiles();
+  bindLessons(store);
   $("map-in").addEventListener("click", () => map.zoomBy(0.8));
   $("map-out").addEventListener("click", () => map.zoomBy(1.25));
   $("map-view").addEventListener("click", () => {

@@ -28,6 +28,8 @@
  * @property {import("./types.js").CurrentSlice} [currents]
  * @property {LonLat[]} [observations]
  * @property {{points: LonLat[], colour: string, width?: number}[]} [tracks]
+ * @property {{at: LonLat, colour: string, label: string, to?: LonLat}[]} [marks]  labelled points of the run (a
+ *   prediction, where the glider was, the farthest point off the plan), each with an optional line to another point
  * @property {number[][][]} [otherPlans]
  * @property {LonLat[][]} [otherGliders]
  * @property {(Partial<import("./types.js").Waypoint> & {lon_deg: number, lat_deg: number})[] | null} [plan]  the first glider's waypoints
@@ -40,10 +42,11 @@
  * @property {(pts: LonLat[]) => void} [onPolygon]  a no-go polygon closed
  * @property {(wps: NonNullable<Layers["plan"]>, how: string) => void} [onWaypoints]  waypoints added, moved or deleted
  * @property {(lon: number, lat: number) => void} [onStatus]  the position under the pointer (degrees)
+ * @property {(at: LonLat) => void} [onPredict]  a prediction marked (in the "predict" mode)
  */
 
 /** Layers a tab turns on (`MissionMap.shown`); the rest are always drawn. */
-const TAB_LAYERS = new Set(["currents", "science", "reference", "segments", "tracks", "observations"]);
+const TAB_LAYERS = new Set(["currents", "science", "reference", "segments", "tracks", "observations", "marks"]);
 const ISOBATHS_M = [20, 50, 100, 200, 500, 1000, 2000, 3000];
 /** @type {[number, number[]][]} */
 const OCEAN = [[0, [214, 240, 246]], [50, [160, 210, 228]], [200, [104, 170, 206]], [1000, [55, 110, 170]], [3500, [30, 50, 110]]];
@@ -131,17 +134,17 @@ export class MissionMap {
    * @param {HTMLCanvasElement} canvas
    * @param {MapCallbacks} callbacks
    */
-  constructor(canvas, { onWindow, onPolygon, onWaypoints, onStatus }) {
+  constructor(canvas, { onWindow, onPolygon, onWaypoints, onStatus, onPredict }) {
     this.canvas = canvas;
     const g = canvas.getContext("2d");
     if (!g) throw new Error("the map's canvas has no 2D context");
     this.g = g;
-    this.cb = { onWindow, onPolygon, onWaypoints, onStatus };
+    this.cb = { onWindow, onPolygon, onWaypoints, onStatus, onPredict };
     /** @type {Layers} */
     this.layers = {};
     /** @type {Set<string>} */
     this.shown = new Set();
-    /** @type {"none" | "window" | "nogo" | "waypoints"} */
+    /** @type {"none" | "window" | "nogo" | "waypoints" | "predict"} */
     this.mode = "none";
     /** @type {"window" | "region"} */
     this.view = "window";
@@ -315,8 +318,10 @@ export class MissionMap {
       g.fillText("EVALUATOR-ONLY REFERENCE (shown after scoring)", 12, 20);
     }
     if (L.segments) {
-      const pal = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]];
-      this.drawGrid(L.segments, function segments(k) { return k < 0 ? null : [...pal[k % pal.length], 70]; }, false);
+      // Warm colours stand out on the blue ocean; outside every segment is darkened, so a
+      // corridor or a reachable region is seen at once.
+      const pal = [[255, 127, 14], [148, 103, 189], [44, 160, 44], [214, 39, 40], [140, 86, 75], [227, 119, 194]];
+      this.drawGrid(L.segments, function segments(k) { return k < 0 ? [15, 23, 42, 90] : [...pal[k % pal.length], 110]; }, false);
     }
     for (const part of L.coast || []) this.line(part, "#3b3b3b", 0.8);
     for (const zone of L.noGo || []) {
@@ -338,6 +343,10 @@ export class MissionMap {
       for (const o of L.observations) this.dot(o, "rgba(120,40,160,0.45)", 1.5);
     }
     for (const t of L.tracks || []) this.line(t.points, t.colour, t.width || 2);
+    for (const m of L.marks || []) {
+      if (m.to) this.line([m.at, m.to], m.colour, 1.5, [2, 3]);
+      this.dot(m.at, m.colour, 5, m.label);
+    }
     for (const other of L.otherPlans || []) this.line(other, "#7a8799", 1.2, [3, 4]);
     for (const [dep, rec] of L.otherGliders || []) { this.dot(dep, "#1a8f3c", 4); this.dot(rec, "#c2410c", 4); }
     if (L.plan) {
@@ -441,6 +450,8 @@ export class MissionMap {
       const box = { west_deg: Math.min(a[0], b[0]), south_deg: Math.min(a[1], b[1]), east_deg: Math.max(a[0], b[0]), north_deg: Math.max(a[1], b[1]) };
       if (box.east_deg - box.west_deg > 0.01 && box.north_deg - box.south_deg > 0.01) this.cb.onWindow?.(box);
       this.draw();
+    } else if (this.mode === "predict") {
+      this.cb.onPredict?.(p);
     } else if (this.mode === "nogo") {
       this.draft.push(p); this.draw();
     } else if (this.mode === "waypoints") {

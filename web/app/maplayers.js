@@ -15,7 +15,7 @@ import { planWaypoints } from "./edits.js";
 /** The tab-scoped layers (map.js `TAB_LAYERS`) each tab shows. */
 const SHOWN_IN = /** @type {Record<string, string[]>} */ ({
   currents: ["currents"], science: ["science"], segments: ["segments"],
-  simulate: ["tracks", "observations"], validate: ["reference", "tracks", "observations"],
+  simulate: ["tracks", "observations", "marks"], validate: ["reference", "tracks", "observations", "marks"],
 });
 /** The buttons that put the map in an editing mode, and the mode each one turns on. */
 const DRAW_BUTTONS = /** @type {const} */ ([["draw-window", "window"], ["nogo-draw", "nogo"], ["route-draw", "waypoints"]]);

@@ -1,11 +1,36 @@
 // Plots with uPlot (vendored from npm, pinned in package.json): the depth–time sawtooth
-// with the seabed and the observations, and the session's skill-versus-distance scatter.
+// with the seabed, the observations and a playback cursor, the plan-versus-track offset and
+// current components, and the session's skill-versus-distance scatter.
 import uPlot from "../vendor/uPlot.esm.js";
 
 /** @typedef {import("./types.js").TrackRow} TrackRow */
 
 /** @type {Map<HTMLElement, uPlot>} */
 const charts = new Map();
+/** The playback time (h) each plot marks with a vertical line. */
+/** @type {Map<HTMLElement, number>} */
+const cursors = new Map();
+
+/** A draw hook: a vertical line at the plot's playback time, labelled. */
+function cursorHook(/** @type {HTMLElement} */ el) {
+  return (/** @type {uPlot} */ u) => {
+    const h = cursors.get(el);
+    if (h == null) return;
+    const x = u.valToPos(h, "x", true), g = u.ctx;
+    g.save();
+    g.strokeStyle = "#d97706"; g.lineWidth = 2 * devicePixelRatio;
+    g.beginPath(); g.moveTo(x, u.bbox.top); g.lineTo(x, u.bbox.top + u.bbox.height); g.stroke();
+    g.fillStyle = "#92400e"; g.font = `${12 * devicePixelRatio}px system-ui`;
+    g.fillText(`${h.toFixed(1)} h`, x + 4 * devicePixelRatio, u.bbox.top + 14 * devicePixelRatio);
+    g.restore();
+  };
+}
+
+/** Moves a plot's playback line to `hours` (the playback slider). */
+export function setPlaybackCursor(/** @type {HTMLElement} */ el, /** @type {number} */ hours) {
+  cursors.set(el, hours);
+  charts.get(el)?.redraw(false, false);
+}
 
 /**
  * @param {HTMLElement} el
@@ -44,6 +69,7 @@ export function depthTime(el, track, observations, width = 640) {
     title: "Depth–time: executed dive/climb cycle",
     width, height: 300,
     scales: { x: { time: false } },
+    hooks: { draw: [cursorHook(el)] },
     axes: [{ label: "mission time (h)" }, { label: "depth (m, up is 0)" }],
     series: [
       {},
@@ -52,6 +78,30 @@ export function depthTime(el, track, observations, width = 640) {
       { label: "observation", stroke: "#7b2cbf", paths: () => null, points: { show: true, size: 4, fill: "#7b2cbf" } },
     ],
   }, [t, depth, seabed, obs]);
+}
+
+/**
+ * The cross-track offset (km, right of the plan positive) and the current's along- and
+ * across-route components (m/s) against time: plan_track.csv of one glider.
+ * @param {HTMLElement} el
+ * @param {TrackRow[]} rows
+ */
+export function crossTrackPlot(el, rows, width = 640) {
+  const t = rows.map((r) => Number(r.t_s) / 3600);
+  const num = (/** @type {string} */ v) => (v === "" ? null : Number(v));
+  return mount(el, {
+    title: "Plan versus track: how far off the plan, and the current along and across it",
+    width, height: 280,
+    scales: { x: { time: false }, km: {}, mps: {} },
+    axes: [{ label: "mission time (h)" }, { scale: "km", label: "off the plan (km, + right)" },
+      { scale: "mps", side: 1, label: "current (m/s)", grid: { show: false } }],
+    series: [
+      {},
+      { label: "off the plan (km)", scale: "km", stroke: "#b45309", width: 2 },
+      { label: "current along the route (m/s, + helps)", scale: "mps", stroke: "#0b6bcb", width: 1 },
+      { label: "current across (m/s, + to the right)", scale: "mps", stroke: "#7b2cbf", width: 1, dash: [4, 3] },
+    ],
+  }, [t, rows.map((r) => Number(r.cross_track_m) / 1000), rows.map((r) => num(r.along_current_mps)), rows.map((r) => num(r.cross_current_mps))]);
 }
 
 /**

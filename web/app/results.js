@@ -3,10 +3,11 @@
 // artifacts and the bundle, every run of the session in a table and a scatter, "change one
 // thing", spec.json, the share link, the evaluator-only reference after scoring, and bundle
 // re-import). A run's artifacts go into the store; the tables and plots follow it.
-import { $, button, commitIn, esc, field, input, say, sayNear, value } from "./dom.js";
+import { $, button, commitIn, esc, field, input, refuse, say, sayNear, value } from "./dom.js";
 import { runLabel, runRecord, variant } from "./edits.js";
 import { valueRange } from "./map.js";
-import { depthTime, skillScatter } from "./plots.js";
+import { depthTime, setPlaybackCursor, skillScatter } from "./plots.js";
+import { archiveRun, bundleDigest, parseCsv } from "./gallery.js";
 import { hashFor } from "./share.js";
 
 /** @typedef {import("./store.js").Store} Store */
@@ -16,13 +17,6 @@ import { hashFor } from "./share.js";
 /** @typedef {import("./types.js").RunRecord} RunRecord */
 
 const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
-
-/** Rows of a CSV artifact (track.csv, observations.csv) by column name. */
-function parseCsv(/** @type {string} */ text) {
-  const [header, ...rows] = text.trim().split("\n");
-  const keys = header.split(",");
-  return rows.map((r) => Object.fromEntries(r.split(",").map((v, i) => [keys[i], v])));
-}
 
 const fmt = (/** @type {unknown} */ v, d = 3) => (v == null ? "—" : typeof v === "number" ? v.toFixed(d) : String(v));
 
@@ -42,8 +36,8 @@ function metricRows(/** @type {Metrics} */ m) {
     ["dive", "mean observation depth", m.mean_observation_depth_m == null ? "—" : `${m.mean_observation_depth_m.toFixed(1)} m`],
     ["dive", "min altitude", m.min_altitude_m == null ? "—" : `${m.min_altitude_m.toFixed(1)} m`],
     ["dive", "accepted observations", `${m.accepted_observations} of ${m.total_observations}`],
-    ["dive", "pump work (energy proxy)", m.pump_work_j == null ? "— (kinematic tier)" : `${(m.pump_work_j / 1000).toFixed(1)} kJ`],
-    ["science", "skill S_rec", m.skill == null ? "— (no science objective)" : m.skill.toFixed(6)],
+    ["dive", "pump work (energy proxy)", m.pump_work_j == null ? "— (only with a Slocum flight model)" : `${(m.pump_work_j / 1000).toFixed(1)} kJ`],
+    ["science", "skill S_rec (how much the map improved: 0 none, 1 perfect)", m.skill == null ? "— (no science objective)" : m.skill.toFixed(6)],
     ["science", "RMSE prior → posterior", `${fmt(m.rmse_prior, 4)} → ${fmt(m.rmse_post, 4)}`],
     ["science", "observations per lattice point", fmt(m.obs_to_lattice_ratio)],
   ];
@@ -52,11 +46,6 @@ function metricRows(/** @type {Metrics} */ m) {
 function download(/** @type {string} */ name, /** @type {BlobPart} */ data, /** @type {string} */ type) {
   const url = URL.createObjectURL(new Blob([data], { type }));
   return `<a href="${url}" download="${esc(name)}">${esc(name)}</a>`;
-}
-
-async function sha256(/** @type {Uint8Array} */ bytes) {
-  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", /** @type {Uint8Array<ArrayBuffer>} */ (bytes)));
-  return [...h].map((b) => b.toString(16).padStart(2, "0")).join("");
 }
 
 /** The fingerprint, episode and metrics of a run (a restored one has nothing more). */
@@ -76,7 +65,7 @@ function showRun(/** @type {State} */ st) {
   $("downloads").innerHTML = `Artifacts: ${Object.entries(files).map(([n, t]) => download(n, t, n.endsWith(".json") ? "application/json" : "text/plain")).join(" ")}`;
   const name = `${st.session.spec.base}-${r.planner}-${r.fingerprint.slice(7, 15)}.zip`;
   $("bundle").innerHTML = `Bundle: <a id="bundle-link" href="${URL.createObjectURL(new Blob([/** @type {Uint8Array<ArrayBuffer>} */ (result.bundle)], { type: "application/zip" }))}" download="${name}">${name}</a>
-    (${result.bundle.length} bytes, <code id="bundle-digest">sha256:${st.bundleSha}</code>)`;
+    (${result.bundle.length} bytes<span class="researcher">, <code id="bundle-digest">sha256:${st.bundleSha}</code></span>)`;
   const hours = Number(track[track.length - 1].t_s) / 3600;
   const playback = input("playback");
   playback.max = String(Math.ceil(hours));
@@ -86,6 +75,7 @@ function showRun(/** @type {State} */ st) {
   const first = track[0].glider_id;
   depthTime($("depth-plot"), track.filter((s) => s.glider_id === first), obs.filter((o) => o.glider_id === first),
     Math.min(700, $("depth-plot").clientWidth || 640));
+  setPlaybackCursor($("depth-plot"), hours);
 }
 
 /**
@@ -102,15 +92,10 @@ function showStale(/** @type {State} */ st) {
   }
 }
 
-/** The runs table, the scatter, and the last comparison. */
+/** The scatter of every run, and the last comparison (the runs table is the gallery's). */
 function showSession(/** @type {State} */ st) {
   if (!st.session) return;
   const runs = st.session.runs;
-  const body = $("runs").querySelector("tbody");
-  if (body) {
-    body.innerHTML = runs.map((r, k) => `<tr><td>${k + 1}</td><td>${esc(r.label)}</td><td>${esc(r.planner)}</td>
-      <td>${fmt(r.metrics.skill, 4)}</td><td>${r.metrics.executed_distance_km.toFixed(2)}</td><td>${r.metrics.recovered}</td><td><code>${esc(r.fingerprint.slice(0, 19))}…</code></td></tr>`).join("");
-  }
   if (runs.some((r) => r.metrics.skill != null)) skillScatter($("scatter"), runs, Math.min(700, $("scatter").clientWidth || 640));
   if (st.session.compare) showCompare(st.session.compare);
 }
@@ -150,7 +135,7 @@ async function run(/** @type {Store} */ store) {
     const spec = structuredClone(session.spec);
     const value = await store.client.request("run", { spec: JSON.stringify(spec) }, store.progress);
     // The bundle's digest is ready before the run is shown, so a shown run is complete.
-    const bundleSha = await sha256(value.bundle);
+    const bundleSha = await bundleDigest(value.bundle);
     const r = runRecord(value, spec, runLabel(spec));
     session.runs.push(r);
     session.last = r;
@@ -158,9 +143,11 @@ async function run(/** @type {Store} */ store) {
     store.changed("session");
     await store.save();
     say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms. ${howItEnded(r, spec)}`);
+    await archiveRun(value, r.label, bundleSha);
   } catch (e) {
     const cancelled = e instanceof Error && "cancelled" in e;
-    say(cancelled ? "run-status" : "simulate-error", cancelled ? "Cancelled; the experiment is unchanged." : `The run failed: ${message(e)}`);
+    if (cancelled) say("run-status", "Cancelled; the experiment is unchanged.");
+    else refuse("simulate-error", $("run"), `The run failed: ${message(e)}`);
   } finally {
     button("run").disabled = false;
     store.progress(null);
@@ -171,19 +158,20 @@ async function varyRun(/** @type {Store} */ store) {
   say("validate-error", "");
   const session = store.state.session, hello = store.state.hello;
   const a = session?.last;
-  if (!session || !hello || !a || !a.spec) { say("validate-error", "Run a mission first: the variant duplicates the last run."); return; }
+  if (!session || !hello || !a || !a.spec) { refuse("validate-error", $("vary-run"), "Run a mission first: the variant duplicates the last run."); return; }
   const factor = value("vary-factor"), v = value("vary-value");
   let spec;
-  try { spec = variant(a.spec, factor, v, hello.divePresets); } catch (e) { say("validate-error", `Not run: ${message(e)}.`); return; }
+  try { spec = variant(a.spec, factor, v, hello.divePresets); } catch (e) { refuse("validate-error", $("vary-value"), `Not run: ${message(e)}.`); return; }
   try {
     const got = await store.client.request("run", { spec: JSON.stringify(spec) }, store.progress);
     const b = runRecord(got, spec, `variant: ${factor} = ${v}`);
     session.runs.push(b);
+    await archiveRun(got, b.label, await bundleDigest(got.bundle));
     session.compare = { a, b, factor, value: v };
     store.changed("session");
     await store.save();
   } catch (e) {
-    say("validate-error", `The variant was not run: ${message(e)}. Your experiment is unchanged.`);
+    refuse("validate-error", $("vary-run"), `The variant was not run: ${message(e)}. Your experiment is unchanged.`);
   } finally { store.progress(null); }
 }
 
@@ -226,6 +214,7 @@ function playback(/** @type {State} */ st, /** @type {MissionMap} */ map) {
   const at = pts[pts.length - 1];
   if (at) map.dot(at, "#ffcc00", 6, `${value("playback")} h`);
   $("playback-time").textContent = `t = ${Number(value("playback")).toFixed(1)} h of ${input("playback").max} h`;
+  setPlaybackCursor($("depth-plot"), Number(value("playback")));
 }
 
 async function checkBundle(/** @type {Store} */ store) {

@@ -5,7 +5,8 @@
 // Mission (clock, fleet, deployment and recovery, vehicle and flight model, dive policy,
 // sensor; preflight). Handlers read their forms into values, turn them into spec edits with
 // edits.js and commit them; the forms follow the spec through the store.
-import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
+import { archiveRun, bundleDigest } from "./gallery.js";
+import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, refuse, say, value } from "./dom.js";
 import {
   diveChoice, keptRoute, missionEdit, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
   waypointDeleted, waypointEdited, withManualRoute, withRoute,
@@ -121,14 +122,16 @@ function fill(/** @type {State} */ st) {
   say("preflight", pf
     ? pf.map((p, k) => {
       const r = st.plan?.budget?.[k];
-      const route = r ? ` The route as planned: ${r.route_km.toFixed(3)} km, ${r.still_water_h.toFixed(2)} h through still water, slack ${r.slack_h.toFixed(2)} h.` : "";
-      return `Preflight ${p.glider_id}: deployment–recovery ${p.separation_km.toFixed(3)} km; no-current lower bound ${p.lower_bound_h.toFixed(3)} h; slack ${p.slack_h.toFixed(2)} h in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.${route}`;
+      const route = r ? ` The route as planned: ${r.route_km.toFixed(3)} km, ${r.still_water_h.toFixed(2)} h through still water, ${r.slack_h.toFixed(2)} h to spare.` : "";
+      return `Preflight, glider ${k + 1} (${p.glider_id}): deployment to recovery is ${p.separation_km.toFixed(3)} km in a straight line, so with no current it needs at least ${p.lower_bound_h.toFixed(3)} h (the lower bound), leaving ${p.slack_h.toFixed(2)} h to spare in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.${route}`;
     }).join(" ")
     : `Preflight refuses this mission: ${st.built?.preflightError ?? "not built"}`);
   $("preflight").className = !pf || (st.plan?.budget ?? []).some((r) => r.slack_h < 0) ? "error" : "";
   const seg = st.built?.segments;
   if (st.built) {
-    say("segments-info", seg ? `Segments: ${seg.names.join(", ")}${seg.targets.length ? `; targets ${seg.targets.map((t) => t.name).join(", ")}` : ""}.` : `Segments: ${st.built.segmentsError}`);
+    const inside = seg ? seg.cell.filter((c) => c >= 0).length : 0;
+    const cover = seg && inside < seg.cell.length ? ` They cover ${inside} of ${seg.cell.length} grid cells, shaded on the map; the rest is darkened.` : "";
+    say("segments-info", seg ? `Segments: ${seg.names.join(", ")}${seg.targets.length ? `; targets ${seg.targets.map((t) => t.name).join(", ")}` : ""}.${cover}` : `Segments: ${st.built.segmentsError}`);
   }
 }
 
@@ -165,7 +168,7 @@ function bindRoutes(store, map, pool) {
   const st = store.state;
   $("route-apply").addEventListener("click", async () => {
     const seed = num("route-seed");
-    if (!Number.isInteger(seed) || seed < 0 || seed > 4294967295) { say("routes-error", "Seed must be a whole number from 0 to 4294967295."); return; }
+    if (!Number.isInteger(seed) || seed < 0 || seed > 4294967295) { refuse("routes-error", $("route-seed"), "Seed must be a whole number from 0 to 4294967295."); return; }
     const planner = value("planner");
     // A hand-drawn route is never lost to a planner: it is kept for comparison first.
     const session = st.session;
@@ -234,21 +237,24 @@ async function runKept(/** @type {Store} */ store, /** @type {Pool} */ pool) {
   const session = store.state.session;
   if (!session) return;
   const kept = session.kept;
-  if (!kept.length) { say("routes-error", "Keep a route first."); return; }
+  if (!kept.length) { refuse("routes-error", $("routes-run"), "Keep a route first."); return; }
   const specs = kept.map((k) => withRoute(session.spec, k.route));
   const workers = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
   say("routes-info", `Running ${specs.length} routes on ${workers} workers…`);
   try {
     const t0 = performance.now();
     const results = await pool(specs.map((s) => JSON.stringify(s)), workers, (p) => say("routes-info", `${p.stage} (${workers} workers)…`));
-    results.forEach((v, i) => {
+    for (const [i, v] of results.entries()) {
       kept[i].skill = v.metrics.skill; kept[i].distance = v.metrics.executed_distance_km;
-      session.runs.push(runRecord(v, specs[i], `kept route: ${kept[i].name}`));
-    });
-    say("routes-info", `Ran ${specs.length} routes on ${workers} workers in ${(performance.now() - t0).toFixed(0)} ms.`);
+      const r = runRecord(v, specs[i], `kept route: ${kept[i].name}`);
+      session.runs.push(r);
+      await archiveRun(v, r.label, await bundleDigest(v.bundle));
+    }
+    say("routes-info", `Ran ${specs.length} routes on ${workers} workers in ${(performance.now() - t0).toFixed(0)} ms. ` +
+      "Validate's table of runs shows each one's track (Show) or two together (overlay).");
     store.changed("session");
     await store.save();
-  } catch (e) { say("routes-error", `The kept routes did not run: ${message(e)}`); }
+  } catch (e) { refuse("routes-error", $("routes-run"), `The kept routes did not run: ${message(e)}`); }
 }
 
 function bindMission(/** @type {Store} */ store) {

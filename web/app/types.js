@@ -222,6 +222,14 @@
  * @property {number} accepted_observations
  * @property {number} total_observations
  * @property {number} [pump_work_j]  flight tiers only
+ * @property {number} planned_distance_km  deployment → waypoints → recovery
+ * @property {number} max_cross_track_km  farthest from the leg being flown
+ * @property {number} mean_cross_track_km
+ * @property {number | null} mean_along_track_current_mps  positive: the current helped
+ * @property {number | null} mean_cross_track_current_mps  positive: pushed to the right
+ * @property {number} still_water_duration_h  the same plan with no current
+ * @property {number | null} still_water_recovery_time_h
+ * @property {number | null} current_time_gain_h  still-water recovery time − this one
  * @property {number | null} skill
  * @property {number} rmse_prior
  * @property {number} rmse_post
@@ -240,7 +248,7 @@
  * @property {number} elapsedMs
  */
 
-/** @typedef {Omit<RunValue, "files" | "bundle">} BatchValue  one run of `batch` */
+/** @typedef {RunValue} BatchValue  one run of `batch`, whole (the gallery archives it) */
 
 /** @typedef {{lon: number[], lat: number[], u: (number | null)[], v: (number | null)[]}} CurrentSlice */
 /** @typedef {{n: number, domain: BoundingBox, values: (number | null)[]}} FieldSlice  a science role or the reference */
@@ -270,6 +278,7 @@
  * @property {ImportedScience} importScience
  * @property {FleetPlan} importPlan
  * @property {VerifiedBundle} verifyBundle
+ * @property {Uint8Array} compareBundles  the comparison zip (`glider-range compare`)
  */
 
 /**

@@ -1,22 +1,23 @@
 //! Renders a fixture scene to a PNG: `cargo run -p glider_view --example snapshot --
-//! <terrain|trajectory|fields|bench-N> <top|oblique|along> OUT.png [exaggeration]`.
+//! <terrain|trajectory|fields|bench-N> <mission|top|oblique|side|along> OUT.png [exaggeration]`.
 
 use glider_view::{FieldMode, MissionView, Preset, ViewSettings, fixtures};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(name), Some(preset), Some(out)) = (args.get(1), args.get(2), args.get(3)) else {
-        eprintln!("usage: snapshot <terrain|trajectory|fields|bench-N> <top|oblique|along> OUT.png [exaggeration]");
+        eprintln!(
+            "usage: snapshot <terrain|trajectory|fields|bench-N> <mission|top|oblique|side|along> OUT.png [exaggeration]"
+        );
         std::process::exit(2);
     };
     let Some(scene) = fixtures::by_name(name) else {
         eprintln!("unknown fixture {name:?}");
         std::process::exit(2);
     };
-    let preset = match preset.as_str() {
-        "top" => Preset::Top,
-        "along" => Preset::AlongTrack,
-        _ => Preset::Oblique,
+    let Some(preset) = Preset::from_name(preset) else {
+        eprintln!("unknown view {preset:?}");
+        std::process::exit(2);
     };
     let exaggeration = args
         .get(4)

@@ -1,8 +1,15 @@
 //! CPU-side geometry of everything but the terrain: line segments (tracks, plan legs,
-//! acceptance circles, current glyphs), point sprites (observations, waypoints, markers,
-//! the glider at the playback time), value meshes (field slices, curtains) and screen
-//! overlays (legend bar, scale bar). All in world metres with z unexaggerated; the
-//! shaders apply the exaggeration, so changing it rebuilds nothing.
+//! acceptance circles, current glyphs) and the dark edges under the wide ones, point
+//! sprites (observations, waypoints, markers, the glider at the playback time), value
+//! meshes (field slices, curtains) and screen overlays (legend ramps, scale bar). All in
+//! world metres with z unexaggerated; the shaders apply the exaggeration, so changing it
+//! rebuilds nothing.
+//!
+//! The executed track is a ribbon `track_width_px` wide with a dark edge 1.5 px each side
+//! and round joins: a 1-pixel line disappears against a seabed of similar colour, the edge
+//! keeps a bright ribbon readable on the light shelf and a dark one on the deep slope.
+//! Plans are thinner dashed lines at the surface in the run's colour, so plan and track
+//! never look alike.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -22,9 +29,19 @@ pub struct Segment {
     pub colour_a: [f32; 4],
     /// Colour at the end.
     pub colour_b: [f32; 4],
-    /// Width in pixels, then unused.
+    /// Width in pixels; dash length in pixels (0: solid); 1 for round ends (joins of a
+    /// polyline), 0 for square; unused.
     pub params: [f32; 4],
 }
+
+/// Dark edge of the track and plan lines, pixels each side.
+pub const EDGE_PX: f32 = 1.5;
+/// Colour of the edges (the sprites' rims use the same).
+pub const EDGE_COLOUR: [f32; 4] = [0.04, 0.05, 0.08, 1.0];
+/// Dash length of plan legs, pixels.
+pub const PLAN_DASH_PX: f32 = 7.0;
+/// The table that colours the track by depth.
+pub const TRACK_DEPTH_MAP: Colormap = Colormap::Deep;
 
 /// One point sprite.
 #[repr(C)]
@@ -63,8 +80,16 @@ pub struct Rect {
 /// Everything but the terrain, ready to upload.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Geometry {
-    /// Lines.
+    /// The dark edges under the wide lines, drawn first without writing depth, so each
+    /// line's fill covers its neighbours' edges at the joins.
+    pub edges: Vec<Segment>,
+    /// Lines: tracks, acceptance circles, current vectors.
     pub segments: Vec<Segment>,
+    /// The plans' edges and dashes, drawn after the tracks: a plan over a track of the
+    /// same colour still shows, its dark edges on the track's fill.
+    pub plan_edges: Vec<Segment>,
+    /// The plans' dashes.
+    pub plans: Vec<Segment>,
     /// Sprites.
     pub sprites: Vec<Sprite>,
     /// Value mesh vertices.
@@ -105,6 +130,15 @@ pub fn track_depth_range(scene: &Scene) -> (f64, f64) {
     (0.0, deepest.max(1.0))
 }
 
+/// The range of every run's observed values: one colour scale for all runs.
+pub fn observation_range(scene: &Scene) -> Option<(f64, f64)> {
+    let values = scene.runs.iter().flat_map(|r| r.observations.iter().map(|o| o.value));
+    values.filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((a, b)) => Some((a.min(v), b.max(v))),
+    })
+}
+
 /// The range of a field's finite values.
 pub fn value_range(values: impl Iterator<Item = f32>) -> Option<(f32, f32)> {
     values.filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
@@ -118,39 +152,43 @@ impl Geometry {
     pub fn build(scene: &Scene, settings: &ViewSettings, frame: &LocalFrame) -> Self {
         let mut g = Geometry::default();
         let width = settings.line_width_px;
+        let track_width = settings.track_width_px;
         let at = |p: &TrackPoint| {
             let [x, y] = frame.to_xy(p.lon_deg, p.lat_deg);
             [x as f32, y as f32, -p.depth_m as f32, p.t_s as f32]
         };
         let (d_lo, d_hi) = track_depth_range(scene);
         let (t_lo, t_hi) = scene.time_span_s().unwrap_or((0.0, 1.0));
+        let (o_lo, o_hi) = observation_range(scene).unwrap_or((0.0, 1.0));
         for (k, run) in scene.runs.iter().enumerate() {
             let run_rgb = RUN_COLOURS[k % RUN_COLOURS.len()];
             let colour = |p: &TrackPoint| match settings.track_colour {
-                TrackColour::Depth => rgba(Colormap::Deep.at(unit(p.depth_m, d_lo, d_hi)), 1.0),
+                TrackColour::Depth => rgba(TRACK_DEPTH_MAP.at(unit(p.depth_m, d_lo, d_hi)), 1.0),
                 TrackColour::Time => rgba(Colormap::Thermal.at(unit(p.t_s, t_lo, t_hi)), 1.0),
                 TrackColour::Run => [run_rgb[0], run_rgb[1], run_rgb[2], 1.0],
             };
             for pair in run.track.windows(2) {
-                g.segments.push(Segment {
-                    a: at(&pair[0]),
-                    b: at(&pair[1]),
-                    colour_a: colour(&pair[0]),
-                    colour_b: colour(&pair[1]),
-                    params: [width, 0.0, 0.0, 0.0],
-                });
+                g.wide(
+                    Segment {
+                        a: at(&pair[0]),
+                        b: at(&pair[1]),
+                        colour_a: colour(&pair[0]),
+                        colour_b: colour(&pair[1]),
+                        params: [track_width, 0.0, 1.0, 0.0],
+                    },
+                    EDGE_PX,
+                );
             }
             if settings.show_plan {
-                g.plan(run, frame, [run_rgb[0], run_rgb[1], run_rgb[2], 0.9], width);
+                g.plan(run, frame, [run_rgb[0], run_rgb[1], run_rgb[2], 1.0], width);
             }
             if settings.show_observations {
-                let range = value_range(run.observations.iter().map(|o| o.value as f32)).unwrap_or((0.0, 1.0));
                 for o in &run.observations {
-                    let c = Colormap::Thermal.at(unit(o.value, range.0 as f64, range.1 as f64));
+                    let c = Colormap::Thermal.at(unit(o.value, o_lo, o_hi));
                     g.sprites.push(Sprite {
                         centre: at(&o.at),
                         colour: rgba(c, 1.0),
-                        params: [width * 1.8, 0.0, 0.0, 0.0],
+                        params: [track_width, 0.0, 0.0, 0.0],
                     });
                 }
             }
@@ -188,6 +226,12 @@ impl Geometry {
         g
     }
 
+    /// A line with its dark edge, `edge_px` wider each side, under it.
+    fn wide(&mut self, line: Segment, edge_px: f32) {
+        self.edges.push(edge(line, edge_px));
+        self.segments.push(line);
+    }
+
     fn plan(&mut self, run: &crate::scene::MissionRun, frame: &LocalFrame, colour: [f32; 4], width: f32) {
         let xy = |lon: f64, lat: f64| {
             let [x, y] = frame.to_xy(lon, lat);
@@ -198,13 +242,17 @@ impl Geometry {
                 xy(pair[0].lon_deg, pair[0].lat_deg),
                 xy(pair[1].lon_deg, pair[1].lat_deg),
             );
-            self.segments.push(Segment {
+            // Dashed and thinner than the track, with a thin edge of its own: the plan is
+            // an intention at the surface, the track what happened below it.
+            let dash = Segment {
                 a,
                 b,
                 colour_a: colour,
                 colour_b: colour,
-                params: [width * 0.6, 0.0, 0.0, 0.0],
-            });
+                params: [width * 0.8, PLAN_DASH_PX, 0.0, 0.0],
+            };
+            self.plan_edges.push(edge(dash, 1.0));
+            self.plans.push(dash);
         }
         for w in &run.waypoints {
             let c = xy(w.lon_deg, w.lat_deg);
@@ -337,6 +385,18 @@ impl Geometry {
     }
 }
 
+/// The dark edge of `line`: the same segment `edge_px` wider each side.
+fn edge(line: Segment, edge_px: f32) -> Segment {
+    let mut params = line.params;
+    params[0] += 2.0 * edge_px;
+    Segment {
+        colour_a: EDGE_COLOUR,
+        colour_b: EDGE_COLOUR,
+        params,
+        ..line
+    }
+}
+
 /// Where a track is at `t_s` (world metres, z unexaggerated), linear between states.
 pub fn position_at(track: &[TrackPoint], t_s: f64, frame: &LocalFrame) -> Option<[f32; 3]> {
     let world = |p: &TrackPoint| {
@@ -357,4 +417,71 @@ pub fn position_at(track: &[TrackPoint], t_s: f64, frame: &LocalFrame) -> Option
     };
     let (pa, pb) = (world(a), world(b));
     Some([0, 1, 2].map(|k| (pa[k] + (pb[k] - pa[k]) * w) as f32))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures;
+
+    #[test]
+    fn the_track_is_a_wide_edged_ribbon_and_the_plan_a_thinner_dashed_line() {
+        let scene = fixtures::terrain_and_track();
+        let frame = LocalFrame::for_grid(&scene.terrain.grid);
+        let settings = ViewSettings::default();
+        let g = Geometry::build(&scene, &settings, &frame);
+        let states = scene.runs[0].track.len();
+        let track = &g.segments[..states - 1];
+        assert!(
+            track
+                .iter()
+                .all(|s| s.params[0] == settings.track_width_px && s.params[2] == 1.0)
+        );
+        assert!(settings.track_width_px >= 3.0, "wide enough to read at any zoom");
+        // Each track segment has its edge, 1.5 px wider each side and dark.
+        assert_eq!(g.edges.len(), states - 1);
+        assert!(
+            g.edges
+                .iter()
+                .all(|e| e.params[0] == settings.track_width_px + 2.0 * EDGE_PX && e.colour_a == EDGE_COLOUR)
+        );
+        // By run by default: the run's own colour, as the legend shows it.
+        let orange = [RUN_COLOURS[0][0], RUN_COLOURS[0][1], RUN_COLOURS[0][2], 1.0];
+        assert!(track.iter().all(|s| s.colour_a == orange));
+        let legs = scene.runs[0].waypoints.len() - 1;
+        assert_eq!((g.plans.len(), g.plan_edges.len()), (legs, legs));
+        assert!(
+            g.plans
+                .iter()
+                .all(|p| p.params[1] == PLAN_DASH_PX && p.params[0] < settings.track_width_px)
+        );
+        assert!(
+            g.sprites.iter().all(|s| s.params[1] != 0.0),
+            "no observation dots by default"
+        );
+        let with_dots = Geometry::build(
+            &scene,
+            &ViewSettings {
+                show_observations: true,
+                ..settings
+            },
+            &frame,
+        );
+        let dots = with_dots.sprites.iter().filter(|s| s.params[1] == 0.0).count();
+        assert_eq!(dots, scene.runs[0].observations.len());
+    }
+
+    #[test]
+    fn one_observation_scale_for_every_run() {
+        let mut scene = fixtures::terrain_and_track();
+        let mut second = scene.runs[0].clone();
+        for o in &mut second.observations {
+            o.value += 100.0;
+        }
+        scene.runs.push(second);
+        let (lo, hi) = observation_range(&scene).unwrap();
+        let first = scene.runs[0].observations.iter().map(|o| o.value);
+        assert_eq!(lo, first.fold(f64::INFINITY, f64::min));
+        assert!(hi > 100.0, "the second run's values are on the same scale");
+    }
 }

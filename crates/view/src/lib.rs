@@ -32,6 +32,7 @@ pub mod colormap;
 pub mod fixtures;
 pub mod from_core;
 pub mod geometry;
+pub mod legend;
 pub mod lod;
 pub mod pick;
 mod pipelines;
@@ -44,6 +45,7 @@ pub mod web;
 
 pub use camera::{Camera, Preset};
 pub use colormap::Colormap;
+pub use legend::Legend;
 pub use pick::Pick;
 pub use render::{FrameStats, Image, MissionView};
 pub use scene::Scene;

@@ -1,10 +1,9 @@
-//! Hover picking and the screen furniture that needs numbers: what is under a pixel (a
-//! track state, an observation, or the seabed, with lon, lat, depth, time and value), the
-//! scale bar's length, and the legend the page labels.
+//! Hover picking: what is under a pixel (a track state, an observation, or the seabed,
+//! with lon, lat, depth, time and value), and the seabed height the camera presets frame.
 
 use glam::Vec3;
 
-use crate::camera::{Camera, FOV_Y_RAD};
+use crate::camera::Camera;
 use crate::lod::{Placement, Pyramid};
 use crate::scene::{LocalFrame, Scene};
 
@@ -27,57 +26,8 @@ pub struct Pick {
     pub run: Option<String>,
 }
 
-/// A scale bar: a round length and its size on screen.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ScaleBar {
-    /// Length it stands for, metres (1, 2 or 5 × 10ⁿ).
-    pub metres: f64,
-    /// Its length on screen, pixels.
-    pub pixels: f32,
-}
-
-/// The legend of the current frame.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Legend {
-    /// What the colours mean, with unit.
-    pub label: String,
-    /// cmocean table name.
-    pub colormap: &'static str,
-    /// Value at the left of the ramp.
-    pub min: f64,
-    /// Value at the right of the ramp.
-    pub max: f64,
-    /// The scale bar.
-    pub scale: ScaleBar,
-}
-
-/// The largest round length that fits in a quarter of the width at the target's distance.
-///
-/// ```
-/// use glider_view::{camera::Camera, pick::scale_bar};
-/// let cam = Camera::framing(glam::Vec3::ZERO, [50_000.0, 50_000.0]);
-/// let bar = scale_bar(&cam, 800, 600);
-/// let lead = bar.metres / 10f64.powi(bar.metres.log10().floor() as i32);
-/// assert!([1.0, 2.0, 5.0].iter().any(|m| (lead - m).abs() < 1e-9));
-/// assert!(bar.pixels > 800.0 / 10.0 && bar.pixels <= 800.0 / 4.0);
-/// ```
-pub fn scale_bar(camera: &Camera, width: u32, height: u32) -> ScaleBar {
-    let px_per_m = height as f64 / (2.0 * (FOV_Y_RAD as f64 / 2.0).tan()) / camera.distance_m.max(1.0) as f64;
-    let max_m = width as f64 / 4.0 / px_per_m;
-    let decade = 10f64.powf(max_m.log10().floor());
-    let metres = [5.0, 2.0, 1.0]
-        .iter()
-        .map(|m| m * decade)
-        .find(|m| *m <= max_m)
-        .unwrap_or(decade);
-    ScaleBar {
-        metres,
-        pixels: (metres * px_per_m) as f32,
-    }
-}
-
 /// Height (z up, unexaggerated) of the terrain at world (x, y), bilinear; None outside.
-fn height_at(p: &Pyramid, at: &Placement, x: f32, y: f32) -> Option<f32> {
+pub(crate) fn height_at(p: &Pyramid, at: &Placement, x: f32, y: f32) -> Option<f32> {
     let (gx, gy) = ((x - at.x0_m) / at.dx_m, (y - at.y0_m) / at.dy_m);
     if !(gx >= 0.0 && gy >= 0.0 && gx <= (p.nx - 1) as f32 && gy <= (p.ny - 1) as f32) {
         return None;
@@ -116,8 +66,8 @@ fn ray_terrain(p: &Pyramid, at: &Placement, origin: Vec3, dir: Vec3) -> Option<V
     None
 }
 
-/// What is under pixel (px, py): the nearest track state or observation within 8 pixels
-/// and in front of the seabed, else the seabed.
+/// What is under pixel (px, py): the nearest track state or observation (when shown)
+/// within 8 pixels and in front of the seabed, else the seabed.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pick(
     scene: &Scene,
@@ -129,6 +79,7 @@ pub(crate) fn pick(
     py: f32,
     width: u32,
     height: u32,
+    observations: bool,
 ) -> Option<Pick> {
     let (w, h) = (width as f32, height as f32);
     let (origin, dir) = camera.ray(px, py, w, h);
@@ -141,7 +92,9 @@ pub(crate) fn pick(
     let mut best: Option<(f32, Pick)> = None;
     for run in &scene.runs {
         let states = run.track.iter().map(|p| (p, None, "track"));
-        let obs = run.observations.iter().map(|o| (&o.at, Some(o.value), "observation"));
+        // Hidden observations are not picked: the pointer reads out what it is over.
+        let shown = if observations { &run.observations[..] } else { &[] };
+        let obs = shown.iter().map(|o| (&o.at, Some(o.value), "observation"));
         for (p, value, kind) in states.chain(obs) {
             let q = world(p.lon_deg, p.lat_deg, p.depth_m);
             let Some([sx, sy]) = camera.to_pixel(q, w, h) else {
@@ -230,7 +183,7 @@ mod tests {
             elevation_rad: 0.8,
             distance_m: 60_000.0,
         };
-        let p = pick(&scene, &frame, &pyr, &at, &cam, 400.0, 300.0, 800, 600).unwrap();
+        let p = pick(&scene, &frame, &pyr, &at, &cam, 400.0, 300.0, 800, 600, true).unwrap();
         assert_eq!(p.kind, "seabed");
         assert!((p.depth_m - 500.0).abs() < 1e-3, "{p:?}");
         // The camera looks at (0, 0, −5000) = the seabed at the centre (500 m × 10).
@@ -260,12 +213,21 @@ mod tests {
             distance_m: 30_000.0,
         };
         let [sx, sy] = cam.to_pixel(Vec3::new(0.0, 0.0, -2000.0), 800.0, 600.0).unwrap();
-        let p = pick(&scene, &frame, &pyr, &at, &cam, sx + 3.0, sy, 800, 600).unwrap();
+        let p = pick(&scene, &frame, &pyr, &at, &cam, sx + 3.0, sy, 800, 600, true).unwrap();
         assert_eq!(
             (p.kind, p.t_s, p.depth_m, p.run.as_deref()),
             ("track", Some(3600.0), 200.0, Some("run-a"))
         );
-        let far = pick(&scene, &frame, &pyr, &at, &cam, sx + 40.0, sy, 800, 600).unwrap();
+        let far = pick(&scene, &frame, &pyr, &at, &cam, sx + 40.0, sy, 800, 600, true).unwrap();
         assert_eq!(far.kind, "seabed");
+        // An observation there wins while observations are shown, and is not read out hidden.
+        let state = scene.runs[0].track[0];
+        scene.runs[0]
+            .observations
+            .push(crate::scene::ObservationPoint { at: state, value: 21.5 });
+        let shown = pick(&scene, &frame, &pyr, &at, &cam, sx + 3.0, sy, 800, 600, true).unwrap();
+        assert_eq!((shown.kind, shown.value), ("observation", Some(21.5)));
+        let hidden = pick(&scene, &frame, &pyr, &at, &cam, sx + 3.0, sy, 800, 600, false).unwrap();
+        assert_eq!(hidden.kind, "track");
     }
 }

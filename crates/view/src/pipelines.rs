@@ -1,4 +1,4 @@
-//! The five render pipelines and their one bind group layout (frame uniform, height
+//! The six render pipelines and their one bind group layout (frame uniform, height
 //! pyramid, colour maps, field), shared so every pass binds the same group, and the
 //! attachment formats they are built for (here, so the renderer depends on the pipelines
 //! and not the other way round).
@@ -15,6 +15,9 @@ pub(crate) struct Pipelines {
     layout: wgpu::BindGroupLayout,
     pub terrain: wgpu::RenderPipeline,
     pub lines: wgpu::RenderPipeline,
+    /// The lines' dark edges: the line shader without depth writes, drawn before the
+    /// lines, so a line's fill is never hidden behind a neighbouring segment's edge.
+    pub edges: wgpu::RenderPipeline,
     pub sprites: wgpu::RenderPipeline,
     pub mesh: wgpu::RenderPipeline,
     pub overlay: wgpu::RenderPipeline,
@@ -163,6 +166,15 @@ impl Pipelines {
                 &[buffer(&SEGMENT_ATTRS, inst)],
                 false,
                 less,
+            ),
+            edges: make(
+                "edges",
+                shaders::LINES,
+                "vs_line",
+                "fs_line",
+                &[buffer(&SEGMENT_ATTRS, inst)],
+                false,
+                Some((false, wgpu::CompareFunction::LessEqual)),
             ),
             sprites: make(
                 "sprites",

@@ -180,6 +180,9 @@ pub struct Scene {
     pub runs: Vec<MissionRun>,
     /// A vertical curtain along a track.
     pub curtain: Option<Curtain>,
+    /// What the observations' values are, with unit, for the legend, e.g.
+    /// "observed temperature (°C)".
+    pub observed_label: String,
 }
 
 impl Scene {
@@ -191,6 +194,7 @@ impl Scene {
             currents: None,
             runs: Vec::new(),
             curtain: None,
+            observed_label: "observed value".into(),
         }
     }
 

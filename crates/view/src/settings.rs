@@ -45,16 +45,25 @@ pub struct ViewSettings {
     pub show_currents: bool,
     /// Plans (legs, waypoints, acceptance circles) shown.
     pub show_plan: bool,
-    /// Observations shown.
+    /// Observations shown, as dots coloured by value. Off by default: a glider observes
+    /// every few hundred metres, so at a mission's scale the dots cover the track.
     pub show_observations: bool,
     /// The curtain shown.
     pub show_curtain: bool,
-    /// What colours the track.
+    /// What colours the track. By run by default: one strong colour per run reads against
+    /// any seabed and tells runs apart, and seen from above a dive's colour by depth is
+    /// mostly its shallow top.
     pub track_colour: TrackColour,
     /// Playback time, seconds since the epoch: tracks are drawn up to it. None draws all.
     pub time_s: Option<f64>,
-    /// Width of lines, pixels.
+    /// Width of the thin lines (plan legs, acceptance circles, current vectors), pixels.
     pub line_width_px: f32,
+    /// Width of the executed track's ribbon, pixels, not counting its dark edges (1.5 px
+    /// each side): wide enough to read at any zoom against any seabed colour.
+    pub track_width_px: f32,
+    /// Draws the colour ramps (with tick marks) and the scale bar into the frame, for
+    /// native figures. The page turns it off and draws them, with their numbers, in HTML.
+    pub frame_legend: bool,
 }
 
 impl Default for ViewSettings {
@@ -68,11 +77,13 @@ impl Default for ViewSettings {
             field_colormap: Colormap::Thermal,
             show_currents: true,
             show_plan: true,
-            show_observations: true,
+            show_observations: false,
             show_curtain: true,
-            track_colour: TrackColour::Depth,
+            track_colour: TrackColour::Run,
             time_s: None,
             line_width_px: 2.5,
+            track_width_px: 5.0,
+            frame_legend: true,
         }
     }
 }
@@ -81,9 +92,9 @@ impl ViewSettings {
     /// The settings with every value brought into range (NaN becomes the default).
     ///
     /// ```
-    /// let s = glider_view::ViewSettings { exaggeration: f32::NAN, line_width_px: 1e6, ..Default::default() };
+    /// let s = glider_view::ViewSettings { exaggeration: f32::NAN, line_width_px: 1e6, track_width_px: 0.0, ..Default::default() };
     /// let s = s.sanitised();
-    /// assert_eq!((s.exaggeration, s.line_width_px), (10.0, 16.0));
+    /// assert_eq!((s.exaggeration, s.line_width_px, s.track_width_px), (10.0, 16.0, 1.0));
     /// ```
     pub fn sanitised(mut self) -> Self {
         let d = ViewSettings::default();
@@ -91,6 +102,7 @@ impl ViewSettings {
         self.exaggeration = fix(self.exaggeration, 1.0, 500.0, d.exaggeration);
         self.contour_interval_m = fix(self.contour_interval_m, 0.0, 10_000.0, d.contour_interval_m);
         self.line_width_px = fix(self.line_width_px, 0.5, 16.0, d.line_width_px);
+        self.track_width_px = fix(self.track_width_px, 1.0, 24.0, d.track_width_px);
         self.time_s = self.time_s.filter(|t| t.is_finite());
         self
     }

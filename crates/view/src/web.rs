@@ -79,6 +79,8 @@ struct SettingsWire {
     track_colour: String,
     time_s: Option<f64>,
     line_width_px: f32,
+    track_width_px: f32,
+    frame_legend: bool,
 }
 
 impl Default for SettingsWire {
@@ -95,9 +97,11 @@ impl Default for SettingsWire {
             show_plan: d.show_plan,
             show_observations: d.show_observations,
             show_curtain: d.show_curtain,
-            track_colour: "depth".into(),
+            track_colour: "run".into(),
             time_s: None,
             line_width_px: d.line_width_px,
+            track_width_px: d.track_width_px,
+            frame_legend: d.frame_legend,
         }
     }
 }
@@ -234,9 +238,11 @@ impl WebView {
 
     /// The runs to draw: JSON array of `{label, waypoints: [[lon, lat, radius_m]],
     /// track: [[t_s, lon, lat, depth_m]], observations: [[t_s, lon, lat, depth_m, value]],
-    /// deploy: [lon, lat], recover: [lon, lat]}`.
-    pub fn set_runs(&mut self, json: &str) -> Result<(), JsError> {
+    /// deploy: [lon, lat], recover: [lon, lat]}`; `observed` names the observations'
+    /// values with their unit for the legend ("observed value" without it).
+    pub fn set_runs(&mut self, json: &str, observed: Option<String>) -> Result<(), JsError> {
         let mut scene = self.scene()?;
+        scene.observed_label = observed.unwrap_or_else(|| "observed value".into());
         let runs: Vec<RunWire> = serde_json::from_str(json).map_err(|e| js(format!("runs: {e}")))?;
         let point = |p: [f64; 4]| TrackPoint {
             t_s: p[0],
@@ -309,6 +315,8 @@ impl WebView {
             track_colour,
             time_s: w.time_s,
             line_width_px: w.line_width_px,
+            track_width_px: w.track_width_px,
+            frame_legend: w.frame_legend,
         });
         Ok(())
     }
@@ -328,16 +336,30 @@ impl WebView {
         self.view.camera.zoom(factor);
     }
 
-    /// A preset view: "top", "oblique" (also reset) or "along".
+    /// A preset view by name: "mission" (the default; also "reset"), "top", "oblique",
+    /// "side" or "along".
     pub fn preset(&mut self, name: &str) -> Result<(), JsError> {
-        let preset = match name {
-            "top" => Preset::Top,
-            "oblique" | "reset" => Preset::Oblique,
-            "along" => Preset::AlongTrack,
-            other => return Err(js(format!("unknown view {other:?}: use top, oblique, along or reset"))),
-        };
+        let preset = Preset::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+            js(format!("unknown view {name:?}: use {} or reset", names.join(", ")))
+        })?;
         self.view.preset(preset);
         Ok(())
+    }
+
+    /// The camera as JSON: `{preset, heading_deg (0 to 360, clockwise from north),
+    /// elevation_deg, distance_m, target}`, where
+    /// `preset` is the preset the camera is at, or null once it has been moved.
+    pub fn camera(&self) -> String {
+        let c = &self.view.camera;
+        serde_json::json!({
+            "preset": self.view.active_preset().map(Preset::name),
+            "heading_deg": c.heading_rad.rem_euclid(std::f32::consts::TAU).to_degrees(),
+            "elevation_deg": c.elevation_rad.to_degrees(),
+            "distance_m": c.distance_m,
+            "target": c.target.to_array(),
+        })
+        .to_string()
     }
 
     /// Draws a frame; returns `{draw_calls, triangles, tiles}` as JSON.
@@ -372,16 +394,51 @@ impl WebView {
         }
     }
 
-    /// Legend and scale bar of the current frame as JSON.
+    /// The legend of the current frame as JSON: `{bars: [{layer, title, colormap, lo, hi, ticks:
+    /// [{value, label, at}], stops: ["#rrggbb", …]}], runs: [{label, colour}], track_colour,
+    /// land, scale_m, scale_px, frame: [width, height], preset, time_span_s}`, with `at` the
+    /// tick's place along its bar (0 left to 1 right); "null" before a scene.
     pub fn legend(&self) -> String {
+        let hex = |c: [u8; 3]| format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
         match self.view.legend() {
             None => "null".into(),
-            Some(l) => serde_json::json!({
-                "label": l.label, "colormap": l.colormap, "min": l.min, "max": l.max,
-                "scale_m": l.scale.metres, "scale_px": l.scale.pixels,
-                "time_span_s": self.view.scene().and_then(|s| s.time_span_s()),
-            })
-            .to_string(),
+            Some(l) => {
+                let bars: Vec<serde_json::Value> = l
+                    .bars
+                    .iter()
+                    .map(|b| {
+                        let ticks: Vec<serde_json::Value> = b
+                            .ticks
+                            .iter()
+                            .zip(&b.labels)
+                            .map(|(v, label)| serde_json::json!({ "value": v, "label": label, "at": b.fraction(*v) }))
+                            .collect();
+                        let stops: Vec<String> = b.stops(16).into_iter().map(hex).collect();
+                        serde_json::json!({
+                            "layer": b.layer, "title": b.title, "colormap": b.colormap.name(), "lo": b.lo, "hi": b.hi,
+                            "ticks": ticks, "stops": stops,
+                        })
+                    })
+                    .collect();
+                let runs: Vec<serde_json::Value> = l
+                    .runs
+                    .iter()
+                    .map(|r| serde_json::json!({ "label": r.label, "colour": hex(r.colour) }))
+                    .collect();
+                let track = match l.track_colour {
+                    TrackColour::Depth => "depth",
+                    TrackColour::Time => "time",
+                    TrackColour::Run => "run",
+                };
+                let (w, h) = self.view.size();
+                serde_json::json!({
+                    "bars": bars, "runs": runs, "track_colour": track, "land": l.land,
+                    "scale_m": l.scale.metres, "scale_px": l.scale.pixels, "frame": [w, h],
+                    "preset": self.view.active_preset().map(Preset::name),
+                    "time_span_s": self.view.scene().and_then(|s| s.time_span_s()),
+                })
+                .to_string()
+            }
         }
     }
 }

@@ -7,7 +7,7 @@
 //! (and says so); look at them before committing. scripts/test.sh unsets the variable and
 //! fails if a golden changed.
 
-use glider_view::{FieldMode, MissionView, Preset, TrackColour, ViewSettings, fixtures};
+use glider_view::{FieldMode, MissionView, TrackColour, ViewSettings, fixtures};
 
 const W: u32 = 480;
 const H: u32 = 320;
@@ -43,8 +43,8 @@ fn check(name: &str, scene: glider_view::Scene, settings: ViewSettings) {
     let mut view = pollster::block_on(MissionView::offscreen(W, H))
         .expect("a Vulkan (lavapipe) or GL adapter: run scripts/setup.sh");
     view.set_settings(settings);
+    // The camera where a new view starts (the mission preset): what a student first sees.
     view.set_scene(scene).expect("fixture scene");
-    view.preset(Preset::Oblique);
     let image = view.render_image().expect("render");
     assert_eq!(image.rgba.len(), (W * H * 4) as usize);
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
@@ -83,9 +83,11 @@ fn golden_terrain_and_trajectory() {
 
 #[test]
 fn golden_fields() {
+    // Everything off by default shows here: the track by time, the observations' dots.
     let settings = ViewSettings {
         field_mode: FieldMode::Drape,
         track_colour: TrackColour::Time,
+        show_observations: true,
         ..ViewSettings::default()
     };
     check("fields", fixtures::fields(), settings);

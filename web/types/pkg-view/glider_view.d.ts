@@ -17,13 +17,17 @@ export class WebView {
   set_field(meta: string | undefined, values: Float32Array): void;
   set_currents(json: string): void;
   set_curtain(meta: string | undefined, values: Float32Array): void;
-  set_runs(json: string): void;
+  /** `observed` names the observations' values with their unit, for the legend. */
+  set_runs(json: string, observed?: string): void;
   load_fixture(name: string): void;
   set_settings(json: string): void;
   orbit(d_heading_rad: number, d_elevation_rad: number): void;
   pan(right_frac: number, up_frac: number): void;
   zoom(factor: number): void;
+  /** "mission" (the default; also "reset"), "top", "oblique", "side" or "along". */
   preset(name: string): void;
+  /** The camera and the preset it is at (null once moved). */
+  camera(): string;
   /** Draws a frame; the frame's counts. */
   render(): string;
   request_done(): void;

@@ -16,6 +16,7 @@ export function science_generators(): string;
 export function current_generators(): string;
 /** Verifies a bundle: `{episode, title, fingerprint, metrics}`. */
 export function verifyBundle(name: string, bytes: Uint8Array): string;
+export function comparisonZip(a_name: string, a: Uint8Array, b_name: string, b: Uint8Array): Uint8Array;
 /** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */
 export function inspectSlocum(name: string, bytes: Uint8Array, cache_names: string[], cache_texts: string[]): string;
 /** `glider-range inspect --json` of a file read through `read(offset, length)`. */

@@ -1,7 +1,7 @@
 //! One frame and what is read from it: the frame uniform the shaders share, the overlay
-//! (legend ramp and scale bar), the tile selection and the passes
-//! ([`MissionView::render`]), the offscreen readback and GPU-completion waits, and the
-//! legend and pick the page labels the frame with.
+//! (the legend's colour ramps with tick marks and the scale bar, when drawn into the
+//! frame), the tile selection and the passes ([`MissionView::render`]), the offscreen
+//! readback and GPU-completion waits, and the legend and pick the page labels the frame with.
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
@@ -9,9 +9,16 @@ use glam::Vec3;
 use super::{MAX_TILES, MissionView, SceneGpu, Target};
 use crate::camera::FOV_Y_RAD;
 use crate::geometry::Rect;
+use crate::legend::{Legend, Ranges, ScaleBar, scale_bar};
 use crate::lod::{LodView, Placement, TILE_CELLS, TILE_TRIANGLES};
 use crate::settings::FieldMode;
 use crate::{Colormap, ViewError};
+
+/// Where the in-frame legend puts its first ramp, pixels from the top left, and the
+/// height and spacing of the ramps.
+const RAMP_AT: f32 = 12.0;
+const RAMP_HEIGHT: f32 = 10.0;
+const RAMP_PITCH: f32 = 22.0;
 
 /// Counts for one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -55,7 +62,7 @@ impl Image {
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(super) struct FrameUniform {
     view_proj: [[f32; 4]; 4],
-    rows: [[f32; 4]; 9],
+    rows: [[f32; 4]; 10],
 }
 
 impl MissionView {
@@ -109,47 +116,60 @@ impl MissionView {
                 field_xy,
                 field_n,
                 [sun.x, sun.y, sun.z, 0.45],
+                self.section_cut().map_or([0.0; 4], |[a, b, c]| [a, b, c, 1.0]),
             ],
         }
     }
 
-    /// The legend bar and scale bar, in pixels.
-    fn overlay(&self, st: &SceneGpu) -> (Vec<Rect>, crate::pick::ScaleBar) {
-        let bar = crate::pick::scale_bar(&self.camera, self.width, self.height);
+    fn ranges(st: &SceneGpu) -> Ranges {
+        Ranges {
+            max_depth_m: st.terrain.max_depth_m,
+            max_land_m: st.terrain.max_land_m,
+            field: st.field_range,
+        }
+    }
+
+    /// The in-frame legend, in pixels: each colour bar's ramp with a tick mark under each
+    /// tick (top left), and the scale bar (bottom left). Empty when the page draws them.
+    fn overlay(&self, st: &SceneGpu) -> Vec<Rect> {
+        if !self.settings.frame_legend {
+            return Vec::new();
+        }
+        let bar = scale_bar(&self.camera, self.width, self.height);
         let (w, h) = (self.width as f32, self.height as f32);
         let frame_colour = [0.05, 0.06, 0.09, 0.9];
         let white = [0.95, 0.95, 0.95, 1.0];
-        let mut rects = Vec::new();
-        // Legend: the seabed colour ramp, top left.
-        let (x0, y0, x1, y1) = (12.0, 12.0, 12.0 + (w * 0.25).min(180.0), 24.0);
-        rects.push(Rect {
-            rect: [x0 - 2.0, y0 - 2.0, x1 + 2.0, y1 + 2.0],
-            colour: frame_colour,
+        let solid = |rect: [f32; 4], colour: [f32; 4]| Rect {
+            rect,
+            colour,
             params: [-1.0; 4],
-        });
-        let row = if self.settings.field_mode != FieldMode::Off && st.field_range.is_some() {
-            self.settings.field_colormap
-        } else {
-            self.settings.terrain_colormap
         };
-        rects.push(Rect {
-            rect: [x0, y0, x1, y1],
-            colour: white,
-            params: [row.row() as f32, 0.0, 0.0, 0.0],
-        });
+        let mut rects = Vec::new();
+        let bars = crate::legend::colour_bars(&st.scene, &self.settings, &Self::ranges(st));
+        let (x0, x1) = (RAMP_AT, RAMP_AT + (w * 0.25).min(180.0));
+        for (k, b) in bars.iter().enumerate() {
+            let y0 = RAMP_AT + k as f32 * RAMP_PITCH;
+            let y1 = y0 + RAMP_HEIGHT;
+            rects.push(solid([x0 - 2.0, y0 - 2.0, x1 + 2.0, y1 + 6.0], frame_colour));
+            rects.push(Rect {
+                rect: [x0, y0, x1, y1],
+                colour: white,
+                params: [b.colormap.row() as f32, 0.0, 0.0, 0.0],
+            });
+            for t in &b.ticks {
+                let x = x0 + (x1 - x0) * b.fraction(*t) as f32;
+                rects.push(solid([x - 0.5, y1, x + 0.5, y1 + 4.0], white));
+            }
+        }
         // Scale bar, bottom left.
         let (bx, by) = (12.0, h - 18.0);
-        rects.push(Rect {
-            rect: [bx - 2.0, by - 2.0, bx + bar.pixels + 2.0, by + 6.0],
-            colour: frame_colour,
-            params: [-1.0; 4],
-        });
-        rects.push(Rect {
-            rect: [bx, by, bx + bar.pixels, by + 4.0],
-            colour: white,
-            params: [-1.0; 4],
-        });
-        (rects, bar)
+        rects.push(solid(
+            [bx - 2.0, by - 2.0, bx + bar.pixels + 2.0, by + 6.0],
+            frame_colour,
+        ));
+        rects.push(solid([bx, by, bx + bar.pixels, by + 4.0], white));
+        rects.truncate(super::MAX_RECTS as usize);
+        rects
     }
 
     /// Draws one frame into `colour`; returns its counts.
@@ -185,8 +205,10 @@ impl MissionView {
             self.queue
                 .write_buffer(&self.tiles, 0, bytemuck::cast_slice(&instances));
         }
-        let (rects, _) = self.overlay(st);
-        self.queue.write_buffer(&self.rects, 0, bytemuck::cast_slice(&rects));
+        let rects = self.overlay(st);
+        if !rects.is_empty() {
+            self.queue.write_buffer(&self.rects, 0, bytemuck::cast_slice(&rects));
+        }
         let mut stats = FrameStats {
             tiles: instances.len() as u32,
             ..FrameStats::default()
@@ -243,21 +265,30 @@ impl MissionView {
                     stats.triangles += 2 * count as u64;
                 }
             };
-            instanced(&mut pass, &self.pipes.lines, &st.segments, st.geometry.segments.len());
-            instanced(&mut pass, &self.pipes.sprites, &st.sprites, st.geometry.sprites.len());
-            if let Some((vb, ib)) = &st.mesh {
+            // Edges first and without depth writes: each line's fill then covers the edges
+            // of its neighbours where a polyline joins. Plans after tracks, so their edges
+            // show on a track of the same colour.
+            let (b, g) = (&st.buffers, &st.geometry);
+            instanced(&mut pass, &self.pipes.edges, &b.edges, g.edges.len());
+            instanced(&mut pass, &self.pipes.lines, &b.segments, g.segments.len());
+            instanced(&mut pass, &self.pipes.edges, &b.plan_edges, g.plan_edges.len());
+            instanced(&mut pass, &self.pipes.lines, &b.plans, g.plans.len());
+            instanced(&mut pass, &self.pipes.sprites, &b.sprites, g.sprites.len());
+            if let Some((vb, ib)) = &b.mesh {
                 pass.set_pipeline(&self.pipes.mesh);
                 pass.set_vertex_buffer(0, vb.slice(..));
                 pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..st.geometry.mesh_indices.len() as u32, 0, 0..1);
+                pass.draw_indexed(0..g.mesh_indices.len() as u32, 0, 0..1);
                 stats.draw_calls += 1;
-                stats.triangles += st.geometry.mesh_indices.len() as u64 / 3;
+                stats.triangles += g.mesh_indices.len() as u64 / 3;
             }
-            pass.set_pipeline(&self.pipes.overlay);
-            pass.set_vertex_buffer(0, self.rects.slice(..));
-            pass.draw(0..6, 0..rects.len() as u32);
-            stats.draw_calls += 1;
-            stats.triangles += 2 * rects.len() as u64;
+            if !rects.is_empty() {
+                pass.set_pipeline(&self.pipes.overlay);
+                pass.set_vertex_buffer(0, self.rects.slice(..));
+                pass.draw(0..6, 0..rects.len() as u32);
+                stats.draw_calls += 1;
+                stats.triangles += 2 * rects.len() as u64;
+            }
         }
         self.queue.submit([encoder.finish()]);
         self.last = stats;
@@ -392,33 +423,20 @@ impl MissionView {
             py,
             self.width,
             self.height,
+            self.settings.show_observations,
         )
     }
 
-    /// The legend entries and scale bar of the current frame, for labels drawn by the page.
-    pub fn legend(&self) -> Option<crate::pick::Legend> {
+    /// The legend of the current frame (colour bars with ticks, runs, scale bar), for the
+    /// key the page draws.
+    pub fn legend(&self) -> Option<Legend> {
         let st = self.state.as_ref()?;
-        let (_, bar) = self.overlay(st);
-        let field = if self.settings.field_mode != FieldMode::Off {
-            st.scene.field.as_ref().zip(st.field_range)
-        } else {
-            None
-        };
-        Some(match field {
-            Some((f, (lo, hi))) => crate::pick::Legend {
-                label: f.label.clone(),
-                colormap: self.settings.field_colormap.name(),
-                min: lo as f64,
-                max: hi as f64,
-                scale: bar,
-            },
-            None => crate::pick::Legend {
-                label: "seabed depth (m)".into(),
-                colormap: self.settings.terrain_colormap.name(),
-                min: 0.0,
-                max: st.terrain.max_depth_m as f64,
-                scale: bar,
-            },
-        })
+        let scale: ScaleBar = scale_bar(&self.camera, self.width, self.height);
+        Some(crate::legend::legend(
+            &st.scene,
+            &self.settings,
+            &Self::ranges(st),
+            scale,
+        ))
     }
 }

@@ -3,12 +3,17 @@
 //! setting a scene and camera presets. Native code renders offscreen and reads the pixels
 //! back; the page renders to an OffscreenCanvas surface (`crate::web`, wasm32 only).
 //!
+//! A camera left at a preset follows the scene: new runs, a new terrain, another
+//! exaggeration or frame size frame that preset again, so the default view always shows
+//! the mission just flown. Once the camera is moved it stays where it was put (only a new
+//! terrain reframes it, with the last preset chosen).
+//!
 //! The GPU resources and their uploads are in [`resources`]; one frame (uniform, overlay,
 //! passes, readback, legend and picking) is in [`frame`].
 
 use glam::Vec3;
 
-use crate::camera::{Camera, Preset};
+use crate::camera::{Camera, Framing, Preset};
 use crate::geometry::{Geometry, Rect, value_range};
 use crate::lod::{Placement, Pyramid, TILE_TRIANGLES, TRIANGLE_BUDGET};
 #[cfg(not(target_arch = "wasm32"))]
@@ -23,7 +28,7 @@ mod resources;
 
 use frame::FrameUniform;
 pub use frame::{FrameStats, Image};
-use resources::{texture_r, upload_geometry, upload_tile_mesh};
+use resources::{GeometryBuffers, texture_r, upload_geometry, upload_tile_mesh};
 
 pub(crate) enum Target {
     #[cfg(not(target_arch = "wasm32"))]
@@ -48,9 +53,7 @@ struct SceneGpu {
     field_range: Option<(f32, f32)>,
     bind_group: wgpu::BindGroup,
     geometry: Geometry,
-    segments: Option<wgpu::Buffer>,
-    sprites: Option<wgpu::Buffer>,
-    mesh: Option<(wgpu::Buffer, wgpu::Buffer)>,
+    buffers: GeometryBuffers,
 }
 
 /// The Mission View: owns the device, the target and the scene's GPU resources.
@@ -73,12 +76,14 @@ pub struct MissionView {
     settings: ViewSettings,
     /// The camera; move it freely, then call [`MissionView::render`].
     pub camera: Camera,
-    framing: Camera,
+    /// The last preset chosen and the camera it gave: the camera is "at" the preset while
+    /// it still equals that camera.
+    preset: Option<(Preset, Camera)>,
     last: FrameStats,
 }
 
 const MAX_TILES: u64 = (TRIANGLE_BUDGET / TILE_TRIANGLES) as u64 + 4;
-const MAX_RECTS: u64 = 16;
+const MAX_RECTS: u64 = 64;
 
 impl MissionView {
     /// A view that renders offscreen (native tests, figures, benchmarks): Vulkan first
@@ -166,7 +171,6 @@ impl MissionView {
         let rects = dynamic("rects", MAX_RECTS * size_of::<Rect>() as u64);
         let info = adapter.get_info();
         let max_texture = device.limits().max_texture_dimension_2d;
-        let framing = Camera::framing(Vec3::ZERO, [1.0, 1.0]);
         Ok(MissionView {
             depth: Self::depth_texture(&device, width, height),
             device,
@@ -184,8 +188,8 @@ impl MissionView {
             max_texture,
             state: None,
             settings: ViewSettings::default(),
-            camera: framing,
-            framing,
+            camera: Camera::framing(Vec3::ZERO, [1.0, 1.0]),
+            preset: None,
             last: FrameStats::default(),
         })
     }
@@ -219,10 +223,14 @@ impl MissionView {
     pub fn set_settings(&mut self, settings: ViewSettings) {
         let settings = settings.sanitised();
         let rebuild = settings != self.settings;
+        let reframe = settings.exaggeration != self.settings.exaggeration;
         self.settings = settings;
         if rebuild && let Some(st) = &mut self.state {
             st.geometry = Geometry::build(&st.scene, &self.settings, &st.terrain.frame);
-            (st.segments, st.sprites, st.mesh) = upload_geometry(&self.device, &st.geometry);
+            st.buffers = upload_geometry(&self.device, &st.geometry);
+        }
+        if reframe {
+            self.follow_preset();
         }
     }
 
@@ -242,11 +250,13 @@ impl MissionView {
                 surface.configure(&self.device, config);
             }
         }
+        self.follow_preset();
     }
 
     /// Checks and uploads a scene. A new terrain gets its LOD pyramid built and the camera
-    /// framed on it; a scene with the same terrain keeps both. On an error the previous
-    /// scene stays.
+    /// framed on it; a scene with the same terrain keeps the pyramid and a camera the user
+    /// moved, while a camera still at a preset frames the new scene. On an error the
+    /// previous scene stays.
     pub fn set_scene(&mut self, scene: Scene) -> Result<(), ViewError> {
         scene.check()?;
         // The same terrain (new runs, a new field) keeps its pyramid, texture and camera.
@@ -272,41 +282,137 @@ impl MissionView {
             &field.create_view(&Default::default()),
         );
         let geometry = Geometry::build(&scene, &self.settings, &terrain.frame);
-        let (segments, sprites, mesh) = upload_geometry(&self.device, &geometry);
-        if reframe {
-            let (g, p) = (&scene.terrain.grid, &terrain.placement);
-            let half = [p.dx_m * (g.nx - 1) as f32 / 2.0, p.dy_m * (g.ny - 1) as f32 / 2.0];
-            self.framing = Camera::framing(
-                Vec3::new(0.0, 0.0, -0.5 * terrain.max_depth_m * self.settings.exaggeration),
-                half,
-            );
-            self.camera = self.framing;
-        }
+        let buffers = upload_geometry(&self.device, &geometry);
+        let follow = reframe || self.active_preset().is_some();
         self.state = Some(SceneGpu {
             scene,
             terrain,
             field_range,
             bind_group,
             geometry,
-            segments,
-            sprites,
-            mesh,
+            buffers,
         });
+        if follow {
+            self.preset(self.preset.map_or(Preset::Mission, |(p, _)| p));
+        }
         Ok(())
     }
 
-    /// Moves the camera to a preset view of the scene (reset is [`Preset::Oblique`]).
+    /// Moves the camera to a preset view of the scene ("reset" is [`Preset::Mission`],
+    /// where a new view starts).
     pub fn preset(&mut self, preset: Preset) {
-        let ex = self.settings.exaggeration;
-        let track = self.state.as_ref().and_then(|st| {
-            let run = st.scene.runs.first()?;
-            let (a, b) = (run.track.first()?, run.track.get(run.track.len() / 4)?);
-            let w = |p: &crate::scene::TrackPoint| {
-                let [x, y] = st.terrain.frame.to_xy(p.lon_deg, p.lat_deg);
-                Vec3::new(x as f32, y as f32, -p.depth_m as f32 * ex)
-            };
-            Some([w(a), w(b)])
-        });
-        self.camera.preset(preset, self.framing, track);
+        let framing = self.state.as_ref().map(|st| framing(st, self.settings.exaggeration));
+        let aspect = self.width as f32 / self.height as f32;
+        self.camera = Camera::for_preset(preset, &framing.unwrap_or_default(), aspect);
+        self.preset = Some((preset, self.camera));
+    }
+
+    /// The preset the camera is at, None once it has been moved.
+    pub fn active_preset(&self) -> Option<Preset> {
+        self.preset.filter(|(_, c)| *c == self.camera).map(|(p, _)| p)
+    }
+
+    /// The side view's section cut, while the camera is at [`Preset::Side`].
+    pub(crate) fn section_cut(&self) -> Option<[f32; 3]> {
+        let st = self.state.as_ref()?;
+        (self.active_preset() == Some(Preset::Side))
+            .then(|| Camera::section_cut(&framing(st, self.settings.exaggeration)))
+            .flatten()
+    }
+
+    /// Frames the preset again if the camera is still at it (the scene or frame changed).
+    fn follow_preset(&mut self) {
+        if let Some(p) = self.active_preset() {
+            self.preset(p);
+        }
+    }
+}
+
+/// Most track states a framing looks at: enough to find a track's extent and the seabed
+/// under it, few enough to reframe on every scene change.
+const FRAMING_SAMPLES: usize = 256;
+
+/// What the presets of `st` frame, at exaggeration `ex`.
+fn framing(st: &SceneGpu, ex: f32) -> Framing {
+    let (t, p) = (&st.terrain, &st.terrain.placement);
+    let (x0, y0) = (p.x0_m, p.y0_m);
+    let (x1, y1) = (
+        x0 + p.dx_m * (t.pyramid.nx - 1) as f32,
+        y0 + p.dy_m * (t.pyramid.ny - 1) as f32,
+    );
+    let corners = |[xa, ya, xb, yb]: [f32; 4], z0: f32, z1: f32| {
+        let mut v = Vec::with_capacity(8);
+        for (x, y) in [(xa, ya), (xb, ya), (xa, yb), (xb, yb)] {
+            v.extend([Vec3::new(x, y, z0), Vec3::new(x, y, z1)]);
+        }
+        v
+    };
+    let placement = Placement { exaggeration: ex, ..*p };
+    let seabed = |x: f32, y: f32| crate::pick::height_at(&t.pyramid, &placement, x, y).map(|h| h * ex);
+    let world = |lon: f64, lat: f64, depth_m: f64| {
+        let [x, y] = t.frame.to_xy(lon, lat);
+        Vec3::new(x as f32, y as f32, -depth_m as f32 * ex)
+    };
+    // Plans (with their acceptance circles), tracks, deployments and recoveries.
+    let mut mission: Vec<Vec3> = Vec::new();
+    for run in &st.scene.runs {
+        for w in &run.waypoints {
+            let c = world(w.lon_deg, w.lat_deg, 0.0);
+            let r = w.radius_m as f32;
+            mission.extend([c - Vec3::new(r, r, 0.0), c + Vec3::new(r, r, 0.0)]);
+        }
+        let stride = run.track.len().div_ceil(FRAMING_SAMPLES).max(1);
+        mission.extend(
+            run.track
+                .iter()
+                .step_by(stride)
+                .map(|q| world(q.lon_deg, q.lat_deg, q.depth_m)),
+        );
+        mission.extend(run.deploy.iter().chain(&run.recover).map(|d| world(d[0], d[1], 0.0)));
+    }
+    let mission = if mission.is_empty() {
+        Vec::new()
+    } else {
+        // The mission's box, widened by a quarter (at least 3 km) each side so the seabed
+        // around it shows, kept on the terrain, from the surface to the seabed under the
+        // mission (not the deepest seabed in the box: at a high exaggeration a slope beside
+        // the track would make the box a deep well and push the track to the frame's edge).
+        let (lo, hi) = mission
+            .iter()
+            .fold((mission[0], mission[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+        let grow = ((hi - lo).truncate().max_element() * 0.25).max(3_000.0);
+        let [xa, ya] = [(lo.x - grow).max(x0), (lo.y - grow).max(y0)];
+        let [xb, yb] = [(hi.x + grow).min(x1), (hi.y + grow).min(y1)];
+        let floor = mission.iter().filter_map(|q| seabed(q.x, q.y)).fold(lo.z, f32::min);
+        corners([xa, ya, xb, yb], hi.z.max(0.0), floor)
+    };
+    let first = st.scene.runs.iter().find(|r| r.track.len() >= 2);
+    let section = first.map_or_else(Vec::new, |run| {
+        let stride = run.track.len().div_ceil(FRAMING_SAMPLES).max(1);
+        let mut v = Vec::new();
+        for q in run.track.iter().step_by(stride) {
+            let at = world(q.lon_deg, q.lat_deg, q.depth_m);
+            v.extend([at, Vec3::new(at.x, at.y, 0.0)]);
+            v.extend(seabed(at.x, at.y).map(|z| Vec3::new(at.x, at.y, z)));
+        }
+        v
+    });
+    let track_end = |run: &crate::scene::MissionRun, k: usize| {
+        let q = &run.track[k];
+        world(q.lon_deg, q.lat_deg, q.depth_m)
+    };
+    // The section runs deployment → recovery; before a run, first → last waypoint.
+    let planned = st.scene.runs.iter().find(|r| r.waypoints.len() >= 2).map(|r| {
+        let (a, b) = (&r.waypoints[0], &r.waypoints[r.waypoints.len() - 1]);
+        [world(a.lon_deg, a.lat_deg, 0.0), world(b.lon_deg, b.lat_deg, 0.0)]
+    });
+    Framing {
+        terrain: corners([x0, y0, x1, y1], t.max_land_m * ex, -t.max_depth_m * ex),
+        mission,
+        section,
+        ends: first
+            .map(|r| [track_end(r, 0), track_end(r, r.track.len() - 1)])
+            .or(planned),
+        first_quarter: first.map(|r| [track_end(r, 0), track_end(r, r.track.len() / 4)]),
     }
 }

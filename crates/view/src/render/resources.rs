@@ -216,11 +216,15 @@ pub(super) fn texture_r(
     )
 }
 
-pub(super) type GeometryBuffers = (
-    Option<wgpu::Buffer>,
-    Option<wgpu::Buffer>,
-    Option<(wgpu::Buffer, wgpu::Buffer)>,
-);
+/// The geometry on the GPU; None where a kind is empty (wgpu refuses empty buffers).
+pub(super) struct GeometryBuffers {
+    pub edges: Option<wgpu::Buffer>,
+    pub segments: Option<wgpu::Buffer>,
+    pub plan_edges: Option<wgpu::Buffer>,
+    pub plans: Option<wgpu::Buffer>,
+    pub sprites: Option<wgpu::Buffer>,
+    pub mesh: Option<(wgpu::Buffer, wgpu::Buffer)>,
+}
 
 pub(super) fn upload_geometry(device: &wgpu::Device, g: &Geometry) -> GeometryBuffers {
     let buffer = |label, bytes: &[u8], usage| {
@@ -232,11 +236,13 @@ pub(super) fn upload_geometry(device: &wgpu::Device, g: &Geometry) -> GeometryBu
             })
         })
     };
-    let segments = buffer(
-        "segments",
-        bytemuck::cast_slice::<Segment, u8>(&g.segments),
-        wgpu::BufferUsages::VERTEX,
-    );
+    let lines = |label, s: &[Segment]| {
+        buffer(
+            label,
+            bytemuck::cast_slice::<Segment, u8>(s),
+            wgpu::BufferUsages::VERTEX,
+        )
+    };
     let sprites = buffer(
         "sprites",
         bytemuck::cast_slice::<Sprite, u8>(&g.sprites),
@@ -252,7 +258,14 @@ pub(super) fn upload_geometry(device: &wgpu::Device, g: &Geometry) -> GeometryBu
         bytemuck::cast_slice::<u32, u8>(&g.mesh_indices),
         wgpu::BufferUsages::INDEX,
     ));
-    (segments, sprites, mesh)
+    GeometryBuffers {
+        edges: lines("edges", &g.edges),
+        segments: lines("segments", &g.segments),
+        plan_edges: lines("plan-edges", &g.plan_edges),
+        plans: lines("plans", &g.plans),
+        sprites,
+        mesh,
+    }
 }
 
 /// The shared tile mesh on the GPU: vertices, indices and the index count.

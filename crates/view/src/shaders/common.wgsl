@@ -21,6 +21,9 @@ struct Frame {
     field_n: vec4<f32>,
     // unit vector toward the sun; ambient light.
     sun: vec4<f32>,
+    // The side view's section cut: seabed where x·nx + y·ny + d > 0 (between the eye and
+    // the track) is not drawn; w = 1 when on.
+    cut: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

@@ -1,5 +1,6 @@
 // Point sprites (observations, waypoints, markers, the glider now): a quad of constant
-// pixel size around each centre, shaped in the fragment shader.
+// pixel size around each centre, shaped in the fragment shader, drawn just in front of the
+// lines they mark.
 
 struct SpriteIn {
     @location(0) centre: vec4<f32>,
@@ -17,7 +18,11 @@ struct SpriteOut {
 @vertex
 fn vs_sprite(@builtin(vertex_index) vi: u32, s: SpriteIn) -> SpriteOut {
     let c = quad_corner(vi) * 2.0 - vec2<f32>(1.0);
-    let p = frame.view_proj * exaggerated(s.centre.xyz);
+    // Moved a little toward the eye along its own line of sight (so it stays on the same
+    // pixel): an observation or a marker sits on the track or plan it belongs to, and would
+    // otherwise lose the depth test to that line's own ribbon.
+    let at = exaggerated(s.centre.xyz);
+    let p = frame.view_proj * vec4<f32>(mix(at.xyz, frame.eye.xyz, 0.003), 1.0);
     var out: SpriteOut;
     out.clip = vec4<f32>(p.xy + c * s.params.x * 0.5 / (frame.viewport.xy * 0.5) * p.w, p.zw);
     if (p.w <= 0.0) {

@@ -69,6 +69,9 @@ fn fs_terrain(in: TerrainOut) -> @location(0) vec4<f32> {
     let interval = max(frame.shade.z, 1e-3);
     let f = in.depth_m / interval;
     let fw = max(fwidth(f), 1e-6);
+    if (frame.cut.w > 0.5 && dot(in.world.xy, frame.cut.xy) + frame.cut.z > 0.0) {
+        discard;
+    }
     let d = in.depth_m;
     var colour: vec3<f32>;
     if (frame.style.w > 0.5) {
