@@ -74,3 +74,17 @@ fn experiment_schema_is_current_and_specs_validate() {
     wrong["route"] = serde_json::json!({ "source": "teleport" });
     assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&wrong));
 }
+
+#[test]
+fn planner_view_schema_is_current_and_the_view_validates() {
+    let schema = check(
+        "planner-view.schema.json",
+        schemars::schema_for!(glider_core::planning::sealed::SealedView),
+    );
+    let ep = glider_tests::csf();
+    let view = glider_core::pipeline::run::sealed_view(&ep, ep.mission()).unwrap();
+    let mut value = serde_json::to_value(&view).unwrap();
+    validate(&schema, &value, "planner-view.json");
+    value.as_object_mut().unwrap().remove("prior");
+    assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&value));
+}

@@ -59,10 +59,15 @@ pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
 /// Builds an experiment spec on its built-in base (cutting a new window from the
 /// embedded ETOPO5 relief when the spec asks for one) and flies it.
 pub fn run_spec(spec: &ExperimentSpec) -> Result<(Episode, MissionResult)> {
+    let episode = spec_episode(spec)?;
+    let result = spec.run(&episode)?;
+    Ok((episode, result))
+}
+
+/// Builds the episode of an experiment spec (its mission is the spec's).
+pub fn spec_episode(spec: &ExperimentSpec) -> Result<Episode> {
     let text = builtin::episode_json(&spec.base).context("the spec's base")?;
     let base: EpisodePack = serde_json::from_str(text)?;
     let source = builtin::source_relief()?;
-    let episode = spec.episode(&base, &source)?;
-    let result = spec.run(&episode)?;
-    Ok((episode, result))
+    Ok(spec.episode(&base, &source)?)
 }

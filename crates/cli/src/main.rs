@@ -12,6 +12,7 @@ mod flight;
 mod import;
 mod inspect;
 mod mission;
+mod planner_view;
 mod verify;
 
 use std::path::PathBuf;
@@ -73,6 +74,10 @@ enum Command {
     /// Re-read a result directory or an artifact bundle (.zip), check every checksum, the
     /// fingerprint and (for a bundle) the episode digest.
     Verify(verify::VerifyArgs),
+    /// Write the sealed planner view: exactly what a planner may see of a mission
+    /// (mission, preflight, grid, masks, currents, prior, uncertainty, sampling value,
+    /// segments, lattice geometry), nothing of the hidden reference.
+    PlannerView(planner_view::PlannerViewArgs),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.
     Compare(verify::CompareArgs),
@@ -143,5 +148,6 @@ fn main() -> Result<()> {
         Command::BenchFlight(args) => flight::bench(&args),
         Command::Verify(args) => verify::verify(&args),
         Command::Compare(args) => verify::compare(&args),
+        Command::PlannerView(args) => planner_view::planner_view(&args),
     }
 }

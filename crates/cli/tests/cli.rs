@@ -396,3 +396,32 @@ fn an_unchanged_spec_runs_to_the_golden_bundle_and_an_edited_one_differs() {
         stderr(&o)
     );
 }
+
+#[test]
+fn planner_view_writes_the_sealed_view_with_its_digest() {
+    let dir = temp_dir("planner-view");
+    let o = glider_range(&["planner-view", "--episode", "csf", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("planner-view.json")).unwrap();
+    let view: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(view["format"], "glider-range-planner-view/1");
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains(view["digest"].as_str().unwrap()), "{said}");
+    // What the evaluator holds is not there.
+    assert!(
+        !text.contains("\"reference\"") && !text.contains("osse"),
+        "the view holds no reference"
+    );
+    let o = glider_range(&[
+        "planner-view",
+        "--spec",
+        "/nonexistent/spec.json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("/nonexistent/spec.json"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -9,7 +9,7 @@
 use glider_core::foundation::canonical::{digest, to_canonical_json};
 use glider_core::pipeline::episode::{Episode, EpisodePack};
 use glider_core::pipeline::experiment::{ExperimentSpec, current_preset, science_preset};
-use glider_core::world::bathymetry::{Bathymetry, PointClass};
+use glider_core::world::bathymetry::Bathymetry;
 use glider_core::world::currents::CurrentField;
 
 use glider_core::foundation::geo::GeoPoint;
@@ -288,26 +288,7 @@ impl WebExperiment {
     }
 
     fn classify(&self) -> Vec<u8> {
-        let b = self.episode.bathymetry();
-        let masks = self.episode.masks();
-        let g = b.geometry();
-        let mut out = Vec::with_capacity(g.cells());
-        for j in 0..g.lat.len {
-            for i in 0..g.lon.len {
-                let c = match g.node(i, j).to_lonlat("node") {
-                    Ok(q) => masks.classify(b, q),
-                    Err(_) => PointClass::OutOfDomain,
-                };
-                out.push(match c {
-                    PointClass::Ocean => 0,
-                    PointClass::Shallow => 1,
-                    PointClass::Land => 2,
-                    PointClass::NoGo(_) => 3,
-                    PointClass::OutOfDomain => 4,
-                });
-            }
-        }
-        out
+        glider_core::planning::sealed::cell_classes(self.episode.bathymetry(), self.episode.masks())
     }
 
     /// Mission grid geometry (JSON).

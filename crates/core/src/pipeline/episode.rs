@@ -263,6 +263,8 @@ impl Episode {
             masks: &self.masks,
             currents: &self.currents,
             variable: &env.variable,
+            units: &env.units,
+            qc: &env.qc,
             prior: &env.prior,
             uncertainty: &env.uncertainty,
             sampling_value: &env.sampling_value,

@@ -6,6 +6,7 @@
 use crate::pipeline::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
 use crate::pipeline::episode::{Episode, PreflightError};
 use crate::planning::planners::{Planner, PlannerError, PlannerView, plan_fleet};
+use crate::planning::sealed::SealedView;
 use crate::planning::segments::SegmentError;
 use crate::science::{evaluate, observe};
 use crate::vehicle::engine::{EngineError, World, run_fleet};
@@ -102,6 +103,15 @@ pub fn plan_mission(
         seed,
     };
     Ok((plan, planner_ref))
+}
+
+/// What an outside planner may see of `mission` on `episode`: the [`PlannerView`] as a
+/// file ([`SealedView`]), after preflight.
+pub fn sealed_view(episode: &Episode, mission: &MissionSpec) -> Result<SealedView, ExperimentError> {
+    let preflight = episode.preflight(mission)?;
+    let segments = episode.segmentation(mission)?;
+    let view = episode.planner_view(mission, &segments);
+    Ok(SealedView::of(&view, preflight).map_err(ArtifactError::from)?)
 }
 
 /// Runs a given fleet plan (manual, imported, or from [`run_planner`]).

@@ -450,6 +450,7 @@ impl GliderSpec {
 
 /// Preflight numbers for one glider.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GliderPreflight {
     /// Glider id.
     pub glider_id: String,

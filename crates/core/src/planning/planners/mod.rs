@@ -19,7 +19,7 @@ pub use routes::{AStar, AStarKind, SCIENCE_DWELL_S, SCIENCE_WAYPOINTS, Transect}
 use crate::foundation::geo::BoundingBox;
 use crate::foundation::names::UnknownName;
 use crate::planning::segments::Segmentation;
-use crate::science::environment::{Objective, ScalarField};
+use crate::science::environment::{Objective, QcSpec, ScalarField};
 use crate::vehicle::mission::{GliderSpec, MissionSpec};
 use crate::vehicle::plan::Plan;
 use crate::world::bathymetry::{Bathymetry, OperationalMasks};
@@ -38,6 +38,10 @@ pub struct PlannerView<'a> {
     pub currents: &'a CurrentModel,
     /// Variable name of the science objective.
     pub variable: &'a str,
+    /// Its units.
+    pub units: &'a str,
+    /// QC limits the sensor's observations are checked against.
+    pub qc: &'a QcSpec,
     /// Planner prior.
     pub prior: &'a ScalarField,
     /// Prior uncertainty σ.
