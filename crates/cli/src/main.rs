@@ -12,6 +12,7 @@ mod flight;
 mod import;
 mod inspect;
 mod mission;
+mod outside;
 mod planner_view;
 mod verify;
 

@@ -1,8 +1,9 @@
-//! One mission: `glider-range run` (a built-in planner, a plan file, or an experiment
-//! spec, with the artifacts and optionally the bundle written), `glider-range spec` (the
+//! One mission: `glider-range run` (a built-in planner, an outside planner process, a
+//! plan file, or an experiment spec, with the artifacts and optionally the bundle written), `glider-range spec` (the
 //! spec that changes nothing of a built-in episode) and `glider-range preflight`.
 
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -10,12 +11,13 @@ use glider_core::foundation::canonical::{sha256_hex, to_canonical_file};
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::experiment::ExperimentSpec;
-use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner};
+use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner, sealed_view};
 use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::vehicle::mission::DivePreset;
 
-use crate::{choices, episodes};
+use crate::outside::OutsidePlanner;
+use crate::{choices, episodes, planner_view};
 
 /// Arguments of `run`.
 #[derive(Debug, Args)]
@@ -34,6 +36,14 @@ pub struct RunArgs {
     /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
     #[arg(long, conflicts_with = "planner")]
     plan: Option<PathBuf>,
+    /// An outside planner: a command that speaks `glider-range-planner/1` on its stdin and
+    /// stdout (docs/planner-protocol.md). It is given the sealed planner view, written to
+    /// OUT/planner-view.json.
+    #[arg(long, conflicts_with_all = ["plan", "planner", "spec"])]
+    planner_cmd: Option<String>,
+    /// Seconds an outside planner may take to answer one call.
+    #[arg(long, default_value_t = 10.0)]
+    planner_timeout: f64,
     /// Planner seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -93,9 +103,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 check_plan: !args.no_plan_check,
                 flight: args.flight,
             };
-            let result = match &args.plan {
-                Some(path) => fly_plan_file(&episode, path, options)?,
-                None => run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?,
+            let result = match (&args.plan, &args.planner_cmd) {
+                (Some(path), _) => fly_plan_file(&episode, path, options)?,
+                (None, Some(command)) => fly_outside(&episode, command, args, options)?,
+                (None, None) => run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?,
             };
             (episode, result)
         }
@@ -106,6 +117,29 @@ pub fn run(args: &RunArgs) -> Result<()> {
         write_bundle(&episode, &result, path)?;
     }
     Ok(())
+}
+
+/// Plans with an outside planner process on the sealed view and flies its plan.
+fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOptions) -> Result<MissionResult> {
+    if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
+        anyhow::bail!("--planner-timeout must be a positive number of seconds");
+    }
+    let mission = mission_for(episode, options);
+    let view = sealed_view(episode, &mission)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let view_path = args.out.join(planner_view::VIEW_FILE);
+    std::fs::write(&view_path, view.to_file()?).with_context(|| format!("writing {}", view_path.display()))?;
+    let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
+    let mut plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
+    for p in &mut plan.plans {
+        p.provenance.params["command_sha256"] = planner.command_sha256.clone().into();
+    }
+    println!(
+        "outside planner {} {} ({}), view {}",
+        planner.hello.name, planner.hello.version, planner.command_sha256, view.digest
+    );
+    let planner_ref = plan.planner_ref();
+    Ok(run_plan(episode, mission, plan, planner_ref, options)?)
 }
 
 /// Flies a plan file (plan.json, GeoJSON, CSV) under the planner its provenance names.

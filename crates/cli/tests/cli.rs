@@ -425,3 +425,107 @@ fn planner_view_writes_the_sealed_view_with_its_digest() {
         stderr(&o)
     );
 }
+
+/// An outside planner in Python that answers `hello`, then `plan` with `plans` (JSON).
+fn python_planner(plans: &str) -> String {
+    format!(
+        "python3 -c 'import sys, json\nfor line in sys.stdin:\n    m = json.loads(line)\n    print(json.dumps({{\"type\": \"hello\", \"name\": \"t\", \"version\": \"1\"}}) if m[\"type\"] == \"hello\" else {plans}, flush=True)'"
+    )
+}
+
+#[test]
+fn an_outside_planner_process_plans_through_the_sealed_view() {
+    let root = glider_testdata::repo_root();
+    let example = format!(
+        "python3 {}",
+        root.join("examples/planners/greedy_uncertainty.py").display()
+    );
+    let (a, b) = (temp_dir("outside-a"), temp_dir("outside-b"));
+    let fingerprint = |dir: &Path| -> String {
+        let r: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("result.json")).unwrap()).unwrap();
+        r["fingerprint"].as_str().unwrap().to_owned()
+    };
+    for dir in [&a, &b] {
+        let o = glider_range(&[
+            "run",
+            "--episode",
+            "csf",
+            "--planner-cmd",
+            &example,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("outside planner greedy-uncertainty 0.1"));
+        assert!(
+            dir.join("planner-view.json").is_file(),
+            "the view it was given is kept with the run"
+        );
+    }
+    assert_eq!(fingerprint(&a), fingerprint(&b), "the same answers give the same run");
+    // Its plan.json flown as a plan file is the same run: one plan, one fingerprint, any door.
+    let c = temp_dir("outside-c");
+    let plan = a.join("plan.json");
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        c.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fingerprint(&c), fingerprint(&a));
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&plan).unwrap()).unwrap();
+    let prov = &p["plans"][0]["provenance"];
+    assert_eq!(
+        (prov["planner"].as_str(), prov["params"]["protocol"].as_str()),
+        (Some("greedy-uncertainty"), Some("glider-range-planner/1"))
+    );
+    assert!(
+        prov["params"]["command_sha256"]
+            .as_str()
+            .unwrap()
+            .starts_with("sha256:")
+    );
+}
+
+#[test]
+fn a_misbehaving_outside_planner_gets_a_typed_error_naming_the_call() {
+    let dir = temp_dir("outside-bad");
+    let run = |cmd: &str, extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--episode",
+            "csf",
+            "--planner-cmd",
+            cmd,
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = glider_range(&args);
+        assert!(!o.status.success(), "{cmd} was accepted");
+        stderr(&o)
+    };
+    let e = run(&python_planner("\"not json\""), &[]);
+    assert!(e.contains("answer to `plan` is not valid"), "{e}");
+    let e = run(
+        &python_planner(r#"json.dumps({"type": "plan", "plans": [{"glider_id": "g7", "waypoints": []}]})"#),
+        &[],
+    );
+    assert!(e.contains("plans[0].glider_id") && e.contains("g7"), "{e}");
+    // A waypoint on land (north of the shelf) is refused like any plan's.
+    let e = run(
+        &python_planner(
+            r#"json.dumps({"type": "plan", "plans": [{"glider_id": "g1", "waypoints": [{"lon_deg": -87.6, "lat_deg": 30.46}]}]})"#,
+        ),
+        &[],
+    );
+    assert!(e.contains("waypoint 1") && e.contains("land"), "{e}");
+    let e = run("sleep 5", &["--planner-timeout", "0.5"]);
+    assert!(e.contains("did not answer `hello` within 0.5 s"), "{e}");
+    let e = run("exit 3", &[]);
+    assert!(e.contains("exited before answering `hello` (exit status: 3)"), "{e}");
+}

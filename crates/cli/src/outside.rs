@@ -1,0 +1,171 @@
+//! An outside planner as a process (`--planner-cmd`): started with `sh -c`, spoken to in
+//! `glider-range-planner/1` (`glider_core::planning::protocol`) over its stdin and stdout,
+//! one JSON line per message, its stderr passed through. Each call has a timeout; a
+//! planner that times out, exits, writes an over-long line or answers wrongly gets a typed
+//! error naming the call, and the process is killed when the planner is dropped.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
+use std::time::Duration;
+
+use glider_core::foundation::canonical::sha256_hex;
+use glider_core::planning::protocol::{
+    MAX_MESSAGE_BYTES, PlannerHello, ProtocolError, hello_request, parse_hello, parse_plan, plan_request,
+};
+use glider_core::vehicle::mission::MissionSpec;
+use glider_core::vehicle::plan::FleetPlan;
+
+/// Why an outside planner gave no usable answer.
+#[derive(Debug, thiserror::Error)]
+pub enum OutsideError {
+    /// The command could not be started.
+    #[error("could not start the planner `{command}`: {reason}")]
+    Spawn {
+        /// The command line.
+        command: String,
+        /// What the OS said.
+        reason: String,
+    },
+    /// No answer within the timeout.
+    #[error("the planner did not answer `{call}` within {seconds} s (--planner-timeout)")]
+    Timeout {
+        /// The call.
+        call: &'static str,
+        /// The timeout.
+        seconds: f64,
+    },
+    /// The process ended (or closed its stdout) before answering.
+    #[error("the planner exited before answering `{call}`{status}")]
+    Exited {
+        /// The call.
+        call: &'static str,
+        /// Its exit status, if known.
+        status: String,
+    },
+    /// The answer broke the protocol.
+    #[error(transparent)]
+    Protocol(#[from] ProtocolError),
+}
+
+enum Line {
+    Text(String),
+    TooLong(usize),
+    Closed,
+}
+
+/// A running planner process.
+pub struct OutsidePlanner {
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<Line>,
+    timeout: Duration,
+    /// What it said of itself.
+    pub hello: PlannerHello,
+    /// `sha256:` of the command line, recorded with its results.
+    pub command_sha256: String,
+}
+
+impl OutsidePlanner {
+    /// Starts `command` and exchanges `hello`.
+    pub fn start(command: &str, timeout: Duration) -> Result<Self, OutsideError> {
+        let mut child = Command::new("sh")
+            .arg("-c")
+            .arg(command)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .map_err(|e| OutsideError::Spawn {
+                command: command.to_owned(),
+                reason: e.to_string(),
+            })?;
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            return Err(OutsideError::Spawn {
+                command: command.to_owned(),
+                reason: "no pipes".into(),
+            });
+        };
+        let (tx, lines) = channel();
+        // A reader thread, so that a silent planner meets the timeout instead of a block.
+        std::thread::spawn(move || {
+            let mut reader = BufReader::new(stdout);
+            loop {
+                let mut buf = Vec::new();
+                let read = (&mut reader)
+                    .take(MAX_MESSAGE_BYTES as u64 + 1)
+                    .read_until(b'\n', &mut buf);
+                let line = match read {
+                    Ok(0) | Err(_) => Line::Closed,
+                    Ok(n) if n > MAX_MESSAGE_BYTES => Line::TooLong(n),
+                    Ok(_) => Line::Text(String::from_utf8_lossy(&buf).trim_end().to_owned()),
+                };
+                let closed = matches!(line, Line::Closed | Line::TooLong(_));
+                if tx.send(line).is_err() || closed {
+                    return;
+                }
+            }
+        });
+        let mut p = Self {
+            child,
+            stdin,
+            lines,
+            timeout,
+            hello: PlannerHello {
+                kind: "hello".into(),
+                name: String::new(),
+                version: String::new(),
+                capabilities: vec![],
+            },
+            command_sha256: sha256_hex(command.as_bytes()),
+        };
+        let answer = p.call("hello", &hello_request())?;
+        p.hello = parse_hello(&answer)?;
+        Ok(p)
+    }
+
+    fn call(&mut self, call: &'static str, request: &str) -> Result<String, OutsideError> {
+        let exited = |p: &mut Self| OutsideError::Exited {
+            call,
+            status: p
+                .child
+                .try_wait()
+                .ok()
+                .flatten()
+                .map_or_else(String::new, |s| format!(" ({s})")),
+        };
+        if writeln!(self.stdin, "{request}")
+            .and_then(|_| self.stdin.flush())
+            .is_err()
+        {
+            return Err(exited(self));
+        }
+        match self.lines.recv_timeout(self.timeout) {
+            Ok(Line::Text(t)) => Ok(t),
+            Ok(Line::TooLong(n)) => Err(ProtocolError::TooLarge { call, bytes: n }.into()),
+            Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
+                // Give the process a moment to report its status.
+                std::thread::sleep(Duration::from_millis(50));
+                Err(exited(self))
+            }
+            Err(RecvTimeoutError::Timeout) => Err(OutsideError::Timeout {
+                call,
+                seconds: self.timeout.as_secs_f64(),
+            }),
+        }
+    }
+
+    /// Asks for the fleet's plan from the sealed view at `view_path`.
+    pub fn plan(&mut self, view_path: &str, mission: &MissionSpec, seed: u64) -> Result<FleetPlan, OutsideError> {
+        let gliders: Vec<String> = mission.fleet.iter().map(|g| g.id.clone()).collect();
+        let answer = self.call("plan", &plan_request(view_path, &gliders, seed))?;
+        Ok(parse_plan(&answer, mission, &self.hello, seed)?)
+    }
+}
+
+impl Drop for OutsidePlanner {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
