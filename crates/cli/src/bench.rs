@@ -6,7 +6,7 @@
 //! reference mission.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -18,6 +18,7 @@ use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::vehicle::mission::DivePreset;
 
+use crate::outside::OutsidePlanners;
 use crate::{choices, episodes};
 
 /// Arguments of `bench`.
@@ -38,6 +39,15 @@ pub struct BenchArgs {
     /// Fly every mission at this flight tier.
     #[arg(long, value_parser = choices::flight(), default_value = "kinematic")]
     flight: FlightTier,
+    /// An outside planner beside the built-ins, as NAME=COMMAND (repeatable): a process
+    /// speaking glider-range-planner/1 (docs/planner-protocol.md). It plays every
+    /// fixed-dive case; its rows carry its name, and its plans its version and the
+    /// SHA-256 of the command and of the files it names.
+    #[arg(long = "planner")]
+    planners: Vec<String>,
+    /// Seconds an outside planner may take to answer one call.
+    #[arg(long, default_value_t = 10.0)]
+    planner_timeout: f64,
 }
 
 /// Arguments of `bench-fidelity`.
@@ -65,9 +75,19 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let (seeds, out, artifacts, tier) = (&args.seeds, args.out.as_path(), args.artifacts, args.flight);
     let loaded = load(&args.episodes)?;
     let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
-    let cases = benchmark::matrix(&ids, seeds);
+    if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
+        bail!("--planner-timeout must be a positive number of seconds");
+    }
+    let mut outside = OutsidePlanners::parse(
+        &args.planners,
+        Duration::from_secs_f64(args.planner_timeout),
+        out.join("views"),
+    )?;
+    let names: Vec<String> = outside.names().into_iter().map(str::to_owned).collect();
+    let extra: Vec<&str> = names.iter().map(String::as_str).collect();
+    let all = benchmark::matrix_with(&ids, seeds, &extra);
     let start = Instant::now();
-    let results = run_cases(&loaded, &cases, tier)?;
+    let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside)?;
     let elapsed = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut summary = format!("{SUMMARY_HEADER}\n");
@@ -100,6 +120,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         out.join("summary.csv").display(),
         out.join("dataset.jsonl").display()
     );
+    if !planner_failures.is_empty() {
+        let text: String = planner_failures.iter().map(|f| format!("{f}\n")).collect();
+        std::fs::write(out.join("planner-failures.txt"), &text)?;
+        eprint!("{text}");
+    }
     let failed: Vec<String> = rows
         .iter()
         .filter(|(_, r)| {
@@ -116,6 +141,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             failed.join("; ")
         );
     }
+    if !planner_failures.is_empty() {
+        bail!(
+            "{} missions had no plan from their outside planner (planner-failures.txt)",
+            planner_failures.len()
+        );
+    }
     Ok(())
 }
 
@@ -126,14 +157,21 @@ fn load(episode_ids: &[String]) -> Result<Vec<(&str, Episode)>> {
         .collect()
 }
 
-/// Runs every case at a tier, with a progress bar.
-fn run_cases(loaded: &[(&str, Episode)], cases: &[Case<'_>], tier: FlightTier) -> Result<Vec<MissionResult>> {
+/// Runs every case at a tier, with a progress bar: the cases that ran with their results,
+/// and a line for each case whose outside planner failed (the batch goes on without it).
+#[allow(clippy::type_complexity)]
+fn run_cases<'a>(
+    loaded: &[(&str, Episode)],
+    cases: &[Case<'a>],
+    tier: FlightTier,
+    outside: &mut OutsidePlanners,
+) -> Result<(Vec<Case<'a>>, Vec<MissionResult>, Vec<String>)> {
     let bar = indicatif::ProgressBar::new(cases.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let mut results = Vec::with_capacity(cases.len());
+    let (mut ran, mut results, mut failures) = (Vec::new(), Vec::with_capacity(cases.len()), Vec::new());
     for case in cases {
         let label = format!(
             "{} {} seed {} {} {}",
@@ -149,11 +187,27 @@ fn run_cases(loaded: &[(&str, Episode)], cases: &[Case<'_>], tier: FlightTier) -
             .find(|(id, _)| *id == case.episode)
             .context("episode loaded")?
             .1;
-        results.push(benchmark::run_case_at(episode, case, tier).with_context(|| label)?);
+        if outside.has(case.planner) {
+            let options = RunOptions {
+                dive: Some(case.dive),
+                flight: Some(tier),
+                ..RunOptions::default()
+            };
+            match outside.run_case(episode, case, options) {
+                Ok(r) => {
+                    ran.push(*case);
+                    results.push(r);
+                }
+                Err(e) => failures.push(format!("{label}: {e:#}")),
+            }
+        } else {
+            results.push(benchmark::run_case_at(episode, case, tier).with_context(|| label)?);
+            ran.push(*case);
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    Ok(results)
+    Ok((ran, results, failures))
 }
 
 /// Runs the matrix at every flight tier and prints, per episode, the planners ranked by
@@ -167,7 +221,12 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
     let mut by_tier = Vec::new();
     for tier in FlightTier::ALL {
         let start = Instant::now();
-        let results = run_cases(&loaded, &cases, tier)?;
+        let (cases, results, _) = run_cases(
+            &loaded,
+            &cases,
+            tier,
+            &mut OutsidePlanners::parse(&[], Duration::ZERO, PathBuf::new())?,
+        )?;
         let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
         let clean = rows
             .iter()

@@ -131,8 +131,10 @@ fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOpt
     std::fs::write(&view_path, view.to_file()?).with_context(|| format!("writing {}", view_path.display()))?;
     let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
     let mut plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
+    let files = crate::outside::command_files(command);
     for p in &mut plan.plans {
         p.provenance.params["command_sha256"] = planner.command_sha256.clone().into();
+        p.provenance.params["files"] = files.clone();
     }
     println!(
         "outside planner {} {} ({}), view {}",

@@ -3,13 +3,20 @@
 //! one JSON line per message, its stderr passed through. Each call has a timeout; a
 //! planner that times out, exits, writes an over-long line or answers wrongly gets a typed
 //! error naming the call, and the process is killed when the planner is dropped.
+//! [`OutsidePlanners`] are the benchmark's: started once, asked for every case they play.
 
 use std::io::{BufRead, BufReader, Read, Write};
+use std::path::PathBuf;
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::Duration;
 
 use glider_core::foundation::canonical::sha256_hex;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::benchmark::Case;
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, sealed_view};
+use glider_core::planning::planners;
 use glider_core::planning::protocol::{
     MAX_MESSAGE_BYTES, PlannerHello, ProtocolError, hello_request, parse_hello, parse_plan, plan_request,
 };
@@ -168,4 +175,104 @@ impl Drop for OutsidePlanner {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// Outside planners of a benchmark (`bench --planner NAME=CMD`), each started once when
+/// first needed and asked for every case it plays; the sealed views are written under
+/// `views/` in the output directory, one per episode and dive policy.
+pub struct OutsidePlanners {
+    entries: Vec<(String, String, Option<OutsidePlanner>)>,
+    timeout: Duration,
+    views: PathBuf,
+}
+
+impl OutsidePlanners {
+    /// Parses `NAME=CMD` arguments; names must be kebab-case and not a built-in's.
+    pub fn parse(specs: &[String], timeout: Duration, views: PathBuf) -> anyhow::Result<Self> {
+        let mut entries: Vec<(String, String, Option<OutsidePlanner>)> = Vec::new();
+        for s in specs {
+            let Some((name, cmd)) = s.split_once('=') else {
+                anyhow::bail!("--planner `{s}`: expected NAME=COMMAND");
+            };
+            let kebab = !name.is_empty()
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
+            if !kebab || planners::ids().contains(&name) || entries.iter().any(|(n, _, _)| n == name) {
+                anyhow::bail!("--planner `{name}`: the name must be new, in kebab-case (a-z, 0-9, -)");
+            }
+            entries.push((name.to_owned(), cmd.to_owned(), None));
+        }
+        Ok(Self {
+            entries,
+            timeout,
+            views,
+        })
+    }
+
+    /// The planners' names, in the order given.
+    pub fn names(&self) -> Vec<&str> {
+        self.entries.iter().map(|(n, _, _)| n.as_str()).collect()
+    }
+
+    /// Whether `name` is one of these planners.
+    pub fn has(&self, name: &str) -> bool {
+        self.entries.iter().any(|(n, _, _)| n == name)
+    }
+
+    /// Runs one case with the outside planner it names; a failure is this case's alone
+    /// (the planner is restarted for the next one).
+    pub fn run_case(
+        &mut self,
+        episode: &Episode,
+        case: &Case<'_>,
+        options: RunOptions,
+    ) -> anyhow::Result<MissionResult> {
+        let mission = mission_for(episode, options);
+        let view = sealed_view(episode, &mission)?;
+        std::fs::create_dir_all(&self.views)?;
+        let path = self.views.join(format!("{}-{}.json", case.episode, case.dive.name()));
+        if !path.is_file() {
+            std::fs::write(&path, view.to_file()?)?;
+        }
+        let timeout = self.timeout;
+        let entry = self
+            .entries
+            .iter_mut()
+            .find(|(n, _, _)| n == case.planner)
+            .ok_or_else(|| anyhow::anyhow!("no outside planner `{}`", case.planner))?;
+        if entry.2.is_none() {
+            entry.2 = Some(OutsidePlanner::start(&entry.1, timeout)?);
+        }
+        let planner = entry.2.as_mut().ok_or_else(|| anyhow::anyhow!("planner not started"))?;
+        let answer = planner.plan(&path.to_string_lossy(), &mission, case.seed);
+        let mut plan = match answer {
+            Ok(p) => p,
+            Err(e) => {
+                entry.2 = None;
+                return Err(e.into());
+            }
+        };
+        let sha = planner.command_sha256.clone();
+        let files = command_files(&entry.1);
+        for p in &mut plan.plans {
+            p.provenance.params["command_sha256"] = sha.clone().into();
+            p.provenance.params["files"] = files.clone();
+        }
+        let planner_ref = plan.planner_ref();
+        Ok(run_plan(episode, mission, plan, planner_ref, options)?)
+    }
+}
+
+/// The files a command line names (its words that are readable files), with their SHA-256,
+/// so a result records which planner code made it.
+pub fn command_files(command: &str) -> serde_json::Value {
+    let mut out = serde_json::Map::new();
+    for word in command.split_whitespace() {
+        let word = word.trim_matches(|c| c == '"' || c == '\'');
+        if let Ok(bytes) = std::fs::read(word) {
+            out.insert(word.to_owned(), sha256_hex(&bytes).into());
+        }
+    }
+    serde_json::Value::Object(out)
 }

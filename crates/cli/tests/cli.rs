@@ -529,3 +529,56 @@ fn a_misbehaving_outside_planner_gets_a_typed_error_naming_the_call() {
     let e = run("exit 3", &[]);
     assert!(e.contains("exited before answering `hello` (exit status: 3)"), "{e}");
 }
+
+#[test]
+fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
+    let root = glider_testdata::repo_root();
+    let script = root.join("examples/planners/greedy_uncertainty.py");
+    let dir = temp_dir("bench-outside");
+    let greedy = format!("greedy=python3 {}", script.display());
+    let o = glider_range(&[
+        "bench",
+        "--episodes",
+        "csf",
+        "--seeds",
+        "1,2",
+        "--planner",
+        &greedy,
+        "--planner",
+        "broken=exit 3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success(),
+        "a planner that failed is reported in the exit status"
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    let rows: Vec<&str> = summary.lines().filter(|l| l.starts_with("csf,greedy,")).collect();
+    assert_eq!(rows.len(), 2, "one row per seed for the outside planner: {summary}");
+    assert_eq!(
+        summary.lines().filter(|l| l.starts_with("csf,direct,")).count(),
+        6,
+        "the built-ins all ran"
+    );
+    let failures = std::fs::read_to_string(dir.join("planner-failures.txt")).unwrap();
+    assert_eq!(failures.lines().count(), 2, "{failures}");
+    assert!(
+        failures.contains("csf broken seed 1") && failures.contains("exited before answering `hello`"),
+        "{failures}"
+    );
+    // The dataset records which code made the plan.
+    let dataset = std::fs::read_to_string(dir.join("dataset.jsonl")).unwrap();
+    let line = dataset
+        .lines()
+        .find(|l| l.contains("greedy-uncertainty"))
+        .expect("a greedy record");
+    let sha = glider_core::foundation::canonical::sha256_hex(&std::fs::read(&script).unwrap());
+    assert!(line.contains(&sha), "the planner file's SHA-256 is in its record");
+    // The built-in rows are the golden ones: an outside planner changes nothing of theirs.
+    let golden = include_str!("../../core/tests/golden/benchmark-54.txt");
+    for row in summary.lines().filter(|l| l.starts_with("csf,direct,1,fixed")) {
+        let fp = row.rsplit(',').next().unwrap();
+        assert!(golden.contains(&format!("csf direct 1 fixed {fp}")), "{row}");
+    }
+}

@@ -23,8 +23,8 @@ pub const MATCHED: [&str; 2] = ["direct", "science-astar"];
 pub struct Case<'a> {
     /// Episode id.
     pub episode: &'a str,
-    /// Planner id.
-    pub planner: &'static str,
+    /// Planner id (a built-in's, or an outside planner's name).
+    pub planner: &'a str,
     /// Seed.
     pub seed: u64,
     /// Dive policy.
@@ -34,9 +34,16 @@ pub struct Case<'a> {
 /// The matrix in run order: per episode, the fixed-dive cases (planner-major, then seed),
 /// then the matched shallow and deep cases.
 pub fn matrix<'a>(episodes: &[&'a str], seeds: &[u64]) -> Vec<Case<'a>> {
+    matrix_with(episodes, seeds, &[])
+}
+
+/// [`matrix`] with outside planners beside the built-ins: each of `extra` (by name) runs
+/// every fixed-dive case after the built-in ones of its episode, so the built-in rows keep
+/// their order and fingerprints.
+pub fn matrix_with<'a>(episodes: &[&'a str], seeds: &[u64], extra: &[&'a str]) -> Vec<Case<'a>> {
     let mut cases = Vec::new();
     for &episode in episodes {
-        for planner in TRACK_A {
+        for planner in TRACK_A.into_iter().chain(extra.iter().copied()) {
             for &seed in seeds {
                 cases.push(Case {
                     episode,
