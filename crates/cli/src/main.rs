@@ -13,6 +13,7 @@ mod import;
 mod inspect;
 mod mission;
 mod outside;
+mod pilot_files;
 mod planner_view;
 mod verify;
 
@@ -79,6 +80,9 @@ enum Command {
     /// (mission, preflight, grid, masks, currents, prior, uncertainty, sampling value,
     /// segments, lattice geometry), nothing of the hidden reference.
     PlannerView(planner_view::PlannerViewArgs),
+    /// Write a plan as a Slocum goto_l10.ma and a Seaglider targets file per glider
+    /// (positions in DDMM.MMMM), read back before they are written.
+    PilotFiles(pilot_files::PilotArgs),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.
     Compare(verify::CompareArgs),
@@ -150,5 +154,6 @@ fn main() -> Result<()> {
         Command::Verify(args) => verify::verify(&args),
         Command::Compare(args) => verify::compare(&args),
         Command::PlannerView(args) => planner_view::planner_view(&args),
+        Command::PilotFiles(args) => pilot_files::pilot_files(&args),
     }
 }

@@ -582,3 +582,61 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
         assert!(golden.contains(&format!("csf direct 1 fixed {fp}")), "{row}");
     }
 }
+
+#[test]
+fn a_plan_becomes_a_slocum_goto_list_and_seaglider_targets() {
+    let dir = temp_dir("pilot");
+    let run = dir.join("run");
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--planner",
+        "science-astar",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("pilot");
+    let plan = run.join("plan.json");
+    let o = glider_range(&[
+        "pilot-files",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&plan).unwrap()).unwrap();
+    let w = &p["plans"][0]["waypoints"];
+    // DDMM.MMMM by hand: degrees, then the minutes to four decimals, the sign in front.
+    let ddmm = |deg: f64| {
+        let m = (deg.abs() * 60.0 * 1e4).round() / 1e4;
+        format!(
+            "{}{}{:07.4}",
+            if deg < 0.0 { "-" } else { "" },
+            (m / 60.0).floor(),
+            m - 60.0 * (m / 60.0).floor()
+        )
+    };
+    let (lon, lat) = (w[0]["lon_deg"].as_f64().unwrap(), w[0]["lat_deg"].as_f64().unwrap());
+    let goto = std::fs::read_to_string(out.join("g1_goto_l10.ma")).unwrap();
+    let n = w.as_array().unwrap().len();
+    assert!(
+        goto.contains(&format!("{} {}  # waypoint 1", ddmm(lon), ddmm(lat))),
+        "{goto}"
+    );
+    // The recovery point (-87.63, 29.35 in CSF) closes the list unless the plan ends there.
+    let lines = goto.lines().filter(|l| l.contains("# waypoint")).count();
+    assert!(lines == n || lines == n + 1, "{lines} lines for {n} waypoints");
+    assert!(goto.contains(&format!("b_arg: num_waypoints(nodim) {lines}")));
+    let targets = std::fs::read_to_string(out.join("g1_targets")).unwrap();
+    assert!(
+        targets.contains(&format!("A1 lat={} lon={} radius=", ddmm(lat), ddmm(lon))),
+        "{targets}"
+    );
+    assert!(
+        targets.trim_end().ends_with(&format!("goto=A{lines}")),
+        "the last target holds: {targets}"
+    );
+}

@@ -30,6 +30,7 @@ pub mod geotiff;
 pub mod import;
 pub mod inspect;
 pub mod netcdf;
+pub mod pilot;
 pub mod plan_import;
 pub mod slocum;
 pub mod sniff;
