@@ -81,7 +81,7 @@ enum Command {
     /// segments, lattice geometry), nothing of the hidden reference.
     PlannerView(planner_view::PlannerViewArgs),
     /// Write a plan as a Slocum goto_l10.ma and a Seaglider targets file per glider
-    /// (positions in DDMM.MMMM), read back before they are written.
+    /// (positions in DDDMM.MMMM), read back before they are written.
     PilotFiles(pilot_files::PilotArgs),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.

@@ -232,7 +232,13 @@ fn print_summary(result: &MissionResult, out: &Path) {
         speed(t.mean_along_track_current_mps),
         speed(t.mean_cross_track_current_mps),
         t.current_time_gain_h.map_or_else(
-            || format!("still-water duration {:.2} h", t.still_water_duration_h),
+            || match t.still_water_recovery_time_h {
+                Some(s) => format!("in still water recovered at {s:.2} h, with the currents not"),
+                None => format!(
+                    "in still water not recovered (ends at {:.2} h)",
+                    t.still_water_duration_h
+                ),
+            },
             |g| format!(
                 "currents {} {:.2} h against still water",
                 if g >= 0.0 { "gained" } else { "cost" },

@@ -19,8 +19,8 @@ pub struct PilotArgs {
     /// The plan: plan.json from a run, a GeoJSON LineString or a CSV of waypoints.
     #[arg(long)]
     plan: PathBuf,
-    /// The episode whose mission names each glider's recovery point.
-    #[arg(long, default_value = "csf")]
+    /// The episode the plan was made for: its mission names each glider's recovery point.
+    #[arg(long)]
     episode: String,
     /// Directory to write `<glider>_goto_l10.ma` and `<glider>_targets` into.
     #[arg(long)]

@@ -117,9 +117,15 @@ fn parse<T: serde::de::DeserializeOwned>(call: &'static str, line: &str) -> Resu
             bytes: line.len(),
         });
     }
-    serde_json::from_str(line).map_err(|e| ProtocolError::Malformed {
-        call,
-        reason: e.to_string(),
+    serde_json::from_str(line).map_err(|e| {
+        // Show what arrived: a stray debug print or a pretty-printed answer's first line
+        // explain themselves.
+        let shown: String = line.chars().take(80).collect();
+        let more = if line.chars().count() > 80 { "…" } else { "" };
+        ProtocolError::Malformed {
+            call,
+            reason: format!("{e}; the line received was `{shown}{more}` (an answer is one line of JSON)"),
+        }
     })
 }
 
@@ -273,7 +279,12 @@ mod tests {
     fn bad_answers_name_the_call_and_the_field() {
         let m = mission();
         let err = |line: &str| parse_plan(line, &m, &hello(), 1).unwrap_err().to_string();
-        assert!(err("not json").contains("answer to `plan` is not valid"));
+        let e = err("debug: x = 3");
+        assert!(
+            e.contains("answer to `plan` is not valid") && e.contains("the line received was `debug: x = 3`"),
+            "{e}"
+        );
+        assert!(err("{").contains("an answer is one line of JSON"));
         assert!(err(r#"{"type":"plan","plans":[]}"#).contains("`plans` has 0 plans for a fleet of 1"));
         assert!(err(r#"{"type":"plan","plans":[{"glider_id":"g9","waypoints":[]}]}"#).contains("plans[0].glider_id"));
         let nan = r#"{"type":"plan","plans":[{"glider_id":"g1","waypoints":[{"lon_deg":-88,"lat_deg":95}]}]}"#;
