@@ -603,6 +603,8 @@ fn a_plan_becomes_a_slocum_goto_list_and_seaglider_targets() {
         "pilot-files",
         "--plan",
         plan.to_str().unwrap(),
+        "--episode",
+        "csf",
         "--out",
         out.to_str().unwrap(),
     ]);
