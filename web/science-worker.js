@@ -129,6 +129,7 @@ const OPS = {
     return JSON.parse(episodeFor(spec).plan());
   },
   run: ({ spec }, id) => runOne(id, spec, "run", 0, 1, true),
+  sealedView: ({ spec }) => episodeFor(spec).sealed_view(),
   revealReference: ({ spec, t_s, depth_m, n }) => {
     if (!scored || scored[0] !== spec) throw new Error("run this experiment first: the reference is shown only after it is scored");
     return JSON.parse(episodeFor(spec).reference_slice(scored[1], t_s, depth_m, n));

@@ -1,8 +1,8 @@
 // The run's results as a student meets them, through visible controls only (buttons and
 // fields by their role and visible name), at 1366×850: predict where the glider will be,
 // run, read "plan versus track" (checked against the CLI's result.json for the same spec),
-// run a variant, show an older run again from the gallery, overlay two runs with a legend,
-// export their comparison (byte-identical to `glider-range compare` on the same two
+// download the planner view (the CLI's bytes), run a variant, show an older run again from
+// the gallery, overlay two runs with a legend, export their comparison (byte-identical to `glider-range compare` on the same two
 // bundles), reload with the artifacts back, and a browser whose storage is nearly full
 // (the oldest runs offered for removal); then the prediction and plan versus track at
 // 800×900. Screenshots: target/browser/gallery-*.png.
@@ -60,6 +60,16 @@ try {
   await page.getByRole("button", { name: "Apply mission" }).click();
   await until(page, () => !document.getElementById("preflight").textContent.includes("glider 2 ("));
 
+  // The prior on the map has a colour bar with its unit and nice numbers.
+  await tab(page, "3 Science");
+  await page.getByLabel("Role").selectOption("prior");
+  await page.getByRole("button", { name: "Show on the map" }).click();
+  await until(page, () => !document.getElementById("map-colourbar").hidden);
+  const ticks = (await page.locator("#map-colourbar .map-bar-ticks span").allTextContents()).map(Number);
+  const barTitle = await page.textContent("#map-colourbar .map-bar-title");
+  check(barTitle.includes("(degC)") && ticks.length >= 3 && ticks.every((t, k) => k === 0 || t > ticks[k - 1]),
+    `the prior's colour bar has its unit and numbers: ${barTitle} [${ticks.join(", ")}]`);
+
   // Predict, then run: the guess is marked on the map before the run.
   await tab(page, "7 Simulate");
   await page.getByLabel("After (h)").fill("24");
@@ -75,6 +85,11 @@ try {
   const dir = join(out, "gallery-cli");
   execFileSync(cli, ["run", "--spec", specPath, "--out", dir, "--bundle", `${dir}.zip`], { encoding: "utf8" });
   const m = JSON.parse(await readFile(join(dir, "result.json"), "utf8")).metrics;
+  // The planner view the page hands out is the CLI's, byte for byte.
+  const viewPath = await download(page, async () => { await tab(page, "5 Routes"); await page.getByRole("button", { name: "Download the planner view" }).click(); }, "gallery-planner-view.json");
+  execFileSync(cli, ["planner-view", "--spec", specPath, "--out", join(out, "gallery-cli-view")], { encoding: "utf8" });
+  const sameView = (await readFile(viewPath)).equals(await readFile(join(out, "gallery-cli-view", "planner-view.json")));
+  check(sameView, `the page's "Download the planner view" is glider-range planner-view --spec's file, byte for byte (${await page.textContent("#view-info")})`);
   await tab(page, "7 Simulate");
   const said = await page.textContent("#plan-track");
   const expect = [`The plan was ${m.planned_distance_km.toFixed(1)} km long`, `at most ${m.max_cross_track_km.toFixed(2)} km off the planned line`,

@@ -232,6 +232,13 @@ try {
   const [lo, hi] = (await text(page, "#science-info")).match(/(-?[0-9.]+) \(dark\) to (-?[0-9.]+)/).slice(1).map(Number);
   check(Math.abs(hi - lo) < 1e-3 && lo > 26 && lo < 28, `its prior is the level mean, flat across the window in °C: ${await text(page, "#science-info")}`);
   check((await text(page, "#science-info")).endsWith("(yellow) degC."), `the slice's range says its unit: ${await text(page, "#science-info")}`);
+  const bar = await page.evaluate(() => {
+    const el = document.getElementById("map-colourbar");
+    return { shown: !el.hidden, title: el.querySelector(".map-bar-title")?.textContent ?? "", ticks: [...el.querySelectorAll(".map-bar-ticks span")].map((t) => Number(t.textContent)) };
+  });
+  // This prior is flat, so its bar has the one value it takes.
+  check(bar.shown && bar.title.includes("degC") && bar.ticks.length === 1 && Math.abs(bar.ticks[0] - lo) < 0.5,
+    `the map has a colour bar for the slice with its unit and its value: ${bar.title} [${bar.ticks.join(", ")}]`);
   await page.selectOption("#science-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 

@@ -3,9 +3,11 @@
 // glider's plan), from the last run (tracks, observations) and from the last slice a tab
 // asked for (current vectors, a science role, the evaluator-only reference); which of the
 // tab-scoped layers each tab shows; and the three "on the map" buttons (drag a window, draw
-// a no-go zone, click waypoints) that switch the map's editing mode.
-import { $ } from "./dom.js";
-import { sliceLayer } from "./map.js";
+// a no-go zone, click waypoints) that switch the map's editing mode; and the colour bar of
+// the science or reference slice shown (colourbar.js).
+import { barHtml } from "./colourbar.js";
+import { $, esc } from "./dom.js";
+import { sliceLayer, valueColour, valueRange } from "./map.js";
 import { planWaypoints } from "./edits.js";
 
 /** @typedef {import("./store.js").Store} Store */
@@ -69,6 +71,18 @@ function runLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
 /** The currents (as JSON) the drawn vector slice was sampled from. */
 let currentsDrawn = "";
 
+/** The colour bar under the map for the science or reference slice the open tab shows. */
+function showBar(/** @type {State} */ st) {
+  const el = $("map-colourbar"), sl = st.slice;
+  const shown = sl && ((sl.kind === "science" && st.tab === "science") || (sl.kind === "reference" && st.tab === "validate"));
+  if (!sl || sl.kind === "currents" || !shown) { el.hidden = true; return; }
+  const [lo, hi] = valueRange(sl.value.values);
+  const units = sl.role === "sampling_value" ? "0–1, no unit" : st.built?.summary.science.units ?? "";
+  const colours = [0, 0.25, 0.5, 0.75, 1].map((f) => `rgb(${valueColour(f).map(Math.round).join(",")})`);
+  el.innerHTML = barHtml(`${esc(sl.label)} at ${(sl.t_s / 3600).toFixed(0)} h, ${sl.depth_m} m (${esc(units)})`, lo, hi, colours);
+  el.hidden = false;
+}
+
 /** The last slice shown, as the layer of its kind. */
 function sliceLayers(/** @type {MissionMap} */ map, /** @type {State} */ st, /** @type {number} */ count) {
   const sl = st.slice;
@@ -98,6 +112,7 @@ export function bindMapLayers(store, map) {
       map.setMode("none");
       resetDrawButtons();
     } else return;
+    if (change === "slice" || change === "tab") showBar(st);
     map.shown = new Set(SHOWN_IN[st.tab] || []);
     map.draw();
   });

@@ -166,6 +166,16 @@ function showKept(/** @type {State} */ st) {
  */
 function bindRoutes(store, map, pool) {
   const st = store.state;
+  $("view-download").addEventListener("click", async () => {
+    try {
+      const text = await store.client.request("sealedView", { spec: store.specText() });
+      const a = document.createElement("a");
+      a.href = URL.createObjectURL(new Blob([text], { type: "application/json" }));
+      a.download = "planner-view.json";
+      a.click();
+      say("view-info", `planner-view.json: ${(text.length / 1e6).toFixed(1)} MB, digest ${JSON.parse(text).digest.slice(0, 19)}…`);
+    } catch (e) { refuse("routes-error", $("view-download"), `No planner view: ${message(e)}`); }
+  });
   $("route-apply").addEventListener("click", async () => {
     const seed = num("route-seed");
     if (!Number.isInteger(seed) || seed < 0 || seed > 4294967295) { refuse("routes-error", $("route-seed"), "Seed must be a whole number from 0 to 4294967295."); return; }

@@ -279,6 +279,7 @@
  * @property {FleetPlan} importPlan
  * @property {VerifiedBundle} verifyBundle
  * @property {Uint8Array} compareBundles  the comparison zip (`glider-range compare`)
+ * @property {string} sealedView  planner-view.json (`glider-range planner-view --spec`)
  */
 
 /**

@@ -451,6 +451,13 @@ impl WebExperiment {
         Ok(self.planned.get_or_init(|| p))
     }
 
+    /// The sealed planner view of the spec's mission (`planner-view.json`, the bytes
+    /// `glider-range planner-view --spec` writes): what an outside planner may see.
+    pub fn sealed_view(&self) -> Result<String, JsError> {
+        let view = glider_core::pipeline::run::sealed_view(&self.episode, self.episode.mission()).map_err(js)?;
+        view.to_file().map_err(js)
+    }
+
     /// Plans (or takes the given plan), flies, observes and scores the mission.
     pub fn run(&self) -> Result<WebResult, JsError> {
         let (plan, planner) = self.planned()?.clone();

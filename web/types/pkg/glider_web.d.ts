@@ -60,6 +60,8 @@ export class WebExperiment implements Freeable {
   segments(): string;
   preflight(): string;
   plan(): string;
+  /** The sealed planner view (planner-view.json). */
+  sealed_view(): string;
   run(): WebResult;
   /** The bytes `glider-range run --bundle` writes. */
   bundle(result: WebResult): Uint8Array;
