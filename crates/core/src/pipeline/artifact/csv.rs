@@ -39,74 +39,79 @@ fn enum_parse<T: serde::de::DeserializeOwned>(s: &str, line: usize, column: &'st
     })
 }
 
-/// Writes states of several gliders.
-pub fn write_states<'a>(epoch_unix_s: i64, rows: impl Iterator<Item = (&'a str, &'a State)>) -> String {
-    let mut out = String::from(STATE_HEADER);
+/// A header line, then one line per row of fields joined by commas.
+fn table<const N: usize>(header: &str, rows: impl Iterator<Item = [String; N]>) -> String {
+    let mut out = String::from(header);
     out.push('\n');
-    for (id, s) in rows {
-        let fields = [
-            id.to_owned(),
-            s.t_s.to_string(),
-            format_utc(epoch_unix_s, s.t_s),
-            s.lon_deg.to_string(),
-            s.lat_deg.to_string(),
-            s.depth_m.to_string(),
-            s.heading_deg.to_string(),
-            opt(s.altitude_m),
-            opt(s.current_u_mps),
-            opt(s.current_v_mps),
-            enum_name(&s.phase),
-            enum_name(&s.status),
-            s.waypoint.to_string(),
-            s.in_shallow.to_string(),
-        ];
+    for fields in rows {
         out.push_str(&fields.join(","));
         out.push('\n');
     }
     out
+}
+
+/// Writes states of several gliders.
+pub fn write_states<'a>(epoch_unix_s: i64, rows: impl Iterator<Item = (&'a str, &'a State)>) -> String {
+    table(
+        STATE_HEADER,
+        rows.map(|(id, s)| {
+            [
+                id.to_owned(),
+                s.t_s.to_string(),
+                format_utc(epoch_unix_s, s.t_s),
+                s.lon_deg.to_string(),
+                s.lat_deg.to_string(),
+                s.depth_m.to_string(),
+                s.heading_deg.to_string(),
+                opt(s.altitude_m),
+                opt(s.current_u_mps),
+                opt(s.current_v_mps),
+                enum_name(&s.phase),
+                enum_name(&s.status),
+                s.waypoint.to_string(),
+                s.in_shallow.to_string(),
+            ]
+        }),
+    )
 }
 
 /// Writes plan-versus-track samples of several gliders.
 pub fn write_plan_track<'a>(epoch_unix_s: i64, rows: impl Iterator<Item = (&'a str, &'a PlanTrackSample)>) -> String {
-    let mut out = String::from(PLAN_TRACK_HEADER);
-    out.push('\n');
-    for (id, s) in rows {
-        let fields = [
-            id.to_owned(),
-            s.t_s.to_string(),
-            format_utc(epoch_unix_s, s.t_s),
-            s.leg.to_string(),
-            s.along_track_m.to_string(),
-            s.cross_track_m.to_string(),
-            opt(s.along_current_mps),
-            opt(s.cross_current_mps),
-        ];
-        out.push_str(&fields.join(","));
-        out.push('\n');
-    }
-    out
+    table(
+        PLAN_TRACK_HEADER,
+        rows.map(|(id, s)| {
+            [
+                id.to_owned(),
+                s.t_s.to_string(),
+                format_utc(epoch_unix_s, s.t_s),
+                s.leg.to_string(),
+                s.along_track_m.to_string(),
+                s.cross_track_m.to_string(),
+                opt(s.along_current_mps),
+                opt(s.cross_current_mps),
+            ]
+        }),
+    )
 }
 
 /// Writes observations.
 pub fn write_observations(epoch_unix_s: i64, obs: &[Observation]) -> String {
-    let mut out = String::from(OBSERVATION_HEADER);
-    out.push('\n');
-    for o in obs {
-        let fields = [
-            o.glider_id.clone(),
-            o.t_s.to_string(),
-            format_utc(epoch_unix_s, o.t_s),
-            o.lon_deg.to_string(),
-            o.lat_deg.to_string(),
-            o.depth_m.to_string(),
-            opt(o.value),
-            o.qc_flag.to_string(),
-            enum_name(&o.qc),
-        ];
-        out.push_str(&fields.join(","));
-        out.push('\n');
-    }
-    out
+    table(
+        OBSERVATION_HEADER,
+        obs.iter().map(|o| {
+            [
+                o.glider_id.clone(),
+                o.t_s.to_string(),
+                format_utc(epoch_unix_s, o.t_s),
+                o.lon_deg.to_string(),
+                o.lat_deg.to_string(),
+                o.depth_m.to_string(),
+                opt(o.value),
+                o.qc_flag.to_string(),
+                enum_name(&o.qc),
+            ]
+        }),
+    )
 }
 
 struct Rows<'a> {
