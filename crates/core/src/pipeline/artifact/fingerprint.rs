@@ -152,12 +152,29 @@ impl Fingerprint {
                 }
                 EventKind::Terminal { status, detail } => {
                     self.buf.extend_from_slice(&[5, status_code(*status)]);
-                    self.buf.extend_from_slice(&(detail.len() as u64).to_le_bytes());
-                    self.buf.extend_from_slice(detail.as_bytes());
+                    self.text(detail);
+                }
+                EventKind::Replanned { from_index, waypoints } => {
+                    self.indexed(6, *from_index);
+                    self.buf.extend_from_slice(&(waypoints.len() as u64).to_le_bytes());
+                    for w in waypoints {
+                        for v in [w.lon_deg, w.lat_deg, w.acceptance_radius_m, w.dwell_s] {
+                            self.f(v);
+                        }
+                    }
+                }
+                EventKind::ReplanFailed { reason, timed_out } => {
+                    self.buf.extend_from_slice(&[7, u8::from(*timed_out)]);
+                    self.text(reason);
                 }
             }
         }
         self.flush();
+    }
+
+    fn text(&mut self, s: &str) {
+        self.buf.extend_from_slice(&(s.len() as u64).to_le_bytes());
+        self.buf.extend_from_slice(s.as_bytes());
     }
 
     fn indexed(&mut self, kind: u8, index: usize) {

@@ -1,12 +1,15 @@
 //! The kinematic step loop for one glider: steering, the sawtooth dive controller with
 //! look-ahead clearance, RK4 advection, waypoint acceptance and dwell, recovery, and
-//! the checks that end a run.
+//! the checks that end a run. The loop pauses at every scheduled surfacing
+//! ([`Glider::advance`]) so that a closed-loop planner may replace the remaining
+//! waypoints ([`Glider::replan`]); an open-loop run simply resumes.
 
 use super::flight::{Command, FlightModel};
+use super::stepper::{DeadReckoned, Fix, SurfacingFix};
 use super::{DivePhase, EngineError, Event, EventKind, GliderRun, RunSummary, State, VehicleStatus, World};
 use crate::foundation::geo::{LocalMetric, LonLat, deg_from_rad, local_offset_m, wrap_pi, wrap_two_pi};
 use crate::vehicle::mission::{DivePolicy, GliderSpec};
-use crate::vehicle::plan::{Plan, PlanError};
+use crate::vehicle::plan::{Plan, PlanError, Waypoint};
 use crate::world::bathymetry::PointClass;
 use crate::world::currents::CurrentField;
 
@@ -17,10 +20,13 @@ const MIN_DIVE_DEPTH_M: f64 = 2.0;
 /// Upper bound on look-ahead samples per step.
 const LOOKAHEAD_MAX_SAMPLES: usize = 24;
 
-struct Glider<'a, C: CurrentField> {
+/// One glider's run in progress.
+pub(super) struct Glider<'a, C: CurrentField> {
     world: World<'a, C>,
     spec: &'a GliderSpec,
     dive: &'a DivePolicy,
+    /// The waypoints being flown (the plan, with any replacements) and their working form.
+    waypoints: Vec<Waypoint>,
     targets: Vec<(LonLat, f64, f64)>,
     recovery: LonLat,
     turn_rate_rad_s: f64,
@@ -47,6 +53,19 @@ struct Glider<'a, C: CurrentField> {
     recovery_pending: bool,
     summary: RunSummary,
     events: Vec<Event>,
+    // The step loop, resumable at surfacings.
+    track: Vec<State>,
+    steps_done: usize,
+    steps: usize,
+    started: bool,
+    /// The step just taken ended a dive at a scheduled surfacing.
+    arrived: bool,
+    // What the glider itself knows: its last fix before diving and its dead reckoning
+    // (through-water displacement, east and north metres) since.
+    dive_fix: Fix,
+    dr_m: [f64; 2],
+    dead_reckoned: Vec<DeadReckoned>,
+    output_stride: usize,
 }
 
 /// Runs one glider on its plan.
@@ -55,98 +74,128 @@ pub fn run_glider<C: CurrentField>(
     spec: &GliderSpec,
     plan: &Plan,
 ) -> Result<GliderRun, EngineError> {
-    if plan.glider_id != spec.id {
-        return Err(
-            PlanError::FleetMismatch(format!("plan for `{}` given to glider `{}`", plan.glider_id, spec.id)).into(),
-        );
-    }
-    if plan.waypoints.is_empty() {
-        return Err(PlanError::Empty {
-            glider: spec.id.clone(),
-        }
-        .into());
-    }
-    let working = spec
-        .working()
-        .map_err(|source| crate::vehicle::mission::MissionError::BadPoint {
-            field: format!("glider {}", spec.id),
-            source,
-        })?;
-    let mut targets = Vec::with_capacity(plan.waypoints.len());
-    for (index, w) in plan.waypoints.iter().enumerate() {
-        let p = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
-            glider: spec.id.clone(),
-            index,
-            reason: e.to_string(),
-        })?;
-        targets.push((p, w.acceptance_radius_m, w.dwell_s));
-    }
-    let g = world.bathymetry.geometry();
-    let cell_m = 111_000.0 * g.lat.step.min(g.lon.step);
-    let (dx, dy) = local_offset_m(working.deployment, targets[0].0);
-    let flight = spec.vehicle.flight.as_ref().and_then(FlightModel::new);
-    let climb_rate_mps = flight
-        .as_ref()
-        .map_or(spec.dive.climb_rate_mps, FlightModel::climb_rate_mps);
-    let mut glider = Glider {
-        world,
-        spec,
-        dive: &spec.dive,
-        targets,
-        recovery: working.recovery,
-        turn_rate_rad_s: working.max_turn_rate_rad_s,
-        cell_m,
-        flight,
-        climb_rate_mps,
-        pos: working.deployment,
-        metric: LocalMetric::new(working.deployment.lat_rad),
-        seabed_m: world.bathymetry.depth_at(working.deployment),
-        depth_m: 0.0,
-        heading_rad: wrap_two_pi(libm::atan2(dx, dy)),
-        t_s: 0.0,
-        phase: DivePhase::Surface,
-        // Deployment counts as a surfacing: GPS fix and checks before the first dive.
-        surface_left_s: spec.dive.surface_duration_s,
-        submerged_since_s: 0.0,
-        status: VehicleStatus::Underway,
-        active: 0,
-        dwell_until_s: 0.0,
-        recovery_pending: false,
-        summary: RunSummary {
-            status: VehicleStatus::Underway,
-            completed: false,
-            recovered: false,
-            recovery_time_s: None,
-            end_time_s: 0.0,
-            executed_distance_m: 0.0,
-            through_water_distance_m: 0.0,
-            dives: 0,
-            hard_violations: 0,
-            clearance_violations: 0,
-            min_altitude_m: None,
-            shallow_time_s: 0.0,
-            waypoints_reached: 0,
-            pump_work_j: None,
-        },
-        events: Vec::new(),
-    };
-    Ok(glider.run())
+    let mut glider = Glider::new(world, spec, plan)?;
+    while glider.advance().is_some() {}
+    Ok(glider.finish())
 }
 
-impl<C: CurrentField> Glider<'_, C> {
-    fn run(&mut self) -> GliderRun {
-        let clock = &self.world.mission.clock;
-        let dt = clock.integration_dt_s;
-        let steps = (clock.horizon_s / dt).round() as usize;
-        let mut track = Vec::with_capacity(steps + 1);
-        self.check_position();
-        self.update_waypoints();
-        for k in 0..steps {
+/// A plan's waypoints in the engine's working form.
+fn working_targets(glider: &str, waypoints: &[Waypoint]) -> Result<Vec<(LonLat, f64, f64)>, PlanError> {
+    waypoints
+        .iter()
+        .enumerate()
+        .map(|(index, w)| {
+            let p = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
+                glider: glider.to_owned(),
+                index,
+                reason: e.to_string(),
+            })?;
+            Ok((p, w.acceptance_radius_m, w.dwell_s))
+        })
+        .collect()
+}
+
+impl<'a, C: CurrentField> Glider<'a, C> {
+    /// Prepares a glider at its deployment point, on the surface, before its first dive.
+    pub(super) fn new(world: World<'a, C>, spec: &'a GliderSpec, plan: &Plan) -> Result<Self, EngineError> {
+        if plan.glider_id != spec.id {
+            return Err(PlanError::FleetMismatch(format!(
+                "plan for `{}` given to glider `{}`",
+                plan.glider_id, spec.id
+            ))
+            .into());
+        }
+        if plan.waypoints.is_empty() {
+            return Err(PlanError::Empty {
+                glider: spec.id.clone(),
+            }
+            .into());
+        }
+        let working = spec
+            .working()
+            .map_err(|source| crate::vehicle::mission::MissionError::BadPoint {
+                field: format!("glider {}", spec.id),
+                source,
+            })?;
+        let targets = working_targets(&spec.id, &plan.waypoints)?;
+        let g = world.bathymetry.geometry();
+        let cell_m = 111_000.0 * g.lat.step.min(g.lon.step);
+        let (dx, dy) = local_offset_m(working.deployment, targets[0].0);
+        let flight = spec.vehicle.flight.as_ref().and_then(FlightModel::new);
+        let climb_rate_mps = flight
+            .as_ref()
+            .map_or(spec.dive.climb_rate_mps, FlightModel::climb_rate_mps);
+        let clock = &world.mission.clock;
+        let steps = (clock.horizon_s / clock.integration_dt_s).round() as usize;
+        Ok(Glider {
+            world,
+            spec,
+            dive: &spec.dive,
+            waypoints: plan.waypoints.clone(),
+            targets,
+            recovery: working.recovery,
+            turn_rate_rad_s: working.max_turn_rate_rad_s,
+            cell_m,
+            flight,
+            climb_rate_mps,
+            pos: working.deployment,
+            metric: LocalMetric::new(working.deployment.lat_rad),
+            seabed_m: world.bathymetry.depth_at(working.deployment),
+            depth_m: 0.0,
+            heading_rad: wrap_two_pi(libm::atan2(dx, dy)),
+            t_s: 0.0,
+            phase: DivePhase::Surface,
+            // Deployment counts as a surfacing: GPS fix and checks before the first dive.
+            surface_left_s: spec.dive.surface_duration_s,
+            submerged_since_s: 0.0,
+            status: VehicleStatus::Underway,
+            active: 0,
+            dwell_until_s: 0.0,
+            recovery_pending: false,
+            summary: RunSummary {
+                status: VehicleStatus::Underway,
+                completed: false,
+                recovered: false,
+                recovery_time_s: None,
+                end_time_s: 0.0,
+                executed_distance_m: 0.0,
+                through_water_distance_m: 0.0,
+                dives: 0,
+                hard_violations: 0,
+                clearance_violations: 0,
+                min_altitude_m: None,
+                shallow_time_s: 0.0,
+                waypoints_reached: 0,
+                pump_work_j: None,
+            },
+            events: Vec::new(),
+            track: Vec::with_capacity(steps + 1),
+            steps_done: 0,
+            steps,
+            started: false,
+            arrived: false,
+            dive_fix: Fix::at(0.0, working.deployment),
+            dr_m: [0.0, 0.0],
+            dead_reckoned: Vec::new(),
+            output_stride: (clock.output_dt_s / clock.integration_dt_s).round().max(1.0) as usize,
+        })
+    }
+
+    /// Flies until the next scheduled surfacing, which it returns, or until the run ends
+    /// (`None`; then call [`Glider::finish`]).
+    pub(super) fn advance(&mut self) -> Option<SurfacingFix> {
+        let dt = self.world.mission.clock.integration_dt_s;
+        if !self.started {
+            self.started = true;
+            self.check_position();
+            self.update_waypoints();
+        }
+        while self.steps_done < self.steps {
             if self.status.is_terminal() {
                 break;
             }
             let c0 = self.world.currents.velocity(self.pos, self.depth_m, self.t_s);
-            track.push(self.state(c0.ok()));
+            self.track.push(self.state(c0.ok()));
             let Ok(c0) = c0 else {
                 self.terminate(
                     VehicleStatus::OutOfDomain,
@@ -154,29 +203,110 @@ impl<C: CurrentField> Glider<'_, C> {
                 );
                 break;
             };
+            self.arrived = false;
             self.step(dt, c0);
             if self.status.is_terminal() {
                 break;
             }
+            self.steps_done += 1;
             // Times are multiples of dt exactly, so output and observation instants align.
-            self.t_s = (k + 1) as f64 * dt;
+            self.t_s = self.steps_done as f64 * dt;
             self.check_position();
             self.update_waypoints();
+            if self.depth_m > 0.0 && self.steps_done % self.output_stride == 0 {
+                let p = self.dead_reckoned_position();
+                self.dead_reckoned.push(DeadReckoned::at(self.t_s, p, self.depth_m));
+            }
+            if self.arrived && !self.status.is_terminal() {
+                return Some(self.surfacing_fix());
+            }
         }
+        None
+    }
+
+    /// Ends the run: the horizon status if nothing ended it, the final state, the summary.
+    pub(super) fn finish(mut self) -> GliderRun {
         if !self.status.is_terminal() {
             self.terminate(VehicleStatus::HorizonReached, String::new());
         }
         let c_end = self.world.currents.velocity(self.pos, self.depth_m, self.t_s).ok();
-        track.push(self.state(c_end));
+        let end = self.state(c_end);
+        self.track.push(end);
         self.summary.status = self.status;
         self.summary.end_time_s = self.t_s;
         self.summary.pump_work_j = self.flight.as_ref().map(FlightModel::pump_work_j);
+        let clock = &self.world.mission.clock;
         GliderRun {
             glider_id: self.spec.id.clone(),
-            states: output_states(&track, clock.output_dt_s, self.world.mission.output_states()),
-            track,
-            events: core::mem::take(&mut self.events),
-            summary: self.summary.clone(),
+            states: output_states(&self.track, clock.output_dt_s, self.world.mission.output_states()),
+            track: self.track,
+            events: self.events,
+            summary: self.summary,
+        }
+    }
+
+    /// The integration-step states flown so far.
+    pub(super) fn track(&self) -> &[State] {
+        &self.track
+    }
+
+    /// Replaces the waypoints not yet reached (from the active one on) with `waypoints`,
+    /// recorded as a [`EventKind::Replanned`] event. An empty list sends the glider home.
+    pub(super) fn replan(&mut self, waypoints: &[Waypoint]) -> Result<(), PlanError> {
+        let targets = working_targets(&self.spec.id, waypoints)?;
+        let from = self.active.min(self.targets.len());
+        self.targets.truncate(from);
+        self.targets.extend(targets);
+        self.waypoints.truncate(from);
+        self.waypoints.extend_from_slice(waypoints);
+        self.event(EventKind::Replanned {
+            from_index: from,
+            waypoints: waypoints.to_vec(),
+        });
+        if self.active < self.targets.len() {
+            self.status = VehicleStatus::Underway;
+            self.summary.completed = false;
+        } else if self.status != VehicleStatus::Homing {
+            self.status = VehicleStatus::Homing;
+            self.summary.completed = true;
+            self.event(EventKind::PlanComplete);
+        }
+        Ok(())
+    }
+
+    /// Records that the planner's answer at this surfacing was refused or never came; the
+    /// glider keeps its waypoints.
+    pub(super) fn replan_failed(&mut self, reason: String, timed_out: bool) {
+        self.event(EventKind::ReplanFailed { reason, timed_out });
+    }
+
+    fn dead_reckoned_position(&self) -> LonLat {
+        let p0 = self.dive_fix.position();
+        let (e, n) = LocalMetric::new(p0.lat_rad).at(p0.lat_rad);
+        LonLat::new(p0.lon_rad + self.dr_m[0] / e, p0.lat_rad + self.dr_m[1] / n)
+    }
+
+    fn surfacing_fix(&mut self) -> SurfacingFix {
+        let dr = self.dead_reckoned_position();
+        let arrival = Fix::at(self.t_s, self.pos);
+        let dive_s = self.t_s - self.dive_fix.t_s;
+        let (ex, ny) = LocalMetric::new(dr.lat_rad).offset_m(dr, self.pos);
+        let current = if dive_s > 0.0 {
+            [ex / dive_s, ny / dive_s]
+        } else {
+            [0.0, 0.0]
+        };
+        SurfacingFix {
+            glider_id: self.spec.id.clone(),
+            t_s: self.t_s,
+            dive_fix: self.dive_fix,
+            fix: arrival,
+            dead_reckoned: core::mem::take(&mut self.dead_reckoned),
+            dead_reckoned_end: Fix::at(self.t_s, dr),
+            depth_averaged_current_mps: current,
+            active_waypoint: self.active,
+            waypoints: self.waypoints.clone(),
+            status: self.status,
         }
     }
 
@@ -271,6 +401,8 @@ impl<C: CurrentField> Glider<'_, C> {
                 let (ex, ny) = metric.offset_m(p0, p);
                 self.summary.executed_distance_m += (ex * ex + ny * ny).sqrt();
                 self.summary.through_water_distance_m += speed * dt;
+                self.dr_m[0] += vw[0] * dt;
+                self.dr_m[1] += vw[1] * dt;
                 self.pos = p;
                 self.metric = LocalMetric::new(p.lat_rad);
                 self.depth_m = z1;
@@ -384,6 +516,10 @@ impl<C: CurrentField> Glider<'_, C> {
             self.submerged_since_s = self.t_s;
             self.summary.dives += 1;
             self.event(EventKind::DiveStart);
+            // The last GPS fix before the dive: dead reckoning starts here.
+            self.dive_fix = Fix::at(self.t_s, self.pos);
+            self.dr_m = [0.0, 0.0];
+            self.dead_reckoned.clear();
         }
         match self.phase {
             DivePhase::Descending => {
@@ -404,6 +540,7 @@ impl<C: CurrentField> Glider<'_, C> {
                     if due || self.recovery_pending {
                         self.phase = DivePhase::Surface;
                         self.surface_left_s = d.surface_duration_s;
+                        self.arrived = !self.recovery_pending;
                     } else {
                         self.phase = DivePhase::Descending;
                         self.summary.dives += 1;

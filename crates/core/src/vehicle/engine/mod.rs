@@ -14,6 +14,7 @@
 mod drift;
 mod flight;
 mod kinematic;
+mod stepper;
 
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,7 @@ pub use drift::{
     geographic_velocity,
 };
 pub use kinematic::run_glider;
+pub use stepper::{DeadReckoned, Fix, GliderStepper, SurfacingFix, flown_plan};
 
 use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, PlanError};
@@ -138,6 +140,23 @@ pub enum EventKind {
     ClearanceViolation {
         /// Altitude at the violation (m).
         altitude_m: f64,
+    },
+    /// A closed-loop planner replaced the waypoints from `from_index` on at a surfacing
+    /// (an empty list sends the glider to its recovery point).
+    Replanned {
+        /// Index of the first waypoint replaced (the one then being flown to).
+        from_index: usize,
+        /// The new waypoints.
+        waypoints: Vec<crate::vehicle::plan::Waypoint>,
+    },
+    /// A closed-loop planner's answer at a surfacing was refused or never came; the glider
+    /// kept its waypoints, as a real glider does without new orders.
+    ReplanFailed {
+        /// Why, naming the call and the field.
+        reason: String,
+        /// The answer did not come within the time limit: wall time is not reproducible,
+        /// so a run with such an event may not repeat.
+        timed_out: bool,
     },
     /// The run ended with this status.
     Terminal {
