@@ -213,7 +213,7 @@ impl<'a, C: CurrentField> Glider<'a, C> {
             self.t_s = self.steps_done as f64 * dt;
             self.check_position();
             self.update_waypoints();
-            if self.depth_m > 0.0 && self.steps_done % self.output_stride == 0 {
+            if self.depth_m > 0.0 && self.steps_done.is_multiple_of(self.output_stride) {
                 let p = self.dead_reckoned_position();
                 self.dead_reckoned.push(DeadReckoned::at(self.t_s, p, self.depth_m));
             }
