@@ -24,6 +24,23 @@ pub fn stream(seed: u64, purpose: Purpose) -> ChaCha12Rng {
     rng
 }
 
+/// The stream for `purpose` under `seed` that belongs to member `k` of a set (a fleet's
+/// gliders), so each member's draws are independent of how many the others made. Member 0
+/// draws the stream [`stream`] gives.
+///
+/// ```
+/// use glider_core::foundation::rng::{stream, stream_for, Purpose};
+/// use rand_chacha::rand_core::RngCore;
+/// let first = stream(5, Purpose::ObservationNoise).next_u64();
+/// assert_eq!(stream_for(5, Purpose::ObservationNoise, 0).next_u64(), first);
+/// assert_ne!(stream_for(5, Purpose::ObservationNoise, 1).next_u64(), first);
+/// ```
+pub fn stream_for(seed: u64, purpose: Purpose, k: usize) -> ChaCha12Rng {
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
+    rng.set_stream(purpose as u64 + ((k as u64) << 8));
+    rng
+}
+
 /// A uniform deviate in [0, 1) with 53 random bits.
 pub fn uniform(rng: &mut impl RngCore) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)

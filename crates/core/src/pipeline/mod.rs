@@ -1,11 +1,12 @@
 //! Layer 6, the pipeline that ties the layers into experiments: episode packs and their
-//! preflight and planner view ([`episode`]), the plan-to-observation run ([`run`]), the
+//! preflight and planner view ([`episode`]), the plan-to-observation run ([`run`]) and its closed loop ([`closed_loop`]), the
 //! artifacts and fingerprint of a result ([`artifact`]), the experiment a user builds tab
 //! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]) and the
 //! controlled benchmark ([`benchmark`]).
 
 pub mod artifact;
 pub mod benchmark;
+pub mod closed_loop;
 pub mod episode;
 pub mod experiment;
 pub mod frozen;

@@ -4,14 +4,16 @@
 //! plans enter at [`run_plan`] and meet the same engine, sensor and evaluator.
 
 use crate::pipeline::artifact::{ArtifactError, EpisodeRef, MissionResult, metrics};
+use crate::pipeline::closed_loop::{ClosedLoop, fly, world};
 use crate::pipeline::episode::{Episode, PreflightError};
 use crate::planning::planners::{Planner, PlannerError, PlannerView, plan_fleet};
+use crate::planning::replan::Replanner;
 use crate::planning::sealed::SealedView;
 use crate::planning::segments::SegmentError;
 use crate::science::{evaluate, observe};
-use crate::vehicle::engine::{EngineError, World, run_fleet};
+use crate::vehicle::engine::{EngineError, GliderRun, World, flown_plan, run_fleet};
 use crate::vehicle::flight::vehicle::FlightTier;
-use crate::vehicle::mission::{DivePreset, MissionSpec};
+use crate::vehicle::mission::{DivePreset, GliderPreflight, MissionSpec};
 use crate::vehicle::plan::{FleetPlan, PlanError, PlannerRef};
 use crate::world::currents::{CurrentModel, CurrentSpec};
 
@@ -73,7 +75,8 @@ pub fn mission_for(episode: &Episode, options: RunOptions) -> MissionSpec {
     }
 }
 
-/// Plans every glider with a built-in or custom planner and runs the mission.
+/// Plans every glider with a built-in or custom planner and runs the mission; a
+/// closed-loop planner ([`Planner::replanner`]) is asked again at every surfacing.
 pub fn run_planner(
     episode: &Episode,
     planner: &dyn Planner,
@@ -82,7 +85,20 @@ pub fn run_planner(
 ) -> Result<MissionResult, ExperimentError> {
     let mission = mission_for(episode, options);
     let (plan, planner_ref) = plan_mission(episode, &mission, planner, seed)?;
-    run_plan(episode, mission, plan, planner_ref, options)
+    let segments = episode.segmentation(&mission)?;
+    let view = episode.planner_view(&mission, &segments);
+    let Some(mut replanner) = planner.replanner(&view, seed) else {
+        return run_plan(episode, mission.clone(), plan, planner_ref, options);
+    };
+    match run_closed_loop(episode, mission.clone(), plan, planner_ref, options, replanner.as_mut())? {
+        ClosedLoop::Done(result) => Ok(*result),
+        ClosedLoop::Waiting(s) => Err(PlannerError::NoRoute {
+            planner: planner.id().to_owned(),
+            glider: s.fix.glider_id,
+            reason: format!("gave no answer at the surfacing at t = {} s", s.fix.t_s),
+        }
+        .into()),
+    }
 }
 
 /// Preflights `mission` and plans every glider through the [`PlannerView`], without
@@ -122,17 +138,64 @@ pub fn run_plan(
     planner: PlannerRef,
     options: RunOptions,
 ) -> Result<MissionResult, ExperimentError> {
-    let preflight = episode.preflight(&mission)?;
-    if options.check_plan {
-        plan.validate(&mission, episode.bathymetry(), episode.masks())?;
+    let preflight = checked(episode, &mission, &plan, options)?;
+    let runs = run_fleet(world(episode, &mission), &plan)?;
+    score(episode, mission, preflight, plan, planner, runs)
+}
+
+/// Flies `plan` on `episode` and asks `replanner` at every scheduled surfacing of every
+/// glider ([`crate::pipeline::closed_loop`]): the result, or the surfacing whose answer
+/// is not ready yet (call again with it answered; the answers so far are replayed).
+pub fn run_closed_loop(
+    episode: &Episode,
+    mission: MissionSpec,
+    plan: FleetPlan,
+    planner: PlannerRef,
+    options: RunOptions,
+    replanner: &mut dyn Replanner,
+) -> Result<ClosedLoop, ExperimentError> {
+    let preflight = checked(episode, &mission, &plan, options)?;
+    match fly(episode, &mission, &plan, options.check_plan, replanner)? {
+        Ok(runs) => score(episode, mission, preflight, plan, planner, runs).map(|r| ClosedLoop::Done(Box::new(r))),
+        Err(waiting) => Ok(ClosedLoop::Waiting(waiting)),
     }
-    let world = World {
-        bathymetry: episode.bathymetry(),
-        masks: episode.masks(),
-        currents: episode.currents(),
-        mission: &mission,
+}
+
+/// Preflight, and the plan's check against the masks unless `options` turn it off.
+fn checked(
+    episode: &Episode,
+    mission: &MissionSpec,
+    plan: &FleetPlan,
+    options: RunOptions,
+) -> Result<Vec<GliderPreflight>, ExperimentError> {
+    let preflight = episode.preflight(mission)?;
+    if options.check_plan {
+        plan.validate(mission, episode.bathymetry(), episode.masks())?;
+    }
+    Ok(preflight)
+}
+
+/// Everything after the flight: the still-water run of the plans flown, observations,
+/// evaluation, metrics and the fingerprint.
+fn score(
+    episode: &Episode,
+    mission: MissionSpec,
+    preflight: Vec<GliderPreflight>,
+    plan: FleetPlan,
+    planner: PlannerRef,
+    runs: Vec<GliderRun>,
+) -> Result<MissionResult, ExperimentError> {
+    // What each glider actually flew toward: the plan with a closed-loop planner's
+    // replacements applied (the plan itself for an open-loop run).
+    let flown = FleetPlan {
+        plans: plan
+            .plans
+            .iter()
+            .zip(&runs)
+            .map(|(p, r)| flown_plan(p, &r.events))
+            .collect(),
     };
-    let runs = run_fleet(world, &plan)?;
+    let world = world(episode, &mission);
     // The same plan through still water: what the currents gained or cost (with no
     // current, the run itself).
     let still_water = CurrentModel::off();
@@ -143,11 +206,11 @@ pub fn run_plan(
                 currents: &still_water,
                 ..world
             },
-            &plan,
+            &flown,
         )?),
     };
     let (fleet_track, glider_track) =
-        metrics::plan_track_metrics(&mission, &plan, &runs, still.as_deref().unwrap_or(&runs))?;
+        metrics::plan_track_metrics(&mission, &flown, &runs, still.as_deref().unwrap_or(&runs))?;
     let observations = observe::observe(&runs, &mission.observation, episode.environment());
     let segmentation = episode.segmentation(&mission)?;
     let (science, lattice, posterior) =

@@ -1,12 +1,14 @@
 //! Layer 5, planning: the flat-array A* on the mission grid ([`astar`]), task
 //! decomposition into segments and the reachable region ([`segments`]), the planners with
 //! the view they receive ([`planners`]), that view as a file for outside planners
-//! ([`sealed`]), and the protocol they are spoken to in ([`protocol`]). Nothing here can
+//! ([`sealed`]), the protocol they are spoken to in ([`protocol`]), and what closed-loop
+//! planners are told at each surfacing ([`replan`]). Nothing here can
 //! reach the hidden reference: [`crate::science::reference`] seals it below this layer.
 
 pub mod astar;
 pub mod planners;
 pub mod protocol;
+pub mod replan;
 pub mod sealed;
 pub mod segments;
 

@@ -10,6 +10,11 @@
 //!    one plan per glider in the order asked; `acceptance_radius_m` and `dwell_s` may be
 //!    given per waypoint, else the mission's defaults apply.
 //!
+//! 3. For closed-loop planners (capability `surfacing`), at every scheduled surfacing of
+//!    every glider the range sends `{"type":"surfacing",…}` ([`surfacing_request`]: the
+//!    glider's fixes, dead reckoning, depth-averaged current, own observations, time left)
+//!    and the planner answers `{"type":"keep"}` or `{"type":"replace","waypoints":[…]}`.
+//!
 //! Waypoints are quantized to [`WAYPOINT_RESOLUTION_DEG`] here, at the boundary, so that
 //! last-bit differences between a planner's maths libraries (CPython, Pyodide, JavaScript
 //! engines) cannot change a fingerprint. Every refusal is a [`ProtocolError`] naming the
@@ -17,7 +22,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::vehicle::mission::MissionSpec;
+use crate::planning::replan::{Reply, Surfacing};
+use crate::vehicle::mission::{MissionSpec, WaypointDefaults};
 use crate::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
 
 /// Protocol name and version.
@@ -71,7 +77,7 @@ pub struct PlannerHello {
     pub name: String,
     /// Its version.
     pub version: String,
-    /// What it can do: `plan` (and, later, `surfacing`).
+    /// What it can do: `plan`, and `surfacing` for a closed-loop planner.
     #[serde(default)]
     pub capabilities: Vec<String>,
 }
@@ -197,41 +203,7 @@ pub fn parse_plan(
                 format!("is `{}`, expected `{}` (fleet order)", p.glider_id, g.id),
             ));
         }
-        if p.waypoints.len() > MAX_WAYPOINTS {
-            return Err(field(
-                CALL,
-                format!("plans[{k}].waypoints"),
-                format!("has {} waypoints, over {MAX_WAYPOINTS}", p.waypoints.len()),
-            ));
-        }
-        let mut waypoints = Vec::with_capacity(p.waypoints.len());
-        for (i, w) in p.waypoints.into_iter().enumerate() {
-            let at = |name: &str| format!("plans[{k}].waypoints[{i}].{name}");
-            if !(w.lon_deg.is_finite() && (-180.0..=360.0).contains(&w.lon_deg)) {
-                return Err(field(CALL, at("lon_deg"), format!("is {}, not a longitude", w.lon_deg)));
-            }
-            if !(w.lat_deg.is_finite() && (-90.0..=90.0).contains(&w.lat_deg)) {
-                return Err(field(CALL, at("lat_deg"), format!("is {}, not a latitude", w.lat_deg)));
-            }
-            let radius = w.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m);
-            if !(radius.is_finite() && radius > 0.0) {
-                return Err(field(
-                    CALL,
-                    at("acceptance_radius_m"),
-                    format!("is {radius}, must be positive"),
-                ));
-            }
-            let dwell = w.dwell_s.unwrap_or(defaults.dwell_s);
-            if !(dwell.is_finite() && dwell >= 0.0) {
-                return Err(field(CALL, at("dwell_s"), format!("is {dwell}, must be zero or more")));
-            }
-            waypoints.push(Waypoint {
-                lon_deg: quantize_deg(w.lon_deg),
-                lat_deg: quantize_deg(w.lat_deg),
-                acceptance_radius_m: radius,
-                dwell_s: dwell,
-            });
-        }
+        let waypoints = read_waypoints(CALL, &format!("plans[{k}].waypoints"), p.waypoints, defaults)?;
         plans.push(Plan {
             glider_id: p.glider_id,
             waypoints,
@@ -244,6 +216,107 @@ pub fn parse_plan(
         });
     }
     Ok(FleetPlan { plans })
+}
+
+/// Checks and quantizes the waypoints of an answer; `at` is their field path.
+fn read_waypoints(
+    call: &'static str,
+    at: &str,
+    answer: Vec<WaypointAnswer>,
+    defaults: &WaypointDefaults,
+) -> Result<Vec<Waypoint>, ProtocolError> {
+    if answer.len() > MAX_WAYPOINTS {
+        return Err(field(
+            call,
+            at,
+            format!("has {} waypoints, over {MAX_WAYPOINTS}", answer.len()),
+        ));
+    }
+    let mut waypoints = Vec::with_capacity(answer.len());
+    for (i, w) in answer.into_iter().enumerate() {
+        let at = |name: &str| format!("{at}[{i}].{name}");
+        if !(w.lon_deg.is_finite() && (-180.0..=360.0).contains(&w.lon_deg)) {
+            return Err(field(call, at("lon_deg"), format!("is {}, not a longitude", w.lon_deg)));
+        }
+        if !(w.lat_deg.is_finite() && (-90.0..=90.0).contains(&w.lat_deg)) {
+            return Err(field(call, at("lat_deg"), format!("is {}, not a latitude", w.lat_deg)));
+        }
+        let radius = w.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m);
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(field(
+                call,
+                at("acceptance_radius_m"),
+                format!("is {radius}, must be positive"),
+            ));
+        }
+        let dwell = w.dwell_s.unwrap_or(defaults.dwell_s);
+        if !(dwell.is_finite() && dwell >= 0.0) {
+            return Err(field(call, at("dwell_s"), format!("is {dwell}, must be zero or more")));
+        }
+        waypoints.push(Waypoint {
+            lon_deg: quantize_deg(w.lon_deg),
+            lat_deg: quantize_deg(w.lat_deg),
+            acceptance_radius_m: radius,
+            dwell_s: dwell,
+        });
+    }
+    Ok(waypoints)
+}
+
+/// The `surfacing` request line: `{"type":"surfacing", …}` with every field of
+/// [`Surfacing`].
+pub fn surfacing_request(s: &Surfacing) -> String {
+    let mut v = serde_json::to_value(s).unwrap_or_default();
+    if let Some(o) = v.as_object_mut() {
+        o.insert("type".to_owned(), "surfacing".into());
+    }
+    v.to_string()
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SurfacingAnswer {
+    #[serde(rename = "type")]
+    kind: String,
+    waypoints: Option<Vec<WaypointAnswer>>,
+}
+
+/// Reads the answer to a `surfacing` call: `{"type":"keep"}`, or
+/// `{"type":"replace","waypoints":[…]}` (checked and quantized as in a plan; an empty
+/// list sends the glider to its recovery point).
+///
+/// ```
+/// use glider_core::planning::{protocol::parse_surfacing, replan::Reply};
+/// use glider_core::{foundation::geo::GeoPoint, vehicle::mission::MissionSpec};
+/// let m = MissionSpec::reference(GeoPoint::new(-88.0, 29.5), GeoPoint::new(-87.5, 29.2));
+/// assert_eq!(parse_surfacing(r#"{"type":"keep"}"#, &m).unwrap(), Reply::Keep);
+/// let r = parse_surfacing(r#"{"type":"replace","waypoints":[{"lon_deg":-87.8,"lat_deg":29.4}]}"#, &m);
+/// assert!(matches!(r, Ok(Reply::Replace(w)) if w.len() == 1));
+/// let e = parse_surfacing(r#"{"type":"replace"}"#, &m).unwrap_err().to_string();
+/// assert!(e.contains("`waypoints` is missing"), "{e}");
+/// ```
+pub fn parse_surfacing(line: &str, mission: &MissionSpec) -> Result<Reply, ProtocolError> {
+    const CALL: &str = "surfacing";
+    let a: SurfacingAnswer = parse(CALL, line)?;
+    match (a.kind.as_str(), a.waypoints) {
+        ("keep", None) => Ok(Reply::Keep),
+        ("keep", Some(_)) => Err(field(
+            CALL,
+            "waypoints",
+            "is given with `keep`; send `replace` to change them",
+        )),
+        ("replace", Some(w)) => read_waypoints(CALL, "waypoints", w, &mission.waypoints).map(Reply::Replace),
+        ("replace", None) => Err(field(
+            CALL,
+            "waypoints",
+            "is missing; `replace` needs the new waypoints",
+        )),
+        (other, _) => Err(field(
+            CALL,
+            "type",
+            format!("is `{other}`, expected `keep` or `replace`"),
+        )),
+    }
 }
 
 #[cfg(test)]

@@ -5,9 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::GeoPoint;
-use crate::foundation::rng::{Purpose, gaussian, stream};
+use crate::foundation::rng::{Purpose, gaussian, stream_for};
 use crate::science::environment::Environment;
-use crate::vehicle::engine::GliderRun;
+use crate::vehicle::engine::{GliderRun, State};
 use crate::vehicle::mission::ObservationSchedule;
 
 /// Why an observation failed QC, or `Pass`.
@@ -60,55 +60,70 @@ impl Observation {
 }
 
 /// Generates observations for every glider at each multiple of the sampling interval
-/// while the glider is in the water. Candidates are ordered by glider, then time; noise
-/// is drawn in that order from the schedule's seeded stream.
+/// while the glider is in the water ([`observe_glider`] for each, in fleet order).
 pub fn observe(runs: &[GliderRun], schedule: &ObservationSchedule, env: &Environment) -> Vec<Observation> {
-    let mut rng = stream(schedule.noise_seed, Purpose::ObservationNoise);
+    runs.iter()
+        .enumerate()
+        .flat_map(|(k, run)| observe_glider(k, &run.glider_id, &run.track, schedule, env))
+        .collect()
+}
+
+/// The observations of glider `k` of the fleet from its integration-step `track` (or the
+/// part flown so far: a prefix of the track gives a prefix of the observations, which is
+/// what a closed-loop planner is told at a surfacing). Noise is drawn in time order from
+/// the glider's own seeded stream ([`stream_for`]), so one glider's values do not depend
+/// on how far the others have flown.
+pub fn observe_glider(
+    k: usize,
+    glider_id: &str,
+    track: &[State],
+    schedule: &ObservationSchedule,
+    env: &Environment,
+) -> Vec<Observation> {
+    let mut rng = stream_for(schedule.noise_seed, Purpose::ObservationNoise, k);
     let mut out = Vec::new();
-    for run in runs {
-        let Some(dt) = run.track.get(1).map(|s| s.t_s - run.track[0].t_s) else {
+    let Some(dt) = track.get(1).map(|s| s.t_s - track[0].t_s) else {
+        return out;
+    };
+    let stride = (schedule.interval_s / dt).round().max(1.0) as usize;
+    for s in track.iter().step_by(stride).skip(1) {
+        if !s.status.in_water() {
             continue;
-        };
-        let stride = (schedule.interval_s / dt).round().max(1.0) as usize;
-        for s in run.track.iter().step_by(stride).skip(1) {
-            if !s.status.in_water() {
-                continue;
-            }
-            let p = match GeoPoint::new(s.lon_deg, s.lat_deg).to_lonlat("observation") {
-                Ok(p) => p,
-                Err(_) => continue,
-            };
-            let (value, qc) = if s.depth_m < schedule.min_depth_m {
-                (None, QcReason::AboveSensorDepth)
-            } else {
-                match env.reference().sample(p, s.depth_m, s.t_s) {
-                    Err(_) => (None, QcReason::OutOfDomain),
-                    Ok(v) => {
-                        let v = if schedule.noise_std > 0.0 {
-                            v + schedule.noise_std * gaussian(&mut rng)
-                        } else {
-                            v
-                        };
-                        let qc = if (env.qc.valid_min..=env.qc.valid_max).contains(&v) {
-                            QcReason::Pass
-                        } else {
-                            QcReason::OutOfRange
-                        };
-                        (Some(v), qc)
-                    }
-                }
-            };
-            out.push(Observation {
-                glider_id: run.glider_id.clone(),
-                t_s: s.t_s,
-                lon_deg: s.lon_deg,
-                lat_deg: s.lat_deg,
-                depth_m: s.depth_m,
-                value,
-                qc_flag: qc.flag(),
-                qc,
-            });
         }
+        let p = match GeoPoint::new(s.lon_deg, s.lat_deg).to_lonlat("observation") {
+            Ok(p) => p,
+            Err(_) => continue,
+        };
+        let (value, qc) = if s.depth_m < schedule.min_depth_m {
+            (None, QcReason::AboveSensorDepth)
+        } else {
+            match env.reference().sample(p, s.depth_m, s.t_s) {
+                Err(_) => (None, QcReason::OutOfDomain),
+                Ok(v) => {
+                    let v = if schedule.noise_std > 0.0 {
+                        v + schedule.noise_std * gaussian(&mut rng)
+                    } else {
+                        v
+                    };
+                    let qc = if (env.qc.valid_min..=env.qc.valid_max).contains(&v) {
+                        QcReason::Pass
+                    } else {
+                        QcReason::OutOfRange
+                    };
+                    (Some(v), qc)
+                }
+            }
+        };
+        out.push(Observation {
+            glider_id: glider_id.to_owned(),
+            t_s: s.t_s,
+            lon_deg: s.lon_deg,
+            lat_deg: s.lat_deg,
+            depth_m: s.depth_m,
+            value,
+            qc_flag: qc.flag(),
+            qc,
+        });
     }
     out
 }

@@ -154,10 +154,14 @@ impl Fingerprint {
                     self.buf.extend_from_slice(&[5, status_code(*status)]);
                     self.text(detail);
                 }
-                EventKind::Replanned { from_index, waypoints } => {
+                EventKind::Replanned {
+                    from_index,
+                    at,
+                    waypoints,
+                } => {
                     self.indexed(6, *from_index);
                     self.buf.extend_from_slice(&(waypoints.len() as u64).to_le_bytes());
-                    for w in waypoints {
+                    for w in core::iter::once(at).chain(waypoints) {
                         for v in [w.lon_deg, w.lat_deg, w.acceptance_radius_m, w.dwell_s] {
                             self.f(v);
                         }

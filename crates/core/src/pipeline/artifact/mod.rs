@@ -22,7 +22,7 @@ use crate::foundation::canonical::{CanonicalError, sha256_hex, to_canonical_file
 use crate::foundation::provenance::InputSource;
 use crate::science::observe::Observation;
 use crate::vehicle::deviation::{PlanTrackSample, plan_track};
-use crate::vehicle::engine::{Event, GliderRun, RunSummary};
+use crate::vehicle::engine::{Event, GliderRun, RunSummary, flown_plan};
 use crate::vehicle::mission::{GliderPreflight, MissionSpec, parse_utc};
 use crate::vehicle::plan::{FleetPlan, PlannerRef};
 
@@ -243,8 +243,8 @@ impl MissionResult {
         Ok(f.finish())
     }
 
-    /// Every glider's track measured against its plan ([`crate::vehicle::deviation`]),
-    /// fleet order.
+    /// Every glider's track measured against the plan it flew ([`crate::vehicle::deviation`];
+    /// with a closed-loop planner's replacements applied), fleet order.
     pub fn plan_track(&self) -> Result<Vec<(&str, Vec<PlanTrackSample>)>, ArtifactError> {
         self.runs
             .iter()
@@ -257,7 +257,7 @@ impl MissionResult {
                         r.glider_id
                     )));
                 };
-                plan_track(g.deployment, g.recovery, p, &r.track)
+                plan_track(g.deployment, g.recovery, &flown_plan(p, &r.events), &r.track)
                     .map(|s| (r.glider_id.as_str(), s))
                     .map_err(|e| ArtifactError::Inconsistent(e.to_string()))
             })

@@ -25,9 +25,10 @@ use crate::foundation::geo::{BoundingBox, GeoError};
 use crate::foundation::grid::GridError;
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::artifact::MissionResult;
+use crate::pipeline::closed_loop::ClosedLoop;
 use crate::pipeline::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
 use crate::pipeline::frozen::geometry;
-use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_plan};
+use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_closed_loop, run_plan};
 use crate::planning::planners::{self, PlannerError};
 use crate::planning::segments::SegmentSpec;
 use crate::science::environment::EnvironmentError;
@@ -492,6 +493,30 @@ impl ExperimentSpec {
             check_plan: self.check_plan,
             flight: None,
         };
+        // A closed-loop built-in is asked again at every surfacing.
+        if let RouteChoice::Planner { planner: id, seed } = &self.route {
+            let p = planners::by_id(id)?;
+            let segments = episode.segmentation(&self.mission).map_err(ExperimentError::from)?;
+            let view = episode.planner_view(&self.mission, &segments);
+            if let Some(mut replanner) = p.replanner(&view, *seed) {
+                return match run_closed_loop(
+                    episode,
+                    self.mission.clone(),
+                    plan,
+                    planner,
+                    options,
+                    replanner.as_mut(),
+                )? {
+                    ClosedLoop::Done(r) => Ok(*r),
+                    ClosedLoop::Waiting(s) => Err(ExperimentError::from(PlannerError::NoRoute {
+                        planner: id.clone(),
+                        glider: s.fix.glider_id,
+                        reason: format!("gave no answer at the surfacing at t = {} s", s.fix.t_s),
+                    })
+                    .into()),
+                };
+            }
+        }
         Ok(run_plan(episode, self.mission.clone(), plan, planner, options)?)
     }
 }

@@ -9,15 +9,18 @@
 //! # }
 //! ```
 
+mod adaptive;
 pub mod costs;
 mod direct;
 mod routes;
 
+pub use adaptive::AdaptiveScience;
 pub use direct::Direct;
 pub use routes::{AStar, AStarKind, SCIENCE_DWELL_S, SCIENCE_WAYPOINTS, Transect};
 
 use crate::foundation::geo::BoundingBox;
 use crate::foundation::names::UnknownName;
+use crate::planning::replan::Replanner;
 use crate::planning::segments::Segmentation;
 use crate::science::environment::{Objective, QcSpec, ScalarField};
 use crate::vehicle::mission::{GliderSpec, MissionSpec};
@@ -94,18 +97,25 @@ pub trait Planner {
     fn description(&self) -> &'static str;
     /// Plans a route for one glider; deterministic given the view and the seed.
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError>;
+    /// For a closed-loop planner, what answers at every surfacing of the mission its
+    /// [`Planner::plan`] began ([`crate::pipeline::closed_loop`]); `None` (the default) for
+    /// an open-loop planner.
+    fn replanner<'a>(&self, _view: &PlannerView<'a>, _seed: u64) -> Option<Box<dyn Replanner + 'a>> {
+        None
+    }
 }
 
 /// The built-in planners, in the order lists show them: the design paper's five, then
 /// additions. Adding a planner is its file in this folder and one line here; every list
 /// (`ids`, `by_id`, the CLI, the page) comes from this one.
-pub const BUILT_IN: [fn() -> Box<dyn Planner>; 6] = [
+pub const BUILT_IN: [fn() -> Box<dyn Planner>; 7] = [
     || Box::new(Direct),
     || Box::new(Transect),
     || Box::new(AStar(AStarKind::Bathymetry)),
     || Box::new(AStar(AStarKind::Current)),
     || Box::new(AStar(AStarKind::Science)),
     || Box::new(AStar(AStarKind::Time)),
+    || Box::new(AdaptiveScience),
 ];
 
 /// The built-in planners, in list order.

@@ -5,7 +5,7 @@
 //! waypoints ([`Glider::replan`]); an open-loop run simply resumes.
 
 use super::flight::{Command, FlightModel};
-use super::stepper::{DeadReckoned, Fix, SurfacingFix};
+use super::surfacing::{DeadReckoned, Fix, SurfacingFix};
 use super::{DivePhase, EngineError, Event, EventKind, GliderRun, RunSummary, State, VehicleStatus, World};
 use crate::foundation::geo::{LocalMetric, LonLat, deg_from_rad, local_offset_m, wrap_pi, wrap_two_pi};
 use crate::vehicle::mission::{DivePolicy, GliderSpec};
@@ -250,17 +250,30 @@ impl<'a, C: CurrentField> Glider<'a, C> {
         &self.track
     }
 
-    /// Replaces the waypoints not yet reached (from the active one on) with `waypoints`,
-    /// recorded as a [`EventKind::Replanned`] event. An empty list sends the glider home.
+    /// Replaces the waypoints not yet reached (from the active one on) with the glider's
+    /// position, as a waypoint already reached, and then `waypoints`: the new leg starts
+    /// where the glider is, so the plan-versus-track measure follows what it was told.
+    /// Recorded as an [`EventKind::Replanned`] event. An empty list sends it home.
     pub(super) fn replan(&mut self, waypoints: &[Waypoint]) -> Result<(), PlanError> {
         let targets = working_targets(&self.spec.id, waypoints)?;
         let from = self.active.min(self.targets.len());
+        let here = self.state(None);
+        let at = Waypoint {
+            lon_deg: here.lon_deg,
+            lat_deg: here.lat_deg,
+            acceptance_radius_m: self.world.mission.waypoints.acceptance_radius_m,
+            dwell_s: 0.0,
+        };
         self.targets.truncate(from);
+        self.targets.push((self.pos, at.acceptance_radius_m, 0.0));
         self.targets.extend(targets);
         self.waypoints.truncate(from);
+        self.waypoints.push(at);
         self.waypoints.extend_from_slice(waypoints);
+        self.active = from + 1;
         self.event(EventKind::Replanned {
             from_index: from,
+            at,
             waypoints: waypoints.to_vec(),
         });
         if self.active < self.targets.len() {

@@ -15,6 +15,7 @@ mod drift;
 mod flight;
 mod kinematic;
 mod stepper;
+mod surfacing;
 
 use serde::{Deserialize, Serialize};
 
@@ -23,7 +24,8 @@ pub use drift::{
     geographic_velocity,
 };
 pub use kinematic::run_glider;
-pub use stepper::{DeadReckoned, Fix, GliderStepper, SurfacingFix, flown_plan};
+pub use stepper::{GliderStepper, flown_plan};
+pub use surfacing::{DeadReckoned, Fix, SurfacingFix};
 
 use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, PlanError};
@@ -141,11 +143,14 @@ pub enum EventKind {
         /// Altitude at the violation (m).
         altitude_m: f64,
     },
-    /// A closed-loop planner replaced the waypoints from `from_index` on at a surfacing
-    /// (an empty list sends the glider to its recovery point).
+    /// A closed-loop planner replaced the waypoints from `from_index` on at a surfacing:
+    /// they became `at`, the glider's position (a waypoint already reached, where the new
+    /// leg starts), then `waypoints` (none sends the glider to its recovery point).
     Replanned {
         /// Index of the first waypoint replaced (the one then being flown to).
         from_index: usize,
+        /// The glider's position when re-planned.
+        at: crate::vehicle::plan::Waypoint,
         /// The new waypoints.
         waypoints: Vec<crate::vehicle::plan::Waypoint>,
     },

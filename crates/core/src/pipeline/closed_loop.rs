@@ -1,0 +1,251 @@
+//! Closed-loop missions: the engine pauses at every scheduled surfacing of every glider,
+//! in time order (fleet order at equal times), and asks a [`Replanner`] whether to keep or
+//! replace the remaining waypoints. The glider then flies on; the result records every
+//! replacement and every refused or missing answer as events, so the same answers give a
+//! bit-identical run natively and in wasm.
+//!
+//! A replacement is checked like a plan (finite coordinates, waypoints and legs in open
+//! water, the leg from the glider's fix included) unless the run's options turn checks
+//! off. A refused replacement, a planner error or a timeout is a
+//! [`EventKind::ReplanFailed`](crate::vehicle::engine::EventKind::ReplanFailed) event: the
+//! glider keeps its last valid waypoints, as a real glider does without new orders.
+//!
+//! An answer that is not ready ([`Replanner::on_surfacing`] returning `None`) pauses the
+//! mission: [`run_closed_loop`] returns [`ClosedLoop::Waiting`] with the question. The page
+//! answers asynchronously by calling again with every answer so far: the mission is flown
+//! again from the start (a few milliseconds a time) and the recorded answers are replayed,
+//! which gives the same run as answering in one pass.
+
+use crate::pipeline::artifact::MissionResult;
+use crate::pipeline::episode::Episode;
+use crate::planning::protocol::MAX_WAYPOINTS;
+use crate::planning::replan::{OwnObservations, Replanner, Reply, Surfacing};
+use crate::science::observe::observe_glider;
+use crate::vehicle::engine::{EngineError, EventKind, GliderRun, GliderStepper, SurfacingFix, World};
+use crate::vehicle::mission::MissionSpec;
+use crate::vehicle::plan::{FleetPlan, Plan, PlanError, PlanProvenance, Waypoint};
+use crate::world::currents::CurrentModel;
+
+/// How a closed-loop call ended.
+#[derive(Debug)]
+pub enum ClosedLoop {
+    /// The mission was flown to its end.
+    Done(Box<MissionResult>),
+    /// The planner's answer to this surfacing is not ready: call again with it.
+    Waiting(Box<Surfacing>),
+}
+
+/// The world the engine flies in for `mission` on `episode`.
+pub(crate) fn world<'a>(episode: &'a Episode, mission: &'a MissionSpec) -> World<'a, CurrentModel> {
+    World {
+        bathymetry: episode.bathymetry(),
+        masks: episode.masks(),
+        currents: episode.currents(),
+        mission,
+    }
+}
+
+/// Flies a checked `plan`, asking `replanner` at every scheduled surfacing: the runs, or
+/// the surfacing whose answer is not ready. Replacements are checked against the masks
+/// when `check_plan` is set. [`crate::pipeline::run::run_closed_loop`] scores the runs.
+pub(crate) fn fly(
+    episode: &Episode,
+    mission: &MissionSpec,
+    plan: &FleetPlan,
+    check_plan: bool,
+    replanner: &mut dyn Replanner,
+) -> Result<Result<Vec<GliderRun>, Box<Surfacing>>, EngineError> {
+    mission.validate()?;
+    if plan.plans.len() != mission.fleet.len() {
+        return Err(PlanError::FleetMismatch(format!(
+            "{} plans for {} gliders",
+            plan.plans.len(),
+            mission.fleet.len()
+        ))
+        .into());
+    }
+    let w = world(episode, mission);
+    let mut gliders = mission
+        .fleet
+        .iter()
+        .zip(&plan.plans)
+        .map(|(g, p)| GliderStepper::new(w, g, p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut next: Vec<Option<SurfacingFix>> = gliders.iter_mut().map(GliderStepper::advance).collect();
+    let mut asking = true;
+    // The earliest pending surfacing, fleet order at equal times.
+    while let Some(k) = (0..next.len())
+        .filter(|&k| next[k].is_some())
+        .min_by(|&a, &b| surfacing_time(&next[a]).total_cmp(&surfacing_time(&next[b])))
+    {
+        let fix = next[k].take().expect("chosen among pending surfacings");
+        if asking {
+            let surfacing = surfacing(episode, mission, k, &gliders[k], fix);
+            let Some(reply) = replanner.on_surfacing(&surfacing) else {
+                return Ok(Err(Box::new(surfacing)));
+            };
+            asking = apply(episode, mission, check_plan, &mut gliders[k], &surfacing, reply);
+        }
+        next[k] = gliders[k].advance();
+    }
+    Ok(Ok(gliders.into_iter().map(GliderStepper::finish).collect()))
+}
+
+fn surfacing_time(fix: &Option<SurfacingFix>) -> f64 {
+    fix.as_ref().map_or(f64::INFINITY, |f| f.t_s)
+}
+
+fn surfacing(
+    episode: &Episode,
+    mission: &MissionSpec,
+    k: usize,
+    glider: &GliderStepper<'_, CurrentModel>,
+    fix: SurfacingFix,
+) -> Surfacing {
+    let schedule = &mission.observation;
+    let own = observe_glider(k, &fix.glider_id, glider.track(), schedule, episode.environment());
+    Surfacing {
+        glider_index: k,
+        time_left_s: mission.clock.horizon_s - fix.t_s,
+        fix,
+        observations: OwnObservations::accepted(&own),
+        noise_std: schedule.noise_std,
+    }
+}
+
+/// Applies a reply; returns whether to keep asking.
+fn apply(
+    episode: &Episode,
+    mission: &MissionSpec,
+    check_plan: bool,
+    glider: &mut GliderStepper<'_, CurrentModel>,
+    s: &Surfacing,
+    reply: Reply,
+) -> bool {
+    match reply {
+        Reply::Keep => true,
+        Reply::Replace(waypoints) => {
+            let outcome = check_replacement(episode, mission, check_plan, s, &waypoints)
+                .and_then(|()| glider.replan(&waypoints).map_err(|e| e.to_string()));
+            if let Err(e) = outcome {
+                glider.replan_failed(
+                    format!("surfacing at t = {} s: replacement refused: {e}", s.fix.t_s),
+                    false,
+                );
+            }
+            true
+        }
+        Reply::Failed {
+            reason,
+            timed_out,
+            retry,
+        } => {
+            glider.replan_failed(reason, timed_out);
+            retry
+        }
+    }
+}
+
+fn check_replacement(
+    episode: &Episode,
+    mission: &MissionSpec,
+    check_plan: bool,
+    s: &Surfacing,
+    waypoints: &[Waypoint],
+) -> Result<(), String> {
+    if waypoints.len() > MAX_WAYPOINTS {
+        return Err(format!(
+            "`waypoints` has {} entries, over {MAX_WAYPOINTS}",
+            waypoints.len()
+        ));
+    }
+    if !check_plan || waypoints.is_empty() {
+        return Ok(());
+    }
+    // The leg from where the glider is counts: a replacement may not send it across land.
+    let here = Waypoint {
+        lon_deg: s.fix.fix.lon_deg,
+        lat_deg: s.fix.fix.lat_deg,
+        acceptance_radius_m: mission.waypoints.acceptance_radius_m,
+        dwell_s: 0.0,
+    };
+    let probe = Plan {
+        glider_id: s.fix.glider_id.clone(),
+        waypoints: core::iter::once(here).chain(waypoints.iter().copied()).collect(),
+        provenance: PlanProvenance {
+            planner: String::new(),
+            version: String::new(),
+            seed: 0,
+            params: serde_json::Value::Null,
+        },
+    };
+    // Indices are the answer's (`waypoints[i]`), not the probe's with the fix in front.
+    probe
+        .validate(episode.bathymetry(), episode.masks())
+        .map_err(|e| match e {
+            PlanError::WaypointNotInOcean {
+                index,
+                lon_deg,
+                lat_deg,
+                class,
+                ..
+            } => format!("`waypoints[{}]` ({lon_deg:.5}, {lat_deg:.5}) is {class}", index - 1),
+            PlanError::BadWaypoint { index, reason, .. } => format!("`waypoints[{}]`: {reason}", index - 1),
+            PlanError::LegBlocked {
+                leg,
+                lon_deg,
+                lat_deg,
+                class,
+                ..
+            } => {
+                let from = if leg == 0 {
+                    "the glider's position".to_owned()
+                } else {
+                    format!("`waypoints[{}]`", leg - 1)
+                };
+                format!("the leg from {from} to `waypoints[{leg}]` crosses {class} near ({lon_deg:.5}, {lat_deg:.5})")
+            }
+            other => other.to_string(),
+        })
+}
+
+/// The answers a closed-loop run recorded in its events, to fly it again without its
+/// planner: a replacement where it re-planned, the recorded failure where an answer was
+/// refused or missing, and `keep` at every other surfacing. Flying the run's plan with
+/// this replanner gives the run's fingerprint.
+#[derive(Debug, Clone, Default)]
+pub struct Replay {
+    answers: Vec<(String, f64, Reply)>,
+}
+
+impl Replay {
+    /// The answers recorded in `runs`.
+    pub fn of(runs: &[GliderRun]) -> Self {
+        let mut answers = Vec::new();
+        for r in runs {
+            for e in &r.events {
+                let reply = match &e.kind {
+                    EventKind::Replanned { waypoints, .. } => Reply::Replace(waypoints.clone()),
+                    EventKind::ReplanFailed { reason, timed_out } => Reply::Failed {
+                        reason: reason.clone(),
+                        timed_out: *timed_out,
+                        retry: true,
+                    },
+                    _ => continue,
+                };
+                answers.push((r.glider_id.clone(), e.t_s, reply));
+            }
+        }
+        Self { answers }
+    }
+}
+
+impl Replanner for Replay {
+    fn on_surfacing(&mut self, s: &Surfacing) -> Option<Reply> {
+        let recorded = self
+            .answers
+            .iter()
+            .find(|(id, t_s, _)| *id == s.fix.glider_id && *t_s == s.fix.t_s);
+        Some(recorded.map_or(Reply::Keep, |(_, _, r)| r.clone()))
+    }
+}
