@@ -1,11 +1,19 @@
 #!/usr/bin/env python3
-"""A greedy uncertainty planner for glider-range, in pure Python (no packages).
+"""A closed-loop greedy uncertainty planner for glider-range, in pure Python (no packages).
 
-It speaks glider-range-planner/1 (docs/planner-protocol.md) on stdin/stdout: it reads the
-sealed planner view the range hands it, and for each glider picks up to four waypoints
-where the prior's uncertainty times the sampling value is highest, within a corridor
-around the deployment-recovery line that the horizon allows, in open water, ordered along
-the way. Run it through the range:
+It speaks glider-range-planner/1 (docs/planner-protocol.md) on stdin/stdout.
+
+* `plan`: it reads the sealed planner view the range hands it, and for each glider picks
+  up to four waypoints where the prior's uncertainty times the sampling value is highest,
+  within a corridor around the deployment-recovery line that the horizon allows, in open
+  water, ordered along the way.
+* `surfacing` (closed loop): each time a glider surfaces it counts the observations the
+  gliders have reported into the evaluator's kernel weights (the view's
+  `objective.kernel`), and sends the glider to the most uncertain, most valuable water
+  that is still little covered, at least one dive away, reachable and with time to get
+  home; with nothing worth the detour it keeps its waypoints.
+
+Run it through the range:
 
     glider-range run --episode csf --planner-cmd "python3 examples/planners/greedy_uncertainty.py" --out out/greedy
 """
@@ -14,10 +22,14 @@ import json
 import math
 import sys
 
-NAME, VERSION = "greedy-uncertainty", "0.1"
+NAME, VERSION = "greedy-uncertainty", "0.2"
 WAYPOINTS = 4
 # Share of the distance the horizon allows through still water that the route may use.
 BUDGET = 0.95
+# At a surfacing: share of the time left the legs to a target and on home may take.
+SURFACING_BUDGET = 0.8
+# At a surfacing: candidates per grid axis, at most (keeps each answer to milliseconds).
+CANDIDATES_PER_AXIS = 30
 EARTH_M = 6371008.8
 
 
@@ -61,12 +73,8 @@ def plan_glider(view, glider, allowed):
             continue
         lon, lat = node(grid, k)
         # The nearest mission-grid node must be open water, deep enough, and allowed.
-        bi = round((lon - bathy_grid["lon"]["start"]) / bathy_grid["lon"]["step"])
-        bj = round((lat - bathy_grid["lat"]["start"]) / bathy_grid["lat"]["step"])
-        if not (0 <= bi < bathy_grid["lon"]["len"] and 0 <= bj < bathy_grid["lat"]["len"]):
-            continue
-        b = bj * bathy_grid["lon"]["len"] + bi
-        if view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
+        b = bathy_cell(bathy_grid, lon, lat)
+        if b is None or view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
             continue
         if allowed is not None and b not in allowed:
             continue
@@ -89,26 +97,137 @@ def plan_glider(view, glider, allowed):
     return {"glider_id": glider["id"], "waypoints": waypoints}
 
 
-def answer(message):
-    if message["type"] == "hello":
-        return {"type": "hello", "name": NAME, "version": VERSION, "capabilities": ["plan"]}
-    if message["type"] == "plan":
-        with open(message["view_path"]) as f:
-            view = json.load(f)
-        fleet = {g["id"]: (k, g) for k, g in enumerate(view["mission"]["fleet"])}
-        plans = []
-        for gid in message["gliders"]:
-            k, g = fleet[gid]
-            allowed = view["segments"]["allowed"][k]
-            plans.append(plan_glider(view, g, None if allowed is None else set(allowed)))
-        return {"type": "plan", "plans": plans}
-    raise ValueError("unknown message type " + repr(message["type"]))
+class ClosedLoop:
+    """What the planner remembers between surfacings: the view, each glider's candidate
+    targets with the kernel weight the reported observations have put on them."""
+
+    def __init__(self, view):
+        self.view = view
+        self.kernel = view["objective"]["kernel"]
+        self.depths = view["objective"]["lattice"]["depths_m"]
+        self.counted = {}
+        self.candidates = [self.candidates_for(view, k, g) for k, g in enumerate(view["mission"]["fleet"])]
+
+    @staticmethod
+    def candidates_for(view, k, glider):
+        grid = view["uncertainty"]["field"]["axes"]["geometry"]
+        bathy_grid = view["bathymetry"]["depth_m"]["geometry"]
+        depth = view["bathymetry"]["depth_m"]["values"]
+        sigma = surface_values(view["uncertainty"])
+        value = surface_values(view["sampling_value"])
+        allowed = view["segments"]["allowed"][k]
+        allowed = None if allowed is None else set(allowed)
+        clearance = glider["dive"]["min_altitude_m"] + 10.0
+        nx, ny = grid["lon"]["len"], grid["lat"]["len"]
+        si = max(1, -(-nx // CANDIDATES_PER_AXIS))
+        sj = max(1, -(-ny // CANDIDATES_PER_AXIS))
+        out = []
+        for j in range(sj // 2, ny, sj):
+            for i in range(si // 2, nx, si):
+                c = j * nx + i
+                s, v = sigma[c], value[c]
+                if s is None or v is None:
+                    continue
+                lon, lat = node(grid, c)
+                b = bathy_cell(bathy_grid, lon, lat)
+                if b is None or view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
+                    continue
+                if allowed is not None and b not in allowed:
+                    continue
+                out.append([lon, lat, s * v, 0.0])
+        return out
+
+    def count(self, observations):
+        """Adds each new observation's kernel weight to every glider's candidates."""
+        lh, lz = self.kernel["horizontal_scale_m"], self.kernel["vertical_scale_m"]
+        reach = 4.0 * lh
+        for lon, lat, z in observations:
+            wz = sum(math.exp(-0.5 * ((d - z) / lz) ** 2) for d in self.depths) / len(self.depths)
+            for cands in self.candidates:
+                for c in cands:
+                    x, y = local_m(c[0], c[1], lon, lat)
+                    if abs(x) < reach and abs(y) < reach:
+                        c[3] += wz * math.exp(-0.5 * (x * x + y * y) / (lh * lh))
+
+    def surfacing(self, m):
+        k, gid = m["glider_index"], m["glider_id"]
+        obs = m["observations"]
+        start = self.counted.get(gid, 0)
+        self.count(list(zip(obs["lon_deg"], obs["lat_deg"], obs["depth_m"]))[start:])
+        self.counted[gid] = len(obs["t_s"])
+        glider = self.view["mission"]["fleet"][k]
+        rec = glider["recovery"]
+        fix = m["fix"]
+        speed = glider["vehicle"]["speed_mps"]
+        one_dive_m = speed * glider["dive"]["surface_interval_s"]
+        budget_m = SURFACING_BUDGET * speed * m["time_left_s"]
+        lam = self.kernel["prior_weight"]
+        best = None
+        for lon, lat, worth, weight in self.candidates[k]:
+            out = math.hypot(*local_m(fix["lon_deg"], fix["lat_deg"], lon, lat))
+            home = math.hypot(*local_m(lon, lat, rec["lon_deg"], rec["lat_deg"]))
+            if out < one_dive_m or out + home > budget_m:
+                continue
+            score = worth * lam / (lam + weight)
+            if (best is None or score > best[0]) and open_leg(self.view, fix, (lon, lat)) and open_leg(
+                self.view, {"lon_deg": lon, "lat_deg": lat}, (rec["lon_deg"], rec["lat_deg"])
+            ):
+                best = (score, lon, lat)
+        if best is None:
+            return {"type": "keep"}
+        return {"type": "replace", "waypoints": [{"lon_deg": best[1], "lat_deg": best[2]}]}
+
+
+def bathy_cell(grid, lon, lat):
+    """The mission-grid cell nearest (lon, lat), or None off the grid."""
+    i = round((lon - grid["lon"]["start"]) / grid["lon"]["step"])
+    j = round((lat - grid["lat"]["start"]) / grid["lat"]["step"])
+    if 0 <= i < grid["lon"]["len"] and 0 <= j < grid["lat"]["len"]:
+        return j * grid["lon"]["len"] + i
+    return None
+
+
+def open_leg(view, a, b):
+    """Whether the straight leg from fix `a` to (lon, lat) `b` stays in open water
+    (cell class 0 or 1: ocean or shallow), sampled about every 200 m."""
+    grid = view["bathymetry"]["depth_m"]["geometry"]
+    n = max(2, int(math.hypot(*local_m(a["lon_deg"], a["lat_deg"], b[0], b[1])) / 200.0))
+    for s in range(n + 1):
+        f = s / n
+        c = bathy_cell(grid, a["lon_deg"] + f * (b[0] - a["lon_deg"]), a["lat_deg"] + f * (b[1] - a["lat_deg"]))
+        if c is None or view["cell_class"][c] > 1:
+            return False
+    return True
+
+
+class Planner:
+    def __init__(self):
+        self.loop = None
+
+    def answer(self, message):
+        if message["type"] == "hello":
+            return {"type": "hello", "name": NAME, "version": VERSION, "capabilities": ["plan", "surfacing"]}
+        if message["type"] == "plan":
+            with open(message["view_path"]) as f:
+                view = json.load(f)
+            fleet = {g["id"]: (k, g) for k, g in enumerate(view["mission"]["fleet"])}
+            plans = []
+            for gid in message["gliders"]:
+                k, g = fleet[gid]
+                allowed = view["segments"]["allowed"][k]
+                plans.append(plan_glider(view, g, None if allowed is None else set(allowed)))
+            self.loop = ClosedLoop(view)
+            return {"type": "plan", "plans": plans}
+        if message["type"] == "surfacing":
+            return self.loop.surfacing(message)
+        raise ValueError("unknown message type " + repr(message["type"]))
 
 
 def main():
+    planner = Planner()
     for line in sys.stdin:
         if line.strip():
-            print(json.dumps(answer(json.loads(line))), flush=True)
+            print(json.dumps(planner.answer(json.loads(line))), flush=True)
 
 
 if __name__ == "__main__":

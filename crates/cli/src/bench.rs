@@ -113,6 +113,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     std::fs::write(out.join("summary.csv"), summary)?;
     std::fs::write(out.join("dataset.jsonl"), dataset)?;
+    if !names.is_empty() {
+        // Which command and code each outside planner's rows came from.
+        std::fs::write(
+            out.join("outside-planners.json"),
+            glider_core::foundation::canonical::to_canonical_file(&outside.record())?,
+        )?;
+    }
     let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
     report(&rows, elapsed);
     println!(

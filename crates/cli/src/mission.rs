@@ -18,6 +18,10 @@ use glider_core::vehicle::mission::DivePreset;
 
 use crate::outside::OutsidePlanner;
 use crate::{choices, episodes, planner_view};
+use glider_core::pipeline::artifact::ARTIFACT_NAMES;
+use glider_core::pipeline::closed_loop::{ClosedLoop, Replay};
+use glider_core::pipeline::run::run_closed_loop;
+use glider_core::vehicle::engine::EventKind;
 
 /// Arguments of `run`.
 #[derive(Debug, Args)]
@@ -39,11 +43,16 @@ pub struct RunArgs {
     /// An outside planner: a command that speaks `glider-range-planner/1` on its stdin and
     /// stdout (docs/planner-protocol.md). It is given the sealed planner view, written to
     /// OUT/planner-view.json.
-    #[arg(long, conflicts_with_all = ["plan", "planner", "spec"])]
+    /// With `--spec`, the spec's experiment is planned by this command instead of its route.
+    #[arg(long, conflicts_with_all = ["plan", "planner"])]
     planner_cmd: Option<String>,
     /// Seconds an outside planner may take to answer one call.
     #[arg(long, default_value_t = 10.0)]
     planner_timeout: f64,
+    /// Fly a run written by `run` again, its plan and every answer its closed-loop planner
+    /// gave at surfacings, without the planner: the same fingerprint.
+    #[arg(long, conflicts_with_all = ["plan", "planner", "planner_cmd", "spec", "dive", "flight"])]
+    replay: Option<PathBuf>,
     /// Planner seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -94,7 +103,18 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
             let spec = ExperimentSpec::from_json(&text).with_context(|| format!("loading {}", path.display()))?;
-            episodes::run_spec(&spec)?
+            match &args.planner_cmd {
+                None => episodes::run_spec(&spec)?,
+                Some(command) => {
+                    let episode = episodes::spec_episode(&spec)?;
+                    let options = RunOptions {
+                        check_plan: spec.check_plan,
+                        ..RunOptions::default()
+                    };
+                    let result = fly_outside(&episode, command, args, options)?;
+                    (episode, result)
+                }
+            }
         }
         None => {
             let episode = episodes::load(&args.episode)?;
@@ -103,10 +123,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 check_plan: !args.no_plan_check,
                 flight: args.flight,
             };
-            let result = match (&args.plan, &args.planner_cmd) {
-                (Some(path), _) => fly_plan_file(&episode, path, options)?,
-                (None, Some(command)) => fly_outside(&episode, command, args, options)?,
-                (None, None) => run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?,
+            let result = match (&args.plan, &args.planner_cmd, &args.replay) {
+                (Some(path), _, _) => fly_plan_file(&episode, path, options)?,
+                (None, Some(command), _) => fly_outside(&episode, command, args, options)?,
+                (None, None, Some(dir)) => replay(&episode, dir, options)?,
+                (None, None, None) => {
+                    run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?
+                }
             };
             (episode, result)
         }
@@ -130,18 +153,59 @@ fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOpt
     let view_path = args.out.join(planner_view::VIEW_FILE);
     std::fs::write(&view_path, view.to_file()?).with_context(|| format!("writing {}", view_path.display()))?;
     let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
-    let mut plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
-    let files = crate::outside::command_files(command);
-    for p in &mut plan.plans {
-        p.provenance.params["command_sha256"] = planner.command_sha256.clone().into();
-        p.provenance.params["files"] = files.clone();
-    }
+    let plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
     println!(
-        "outside planner {} {} ({}), view {}",
-        planner.hello.name, planner.hello.version, planner.command_sha256, view.digest
+        "outside planner {} {} ({}, {}), view {}",
+        planner.hello.name,
+        planner.hello.version,
+        if planner.closed_loop() {
+            "closed loop"
+        } else {
+            "open loop"
+        },
+        planner.command_sha256,
+        view.digest
     );
-    let planner_ref = plan.planner_ref();
-    Ok(run_plan(episode, mission, plan, planner_ref, options)?)
+    let result = planner.fly(episode, mission, plan, command, options)?;
+    for e in result.runs.iter().flat_map(|r| &r.events) {
+        if let EventKind::ReplanFailed { reason, .. } = &e.kind {
+            eprintln!("warning: {reason}; the glider kept its waypoints");
+        }
+    }
+    if crate::outside::timed_out(&result) {
+        eprintln!("warning: a planner call timed out, so wall time shaped this run and it may not repeat");
+    }
+    Ok(result)
+}
+
+/// Flies a run again from its directory: its mission, plan and recorded answers.
+fn replay(episode: &Episode, dir: &Path, options: RunOptions) -> Result<MissionResult> {
+    let files = ARTIFACT_NAMES
+        .iter()
+        .map(|name| {
+            let path = dir.join(name);
+            std::fs::read(&path)
+                .with_context(|| format!("reading {}", path.display()))
+                .map(|b| (*name, b))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let borrowed: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+    let run =
+        MissionResult::from_artifacts(&borrowed).with_context(|| format!("reading the run in {}", dir.display()))?;
+    if run.episode.digest != episode.digest() {
+        anyhow::bail!(
+            "{} was flown on episode {} ({}), not this one ({})",
+            dir.display(),
+            run.episode.id,
+            run.episode.digest,
+            episode.digest()
+        );
+    }
+    let mut answers = Replay::of(&run.runs);
+    match run_closed_loop(episode, run.mission, run.plan, run.planner, options, &mut answers)? {
+        ClosedLoop::Done(r) => Ok(*r),
+        ClosedLoop::Waiting(s) => anyhow::bail!("no recorded answer at t = {} s", s.fix.t_s),
+    }
 }
 
 /// Flies a plan file (plan.json, GeoJSON, CSV) under the planner its provenance names.

@@ -2,7 +2,11 @@
 //! `glider-range-planner/1` (`glider_core::planning::protocol`) over its stdin and stdout,
 //! one JSON line per message, its stderr passed through. Each call has a timeout; a
 //! planner that times out, exits, writes an over-long line or answers wrongly gets a typed
-//! error naming the call, and the process is killed when the planner is dropped.
+//! error naming the call, and the process is killed when the planner is dropped. A
+//! planner whose `hello` lists the `surfacing` capability is asked again at every
+//! scheduled surfacing ([`Replanner`]); there a refused answer is recorded and the glider
+//! flies on, and a timeout or exit ends the planner's part in the mission (a late answer
+//! would otherwise be read as the next one).
 //! [`OutsidePlanners`] are the benchmark's: started once, asked for every case they play.
 
 use std::io::{BufRead, BufReader, Read, Write};
@@ -14,12 +18,16 @@ use std::time::Duration;
 use glider_core::foundation::canonical::sha256_hex;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::Case;
+use glider_core::pipeline::closed_loop::ClosedLoop;
 use glider_core::pipeline::episode::Episode;
-use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, sealed_view};
+use glider_core::pipeline::run::{RunOptions, mission_for, run_closed_loop, run_plan, sealed_view};
 use glider_core::planning::planners;
 use glider_core::planning::protocol::{
-    MAX_MESSAGE_BYTES, PlannerHello, ProtocolError, hello_request, parse_hello, parse_plan, plan_request,
+    MAX_MESSAGE_BYTES, PlannerHello, ProtocolError, hello_request, parse_hello, parse_plan, parse_surfacing,
+    plan_request, surfacing_request,
 };
+use glider_core::planning::replan::{Replanner, Reply, Surfacing};
+use glider_core::vehicle::engine::EventKind;
 use glider_core::vehicle::mission::MissionSpec;
 use glider_core::vehicle::plan::FleetPlan;
 
@@ -71,6 +79,10 @@ pub struct OutsidePlanner {
     pub hello: PlannerHello,
     /// `sha256:` of the command line, recorded with its results.
     pub command_sha256: String,
+    /// The mission of the last `plan` call, which surfacing answers are read against.
+    mission: Option<MissionSpec>,
+    /// Whether the process can still be asked.
+    alive: bool,
 }
 
 impl OutsidePlanner {
@@ -125,6 +137,8 @@ impl OutsidePlanner {
                 capabilities: vec![],
             },
             command_sha256: sha256_hex(command.as_bytes()),
+            mission: None,
+            alive: true,
         };
         let answer = p.call("hello", &hello_request())?;
         p.hello = parse_hello(&answer)?;
@@ -166,8 +180,78 @@ impl OutsidePlanner {
     pub fn plan(&mut self, view_path: &str, mission: &MissionSpec, seed: u64) -> Result<FleetPlan, OutsideError> {
         let gliders: Vec<String> = mission.fleet.iter().map(|g| g.id.clone()).collect();
         let answer = self.call("plan", &plan_request(view_path, &gliders, seed))?;
+        self.mission = Some(mission.clone());
         Ok(parse_plan(&answer, mission, &self.hello, seed)?)
     }
+
+    /// Whether it asked to be called at surfacings.
+    pub fn closed_loop(&self) -> bool {
+        self.hello.capabilities.iter().any(|c| c == "surfacing")
+    }
+
+    /// Flies `plan` (its own, from [`OutsidePlanner::plan`]): open loop, or asking the
+    /// planner at every surfacing when it is a closed-loop planner.
+    pub fn fly(
+        &mut self,
+        episode: &Episode,
+        mission: MissionSpec,
+        mut plan: FleetPlan,
+        command: &str,
+        options: RunOptions,
+    ) -> anyhow::Result<MissionResult> {
+        let code = code_digests(command);
+        for p in &mut plan.plans {
+            p.provenance.params["code"] = code.clone();
+        }
+        let planner_ref = plan.planner_ref();
+        if !self.closed_loop() {
+            return Ok(run_plan(episode, mission, plan, planner_ref, options)?);
+        }
+        match run_closed_loop(episode, mission, plan, planner_ref, options, self)? {
+            ClosedLoop::Done(r) => Ok(*r),
+            ClosedLoop::Waiting(s) => anyhow::bail!("no answer at the surfacing at t = {} s", s.fix.t_s),
+        }
+    }
+}
+
+impl Replanner for OutsidePlanner {
+    fn on_surfacing(&mut self, s: &Surfacing) -> Option<Reply> {
+        let failed = |reason: String, timed_out: bool, retry: bool| Reply::Failed {
+            reason,
+            timed_out,
+            retry,
+        };
+        let (Some(mission), true) = (self.mission.clone(), self.alive) else {
+            return Some(failed(
+                "the planner was not started for this mission".into(),
+                false,
+                false,
+            ));
+        };
+        let at = format!("surfacing of `{}` at t = {} s", s.fix.glider_id, s.fix.t_s);
+        Some(match self.call("surfacing", &surfacing_request(s)) {
+            Ok(line) => match parse_surfacing(&line, &mission) {
+                Ok(reply) => reply,
+                Err(e) => failed(format!("{at}: {e}"), false, true),
+            },
+            Err(e) => {
+                // Out of step or gone: ask no more in this mission.
+                self.alive = false;
+                let _ = self.child.kill();
+                failed(format!("{at}: {e}"), matches!(e, OutsideError::Timeout { .. }), false)
+            }
+        })
+    }
+}
+
+/// Whether a planner call of this run timed out: wall time then shaped the run, so it
+/// may not repeat.
+pub fn timed_out(result: &MissionResult) -> bool {
+    result
+        .runs
+        .iter()
+        .flat_map(|r| &r.events)
+        .any(|e| matches!(e.kind, EventKind::ReplanFailed { timed_out: true, .. }))
 }
 
 impl Drop for OutsidePlanner {
@@ -215,6 +299,21 @@ impl OutsidePlanners {
         self.entries.iter().map(|(n, _, _)| n.as_str()).collect()
     }
 
+    /// Each planner's name, command line, its SHA-256 and its code's ([`code_digests`]).
+    pub fn record(&self) -> serde_json::Value {
+        self.entries
+            .iter()
+            .map(|(name, command, _)| {
+                serde_json::json!({
+                    "name": name,
+                    "command": command,
+                    "command_sha256": sha256_hex(command.as_bytes()),
+                    "code": code_digests(command),
+                })
+            })
+            .collect()
+    }
+
     /// Whether `name` is one of these planners.
     pub fn has(&self, name: &str) -> bool {
         self.entries.iter().any(|(n, _, _)| n == name)
@@ -246,33 +345,35 @@ impl OutsidePlanners {
         }
         let planner = entry.2.as_mut().ok_or_else(|| anyhow::anyhow!("planner not started"))?;
         let answer = planner.plan(&path.to_string_lossy(), &mission, case.seed);
-        let mut plan = match answer {
+        let plan = match answer {
             Ok(p) => p,
             Err(e) => {
                 entry.2 = None;
                 return Err(e.into());
             }
         };
-        let sha = planner.command_sha256.clone();
-        let files = command_files(&entry.1);
-        for p in &mut plan.plans {
-            p.provenance.params["command_sha256"] = sha.clone().into();
-            p.provenance.params["files"] = files.clone();
+        let result = planner.fly(episode, mission, plan, &entry.1, options);
+        if !planner.alive {
+            // It timed out or exited mid-mission: a fresh process for the next case.
+            entry.2 = None;
         }
-        let planner_ref = plan.planner_ref();
-        Ok(run_plan(episode, mission, plan, planner_ref, options)?)
+        result
     }
 }
 
-/// The files a command line names (its words that are readable files), with their SHA-256,
-/// so a result records which planner code made it.
-pub fn command_files(command: &str) -> serde_json::Value {
-    let mut out = serde_json::Map::new();
-    for word in command.split_whitespace() {
-        let word = word.trim_matches(|c| c == '"' || c == '\'');
-        if let Ok(bytes) = std::fs::read(word) {
-            out.insert(word.to_owned(), sha256_hex(&bytes).into());
-        }
-    }
-    serde_json::Value::Object(out)
+/// The SHA-256 of every file a command line names (its words that are readable files),
+/// sorted: recorded in the plan's provenance as `code`, so a result says which planner
+/// code made it. Neither paths nor the command line enter it, so the same planner file
+/// gives the same plan, and fingerprint, through every door (the page records the
+/// SHA-256 of the module it was given).
+pub fn code_digests(command: &str) -> serde_json::Value {
+    let mut out: Vec<String> = command
+        .split_whitespace()
+        .map(|w| w.trim_matches(|c| c == '"' || c == '\''))
+        .filter_map(|w| std::fs::read(w).ok())
+        .map(|bytes| sha256_hex(&bytes))
+        .collect();
+    out.sort();
+    out.dedup();
+    serde_json::json!(out)
 }

@@ -456,14 +456,14 @@ fn an_outside_planner_process_plans_through_the_sealed_view() {
             dir.to_str().unwrap(),
         ]);
         assert!(o.status.success(), "{}", stderr(&o));
-        assert!(String::from_utf8_lossy(&o.stdout).contains("outside planner greedy-uncertainty 0.1"));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("outside planner greedy-uncertainty 0.2 (closed loop"));
         assert!(
             dir.join("planner-view.json").is_file(),
             "the view it was given is kept with the run"
         );
     }
     assert_eq!(fingerprint(&a), fingerprint(&b), "the same answers give the same run");
-    // Its plan.json flown as a plan file is the same run: one plan, one fingerprint, any door.
+    // Its plan.json flown as a plan file is its first plan without the re-planning.
     let c = temp_dir("outside-c");
     let plan = a.join("plan.json");
     let o = glider_range(&[
@@ -476,19 +476,40 @@ fn an_outside_planner_process_plans_through_the_sealed_view() {
         c.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(fingerprint(&c), fingerprint(&a));
+    assert_ne!(fingerprint(&c), fingerprint(&a));
     let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&plan).unwrap()).unwrap();
     let prov = &p["plans"][0]["provenance"];
     assert_eq!(
         (prov["planner"].as_str(), prov["params"]["protocol"].as_str()),
         (Some("greedy-uncertainty"), Some("glider-range-planner/1"))
     );
-    assert!(
-        prov["params"]["command_sha256"]
-            .as_str()
-            .unwrap()
-            .starts_with("sha256:")
+    // The code that made it, by content: the same file gives the same plan from any door.
+    let script = std::fs::read(root.join("examples/planners/greedy_uncertainty.py")).unwrap();
+    assert_eq!(
+        prov["params"]["code"],
+        serde_json::json!([glider_core::foundation::canonical::sha256_hex(&script)])
     );
+    // A closed-loop planner's answers are in the run; --replay flies them again.
+    let d = temp_dir("outside-d");
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--replay",
+        a.to_str().unwrap(),
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fingerprint(&d), fingerprint(&a));
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("result.json")).unwrap()).unwrap();
+    let replans = r["runs"][0]["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["event"] == "replanned")
+        .count();
+    assert!(replans >= 3, "the example re-plans at surfacings: {replans}");
 }
 
 #[test]
@@ -575,6 +596,18 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
         .expect("a greedy record");
     let sha = glider_core::foundation::canonical::sha256_hex(&std::fs::read(&script).unwrap());
     assert!(line.contains(&sha), "the planner file's SHA-256 is in its record");
+    let record: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("outside-planners.json")).unwrap()).unwrap();
+    let greedy_record = record
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "greedy")
+        .unwrap();
+    assert_eq!(
+        greedy_record["command_sha256"].as_str().unwrap(),
+        glider_core::foundation::canonical::sha256_hex(greedy.trim_start_matches("greedy=").as_bytes())
+    );
     // The built-in rows are the golden ones: an outside planner changes nothing of theirs.
     let golden = include_str!("../../core/tests/golden/benchmark-54.txt");
     for row in summary.lines().filter(|l| l.starts_with("csf,direct,1,fixed")) {
