@@ -9,7 +9,7 @@ const APP_MODULES = ["__APP_MODULES__"];
 const LESSONS = ["__LESSONS__"];
 const SHELL = [
   "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
-  "pkg/glider_web_bg.wasm", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
+  "pkg/glider_web_bg.wasm", "sandbox.html", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));
 

@@ -6,6 +6,7 @@
 // sensor; preflight). Handlers read their forms into values, turn them into spec edits with
 // edits.js and commit them; the forms follow the spec through the store.
 import { archiveRun, bundleDigest } from "./gallery.js";
+import { planInSandbox } from "./outside.js";
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, refuse, say, value } from "./dom.js";
 import {
   diveChoice, keptRoute, missionEdit, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
@@ -223,6 +224,27 @@ function bindRoutes(store, map, pool) {
     const [file, plan] = got;
     const ok = await commitIn(store, (s) => { s.route = { source: "plan", plan }; }, "routes-error", "route");
     if (ok) say("routes-info", `Imported ${file.name}: ${plan.plans[0].waypoints.length} waypoints from \`${plan.plans[0].provenance.planner}\`.`);
+  });
+  $("planner-js").addEventListener("change", async () => {
+    const input = /** @type {HTMLInputElement} */ ($("planner-js"));
+    const file = input.files?.[0];
+    if (!file || !st.session) return;
+    const spec = store.specText();
+    const seed = num("route-seed");
+    try {
+      say("routes-info", `Running ${file.name} in the sandbox…`);
+      const code = await file.text();
+      const view = await store.client.request("sealedView", { spec });
+      const gliders = st.session.spec.mission.fleet.map((g) => g.id);
+      const answer = await planInSandbox(code, view, gliders, Number.isInteger(seed) ? seed : 1);
+      const plan = await store.client.request("outsidePlan", { ...answer, code, spec, seed: Number.isInteger(seed) ? seed : 1 });
+      const ok = await commitIn(store, (s) => { s.route = { source: "plan", plan }; }, "routes-error", "route");
+      if (ok) say("routes-info", `Planned by ${answer.name} ${answer.version} (${file.name}, sandboxed): ${plan.plans[0].waypoints.length} waypoints.`);
+    } catch (e) {
+      refuse("routes-error", input, `Your planner ${file.name} gave no route, so the previous route is kept: ${message(e)}`);
+    } finally {
+      input.value = "";
+    }
   });
   $("route-keep").addEventListener("click", async () => {
     if (!st.plan || !st.session) return;

@@ -277,6 +277,7 @@
  * @property {ImportedCurrents} importCurrents
  * @property {ImportedScience} importScience
  * @property {FleetPlan} importPlan
+ * @property {FleetPlan} outsidePlan  an outside planner's answer, checked (glider-range-planner/1)
  * @property {VerifiedBundle} verifyBundle
  * @property {Uint8Array} compareBundles  the comparison zip (`glider-range compare`)
  * @property {string} sealedView  planner-view.json (`glider-range planner-view --spec`)

@@ -1,0 +1,107 @@
+// An outside planner in the page, as a user brings one: Routes → "run your own planner
+// here" with an ES module. A hostile module that tries to read the page's IndexedDB,
+// localStorage, caches, the parent page and the session's spec gets nothing and its error
+// is shown, the previous route kept; a module with no plan() and one that never returns
+// (the sandbox is removed at the timeout) are refused the same way; then
+// examples/planners/lawnmower.mjs plans in the sandbox, its mission runs, and its
+// fingerprint equals the CLI's for the same spec with the same file run under node
+// (`run --spec S --planner-cmd "node examples/planners/lawnmower.mjs"`). Screenshot:
+// target/browser/planner-lawnmower.png.
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { mkdir, readFile, writeFile } from "node:fs/promises";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { startStaticServer } from "../../scripts/static-server.mjs";
+import { checks, launch } from "./harness.mjs";
+
+const root = fileURLToPath(new URL("../../", import.meta.url));
+const out = join(root, "target/browser");
+await mkdir(out, { recursive: true });
+const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
+if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
+
+const HOSTILE = `
+export const name = "nosy";
+export const version = "1";
+async function tryIt(what, f) {
+  try { const v = await f(); return what + ": GOT " + String(v).slice(0, 60); } catch (e) { return what + ": denied (" + (e && e.name) + ")"; }
+}
+export async function plan(view) {
+  const seen = [
+    await tryIt("indexedDB", () => new Promise((ok, no) => { const r = indexedDB.open("glider-range"); r.onsuccess = () => ok(r.result.objectStoreNames.length + " stores"); r.onerror = () => no(r.error); })),
+    await tryIt("localStorage", () => self.localStorage.length),
+    await tryIt("caches", () => caches.keys()),
+    await tryIt("parent", () => self.parent.document.title),
+    await tryIt("spec", () => { if (!("seed" in view) && !("route" in view) && !("science" in view)) throw new TypeError("absent"); return "in the view"; }),
+  ];
+  throw new Error(seen.join("; "));
+}`;
+
+const { server, url } = await startStaticServer(join(root, "web/dist"));
+const browser = await launch();
+const { check, watch, consoleErrors, finish } = checks();
+const until = (page, fn, arg, timeout = 90_000) => page.waitForFunction(fn, arg, { timeout });
+const tab = (page, name) => page.getByRole("tab", { name }).click();
+
+try {
+  const context = await browser.newContext({ viewport: { width: 1366, height: 850 }, acceptDownloads: true });
+  const page = await context.newPage();
+  watch(page);
+  await page.goto(url);
+  await until(page, () => document.body.dataset.ready === "true");
+  await tab(page, "6 Mission");
+  await page.getByLabel("Gliders in the fleet").fill("1");
+  await page.getByRole("button", { name: "Apply mission" }).click();
+  await until(page, () => !document.getElementById("preflight").textContent.includes("glider 2 ("));
+  await tab(page, "5 Routes");
+  const rows = () => page.locator("#waypoints tbody tr").count();
+  const before = await rows();
+
+  const refused = async (file, code) => {
+    const path = join(out, file);
+    await writeFile(path, code);
+    await page.evaluate(() => { document.getElementById("routes-error").textContent = ""; });
+    await page.setInputFiles("#planner-js", path);
+    await until(page, () => document.getElementById("routes-error").textContent.length > 0, null, 30_000);
+    return page.textContent("#routes-error");
+  };
+  const nosy = await refused("planner-nosy.mjs", HOSTILE);
+  check(["indexedDB", "localStorage", "caches", "parent", "spec"].every((w) => nosy.includes(`${w}: denied`)) && !nosy.includes("GOT"),
+    `a planner that reaches for the session gets nothing: ${nosy}`);
+  check(await rows() === before, `and the previous route is kept (${before} waypoints)`);
+  const none = await refused("planner-none.mjs", "export const name = 'empty';");
+  check(none.includes("exports no plan(view, request) function") && none.includes("previous route is kept"), `a module without plan(): ${none}`);
+  const t0 = Date.now();
+  const stuck = await refused("planner-stuck.mjs", "export function plan() { for (;;) {} }");
+  const waited = (Date.now() - t0) / 1000;
+  check(stuck.includes("did not answer within 10 s") && waited < 20, `a planner that never returns is stopped at the timeout (${waited.toFixed(1)} s): ${stuck}`);
+  check(await page.locator("iframe[sandbox]").count() === 0, "and its sandbox is gone");
+  const alive = await page.evaluate(() => document.getElementById("route-apply") instanceof HTMLButtonElement);
+  check(alive, "the page kept responding meanwhile");
+
+  // The lawnmower example, in the sandbox.
+  await page.setInputFiles("#planner-js", join(root, "examples/planners/lawnmower.mjs"));
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by lawnmower 0.1"), null, 30_000);
+  const info = await page.textContent("#routes-info");
+  check(/sandboxed\): \d+ waypoints/.test(info) && (await rows()) > 2, `the lawnmower planned in the sandbox: ${info}`);
+  await page.screenshot({ path: join(out, "planner-lawnmower.png") });
+  await tab(page, "7 Simulate");
+  await page.getByRole("button", { name: "Run mission" }).click();
+  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
+  const fpPage = (await page.textContent("#fingerprint")).trim();
+  await tab(page, "8 Validate");
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
+  const specPath = join(out, "planner-spec.json");
+  await dl.saveAs(specPath);
+  const dir = join(out, "planner-cli");
+  execFileSync(cli, ["run", "--spec", specPath, "--planner-cmd", `node ${join(root, "examples/planners/lawnmower.mjs")}`, "--out", dir], { encoding: "utf8" });
+  const fpCli = JSON.parse(await readFile(join(dir, "result.json"), "utf8")).fingerprint;
+  check(fpPage.includes(fpCli), `the same planner file gives the same fingerprint in the page and under node through the CLI: ${fpCli}`);
+  const errors = consoleErrors(["did not answer", "exports no plan", "denied"]);
+  check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
+} finally {
+  await browser.close();
+  server.close();
+}
+finish();
