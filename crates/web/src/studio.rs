@@ -253,6 +253,38 @@ impl WebStudio {
         let plan = glider_formats::plan_import::read_plan(name, bytes, &first, &spec.mission.waypoints).map_err(js)?;
         to_canonical_json(&plan).map_err(js)
     }
+
+    /// Checks the answer of an outside planner that ran in the page's sandbox as the
+    /// protocol's `plan` answer for the spec's mission (glider-range-planner/1: fleet order,
+    /// finite coordinates, waypoint limits, quantized to 1e-7°), with `name` and `version`
+    /// as its `hello`, and records the SHA-256 of its `code` as the CLI does for a planner
+    /// file: the `FleetPlan` as JSON, or the call and field at fault.
+    pub fn outside_plan(
+        &self,
+        name: &str,
+        version: &str,
+        plans: &str,
+        code: &str,
+        spec: &str,
+        seed: u64,
+    ) -> Result<String, JsError> {
+        use glider_core::planning::protocol::{parse_hello, parse_plan};
+        let spec = parse_spec(spec)?;
+        let hello =
+            parse_hello(&json!({ "type": "hello", "name": name, "version": version }).to_string()).map_err(js)?;
+        let mut plan = parse_plan(
+            &format!(r#"{{"type":"plan","plans":{plans}}}"#),
+            &spec.mission,
+            &hello,
+            seed,
+        )
+        .map_err(js)?;
+        let code_sha = glider_core::foundation::canonical::sha256_hex(code.as_bytes());
+        for p in &mut plan.plans {
+            p.provenance.params["code"] = json!([code_sha]);
+        }
+        to_canonical_json(&plan).map_err(js)
+    }
 }
 
 /// A built episode and the spec it came from.
