@@ -99,14 +99,21 @@ def plan_glider(view, glider, allowed):
 
 class ClosedLoop:
     """What the planner remembers between surfacings: the view, each glider's candidate
-    targets with the kernel weight the reported observations have put on them."""
+    targets [lon, lat, σ·V, kernel weight of the observations so far, x_m, y_m]."""
 
     def __init__(self, view):
         self.view = view
         self.kernel = view["objective"]["kernel"]
         self.depths = view["objective"]["lattice"]["depths_m"]
         self.counted = {}
+        # One flat map for the whole grid (a few tens of km): each observation is placed on
+        # it once, and its distance to every candidate is a subtraction.
+        d = view["domain"]
+        self.origin = (0.5 * (d["west_deg"] + d["east_deg"]), 0.5 * (d["south_deg"] + d["north_deg"]))
         self.candidates = [self.candidates_for(view, k, g) for k, g in enumerate(view["mission"]["fleet"])]
+        for cands in self.candidates:
+            for c in cands:
+                c.extend(local_m(*self.origin, c[0], c[1]))
 
     @staticmethod
     def candidates_for(view, k, glider):
@@ -143,10 +150,11 @@ class ClosedLoop:
         reach = 4.0 * lh
         for lon, lat, z in observations:
             wz = sum(math.exp(-0.5 * ((d - z) / lz) ** 2) for d in self.depths) / len(self.depths)
+            ox, oy = local_m(*self.origin, lon, lat)
             for cands in self.candidates:
                 for c in cands:
-                    x, y = local_m(c[0], c[1], lon, lat)
-                    if abs(x) < reach and abs(y) < reach:
+                    x, y = c[4] - ox, c[5] - oy
+                    if -reach < x < reach and -reach < y < reach:
                         c[3] += wz * math.exp(-0.5 * (x * x + y * y) / (lh * lh))
 
     def surfacing(self, m):
@@ -163,7 +171,7 @@ class ClosedLoop:
         budget_m = SURFACING_BUDGET * speed * m["time_left_s"]
         lam = self.kernel["prior_weight"]
         best = None
-        for lon, lat, worth, weight in self.candidates[k]:
+        for lon, lat, worth, weight, _, _ in self.candidates[k]:
             out = math.hypot(*local_m(fix["lon_deg"], fix["lat_deg"], lon, lat))
             home = math.hypot(*local_m(lon, lat, rec["lon_deg"], rec["lat_deg"]))
             if out < one_dive_m or out + home > budget_m:
