@@ -5,7 +5,8 @@
 # with ../shared/reference/gliderflight), dbdreader 0.6.3 on real Slocum binaries
 # (check_slocum.py, with ../shared/data/glider). Neither folder is committed
 # (scripts/shared-data.sh finds them); a check whose folder is missing is skipped with a
-# message, or fails when GLIDER_REQUIRE_SHARED_DATA=1.
+# message, or fails when GLIDER_REQUIRE_SHARED_DATA=1. netCDF4-python reads the sealed planner
+# view's NetCDF copy (check_view_netcdf.py).
 # Usage: tests/gliderflight/run.sh [path/to/glider-range]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -14,6 +15,8 @@ bin="${1:-target/release/glider-range}"
 [ -x "$bin" ] || cargo build --release -p glider_cli
 venv="$(tests/gliderflight/venv.sh)"
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
+# netCDF4-python (netCDF-C) reads the planner view's NetCDF copy; no shared data needed.
+"$venv/bin/python" tests/gliderflight/check_view_netcdf.py "$bin" "$work/planner-view"
 if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/gliderflight"; then
   "$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work" "$SHARED_REFERENCE/gliderflight"
 fi

@@ -16,6 +16,7 @@ mod outside;
 mod pilot_files;
 mod planner_view;
 mod verify;
+mod view_netcdf;
 
 use std::path::PathBuf;
 

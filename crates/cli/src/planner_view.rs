@@ -27,7 +27,7 @@ pub struct PlannerViewArgs {
     /// Dive policy preset (with `--episode`).
     #[arg(long, value_parser = choices::dive())]
     dive: Option<DivePreset>,
-    /// Directory to write planner-view.json into.
+    /// Directory to write planner-view.json (and planner-view.nc, its gridded fields) into.
     #[arg(long)]
     out: PathBuf,
 }
@@ -64,5 +64,13 @@ pub fn planner_view(args: &PlannerViewArgs) -> Result<()> {
         view.digest
     );
     println!("wrote {} ({} bytes)", path.display(), text.len());
+    let nc = crate::view_netcdf::write_view_netcdf(&view)?;
+    let nc_path = args.out.join(crate::view_netcdf::VIEW_NETCDF_FILE);
+    std::fs::write(&nc_path, &nc).with_context(|| format!("writing {}", nc_path.display()))?;
+    println!(
+        "wrote {} ({} bytes, its gridded fields as CF NetCDF classic)",
+        nc_path.display(),
+        nc.len()
+    );
     Ok(())
 }

@@ -7,12 +7,13 @@
 //! A replacement is checked like a plan (finite coordinates, waypoints and legs in open
 //! water, the leg from the glider's fix included) unless the run's options turn checks
 //! off. A refused replacement, a planner error or a timeout is a
-//! [`EventKind::ReplanFailed`](crate::vehicle::engine::EventKind::ReplanFailed) event: the
+//! [`EventKind::ReplanFailed`] event: the
 //! glider keeps its last valid waypoints, as a real glider does without new orders.
 //!
 //! An answer that is not ready ([`Replanner::on_surfacing`] returning `None`) pauses the
-//! mission: [`run_closed_loop`] returns [`ClosedLoop::Waiting`] with the question. The page
-//! answers asynchronously by calling again with every answer so far: the mission is flown
+//! mission: [`crate::pipeline::run::run_closed_loop`] returns [`ClosedLoop::Waiting`] with
+//! the question. An asynchronous caller (a page worker) answers by calling again with every
+//! answer so far: the mission is flown
 //! again from the start (a few milliseconds a time) and the recorded answers are replayed,
 //! which gives the same run as answering in one pass.
 
