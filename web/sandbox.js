@@ -1,38 +1,50 @@
 // The outside-planner sandbox (sandbox.html in an <iframe sandbox="allow-scripts">, so an
-// opaque origin): each request from the page runs the planner's ES module in a fresh
-// Worker made here (a classic one: an opaque origin may not start a module worker from a
-// blob URL), which imports the module from a blob URL, calls `plan(view, request)` with the
-// sealed planner view and returns the plans as JSON text. The worker, not this frame,
-// runs the planner, so a planner that never returns cannot block the page: the page
-// removes the frame at its timeout, which ends the worker. Nothing else crosses.
+// opaque origin). One frame is one planner session: on `plan` it starts a Worker (a
+// classic one: an opaque origin may not start a module worker from a blob URL), which
+// imports the planner's module from a blob URL and calls `plan(view, request)`; on each
+// `surfacing` the same worker calls the module's `onSurfacing(state)`, so a closed-loop
+// planner keeps its state between surfacings. Answers go back as JSON text. The worker,
+// not this frame, runs the planner, so one that never returns cannot block the page: the
+// page removes the frame at its timeout, which ends the worker. Nothing else crosses.
 
 const WORKER = `
+let mod = null;
 self.onmessage = async (e) => {
-  const { codeUrl, view, gliders, seed } = e.data;
+  const m = e.data;
   try {
-    const mod = await import(codeUrl);
-    if (typeof mod.plan !== "function") throw new Error("the module exports no plan(view, request) function");
-    const plans = await mod.plan(JSON.parse(view), { gliders, seed });
-    self.postMessage({ type: "plan", name: String(mod.name ?? "js-planner"), version: String(mod.version ?? "0"),
-      plans: JSON.stringify(plans) });
+    if (m.type === "plan") {
+      mod = await import(m.codeUrl);
+      if (typeof mod.plan !== "function") throw new Error("the module exports no plan(view, request) function");
+      const plans = await mod.plan(JSON.parse(m.view), { gliders: m.gliders, seed: m.seed });
+      self.postMessage({ type: "plan", name: String(mod.name ?? "js-planner"), version: String(mod.version ?? "0"),
+        closedLoop: typeof mod.onSurfacing === "function", plans: JSON.stringify(plans) });
+    } else if (m.type === "surfacing") {
+      const answer = await mod.onSurfacing(JSON.parse(m.state));
+      self.postMessage({ type: "surfacing", answer: JSON.stringify(answer ?? { type: "keep" }) });
+    }
   } catch (err) {
     self.postMessage({ type: "error", message: String(err && err.message ? err.message : err) });
   }
 };`;
 const workerUrl = URL.createObjectURL(new Blob([WORKER], { type: "text/javascript" }));
+/** @type {Worker | null} */
+let worker = null;
+/** The request being answered. */
+let current = "";
 
 addEventListener("message", (e) => {
-  if (e.source !== parent || !e.data || e.data.type !== "plan") return;
-  const { id, code, view, gliders, seed } = e.data;
-  const codeUrl = URL.createObjectURL(new Blob([code], { type: "text/javascript" }));
-  const worker = new Worker(workerUrl);
-  const done = (/** @type {object} */ answer) => {
-    worker.terminate();
-    URL.revokeObjectURL(codeUrl);
-    parent.postMessage({ id, ...answer }, "*");
-  };
-  worker.onmessage = (m) => done(m.data);
-  worker.onerror = (err) => { err.preventDefault(); done({ type: "error", message: err.message || "the planner module failed to load" }); };
-  worker.postMessage({ codeUrl, view, gliders, seed });
+  if (e.source !== parent || !e.data) return;
+  const { id, type } = e.data;
+  if (type === "plan") {
+    const codeUrl = URL.createObjectURL(new Blob([e.data.code], { type: "text/javascript" }));
+    worker = new Worker(workerUrl);
+    worker.onerror = (err) => { err.preventDefault(); parent.postMessage({ id, type: "error", message: err.message || "the planner module failed to load" }, "*"); };
+    worker.onmessage = (m) => parent.postMessage({ id: current, ...m.data }, "*");
+    current = id;
+    worker.postMessage({ type, codeUrl, view: e.data.view, gliders: e.data.gliders, seed: e.data.seed });
+  } else if (type === "surfacing" && worker) {
+    current = id;
+    worker.postMessage({ type, state: e.data.state });
+  }
 });
 parent.postMessage({ type: "ready" }, "*");

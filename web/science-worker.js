@@ -16,7 +16,7 @@ export const PROTOCOL = 1;
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
  *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
  *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
- *   name: string, version: string, plans: string, code: string}} Args  every op's arguments, by name */
+ *   name: string, version: string, plans: string, code: string, answers: string}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
@@ -142,6 +142,7 @@ const OPS = {
     JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
   importScience: ({ file, spec }) => JSON.parse(core().import_science(file.name, read(file), spec)),
   importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
+  closedLoop: ({ spec, answers }) => JSON.parse(episodeFor(spec).closed_loop(answers)),
   outsidePlan: ({ name, version, plans, code, spec, seed }) =>
     JSON.parse(core().outside_plan(name, version, plans, code, spec, BigInt(seed))),
   verifyBundle: ({ file }) => JSON.parse(verifyBundle(file.name, read(file))),

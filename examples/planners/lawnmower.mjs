@@ -4,7 +4,10 @@
 // deployment to the recovery point: legs at right angles to that line, as wide as the
 // still-water distance the horizon allows, spaced three kernel length scales apart
 // (`view.objective.kernel.horizontal_scale_m`) so each leg informs its own swath, keeping
-// only turn points in open water. Two ways in, one planner:
+// only turn points in open water. Closed loop, at every surfacing it checks that the rest of
+// the pattern and the way home still fit in the time left at 90 % of the through-water
+// speed, and drops the last turn points until they do (a pilot cutting a survey short to
+// make the recovery). Two ways in, one planner:
 //
 //   * in the page (Routes → "Your own planner in JavaScript"): the range imports this
 //     module in a sandboxed worker and calls `plan(view, request)`;
@@ -14,7 +17,7 @@
 // The same file gives the same plan, and the same fingerprint, through both doors.
 
 export const name = "lawnmower";
-export const version = "0.1";
+export const version = "0.2";
 
 const EARTH_M = 6371008.8;
 // Share of the still-water distance the horizon allows that the pattern may use.
@@ -63,14 +66,40 @@ function planGlider(view, glider) {
   return { glider_id: glider.id, waypoints };
 }
 
+/** Each glider's spec, from the view `plan` was given (for `onSurfacing`). */
+const fleet = new Map();
+
 /**
  * The plans for the gliders asked, in that order.
  * @param {any} view the sealed planner view (docs/planner-view.md)
  * @param {{gliders: string[], seed: number}} request
  */
 export function plan(view, request) {
-  const fleet = new Map(view.mission.fleet.map((g) => [g.id, g]));
+  for (const g of view.mission.fleet) fleet.set(g.id, g);
   return request.gliders.map((id) => planGlider(view, fleet.get(id)));
+}
+
+/**
+ * At a surfacing (the protocol's `surfacing` message): keep, or drop the last turn points
+ * so that the rest of the pattern and the way home fit in the time left.
+ * @param {any} state
+ */
+export function onSurfacing(state) {
+  const glider = fleet.get(state.glider_id);
+  const rest = state.waypoints.slice(state.active_waypoint);
+  const budget = 0.9 * glider.vehicle.speed_mps * state.time_left_s;
+  const length = (points) => {
+    let from = state.fix, total = 0;
+    for (const p of [...points, glider.recovery]) {
+      total += Math.hypot(...toLocal(from.lon_deg, from.lat_deg, p.lon_deg, p.lat_deg));
+      from = p;
+    }
+    return total;
+  };
+  let kept = rest;
+  while (kept.length > 1 && length(kept) > budget) kept = [...kept.slice(0, -2), kept[kept.length - 1]];
+  if (kept.length === rest.length) return { type: "keep" };
+  return { type: "replace", waypoints: kept.map((w) => ({ lon_deg: w.lon_deg, lat_deg: w.lat_deg })) };
 }
 
 async function main() {
@@ -80,11 +109,12 @@ async function main() {
     if (!line.trim()) continue;
     const m = JSON.parse(line);
     let answer;
-    if (m.type === "hello") answer = { type: "hello", name, version, capabilities: ["plan"] };
+    if (m.type === "hello") answer = { type: "hello", name, version, capabilities: ["plan", "surfacing"] };
     else if (m.type === "plan") {
       const view = JSON.parse(await readFile(m.view_path, "utf8"));
       answer = { type: "plan", plans: plan(view, { gliders: m.gliders, seed: m.seed }) };
-    } else answer = { type: "error", message: `unknown message type ${m.type}` };
+    } else if (m.type === "surfacing") answer = onSurfacing(m);
+    else answer = { type: "error", message: `unknown message type ${m.type}` };
     process.stdout.write(`${JSON.stringify(answer)}\n`);
   }
 }

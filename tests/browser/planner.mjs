@@ -3,9 +3,10 @@
 // localStorage, caches, the parent page and the session's spec gets nothing and its error
 // is shown, the previous route kept; a module with no plan() and one that never returns
 // (the sandbox is removed at the timeout) are refused the same way; then
-// examples/planners/lawnmower.mjs plans in the sandbox, its mission runs, and its
-// fingerprint equals the CLI's for the same spec with the same file run under node
-// (`run --spec S --planner-cmd "node examples/planners/lawnmower.mjs"`). Screenshot:
+// examples/planners/lawnmower.mjs plans in the sandbox and answers at every surfacing
+// (closed loop), its mission runs, and its fingerprint equals the CLI's for the same spec
+// with the same file run under node (`run --spec S --planner-cmd "node
+// examples/planners/lawnmower.mjs"`): the same answers through both doors. Screenshot:
 // target/browser/planner-lawnmower.png.
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
@@ -82,9 +83,11 @@ try {
 
   // The lawnmower example, in the sandbox.
   await page.setInputFiles("#planner-js", join(root, "examples/planners/lawnmower.mjs"));
-  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by lawnmower 0.1"), null, 30_000);
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by lawnmower 0.2"), null, 30_000);
   const info = await page.textContent("#routes-info");
-  check(/sandboxed\): \d+ waypoints/.test(info) && (await rows()) > 2, `the lawnmower planned in the sandbox: ${info}`);
+  const replans = Number(/closed loop: (\d+) re-plans/.exec(info)?.[1] ?? 0);
+  check(/sandboxed\): \d+ waypoints/.test(info) && (await rows()) > 2 && replans > 0,
+    `the lawnmower planned in the sandbox and re-planned at surfacings (closed loop): ${info}`);
   await page.screenshot({ path: join(out, "planner-lawnmower.png") });
   await tab(page, "7 Simulate");
   await page.getByRole("button", { name: "Run mission" }).click();

@@ -188,11 +188,42 @@ fn a_manual_route_flies_with_its_provenance() {
                 },
             }],
         },
+        answers: Vec::new(),
     };
     let r = fly(&spec, &base);
     assert_eq!(r.planner.id, "manual");
     assert_eq!(r.plan.plans[0].waypoints.len(), 3);
     assert!(r.metrics.operational.recovered);
+}
+
+#[test]
+fn a_spec_with_recorded_answers_flies_the_closed_loop_run_again() {
+    let base = base();
+    let mut spec = fixed(&base);
+    spec.route = RouteChoice::Planner {
+        planner: "adaptive-science".into(),
+        seed: 2,
+    };
+    let closed = fly(&spec, &base);
+    let answers = glider_core::pipeline::closed_loop::Replay::of(&closed.runs)
+        .answers()
+        .to_vec();
+    assert!(answers.len() >= 3, "{} recorded answers", answers.len());
+    // The page's form: the first plan and every answer, no planner needed.
+    spec.route = RouteChoice::Plan {
+        plan: closed.plan.clone(),
+        answers,
+    };
+    let text = serde_json::to_string(&spec).unwrap();
+    assert!(text.contains(r#""answer":"replace""#), "the answers are in the spec");
+    let again = fly(&ExperimentSpec::from_json(&text).unwrap(), &base);
+    assert_eq!(again.fingerprint, closed.fingerprint);
+    // Without them it is the open-loop first plan: another run.
+    spec.route = RouteChoice::Plan {
+        plan: closed.plan.clone(),
+        answers: Vec::new(),
+    };
+    assert_ne!(fly(&spec, &base).fingerprint, closed.fingerprint);
 }
 
 #[test]

@@ -6,7 +6,7 @@
 // sensor; preflight). Handlers read their forms into values, turn them into spec edits with
 // edits.js and commit them; the forms follow the spec through the store.
 import { archiveRun, bundleDigest } from "./gallery.js";
-import { planInSandbox } from "./outside.js";
+import { openSandbox } from "./outside.js";
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, refuse, say, value } from "./dom.js";
 import {
   diveChoice, keptRoute, missionEdit, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
@@ -17,6 +17,7 @@ import {
 /** @typedef {import("./store.js").State} State */
 /** @typedef {import("./map.js").MissionMap} MissionMap */
 /** @typedef {import("./types.js").Waypoint} Waypoint */
+/** @typedef {import("./types.js").RecordedAnswer} RecordedAnswer */
 /**
  * Runs specs (JSON text) over a pool of workers, in order (protocol.js `runPool`, bound to
  * the science worker by main.js).
@@ -230,19 +231,24 @@ function bindRoutes(store, map, pool) {
     const file = input.files?.[0];
     if (!file || !st.session) return;
     const spec = store.specText();
-    const seed = num("route-seed");
+    const entered = num("route-seed");
+    const seed = Number.isInteger(entered) ? entered : 1;
+    const sandbox = openSandbox();
     try {
       say("routes-info", `Running ${file.name} in the sandbox…`);
       const code = await file.text();
       const view = await store.client.request("sealedView", { spec });
       const gliders = st.session.spec.mission.fleet.map((g) => g.id);
-      const answer = await planInSandbox(code, view, gliders, Number.isInteger(seed) ? seed : 1);
-      const plan = await store.client.request("outsidePlan", { ...answer, code, spec, seed: Number.isInteger(seed) ? seed : 1 });
-      const ok = await commitIn(store, (s) => { s.route = { source: "plan", plan }; }, "routes-error", "route");
-      if (ok) say("routes-info", `Planned by ${answer.name} ${answer.version} (${file.name}, sandboxed): ${plan.plans[0].waypoints.length} waypoints.`);
+      const answer = await sandbox.plan(code, view, gliders, seed);
+      const plan = await store.client.request("outsidePlan", { ...answer, code, spec, seed });
+      const answers = answer.closedLoop ? await closedLoop(store, sandbox, { ...st.session.spec, route: { source: "plan", plan } }) : [];
+      const ok = await commitIn(store, (s) => { s.route = answers.length ? { source: "plan", plan, answers } : { source: "plan", plan }; }, "routes-error", "route");
+      const loop = answer.closedLoop ? `, closed loop: ${answers.filter((a) => a.answer === "replace").length} re-plans at surfacings` : "";
+      if (ok) say("routes-info", `Planned by ${answer.name} ${answer.version} (${file.name}, sandboxed): ${plan.plans[0].waypoints.length} waypoints${loop}.`);
     } catch (e) {
       refuse("routes-error", input, `Your planner ${file.name} gave no route, so the previous route is kept: ${message(e)}`);
     } finally {
+      sandbox.close();
       input.value = "";
     }
   });
@@ -262,6 +268,33 @@ function bindRoutes(store, map, pool) {
     focusAfterDelete("kept-routes", "kept", Number(k), "route-keep");
     await store.save();
   });
+}
+
+/**
+ * Flies `spec` (its route the planner's first plan) with the sandboxed planner answering at
+ * every surfacing: the core asks, the planner answers, the core flies again with every
+ * answer so far (glider-range-planner/1's closed loop, replayed); the recorded answers.
+ * A planner that times out or fails is asked no more, and the failure is recorded.
+ * @param {Store} store
+ * @param {ReturnType<typeof openSandbox>} sandbox
+ * @param {object} spec
+ * @returns {Promise<RecordedAnswer[]>}
+ */
+async function closedLoop(store, sandbox, spec) {
+  const text = JSON.stringify(spec);
+  /** @type {({line: string} | {failed: string, timed_out: boolean})[]} */
+  const given = [];
+  for (;;) {
+    const step = await store.client.request("closedLoop", { spec: text, answers: JSON.stringify(given) });
+    if (!step.waiting) return step.answers ?? [];
+    const s = step.waiting;
+    say("routes-info", `Surfacing ${given.length + 1}: glider ${s.glider_id} at ${(s.t_s / 3600).toFixed(1)} h asks your planner…`);
+    try {
+      given.push({ line: await sandbox.surfacing(s) });
+    } catch (e) {
+      given.push({ failed: message(e), timed_out: message(e).includes("did not answer") });
+    }
+  }
 }
 
 /** Runs every kept route on the current experiment, over a pool of workers. */

@@ -96,7 +96,11 @@
 /** @typedef {{planner: string, version: string, seed: number, params: unknown}} PlanProvenance */
 /** @typedef {{glider_id: string, waypoints: Waypoint[], provenance: PlanProvenance}} Plan */
 /** @typedef {{plans: Plan[]}} FleetPlan */
-/** @typedef {{source: "planner", planner: string, seed: number} | {source: "plan", plan: FleetPlan}} RouteChoice */
+/** @typedef {{source: "planner", planner: string, seed: number} | {source: "plan", plan: FleetPlan, answers?: RecordedAnswer[]}} RouteChoice */
+/**
+ * A closed-loop planner's answer at a surfacing, as a spec records it (`pipeline::closed_loop::RecordedAnswer`).
+ * @typedef {{glider_id: string, t_s: number, answer: "replace" | "failed", waypoints?: Waypoint[], reason?: string, timed_out?: boolean}} RecordedAnswer
+ */
 
 /**
  * @typedef {object} Spec  `ExperimentSpec`: what `glider-range run --spec` reads
@@ -278,6 +282,7 @@
  * @property {ImportedScience} importScience
  * @property {FleetPlan} importPlan
  * @property {FleetPlan} outsidePlan  an outside planner's answer, checked (glider-range-planner/1)
+ * @property {{waiting?: any, answers?: RecordedAnswer[]}} closedLoop  the next surfacing question, or the recorded answers
  * @property {VerifiedBundle} verifyBundle
  * @property {Uint8Array} compareBundles  the comparison zip (`glider-range compare`)
  * @property {string} sealedView  planner-view.json (`glider-range planner-view --spec`)

@@ -490,6 +490,76 @@ impl WebExperiment {
         view.to_file().map_err(js)
     }
 
+    /// Flies the spec's plan with a closed-loop planner answering at surfacings, for a
+    /// planner that answers asynchronously (the page's sandbox): `answers` is a JSON array of
+    /// the answers so far, each `{"line": "<the planner's answer>"}` or `{"failed": "why",
+    /// "timed_out": true}` (then it is asked no more). Returns `{"waiting": <surfacing
+    /// request>}` for the next question, or `{"answers": [...]}` (the spec's recorded
+    /// answers) once the mission is flown. Each call flies the mission again from the start.
+    pub fn closed_loop(&self, answers: &str) -> Result<String, JsError> {
+        use glider_core::pipeline::closed_loop::{ClosedLoop, Replay};
+        use glider_core::planning::protocol::{parse_surfacing, surfacing_request};
+        use glider_core::planning::replan::{Replanner, Reply, Surfacing};
+        #[derive(serde::Deserialize)]
+        struct Given {
+            line: Option<String>,
+            failed: Option<String>,
+            #[serde(default)]
+            timed_out: bool,
+        }
+        struct Lines<'a> {
+            given: Vec<Given>,
+            next: usize,
+            mission: &'a glider_core::vehicle::mission::MissionSpec,
+        }
+        impl Replanner for Lines<'_> {
+            fn on_surfacing(&mut self, s: &Surfacing) -> Option<Reply> {
+                let g = self.given.get(self.next)?;
+                self.next += 1;
+                let at = format!("surfacing of `{}` at t = {} s", s.fix.glider_id, s.fix.t_s);
+                Some(match (&g.line, &g.failed) {
+                    (Some(line), _) => parse_surfacing(line, self.mission).unwrap_or_else(|e| Reply::Failed {
+                        reason: format!("{at}: {e}"),
+                        timed_out: false,
+                        retry: true,
+                    }),
+                    (None, why) => Reply::Failed {
+                        reason: format!("{at}: {}", why.as_deref().unwrap_or("no answer")),
+                        timed_out: g.timed_out,
+                        retry: false,
+                    },
+                })
+            }
+        }
+        let given: Vec<Given> = serde_json::from_str(answers).map_err(js)?;
+        let (plan, planner) = self.planned()?.clone();
+        let options = glider_core::pipeline::run::RunOptions {
+            check_plan: self.spec.check_plan,
+            ..Default::default()
+        };
+        let mut lines = Lines {
+            given,
+            next: 0,
+            mission: &self.spec.mission,
+        };
+        let out = glider_core::pipeline::run::run_closed_loop(
+            &self.episode,
+            self.spec.mission.clone(),
+            plan,
+            planner,
+            options,
+            &mut lines,
+        )
+        .map_err(js)?;
+        Ok(match out {
+            ClosedLoop::Waiting(s) => {
+                let request: Value = serde_json::from_str(&surfacing_request(&s)).map_err(js)?;
+                json!({ "waiting": request }).to_string()
+            }
+            ClosedLoop::Done(r) => json!({ "answers": Replay::of(&r.runs).answers() }).to_string(),
+        })
+    }
+
     /// Plans (or takes the given plan), flies, observes and scores the mission.
     pub fn run(&self) -> Result<WebResult, JsError> {
         let (plan, planner) = self.planned()?.clone();

@@ -49,6 +49,8 @@ export class WebStudio implements Freeable {
 
 export class WebExperiment implements Freeable {
   free(): void;
+  /** A closed-loop step: `{"waiting": surfacing}` or `{"answers": [...]}` (JSON). */
+  closed_loop(answers: string): string;
   /** The episode digest (plain text). */
   digest(): string;
   summary(): string;

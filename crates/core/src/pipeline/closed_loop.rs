@@ -17,6 +17,8 @@
 //! again from the start (a few milliseconds a time) and the recorded answers are replayed,
 //! which gives the same run as answering in one pass.
 
+use serde::{Deserialize, Serialize};
+
 use crate::pipeline::artifact::MissionResult;
 use crate::pipeline::episode::Episode;
 use crate::planning::protocol::MAX_WAYPOINTS;
@@ -210,13 +212,46 @@ fn check_replacement(
         })
 }
 
+/// One answer of a closed-loop planner as a spec records it: which glider, when, and what
+/// (a replacement or a failure; a surfacing with no record was answered `keep`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct RecordedAnswer {
+    /// Glider id.
+    pub glider_id: String,
+    /// Time of the surfacing (s since the mission epoch).
+    pub t_s: f64,
+    /// What it answered.
+    #[serde(flatten)]
+    pub answer: Recorded,
+}
+
+/// What a recorded answer was.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(tag = "answer", rename_all = "snake_case")]
+pub enum Recorded {
+    /// The waypoints from the active one on were replaced.
+    Replace {
+        /// The new waypoints.
+        waypoints: Vec<Waypoint>,
+    },
+    /// The answer was refused or missing.
+    Failed {
+        /// Why.
+        reason: String,
+        /// It did not come in time.
+        timed_out: bool,
+    },
+}
+
 /// The answers a closed-loop run recorded in its events, to fly it again without its
 /// planner: a replacement where it re-planned, the recorded failure where an answer was
 /// refused or missing, and `keep` at every other surfacing. Flying the run's plan with
 /// this replanner gives the run's fingerprint.
 #[derive(Debug, Clone, Default)]
 pub struct Replay {
-    answers: Vec<(String, f64, Reply)>,
+    answers: Vec<RecordedAnswer>,
 }
 
 impl Replay {
@@ -225,19 +260,36 @@ impl Replay {
         let mut answers = Vec::new();
         for r in runs {
             for e in &r.events {
-                let reply = match &e.kind {
-                    EventKind::Replanned { waypoints, .. } => Reply::Replace(waypoints.clone()),
-                    EventKind::ReplanFailed { reason, timed_out } => Reply::Failed {
+                let answer = match &e.kind {
+                    EventKind::Replanned { waypoints, .. } => Recorded::Replace {
+                        waypoints: waypoints.clone(),
+                    },
+                    EventKind::ReplanFailed { reason, timed_out } => Recorded::Failed {
                         reason: reason.clone(),
                         timed_out: *timed_out,
-                        retry: true,
                     },
                     _ => continue,
                 };
-                answers.push((r.glider_id.clone(), e.t_s, reply));
+                answers.push(RecordedAnswer {
+                    glider_id: r.glider_id.clone(),
+                    t_s: e.t_s,
+                    answer,
+                });
             }
         }
         Self { answers }
+    }
+
+    /// Answers recorded in a spec.
+    pub fn of_answers(answers: &[RecordedAnswer]) -> Self {
+        Self {
+            answers: answers.to_vec(),
+        }
+    }
+
+    /// The recorded answers, fleet order then time.
+    pub fn answers(&self) -> &[RecordedAnswer] {
+        &self.answers
     }
 }
 
@@ -246,7 +298,15 @@ impl Replanner for Replay {
         let recorded = self
             .answers
             .iter()
-            .find(|(id, t_s, _)| *id == s.fix.glider_id && *t_s == s.fix.t_s);
-        Some(recorded.map_or(Reply::Keep, |(_, _, r)| r.clone()))
+            .find(|a| a.glider_id == s.fix.glider_id && a.t_s == s.fix.t_s);
+        Some(match recorded.map(|a| &a.answer) {
+            None => Reply::Keep,
+            Some(Recorded::Replace { waypoints }) => Reply::Replace(waypoints.clone()),
+            Some(Recorded::Failed { reason, timed_out }) => Reply::Failed {
+                reason: reason.clone(),
+                timed_out: *timed_out,
+                retry: true,
+            },
+        })
     }
 }

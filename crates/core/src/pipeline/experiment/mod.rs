@@ -25,7 +25,7 @@ use crate::foundation::geo::{BoundingBox, GeoError};
 use crate::foundation::grid::GridError;
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::artifact::MissionResult;
-use crate::pipeline::closed_loop::ClosedLoop;
+use crate::pipeline::closed_loop::{ClosedLoop, RecordedAnswer, Replay};
 use crate::pipeline::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
 use crate::pipeline::frozen::geometry;
 use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_closed_loop, run_plan};
@@ -180,6 +180,10 @@ pub enum RouteChoice {
     Plan {
         /// One plan per glider.
         plan: FleetPlan,
+        /// What a closed-loop planner answered at surfacings (the page's sandboxed
+        /// planners), replayed when the spec is flown; none for an open-loop plan.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        answers: Vec<RecordedAnswer>,
     },
 }
 
@@ -465,7 +469,7 @@ impl ExperimentSpec {
                 let p = planners::by_id(planner)?;
                 plan_mission(episode, &self.mission, p.as_ref(), *seed)?
             }
-            RouteChoice::Plan { plan } => {
+            RouteChoice::Plan { plan, .. } => {
                 episode.preflight(&self.mission).map_err(ExperimentError::from)?;
                 (plan.clone(), plan.planner_ref())
             }
@@ -493,6 +497,20 @@ impl ExperimentSpec {
             check_plan: self.check_plan,
             flight: None,
         };
+        if let RouteChoice::Plan { answers, .. } = &self.route
+            && !answers.is_empty()
+        {
+            let mut replay = Replay::of_answers(answers);
+            return match run_closed_loop(episode, self.mission.clone(), plan, planner, options, &mut replay)? {
+                ClosedLoop::Done(r) => Ok(*r),
+                ClosedLoop::Waiting(s) => Err(ExperimentError::from(PlannerError::NoRoute {
+                    planner: "recorded answers".into(),
+                    glider: s.fix.glider_id,
+                    reason: format!("no answer at the surfacing at t = {} s", s.fix.t_s),
+                })
+                .into()),
+            };
+        }
         // A closed-loop built-in is asked again at every surfacing.
         if let RouteChoice::Planner { planner: id, seed } = &self.route {
             let p = planners::by_id(id)?;
