@@ -87,3 +87,30 @@ fn the_view_holds_what_planners_use_and_its_own_digest() {
     assert!(view.cell_class.iter().all(|&c| (c as usize) < CELL_CLASSES.len()));
     assert_eq!(view.segments.allowed.len(), ep.mission().fleet.len());
 }
+
+#[test]
+fn the_view_of_one_glider_holds_that_glider_alone() {
+    let ep = glider_tests::csf();
+    let mut mission = ep.mission().clone();
+    let mut second = mission.fleet[0].clone();
+    second.id = "g2".into();
+    second.deployment.lat_deg -= 0.1;
+    mission.fleet.push(second);
+    let fleet = sealed_view(&ep, &mission).unwrap();
+    let one = fleet.for_glider("g2").unwrap();
+    assert_eq!(one.mission.fleet.len(), 1);
+    assert_eq!(one.mission.fleet[0], mission.fleet[1]);
+    assert_eq!(one.preflight.len(), 1);
+    assert_eq!(one.preflight[0].glider_id, "g2");
+    assert_eq!(one.segments.allowed.len(), 1);
+    assert_eq!(one.prior, fleet.prior, "the fields are the fleet view's");
+    assert_ne!(one.digest, fleet.digest);
+    let mut check = one.clone();
+    check.digest = String::new();
+    assert_eq!(
+        digest(&check).unwrap(),
+        one.digest,
+        "its digest is over its own content"
+    );
+    assert!(fleet.for_glider("g9").is_none());
+}

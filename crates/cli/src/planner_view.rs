@@ -27,6 +27,9 @@ pub struct PlannerViewArgs {
     /// Dive policy preset (with `--episode`).
     #[arg(long, value_parser = choices::dive())]
     dive: Option<DivePreset>,
+    /// The view of one glider of the fleet (its mission, preflight and segment only).
+    #[arg(long)]
+    glider: Option<String>,
     /// Directory to write planner-view.json (and planner-view.nc, its gridded fields) into.
     #[arg(long)]
     out: PathBuf,
@@ -53,6 +56,13 @@ pub fn planner_view(args: &PlannerViewArgs) -> Result<()> {
         }
     };
     let view = sealed_view(&episode, &mission)?;
+    let view = match &args.glider {
+        None => view,
+        Some(id) => view.for_glider(id).ok_or_else(|| {
+            let ids: Vec<&str> = mission.fleet.iter().map(|g| g.id.as_str()).collect();
+            anyhow::anyhow!("--glider `{id}`: the fleet has {}", ids.join(", "))
+        })?,
+    };
     let text = view.to_file()?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let path = args.out.join(VIEW_FILE);
@@ -60,7 +70,7 @@ pub fn planner_view(args: &PlannerViewArgs) -> Result<()> {
     println!(
         "planner view of episode {} ({} gliders), digest {}",
         episode.id(),
-        mission.fleet.len(),
+        view.mission.fleet.len(),
         view.digest
     );
     println!("wrote {} ({} bytes)", path.display(), text.len());

@@ -195,6 +195,20 @@ impl SealedView {
         Ok(out)
     }
 
+    /// The view of one glider of the fleet: the mission, preflight and segment allowance
+    /// of that glider alone (a planner that plans gliders one by one sees no other's
+    /// constraints), with its own digest; `None` when the fleet has no glider `id`.
+    pub fn for_glider(&self, id: &str) -> Option<Self> {
+        let k = self.mission.fleet.iter().position(|g| g.id == id)?;
+        let mut out = self.clone();
+        out.mission.fleet = vec![self.mission.fleet[k].clone()];
+        out.preflight.retain(|p| p.glider_id == id);
+        out.segments.allowed = vec![self.segments.allowed.get(k).cloned().flatten()];
+        out.digest = String::new();
+        out.digest = digest(&out).ok()?;
+        Some(out)
+    }
+
     /// The view as a file: canonical JSON and a newline.
     pub fn to_file(&self) -> Result<String, CanonicalError> {
         to_canonical_file(self)
