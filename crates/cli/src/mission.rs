@@ -155,7 +155,7 @@ fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOpt
     let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
     let plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
     println!(
-        "outside planner {} {} ({}, {}), view {}",
+        "outside planner {} {} ({}, command {}), view {}",
         planner.hello.name,
         planner.hello.version,
         if planner.closed_loop() {

@@ -132,7 +132,10 @@ fn apply(
                 .and_then(|()| glider.replan(&waypoints).map_err(|e| e.to_string()));
             if let Err(e) = outcome {
                 glider.replan_failed(
-                    format!("surfacing at t = {} s: replacement refused: {e}", s.fix.t_s),
+                    format!(
+                        "surfacing of `{}` at t = {} s: replacement refused: {e}",
+                        s.fix.glider_id, s.fix.t_s
+                    ),
                     false,
                 );
             }
