@@ -64,19 +64,13 @@ def plan_glider(view, glider, allowed):
     sigma = surface_values(view["uncertainty"])
     value = surface_values(view["sampling_value"])
     grid = view["uncertainty"]["field"]["axes"]["geometry"]
-    bathy_grid = view["bathymetry"]["depth_m"]["geometry"]
-    depth = view["bathymetry"]["depth_m"]["values"]
     clearance = glider["dive"]["min_altitude_m"] + 10.0
     candidates = []
     for k, (s, v) in enumerate(zip(sigma, value)):
         if s is None or v is None:
             continue
         lon, lat = node(grid, k)
-        # The nearest mission-grid node must be open water, deep enough, and allowed.
-        b = bathy_cell(bathy_grid, lon, lat)
-        if b is None or view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
-            continue
-        if allowed is not None and b not in allowed:
+        if not usable(view, lon, lat, clearance, allowed):
             continue
         x, y = local_m(dep["lon_deg"], dep["lat_deg"], lon, lat)
         along = (x * bx + y * by) / line_m
@@ -118,8 +112,6 @@ class ClosedLoop:
     @staticmethod
     def candidates_for(view, k, glider):
         grid = view["uncertainty"]["field"]["axes"]["geometry"]
-        bathy_grid = view["bathymetry"]["depth_m"]["geometry"]
-        depth = view["bathymetry"]["depth_m"]["values"]
         sigma = surface_values(view["uncertainty"])
         value = surface_values(view["sampling_value"])
         allowed = view["segments"]["allowed"][k]
@@ -136,10 +128,7 @@ class ClosedLoop:
                 if s is None or v is None:
                     continue
                 lon, lat = node(grid, c)
-                b = bathy_cell(bathy_grid, lon, lat)
-                if b is None or view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
-                    continue
-                if allowed is not None and b not in allowed:
+                if not usable(view, lon, lat, clearance, allowed):
                     continue
                 out.append([lon, lat, s * v, 0.0])
         return out
@@ -193,6 +182,16 @@ def bathy_cell(grid, lon, lat):
     if 0 <= i < grid["lon"]["len"] and 0 <= j < grid["lat"]["len"]:
         return j * grid["lon"]["len"] + i
     return None
+
+
+def usable(view, lon, lat, clearance, allowed):
+    """Whether the mission-grid node nearest (lon, lat) is open water (class 0), at least
+    `clearance` deep, and among the `allowed` cells (None: all)."""
+    b = bathy_cell(view["bathymetry"]["depth_m"]["geometry"], lon, lat)
+    depth = view["bathymetry"]["depth_m"]["values"]
+    if b is None or view["cell_class"][b] != 0 or depth[b] is None or depth[b] < clearance:
+        return False
+    return allowed is None or b in allowed
 
 
 def open_leg(view, a, b):

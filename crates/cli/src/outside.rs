@@ -228,7 +228,7 @@ impl Replanner for OutsidePlanner {
                 false,
             ));
         };
-        let at = format!("surfacing of `{}` at t = {} s", s.fix.glider_id, s.fix.t_s);
+        let at = s.call();
         Some(match self.call("surfacing", &surfacing_request(s)) {
             Ok(line) => match parse_surfacing(&line, &mission) {
                 Ok(reply) => reply,

@@ -516,7 +516,7 @@ impl WebExperiment {
             fn on_surfacing(&mut self, s: &Surfacing) -> Option<Reply> {
                 let g = self.given.get(self.next)?;
                 self.next += 1;
-                let at = format!("surfacing of `{}` at t = {} s", s.fix.glider_id, s.fix.t_s);
+                let at = s.call();
                 Some(match (&g.line, &g.failed) {
                     (Some(line), _) => parse_surfacing(line, self.mission).unwrap_or_else(|e| Reply::Failed {
                         reason: format!("{at}: {e}"),

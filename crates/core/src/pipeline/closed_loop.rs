@@ -131,13 +131,7 @@ fn apply(
             let outcome = check_replacement(episode, mission, check_plan, s, &waypoints)
                 .and_then(|()| glider.replan(&waypoints).map_err(|e| e.to_string()));
             if let Err(e) = outcome {
-                glider.replan_failed(
-                    format!(
-                        "surfacing of `{}` at t = {} s: replacement refused: {e}",
-                        s.fix.glider_id, s.fix.t_s
-                    ),
-                    false,
-                );
+                glider.replan_failed(format!("{}: replacement refused: {e}", s.call()), false);
             }
             true
         }

@@ -84,9 +84,11 @@ pub fn run_planner(
     options: RunOptions,
 ) -> Result<MissionResult, ExperimentError> {
     let mission = mission_for(episode, options);
-    let (plan, planner_ref) = plan_mission(episode, &mission, planner, seed)?;
+    episode.preflight(&mission)?;
     let segments = episode.segmentation(&mission)?;
     let view = episode.planner_view(&mission, &segments);
+    let plan = plan_fleet(planner, &view, seed)?;
+    let planner_ref = planner_ref(planner, seed);
     let Some(mut replanner) = planner.replanner(&view, seed) else {
         return run_plan(episode, mission.clone(), plan, planner_ref, options);
     };
@@ -113,12 +115,15 @@ pub fn plan_mission(
     let segments = episode.segmentation(mission)?;
     let view: PlannerView<'_> = episode.planner_view(mission, &segments);
     let plan = plan_fleet(planner, &view, seed)?;
-    let planner_ref = PlannerRef {
+    Ok((plan, planner_ref(planner, seed)))
+}
+
+fn planner_ref(planner: &dyn Planner, seed: u64) -> PlannerRef {
+    PlannerRef {
         id: planner.id().to_owned(),
         version: planner.version().to_owned(),
         seed,
-    };
-    Ok((plan, planner_ref))
+    }
 }
 
 /// What an outside planner may see of `mission` on `episode`: the [`PlannerView`] as a

@@ -71,6 +71,13 @@ pub struct Surfacing {
     pub noise_std: f64,
 }
 
+impl Surfacing {
+    /// The call, in words, for messages: ``surfacing of `g1` at t = 7500 s``.
+    pub fn call(&self) -> String {
+        format!("surfacing of `{}` at t = {} s", self.fix.glider_id, self.fix.t_s)
+    }
+}
+
 /// A planner's answer at a surfacing.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Reply {
