@@ -8,7 +8,8 @@
 #   5. NetCDF-4 decode throughput natively, in wasm under node and in netCDF-C (through
 #      netCDF4-python) on one 250 MB deflate file, and the peak memory of a windowed read.
 #   6. the page in headless Chromium: time to interactive, the reference mission in the
-#      page's worker, against the native CLI in the same run.
+#      page's worker, against the native CLI in the same run; the outside-planner sandbox
+#      door's cost per call (JavaScript and Pyodide).
 #   7. the Mission View: LOD build, frame time and draw calls for 1024² and 4096² terrain
 #      natively on lavapipe, then in headless Chromium on WebGL2 and WebGPU (SwiftShader).
 #   8. the Slocum flight models on the real bass_2014 record natively, in wasm under node
@@ -106,6 +107,8 @@ if want page; then
   ./scripts/build-web.sh
   node scripts/bench/page.mjs 5 20 | tee "$out/page.jsonl"
   ./target/release/glider-range bench-mission --runs 300 | tee -a "$out/page.jsonl"
+  ./target/release/glider-range planner-view --episode csf --out "$out/view" >/dev/null
+  node scripts/bench/sandbox.mjs "$out/view/planner-view.json" 200 | tee -a "$out/page.jsonl"
 fi
 [ "$only" = page ] && exit 0
 

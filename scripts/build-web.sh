@@ -28,6 +28,10 @@ opt "$view_bg"
 cp web/*.html web/*.js web/style.css "$dist/"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
+# Pyodide (npm, pinned) for Python planners in the sandbox: the files web/app/outside.js names.
+mkdir -p "$dist/pyodide"
+node --input-type=module -e 'const { PYODIDE_FILES } = await import("./web/app/outside.js"); console.log(PYODIDE_FILES.join("\n"))' |
+  while read -r f; do cp "node_modules/pyodide/$f" "$dist/pyodide/"; done
 cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson "$dist/data/"
 # The guided lessons (docs/lessons.md): web/lessons/index.json lists the built-in ones.
 mkdir -p "$dist/lessons"
@@ -38,7 +42,9 @@ cp web/lessons/*.json "$dist/lessons/"
 build=$(find "$dist" -type f ! -name sw.js -print0 | sort -z | xargs -0 cat | sha256sum | cut -c1-16)
 modules=$(cd "$dist" && printf '"%s", ' app/*.js)
 lessons=$(cd "$dist" && printf '"%s", ' lessons/*.json)
-sed -i -e "s/__BUILD__/$build/" -e "s|\"__APP_MODULES__\"|${modules%, }|" -e "s|\"__LESSONS__\"|${lessons%, }|" "$dist/sw.js"
+pyodide=$(cd "$dist" && printf '"%s", ' pyodide/*)
+sed -i -e "s/__BUILD__/$build/" -e "s|\"__APP_MODULES__\"|${modules%, }|" -e "s|\"__LESSONS__\"|${lessons%, }|" \
+  -e "s|\"__PYODIDE__\"|${pyodide%, }|" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");
   const [bg, before, out, viewBg] = process.argv.slice(1);

@@ -9,12 +9,19 @@ const APP_MODULES = ["__APP_MODULES__"];
 const LESSONS = ["__LESSONS__"];
 const SHELL = [
   "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
-  "pkg/glider_web_bg.wasm", "sandbox.html", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
+  "pkg/glider_web_bg.wasm", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));
 
+// Pyodide's files (web/dist/pyodide/, written in by build-web.sh), for Python planners in
+// the sandbox: cached at install too, so a Python planner runs offline after the first
+// visit, but a failure to fetch them (12 MB) does not keep the rest of the site offline.
+const PYODIDE = ["__PYODIDE__"];
+
 sw.addEventListener("install", (e) => {
-  e.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => sw.skipWaiting()));
+  e.waitUntil(caches.open(CACHE)
+    .then((c) => Promise.all([c.addAll(SHELL), c.addAll(PYODIDE).catch(() => undefined)]))
+    .then(() => sw.skipWaiting()));
 });
 
 sw.addEventListener("activate", (e) => {

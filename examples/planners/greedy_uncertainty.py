@@ -13,9 +13,15 @@ It speaks glider-range-planner/1 (docs/planner-protocol.md) on stdin/stdout.
   that is still little covered, at least one dive away, reachable and with time to get
   home; with nothing worth the detour it keeps its waypoints.
 
-Run it through the range:
+Two ways in, one planner (the same answers, so the same fingerprint, through both):
+
+* as a process speaking the protocol, through the CLI:
 
     glider-range run --episode csf --planner-cmd "python3 examples/planners/greedy_uncertainty.py" --out out/greedy
+
+* in the page (Routes → run your own planner), which loads this file in Pyodide in a
+  sandbox and calls `plan(view, request)` and `on_surfacing(state)`; `main()` only runs
+  as a process.
 """
 
 import json
@@ -207,34 +213,45 @@ def open_leg(view, a, b):
     return True
 
 
-class Planner:
-    def __init__(self):
-        self.loop = None
+# What `plan` remembers for `on_surfacing`: the closed loop's candidates and counts.
+_loop = None
 
-    def answer(self, message):
-        if message["type"] == "hello":
-            return {"type": "hello", "name": NAME, "version": VERSION, "capabilities": ["plan", "surfacing"]}
-        if message["type"] == "plan":
-            with open(message["view_path"]) as f:
-                view = json.load(f)
-            fleet = {g["id"]: (k, g) for k, g in enumerate(view["mission"]["fleet"])}
-            plans = []
-            for gid in message["gliders"]:
-                k, g = fleet[gid]
-                allowed = view["segments"]["allowed"][k]
-                plans.append(plan_glider(view, g, None if allowed is None else set(allowed)))
-            self.loop = ClosedLoop(view)
-            return {"type": "plan", "plans": plans}
-        if message["type"] == "surfacing":
-            return self.loop.surfacing(message)
-        raise ValueError("unknown message type " + repr(message["type"]))
+
+def plan(view, request):
+    """The plans for the gliders `request["gliders"]` names, in that order (the page's
+    Python door calls this, and the protocol's `plan` message below)."""
+    global _loop
+    fleet = {g["id"]: (k, g) for k, g in enumerate(view["mission"]["fleet"])}
+    plans = []
+    for gid in request["gliders"]:
+        k, g = fleet[gid]
+        allowed = view["segments"]["allowed"][k]
+        plans.append(plan_glider(view, g, None if allowed is None else set(allowed)))
+    _loop = ClosedLoop(view)
+    return plans
+
+
+def on_surfacing(state):
+    """The answer to the protocol's `surfacing` message: keep or replace."""
+    return _loop.surfacing(state)
+
+
+def answer(message):
+    if message["type"] == "hello":
+        return {"type": "hello", "name": NAME, "version": VERSION, "capabilities": ["plan", "surfacing"]}
+    if message["type"] == "plan":
+        with open(message["view_path"]) as f:
+            view = json.load(f)
+        return {"type": "plan", "plans": plan(view, {"gliders": message["gliders"], "seed": message["seed"]})}
+    if message["type"] == "surfacing":
+        return on_surfacing(message)
+    raise ValueError("unknown message type " + repr(message["type"]))
 
 
 def main():
-    planner = Planner()
     for line in sys.stdin:
         if line.strip():
-            print(json.dumps(planner.answer(json.loads(line))), flush=True)
+            print(json.dumps(answer(json.loads(line))), flush=True)
 
 
 if __name__ == "__main__":

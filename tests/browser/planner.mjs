@@ -1,13 +1,17 @@
 // An outside planner in the page, as a user brings one: Routes → "run your own planner
-// here" with an ES module. A hostile module that tries to read the page's IndexedDB,
-// localStorage, caches, the parent page and the session's spec gets nothing and its error
-// is shown, the previous route kept; a module with no plan() and one that never returns
-// (the sandbox is removed at the timeout) are refused the same way; then
+// here" with an ES module or a Python file. A hostile module that tries to read the page's
+// IndexedDB, localStorage, caches, the parent page and the session's spec gets nothing and
+// its error is shown, the previous route kept; a module with no plan() and one that never
+// returns (the sandbox is removed at the timeout) are refused the same way; then
 // examples/planners/lawnmower.mjs plans in the sandbox and answers at every surfacing
 // (closed loop), its mission runs, and its fingerprint equals the CLI's for the same spec
 // with the same file run under node (`run --spec S --planner-cmd "node
-// examples/planners/lawnmower.mjs"`): the same answers through both doors. Screenshot:
-// target/browser/planner-lawnmower.png.
+// examples/planners/lawnmower.mjs"`): the same answers through both doors. Python: a file
+// importing numpy is refused with a message naming it; examples/planners/greedy_uncertainty.py
+// runs in Pyodide, closed loop, with the same fingerprint as `--planner-cmd "python3 …"`
+// (CPython); then offline (the network cut, the page reloaded from its service worker) the
+// same file runs again in the sandbox, Pyodide handed over as cached bytes, with the same
+// fingerprint. Screenshots: target/browser/planner-lawnmower.png, planner-python-offline.png.
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
 import { mkdir, readFile, writeFile } from "node:fs/promises";
@@ -101,7 +105,52 @@ try {
   execFileSync(cli, ["run", "--spec", specPath, "--planner-cmd", `node ${join(root, "examples/planners/lawnmower.mjs")}`, "--out", dir], { encoding: "utf8" });
   const fpCli = JSON.parse(await readFile(join(dir, "result.json"), "utf8")).fingerprint;
   check(fpPage.includes(fpCli), `the same planner file gives the same fingerprint in the page and under node through the CLI: ${fpCli}`);
-  const errors = consoleErrors(["did not answer", "exports no plan", "denied"]);
+
+  // Python, through Pyodide in the same sandbox.
+  const numpy = await refused("planner-numpy.py", "import numpy\n\ndef plan(view, request):\n    return []\n");
+  check(numpy.includes("imports 'numpy'") && numpy.includes("--planner-cmd") && numpy.includes("previous route is kept"),
+    `a Python planner importing a package the page lacks is refused, naming it: ${numpy}`);
+  const greedy = join(root, "examples/planners/greedy_uncertainty.py");
+  /** Plans with greedy_uncertainty.py in the page and simulates; the re-plans and the fingerprint. */
+  const python = async () => {
+    await tab(page, "5 Routes");
+    await page.evaluate(() => { for (const id of ["routes-info", "routes-error"]) document.getElementById(id).textContent = ""; });
+    const t = Date.now();
+    await page.setInputFiles("#planner-js", greedy);
+    await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by greedy-uncertainty 0.2")
+      || document.getElementById("routes-error").textContent.length > 0, null, 120_000);
+    const said = await page.textContent("#routes-info");
+    const seconds = (Date.now() - t) / 1000;
+    await tab(page, "7 Simulate");
+    await page.getByRole("button", { name: "Run mission" }).click();
+    await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
+    return { said, seconds, fp: (await page.textContent("#fingerprint")).trim() };
+  };
+  const online = await python();
+  const pyReplans = Number(/closed loop: (\d+) re-plans/.exec(online.said)?.[1] ?? 0);
+  check(pyReplans > 0, `greedy_uncertainty.py planned in Pyodide and re-planned at surfacings (${online.seconds.toFixed(1)} s): ${online.said}`);
+  await tab(page, "8 Validate");
+  const [pyDl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
+  const pySpec = join(out, "planner-python-spec.json");
+  await pyDl.saveAs(pySpec);
+  const pyDir = join(out, "planner-python-cli");
+  execFileSync(cli, ["run", "--spec", pySpec, "--planner-cmd", `python3 ${greedy}`, "--out", pyDir], { encoding: "utf8" });
+  const pyCli = JSON.parse(await readFile(join(pyDir, "result.json"), "utf8")).fingerprint;
+  check(online.fp.includes(pyCli), `the Python planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${pyCli}`);
+
+  // Offline: the page from its service worker, the sandbox and Pyodide from its cache.
+  await until(page, () => navigator.serviceWorker.controller !== null, null, 60_000);
+  await context.setOffline(true);
+  await page.reload();
+  await until(page, () => document.body.dataset.ready === "true");
+  const offline = await python();
+  check(offline.said.startsWith("Planned by greedy-uncertainty 0.2") && offline.fp.includes(pyCli),
+    `offline, the Python planner runs again in the sandbox with the same fingerprint (${offline.seconds.toFixed(1)} s): ${offline.said}`);
+  await tab(page, "5 Routes");
+  await page.locator("#routes-info").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(out, "planner-python-offline.png") });
+  await context.setOffline(false);
+  const errors = consoleErrors(["did not answer", "exports no plan", "denied", "imports 'numpy'"]);
   check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
 } finally {
   await browser.close();

@@ -235,11 +235,11 @@ function bindRoutes(store, map, pool) {
     const seed = Number.isInteger(entered) ? entered : 1;
     const sandbox = openSandbox();
     try {
-      say("routes-info", `Running ${file.name} in the sandbox…`);
+      say("routes-info", file.name.endsWith(".py") ? `Starting Python (Pyodide) in the sandbox for ${file.name}…` : `Running ${file.name} in the sandbox…`);
       const code = await file.text();
       const view = await store.client.request("sealedView", { spec });
       const gliders = st.session.spec.mission.fleet.map((g) => g.id);
-      const answer = await sandbox.plan(code, view, gliders, seed);
+      const answer = await sandbox.plan(file.name, code, view, gliders, seed);
       const plan = await store.client.request("outsidePlan", { ...answer, code, spec, seed });
       const answers = answer.closedLoop ? await closedLoop(store, sandbox, { ...st.session.spec, route: { source: "plan", plan } }) : [];
       const ok = await commitIn(store, (s) => { s.route = answers.length ? { source: "plan", plan, answers } : { source: "plan", plan }; }, "routes-error", "route");
