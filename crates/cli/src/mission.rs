@@ -19,7 +19,7 @@ use glider_core::vehicle::mission::DivePreset;
 use crate::outside::OutsidePlanner;
 use crate::{choices, episodes, planner_view};
 use glider_core::pipeline::artifact::ARTIFACT_NAMES;
-use glider_core::pipeline::closed_loop::{ClosedLoop, Replay};
+use glider_core::pipeline::closed_loop::{ClosedLoop, ReplanCounts, Replay};
 use glider_core::pipeline::run::run_closed_loop;
 use glider_core::vehicle::engine::EventKind;
 
@@ -172,7 +172,7 @@ fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOpt
             eprintln!("warning: {reason}; the glider kept its waypoints");
         }
     }
-    if crate::outside::timed_out(&result) {
+    if ReplanCounts::of(&result).timed_out {
         eprintln!("warning: a planner call timed out, so wall time shaped this run and it may not repeat");
     }
     Ok(result)

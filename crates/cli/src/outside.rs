@@ -27,7 +27,6 @@ use glider_core::planning::protocol::{
     plan_request, surfacing_request,
 };
 use glider_core::planning::replan::{Replanner, Reply, Surfacing};
-use glider_core::vehicle::engine::EventKind;
 use glider_core::vehicle::mission::MissionSpec;
 use glider_core::vehicle::plan::FleetPlan;
 
@@ -242,16 +241,6 @@ impl Replanner for OutsidePlanner {
             }
         })
     }
-}
-
-/// Whether a planner call of this run timed out: wall time then shaped the run, so it
-/// may not repeat.
-pub fn timed_out(result: &MissionResult) -> bool {
-    result
-        .runs
-        .iter()
-        .flat_map(|r| &r.events)
-        .any(|e| matches!(e.kind, EventKind::ReplanFailed { timed_out: true, .. }))
 }
 
 impl Drop for OutsidePlanner {

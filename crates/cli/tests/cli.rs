@@ -557,6 +557,21 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
     let script = root.join("examples/planners/greedy_uncertainty.py");
     let dir = temp_dir("bench-outside");
     let greedy = format!("greedy=python3 {}", script.display());
+    // Plans direct transit, then sleeps through its first surfacing call.
+    std::fs::create_dir_all(&dir).unwrap();
+    let sleepy_py = dir.join("sleepy.py");
+    std::fs::write(
+        &sleepy_py,
+        "import json, sys, time\n\
+         for line in sys.stdin:\n    m = json.loads(line)\n\
+         \x20   if m['type'] == 'hello':\n        a = {'type': 'hello', 'name': 'sleepy', 'version': '3', 'capabilities': ['plan', 'surfacing']}\n\
+         \x20   elif m['type'] == 'plan':\n        f = json.load(open(m['view_path']))['mission']['fleet']\n\
+         \x20       a = {'type': 'plan', 'plans': [{'glider_id': g['id'], 'waypoints': [g['deployment'], g['recovery']]} for g in f]}\n\
+         \x20   else:\n        time.sleep(5)\n\
+         \x20   print(json.dumps(a), flush=True)\n",
+    )
+    .unwrap();
+    let sleepy = format!("sleepy=python3 {}", sleepy_py.display());
     let o = glider_range(&[
         "bench",
         "--episodes",
@@ -567,6 +582,10 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
         &greedy,
         "--planner",
         "broken=exit 3",
+        "--planner",
+        &sleepy,
+        "--planner-timeout",
+        "1",
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -575,13 +594,37 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
         "a planner that failed is reported in the exit status"
     );
     let summary = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
-    let rows: Vec<&str> = summary.lines().filter(|l| l.starts_with("csf,greedy,")).collect();
-    assert_eq!(rows.len(), 2, "one row per seed for the outside planner: {summary}");
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = summary.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let of = |planner: &str| -> Vec<&Vec<&str>> { rows.iter().filter(|r| r[col("planner")] == planner).collect() };
+    let greedy_rows = of("greedy");
     assert_eq!(
-        summary.lines().filter(|l| l.starts_with("csf,direct,")).count(),
-        6,
-        "the built-ins all ran"
+        greedy_rows.len(),
+        2,
+        "one row per seed for the outside planner: {summary}"
     );
+    for r in &greedy_rows {
+        assert_eq!(r[col("planner_version")], "0.2", "{summary}");
+        assert!(r[col("replans")].parse::<usize>().unwrap() > 0, "{summary}");
+        assert_eq!((r[col("replan_failures")], r[col("planner_timed_out")]), ("0", "false"));
+    }
+    let sleepy_rows = of("sleepy");
+    assert_eq!(
+        sleepy_rows.len(),
+        2,
+        "a planner that times out mid-mission still has its rows: {summary}"
+    );
+    for r in &sleepy_rows {
+        assert_eq!(r[col("planner_version")], "3");
+        assert_eq!(
+            (r[col("replans")], r[col("planner_timed_out")]),
+            ("0", "true"),
+            "marked: wall time shaped it"
+        );
+        assert!(r[col("replan_failures")].parse::<usize>().unwrap() >= 1);
+    }
+    assert_eq!(of("direct").len(), 6, "the built-ins all ran");
     let failures = std::fs::read_to_string(dir.join("planner-failures.txt")).unwrap();
     assert_eq!(failures.lines().count(), 2, "{failures}");
     assert!(
@@ -610,10 +653,13 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
     );
     // The built-in rows are the golden ones: an outside planner changes nothing of theirs.
     let golden = include_str!("../../core/tests/golden/benchmark-54.txt");
-    for row in summary.lines().filter(|l| l.starts_with("csf,direct,1,fixed")) {
-        let fp = row.rsplit(',').next().unwrap();
-        assert!(golden.contains(&format!("csf direct 1 fixed {fp}")), "{row}");
-    }
+    let direct_1_fixed: Vec<_> = of("direct")
+        .into_iter()
+        .filter(|r| r[col("seed")] == "1" && r[col("dive")] == "fixed")
+        .collect();
+    assert_eq!(direct_1_fixed.len(), 1);
+    let fp = direct_1_fixed[0][col("fingerprint")];
+    assert!(golden.contains(&format!("csf direct 1 fixed {fp}")), "{fp}");
 }
 
 #[test]

@@ -8,6 +8,7 @@ use crate::vehicle::flight::vehicle::FlightTier;
 use serde::Serialize;
 
 use crate::pipeline::artifact::MissionResult;
+use crate::pipeline::closed_loop::ReplanCounts;
 use crate::pipeline::episode::Episode;
 use crate::pipeline::run::{ExperimentError, RunOptions, run_planner};
 use crate::planning::planners::{self, PlannerError};
@@ -166,7 +167,7 @@ pub fn fingerprint_lines(results: &[(Case<'_>, MissionResult)]) -> String {
 }
 
 /// Header of `summary.csv`.
-pub const SUMMARY_HEADER: &str = "episode,planner,seed,dive,executed_distance_km,through_water_distance_km,duration_h,completed,recovered,recovery_time_h,hard_violations,clearance_violations,waypoints_reached,dives,max_sampled_depth_m,mean_observation_depth_m,accepted_observations,total_observations,states,skill,rmse_prior,rmse_post,lattice_points,obs_to_lattice_ratio,fingerprint";
+pub const SUMMARY_HEADER: &str = "episode,planner,planner_version,seed,dive,executed_distance_km,through_water_distance_km,duration_h,completed,recovered,recovery_time_h,hard_violations,clearance_violations,waypoints_reached,dives,max_sampled_depth_m,mean_observation_depth_m,accepted_observations,total_observations,states,skill,rmse_prior,rmse_post,lattice_points,obs_to_lattice_ratio,replans,replan_failures,planner_timed_out,fingerprint";
 
 fn opt(v: Option<f64>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
@@ -175,9 +176,11 @@ fn opt(v: Option<f64>) -> String {
 /// One `summary.csv` row (no newline).
 pub fn summary_row(case: &Case<'_>, r: &MissionResult) -> String {
     let (o, d, s) = (&r.metrics.operational, &r.metrics.dive, &r.metrics.science);
+    let replans = ReplanCounts::of(r);
     [
         case.episode.to_owned(),
         case.planner.to_owned(),
+        r.planner.version.clone(),
         case.seed.to_string(),
         case.dive.name().to_owned(),
         o.executed_distance_km.to_string(),
@@ -200,6 +203,9 @@ pub fn summary_row(case: &Case<'_>, r: &MissionResult) -> String {
         s.rmse_post.to_string(),
         s.lattice_points.to_string(),
         s.obs_to_lattice_ratio.to_string(),
+        replans.replans.to_string(),
+        replans.failures.to_string(),
+        replans.timed_out.to_string(),
         r.fingerprint.clone(),
     ]
     .join(",")

@@ -29,6 +29,49 @@ use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, Plan, PlanError, PlanProvenance, Waypoint};
 use crate::world::currents::CurrentModel;
 
+/// What a run's closed loop did, from its events: the replacements flown, the answers
+/// refused or missing, and whether a planner call ran out of time (wall time then shaped
+/// the run, so it may not repeat). All zero for an open-loop run.
+///
+/// ```
+/// use glider_core::pipeline::{closed_loop::ReplanCounts, episode::Episode, run::{RunOptions, run_planner}};
+/// use glider_core::planning::planners;
+/// # let json = include_str!("../../../../episodes/csf/episode.json");
+/// let episode = Episode::from_json(json).unwrap();
+/// let adaptive = planners::by_id("adaptive-science").unwrap();
+/// let r = run_planner(&episode, adaptive.as_ref(), 1, RunOptions::default()).unwrap();
+/// let counts = ReplanCounts::of(&r);
+/// assert!(counts.replans > 0, "adaptive-science re-plans at surfacings");
+/// assert_eq!((counts.failures, counts.timed_out), (0, false));
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ReplanCounts {
+    /// `replanned` events: replacements accepted and flown.
+    pub replans: usize,
+    /// `replan_failed` events: answers refused, malformed, missing or late.
+    pub failures: usize,
+    /// Whether any of the failures was a timeout.
+    pub timed_out: bool,
+}
+
+impl ReplanCounts {
+    /// The counts over every glider's events.
+    pub fn of(result: &MissionResult) -> Self {
+        let mut counts = Self::default();
+        for e in result.runs.iter().flat_map(|r| &r.events) {
+            match e.kind {
+                EventKind::Replanned { .. } => counts.replans += 1,
+                EventKind::ReplanFailed { timed_out, .. } => {
+                    counts.failures += 1;
+                    counts.timed_out |= timed_out;
+                }
+                _ => {}
+            }
+        }
+        counts
+    }
+}
+
 /// How a closed-loop call ended.
 #[derive(Debug)]
 pub enum ClosedLoop {
