@@ -11,7 +11,8 @@
 // runs in Pyodide, closed loop, with the same fingerprint as `--planner-cmd "python3 …"`
 // (CPython); then offline (the network cut, the page reloaded from its service worker) the
 // same file runs again in the sandbox, Pyodide handed over as cached bytes, with the same
-// fingerprint. Screenshots: target/browser/planner-lawnmower.png, planner-python-offline.png.
+// fingerprint; a Python planner that raises mid-mission is reported in the tab and its run
+// is the CLI's. Screenshots: target/browser/planner-lawnmower.png, planner-python-offline.png.
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
 import { mkdir, readFile, writeFile } from "node:fs/promises";
@@ -138,6 +139,45 @@ try {
   const pyCli = JSON.parse(await readFile(join(pyDir, "result.json"), "utf8")).fingerprint;
   check(online.fp.includes(pyCli), `the Python planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${pyCli}`);
 
+  // A Python planner that raises at its first surfacing: the failure is shown, the glider
+  // keeps its waypoints, and the run is the CLI's, whose process dies of the same exception
+  // (the reason's words differ; the fingerprint does not hold them).
+  const raiser = join(out, "planner-raise.py");
+  await writeFile(raiser, [
+    "import json, sys",
+    "NAME, VERSION = 'raiser', '1'",
+    "def plan(view, request):",
+    "    fleet = {g['id']: g for g in view['mission']['fleet']}",
+    "    return [{'glider_id': i, 'waypoints': [fleet[i]['deployment'], fleet[i]['recovery']]} for i in request['gliders']]",
+    "def on_surfacing(state):",
+    "    raise ValueError('deliberately broken')",
+    "if __name__ == '__main__':",
+    "    for line in sys.stdin:",
+    "        m = json.loads(line)",
+    "        if m['type'] == 'hello': print(json.dumps({'type': 'hello', 'name': NAME, 'version': VERSION, 'capabilities': ['plan', 'surfacing']}), flush=True)",
+    "        elif m['type'] == 'plan': print(json.dumps({'type': 'plan', 'plans': plan(json.load(open(m['view_path'])), m)}), flush=True)",
+    "        else: print(json.dumps(on_surfacing(m)), flush=True)",
+  ].join("\n") + "\n");
+  await tab(page, "5 Routes");
+  await page.evaluate(() => { for (const id of ["routes-info", "routes-error"]) document.getElementById(id).textContent = ""; });
+  await page.setInputFiles("#planner-js", raiser);
+  await until(page, () => document.getElementById("routes-error").textContent.includes("during the mission"), null, 120_000);
+  const broke = await page.textContent("#routes-error");
+  check(broke.includes("failed once during the mission") && broke.includes("ValueError: deliberately broken"),
+    `a Python planner that raises mid-mission is reported in the tab: ${broke}`);
+  await tab(page, "7 Simulate");
+  await page.getByRole("button", { name: "Run mission" }).click();
+  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
+  const fpRaise = (await page.textContent("#fingerprint")).trim();
+  await tab(page, "8 Validate");
+  const [raiseDl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
+  const raiseSpec = join(out, "planner-raise-spec.json");
+  await raiseDl.saveAs(raiseSpec);
+  const raiseDir = join(out, "planner-raise-cli");
+  execFileSync(cli, ["run", "--spec", raiseSpec, "--planner-cmd", `python3 ${raiser}`, "--out", raiseDir], { encoding: "utf8", stdio: "pipe" });
+  const fpRaiseCli = JSON.parse(await readFile(join(raiseDir, "result.json"), "utf8")).fingerprint;
+  check(fpRaise.includes(fpRaiseCli), `and its run is the CLI's, whose process died of it: ${fpRaiseCli}`);
+
   // Offline: the page from its service worker, the sandbox and Pyodide from its cache.
   await until(page, () => navigator.serviceWorker.controller !== null, null, 60_000);
   await context.setOffline(true);
@@ -150,7 +190,7 @@ try {
   await page.locator("#routes-info").scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(out, "planner-python-offline.png") });
   await context.setOffline(false);
-  const errors = consoleErrors(["did not answer", "exports no plan", "denied", "imports 'numpy'"]);
+  const errors = consoleErrors(["did not answer", "exports no plan", "denied", "imports 'numpy'", "deliberately broken"]);
   check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
 } finally {
   await browser.close();

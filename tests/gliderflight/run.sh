@@ -6,7 +6,8 @@
 # (check_slocum.py, with ../shared/data/glider). Neither folder is committed
 # (scripts/shared-data.sh finds them); a check whose folder is missing is skipped with a
 # message, or fails when GLIDER_REQUIRE_SHARED_DATA=1. netCDF4-python reads the sealed planner
-# view's NetCDF copy (check_view_netcdf.py).
+# view's NetCDF copy (check_view_netcdf.py); NumPy and SciPy the benchmark's statistics
+# (check_stats.py).
 # Usage: tests/gliderflight/run.sh [path/to/glider-range]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -17,6 +18,8 @@ venv="$(tests/gliderflight/venv.sh)"
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
 # netCDF4-python (netCDF-C) reads the planner view's NetCDF copy; no shared data needed.
 "$venv/bin/python" tests/gliderflight/check_view_netcdf.py "$bin" "$work/planner-view"
+# NumPy and SciPy recompute the benchmark's statistics (stats.json) from its summary.csv.
+"$venv/bin/python" tests/gliderflight/check_stats.py "$bin" "$work/stats"
 if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/gliderflight"; then
   "$venv/bin/python" tests/gliderflight/check_flight.py "$bin" "$work" "$SHARED_REFERENCE/gliderflight"
 fi

@@ -234,6 +234,19 @@ fn a_replacement_across_land_is_refused_and_recorded_and_the_glider_flies_on() {
     let g = done(closed(&ep, &mut gone));
     assert_eq!(gone.1.len(), 1);
     assert_eq!(g.runs[0].states, keep.runs[0].states);
+    // The same failure told in other words (the page's worker saw the exception the CLI's
+    // process died of) is the same run: the reason is not fingerprinted, the failure is.
+    let mut threw = Always(
+        Reply::Failed {
+            reason: "ValueError: deliberate".into(),
+            timed_out: false,
+            retry: false,
+        },
+        Vec::new(),
+    );
+    let t = done(closed(&ep, &mut threw));
+    assert_eq!(t.fingerprint, g.fingerprint);
+    assert_ne!(g.fingerprint, keep.fingerprint, "a failure is in the fingerprint");
 }
 
 #[test]

@@ -235,6 +235,7 @@ function bindRoutes(store, map, pool) {
     const seed = Number.isInteger(entered) ? entered : 1;
     const sandbox = openSandbox();
     try {
+      say("routes-error", "");
       say("routes-info", file.name.endsWith(".py") ? `Starting Python (Pyodide) in the sandbox for ${file.name}…` : `Running ${file.name} in the sandbox…`);
       const code = await file.text();
       const view = await store.client.request("sealedView", { spec });
@@ -245,7 +246,14 @@ function bindRoutes(store, map, pool) {
       const ok = await commitIn(store, (s) => { s.route = answers.length ? { source: "plan", plan, answers } : { source: "plan", plan }; }, "routes-error", "route");
       const loop = answer.closedLoop ? `, closed loop: ${answers.filter((a) => a.answer === "replace").length} re-plans at surfacings` : "";
       if (ok) say("routes-info", `Planned by ${answer.name} ${answer.version} (${file.name}, sandboxed): ${plan.plans[0].waypoints.length} waypoints${loop}.`);
+      // A failure mid-mission is an outcome (the glider keeps its waypoints), but the user
+      // must see it: it is otherwise only in the spec's recorded answers.
+      const failed = answers.filter((a) => a.answer === "failed");
+      if (ok && failed.length) {
+        say("routes-error", `Your planner failed ${failed.length === 1 ? "once" : `${failed.length} times`} during the mission, and each time the glider kept its waypoints: ${failed.map((a) => a.reason).join("; ")}.`);
+      }
     } catch (e) {
+      say("routes-info", "");
       refuse("routes-error", input, `Your planner ${file.name} gave no route, so the previous route is kept: ${message(e)}`);
     } finally {
       sandbox.close();

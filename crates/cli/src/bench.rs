@@ -30,9 +30,19 @@ pub struct BenchArgs {
     /// Episodes, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
     episodes: Vec<String>,
-    /// Seeds, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
-    seeds: Vec<u64>,
+    /// Seeds: a list (`1,2,3`), an inclusive range (`1..30`) or `random:N`, N seeds drawn
+    /// at run time (recorded in batch.json), so no planner can be tuned to them.
+    #[arg(long, default_value = "1,2,3")]
+    seeds: String,
+    /// The planner every other is paired against in stats.json.
+    #[arg(long, default_value = "direct")]
+    baseline: String,
+    /// Bootstrap resamples for the intervals in stats.json.
+    #[arg(long, default_value_t = glider_core::pipeline::stats::RESAMPLES)]
+    resamples: usize,
+    /// Seed of the bootstrap's random stream.
+    #[arg(long, default_value_t = 1)]
+    bootstrap_seed: u64,
     /// Also write every mission's artifacts to a subdirectory.
     #[arg(long)]
     artifacts: bool,
@@ -72,7 +82,16 @@ pub struct MissionArgs {
 /// Runs the matrix over the episodes × seeds at a flight tier and writes
 /// `out/summary.csv` and `out/dataset.jsonl`.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    let (seeds, out, artifacts, tier) = (&args.seeds, args.out.as_path(), args.artifacts, args.flight);
+    let (out, artifacts, tier) = (args.out.as_path(), args.artifacts, args.flight);
+    let drawn = crate::batch::parse_seeds(&args.seeds)?;
+    let seeds = &drawn.seeds;
+    if drawn.source == "random" {
+        let list: Vec<String> = seeds.iter().map(u64::to_string).collect();
+        println!("seeds drawn at run time (rerun with --seeds {})", list.join(","));
+    }
+    if args.resamples == 0 {
+        bail!("--resamples must be at least 1");
+    }
     let loaded = load(&args.episodes)?;
     let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
     if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
@@ -86,6 +105,19 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let names: Vec<String> = outside.names().into_iter().map(str::to_owned).collect();
     let extra: Vec<&str> = names.iter().map(String::as_str).collect();
     let all = benchmark::matrix_with(&ids, seeds, &extra);
+    let mut planner_ids: Vec<String> = Vec::new();
+    for c in &all {
+        if !planner_ids.iter().any(|p| p == c.planner) {
+            planner_ids.push(c.planner.to_owned());
+        }
+    }
+    if !planner_ids.contains(&args.baseline) {
+        bail!(
+            "--baseline {}: not a planner of this batch ({})",
+            args.baseline,
+            planner_ids.join(", ")
+        );
+    }
     let start = Instant::now();
     let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside)?;
     let elapsed = start.elapsed().as_secs_f64();
@@ -122,6 +154,19 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
     report(&rows, elapsed);
+    crate::batch::Batch {
+        seeds: &drawn,
+        episodes: &args.episodes,
+        planners: planner_ids,
+        tier: tier.name(),
+        baseline: &args.baseline,
+        bootstrap: glider_core::pipeline::stats::Bootstrap {
+            resamples: args.resamples,
+            seed: args.bootstrap_seed,
+            ..Default::default()
+        },
+    }
+    .write(out, &rows)?;
     println!(
         "wrote {} and {}",
         out.join("summary.csv").display(),

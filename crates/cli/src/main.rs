@@ -4,6 +4,7 @@
 //! file only names the commands and dispatches. Names taken from a fixed list (planners,
 //! dive presets, flight tiers) are parsed by `choices`, from the core's own lists.
 
+mod batch;
 mod bench;
 mod choices;
 mod drift_bench;

@@ -15,6 +15,8 @@ pub enum Purpose {
     ObservationNoise = 2,
     /// Environment generators.
     Generator = 3,
+    /// Bootstrap resampling of benchmark results.
+    Bootstrap = 4,
 }
 
 /// The stream for `purpose` under `seed`.

@@ -14,6 +14,10 @@ use crate::pipeline::run::{ExperimentError, RunOptions, run_planner};
 use crate::planning::planners::{self, PlannerError};
 use crate::vehicle::mission::DivePreset;
 
+/// The benchmark's version id, recorded in every batch (`batch.json`): it changes whenever
+/// the matrix, the episodes or the scoring change, so results under one id compare.
+pub const BENCHMARK_VERSION: &str = "glider-range-bench/1";
+
 /// The design paper's five planners, in its table's order.
 pub const TRACK_A: [&str; 5] = ["direct", "transect", "bathy-astar", "current-astar", "science-astar"];
 /// Planners also flown with the shallow and deep dive policies.
@@ -114,23 +118,14 @@ pub fn rankings(rows: &[(Case<'_>, &MissionResult)]) -> Vec<(String, Vec<String>
 /// assert_eq!(kendall_tau(&a, &["z", "y", "x"].map(String::from)), -1.0);
 /// ```
 pub fn kendall_tau(a: &[String], b: &[String]) -> f64 {
-    let pos = |x: &String| b.iter().position(|y| y == x);
-    let (mut concordant, mut discordant) = (0i64, 0i64);
-    for i in 0..a.len() {
-        for j in i + 1..a.len() {
-            match (pos(&a[i]), pos(&a[j])) {
-                (Some(pi), Some(pj)) if pi < pj => concordant += 1,
-                (Some(_), Some(_)) => discordant += 1,
-                _ => {}
-            }
-        }
-    }
-    let pairs = concordant + discordant;
-    if pairs == 0 {
-        1.0
-    } else {
-        (concordant - discordant) as f64 / pairs as f64
-    }
+    // Each item's places in the two rankings (items missing from `b` left out): τ-b of
+    // places without ties is the rankings' τ.
+    let (in_a, in_b): (Vec<f64>, Vec<f64>) = a
+        .iter()
+        .enumerate()
+        .filter_map(|(i, x)| Some((i as f64, b.iter().position(|y| y == x)? as f64)))
+        .unzip();
+    crate::pipeline::stats::kendall_tau_b(&in_a, &in_b).unwrap_or(1.0)
 }
 
 /// Runs the matrix over `episodes` (id, episode) × `seeds`.

@@ -2,12 +2,14 @@
 //! preflight and planner view ([`episode`]), the plan-to-observation run ([`run`]) and its closed loop ([`closed_loop`]), the
 //! artifacts and fingerprint of a result ([`artifact`]), the experiment a user builds tab
 //! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]) and the
-//! controlled benchmark ([`benchmark`]).
+//! controlled benchmark ([`benchmark`]) with its statistics ([`stats`], [`comparison`]).
 
 pub mod artifact;
 pub mod benchmark;
 pub mod closed_loop;
+pub mod comparison;
 pub mod episode;
 pub mod experiment;
 pub mod frozen;
 pub mod run;
+pub mod stats;

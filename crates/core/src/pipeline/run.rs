@@ -44,22 +44,42 @@ impl Default for RunOptions {
 pub enum ExperimentError {
     /// Preflight refused the mission.
     #[error("preflight: {0}")]
-    Preflight(#[from] PreflightError),
+    Preflight(PreflightError),
     /// The planner failed.
     #[error(transparent)]
     Planner(#[from] PlannerError),
     /// The plan is invalid.
     #[error("plan: {0}")]
-    Plan(#[from] PlanError),
+    Plan(PlanError),
     /// The engine refused its inputs.
     #[error("engine: {0}")]
-    Engine(#[from] EngineError),
+    Engine(EngineError),
     /// The segmentation could not be built for this mission.
     #[error(transparent)]
     Segments(#[from] SegmentError),
     /// The result could not be encoded.
     #[error(transparent)]
     Artifact(#[from] ArtifactError),
+}
+
+// By hand rather than `#[from]`, which would also make the inner error the `source` and
+// have an error chain (the CLI's) print its message twice under the prefix.
+impl From<PreflightError> for ExperimentError {
+    fn from(e: PreflightError) -> Self {
+        Self::Preflight(e)
+    }
+}
+
+impl From<PlanError> for ExperimentError {
+    fn from(e: PlanError) -> Self {
+        Self::Plan(e)
+    }
+}
+
+impl From<EngineError> for ExperimentError {
+    fn from(e: EngineError) -> Self {
+        Self::Engine(e)
+    }
 }
 
 /// The episode's mission with options applied.

@@ -17,7 +17,8 @@
 //! kinematic state and the frozen inputs, so the dense track contributes its kinematic
 //! part only. An observation is the glider's index in the fleet (u32 LE),
 //! `t_s, lon_deg, lat_deg, depth_m`, `value` as an optional float, `qc_flag` and the QC
-//! code (one byte each).
+//! code (one byte each). Events are encoded by kind (a byte) and their numbers; a
+//! `replan_failed` event by its kind and `timed_out` only, not its reason's text.
 //!
 //! The bulk records are hashed as bits rather than as decimal text because formatting
 //! ten thousand states as JSON costs several times the mission itself; bits are exactly
@@ -167,9 +168,10 @@ impl Fingerprint {
                         }
                     }
                 }
-                EventKind::ReplanFailed { reason, timed_out } => {
+                // The reason is diagnostics: one planner failing through two doors (a process
+                // that exits, a page worker whose function throws) is told apart in words only.
+                EventKind::ReplanFailed { timed_out, .. } => {
                     self.buf.extend_from_slice(&[7, u8::from(*timed_out)]);
-                    self.text(reason);
                 }
             }
         }

@@ -1,0 +1,197 @@
+//! What a `bench` batch records about itself and says with intervals: the seeds (a list, a
+//! range, or drawn fresh at run time so no planner can be tuned to published seeds), the
+//! batch record `batch.json` (benchmark version, seeds and where they came from, episodes,
+//! planners, baseline, tier, bootstrap), and `stats.json`, the comparison of the planners
+//! (`glider_core::pipeline::comparison`) with its headline table printed.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use glider_core::foundation::canonical::to_canonical_file;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::benchmark::{BENCHMARK_VERSION, Case};
+use glider_core::pipeline::comparison::{Comparison, compare};
+use glider_core::pipeline::stats::Bootstrap;
+
+/// The seeds of a batch and where they came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Seeds {
+    /// The seeds, in run order.
+    pub seeds: Vec<u64>,
+    /// `list`, `range` or `random` (drawn from the operating system at run time).
+    pub source: &'static str,
+}
+
+/// Most seeds `random:N` or a range may name (a batch is missions × seeds).
+const MAX_SEEDS: u64 = 10_000;
+
+/// Parses `--seeds`: `1,2,3`, `1..30` (inclusive) or `random:N`.
+pub fn parse_seeds(text: &str) -> Result<Seeds> {
+    let text = text.trim();
+    if let Some(n) = text.strip_prefix("random:") {
+        let n: u64 = n
+            .parse()
+            .with_context(|| format!("--seeds {text}: N in random:N must be a whole number"))?;
+        if n == 0 || n > MAX_SEEDS {
+            bail!("--seeds {text}: draw between 1 and {MAX_SEEDS} seeds");
+        }
+        return Ok(Seeds {
+            seeds: draw(n as usize)?,
+            source: "random",
+        });
+    }
+    if let Some((a, b)) = text.split_once("..") {
+        let (a, b): (u64, u64) = (
+            a.trim()
+                .parse()
+                .with_context(|| format!("--seeds {text}: bad range start"))?,
+            b.trim()
+                .parse()
+                .with_context(|| format!("--seeds {text}: bad range end"))?,
+        );
+        if a > b || b - a >= MAX_SEEDS {
+            bail!("--seeds {text}: a range runs from a lower to a higher seed, at most {MAX_SEEDS} seeds");
+        }
+        return Ok(Seeds {
+            seeds: (a..=b).collect(),
+            source: "range",
+        });
+    }
+    let seeds = text
+        .split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<u64>()
+                .with_context(|| format!("--seeds: `{s}` is not a seed (a whole number)"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut unique = seeds.clone();
+    unique.sort_unstable();
+    unique.dedup();
+    if unique.len() != seeds.len() {
+        bail!("--seeds {text}: a seed is named twice (paired statistics need each seed once)");
+    }
+    Ok(Seeds { seeds, source: "list" })
+}
+
+/// `n` distinct seeds below 2³¹ from the operating system's random source.
+fn draw(n: usize) -> Result<Vec<u64>> {
+    let mut seeds: Vec<u64> = Vec::with_capacity(n);
+    while seeds.len() < n {
+        let mut b = [0u8; 4];
+        getrandom::getrandom(&mut b).map_err(|e| anyhow::anyhow!("drawing seeds from the operating system: {e}"))?;
+        let s = u64::from(u32::from_le_bytes(b) >> 1);
+        if !seeds.contains(&s) {
+            seeds.push(s);
+        }
+    }
+    Ok(seeds)
+}
+
+/// The batch's own record, written as `batch.json`.
+pub struct Batch<'a> {
+    /// The seeds.
+    pub seeds: &'a Seeds,
+    /// Episode ids.
+    pub episodes: &'a [String],
+    /// Planner ids in the matrix, built-in and outside.
+    pub planners: Vec<String>,
+    /// The flight tier's name.
+    pub tier: &'a str,
+    /// The paired statistics' baseline.
+    pub baseline: &'a str,
+    /// The bootstrap.
+    pub bootstrap: Bootstrap,
+}
+
+impl Batch<'_> {
+    /// Writes `batch.json` and `stats.json` into `out` and prints the skill table.
+    pub fn write(&self, out: &Path, rows: &[(Case<'_>, &MissionResult)]) -> Result<Comparison> {
+        let record = serde_json::json!({
+            "benchmark_version": BENCHMARK_VERSION,
+            "seeds": self.seeds.seeds,
+            "seed_source": self.seeds.source,
+            "episodes": self.episodes,
+            "planners": self.planners,
+            "flight_tier": self.tier,
+            "baseline": self.baseline,
+            "bootstrap": {"resamples": self.bootstrap.resamples, "level": self.bootstrap.level, "seed": self.bootstrap.seed},
+            "missions": rows.len(),
+        });
+        std::fs::write(out.join("batch.json"), to_canonical_file(&record)?)?;
+        let stats = compare(rows, self.baseline, &self.bootstrap);
+        std::fs::write(out.join("stats.json"), to_canonical_file(&stats)?)?;
+        print_skill(&stats);
+        Ok(stats)
+    }
+}
+
+/// The skill table: mean with interval, paired difference against the baseline, win rate,
+/// probability of ranking first; then each family's rank stability.
+fn print_skill(stats: &Comparison) {
+    let pct = 100.0 * stats.level;
+    println!(
+        "\nS_rec with {pct:.0} % bootstrap intervals ({} resamples), paired by seed against `{}`",
+        stats.resamples, stats.baseline
+    );
+    println!(
+        "{:<14} {:<17} {:>3} {:>27} {:>30} {:>5} {:>7}",
+        "family", "planner", "n", "mean [interval]", "minus baseline [interval]", "wins", "P(1st)"
+    );
+    for f in &stats.families {
+        let Some(t) = f.metrics.iter().find(|t| t.metric == "skill") else {
+            continue;
+        };
+        for r in &t.rows {
+            let mean = r
+                .mean
+                .map(|m| format!("{:.4} [{:.4}, {:.4}]", m.estimate, m.lo, m.hi))
+                .unwrap_or_else(|| "—".into());
+            let (diff, wins) = r.vs_baseline.as_ref().map_or(("—".into(), "—".into()), |p| {
+                (
+                    format!(
+                        "{:+.4} [{:+.4}, {:+.4}]",
+                        p.difference.estimate, p.difference.lo, p.difference.hi
+                    ),
+                    format!("{:.2}", p.win_rate),
+                )
+            });
+            let first = r.p_first.map_or("—".into(), |p| format!("{p:.3}"));
+            println!(
+                "{:<14} {:<17} {:>3} {mean:>27} {diff:>30} {wins:>5} {first:>7}",
+                f.family, r.planner, r.n
+            );
+        }
+        if let Some(tau) = t.kendall_tau_mean {
+            println!(
+                "{:<14} rank stability: mean Kendall τ-b of each seed's ranking against the means' {tau:.3} over {} seeds",
+                f.family, t.complete_seeds
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_are_a_list_a_range_or_drawn() {
+        assert_eq!(parse_seeds("1,2,3").unwrap().seeds, vec![1, 2, 3]);
+        let r = parse_seeds("1..30").unwrap();
+        assert_eq!((r.seeds.len(), r.seeds[0], r.seeds[29], r.source), (30, 1, 30, "range"));
+        let d = parse_seeds("random:40").unwrap();
+        let mut unique = d.seeds.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!((unique.len(), d.source), (40, "random"));
+        assert_ne!(
+            parse_seeds("random:40").unwrap().seeds,
+            d.seeds,
+            "drawn afresh each time"
+        );
+        for bad in ["1,1", "5..2", "random:0", "random:x", "1,two", "0..20000"] {
+            assert!(parse_seeds(bad).is_err(), "{bad}");
+        }
+    }
+}
