@@ -352,6 +352,8 @@ export class MissionMap {
     if (L.plan) {
       const pts = L.plan.map((w) => [w.lon_deg, w.lat_deg]);
       if (L.deployment) pts.unshift(L.deployment);
+      // The glider homes to its recovery point after the last waypoint: that leg is flown too.
+      if (L.recovery) pts.push(L.recovery);
       this.line(pts, L.planOverBudget ? "#c2410c" : "#44546a", L.planOverBudget ? 2.5 : 1.5, [6, 4]);
       const { metresPerPx } = this.projection();
       L.plan.forEach((w, k) => {

@@ -54,8 +54,9 @@ function specLayers(/** @type {MissionMap} */ map, /** @type {State} */ st) {
   // Gliders after the first: their points and plans, drawn but edited only through the forms.
   L.otherGliders = s.mission.fleet.slice(1).map((g) => [[g.deployment.lon_deg, g.deployment.lat_deg], [g.recovery.lon_deg, g.recovery.lat_deg]]);
   L.otherPlans = st.plan ? st.plan.plan.plans.slice(1).map((p, k) => {
-    const d = s.mission.fleet[k + 1]?.deployment;
-    return [...(d ? [[d.lon_deg, d.lat_deg]] : []), ...p.waypoints.map((w) => [w.lon_deg, w.lat_deg])];
+    const g = s.mission.fleet[k + 1];
+    const ends = (/** @type {{lon_deg: number, lat_deg: number} | undefined} */ e) => (e ? [[e.lon_deg, e.lat_deg]] : []);
+    return [...ends(g?.deployment), ...p.waypoints.map((w) => [w.lon_deg, w.lat_deg]), ...ends(g?.recovery)];
   }) : [];
 }
 

@@ -458,7 +458,7 @@ impl WebExperiment {
             .plans
             .iter()
             .zip(&mission.fleet)
-            .map(|(p, g)| p.budget(g.deployment, g.vehicle.speed_mps, mission.clock.horizon_s))
+            .map(|(p, g)| p.budget(g.deployment, g.recovery, g.vehicle.speed_mps, mission.clock.horizon_s))
             .collect::<Result<Vec<_>, _>>()
             .map_err(js)?;
         Ok(

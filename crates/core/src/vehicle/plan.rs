@@ -207,15 +207,16 @@ impl Plan {
 }
 
 /// What a plan asks of its glider before any current helps or hinders: the route's length
-/// from the deployment through every waypoint, and the time that takes through still
-/// water at the vehicle's speed, dwells included (surfacings are not counted). The
+/// from the deployment through every waypoint and home to the recovery point (the engine
+/// homes there after the last waypoint), and the time that takes through still water at
+/// the vehicle's speed, dwells included (surfacings are not counted). The
 /// route's own preflight, beside [`crate::vehicle::mission::GliderPreflight`], which is
 /// the straight line's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RouteBudget {
     /// Glider id.
     pub glider_id: String,
-    /// Geodesic length of deployment → waypoint 1 → … → the last waypoint (km).
+    /// Geodesic length of deployment → waypoint 1 → … → the last waypoint → recovery (km).
     pub route_km: f64,
     /// Route length / through-water speed + dwells: the no-current time of this route (h).
     pub still_water_h: f64,
@@ -225,7 +226,8 @@ pub struct RouteBudget {
 }
 
 impl Plan {
-    /// The budget of this plan for `glider` in a mission of `horizon_s`.
+    /// The budget of this plan for a glider deployed at `deployment` and recovered at
+    /// `recovery`, in a mission of `horizon_s`.
     ///
     /// ```
     /// use glider_core::foundation::geo::GeoPoint;
@@ -235,13 +237,24 @@ impl Plan {
     /// let at = |lon, lat| Waypoint::at(GeoPoint::new(lon, lat), &d);
     /// let plan = Plan { glider_id: "g1".into(), waypoints: vec![at(0.0, 0.0), at(0.0, 1.0), at(1.0, 1.0)],
     ///     provenance: PlanProvenance { planner: "manual".into(), version: "1".into(), seed: 0, params: serde_json::Value::Null } };
-    /// // From (0, 0): 110.574 km north along the meridian, then 111.302 km east along 1° N.
-    /// let b = plan.budget(GeoPoint::new(0.0, 0.0), 0.5, 3600.0 * 200.0).unwrap();
+    /// // From (0, 0): 110.574 km north along the meridian, then 111.302 km east along 1° N,
+    /// // ending at the recovery point.
+    /// let (start, home) = (GeoPoint::new(0.0, 0.0), GeoPoint::new(1.0, 1.0));
+    /// let b = plan.budget(start, home, 0.5, 3600.0 * 200.0).unwrap();
     /// assert!((b.route_km - 221.876).abs() < 0.01, "{}", b.route_km);
     /// assert!((b.still_water_h - 221_876.0 / 0.5 / 3600.0).abs() < 0.01);
     /// assert!((b.slack_h - (200.0 - b.still_water_h)).abs() < 1e-9);
+    /// // Recovered back at the start: the 156.9 km geodesic home from (1, 1) counts too.
+    /// let back = plan.budget(start, start, 0.5, 3600.0 * 200.0).unwrap();
+    /// assert!((back.route_km - 221.876 - 156.900).abs() < 0.01, "{}", back.route_km);
     /// ```
-    pub fn budget(&self, deployment: GeoPoint, speed_mps: f64, horizon_s: f64) -> Result<RouteBudget, PlanError> {
+    pub fn budget(
+        &self,
+        deployment: GeoPoint,
+        recovery: GeoPoint,
+        speed_mps: f64,
+        horizon_s: f64,
+    ) -> Result<RouteBudget, PlanError> {
         let mut route_m = 0.0;
         let mut dwell_s = 0.0;
         let mut from = deployment.to_lonlat("deployment").map_err(|e| PlanError::BadWaypoint {
@@ -259,6 +272,12 @@ impl Plan {
             dwell_s += w.dwell_s;
             from = to;
         }
+        let home = recovery.to_lonlat("recovery").map_err(|e| PlanError::BadWaypoint {
+            glider: self.glider_id.clone(),
+            index: self.waypoints.len(),
+            reason: e.to_string(),
+        })?;
+        route_m += inverse(from, home).map(|g| g.distance_m).unwrap_or(0.0);
         let still_water_s = route_m / speed_mps + dwell_s;
         Ok(RouteBudget {
             glider_id: self.glider_id.clone(),
