@@ -16,6 +16,7 @@ mod mission;
 mod outside;
 mod pilot_files;
 mod planner_view;
+mod report;
 mod verify;
 mod view_netcdf;
 
@@ -85,6 +86,9 @@ enum Command {
     /// Write a plan as a Slocum goto_l10.ma and a Seaglider targets file per glider
     /// (positions in DDDMM.MMMM), read back before they are written.
     PilotFiles(pilot_files::PilotArgs),
+    /// Write one self-contained HTML report (tables, forest plots, skill against distance,
+    /// who ranks first) of a bench output folder; it opens offline.
+    Report(report::ReportArgs),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.
     Compare(verify::CompareArgs),
@@ -157,5 +161,6 @@ fn main() -> Result<()> {
         Command::Compare(args) => verify::compare(&args),
         Command::PlannerView(args) => planner_view::planner_view(&args),
         Command::PilotFiles(args) => pilot_files::pilot_files(&args),
+        Command::Report(args) => report::report(&args),
     }
 }

@@ -721,3 +721,37 @@ fn a_plan_becomes_a_slocum_goto_list_and_seaglider_targets() {
         "the last target holds: {targets}"
     );
 }
+
+#[test]
+fn report_names_what_a_folder_lacks() {
+    let dir = temp_dir("report-empty");
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = glider_range(&[
+        "report",
+        dir.to_str().unwrap(),
+        "--out",
+        dir.join("r.html").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("batch.json") && e.contains("bench output folder"), "{e}");
+    // A summary.csv cut short is refused by line.
+    for (name, text) in [
+        ("batch.json", "{\"planners\": []}"),
+        ("stats.json", "{\"families\": []}"),
+    ] {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    std::fs::write(dir.join("summary.csv"), "episode,planner,dive\ncsf,direct\n").unwrap();
+    let o = glider_range(&[
+        "report",
+        dir.to_str().unwrap(),
+        "--out",
+        dir.join("r.html").to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).contains("summary.csv line 2 has 2 fields, the header 3"),
+        "{}",
+        stderr(&o)
+    );
+}
