@@ -58,6 +58,10 @@ pub struct BenchArgs {
     /// Seconds an outside planner may take to answer one call.
     #[arg(long, default_value_t = 10.0)]
     planner_timeout: f64,
+    /// Threads for the built-in planners' missions (0: every core); the files are the same
+    /// at any count.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 /// Arguments of `bench-fidelity`.
@@ -69,6 +73,9 @@ pub struct FidelityArgs {
     /// Seeds, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
     seeds: Vec<u64>,
+    /// Threads for the missions (0: every core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 /// Arguments of `bench-mission`.
@@ -119,7 +126,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         );
     }
     let start = Instant::now();
-    let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside)?;
+    let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside, threads(args.threads))?;
     let elapsed = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut summary = format!("{SUMMARY_HEADER}\n");
@@ -209,56 +216,106 @@ fn load(episode_ids: &[String]) -> Result<Vec<(&str, Episode)>> {
         .collect()
 }
 
+/// Threads for the built-in planners' missions: `--threads`, or every core for 0.
+fn threads(requested: usize) -> usize {
+    if requested > 0 {
+        requested
+    } else {
+        std::thread::available_parallelism().map_or(1, usize::from)
+    }
+}
+
+fn label(case: &Case<'_>, tier: FlightTier) -> String {
+    format!(
+        "{} {} seed {} {} {}",
+        case.episode,
+        case.planner,
+        case.seed,
+        case.dive.name(),
+        tier.name()
+    )
+}
+
 /// Runs every case at a tier, with a progress bar: the cases that ran with their results,
-/// and a line for each case whose outside planner failed (the batch goes on without it).
+/// in the matrix's order, and a line for each case whose outside planner failed (the batch
+/// goes on without it). Outside planners are asked one case at a time (one process each);
+/// the built-in planners' missions are pure and deterministic, so they are spread over
+/// `threads` threads, each result landing in its case's place: the files are the same at
+/// any thread count.
 #[allow(clippy::type_complexity)]
 fn run_cases<'a>(
     loaded: &[(&str, Episode)],
     cases: &[Case<'a>],
     tier: FlightTier,
     outside: &mut OutsidePlanners,
+    threads: usize,
 ) -> Result<(Vec<Case<'a>>, Vec<MissionResult>, Vec<String>)> {
     let bar = indicatif::ProgressBar::new(cases.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let (mut ran, mut results, mut failures) = (Vec::new(), Vec::with_capacity(cases.len()), Vec::new());
-    for case in cases {
-        let label = format!(
-            "{} {} seed {} {} {}",
-            case.episode,
-            case.planner,
-            case.seed,
-            case.dive.name(),
-            tier.name()
-        );
-        bar.set_message(label.clone());
-        let episode = &loaded
+    let episode_of = |case: &Case<'_>| -> Result<&Episode> {
+        Ok(&loaded
             .iter()
             .find(|(id, _)| *id == case.episode)
             .context("episode loaded")?
-            .1;
-        if outside.has(case.planner) {
-            let options = RunOptions {
-                dive: Some(case.dive),
-                flight: Some(tier),
-                ..RunOptions::default()
-            };
-            match outside.run_case(episode, case, options) {
-                Ok(r) => {
-                    ran.push(*case);
-                    results.push(r);
-                }
-                Err(e) => failures.push(format!("{label}: {e:#}")),
-            }
-        } else {
-            results.push(benchmark::run_case_at(episode, case, tier).with_context(|| label)?);
-            ran.push(*case);
+            .1)
+    };
+    let mut slots: Vec<Option<MissionResult>> = (0..cases.len()).map(|_| None).collect();
+    let mut failures = Vec::new();
+    let asked: Vec<usize> = (0..cases.len()).filter(|&k| outside.has(cases[k].planner)).collect();
+    for &k in &asked {
+        let case = &cases[k];
+        bar.set_message(label(case, tier));
+        let options = RunOptions {
+            dive: Some(case.dive),
+            flight: Some(tier),
+            ..RunOptions::default()
+        };
+        match outside.run_case(episode_of(case)?, case, options) {
+            Ok(r) => slots[k] = Some(r),
+            Err(e) => failures.push(format!("{}: {e:#}", label(case, tier))),
         }
         bar.inc(1);
     }
+    let built_in: Vec<usize> = (0..cases.len()).filter(|&k| !outside.has(cases[k].planner)).collect();
+    let workers = threads.clamp(1, built_in.len().max(1));
+    bar.set_message(format!("built-in planners on {workers} threads"));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::with_capacity(built_in.len()));
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| {
+                while let Some(&k) = built_in.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                    let case = &cases[k];
+                    let r = episode_of(case)
+                        .and_then(|e| benchmark::run_case_at(e, case, tier).with_context(|| label(case, tier)));
+                    bar.inc(1);
+                    if let Ok(mut d) = done.lock() {
+                        d.push((k, r));
+                    }
+                }
+            });
+        }
+    });
+    let mut done = done
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("a benchmark thread panicked"))?;
+    if done.len() != built_in.len() {
+        bail!(
+            "a benchmark thread stopped early ({} of {} missions)",
+            done.len(),
+            built_in.len()
+        );
+    }
+    // The first failing case in matrix order, whatever thread met it first.
+    done.sort_by_key(|(k, _)| *k);
+    for (k, r) in done {
+        slots[k] = Some(r?);
+    }
     bar.finish_and_clear();
+    let (ran, results) = cases.iter().zip(slots).filter_map(|(c, r)| Some((*c, r?))).unzip();
     Ok((ran, results, failures))
 }
 
@@ -278,6 +335,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
             &cases,
             tier,
             &mut OutsidePlanners::parse(&[], Duration::ZERO, PathBuf::new())?,
+            threads(args.threads),
         )?;
         let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
         let clean = rows

@@ -203,15 +203,22 @@ fn a_plan_across_land_is_refused_then_flown_on_request() {
 }
 
 #[test]
-fn the_benchmark_reruns_to_a_byte_identical_summary() {
+fn the_benchmark_reruns_to_a_byte_identical_summary_at_any_thread_count() {
     let (a, b) = (temp_dir("bench-a"), temp_dir("bench-b"));
-    for dir in [&a, &b] {
-        let o = glider_range(&["bench", "--out", dir.to_str().unwrap()]);
+    for (dir, threads) in [(&a, "1"), (&b, "3")] {
+        let o = glider_range(&["bench", "--threads", threads, "--out", dir.to_str().unwrap()]);
         assert!(o.status.success(), "{}", stderr(&o));
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(
             text.contains("54/54 completed and recovered with zero hard violations"),
             "{text}"
+        );
+    }
+    for file in ["dataset.jsonl", "stats.json", "batch.json"] {
+        assert_eq!(
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+            "{file}"
         );
     }
     let summary = std::fs::read(a.join("summary.csv")).unwrap();
