@@ -18,6 +18,8 @@ venv="$(tests/gliderflight/venv.sh)"
 work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
 # netCDF4-python (netCDF-C) reads the planner view's NetCDF copy; no shared data needed.
 "$venv/bin/python" tests/gliderflight/check_view_netcdf.py "$bin" "$work/planner-view"
+# netCDF4-python reads a run's CF trajectory file back against its track.csv.
+"$venv/bin/python" tests/gliderflight/check_trajectory_netcdf.py "$bin" "$work/trajectory"
 # NumPy and SciPy recompute the benchmark's statistics (stats.json) from its summary.csv.
 "$venv/bin/python" tests/gliderflight/check_stats.py "$bin" "$work/stats"
 if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/gliderflight"; then

@@ -145,9 +145,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 case.dive.name()
             ));
             std::fs::create_dir_all(&dir)?;
-            for f in r.export()? {
-                std::fs::write(dir.join(f.name), &f.bytes)?;
-            }
+            crate::mission::write_result(r, &dir)?;
         }
     }
     std::fs::write(out.join("summary.csv"), summary)?;

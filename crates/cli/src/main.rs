@@ -17,6 +17,7 @@ mod outside;
 mod pilot_files;
 mod planner_view;
 mod report;
+mod trajectory_netcdf;
 mod verify;
 mod view_netcdf;
 

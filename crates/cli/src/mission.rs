@@ -262,6 +262,10 @@ pub fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
         let path = out.join(f.name);
         std::fs::write(&path, &f.bytes).with_context(|| format!("writing {}", path.display()))?;
     }
+    // A copy of the trajectory for NetCDF readers, outside the checksummed bundle.
+    let nc = out.join(crate::trajectory_netcdf::TRAJECTORY_NETCDF_FILE);
+    std::fs::write(&nc, crate::trajectory_netcdf::write_trajectory_netcdf(result)?)
+        .with_context(|| format!("writing {}", nc.display()))?;
     Ok(())
 }
 
