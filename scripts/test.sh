@@ -29,7 +29,7 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 step "native tests (the Mission View's golden images render on lavapipe)"
 cargo test --workspace
 
-step "gliderflight 1.2.1, dbdreader 0.6.3, netCDF4 1.7.2 and SciPy 1.17.1 themselves (PyPI, pinned venv) against the CLI"
+step "gliderflight 1.2.1, dbdreader 0.6.3, netCDF4 1.7.2, SciPy 1.17.1, pyarrow 26.0.1 and the IOOS compliance checker 6.1.0 themselves (PyPI, pinned venv) against the CLI"
 cargo build -p glider_cli
 tests/gliderflight/run.sh "${CARGO_TARGET_DIR:-target}/debug/glider-range"
 

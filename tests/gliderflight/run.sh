@@ -20,6 +20,8 @@ work="${CARGO_TARGET_DIR:-target}/gliderflight-check"
 "$venv/bin/python" tests/gliderflight/check_view_netcdf.py "$bin" "$work/planner-view"
 # netCDF4-python reads a run's CF trajectory file back against its track.csv.
 "$venv/bin/python" tests/gliderflight/check_trajectory_netcdf.py "$bin" "$work/trajectory"
+# pyarrow reads the benchmark's Parquet tables against its CSV, JSON lines and artifacts.
+"$venv/bin/python" tests/gliderflight/check_parquet.py "$bin" "$work/parquet"
 # NumPy and SciPy recompute the benchmark's statistics (stats.json) from its summary.csv.
 "$venv/bin/python" tests/gliderflight/check_stats.py "$bin" "$work/stats"
 if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/gliderflight"; then

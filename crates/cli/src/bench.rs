@@ -46,6 +46,10 @@ pub struct BenchArgs {
     /// Also write every mission's artifacts to a subdirectory.
     #[arg(long)]
     artifacts: bool,
+    /// Do not write the Parquet tables (parquet/: missions, plans, trajectories,
+    /// observations, metrics).
+    #[arg(long)]
+    no_parquet: bool,
     /// Fly every mission at this flight tier.
     #[arg(long, value_parser = choices::flight(), default_value = "kinematic")]
     flight: FlightTier,
@@ -158,6 +162,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         )?;
     }
     let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
+    if !args.no_parquet {
+        crate::parquet_tables::write_tables(&out.join(crate::parquet_tables::PARQUET_DIR), &rows)?;
+    }
     report(&rows, elapsed);
     crate::batch::Batch {
         seeds: &drawn,

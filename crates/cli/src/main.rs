@@ -14,6 +14,7 @@ mod import;
 mod inspect;
 mod mission;
 mod outside;
+mod parquet_tables;
 mod pilot_files;
 mod planner_view;
 mod report;

@@ -214,7 +214,14 @@ fn the_benchmark_reruns_to_a_byte_identical_summary_at_any_thread_count() {
             "{text}"
         );
     }
-    for file in ["dataset.jsonl", "stats.json", "batch.json"] {
+    for file in [
+        "dataset.jsonl",
+        "stats.json",
+        "batch.json",
+        "parquet/missions.parquet",
+        "parquet/trajectories.parquet",
+        "parquet/observations.parquet",
+    ] {
         assert_eq!(
             std::fs::read(a.join(file)).unwrap(),
             std::fs::read(b.join(file)).unwrap(),
