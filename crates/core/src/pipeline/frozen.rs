@@ -33,6 +33,9 @@ pub enum BuildError {
     /// Unknown episode id.
     #[error("unknown episode `{0}`; available: csf, dse")]
     Unknown(String),
+    /// Unknown seeded family.
+    #[error("unknown family `{0}`; available: csf-seeded, dse-seeded")]
+    UnknownFamily(String),
     /// The source grid does not cover the mission window.
     #[error("the bathymetry grid does not cover the {0} mission window")]
     NotCovered(&'static str),
@@ -81,11 +84,85 @@ struct Design {
 /// provenance the importer recorded).
 pub fn build(id: &str, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     let design = match id {
-        "csf" => csf()?,
-        "dse" => dse()?,
+        "csf" => csf(&CsfKnobs::FROZEN)?,
+        "dse" => dse(&DseKnobs::FROZEN)?,
         _ => return Err(BuildError::Unknown(id.to_owned())),
     };
     assemble(design, source)
+}
+
+/// What a seeded ocean may change in the CSF design ([`crate::pipeline::families`] draws
+/// them); [`CsfKnobs::FROZEN`] is the frozen episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CsfKnobs {
+    /// The front's mean position across the shelf (m along its offshore direction); the jet
+    /// moves with it.
+    pub offset_m: f64,
+    /// Front half-width (m).
+    pub width_m: f64,
+    /// Offshore-minus-onshore contrast.
+    pub delta: f64,
+    /// Meander amplitude (m) and wavelength (m).
+    pub meander_amplitude_m: f64,
+    pub meander_wavelength_m: f64,
+    /// Factor on the jet's speed at every time, and a turn of its direction (degrees).
+    pub jet_scale: f64,
+    pub jet_turn_deg: f64,
+    /// The front generator's seed (meander phase, the prior's errors).
+    pub seed: u64,
+}
+
+impl CsfKnobs {
+    pub(crate) const FROZEN: Self = Self {
+        offset_m: 0.0,
+        width_m: 8000.0,
+        delta: 2.0,
+        meander_amplitude_m: 5000.0,
+        meander_wavelength_m: 50_000.0,
+        jet_scale: 1.0,
+        jet_turn_deg: 0.0,
+        seed: 20_240_601,
+    };
+}
+
+/// What a seeded ocean may change in the DSE design; [`DseKnobs::FROZEN`] is the frozen
+/// episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DseKnobs {
+    /// The eddy's starting centre moved east and north (m).
+    pub shift_east_m: f64,
+    pub shift_north_m: f64,
+    /// Factor on both layers' radii, and on both layers' speeds.
+    pub radius_scale: f64,
+    pub speed_scale: f64,
+    /// Temperature anomaly at the core.
+    pub amplitude: f64,
+    /// Westward drift (m/s, negative west).
+    pub drift_mps: f64,
+    /// The eddy generator's seed (the prior's misplacement).
+    pub seed: u64,
+}
+
+impl DseKnobs {
+    pub(crate) const FROZEN: Self = Self {
+        shift_east_m: 0.0,
+        shift_north_m: 0.0,
+        radius_scale: 1.0,
+        speed_scale: 1.0,
+        amplitude: 2.5,
+        drift_mps: -0.035,
+        seed: 20_240_602,
+    };
+}
+
+/// A CSF-geometry episode with `knobs` (the frozen one with [`CsfKnobs::FROZEN`]).
+pub(crate) fn build_csf(knobs: &CsfKnobs, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    assemble(csf(knobs)?, source)
+}
+
+/// A DSE-geometry episode with `knobs`.
+pub(crate) fn build_dse(knobs: &DseKnobs, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    assemble(dse(knobs)?, source)
 }
 
 pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
@@ -238,15 +315,22 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
     })
 }
 
-fn csf() -> Result<Design, BuildError> {
+fn csf(k: &CsfKnobs) -> Result<Design, BuildError> {
     let front_center = GeoPoint::new(-87.45, 29.62);
+    // The jet rides on the front: moved with it along the offshore direction (160°).
+    let (e, n) = crate::foundation::geo::metres_per_rad(crate::foundation::geo::rad_from_deg(front_center.lat_deg));
+    let offshore = crate::foundation::geo::rad_from_deg(160.0);
+    let jet_center = GeoPoint::new(
+        front_center.lon_deg + crate::foundation::geo::deg_from_rad(k.offset_m * libm::sin(offshore) / e),
+        front_center.lat_deg + crate::foundation::geo::deg_from_rad(k.offset_m * libm::cos(offshore) / n),
+    );
     let jet = |speed: f64, dir: f64| AnalyticCurrent::Sum {
         parts: vec![
             AnalyticCurrent::Jet {
-                center: front_center,
-                direction_deg: dir,
+                center: jet_center,
+                direction_deg: dir + k.jet_turn_deg,
                 width_m: 12_000.0,
-                max_speed_mps: speed,
+                max_speed_mps: speed * k.jet_scale,
                 depth_efold_m: Some(120.0),
             },
             AnalyticCurrent::Uniform {
@@ -267,17 +351,17 @@ fn csf() -> Result<Design, BuildError> {
         science: OsseSpec::of::<FrontGenerator>(&FrontParams {
             center: front_center,
             offshore_direction_deg: 160.0,
-            offset_m: 0.0,
-            width_m: 8000.0,
+            offset_m: k.offset_m,
+            width_m: k.width_m,
             mean: 27.0,
-            delta: 2.0,
+            delta: k.delta,
             vertical_gradient_per_m: -0.04,
             efold_depth_m: 60.0,
-            meander_amplitude_m: 5000.0,
-            meander_wavelength_m: 50_000.0,
+            meander_amplitude_m: k.meander_amplitude_m,
+            meander_wavelength_m: k.meander_wavelength_m,
             meander_speed_mps: 0.05,
             sigma_floor: 0.1,
-            seed: 20_240_601,
+            seed: k.seed,
         }),
         science_depths_m: vec![0.0, 10.0, 25.0, 50.0, 100.0, 200.0],
         lattice_depths_m: vec![5.0, 25.0, 60.0],
@@ -291,11 +375,16 @@ fn csf() -> Result<Design, BuildError> {
     })
 }
 
-fn dse() -> Result<Design, BuildError> {
+fn dse(k: &DseKnobs) -> Result<Design, BuildError> {
     // The eddy drifts west at 0.035 m/s (3 km/day), so its centre moves with the forcing times.
-    let drift = -0.035;
+    let drift = k.drift_mps;
     let center_at = |t: f64| {
-        let c0 = GeoPoint::new(-88.02, 28.78);
+        let start = GeoPoint::new(-88.02, 28.78);
+        let (e, n) = crate::foundation::geo::metres_per_rad(crate::foundation::geo::rad_from_deg(start.lat_deg));
+        let c0 = GeoPoint::new(
+            start.lon_deg + crate::foundation::geo::deg_from_rad(k.shift_east_m / e),
+            start.lat_deg + crate::foundation::geo::deg_from_rad(k.shift_north_m / n),
+        );
         let (e, _) = crate::foundation::geo::metres_per_rad(crate::foundation::geo::rad_from_deg(c0.lat_deg));
         GeoPoint::new(
             c0.lon_deg + crate::foundation::geo::deg_from_rad(drift * t / e),
@@ -305,15 +394,15 @@ fn dse() -> Result<Design, BuildError> {
     let eddy = |t: f64| AnalyticCurrent::Layered {
         upper: Box::new(AnalyticCurrent::GaussianEddy {
             center: center_at(t),
-            radius_m: 25_000.0,
-            max_speed_mps: 0.35,
+            radius_m: 25_000.0 * k.radius_scale,
+            max_speed_mps: 0.35 * k.speed_scale,
             anticlockwise: false,
             depth_efold_m: Some(200.0),
         }),
         lower: Box::new(AnalyticCurrent::GaussianEddy {
             center: center_at(t),
-            radius_m: 30_000.0,
-            max_speed_mps: 0.12,
+            radius_m: 30_000.0 * k.radius_scale,
+            max_speed_mps: 0.12 * k.speed_scale,
             anticlockwise: true,
             depth_efold_m: None,
         }),
@@ -331,15 +420,15 @@ fn dse() -> Result<Design, BuildError> {
         currents: FORCING_TIMES_S.map(eddy),
         science: OsseSpec::of::<EddyGenerator>(&EddyParams {
             center: center_at(0.0),
-            radius_m: 25_000.0,
-            amplitude: 2.5,
+            radius_m: 25_000.0 * k.radius_scale,
+            amplitude: k.amplitude,
             mean: 28.5,
             vertical_gradient_per_m: -0.035,
             efold_depth_m: 150.0,
             drift_u_mps: drift,
             drift_v_mps: 0.0,
             sigma_floor: 0.1,
-            seed: 20_240_602,
+            seed: k.seed,
         }),
         science_depths_m: vec![0.0, 25.0, 50.0, 100.0, 200.0, 400.0],
         lattice_depths_m: vec![10.0, 60.0, 150.0],

@@ -1,7 +1,7 @@
 //! Layer 6, the pipeline that ties the layers into experiments: episode packs and their
 //! preflight and planner view ([`episode`]), the plan-to-observation run ([`run`]) and its closed loop ([`closed_loop`]), the
 //! artifacts and fingerprint of a result ([`artifact`]), the experiment a user builds tab
-//! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]) and the
+//! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]) and their seeded families ([`families`]), the
 //! controlled benchmark ([`benchmark`]) with its statistics ([`stats`], [`comparison`]).
 
 pub mod artifact;
@@ -10,6 +10,7 @@ pub mod closed_loop;
 pub mod comparison;
 pub mod episode;
 pub mod experiment;
+pub mod families;
 pub mod frozen;
 pub mod run;
 pub mod stats;

@@ -1,0 +1,93 @@
+//! Seeded ocean families: the frozen CSF and DSE geometries (relief, window, deployment,
+//! recovery, mission, evaluator) with an ocean the seed draws, so a benchmark over many
+//! seeds measures planners over many oceans instead of flying one ocean many times. Each
+//! family's draws come from the seed's generator stream
+//! ([`crate::foundation::rng::Purpose::Generator`]), uniform on the ranges below, in this
+//! order; `U(a, b)` is `a + (b − a)·u` with `u` the stream's next uniform deviate.
+//!
+//! **`csf-seeded`** (the cross-shelf front of `csf`):
+//! 1. front offset across the shelf, `U(−8, 8)` km along its offshore direction (160°); the
+//!    front-parallel jet moves with it;
+//! 2. front half-width `U(5, 12)` km;
+//! 3. contrast Δ `U(1.2, 2.8)` °C;
+//! 4. meander amplitude `U(2, 8)` km and 5. wavelength `U(35, 70)` km;
+//! 6. the jet's speed at every time × `U(0.7, 1.3)` and 7. its direction turned `U(−15, 15)`°;
+//! 8. the front generator's seed (meander phase and the prior's errors): the stream's next
+//!    `u64`.
+//!
+//! **`dse-seeded`** (the depth-shear eddy of `dse`):
+//! 1. the eddy's starting centre moved `U(−12, 12)` km east and 2. `U(−12, 12)` km north;
+//! 3. both layers' radii × `U(0.75, 1.25)`; 4. both layers' speeds × `U(0.7, 1.3)`;
+//! 5. core anomaly `U(1.8, 3.2)` °C; 6. drift `U(−0.05, −0.02)` m/s (westward);
+//! 7. the eddy generator's seed (the prior's misplacement): the next `u64`.
+//!
+//! The frozen episodes are the families' centre values: `csf` has offset 0, half-width 8 km,
+//! Δ 2, meander 5 km × 50 km, the jet as drawn with factor 1 and no turn. A planner is given a
+//! seed derived from the ocean's ([`planner_seed`]), never the ocean's own, so that it cannot
+//! rebuild the truth from the family's formulas; with seeds drawn at run time
+//! (`--seeds random:N`) it cannot guess them either.
+
+use rand_chacha::rand_core::RngCore;
+
+use crate::foundation::rng::{self, Purpose};
+use crate::pipeline::episode::EpisodePack;
+use crate::pipeline::frozen::{BuildError, CsfKnobs, DseKnobs, build_csf, build_dse};
+use crate::world::bathymetry::Bathymetry;
+
+/// The seeded families, by id.
+pub const FAMILIES: [&str; 2] = ["csf-seeded", "dse-seeded"];
+
+fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
+    a + (b - a) * rng::uniform(rng)
+}
+
+/// The family `family`'s episode for ocean seed `seed`, built from the imported Gulf
+/// relief as the frozen episodes are.
+pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    let mut r = rng::stream(seed, Purpose::Generator);
+    let mut pack = match family {
+        "csf-seeded" => {
+            let k = CsfKnobs {
+                offset_m: u(&mut r, -8000.0, 8000.0),
+                width_m: u(&mut r, 5000.0, 12_000.0),
+                delta: u(&mut r, 1.2, 2.8),
+                meander_amplitude_m: u(&mut r, 2000.0, 8000.0),
+                meander_wavelength_m: u(&mut r, 35_000.0, 70_000.0),
+                jet_scale: u(&mut r, 0.7, 1.3),
+                jet_turn_deg: u(&mut r, -15.0, 15.0),
+                seed: r.next_u64(),
+            };
+            build_csf(&k, source)?
+        }
+        "dse-seeded" => {
+            let k = DseKnobs {
+                shift_east_m: u(&mut r, -12_000.0, 12_000.0),
+                shift_north_m: u(&mut r, -12_000.0, 12_000.0),
+                radius_scale: u(&mut r, 0.75, 1.25),
+                speed_scale: u(&mut r, 0.7, 1.3),
+                amplitude: u(&mut r, 1.8, 3.2),
+                drift_mps: u(&mut r, -0.05, -0.02),
+                seed: r.next_u64(),
+            };
+            build_dse(&k, source)?
+        }
+        other => return Err(BuildError::UnknownFamily(other.to_owned())),
+    };
+    pack.id = family.to_owned();
+    // Not the seed: the pack travels further than the batch's own record.
+    pack.title = format!("{} — a seeded ocean", pack.title);
+    Ok(pack)
+}
+
+/// The seed a planner is given for ocean seed `seed`: the seed's planner stream's first
+/// draw, so the ocean's seed cannot be read back from it.
+///
+/// ```
+/// use glider_core::pipeline::families::planner_seed;
+/// assert_eq!(planner_seed(7), planner_seed(7));
+/// assert_ne!(planner_seed(7), 7);
+/// assert!(planner_seed(7) < 1 << 63);
+/// ```
+pub fn planner_seed(seed: u64) -> u64 {
+    rng::stream(seed, Purpose::Planner).next_u64() >> 1
+}
