@@ -9,9 +9,118 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use glider_core::foundation::canonical::to_canonical_file;
 use glider_core::pipeline::artifact::MissionResult;
-use glider_core::pipeline::benchmark::{BENCHMARK_VERSION, Case};
+use glider_core::pipeline::benchmark::{self, BENCHMARK_VERSION, Case};
 use glider_core::pipeline::comparison::{Comparison, compare};
+use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::families;
 use glider_core::pipeline::stats::Bootstrap;
+use glider_core::planning::planners;
+
+/// Which matrix a batch flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Preset {
+    /// The design paper's 54 missions on the frozen episodes; strict.
+    Paper,
+    /// Seeded ocean families × every built-in planner × seeds, fixed dive.
+    Robust,
+}
+
+impl Preset {
+    /// Its name in batch.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::Robust => "robust",
+        }
+    }
+
+    /// Seeds when `--seeds` is not given.
+    pub fn default_seeds(self) -> &'static str {
+        match self {
+            Preset::Paper => "1,2,3",
+            Preset::Robust => "1..30",
+        }
+    }
+
+    /// Episodes (paper) or families (robust) when `--episodes` is not given.
+    pub fn default_episodes(self) -> Vec<String> {
+        let ids: &[&str] = match self {
+            Preset::Paper => &glider_core::pipeline::frozen::EPISODES,
+            Preset::Robust => &families::FAMILIES,
+        };
+        ids.iter().map(|s| (*s).to_owned()).collect()
+    }
+
+    /// The episodes the matrix flies: the frozen ones by id, or one per family and seed.
+    pub fn load(self, ids: &[String], seeds: &[u64]) -> Result<Vec<Loaded>> {
+        if self == Preset::Paper {
+            return ids
+                .iter()
+                .map(|id| {
+                    Ok(Loaded {
+                        id: id.clone(),
+                        seed: None,
+                        episode: crate::episodes::load(id)?,
+                    })
+                })
+                .collect();
+        }
+        let relief = glider_formats::builtin::source_relief()?;
+        let mut loaded = Vec::with_capacity(ids.len() * seeds.len());
+        for id in ids {
+            for &seed in seeds {
+                let pack = families::build(id, seed, &relief)?;
+                loaded.push(Loaded {
+                    id: id.clone(),
+                    seed: Some(seed),
+                    episode: Episode::from_pack(pack)?,
+                });
+            }
+        }
+        Ok(loaded)
+    }
+
+    /// The cases: the paper's matrix (with outside planners on its fixed-dive cases), or
+    /// the robust one over every built-in planner and then the outside ones.
+    pub fn matrix<'a>(self, ids: &'a [String], seeds: &[u64], extra: &[&'a str]) -> Vec<Case<'a>> {
+        let ids: Vec<&'a str> = ids.iter().map(String::as_str).collect();
+        match self {
+            Preset::Paper => benchmark::matrix_with(&ids, seeds, extra),
+            Preset::Robust => {
+                let planners: Vec<&'a str> = planners::built_in()
+                    .iter()
+                    .map(|p| p.id())
+                    .chain(extra.iter().copied())
+                    .collect();
+                benchmark::robust_matrix(&ids, seeds, &planners)
+            }
+        }
+    }
+}
+
+/// An episode a batch flies: a frozen one (any seed), or a family's for one ocean seed.
+pub struct Loaded {
+    /// Episode or family id.
+    pub id: String,
+    /// The ocean seed, for a family's episode.
+    pub seed: Option<u64>,
+    /// The episode.
+    pub episode: Episode,
+}
+
+impl Loaded {
+    /// The case as its planner is given it: on a seeded ocean the planner's seed is derived
+    /// from the ocean's ([`families::planner_seed`]), so it cannot rebuild the truth.
+    pub fn planners_case<'a>(&self, case: &Case<'a>) -> Case<'a> {
+        match self.seed {
+            Some(s) => Case {
+                seed: families::planner_seed(s),
+                ..*case
+            },
+            None => *case,
+        }
+    }
+}
 
 /// The seeds of a batch and where they came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,6 +199,8 @@ fn draw(n: usize) -> Result<Vec<u64>> {
 
 /// The batch's own record, written as `batch.json`.
 pub struct Batch<'a> {
+    /// The preset.
+    pub preset: Preset,
     /// The seeds.
     pub seeds: &'a Seeds,
     /// Episode ids.
@@ -109,6 +220,7 @@ impl Batch<'_> {
     pub fn write(&self, out: &Path, rows: &[(Case<'_>, &MissionResult)]) -> Result<Comparison> {
         let record = serde_json::json!({
             "benchmark_version": BENCHMARK_VERSION,
+            "preset": self.preset.name(),
             "seeds": self.seeds.seeds,
             "seed_source": self.seeds.source,
             "episodes": self.episodes,
@@ -135,7 +247,7 @@ fn print_skill(stats: &Comparison) {
         stats.resamples, stats.baseline
     );
     println!(
-        "{:<14} {:<17} {:>3} {:>27} {:>30} {:>5} {:>7}",
+        "{:<18} {:<17} {:>3} {:>27} {:>30} {:>5} {:>7}",
         "family", "planner", "n", "mean [interval]", "minus baseline [interval]", "wins", "P(1st)"
     );
     for f in &stats.families {
@@ -158,13 +270,13 @@ fn print_skill(stats: &Comparison) {
             });
             let first = r.p_first.map_or("—".into(), |p| format!("{p:.3}"));
             println!(
-                "{:<14} {:<17} {:>3} {mean:>27} {diff:>30} {wins:>5} {first:>7}",
+                "{:<18} {:<17} {:>3} {mean:>27} {diff:>30} {wins:>5} {first:>7}",
                 f.family, r.planner, r.n
             );
         }
         if let Some(tau) = t.kendall_tau_mean {
             println!(
-                "{:<14} rank stability: mean Kendall τ-b of each seed's ranking against the means' {tau:.3} over {} seeds",
+                "{:<18} rank stability: mean Kendall τ-b of each seed's ranking against the means' {tau:.3} over {} seeds",
                 f.family, t.complete_seeds
             );
         }

@@ -12,12 +12,12 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::{self, Case, SUMMARY_HEADER};
-use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::run::{RunOptions, run_planner};
 use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::vehicle::mission::DivePreset;
 
+use crate::batch::Loaded;
 use crate::outside::OutsidePlanners;
 use crate::{choices, episodes};
 
@@ -27,13 +27,24 @@ pub struct BenchArgs {
     /// Output directory for summary.csv and dataset.jsonl.
     #[arg(long)]
     out: PathBuf,
-    /// Episodes, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "csf,dse")]
-    episodes: Vec<String>,
+    /// `paper`: the design paper's 54-mission matrix on the frozen episodes (strict: a
+    /// mission that is not clean fails the command). `robust`: seeded ocean families ×
+    /// every built-in planner × many seeds, where a failed mission is an outcome.
+    #[arg(long, value_enum, default_value = "paper")]
+    preset: crate::batch::Preset,
+    /// Episodes (paper: default csf,dse) or families (robust: default
+    /// csf-seeded,dse-seeded), comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    episodes: Option<Vec<String>>,
     /// Seeds: a list (`1,2,3`), an inclusive range (`1..30`) or `random:N`, N seeds drawn
-    /// at run time (recorded in batch.json), so no planner can be tuned to them.
-    #[arg(long, default_value = "1,2,3")]
-    seeds: String,
+    /// at run time (recorded in batch.json), so no planner can be tuned to them. Default:
+    /// 1,2,3 (paper), 1..30 (robust).
+    #[arg(long)]
+    seeds: Option<String>,
+    /// Fail the command when any mission is not completed and recovered without a hard
+    /// violation (always so for the paper preset).
+    #[arg(long)]
+    fail_on_violation: bool,
     /// The planner every other is paired against in stats.json.
     #[arg(long, default_value = "direct")]
     baseline: String,
@@ -94,7 +105,8 @@ pub struct MissionArgs {
 /// `out/summary.csv` and `out/dataset.jsonl`.
 pub fn run(args: &BenchArgs) -> Result<()> {
     let (out, artifacts, tier) = (args.out.as_path(), args.artifacts, args.flight);
-    let drawn = crate::batch::parse_seeds(&args.seeds)?;
+    let preset = args.preset;
+    let drawn = crate::batch::parse_seeds(args.seeds.as_deref().unwrap_or(preset.default_seeds()))?;
     let seeds = &drawn.seeds;
     if drawn.source == "random" {
         let list: Vec<String> = seeds.iter().map(u64::to_string).collect();
@@ -103,8 +115,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if args.resamples == 0 {
         bail!("--resamples must be at least 1");
     }
-    let loaded = load(&args.episodes)?;
-    let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
+    let episode_ids = args.episodes.clone().unwrap_or_else(|| preset.default_episodes());
+    let loaded = preset.load(&episode_ids, seeds)?;
     if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
         bail!("--planner-timeout must be a positive number of seconds");
     }
@@ -115,7 +127,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     )?;
     let names: Vec<String> = outside.names().into_iter().map(str::to_owned).collect();
     let extra: Vec<&str> = names.iter().map(String::as_str).collect();
-    let all = benchmark::matrix_with(&ids, seeds, &extra);
+    let all = preset.matrix(&episode_ids, seeds, &extra);
     let mut planner_ids: Vec<String> = Vec::new();
     for c in &all {
         if !planner_ids.iter().any(|p| p == c.planner) {
@@ -131,6 +143,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let start = Instant::now();
     let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside, threads(args.threads))?;
+    let strict = args.fail_on_violation || preset == crate::batch::Preset::Paper;
     let elapsed = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut summary = format!("{SUMMARY_HEADER}\n");
@@ -167,8 +180,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     report(&rows, elapsed);
     crate::batch::Batch {
+        preset,
         seeds: &drawn,
-        episodes: &args.episodes,
+        episodes: &episode_ids,
         planners: planner_ids,
         tier: tier.name(),
         baseline: &args.baseline,
@@ -198,27 +212,28 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         })
         .map(|(c, _)| format!("{} {} seed {} {}", c.episode, c.planner, c.seed, c.dive.name()))
         .collect();
-    if !failed.is_empty() {
+    if !failed.is_empty() && !strict {
+        // An outcome, not an error: the rows are in summary.csv and the statistics.
+        println!(
+            "{} of {} missions did not complete and recover cleanly (outcomes, in summary.csv): {}",
+            failed.len(),
+            rows.len(),
+            failed.join("; ")
+        );
+    } else if !failed.is_empty() {
         bail!(
             "{} missions did not complete and recover cleanly: {}",
             failed.len(),
             failed.join("; ")
         );
     }
-    if !planner_failures.is_empty() {
+    if !planner_failures.is_empty() && strict {
         bail!(
             "{} missions had no plan from their outside planner (planner-failures.txt)",
             planner_failures.len()
         );
     }
     Ok(())
-}
-
-fn load(episode_ids: &[String]) -> Result<Vec<(&str, Episode)>> {
-    episode_ids
-        .iter()
-        .map(|id| Ok((id.as_str(), episodes::load(id)?)))
-        .collect()
 }
 
 /// Threads for the built-in planners' missions: `--threads`, or every core for 0.
@@ -249,7 +264,7 @@ fn label(case: &Case<'_>, tier: FlightTier) -> String {
 /// any thread count.
 #[allow(clippy::type_complexity)]
 fn run_cases<'a>(
-    loaded: &[(&str, Episode)],
+    loaded: &[Loaded],
     cases: &[Case<'a>],
     tier: FlightTier,
     outside: &mut OutsidePlanners,
@@ -260,12 +275,11 @@ fn run_cases<'a>(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let episode_of = |case: &Case<'_>| -> Result<&Episode> {
-        Ok(&loaded
+    let episode_of = |case: &Case<'_>| -> Result<&Loaded> {
+        loaded
             .iter()
-            .find(|(id, _)| *id == case.episode)
-            .context("episode loaded")?
-            .1)
+            .find(|l| l.id == case.episode && l.seed.is_none_or(|s| s == case.seed))
+            .context("episode loaded")
     };
     let mut slots: Vec<Option<MissionResult>> = (0..cases.len()).map(|_| None).collect();
     let mut failures = Vec::new();
@@ -278,7 +292,8 @@ fn run_cases<'a>(
             flight: Some(tier),
             ..RunOptions::default()
         };
-        match outside.run_case(episode_of(case)?, case, options) {
+        let l = episode_of(case)?;
+        match outside.run_case(&l.episode, &l.planners_case(case), options) {
             Ok(r) => slots[k] = Some(r),
             Err(e) => failures.push(format!("{}: {e:#}", label(case, tier))),
         }
@@ -294,8 +309,10 @@ fn run_cases<'a>(
             s.spawn(|| {
                 while let Some(&k) = built_in.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
                     let case = &cases[k];
-                    let r = episode_of(case)
-                        .and_then(|e| benchmark::run_case_at(e, case, tier).with_context(|| label(case, tier)));
+                    let r = episode_of(case).and_then(|l| {
+                        benchmark::run_case_at(&l.episode, &l.planners_case(case), tier)
+                            .with_context(|| label(case, tier))
+                    });
                     bar.inc(1);
                     if let Ok(mut d) = done.lock() {
                         d.push((k, r));
@@ -329,8 +346,8 @@ fn run_cases<'a>(
 /// distance, recovery and pump work per tier.
 pub fn fidelity(args: &FidelityArgs) -> Result<()> {
     let seeds = &args.seeds;
-    let loaded = load(&args.episodes)?;
-    let ids: Vec<&str> = loaded.iter().map(|(id, _)| *id).collect();
+    let loaded = crate::batch::Preset::Paper.load(&args.episodes, seeds)?;
+    let ids: Vec<&str> = loaded.iter().map(|l| l.id.as_str()).collect();
     let cases = benchmark::matrix(&ids, seeds);
     let mut by_tier = Vec::new();
     for tier in FlightTier::ALL {
@@ -440,21 +457,25 @@ fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) {
     );
     println!("\nFixed-dive means over seeds");
     println!(
-        "{:<8} {:<15} {:>5} {:>14} {:>10} {:>12}",
-        "episode", "method", "runs", "distance (km)", "S_rec", "recovery (h)"
+        "{:<10} {:<17} {:>5} {:>14} {:>10} {:>9} {:>12}",
+        "episode", "method", "runs", "distance (km)", "S_rec", "recovered", "recovery (h)"
     );
     for m in benchmark::method_means(rows) {
         println!(
-            "{:<8} {:<15} {:>5} {:>14.3} {:>10.6} {:>12.2}",
-            m.episode, m.planner, m.runs, m.distance_km, m.skill, m.recovery_h
+            "{:<10} {:<17} {:>5} {:>14.3} {:>10.6} {:>9} {:>12.2}",
+            m.episode, m.planner, m.runs, m.distance_km, m.skill, m.recovered, m.recovery_h
         );
+    }
+    let effects = benchmark::dive_effects(rows);
+    if effects.is_empty() {
+        return;
     }
     println!("\nDive policy: deep minus shallow, mean over matched seeds");
     println!(
         "{:<8} {:<15} {:>5} {:>12} {:>13} {:>10} {:>14} {:>10}",
         "episode", "method", "pairs", "Δmax depth", "Δmean depth", "Δaccepted", "Δdistance (km)", "ΔS_rec"
     );
-    for e in benchmark::dive_effects(rows) {
+    for e in effects {
         println!(
             "{:<8} {:<15} {:>5} {:>10.1} m {:>11.1} m {:>10.1} {:>14.3} {:>10.5}",
             e.episode, e.planner, e.pairs, e.max_depth_m, e.mean_depth_m, e.accepted, e.distance_km, e.skill

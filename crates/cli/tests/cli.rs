@@ -769,3 +769,65 @@ fn report_names_what_a_folder_lacks() {
         stderr(&o)
     );
 }
+
+#[test]
+fn the_robust_preset_flies_seeded_oceans_and_a_failed_mission_is_an_outcome() {
+    let dir = temp_dir("bench-robust");
+    let args = |out: &str| -> Vec<String> {
+        [
+            "bench",
+            "--preset",
+            "robust",
+            "--episodes",
+            "dse-seeded",
+            "--seeds",
+            "1..3",
+            "--out",
+            out,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let out = dir.to_str().unwrap();
+    let o = glider_range(&args(out).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "a robust batch exits 0: {}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("did not complete and recover cleanly (outcomes"),
+        "{text}"
+    );
+    let batch: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("batch.json")).unwrap()).unwrap();
+    let planners = glider_core::planning::planners::built_in().len() as u64;
+    assert_eq!(
+        (batch["preset"].as_str(), batch["missions"].as_u64()),
+        (Some("robust"), Some(3 * planners))
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<&str>> = summary.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert!(
+        rows.iter().any(|r| r[col("planner")] == "adaptive-science"),
+        "every built-in planner flies"
+    );
+    // Each seed draws its own ocean: direct's skill differs from seed to seed.
+    let direct: Vec<&str> = rows
+        .iter()
+        .filter(|r| r[col("planner")] == "direct")
+        .map(|r| r[col("skill")])
+        .collect();
+    assert_eq!(direct.len(), 3);
+    assert!(direct[0] != direct[1] && direct[1] != direct[2], "{direct:?}");
+    // The planner was given a seed derived from the ocean's, never the ocean's own.
+    let dataset = std::fs::read_to_string(dir.join("dataset.jsonl")).unwrap();
+    let first: serde_json::Value = serde_json::from_str(dataset.lines().next().unwrap()).unwrap();
+    assert_eq!(
+        first["planner"]["seed"].as_u64(),
+        Some(glider_core::pipeline::families::planner_seed(1))
+    );
+    // The same batch, strict, fails on the same missions.
+    let mut strict = args(dir.join("strict").to_str().unwrap());
+    strict.push("--fail-on-violation".into());
+    let o = glider_range(&strict.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(!o.status.success() && stderr(&o).contains("did not complete and recover cleanly"));
+}

@@ -74,6 +74,25 @@ pub fn matrix_with<'a>(episodes: &[&'a str], seeds: &[u64], extra: &[&'a str]) -
     cases
 }
 
+/// The robust matrix: per family, every planner of `planners` (the built-ins, then outside
+/// ones) × every seed, fixed dive, planner-major then seed.
+pub fn robust_matrix<'a>(families: &[&'a str], seeds: &[u64], planners: &[&'a str]) -> Vec<Case<'a>> {
+    let mut cases = Vec::new();
+    for &episode in families {
+        for &planner in planners {
+            for &seed in seeds {
+                cases.push(Case {
+                    episode,
+                    planner,
+                    seed,
+                    dive: DivePreset::Fixed,
+                });
+            }
+        }
+    }
+    cases
+}
+
 /// Runs one case.
 pub fn run_case(episode: &Episode, case: &Case<'_>) -> Result<MissionResult, ExperimentError> {
     run_case_at(episode, case, FlightTier::Kinematic)
@@ -254,8 +273,10 @@ pub struct MethodMean {
     pub distance_km: f64,
     /// Mean S_rec.
     pub skill: f64,
-    /// Mean recovery time (h) over recovered runs.
+    /// Mean recovery time (h) over recovered runs (NaN when none was).
     pub recovery_h: f64,
+    /// Runs recovered.
+    pub recovered: usize,
 }
 
 /// Per-episode, per-method means over the fixed-dive runs.
@@ -275,6 +296,7 @@ pub fn method_means(rows: &[(Case<'_>, &MissionResult)]) -> Vec<MethodMean> {
                     distance_km: 0.0,
                     skill: 0.0,
                     recovery_h: 0.0,
+                    recovered: 0,
                 });
                 out.len() - 1
             }
@@ -283,13 +305,16 @@ pub fn method_means(rows: &[(Case<'_>, &MissionResult)]) -> Vec<MethodMean> {
         m.runs += 1;
         m.distance_km += r.metrics.operational.executed_distance_km;
         m.skill += r.metrics.science.skill.unwrap_or(0.0);
-        m.recovery_h += r.metrics.operational.recovery_time_h.unwrap_or(f64::NAN);
+        if let Some(h) = r.metrics.operational.recovery_time_h {
+            m.recovery_h += h;
+            m.recovered += 1;
+        }
     }
     for m in &mut out {
         let n = m.runs as f64;
         m.distance_km /= n;
         m.skill /= n;
-        m.recovery_h /= n;
+        m.recovery_h /= m.recovered as f64;
     }
     out
 }
