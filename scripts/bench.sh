@@ -141,7 +141,7 @@ PY
 
 echo "== 54-mission benchmark: native vs wasm (node), three rounds each"
 for round in 1 2 3; do
-  ./target/release/glider-range bench --out "$out/bench-native" | head -1 | tee -a "$out/benchmark54.txt"
+  ./target/release/glider-range bench --preset paper --out "$out/bench-native" | head -1 | tee -a "$out/benchmark54.txt"
   node scripts/bench/wasm_benchmark.cjs target/wasm-node crates/core/tests/golden/benchmark-54.txt 1 | tee -a "$out/benchmark54.txt"
 done
 

@@ -1,4 +1,4 @@
-// The benchmark report as a reader opens it: `glider-range bench --episodes csf --seeds 1..4`
+// The benchmark report as a reader opens it: `glider-range bench --preset paper --episodes csf --seeds 1..4`
 // then `glider-range report` into target/browser/report/, opened from the file system in
 // headless Chromium with every network request refused. The page must ask for nothing but
 // itself (self-contained: no CDN, no script, no fetched file), draw its figures (two forest
@@ -17,7 +17,7 @@ const dir = join(out, "report");
 await mkdir(dir, { recursive: true });
 const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
 if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
-execFileSync(cli, ["bench", "--episodes", "csf", "--seeds", "1..4", "--out", dir], { stdio: "pipe" });
+execFileSync(cli, ["bench", "--preset", "paper", "--episodes", "csf", "--seeds", "1..4", "--out", dir], { stdio: "pipe" });
 const html = join(dir, "report.html");
 execFileSync(cli, ["report", dir, "--out", html], { stdio: "pipe" });
 const stats = JSON.parse(await readFile(join(dir, "stats.json"), "utf8"));

@@ -1,6 +1,6 @@
 """The benchmark's Parquet tables read by pyarrow 26.0.1 (Apache Arrow's C++ reader) against the
-same batch's summary.csv, dataset.jsonl and one mission's artifacts: `bench --episodes csf
---seeds 1,2 --artifacts` writes parquet/{missions,plans,trajectories,observations,metrics}.parquet.
+same batch's summary.csv, dataset.jsonl and one mission's artifacts: `bench --preset paper
+--episodes csf --seeds 1,2 --artifacts` writes parquet/{missions,plans,trajectories,observations,metrics}.parquet.
 
 * missions: one row per summary.csv row, in its order, with the same fingerprint, planner,
   version, seed, dive and metrics (recovery time and skill null where summary.csv is empty);
@@ -21,7 +21,7 @@ import sys
 import pyarrow.parquet as pq
 
 cli, work = sys.argv[1], sys.argv[2]
-subprocess.run([cli, "bench", "--episodes", "csf", "--seeds", "1,2", "--artifacts", "--out", work],
+subprocess.run([cli, "bench", "--preset", "paper", "--episodes", "csf", "--seeds", "1,2", "--artifacts", "--out", work],
                check=True, capture_output=True)
 summary = list(csv.DictReader(open(f"{work}/summary.csv")))
 dataset = [json.loads(line) for line in open(f"{work}/dataset.jsonl")]

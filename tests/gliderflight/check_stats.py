@@ -1,5 +1,5 @@
 """The benchmark's statistics (stats.json) recomputed from its summary.csv with NumPy and SciPy
-1.17.1: `bench --episodes csf --seeds 1..8` gives 72 missions in three families. For every
+1.17.1: `bench --preset paper --episodes csf --seeds 1..8` gives 72 missions in three families. For every
 family, metric and planner:
 
 * n and the mean equal NumPy's (to round-off);
@@ -25,7 +25,7 @@ import numpy as np
 from scipy import stats as sps
 
 cli, work = sys.argv[1], sys.argv[2]
-subprocess.run([cli, "bench", "--episodes", "csf", "--seeds", "1..8", "--out", work], check=True, capture_output=True)
+subprocess.run([cli, "bench", "--preset", "paper", "--episodes", "csf", "--seeds", "1..8", "--out", work], check=True, capture_output=True)
 rows = list(csv.DictReader(open(f"{work}/summary.csv")))
 result = json.load(open(f"{work}/stats.json"))
 failures = []

@@ -146,6 +146,7 @@ impl Synthetic {
             bathymetry: self.bathymetry.clone(),
             masks: self.masks.spec().clone(),
             currents: self.currents.spec().clone(),
+            forecast_currents: None,
             environment,
             mission,
             segments: Default::default(),

@@ -25,7 +25,8 @@ fn a_seeded_family_draws_one_ocean_per_seed_on_the_frozen_geometry() {
     use glider_core::pipeline::run::{RunOptions, run_planner};
     use glider_core::planning::planners;
     let bathymetry = glider_tests::gom_bathymetry();
-    for (f, id) in FAMILIES.iter().zip(EPISODES) {
+    assert!(FAMILIES.contains(&"csf-seeded") && FAMILIES.contains(&"dse-seeded"));
+    for (f, id) in [("csf-seeded", "csf"), ("dse-seeded", "dse")] {
         let frozen = build(id, &bathymetry).unwrap();
         let a = family(f, 1, &bathymetry).unwrap();
         let again = family(f, 1, &bathymetry).unwrap();
@@ -37,7 +38,7 @@ fn a_seeded_family_draws_one_ocean_per_seed_on_the_frozen_geometry() {
         );
         assert_eq!(
             (a.id.as_str(), &a.bathymetry, &a.mission),
-            (*f, &frozen.bathymetry, &frozen.mission)
+            (f, &frozen.bathymetry, &frozen.mission)
         );
         assert_ne!(a.environment, b.environment, "{f}: another seed, another ocean");
         assert_ne!(a.currents, b.currents, "{f}: and other currents");
@@ -54,4 +55,67 @@ fn a_seeded_family_draws_one_ocean_per_seed_on_the_frozen_geometry() {
             .to_string()
             .contains("unknown family `csf-frozen`")
     );
+}
+
+/// A forecast family is its seeded family's ocean with a forecast for the planners: the glider
+/// flies the same truth, the planner view holds the forecast and nothing of the truth (swap
+/// the truth and the view is byte-identical), and the forecast's skill says it is imperfect.
+#[test]
+fn a_forecast_family_shows_planners_the_forecast_and_flies_the_truth() {
+    use glider_core::pipeline::episode::Episode;
+    use glider_core::pipeline::families::{build as family, forecast_skill};
+    use glider_core::pipeline::run::{RunOptions, run_planner, sealed_view};
+    use glider_core::planning::planners;
+    let bathymetry = glider_tests::gom_bathymetry();
+    for geometry in ["csf", "dse"] {
+        let truth = family(&format!("{geometry}-seeded"), 3, &bathymetry).unwrap();
+        let seen = family(&format!("{geometry}-forecast"), 3, &bathymetry).unwrap();
+        assert_eq!(
+            (&seen.currents, &seen.environment),
+            (&truth.currents, &truth.environment),
+            "{geometry}: the same ocean"
+        );
+        let forecast = seen.forecast_currents.clone().expect("a forecast");
+        let skill = forecast_skill(&seen.currents, &forecast).unwrap();
+        assert!(
+            skill.is_finite() && skill < 0.999,
+            "{geometry}: an imperfect forecast, skill {skill}"
+        );
+        assert_eq!(forecast_skill(&seen.currents, &seen.currents), Some(1.0));
+        // The view: the forecast, and nothing of the truth.
+        let view = |pack| {
+            let e = Episode::from_pack(pack).unwrap();
+            let mission = e.mission().clone();
+            to_canonical_file(&sealed_view(&e, &mission).unwrap()).unwrap()
+        };
+        let mut swapped = seen.clone();
+        swapped.currents = family(&format!("{geometry}-seeded"), 4, &bathymetry).unwrap().currents;
+        assert_ne!(swapped.currents, seen.currents);
+        assert_eq!(
+            view(seen.clone()),
+            view(swapped),
+            "{geometry}: the truth currents do not reach the view"
+        );
+        assert_ne!(
+            view(seen.clone()),
+            view(truth.clone()),
+            "{geometry}: the view holds the forecast, not the truth"
+        );
+        // The glider flies the truth: a plan that ignores currents flies the same track.
+        let direct = planners::by_id("direct").unwrap();
+        let fly = |pack| {
+            run_planner(
+                &Episode::from_pack(pack).unwrap(),
+                direct.as_ref(),
+                1,
+                RunOptions::default(),
+            )
+            .unwrap()
+        };
+        assert_eq!(
+            fly(seen).runs[0].track,
+            fly(truth).runs[0].track,
+            "{geometry}: the same truth under the glider"
+        );
+    }
 }

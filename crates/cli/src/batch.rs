@@ -60,6 +60,7 @@ impl Preset {
                     Ok(Loaded {
                         id: id.clone(),
                         seed: None,
+                        forecast_skill: None,
                         episode: crate::episodes::load(id)?,
                     })
                 })
@@ -70,9 +71,14 @@ impl Preset {
         for id in ids {
             for &seed in seeds {
                 let pack = families::build(id, seed, &relief)?;
+                let forecast_skill = pack
+                    .forecast_currents
+                    .as_ref()
+                    .and_then(|f| families::forecast_skill(&pack.currents, f));
                 loaded.push(Loaded {
                     id: id.clone(),
                     seed: Some(seed),
+                    forecast_skill,
                     episode: Episode::from_pack(pack)?,
                 });
             }
@@ -104,6 +110,9 @@ pub struct Loaded {
     pub id: String,
     /// The ocean seed, for a family's episode.
     pub seed: Option<u64>,
+    /// How well its planners' forecast currents predict the truth, when they differ
+    /// ([`families::forecast_skill`]).
+    pub forecast_skill: Option<f64>,
     /// The episode.
     pub episode: Episode,
 }
@@ -213,6 +222,30 @@ pub struct Batch<'a> {
     pub baseline: &'a str,
     /// The bootstrap.
     pub bootstrap: Bootstrap,
+    /// Each family's forecast skills over its seeds (forecast families only).
+    pub forecasts: Vec<(String, Vec<f64>)>,
+}
+
+/// Mean, lowest and highest of a family's forecast skills, for batch.json and the table.
+fn spread(skills: &[f64]) -> serde_json::Value {
+    let mean = skills.iter().sum::<f64>() / skills.len().max(1) as f64;
+    let (lo, hi) = skills
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    serde_json::json!({"mean": mean, "min": lo, "max": hi, "seeds": skills.len()})
+}
+
+/// Forecast skills by family, in the order the families were loaded.
+pub fn forecasts(loaded: &[Loaded]) -> Vec<(String, Vec<f64>)> {
+    let mut out: Vec<(String, Vec<f64>)> = Vec::new();
+    for l in loaded {
+        let Some(s) = l.forecast_skill else { continue };
+        match out.iter_mut().find(|(id, _)| *id == l.id) {
+            Some((_, v)) => v.push(s),
+            None => out.push((l.id.clone(), vec![s])),
+        }
+    }
+    out
 }
 
 impl Batch<'_> {
@@ -229,7 +262,18 @@ impl Batch<'_> {
             "baseline": self.baseline,
             "bootstrap": {"resamples": self.bootstrap.resamples, "level": self.bootstrap.level, "seed": self.bootstrap.seed},
             "missions": rows.len(),
+            "forecast_skill": self.forecasts.iter().map(|(id, s)| (id.clone(), spread(s))).collect::<serde_json::Map<_, _>>(),
         });
+        for (id, s) in &self.forecasts {
+            let v = spread(s);
+            println!(
+                "{id}: the planners' forecast currents against the truth, skill (1 − RMS vector error / RMS speed) mean {:.3}, {:.3} to {:.3} over {} seeds",
+                v["mean"].as_f64().unwrap_or(f64::NAN),
+                v["min"].as_f64().unwrap_or(f64::NAN),
+                v["max"].as_f64().unwrap_or(f64::NAN),
+                s.len()
+            );
+        }
         std::fs::write(out.join("batch.json"), to_canonical_file(&record)?)?;
         let stats = compare(rows, self.baseline, &self.bootstrap);
         std::fs::write(out.join("stats.json"), to_canonical_file(&stats)?)?;

@@ -27,10 +27,11 @@ pub struct BenchArgs {
     /// Output directory for summary.csv and dataset.jsonl.
     #[arg(long)]
     out: PathBuf,
-    /// `paper`: the design paper's 54-mission matrix on the frozen episodes (strict: a
-    /// mission that is not clean fails the command). `robust`: seeded ocean families ×
-    /// every built-in planner × many seeds, where a failed mission is an outcome.
-    #[arg(long, value_enum, default_value = "paper")]
+    /// `robust` (the default): seeded ocean families, with and without a forecast, ×
+    /// every built-in planner × 30 seeds, where a failed mission is an outcome. `paper`:
+    /// the design paper's 54-mission matrix on the frozen episodes (strict: a mission that
+    /// is not clean fails the command).
+    #[arg(long, value_enum, default_value = "robust")]
     preset: crate::batch::Preset,
     /// Episodes (paper: default csf,dse) or families (robust: default
     /// csf-seeded,dse-seeded), comma-separated.
@@ -186,6 +187,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         planners: planner_ids,
         tier: tier.name(),
         baseline: &args.baseline,
+        forecasts: crate::batch::forecasts(&loaded),
         bootstrap: glider_core::pipeline::stats::Bootstrap {
             resamples: args.resamples,
             seed: args.bootstrap_seed,
@@ -214,11 +216,17 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         .collect();
     if !failed.is_empty() && !strict {
         // An outcome, not an error: the rows are in summary.csv and the statistics.
+        let more = failed.len().saturating_sub(12);
         println!(
-            "{} of {} missions did not complete and recover cleanly (outcomes, in summary.csv): {}",
+            "{} of {} missions did not complete and recover cleanly (outcomes, in summary.csv): {}{}",
             failed.len(),
             rows.len(),
-            failed.join("; ")
+            failed[..failed.len() - more].join("; "),
+            if more > 0 {
+                format!("; and {more} more")
+            } else {
+                String::new()
+            }
         );
     } else if !failed.is_empty() {
         bail!(

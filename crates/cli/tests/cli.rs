@@ -206,7 +206,15 @@ fn a_plan_across_land_is_refused_then_flown_on_request() {
 fn the_benchmark_reruns_to_a_byte_identical_summary_at_any_thread_count() {
     let (a, b) = (temp_dir("bench-a"), temp_dir("bench-b"));
     for (dir, threads) in [(&a, "1"), (&b, "3")] {
-        let o = glider_range(&["bench", "--threads", threads, "--out", dir.to_str().unwrap()]);
+        let o = glider_range(&[
+            "bench",
+            "--preset",
+            "paper",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(
@@ -588,6 +596,8 @@ fn outside_planners_join_the_benchmark_and_a_broken_one_stops_nothing() {
     let sleepy = format!("sleepy=python3 {}", sleepy_py.display());
     let o = glider_range(&[
         "bench",
+        "--preset",
+        "paper",
         "--episodes",
         "csf",
         "--seeds",

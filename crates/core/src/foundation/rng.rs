@@ -17,6 +17,8 @@ pub enum Purpose {
     Generator = 3,
     /// Bootstrap resampling of benchmark results.
     Bootstrap = 4,
+    /// A forecast's errors against the truth.
+    Forecast = 5,
 }
 
 /// The stream for `purpose` under `seed`.

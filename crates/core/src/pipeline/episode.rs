@@ -36,8 +36,13 @@ pub struct EpisodePack {
     pub bathymetry: Bathymetry,
     /// Operational masks.
     pub masks: MaskSpec,
-    /// Currents.
+    /// Currents: the truth the glider flies through.
     pub currents: CurrentSpec,
+    /// The currents planners see when they are a forecast that differs from the truth
+    /// (`pipeline::families` makes them); absent, planners see `currents`. The truth is then
+    /// hidden from planners like the reference.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forecast_currents: Option<CurrentSpec>,
     /// Environment (reference sealed).
     pub environment: Environment,
     /// The mission.
@@ -141,6 +146,7 @@ pub struct Episode {
     pack: EpisodePack,
     masks: OperationalMasks,
     currents: CurrentModel,
+    forecast: Option<CurrentModel>,
     digest: String,
 }
 
@@ -163,14 +169,22 @@ impl Episode {
             .map_err(BathymetryError::from)?;
         let masks = OperationalMasks::new(pack.masks.clone())?;
         let currents = CurrentModel::new(pack.currents.clone())?;
+        let forecast = pack.forecast_currents.clone().map(CurrentModel::new).transpose()?;
         pack.environment.validate()?;
         pack.mission.validate()?;
-        Segmentation::new(&pack.segments, &pack.bathymetry, &masks, &currents, &pack.mission)?;
+        Segmentation::new(
+            &pack.segments,
+            &pack.bathymetry,
+            &masks,
+            forecast.as_ref().unwrap_or(&currents),
+            &pack.mission,
+        )?;
         let digest = digest(&pack)?;
         Ok(Self {
             pack,
             masks,
             currents,
+            forecast,
             digest,
         })
     }
@@ -189,10 +203,14 @@ impl Episode {
             provenance,
         };
         let mut out = vec![source("bathymetry", self.pack.bathymetry.provenance.clone())];
-        match &self.pack.currents {
-            CurrentSpec::Off => {}
-            CurrentSpec::Analytic { field } => out.push(source("currents", Provenance::generator("analytic", field))),
-            CurrentSpec::Gridded { field } => out.push(source("currents", field.provenance.clone())),
+        for (role, spec) in core::iter::once(("currents", &self.pack.currents))
+            .chain(self.pack.forecast_currents.as_ref().map(|f| ("forecast currents", f)))
+        {
+            match spec {
+                CurrentSpec::Off => {}
+                CurrentSpec::Analytic { field } => out.push(source(role, Provenance::generator("analytic", field))),
+                CurrentSpec::Gridded { field } => out.push(source(role, field.provenance.clone())),
+            }
         }
         out.push(source("environment", self.pack.environment.provenance.clone()));
         out
@@ -218,9 +236,14 @@ impl Episode {
         &self.masks
     }
 
-    /// Currents.
+    /// The currents the glider flies through (the engine's; the truth).
     pub fn currents(&self) -> &CurrentModel {
         &self.currents
+    }
+
+    /// The currents planners see: the forecast when the pack has one, else the truth.
+    pub fn planner_currents(&self) -> &CurrentModel {
+        self.forecast.as_ref().unwrap_or(&self.currents)
     }
 
     /// Environment (the evaluator side reads the reference through [`crate::science`]).
@@ -248,7 +271,7 @@ impl Episode {
             &self.pack.segments,
             &self.pack.bathymetry,
             &self.masks,
-            &self.currents,
+            self.planner_currents(),
             mission,
         )
     }
@@ -261,7 +284,7 @@ impl Episode {
             domain: &self.pack.domain,
             bathymetry: &self.pack.bathymetry,
             masks: &self.masks,
-            currents: &self.currents,
+            currents: self.planner_currents(),
             variable: &env.variable,
             units: &env.units,
             qc: &env.qc,

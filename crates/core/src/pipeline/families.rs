@@ -21,6 +21,19 @@
 //! 5. core anomaly `U(1.8, 3.2)` °C; 6. drift `U(−0.05, −0.02)` m/s (westward);
 //! 7. the eddy generator's seed (the prior's misplacement): the next `u64`.
 //!
+//! **Forecast ≠ truth**: `csf-forecast` and `dse-forecast` are the same oceans (the same
+//! draws, so seed *s* of `csf-forecast` is seed *s* of `csf-seeded`) whose planners see a
+//! forecast of the currents instead of the truth the glider flies through: the same design
+//! with the current's features displaced and attenuated, drawn from the seed's forecast
+//! stream ([`crate::foundation::rng::Purpose::Forecast`]):
+//! * CSF: the jet moved `U(−6, 6)` km across the shelf, its speed × `U(0.6, 1.0)`, its
+//!   direction turned a further `U(−20, 20)`°;
+//! * DSE: the eddy's centre moved a further `U(−10, 10)` km east and north, its speeds ×
+//!   `U(0.6, 1.0)`, its drift changed by `U(−0.02, 0.02)` m/s.
+//!
+//! The science prior is the OSSE generator's own degraded field in every family (the
+//! reference stays hidden as always). [`forecast_skill`] says how good a forecast is.
+//!
 //! The frozen episodes are the families' centre values: `csf` has offset 0, half-width 8 km,
 //! Δ 2, meander 5 km × 50 km, the jet as drawn with factor 1 and no turn. A planner is given a
 //! seed derived from the ocean's ([`planner_seed`]), never the ocean's own, so that it cannot
@@ -31,11 +44,13 @@ use rand_chacha::rand_core::RngCore;
 
 use crate::foundation::rng::{self, Purpose};
 use crate::pipeline::episode::EpisodePack;
-use crate::pipeline::frozen::{BuildError, CsfKnobs, DseKnobs, build_csf, build_dse};
+use crate::pipeline::frozen::{BuildError, CsfKnobs, DseKnobs, build_csf, build_dse, csf_currents, dse_currents};
 use crate::world::bathymetry::Bathymetry;
+use crate::world::currents::CurrentSpec;
 
-/// The seeded families, by id.
-pub const FAMILIES: [&str; 2] = ["csf-seeded", "dse-seeded"];
+/// The seeded families, by id: each geometry with the truth as the planners' currents and
+/// with a forecast.
+pub const FAMILIES: [&str; 4] = ["csf-seeded", "csf-forecast", "dse-seeded", "dse-forecast"];
 
 fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
     a + (b - a) * rng::uniform(rng)
@@ -45,8 +60,10 @@ fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
 /// relief as the frozen episodes are.
 pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     let mut r = rng::stream(seed, Purpose::Generator);
+    let mut f = rng::stream(seed, Purpose::Forecast);
+    let forecast = family.ends_with("-forecast");
     let mut pack = match family {
-        "csf-seeded" => {
+        "csf-seeded" | "csf-forecast" => {
             let k = CsfKnobs {
                 offset_m: u(&mut r, -8000.0, 8000.0),
                 width_m: u(&mut r, 5000.0, 12_000.0),
@@ -57,9 +74,19 @@ pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack
                 jet_turn_deg: u(&mut r, -15.0, 15.0),
                 seed: r.next_u64(),
             };
-            build_csf(&k, source)?
+            let mut pack = build_csf(&k, source)?;
+            if forecast {
+                let seen = CsfKnobs {
+                    offset_m: k.offset_m + u(&mut f, -6000.0, 6000.0),
+                    jet_scale: k.jet_scale * u(&mut f, 0.6, 1.0),
+                    jet_turn_deg: k.jet_turn_deg + u(&mut f, -20.0, 20.0),
+                    ..k
+                };
+                pack.forecast_currents = Some(csf_currents(&seen)?);
+            }
+            pack
         }
-        "dse-seeded" => {
+        "dse-seeded" | "dse-forecast" => {
             let k = DseKnobs {
                 shift_east_m: u(&mut r, -12_000.0, 12_000.0),
                 shift_north_m: u(&mut r, -12_000.0, 12_000.0),
@@ -69,7 +96,18 @@ pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack
                 drift_mps: u(&mut r, -0.05, -0.02),
                 seed: r.next_u64(),
             };
-            build_dse(&k, source)?
+            let mut pack = build_dse(&k, source)?;
+            if forecast {
+                let seen = DseKnobs {
+                    shift_east_m: k.shift_east_m + u(&mut f, -10_000.0, 10_000.0),
+                    shift_north_m: k.shift_north_m + u(&mut f, -10_000.0, 10_000.0),
+                    speed_scale: k.speed_scale * u(&mut f, 0.6, 1.0),
+                    drift_mps: k.drift_mps + u(&mut f, -0.02, 0.02),
+                    ..k
+                };
+                pack.forecast_currents = Some(dse_currents(&seen)?);
+            }
+            pack
         }
         other => return Err(BuildError::UnknownFamily(other.to_owned())),
     };
@@ -77,6 +115,28 @@ pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack
     // Not the seed: the pack travels further than the batch's own record.
     pack.title = format!("{} — a seeded ocean", pack.title);
     Ok(pack)
+}
+
+/// How well `forecast` predicts `truth`, two gridded currents on the same axes: 1 − the RMS
+/// of the vector error over the RMS speed of the truth, over every node (1: perfect; 0: no
+/// better than still water; negative: worse). `None` unless both are gridded alike.
+pub fn forecast_skill(truth: &CurrentSpec, forecast: &CurrentSpec) -> Option<f64> {
+    let (CurrentSpec::Gridded { field: t }, CurrentSpec::Gridded { field: f }) = (truth, forecast) else {
+        return None;
+    };
+    if t.axes != f.axes {
+        return None;
+    }
+    let (mut err, mut speed) = (0.0, 0.0);
+    for k in 0..t.u_mps.len() {
+        let (tu, tv) = (f64::from(t.u_mps[k]), f64::from(t.v_mps[k]));
+        let (du, dv) = (f64::from(f.u_mps[k]) - tu, f64::from(f.v_mps[k]) - tv);
+        if du.is_finite() && dv.is_finite() {
+            err += du * du + dv * dv;
+            speed += tu * tu + tv * tv;
+        }
+    }
+    (speed > 0.0).then(|| 1.0 - (err / speed).sqrt())
 }
 
 /// The seed a planner is given for ocean seed `seed`: the seed's planner stream's first

@@ -165,6 +165,27 @@ pub(crate) fn build_dse(knobs: &DseKnobs, source: &Bathymetry) -> Result<Episode
     assemble(dse(knobs)?, source)
 }
 
+/// The currents alone of a CSF-geometry design with `knobs`, frozen as the episode's are
+/// (a forecast drawn from other knobs than the truth's).
+pub(crate) fn csf_currents(knobs: &CsfKnobs) -> Result<CurrentSpec, BuildError> {
+    design_currents(&csf(knobs)?)
+}
+
+/// The currents alone of a DSE-geometry design with `knobs`.
+pub(crate) fn dse_currents(knobs: &DseKnobs) -> Result<CurrentSpec, BuildError> {
+    design_currents(&dse(knobs)?)
+}
+
+fn design_currents(d: &Design) -> Result<CurrentSpec, BuildError> {
+    Ok(CurrentSpec::Gridded {
+        field: Box::new(currents_at_times(
+            geometry(&d.domain, 0.05)?,
+            &d.current_depths_m,
+            &d.currents,
+        )?),
+    })
+}
+
 pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Result<RegularAxis, GridError> {
     RegularAxis::new(name, start, step, len)
 }
@@ -309,6 +330,7 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
         currents: CurrentSpec::Gridded {
             field: Box::new(currents),
         },
+        forecast_currents: None,
         environment,
         mission: MissionSpec::reference(d.deployment, d.recovery),
         segments: SegmentSpec::Off,

@@ -381,6 +381,11 @@ impl ExperimentSpec {
                 shallow_threshold_m: self.region.shallow_threshold_m,
                 no_go: self.region.no_go.clone(),
             },
+            // A base's forecast belongs to its currents: kept with them, dropped with them.
+            forecast_currents: match self.currents {
+                CurrentsChoice::Frozen => base.forecast_currents.clone(),
+                _ => None,
+            },
             currents,
             environment,
             mission: base.mission.clone(),
