@@ -139,8 +139,24 @@ fn episode(command: EpisodeCommand) -> Result<()> {
     Ok(())
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+/// Runs the command; an error is printed as its message and its causes, one per line, and
+/// never with a backtrace (anyhow captures one when `RUST_BACKTRACE` is set, which is for
+/// panics, not for a user's bad input).
+fn main() -> std::process::ExitCode {
+    match run(Cli::parse().command) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("Error: {e}");
+            for cause in e.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
         Command::Run(args) => mission::run(&args),
         Command::Spec(args) => mission::spec(&args),
         Command::Preflight(args) => mission::preflight(&args),
