@@ -28,9 +28,9 @@ fn a_seeded_family_draws_one_ocean_per_seed_on_the_frozen_geometry() {
     assert!(FAMILIES.contains(&"csf-seeded") && FAMILIES.contains(&"dse-seeded"));
     for (f, id) in [("csf-seeded", "csf"), ("dse-seeded", "dse")] {
         let frozen = build(id, &bathymetry).unwrap();
-        let a = family(f, 1, &bathymetry).unwrap();
-        let again = family(f, 1, &bathymetry).unwrap();
-        let b = family(f, 2, &bathymetry).unwrap();
+        let a = family(f, 1, 1.0, &bathymetry).unwrap();
+        let again = family(f, 1, 1.0, &bathymetry).unwrap();
+        let b = family(f, 2, 1.0, &bathymetry).unwrap();
         assert_eq!(
             to_canonical_file(&a).unwrap(),
             to_canonical_file(&again).unwrap(),
@@ -50,7 +50,7 @@ fn a_seeded_family_draws_one_ocean_per_seed_on_the_frozen_geometry() {
         assert!(r.metrics.science.skill.is_some_and(|s| s.is_finite()));
     }
     assert!(
-        family("csf-frozen", 1, &bathymetry)
+        family("csf-frozen", 1, 1.0, &bathymetry)
             .unwrap_err()
             .to_string()
             .contains("unknown family `csf-frozen`")
@@ -68,8 +68,8 @@ fn a_forecast_family_shows_planners_the_forecast_and_flies_the_truth() {
     use glider_core::planning::planners;
     let bathymetry = glider_tests::gom_bathymetry();
     for geometry in ["csf", "dse"] {
-        let truth = family(&format!("{geometry}-seeded"), 3, &bathymetry).unwrap();
-        let seen = family(&format!("{geometry}-forecast"), 3, &bathymetry).unwrap();
+        let truth = family(&format!("{geometry}-seeded"), 3, 1.0, &bathymetry).unwrap();
+        let seen = family(&format!("{geometry}-forecast"), 3, 1.0, &bathymetry).unwrap();
         assert_eq!(
             (&seen.currents, &seen.environment),
             (&truth.currents, &truth.environment),
@@ -82,6 +82,19 @@ fn a_forecast_family_shows_planners_the_forecast_and_flies_the_truth() {
             "{geometry}: an imperfect forecast, skill {skill}"
         );
         assert_eq!(forecast_skill(&seen.currents, &seen.currents), Some(1.0));
+        // The error level scales the forecast's errors: none at 0, more at 2.
+        let perfect = family(&format!("{geometry}-forecast"), 3, 0.0, &bathymetry).unwrap();
+        assert_eq!(
+            perfect.forecast_currents.as_ref(),
+            Some(&perfect.currents),
+            "{geometry}: level 0 is the truth"
+        );
+        let worse = family(&format!("{geometry}-forecast"), 3, 2.0, &bathymetry).unwrap();
+        let worse_skill = forecast_skill(&worse.currents, worse.forecast_currents.as_ref().unwrap()).unwrap();
+        assert!(
+            worse_skill < skill,
+            "{geometry}: level 2 ({worse_skill}) is worse than level 1 ({skill})"
+        );
         // The view: the forecast, and nothing of the truth.
         let view = |pack| {
             let e = Episode::from_pack(pack).unwrap();
@@ -89,7 +102,9 @@ fn a_forecast_family_shows_planners_the_forecast_and_flies_the_truth() {
             to_canonical_file(&sealed_view(&e, &mission).unwrap()).unwrap()
         };
         let mut swapped = seen.clone();
-        swapped.currents = family(&format!("{geometry}-seeded"), 4, &bathymetry).unwrap().currents;
+        swapped.currents = family(&format!("{geometry}-seeded"), 4, 1.0, &bathymetry)
+            .unwrap()
+            .currents;
         assert_ne!(swapped.currents, seen.currents);
         assert_eq!(
             view(seen.clone()),

@@ -52,7 +52,7 @@ impl Preset {
     }
 
     /// The episodes the matrix flies: the frozen ones by id, or one per family and seed.
-    pub fn load(self, ids: &[String], seeds: &[u64]) -> Result<Vec<Loaded>> {
+    pub fn load(self, ids: &[String], seeds: &[u64], forecast_error: f64) -> Result<Vec<Loaded>> {
         if self == Preset::Paper {
             return ids
                 .iter()
@@ -70,7 +70,7 @@ impl Preset {
         let mut loaded = Vec::with_capacity(ids.len() * seeds.len());
         for id in ids {
             for &seed in seeds {
-                let pack = families::build(id, seed, &relief)?;
+                let pack = families::build(id, seed, forecast_error, &relief)?;
                 let forecast_skill = pack
                     .forecast_currents
                     .as_ref()
@@ -210,6 +210,8 @@ fn draw(n: usize) -> Result<Vec<u64>> {
 pub struct Batch<'a> {
     /// The preset.
     pub preset: Preset,
+    /// The forecast families' error level.
+    pub forecast_error: f64,
     /// The seeds.
     pub seeds: &'a Seeds,
     /// Episode ids.
@@ -254,6 +256,7 @@ impl Batch<'_> {
         let record = serde_json::json!({
             "benchmark_version": BENCHMARK_VERSION,
             "preset": self.preset.name(),
+            "forecast_error": self.forecast_error,
             "seeds": self.seeds.seeds,
             "seed_source": self.seeds.source,
             "episodes": self.episodes,

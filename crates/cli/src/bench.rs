@@ -42,6 +42,10 @@ pub struct BenchArgs {
     /// 1,2,3 (paper), 1..30 (robust).
     #[arg(long)]
     seeds: Option<String>,
+    /// The forecast families' error level (robust preset): 0 a perfect forecast, 1 the
+    /// documented one, 2 twice its displacement and attenuation (docs/benchmark.md).
+    #[arg(long, default_value_t = glider_core::pipeline::families::DEFAULT_FORECAST_ERROR)]
+    forecast_error: f64,
     /// Fail the command when any mission is not completed and recovered without a hard
     /// violation (always so for the paper preset).
     #[arg(long)]
@@ -117,7 +121,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         bail!("--resamples must be at least 1");
     }
     let episode_ids = args.episodes.clone().unwrap_or_else(|| preset.default_episodes());
-    let loaded = preset.load(&episode_ids, seeds)?;
+    if !(args.forecast_error.is_finite() && (0.0..=10.0).contains(&args.forecast_error)) {
+        bail!("--forecast-error must be between 0 and 10 (1 is the documented forecast)");
+    }
+    let loaded = preset.load(&episode_ids, seeds, args.forecast_error)?;
     if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
         bail!("--planner-timeout must be a positive number of seconds");
     }
@@ -182,6 +189,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     report(&rows, elapsed);
     crate::batch::Batch {
         preset,
+        forecast_error: args.forecast_error,
         seeds: &drawn,
         episodes: &episode_ids,
         planners: planner_ids,
@@ -354,7 +362,7 @@ fn run_cases<'a>(
 /// distance, recovery and pump work per tier.
 pub fn fidelity(args: &FidelityArgs) -> Result<()> {
     let seeds = &args.seeds;
-    let loaded = crate::batch::Preset::Paper.load(&args.episodes, seeds)?;
+    let loaded = crate::batch::Preset::Paper.load(&args.episodes, seeds, 0.0)?;
     let ids: Vec<&str> = loaded.iter().map(|l| l.id.as_str()).collect();
     let cases = benchmark::matrix(&ids, seeds);
     let mut by_tier = Vec::new();

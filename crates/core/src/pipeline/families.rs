@@ -26,10 +26,13 @@
 //! forecast of the currents instead of the truth the glider flies through: the same design
 //! with the current's features displaced and attenuated, drawn from the seed's forecast
 //! stream ([`crate::foundation::rng::Purpose::Forecast`]):
-//! * CSF: the jet moved `U(−6, 6)` km across the shelf, its speed × `U(0.6, 1.0)`, its
-//!   direction turned a further `U(−20, 20)`°;
-//! * DSE: the eddy's centre moved a further `U(−10, 10)` km east and north, its speeds ×
-//!   `U(0.6, 1.0)`, its drift changed by `U(−0.02, 0.02)` m/s.
+//! * CSF: the jet moved `e·U(−6, 6)` km across the shelf, its speed × `1 − e·(1 − U(0.6, 1.0))`,
+//!   its direction turned a further `e·U(−20, 20)`°;
+//! * DSE: the eddy's centre moved a further `e·U(−10, 10)` km east and north, its speeds ×
+//!   `1 − e·(1 − U(0.6, 1.0))`, its drift changed by `e·U(−0.02, 0.02)` m/s;
+//!
+//! where `e` is the forecast-error level ([`DEFAULT_FORECAST_ERROR`] = 1; 0 gives a perfect
+//! forecast, 2 twice the displacement and attenuation).
 //!
 //! The science prior is the OSSE generator's own degraded field in every family (the
 //! reference stays hidden as always). [`forecast_skill`] says how good a forecast is.
@@ -48,6 +51,9 @@ use crate::pipeline::frozen::{BuildError, CsfKnobs, DseKnobs, build_csf, build_d
 use crate::world::bathymetry::Bathymetry;
 use crate::world::currents::CurrentSpec;
 
+/// The forecast-error level of the forecast families unless told otherwise.
+pub const DEFAULT_FORECAST_ERROR: f64 = 1.0;
+
 /// The seeded families, by id: each geometry with the truth as the planners' currents and
 /// with a forecast.
 pub const FAMILIES: [&str; 4] = ["csf-seeded", "csf-forecast", "dse-seeded", "dse-forecast"];
@@ -57,8 +63,10 @@ fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
 }
 
 /// The family `family`'s episode for ocean seed `seed`, built from the imported Gulf
-/// relief as the frozen episodes are.
-pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+/// relief as the frozen episodes are; a forecast family's forecast at error level
+/// `forecast_error` (ignored by the others).
+pub fn build(family: &str, seed: u64, forecast_error: f64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    let e = forecast_error;
     let mut r = rng::stream(seed, Purpose::Generator);
     let mut f = rng::stream(seed, Purpose::Forecast);
     let forecast = family.ends_with("-forecast");
@@ -77,9 +85,9 @@ pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack
             let mut pack = build_csf(&k, source)?;
             if forecast {
                 let seen = CsfKnobs {
-                    offset_m: k.offset_m + u(&mut f, -6000.0, 6000.0),
-                    jet_scale: k.jet_scale * u(&mut f, 0.6, 1.0),
-                    jet_turn_deg: k.jet_turn_deg + u(&mut f, -20.0, 20.0),
+                    offset_m: k.offset_m + e * u(&mut f, -6000.0, 6000.0),
+                    jet_scale: k.jet_scale * (1.0 - e * (1.0 - u(&mut f, 0.6, 1.0))),
+                    jet_turn_deg: k.jet_turn_deg + e * u(&mut f, -20.0, 20.0),
                     ..k
                 };
                 pack.forecast_currents = Some(csf_currents(&seen)?);
@@ -99,10 +107,10 @@ pub fn build(family: &str, seed: u64, source: &Bathymetry) -> Result<EpisodePack
             let mut pack = build_dse(&k, source)?;
             if forecast {
                 let seen = DseKnobs {
-                    shift_east_m: k.shift_east_m + u(&mut f, -10_000.0, 10_000.0),
-                    shift_north_m: k.shift_north_m + u(&mut f, -10_000.0, 10_000.0),
-                    speed_scale: k.speed_scale * u(&mut f, 0.6, 1.0),
-                    drift_mps: k.drift_mps + u(&mut f, -0.02, 0.02),
+                    shift_east_m: k.shift_east_m + e * u(&mut f, -10_000.0, 10_000.0),
+                    shift_north_m: k.shift_north_m + e * u(&mut f, -10_000.0, 10_000.0),
+                    speed_scale: k.speed_scale * (1.0 - e * (1.0 - u(&mut f, 0.6, 1.0))),
+                    drift_mps: k.drift_mps + e * u(&mut f, -0.02, 0.02),
                     ..k
                 };
                 pack.forecast_currents = Some(dse_currents(&seen)?);
