@@ -192,13 +192,14 @@ pub fn parse_seeds(text: &str) -> Result<Seeds> {
     Ok(Seeds { seeds, source: "list" })
 }
 
-/// `n` distinct seeds below 2³¹ from the operating system's random source.
+/// `n` distinct seeds below 2⁶³ from the operating system's random source: so many that a
+/// planner cannot search them for the one its derived seed came from.
 fn draw(n: usize) -> Result<Vec<u64>> {
     let mut seeds: Vec<u64> = Vec::with_capacity(n);
     while seeds.len() < n {
-        let mut b = [0u8; 4];
+        let mut b = [0u8; 8];
         getrandom::getrandom(&mut b).map_err(|e| anyhow::anyhow!("drawing seeds from the operating system: {e}"))?;
-        let s = u64::from(u32::from_le_bytes(b) >> 1);
+        let s = u64::from_le_bytes(b) >> 1;
         if !seeds.contains(&s) {
             seeds.push(s);
         }
