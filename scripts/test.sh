@@ -33,6 +33,15 @@ step "gliderflight 1.2.1, dbdreader 0.6.3, netCDF4 1.7.2, SciPy 1.17.1, pyarrow 
 cargo build -p glider_cli
 tests/gliderflight/run.sh "${CARGO_TARGET_DIR:-target}/debug/glider-range"
 
+step "RESULTS.md is the default benchmark's current table (scripts/results.sh rewrites it)"
+results="${CARGO_TARGET_DIR:-target}/results-check"
+"${CARGO_TARGET_DIR:-target}/debug/glider-range" bench --no-parquet --out "$results" >/dev/null
+"${CARGO_TARGET_DIR:-target}/debug/glider-range" report "$results" --out "$results/RESULTS.md" >/dev/null
+if ! diff -u RESULTS.md "$results/RESULTS.md"; then
+  echo "RESULTS.md is stale: run scripts/results.sh and commit it, saying why the numbers moved" >&2
+  exit 1
+fi
+
 step "cargo fuzz smoke run (only where a nightly toolchain is installed)"
 if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
   # A generous per-input timeout: the smoke run should catch hangs, not a busy machine.

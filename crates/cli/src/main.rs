@@ -18,6 +18,7 @@ mod parquet_tables;
 mod pilot_files;
 mod planner_view;
 mod report;
+mod report_md;
 mod trajectory_netcdf;
 mod verify;
 mod view_netcdf;

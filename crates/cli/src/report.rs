@@ -19,7 +19,7 @@ use serde_json::Value;
 pub struct ReportArgs {
     /// A `glider-range bench` output folder (batch.json, stats.json, summary.csv).
     dir: PathBuf,
-    /// The HTML file to write.
+    /// The HTML file to write (a `.md` name writes the tables as Markdown instead).
     #[arg(long)]
     out: PathBuf,
 }
@@ -44,8 +44,13 @@ pub fn report(args: &ReportArgs) -> Result<()> {
     let batch: Value = serde_json::from_str(&read("batch.json")?).context("batch.json is not JSON")?;
     let stats: Value = serde_json::from_str(&read("stats.json")?).context("stats.json is not JSON")?;
     let summary = Summary::parse(&read("summary.csv")?)?;
-    let html = render(&batch, &stats, &summary)?;
-    std::fs::write(&args.out, html).with_context(|| format!("writing {}", args.out.display()))?;
+    // RESULTS.md and the like: the tables alone, as Markdown.
+    let text = if args.out.extension().is_some_and(|e| e == "md") {
+        crate::report_md::markdown(&batch, &stats)?
+    } else {
+        render(&batch, &stats, &summary)?
+    };
+    std::fs::write(&args.out, text).with_context(|| format!("writing {}", args.out.display()))?;
     println!("wrote {}", args.out.display());
     Ok(())
 }
