@@ -49,6 +49,23 @@ const browser = await launch();
 const { check, watch, consoleErrors, finish } = checks();
 const until = (page, fn, arg, timeout = 90_000) => page.waitForFunction(fn, arg, { timeout });
 const tab = (page, name) => page.getByRole("tab", { name }).click();
+/** Runs the mission in Simulate; the page's fingerprint. */
+const simulate = async (page) => {
+  await tab(page, "7 Simulate");
+  await page.getByRole("button", { name: "Run mission" }).click();
+  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
+  return (await page.textContent("#fingerprint")).trim();
+};
+/** Downloads the page's spec.json as NAME-spec.json and flies it with `command`'s answers through the CLI; its fingerprint. */
+const cliFingerprint = async (page, name, command) => {
+  await tab(page, "8 Validate");
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
+  const spec = join(out, `${name}-spec.json`);
+  await dl.saveAs(spec);
+  const dir = join(out, `${name}-cli`);
+  execFileSync(cli, ["run", "--spec", spec, "--planner-cmd", command, "--out", dir], { encoding: "utf8", stdio: "pipe" });
+  return JSON.parse(await readFile(join(dir, "result.json"), "utf8")).fingerprint;
+};
 
 try {
   const context = await browser.newContext({ viewport: { width: 1366, height: 850 }, acceptDownloads: true });
@@ -94,17 +111,8 @@ try {
   check(/sandboxed\): \d+ waypoints/.test(info) && (await rows()) > 2 && replans > 0,
     `the lawnmower planned in the sandbox and re-planned at surfacings (closed loop): ${info}`);
   await page.screenshot({ path: join(out, "planner-lawnmower.png") });
-  await tab(page, "7 Simulate");
-  await page.getByRole("button", { name: "Run mission" }).click();
-  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
-  const fpPage = (await page.textContent("#fingerprint")).trim();
-  await tab(page, "8 Validate");
-  const [dl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
-  const specPath = join(out, "planner-spec.json");
-  await dl.saveAs(specPath);
-  const dir = join(out, "planner-cli");
-  execFileSync(cli, ["run", "--spec", specPath, "--planner-cmd", `node ${join(root, "examples/planners/lawnmower.mjs")}`, "--out", dir], { encoding: "utf8" });
-  const fpCli = JSON.parse(await readFile(join(dir, "result.json"), "utf8")).fingerprint;
+  const fpPage = await simulate(page);
+  const fpCli = await cliFingerprint(page, "planner", `node ${join(root, "examples/planners/lawnmower.mjs")}`);
   check(fpPage.includes(fpCli), `the same planner file gives the same fingerprint in the page and under node through the CLI: ${fpCli}`);
 
   // Python, through Pyodide in the same sandbox.
@@ -122,21 +130,12 @@ try {
       || document.getElementById("routes-error").textContent.length > 0, null, 120_000);
     const said = await page.textContent("#routes-info");
     const seconds = (Date.now() - t) / 1000;
-    await tab(page, "7 Simulate");
-    await page.getByRole("button", { name: "Run mission" }).click();
-    await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
-    return { said, seconds, fp: (await page.textContent("#fingerprint")).trim() };
+    return { said, seconds, fp: await simulate(page) };
   };
   const online = await python();
   const pyReplans = Number(/closed loop: (\d+) re-plans/.exec(online.said)?.[1] ?? 0);
   check(pyReplans > 0, `greedy_uncertainty.py planned in Pyodide and re-planned at surfacings (${online.seconds.toFixed(1)} s): ${online.said}`);
-  await tab(page, "8 Validate");
-  const [pyDl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
-  const pySpec = join(out, "planner-python-spec.json");
-  await pyDl.saveAs(pySpec);
-  const pyDir = join(out, "planner-python-cli");
-  execFileSync(cli, ["run", "--spec", pySpec, "--planner-cmd", `python3 ${greedy}`, "--out", pyDir], { encoding: "utf8" });
-  const pyCli = JSON.parse(await readFile(join(pyDir, "result.json"), "utf8")).fingerprint;
+  const pyCli = await cliFingerprint(page, "planner-python", `python3 ${greedy}`);
   check(online.fp.includes(pyCli), `the Python planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${pyCli}`);
 
   // A Python planner that raises at its first surfacing: the failure is shown, the glider
@@ -165,17 +164,8 @@ try {
   const broke = await page.textContent("#routes-error");
   check(broke.includes("failed once during the mission") && broke.includes("ValueError: deliberately broken"),
     `a Python planner that raises mid-mission is reported in the tab: ${broke}`);
-  await tab(page, "7 Simulate");
-  await page.getByRole("button", { name: "Run mission" }).click();
-  await until(page, () => document.getElementById("run-status").textContent.startsWith("Mission simulated"));
-  const fpRaise = (await page.textContent("#fingerprint")).trim();
-  await tab(page, "8 Validate");
-  const [raiseDl] = await Promise.all([page.waitForEvent("download"), page.getByRole("button", { name: "Download spec.json" }).click()]);
-  const raiseSpec = join(out, "planner-raise-spec.json");
-  await raiseDl.saveAs(raiseSpec);
-  const raiseDir = join(out, "planner-raise-cli");
-  execFileSync(cli, ["run", "--spec", raiseSpec, "--planner-cmd", `python3 ${raiser}`, "--out", raiseDir], { encoding: "utf8", stdio: "pipe" });
-  const fpRaiseCli = JSON.parse(await readFile(join(raiseDir, "result.json"), "utf8")).fingerprint;
+  const fpRaise = await simulate(page);
+  const fpRaiseCli = await cliFingerprint(page, "planner-raise", `python3 ${raiser}`);
   check(fpRaise.includes(fpRaiseCli), `and its run is the CLI's, whose process died of it: ${fpRaiseCli}`);
 
   // Offline: the page from its service worker, the sandbox and Pyodide from its cache.

@@ -89,17 +89,18 @@ pub fn write_tables(dir: &Path, rows: &[(Case<'_>, &MissionResult)]) -> Result<(
 }
 
 fn missions(rows: &[(Case<'_>, &MissionResult)]) -> Table {
+    let counts: Vec<ReplanCounts> = rows.iter().map(|(_, r)| ReplanCounts::of(r)).collect();
     let (mut seed, mut completed, mut recovered, mut timed_out) = (
         UInt64Builder::new(),
         BooleanBuilder::new(),
         BooleanBuilder::new(),
         BooleanBuilder::new(),
     );
-    for (c, r) in rows {
+    for ((c, r), n) in rows.iter().zip(&counts) {
         seed.append_value(c.seed);
         completed.append_value(r.metrics.operational.completed);
         recovered.append_value(r.metrics.operational.recovered);
-        timed_out.append_value(ReplanCounts::of(r).timed_out);
+        timed_out.append_value(n.timed_out);
     }
     let o = |f: fn(&MissionResult) -> Option<f64>| floats(rows.iter().map(|(_, r)| f(r)));
     Table::default()
@@ -132,10 +133,7 @@ fn missions(rows: &[(Case<'_>, &MissionResult)]) -> Table {
         .push("skill", o(|r| r.metrics.science.skill))
         .push("rmse_prior", o(|r| Some(r.metrics.science.rmse_prior)))
         .push("rmse_post", o(|r| Some(r.metrics.science.rmse_post)))
-        .push(
-            "replans",
-            u32s(rows.iter().map(|(_, r)| index(ReplanCounts::of(r).replans))),
-        )
+        .push("replans", u32s(counts.iter().map(|n| index(n.replans))))
         .push("planner_timed_out", Arc::new(timed_out.finish()))
         .push("fingerprint", strings(rows.iter().map(|(_, r)| r.fingerprint.as_str())))
 }

@@ -46,29 +46,12 @@ pub fn matrix<'a>(episodes: &[&'a str], seeds: &[u64]) -> Vec<Case<'a>> {
 /// every fixed-dive case after the built-in ones of its episode, so the built-in rows keep
 /// their order and fingerprints.
 pub fn matrix_with<'a>(episodes: &[&'a str], seeds: &[u64], extra: &[&'a str]) -> Vec<Case<'a>> {
+    let fixed: Vec<&'a str> = TRACK_A.into_iter().chain(extra.iter().copied()).collect();
     let mut cases = Vec::new();
     for &episode in episodes {
-        for planner in TRACK_A.into_iter().chain(extra.iter().copied()) {
-            for &seed in seeds {
-                cases.push(Case {
-                    episode,
-                    planner,
-                    seed,
-                    dive: DivePreset::Fixed,
-                });
-            }
-        }
+        push_cases(&mut cases, episode, &fixed, seeds, DivePreset::Fixed);
         for dive in [DivePreset::Shallow, DivePreset::Deep] {
-            for planner in MATCHED {
-                for &seed in seeds {
-                    cases.push(Case {
-                        episode,
-                        planner,
-                        seed,
-                        dive,
-                    });
-                }
-            }
+            push_cases(&mut cases, episode, &MATCHED, seeds, dive);
         }
     }
     cases
@@ -79,18 +62,23 @@ pub fn matrix_with<'a>(episodes: &[&'a str], seeds: &[u64], extra: &[&'a str]) -
 pub fn robust_matrix<'a>(families: &[&'a str], seeds: &[u64], planners: &[&'a str]) -> Vec<Case<'a>> {
     let mut cases = Vec::new();
     for &episode in families {
-        for &planner in planners {
-            for &seed in seeds {
-                cases.push(Case {
-                    episode,
-                    planner,
-                    seed,
-                    dive: DivePreset::Fixed,
-                });
-            }
-        }
+        push_cases(&mut cases, episode, planners, seeds, DivePreset::Fixed);
     }
     cases
+}
+
+/// One episode's cases at one dive policy, planner-major then seed.
+fn push_cases<'a>(cases: &mut Vec<Case<'a>>, episode: &'a str, planners: &[&'a str], seeds: &[u64], dive: DivePreset) {
+    for &planner in planners {
+        for &seed in seeds {
+            cases.push(Case {
+                episode,
+                planner,
+                seed,
+                dive,
+            });
+        }
+    }
 }
 
 /// Runs one case.
