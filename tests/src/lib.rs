@@ -147,6 +147,7 @@ impl Synthetic {
             masks: self.masks.spec().clone(),
             currents: self.currents.spec().clone(),
             forecast_currents: None,
+            forecast: None,
             environment,
             mission,
             segments: Default::default(),

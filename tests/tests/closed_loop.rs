@@ -308,3 +308,65 @@ fn adaptive_science_is_deterministic_gets_home_and_samples_more_than_direct() {
         assert!(sa > sd, "{}: adaptive {sa} vs direct {sd}", ep.id());
     }
 }
+
+/// A forecast refreshed daily reaches a closed-loop planner once per issue, at the first
+/// surfacing after it, and is the episode's issue itself; the planner view holds the first
+/// issue and nothing of the truth; the truth is what the glider flies (a plan that ignores
+/// currents flies the same track as without a forecast).
+#[test]
+fn refreshed_forecasts_reach_the_planner_at_the_next_surfacing() {
+    use glider_core::foundation::canonical::to_canonical_file;
+    use glider_core::pipeline::run::sealed_view;
+    use glider_core::world::currents::ForecastSpec;
+    let truth = glider_tests::csf();
+    let with = |seed: u64| {
+        let mut pack = truth.pack().clone();
+        pack.forecast = Some(ForecastSpec {
+            error: 1.0,
+            seed,
+            issue_interval_s: Some(86_400.0),
+        });
+        Episode::from_pack(pack).unwrap()
+    };
+    let ep = with(5);
+    assert_eq!(ep.forecasts().len(), 3, "issues at 0, 24 and 48 h of a 60 h mission");
+    let mut keep = Always(Reply::Keep, Vec::new());
+    let kept = done(closed(&ep, &mut keep));
+    let delivered: Vec<_> = keep
+        .1
+        .iter()
+        .filter_map(|s| s.forecast.as_ref().map(|f| (s.fix.t_s, f)))
+        .collect();
+    let last = keep.1.last().unwrap().fix.t_s;
+    let due = ep.forecasts()[1..].iter().filter(|f| f.issued_s <= last).count();
+    assert!(due >= 1, "the mission outlasts the first day");
+    assert_eq!(
+        delivered.len(),
+        due,
+        "each later issue once; the first came with the view"
+    );
+    for ((t_s, f), issue) in delivered.iter().zip(&ep.forecasts()[1..]) {
+        assert_eq!(f.issued_s, issue.issued_s);
+        assert_eq!(&f.currents, issue.currents.spec());
+        let first_after = keep.1.iter().find(|s| s.fix.t_s >= issue.issued_s).unwrap();
+        assert_eq!(
+            *t_s, first_after.fix.t_s,
+            "delivered at the first surfacing after its issue"
+        );
+    }
+    // The glider flies the truth.
+    let plain = done(closed(&truth, &mut Always(Reply::Keep, Vec::new())));
+    assert_eq!(kept.runs[0].track, plain.runs[0].track);
+    // The view holds the first issue, and changes with the forecast's seed, never with the truth.
+    let view = |e: &Episode| {
+        let m = e.mission().clone();
+        to_canonical_file(&sealed_view(e, &m).unwrap()).unwrap()
+    };
+    let m = ep.mission().clone();
+    assert_eq!(
+        &sealed_view(&ep, &m).unwrap().currents,
+        ep.forecasts()[0].currents.spec()
+    );
+    assert_ne!(view(&ep), view(&with(6)));
+    assert_ne!(view(&ep), view(&truth));
+}

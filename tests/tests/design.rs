@@ -352,3 +352,94 @@ fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_pri
     let s = r.metrics.science.skill.unwrap();
     assert!(s > 0.0, "observing a field the flat prior lacks helps: {s}");
 }
+
+/// The Science tab's knobs. With noiseless observations the posterior's error is the prior's
+/// scaled by the same factor everywhere (innovations are −e·δ), so the prior error level
+/// scales both RMSEs by `e` and leaves the skill where it was: a closed form the evaluator
+/// must meet. The kernel is the evaluator's: a broader one scores differently, a negative
+/// prior weight is refused by name.
+#[test]
+fn the_prior_error_level_scales_both_rmses_and_the_kernel_is_editable() {
+    let base = base();
+    assert_eq!(base.mission.observation.noise_std, 0.0);
+    let mut spec = fixed(&base);
+    let one = fly(&spec, &base).metrics.science;
+    spec.prior_error = Some(2.0);
+    let two = fly(&spec, &base).metrics.science;
+    assert!(
+        (two.rmse_prior / one.rmse_prior - 2.0).abs() < 1e-5,
+        "{} {}",
+        two.rmse_prior,
+        one.rmse_prior
+    );
+    assert!((two.rmse_post / one.rmse_post - 2.0).abs() < 1e-5);
+    assert!((two.skill.unwrap() - one.skill.unwrap()).abs() < 1e-5);
+    spec.prior_error = Some(0.0);
+    let perfect = fly(&spec, &base).metrics.science;
+    assert!(perfect.rmse_prior < 1e-6 * one.rmse_prior, "a perfect prior");
+    spec.prior_error = Some(f64::NAN);
+    let e = spec.build(&base, &etopo5()).unwrap_err().to_string();
+    assert!(e.contains("prior_error"), "{e}");
+
+    let mut spec = fixed(&base);
+    let mut kernel = base.environment.objective.kernel;
+    kernel.horizontal_scale_m *= 4.0;
+    spec.kernel = Some(kernel);
+    let broad = fly(&spec, &base).metrics.science;
+    assert_eq!(broad.rmse_prior, one.rmse_prior);
+    assert_ne!(broad.skill, one.skill);
+    kernel.prior_weight = -1.0;
+    spec.kernel = Some(kernel);
+    let e = spec.build(&base, &etopo5()).unwrap_err().to_string();
+    assert!(e.contains("objective.kernel.prior_weight"), "{e}");
+}
+
+/// The Currents tab's forecast: the planner view holds it, the glider flies the truth, the
+/// spec round-trips, and bad levels are refused.
+#[test]
+fn a_forecast_in_the_spec_is_what_planners_see() {
+    use glider_core::pipeline::experiment::RouteChoice;
+    use glider_core::world::currents::ForecastSpec;
+    let base = base();
+    let mut spec = fixed(&base);
+    spec.route = RouteChoice::Planner {
+        planner: "current-astar".into(),
+        seed: 1,
+    };
+    let truth = fly(&spec, &base);
+    spec.forecast = Some(ForecastSpec {
+        error: 3.0,
+        seed: 2,
+        issue_interval_s: Some(86_400.0),
+    });
+    let pack = spec.build(&base, &etopo5()).unwrap();
+    assert_eq!(pack.forecast, spec.forecast);
+    assert!(pack.title.contains("forecast"), "{}", pack.title);
+    let episode = Episode::from_pack(pack).unwrap();
+    assert_ne!(episode.planner_currents(), episode.currents());
+    let m = episode.mission().clone();
+    let view = glider_core::pipeline::run::sealed_view(&episode, &m).unwrap();
+    assert_eq!(
+        &view.currents,
+        episode.forecasts()[0].currents.spec(),
+        "the view holds the forecast"
+    );
+    // Current A* keeps the straight line in the frozen CSF (its current is weak), so the
+    // same plan flies the same track: the glider flies the truth.
+    let seen = spec.run(&episode).unwrap();
+    assert_eq!(seen.plan, truth.plan);
+    assert_eq!(seen.runs[0].track, truth.runs[0].track);
+    // Round trip through JSON, as the URL hash and the page carry the spec.
+    let text = serde_json::to_string(&spec).unwrap();
+    assert_eq!(ExperimentSpec::from_json(&text).unwrap(), spec);
+    spec.forecast = Some(ForecastSpec {
+        error: 7.0,
+        seed: 2,
+        issue_interval_s: None,
+    });
+    let e = spec
+        .build(&base, &etopo5())
+        .and_then(|p| Ok(Episode::from_pack(p)?))
+        .unwrap_err();
+    assert!(e.to_string().contains("forecast error level 7"), "{e}");
+}

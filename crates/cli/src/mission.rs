@@ -15,6 +15,7 @@ use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner,
 use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::vehicle::mission::DivePreset;
+use glider_core::world::currents::ForecastSpec;
 
 use crate::outside::OutsidePlanner;
 use crate::{choices, episodes, planner_view};
@@ -66,6 +67,17 @@ pub struct RunArgs {
     /// with its reference coefficients (see docs/flight.md).
     #[arg(long, value_parser = choices::flight())]
     flight: Option<FlightTier>,
+    /// Planners see a forecast of the currents made from the truth with this error level
+    /// (0 perfect, 1 the default model, up to 5; docs/benchmark.md), not the truth itself.
+    #[arg(long, conflicts_with = "spec")]
+    forecast_error: Option<f64>,
+    /// Seed of the forecast's errors.
+    #[arg(long, default_value_t = 1, requires = "forecast_error")]
+    forecast_seed: u64,
+    /// Issue a fresh forecast every this many hours; closed-loop planners receive each at
+    /// their next surfacing. Without it, one forecast at the start.
+    #[arg(long, requires = "forecast_error")]
+    forecast_every_h: Option<f64>,
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
@@ -117,7 +129,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             }
         }
         None => {
-            let episode = episodes::load(&args.episode)?;
+            let episode = with_forecast(episodes::load(&args.episode)?, args)?;
             let options = RunOptions {
                 dive: args.dive,
                 check_plan: !args.no_plan_check,
@@ -140,6 +152,35 @@ pub fn run(args: &RunArgs) -> Result<()> {
         write_bundle(&episode, &result, path)?;
     }
     Ok(())
+}
+
+/// The episode with the forecast `--forecast-error` asks for in place of its own.
+fn with_forecast(episode: Episode, args: &RunArgs) -> Result<Episode> {
+    let Some(error) = args.forecast_error else {
+        return Ok(episode);
+    };
+    let mut pack = episode.pack().clone();
+    pack.forecast_currents = None;
+    pack.forecast = Some(ForecastSpec {
+        error,
+        seed: args.forecast_seed,
+        issue_interval_s: args.forecast_every_h.map(|h| h * 3600.0),
+    });
+    let episode = Episode::from_pack(pack).context("making the forecast")?;
+    let skills: Vec<String> = episode
+        .forecasts()
+        .iter()
+        .zip(episode.forecast_skills())
+        .map(|(f, skill)| {
+            let skill = skill.map_or("none".into(), |s| format!("{s:.3}"));
+            format!("{:.0} h: {skill}", f.issued_s / 3600.0)
+        })
+        .collect();
+    println!(
+        "planners see a forecast (error level {error}); its skill against the truth while in use, by issue: {}",
+        skills.join(", ")
+    );
+    Ok(episode)
 }
 
 /// Plans with an outside planner process on the sealed view and flies its plan.

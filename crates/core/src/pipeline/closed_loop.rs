@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use crate::pipeline::artifact::MissionResult;
 use crate::pipeline::episode::Episode;
 use crate::planning::protocol::MAX_WAYPOINTS;
-use crate::planning::replan::{OwnObservations, Replanner, Reply, Surfacing};
+use crate::planning::replan::{IssuedForecast, OwnObservations, Replanner, Reply, Surfacing};
 use crate::science::observe::observe_glider;
 use crate::vehicle::engine::{EngineError, EventKind, GliderRun, GliderStepper, SurfacingFix, World};
 use crate::vehicle::mission::MissionSpec;
@@ -119,6 +119,8 @@ pub(crate) fn fly(
         .collect::<Result<Vec<_>, _>>()?;
     let mut next: Vec<Option<SurfacingFix>> = gliders.iter_mut().map(GliderStepper::advance).collect();
     let mut asking = true;
+    // Forecasts the planner has: the first came with its view.
+    let mut heard = 1;
     // The earliest pending surfacing, fleet order at equal times.
     while let Some(k) = (0..next.len())
         .filter(|&k| next[k].is_some())
@@ -126,7 +128,16 @@ pub(crate) fn fly(
     {
         let fix = next[k].take().expect("chosen among pending surfacings");
         if asking {
-            let surfacing = surfacing(episode, mission, k, &gliders[k], fix);
+            let mut surfacing = surfacing(episode, mission, k, &gliders[k], fix);
+            let issued = episode.forecasts().partition_point(|f| f.issued_s <= surfacing.fix.t_s);
+            if issued > heard {
+                let latest = &episode.forecasts()[issued - 1];
+                surfacing.forecast = Some(IssuedForecast {
+                    issued_s: latest.issued_s,
+                    currents: latest.currents.spec().clone(),
+                });
+                heard = issued;
+            }
             let Some(reply) = replanner.on_surfacing(&surfacing) else {
                 return Ok(Err(Box::new(surfacing)));
             };
@@ -156,6 +167,7 @@ fn surfacing(
         fix,
         observations: OwnObservations::accepted(&own),
         noise_std: schedule.noise_std,
+        forecast: None,
     }
 }
 

@@ -8,12 +8,16 @@ use crate::foundation::canonical::{CanonicalError, digest};
 use crate::foundation::geo::{BoundingBox, GeoError, inverse};
 use crate::foundation::grid::Support;
 use crate::foundation::provenance::{InputSource, Provenance};
+use crate::pipeline::frozen::geometry;
 use crate::planning::planners::PlannerView;
 use crate::planning::segments::{SegmentError, SegmentSpec, Segmentation};
 use crate::science::environment::{Environment, EnvironmentError};
 use crate::vehicle::mission::{GliderPreflight, MissionError, MissionSpec};
 use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, OperationalMasks, PointClass};
-use crate::world::currents::{CurrentError, CurrentModel, CurrentSpec};
+use crate::world::currents::{CurrentError, CurrentModel, CurrentSpec, ForecastError, ForecastIssue, ForecastSpec};
+
+/// Grid step (degrees) of the forecast of an analytic truth.
+const FORECAST_STEP_DEG: f64 = 0.05;
 
 /// Pack format tag written into every episode.
 pub const EPISODE_FORMAT: &str = "glider-range-episode/1";
@@ -43,6 +47,12 @@ pub struct EpisodePack {
     /// hidden from planners like the reference.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub forecast_currents: Option<CurrentSpec>,
+    /// Forecasts made from `currents` by the documented error model
+    /// ([`crate::world::currents::ForecastSpec`]), issued at the start and, when it says
+    /// so, again during the mission; planners then see the latest issue. A pack has this
+    /// or `forecast_currents`, not both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forecast: Option<ForecastSpec>,
     /// Environment (reference sealed).
     pub environment: Environment,
     /// The mission.
@@ -82,6 +92,12 @@ pub enum EpisodeError {
     /// Bad segmentation.
     #[error(transparent)]
     Segments(#[from] SegmentError),
+    /// The forecast cannot be made.
+    #[error(transparent)]
+    Forecast(#[from] ForecastError),
+    /// The pack gives both forecast currents and a forecast model.
+    #[error("the episode gives both `forecast_currents` and `forecast`: planners can see only one")]
+    TwoForecasts,
 }
 
 /// Why a mission cannot be flown in an episode, found before the engine starts.
@@ -146,7 +162,8 @@ pub struct Episode {
     pack: EpisodePack,
     masks: OperationalMasks,
     currents: CurrentModel,
-    forecast: Option<CurrentModel>,
+    /// What planners see, in issue order; empty when they see the truth.
+    forecasts: Vec<ForecastIssue>,
     digest: String,
 }
 
@@ -169,14 +186,25 @@ impl Episode {
             .map_err(BathymetryError::from)?;
         let masks = OperationalMasks::new(pack.masks.clone())?;
         let currents = CurrentModel::new(pack.currents.clone())?;
-        let forecast = pack.forecast_currents.clone().map(CurrentModel::new).transpose()?;
         pack.environment.validate()?;
         pack.mission.validate()?;
+        let forecasts = match (&pack.forecast_currents, &pack.forecast) {
+            (Some(_), Some(_)) => return Err(EpisodeError::TwoForecasts),
+            (Some(f), None) => vec![ForecastIssue {
+                issued_s: 0.0,
+                currents: CurrentModel::new(f.clone())?,
+            }],
+            (None, Some(spec)) => {
+                let window = geometry(&pack.domain, FORECAST_STEP_DEG).map_err(ForecastError::from)?;
+                spec.issues(&currents, &window, pack.mission.clock.horizon_s)?
+            }
+            (None, None) => Vec::new(),
+        };
         Segmentation::new(
             &pack.segments,
             &pack.bathymetry,
             &masks,
-            forecast.as_ref().unwrap_or(&currents),
+            forecasts.first().map_or(&currents, |f| &f.currents),
             &pack.mission,
         )?;
         let digest = digest(&pack)?;
@@ -184,7 +212,7 @@ impl Episode {
             pack,
             masks,
             currents,
-            forecast,
+            forecasts,
             digest,
         })
     }
@@ -241,9 +269,28 @@ impl Episode {
         &self.currents
     }
 
-    /// The currents planners see: the forecast when the pack has one, else the truth.
+    /// The currents planners see when they plan: the first forecast when the pack has
+    /// one, else the truth.
     pub fn planner_currents(&self) -> &CurrentModel {
-        self.forecast.as_ref().unwrap_or(&self.currents)
+        self.forecasts.first().map_or(&self.currents, |f| &f.currents)
+    }
+
+    /// Every forecast planners are given, in issue order (empty: they see the truth).
+    /// Closed-loop planners receive each later issue at their first surfacing after it.
+    pub fn forecasts(&self) -> &[ForecastIssue] {
+        &self.forecasts
+    }
+
+    /// Each forecast's skill against the truth while planners use it, from its issue to the
+    /// next (the last to the episode's horizon): see [`ForecastIssue::skill_against`].
+    pub fn forecast_skills(&self) -> Vec<Option<f64>> {
+        let horizon_s = self.pack.mission.clock.horizon_s;
+        (0..self.forecasts.len())
+            .map(|k| {
+                let until = self.forecasts.get(k + 1).map_or(horizon_s, |f| f.issued_s);
+                self.forecasts[k].skill_against(&self.currents, self.forecasts[k].issued_s, until)
+            })
+            .collect()
     }
 
     /// Environment (the evaluator side reads the reference through [`crate::science`]).

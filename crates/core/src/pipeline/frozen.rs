@@ -331,6 +331,7 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
             field: Box::new(currents),
         },
         forecast_currents: None,
+        forecast: None,
         environment,
         mission: MissionSpec::reference(d.deployment, d.recovery),
         segments: SegmentSpec::Off,

@@ -5,14 +5,16 @@
 //!
 //! A surfacing carries only what the glider itself would know and report: its GPS fixes,
 //! its dead-reckoned track and its depth-averaged current estimate, its own accepted
-//! observations so far (measured values, noise included) and the time left. Nothing else
-//! of the hidden reference reaches a planner.
+//! observations so far (measured values, noise included) and the time left, and a new
+//! forecast of the currents when one was issued since the planner last heard. Nothing else
+//! of the hidden reference, and nothing of the truth currents, reaches a planner.
 
 use serde::{Deserialize, Serialize};
 
 use crate::science::observe::Observation;
 use crate::vehicle::engine::SurfacingFix;
 use crate::vehicle::plan::Waypoint;
+use crate::world::currents::CurrentSpec;
 
 /// One glider's accepted observations, as columns (one entry per observation, time order).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -69,6 +71,20 @@ pub struct Surfacing {
     pub observations: OwnObservations,
     /// Standard deviation of the sensor's noise (the view's units).
     pub noise_std: f64,
+    /// A forecast of the currents issued since the planner last heard (at most one, the
+    /// latest): it replaces the view's currents from now on. Absent at most surfacings,
+    /// and always when planners see the truth or a single forecast.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forecast: Option<IssuedForecast>,
+}
+
+/// A refreshed forecast of the currents, as a surfacing delivers it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IssuedForecast {
+    /// When it was issued (s since the mission epoch).
+    pub issued_s: f64,
+    /// The currents, in the view's `currents` encoding.
+    pub currents: CurrentSpec,
 }
 
 impl Surfacing {

@@ -11,4 +11,5 @@
 pub mod environment;
 pub mod evaluate;
 pub mod observe;
+pub mod prior_error;
 pub mod reference;

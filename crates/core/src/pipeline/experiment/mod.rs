@@ -31,12 +31,12 @@ use crate::pipeline::frozen::geometry;
 use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_closed_loop, run_plan};
 use crate::planning::planners::{self, PlannerError};
 use crate::planning::segments::SegmentSpec;
-use crate::science::environment::EnvironmentError;
 use crate::science::environment::osse::{Generators, OsseSpec, Roughness};
+use crate::science::environment::{EnvironmentError, Kernel};
 use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, PlannerRef};
 use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, NoGoZone, Reconstruction};
-use crate::world::currents::{AnalyticCurrent, CurrentError, CurrentModel, CurrentSpec, GriddedCurrent};
+use crate::world::currents::{AnalyticCurrent, CurrentError, CurrentModel, CurrentSpec, ForecastSpec, GriddedCurrent};
 
 mod presets;
 mod science;
@@ -67,8 +67,21 @@ pub struct ExperimentSpec {
     pub region: RegionSpec,
     /// Currents tab.
     pub currents: CurrentsChoice,
+    /// Currents tab: planners see a forecast made from the currents by the documented
+    /// error model, not the currents themselves; none, they see the currents (or the base's
+    /// own forecast, with its frozen currents).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forecast: Option<ForecastSpec>,
     /// Science tab.
     pub science: ScienceChoice,
+    /// Science tab: the evaluator's reconstruction kernel; none, the science stage's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kernel: Option<Kernel>,
+    /// Science tab: the prior's error level `e` against the reference: the prior becomes
+    /// reference + e·(prior − reference) and its uncertainty e·σ (1, or none: as the science
+    /// stage gives it; 0: a perfect prior).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior_error: Option<f64>,
     /// Segments tab.
     #[serde(default)]
     pub segments: SegmentSpec,
@@ -284,7 +297,10 @@ impl ExperimentSpec {
                 relief: None,
             },
             currents: CurrentsChoice::Frozen,
+            forecast: base.forecast,
             science: ScienceChoice::Frozen,
+            kernel: None,
+            prior_error: None,
             segments: base.segments.clone(),
             mission: base.mission.clone(),
             route: RouteChoice::Planner {
@@ -356,7 +372,10 @@ impl ExperimentSpec {
         if self.currents != CurrentsChoice::Frozen {
             edits.push("currents");
         }
-        if self.science != ScienceChoice::Frozen {
+        if self.forecast != base.forecast {
+            edits.push("forecast");
+        }
+        if self.science != ScienceChoice::Frozen || self.kernel.is_some() || self.prior_error.is_some() {
             edits.push("science");
         }
         if self.segments != base.segments {
@@ -381,11 +400,13 @@ impl ExperimentSpec {
                 shallow_threshold_m: self.region.shallow_threshold_m,
                 no_go: self.region.no_go.clone(),
             },
-            // A base's forecast belongs to its currents: kept with them, dropped with them.
-            forecast_currents: match self.currents {
-                CurrentsChoice::Frozen => base.forecast_currents.clone(),
+            // A base's forecast belongs to its currents: kept with them, dropped with them,
+            // replaced by the spec's forecast.
+            forecast_currents: match (&self.currents, &self.forecast) {
+                (CurrentsChoice::Frozen, None) => base.forecast_currents.clone(),
                 _ => None,
             },
+            forecast: self.forecast,
             currents,
             environment,
             mission: base.mission.clone(),

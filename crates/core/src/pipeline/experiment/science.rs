@@ -55,8 +55,26 @@ pub fn level_means(f: &Field4) -> Result<Field4, GridError> {
     Field4::new("prior", f.axes.clone(), values)
 }
 
-/// The environment of `spec`'s Science stage on its window.
+/// The environment of `spec`'s Science stage on its window, with the spec's evaluator
+/// kernel and prior error level when it gives them.
 pub(super) fn environment(
+    spec: &ExperimentSpec,
+    base: &EpisodePack,
+    bathymetry: &Bathymetry,
+    generators: &Generators,
+) -> Result<Environment, DesignError> {
+    let mut env = stage_environment(spec, base, bathymetry, generators)?;
+    if let Some(level) = spec.prior_error {
+        env = env.with_prior_error(level)?;
+    }
+    if let Some(kernel) = spec.kernel {
+        env.objective.kernel = kernel;
+        env.validate()?;
+    }
+    Ok(env)
+}
+
+fn stage_environment(
     spec: &ExperimentSpec,
     base: &EpisodePack,
     bathymetry: &Bathymetry,

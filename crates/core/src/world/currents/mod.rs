@@ -7,11 +7,15 @@
 
 mod analytic;
 mod compiled;
+mod forecast;
 mod gridded;
 
 use serde::{Deserialize, Serialize};
 
 pub use analytic::{AnalyticCurrent, GeneratorError, MaterializeError};
+pub use forecast::{
+    ANALYTIC_DEPTHS_M, ForecastError, ForecastIssue, ForecastSpec, MAX_FORECAST_ERROR, MIN_ISSUE_INTERVAL_S,
+};
 pub use gridded::{CurrentSlice, GriddedCurrent};
 
 use crate::foundation::geo::LonLat;

@@ -1,0 +1,68 @@
+//! The prior's error level: a prior made from the reference by scaling the science
+//! stage's own prior error, `prior_e = reference + e·(prior − reference)`, with the
+//! uncertainty the planners see scaled alike, `σ_e = e·σ`. Level 1 is the stage's prior
+//! unchanged, 0 a perfect prior (skill is then undefined: there is nothing to correct), 2
+//! twice its error. This is the Science tab's forecast-error knob, as the Currents tab's
+//! is [`crate::world::currents::ForecastSpec`]; it lives in the science layer because it
+//! reads the sealed reference, and what it gives planners is a prior, never the
+//! reference: with the stage's prior unknown to them, `prior_e` does not give it back.
+
+use crate::foundation::grid::Field4;
+use crate::foundation::provenance::Provenance;
+use crate::science::environment::{Environment, EnvironmentError, ScalarField};
+
+/// Largest accepted prior error level.
+pub const MAX_PRIOR_ERROR: f64 = 5.0;
+
+impl Environment {
+    /// This environment with its prior's error scaled by `level` (see the module doc).
+    ///
+    /// ```
+    /// use glider_core::pipeline::episode::Episode;
+    /// # let json = include_str!("../../../../episodes/csf/episode.json");
+    /// let env = Episode::from_json(json).unwrap().environment().clone();
+    /// assert_eq!(env.with_prior_error(1.0).unwrap().prior, env.prior);
+    /// let doubled = env.with_prior_error(2.0).unwrap();
+    /// assert_ne!(doubled.prior, env.prior);
+    /// assert!(env.with_prior_error(f64::NAN).is_err());
+    /// ```
+    pub fn with_prior_error(&self, level: f64) -> Result<Self, EnvironmentError> {
+        if !(level.is_finite() && (0.0..=MAX_PRIOR_ERROR).contains(&level)) {
+            return Err(EnvironmentError::BadValue {
+                field: "prior_error",
+                value: level,
+                reason: "must be between 0 and 5",
+            });
+        }
+        #[allow(clippy::float_cmp)]
+        if level == 1.0 {
+            return Ok(self.clone());
+        }
+        let prior = &self.prior;
+        let reference = self.reference();
+        let grid = |source| EnvironmentError::Grid { role: "prior", source };
+        let scaled = Field4::from_fn("prior", prior.field.axes.clone(), |p, z, t| {
+            match (prior.sample(p, z, t), reference.sample(p, z, t)) {
+                (Ok(b), Ok(r)) if b.is_finite() && r.is_finite() => r + level * (b - r),
+                (Ok(b), _) => b,
+                _ => f64::NAN,
+            }
+        })
+        .map_err(grid)?;
+        let mut sigma = self.uncertainty.field.clone();
+        #[allow(clippy::cast_possible_truncation)]
+        sigma.values.iter_mut().for_each(|v| *v *= level as f32);
+        let mut out = self.clone();
+        out.prior = ScalarField {
+            field: scaled,
+            policy: prior.policy,
+        };
+        out.uncertainty.field = sigma;
+        out.provenance = Provenance::derived(
+            &format!("prior error scaled by {level} against the reference, uncertainty alike"),
+            vec![self.provenance.clone()],
+        );
+        out.validate()?;
+        Ok(out)
+    }
+}
