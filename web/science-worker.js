@@ -14,7 +14,7 @@ export const PROTOCOL = 1;
 /** @typedef {import("./pkg/glider_web.js").WebExperiment} WebExperiment */
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
- *   t_s: number, depth_m: number, n: number, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
+ *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
  *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
  *   name: string, version: string, plans: string, code: string, answers: string}} Args  every op's arguments, by name */
 
@@ -120,7 +120,7 @@ const OPS = {
     progress(id, "building the episode", 0, 1);
     return describe(episodeFor(spec));
   },
-  currentSlice: ({ spec, t_s, depth_m, n }) => JSON.parse(episodeFor(spec).current_slice(t_s, depth_m, n)),
+  currentSlice: ({ spec, t_s, depth_m, n, forecast }) => JSON.parse(episodeFor(spec).current_slice(t_s, depth_m, n, Boolean(forecast))),
   scienceSlice: ({ spec, role, t_s, depth_m, n }) =>
     JSON.parse(episodeFor(spec).science_slice(role, t_s, depth_m, n)),
   scienceCurtain: ({ spec, role, path, depths_m }) =>

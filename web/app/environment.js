@@ -1,8 +1,9 @@
 // Tabs 1–3, the environment the glider meets: Bathymetry (base episode, window and grid,
 // no-go zones typed or drawn, a dropped relief), Currents (off, frozen, an analytic
-// generator with editable parameters, a dropped NetCDF/HDF5 file; vector slices) and
-// Science (frozen, off, an OSSE generator, a dropped field as the hidden reference; slices
-// of the planner-visible roles). Each handler reads its form, edits a copy of the spec
+// generator with editable parameters, a dropped NetCDF/HDF5 file; the forecast planners
+// see; vector slices of either) and Science (frozen, off, an OSSE generator, a dropped
+// field as the hidden reference; the prior's error level and the evaluator's kernel;
+// slices of the planner-visible roles). Each handler reads its form, edits a copy of the spec
 // through the store's commit, and says in the tab's alert paragraph why a value was
 // refused; the forms are refilled from the spec whenever it changes.
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
@@ -48,14 +49,45 @@ function fill(/** @type {State} */ st, refused = false) {
   }
   $("current-params-box").hidden = s.currents.source !== "analytic";
   $("science-params-box").hidden = s.science.source !== "osse";
+  fillForecast(s.forecast);
   const b = st.built?.summary;
+  fillEvaluator(s, b?.science.kernel);
   if (b) {
     const c = b.currents;
     say("currents-info", `Current field: ${c.mode}` + (c.mode === "gridded"
       ? `, ${c.times_s.length} times (${c.times_s.map((t) => (t / 3600).toFixed(1)).join(", ")} h), depths ${c.depths_m.join(", ")} m, outside support: ${JSON.stringify(c.policy)}; linear in time, depth and space.`
       : c.mode === "analytic" ? ", evaluated exactly wherever the glider is." : "."));
+    say("forecast-info", forecastLine(b.forecasts));
     say("science-info", `${b.science.variable} (${b.science.units}) on ${b.science.depths_m.length} depths × ${b.science.times_s.length} times; evaluated on ${b.science.lattice_points} lattice points.`);
   }
+}
+
+/** The Currents tab's forecast form from the spec's `forecast` (absent: planners see the truth). */
+function fillForecast(/** @type {import("./types.js").ForecastSpec | undefined} */ f) {
+  field("forecast-mode").value = f ? "forecast" : "truth";
+  if (f) {
+    field("forecast-error").value = String(f.error);
+    field("forecast-seed").value = String(f.seed);
+    field("forecast-every").value = f.issue_interval_s ? String(f.issue_interval_s / 3600) : "";
+  }
+  for (const id of ["forecast-error", "forecast-seed", "forecast-every"]) input(id).disabled = !f;
+}
+
+/** Each issue's time and skill against the truth while in use, in words. */
+function forecastLine(/** @type {{issued_s: number, skill: number | null}[]} */ issues) {
+  if (!issues.length) return "Planners see the currents the glider flies: a perfect forecast.";
+  const each = issues.map((f) => `${(f.issued_s / 3600).toFixed(0)} h: ${f.skill == null ? "none" : f.skill.toFixed(2)}`);
+  return `Planners see ${issues.length === 1 ? "one forecast" : `${issues.length} forecasts`}; skill against the currents the glider flies while each is in use (1 perfect, 0 no better than still water): ${each.join(", ")}.`;
+}
+
+/** The Science tab's prior and evaluator form: the spec's values, else those of the built field. */
+function fillEvaluator(/** @type {import("./types.js").Spec} */ s, /** @type {import("./types.js").Kernel | undefined} */ built) {
+  field("prior-error").value = String(s.prior_error ?? 1);
+  const k = s.kernel ?? built;
+  if (!k) return;
+  field("kernel-h").value = String(k.horizontal_scale_m / 1000);
+  field("kernel-z").value = String(k.vertical_scale_m);
+  field("kernel-w").value = String(k.prior_weight);
 }
 
 function bindBathymetry(/** @type {Store} */ store) {
@@ -129,10 +161,22 @@ function bindCurrents(/** @type {Store} */ store) {
     const ok = await commitIn(store, (s) => { s.currents = { source: "imported", field: got[1].field }; }, "currents-error", "current");
     if (ok) say("currents-info", got[1].lines.join(" · "));
   });
+  $("forecast-mode").addEventListener("change", () => {
+    if (value("forecast-mode") === "truth") commitIn(store, (s) => { delete s.forecast; }, "currents-error", "forecast");
+    else $("forecast-apply").click();
+  });
+  $("forecast-apply").addEventListener("click", () => {
+    const every = value("forecast-every").trim();
+    /** @type {import("./types.js").ForecastSpec} */
+    const f = { error: num("forecast-error"), seed: num("forecast-seed") };
+    if (every) f.issue_interval_s = Number(every) * 3600;
+    commitIn(store, (s) => { s.forecast = f; }, "currents-error", "forecast");
+  });
   $("slice-show").addEventListener("click", async () => {
     try {
       const t_s = num("slice-t") * 3600, depth_m = num("slice-z");
-      const v = await store.client.request("currentSlice", { spec: store.specText(), t_s, depth_m, n: 18 });
+      const forecast = value("slice-field") === "forecast";
+      const v = await store.client.request("currentSlice", { spec: store.specText(), t_s, depth_m, n: 18, forecast });
       store.set({ slice: { kind: "currents", value: v, t_s, depth_m } }, "slice");
       say("currents-error", "");
     } catch (e) { say("currents-error", e instanceof Error ? e.message : String(e)); }
@@ -173,6 +217,20 @@ function bindScience(/** @type {Store} */ store) {
     const roughness = input("science-rough").checked ? { std: 0.3, min_wavelength_m: 2000, max_wavelength_m: 12000, modes: 16, seed: num("science-seed") } : null;
     commitIn(store, (s) => { s.science = { source: "osse", spec: /** @type {import("./types.js").OsseSpec} */ (spec), roughness }; }, "science-error", "science field");
   });
+  $("evaluator-apply").addEventListener("click", () => {
+    const built = store.state.built?.summary.science.kernel;
+    /** @type {import("./types.js").Kernel} */
+    const kernel = {
+      horizontal_scale_m: num("kernel-h") * 1000, vertical_scale_m: num("kernel-z"),
+      time_scale_s: store.state.session?.spec.kernel?.time_scale_s ?? built?.time_scale_s ?? null, prior_weight: num("kernel-w"),
+    };
+    const level = num("prior-error");
+    commitIn(store, (s) => {
+      if (level === 1) delete s.prior_error; else s.prior_error = level;
+      s.kernel = kernel;
+    }, "science-error", "prior and evaluator");
+  });
+  $("evaluator-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.kernel; delete s.prior_error; }, "science-error", "prior and evaluator"));
   $("science-show").addEventListener("click", async () => {
     try {
       const role = value("science-role"), t_s = num("science-t") * 3600, depth_m = num("science-z");

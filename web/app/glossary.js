@@ -25,6 +25,8 @@ export const TERMS = /** @type {const} */ ({
   segment: ["segment", "A named part of the mission area (a region, a corridor, a depth band) used to plan and to score where the glider sampled."],
   dive_policy: ["dive policy", "How deep the glider dives before it turns to climb, how close it may come to the seabed, and how often it surfaces."],
   acceptance: ["acceptance radius", "How close the glider must come to a waypoint for it to count as reached."],
+  forecast: ["forecast", "A prediction of the ocean made before the glider meets it. Forecasts err: features sit a few kilometres off, flow too weakly or too late. Planners here see the forecast; the glider flies the truth."],
+  kernel: ["reconstruction kernel", "How far each observation's information spreads when the map is rebuilt: a bell curve over distance, depth and time, with the prior counting as a few observations' worth."],
   catmull_rom: ["smooth curve (Catmull-Rom)", "A curve through the points you draw, used to shape a region smoothly."],
 });
 

@@ -103,12 +103,23 @@
  */
 
 /**
+ * @typedef {{error: number, seed: number, issue_interval_s?: number}} ForecastSpec  `world::currents::ForecastSpec`
+ */
+
+/**
+ * @typedef {{horizontal_scale_m: number, vertical_scale_m: number, time_scale_s: number | null, prior_weight: number}} Kernel
+ */
+
+/**
  * @typedef {object} Spec  `ExperimentSpec`: what `glider-range run --spec` reads
  * @property {string} format
  * @property {string} base
  * @property {RegionSpec} region
  * @property {CurrentsChoice} currents
+ * @property {ForecastSpec} [forecast]  planners see a forecast of the currents, not the currents
  * @property {ScienceChoice} science
+ * @property {Kernel} [kernel]  the evaluator's kernel instead of the science stage's
+ * @property {number} [prior_error]  the prior's error level against the reference (1: as given)
  * @property {SegmentSpec} segments
  * @property {MissionSpec} mission
  * @property {RouteChoice} route
@@ -159,7 +170,7 @@
  * @property {number[]} depths_m
  * @property {Geometry} geometry
  * @property {number} lattice_points
- * @property {{horizontal_scale_m: number, vertical_scale_m: number, time_scale_s: number | null, prior_weight: number}} kernel
+ * @property {Kernel} kernel
  * @property {{valid_min: number, valid_max: number}} qc
  */
 
@@ -171,6 +182,7 @@
  * @property {Geometry} grid
  * @property {{ocean: number, shallow: number, land: number, no_go: number, no_data: number}} cells
  * @property {CurrentsSummary} currents
+ * @property {{issued_s: number, skill: number | null}[]} forecasts  what planners see, in issue order; empty: the truth
  * @property {ScienceSummary} science
  * @property {SummaryPart[]} parts  one per persisted object, in stage order
  */

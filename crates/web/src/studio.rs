@@ -340,13 +340,17 @@ impl WebExperiment {
 
     /// Current vectors on an `n × n` lattice over the window at time `t_s` and depth
     /// `depth_m`: `{lon, lat, u, v}` as JSON (m/s; null where unsupported).
-    pub fn current_slice(&self, t_s: f64, depth_m: f64, n: usize) -> Result<String, JsError> {
+    pub fn current_slice(&self, t_s: f64, depth_m: f64, n: usize, forecast: bool) -> Result<String, JsError> {
         let points = slice_points(&self.episode.pack().domain, n.clamp(2, MAX_SLICE));
         let (mut u, mut v) = (Vec::with_capacity(points.len()), Vec::with_capacity(points.len()));
+        // The forecast in use at `t_s`: the latest issued by then.
+        let issues = self.episode.forecasts();
+        let field = match issues.partition_point(|f| f.issued_s <= t_s) {
+            k if forecast && k > 0 => &issues[k - 1].currents,
+            _ => self.episode.currents(),
+        };
         for p in &points {
-            let c = self
-                .episode
-                .currents()
+            let c = field
                 .velocity(p.to_lonlat("slice").map_err(js)?, depth_m, t_s)
                 .ok();
             u.push(c.map(|c| c[0]));

@@ -106,6 +106,15 @@ pub struct SummaryPart {
     pub provenance: Value,
 }
 
+/// One forecast planners see.
+#[derive(Debug, Serialize)]
+pub struct ForecastSummary {
+    /// Issue time (s since the mission epoch).
+    pub issued_s: f64,
+    /// Skill against the truth from its issue to the next (1 − RMS vector error / RMS speed).
+    pub skill: Option<f64>,
+}
+
 /// Everything the page's object card and tab notes show of a built experiment.
 #[derive(Debug, Serialize)]
 pub struct BuildSummary<'a> {
@@ -121,6 +130,9 @@ pub struct BuildSummary<'a> {
     pub cells: CellCounts,
     /// The current field.
     pub currents: CurrentsSummary<'a>,
+    /// The forecasts planners see, in issue order, with each one's skill against the truth
+    /// while in use; empty when they see the truth.
+    pub forecasts: Vec<ForecastSummary>,
     /// The science field.
     pub science: ScienceSummary<'a>,
     /// One per persisted object, in stage order.
@@ -163,6 +175,34 @@ impl<'a> BuildSummary<'a> {
         };
         let axes = &env.prior.field.axes;
         let lattice = &env.objective.lattice;
+        let mut parts = vec![
+            part(
+                "Bathymetry",
+                "mission depth grid",
+                &p.bathymetry,
+                Some(&p.bathymetry.provenance),
+            )?,
+            part("Bathymetry", "operational masks", &p.masks, None)?,
+            part(
+                "Currents",
+                "current field",
+                &p.currents,
+                Some(&episode.currents().provenance()),
+            )?,
+        ];
+        if let Some(model) = &p.forecast {
+            parts.push(part("Currents", "forecast model planners see", model, None)?);
+        }
+        parts.extend([
+            part(
+                "Science",
+                "planner-visible roles (reference sealed)",
+                &env_public,
+                Some(&env.provenance),
+            )?,
+            part("Segments", "task contract", &p.segments, None)?,
+            part("Mission", "mission specification", &spec.mission, None)?,
+        ]);
         Ok(Self {
             title: &p.title,
             digest: episode.digest().to_owned(),
@@ -170,6 +210,15 @@ impl<'a> BuildSummary<'a> {
             grid: p.bathymetry.geometry(),
             cells: CellCounts::of(classes),
             currents,
+            forecasts: episode
+                .forecasts()
+                .iter()
+                .zip(episode.forecast_skills())
+                .map(|(f, skill)| ForecastSummary {
+                    issued_s: f.issued_s,
+                    skill,
+                })
+                .collect(),
             science: ScienceSummary {
                 variable: &env.variable,
                 units: &env.units,
@@ -180,29 +229,7 @@ impl<'a> BuildSummary<'a> {
                 kernel: &env.objective.kernel,
                 qc: &env.qc,
             },
-            parts: vec![
-                part(
-                    "Bathymetry",
-                    "mission depth grid",
-                    &p.bathymetry,
-                    Some(&p.bathymetry.provenance),
-                )?,
-                part("Bathymetry", "operational masks", &p.masks, None)?,
-                part(
-                    "Currents",
-                    "current field",
-                    &p.currents,
-                    Some(&episode.currents().provenance()),
-                )?,
-                part(
-                    "Science",
-                    "planner-visible roles (reference sealed)",
-                    &env_public,
-                    Some(&env.provenance),
-                )?,
-                part("Segments", "task contract", &p.segments, None)?,
-                part("Mission", "mission specification", &spec.mission, None)?,
-            ],
+            parts,
         })
     }
 }

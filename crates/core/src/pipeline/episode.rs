@@ -6,9 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::foundation::canonical::{CanonicalError, digest};
 use crate::foundation::geo::{BoundingBox, GeoError, inverse};
-use crate::foundation::grid::Support;
+use crate::foundation::grid::{GridGeometry, Support};
 use crate::foundation::provenance::{InputSource, Provenance};
-use crate::pipeline::frozen::geometry;
 use crate::planning::planners::PlannerView;
 use crate::planning::segments::{SegmentError, SegmentSpec, Segmentation};
 use crate::science::environment::{Environment, EnvironmentError};
@@ -195,7 +194,7 @@ impl Episode {
                 currents: CurrentModel::new(f.clone())?,
             }],
             (None, Some(spec)) => {
-                let window = geometry(&pack.domain, FORECAST_STEP_DEG).map_err(ForecastError::from)?;
+                let window = GridGeometry::covering(&pack.domain, FORECAST_STEP_DEG).map_err(ForecastError::from)?;
                 spec.issues(&currents, &window, pack.mission.clock.horizon_s)?
             }
             (None, None) => Vec::new(),

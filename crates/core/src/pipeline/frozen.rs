@@ -179,7 +179,7 @@ pub(crate) fn dse_currents(knobs: &DseKnobs) -> Result<CurrentSpec, BuildError> 
 fn design_currents(d: &Design) -> Result<CurrentSpec, BuildError> {
     Ok(CurrentSpec::Gridded {
         field: Box::new(currents_at_times(
-            geometry(&d.domain, 0.05)?,
+            GridGeometry::covering(&d.domain, 0.05)?,
             &d.current_depths_m,
             &d.currents,
         )?),
@@ -190,15 +190,6 @@ pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Res
     RegularAxis::new(name, start, step, len)
 }
 
-/// A grid of `step` degrees covering the box (the last node at or beyond its edge).
-pub(crate) fn geometry(domain: &BoundingBox, step: f64) -> Result<GridGeometry, GridError> {
-    let nx = ((domain.east_deg - domain.west_deg) / step - 1e-9).ceil() as usize + 1;
-    let ny = ((domain.north_deg - domain.south_deg) / step - 1e-9).ceil() as usize + 1;
-    Ok(GridGeometry {
-        lon: axis("lon", domain.west_deg, step, nx)?,
-        lat: axis("lat", domain.south_deg, step, ny)?,
-    })
-}
 
 /// The evaluation lattice of a domain: 44 × 16 nodes inset 0.05° from its edges.
 pub(crate) fn lattice_for(dom: &BoundingBox, depths_m: Vec<f64>, time_s: f64) -> Result<Lattice, GridError> {
@@ -289,12 +280,12 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
     {
         return Err(BuildError::NotCovered(d.id));
     }
-    let bathymetry = src.resample(geometry(dom, 0.01)?)?;
-    let currents = currents_at_times(geometry(dom, 0.05)?, &d.current_depths_m, &d.currents)?;
+    let bathymetry = src.resample(GridGeometry::covering(dom, 0.01)?)?;
+    let currents = currents_at_times(GridGeometry::covering(dom, 0.05)?, &d.current_depths_m, &d.currents)?;
     let env_axes = Axes4 {
         time_s: PointsAxis::new("time", FORCING_TIMES_S.to_vec())?,
         depth_m: PointsAxis::new("depth", d.science_depths_m.clone())?,
-        geometry: geometry(dom, 0.04)?,
+        geometry: GridGeometry::covering(dom, 0.04)?,
     };
     let objective = Objective {
         kind: ObjectiveKind::Reconstruction,

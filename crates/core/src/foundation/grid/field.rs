@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::axis::bracket_fractional;
 use super::{AxisName, Bracket, GridError, PointsAxis, RegularAxis, SampleError, Support, check_cells, f32_values};
-use crate::foundation::geo::{GeoPoint, LonLat, deg_from_rad};
+use crate::foundation::geo::{BoundingBox, GeoPoint, LonLat, deg_from_rad};
 
 /// Horizontal geometry of a regular geographic grid (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -18,6 +18,23 @@ pub struct GridGeometry {
 }
 
 impl GridGeometry {
+    /// A grid of `step` degrees from the box's south-west corner, its last node at or
+    /// beyond the box's edge.
+    ///
+    /// ```
+    /// use glider_core::foundation::{geo::BoundingBox, grid::GridGeometry};
+    /// let g = GridGeometry::covering(&BoundingBox::new(-88.0, 29.0, -87.0, 29.45).unwrap(), 0.1).unwrap();
+    /// assert_eq!((g.lon.len, g.lat.len), (11, 6));
+    /// ```
+    pub fn covering(domain: &BoundingBox, step: f64) -> Result<Self, GridError> {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = |span: f64| (span / step - 1e-9).ceil() as usize + 1;
+        Ok(Self {
+            lon: RegularAxis::new("lon", domain.west_deg, step, n(domain.east_deg - domain.west_deg))?,
+            lat: RegularAxis::new("lat", domain.south_deg, step, n(domain.north_deg - domain.south_deg))?,
+        })
+    }
+
     /// Validates both axes and the cell count.
     pub fn validate(&self, name: &str) -> Result<(), GridError> {
         self.lon.validate("lon")?;

@@ -22,12 +22,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::{BoundingBox, GeoError};
-use crate::foundation::grid::GridError;
+use crate::foundation::grid::{GridError, GridGeometry};
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::artifact::MissionResult;
 use crate::pipeline::closed_loop::{ClosedLoop, RecordedAnswer, Replay};
 use crate::pipeline::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
-use crate::pipeline::frozen::geometry;
 use crate::pipeline::run::{ExperimentError, RunOptions, plan_mission, run_closed_loop, run_plan};
 use crate::planning::planners::{self, PlannerError};
 use crate::planning::segments::SegmentSpec;
@@ -482,7 +481,7 @@ impl ExperimentSpec {
             depth_m: source.depth_m.clone(),
             provenance: with_window(source.provenance.clone(), d),
         };
-        Ok(windowed.resample_with(geometry(&d, step)?, r.reconstruction)?)
+        Ok(windowed.resample_with(GridGeometry::covering(&d, step)?, r.reconstruction)?)
     }
 
     /// The plan the route stage gives for `episode` (built from this spec), without

@@ -9,7 +9,7 @@ use super::{DesignError, ExperimentSpec, ScienceChoice};
 use crate::foundation::grid::{Axes4, Field4, GridError, GridGeometry};
 use crate::foundation::provenance::Provenance;
 use crate::pipeline::episode::EpisodePack;
-use crate::pipeline::frozen::{geometry, lattice_for};
+use crate::pipeline::frozen::lattice_for;
 use crate::science::environment::osse::{Generators, OsseOptions, environment as osse_environment};
 use crate::science::environment::{Environment, EnvironmentError, Objective, ScalarField};
 use crate::science::reference::ReferenceField;
@@ -128,14 +128,14 @@ fn stage_environment(
                 roughness: roughness.clone(),
             },
             bathymetry,
-            axes(geometry(&spec.region.domain, SCIENCE_STEP_DEG)?),
+            axes(GridGeometry::covering(&spec.region.domain, SCIENCE_STEP_DEG)?),
             objective,
             env.qc,
             &env.variable,
             &env.units,
         )?,
         ScienceChoice::Off => {
-            let a = axes(geometry(&spec.region.domain, 4.0 * SCIENCE_STEP_DEG)?);
+            let a = axes(GridGeometry::covering(&spec.region.domain, 4.0 * SCIENCE_STEP_DEG)?);
             let flat = |name: &str, v: f64| Field4::from_fn(name, a.clone(), |_, _, _| v);
             let grid = |role| move |source| EnvironmentError::Grid { role, source };
             let provenance = Provenance::generator("science_off", &serde_json::json!({ "value": 0.0 }));
