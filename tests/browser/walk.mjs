@@ -196,6 +196,35 @@ try {
   check(far.includes("wa_RTOFS_global.nc") && far.includes("Nothing was changed"), `a current file that misses the window is refused by name: ${far}`);
   await page.selectOption("#currents-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  // What the planners see: a daily forecast of the frozen currents. Its skills are the CLI's
+  // for the same model (`run --forecast-error 1 --forecast-every-h 24`, seed 1), and its
+  // vectors differ from the truth's.
+  await page.selectOption("#forecast-mode", "forecast");
+  await page.fill("#forecast-error", "1");
+  await page.fill("#forecast-every", "24");
+  await page.click("#forecast-apply");
+  await until(page, () => document.getElementById("forecast-info").textContent.includes("3 forecasts"));
+  const cliSkills = execFileSync(cli, ["run", "--episode", "csf", "--forecast-error", "1", "--forecast-every-h", "24", "--out", join(out, "forecast-cli")], { encoding: "utf8" })
+    .match(/while in use, by issue: (.*)/)[1].split(", ").map((x) => Number(x.split(": ")[1]).toFixed(2));
+  const pageSkills = [...(await text(page, "#forecast-info")).matchAll(/\d+ h: (-?\d+\.\d+)/g)].map((m) => m[1]);
+  check(pageSkills.join() === cliSkills.join(), `the page's daily forecasts have the CLI's skills against the truth: ${pageSkills.join(", ")} (CLI ${cliSkills.join(", ")})`);
+  const vectors = await page.evaluate(async () => {
+    const { client, state } = window.gliderRange, spec = JSON.stringify(state.session.spec);
+    const [truth, seen] = await Promise.all([false, true].map((forecast) => client.request("currentSlice", { spec, t_s: 108000, depth_m: 0, n: 6, forecast })));
+    return Math.max(...truth.u.map((x, k) => Math.hypot(x - seen.u[k], truth.v[k] - seen.v[k])));
+  });
+  check(vectors > 0.01, `the forecast planners see differs from the currents the glider flies (up to ${vectors.toFixed(3)} m/s at 30 h)`);
+  await page.selectOption("#slice-field", "forecast");
+  await page.click("#slice-show");
+  await page.waitForTimeout(300);
+  await shot(page, "2-currents-forecast");
+  await page.fill("#forecast-error", "9");
+  await page.click("#forecast-apply");
+  const level = await errorIn(page, "currents-error");
+  check(level.includes("forecast error level 9"), `an error level out of range is refused by name: ${level}`);
+  await page.selectOption("#forecast-mode", "truth");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  check(await within(page, () => window.gliderRange.state.session.spec.forecast === undefined), "planners see the truth again: the spec has no forecast");
 
   // 3 Science.
   await page.click("#tab-science");
@@ -240,6 +269,24 @@ try {
   check(bar.shown && bar.title.includes("degC") && bar.ticks.length === 1 && Math.abs(bar.ticks[0] - lo) < 0.5,
     `the map has a colour bar for the slice with its unit and its value: ${bar.title} [${bar.ticks.join(", ")}]`);
   await page.selectOption("#science-mode", "frozen");
+  await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  // The prior's error level and the evaluator's kernel: filled from the built field, edited
+  // into the spec, refused by the core's field name, and reset.
+  check(await within(page, () => document.getElementById("kernel-h").value === "6" && document.getElementById("kernel-w").value === "0.5"),
+    `the kernel fields show the frozen evaluator's (6 km, prior weight 0.5): ${await page.inputValue("#kernel-h")} km, ${await page.inputValue("#kernel-w")}`);
+  await page.fill("#prior-error", "2");
+  await page.fill("#kernel-h", "12");
+  await page.click("#evaluator-apply");
+  check(await within(page, () => {
+    const s = window.gliderRange.state.session.spec;
+    return s.prior_error === 2 && s.kernel?.horizontal_scale_m === 12000 && s.kernel.vertical_scale_m === 20;
+  }), "the prior error level and a 12 km kernel reach the spec");
+  await shot(page, "3-science-evaluator");
+  await page.fill("#kernel-w", "-1");
+  await page.click("#evaluator-apply");
+  const weight = await errorIn(page, "science-error");
+  check(weight.includes("objective.kernel.prior_weight"), `a negative prior weight is refused by name: ${weight}`);
+  await page.click("#evaluator-reset");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 
   // 4 Segments.

@@ -228,9 +228,9 @@ function bindScience(/** @type {Store} */ store) {
     commitIn(store, (s) => {
       if (level === 1) delete s.prior_error; else s.prior_error = level;
       s.kernel = kernel;
-    }, "science-error", "prior and evaluator");
+    }, "science-error", "evaluator");
   });
-  $("evaluator-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.kernel; delete s.prior_error; }, "science-error", "prior and evaluator"));
+  $("evaluator-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.kernel; delete s.prior_error; }, "science-error", "evaluator"));
   $("science-show").addEventListener("click", async () => {
     try {
       const role = value("science-role"), t_s = num("science-t") * 3600, depth_m = num("science-z");

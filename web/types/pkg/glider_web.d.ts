@@ -57,7 +57,7 @@ export class WebExperiment implements Freeable {
   grid_geometry(): string;
   depths(): Float32Array;
   mask_classes(): Uint8Array;
-  current_slice(t_s: number, depth_m: number, n: number): string;
+  current_slice(t_s: number, depth_m: number, n: number, forecast: boolean): string;
   science_slice(role: string, t_s: number, depth_m: number, n: number): string;
   science_curtain(role: string, path: string, depths_m: Float64Array): string;
   reference_slice(scored: WebResult, t_s: number, depth_m: number, n: number): string;
