@@ -44,6 +44,38 @@ export async function plan(view) {
   throw new Error(seen.join("; "));
 }`;
 
+/** Keeps its plan until a refreshed forecast arrives, then aims 2 km up the forecast's mean current from recovery. */
+const FORECAST_FOLLOWER = `
+export const name = "forecast-follower";
+export const version = "1";
+const home = new Map();
+export function plan(view, request) {
+  for (const g of view.mission.fleet) home.set(g.id, g.recovery);
+  return request.gliders.map((id) => ({ glider_id: id, waypoints: [home.get(id)] }));
+}
+export function onSurfacing(state) {
+  if (!state.forecast) return { type: "keep" };
+  const { u_mps, v_mps } = state.forecast.currents.field;
+  let su = 0, sv = 0;
+  for (let k = 0; k < u_mps.length; k++) if (u_mps[k] !== null && v_mps[k] !== null) { su += u_mps[k]; sv += v_mps[k]; }
+  const n = Math.hypot(su, sv) || 1, r = home.get(state.glider_id), d = 2000 / 111320;
+  const up = { lon_deg: r.lon_deg - (d * su) / n / Math.cos((r.lat_deg * Math.PI) / 180), lat_deg: r.lat_deg - (d * sv) / n };
+  return { type: "replace", waypoints: [up, r] };
+}
+async function main() {
+  const { createInterface } = await import("node:readline");
+  const { readFile } = await import("node:fs/promises");
+  for await (const line of createInterface({ input: process.stdin })) {
+    const m = JSON.parse(line);
+    const answer = m.type === "hello" ? { type: "hello", name, version, capabilities: ["plan", "surfacing"] }
+      : m.type === "plan" ? { type: "plan", plans: plan(JSON.parse(await readFile(m.view_path, "utf8")), { gliders: m.gliders, seed: m.seed }) }
+      : onSurfacing(m);
+    process.stdout.write(JSON.stringify(answer) + "\\n");
+  }
+}
+if (globalThis.process?.argv?.[1]?.endsWith("planner-forecast.mjs")) main();
+`;
+
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 const browser = await launch();
 const { check, watch, consoleErrors, finish } = checks();
@@ -180,6 +212,29 @@ try {
   await page.locator("#routes-info").scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(out, "planner-python-offline.png") });
   await context.setOffline(false);
+
+  // A closed-loop planner that acts only on refreshed forecasts: with a daily forecast in
+  // the Currents tab it re-plans when each new issue reaches it at a surfacing, in the page
+  // as through the CLI, to the same fingerprint.
+  const follower = join(out, "planner-forecast.mjs");
+  await writeFile(follower, FORECAST_FOLLOWER);
+  await tab(page, "2 Currents");
+  await page.selectOption("#forecast-mode", "forecast");
+  await page.fill("#forecast-every", "24");
+  await page.click("#forecast-apply");
+  await until(page, () => document.getElementById("forecast-info").textContent.includes("3 forecasts"));
+  await tab(page, "5 Routes");
+  await page.evaluate(() => { for (const id of ["routes-info", "routes-error"]) document.getElementById(id).textContent = ""; });
+  await page.setInputFiles("#planner-js", follower);
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by forecast-follower 1"), null, 60_000);
+  const heard = await page.textContent("#routes-info");
+  check(/closed loop: [12] re-plans/.test(heard), `the planner re-planned once per refreshed forecast it received: ${heard}`);
+  const fpForecast = await simulate(page);
+  const fpForecastCli = await cliFingerprint(page, "planner-forecast", `node ${follower}`);
+  check(fpForecast.includes(fpForecastCli), `refreshed forecasts reach it alike in the page and through the CLI: ${fpForecastCli}`);
+  await tab(page, "2 Currents");
+  await page.selectOption("#forecast-mode", "truth");
+  await until(page, () => document.getElementById("forecast-info").textContent.includes("perfect forecast"));
   const errors = consoleErrors(["did not answer", "exports no plan", "denied", "imports 'numpy'", "deliberately broken"]);
   check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
 } finally {
