@@ -111,6 +111,7 @@ const OPS = {
     currentGenerators: JSON.parse(current_generators()),
     divePresets: JSON.parse(core().dive_presets()),
     slocumVehicle: JSON.parse(core().slocum_vehicle()),
+    saturatedKernel: JSON.parse(core().saturated_kernel()),
     relief: { geometry: JSON.parse(core().relief_geometry()), depths: core().relief_depths() },
   }),
   defaultSpec: ({ base, dive }) => core().default_spec(base, dive ?? null),

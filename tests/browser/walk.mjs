@@ -286,6 +286,24 @@ try {
   await page.click("#evaluator-apply");
   const weight = await errorIn(page, "science-error");
   check(weight.includes("objective.kernel.prior_weight"), `a negative prior weight is refused by name: ${weight}`);
+  // The paper's saturated regime, from the core's calibration: the same skill as the
+  // CLI's `bench --preset paper-saturated` gives the direct transit on CSF.
+  await page.click("#evaluator-saturated");
+  check(await within(page, () => {
+    const s = window.gliderRange.state.session.spec;
+    return s.prior_bias_only === true && s.kernel?.horizontal_scale_m === 300000 && document.getElementById("prior-bias-only").checked;
+  }), "the saturated regime's button sets a strong prior and the core's 300 km kernel");
+  const saturatedRun = await page.evaluate(async () => {
+    const { client, state } = window.gliderRange;
+    const r = await client.request("run", { spec: JSON.stringify(state.session.spec) });
+    return r.metrics.skill;
+  });
+  execFileSync(cli, ["bench", "--preset", "paper-saturated", "--episodes", "csf-saturated", "--seeds", "1", "--out", join(out, "saturated-bench")]);
+  const benchSkill = (await readFile(join(out, "saturated-bench/summary.csv"), "utf8")).split("\n").find((l) => l.includes(",direct,") && l.includes(",fixed,"));
+  const header = (await readFile(join(out, "saturated-bench/summary.csv"), "utf8")).split("\n")[0].split(",");
+  const cliSkill = Number(benchSkill.split(",")[header.indexOf("skill")]);
+  check(Math.abs(saturatedRun - cliSkill) < 1e-9 && saturatedRun > 0.96 && saturatedRun < 0.97,
+    `in the saturated regime the direct transit scores ${saturatedRun.toFixed(6)}, as bench --preset paper-saturated gives it (${cliSkill.toFixed(6)})`);
   await page.click("#evaluator-reset");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
 

@@ -121,3 +121,51 @@ fn observation_noise_is_seeded() {
     assert!((rms - 0.2).abs() < 0.03, "noise rms {rms}");
     assert_ne!(a.observations, c.observations);
 }
+
+/// The paper's saturated regime is a calibration to the paper's own numbers (its Table: every
+/// fixed-dive planner's mean skill 0.9655–0.9669, "near saturated"): over the 18 missions of seed 1
+/// each skill lies within 0.01 of the paper's band and the mean within 0.001 of its middle,
+/// and the planners' fixed-dive means spread by a tenth of what the same missions spread in
+/// the frozen regime, which is how saturation hides the differences.
+#[test]
+fn the_saturated_regime_reproduces_the_papers_skill_and_hides_the_spread() {
+    use glider_core::pipeline::benchmark::{matrix_with, run_case};
+    use glider_core::pipeline::episode::Episode;
+    use glider_core::pipeline::saturated::saturate;
+    use glider_core::vehicle::mission::DivePreset;
+    let spread = |episode: &Episode, id: &str| {
+        let cases = matrix_with(&[id], &[1], &[]);
+        let skills: Vec<(bool, f64)> = cases
+            .iter()
+            .map(|c| {
+                let r = run_case(episode, c).unwrap();
+                (c.dive == DivePreset::Fixed, r.metrics.science.skill.unwrap())
+            })
+            .collect();
+        let fixed: Vec<f64> = skills.iter().filter(|s| s.0).map(|s| s.1).collect();
+        let hi = fixed.iter().copied().fold(f64::MIN, f64::max);
+        let lo = fixed.iter().copied().fold(f64::MAX, f64::min);
+        (skills.into_iter().map(|s| s.1).collect::<Vec<_>>(), hi - lo)
+    };
+    let mut all = Vec::new();
+    for frozen in [glider_tests::csf(), glider_tests::dse()] {
+        let id = frozen.id().to_owned();
+        let saturated = Episode::from_pack(saturate(frozen.pack()).unwrap()).unwrap();
+        let (skills, saturated_spread) = spread(&saturated, &format!("{id}-saturated"));
+        let (_, frozen_spread) = spread(&frozen, &id);
+        for s in &skills {
+            assert!(
+                (0.9555..=0.9769).contains(s),
+                "{id}: skill {s} is far from the paper's 0.9655–0.9669"
+            );
+        }
+        assert!(
+            saturated_spread < 0.1 * frozen_spread,
+            "{id}: planners spread {saturated_spread:.4} saturated against {frozen_spread:.4} frozen"
+        );
+        all.extend(skills);
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let mean = all.iter().sum::<f64>() / all.len() as f64;
+    assert!((mean - 0.9662).abs() < 0.001, "mean skill {mean}");
+}

@@ -83,6 +83,7 @@ function forecastLine(/** @type {{issued_s: number, skill: number | null}[]} */ 
 /** The Science tab's prior and evaluator form: the spec's values, else those of the built field. */
 function fillEvaluator(/** @type {import("./types.js").Spec} */ s, /** @type {import("./types.js").Kernel | undefined} */ built) {
   field("prior-error").value = String(s.prior_error ?? 1);
+  input("prior-bias-only").checked = Boolean(s.prior_bias_only);
   const k = s.kernel ?? built;
   if (!k) return;
   field("kernel-h").value = String(k.horizontal_scale_m / 1000);
@@ -224,13 +225,19 @@ function bindScience(/** @type {Store} */ store) {
       horizontal_scale_m: num("kernel-h") * 1000, vertical_scale_m: num("kernel-z"),
       time_scale_s: store.state.session?.spec.kernel?.time_scale_s ?? built?.time_scale_s ?? null, prior_weight: num("kernel-w"),
     };
-    const level = num("prior-error");
+    const level = num("prior-error"), bias = input("prior-bias-only").checked;
     commitIn(store, (s) => {
       if (level === 1) delete s.prior_error; else s.prior_error = level;
+      if (bias) s.prior_bias_only = true; else delete s.prior_bias_only;
       s.kernel = kernel;
     }, "science-error", "evaluator");
   });
-  $("evaluator-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.kernel; delete s.prior_error; }, "science-error", "evaluator"));
+  // The core's calibration (`pipeline::saturated`): a strong prior and a broad kernel.
+  $("evaluator-saturated").addEventListener("click", () => {
+    const kernel = store.state.hello?.saturatedKernel;
+    if (kernel) commitIn(store, (s) => { s.prior_bias_only = true; delete s.prior_error; s.kernel = { ...kernel }; }, "science-error", "evaluator");
+  });
+  $("evaluator-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.kernel; delete s.prior_error; delete s.prior_bias_only; }, "science-error", "evaluator"));
   $("science-show").addEventListener("click", async () => {
     try {
       const role = value("science-role"), t_s = num("science-t") * 3600, depth_m = num("science-z");

@@ -120,6 +120,7 @@
  * @property {ScienceChoice} science
  * @property {Kernel} [kernel]  the evaluator's kernel instead of the science stage's
  * @property {number} [prior_error]  the prior's error level against the reference (1: as given)
+ * @property {boolean} [prior_bias_only]  the prior is the reference plus its prior's mean error
  * @property {SegmentSpec} segments
  * @property {MissionSpec} mission
  * @property {RouteChoice} route
@@ -142,6 +143,7 @@
  * @property {string[]} currentGenerators  the analytic current generators' preset names
  * @property {Record<string, DivePolicy>} divePresets  fixed, shallow, deep
  * @property {FlightVehicle} slocumVehicle
+ * @property {Kernel} saturatedKernel  the evaluator of the reference paper's saturated regime
  * @property {{geometry: Geometry, depths: Float32Array}} relief  the ETOPO5 source relief
  */
 

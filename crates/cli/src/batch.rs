@@ -12,8 +12,8 @@ use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::{self, BENCHMARK_VERSION, Case};
 use glider_core::pipeline::comparison::{Comparison, compare};
 use glider_core::pipeline::episode::Episode;
-use glider_core::pipeline::families;
 use glider_core::pipeline::stats::Bootstrap;
+use glider_core::pipeline::{families, saturated};
 use glider_core::planning::planners;
 
 /// Which matrix a batch flies.
@@ -21,6 +21,9 @@ use glider_core::planning::planners;
 pub enum Preset {
     /// The design paper's 54 missions on the frozen episodes; strict.
     Paper,
+    /// The paper's 54 missions with its saturated skill reproduced
+    /// (`glider_core::pipeline::saturated`); strict.
+    PaperSaturated,
     /// Seeded ocean families × every built-in planner × seeds, fixed dive.
     Robust,
 }
@@ -30,6 +33,7 @@ impl Preset {
     pub fn name(self) -> &'static str {
         match self {
             Preset::Paper => "paper",
+            Preset::PaperSaturated => "paper-saturated",
             Preset::Robust => "robust",
         }
     }
@@ -37,7 +41,7 @@ impl Preset {
     /// Seeds when `--seeds` is not given.
     pub fn default_seeds(self) -> &'static str {
         match self {
-            Preset::Paper => "1,2,3",
+            Preset::Paper | Preset::PaperSaturated => "1,2,3",
             Preset::Robust => "1..30",
         }
     }
@@ -46,6 +50,7 @@ impl Preset {
     pub fn default_episodes(self) -> Vec<String> {
         let ids: &[&str] = match self {
             Preset::Paper => &glider_core::pipeline::frozen::EPISODES,
+            Preset::PaperSaturated => &saturated::SATURATED,
             Preset::Robust => &families::FAMILIES,
         };
         ids.iter().map(|s| (*s).to_owned()).collect()
@@ -53,15 +58,26 @@ impl Preset {
 
     /// The episodes the matrix flies: the frozen ones by id, or one per family and seed.
     pub fn load(self, ids: &[String], seeds: &[u64], forecast_error: f64) -> Result<Vec<Loaded>> {
-        if self == Preset::Paper {
+        if self != Preset::Robust {
             return ids
                 .iter()
                 .map(|id| {
+                    let episode = if self == Preset::Paper {
+                        crate::episodes::load(id)?
+                    } else {
+                        let base = saturated::base_of(id).with_context(|| {
+                            format!(
+                                "`{id}` is not a saturated episode (expected one of {})",
+                                saturated::SATURATED.join(", ")
+                            )
+                        })?;
+                        Episode::from_pack(saturated::saturate(crate::episodes::load(base)?.pack())?)?
+                    };
                     Ok(Loaded {
                         id: id.clone(),
                         seed: None,
                         forecast_skill: None,
-                        episode: crate::episodes::load(id)?,
+                        episode,
                     })
                 })
                 .collect();
@@ -91,7 +107,7 @@ impl Preset {
     pub fn matrix<'a>(self, ids: &'a [String], seeds: &[u64], extra: &[&'a str]) -> Vec<Case<'a>> {
         let ids: Vec<&'a str> = ids.iter().map(String::as_str).collect();
         match self {
-            Preset::Paper => benchmark::matrix_with(&ids, seeds, extra),
+            Preset::Paper | Preset::PaperSaturated => benchmark::matrix_with(&ids, seeds, extra),
             Preset::Robust => {
                 let planners: Vec<&'a str> = planners::built_in()
                     .iter()

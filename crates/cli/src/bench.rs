@@ -30,7 +30,8 @@ pub struct BenchArgs {
     /// `robust` (the default): seeded ocean families, with and without a forecast, ×
     /// every built-in planner × 30 seeds, where a failed mission is an outcome. `paper`:
     /// the design paper's 54-mission matrix on the frozen episodes (strict: a mission that
-    /// is not clean fails the command).
+    /// is not clean fails the command). `paper-saturated`: the same matrix with the paper's
+    /// saturated skill reproduced (strict).
     #[arg(long, value_enum, default_value = "robust")]
     preset: crate::batch::Preset,
     /// Episodes (paper: default csf,dse) or families (robust: default
@@ -151,7 +152,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let start = Instant::now();
     let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside, threads(args.threads))?;
-    let strict = args.fail_on_violation || preset == crate::batch::Preset::Paper;
+    let strict = args.fail_on_violation || preset != crate::batch::Preset::Robust;
     let elapsed = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut summary = format!("{SUMMARY_HEADER}\n");

@@ -117,6 +117,13 @@ impl WebStudio {
         to_canonical_json(&FlightVehicle::slocum(FlightTier::SteadyFlight)).map_err(js)
     }
 
+    /// The evaluator kernel of the reference paper's saturated regime
+    /// (`pipeline::saturated::SATURATED_KERNEL`) as JSON: what the Science tab's
+    /// "paper's saturated regime" button writes.
+    pub fn saturated_kernel(&self) -> Result<String, JsError> {
+        to_canonical_json(&glider_core::pipeline::saturated::SATURATED_KERNEL).map_err(js)
+    }
+
     /// The dive presets' policies (`fixed`, `shallow`, `deep`) as JSON, so the page's
     /// forms write exactly what `DivePolicy::preset` writes.
     pub fn dive_presets(&self) -> Result<String, JsError> {
@@ -350,9 +357,7 @@ impl WebExperiment {
             _ => self.episode.currents(),
         };
         for p in &points {
-            let c = field
-                .velocity(p.to_lonlat("slice").map_err(js)?, depth_m, t_s)
-                .ok();
+            let c = field.velocity(p.to_lonlat("slice").map_err(js)?, depth_m, t_s).ok();
             u.push(c.map(|c| c[0]));
             v.push(c.map(|c| c[1]));
         }

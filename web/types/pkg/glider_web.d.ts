@@ -31,6 +31,7 @@ export class WebStudio implements Freeable {
   free(): void;
   default_spec(id: string, dive: string | null): string;
   slocum_vehicle(): string;
+  saturated_kernel(): string;
   dive_presets(): string;
   relief_geometry(): string;
   /** m, positive down, NaN where missing, row-major. */

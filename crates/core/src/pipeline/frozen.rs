@@ -190,7 +190,6 @@ pub(crate) fn axis(name: &'static str, start: f64, step: f64, len: usize) -> Res
     RegularAxis::new(name, start, step, len)
 }
 
-
 /// The evaluation lattice of a domain: 44 × 16 nodes inset 0.05° from its edges.
 pub(crate) fn lattice_for(dom: &BoundingBox, depths_m: Vec<f64>, time_s: f64) -> Result<Lattice, GridError> {
     let (lon_step, lat_step) = (

@@ -1,7 +1,8 @@
 //! Layer 6, the pipeline that ties the layers into experiments: episode packs and their
 //! preflight and planner view ([`episode`]), the plan-to-observation run ([`run`]) and its closed loop ([`closed_loop`]), the
 //! artifacts and fingerprint of a result ([`artifact`]), the experiment a user builds tab
-//! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]) and their seeded families ([`families`]), the
+//! by tab ([`experiment`]), the builders of the frozen episodes ([`frozen`]), their seeded families ([`families`]) and
+//! the paper's saturated regime ([`saturated`]), the
 //! controlled benchmark ([`benchmark`]) with its statistics ([`stats`], [`comparison`]).
 
 pub mod artifact;
@@ -13,4 +14,5 @@ pub mod experiment;
 pub mod families;
 pub mod frozen;
 pub mod run;
+pub mod saturated;
 pub mod stats;

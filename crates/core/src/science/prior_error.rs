@@ -1,6 +1,10 @@
-//! The prior's error level: a prior made from the reference by scaling the science
-//! stage's own prior error, `prior_e = reference + e·(prior − reference)`, with the
-//! uncertainty the planners see scaled alike, `σ_e = e·σ`. Level 1 is the stage's prior
+//! The prior's error level and shape: a prior made from the reference by scaling the
+//! science stage's own prior error, `prior_e = reference + e·(prior − reference)`, with the
+//! uncertainty the planners see scaled alike, `σ_e = e·σ`; or by keeping only the error's
+//! mean, `prior_b = reference + mean(prior − reference)` over every node: a prior with all of
+//! the reference's structure and one constant bias, the "strong prior" the reference paper
+//! names as a cause of its saturated skill. (The mean per depth and time level is not
+//! enough: where the lattice lies below the dives, a level's bias is never observed.) Level 1 is the stage's prior
 //! unchanged, 0 a perfect prior (skill is then undefined: there is nothing to correct), 2
 //! twice its error. This is the Science tab's forecast-error knob, as the Currents tab's
 //! is [`crate::world::currents::ForecastSpec`]; it lives in the science layer because it
@@ -15,6 +19,70 @@ use crate::science::environment::{Environment, EnvironmentError, ScalarField};
 pub const MAX_PRIOR_ERROR: f64 = 5.0;
 
 impl Environment {
+    /// This environment with a prior that is the reference plus one constant, the mean of
+    /// the stage's prior error over every node (see the module doc). The uncertainty and
+    /// sampling value stay as they are.
+    ///
+    /// ```
+    /// use glider_core::pipeline::episode::Episode;
+    /// # let json = include_str!("../../../../episodes/csf/episode.json");
+    /// let env = Episode::from_json(json).unwrap().environment().clone();
+    /// let biased = env.with_bias_only_prior().unwrap();
+    /// assert_ne!(biased.prior, env.prior);
+    /// assert_eq!(biased.uncertainty, env.uncertainty);
+    /// ```
+    pub fn with_bias_only_prior(&self) -> Result<Self, EnvironmentError> {
+        let prior = &self.prior;
+        let reference = self.reference();
+        let axes = &prior.field.axes;
+        let mut truth = Vec::with_capacity(prior.field.values.len());
+        for &t in &axes.time_s.values {
+            for &z in &axes.depth_m.values {
+                for j in 0..axes.geometry.lat.len {
+                    for i in 0..axes.geometry.lon.len {
+                        let r = axes
+                            .geometry
+                            .node(i, j)
+                            .to_lonlat("prior node")
+                            .ok()
+                            .and_then(|p| reference.sample(p, z, t).ok());
+                        truth.push(r.unwrap_or(f64::NAN));
+                    }
+                }
+            }
+        }
+        let errors: Vec<f64> = prior
+            .field
+            .values
+            .iter()
+            .zip(&truth)
+            .map(|(&b, &r)| f64::from(b) - r)
+            .filter(|d| d.is_finite())
+            .collect();
+        #[allow(clippy::cast_precision_loss)]
+        let bias = if errors.is_empty() {
+            0.0
+        } else {
+            errors.iter().sum::<f64>() / errors.len() as f64
+        };
+        let mut values = prior.field.values.clone();
+        for (v, &r) in values.iter_mut().zip(&truth) {
+            #[allow(clippy::cast_possible_truncation)]
+            if r.is_finite() {
+                *v = (r + bias) as f32;
+            }
+        }
+        let mut out = self.clone();
+        out.prior.field = Field4::new("prior", axes.clone(), values)
+            .map_err(|source| EnvironmentError::Grid { role: "prior", source })?;
+        out.provenance = Provenance::derived(
+            &format!("prior: the reference plus its prior's mean error, {bias:.6}"),
+            vec![self.provenance.clone()],
+        );
+        out.validate()?;
+        Ok(out)
+    }
+
     /// This environment with its prior's error scaled by `level` (see the module doc).
     ///
     /// ```

@@ -81,6 +81,11 @@ pub struct ExperimentSpec {
     /// stage gives it; 0: a perfect prior).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prior_error: Option<f64>,
+    /// Science tab: keep only the mean of the prior's error, so the prior is the reference
+    /// plus one constant bias (applied before `prior_error`; see
+    /// [`crate::science::prior_error`]).
+    #[serde(default, skip_serializing_if = "core::ops::Not::not")]
+    pub prior_bias_only: bool,
     /// Segments tab.
     #[serde(default)]
     pub segments: SegmentSpec,
@@ -300,6 +305,7 @@ impl ExperimentSpec {
             science: ScienceChoice::Frozen,
             kernel: None,
             prior_error: None,
+            prior_bias_only: false,
             segments: base.segments.clone(),
             mission: base.mission.clone(),
             route: RouteChoice::Planner {
@@ -374,7 +380,11 @@ impl ExperimentSpec {
         if self.forecast != base.forecast {
             edits.push("forecast");
         }
-        if self.science != ScienceChoice::Frozen || self.kernel.is_some() || self.prior_error.is_some() {
+        if self.science != ScienceChoice::Frozen
+            || self.kernel.is_some()
+            || self.prior_error.is_some()
+            || self.prior_bias_only
+        {
             edits.push("science");
         }
         if self.segments != base.segments {

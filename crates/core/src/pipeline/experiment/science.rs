@@ -64,6 +64,9 @@ pub(super) fn environment(
     generators: &Generators,
 ) -> Result<Environment, DesignError> {
     let mut env = stage_environment(spec, base, bathymetry, generators)?;
+    if spec.prior_bias_only {
+        env = env.with_bias_only_prior()?;
+    }
     if let Some(level) = spec.prior_error {
         env = env.with_prior_error(level)?;
     }
