@@ -141,7 +141,7 @@ const OPS = {
   importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
   importCurrents: ({ file, spec, vFile }) =>
     JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
-  importScience: ({ file, spec }) => JSON.parse(core().import_science(file.name, read(file), spec)),
+  importScience: ({ file, spec, role }) => JSON.parse(core().import_science(file.name, read(file), spec, role)),
   importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
   closedLoop: ({ spec, answers }) => JSON.parse(episodeFor(spec).closed_loop(answers)),
   outsidePlan: ({ name, version, plans, code, spec, seed }) =>

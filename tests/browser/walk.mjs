@@ -268,8 +268,43 @@ try {
   // This prior is flat, so its bar has the one value it takes.
   check(bar.shown && bar.title.includes("degC") && bar.ticks.length === 1 && Math.abs(bar.ticks[0] - lo) < 0.5,
     `the map has a colour bar for the slice with its unit and its value: ${bar.title} [${bar.ticks.join(", ")}]`);
+  // Beside the reference: a sampling value that is 1 east of −87.6° and 0 west of it, and an
+  // uncertainty of 0.4 K, a spread, which stays 0.4 in degC.
+  const side = (name, units, f) => writeCdf1([["time", 2], ["depth", 2], ["lat", 18], ["lon", 16]], [
+    { name: "time", dims: ["time"], data: hours, atts: { units: "hours since 2024-06-01 00:00:00" } },
+    { name: "depth", dims: ["depth"], data: [0, 200], atts: { units: "m", positive: "down" } },
+    { name: "lat", dims: ["lat"], data: lats, atts: { units: "degrees_north" } },
+    { name: "lon", dims: ["lon"], data: lons, atts: { units: "degrees_east" } },
+    { name, dims: ["time", "depth", "lat", "lon"], type: "float", atts: units ? { units } : {}, data: grid4(hours, [0, 200], lats, lons, (t, z, y, x) => f(x)) },
+  ]);
+  await writeFile(join(out, "gulf_value.nc"), side("sampling_value", null, (x) => (x > -87.6 ? 1 : 0)));
+  await writeFile(join(out, "gulf_sigma.nc"), side("sigma", "K", () => 0.4));
+  for (const [role, file] of [["sampling_value", "gulf_value.nc"], ["uncertainty", "gulf_sigma.nc"]]) {
+    await page.selectOption("#science-file-role", role);
+    await page.evaluate(() => { document.getElementById("science-info").textContent = ""; });
+    await page.setInputFiles("#science-file", join(out, file));
+    await until(page, (f) => document.getElementById("science-info").textContent.includes(f), file);
+  }
+  const roles2 = await page.evaluate(() => {
+    const s = window.gliderRange.state.session.spec.science;
+    const finite = (r) => (s[r]?.field.values ?? []).filter((v) => v !== null);
+    return { value: [...new Set(finite("sampling_value"))].sort(), sigma: [...new Set(finite("uncertainty").map((v) => v.toFixed(4)))] };
+  });
+  check(roles2.value.join() === "0,1" && roles2.sigma.join() === "0.4000",
+    `a dropped sampling value and uncertainty go beside the reference (values ${roles2.value.join(", ")}; spread ${roles2.sigma.join(", ")} degC, not offset from K)`);
+  await page.selectOption("#science-role", "sampling_value");
+  await page.click("#science-show");
+  await until(page, () => document.getElementById("science-info").textContent.startsWith("sampling value at"));
+  check((await text(page, "#science-info")).includes("0.000 (dark) to 1.000 (yellow)"), `the map shows the imported sampling value: ${await text(page, "#science-info")}`);
+  await shot(page, "3-science-imported-roles");
+  await page.selectOption("#science-file-role", "reference");
   await page.selectOption("#science-mode", "frozen");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
+  await page.selectOption("#science-file-role", "prior");
+  await page.setInputFiles("#science-file", join(out, "gulf_sigma.nc"));
+  const first = await errorIn(page, "science-error");
+  check(first.includes("drop the hidden reference first"), `a prior dropped before any reference is refused: ${first}`);
+  await page.selectOption("#science-file-role", "reference");
   // The prior's error level and the evaluator's kernel: filled from the built field, edited
   // into the spec, refused by the core's field name, and reset.
   check(await within(page, () => document.getElementById("kernel-h").value === "6" && document.getElementById("kernel-w").value === "0.5"),

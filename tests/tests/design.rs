@@ -331,7 +331,7 @@ fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_pri
     };
     // Linear in lon and depth: multilinear interpolation reproduces it exactly.
     let truth = |lon: f64, z: f64| 26.0 + 2.0 * (lon - d.west_deg) - 0.02 * z;
-    let field = Field4::from_fn("temperature", axes, |q, z, _| {
+    let field = Field4::from_fn("temperature", axes.clone(), |q, z, _| {
         truth(glider_core::foundation::geo::deg_from_rad(q.lon_rad), z)
     })
     .unwrap();
@@ -341,8 +341,48 @@ fn an_imported_reference_is_what_the_glider_observes_and_its_level_means_the_pri
             provenance: Provenance::generator("test_field", &serde_json::json!({ "truth": "26 + 2 Δlon − 0.02 z" })),
         }),
         prior: None,
+        uncertainty: None,
+        sampling_value: None,
     };
     let r = fly(&spec, &base);
+    // Uncertainty and sampling value imported beside it replace the base's, and the planner
+    // view holds them: the sampling value only in the east half, the uncertainty 0.3 flat.
+    let mid = 0.5 * (d.west_deg + d.east_deg);
+    let side = |name: &str, f: &dyn Fn(f64) -> f64| {
+        Some(Box::new(ImportedField {
+            field: Field4::from_fn(name, axes.clone(), |q, _, _| {
+                f(glider_core::foundation::geo::deg_from_rad(q.lon_rad))
+            })
+            .unwrap(),
+            provenance: Provenance::generator(name, &serde_json::json!({})),
+        }))
+    };
+    let mut with_roles = spec.clone();
+    if let ScienceChoice::Imported {
+        uncertainty,
+        sampling_value,
+        ..
+    } = &mut with_roles.science
+    {
+        *uncertainty = side("uncertainty", &|_| 0.3);
+        *sampling_value = side("sampling_value", &|lon| if lon > mid { 1.0 } else { 0.0 });
+    }
+    let env = with_roles.build(&base, &etopo5()).unwrap().environment;
+    let p = GeoPoint::new(mid + 0.2, 29.5).to_lonlat("p").unwrap();
+    let w = GeoPoint::new(mid - 0.2, 29.5).to_lonlat("w").unwrap();
+    assert_eq!(env.sampling_value.sample(p, 10.0, 0.0).unwrap(), 1.0);
+    assert_eq!(env.sampling_value.sample(w, 10.0, 0.0).unwrap(), 0.0);
+    assert!((env.uncertainty.sample(w, 10.0, 0.0).unwrap() - 0.3).abs() < 1e-6);
+    assert!(
+        serde_json::to_string(&env.provenance)
+            .unwrap()
+            .contains("sampling value imported")
+    );
+    let kept = spec.build(&base, &etopo5()).unwrap().environment;
+    assert_eq!(
+        kept.uncertainty, base.environment.uncertainty,
+        "without them the base's stay"
+    );
     let accepted: Vec<_> = r.observations.iter().filter(|o| o.value.is_some()).collect();
     assert!(accepted.len() > 100);
     for o in accepted {

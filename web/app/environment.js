@@ -203,9 +203,18 @@ function bindScience(/** @type {Store} */ store) {
     if (mode === "frozen" || mode === "off") commitIn(store, (s) => { s.science = { source: mode }; }, "science-error", "science field");
   });
   $("science-file").addEventListener("change", async () => {
-    const got = await dropped(store, "science-file", "science-error", "importScience", { spec: store.specText() });
+    const role = /** @type {"reference" | "prior" | "uncertainty" | "sampling_value"} */ (value("science-file-role"));
+    if (role !== "reference" && store.state.session?.spec.science.source !== "imported") {
+      say("science-error", "Not applied: drop the hidden reference first; the prior, uncertainty and sampling value go beside it.");
+      input("science-file").value = "";
+      return;
+    }
+    const got = await dropped(store, "science-file", "science-error", "importScience", { spec: store.specText(), role });
     if (!got) { fill(store.state); return; }
-    const ok = await commitIn(store, (s) => { s.science = { source: "imported", reference: got[1].reference, prior: null }; }, "science-error", "science field");
+    const ok = await commitIn(store, (s) => {
+      if (role === "reference") s.science = { source: "imported", reference: got[1].field, prior: null };
+      else if (s.science.source === "imported") s.science[role] = got[1].field;
+    }, "science-error", "science field");
     if (ok) say("science-info", got[1].lines.join(" · "));
   });
   $("science-generator").addEventListener("change", () => presetScience(store));

@@ -32,7 +32,7 @@
 /**
  * @typedef {{std: number, min_wavelength_m: number, max_wavelength_m: number, modes: number, seed: number}} Roughness
  * @typedef {{source: "frozen"} | {source: "off"} | {source: "osse", spec: OsseSpec, roughness: Roughness | null}
- *   | {source: "imported", reference: unknown, prior: unknown}} ScienceChoice
+ *   | {source: "imported", reference: unknown, prior: unknown, uncertainty?: unknown, sampling_value?: unknown}} ScienceChoice
  */
 
 /**
@@ -273,7 +273,7 @@
 
 /** @typedef {{geometry: Geometry, convention: string, relief: unknown}} ImportedRelief */
 /** @typedef {{field: unknown, lines: string[]}} ImportedCurrents */
-/** @typedef {{reference: {field: unknown, provenance: unknown}, lines: string[]}} ImportedScience */
+/** @typedef {{field: {field: unknown, provenance: unknown}, lines: string[]}} ImportedScience  one role's field, as `science.<role>` takes it */
 /** @typedef {{episode: string, title: string, fingerprint: string, metrics: Metrics}} VerifiedBundle */
 
 /**

@@ -18,7 +18,7 @@ use glider_core::vehicle::mission::parse_utc;
 use glider_core::world::currents::CurrentSpec;
 use glider_formats::Limits;
 use glider_formats::import::request::ImportRequest;
-use glider_formats::import::scalar::{ImportedScalar, import_scalar};
+use glider_formats::import::scalar::{ImportedScalar, SideRole, import_scalar, import_side_role};
 use glider_formats::import::{Detected, Overrides, import_currents_any, import_relief_any};
 use glider_formats::netcdf::NetCdf;
 
@@ -54,6 +54,20 @@ pub struct ImportArgs {
     /// Variable of the --reference/--prior files, instead of detecting it.
     #[arg(long)]
     field_variable: Option<String>,
+    /// Scalar field to become the prior's uncertainty (a standard deviation in the
+    /// episode's units; variable `uncertainty`, `sigma`, `std` or `error` unless named).
+    #[arg(long)]
+    uncertainty: Option<PathBuf>,
+    /// Variable of the --uncertainty file.
+    #[arg(long, requires = "uncertainty")]
+    uncertainty_variable: Option<String>,
+    /// Scalar field to become the sampling value (a 0–1 score; variable `sampling_value`,
+    /// `value` or `weight` unless named).
+    #[arg(long)]
+    sampling_value: Option<PathBuf>,
+    /// Variable of the --sampling-value file.
+    #[arg(long, requires = "sampling_value")]
+    sampling_variable: Option<String>,
     /// Relief variable, instead of detecting it.
     #[arg(long)]
     variable: Option<String>,
@@ -155,6 +169,43 @@ fn import_environment(args: &ImportArgs, pack: &mut EpisodePack, lines: &mut Vec
         let sealed = ReferenceField::new(r.field, environment.prior.policy, r.provenance)?;
         environment = environment.with_reference(sealed)?;
     }
+    for (path, variable, role, name) in [
+        (
+            &args.uncertainty,
+            &args.uncertainty_variable,
+            SideRole::Uncertainty,
+            "uncertainty",
+        ),
+        (
+            &args.sampling_value,
+            &args.sampling_variable,
+            SideRole::SamplingValue,
+            "sampling value",
+        ),
+    ] {
+        let Some(path) = path else { continue };
+        let nc = NetCdf::open_path(path, Limits::default())?;
+        let ov = Overrides {
+            variable: variable.clone(),
+            ..args.overrides()
+        };
+        let mut s = import_side_role(&nc, &req, &ov, role, &environment.units)?;
+        if let Provenance::Source { notes, .. } = &mut s.provenance {
+            args.notes.clone_into(notes);
+        }
+        describe(name, path, &s.detected, lines);
+        let target = match role {
+            SideRole::Uncertainty => &mut environment.uncertainty,
+            SideRole::SamplingValue => &mut environment.sampling_value,
+        };
+        target.field = s.field;
+        from.push(s.provenance);
+        what.push(if role == SideRole::Uncertainty {
+            "uncertainty imported"
+        } else {
+            "sampling value imported"
+        });
+    }
     environment.provenance = Provenance::derived(&what.join("; "), from);
     environment.validate()?;
     pack.environment = environment;
@@ -173,8 +224,16 @@ fn describe(what: &str, path: &Path, d: &Detected, lines: &mut Vec<String>) {
 
 /// Builds and writes the new pack; returns its path and what was detected, line by line.
 pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
-    if args.bathymetry.is_none() && args.currents.is_none() && args.reference.is_none() && args.prior.is_none() {
-        bail!("nothing to import: give --bathymetry, --currents, --reference and/or --prior");
+    if args.bathymetry.is_none()
+        && args.currents.is_none()
+        && args.reference.is_none()
+        && args.prior.is_none()
+        && args.uncertainty.is_none()
+        && args.sampling_value.is_none()
+    {
+        bail!(
+            "nothing to import: give --bathymetry, --currents, --reference, --prior, --uncertainty and/or --sampling-value"
+        );
     }
     let base = episodes::load(&args.base)?;
     let mut pack = base.pack().clone();
@@ -217,7 +276,7 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
             field: Box::new(imported.current),
         };
     }
-    if args.reference.is_some() || args.prior.is_some() {
+    if args.reference.is_some() || args.prior.is_some() || args.uncertainty.is_some() || args.sampling_value.is_some() {
         import_environment(args, &mut pack, &mut lines)?;
     }
     let episode = Episode::from_pack(pack).context("the episode with the imported data")?;

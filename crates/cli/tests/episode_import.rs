@@ -85,6 +85,16 @@ fn cli(args: &[&str]) -> String {
     text
 }
 
+/// Runs the CLI expecting it to fail; its stderr.
+fn cli_fails(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "{args:?} succeeded");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
 /// Flies the reference mission (direct planner, seed 1, fixed dive) on `episode` into
 /// `run` and returns its result.json.
 fn fly(episode: &Path, run: &Path) -> serde_json::Value {
@@ -286,4 +296,98 @@ fn an_imported_temperature_becomes_the_hidden_reference_the_glider_observes() {
         text.contains("reference imported") && text.contains("model_temperature.nc") && text.contains("kelvin to degC"),
         "{text}"
     );
+}
+
+/// A CF file holding one variable `name` (time, depth, lat, lon) over the CSF window, with
+/// `units` if given, its value `f(lon)`.
+fn side_file(name: &str, units: Option<&str>, f: impl Fn(f64) -> f64) -> Vec<u8> {
+    let lons: Vec<f64> = (0..=30).map(|i| -88.2 + 0.05 * f64::from(i)).collect();
+    let lats: Vec<f64> = (0..=36).map(|j| 29.0 + 0.05 * f64::from(j)).collect();
+    let (depths, days) = ([0.0, 200.0], [0.0, 3.0]);
+    let mut b = NcFileBuilder::new();
+    let t = b.add_dimension("time", 2).unwrap();
+    let z = b.add_dimension("depth", 2).unwrap();
+    let y = b.add_dimension("lat", lats.len() as u64).unwrap();
+    let x = b.add_dimension("lon", lons.len() as u64).unwrap();
+    coordinates(
+        &mut b,
+        [
+            ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
+            ("depth", z, &depths[..], "m"),
+            ("lat", y, &lats[..], "degrees_north"),
+            ("lon", x, &lons[..], "degrees_east"),
+        ],
+    );
+    let values: Vec<f32> = (0..4)
+        .flat_map(|_| lats.iter().flat_map(|_| lons.iter().map(|&l| f(l) as f32)))
+        .collect();
+    let id = b.add_variable::<f32>(name, &[t, z, y, x]).unwrap();
+    if let Some(u) = units {
+        b.add_variable_attribute(id, "units", text(u)).unwrap();
+    }
+    b.write_variable(id, &values).unwrap();
+    b.to_vec(NcWriteOptions::classic()).unwrap().1
+}
+
+/// An uncertainty in kelvin is a spread, never offset by 273.15; a sampling value has no
+/// units; both replace the base's, and a file with neither variable is refused naming the
+/// names it looked for.
+#[test]
+fn uncertainty_and_sampling_value_import_beside_the_reference() {
+    let dir = scratch("episode-import-roles");
+    let (reference, sigma, value) = (dir.join("t.nc"), dir.join("sigma.nc"), dir.join("value.nc"));
+    std::fs::write(&reference, cf_temperature_file()).unwrap();
+    std::fs::write(&sigma, side_file("sigma", Some("K"), |_| 0.4)).unwrap();
+    std::fs::write(
+        &value,
+        side_file("sampling_value", None, |lon| if lon > -87.6 { 1.0 } else { 0.0 }),
+    )
+    .unwrap();
+    let episode = dir.join("episode");
+    let said = cli(&[
+        "episode",
+        "import",
+        "csf-roles",
+        "--reference",
+        reference.to_str().unwrap(),
+        "--uncertainty",
+        sigma.to_str().unwrap(),
+        "--sampling-value",
+        value.to_str().unwrap(),
+        "--out",
+        episode.to_str().unwrap(),
+    ]);
+    assert!(
+        said.contains("uncertainty") && said.contains("sampling value"),
+        "{said}"
+    );
+    let pack: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(episode.join("episode.json")).unwrap()).unwrap();
+    let env = &pack["environment"];
+    let finite = |role: &str| -> Vec<f64> {
+        env[role]["field"]["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(serde_json::Value::as_f64)
+            .collect()
+    };
+    assert!(
+        finite("uncertainty").iter().all(|v| (v - 0.4).abs() < 1e-6),
+        "a spread in K is the same in degC"
+    );
+    let sv = finite("sampling_value");
+    assert!(sv.contains(&1.0) && sv.contains(&0.0) && sv.iter().all(|v| *v == 0.0 || *v == 1.0));
+    assert!(env["provenance"].to_string().contains("sampling value imported"));
+    // The temperature file has neither an uncertainty nor a sampling value variable.
+    let err = cli_fails(&[
+        "episode",
+        "import",
+        "csf-bad",
+        "--uncertainty",
+        reference.to_str().unwrap(),
+        "--out",
+        dir.join("bad").to_str().unwrap(),
+    ]);
+    assert!(err.contains("uncertainty, sigma, std, error"), "{err}");
 }

@@ -231,11 +231,14 @@ impl WebStudio {
         Ok(json!({ "field": imported.current, "lines": lines }).to_string())
     }
 
-    /// Imports a scalar field (temperature, salinity, …; CF, HYCOM, Copernicus) from a
-    /// dropped NetCDF/HDF5 file as the hidden reference, cut to the spec's window and
-    /// horizon and converted to the base environment's units: `{reference, lines}` as
-    /// JSON, `reference` ready for `science.reference`.
-    pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str) -> Result<String, JsError> {
+    /// Imports a scalar field from a dropped NetCDF/HDF5 file for `role`, cut to the spec's
+    /// window and horizon: the hidden `reference` or the `prior` (temperature, salinity, …;
+    /// CF, HYCOM, Copernicus; converted to the base environment's units), the
+    /// `uncertainty` (a spread in those units) or the `sampling_value` (a 0–1 score), each
+    /// found as `glider-range episode import` finds it: `{field, lines}` as JSON, `field`
+    /// ready for `science.<role>`.
+    pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str, role: &str) -> Result<String, JsError> {
+        use glider_formats::import::scalar::{SideRole, import_scalar, import_side_role};
         let spec = parse_spec(spec)?;
         let units = self.base(&spec.base)?.environment.units.clone();
         let req = ImportRequest {
@@ -243,13 +246,23 @@ impl WebStudio {
             ..request_for(&spec)?
         };
         let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
-        let s =
-            glider_formats::import::scalar::import_scalar(&nc, &req, &Default::default(), Some(&units)).map_err(js)?;
+        let ov = Default::default();
+        let s = match role {
+            "reference" | "prior" => import_scalar(&nc, &req, &ov, Some(&units)),
+            "uncertainty" => import_side_role(&nc, &req, &ov, SideRole::Uncertainty, &units),
+            "sampling_value" => import_side_role(&nc, &req, &ov, SideRole::SamplingValue, &units),
+            other => {
+                return Err(js(format!(
+                    "`{other}` is not a science role to import (reference, prior, uncertainty, sampling_value)"
+                )));
+            }
+        }
+        .map_err(js)?;
         let lines = detected_lines(
             format!("{name} read as {:?}, in {}", s.detected.convention, s.units),
             &s.detected,
         );
-        Ok(json!({ "reference": { "field": s.field, "provenance": s.provenance }, "lines": lines }).to_string())
+        Ok(json!({ "field": { "field": s.field, "provenance": s.provenance }, "lines": lines }).to_string())
     }
 
     /// Reads a plan file (plan.json, GeoJSON LineString, CSV) for the spec's first

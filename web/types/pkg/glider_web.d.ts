@@ -42,7 +42,7 @@ export class WebStudio implements Freeable {
   import_relief(name: string, bytes: Uint8Array): string;
   /** `v_name`/`v_bytes`: the NEMO V-point file, when u and v are in two files. */
   import_currents(name: string, bytes: Uint8Array, spec: string, v_name: string | null, v_bytes: Uint8Array | null): string;
-  import_science(name: string, bytes: Uint8Array, spec: string): string;
+  import_science(name: string, bytes: Uint8Array, spec: string, role: string): string;
   import_plan(name: string, bytes: Uint8Array, spec: string): string;
   /** An outside planner's answer (`plans` as JSON text) checked as the protocol's `plan` answer. */
   outside_plan(name: string, version: string, plans: string, code: string, spec: string, seed: bigint): string;

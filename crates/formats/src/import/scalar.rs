@@ -179,6 +179,71 @@ pub fn import_scalar(
     })
 }
 
+/// A planner-visible role read from its own file, besides the reference and the prior.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SideRole {
+    /// The prior's uncertainty, a standard deviation in the environment's units (kelvin and
+    /// degrees Celsius are the same scale for a spread: never offset).
+    Uncertainty,
+    /// Where measuring helps most, a 0–1 score with no units.
+    SamplingValue,
+}
+
+impl SideRole {
+    /// The variable names tried, in order, when none is given.
+    pub fn names(self) -> &'static [&'static str] {
+        match self {
+            SideRole::Uncertainty => &["uncertainty", "sigma", "std", "error"],
+            SideRole::SamplingValue => &["sampling_value", "value", "weight"],
+        }
+    }
+}
+
+/// Reads `role`'s field: the variable `ov.variable` names, else the first of
+/// [`SideRole::names`] the file has (a temperature is never taken for an uncertainty by
+/// detection). An uncertainty in other units than `env_units` is refused.
+pub fn import_side_role(
+    nc: &NetCdf,
+    req: &ImportRequest,
+    ov: &Overrides,
+    role: SideRole,
+    env_units: &str,
+) -> Result<ImportedScalar, ConventionError> {
+    let variable = match &ov.variable {
+        Some(v) => v.clone(),
+        None => role
+            .names()
+            .iter()
+            .find(|n| nc.has_variable(n))
+            .map(|n| (*n).to_owned())
+            .ok_or_else(|| ConventionError::NotFound {
+                file: nc.name().to_owned(),
+                what: if role == SideRole::Uncertainty {
+                    "an uncertainty variable"
+                } else {
+                    "a sampling-value variable"
+                },
+                hint: format!("name it with `variable`, or call it one of {}", role.names().join(", ")),
+            })?,
+    };
+    let ov = Overrides {
+        variable: Some(variable.clone()),
+        ..ov.clone()
+    };
+    let s = import_scalar(nc, req, &ov, None)?;
+    let (got, want) = (canonical_units(&s.units), canonical_units(env_units));
+    let same_scale = got == want || matches!((got.as_str(), want.as_str()), ("K", "degC") | ("degC", "K"));
+    if role == SideRole::Uncertainty && !s.units.is_empty() && !same_scale {
+        return Err(ConventionError::Units {
+            file: nc.name().to_owned(),
+            variable,
+            units: s.units,
+            expected: "the environment's units (a spread in K is the same as in degC)",
+        });
+    }
+    Ok(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::canonical_units;

@@ -160,13 +160,20 @@ pub enum ScienceChoice {
     /// A field imported from a file (NetCDF/HDF5) as the hidden reference, with the
     /// prior imported too or, by default, the reference's horizontal mean per depth and
     /// time (its profile without its horizontal structure). Uncertainty and sampling value
-    /// stay the base's, as `glider-range episode import` keeps them.
+    /// are imported too or, by default, stay the base's.
     Imported {
         /// The reference, with its provenance.
         reference: Box<ImportedField>,
         /// The prior; `None` for the reference's level means.
         #[serde(default)]
         prior: Option<Box<ImportedField>>,
+        /// The prior's uncertainty (a standard deviation, the environment's units); `None`
+        /// keeps the base's.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        uncertainty: Option<Box<ImportedField>>,
+        /// The sampling value (0–1); `None` keeps the base's.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        sampling_value: Option<Box<ImportedField>>,
     },
     /// A controlled OSSE generated on the mission window.
     Osse {

@@ -99,7 +99,12 @@ fn stage_environment(
     };
     Ok(match &spec.science {
         ScienceChoice::Frozen => env.clone(),
-        ScienceChoice::Imported { reference, prior } => {
+        ScienceChoice::Imported {
+            reference,
+            prior,
+            uncertainty,
+            sampling_value,
+        } => {
             let grid = |role| move |source| EnvironmentError::Grid { role, source };
             let policy = env.prior.policy;
             let (prior_field, prior_from) = match prior {
@@ -117,10 +122,22 @@ fn stage_environment(
                 policy,
             };
             e.objective = objective;
-            e.provenance = Provenance::derived(
-                "reference imported; prior imported or its level means",
-                vec![env.provenance.clone(), reference.provenance.clone(), prior_from],
-            );
+            let mut from = vec![env.provenance.clone(), reference.provenance.clone(), prior_from];
+            let mut what = String::from("reference imported; prior imported or its level means");
+            for (name, side, role) in [
+                ("uncertainty", uncertainty, &mut e.uncertainty),
+                ("sampling value", sampling_value, &mut e.sampling_value),
+            ] {
+                if let Some(f) = side {
+                    *role = ScalarField {
+                        field: f.field.clone(),
+                        policy,
+                    };
+                    from.push(f.provenance.clone());
+                    what.push_str(&format!("; {name} imported"));
+                }
+            }
+            e.provenance = Provenance::derived(&what, from);
             e.validate()?;
             e
         }
