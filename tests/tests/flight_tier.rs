@@ -58,7 +58,10 @@ fn flight_tiers_fly_at_the_flight_models_speeds() {
             "{tier:?}: descends at {mean_down} vs {down}"
         );
         assert!((mean_up / up - 1.).abs() < 0.1, "{tier:?}: climbs at {mean_up} vs {up}");
-        // Through-water distance over time submerged: slower than the kinematic 0.42 m/s.
+        // Through-water distance over time submerged: the trim's steady yo-mean speed, the
+        // speed the mission (and so every planner and the preflight) was given.
+        let yo = v.yo_speed_mps(100.).unwrap();
+        assert_eq!(r.mission.fleet[0].vehicle.speed_mps, yo);
         let submerged_s: f64 = run
             .track
             .windows(2)
@@ -66,11 +69,14 @@ fn flight_tiers_fly_at_the_flight_models_speeds() {
             .map(|w| w[1].t_s - w[0].t_s)
             .sum();
         let horizontal = run.summary.through_water_distance_m / submerged_s;
-        assert!((0.25..0.4).contains(&horizontal), "{tier:?}: {horizontal} m/s");
-        // Pump work: each bottom inflection pumps 2 × 200 cm³ against ρ g z. With dives to
-        // at most 100 m, it lies between 0 and dives × ρ g 100 m × 400 cm³.
+        assert!(
+            (horizontal / yo - 1.).abs() < 0.03,
+            "{tier:?}: {horizontal} m/s against the yo's {yo}"
+        );
+        // Pump work: each bottom inflection pumps 2 × pump_cc against ρ g z. With dives to
+        // at most 100 m, it lies between 0 and dives × ρ g 100 m × 2 pump_cc.
         let pump = r.metrics.dive.pump_work_j.unwrap();
-        let ceiling = f64::from(run.summary.dives) * 1025. * 9.81 * 100. * 400e-6;
+        let ceiling = f64::from(run.summary.dives) * 1025. * 9.81 * 100. * 2. * v.pump_cc * 1e-6;
         assert!(
             pump > 0.3 * ceiling && pump <= ceiling,
             "{tier:?}: {pump} J of at most {ceiling}"
@@ -108,4 +114,21 @@ fn mission_model_doc_example_vehicle_is_the_reference_slocum() {
     let wrapped: serde_json::Value = serde_json::from_str(&format!("{{{}}}", &doc[start..end])).unwrap();
     let vehicle: glider_core::vehicle::mission::Vehicle = serde_json::from_value(wrapped["vehicle"].clone()).unwrap();
     assert_eq!(vehicle.flight, Some(FlightVehicle::slocum(FlightTier::SteadyFlight)));
+}
+
+/// With a common Slocum pump (±200 cm³) the glider's yo averages 0.286 m/s, and preflight
+/// refuses the 60 h CSF mission by that speed, as it refuses a kinematic horizon.
+#[test]
+fn preflight_bounds_a_flight_tier_horizon_by_the_speed_the_trim_flies() {
+    let episode = Episode::from_json(PACK).unwrap();
+    let mut mission = episode
+        .mission()
+        .clone()
+        .with_dive(DivePreset::Fixed)
+        .with_flight(FlightTier::SteadyFlight);
+    assert!(episode.preflight(&mission).is_ok(), "the benchmark trim is feasible");
+    mission.fleet[0].vehicle.flight.as_mut().unwrap().pump_cc = 200.;
+    let mission = mission.with_flown_speeds();
+    let e = episode.preflight(&mission).unwrap_err().to_string();
+    assert!(e.contains("lower bound 72.") && e.contains("at 0.2855"), "{e}");
 }

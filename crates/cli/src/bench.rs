@@ -367,6 +367,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
     let ids: Vec<&str> = loaded.iter().map(|l| l.id.as_str()).collect();
     let cases = benchmark::matrix(&ids, seeds);
     let mut by_tier = Vec::new();
+    let mut skills = Vec::new();
     for tier in FlightTier::ALL {
         let start = Instant::now();
         let (cases, results, _) = run_cases(
@@ -398,7 +399,17 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
             pump.map_or("n/a (kinematic)".to_string(), |j| format!("{:.1} kJ", j / 1000.))
         );
         by_tier.push((tier, benchmark::rankings(&rows)));
+        let fixed = rows.iter().filter(|(c, _)| c.dive == DivePreset::Fixed);
+        skills.push(
+            fixed
+                .map(|(c, r)| {
+                    let s = r.metrics.science.skill.unwrap_or(f64::NAN);
+                    ((c.episode.to_owned(), c.planner.to_owned(), c.seed), s)
+                })
+                .collect::<Vec<_>>(),
+        );
     }
+    print_tier_intervals(&skills);
     println!("\nPlanners ranked by mean S_rec (fixed dive), best first");
     let kinematic = by_tier[0].1.clone();
     for (tier, ranks) in &by_tier {
@@ -417,6 +428,53 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// One fixed-dive mission's skill at a tier, keyed by (episode, planner, seed).
+type TierSkill = ((String, String, u64), f64);
+
+/// Per episode and planner, the mean S_rec over seeds at each tier with its bootstrap
+/// interval and, at the flight tiers, the paired difference from the kinematic tier.
+fn print_tier_intervals(skills: &[Vec<TierSkill>]) {
+    let boot = glider_core::pipeline::stats::Bootstrap::default();
+    let ci = |v: &[f64]| {
+        boot.mean(v).map_or("—".into(), |i| {
+            format!("{:.4} [{:.4}, {:.4}]", i.estimate, i.lo, i.hi)
+        })
+    };
+    println!(
+        "\nS_rec (fixed dive): mean [95 % bootstrap interval] over seeds; Δ: paired by seed against the kinematic tier"
+    );
+    let Some(kinematic) = skills.first() else { return };
+    let mut keys: Vec<(String, String)> = kinematic.iter().map(|((e, p, _), _)| (e.clone(), p.clone())).collect();
+    keys.dedup();
+    for (episode, planner) in keys {
+        let of = |tier: &[TierSkill]| -> Vec<(u64, f64)> {
+            tier.iter()
+                .filter(|((e, p, _), _)| *e == episode && *p == planner)
+                .map(|((_, _, seed), s)| (*seed, *s))
+                .collect()
+        };
+        let base = of(kinematic);
+        let mut line = format!(
+            "{episode:<6} {planner:<14} kinematic {}",
+            ci(&base.iter().map(|x| x.1).collect::<Vec<_>>())
+        );
+        for (tier, at) in FlightTier::ALL.iter().zip(skills).skip(1) {
+            let here = of(at);
+            let diff: Vec<f64> = here
+                .iter()
+                .filter_map(|(seed, s)| base.iter().find(|b| b.0 == *seed).map(|b| s - b.1))
+                .collect();
+            line.push_str(&format!(
+                " | {} {} Δ {}",
+                tier.name(),
+                ci(&here.iter().map(|x| x.1).collect::<Vec<_>>()),
+                ci(&diff)
+            ));
+        }
+        println!("{line}");
+    }
 }
 
 /// Median and mean of timed reference missions (CSF, direct, seed 1, fixed dive), as JSON

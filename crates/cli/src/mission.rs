@@ -14,7 +14,7 @@ use glider_core::pipeline::experiment::ExperimentSpec;
 use glider_core::pipeline::run::{RunOptions, mission_for, run_plan, run_planner, sealed_view};
 use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
-use glider_core::vehicle::mission::DivePreset;
+use glider_core::vehicle::mission::{DivePreset, MissionSpec};
 use glider_core::world::currents::ForecastSpec;
 
 use crate::outside::OutsidePlanner;
@@ -123,7 +123,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
                         check_plan: spec.check_plan,
                         ..RunOptions::default()
                     };
-                    let result = fly_outside(&episode, command, args, options)?;
+                    let result = fly_outside(&episode, spec.flown_mission(), command, args, options)?;
                     (episode, result)
                 }
             }
@@ -137,7 +137,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             };
             let result = match (&args.plan, &args.planner_cmd, &args.replay) {
                 (Some(path), _, _) => fly_plan_file(&episode, path, options)?,
-                (None, Some(command), _) => fly_outside(&episode, command, args, options)?,
+                (None, Some(command), _) => {
+                    fly_outside(&episode, mission_for(&episode, options), command, args, options)?
+                }
                 (None, None, Some(dir)) => replay(&episode, dir, options)?,
                 (None, None, None) => {
                     run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?
@@ -183,12 +185,17 @@ fn with_forecast(episode: Episode, args: &RunArgs) -> Result<Episode> {
     Ok(episode)
 }
 
-/// Plans with an outside planner process on the sealed view and flies its plan.
-fn fly_outside(episode: &Episode, command: &str, args: &RunArgs, options: RunOptions) -> Result<MissionResult> {
+/// Plans `mission` with an outside planner process on the sealed view and flies its plan.
+fn fly_outside(
+    episode: &Episode,
+    mission: MissionSpec,
+    command: &str,
+    args: &RunArgs,
+    options: RunOptions,
+) -> Result<MissionResult> {
     if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
         anyhow::bail!("--planner-timeout must be a positive number of seconds");
     }
-    let mission = mission_for(episode, options);
     let view = sealed_view(episode, &mission)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let view_path = args.out.join(planner_view::VIEW_FILE);

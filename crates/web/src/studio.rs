@@ -168,6 +168,7 @@ impl WebStudio {
         let spec = parse_spec(spec)?;
         let episode = spec.episode(self.base(&spec.base)?, &self.source).map_err(js)?;
         Ok(WebExperiment {
+            mission: spec.flown_mission(),
             spec,
             episode,
             planned: std::cell::OnceCell::new(),
@@ -294,7 +295,7 @@ impl WebStudio {
             parse_hello(&json!({ "type": "hello", "name": name, "version": version }).to_string()).map_err(js)?;
         let mut plan = parse_plan(
             &format!(r#"{{"type":"plan","plans":{plans}}}"#),
-            &spec.mission,
+            &spec.flown_mission(),
             &hello,
             seed,
         )
@@ -311,6 +312,9 @@ impl WebStudio {
 #[wasm_bindgen]
 pub struct WebExperiment {
     spec: ExperimentSpec,
+    /// The spec's mission as flown (`ExperimentSpec::flown_mission`): what planners, the
+    /// preflight and the engine see.
+    mission: glider_core::vehicle::mission::MissionSpec,
     episode: Episode,
     /// The route stage's plan, made once and shared by the Routes tab and the run.
     planned: std::cell::OnceCell<(
@@ -450,7 +454,7 @@ impl WebExperiment {
     /// The segmentation on the mission grid: `{names, cell, targets}` as JSON, `cell`
     /// the index of the first segment holding each node (−1 for none).
     pub fn segments(&self) -> Result<String, JsError> {
-        let s = self.episode.segmentation(&self.spec.mission).map_err(js)?;
+        let s = self.episode.segmentation(&self.mission).map_err(js)?;
         let cells = s.geometry.cells();
         let cell: Vec<i32> = (0..cells)
             .map(|k| {
@@ -467,7 +471,7 @@ impl WebExperiment {
 
     /// Preflight per glider (JSON), or why the mission is infeasible.
     pub fn preflight(&self) -> Result<String, JsError> {
-        let r = self.episode.preflight(&self.spec.mission).map_err(js)?;
+        let r = self.episode.preflight(&self.mission).map_err(js)?;
         to_canonical_json(&r).map_err(js)
     }
 
@@ -475,7 +479,7 @@ impl WebExperiment {
     /// JSON, `budget` the route's own preflight per glider (`RouteBudget`).
     pub fn plan(&self) -> Result<String, JsError> {
         let (plan, planner) = self.planned()?;
-        let mission = &self.spec.mission;
+        let mission = &self.mission;
         let budget = plan
             .plans
             .iter()
@@ -508,7 +512,7 @@ impl WebExperiment {
     /// The sealed planner view of the spec's mission (`planner-view.json`, the bytes
     /// `glider-range planner-view --spec` writes): what an outside planner may see.
     pub fn sealed_view(&self) -> Result<String, JsError> {
-        let view = glider_core::pipeline::run::sealed_view(&self.episode, self.episode.mission()).map_err(js)?;
+        let view = glider_core::pipeline::run::sealed_view(&self.episode, &self.mission).map_err(js)?;
         view.to_file().map_err(js)
     }
 
@@ -562,11 +566,11 @@ impl WebExperiment {
         let mut lines = Lines {
             given,
             next: 0,
-            mission: &self.spec.mission,
+            mission: &self.mission,
         };
         let out = glider_core::pipeline::run::run_closed_loop(
             &self.episode,
-            self.spec.mission.clone(),
+            self.mission.clone(),
             plan,
             planner,
             options,

@@ -91,7 +91,7 @@ pub fn mission_for(episode: &Episode, options: RunOptions) -> MissionSpec {
     };
     match options.flight {
         Some(tier) => m.with_flight(tier),
-        None => m,
+        None => m.with_flown_speeds(),
     }
 }
 

@@ -418,6 +418,34 @@ impl MissionSpec {
         for g in &mut self.fleet {
             g.vehicle.flight = (tier != FlightTier::Kinematic).then(|| FlightVehicle::slocum(tier));
         }
+        self.with_flown_speeds()
+    }
+
+    /// Every glider with a flight model gets, as `vehicle.speed_mps`, the speed it will
+    /// actually fly: its trim's steady yo-mean speed to the dive policy's target depth
+    /// ([`FlightVehicle::yo_speed_mps`]), so that planners plan with it and preflight bounds
+    /// the horizon with it. The flight tiers never fly `speed_mps` itself; a kinematic
+    /// glider keeps its own.
+    ///
+    /// ```
+    /// use glider_core::vehicle::{flight::vehicle::FlightTier, mission::MissionSpec};
+    /// use glider_core::foundation::geo::GeoPoint;
+    /// let m = MissionSpec::reference(GeoPoint::new(-88.0, 29.5), GeoPoint::new(-87.5, 29.2));
+    /// let mut slow = m.clone().with_flight(FlightTier::SteadyFlight);
+    /// assert!((slow.fleet[0].vehicle.speed_mps - 0.42).abs() < 0.005);
+    /// slow.fleet[0].vehicle.flight.as_mut().unwrap().pump_cc = 200.0;
+    /// let slow = slow.with_flown_speeds();
+    /// assert!((slow.fleet[0].vehicle.speed_mps - 0.286).abs() < 0.001);
+    /// assert_eq!(m.clone().with_flown_speeds(), m, "kinematic gliders keep their speed");
+    /// ```
+    pub fn with_flown_speeds(mut self) -> Self {
+        for g in &mut self.fleet {
+            if let Some(f) = g.vehicle.flight.filter(|f| f.tier != FlightTier::Kinematic)
+                && let Some(u) = f.yo_speed_mps(g.dive.target_depth_m)
+            {
+                g.vehicle.speed_mps = u;
+            }
+        }
         self
     }
 

@@ -506,21 +506,29 @@ impl ExperimentSpec {
     /// no-go zones (unless `check_plan` is off), so a waypoint on land or a direct leg
     /// through a new no-go zone is refused here, before anything flies.
     pub fn plan(&self, episode: &Episode) -> Result<(FleetPlan, PlannerRef), DesignError> {
+        let mission = self.flown_mission();
         let (plan, planner) = match &self.route {
             RouteChoice::Planner { planner, seed } => {
                 let p = planners::by_id(planner)?;
-                plan_mission(episode, &self.mission, p.as_ref(), *seed)?
+                plan_mission(episode, &mission, p.as_ref(), *seed)?
             }
             RouteChoice::Plan { plan, .. } => {
-                episode.preflight(&self.mission).map_err(ExperimentError::from)?;
+                episode.preflight(&mission).map_err(ExperimentError::from)?;
                 (plan.clone(), plan.planner_ref())
             }
         };
         if self.check_plan {
-            plan.validate(&self.mission, episode.bathymetry(), episode.masks())
+            plan.validate(&mission, episode.bathymetry(), episode.masks())
                 .map_err(ExperimentError::from)?;
         }
         Ok((plan, planner))
+    }
+
+    /// The spec's mission as it is flown: a flight-model glider's `speed_mps` is its
+    /// trim's yo-mean speed ([`MissionSpec::with_flown_speeds`]), which planners and
+    /// preflight then use.
+    pub fn flown_mission(&self) -> MissionSpec {
+        self.mission.clone().with_flown_speeds()
     }
 
     /// Plans (or takes the given plan) and flies the mission on `episode`, which must
@@ -533,6 +541,7 @@ impl ExperimentSpec {
     /// Flies a plan that [`ExperimentSpec::plan`] already made for `episode`, so a
     /// caller that showed the plan first does not plan twice.
     pub fn fly(&self, episode: &Episode, plan: FleetPlan, planner: PlannerRef) -> Result<MissionResult, DesignError> {
+        let mission = self.flown_mission();
         // The spec's mission already carries each vehicle's flight tier.
         let options = RunOptions {
             dive: None,
@@ -543,7 +552,7 @@ impl ExperimentSpec {
             && !answers.is_empty()
         {
             let mut replay = Replay::of_answers(answers);
-            return match run_closed_loop(episode, self.mission.clone(), plan, planner, options, &mut replay)? {
+            return match run_closed_loop(episode, mission, plan, planner, options, &mut replay)? {
                 ClosedLoop::Done(r) => Ok(*r),
                 ClosedLoop::Waiting(s) => Err(ExperimentError::from(PlannerError::NoRoute {
                     planner: "recorded answers".into(),
@@ -556,17 +565,10 @@ impl ExperimentSpec {
         // A closed-loop built-in is asked again at every surfacing.
         if let RouteChoice::Planner { planner: id, seed } = &self.route {
             let p = planners::by_id(id)?;
-            let segments = episode.segmentation(&self.mission).map_err(ExperimentError::from)?;
-            let view = episode.planner_view(&self.mission, &segments);
+            let segments = episode.segmentation(&mission).map_err(ExperimentError::from)?;
+            let view = episode.planner_view(&mission, &segments);
             if let Some(mut replanner) = p.replanner(&view, *seed) {
-                return match run_closed_loop(
-                    episode,
-                    self.mission.clone(),
-                    plan,
-                    planner,
-                    options,
-                    replanner.as_mut(),
-                )? {
+                return match run_closed_loop(episode, mission.clone(), plan, planner, options, replanner.as_mut())? {
                     ClosedLoop::Done(r) => Ok(*r),
                     ClosedLoop::Waiting(s) => Err(ExperimentError::from(PlannerError::NoRoute {
                         planner: id.clone(),
@@ -577,7 +579,7 @@ impl ExperimentSpec {
                 };
             }
         }
-        Ok(run_plan(episode, self.mission.clone(), plan, planner, options)?)
+        Ok(run_plan(episode, mission, plan, planner, options)?)
     }
 }
 

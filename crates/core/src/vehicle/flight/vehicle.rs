@@ -71,13 +71,21 @@ pub struct FlightVehicle {
 
 impl FlightVehicle {
     /// The Slocum of the gliderflight reference case (mg 60 kg, Vg 58.5 L, Cd0 0.15, aw and
-    /// Cd1 from gliderflight's parameterisations), flown at 26° pitch with ±200 cm³.
+    /// Cd1 from gliderflight's parameterisations), flown at 26° pitch with ±420 cm³: the
+    /// benchmark trim, whose steady yo to 100 m averages 0.42 m/s through the water (0.4225),
+    /// the reference mission's nominal speed, so the paper's 60 h missions stay feasible at
+    /// every tier. A common Slocum 200 m pump moves about ±200–250 cm³; at ±200 cm³ the yo
+    /// averages 0.286 m/s and the CSF mission's 74.8 km needs at least 72.7 h, which
+    /// preflight then says (docs/flight.md).
     ///
     /// ```
     /// use glider_core::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
     /// let v = FlightVehicle::slocum(FlightTier::SteadyFlight);
     /// assert!(v.check(200.).is_ok());
-    /// assert!(v.check(1000.).is_err()); // the hull compresses: too heavy to climb from 1000 m
+    /// // The hull compresses (0.29 L at 1000 m): too heavy to climb from 2000 m, and from
+    /// // 1000 m already with a common ±200 cm³ pump.
+    /// assert!(v.check(2000.).is_err());
+    /// assert!(FlightVehicle { pump_cc: 200., ..v }.check(1000.).is_err());
     /// let (down, up) = v.steady_rates_mps(50.);
     /// assert!(down > 0.1 && up > 0.1);
     /// ```
@@ -97,7 +105,7 @@ impl FlightVehicle {
                 epsilon_per_pa: 5e-10,
             },
             pitch_deg: 26.,
-            pump_cc: 200.,
+            pump_cc: 420.,
             density_kgm3: 1025.,
             k1: 0.2,
             k2: 0.92,
@@ -128,6 +136,41 @@ impl FlightVehicle {
     /// climb) at a depth.
     pub fn steady_rates_mps(&self, depth_m: f64) -> (f64, f64) {
         rates(self, &AoaTable::new(&self.coefficients), depth_m)
+    }
+
+    /// Mean horizontal speed through the water (m/s) over one steady yo: a dive from the
+    /// surface to `target_depth_m` and the climb back, integrated over depth in 1 m steps
+    /// (the hull's compression changes the glide with depth), time-weighted; `None` when the
+    /// trim cannot make the yo. The surface time between dives is not counted, as the
+    /// kinematic tier's `speed_mps` does not count it.
+    ///
+    /// ```
+    /// use glider_core::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
+    /// let v = FlightVehicle::slocum(FlightTier::SteadyFlight);
+    /// let u = v.yo_speed_mps(100.).unwrap();
+    /// // The steady glide at the surface bounds the yo's mean from either side of depth.
+    /// let (dive, climb) = (v.steady_rates_mps(0.), v.steady_rates_mps(100.));
+    /// assert!(u > 0.2 && u < 0.5 && dive.0 > 0.0 && climb.1 > 0.0, "{u}");
+    /// ```
+    pub fn yo_speed_mps(&self, target_depth_m: f64) -> Option<f64> {
+        let table = AoaTable::new(&self.coefficients);
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let steps = target_depth_m.ceil().max(1.0) as usize;
+        let dz = target_depth_m.max(1e-3) / steps as f64;
+        let (mut x_m, mut t_s) = (0.0, 0.0);
+        for k in 0..steps {
+            let z = (k as f64 + 0.5) * dz;
+            for sign in [-1.0, 1.0] {
+                let g = self.glide(&table, sign, z);
+                let w = g.w_up_mps.abs();
+                if !(w > 1e-3 && g.u_mps.is_finite()) || g.w_up_mps * sign <= 0.0 {
+                    return None;
+                }
+                t_s += dz / w;
+                x_m += g.u_mps.abs() * dz / w;
+            }
+        }
+        Some(x_m / t_s)
     }
 
     /// Checks the vehicle for dives to `max_depth_m`; on failure names the field (under
