@@ -573,17 +573,25 @@ try {
   const tierOf = () => window.gliderRange.state.session.spec.mission.fleet[0].vehicle.flight?.tier ?? "kinematic";
   await page.selectOption("#m-flight", "dynamic-flight");
   check(!(await page.isDisabled("#m-pump")), "choosing a flight tier enables its pitch and pump inputs");
+  // A common ±250 cm³ pump flies a 0.318 m/s yo: too slow for the 60 h horizon, which the
+  // preflight says by that speed; the benchmark trim's ±420 cm³ is accepted.
   await page.fill("#m-pump", "250");
   await page.click("#mission-apply");
+  const slow = await errorIn(page, "mission-error");
+  check(slow.includes("lower bound 64.") && slow.includes("at 0.3183 m/s"), `a trim too slow for the horizon is refused by the speed it flies: ${slow}`);
+  await page.selectOption("#m-flight", "dynamic-flight");
+  await page.fill("#m-pump", "420");
+  await page.click("#mission-apply");
   await until(page, (f) => new Function(`return (${f})()`)() === "dynamic-flight"
-    || document.getElementById("mission-error").textContent !== "", tierOf.toString());
-  check((await text(page, "#mission-error")) === "", `the flight vehicle is accepted: ${await text(page, "#mission-error")}`);
+    || !document.getElementById("mission-error").textContent.includes("0.3183"), tierOf.toString());
+  check(await within(page, (f) => new Function(`return (${f})()`)() === "dynamic-flight", tierOf.toString()) && (await text(page, "#mission-error")) === "",
+    `the flight vehicle is accepted: ${await text(page, "#mission-error")}`);
   const fpFlight = await runInPage(page);
   const pump = await page.evaluate(() => [...document.querySelectorAll("#metrics tr")].find((r) => r.textContent.includes("pump work"))?.textContent || "");
   await shot(page, "7-simulate-dynamic-flight");
   const nativeFlight = cliRun(await saveSpec(page, "page-spec-flight.json"), "cli-flight");
   check(nativeFlight.fingerprint === fpFlight && fpFlight !== fp2 && /kJ/.test(pump),
-    `dynamic flight (250 cm³ pump) gives the same fingerprint in the page and the CLI (${fpFlight}); ${pump.trim()}`);
+    `dynamic flight (420 cm³ pump) gives the same fingerprint in the page and the CLI (${fpFlight}); ${pump.trim()}`);
   await page.click("#tab-mission");
   await page.selectOption("#m-flight", "kinematic");
   await page.click("#mission-apply");

@@ -121,7 +121,7 @@ pub enum PreflightError {
     },
     /// Even flying straight at full speed without current cannot reach recovery in time.
     #[error(
-        "glider `{glider}`: horizon {horizon_h:.3} h is shorter than the no-current lower bound {lower_bound_h:.3} h ({separation_km:.3} km at {speed_mps} m/s)"
+        "glider `{glider}`: horizon {horizon_h:.3} h is shorter than the no-current lower bound {lower_bound_h:.3} h ({separation_km:.3} km at {speed_mps:.4} m/s)"
     )]
     HorizonTooShort {
         /// Glider id.
