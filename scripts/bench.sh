@@ -109,6 +109,7 @@ if want page; then
   ./target/release/glider-range bench-mission --runs 300 | tee -a "$out/page.jsonl"
   ./target/release/glider-range planner-view --episode csf --out "$out/view" >/dev/null
   node scripts/bench/sandbox.mjs "$out/view/planner-view.json" 200 | tee -a "$out/page.jsonl"
+  node scripts/bench/robust.mjs csf-seeded 30 3 | tee -a "$out/page.jsonl"
 fi
 [ "$only" = page ] && exit 0
 

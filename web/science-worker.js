@@ -16,7 +16,8 @@ export const PROTOCOL = 1;
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
  *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
  *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
- *   name: string, version: string, plans: string, code: string, answers: string}} Args  every op's arguments, by name */
+ *   name: string, version: string, plans: string, code: string, answers: string,
+ *   family: string, planners: string[], forecastError: number, rows: unknown[], baseline: string, resamples: number, bootstrapSeed: number}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
@@ -112,6 +113,7 @@ const OPS = {
     divePresets: JSON.parse(core().dive_presets()),
     slocumVehicle: JSON.parse(core().slocum_vehicle()),
     saturatedKernel: JSON.parse(core().saturated_kernel()),
+    families: JSON.parse(core().families()),
     relief: { geometry: JSON.parse(core().relief_geometry()), depths: core().relief_depths() },
   }),
   defaultSpec: ({ base, dive }) => core().default_spec(base, dive ?? null),
@@ -136,6 +138,9 @@ const OPS = {
     if (!scored || scored[0] !== spec) throw new Error("run this experiment first: the reference is shown only after it is scored");
     return JSON.parse(episodeFor(spec).reference_slice(scored[1], t_s, depth_m, n));
   },
+  robustOcean: ({ family, seed, planners, forecastError }) => JSON.parse(core().robust_ocean(family, seed, JSON.stringify(planners), forecastError)),
+  compareRows: ({ rows, family, baseline, resamples, bootstrapSeed }) =>
+    JSON.parse(core().compare_rows(JSON.stringify(rows), family, baseline, resamples, bootstrapSeed)),
   // Each run of a batch comes back whole, so the gallery can show its track and bundle.
   batch: ({ specs }, id) => specs.map((spec, k) => runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length)),
   importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),

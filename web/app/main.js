@@ -1,7 +1,7 @@
 // The composition root of the guided page, and the only module that does anything when it
 // is loaded: it creates the science worker's client and the session store, the map, binds
 // the frame (header, tab strip, card), the map layers, the tabs (environment.js 1–3,
-// task.js 4–6, results.js 7–8) and the 3D view to the store, and the independent "Inspect
+// task.js 4–6, results.js and robust.js 7–8) and the 3D view to the store, and the independent "Inspect
 // files" tab (files.js, its own worker), then starts the page —
 // restores the saved session or opens a shared link, builds it (or the default when it no
 // longer builds), and loads the coastline and the offline cache once the page is usable.
@@ -17,6 +17,7 @@ import { bindMapLayers } from "./maplayers.js";
 import { loadSession, saveSession } from "./persist.js";
 import { ScienceClient, runPool } from "./protocol.js";
 import { bindResults } from "./results.js";
+import { bindRobust } from "./robust.js";
 import { specFromHash } from "./share.js";
 import { createStore } from "./store.js";
 import { bindTask, setWaypoints } from "./task.js";
@@ -43,6 +44,7 @@ function bind() {
   bindEnvironment(store);
   bindTask(store, map, (specs, size, onProgress) => runPool(workerUrl, specs, size, onProgress));
   bindResults(store, map);
+  bindRobust(store, workerUrl);
   bindPlanTrack(store, map);
   bindGlossary();
   bindGallery(store, map);

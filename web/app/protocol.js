@@ -83,28 +83,44 @@ export class ScienceClient {
 }
 
 /**
- * A pool of workers for batches: splits `specs` (JSON text) across `size` workers, keeps order.
+ * A pool of workers: runs each job (`op` with `args`) on whichever of `size` workers is
+ * free, and resolves with the answers in the jobs' order.
+ * @template {keyof Replies} K
  * @param {URL} url
- * @param {string[]} specs
+ * @param {{op: K, args: object}[]} jobs
  * @param {number} size
  * @param {(p: {stage: string, done: number, total: number}) => void} [onProgress]
+ * @returns {Promise<Replies[K][]>}
  */
-export async function runPool(url, specs, size, onProgress) {
-  const clients = Array.from({ length: Math.max(1, Math.min(size, specs.length)) }, () => new ScienceClient(url));
-  /** @type {import("./types.js").BatchValue[]} */
-  const results = new Array(specs.length);
+export async function runJobs(url, jobs, size, onProgress) {
+  const clients = Array.from({ length: Math.max(1, Math.min(size, jobs.length)) }, () => new ScienceClient(url));
+  /** @type {Replies[K][]} */
+  const results = new Array(jobs.length);
   let nextIndex = 0, done = 0;
   try {
     await Promise.all(clients.map(async (c) => {
-      while (nextIndex < specs.length) {
+      while (nextIndex < jobs.length) {
         const k = nextIndex++;
-        [results[k]] = await c.request("batch", { specs: [specs[k]] });
+        results[k] = await c.request(jobs[k].op, jobs[k].args);
         done++;
-        onProgress?.({ stage: `run ${done} of ${specs.length}`, done, total: specs.length });
+        onProgress?.({ stage: `run ${done} of ${jobs.length}`, done, total: jobs.length });
       }
     }));
   } finally {
     clients.forEach((c) => c.worker.terminate());
   }
   return results;
+}
+
+/**
+ * A pool of workers for batches: splits `specs` (JSON text) across `size` workers, keeps order.
+ * @param {URL} url
+ * @param {string[]} specs
+ * @param {number} size
+ * @param {(p: {stage: string, done: number, total: number}) => void} [onProgress]
+ * @returns {Promise<import("./types.js").BatchValue[]>}
+ */
+export async function runPool(url, specs, size, onProgress) {
+  const runs = await runJobs(url, specs.map((spec) => ({ op: /** @type {const} */ ("batch"), args: { specs: [spec] } })), size, onProgress);
+  return runs.map((r) => r[0]);
 }

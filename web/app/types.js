@@ -144,6 +144,7 @@
  * @property {Record<string, DivePolicy>} divePresets  fixed, shallow, deep
  * @property {FlightVehicle} slocumVehicle
  * @property {Kernel} saturatedKernel  the evaluator of the reference paper's saturated regime
+ * @property {string[]} families  the seeded ocean families of the robust benchmark
  * @property {{geometry: Geometry, depths: Float32Array}} relief  the ETOPO5 source relief
  */
 
@@ -268,6 +269,15 @@
 
 /** @typedef {RunValue} BatchValue  one run of `batch`, whole (the gallery archives it) */
 
+/** @typedef {{planner: string, seed: number, values?: (number | null)[], fingerprint?: string, error?: string}} OceanRow  one mission of `robustOcean` */
+/** @typedef {{estimate: number, lo: number, hi: number}} Interval */
+/**
+ * @typedef {{planner: string, n: number, mean: Interval | null, p_first: number | null,
+ *   vs_baseline: {n: number, difference: Interval, win_rate: number} | null}} PlannerRow
+ * @typedef {{metric: string, higher_is_better: boolean, rows: PlannerRow[], complete_seeds: number, kendall_tau_mean: number | null}} MetricTable
+ * @typedef {{baseline: string, resamples: number, level: number, families: {family: string, seeds: number[], planners: string[], metrics: MetricTable[]}[]}} Stats  `stats.json`, the comparison of planners
+ */
+
 /** @typedef {{lon: number[], lat: number[], u: (number | null)[], v: (number | null)[]}} CurrentSlice */
 /** @typedef {{n: number, domain: BoundingBox, values: (number | null)[]}} FieldSlice  a science role or the reference */
 
@@ -291,6 +301,8 @@
  * @property {RunValue} run
  * @property {FieldSlice} revealReference
  * @property {BatchValue[]} batch
+ * @property {OceanRow[]} robustOcean
+ * @property {Stats} compareRows
  * @property {ImportedRelief} importRelief
  * @property {ImportedCurrents} importCurrents
  * @property {ImportedScience} importScience

@@ -14,6 +14,7 @@ use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
 mod files;
+mod robust;
 mod studio;
 mod summary;
 pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};

@@ -87,6 +87,11 @@ impl WebStudio {
         Ok(Self { bases, source })
     }
 
+    /// The embedded source relief the seeded families are cut from.
+    pub(crate) fn source(&self) -> &Bathymetry {
+        &self.source
+    }
+
     fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
         // The cells are made from `builtin::EPISODES`, so an id without one is unknown.
         let Some((_, cell)) = self.bases.iter().find(|(b, _)| *b == id) else {

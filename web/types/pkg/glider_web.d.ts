@@ -32,6 +32,9 @@ export class WebStudio implements Freeable {
   default_spec(id: string, dive: string | null): string;
   slocum_vehicle(): string;
   saturated_kernel(): string;
+  families(): string;
+  robust_ocean(family: string, seed: number, planners: string, forecast_error: number): string;
+  compare_rows(rows: string, family: string, baseline: string, resamples: number, bootstrap_seed: number): string;
   dive_presets(): string;
   relief_geometry(): string;
   /** m, positive down, NaN where missing, row-major. */

@@ -146,8 +146,25 @@ pub struct Paired {
     pub win_rate: f64,
 }
 
+/// A mission's value of every metric, in [`Metric::ALL`] order: what the comparison reads
+/// of a result, small enough to send between the page's workers.
+pub type MetricValues = [Option<f64>; 6];
+
+impl Metric {
+    /// Every metric's value of `r`, in [`Metric::ALL`] order.
+    pub fn values(r: &MissionResult) -> MetricValues {
+        Metric::ALL.map(|m| m.of(r))
+    }
+}
+
 /// Compares the planners of a batch, family by family.
 pub fn compare(rows: &[(Case<'_>, &MissionResult)], baseline: &str, boot: &Bootstrap) -> Comparison {
+    let values: Vec<(Case<'_>, MetricValues)> = rows.iter().map(|(c, r)| (*c, Metric::values(r))).collect();
+    compare_values(&values, baseline, boot)
+}
+
+/// [`compare`] on each mission's [`MetricValues`] instead of its result.
+pub fn compare_values(rows: &[(Case<'_>, MetricValues)], baseline: &str, boot: &Bootstrap) -> Comparison {
     let mut families: Vec<String> = Vec::new();
     for (c, _) in rows {
         let f = family_of(c);
@@ -163,8 +180,7 @@ pub fn compare(rows: &[(Case<'_>, &MissionResult)], baseline: &str, boot: &Boots
         families: families
             .into_iter()
             .map(|f| {
-                let members: Vec<&(Case<'_>, &MissionResult)> =
-                    rows.iter().filter(|(c, _)| family_of(c) == f).collect();
+                let members: Vec<&(Case<'_>, MetricValues)> = rows.iter().filter(|(c, _)| family_of(c) == f).collect();
                 family(f, &members, baseline, boot)
             })
             .collect(),
@@ -175,7 +191,7 @@ fn family_of(c: &Case<'_>) -> String {
     format!("{}/{}", c.episode, c.dive.name())
 }
 
-fn family(name: String, members: &[&(Case<'_>, &MissionResult)], baseline: &str, boot: &Bootstrap) -> Family {
+fn family(name: String, members: &[&(Case<'_>, MetricValues)], baseline: &str, boot: &Bootstrap) -> Family {
     let mut planners: Vec<String> = Vec::new();
     let mut seeds: Vec<u64> = Vec::new();
     for (c, _) in members {
@@ -191,7 +207,10 @@ fn family(name: String, members: &[&(Case<'_>, &MissionResult)], baseline: &str,
         members
             .iter()
             .find(|(c, _)| c.planner == planner && c.seed == seed)
-            .and_then(|(_, r)| m.of(r))
+            .and_then(|(_, v)| {
+                let k = Metric::ALL.iter().position(|x| *x == m)?;
+                v[k]
+            })
     };
     let metrics = Metric::ALL
         .iter()
