@@ -134,3 +134,45 @@ fn a_forecast_family_shows_planners_the_forecast_and_flies_the_truth() {
         );
     }
 }
+
+/// A generator family keeps its geometry's seeded ocean (relief, currents, mission) and makes
+/// the science with the generator, its parameters drawn around the preset by the seed
+/// (repeatably), with a roughness realisation; a `-daily` family issues a forecast a day.
+#[test]
+fn generator_and_daily_families_draw_their_science_and_forecasts_from_the_seed() {
+    use glider_core::pipeline::episode::Episode;
+    use glider_core::pipeline::families::{all_families, build as family};
+    let bathymetry = glider_tests::gom_bathymetry();
+    let ids = all_families();
+    for id in [
+        "csf-plume",
+        "dse-multiscale",
+        "csf-bathymetry_linked",
+        "csf-daily",
+        "dse-daily",
+    ] {
+        assert!(ids.iter().any(|f| f == id), "{id} in {ids:?}");
+    }
+    let seeded = family("csf-seeded", 4, 1.0, &bathymetry).unwrap();
+    let a = family("csf-plume", 4, 1.0, &bathymetry).unwrap();
+    let again = family("csf-plume", 4, 1.0, &bathymetry).unwrap();
+    let b = family("csf-plume", 5, 1.0, &bathymetry).unwrap();
+    assert_eq!(to_canonical_file(&a).unwrap(), to_canonical_file(&again).unwrap());
+    assert_eq!(
+        (&a.currents, &a.bathymetry, &a.mission),
+        (&seeded.currents, &seeded.bathymetry, &seeded.mission)
+    );
+    let generator =
+        |p: &glider_core::pipeline::episode::EpisodePack| serde_json::to_value(&p.environment.provenance).unwrap();
+    let (ga, gb) = (generator(&a).to_string(), generator(&b).to_string());
+    assert!(ga.contains("plume") && ga.contains("roughness"), "{ga}");
+    assert_ne!(ga, gb, "another seed draws other parameters and roughness");
+    let daily = Episode::from_pack(family("dse-daily", 4, 1.0, &bathymetry).unwrap()).unwrap();
+    assert_eq!(daily.forecasts().len(), 3, "issues at 0, 24 and 48 h");
+    assert!(daily.forecast_skills().iter().all(|s| s.is_some_and(|s| s < 1.0)));
+    let e = family("csf-tsunami", 1, 1.0, &bathymetry).unwrap_err().to_string();
+    assert!(
+        e.contains("csf-bathymetry_linked"),
+        "the refusal lists the families: {e}"
+    );
+}

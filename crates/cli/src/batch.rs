@@ -87,15 +87,19 @@ impl Preset {
         for id in ids {
             for &seed in seeds {
                 let pack = families::build(id, seed, forecast_error, &relief)?;
-                let forecast_skill = pack
+                let knob_skill = pack
                     .forecast_currents
                     .as_ref()
                     .and_then(|f| families::forecast_skill(&pack.currents, f));
+                let episode = Episode::from_pack(pack)?;
+                // A family of refreshed forecasts: the mean of its issues' skills while in use.
+                let issued: Vec<f64> = episode.forecast_skills().into_iter().flatten().collect();
+                let forecast_skill = knob_skill.or_else(|| glider_core::pipeline::stats::mean(&issued));
                 loaded.push(Loaded {
                     id: id.clone(),
                     seed: Some(seed),
                     forecast_skill,
-                    episode: Episode::from_pack(pack)?,
+                    episode,
                 });
             }
         }

@@ -34,8 +34,10 @@ pub struct BenchArgs {
     /// saturated skill reproduced (strict).
     #[arg(long, value_enum, default_value = "robust")]
     preset: crate::batch::Preset,
-    /// Episodes (paper: default csf,dse) or families (robust: default
-    /// csf-seeded,dse-seeded), comma-separated.
+    /// Episodes (paper: default csf,dse; paper-saturated: csf-saturated,dse-saturated) or
+    /// families (robust: default csf-seeded,csf-forecast,dse-seeded,dse-forecast; also
+    /// csf-daily and dse-daily, and {csf,dse}-{front,eddy,plume,multiscale,bathymetry_linked}),
+    /// comma-separated.
     #[arg(long, value_delimiter = ',')]
     episodes: Option<Vec<String>>,
     /// Seeds: a list (`1,2,3`), an inclusive range (`1..30`) or `random:N`, N seeds drawn

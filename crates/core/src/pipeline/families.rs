@@ -37,6 +37,23 @@
 //! The science prior is the OSSE generator's own degraded field in every family (the
 //! reference stays hidden as always). [`forecast_skill`] says how good a forecast is.
 //!
+//! **Refreshed forecasts**: `csf-daily` and `dse-daily` are the seeded oceans whose planners
+//! see forecasts made by the generic error model of [`crate::world::currents::forecast`] at
+//! level `e` from the ocean's seed, issued every 24 h, each later issue delivered to
+//! closed-loop planners at their next surfacing.
+//!
+//! **Generator families**: `{csf,dse}-{generator}` for every built-in OSSE generator
+//! (`csf-plume`, `dse-multiscale`, `csf-bathymetry_linked`, …) keep the geometry's seeded
+//! ocean (relief, window, mission, and the currents drawn as above) and make the science with
+//! the generator, from the generator-family stream
+//! ([`crate::foundation::rng::stream_for`]`(seed, Generator, 1)`): the generator's seed is
+//! its first `u64`; then the preset's parameters are drawn around their preset values, in
+//! sorted key order (nested objects likewise), by key: positions (`lon_deg`, `lat_deg`) `+ U(−0.1, 0.1)`°,
+//! `amplitude` and `*speed_mps` `× U(0.7, 1.3)`, `*direction_deg` `+ U(−30, 30)`°, lengths
+//! (`*_m` but depths) `× U(0.75, 1.25)`; then a roughness realisation (0.3 units, 2–12 km,
+//! 16 modes) with the next `u64` as its seed. The reference then has structure the prior
+//! lacks at scales the kernel resolves.
+//!
 //! The frozen episodes are the families' centre values: `csf` has offset 0, half-width 8 km,
 //! Δ 2, meander 5 km × 50 km, the jet as drawn with factor 1 and no turn. A planner is given a
 //! seed derived from the ocean's ([`planner_seed`]), never the ocean's own, so that it cannot
@@ -47,9 +64,12 @@ use rand_chacha::rand_core::RngCore;
 
 use crate::foundation::rng::{self, Purpose};
 use crate::pipeline::episode::EpisodePack;
+use crate::pipeline::experiment::{DesignError, ExperimentSpec, ScienceChoice, science_preset};
 use crate::pipeline::frozen::{BuildError, CsfKnobs, DseKnobs, build_csf, build_dse, csf_currents, dse_currents};
+use crate::science::environment::osse::{Generators, Roughness};
 use crate::world::bathymetry::Bathymetry;
 use crate::world::currents::CurrentSpec;
+use crate::world::currents::ForecastSpec;
 
 /// The forecast-error level of the forecast families unless told otherwise.
 pub const DEFAULT_FORECAST_ERROR: f64 = 1.0;
@@ -117,12 +137,121 @@ pub fn build(family: &str, seed: u64, forecast_error: f64, source: &Bathymetry) 
             }
             pack
         }
-        other => return Err(BuildError::UnknownFamily(other.to_owned())),
+        "csf-daily" | "dse-daily" => {
+            let geometry = &family[..3];
+            let mut pack = build(&format!("{geometry}-seeded"), seed, 0.0, source)?;
+            pack.forecast = Some(ForecastSpec {
+                error: e,
+                seed,
+                issue_interval_s: Some(DAILY_S),
+            });
+            pack
+        }
+        other => match generator_family(other) {
+            Some((geometry, generator)) => generator_pack(other, geometry, generator, seed, source)?,
+            None => {
+                return Err(BuildError::UnknownFamily {
+                    name: other.to_owned(),
+                    available: all_families().join(", "),
+                });
+            }
+        },
     };
     pack.id = family.to_owned();
     // Not the seed: the pack travels further than the batch's own record.
     pack.title = format!("{} — a seeded ocean", pack.title);
     Ok(pack)
+}
+
+/// Standard deviation of the generator families' roughness (the variable's units).
+const ROUGHNESS_STD: f64 = 0.1;
+
+/// Seconds between the `-daily` families' forecasts.
+const DAILY_S: f64 = 86_400.0;
+
+/// Every family id: [`FAMILIES`], the two `-daily` ones, and one per OSSE generator over
+/// each geometry.
+pub fn all_families() -> Vec<String> {
+    let mut ids: Vec<String> = FAMILIES.iter().map(|s| (*s).to_owned()).collect();
+    ids.extend(["csf-daily".to_owned(), "dse-daily".to_owned()]);
+    for geometry in ["csf", "dse"] {
+        for g in Generators::built_in().names() {
+            ids.push(format!("{geometry}-{g}"));
+        }
+    }
+    ids
+}
+
+/// `(geometry, generator)` of a generator family id such as `csf-plume`.
+fn generator_family(id: &str) -> Option<(&str, &str)> {
+    let (geometry, generator) = id.split_once('-')?;
+    (matches!(geometry, "csf" | "dse") && Generators::built_in().get(generator).is_ok())
+        .then_some((geometry, generator))
+}
+
+/// A number, or every number inside objects and arrays, drawn around its preset by its
+/// key (see the module doc).
+fn jitter(key: &str, v: &mut serde_json::Value, r: &mut impl RngCore) {
+    match v {
+        serde_json::Value::Object(map) => {
+            for (k, x) in map.iter_mut() {
+                jitter(k, x, r);
+            }
+        }
+        serde_json::Value::Number(n) => {
+            let Some(x) = n.as_f64() else { return };
+            let y = if key == "lon_deg" || key == "lat_deg" {
+                x + u(r, -0.1, 0.1)
+            } else if key == "amplitude" || key.ends_with("speed_mps") {
+                x * u(r, 0.7, 1.3)
+            } else if key.ends_with("direction_deg") {
+                x + u(r, -30.0, 30.0)
+            } else if key.ends_with("_m") && !key.contains("depth") {
+                x * u(r, 0.75, 1.25)
+            } else {
+                return;
+            };
+            if let Some(n) = serde_json::Number::from_f64(y) {
+                *v = serde_json::Value::Number(n);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The `{geometry}-{generator}` family's ocean `seed`: the geometry's seeded ocean (relief,
+/// currents drawn as `{geometry}-seeded` draws them) with its science made by `generator`.
+fn generator_pack(
+    family: &str,
+    geometry: &str,
+    generator: &str,
+    seed: u64,
+    source: &Bathymetry,
+) -> Result<EpisodePack, BuildError> {
+    let base = build(&format!("{geometry}-seeded"), seed, 0.0, source)?;
+    let failed = |e: DesignError| BuildError::Family {
+        family: family.to_owned(),
+        reason: e.to_string(),
+    };
+    let mut r = rng::stream_for(seed, Purpose::Generator, 1);
+    let mut osse = science_preset(generator, &base.domain, r.next_u64()).map_err(failed)?;
+    for (k, v) in osse.params.iter_mut() {
+        jitter(k, v, &mut r);
+    }
+    let spec = ExperimentSpec {
+        science: ScienceChoice::Osse {
+            spec: osse,
+            roughness: Some(Roughness {
+                std: ROUGHNESS_STD,
+                min_wavelength_m: 2000.0,
+                max_wavelength_m: 12_000.0,
+                modes: 16,
+                seed: r.next_u64(),
+            }),
+        },
+        ..ExperimentSpec::from_pack(&base)
+    };
+    spec.build(&base, source).map_err(failed)
 }
 
 /// How well `forecast` predicts `truth`, two gridded currents on the same axes: 1 − the RMS

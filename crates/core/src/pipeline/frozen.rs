@@ -34,8 +34,21 @@ pub enum BuildError {
     #[error("unknown episode `{0}`; available: csf, dse")]
     Unknown(String),
     /// Unknown seeded family.
-    #[error("unknown family `{0}`; available: csf-seeded, dse-seeded")]
-    UnknownFamily(String),
+    #[error("unknown family `{name}`; available: {available}")]
+    UnknownFamily {
+        /// The id given.
+        name: String,
+        /// The families there are.
+        available: String,
+    },
+    /// A generator family's science could not be built.
+    #[error("family `{family}`: {reason}")]
+    Family {
+        /// The family.
+        family: String,
+        /// What went wrong.
+        reason: String,
+    },
     /// The source grid does not cover the mission window.
     #[error("the bathymetry grid does not cover the {0} mission window")]
     NotCovered(&'static str),
