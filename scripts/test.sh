@@ -70,6 +70,14 @@ node --test tests/page/
 node_modules/.bin/tsc -p tsconfig.json --noEmit
 python3 scripts/check-cycles.py
 
+step "the Python package: the abi3 wheel (maturin), installed in a venv, pytest against the CLI's fingerprints"
+cargo fmt --manifest-path python/Cargo.toml --check
+cargo clippy --manifest-path python/Cargo.toml --all-targets -q -- -D warnings
+wheel=$(./scripts/build-wheel.sh)
+target/py-venv/bin/python -m pip install -q --force-reinstall --no-deps "$wheel"
+target/py-venv/bin/python -m pytest -q -p no:cacheprovider python/tests --doctest-modules \
+  "$(target/py-venv/bin/python -c 'import glider_range; print(glider_range.__file__)')"
+
 step "page in headless Chromium"
 ./scripts/build-web.sh
 node tests/browser/smoke.mjs

@@ -38,7 +38,7 @@
 //! reference stays hidden as always). [`forecast_skill`] says how good a forecast is.
 //!
 //! **Refreshed forecasts**: `csf-daily` and `dse-daily` are the seeded oceans whose planners
-//! see forecasts made by the generic error model of [`crate::world::currents::forecast`] at
+//! see forecasts made by the generic error model of [`ForecastSpec`] at
 //! level `e` from the ocean's seed, issued every 24 h, each later issue delivered to
 //! closed-loop planners at their next surfacing.
 //!

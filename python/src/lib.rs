@@ -1,0 +1,251 @@
+//! `glider_range._glider_range`: the Python binding's native module, thin newtypes over the
+//! same Rust core the CLI and the page run, so a run from Python has the CLI's fingerprint.
+//! Episodes (built-in, from a file, or a seeded family's ocean), runs with a built-in
+//! planner or an experiment spec (the GIL released while the core flies), results with their
+//! metrics, fingerprint and artifact files. Core errors become one of four exception classes
+//! here, once, carrying the core's message: `GliderRangeError` and its subclasses
+//! `InputError` (a file, spec or id that cannot be used), `PlanError` (no feasible plan:
+//! preflight, planner or plan refused) and `RunError` (the engine or the artifacts).
+//! The Python package (`glider_range/__init__.py`) adds the idiomatic layer.
+
+use glider_core::foundation::canonical::to_canonical_json;
+use glider_core::pipeline::artifact::MissionResult;
+use glider_core::pipeline::episode::{Episode as CoreEpisode, EpisodePack};
+use glider_core::pipeline::experiment::{DesignError, ExperimentSpec};
+use glider_core::pipeline::families;
+use glider_core::pipeline::run::{ExperimentError, RunOptions, mission_for, run_planner, sealed_view};
+use glider_core::planning::planners;
+use glider_core::vehicle::mission::DivePreset;
+use glider_formats::builtin;
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+
+create_exception!(
+    _glider_range,
+    GliderRangeError,
+    PyException,
+    "Any error of glider-range; the message is the core's."
+);
+create_exception!(
+    _glider_range,
+    InputError,
+    GliderRangeError,
+    "A file, spec, id or value that cannot be used."
+);
+create_exception!(
+    _glider_range,
+    PlanError,
+    GliderRangeError,
+    "No feasible plan: preflight, the planner or the plan refused."
+);
+create_exception!(
+    _glider_range,
+    RunError,
+    GliderRangeError,
+    "The engine or the artifacts failed."
+);
+
+fn input(e: impl core::fmt::Display) -> PyErr {
+    InputError::new_err(e.to_string())
+}
+
+fn experiment(e: ExperimentError) -> PyErr {
+    let text = e.to_string();
+    match e {
+        ExperimentError::Preflight(_) | ExperimentError::Planner(_) | ExperimentError::Plan(_) => {
+            PlanError::new_err(text)
+        }
+        ExperimentError::Segments(_) => InputError::new_err(text),
+        _ => RunError::new_err(text),
+    }
+}
+
+fn design(e: DesignError) -> PyErr {
+    match e {
+        DesignError::Experiment(e) => experiment(e),
+        DesignError::Planner(e) => PlanError::new_err(e.to_string()),
+        other => input(other),
+    }
+}
+
+fn dive(name: Option<&str>) -> PyResult<Option<DivePreset>> {
+    name.map(|d| d.parse::<DivePreset>().map_err(input)).transpose()
+}
+
+/// A validated episode: the frozen inputs of an experiment.
+#[pyclass(module = "glider_range._glider_range", frozen)]
+struct Episode(CoreEpisode);
+
+#[pymethods]
+impl Episode {
+    /// A built-in episode by id (`csf`, `dse`).
+    #[staticmethod]
+    fn builtin(id: &str) -> PyResult<Self> {
+        let text = builtin::episode_json(id).map_err(input)?;
+        Ok(Self(CoreEpisode::from_json(text).map_err(input)?))
+    }
+
+    /// An episode from its `episode.json` text.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        Ok(Self(CoreEpisode::from_json(text).map_err(input)?))
+    }
+
+    /// Ocean `seed` of a seeded family (`csf-seeded`, `dse-forecast`, …), as `glider-range
+    /// bench` builds it.
+    #[staticmethod]
+    #[pyo3(signature = (family, seed, forecast_error = families::DEFAULT_FORECAST_ERROR))]
+    fn family(py: Python<'_>, family: &str, seed: u64, forecast_error: f64) -> PyResult<Self> {
+        let pack: EpisodePack = py
+            .allow_threads(|| {
+                let relief = builtin::source_relief().map_err(|e| e.to_string())?;
+                families::build(family, seed, forecast_error, &relief).map_err(|e| e.to_string())
+            })
+            .map_err(InputError::new_err)?;
+        Ok(Self(CoreEpisode::from_pack(pack).map_err(input)?))
+    }
+
+    /// Episode id.
+    #[getter]
+    fn id(&self) -> String {
+        self.0.id().to_owned()
+    }
+
+    /// SHA-256 of the canonical pack: the input fingerprint.
+    #[getter]
+    fn digest(&self) -> String {
+        self.0.digest().to_owned()
+    }
+
+    /// The pack as JSON text (`episode.json`).
+    fn to_json(&self) -> PyResult<String> {
+        to_canonical_json(self.0.pack()).map_err(|e| RunError::new_err(e.to_string()))
+    }
+
+    /// The sealed planner view of the episode's mission (with a dive preset if given) as
+    /// JSON text: exactly `planner-view.json`, what an outside planner is given.
+    #[pyo3(signature = (dive = None))]
+    fn planner_view(&self, dive: Option<&str>) -> PyResult<String> {
+        let options = RunOptions {
+            dive: self::dive(dive)?,
+            ..RunOptions::default()
+        };
+        let mission = mission_for(&self.0, options);
+        let view = sealed_view(&self.0, &mission).map_err(experiment)?;
+        view.to_file().map_err(|e| RunError::new_err(e.to_string()))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Episode({:?}, digest={:?})", self.0.id(), self.0.digest())
+    }
+}
+
+/// A scored mission: metrics, fingerprint and its artifact files.
+#[pyclass(module = "glider_range._glider_range", frozen)]
+struct RunResult(MissionResult);
+
+#[pymethods]
+impl RunResult {
+    /// SHA-256 over every input and result: equal runs have equal fingerprints.
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.0.fingerprint.clone()
+    }
+
+    /// The metrics as JSON text (operational, dive and science).
+    fn metrics_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.0.metrics).map_err(|e| RunError::new_err(e.to_string()))
+    }
+
+    /// Every artifact file (`result.json`, `track.csv`, `observations.csv`, …) by name.
+    fn files<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for f in self.0.export().map_err(|e| RunError::new_err(e.to_string()))? {
+            out.set_item(f.name, PyBytes::new(py, &f.bytes))?;
+        }
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("RunResult(fingerprint={:?})", self.0.fingerprint)
+    }
+}
+
+/// Flies `episode` with built-in planner `planner` and `seed`, as `glider-range run
+/// --episode … --planner … --seed …` does (a dive preset if given; plans across land refused
+/// unless `check_plan` is false). The GIL is released while the core flies.
+#[pyfunction]
+#[pyo3(signature = (episode, planner = "direct", seed = 1, dive = None, check_plan = true))]
+fn run(
+    py: Python<'_>,
+    episode: &Episode,
+    planner: &str,
+    seed: u64,
+    dive: Option<&str>,
+    check_plan: bool,
+) -> PyResult<RunResult> {
+    let options = RunOptions {
+        dive: self::dive(dive)?,
+        check_plan,
+        flight: None,
+    };
+    let result = py.allow_threads(|| {
+        let planner = planners::by_id(planner)?;
+        run_planner(&episode.0, planner.as_ref(), seed, options)
+    });
+    Ok(RunResult(result.map_err(experiment)?))
+}
+
+/// Builds and flies an experiment spec (JSON text), as `glider-range run --spec` does: its
+/// episode and its result.
+#[pyfunction]
+fn run_spec(py: Python<'_>, spec: &str) -> PyResult<(Episode, RunResult)> {
+    let spec = ExperimentSpec::from_json(spec).map_err(design)?;
+    let built = py.allow_threads(|| -> Result<(CoreEpisode, MissionResult), DesignError> {
+        let text = builtin::episode_json(&spec.base).map_err(|e| DesignError::Parse(e.to_string()))?;
+        let base: EpisodePack = serde_json::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
+        let relief = builtin::source_relief().map_err(|e| DesignError::Parse(e.to_string()))?;
+        let episode = spec.episode(&base, &relief)?;
+        let result = spec.run(&episode)?;
+        Ok((episode, result))
+    });
+    let (episode, result) = built.map_err(design)?;
+    Ok((Episode(episode), RunResult(result)))
+}
+
+/// The built-in episodes' ids.
+#[pyfunction]
+fn episodes() -> Vec<&'static str> {
+    builtin::ids()
+}
+
+/// The built-in planners' ids, in the registry's order.
+#[pyfunction]
+fn planner_ids() -> Vec<&'static str> {
+    planners::built_in().iter().map(|p| p.id()).collect()
+}
+
+/// Every seeded family's id.
+#[pyfunction]
+fn family_ids() -> Vec<String> {
+    families::all_families()
+}
+
+#[pymodule]
+fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("GliderRangeError", py.get_type::<GliderRangeError>())?;
+    m.add("InputError", py.get_type::<InputError>())?;
+    m.add("PlanError", py.get_type::<PlanError>())?;
+    m.add("RunError", py.get_type::<RunError>())?;
+    m.add_class::<Episode>()?;
+    m.add_class::<RunResult>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(episodes, m)?)?;
+    m.add_function(wrap_pyfunction!(planner_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(family_ids, m)?)?;
+    Ok(())
+}
