@@ -14,6 +14,7 @@ use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
 mod files;
+mod imports;
 mod robust;
 mod studio;
 mod summary;

@@ -2,9 +2,8 @@
 //! source relief, turns an experiment spec (JSON, see `glider_core::pipeline::experiment`) into a
 //! [`WebExperiment`] episode, and answers what each tab shows — the depth grid and masks,
 //! current vectors at a time/depth slice, the planner-visible science roles, segments,
-//! the plan and preflight — before running it. Files the user drops (relief, currents,
-//! plans) are imported here with `glider_formats`, so the page and the CLI read them
-//! the same way.
+//! the plan and preflight — before running it. Files the user drops are imported in
+//! `crate::imports`.
 
 use glider_core::foundation::canonical::{digest, to_canonical_json};
 use glider_core::pipeline::episode::{Episode, EpisodePack};
@@ -13,10 +12,7 @@ use glider_core::world::bathymetry::Bathymetry;
 use glider_core::world::currents::CurrentField;
 
 use glider_core::foundation::geo::GeoPoint;
-use glider_formats::import::request::ImportRequest;
-use glider_formats::import::{import_currents_any, import_relief_any};
-use glider_formats::netcdf::NetCdf;
-use glider_formats::{Limits, builtin};
+use glider_formats::builtin;
 use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
 
@@ -26,32 +22,8 @@ use crate::{WebResult, js};
 /// Most samples per side of a slice the page asks for.
 const MAX_SLICE: usize = 256;
 
-fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
+pub(crate) fn parse_spec(text: &str) -> Result<ExperimentSpec, JsError> {
     ExperimentSpec::from_json(text).map_err(js)
-}
-
-/// What to cut from a dropped file: the spec's window and horizon, counted from its start.
-fn request_for(spec: &ExperimentSpec) -> Result<ImportRequest, JsError> {
-    let epoch = glider_core::vehicle::mission::parse_utc(&spec.mission.clock.start_utc)
-        .ok_or_else(|| js("the mission start time is not RFC 3339"))?;
-    Ok(ImportRequest::for_mission(
-        spec.region.domain,
-        spec.mission.clock.horizon_s,
-        epoch,
-        None,
-    ))
-}
-
-/// What the importer detected, one line per choice and warning, for the tab to show.
-fn detected_lines(first: String, d: &glider_formats::import::Detected) -> Vec<String> {
-    let mut lines = vec![first];
-    lines.extend(
-        d.choices
-            .iter()
-            .map(|c| format!("{} = {} ({})", c.role, c.chosen, c.reason)),
-    );
-    lines.extend(d.warnings.iter().map(|w| format!("warning: {w}")));
-    lines
 }
 
 /// Cell centres of an `n × n` lattice over `d`, row by row from the south-west.
@@ -92,7 +64,7 @@ impl WebStudio {
         &self.source
     }
 
-    fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
+    pub(crate) fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
         // The cells are made from `builtin::EPISODES`, so an id without one is unknown.
         let Some((_, cell)) = self.bases.iter().find(|(b, _)| *b == id) else {
             return builtin::episode_json(id)
@@ -179,105 +151,6 @@ impl WebStudio {
             planned: std::cell::OnceCell::new(),
             classes: std::cell::OnceCell::new(),
         })
-    }
-
-    /// Imports a relief (NetCDF elevation/depth or GeoTIFF/COG) from a dropped file:
-    /// `{relief, detected}` as JSON, `relief` ready for the spec's `region.relief`.
-    pub fn import_relief(&self, name: &str, bytes: Vec<u8>) -> Result<String, JsError> {
-        let source = std::sync::Arc::new(glider_formats::source::BytesSource::new(bytes));
-        let b = import_relief_any(
-            name,
-            source,
-            None,
-            &Default::default(),
-            "dropped in the page",
-            Limits::default(),
-        )
-        .map_err(js)?;
-        Ok(json!({
-            "geometry": b.bathymetry.geometry(),
-            "convention": format!("{:?}", b.detected.convention),
-            "relief": b.bathymetry,
-        })
-        .to_string())
-    }
-
-    /// Imports currents from a dropped NetCDF/HDF5 file — regular grids (CF, HYCOM/RTOFS,
-    /// Copernicus, GlobCurrent), ROMS/CROCO or NEMO, as `glider-range episode import`
-    /// reads them — cut to the spec's window and horizon, curvilinear models regridded
-    /// onto its mission grid. A NEMO model whose v is in a separate V-point file takes it
-    /// as `v_name`/`v_bytes`. Returns `{field, lines}` as JSON, `field` ready for
-    /// `currents.field`.
-    pub fn import_currents(
-        &self,
-        name: &str,
-        bytes: Vec<u8>,
-        spec: &str,
-        v_name: Option<String>,
-        v_bytes: Option<Vec<u8>>,
-    ) -> Result<String, JsError> {
-        let spec = parse_spec(spec)?;
-        let grid = *spec
-            .episode(self.base(&spec.base)?, &self.source)
-            .map_err(js)?
-            .bathymetry()
-            .geometry();
-        let req = ImportRequest {
-            target: Some(grid),
-            ..request_for(&spec)?
-        };
-        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
-        let v_nc = match (v_name, v_bytes) {
-            (Some(n), Some(b)) => Some(NetCdf::from_bytes(&n, b, Limits::default()).map_err(js)?),
-            _ => None,
-        };
-        let imported = import_currents_any(&nc, v_nc.as_ref(), &req, &Default::default()).map_err(js)?;
-        let d = &imported.detected;
-        let lines = detected_lines(format!("{name} read as {:?}", d.convention), d);
-        Ok(json!({ "field": imported.current, "lines": lines }).to_string())
-    }
-
-    /// Imports a scalar field from a dropped NetCDF/HDF5 file for `role`, cut to the spec's
-    /// window and horizon: the hidden `reference` or the `prior` (temperature, salinity, …;
-    /// CF, HYCOM, Copernicus; converted to the base environment's units), the
-    /// `uncertainty` (a spread in those units) or the `sampling_value` (a 0–1 score), each
-    /// found as `glider-range episode import` finds it: `{field, lines}` as JSON, `field`
-    /// ready for `science.<role>`.
-    pub fn import_science(&self, name: &str, bytes: Vec<u8>, spec: &str, role: &str) -> Result<String, JsError> {
-        use glider_formats::import::scalar::{SideRole, import_scalar, import_side_role};
-        let spec = parse_spec(spec)?;
-        let units = self.base(&spec.base)?.environment.units.clone();
-        let req = ImportRequest {
-            missing_as_zero: false,
-            ..request_for(&spec)?
-        };
-        let nc = NetCdf::from_bytes(name, bytes, Limits::default()).map_err(js)?;
-        let ov = Default::default();
-        let s = match role {
-            "reference" | "prior" => import_scalar(&nc, &req, &ov, Some(&units)),
-            "uncertainty" => import_side_role(&nc, &req, &ov, SideRole::Uncertainty, &units),
-            "sampling_value" => import_side_role(&nc, &req, &ov, SideRole::SamplingValue, &units),
-            other => {
-                return Err(js(format!(
-                    "`{other}` is not a science role to import (reference, prior, uncertainty, sampling_value)"
-                )));
-            }
-        }
-        .map_err(js)?;
-        let lines = detected_lines(
-            format!("{name} read as {:?}, in {}", s.detected.convention, s.units),
-            &s.detected,
-        );
-        Ok(json!({ "field": { "field": s.field, "provenance": s.provenance }, "lines": lines }).to_string())
-    }
-
-    /// Reads a plan file (plan.json, GeoJSON LineString, CSV) for the spec's first
-    /// glider: the `FleetPlan` as JSON, or the line or vertex that is wrong.
-    pub fn import_plan(&self, name: &str, bytes: &[u8], spec: &str) -> Result<String, JsError> {
-        let spec = parse_spec(spec)?;
-        let first = spec.mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
-        let plan = glider_formats::plan_import::read_plan(name, bytes, &first, &spec.mission.waypoints).map_err(js)?;
-        to_canonical_json(&plan).map_err(js)
     }
 
     /// Checks the answer of an outside planner that ran in the page's sandbox as the

@@ -22,8 +22,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::{BoundingBox, GeoError};
-use crate::foundation::grid::{GridError, GridGeometry};
-use crate::foundation::provenance::Provenance;
+use crate::foundation::grid::GridError;
 use crate::pipeline::artifact::MissionResult;
 use crate::pipeline::closed_loop::{ClosedLoop, RecordedAnswer, Replay};
 use crate::pipeline::episode::{EPISODE_FORMAT, Episode, EpisodeError, EpisodePack};
@@ -38,6 +37,7 @@ use crate::world::bathymetry::{Bathymetry, BathymetryError, MaskSpec, NoGoZone, 
 use crate::world::currents::{AnalyticCurrent, CurrentError, CurrentModel, CurrentSpec, ForecastSpec, GriddedCurrent};
 
 mod presets;
+mod region;
 mod science;
 pub use presets::{CURRENT_PRESETS, current_preset, science_preset};
 pub use science::{ImportedField, level_means};
@@ -365,7 +365,7 @@ impl ExperimentSpec {
                 pack: base.id.clone(),
             });
         }
-        let bathymetry = self.bathymetry(base, source)?;
+        let bathymetry = region::bathymetry(self, base, source)?;
         let currents = match &self.currents {
             CurrentsChoice::Frozen => base.currents.clone(),
             CurrentsChoice::Off => CurrentSpec::Off,
@@ -447,60 +447,6 @@ impl ExperimentSpec {
         Ok(Episode::from_pack(self.build_with(base, source, generators)?)?)
     }
 
-    fn bathymetry(&self, base: &EpisodePack, source: &Bathymetry) -> Result<Bathymetry, DesignError> {
-        if self.keeps_base_grid(base) {
-            return Ok(base.bathymetry.clone());
-        }
-        let r = &self.region;
-        let d = BoundingBox::new(
-            r.domain.west_deg,
-            r.domain.south_deg,
-            r.domain.east_deg,
-            r.domain.north_deg,
-        )?;
-        let (w, h) = (d.east_deg - d.west_deg, d.north_deg - d.south_deg);
-        if w < MIN_WINDOW_DEG || h < MIN_WINDOW_DEG {
-            return Err(DesignError::WindowTooSmall {
-                width_deg: w,
-                height_deg: h,
-            });
-        }
-        let step = r.resolution_deg;
-        if !(step.is_finite() && (RESOLUTION_RANGE_DEG.0..=RESOLUTION_RANGE_DEG.1).contains(&step)) {
-            return Err(DesignError::Resolution(step));
-        }
-        let cells = ((w / step).ceil() as usize + 1) * ((h / step).ceil() as usize + 1);
-        if cells > MAX_REGION_CELLS {
-            return Err(DesignError::TooManyCells { cells });
-        }
-        let source = self.region.relief.as_deref().unwrap_or(source);
-        let g = source.geometry();
-        if g.lon.start > d.west_deg
-            || g.lon.end() < d.east_deg
-            || g.lat.start > d.south_deg
-            || g.lat.end() < d.north_deg
-        {
-            return Err(DesignError::NotCovered {
-                source_box: format!(
-                    "{:.3}..{:.3}°E, {:.3}..{:.3}°N",
-                    g.lon.start,
-                    g.lon.end(),
-                    g.lat.start,
-                    g.lat.end()
-                ),
-                window: format!(
-                    "{:.3}..{:.3}°E, {:.3}..{:.3}°N",
-                    d.west_deg, d.east_deg, d.south_deg, d.north_deg
-                ),
-            });
-        }
-        let windowed = Bathymetry {
-            depth_m: source.depth_m.clone(),
-            provenance: with_window(source.provenance.clone(), d),
-        };
-        Ok(windowed.resample_with(GridGeometry::covering(&d, step)?, r.reconstruction)?)
-    }
-
     /// The plan the route stage gives for `episode` (built from this spec), without
     /// running it, and who made it. The plan is preflighted and checked against land and
     /// no-go zones (unless `check_plan` is off), so a waypoint on land or a direct leg
@@ -580,29 +526,5 @@ impl ExperimentSpec {
             }
         }
         Ok(run_plan(episode, mission, plan, planner, options)?)
-    }
-}
-
-/// Records the mission window in a source provenance (as the episode builders do).
-fn with_window(p: Provenance, window: BoundingBox) -> Provenance {
-    match p {
-        Provenance::Source {
-            source,
-            variable,
-            sha256,
-            notes,
-            attributes,
-            conversions,
-            ..
-        } => Provenance::Source {
-            source,
-            variable,
-            window: Some(window),
-            sha256,
-            notes,
-            attributes,
-            conversions,
-        },
-        other => other,
     }
 }
