@@ -130,5 +130,5 @@ fn preflight_bounds_a_flight_tier_horizon_by_the_speed_the_trim_flies() {
     mission.fleet[0].vehicle.flight.as_mut().unwrap().pump_cc = 200.;
     let mission = mission.with_flown_speeds();
     let e = episode.preflight(&mission).unwrap_err().to_string();
-    assert!(e.contains("lower bound 72.") && e.contains("at 0.2855"), "{e}");
+    assert!(e.contains("lower bound 72.054 h") && e.contains("at 0.2856 m/s"), "{e}");
 }

@@ -75,7 +75,7 @@ impl FlightVehicle {
     /// benchmark trim, whose steady yo to 100 m averages 0.42 m/s through the water (0.4225),
     /// the reference mission's nominal speed, so the paper's 60 h missions stay feasible at
     /// every tier. A common Slocum 200 m pump moves about ±200–250 cm³; at ±200 cm³ the yo
-    /// averages 0.286 m/s and the CSF mission's 74.8 km needs at least 72.7 h, which
+    /// averages 0.286 m/s and the CSF mission's 74.1 km needs at least 72.05 h, which
     /// preflight then says (docs/flight.md).
     ///
     /// ```
