@@ -49,6 +49,31 @@ pub enum Provenance {
 }
 
 impl Provenance {
+    /// This provenance with the window cut from its source recorded (a file source's
+    /// `window`); any other provenance as it is.
+    pub fn with_window(self, window: BoundingBox) -> Self {
+        match self {
+            Self::Source {
+                source,
+                variable,
+                sha256,
+                notes,
+                attributes,
+                conversions,
+                ..
+            } => Self::Source {
+                source,
+                variable,
+                window: Some(window),
+                sha256,
+                notes,
+                attributes,
+                conversions,
+            },
+            other => other,
+        }
+    }
+
     /// Provenance of a generator with JSON-serializable parameters.
     pub fn generator(name: &str, params: &impl Serialize) -> Self {
         Self::Generator {

@@ -262,26 +262,7 @@ fn currents_at_times(
 }
 
 fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError> {
-    let source = match imported.provenance.clone() {
-        Provenance::Source {
-            source,
-            variable,
-            sha256,
-            notes,
-            attributes,
-            conversions,
-            ..
-        } => Provenance::Source {
-            source,
-            variable,
-            window: Some(d.domain),
-            sha256,
-            notes,
-            attributes,
-            conversions,
-        },
-        other => other,
-    };
+    let source = imported.provenance.clone().with_window(d.domain);
     let src = Bathymetry::new(imported.depth_m.clone(), source)?;
     let g = src.geometry();
     let dom = &d.domain;

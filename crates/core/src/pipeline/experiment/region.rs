@@ -6,7 +6,6 @@
 use super::{DesignError, ExperimentSpec, MAX_REGION_CELLS, MIN_WINDOW_DEG, RESOLUTION_RANGE_DEG};
 use crate::foundation::geo::BoundingBox;
 use crate::foundation::grid::GridGeometry;
-use crate::foundation::provenance::Provenance;
 use crate::pipeline::episode::EpisodePack;
 use crate::world::bathymetry::Bathymetry;
 
@@ -60,31 +59,7 @@ pub(super) fn bathymetry(
     }
     let windowed = Bathymetry {
         depth_m: source.depth_m.clone(),
-        provenance: with_window(source.provenance.clone(), d),
+        provenance: source.provenance.clone().with_window(d),
     };
     Ok(windowed.resample_with(GridGeometry::covering(&d, step)?, r.reconstruction)?)
-}
-
-/// Records the mission window in a source provenance (as the episode builders do).
-fn with_window(p: Provenance, window: BoundingBox) -> Provenance {
-    match p {
-        Provenance::Source {
-            source,
-            variable,
-            sha256,
-            notes,
-            attributes,
-            conversions,
-            ..
-        } => Provenance::Source {
-            source,
-            variable,
-            window: Some(window),
-            sha256,
-            notes,
-            attributes,
-            conversions,
-        },
-        other => other,
-    }
 }
