@@ -36,21 +36,8 @@ impl Environment {
         let reference = self.reference();
         let axes = &prior.field.axes;
         let mut truth = Vec::with_capacity(prior.field.values.len());
-        for &t in &axes.time_s.values {
-            for &z in &axes.depth_m.values {
-                for j in 0..axes.geometry.lat.len {
-                    for i in 0..axes.geometry.lon.len {
-                        let r = axes
-                            .geometry
-                            .node(i, j)
-                            .to_lonlat("prior node")
-                            .ok()
-                            .and_then(|p| reference.sample(p, z, t).ok());
-                        truth.push(r.unwrap_or(f64::NAN));
-                    }
-                }
-            }
-        }
+        axes.for_each_node(|p, z, t| truth.push(reference.sample(p, z, t).unwrap_or(f64::NAN)))
+            .map_err(|source| EnvironmentError::Grid { role: "prior", source })?;
         let errors: Vec<f64> = prior
             .field
             .values

@@ -239,6 +239,29 @@ pub struct SupportPolicy {
 }
 
 impl Axes4 {
+    /// Calls `f(position, depth_m, t_s)` at every node, in [`Axes4::index`] order (time,
+    /// depth, latitude, longitude fastest).
+    pub fn for_each_node(&self, mut f: impl FnMut(LonLat, f64, f64)) -> Result<(), GridError> {
+        for &t in &self.time_s.values {
+            for &z in &self.depth_m.values {
+                for j in 0..self.geometry.lat.len {
+                    for i in 0..self.geometry.lon.len {
+                        let p = self
+                            .geometry
+                            .node(i, j)
+                            .to_lonlat("grid node")
+                            .map_err(|e| GridError::BadAxis {
+                                axis: "lat",
+                                reason: e.to_string(),
+                            })?;
+                        f(p, z, t);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Validates all axes and the total size.
     pub fn validate(&self, name: &str) -> Result<usize, GridError> {
         self.time_s.validate("time")?;
@@ -456,23 +479,7 @@ impl Field4 {
     pub fn from_fn(name: &str, axes: Axes4, mut f: impl FnMut(LonLat, f64, f64) -> f64) -> Result<Self, GridError> {
         let n = axes.validate(name)?;
         let mut values = Vec::with_capacity(n);
-        for &t in &axes.time_s.values {
-            for &z in &axes.depth_m.values {
-                for j in 0..axes.geometry.lat.len {
-                    for i in 0..axes.geometry.lon.len {
-                        let p = axes
-                            .geometry
-                            .node(i, j)
-                            .to_lonlat("grid node")
-                            .map_err(|e| GridError::BadAxis {
-                                axis: "lat",
-                                reason: e.to_string(),
-                            })?;
-                        values.push(f(p, z, t) as f32);
-                    }
-                }
-            }
-        }
+        axes.for_each_node(|p, z, t| values.push(f(p, z, t) as f32))?;
         Ok(Self { axes, values })
     }
 

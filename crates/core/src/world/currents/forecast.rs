@@ -113,30 +113,23 @@ impl ForecastIssue {
             return None;
         };
         let a = &field.axes;
-        let (mut err, mut speed) = (0.0, 0.0);
-        for (it, &t) in a.time_s.values.iter().enumerate() {
+        let (mut err, mut speed, mut n) = (0.0, 0.0, 0);
+        a.for_each_node(|p, z, t| {
+            let k = n;
+            n += 1;
             if !(from_s..=to_s).contains(&t) {
-                continue;
+                return;
             }
-            for (iz, &z) in a.depth_m.values.iter().enumerate() {
-                for j in 0..a.geometry.lat.len {
-                    for i in 0..a.geometry.lon.len {
-                        let Ok(p) = a.geometry.node(i, j).to_lonlat("node") else {
-                            continue;
-                        };
-                        let Ok([tu, tv]) = truth.velocity(p, z, t) else {
-                            continue;
-                        };
-                        let n = a.index(it, iz, j, i);
-                        let (du, dv) = (f64::from(field.u_mps[n]) - tu, f64::from(field.v_mps[n]) - tv);
-                        if du.is_finite() && dv.is_finite() {
-                            err += du * du + dv * dv;
-                            speed += tu * tu + tv * tv;
-                        }
-                    }
-                }
+            let Ok([tu, tv]) = truth.velocity(p, z, t) else {
+                return;
+            };
+            let (du, dv) = (f64::from(field.u_mps[k]) - tu, f64::from(field.v_mps[k]) - tv);
+            if du.is_finite() && dv.is_finite() {
+                err += du * du + dv * dv;
+                speed += tu * tu + tv * tv;
             }
-        }
+        })
+        .ok()?;
         (speed > 0.0).then(|| 1.0 - (err / speed).sqrt())
     }
 }
