@@ -213,12 +213,18 @@ fn temperature_k(lon_deg: f64, depth_m: f64) -> f64 {
     300.15 + 0.5 * (lon_deg + 88.0) - 0.02 * depth_m
 }
 
-/// A CF file: sea_water_temperature (time, depth, lat, lon) in K, time in days.
-fn cf_temperature_file() -> Vec<u8> {
+/// A CF file holding one variable `name` (time, depth, lat, lon) with `attributes`, on a
+/// 0.05° grid over the CSF window, at `depths` and `days` (since the mission's start day),
+/// its value `f(lon, depth)`.
+fn cf_field_file(
+    name: &str,
+    attributes: &[(&str, &str)],
+    depths: &[f64],
+    days: &[f64],
+    f: impl Fn(f64, f64) -> f64,
+) -> Vec<u8> {
     let lons: Vec<f64> = (0..=30).map(|i| -88.2 + 0.05 * f64::from(i)).collect();
     let lats: Vec<f64> = (0..=36).map(|j| 29.0 + 0.05 * f64::from(j)).collect();
-    let depths = [0.0, 10.0, 50.0, 100.0, 200.0, 1000.0];
-    let days = [0.0, 1.0, 2.0, 3.0];
     let mut b = NcFileBuilder::new();
     let t = b.add_dimension("time", days.len() as u64).unwrap();
     let z = b.add_dimension("depth", depths.len() as u64).unwrap();
@@ -227,28 +233,39 @@ fn cf_temperature_file() -> Vec<u8> {
     coordinates(
         &mut b,
         [
-            ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
-            ("depth", z, &depths[..], "m"),
+            ("time", t, days, "days since 2024-06-01 00:00:00"),
+            ("depth", z, depths, "m"),
             ("lat", y, &lats[..], "degrees_north"),
             ("lon", x, &lons[..], "degrees_east"),
         ],
     );
     let mut values = Vec::new();
-    for _ in &days {
-        for &d in &depths {
+    for _ in days {
+        for &d in depths {
             for _ in &lats {
                 for &l in &lons {
-                    values.push(temperature_k(l, d) as f32);
+                    values.push(f(l, d) as f32);
                 }
             }
         }
     }
-    let id = b.add_variable::<f32>("thetao_k", &[t, z, y, x]).unwrap();
-    b.add_variable_attribute(id, "units", text("K")).unwrap();
-    b.add_variable_attribute(id, "standard_name", text("sea_water_temperature"))
-        .unwrap();
+    let id = b.add_variable::<f32>(name, &[t, z, y, x]).unwrap();
+    for &(key, value) in attributes {
+        b.add_variable_attribute(id, key, text(value)).unwrap();
+    }
     b.write_variable(id, &values).unwrap();
     b.to_vec(NcWriteOptions::classic()).unwrap().1
+}
+
+/// A CF file: sea_water_temperature (time, depth, lat, lon) in K, time in days.
+fn cf_temperature_file() -> Vec<u8> {
+    cf_field_file(
+        "thetao_k",
+        &[("units", "K"), ("standard_name", "sea_water_temperature")],
+        &[0.0, 10.0, 50.0, 100.0, 200.0, 1000.0],
+        &[0.0, 1.0, 2.0, 3.0],
+        temperature_k,
+    )
 }
 
 #[test]
@@ -298,37 +315,6 @@ fn an_imported_temperature_becomes_the_hidden_reference_the_glider_observes() {
     );
 }
 
-/// A CF file holding one variable `name` (time, depth, lat, lon) over the CSF window, with
-/// `units` if given, its value `f(lon)`.
-fn side_file(name: &str, units: Option<&str>, f: impl Fn(f64) -> f64) -> Vec<u8> {
-    let lons: Vec<f64> = (0..=30).map(|i| -88.2 + 0.05 * f64::from(i)).collect();
-    let lats: Vec<f64> = (0..=36).map(|j| 29.0 + 0.05 * f64::from(j)).collect();
-    let (depths, days) = ([0.0, 200.0], [0.0, 3.0]);
-    let mut b = NcFileBuilder::new();
-    let t = b.add_dimension("time", 2).unwrap();
-    let z = b.add_dimension("depth", 2).unwrap();
-    let y = b.add_dimension("lat", lats.len() as u64).unwrap();
-    let x = b.add_dimension("lon", lons.len() as u64).unwrap();
-    coordinates(
-        &mut b,
-        [
-            ("time", t, &days[..], "days since 2024-06-01 00:00:00"),
-            ("depth", z, &depths[..], "m"),
-            ("lat", y, &lats[..], "degrees_north"),
-            ("lon", x, &lons[..], "degrees_east"),
-        ],
-    );
-    let values: Vec<f32> = (0..4)
-        .flat_map(|_| lats.iter().flat_map(|_| lons.iter().map(|&l| f(l) as f32)))
-        .collect();
-    let id = b.add_variable::<f32>(name, &[t, z, y, x]).unwrap();
-    if let Some(u) = units {
-        b.add_variable_attribute(id, "units", text(u)).unwrap();
-    }
-    b.write_variable(id, &values).unwrap();
-    b.to_vec(NcWriteOptions::classic()).unwrap().1
-}
-
 /// An uncertainty in kelvin is a spread, never offset by 273.15; a sampling value has no
 /// units; both replace the base's, and a file with neither variable is refused naming the
 /// names it looked for.
@@ -337,10 +323,16 @@ fn uncertainty_and_sampling_value_import_beside_the_reference() {
     let dir = scratch("episode-import-roles");
     let (reference, sigma, value) = (dir.join("t.nc"), dir.join("sigma.nc"), dir.join("value.nc"));
     std::fs::write(&reference, cf_temperature_file()).unwrap();
-    std::fs::write(&sigma, side_file("sigma", Some("K"), |_| 0.4)).unwrap();
+    std::fs::write(
+        &sigma,
+        cf_field_file("sigma", &[("units", "K")], &[0.0, 200.0], &[0.0, 3.0], |_, _| 0.4),
+    )
+    .unwrap();
     std::fs::write(
         &value,
-        side_file("sampling_value", None, |lon| if lon > -87.6 { 1.0 } else { 0.0 }),
+        cf_field_file("sampling_value", &[], &[0.0, 200.0], &[0.0, 3.0], |lon, _| {
+            if lon > -87.6 { 1.0 } else { 0.0 }
+        }),
     )
     .unwrap();
     let episode = dir.join("episode");
