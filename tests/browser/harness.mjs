@@ -1,7 +1,23 @@
 // What the browser tests and the page benchmark share: Debian's chromium headless with the
 // flags this machine needs (its closed network refuses Chromium's background connections),
 // checks that print ok/FAIL, console errors collected per page, and the exit status.
+import { existsSync } from "node:fs";
+import { mkdir } from "node:fs/promises";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
+
+/** The repository, and the folder the browser tests write their screenshots and files to. */
+export const root = fileURLToPath(new URL("../../", import.meta.url));
+export const out = join(root, "target/browser");
+
+/** Makes `out` and finds the CLI the tests compare the page with (debug, else release). */
+export async function workspace() {
+  await mkdir(out, { recursive: true });
+  const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
+  if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
+  return { root, out, cli };
+}
 
 const ARGS = ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"];
 

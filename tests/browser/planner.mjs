@@ -14,18 +14,12 @@
 // fingerprint; a Python planner that raises mid-mission is reported in the tab and its run
 // is the CLI's. Screenshots: target/browser/planner-lawnmower.png, planner-python-offline.png.
 import { execFileSync } from "node:child_process";
-import { existsSync } from "node:fs";
-import { mkdir, readFile, writeFile } from "node:fs/promises";
+import { readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
-import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
-import { checks, launch } from "./harness.mjs";
+import { checks, launch, workspace } from "./harness.mjs";
 
-const root = fileURLToPath(new URL("../../", import.meta.url));
-const out = join(root, "target/browser");
-await mkdir(out, { recursive: true });
-const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
-if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
+const { root, out, cli } = await workspace();
 
 const HOSTILE = `
 export const name = "nosy";

@@ -5,18 +5,14 @@
 // plots and a skill-against-distance plot per family, the rank heat map) and log no error.
 // Screenshot: target/browser/report.png.
 import { execFileSync } from "node:child_process";
-import { existsSync } from "node:fs";
 import { mkdir, readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { fileURLToPath, pathToFileURL } from "node:url";
-import { checks, launch } from "./harness.mjs";
+import { pathToFileURL } from "node:url";
+import { checks, launch, workspace } from "./harness.mjs";
 
-const root = fileURLToPath(new URL("../../", import.meta.url));
-const out = join(root, "target/browser");
+const { root, out, cli } = await workspace();
 const dir = join(out, "report");
 await mkdir(dir, { recursive: true });
-const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
-if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
 execFileSync(cli, ["bench", "--preset", "paper", "--episodes", "csf", "--seeds", "1..4", "--out", dir], { stdio: "pipe" });
 const html = join(dir, "report.html");
 execFileSync(cli, ["report", dir, "--out", html], { stdio: "pipe" });

@@ -4,18 +4,12 @@
 // `glider-range bench --episodes csf-seeded --seeds 1..3` writes to stats.json, and an
 // unticked baseline is refused. Screenshot: target/browser/robust-compare.png.
 import { execFileSync } from "node:child_process";
-import { existsSync } from "node:fs";
-import { mkdir, readFile } from "node:fs/promises";
+import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
-import { checks, launch } from "./harness.mjs";
+import { checks, launch, workspace } from "./harness.mjs";
 
-const root = fileURLToPath(new URL("../../", import.meta.url));
-const out = join(root, "target/browser");
-await mkdir(out, { recursive: true });
-const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
-if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
+const { root, out, cli } = await workspace();
 
 const { server, url } = await startStaticServer(join(root, "web/dist"));
 const browser = await launch();

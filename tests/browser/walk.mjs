@@ -7,20 +7,14 @@
 // the session, offline reload, cancel, and accessibility basics. Screenshots of every tab
 // go to target/browser/tab-*.png.
 import { execFileSync } from "node:child_process";
-import { existsSync } from "node:fs";
-import { mkdir, readFile, writeFile } from "node:fs/promises";
+import { readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
-import { fileURLToPath } from "node:url";
 import { startStaticServer } from "../../scripts/static-server.mjs";
 import { axis, grid4, writeCdf1 } from "./cdf1.mjs";
-import { checks, launch } from "./harness.mjs";
+import { checks, launch, workspace } from "./harness.mjs";
 
-const root = fileURLToPath(new URL("../../", import.meta.url));
+const { root, out, cli } = await workspace();
 const shared = process.env.GLIDER_SHARED_DATA || join(root, "../shared/data"); // not committed: DEVELOPERS.md
-const out = join(root, "target/browser");
-await mkdir(out, { recursive: true });
-const cli = ["target/debug/glider-range", "target/release/glider-range"].map((p) => join(root, p)).find(existsSync);
-if (!cli) throw new Error("build the CLI first (cargo build -p glider_cli)");
 const golden = (await readFile(join(root, "crates/core/tests/golden/csf-direct-seed1-fixed.txt"), "utf8")).match(/^fingerprint (\S+)/m)[1];
 const bundleGolden = (await readFile(join(root, "crates/formats/tests/golden/bundle-csf-direct-seed1-fixed.txt"), "utf8")).split(" ")[1];
 
