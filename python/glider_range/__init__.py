@@ -15,30 +15,42 @@ spec, id or value that cannot be used), :class:`PlanError` (no feasible plan) an
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 from pathlib import Path
 from typing import Any, Union
 
 from . import _glider_range as _native
 from ._glider_range import Episode, GliderRangeError, InputError, PlanError, RunError
+from .tables import frame as _frame, table as _table
+from .view import PlannerView
+from .sweep import Sweep, sweep
 
 __all__ = [
     "Episode",
     "GliderRangeError",
     "InputError",
     "PlanError",
+    "PlannerView",
     "Result",
     "RunError",
+    "Sweep",
     "episode",
     "episodes",
     "families",
+    "planner_view",
     "planners",
     "run",
     "run_spec",
+    "sweep",
 ]
 __version__ = "0.1.0"
+
+try:  # GliderRange-v0, when gymnasium is installed (glider_range.env)
+    from . import env as _env
+except ImportError:
+    pass
+else:
+    _env.register()
 
 PathLike = Union[str, Path]
 
@@ -74,29 +86,11 @@ def episode(which: Union[str, Path, Episode]) -> Episode:
     return Episode.from_json(text)
 
 
-def _table(text: str) -> Any:
-    """A CSV artifact as a NumPy structured array when NumPy is installed (numeric columns
-    as float64, the rest as text), else as a list of dicts."""
-    rows = list(csv.reader(io.StringIO(text)))
-    header, body = rows[0], rows[1:]
-    try:
-        import numpy as np
-    except ImportError:
-        return [dict(zip(header, r)) for r in body]
-
-    def numeric(k: int) -> bool:
-        try:
-            for r in body:
-                float(r[k]) if r[k] != "" else None
-            return True
-        except ValueError:
-            return False
-
-    kinds = [numeric(k) for k in range(len(header))]
-    width = {k: max([len(r[k]) for r in body] + [1]) for k in range(len(header)) if not kinds[k]}
-    dtype = [(h, "f8" if kinds[k] else f"U{width[k]}") for k, h in enumerate(header)]
-    values = [tuple((float(v) if v != "" else float("nan")) if kinds[k] else v for k, v in enumerate(r)) for r in body]
-    return np.array(values, dtype=dtype)
+def planner_view(episode: Union[str, Path, Episode], dive: str | None = None) -> PlannerView:
+    """The sealed planner view of ``episode``'s mission (with dive preset ``dive`` if
+    given): ``planner-view.json`` parsed, a dict with NumPy accessors and ``to_xarray()``."""
+    ep = globals()["episode"](episode)
+    return PlannerView.from_json(ep.planner_view(dive=dive))
 
 
 class Result:
@@ -131,39 +125,122 @@ class Result:
             (out / name).write_bytes(data)
         return out
 
+    def _csv(self, name: str) -> str:
+        file = name if name.endswith(".csv") else f"{name}.csv"
+        files = self.files()
+        if file not in files:
+            tables = sorted(f[:-4] for f in files if f.endswith(".csv"))
+            raise InputError(f"no table `{name}`: the run's tables are {', '.join(tables)}")
+        return files[file].decode()
+
+    def table(self, name: str) -> Any:
+        """A CSV artifact (``track``, ``trajectory``, ``observations``, ``plan_track``) as a
+        NumPy structured array, typed per column (:mod:`glider_range.tables`), or rows without
+        NumPy."""
+        return _table(self._csv(name))
+
     def trajectory(self) -> Any:
         """The executed track (``track.csv``): a structured array, or rows without NumPy."""
-        return _table(self.files()["track.csv"].decode())
+        return self.table("track")
 
     def observations(self) -> Any:
         """The observations (``observations.csv``): a structured array, or rows without NumPy."""
-        return _table(self.files()["observations.csv"].decode())
+        return self.table("observations")
+
+    def to_pandas(self, name: str = "track") -> Any:
+        """A CSV artifact (``track``, the default, ``trajectory``, ``observations``,
+        ``plan_track``) as a ``pandas.DataFrame`` with :meth:`table`'s dtypes and
+        ``time_utc`` as UTC timestamps. Needs pandas."""
+        return _frame(self._csv(name))
+
+    def bundle(self) -> bytes:
+        """The run as one checksummed zip (``episode.json`` and the eight artifacts), the
+        bytes ``glider-range run --bundle`` writes; ``glider-range verify`` checks it."""
+        return bytes(self._native.bundle(self.episode))
+
+    def write_bundle(self, path: PathLike) -> Path:
+        """Writes :meth:`bundle` to ``path`` (its directory created)."""
+        out = Path(path)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_bytes(self.bundle())
+        return out
 
     def __repr__(self) -> str:
         return f"Result(episode={self.episode.id!r}, fingerprint={self.fingerprint!r})"
 
 
+def _load_module(path: Path) -> Any:
+    """A planner file as a module (not ``__main__``, so its protocol ``main()`` does not run)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    if spec is None or spec.loader is None:
+        raise InputError(f"{path} cannot be loaded as a Python module")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def run(
     episode: Union[str, Path, Episode] = "csf",
-    planner: str = "direct",
+    planner: Any = "direct",
     seed: int = 1,
     dive: str | None = None,
     check_plan: bool = True,
 ) -> Result:
-    """Flies ``episode`` with a built-in planner, as ``glider-range run --episode E --planner P
-    --seed S [--dive D]`` does, to the same fingerprint. The GIL is released while it flies."""
+    """Flies ``episode`` and scores it, to the fingerprint the CLI gives for the same inputs.
+
+    ``planner`` is one of:
+
+    - a built-in planner's id (``"direct"``, ``"science-astar"``, …, see :func:`planners`):
+      ``glider-range run --episode E --planner P --seed S [--dive D]``;
+    - a plan: a ``plan.json``, GeoJSON or CSV file's path, or a ``plan.json`` dict:
+      ``run --plan FILE``;
+    - a Python planner: an object or module with ``plan(view, request)`` and optionally
+      ``on_surfacing(state)`` (see :mod:`glider_range._planner`), or a ``.py`` file defining
+      them: ``run --planner-cmd "python3 FILE"``, called in-process.
+
+    ``seed`` seeds the planner. The GIL is released while the mission flies (a Python
+    planner takes it back for each of its calls).
+    """
     ep = globals()["episode"](episode)
-    return Result(_native.run(ep, planner, seed, dive, check_plan), ep)
+    if isinstance(planner, str) and planner in planners():
+        return Result(_native.run(ep, planner, seed, dive, check_plan), ep)
+    if isinstance(planner, dict):
+        data = json.dumps(planner).encode()
+        return Result(_native.run_plan_file(ep, "plan.json", data, dive, check_plan), ep)
+    if isinstance(planner, (str, Path)):
+        path = Path(planner)
+        if not path.is_file():
+            raise InputError(
+                f"planner `{planner}` is neither a built-in planner ({', '.join(planners())}) nor a file"
+            )
+        if path.suffix == ".py":
+            planner = _load_module(path)
+        else:
+            return Result(_native.run_plan_file(ep, path.name, path.read_bytes(), dive, check_plan), ep)
+    from ._planner import Adapter
+
+    return Result(_native.run_object(ep, Adapter(planner), seed, dive, check_plan), ep)
 
 
-def run_spec(spec: Union[str, Path, dict[str, Any]]) -> Result:
+def run_spec(spec: Union[str, Path, dict[str, Any]], planner: Any = None, seed: int = 1) -> Result:
     """Builds and flies an experiment spec (a dict, JSON text, or a ``spec.json`` path), as
-    ``glider-range run --spec`` does."""
+    ``glider-range run --spec`` does; with ``planner`` (a Python planner or a ``.py`` file,
+    see :func:`run`), that planner plans the spec's mission instead of the spec's route, as
+    ``run --spec SPEC --planner-cmd CMD --seed S`` does."""
     if isinstance(spec, dict):
         text = json.dumps(spec)
     elif isinstance(spec, Path) or (isinstance(spec, str) and not spec.lstrip().startswith("{")):
         text = Path(spec).read_text(encoding="utf-8")
     else:
         text = spec
-    ep, native = _native.run_spec(text)
+    if planner is None:
+        ep, native = _native.run_spec(text)
+        return Result(native, ep)
+    from ._planner import Adapter
+
+    if isinstance(planner, (str, Path)):
+        planner = _load_module(Path(planner))
+    ep, native = _native.run_spec(text, Adapter(planner), seed)
     return Result(native, ep)

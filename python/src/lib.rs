@@ -13,7 +13,7 @@ use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::episode::{Episode as CoreEpisode, EpisodePack};
 use glider_core::pipeline::experiment::{DesignError, ExperimentSpec};
 use glider_core::pipeline::families;
-use glider_core::pipeline::run::{ExperimentError, RunOptions, mission_for, run_planner, sealed_view};
+use glider_core::pipeline::run::{ExperimentError, RunOptions, mission_for, run_plan, run_planner, sealed_view};
 use glider_core::planning::planners;
 use glider_core::vehicle::mission::DivePreset;
 use glider_formats::builtin;
@@ -21,6 +21,11 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
+
+mod outside;
+mod session;
+
+use std::sync::Arc;
 
 create_exception!(
     _glider_range,
@@ -51,7 +56,7 @@ fn input(e: impl core::fmt::Display) -> PyErr {
     InputError::new_err(e.to_string())
 }
 
-fn experiment(e: ExperimentError) -> PyErr {
+pub(crate) fn experiment(e: ExperimentError) -> PyErr {
     let text = e.to_string();
     match e {
         ExperimentError::Preflight(_) | ExperimentError::Planner(_) | ExperimentError::Plan(_) => {
@@ -70,13 +75,13 @@ fn design(e: DesignError) -> PyErr {
     }
 }
 
-fn dive(name: Option<&str>) -> PyResult<Option<DivePreset>> {
+pub(crate) fn dive(name: Option<&str>) -> PyResult<Option<DivePreset>> {
     name.map(|d| d.parse::<DivePreset>().map_err(input)).transpose()
 }
 
 /// A validated episode: the frozen inputs of an experiment.
 #[pyclass(module = "glider_range._glider_range", frozen)]
-struct Episode(CoreEpisode);
+pub(crate) struct Episode(Arc<CoreEpisode>);
 
 #[pymethods]
 impl Episode {
@@ -84,13 +89,13 @@ impl Episode {
     #[staticmethod]
     fn builtin(id: &str) -> PyResult<Self> {
         let text = builtin::episode_json(id).map_err(input)?;
-        Ok(Self(CoreEpisode::from_json(text).map_err(input)?))
+        Ok(Self(Arc::new(CoreEpisode::from_json(text).map_err(input)?)))
     }
 
     /// An episode from its `episode.json` text.
     #[staticmethod]
     fn from_json(text: &str) -> PyResult<Self> {
-        Ok(Self(CoreEpisode::from_json(text).map_err(input)?))
+        Ok(Self(Arc::new(CoreEpisode::from_json(text).map_err(input)?)))
     }
 
     /// Ocean `seed` of a seeded family (`csf-seeded`, `dse-forecast`, …), as `glider-range
@@ -104,7 +109,7 @@ impl Episode {
                 families::build(family, seed, forecast_error, &relief).map_err(|e| e.to_string())
             })
             .map_err(InputError::new_err)?;
-        Ok(Self(CoreEpisode::from_pack(pack).map_err(input)?))
+        Ok(Self(Arc::new(CoreEpisode::from_pack(pack).map_err(input)?)))
     }
 
     /// Episode id.
@@ -144,7 +149,7 @@ impl Episode {
 
 /// A scored mission: metrics, fingerprint and its artifact files.
 #[pyclass(module = "glider_range._glider_range", frozen)]
-struct RunResult(MissionResult);
+pub(crate) struct RunResult(MissionResult);
 
 #[pymethods]
 impl RunResult {
@@ -166,6 +171,14 @@ impl RunResult {
             out.set_item(f.name, PyBytes::new(py, &f.bytes))?;
         }
         Ok(out)
+    }
+
+    /// The run as a checksummed bundle (`bundle.zip`, what `glider-range run --bundle`
+    /// and the page's "Download bundle" write) of `episode`, the episode it flew.
+    fn bundle<'py>(&self, py: Python<'py>, episode: &Episode) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes =
+            glider_formats::bundle::write_bundle(&episode.0, &self.0).map_err(|e| RunError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     fn __repr__(&self) -> String {
@@ -198,21 +211,87 @@ fn run(
     Ok(RunResult(result.map_err(experiment)?))
 }
 
-/// Builds and flies an experiment spec (JSON text), as `glider-range run --spec` does: its
-/// episode and its result.
+/// Flies `episode` with a Python planner behind the package's adapter
+/// (`glider_range/_planner.py`), as `glider-range run --planner-cmd` flies a planner
+/// process: the same answers give the same fingerprint.
 #[pyfunction]
-fn run_spec(py: Python<'_>, spec: &str) -> PyResult<(Episode, RunResult)> {
+#[pyo3(signature = (episode, adapter, seed = 1, dive = None, check_plan = true))]
+fn run_object(
+    py: Python<'_>,
+    episode: &Episode,
+    adapter: &Bound<'_, PyAny>,
+    seed: u64,
+    dive: Option<&str>,
+    check_plan: bool,
+) -> PyResult<RunResult> {
+    let options = RunOptions {
+        dive: self::dive(dive)?,
+        check_plan,
+        flight: None,
+    };
+    let mission = mission_for(&episode.0, options);
+    outside::fly(py, &episode.0, mission, adapter, seed, options).map(RunResult)
+}
+
+/// Flies `episode` with a plan file's bytes (`plan.json`, GeoJSON or CSV; `name` tells
+/// which, by its extension), as `glider-range run --plan FILE` does.
+#[pyfunction]
+#[pyo3(signature = (episode, name, bytes, dive = None, check_plan = true))]
+fn run_plan_file(
+    py: Python<'_>,
+    episode: &Episode,
+    name: &str,
+    bytes: &[u8],
+    dive: Option<&str>,
+    check_plan: bool,
+) -> PyResult<RunResult> {
+    let options = RunOptions {
+        dive: self::dive(dive)?,
+        check_plan,
+        flight: None,
+    };
+    let mission = mission_for(&episode.0, options);
+    let first = mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
+    let fleet = glider_formats::plan_import::read_plan(name, bytes, &first, &mission.waypoints).map_err(input)?;
+    if fleet.plans.is_empty() {
+        return Err(InputError::new_err(format!("{name} has no plans")));
+    }
+    let planner = fleet.planner_ref();
+    let result = py.allow_threads(|| run_plan(&episode.0, mission, fleet, planner, options));
+    Ok(RunResult(result.map_err(experiment)?))
+}
+
+/// Builds and flies an experiment spec (JSON text), as `glider-range run --spec` does: its
+/// episode and its result. With `adapter`, a Python planner plans the spec's mission
+/// instead of the spec's route, as `run --spec SPEC --planner-cmd CMD` does.
+#[pyfunction]
+#[pyo3(signature = (spec, adapter = None, seed = 1))]
+fn run_spec(
+    py: Python<'_>,
+    spec: &str,
+    adapter: Option<&Bound<'_, PyAny>>,
+    seed: u64,
+) -> PyResult<(Episode, RunResult)> {
     let spec = ExperimentSpec::from_json(spec).map_err(design)?;
-    let built = py.allow_threads(|| -> Result<(CoreEpisode, MissionResult), DesignError> {
-        let text = builtin::episode_json(&spec.base).map_err(|e| DesignError::Parse(e.to_string()))?;
-        let base: EpisodePack = serde_json::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
-        let relief = builtin::source_relief().map_err(|e| DesignError::Parse(e.to_string()))?;
-        let episode = spec.episode(&base, &relief)?;
-        let result = spec.run(&episode)?;
-        Ok((episode, result))
-    });
-    let (episode, result) = built.map_err(design)?;
-    Ok((Episode(episode), RunResult(result)))
+    let episode = py
+        .allow_threads(|| -> Result<CoreEpisode, DesignError> {
+            let text = builtin::episode_json(&spec.base).map_err(|e| DesignError::Parse(e.to_string()))?;
+            let base: EpisodePack = serde_json::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
+            let relief = builtin::source_relief().map_err(|e| DesignError::Parse(e.to_string()))?;
+            spec.episode(&base, &relief)
+        })
+        .map_err(design)?;
+    let result = match adapter {
+        None => py.allow_threads(|| spec.run(&episode)).map_err(design)?,
+        Some(adapter) => {
+            let options = RunOptions {
+                check_plan: spec.check_plan,
+                ..RunOptions::default()
+            };
+            outside::fly(py, &episode, spec.flown_mission(), adapter, seed, options)?
+        }
+    };
+    Ok((Episode(Arc::new(episode)), RunResult(result)))
 }
 
 /// The built-in episodes' ids.
@@ -225,6 +304,13 @@ fn episodes() -> Vec<&'static str> {
 #[pyfunction]
 fn planner_ids() -> Vec<&'static str> {
     planners::built_in().iter().map(|p| p.id()).collect()
+}
+
+/// The planner seed `glider-range bench` gives the planners of a seeded family's ocean
+/// `seed` (so that a planner cannot rebuild the truth from the family's formulas).
+#[pyfunction]
+fn planner_seed(seed: u64) -> u64 {
+    families::planner_seed(seed)
 }
 
 /// Every seeded family's id.
@@ -242,10 +328,14 @@ fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RunError", py.get_type::<RunError>())?;
     m.add_class::<Episode>()?;
     m.add_class::<RunResult>()?;
+    m.add_class::<session::Session>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(run_object, m)?)?;
+    m.add_function(wrap_pyfunction!(run_plan_file, m)?)?;
     m.add_function(wrap_pyfunction!(episodes, m)?)?;
     m.add_function(wrap_pyfunction!(planner_ids, m)?)?;
     m.add_function(wrap_pyfunction!(family_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(planner_seed, m)?)?;
     Ok(())
 }

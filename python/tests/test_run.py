@@ -85,7 +85,7 @@ def test_runs_release_the_gil_and_agree_across_threads() -> None:
 def test_bad_input_raises_the_documented_classes_with_the_cores_message() -> None:
     with pytest.raises(gr.InputError, match="not a built-in episode"):
         gr.run("atlantis")
-    with pytest.raises(gr.PlanError, match="teleport"):
+    with pytest.raises(gr.InputError, match="`teleport` is neither a built-in planner"):
         gr.run("csf", planner="teleport")
     with pytest.raises(gr.InputError, match="sideways"):
         gr.run("csf", dive="sideways")

@@ -175,62 +175,121 @@ impl LatticeTruth {
 
 /// Updates the prior at the lattice from accepted observations.
 pub fn posterior(env: &Environment, lattice: &LatticeTruth, observations: &[Observation]) -> (Vec<f64>, usize) {
-    let k = env.objective.kernel;
-    let t_a = env.objective.lattice.time_s;
-    let (nx, ny, nz) = (lattice.x_m.len(), lattice.y_m.len(), lattice.z_m.len());
-    let mut num = vec![0.0; nx * ny * nz];
-    let mut den = vec![0.0; nx * ny * nz];
-    let (mut wx, mut wy, mut wz) = (vec![0.0; nx], vec![0.0; ny], vec![0.0; nz]);
-    let gauss = |d: f64, scale: f64| libm::exp(-0.5 * (d / scale) * (d / scale));
-    let mut used = 0;
-    for o in observations.iter().filter(|o| o.accepted()) {
-        let (Some(value), Ok(p)) = (o.value, GeoPoint::new(o.lon_deg, o.lat_deg).to_lonlat("observation")) else {
-            continue;
-        };
-        let Ok(background) = env.prior.sample(p, o.depth_m, o.t_s) else {
-            continue;
-        };
-        let innovation = value - background;
-        let wt = k.time_scale_s.map_or(1.0, |lt| gauss(o.t_s - t_a, lt));
-        let (x, y) = lattice.frame.to_local(p);
-        for (w, &xi) in wx.iter_mut().zip(&lattice.x_m) {
-            *w = gauss(xi - x, k.horizontal_scale_m);
+    let mut update = KernelUpdate::new(lattice);
+    update.add(env, lattice, observations);
+    (update.posterior(env, lattice), update.used())
+}
+
+/// The kernel update's sums, to which observations can be added as they arrive (a
+/// closed-loop planner's training signal after every dive, `glider_range`'s Gymnasium
+/// environment): adding observations in the order [`posterior`] is given them gives its
+/// posterior bit for bit.
+///
+/// ```
+/// use glider_core::pipeline::{episode::Episode, run::{RunOptions, run_planner}};
+/// use glider_core::planning::planners::Direct;
+/// use glider_core::science::evaluate::{KernelUpdate, LatticeTruth, posterior};
+/// # let episode = Episode::from_json(include_str!("../../../../episodes/csf/episode.json")).unwrap();
+/// let r = run_planner(&episode, &Direct, 1, RunOptions::default()).unwrap();
+/// let (env, lattice) = (episode.environment(), LatticeTruth::new(episode.environment(), episode.bathymetry()));
+/// let (half, rest) = r.observations.split_at(r.observations.len() / 2);
+/// let mut update = KernelUpdate::new(&lattice);
+/// update.add(env, &lattice, half);
+/// update.add(env, &lattice, rest);
+/// let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>(); // NaN off the lattice
+/// assert_eq!(bits(update.posterior(env, &lattice)), bits(posterior(env, &lattice, &r.observations).0));
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct KernelUpdate {
+    num: Vec<f64>,
+    den: Vec<f64>,
+    used: usize,
+}
+
+impl KernelUpdate {
+    /// No observations yet: the posterior is the prior.
+    pub fn new(lattice: &LatticeTruth) -> Self {
+        let n = lattice.x_m.len() * lattice.y_m.len() * lattice.z_m.len();
+        Self {
+            num: vec![0.0; n],
+            den: vec![0.0; n],
+            used: 0,
         }
-        for (w, &yj) in wy.iter_mut().zip(&lattice.y_m) {
-            *w = gauss(yj - y, k.horizontal_scale_m);
-        }
-        for (w, &zk) in wz.iter_mut().zip(&lattice.z_m) {
-            *w = wt * gauss(zk - o.depth_m, k.vertical_scale_m);
-        }
-        for (iz, &a) in wz.iter().enumerate() {
-            for (iy, &b) in wy.iter().enumerate() {
-                let ab = a * b;
-                if ab == 0.0 {
-                    continue;
-                }
-                let row = (iz * ny + iy) * nx;
-                for (ix, &c) in wx.iter().enumerate() {
-                    let w = ab * c;
-                    num[row + ix] += w * innovation;
-                    den[row + ix] += w;
-                }
-            }
-        }
-        used += 1;
     }
-    let post = lattice
-        .prior
-        .iter()
-        .zip(num.iter().zip(&den))
-        .map(|(&prior, (&n, &d))| {
-            if d > 0.0 {
-                prior + n / (k.prior_weight + d)
-            } else {
-                prior
+
+    /// Accepted observations used so far.
+    pub fn used(&self) -> usize {
+        self.used
+    }
+
+    /// Adds the accepted observations among `observations`.
+    pub fn add(&mut self, env: &Environment, lattice: &LatticeTruth, observations: &[Observation]) {
+        let k = env.objective.kernel;
+        let t_a = env.objective.lattice.time_s;
+        let (nx, ny, nz) = (lattice.x_m.len(), lattice.y_m.len(), lattice.z_m.len());
+        let (mut wx, mut wy, mut wz) = (vec![0.0; nx], vec![0.0; ny], vec![0.0; nz]);
+        let gauss = |d: f64, scale: f64| libm::exp(-0.5 * (d / scale) * (d / scale));
+        for o in observations.iter().filter(|o| o.accepted()) {
+            let (Some(value), Ok(p)) = (o.value, GeoPoint::new(o.lon_deg, o.lat_deg).to_lonlat("observation")) else {
+                continue;
+            };
+            let Ok(background) = env.prior.sample(p, o.depth_m, o.t_s) else {
+                continue;
+            };
+            let innovation = value - background;
+            let wt = k.time_scale_s.map_or(1.0, |lt| gauss(o.t_s - t_a, lt));
+            let (x, y) = lattice.frame.to_local(p);
+            for (w, &xi) in wx.iter_mut().zip(&lattice.x_m) {
+                *w = gauss(xi - x, k.horizontal_scale_m);
             }
-        })
-        .collect();
-    (post, used)
+            for (w, &yj) in wy.iter_mut().zip(&lattice.y_m) {
+                *w = gauss(yj - y, k.horizontal_scale_m);
+            }
+            for (w, &zk) in wz.iter_mut().zip(&lattice.z_m) {
+                *w = wt * gauss(zk - o.depth_m, k.vertical_scale_m);
+            }
+            for (iz, &a) in wz.iter().enumerate() {
+                for (iy, &b) in wy.iter().enumerate() {
+                    let ab = a * b;
+                    if ab == 0.0 {
+                        continue;
+                    }
+                    let row = (iz * ny + iy) * nx;
+                    for (ix, &c) in wx.iter().enumerate() {
+                        let w = ab * c;
+                        self.num[row + ix] += w * innovation;
+                        self.den[row + ix] += w;
+                    }
+                }
+            }
+            self.used += 1;
+        }
+    }
+
+    /// The posterior at the lattice from the observations added so far.
+    pub fn posterior(&self, env: &Environment, lattice: &LatticeTruth) -> Vec<f64> {
+        let k = env.objective.kernel;
+        lattice
+            .prior
+            .iter()
+            .zip(self.num.iter().zip(&self.den))
+            .map(|(&prior, (&n, &d))| {
+                if d > 0.0 {
+                    prior + n / (k.prior_weight + d)
+                } else {
+                    prior
+                }
+            })
+            .collect()
+    }
+
+    /// The skill S_rec of [`KernelUpdate::posterior`] (`None` when the prior is exact).
+    pub fn skill(&self, env: &Environment, lattice: &LatticeTruth) -> Option<f64> {
+        skill(
+            lattice.rmse_of(&lattice.prior),
+            lattice.rmse_of(&self.posterior(env, lattice)),
+        )
+    }
 }
 
 /// Scores observations: posterior on the lattice, RMSEs and skill.
