@@ -33,7 +33,8 @@ def _source_file(planner: Any) -> Path | None:
     target = planner if isinstance(planner, types.ModuleType) else type(planner)
     try:
         name = inspect.getsourcefile(target)
-    except TypeError:
+    except (TypeError, OSError):
+        # Defined at a prompt or in a notebook cell: no file, so no code digest.
         return None
     return Path(name) if name else None
 

@@ -157,14 +157,14 @@ impl Session {
         })
     }
 
-    /// The sealed planner view, `planner-view.json`'s text (made on each call: it is the
-    /// same for every session of one episode and dive, so keep it).
+    /// The sealed planner view as JSON text: `planner-view.json`'s content, its keys in
+    /// the struct's order rather than the file's canonical order (which costs as much
+    /// again to make). Made on each call: it is the same for every session of one
+    /// episode and dive, so keep it.
     fn view_json(&self, py: Python<'_>) -> PyResult<String> {
         py.allow_threads(|| {
-            sealed_view(&self.episode, &self.mission)
-                .map_err(|e| e.to_string())?
-                .to_file()
-                .map_err(|e| e.to_string())
+            let view = sealed_view(&self.episode, &self.mission).map_err(|e| e.to_string())?;
+            serde_json::to_string(&view).map_err(|e| e.to_string())
         })
         .map_err(RunError::new_err)
     }
