@@ -4,6 +4,7 @@
 //! planners, baseline, tier, bootstrap), and `stats.json`, the comparison of the planners
 //! (`glider_core::pipeline::comparison`) with its headline table printed.
 
+use crate::exit::outln;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
@@ -290,7 +291,7 @@ impl Batch<'_> {
         });
         for (id, s) in &self.forecasts {
             let v = spread(s);
-            println!(
+            outln!(
                 "{id}: the planners' forecast currents against the truth, skill (1 − RMS vector error / RMS speed) mean {:.3}, {:.3} to {:.3} over {} seeds",
                 v["mean"].as_f64().unwrap_or(f64::NAN),
                 v["min"].as_f64().unwrap_or(f64::NAN),
@@ -301,22 +302,29 @@ impl Batch<'_> {
         std::fs::write(out.join("batch.json"), to_canonical_file(&record)?)?;
         let stats = compare(rows, self.baseline, &self.bootstrap);
         std::fs::write(out.join("stats.json"), to_canonical_file(&stats)?)?;
-        print_skill(&stats);
+        print_skill(&stats)?;
         Ok(stats)
     }
 }
 
 /// The skill table: mean with interval, paired difference against the baseline, win rate,
 /// probability of ranking first; then each family's rank stability.
-fn print_skill(stats: &Comparison) {
+fn print_skill(stats: &Comparison) -> Result<()> {
     let pct = 100.0 * stats.level;
-    println!(
+    outln!(
         "\nS_rec with {pct:.0} % bootstrap intervals ({} resamples), paired by seed against `{}`",
-        stats.resamples, stats.baseline
+        stats.resamples,
+        stats.baseline
     );
-    println!(
+    outln!(
         "{:<18} {:<17} {:>3} {:>27} {:>30} {:>5} {:>7}",
-        "family", "planner", "n", "mean [interval]", "minus baseline [interval]", "wins", "P(1st)"
+        "family",
+        "planner",
+        "n",
+        "mean [interval]",
+        "minus baseline [interval]",
+        "wins",
+        "P(1st)"
     );
     for f in &stats.families {
         let Some(t) = f.metrics.iter().find(|t| t.metric == "skill") else {
@@ -337,18 +345,22 @@ fn print_skill(stats: &Comparison) {
                 )
             });
             let first = r.p_first.map_or("—".into(), |p| format!("{p:.3}"));
-            println!(
+            outln!(
                 "{:<18} {:<17} {:>3} {mean:>27} {diff:>30} {wins:>5} {first:>7}",
-                f.family, r.planner, r.n
+                f.family,
+                r.planner,
+                r.n
             );
         }
         if let Some(tau) = t.kendall_tau_mean {
-            println!(
+            outln!(
                 "{:<18} rank stability: mean Kendall τ-b of each seed's ranking against the means' {tau:.3} over {} seeds",
-                f.family, t.complete_seeds
+                f.family,
+                t.complete_seeds
             );
         }
     }
+    Ok(())
 }
 
 #[cfg(test)]

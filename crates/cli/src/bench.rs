@@ -5,6 +5,7 @@
 //! every flight tier with the planners' rankings compared; and `bench-mission`, the timed
 //! reference mission.
 
+use crate::exit::outln;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -118,7 +119,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let seeds = &drawn.seeds;
     if drawn.source == "random" {
         let list: Vec<String> = seeds.iter().map(u64::to_string).collect();
-        println!("seeds drawn at run time (rerun with --seeds {})", list.join(","));
+        outln!("seeds drawn at run time (rerun with --seeds {})", list.join(","));
     }
     if args.resamples == 0 {
         bail!("--resamples must be at least 1");
@@ -189,7 +190,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if !args.no_parquet {
         crate::parquet_tables::write_tables(&out.join(crate::parquet_tables::PARQUET_DIR), &rows)?;
     }
-    report(&rows, elapsed);
+    report(&rows, elapsed)?;
     crate::batch::Batch {
         preset,
         forecast_error: args.forecast_error,
@@ -206,7 +207,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         },
     }
     .write(out, &rows)?;
-    println!(
+    outln!(
         "wrote {} and {}",
         out.join("summary.csv").display(),
         out.join("dataset.jsonl").display()
@@ -228,7 +229,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if !failed.is_empty() && !strict {
         // An outcome, not an error: the rows are in summary.csv and the statistics.
         let more = failed.len().saturating_sub(12);
-        println!(
+        outln!(
             "{} of {} missions did not complete and recover cleanly (outcomes, in summary.csv): {}{}",
             failed.len(),
             rows.len(),
@@ -240,11 +241,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             }
         );
     } else if !failed.is_empty() {
-        bail!(
+        return Err(crate::exit::MissionViolation(format!(
             "{} missions did not complete and recover cleanly: {}",
             failed.len(),
             failed.join("; ")
-        );
+        ))
+        .into());
     }
     if !planner_failures.is_empty() && strict {
         bail!(
@@ -392,7 +394,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
             .iter()
             .filter_map(|(_, r)| r.metrics.dive.pump_work_j)
             .reduce(|a, b| a + b);
-        println!(
+        outln!(
             "{:<15} {} missions in {:.2} s: {clean} recovered cleanly, mean recovery {:.2} h, pump work {} in all",
             tier.name(),
             rows.len(),
@@ -411,8 +413,8 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
                 .collect::<Vec<_>>(),
         );
     }
-    print_tier_intervals(&skills);
-    println!("\nPlanners ranked by mean S_rec (fixed dive), best first");
+    print_tier_intervals(&skills)?;
+    outln!("\nPlanners ranked by mean S_rec (fixed dive), best first");
     let kinematic = by_tier[0].1.clone();
     for (tier, ranks) in &by_tier {
         for (episode, order) in ranks {
@@ -421,7 +423,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
                 .find(|(e, _)| e == episode)
                 .map(|(_, o)| o.as_slice())
                 .unwrap_or(&[]);
-            println!(
+            outln!(
                 "{episode:<6} {:<15} τ vs kinematic {:+.2}  {}",
                 tier.name(),
                 benchmark::kendall_tau(base, order),
@@ -437,17 +439,17 @@ type TierSkill = ((String, String, u64), f64);
 
 /// Per episode and planner, the mean S_rec over seeds at each tier with its bootstrap
 /// interval and, at the flight tiers, the paired difference from the kinematic tier.
-fn print_tier_intervals(skills: &[Vec<TierSkill>]) {
+fn print_tier_intervals(skills: &[Vec<TierSkill>]) -> Result<()> {
     let boot = glider_core::pipeline::stats::Bootstrap::default();
     let ci = |v: &[f64]| {
         boot.mean(v).map_or("—".into(), |i| {
             format!("{:.4} [{:.4}, {:.4}]", i.estimate, i.lo, i.hi)
         })
     };
-    println!(
+    outln!(
         "\nS_rec (fixed dive): mean [95 % bootstrap interval] over seeds; Δ: paired by seed against the kinematic tier"
     );
-    let Some(kinematic) = skills.first() else { return };
+    let Some(kinematic) = skills.first() else { return Ok(()) };
     let mut keys: Vec<(String, String)> = kinematic.iter().map(|((e, p, _), _)| (e.clone(), p.clone())).collect();
     keys.dedup();
     for (episode, planner) in keys {
@@ -475,8 +477,9 @@ fn print_tier_intervals(skills: &[Vec<TierSkill>]) {
                 ci(&diff)
             ));
         }
-        println!("{line}");
+        outln!("{line}");
     }
+    Ok(())
 }
 
 /// Median and mean of timed reference missions (CSF, direct, seed 1, fixed dive), as JSON
@@ -505,11 +508,11 @@ pub fn mission(args: &MissionArgs) -> Result<()> {
     let json = serde_json::json!({
         "workload": "reference_mission", "runs": runs, "median_ms": median, "mean_ms": mean, "fingerprint": fingerprint,
     });
-    println!("{json}");
+    outln!("{json}");
     Ok(())
 }
 
-fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) {
+fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) -> Result<()> {
     let clean = rows
         .iter()
         .filter(|(_, r)| {
@@ -526,36 +529,63 @@ fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) {
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let mean = recovery.iter().sum::<f64>() / recovery.len().max(1) as f64;
-    println!(
+    outln!(
         "{} missions in {:.3} s: {clean}/{} completed and recovered with zero hard violations; recovery {lo:.2}–{hi:.2} h (mean {mean:.2} h)",
         rows.len(),
         elapsed,
         rows.len()
     );
-    println!("\nFixed-dive means over seeds");
-    println!(
+    outln!("\nFixed-dive means over seeds");
+    outln!(
         "{:<10} {:<17} {:>5} {:>14} {:>10} {:>9} {:>12}",
-        "episode", "method", "runs", "distance (km)", "S_rec", "recovered", "recovery (h)"
+        "episode",
+        "method",
+        "runs",
+        "distance (km)",
+        "S_rec",
+        "recovered",
+        "recovery (h)"
     );
     for m in benchmark::method_means(rows) {
-        println!(
+        outln!(
             "{:<10} {:<17} {:>5} {:>14.3} {:>10.6} {:>9} {:>12.2}",
-            m.episode, m.planner, m.runs, m.distance_km, m.skill, m.recovered, m.recovery_h
+            m.episode,
+            m.planner,
+            m.runs,
+            m.distance_km,
+            m.skill,
+            m.recovered,
+            m.recovery_h
         );
     }
     let effects = benchmark::dive_effects(rows);
     if effects.is_empty() {
-        return;
+        return Ok(());
     }
-    println!("\nDive policy: deep minus shallow, mean over matched seeds");
-    println!(
+    outln!("\nDive policy: deep minus shallow, mean over matched seeds");
+    outln!(
         "{:<8} {:<15} {:>5} {:>12} {:>13} {:>10} {:>14} {:>10}",
-        "episode", "method", "pairs", "Δmax depth", "Δmean depth", "Δaccepted", "Δdistance (km)", "ΔS_rec"
+        "episode",
+        "method",
+        "pairs",
+        "Δmax depth",
+        "Δmean depth",
+        "Δaccepted",
+        "Δdistance (km)",
+        "ΔS_rec"
     );
     for e in effects {
-        println!(
+        outln!(
             "{:<8} {:<15} {:>5} {:>10.1} m {:>11.1} m {:>10.1} {:>14.3} {:>10.5}",
-            e.episode, e.planner, e.pairs, e.max_depth_m, e.mean_depth_m, e.accepted, e.distance_km, e.skill
+            e.episode,
+            e.planner,
+            e.pairs,
+            e.max_depth_m,
+            e.mean_depth_m,
+            e.accepted,
+            e.distance_km,
+            e.skill
         );
     }
+    Ok(())
 }

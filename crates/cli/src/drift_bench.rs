@@ -4,6 +4,7 @@
 //! through the same 4D interpolator the engine uses; N drifters are advected with RK4
 //! in a flat metric plane, like Parcels' `mesh="flat"`.
 
+use crate::exit::outln;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -69,7 +70,7 @@ fn run(particles: usize, hours: f64, dt_s: f64, out: Option<&Path>) -> Result<f6
     advect(&Planar, &FixedPoint(&field, at), &mut d, 0.0, dt_s, steps, Scheme::Rk4);
     let elapsed = start.elapsed().as_secs_f64();
     let rate = (particles * steps) as f64 / elapsed;
-    println!(
+    outln!(
         "glider-range: {particles} particles x {steps} steps in {elapsed:.3} s = {rate:.4e} particle-steps/s (one thread)"
     );
     if let Some(out) = out {

@@ -2,6 +2,7 @@
 //! a CSV record with the reference folder's `params.json`, and the calibration of
 //! Cd0, Vg and mg against the measured depth rate.
 
+use crate::exit::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -95,7 +96,7 @@ pub fn run(args: &FlightArgs) -> Result<()> {
     }
     std::fs::write(&args.out, flight_csv::write_result(&out))
         .with_context(|| format!("writing {}", args.out.display()))?;
-    println!("wrote {} rows to {}", out.len(), args.out.display());
+    outln!("wrote {} rows to {}", out.len(), args.out.display());
     Ok(())
 }
 
@@ -143,7 +144,7 @@ pub fn calibrate(args: &CalibrateArgs) -> Result<()> {
         "iterations": result.iterations,
         "converged": result.converged,
     });
-    println!("{}", serde_json::to_string_pretty(&report)?);
+    outln!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }
 
@@ -184,7 +185,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
             "median_ms": median, "us_per_sample": median * 1000.0 / record.len() as f64,
             "digest": glider_core::foundation::canonical::sha256_hex(csv.as_bytes()),
         });
-        println!("{json}");
+        outln!("{json}");
     }
     Ok(())
 }

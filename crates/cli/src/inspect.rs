@@ -2,6 +2,7 @@
 //! GeoTIFF/COG or Slocum file, as text or JSON, the reader picked by the file's first
 //! bytes (`glider_formats::sniff`).
 
+use crate::exit::{out, outln};
 use std::io::Read as _;
 use std::path::PathBuf;
 
@@ -44,9 +45,9 @@ pub fn inspect(args: &InspectArgs) -> Result<()> {
         glider_formats::inspect::inspect_path(file, limits)?
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print!("{}", report.to_text());
+        out!("{}", report.to_text());
     }
     Ok(())
 }

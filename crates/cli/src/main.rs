@@ -9,6 +9,7 @@ mod bench;
 mod choices;
 mod drift_bench;
 mod episodes;
+mod exit;
 mod flight;
 mod import;
 mod inspect;
@@ -27,6 +28,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use exit::outln;
 use glider_core::planning::planners;
 
 #[derive(Parser)]
@@ -38,6 +40,11 @@ use glider_core::planning::planners;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// How errors are printed on standard error: text, or one line of JSON with the exit
+    /// code, kind, message and causes (for scripts). Exit codes: 0 success, 1 bad input,
+    /// 2 usage, 3 a mission violation asked to fail on, 70 internal error, 74 output error.
+    #[arg(long, global = true, value_enum, default_value_t)]
+    errors: exit::ErrorFormat,
 }
 
 #[derive(Subcommand)]
@@ -122,18 +129,18 @@ enum EpisodeCommand {
 fn episode(command: EpisodeCommand) -> Result<()> {
     match command {
         EpisodeCommand::Build { id, out, source } => {
-            println!("wrote {}", episodes::build(&id, &out, source.as_deref())?.display());
+            outln!("wrote {}", episodes::build(&id, &out, source.as_deref())?.display());
         }
         EpisodeCommand::Import(args) => {
             let (path, lines) = import::import(&args)?;
             for l in lines {
-                println!("{l}");
+                outln!("{l}");
             }
-            println!("wrote {}", path.display());
+            outln!("wrote {}", path.display());
         }
         EpisodeCommand::List => {
             for (id, title) in episodes::list()? {
-                println!("{id}\t{title}");
+                outln!("{id}\t{title}");
             }
         }
     }
@@ -144,16 +151,52 @@ fn episode(command: EpisodeCommand) -> Result<()> {
 /// never with a backtrace (anyhow captures one when `RUST_BACKTRACE` is set, which is for
 /// panics, not for a user's bad input).
 fn main() -> std::process::ExitCode {
-    match run(Cli::parse().command) {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+    use std::process::ExitCode;
+    let args: Vec<String> = std::env::args().collect();
+    let format = exit::requested_format(&args);
+    let cli = match Cli::try_parse_from(&args) {
+        Ok(cli) => cli,
         Err(e) => {
-            eprintln!("Error: {e}");
-            for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                // Help or version was asked for; a closed pipe may cut it short.
+                let _ = e.print();
+                return ExitCode::SUCCESS;
             }
-            std::process::ExitCode::FAILURE
+            if format == exit::ErrorFormat::Text {
+                let _ = e.print();
+                return ExitCode::from(exit::Kind::Usage.code());
+            }
+            // clap's message without its usage and help lines, on one line.
+            let text = e.render().to_string();
+            let head = text.split("\n\nUsage:").next().unwrap_or(&text);
+            let message = head.split_whitespace().collect::<Vec<_>>().join(" ");
+            let message = message.trim_start_matches("error: ");
+            return ExitCode::from(exit::report(exit::Kind::Usage, message, &[], format));
         }
+    };
+    if format == exit::ErrorFormat::Json {
+        // One line of JSON on standard error: the panic is reported below, not by the hook.
+        std::panic::set_hook(Box::new(|_| {}));
     }
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)));
+    let code = match outcome {
+        Ok(Ok(())) => 0,
+        Ok(Err(e)) => {
+            let causes: Vec<String> = e.chain().skip(1).map(ToString::to_string).collect();
+            exit::report(exit::kind(&e), &e.to_string(), &causes, format)
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic".to_owned());
+            let message = format!("internal error, a bug in glider-range (please report it with the command): {what}");
+            exit::report(exit::Kind::Internal, &message, &[], format)
+        }
+    };
+    ExitCode::from(code)
 }
 
 fn run(command: Command) -> Result<()> {
@@ -164,7 +207,7 @@ fn run(command: Command) -> Result<()> {
         Command::Episode { command } => episode(command),
         Command::Planners => {
             for p in planners::built_in() {
-                println!("{}\t{}", p.id(), p.description());
+                outln!("{}\t{}", p.id(), p.description());
             }
             Ok(())
         }

@@ -2,6 +2,7 @@
 //! plan file, or an experiment spec, with the artifacts and optionally the bundle written), `glider-range spec` (the
 //! spec that changes nothing of a built-in episode) and `glider-range preflight`.
 
+use crate::exit::{out, outln};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -149,7 +150,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         }
     };
     write_result(&result, &args.out)?;
-    print_summary(&result, &args.out);
+    print_summary(&result, &args.out)?;
     if let Some(path) = &args.bundle {
         write_bundle(&episode, &result, path)?;
     }
@@ -178,7 +179,7 @@ fn with_forecast(episode: Episode, args: &RunArgs) -> Result<Episode> {
             format!("{:.0} h: {skill}", f.issued_s / 3600.0)
         })
         .collect();
-    println!(
+    outln!(
         "planners see a forecast (error level {error}); its skill against the truth while in use, by issue: {}",
         skills.join(", ")
     );
@@ -202,7 +203,7 @@ fn fly_outside(
     std::fs::write(&view_path, view.to_file()?).with_context(|| format!("writing {}", view_path.display()))?;
     let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
     let plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
-    println!(
+    outln!(
         "outside planner {} {} ({}, command {}), view {}",
         planner.hello.name,
         planner.hello.version,
@@ -277,7 +278,7 @@ pub fn spec(args: &SpecArgs) -> Result<()> {
     if let Some(d) = args.dive {
         spec.mission = spec.mission.with_dive(d);
     }
-    print!("{}", to_canonical_file(&spec)?);
+    out!("{}", to_canonical_file(&spec)?);
     Ok(())
 }
 
@@ -290,7 +291,7 @@ pub fn preflight(args: &PreflightArgs) -> Result<()> {
     };
     let mission = mission_for(&episode, options);
     for p in episode.preflight(&mission)? {
-        println!(
+        outln!(
             "{}: separation {:.3} km, no-current lower bound {:.3} h at {} m/s, horizon {:.1} h, slack {:.3} h",
             p.glider_id,
             p.separation_km,
@@ -317,11 +318,11 @@ pub fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
     Ok(())
 }
 
-fn print_summary(result: &MissionResult, out: &Path) {
+fn print_summary(result: &MissionResult, out: &Path) -> Result<()> {
     let m = &result.metrics;
     let o = &m.operational;
     let dives: Vec<&str> = result.mission.fleet.iter().map(|g| g.dive.name.as_str()).collect();
-    println!(
+    outln!(
         "episode {} | planner {} seed {} | {}",
         result.episode.id,
         result.planner.id,
@@ -329,18 +330,25 @@ fn print_summary(result: &MissionResult, out: &Path) {
         dives.join(",")
     );
     for p in &result.preflight {
-        println!(
+        outln!(
             "preflight {}: separation {:.3} km, no-current lower bound {:.3} h, slack {:.3} h",
-            p.glider_id, p.separation_km, p.lower_bound_h, p.slack_h
+            p.glider_id,
+            p.separation_km,
+            p.lower_bound_h,
+            p.slack_h
         );
     }
-    println!(
+    outln!(
         "distance {:.3} km | duration {:.2} h | completed {} | recovered {} | hard violations {}",
-        o.executed_distance_km, o.duration_h, o.completed, o.recovered, o.hard_violations
+        o.executed_distance_km,
+        o.duration_h,
+        o.completed,
+        o.recovered,
+        o.hard_violations
     );
     let t = &m.plan_track;
     let speed = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:+.3}"));
-    println!(
+    outln!(
         "plan vs track: planned {:.3} km | off the plan max {:.3} km, mean {:.3} km | current along {} m/s, across {} m/s | {}",
         t.planned_distance_km,
         t.max_cross_track_km,
@@ -362,29 +370,30 @@ fn print_summary(result: &MissionResult, out: &Path) {
             )
         )
     );
-    println!(
+    outln!(
         "dives {} | observations {}/{} accepted | max sampled depth {} m",
         m.dive.dives,
         m.dive.accepted_observations,
         m.dive.total_observations,
         m.dive.max_sampled_depth_m.map_or("-".into(), |d| format!("{d:.1}"))
     );
-    println!(
+    outln!(
         "skill {} | rmse prior {:.5} post {:.5} | lattice {}",
         m.science.skill.map_or("-".into(), |s| format!("{s:.6}")),
         m.science.rmse_prior,
         m.science.rmse_post,
         m.science.lattice_points
     );
-    println!("fingerprint {}", result.fingerprint);
-    println!("wrote {}", out.display());
+    outln!("fingerprint {}", result.fingerprint);
+    outln!("wrote {}", out.display());
+    Ok(())
 }
 
 /// Writes the artifact bundle and prints its size and digest.
 fn write_bundle(episode: &Episode, result: &MissionResult, path: &Path) -> Result<()> {
     let bytes = glider_formats::bundle::write_bundle(episode, result)?;
     std::fs::write(path, &bytes).with_context(|| format!("writing {}", path.display()))?;
-    println!(
+    outln!(
         "bundle {} ({} bytes, {})",
         path.display(),
         bytes.len(),

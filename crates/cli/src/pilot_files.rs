@@ -3,6 +3,7 @@
 //! recovery point appended as the last waypoint when the plan does not end there, since the
 //! range's glider homes to it after the plan.
 
+use crate::exit::outln;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
@@ -66,7 +67,7 @@ pub fn pilot_files(args: &PilotArgs) -> Result<()> {
         ] {
             let path = args.out.join(file);
             std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
-            println!(
+            outln!(
                 "wrote {} ({} waypoints{})",
                 path.display(),
                 plan.waypoints.len(),

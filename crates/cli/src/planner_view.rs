@@ -2,6 +2,7 @@
 //! mission (`glider_core::planning::sealed`), exactly what an outside planner may see and
 //! nothing from which the hidden reference can be read or regenerated.
 
+use crate::exit::outln;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
@@ -67,17 +68,17 @@ pub fn planner_view(args: &PlannerViewArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let path = args.out.join(VIEW_FILE);
     std::fs::write(&path, &text).with_context(|| format!("writing {}", path.display()))?;
-    println!(
+    outln!(
         "planner view of episode {} ({} gliders), digest {}",
         episode.id(),
         view.mission.fleet.len(),
         view.digest
     );
-    println!("wrote {} ({} bytes)", path.display(), text.len());
+    outln!("wrote {} ({} bytes)", path.display(), text.len());
     let nc = crate::view_netcdf::write_view_netcdf(&view)?;
     let nc_path = args.out.join(crate::view_netcdf::VIEW_NETCDF_FILE);
     std::fs::write(&nc_path, &nc).with_context(|| format!("writing {}", nc_path.display()))?;
-    println!(
+    outln!(
         "wrote {} ({} bytes, its gridded fields as CF NetCDF classic)",
         nc_path.display(),
         nc.len()

@@ -7,6 +7,7 @@
 //! ranking first. The figures are inline SVG written here (a few rectangles, lines and
 //! labels each), which keeps the file free of any plotting library.
 
+use crate::exit::outln;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -51,7 +52,7 @@ pub fn report(args: &ReportArgs) -> Result<()> {
         render(&batch, &stats, &summary)?
     };
     std::fs::write(&args.out, text).with_context(|| format!("writing {}", args.out.display()))?;
-    println!("wrote {}", args.out.display());
+    outln!("wrote {}", args.out.display());
     Ok(())
 }
 

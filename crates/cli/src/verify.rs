@@ -3,6 +3,7 @@
 //! that the artifacts re-export to the same bytes. `glider-range compare`: two verified
 //! bundles and their difference table in one zip (`glider_formats::comparison`).
 
+use crate::exit::{out, outln};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -41,12 +42,12 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         glider_formats::bundle::read_bundle(&name(&args.a), &a)?,
         glider_formats::bundle::read_bundle(&name(&args.b), &b)?,
     );
-    print!(
+    out!(
         "{}",
         glider_formats::comparison::difference_table(&ra.result, &rb.result)
     );
     std::fs::write(&args.out, &zip).with_context(|| format!("writing {}", args.out.display()))?;
-    println!("wrote {} ({} bytes)", args.out.display(), zip.len());
+    outln!("wrote {} ({} bytes)", args.out.display(), zip.len());
     Ok(())
 }
 
@@ -67,7 +68,7 @@ fn bundle(path: &Path) -> Result<()> {
     if again != bytes {
         bail!("{name} does not re-export to the same bytes");
     }
-    println!(
+    outln!(
         "ok: bundle of episode {} verified: checksums, episode digest {} and fingerprint {}",
         back.episode.id(),
         back.episode.digest(),
@@ -94,7 +95,7 @@ fn directory(dir: &Path) -> Result<()> {
             bail!("{} does not re-export to the same bytes", f.name);
         }
     }
-    println!(
+    outln!(
         "ok: {} files, checksums and fingerprint {} verified",
         files.len(),
         result.fingerprint

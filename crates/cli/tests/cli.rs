@@ -839,5 +839,83 @@ fn the_robust_preset_flies_seeded_oceans_and_a_failed_mission_is_an_outcome() {
     let mut strict = args(dir.join("strict").to_str().unwrap());
     strict.push("--fail-on-violation".into());
     let o = glider_range(&strict.iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(!o.status.success() && stderr(&o).contains("did not complete and recover cleanly"));
+    assert!(stderr(&o).contains("did not complete and recover cleanly"));
+    assert_eq!(o.status.code(), Some(3), "a violation asked to fail on is exit code 3");
+}
+
+/// Standard output closed early or full, usage errors, bad input and JSON errors end with
+/// the documented exit codes (crates/cli/src/exit.rs), never a panic.
+#[test]
+fn exit_codes_and_error_output_are_the_documented_ones() {
+    use std::process::Stdio;
+    let bin = env!("CARGO_BIN_EXE_glider-range");
+    // A reader that goes away at once: `glider-range planners | true`.
+    let mut child = Command::new(bin)
+        .args(["bench", "--help"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "a closed pipe ends quietly: {}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    let mut child = Command::new(bin)
+        .arg("planners")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    // A full disk behind standard output.
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let o = Command::new(bin).arg("planners").stdout(full).output().unwrap();
+        assert_eq!(o.status.code(), Some(74), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("writing to standard output: No space left on device"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    let o = glider_range(&["frobnicate"]);
+    assert_eq!(o.status.code(), Some(2), "a usage error is clap's 2");
+    let o = glider_range(&["run", "--episode", "atlantis", "--out", "/nonexistent/out"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).starts_with("Error: `atlantis` is not a built-in episode"),
+        "{}",
+        stderr(&o)
+    );
+    // The same errors as one line of JSON each, for scripts.
+    let json = |args: &[&str]| -> (Option<i32>, serde_json::Value) {
+        let o = glider_range(args);
+        let text = stderr(&o);
+        assert_eq!(text.lines().count(), 1, "one line: {text}");
+        (o.status.code(), serde_json::from_str(&text).expect("JSON on stderr"))
+    };
+    let (code, v) = json(&[
+        "run",
+        "--episode",
+        "atlantis",
+        "--out",
+        "/nonexistent/out",
+        "--errors",
+        "json",
+    ]);
+    assert_eq!(code, Some(1));
+    assert_eq!(v["error"]["code"], 1);
+    assert_eq!(v["error"]["kind"], "input");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`atlantis` is not a built-in episode")
+    );
+    assert!(v["error"]["causes"].as_array().is_some_and(|c| !c.is_empty()));
+    let (code, v) = json(&["--errors=json", "run", "--episode", "csf"]);
+    assert_eq!((code, v["error"]["kind"].as_str()), (Some(2), Some("usage")));
+    assert!(v["error"]["message"].as_str().unwrap().contains("--out"), "{v}");
 }
