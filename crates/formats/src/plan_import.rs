@@ -6,8 +6,10 @@
 //! order; `properties` may set `glider_id`, `acceptance_radius_m`, `dwell_s` (a number for
 //! every waypoint, or an array with one per waypoint), `planner` and `version`.
 //!
-//! CSV: a header naming `lon_deg` and `lat_deg` and optionally `glider_id`,
-//! `acceptance_radius_m` and `dwell_s`; one row per waypoint, in visiting order.
+//! CSV: a header naming the longitude and latitude columns and optionally the glider,
+//! acceptance radius and dwell; one row per waypoint, in visiting order. Column names are
+//! matched in any case, quoted or not, in the spellings other tools write ([`COLUMNS`]):
+//! `lon_deg`/`lat_deg`, `lon`/`lat`, `longitude`/`latitude`, `lng`, …
 //!
 //! Parsing checks structure and finiteness; [`glider_core::vehicle::plan::FleetPlan::validate`]
 //! then checks the plan against the episode (on the grid, in open water).
@@ -149,6 +151,31 @@ pub fn read_geojson(
     Ok(FleetPlan { plans })
 }
 
+/// The CSV columns a plan is read from, each with the spellings accepted (compared in
+/// lower case): the range's own name first.
+pub const COLUMNS: [(&str, &[&str]); 5] = [
+    (
+        "lon_deg",
+        &["lon_deg", "lon", "longitude", "long", "lng", "longitude_deg", "lon_dd"],
+    ),
+    ("lat_deg", &["lat_deg", "lat", "latitude", "latitude_deg", "lat_dd"]),
+    ("glider_id", &["glider_id", "glider", "vehicle", "platform"]),
+    (
+        "acceptance_radius_m",
+        &["acceptance_radius_m", "radius_m", "radius", "acceptance_radius"],
+    ),
+    ("dwell_s", &["dwell_s", "dwell", "loiter_s"]),
+];
+
+/// The CSV header's cell for a column: lower case, without quotes, spaces or a BOM.
+fn column_name(cell: &str) -> String {
+    cell.trim_start_matches('\u{feff}')
+        .trim()
+        .trim_matches('"')
+        .trim()
+        .to_lowercase()
+}
+
 /// Reads a CSV of waypoints as plans (one per glider id, in first-appearance order).
 pub fn read_csv(
     file: &str,
@@ -158,18 +185,26 @@ pub fn read_csv(
 ) -> Result<FleetPlan, FormatError> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or_else(|| bad(file, "is empty"))?;
-    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-    let col = |name: &str| columns.iter().position(|c| *c == name);
+    let columns: Vec<String> = header.split(',').map(column_name).collect();
+    let col = |name: &str| {
+        let (_, spellings) = COLUMNS.iter().find(|(n, _)| *n == name)?;
+        spellings.iter().find_map(|s| columns.iter().position(|c| c == s))
+    };
     let (Some(lon), Some(lat)) = (col("lon_deg"), col("lat_deg")) else {
+        let names = |k: usize| COLUMNS[k].1.join(", ");
         return Err(bad(
             file,
-            format!("header `{header}` needs lon_deg and lat_deg columns"),
+            format!(
+                "header `{header}` needs a longitude and a latitude column (longitude: {}; latitude: {}; any case)",
+                names(0),
+                names(1)
+            ),
         ));
     };
     let (glider, radius, dwell) = (col("glider_id"), col("acceptance_radius_m"), col("dwell_s"));
     let mut plans: Vec<Plan> = Vec::new();
     for (n, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let fields: Vec<&str> = line.split(',').map(|f| f.trim().trim_matches('"').trim()).collect();
         let at = |c: Option<usize>, name: &str, default: f64| -> Result<f64, FormatError> {
             match c.and_then(|c| fields.get(c)) {
                 None | Some(&"") => Ok(default),
@@ -244,9 +279,31 @@ mod tests {
     }
 
     #[test]
+    fn other_tools_column_spellings_are_read() {
+        let ours = read_plan("plan.csv", b"lon_deg,lat_deg\n-87.25,29.93\n-87.63,29.35\n", "g1", &D).unwrap();
+        for text in [
+            "lon,lat\n-87.25,29.93\n-87.63,29.35\n",
+            "Latitude,Longitude\n29.93,-87.25\n29.35,-87.63\n",
+            "\u{feff}\"LAT\",\"LNG\"\n\"29.93\",\"-87.25\"\n29.35,-87.63\n",
+            "name,longitude_deg,latitude_deg,Dwell\nA,-87.25,29.93,\nB,-87.63,29.35,\n",
+        ] {
+            let p = read_plan("plan.csv", text.as_bytes(), "g1", &D).unwrap();
+            assert_eq!(p.plans[0].waypoints, ours.plans[0].waypoints, "{text}");
+        }
+        let p = read_plan("plan.csv", b"Glider,LON,LAT,Radius_m\ng7,-87.25,29.93,250\n", "g1", &D).unwrap();
+        assert_eq!(
+            (
+                p.plans[0].glider_id.as_str(),
+                p.plans[0].waypoints[0].acceptance_radius_m
+            ),
+            ("g7", 250.0)
+        );
+    }
+
+    #[test]
     fn bad_plans_say_where() {
-        let e = read_plan("plan.csv", b"lon,lat\n1,2\n", "g1", &D).unwrap_err();
-        assert!(e.to_string().contains("lon_deg"), "{e}");
+        let e = read_plan("plan.csv", b"x,y\n1,2\n", "g1", &D).unwrap_err();
+        assert!(e.to_string().contains("longitude: lon_deg, lon, longitude"), "{e}");
         let e = read_plan("plan.csv", b"lon_deg,lat_deg\n-87.2,north\n", "g1", &D).unwrap_err();
         assert!(
             e.to_string().contains("line 2") && e.to_string().contains("north"),
