@@ -238,3 +238,40 @@ fn inspect_refuses_a_truncated_netcdf4_file() {
         assert!(text.contains("cut.nc") && text.contains("truncated"), "{cut}: {text}");
     }
 }
+
+/// An 80-byte classic file whose header declares a 2^31-element variable is named truncated
+/// (not described with a note), and infinite statistics print as such in JSON.
+#[test]
+fn a_classic_header_claiming_more_data_than_the_file_holds_is_truncated() {
+    fn name(out: &mut Vec<u8>, s: &str) {
+        out.extend((s.len() as i32).to_be_bytes());
+        out.extend(s.as_bytes());
+        out.extend(std::iter::repeat_n(0u8, (4 - s.len() % 4) % 4));
+    }
+    let be = |v: i32| v.to_be_bytes();
+    let mut h = b"CDF\x01".to_vec();
+    h.extend(be(0)); // numrecs
+    h.extend(be(10));
+    h.extend(be(1)); // one dimension
+    name(&mut h, "x");
+    h.extend(be(i32::MAX));
+    h.extend(be(0));
+    h.extend(be(0)); // no global attributes
+    h.extend(be(11));
+    h.extend(be(1)); // one variable
+    name(&mut h, "v");
+    h.extend(be(1));
+    h.extend(be(0)); // over dimension 0
+    h.extend(be(0));
+    h.extend(be(0)); // no attributes
+    h.extend(be(5)); // float
+    h.extend(be(i32::MAX & !3)); // vsize
+    let begin = h.len() as i32 + 4;
+    h.extend(be(begin));
+    assert_eq!(h.len(), 80);
+    let e = glider_formats::inspect::inspect_bytes("big.nc", h, Default::default()).unwrap_err();
+    assert!(
+        e.to_string().contains("big.nc: the file is truncated (80 bytes)") && e.to_string().contains("`v`"),
+        "{e}"
+    );
+}

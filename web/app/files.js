@@ -20,8 +20,9 @@ import { $, button, esc, input, value } from "./dom.js";
  *   | {type: "error", for: string, message: string}} FilesReply
  */
 
-const num = (/** @type {number | null | undefined} */ x) =>
-  (x == null ? "—" : Math.abs(x) >= 1e5 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(4) : Number(x.toFixed(4)));
+// A statistic: a number, or "inf", "-inf", "nan" as the report writes infinities.
+const num = (/** @type {number | string | null | undefined} */ x) =>
+  (x == null ? "—" : typeof x === "string" ? x : Math.abs(x) >= 1e5 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(4) : Number(x.toFixed(4)));
 
 function setFileStatus(/** @type {string} */ text, isError = false) {
   $("file-status").textContent = text;

@@ -27,14 +27,35 @@ pub struct VariableReport {
     /// Values left after masking; `None` where the type holds no numbers.
     pub valid: Option<u64>,
     /// Smallest valid value.
+    #[serde(serialize_with = "statistic")]
     pub min: Option<f64>,
     /// Largest valid value.
+    #[serde(serialize_with = "statistic")]
     pub max: Option<f64>,
     /// Mean of the valid values.
+    #[serde(serialize_with = "statistic")]
     pub mean: Option<f64>,
     /// Why there are no statistics, or what the importers make of it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+}
+
+/// A statistic in JSON: a number when finite, `"inf"`, `"-inf"` or `"nan"` otherwise
+/// (JSON has no such numbers, and `null` already means "no statistic").
+///
+/// ```
+/// use glider_formats::inspect::VariableReport;
+/// let r = VariableReport { shape: vec![2], dtype: "float".into(), valid: Some(2), min: Some(f64::NEG_INFINITY), max: Some(1.5), mean: None, note: None };
+/// let json = serde_json::to_string(&r).unwrap();
+/// assert!(json.contains(r#""min":"-inf","max":1.5,"mean":null"#), "{json}");
+/// ```
+fn statistic<S: serde::Serializer>(value: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match value {
+        None => s.serialize_none(),
+        Some(v) if v.is_finite() => s.serialize_f64(*v),
+        Some(v) if v.is_nan() => s.serialize_str("nan"),
+        Some(v) => s.serialize_str(if *v > 0.0 { "inf" } else { "-inf" }),
+    }
 }
 
 /// Running statistics over streamed blocks.

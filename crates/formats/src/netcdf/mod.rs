@@ -63,6 +63,21 @@ pub enum NetCdfError {
         /// Where that variable's data ends.
         previous_end: u64,
     },
+    /// A classic header declares more data than the file holds: the file was cut short.
+    #[error(
+        "{file}: the file is truncated ({bytes} bytes): the header places the data of `{variable}` \
+         up to byte {needs}"
+    )]
+    Truncated {
+        /// File name.
+        file: String,
+        /// The first variable whose data lies past the end.
+        variable: String,
+        /// Where its data ends, by the header.
+        needs: u64,
+        /// The file's length.
+        bytes: u64,
+    },
     /// Reading a variable failed (truncated file, bad chunk, unsupported filter).
     #[error("{file}: cannot read `{variable}`: {reason}")]
     Read {
@@ -361,20 +376,39 @@ impl NetCdf {
     }
 
     /// netCDF-C's rule for classic headers: in file order, each fixed-size variable's data
-    /// starts at or after the end of the one before; record variables likewise within a record.
+    /// starts at or after the end of the one before; record variables likewise within a
+    /// record. And every variable's data must lie within the file: a header that places it
+    /// past the end is a truncated file, named so before any value is read.
     fn check_classic_offsets(&self) -> Result<(), NetCdfError> {
         let vars = self.file.variables().map_err(|e| self.read_err("(header)", e))?;
+        let bytes = self.source.len();
+        // The bytes of one variable's data (of one record, for a record variable).
+        let vlen = |v: &NcVariable, record: bool| -> u128 {
+            let size = v.dtype.size().unwrap_or(1) as u128;
+            let dims = v
+                .dimensions
+                .iter()
+                .skip(usize::from(record))
+                .map(|d| u128::from(d.size));
+            dims.product::<u128>() * size
+        };
+        let padded = |len: u128| len + (4 - len % 4) % 4;
+        let records: Vec<&NcVariable> = vars.iter().filter(|v| v.is_record_var).collect();
+        // netCDF-C does not pad the record of a file with one record variable.
+        let record_size: u128 = match records.as_slice() {
+            [only] => vlen(only, true),
+            all => all.iter().map(|v| padded(vlen(v, true))).sum(),
+        };
+        let numrecs = records
+            .first()
+            .and_then(|v| v.dimensions.first())
+            .map_or(0, |d| u128::from(d.size));
+        // Overlapping data is the header's own contradiction, reported before truncation.
+        let mut past_end: Option<NetCdfError> = None;
         for record in [false, true] {
             let mut previous: Option<(&str, u64)> = None;
             for v in vars.iter().filter(|v| v.is_record_var == record) {
-                let size = v.dtype.size().unwrap_or(1) as u128;
-                let dims = v
-                    .dimensions
-                    .iter()
-                    .skip(usize::from(record))
-                    .map(|d| u128::from(d.size));
-                let len = dims.product::<u128>() * size;
-                let len = len + (4 - len % 4) % 4;
+                let len = vlen(v, record);
                 if let Some((prev, prev_end)) = previous
                     && v.data_offset < prev_end
                 {
@@ -386,11 +420,26 @@ impl NetCdf {
                         previous_end: prev_end,
                     });
                 }
-                let end = u64::try_from(u128::from(v.data_offset) + len).unwrap_or(u64::MAX);
+                let last = if record {
+                    (numrecs > 0).then(|| u128::from(v.data_offset) + (numrecs - 1) * record_size + len)
+                } else {
+                    Some(u128::from(v.data_offset) + len)
+                };
+                if let Some(end) = last.filter(|&end| len > 0 && end > u128::from(bytes))
+                    && past_end.is_none()
+                {
+                    past_end = Some(NetCdfError::Truncated {
+                        file: self.name.clone(),
+                        variable: clean_name(&v.name).to_owned(),
+                        needs: u64::try_from(end).unwrap_or(u64::MAX),
+                        bytes,
+                    });
+                }
+                let end = u64::try_from(u128::from(v.data_offset) + padded(len)).unwrap_or(u64::MAX);
                 previous = Some((&v.name, end));
             }
         }
-        Ok(())
+        past_end.map_or(Ok(()), Err)
     }
 
     /// (clean path, stored path, variable) for every variable. Classic headers may pad
