@@ -38,8 +38,8 @@ import sys
 
 NAME, VERSION = "cem-headings", "1"
 
-#: Trained weights of the six per-heading features (written by scripts/train-policy.py).
-WEIGHTS = [1.0, -1.0, 2.0, 0.0, 1.0, 0.5]
+#: Trained weights of the six per-heading features, written by `scripts/train-policy.py`.
+WEIGHTS = [1.8559, -0.7824, 1.0391, 0.175, 1.3634, -0.4737]
 
 HEADINGS = 8
 FEATURES = 6

@@ -9,10 +9,12 @@
 // examples/planners/lawnmower.mjs"`): the same answers through both doors. Python: a file
 // importing numpy is refused with a message naming it; examples/planners/greedy_uncertainty.py
 // runs in Pyodide, closed loop, with the same fingerprint as `--planner-cmd "python3 …"`
-// (CPython); then offline (the network cut, the page reloaded from its service worker) the
-// same file runs again in the sandbox, Pyodide handed over as cached bytes, with the same
-// fingerprint; a Python planner that raises mid-mission is reported in the tab and its run
-// is the CLI's. Screenshots: target/browser/planner-lawnmower.png, planner-python-offline.png.
+// (CPython), and so does the learned planner python/glider_range/policy.py (its trained
+// weights, standard library only); then offline (the network cut, the page reloaded from its
+// service worker) greedy_uncertainty.py runs again in the sandbox, Pyodide handed over as
+// cached bytes, with the same fingerprint; a Python planner that raises mid-mission is
+// reported in the tab and its run is the CLI's. Screenshots:
+// target/browser/planner-lawnmower.png, planner-policy.png, planner-python-offline.png.
 import { execFileSync } from "node:child_process";
 import { readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
@@ -163,6 +165,26 @@ try {
   check(pyReplans > 0, `greedy_uncertainty.py planned in Pyodide and re-planned at surfacings (${online.seconds.toFixed(1)} s): ${online.said}`);
   const pyCli = await cliFingerprint(page, "planner-python", `python3 ${greedy}`);
   check(online.fp.includes(pyCli), `the Python planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${pyCli}`);
+
+  // The learned planner (python/glider_range/policy.py: its trained WEIGHTS, inference in the
+  // standard library only) through the same door: closed loop in Pyodide, the CLI's fingerprint.
+  const learned = join(root, "python/glider_range/policy.py");
+  await tab(page, "5 Routes");
+  await page.evaluate(() => { for (const id of ["routes-info", "routes-error"]) document.getElementById(id).textContent = ""; });
+  const tl = Date.now();
+  await page.setInputFiles("#planner-js", learned);
+  await until(page, () => document.getElementById("routes-info").textContent.startsWith("Planned by cem-headings 1")
+    || document.getElementById("routes-error").textContent.length > 0, null, 120_000);
+  const learnedSaid = await page.textContent("#routes-info");
+  const learnedError = await page.textContent("#routes-error");
+  const learnedReplans = Number(/closed loop: (\d+) re-plans/.exec(learnedSaid)?.[1] ?? 0);
+  check(learnedSaid.startsWith("Planned by cem-headings 1") && learnedReplans > 0 && !learnedError,
+    `the learned policy.py planned in Pyodide and re-planned at surfacings (${((Date.now() - tl) / 1000).toFixed(1)} s): ${learnedSaid}${learnedError}`);
+  await page.locator("#routes-info").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(out, "planner-policy.png") });
+  const fpLearned = await simulate(page);
+  const fpLearnedCli = await cliFingerprint(page, "planner-policy", `python3 ${learned}`);
+  check(fpLearned.includes(fpLearnedCli), `the learned planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${fpLearnedCli}`);
 
   // A Python planner that raises at its first surfacing: the failure is shown, the glider
   // keeps its waypoints, and the run is the CLI's, whose process dies of the same exception

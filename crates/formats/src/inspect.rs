@@ -49,7 +49,7 @@ pub struct VariableReport {
 /// let json = serde_json::to_string(&r).unwrap();
 /// assert!(json.contains(r#""min":"-inf","max":1.5,"mean":null"#), "{json}");
 /// ```
-fn statistic<S: serde::Serializer>(value: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+fn statistic<S: Serializer>(value: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
     match value {
         None => s.serialize_none(),
         Some(v) if v.is_finite() => s.serialize_f64(*v),
