@@ -49,6 +49,7 @@ Oceans
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 from collections import OrderedDict
@@ -187,6 +188,11 @@ class GliderRangeEnv(gym.Env):
             message = self._session.answer(answer)
         if message is not None:
             self._state = json.loads(message)
+            if "forecast" in self._state:
+                # A refreshed forecast replaces the planner's currents for this episode
+                # (the cached chart stays the view's).
+                self._chart = copy.copy(self._chart)
+                self._chart.set_currents(self._state["forecast"]["currents"])
         skill = self._session.skill()
         skill = 0.0 if math.isnan(skill) else skill
         reward, self._skill = skill - self._skill, skill

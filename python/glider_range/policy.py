@@ -19,7 +19,8 @@ numbers about the leg of :data:`REACH_DIVES` dives' travel along h from the glid
 2. ``open``: 1 when the leg stays in open water (cell class 0) at nine points, else 0;
 3. ``homeward``: the cosine between h and the bearing to the recovery point;
 4. ``urgency``: ``homeward`` × exp(−slack / 4 surface intervals), slack being the time left
-   beyond the time home (:func:`home_s`);
+   beyond the time home (:func:`home_s`: through the planner's currents, or the reported
+   current where that is longer);
 5. ``current``: the reported depth-averaged current along h, over the glider's speed;
 
 then four about the glider: time left over the horizon, slack over the horizon, distance
@@ -39,7 +40,7 @@ import sys
 NAME, VERSION = "cem-headings", "1"
 
 #: Trained weights of the six per-heading features, written by `scripts/train-policy.py`.
-WEIGHTS = [1.8559, -0.7824, 1.0391, 0.175, 1.3634, -0.4737]
+WEIGHTS = [1.5702, -0.896, 1.2084, -0.1673, 1.2321, 0.9876]
 
 HEADINGS = 8
 FEATURES = 6
@@ -77,7 +78,40 @@ class Chart:
         self.kernel_m = view["objective"]["kernel"]["horizontal_scale_m"]
         self.grid = view["bathymetry"]["depth_m"]["geometry"]
         self.cell_class = view["cell_class"]
-        self._value(view, glider["dive"]["target_depth_m"])
+        self.target_m = glider["dive"]["target_depth_m"]
+        self._value(view, self.target_m)
+        self.set_currents(view["currents"])
+
+    def set_currents(self, currents):
+        """The currents the planner may use (the view's, or a refreshed forecast's), as
+        the depth mean over the depths a dive reaches on their own grid; none when they
+        are off or analytic (the reported current stands in)."""
+        self.currents = None
+        if currents.get("mode") != "gridded":
+            return
+        f = currents["field"]
+        g, times = f["axes"]["geometry"], f["axes"]["time_s"]["values"]
+        depths = f["axes"]["depth_m"]["values"]
+        n = g["lon"]["len"] * g["lat"]["len"]
+        levels = [d for d, z in enumerate(depths) if z <= self.target_m] or [0]
+        mean = []
+        for t in range(len(times)):
+            for c in range(n):
+                us = [f["u_mps"][(t * len(depths) + d) * n + c] for d in levels]
+                vs = [f["v_mps"][(t * len(depths) + d) * n + c] for d in levels]
+                us, vs = [x for x in us if x is not None], [x for x in vs if x is not None]
+                mean.append((sum(us) / len(us) if us else 0.0, sum(vs) / len(vs) if vs else 0.0))
+        self.currents = (g, times, n, mean)
+
+    def current_at(self, lon, lat, t_s):
+        """The depth-mean current (east, north, m/s) at the nearest node and time, or None."""
+        if self.currents is None:
+            return None
+        g, times, n, mean = self.currents
+        i = min(max(round((lon - g["lon"]["start"]) / g["lon"]["step"]), 0), g["lon"]["len"] - 1)
+        j = min(max(round((lat - g["lat"]["start"]) / g["lat"]["step"]), 0), g["lat"]["len"] - 1)
+        k = min(range(len(times)), key=lambda k: abs(times[k] - t_s))
+        return mean[k * n + j * g["lon"]["len"] + i]
 
     def _value(self, view, target_m):
         u, v = view["uncertainty"]["field"], view["sampling_value"]["field"]
@@ -131,16 +165,34 @@ def _here(state):
     return state["fix"]["lon_deg"], state["fix"]["lat_deg"]
 
 
+def _ground_speed(chart, c, ux, uy):
+    """Speed made good along (ux, uy) through current ``c``, crabbing against its cross
+    component (at least a quarter of the glider's speed)."""
+    along = c[0] * ux + c[1] * uy
+    cross = c[1] * ux - c[0] * uy
+    through = math.sqrt(max(chart.speed_mps**2 - cross**2, 0.0))
+    return max(0.25 * chart.speed_mps, through + along)
+
+
 def home_s(chart, state):
-    """Time home at the glider's speed plus the last reported depth-averaged current along
-    the way (at least a quarter of its speed)."""
+    """Time home on the straight line: through the planner's currents (the view's, or the
+    latest forecast) piece by piece at the time the glider gets there, and through the
+    last reported depth-averaged current; the longer of the two."""
     lon, lat = _here(state)
     x, y = _local_m(lon, lat, *chart.recovery)
     d = math.hypot(x, y)
     if d == 0.0:
         return 0.0
-    cu, cv = state.get("depth_averaged_current_mps") or (0.0, 0.0)
-    return d / max(0.25 * chart.speed_mps, chart.speed_mps + (cu * x + cv * y) / d)
+    ux, uy = x / d, y / d
+    reported = d / _ground_speed(chart, state.get("depth_averaged_current_mps") or (0.0, 0.0), ux, uy)
+    if chart.currents is None:
+        return reported
+    t, pieces = state["fix"]["t_s"], 16
+    for k in range(pieces):
+        f = (k + 0.5) / pieces
+        c = chart.current_at(lon + (chart.recovery[0] - lon) * f, lat + (chart.recovery[1] - lat) * f, t)
+        t += (d / pieces) / _ground_speed(chart, c, ux, uy)
+    return max(reported, t - state["fix"]["t_s"])
 
 
 def slack_s(chart, state):
@@ -232,6 +284,9 @@ def plan(view, request):
 def on_surfacing(state):
     """The next leg, or home when time runs short (then keep)."""
     gid = state["glider_id"]
+    if "forecast" in state:
+        for c in _charts.values():
+            c.set_currents(state["forecast"]["currents"])
     chart = _charts[gid]
     if gid in _homing:
         return None

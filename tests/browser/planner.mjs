@@ -180,11 +180,12 @@ try {
   const learnedReplans = Number(/closed loop: (\d+) re-plans/.exec(learnedSaid)?.[1] ?? 0);
   check(learnedSaid.startsWith("Planned by cem-headings 1") && learnedReplans > 0 && !learnedError,
     `the learned policy.py planned in Pyodide and re-planned at surfacings (${((Date.now() - tl) / 1000).toFixed(1)} s): ${learnedSaid}${learnedError}`);
-  await page.locator("#routes-info").scrollIntoViewIfNeeded();
-  await page.screenshot({ path: join(out, "planner-policy.png") });
   const fpLearned = await simulate(page);
   const fpLearnedCli = await cliFingerprint(page, "planner-policy", `python3 ${learned}`);
   check(fpLearned.includes(fpLearnedCli), `the learned planner gives the same fingerprint in Pyodide as under CPython through the CLI: ${fpLearnedCli}`);
+  // Simulate after the run: the executed closed-loop track.
+  await tab(page, "7 Simulate");
+  await page.screenshot({ path: join(out, "planner-policy.png") });
 
   // A Python planner that raises at its first surfacing: the failure is shown, the glider
   // keeps its waypoints, and the run is the CLI's, whose process dies of the same exception
