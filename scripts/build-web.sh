@@ -4,27 +4,65 @@
 # binaryen, see ../shared/TOOLCHAIN.md), the page's modules, styles, vendored uPlot, the
 # service worker, the coastline, and a COG the page reads by range requests. Records the wasm size, raw and gzip, in web/dist/build-info.json.
 # `build-web.sh node` also writes the nodejs-target module for benchmarks (target/wasm-node).
+#
+# Only what changed is rebuilt: the inputs are hashed (SHA-256 of every file the wasm is
+# built from, and of the page's files, with the tool versions and this script). When the
+# wasm's inputs are unchanged, the optimized modules of the last build
+# (target/web-build/) are reused without running cargo, wasm-bindgen or wasm-opt; when
+# nothing changed at all, web/dist is left as it is. Each skip is said.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p glider_web -p glider_view --target wasm32-unknown-unknown
 target_dir=${CARGO_TARGET_DIR:-target}
-wasm=$target_dir/wasm32-unknown-unknown/release/glider_web.wasm
+cache=$target_dir/web-build
 dist=web/dist
-rm -rf "$dist"
-mkdir -p "$dist/pkg" "$dist/pkg-view" "$dist/data" "$dist/app" "$dist/vendor"
-opt() {
-  node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-    --enable-mutable-globals "$1" -o "$1.opt"
-  mv "$1.opt" "$1"
+digest() { find "$@" -type f -not -path 'web/dist/*' -print0 2>/dev/null | sort -z | xargs -0 -r sha256sum | sha256sum | cut -c1-64; }
+wasm_inputs=$({
+  digest crates Cargo.toml Cargo.lock episodes tests/data/flight tests/data/gom_etopo5.nc
+  rustc --version; wasm-bindgen --version; node_modules/.bin/wasm-opt --version; sha256sum "$0"
+} | sha256sum | cut -c1-64)
+page_inputs=$({
+  echo "$wasm_inputs"
+  digest web node_modules/uplot/dist node_modules/pyodide/package.json \
+    tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson
+} | sha256sum | cut -c1-64)
+node_module() {
+  [ "${1:-}" != "node" ] || [ -f target/wasm-node/glider_web.js ]
 }
-wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg" "$wasm"
+if [ -f "$dist/.inputs-sha256" ] && [ "$(cat "$dist/.inputs-sha256")" = "$page_inputs" ] && node_module "${1:-}"; then
+  echo "web/dist is current (inputs sha256:${page_inputs:0:16}…): nothing rebuilt"
+  exit 0
+fi
+rm -rf "$dist"
+mkdir -p "$dist/data" "$dist/app" "$dist/vendor"
+if [ -f "$cache/inputs-sha256" ] && [ "$(cat "$cache/inputs-sha256")" = "$wasm_inputs" ]; then
+  echo "the wasm's inputs are unchanged (sha256:${wasm_inputs:0:16}…): reusing $cache, no cargo, wasm-bindgen or wasm-opt"
+else
+  cargo build --release -p glider_web -p glider_view --target wasm32-unknown-unknown
+  wasm=$target_dir/wasm32-unknown-unknown/release/glider_web.wasm
+  rm -rf "$cache"
+  mkdir -p "$cache/pkg" "$cache/pkg-view"
+  opt() {
+    node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+      --enable-mutable-globals "$1" -o "$1.opt"
+    mv "$1.opt" "$1"
+  }
+  wasm-bindgen --target web --no-typescript --out-dir "$cache/pkg" "$wasm"
+  stat -c %s "$cache/pkg/glider_web_bg.wasm" > "$cache/bindgen-bytes"
+  opt "$cache/pkg/glider_web_bg.wasm"
+  # The Mission View is a second module (wgpu), loaded by view-worker.js only when shown.
+  wasm-bindgen --target web --no-typescript --out-dir "$cache/pkg-view" "$target_dir/wasm32-unknown-unknown/release/glider_view.wasm"
+  opt "$cache/pkg-view/glider_view_bg.wasm"
+  rm -rf target/wasm-node
+  echo "$wasm_inputs" > "$cache/inputs-sha256"
+fi
+if ! node_module "${1:-}"; then
+  cargo build --release -p glider_web --target wasm32-unknown-unknown
+  wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$target_dir/wasm32-unknown-unknown/release/glider_web.wasm"
+fi
+cp -r "$cache/pkg" "$cache/pkg-view" "$dist/"
 bg="$dist/pkg/glider_web_bg.wasm"
-bindgen_bytes=$(stat -c %s "$bg")
-opt "$bg"
-# The Mission View is a second module (wgpu), loaded by view-worker.js only when shown.
-wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg-view" "$target_dir/wasm32-unknown-unknown/release/glider_view.wasm"
 view_bg="$dist/pkg-view/glider_view_bg.wasm"
-opt "$view_bg"
+bindgen_bytes=$(cat "$cache/bindgen-bytes")
 cp web/*.html web/*.js web/style.css "$dist/"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
@@ -63,6 +101,4 @@ node -e '
   console.log(`wasm: ${info.wasm_bytes} bytes (${info.wasm_gzip_bytes} gzip; ${before} before wasm-opt)`);
   console.log(`view wasm: ${info.view_wasm_bytes} bytes (${info.view_wasm_gzip_bytes} gzip)`);
 ' "$bg" "$bindgen_bytes" "$dist/build-info.json" "$view_bg"
-if [ "${1:-}" = "node" ]; then
-  wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$wasm"
-fi
+echo "$page_inputs" > "$dist/.inputs-sha256"
