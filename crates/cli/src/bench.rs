@@ -153,8 +153,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             planner_ids.join(", ")
         );
     }
+    // Missions already flown by a killed run of this same command are taken from there.
+    let key = format!("{args:?}\n{}", outside.record());
+    let checkpoints = crate::resume::Checkpoints::open(out, &key)?;
     let start = Instant::now();
-    let (cases, results, planner_failures) = run_cases(&loaded, &all, tier, &mut outside, threads(args.threads))?;
+    let (cases, results, planner_failures) = run_cases(
+        &loaded,
+        &all,
+        tier,
+        &mut outside,
+        threads(args.threads),
+        Some(&checkpoints),
+    )?;
     let strict = args.fail_on_violation || preset != crate::batch::Preset::Robust;
     let elapsed = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -207,6 +217,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         },
     }
     .write(out, &rows)?;
+    // Every output is written: a rerun starts afresh.
+    checkpoints.finish()?;
     outln!(
         "wrote {} and {}",
         out.join("summary.csv").display(),
@@ -290,6 +302,7 @@ fn run_cases<'a>(
     tier: FlightTier,
     outside: &mut OutsidePlanners,
     threads: usize,
+    checkpoints: Option<&crate::resume::Checkpoints>,
 ) -> Result<(Vec<Case<'a>>, Vec<MissionResult>, Vec<String>)> {
     let bar = indicatif::ProgressBar::new(cases.len() as u64);
     bar.set_style(
@@ -314,9 +327,20 @@ fn run_cases<'a>(
             ..RunOptions::default()
         };
         let l = episode_of(case)?;
+        let name = label(case, tier);
+        if let Some(r) = checkpoints.and_then(|c| c.load(&name)) {
+            slots[k] = Some(r);
+            bar.inc(1);
+            continue;
+        }
         match outside.run_case(&l.episode, &l.planners_case(case), options) {
-            Ok(r) => slots[k] = Some(r),
-            Err(e) => failures.push(format!("{}: {e:#}", label(case, tier))),
+            Ok(r) => {
+                if let Some(c) = checkpoints {
+                    c.store(&name, &l.episode, &r)?;
+                }
+                slots[k] = Some(r);
+            }
+            Err(e) => failures.push(format!("{name}: {e:#}")),
         }
         bar.inc(1);
     }
@@ -380,6 +404,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
             tier,
             &mut OutsidePlanners::parse(&[], Duration::ZERO, PathBuf::new())?,
             threads(args.threads),
+            None,
         )?;
         let rows: Vec<(Case<'_>, &MissionResult)> = cases.iter().copied().zip(&results).collect();
         let clean = rows

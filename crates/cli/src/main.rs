@@ -20,6 +20,7 @@ mod pilot_files;
 mod planner_view;
 mod report;
 mod report_md;
+mod resume;
 mod trajectory_netcdf;
 mod verify;
 mod view_netcdf;

@@ -919,3 +919,111 @@ fn exit_codes_and_error_output_are_the_documented_ones() {
     assert_eq!((code, v["error"]["kind"].as_str()), (Some(2), Some("usage")));
     assert!(v["error"]["message"].as_str().unwrap().contains("--out"), "{v}");
 }
+
+/// A `bench --out DIR` killed mid-batch resumes on rerun: the outside planner is asked only
+/// for the missions it had not finished, and summary.csv equals an uninterrupted run's.
+#[test]
+fn a_killed_bench_resumes_without_losing_or_repeating_a_mission() {
+    let dir = temp_dir("bench-resume");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A slow outside planner that logs each plan it is asked for, then flies direct.
+    let log = dir.join("asked.log");
+    let script = dir.join("slow.py");
+    std::fs::write(
+        &script,
+        format!(
+            "import json, sys, time\n\
+             for line in sys.stdin:\n    m = json.loads(line)\n\
+             \x20   if m['type'] == 'hello':\n        a = {{'type': 'hello', 'name': 'slow', 'version': '1', 'capabilities': ['plan']}}\n\
+             \x20   else:\n        open({log:?}, 'a').write(str(m['seed']) + '\\n')\n        time.sleep(0.7)\n\
+             \x20       f = json.load(open(m['view_path']))['mission']['fleet']\n\
+             \x20       a = {{'type': 'plan', 'plans': [{{'glider_id': g['id'], 'waypoints': [g['recovery']]}} for g in f]}}\n\
+             \x20   print(json.dumps(a), flush=True)\n",
+            log = log.display().to_string()
+        ),
+    )
+    .unwrap();
+    let planner = format!("slow=python3 {}", script.display());
+    let args = |out: &Path| -> Vec<String> {
+        [
+            "bench",
+            "--preset",
+            "paper",
+            "--episodes",
+            "csf",
+            "--seeds",
+            "1,2,3",
+            "--no-parquet",
+            "--planner",
+            &planner,
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.display().to_string()])
+        .collect()
+    };
+    let whole = dir.join("whole");
+    let o = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args(&whole))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !whole.join(".bench-partial").exists(),
+        "a finished batch keeps no partial missions"
+    );
+    let asked = |log: &Path| std::fs::read_to_string(log).unwrap_or_default().lines().count();
+    assert_eq!(asked(&log), 3, "one plan per outside case");
+    std::fs::remove_file(&log).unwrap();
+
+    let cut = dir.join("cut");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args(&cut))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = cut.join(".bench-partial");
+    let kept = |p: &Path| {
+        std::fs::read_dir(p).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "zip"))
+            })
+            .count()
+        })
+    };
+    let started = std::time::Instant::now();
+    while kept(&partial) < 1 && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let at_kill = kept(&partial);
+    assert!(
+        (1..3).contains(&at_kill),
+        "killed after {at_kill} of 3 outside missions"
+    );
+    assert!(!cut.join("summary.csv").exists(), "killed before the batch was written");
+    let before = asked(&log);
+
+    let o = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args(args(&cut))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        asked(&log) - before,
+        3 - at_kill,
+        "the rerun asked only for the missions not kept"
+    );
+    for file in ["summary.csv", "dataset.jsonl"] {
+        assert_eq!(
+            std::fs::read(cut.join(file)).unwrap(),
+            std::fs::read(whole.join(file)).unwrap(),
+            "{file} of the resumed batch equals the uninterrupted one's"
+        );
+    }
+    assert!(!partial.exists());
+}
