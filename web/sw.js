@@ -7,9 +7,12 @@ const CACHE = "glider-range-__BUILD__";
 const APP_MODULES = ["__APP_MODULES__"];
 // The lesson files (web/lessons/*.json), written in by build-web.sh the same way.
 const LESSONS = ["__LESSONS__"];
+// The Mission View's worker and wasm are cached at install too (not only once a view was
+// shown), so the 3D view opens offline after the first visit.
 const SHELL = [
   "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
   "pkg/glider_web_bg.wasm", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
+  "view-worker.js", "pkg-view/glider_view.js", "pkg-view/glider_view_bg.wasm",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));
 

@@ -3,7 +3,8 @@
 // blank and near the native golden image (crates/view/tests/golden, rendered on lavapipe);
 // then the page's own view on a real run: what a student reads in it (a wide track, a key
 // with numbered colour bars and the runs, presets that look different and say which is on)
-// and that display settings never change the fingerprint.
+// and that display settings never change the fingerprint; then, offline after a first visit
+// that never showed it, the 3D view still opens (the service worker cached its wasm).
 // Screenshots: target/browser/view-*.png. GLIDER_WEB_DIST serves another build of the site
 // (default web/dist, what scripts/build-web.sh writes).
 import { readFile, mkdir, writeFile } from "node:fs/promises";
@@ -259,6 +260,32 @@ try {
   check(played > 0 && played < 1000 && (await page.textContent("#view3d-play")) === "Pause", `Play moves the playback time forward (${played / 10}% after 0.8 s)`);
   await page.click("#view3d-play");
   check(consoleErrors().length === 0, `the page: no console errors ${JSON.stringify(consoleErrors())}`);
+
+  // Offline after one visit that never showed the 3D view: the service worker cached the
+  // Mission View's wasm at install, so the view opens and draws with the network cut.
+  const fresh = await browser.newContext({ viewport: { width: 1280, height: 1400 }, deviceScaleFactor: 1 });
+  const visit = await fresh.newPage();
+  await visit.goto(`${base}/index.html`);
+  await visit.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
+  await visit.evaluate(() => navigator.serviceWorker.ready);
+  const cachedView = await visit.evaluate(async () => !!(await caches.match("pkg-view/glider_view_bg.wasm")));
+  check(cachedView, "the first visit caches the Mission View's wasm before the view is ever shown");
+  await fresh.setOffline(true);
+  await visit.reload();
+  await visit.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
+  await visit.click("#tab-simulate");
+  await visit.click("#run");
+  await visit.waitForFunction(() => document.getElementById("run-status").textContent.startsWith("Mission simulated"), null, { timeout: 120_000 });
+  await visit.selectOption("#view3d-backend", "webgl2");
+  await visit.click("#view3d-open");
+  const drawn = await visit.waitForFunction(() => document.getElementById("view3d-key")?.textContent.includes("seabed depth (m)"), null, { timeout: 60_000 })
+    .then(() => true, () => false);
+  await visit.waitForTimeout(400);
+  const offlineShot = decodePng(await visit.locator("#view3d-canvas").screenshot({ path: join(out, "view-page-offline.png") }));
+  check(drawn && nonBlank(offlineShot.rgba) > 0.15 && (await visit.textContent("#view3d-error")) === "",
+    `offline, the 3D view opens and draws from the service worker's cache (${(nonBlank(offlineShot.rgba) * 100).toFixed(1)}% lit; ${await visit.textContent("#view3d-status")})`);
+  await fresh.setOffline(false);
+  await fresh.close();
 } finally {
   await browser.close();
   server.close();
