@@ -117,6 +117,8 @@ class GliderRangeEnv(gym.Env):
             return self._oceans[key]
         episode = _native.Episode.family(family, seed)
         view = json.loads(_native.Session(episode, 1, self.dive).view_json())
+        if len(view["mission"]["fleet"]) != 1:
+            raise ValueError(f"{family} ocean {seed} has a fleet of {len(view['mission']['fleet'])}; GliderRange-v0 flies one glider")
         self._oceans[key] = (episode, policy.Chart(view))
         while len(self._oceans) > self._cache:
             self._oceans.popitem(last=False)
