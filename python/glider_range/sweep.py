@@ -18,6 +18,10 @@ An episode is a built-in id (``csf``: the seed seeds the planner, ``glider-range
 a seeded family (``csf-seeded``: the seed draws the ocean, ``Episode.family``, and the planner
 gets ``planner_seed(seed)``, exactly as ``glider-range bench`` flies it), or an
 ``episode.json`` path (its text is shipped to the workers, so they need not see the file).
+A planner is a built-in id or a Python planner file (``*.py`` defining ``plan(view, request)``
+and optionally ``on_surfacing(state)``, docs/python.md): its bytes travel in each task and
+each mission loads it afresh, so its fingerprint is ``glider_range.run(planner=FILE)``'s and
+``glider-range run --planner-cmd "python3 FILE"``'s; it is named by the file's stem.
 
 The mission id is ``{episode}-{planner}-seed{seed}-{dive}``, the folder name
 ``glider-range bench --artifacts`` gives the same case, with ``default`` for the episode's own
@@ -85,6 +89,24 @@ def _episode_of(task: Record, text: str | None) -> Episode:
     return ep
 
 
+def _python_planner(ep: Episode, task: Record) -> Any:
+    """Flies the task's Python planner file: written once per process under its own name
+    (a fresh module per mission, as `glider-range run --planner-cmd` starts a fresh process)."""
+    import tempfile
+
+    from . import _load_module
+    from ._planner import Adapter
+
+    name, code = task["planner_file"]
+    folder = Path(tempfile.gettempdir()) / f"glider-range-sweep-{os.getpid()}"
+    folder.mkdir(exist_ok=True)
+    path = folder / name
+    if not path.is_file() or path.read_bytes() != code:
+        path.write_bytes(code)
+    adapter = Adapter(_load_module(path))
+    return _native.run_object(ep, adapter, task["planner_seed"], task["dive"], task["check_plan"])
+
+
 def _fly(task: Record, episode_json: str | None = None) -> Record:
     """One mission, in a worker: its record, and its artifact files when asked for. Any error
     of the mission is its outcome; only the death of the worker escapes."""
@@ -95,7 +117,10 @@ def _fly(task: Record, episode_json: str | None = None) -> Record:
     try:
         ep = _episode_of(task, episode_json)
         record["episode_digest"] = ep.digest
-        r = _native.run(ep, task["planner"], task["planner_seed"], task["dive"], task["check_plan"])
+        if task.get("planner_file"):
+            r = _python_planner(ep, task)
+        else:
+            r = _native.run(ep, task["planner"], task["planner_seed"], task["dive"], task["check_plan"])
         record.update(status="ok", error=None, fingerprint=r.fingerprint, metrics=json.loads(r.metrics_json()))
         if task["artifacts"]:
             files = dict(r.files())
@@ -157,11 +182,18 @@ def missions(
 ) -> tuple[list[Record], dict[str, str]]:
     """The sweep's tasks in matrix order (episode, seed, dive, planner) and the file episodes'
     JSON by source path."""
-    planner_ids = [planners] if isinstance(planners, str) else list(planners)
+    planner_ids = [planners] if isinstance(planners, str) else [str(p) for p in planners]
     known = list(_native.planner_ids())
+    # A Python planner file travels in its task as bytes (its code digest is over them), so
+    # a cluster's workers need no shared filesystem; it is named by its file's stem.
+    files: dict[str, tuple[str, bytes]] = {}
     for p in planner_ids:
-        if p not in known:
-            raise InputError(f"`{p}` is not a built-in planner ({', '.join(known)})")
+        if p in known:
+            continue
+        path = Path(p)
+        if path.suffix != ".py" or not path.is_file():
+            raise InputError(f"`{p}` is neither a built-in planner ({', '.join(known)}) nor a Python planner file (.py)")
+        files[p] = (path.name, path.read_bytes())
     tasks, texts = [], {}
     for label, kind, source, text in _episodes(episodes):
         if text is not None:
@@ -171,9 +203,11 @@ def missions(
                 for planner in planner_ids:
                     suffix = f"-fe{forecast_error:g}" if kind == "family" and forecast_error != DEFAULT_FORECAST_ERROR else ""
                     suffix += "" if check_plan else "-unchecked"
+                    name = Path(files[planner][0]).stem if planner in files else planner
                     tasks.append({
-                        "id": f"{label}-{planner}-seed{seed}-{dive or 'default'}{suffix}",
-                        "episode": label, "kind": kind, "source": source, "planner": planner, "seed": seed,
+                        "id": f"{label}-{name}-seed{seed}-{dive or 'default'}{suffix}",
+                        "episode": label, "kind": kind, "source": source, "planner": name, "seed": seed,
+                        "planner_file": files.get(planner),
                         "planner_seed": planner_seed(seed) if kind == "family" else seed,
                         "dive": dive, "forecast_error": forecast_error if kind == "family" else None,
                         "check_plan": check_plan,
@@ -400,7 +434,7 @@ def sweep(
     on_record: Callable[[Record], None] | None = None,
 ) -> Sweep:
     """Flies every mission of ``episodes`` × ``seeds`` × ``dives`` × ``planners`` (built-in
-    planner ids) not yet recorded in ``out`` and returns the sweep's records (see the module
+    planner ids, or Python planner files ``*.py``) not yet recorded in ``out`` and returns the sweep's records (see the module
     doc for ids, the directory, backends and retries). ``workers`` defaults to every core (for
     Ray, the local instance's ``num_cpus``; a cluster brings its own); ``on_record`` is called
     in the driver with each new record as it is written."""

@@ -184,3 +184,15 @@ def test_ray_retries_the_missions_of_a_killed_worker(tmp_path: Path, local_ray: 
     assert s.lost == [] and len(s) == len(serial_kill) == 120
     assert Counter(r["id"] for r in lines(tmp_path)) == Counter(list(prints(serial_kill)))
     assert prints(lines(tmp_path)) == prints(serial_kill) == prints(s)
+
+
+def test_a_python_planner_file_sweeps_to_its_run_fingerprints(tmp_path: Path) -> None:
+    from glider_range import policy
+
+    policy_file = Path(policy.__file__)
+    s = gr.sweep(["csf-seeded"], [str(policy_file), "direct"], seeds=[1, 2], dives=["fixed"], out=tmp_path / "s", backend="process", workers=2)
+    assert [r["id"] for r in s.records] == [f"csf-seeded-{p}-seed{k}-fixed" for k in (1, 2) for p in ("policy", "direct")]
+    for k in (1, 2):
+        expected = gr.run(gr.Episode.family("csf-seeded", k), planner=policy, seed=planner_seed(k), dive="fixed")
+        (record,) = [r for r in s.records if r["id"] == f"csf-seeded-policy-seed{k}-fixed"]
+        assert record["status"] == "ok" and record["fingerprint"] == expected.fingerprint
