@@ -157,6 +157,10 @@ pub struct DbdFile {
     pub sensors: Vec<Sensor>,
     /// Complete data cycles (including the skipped first one).
     pub cycles: usize,
+    /// The data ended with the `X` end tag. Real-time files as a glider sends them often
+    /// stop after the last complete cycle without it; like dbdreader, such a file is read
+    /// (and `inspect` says so). A file that stops inside a cycle is an error.
+    pub end_tag: bool,
     /// Per sensor (same order as `sensors`), the new values: (cycle, value).
     values: Vec<Vec<(usize, f64)>>,
     /// Per cycle, the time sensor's value (NaN where it was not updated).
@@ -313,16 +317,13 @@ pub fn read_dbd(file: &str, bytes: &[u8], cache: &dyn Fn(&str) -> Option<String>
     let mut values: Vec<Vec<(usize, f64)>> = vec![Vec::new(); per_cycle];
     let mut time_s = Vec::new();
     let mut cycles = 0;
-    loop {
-        let Some(&tag) = bytes.get(pos) else {
-            return Err(SlocumError::Truncated {
-                file: name(),
-                offset: pos,
-                cycles,
-            });
-        };
+    let mut end_tag = false;
+    while let Some(&tag) = bytes.get(pos) {
         match tag {
-            b'X' => break,
+            b'X' => {
+                end_tag = true;
+                break;
+            }
             b'd' => {}
             other => {
                 return Err(SlocumError::BadCycleTag {
@@ -369,6 +370,7 @@ pub fn read_dbd(file: &str, bytes: &[u8], cache: &dyn Fn(&str) -> Option<String>
         header,
         sensors,
         cycles,
+        end_tag,
         values,
         time_s,
     })
@@ -467,6 +469,11 @@ pub fn report(name: &str, bytes: &[u8], f: &DbdFile) -> crate::inspect::Report {
     .iter()
     .filter_map(|k| f.tag(k).map(|v| format!("{k}: {v}")))
     .collect();
+    if !f.end_tag {
+        notes.push(
+            "the data stop after the last complete cycle without the end tag (as real-time files often do)".into(),
+        );
+    }
     notes.push(
         "values are new samples only, first cycle skipped, NMEA positions in decimal degrees (as dbdreader)".into(),
     );
@@ -542,12 +549,12 @@ mod tests {
     }
 
     #[test]
-    fn truncated_cycle_and_missing_end_are_errors() {
+    fn a_truncated_cycle_is_an_error_and_a_missing_end_tag_is_noted() {
         let mut data = cycle(100., Some(1.0));
         data.extend(cycle(101., Some(2.5)));
         let full = file(false, &data);
-        let e = read_dbd("t.sbd", &full, &|_| None).unwrap_err();
-        assert!(matches!(e, SlocumError::Truncated { cycles: 2, .. }), "{e}");
+        let f = read_dbd("t.sbd", &full, &|_| None).unwrap();
+        assert_eq!((f.cycles, f.end_tag), (2, false), "read as dbdreader reads it");
         let e = read_dbd("t.sbd", &full[..full.len() - 3], &|_| None).unwrap_err();
         assert!(matches!(e, SlocumError::Truncated { cycles: 1, .. }), "{e}");
         let e = read_dbd("t.sbd", b"hello", &|_| None).unwrap_err();
