@@ -3,7 +3,8 @@
 # created here at pinned versions (only when missing): gliderflight 1.2.1 on a generated
 # second flight record and in calibration on the real bass_2014 record (check_flight.py,
 # with ../shared/reference/gliderflight), dbdreader 0.6.3 on real Slocum binaries
-# (check_slocum.py, with ../shared/data/glider). Neither folder is committed
+# (check_slocum.py, with ../shared/data/glider) and again on the dive segments the field audit
+# finds (check_audit.py). Neither folder is committed
 # (scripts/shared-data.sh finds them); a check whose folder is missing is skipped with a
 # message, or fails when GLIDER_REQUIRE_SHARED_DATA=1. netCDF4-python reads the sealed planner
 # view's NetCDF copy (check_view_netcdf.py); NumPy and SciPy the benchmark's statistics
@@ -29,4 +30,7 @@ if shared_or_skip "tests/gliderflight/check_flight.py" "$SHARED_REFERENCE/glider
 fi
 if shared_or_skip "tests/gliderflight/check_slocum.py" "$SHARED_DATA/glider/bass-20150407T1300"; then
   "$venv/bin/python" tests/gliderflight/check_slocum.py "$bin" "$SHARED_DATA/glider"
+fi
+if shared_or_skip "tests/gliderflight/check_audit.py" "$SHARED_DATA/glider/maria997"; then
+  "$venv/bin/python" tests/gliderflight/check_audit.py "$bin" "$SHARED_DATA/glider" "$work/audit"
 fi

@@ -4,6 +4,9 @@
 //! file only names the commands and dispatches. Names taken from a fixed list (planners,
 //! dive presets, flight tiers) are parsed by `choices`, from the core's own lists.
 
+mod audit;
+mod audit_html;
+mod audit_tracks;
 mod batch;
 mod bench;
 mod choices;
@@ -100,6 +103,10 @@ enum Command {
     /// Write one self-contained HTML report (tables, forest plots, skill against distance,
     /// who ranks first) of a bench output folder; it opens offline.
     Report(report::ReportArgs),
+    /// Replay real glider dives (Slocum binaries, or fix CSVs) in the engine and measure
+    /// how far the predicted surfacings land from the real ones under no current,
+    /// persistence and a current file; write audit.json, audit.csv and audit.html.
+    Audit(Box<audit::AuditArgs>),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.
     Compare(verify::CompareArgs),
@@ -225,5 +232,6 @@ fn run(command: Command) -> Result<()> {
         Command::PlannerView(args) => planner_view::planner_view(&args),
         Command::PilotFiles(args) => pilot_files::pilot_files(&args),
         Command::Report(args) => report::report(&args),
+        Command::Audit(args) => audit::audit(&args),
     }
 }

@@ -25,6 +25,7 @@ pub mod builtin;
 pub mod bundle;
 pub mod cf;
 pub mod comparison;
+pub mod deployment;
 pub mod flight_csv;
 pub mod geotiff;
 pub mod import;

@@ -12,6 +12,7 @@ pub mod comparison;
 pub mod episode;
 pub mod experiment;
 pub mod families;
+pub mod field_audit;
 pub mod frozen;
 pub mod run;
 pub mod saturated;
