@@ -12,20 +12,19 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::foundation::grid::{Support, SupportPolicy};
-use glider_core::pipeline::field_audit::fit::{fit_count, fit_speed};
-use glider_core::pipeline::field_audit::summary::{Growth, Paired, Spread, growth, paired, spread};
-use glider_core::pipeline::field_audit::{Forcing, Ground, Hypothesis, Segment, Vehicle, replay};
+use glider_core::pipeline::field_audit::report::{
+    Audited, DeploymentAudit, FixTrack, OPEN_WATER, assemble, audit_segments, csv, fix_track,
+};
+use glider_core::pipeline::field_audit::{Forcing, Ground, Segment};
 use glider_core::pipeline::stats::Bootstrap;
-use glider_core::vehicle::engine::VehicleStatus;
-use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::world::currents::{CurrentField, GriddedCurrent};
 use glider_formats::Limits;
+use glider_formats::deployment::rules;
 use glider_formats::deployment::{Deployment, read_fix_csv, read_slocum_deployments};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
 use glider_formats::netcdf::NetCdf;
-use serde_json::{Value, json};
+use serde_json::Value;
 
-use crate::audit_tracks::{Audited, FixTrack, Outcome, PAIRS, VARIANTS, fix_track};
 use crate::exit::outln;
 
 /// Arguments of `audit`.
@@ -219,104 +218,6 @@ fn ground(args: &AuditArgs, d: &Deployment) -> Result<(Ground, bool)> {
     }
 }
 
-/// Replays one deployment's segments in every variant and hypothesis.
-fn audit_deployment(d: &Deployment, ground: &Ground, file: Option<&CurrentFile>) -> Result<(Vec<Audited>, Value)> {
-    let forcing = |s: &Segment, h: Hypothesis| -> Option<Forcing<'_>> {
-        match h {
-            Hypothesis::NoCurrent => Some(Forcing::None),
-            Hypothesis::Persistence => s.persistence_mps.map(Forcing::Uniform),
-            Hypothesis::File => file.and_then(|f| f.covering(s)),
-        }
-    };
-    let n_fit = fit_count(d.segments.len());
-    let fit: Vec<&Segment> = d.segments[..n_fit].iter().collect();
-    let mut fitted = [None; 3];
-    for h in Hypothesis::ALL {
-        fitted[h as usize] = fit_speed(&fit, ground, |s| forcing(s, h))?;
-    }
-    let mut out = Vec::new();
-    for (k, s) in d.segments.iter().enumerate() {
-        let role = if k < n_fit { "fit" } else { "score" };
-        let mut outcomes = [[None; 3]; 3];
-        for h in Hypothesis::ALL {
-            let Some(f) = forcing(s, h) else { continue };
-            let vehicles = [
-                Some(Vehicle {
-                    tier: FlightTier::Kinematic,
-                    speed_mps: None,
-                }),
-                Some(Vehicle {
-                    tier: FlightTier::SteadyFlight,
-                    speed_mps: None,
-                }),
-                fitted[h as usize].filter(|_| role == "score").map(|u| Vehicle {
-                    tier: FlightTier::Kinematic,
-                    speed_mps: Some(u),
-                }),
-            ];
-            for (v, vehicle) in vehicles.into_iter().enumerate() {
-                let Some(vehicle) = vehicle else { continue };
-                let r = replay(s, ground, f, vehicle)?;
-                // A field that stops covering the glider mid-dive does not apply to it.
-                if !(h == Hypothesis::File && r.status == VehicleStatus::OutOfDomain) {
-                    outcomes[v][h as usize] = Some(Outcome::from(r));
-                }
-            }
-        }
-        let replays = VARIANTS
-            .iter()
-            .enumerate()
-            .map(|(v, name)| {
-                let per: serde_json::Map<String, Value> = Hypothesis::ALL
-                    .iter()
-                    .map(|h| (h.name().to_string(), json!(outcomes[v][*h as usize])))
-                    .collect();
-                ((*name).to_string(), Value::Object(per))
-            })
-            .collect::<serde_json::Map<_, _>>();
-        out.push(Audited {
-            segment: s.clone(),
-            role,
-            duration_s: s.duration_s(),
-            outcomes,
-            replays: Value::Object(replays),
-        });
-    }
-    let fitted: serde_json::Map<String, Value> = Hypothesis::ALL
-        .iter()
-        .map(|h| (h.name().to_string(), json!(fitted[*h as usize])))
-        .collect();
-    Ok((out, Value::Object(fitted)))
-}
-
-/// The spread and growth of each variant and hypothesis, and the paired comparisons.
-fn summarise(segs: &[&Audited], boot: &Bootstrap) -> Value {
-    let mut variants = serde_json::Map::new();
-    for (v, name) in VARIANTS.iter().enumerate() {
-        let mut per = serde_json::Map::new();
-        for h in Hypothesis::ALL {
-            let errors: Vec<f64> = segs.iter().filter_map(|s| s.error_m(v, h)).collect();
-            let samples: Vec<(f64, f64)> = segs
-                .iter()
-                .filter_map(|s| Some((s.duration_s, s.error_m(v, h)?)))
-                .collect();
-            let spread: Option<Spread> = spread(&errors, boot);
-            let growth: Option<Growth> = growth(&samples, boot);
-            per.insert(h.name().into(), json!({"spread": spread, "growth": growth}));
-        }
-        let mut pairs = serde_json::Map::new();
-        for (h, base) in PAIRS {
-            let a: Vec<Option<f64>> = segs.iter().map(|s| s.error_m(v, h)).collect();
-            let b: Vec<Option<f64>> = segs.iter().map(|s| s.error_m(v, base)).collect();
-            let p: Option<Paired> = paired(&a, &b, boot);
-            pairs.insert(format!("{}-vs-{}", h.name(), base.name()), json!(p));
-        }
-        per.insert("paired".into(), Value::Object(pairs));
-        variants.insert((*name).into(), Value::Object(per));
-    }
-    Value::Object(variants)
-}
-
 /// Runs `audit`.
 pub fn audit(args: &AuditArgs) -> Result<()> {
     let (slocum, csvs) = collect(&args.paths)?;
@@ -354,38 +255,23 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} segments {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let mut all: Vec<Audited> = Vec::new();
     let mut per_deployment = Vec::new();
     let mut open_water = true;
     for d in &deployments {
         let (g, open) = ground(args, d)?;
         open_water &= open;
         bar.set_message(d.name.clone());
-        let (segs, fitted) = audit_deployment(d, &g, file.as_ref())?;
+        let covering = |s: &Segment| file.as_ref().and_then(|f| f.covering(s));
+        let (segs, fitted) = audit_segments(&d.segments, &g, &covering)?;
         bar.inc(segs.len() as u64);
-        let fit_segments: Vec<usize> = segs
-            .iter()
-            .filter(|s| s.role == "fit")
-            .map(|s| s.segment.index)
-            .collect();
-        let score_segments: Vec<usize> = segs
-            .iter()
-            .filter(|s| s.role == "score")
-            .map(|s| s.segment.index)
-            .collect();
-        let refs: Vec<&Audited> = segs.iter().collect();
-        per_deployment.push(json!({
-            "name": d.name,
-            "files": d.files.len(),
-            "fixes": d.fixes.len(),
-            "segments": segs.len(),
-            "max_depth_m": d.max_depth_m,
-            "fitted_speed_mps": fitted,
-            "fit_segments": fit_segments,
-            "score_segments": score_segments,
-            "summary": summarise(&refs, &boot),
-        }));
-        all.extend(segs);
+        per_deployment.push(DeploymentAudit {
+            name: d.name.clone(),
+            files: d.files.len(),
+            fixes: d.fixes.len(),
+            max_depth_m: d.max_depth_m,
+            segments: segs,
+            fitted_speed_mps: fitted,
+        });
     }
     bar.finish_and_clear();
     let tracks: Vec<FixTrack> = csvs
@@ -399,42 +285,23 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
             Ok(fix_track(&name, &read_fix_csv(&name, &text)?, &boot))
         })
         .collect::<Result<_>>()?;
-    let refs: Vec<&Audited> = all.iter().collect();
     let ground_note = if open_water {
-        "open water: a flat floor 100 m below each deployment's deepest sample, no land or masks (no relief given)"
+        OPEN_WATER
     } else {
         "over the relief file given"
     };
-    let report = json!({
-        "format": "glider-range-audit/1",
-        "ground": ground_note,
-        "currents_file": file.as_ref().map(|f| f.name.clone()),
-        "variants": VARIANTS,
-        "hypotheses": Hypothesis::ALL.map(Hypothesis::name),
-        "rules": {
-            "surface_m": glider_formats::deployment::SURFACE_M,
-            "dive_m": glider_formats::deployment::DIVE_M,
-            "deployment_gap_s": glider_formats::deployment::DEPLOYMENT_GAP_S,
-            "deployment_jump_m": glider_formats::deployment::DEPLOYMENT_JUMP_M,
-            "replay_dt_s": glider_core::pipeline::field_audit::REPLAY_DT_S,
-            "fit": "the kinematic speed is fitted per deployment and hypothesis on the earlier half of its segments (role fit) and scored on the later half (role score)",
-            "persistence": "the depth-averaged current reported at the surfacing before the dive (the previous dive's), never the segment's own",
-            "bootstrap": {"resamples": boot.resamples, "level": boot.level, "seed": boot.seed},
-        },
-        "deployments": per_deployment,
-        "overall": summarise(&refs, &boot),
-        "segments": all,
-        "fix_tracks": tracks,
-    });
+    let currents = file.as_ref().map(|f| f.name.as_str());
+    let report = assemble(&per_deployment, &tracks, ground_note, currents, rules(&boot), &boot);
+    let all: Vec<Audited> = per_deployment.into_iter().flat_map(|d| d.segments).collect();
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let json_text = serde_json::to_string_pretty(&report)?;
     write(&args.out.join("audit.json"), json_text.as_bytes())?;
-    write(&args.out.join("audit.csv"), crate::audit_tracks::csv(&all).as_bytes())?;
+    write(&args.out.join("audit.csv"), csv(&all).as_bytes())?;
     write(
         &args.out.join("audit.html"),
         crate::audit_html::html(&report, &all, &deployments).as_bytes(),
     )?;
-    for line in crate::audit_tracks::table(&report) {
+    for line in table(&report) {
         outln!("{line}");
     }
     outln!("wrote {}", args.out.display());
@@ -443,4 +310,58 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))
+}
+
+fn km(v: &Value) -> String {
+    v.as_f64().map_or_else(|| "-".into(), |m| format!("{:.2}", m / 1000.0))
+}
+
+/// The summary printed on standard output: per deployment and overall, the median error
+/// (km) per hypothesis of the kinematic replay and persistence's improved/worsened count.
+pub fn table(report: &Value) -> Vec<String> {
+    let mut lines = vec![format!(
+        "{:<24} {:>4} {:>8} {:>8} {:>8}  {}",
+        "deployment", "segs", "still", "persist", "file", "persistence vs still (improved/worsened)"
+    )];
+    let row = |name: &str, n: String, s: &Value| {
+        let k = &s["kinematic"];
+        let med = |h: &str| km(&k[h]["spread"]["median_m"]["estimate"]);
+        let p = &k["paired"]["persistence-vs-no-current"];
+        let pw = if p.is_null() {
+            "-".to_string()
+        } else {
+            format!("{}/{}", p["improved"], p["worsened"])
+        };
+        format!(
+            "{name:<24} {n:>4} {:>8} {:>8} {:>8}  {pw}",
+            med("no-current"),
+            med("persistence"),
+            med("file")
+        )
+    };
+    for d in report["deployments"].as_array().into_iter().flatten() {
+        lines.push(row(
+            d["name"].as_str().unwrap_or(""),
+            d["segments"].to_string(),
+            &d["summary"],
+        ));
+    }
+    let n = report["segments"].as_array().map_or(0, Vec::len);
+    lines.push(row("overall", n.to_string(), &report["overall"]));
+    lines.push("median endpoint error (km), kinematic tier, reference vehicle; audit.json has the rest".into());
+    for t in report["fix_tracks"].as_array().into_iter().flatten() {
+        let p = &t["previous_velocity_vs_stay_put"];
+        lines.push(format!(
+            "fix track {}: {} fixes, {} legs, speed over ground median {:.3} m/s; previous leg's velocity {} km vs staying put {} km (median), better on {} of {}",
+            t["name"].as_str().unwrap_or(""),
+            t["fixes"],
+            t["legs"],
+            t["speed_over_ground_mps"]["median"].as_f64().unwrap_or(f64::NAN),
+            km(&t["previous_velocity_error"]["median_m"]["estimate"]),
+            km(&t["stay_put_error"]["median_m"]["estimate"]),
+            p["improved"],
+            p["n"]
+        ));
+    }
+    lines
 }

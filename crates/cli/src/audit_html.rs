@@ -8,7 +8,7 @@ use glider_core::pipeline::field_audit::Hypothesis;
 use glider_formats::deployment::Deployment;
 use serde_json::Value;
 
-use crate::audit_tracks::Audited;
+use glider_core::pipeline::field_audit::report::Audited;
 
 const COLOURS: [&str; 3] = ["#d62728", "#1f77b4", "#2ca02c"];
 

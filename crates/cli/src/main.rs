@@ -6,7 +6,6 @@
 
 mod audit;
 mod audit_html;
-mod audit_tracks;
 mod batch;
 mod bench;
 mod choices;

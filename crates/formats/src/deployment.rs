@@ -36,6 +36,20 @@ pub const DEPLOYMENT_GAP_S: f64 = 12.0 * 3600.0;
 /// Fixes this far apart in space (m) belong to different deployments.
 pub const DEPLOYMENT_JUMP_M: f64 = 50_000.0;
 
+/// The rules this module and the replay follow, for audit.json.
+pub fn rules(boot: &glider_core::pipeline::stats::Bootstrap) -> serde_json::Value {
+    serde_json::json!({
+        "surface_m": SURFACE_M,
+        "dive_m": DIVE_M,
+        "deployment_gap_s": DEPLOYMENT_GAP_S,
+        "deployment_jump_m": DEPLOYMENT_JUMP_M,
+        "replay_dt_s": glider_core::pipeline::field_audit::REPLAY_DT_S,
+        "fit": "the kinematic speed is fitted per deployment and hypothesis on the earlier half of its segments (role fit) and scored on the later half (role score)",
+        "persistence": "the depth-averaged current reported at the surfacing before the dive (the previous dive's), never the segment's own",
+        "bootstrap": {"resamples": boot.resamples, "level": boot.level, "seed": boot.seed},
+    })
+}
+
 /// Errors reading a deployment.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DeploymentError {

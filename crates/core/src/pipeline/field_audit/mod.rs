@@ -17,6 +17,7 @@
 //! (the few minutes at the surface before the end fix are flown, not drifted).
 
 pub mod fit;
+pub mod report;
 pub mod summary;
 
 use serde::{Deserialize, Serialize};
