@@ -20,8 +20,17 @@ wasm_inputs=$({
   digest crates Cargo.toml Cargo.lock episodes tests/data/flight tests/data/gom_etopo5.nc
   rustc --version; wasm-bindgen --version; node_modules/.bin/wasm-opt --version; sha256sum "$0"
 } | sha256sum | cut -c1-64)
+source scripts/shared-data.sh
+# The field audit's built-in examples: real deployments read from ../shared/data (never
+# committed, DEVELOPERS.md); (name, flight files, caches) per example.
+audit_examples=(
+  "maria997|maria997/realtime_raw|maria997/cac|C-PROOF Slocum maria 997, Saanich Inlet BC, 2022-06-14..16"
+  "rosie713|rosie713/realtime_raw|rosie713/cac|C-PROOF Slocum rosie 713, off Calvert Island BC, 2019-06-20"
+  "bass-2016|bass-20160909T1733/binary|bass-20160909T1733/cac|USF Slocum bass, east Florida shelf, 2016-09-09..10"
+)
 page_inputs=$({
   echo "$wasm_inputs"
+  for e in "${audit_examples[@]}"; do IFS='|' read -r _ files cac _ <<<"$e"; digest "$SHARED_DATA/glider/$files" "$SHARED_DATA/glider/$cac"; done
   digest web node_modules/uplot/dist node_modules/pyodide/package.json \
     tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson
 } | sha256sum | cut -c1-64)
@@ -74,6 +83,21 @@ cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gsh
 # The guided lessons (docs/lessons.md): web/lessons/index.json lists the built-in ones.
 mkdir -p "$dist/lessons"
 cp web/lessons/*.json "$dist/lessons/"
+# Field-audit examples (docs/field-audit.md), flight files and caches only, when the
+# shared folder is there; without it the page audits dropped files only.
+mkdir -p "$dist/examples/field"
+echo "[" > "$dist/examples/field/index.json"
+sep=""
+for e in "${audit_examples[@]}"; do
+  IFS='|' read -r name files cac title <<<"$e"
+  [ -d "$SHARED_DATA/glider/$files" ] && [ -d "$SHARED_DATA/glider/$cac" ] || { echo "field-audit example $name skipped: $SHARED_DATA/glider/$files is missing"; continue; }
+  mkdir -p "$dist/examples/field/$name"
+  cp "$SHARED_DATA/glider/$files"/*.sbd "$SHARED_DATA/glider/$cac"/*.cac "$dist/examples/field/$name/"
+  list=$(cd "$dist/examples/field/$name" && ls | sort | sed 's/.*/"&"/' | paste -sd, -)
+  printf '%s{"name": "%s", "title": "%s", "files": [%s]}\n' "$sep" "$name" "$title" "$list" >> "$dist/examples/field/index.json"
+  sep=","
+done
+echo "]" >> "$dist/examples/field/index.json"
 # The service worker's cache is named after every file it may serve, so a build that
 # changes any of them (a page module, the view's wasm) replaces it, not only a new core wasm;
 # it caches every page module for offline use, listed here so the list cannot go stale.

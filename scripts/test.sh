@@ -87,6 +87,7 @@ node tests/browser/gallery.mjs
 node tests/browser/planner.mjs
 node tests/browser/report.mjs
 node tests/browser/robust.mjs
+node tests/browser/audit.mjs
 node tests/browser/view.mjs
 
 step "no golden file was rewritten (stage or commit a blessed golden before running this)"

@@ -2,7 +2,7 @@
 // the main thread. Files are read where they are, in slices: a dropped File through
 // FileReaderSync on blob.slice, a URL through synchronous HTTP Range requests (allowed in
 // workers), so a large file is never loaded whole into the tab.
-import init, { WebGeoTiff, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
+import init, { WebGeoTiff, fieldAudit, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
 
 const ready = init();
 /** @type {import("./pkg/glider_web.js").WebGeoTiff | null} */
@@ -44,6 +44,7 @@ const SLOCUM = /\.[sdte][bc]d$/i;
 
 onmessage = async (event) => {
   /** @type {{type: "inspect", file: File, caches?: File[]} | {type: "open-cog", url: string}
+   *   | {type: "field-audit", files?: File[], urls?: string[], resamples: number}
    *   | {type: "cog-window", west: number, south: number, east: number, north: number, resolution?: number}} */
   const msg = event.data;
   await ready;
@@ -60,6 +61,23 @@ onmessage = async (event) => {
       const t0 = performance.now();
       const report = JSON.parse(inspectRange(msg.file.name, msg.file.size, fileReader(msg.file)));
       postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });
+    } else if (msg.type === "field-audit") {
+      // A deployment's flight files are small (about a megabyte): read whole. Examples are
+      // fetched by URL, dropped files read from their blobs.
+      const t0 = performance.now();
+      const names = [], bytes = [];
+      for (const f of msg.files || []) {
+        names.push(f.name);
+        bytes.push(new Uint8Array(await f.arrayBuffer()));
+      }
+      for (const url of msg.urls || []) {
+        const r = await fetch(url);
+        if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
+        names.push(url.split("/").pop() ?? url);
+        bytes.push(new Uint8Array(await r.arrayBuffer()));
+      }
+      const out = JSON.parse(fieldAudit(names, bytes, msg.resamples));
+      postMessage({ type: "field-audit", report: out.report, csv: out.csv, elapsedMs: performance.now() - t0 });
     } else if (msg.type === "open-cog") {
       if (cog) cog.free();
       cog = null;

@@ -2,11 +2,13 @@
 // is loaded: it creates the science worker's client and the session store, the map, binds
 // the frame (header, tab strip, card), the map layers, the tabs (environment.js 1–3,
 // task.js 4–6, results.js and robust.js 7–8) and the 3D view to the store, and the independent "Inspect
-// files" tab (files.js, its own worker), then starts the page —
+// files" tab (files.js, its own worker) and the Validate tab's field audit (fieldaudit.js,
+// its own files-worker.js, started on first use), then starts the page —
 // restores the saved session or opens a shared link, builds it (or the default when it no
 // longer builds), and loads the coastline and the offline cache once the page is usable.
 import { $, say } from "./dom.js";
 import { addPolygon, bindEnvironment, setWindow } from "./environment.js";
+import { bindFieldAudit } from "./fieldaudit.js";
 import { bindFiles } from "./files.js";
 import { bindFrame, status } from "./frame.js";
 import { bindGallery } from "./gallery.js";
@@ -50,6 +52,7 @@ function bind() {
   bindGallery(store, map);
   bindView(store);
   bindFiles();
+  bindFieldAudit();
   bindLessons(store);
   $("map-in").addEventListener("click", () => map.zoomBy(0.8));
   $("map-out").addEventListener("click", () => map.zoomBy(1.25));

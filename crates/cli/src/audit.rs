@@ -12,15 +12,13 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::foundation::grid::{Support, SupportPolicy};
-use glider_core::pipeline::field_audit::report::{
-    Audited, DeploymentAudit, FixTrack, OPEN_WATER, assemble, audit_segments, csv, fix_track,
-};
+use glider_core::pipeline::field_audit::report::{Audited, FixTrack, OPEN_WATER, assemble, csv, fix_track};
 use glider_core::pipeline::field_audit::{Forcing, Ground, Segment};
 use glider_core::pipeline::stats::Bootstrap;
 use glider_core::world::currents::{CurrentField, GriddedCurrent};
 use glider_formats::Limits;
-use glider_formats::deployment::rules;
 use glider_formats::deployment::{Deployment, read_fix_csv, read_slocum_deployments};
+use glider_formats::deployment::{audit_deployments, rules};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
 use glider_formats::netcdf::NetCdf;
 use serde_json::Value;
@@ -197,25 +195,16 @@ fn read_deployments(args: &AuditArgs, files: &[PathBuf]) -> Result<Vec<Deploymen
 }
 
 /// The ground of one deployment: the relief file cut to it, or open water.
-fn ground(args: &AuditArgs, d: &Deployment) -> Result<(Ground, bool)> {
-    let (mut w, mut s, mut e, mut n) = (180.0f64, 90.0f64, -180.0f64, -90.0f64);
-    for f in &d.fixes {
-        (w, e) = (w.min(f.lon_deg), e.max(f.lon_deg));
-        (s, n) = (s.min(f.lat_deg), n.max(f.lat_deg));
-    }
-    // A few hundred metres of margin, so a deployment of one fix still has a box.
-    let pad = 0.005;
-    let bbox = BoundingBox::new(w - pad, s - pad, e + pad, n + pad)?;
-    match &args.bathymetry {
-        None => Ok((Ground::open_water(bbox, d.max_depth_m + 100.0)?, true)),
-        Some(path) => {
-            let (name, source) = glider_formats::source::open_path(path).map_err(anyhow::Error::msg)?;
-            let wide = BoundingBox::new(w - 0.5, s - 0.5, e + 0.5, n + 0.5)?;
-            let relief = import_relief_any(&name, source, Some(wide), &Overrides::default(), "", Limits::default())
-                .with_context(|| format!("importing relief from {}", path.display()))?;
-            Ok((Ground::over(relief.bathymetry)?, false))
-        }
-    }
+fn ground(args: &AuditArgs, d: &Deployment) -> Result<Ground> {
+    let Some(path) = &args.bathymetry else {
+        return Ok(d.open_water()?);
+    };
+    let b = d.bbox()?;
+    let (name, source) = glider_formats::source::open_path(path).map_err(anyhow::Error::msg)?;
+    let wide = BoundingBox::new(b.west_deg - 0.5, b.south_deg - 0.5, b.east_deg + 0.5, b.north_deg + 0.5)?;
+    let relief = import_relief_any(&name, source, Some(wide), &Overrides::default(), "", Limits::default())
+        .with_context(|| format!("importing relief from {}", path.display()))?;
+    Ok(Ground::over(relief.bathymetry)?)
 }
 
 /// Runs `audit`.
@@ -255,24 +244,15 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} segments {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let mut per_deployment = Vec::new();
-    let mut open_water = true;
-    for d in &deployments {
-        let (g, open) = ground(args, d)?;
-        open_water &= open;
-        bar.set_message(d.name.clone());
-        let covering = |s: &Segment| file.as_ref().and_then(|f| f.covering(s));
-        let (segs, fitted) = audit_segments(&d.segments, &g, &covering)?;
-        bar.inc(segs.len() as u64);
-        per_deployment.push(DeploymentAudit {
-            name: d.name.clone(),
-            files: d.files.len(),
-            fixes: d.fixes.len(),
-            max_depth_m: d.max_depth_m,
-            segments: segs,
-            fitted_speed_mps: fitted,
-        });
-    }
+    let grounds = deployments
+        .iter()
+        .map(|d| ground(args, d))
+        .collect::<Result<Vec<_>>>()?;
+    let covering = |s: &Segment| file.as_ref().and_then(|f| f.covering(s));
+    let per_deployment = audit_deployments(&deployments, &grounds, &covering, &mut |name, n| {
+        bar.set_message(name.to_string());
+        bar.inc(n as u64);
+    })?;
     bar.finish_and_clear();
     let tracks: Vec<FixTrack> = csvs
         .iter()
@@ -285,7 +265,7 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
             Ok(fix_track(&name, &read_fix_csv(&name, &text)?, &boot))
         })
         .collect::<Result<_>>()?;
-    let ground_note = if open_water {
+    let ground_note = if args.bathymetry.is_none() {
         OPEN_WATER
     } else {
         "over the relief file given"

@@ -22,8 +22,11 @@
 //!   glider computes it from the previous dive's displacement; the segment's own value,
 //!   reported after its end fix, is never used. None on a deployment's first segment.
 
-use glider_core::foundation::geo::GeoPoint;
-use glider_core::pipeline::field_audit::{Fix, Segment, Steering, SteeringSource, distance_m};
+use glider_core::foundation::geo::{BoundingBox, GeoError, GeoPoint};
+use glider_core::pipeline::field_audit::report::{DeploymentAudit, audit_segments};
+use glider_core::pipeline::field_audit::{
+    AuditError, Fix, Forcing, Ground, Segment, Steering, SteeringSource, distance_m,
+};
 
 use crate::slocum::{DbdFile, SlocumError, read_dbd};
 
@@ -84,6 +87,52 @@ pub struct Deployment {
     pub segments: Vec<Segment>,
     /// Deepest depth sampled (m).
     pub max_depth_m: f64,
+}
+
+impl Deployment {
+    /// The box around its fixes, a few hundred metres wider (a deployment of one fix
+    /// still has one).
+    pub fn bbox(&self) -> Result<BoundingBox, GeoError> {
+        let (mut w, mut s, mut e, mut n) = (180.0f64, 90.0f64, -180.0f64, -90.0f64);
+        for f in &self.fixes {
+            (w, e) = (w.min(f.lon_deg), e.max(f.lon_deg));
+            (s, n) = (s.min(f.lat_deg), n.max(f.lat_deg));
+        }
+        let pad = 0.005;
+        BoundingBox::new(w - pad, s - pad, e + pad, n + pad)
+    }
+
+    /// Open water for its replays: a flat floor 100 m below its deepest sample.
+    pub fn open_water(&self) -> Result<Ground, AuditError> {
+        Ground::open_water(self.bbox()?, self.max_depth_m + 100.0)
+    }
+}
+
+/// Audits deployments, each over its ground (`grounds[i]` for `deployments[i]`), with
+/// `file` giving the file hypothesis's forcing where a file covers a segment;
+/// `done(name, segments)` is told after each deployment (progress bars).
+pub fn audit_deployments<'a>(
+    deployments: &[Deployment],
+    grounds: &[Ground],
+    file: &dyn Fn(&Segment) -> Option<Forcing<'a>>,
+    done: &mut dyn FnMut(&str, usize),
+) -> Result<Vec<DeploymentAudit>, AuditError> {
+    deployments
+        .iter()
+        .zip(grounds)
+        .map(|(d, g)| {
+            let (segments, fitted_speed_mps) = audit_segments(&d.segments, g, file)?;
+            done(&d.name, segments.len());
+            Ok(DeploymentAudit {
+                name: d.name.clone(),
+                files: d.files.len(),
+                fixes: d.fixes.len(),
+                max_depth_m: d.max_depth_m,
+                segments,
+                fitted_speed_mps,
+            })
+        })
+        .collect()
 }
 
 /// A sensor merged over files: (time, value) in time order, one value per time.

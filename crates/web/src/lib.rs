@@ -13,6 +13,7 @@ use glider_core::science::environment::osse::Generators;
 use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
+mod audit;
 mod files;
 mod imports;
 mod robust;

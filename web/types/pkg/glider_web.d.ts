@@ -19,6 +19,7 @@ export function verifyBundle(name: string, bytes: Uint8Array): string;
 export function comparisonZip(a_name: string, a: Uint8Array, b_name: string, b: Uint8Array): Uint8Array;
 /** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */
 export function inspectSlocum(name: string, bytes: Uint8Array, cache_names: string[], cache_texts: string[]): string;
+export function fieldAudit(names: string[], files: Uint8Array[], resamples: number): string;
 /** `glider-range inspect --json` of a file read through `read(offset, length)`. */
 export function inspectRange(name: string, len: number, read: (offset: number, length: number) => Uint8Array, max_cells?: number): string;
 
