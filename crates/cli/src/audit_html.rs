@@ -8,7 +8,7 @@ use glider_core::pipeline::field_audit::Hypothesis;
 use glider_formats::deployment::Deployment;
 use serde_json::Value;
 
-use glider_core::pipeline::field_audit::report::Audited;
+use glider_core::pipeline::field_audit::report::{Audited, VARIANTS};
 
 const COLOURS: [&str; 3] = ["#d62728", "#1f77b4", "#2ca02c"];
 
@@ -159,7 +159,8 @@ fn summary_table(summary: &Value) -> String {
     let mut t = String::from(
         "<table><tr><th>variant</th><th>hypothesis</th><th>n</th><th>median km [95% CI]</th><th>IQR km [95% CI]</th><th>growth m/h [95% CI]</th></tr>",
     );
-    for (variant, per) in summary.as_object().into_iter().flatten() {
+    for variant in VARIANTS {
+        let per = &summary[variant];
         for h in Hypothesis::ALL {
             let s = &per[h.name()]["spread"];
             if s.is_null() {
@@ -202,6 +203,21 @@ fn summary_table(summary: &Value) -> String {
     t + "</table>"
 }
 
+/// Fitted speeds as `no-current 0.236, persistence 0.258`.
+fn fitted(v: &Value) -> String {
+    let parts: Vec<String> = v
+        .as_object()
+        .into_iter()
+        .flatten()
+        .filter_map(|(h, u)| Some(format!("{h} {:.3}", u.as_f64()?)))
+        .collect();
+    if parts.is_empty() {
+        "–".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
 /// The whole page.
 pub fn html(report: &Value, segments: &[Audited], deployments: &[Deployment]) -> String {
     let mut body = String::new();
@@ -238,7 +254,7 @@ pub fn html(report: &Value, segments: &[Audited], deployments: &[Deployment]) ->
             d.max_depth_m,
             dj["fit_segments"],
             dj["score_segments"],
-            esc(&dj["fitted_speed_mps"].to_string()),
+            esc(&fitted(&dj["fitted_speed_mps"])),
             map(&segs),
             summary_table(&dj["summary"])
         );
