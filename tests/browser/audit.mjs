@@ -31,6 +31,8 @@ try {
   await page.selectOption("#audit-example", "rosie713");
   await page.click("#audit-run-example");
   await page.waitForFunction(() => document.getElementById("audit-status").textContent.startsWith("Audited"), null, { timeout: 120_000 });
+  const took = (await page.textContent("#audit-results")).match(/Audited in (\d+) ms/)?.[1];
+  console.log(`rosie713 audited in the page in ${took} ms (6 dives, 2,000 bootstrap resamples)`);
   check(await page.locator("#audit-results svg.audit-map").count() === 1, "one deployment map drawn");
   const rows = await page.$$eval("#audit-results table.audit-summary", (t) => t.length);
   check(rows === 2, `summary tables for all deployments and for rosie_713 (${rows})`);
