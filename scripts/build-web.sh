@@ -73,6 +73,10 @@ bg="$dist/pkg/glider_web_bg.wasm"
 view_bg="$dist/pkg-view/glider_view_bg.wasm"
 bindgen_bytes=$(cat "$cache/bindgen-bytes")
 cp web/*.html web/*.js web/style.css "$dist/"
+# The Content-Security-Policy allows one inline script, the planner sandbox frame's (outside.js
+# puts sandbox.js in its srcdoc, which inherits the page's policy): by its SHA-256.
+sandbox_sha=$(openssl dgst -sha256 -binary web/sandbox.js | base64)
+sed -i "s|__SANDBOX_SHA256__|$sandbox_sha|" "$dist/index.html"
 cp web/app/*.js "$dist/app/"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
 # Pyodide (npm, pinned) for Python planners in the sandbox: the files web/app/outside.js names.

@@ -88,6 +88,7 @@ node tests/browser/planner.mjs
 node tests/browser/report.mjs
 node tests/browser/robust.mjs
 node tests/browser/audit.mjs
+node tests/browser/csp.mjs
 node tests/browser/view.mjs
 
 step "no golden file was rewritten (stage or commit a blessed golden before running this)"

@@ -564,7 +564,9 @@ try {
 
   // The flight tier: the Slocum flight model flies the same experiment in the page and the CLI.
   await page.click("#tab-mission");
-  const tierOf = () => window.gliderRange.state.session.spec.mission.fleet[0].vehicle.flight?.tier ?? "kinematic";
+  // Predicates are functions with an argument: the page's Content-Security-Policy forbids
+  // the string evaluation (eval, new Function) that shipping one function into another needs.
+  const tierIs = (tier) => (window.gliderRange.state.session.spec.mission.fleet[0].vehicle.flight?.tier ?? "kinematic") === tier;
   await page.selectOption("#m-flight", "dynamic-flight");
   check(!(await page.isDisabled("#m-pump")), "choosing a flight tier enables its pitch and pump inputs");
   // A common ±250 cm³ pump flies a 0.318 m/s yo: too slow for the 60 h horizon, which the
@@ -576,9 +578,9 @@ try {
   await page.selectOption("#m-flight", "dynamic-flight");
   await page.fill("#m-pump", "420");
   await page.click("#mission-apply");
-  await until(page, (f) => new Function(`return (${f})()`)() === "dynamic-flight"
-    || !document.getElementById("mission-error").textContent.includes("0.3183"), tierOf.toString());
-  check(await within(page, (f) => new Function(`return (${f})()`)() === "dynamic-flight", tierOf.toString()) && (await text(page, "#mission-error")) === "",
+  await until(page, (tier) => ((window.gliderRange.state.session.spec.mission.fleet[0].vehicle.flight?.tier ?? "kinematic") === tier)
+    || !document.getElementById("mission-error").textContent.includes("0.3183"), "dynamic-flight");
+  check(await within(page, tierIs, "dynamic-flight") && (await text(page, "#mission-error")) === "",
     `the flight vehicle is accepted: ${await text(page, "#mission-error")}`);
   const fpFlight = await runInPage(page);
   const pump = await page.evaluate(() => [...document.querySelectorAll("#metrics tr")].find((r) => r.textContent.includes("pump work"))?.textContent || "");
@@ -589,7 +591,7 @@ try {
   await page.click("#tab-mission");
   await page.selectOption("#m-flight", "kinematic");
   await page.click("#mission-apply");
-  await until(page, (f) => new Function(`return (${f})()`)() === "kinematic", tierOf.toString());
+  await until(page, tierIs, "kinematic");
   check((await runInPage(page)) === fp2, "back to kinematic, the edited experiment's fingerprint returns");
 
   // The reference: refused before the current experiment is scored, shown after.

@@ -166,7 +166,7 @@ export function bindFieldAudit() {
     if (e.dataTransfer?.files.length) fromFiles(e.dataTransfer.files);
   });
   const select = /** @type {HTMLSelectElement} */ ($("audit-example"));
-  fetch(new URL("../examples/field/index.json", import.meta.url))
+  const loadExamples = () => fetch(new URL("../examples/field/index.json", import.meta.url))
     .then((r) => (r.ok ? r.json() : []))
     .then((/** @type {AuditExample[]} */ list) => {
       if (!list.length) {
@@ -181,4 +181,12 @@ export function bindFieldAudit() {
       });
     })
     .catch(() => { $("audit-examples").hidden = true; });
+  // The examples' list is fetched when the view is first seen, not at start-up.
+  const seen = new IntersectionObserver((entries) => {
+    if (entries.some((e) => e.isIntersecting)) {
+      seen.disconnect();
+      loadExamples();
+    }
+  });
+  seen.observe($("audit-examples"));
 }

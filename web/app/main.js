@@ -41,6 +41,9 @@ const map = new MissionMap(canvas, {
 });
 
 function bind() {
+  // The page's forms only hold controls: Enter in a field never submits (and reloads) the page.
+  // Done here, not with onsubmit attributes, which the Content-Security-Policy forbids.
+  document.addEventListener("submit", (e) => e.preventDefault());
   bindFrame(store);
   bindMapLayers(store, map);
   bindEnvironment(store);
