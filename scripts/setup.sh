@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the build and tests need, only when missing, at pinned versions.
 # Safe to run repeatedly: on a warm machine it checks and returns in seconds.
-#   scripts/setup.sh           Rust wasm target, wasm-bindgen CLI, npm tools (binaryen's
+#   scripts/setup.sh           Rust wasm target, wasm-bindgen CLI, wasm-pack, npm tools (binaryen's
 #                              wasm-opt, playwright-core; package-lock.json pins them)
 #   scripts/setup.sh browser   also Debian's chromium
 #   (always) Mesa's Vulkan drivers (lavapipe) for the Mission View's offscreen tests
@@ -9,6 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 WASM_BINDGEN_VERSION=0.2.130 # must equal the wasm-bindgen crate in Cargo.lock
+WASM_PACK_VERSION=0.13.1
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
@@ -17,6 +18,12 @@ fi
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
   # No --locked: a dependency locked upstream is missing from this registry (TOOLCHAIN.md).
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+# `wasm-pack test --node` runs the wasm tests (scripts/test.sh); it uses the wasm-bindgen
+# above, found on PATH at the locked version, so it downloads nothing.
+if [ "$(wasm-pack --version 2>/dev/null || true)" != "wasm-pack $WASM_PACK_VERSION" ]; then
+  cargo install wasm-pack --version "$WASM_PACK_VERSION" --locked
 fi
 
 # npm tools: reinstall when any pinned version differs from what node_modules holds.

@@ -57,13 +57,11 @@ if cargo tree -p glider_core -e normal --prefix none | grep -E '^(wasm-bindgen|w
   exit 1
 fi
 
-step "glider_core tests and golden digest in wasm under node"
-CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-  cargo test -p glider_core --target wasm32-unknown-unknown --lib --tests
+step "glider_core tests and golden digest in wasm under node (wasm-pack test --node)"
+wasm-pack test --node crates/core
 
-step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens"
-CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-  cargo test -p glider_formats --target wasm32-unknown-unknown --test import_golden --test bundle_golden --test slocum_real
+step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens (wasm-pack)"
+wasm-pack test --node crates/formats --test import_golden --test bundle_golden --test slocum_real
 
 step "the page's unit tests (node --test), types (tsc --checkJs); no module cycle in the Rust crates or the page"
 node --test tests/page/
