@@ -1,6 +1,9 @@
-//! What the parsers are fuzzed with: one body per parser (NetCDF, GeoTIFF, plans, bundles), called by the `cargo fuzz`
-//! targets in `fuzz/` and by the stable mutation smoke test (`tests/tests/fuzz_smoke.rs`),
-//! so the nightly fuzzer and the ordinary test run exercise exactly the same code.
+//! What the parsers are fuzzed with, called by the `cargo fuzz` targets in `fuzz/` and by
+//! the stable mutation smoke test (`tests/tests/fuzz_smoke.rs`), so the nightly fuzzer and
+//! the ordinary test run exercise exactly the same code. Two kinds of body: one per parser,
+//! which runs only that parser and so runs fast ([`netcdf_classic`], [`netcdf4`],
+//! [`geotiff_read`], [`slocum`], [`plan`], [`bundle`], [`spec`]); and the page's whole path
+//! for a dropped file ([`netcdf`], [`geotiff`]: every importer too, slower).
 //!
 //! A body passes when it returns: every result, `Ok` or `Err`, is fine; a panic, an abort
 //! on allocation or a hang is the bug. The bodies drive the whole path a dropped file takes
@@ -15,7 +18,7 @@ use glider_formats::import::Overrides;
 use glider_formats::import::currents::import_currents;
 use glider_formats::import::raster::{Target, import_geotiff_bathymetry};
 use glider_formats::import::request::ImportRequest;
-use glider_formats::netcdf::NetCdf;
+use glider_formats::netcdf::{Decode, NetCdf};
 use glider_formats::source::BytesSource;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -71,6 +74,67 @@ pub fn plan(data: &[u8]) {
 /// An artifact bundle (zip), as the page's "Check a bundle" and `verify` read one.
 pub fn bundle(data: &[u8]) {
     let _ = glider_formats::bundle::read_bundle("fuzz.zip", data);
+}
+
+/// Every variable of an opened NetCDF read raw (no CF decoding): the parser alone.
+fn read_every_variable(data: &[u8]) {
+    let Ok(nc) = NetCdf::from_bytes("fuzz.nc", data.to_vec(), FUZZ_LIMITS) else {
+        return;
+    };
+    let _ = nc.dimensions();
+    for v in nc.variables().unwrap_or_default() {
+        let _ = nc.read(&v.path, None, Decode::Raw);
+    }
+}
+
+/// NetCDF classic, 64-bit offset and CDF-5 only (`CDF` magic): header and raw reads.
+pub fn netcdf_classic(data: &[u8]) {
+    if data.starts_with(b"CDF") {
+        read_every_variable(data);
+    }
+}
+
+/// NetCDF-4 / HDF5 only (the HDF5 signature at 0): superblock, object headers, B-trees,
+/// filters (deflate, shuffle) and raw reads.
+pub fn netcdf4(data: &[u8]) {
+    if data.starts_with(b"\x89HDF\r\n\x1a\n") {
+        read_every_variable(data);
+    }
+}
+
+/// GeoTIFF only: IFDs, tags, GeoKeys, and a window of at most 64 × 64 pixels of every
+/// level's first band (strips or tiles, any compression).
+pub fn geotiff_read(data: &[u8]) {
+    let source = Arc::new(BytesSource::new(data.to_vec()));
+    let Ok(gt) = GeoTiff::open("fuzz.tif", source, FUZZ_LIMITS) else {
+        return;
+    };
+    for (k, level) in gt.levels().to_vec().iter().enumerate() {
+        let _ = gt.read_window(k, 0, 0..level.height.min(64), 0..level.width.min(64), false);
+    }
+}
+
+/// A Slocum binary as the field audit reads it: the DBD decoder (header, sensor list,
+/// known bytes, cycles) and the deployment rules (fixes, segments, steering) on its series.
+pub fn slocum(data: &[u8]) {
+    let files = [("fuzz.sbd".to_string(), data.to_vec())];
+    let _ = glider_formats::deployment::read_slocum_deployments(&files, &|_| None);
+}
+
+/// An experiment spec (the page's `spec.json`): parsed, and if it parses, written back
+/// canonically and parsed again to the same spec (a spec survives its own round trip).
+pub fn spec(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(spec) = glider_core::pipeline::experiment::ExperimentSpec::from_json(text) else {
+        return;
+    };
+    let again = glider_core::foundation::canonical::to_canonical_json(&spec).expect("a parsed spec serialises");
+    let back = glider_core::pipeline::experiment::ExperimentSpec::from_json(&again).expect("a written spec parses");
+    assert_eq!(
+        glider_core::foundation::canonical::to_canonical_json(&back).ok(),
+        Some(again),
+        "a spec's canonical form is stable"
+    );
 }
 
 /// Values that make headers lie: zero, all ones, sign bits, and sizes near 2^31, 2^32, 2^40.

@@ -105,6 +105,49 @@ fn geotiff_parser_survives_real_files_and_their_mutants_within_the_allocation_bo
 }
 
 #[test]
+fn the_single_parser_bodies_survive_the_corpus_and_its_mutants() {
+    let (nc, _) = seeds_with("nc");
+    let classic: Vec<_> = nc.iter().filter(|(_, b)| b.starts_with(b"CDF")).cloned().collect();
+    let hdf5: Vec<_> = nc.iter().filter(|(_, b)| b.starts_with(b"\x89HDF")).cloned().collect();
+    assert!(
+        !classic.is_empty() && !hdf5.is_empty(),
+        "both NetCDF families have seeds"
+    );
+    let (tif, _) = seeds_with("tif");
+    for (name, body, seeds) in [
+        ("netcdf-classic", fuzzing::netcdf_classic as fn(&[u8]), &classic),
+        ("netcdf4", fuzzing::netcdf4, &hdf5),
+        ("geotiff-read", fuzzing::geotiff_read, &tif),
+    ] {
+        let (cases, worst) = run_corpus(body, seeds);
+        eprintln!("{name}: {cases} cases, worst peak {worst} bytes");
+    }
+}
+
+#[test]
+fn the_slocum_reader_survives_real_binaries_and_their_mutants() {
+    let Some(dir) = glider_testdata::shared("glider/bass-20150407T1300") else {
+        return;
+    };
+    // Files whose sensor list is inline, so mutants reach the data cycles without a cache.
+    let seeds: Vec<(String, Vec<u8>)> = ["usf-bass-2014-048-1-0.sbd", "usf-bass-2014-048-1-0.tbd"]
+        .iter()
+        .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
+        .collect();
+    let (cases, worst) = run_corpus(fuzzing::slocum, &seeds);
+    eprintln!("slocum: {cases} cases, worst peak {worst} bytes");
+}
+
+#[test]
+fn the_spec_reader_survives_a_real_spec_and_its_mutants() {
+    let spec = glider_core::pipeline::experiment::ExperimentSpec::from_pack(glider_tests::csf().pack());
+    let text = glider_core::foundation::canonical::to_canonical_json(&spec).unwrap();
+    fuzzing::spec(text.as_bytes());
+    let (cases, _) = run_corpus(fuzzing::spec, &[("spec.json".into(), text.into_bytes())]);
+    assert_eq!(cases, 25);
+}
+
+#[test]
 fn plan_readers_survive_plan_files_and_their_mutants() {
     let mut seeds: Vec<(String, Vec<u8>)> = ["two_gliders.geojson", "two_gliders.csv"]
         .iter()
@@ -150,7 +193,11 @@ fn committed_fuzz_findings_stay_fixed() {
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         let body: fn(&[u8]) = match name.split('-').next() {
             Some("netcdf") => fuzzing::netcdf,
+            Some("netcdf4") => fuzzing::netcdf4,
+            Some("classic") => fuzzing::netcdf_classic,
             Some("geotiff") => fuzzing::geotiff,
+            Some("slocum") => fuzzing::slocum,
+            Some("spec") => fuzzing::spec,
             Some("plan") => fuzzing::plan,
             Some("bundle") => fuzzing::bundle,
             _ => panic!("{name}: name it after its fuzz target"),

@@ -1,0 +1,4 @@
+//! libFuzzer target: `glider_tests::fuzzing::netcdf_classic` on arbitrary bytes (one parser only).
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| glider_tests::fuzzing::netcdf_classic(data));
