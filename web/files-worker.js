@@ -2,6 +2,7 @@
 // the main thread. Files are read where they are, in slices: a dropped File through
 // FileReaderSync on blob.slice, a URL through synchronous HTTP Range requests (allowed in
 // workers), so a large file is never loaded whole into the tab.
+import { httpLength, httpReader } from "./app/http.js";
 import init, { WebGeoTiff, fieldAudit, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
 
 const ready = init();
@@ -10,34 +11,12 @@ let cog = null;
 
 const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e);
 
-/** @typedef {(offset: number, length: number) => Uint8Array} RangeReader */
+/** @typedef {import("./app/http.js").RangeReader} RangeReader */
 
 /** @returns {RangeReader} */
 function fileReader(/** @type {File} */ file) {
   const frs = new FileReaderSync();
   return (offset, length) => new Uint8Array(frs.readAsArrayBuffer(file.slice(offset, offset + length)));
-}
-
-/** @returns {RangeReader} */
-function httpReader(/** @type {string} */ url) {
-  return (offset, length) => {
-    const xhr = new XMLHttpRequest();
-    xhr.open("GET", url, false);
-    xhr.responseType = "arraybuffer";
-    xhr.setRequestHeader("Range", `bytes=${offset}-${offset + length - 1}`);
-    xhr.send();
-    if (xhr.status !== 206) throw new Error(`${url}: the server answered ${xhr.status} to a range request (it must support HTTP Range)`);
-    return new Uint8Array(xhr.response);
-  };
-}
-
-function httpLength(/** @type {string} */ url) {
-  const xhr = new XMLHttpRequest();
-  xhr.open("HEAD", url, false);
-  xhr.send();
-  const len = Number(xhr.getResponseHeader("content-length"));
-  if (xhr.status !== 200 || !Number.isFinite(len)) throw new Error(`${url}: HEAD gave status ${xhr.status} and no length`);
-  return len;
 }
 
 const SLOCUM = /\.[sdte][bc]d$/i;

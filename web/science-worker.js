@@ -7,6 +7,7 @@
 // A request with another protocol version is answered with an error naming both. The
 // page cancels a long request by terminating this worker and starting a fresh one, the
 // only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
+import { httpLength, httpReader } from "./app/http.js";
 import init, { WebStudio, comparisonZip, current_generators, planners, science_generators, verifyBundle } from "./pkg/glider_web.js";
 
 export const PROTOCOL = 1;
@@ -15,7 +16,7 @@ export const PROTOCOL = 1;
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
  *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
- *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
+ *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array}, url: string,
  *   name: string, version: string, plans: string, code: string, answers: string,
  *   family: string, planners: string[], forecastError: number, rows: unknown[], baseline: string, resamples: number, bootstrapSeed: number}} Args  every op's arguments, by name */
 
@@ -144,6 +145,8 @@ const OPS = {
   // Each run of a batch comes back whole, so the gallery can show its track and bundle.
   batch: ({ specs }, id) => specs.map((spec, k) => runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length)),
   importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
+  importReliefUrl: ({ url, spec }) =>
+    JSON.parse(core().import_relief_range(url.split("/").pop() ?? url, httpLength(url), httpReader(url), spec)),
   importCurrents: ({ file, spec, vFile }) =>
     JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
   importScience: ({ file, spec, role }) => JSON.parse(core().import_science(file.name, read(file), spec, role)),

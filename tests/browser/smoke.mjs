@@ -1,6 +1,7 @@
 // The page's file tools and benchmarks in Debian's headless Chromium: a dropped NetCDF-4
 // file is inspected with netCDF-C's statistics, a truncated one is refused by name, a COG
-// window is read by HTTP range requests without downloading the file, the 54-mission
+// window is read by HTTP range requests without downloading the file (in Inspect files, and
+// as the relief of the Bathymetry tab from its URL), the 54-mission
 // benchmark over a pool of page workers gives the golden list, and the site works from a
 // sub-path. The guided tabs are walked by walk.mjs. Writes target/browser/smoke-*.png.
 import { readFile, mkdir, writeFile } from "node:fs/promises";
@@ -68,6 +69,19 @@ try {
   const [, cols, rows] = summary.match(/^(\d+)×(\d+) nodes/).map(Number);
   check(cols >= 361 && cols <= 365 && rows >= 241 && rows <= 245 && fetched < total / 4, `a 3°×2° window reads ${fetched} of ${total} bytes: ${summary}`);
   await page.screenshot({ path: join(root, "target/browser/smoke-data.png"), fullPage: true });
+
+  // The Bathymetry tab takes the same COG by URL and cuts the mission window from it.
+  await page.getByRole("tab", { name: "1 Bathymetry" }).click();
+  await page.click("#relief-url-read");
+  await page.waitForFunction(() => /fetched \d+ of/.test(document.getElementById("relief-url-info").textContent)
+    || document.getElementById("bathymetry-error").textContent, null, { timeout: 120_000 });
+  const relief = await page.textContent("#relief-url-info");
+  const got = relief.match(/fetched (\d+) of (\d+) bytes in (\d+) range requests/)?.slice(1).map(Number) ?? [];
+  const source = await page.evaluate(() => JSON.stringify(window.gliderRange.state.session.spec.region.relief?.provenance ?? null));
+  check(got.length === 3 && got[0] < got[1] / 4 && source.includes("gom_cog_large.tif"),
+    `a COG URL in the Bathymetry tab becomes the relief, its mission window read by range requests: ${relief} ${await page.textContent("#bathymetry-error")}`);
+  await page.waitForTimeout(2000);
+  await page.screenshot({ path: join(root, "target/browser/smoke-relief-url.png"), fullPage: false });
 
   // The 54-mission benchmark split over a pool of two page workers gives the golden list.
   const benchPage = await browser.newPage();

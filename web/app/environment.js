@@ -122,6 +122,24 @@ function bindBathymetry(/** @type {Store} */ store) {
     const got = await dropped(store, "relief-file", "bathymetry-error", "importRelief");
     if (got) commitIn(store, (s) => { s.region.relief = got[1].relief; }, "bathymetry-error", "relief");
   });
+  $("relief-url-read").addEventListener("click", async () => {
+    const url = new URL(value("relief-url"), location.href).href;
+    say("bathymetry-error", "");
+    say("relief-url-info", `Reading the mission window from ${url}…`);
+    try {
+      const got = await store.client.request("importReliefUrl", { url, spec: store.specText() });
+      if (await commitIn(store, (s) => { s.region.relief = got.relief; }, "bathymetry-error", "relief")) {
+        const g = got.geometry;
+        say("relief-url-info", `${g.lon.len}×${g.lat.len} nodes at ${Number(g.lon.step.toPrecision(3))}° for the mission window: fetched ${got.bytes_fetched} of ` +
+          `${got.file_bytes} bytes in ${got.requests} range requests.`);
+      } else {
+        say("relief-url-info", "");
+      }
+    } catch (e) {
+      say("relief-url-info", "");
+      say("bathymetry-error", `${url} was not read: ${e instanceof Error ? e.message : e}. Nothing was changed.`);
+    }
+  });
   $("relief-reset").addEventListener("click", () => commitIn(store, (s) => { delete s.region.relief; }, "bathymetry-error", "relief"));
 }
 

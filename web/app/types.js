@@ -304,6 +304,7 @@
  * @property {OceanRow[]} robustOcean
  * @property {Stats} compareRows
  * @property {ImportedRelief} importRelief
+ * @property {ImportedRelief & {bytes_fetched: number, requests: number, file_bytes: number}} importReliefUrl  a COG's mission window, read by range requests
  * @property {ImportedCurrents} importCurrents
  * @property {ImportedScience} importScience
  * @property {FleetPlan} importPlan

@@ -30,14 +30,14 @@ thread_local! {
 }
 
 /// A byte source backed by a JS reader function.
-struct JsRangeSource {
+pub(crate) struct JsRangeSource {
     id: u32,
     len: u64,
     remote: bool,
 }
 
 impl JsRangeSource {
-    fn source(len: f64, read: js_sys::Function, remote: bool) -> Result<Source, JsError> {
+    pub(crate) fn source(len: f64, read: js_sys::Function, remote: bool) -> Result<Source, JsError> {
         if !(len.is_finite() && len >= 0.0 && len <= 2f64.powi(53)) {
             return Err(js(format!("file length {len} is not a byte count")));
         }

@@ -61,6 +61,44 @@ impl WebStudio {
         .to_string())
     }
 
+    /// Imports relief from a Cloud-Optimized GeoTIFF on a web server (GEBCO and others
+    /// publish relief this way), read through `read(offset, length)`, which the worker
+    /// answers with synchronous HTTP `Range` requests: only the spec's window is fetched, at
+    /// the coarsest overview no coarser than the spec's grid. `{relief, geometry,
+    /// bytes_fetched, requests, file_bytes}` as JSON, `relief` ready for `region.relief`.
+    pub fn import_relief_range(
+        &self,
+        name: &str,
+        len: f64,
+        read: js_sys::Function,
+        spec: &str,
+    ) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let counted = std::sync::Arc::new(glider_formats::source::CountingSource::new(
+            crate::files::JsRangeSource::source(len, read, true)?,
+        ));
+        let tiff = glider_formats::geotiff::GeoTiff::open(name, counted.clone(), Limits::default()).map_err(js)?;
+        let target = glider_formats::import::raster::Target::Native {
+            bbox: Some(spec.region.domain),
+            resolution_deg: Some(spec.region.resolution_deg),
+        };
+        let b = glider_formats::import::raster::import_geotiff_bathymetry(
+            &tiff,
+            target,
+            &Default::default(),
+            "read from a URL in the page",
+        )
+        .map_err(js)?;
+        Ok(json!({
+            "geometry": b.bathymetry.geometry(),
+            "relief": b.bathymetry,
+            "bytes_fetched": counted.bytes_read(),
+            "requests": counted.requests(),
+            "file_bytes": glider_formats::source::RangeSource::len(&*counted),
+        })
+        .to_string())
+    }
+
     /// Imports currents from a dropped NetCDF/HDF5 file — regular grids (CF, HYCOM/RTOFS,
     /// Copernicus, GlobCurrent), ROMS/CROCO or NEMO, as `glider-range episode import`
     /// reads them — cut to the spec's window and horizon, curvilinear models regridded

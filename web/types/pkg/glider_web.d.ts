@@ -44,6 +44,7 @@ export class WebStudio implements Freeable {
   current_preset(kind: string, spec: string): string;
   build(spec: string): WebExperiment;
   import_relief(name: string, bytes: Uint8Array): string;
+  import_relief_range(name: string, len: number, read: (offset: number, length: number) => Uint8Array, spec: string): string;
   /** `v_name`/`v_bytes`: the NEMO V-point file, when u and v are in two files. */
   import_currents(name: string, bytes: Uint8Array, spec: string, v_name: string | null, v_bytes: Uint8Array | null): string;
   import_science(name: string, bytes: Uint8Array, spec: string, role: string): string;
