@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -455,6 +456,8 @@ def sweep(
     meta = {"glider_range_sweep": 1, "backend": backend, "artifacts": artifacts, "missions": order}
     (directory / "sweep.json").write_text(json.dumps(meta, indent=1) + "\n", encoding="utf-8")
     ran: list[str] = []
+    # A progress line on a terminal's stderr only: logs and notebooks stay quiet.
+    tty = sys.stderr.isatty()
     with (directory / RESULTS).open("a", encoding="utf-8") as results:
 
         def done(out: Record) -> None:
@@ -462,6 +465,8 @@ def sweep(
             if out["files"] is not None:
                 _write_artifacts(directory, record["id"], out["files"])
             ran.append(record["id"])
+            if tty:
+                print(f"\r{len(ran)}/{len(todo)} missions flown", end="\n" if len(ran) == len(todo) else "", file=sys.stderr, flush=True)
             if record["id"] in records:  # flown again only for its missing artifacts
                 return
             records[record["id"]] = record

@@ -241,13 +241,18 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
     pack.id.clone_from(&args.id);
     pack.title = format!("{} with imported data", pack.title);
     let limits = Limits::default();
+    // A spinner naming the step, drawn only when stderr is a terminal (indicatif's default).
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
     if let Some(path) = &args.bathymetry {
+        spinner.set_message(format!("importing bathymetry from {}", path.display()));
         let (name, source) = glider_formats::source::open_path(path).map_err(anyhow::Error::msg)?;
         let imported = import_relief_any(&name, source, Some(pack.domain), &args.overrides(), &args.notes, limits)?;
         describe("bathymetry", path, &imported.detected, &mut lines);
         pack.bathymetry = imported.bathymetry;
     }
     if let Some(path) = &args.currents {
+        spinner.set_message(format!("importing currents from {}", path.display()));
         let epoch = epoch(args, &pack)?;
         let req = ImportRequest::for_mission(
             pack.domain,
@@ -277,9 +282,12 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         };
     }
     if args.reference.is_some() || args.prior.is_some() || args.uncertainty.is_some() || args.sampling_value.is_some() {
+        spinner.set_message("importing the science fields");
         import_environment(args, &mut pack, &mut lines)?;
     }
+    spinner.set_message("checking and compiling the episode");
     let episode = Episode::from_pack(pack).context("the episode with the imported data")?;
+    spinner.finish_and_clear();
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let path = args.out.join("episode.json");
     std::fs::write(&path, to_canonical_file(episode.pack())?).with_context(|| format!("writing {}", path.display()))?;
