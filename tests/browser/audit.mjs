@@ -35,13 +35,13 @@ try {
   await page.click("#audit-run-example");
   await page.waitForFunction(() => document.getElementById("audit-status").textContent.startsWith("Audited"), null, { timeout: 120_000 });
   const took = (await page.textContent("#audit-results")).match(/Audited in (\d+) ms/)?.[1];
-  console.log(`rosie713 audited in the page in ${took} ms (6 dives, 2,000 bootstrap resamples)`);
+  console.log(`rosie713 audited in the page in ${took} ms (6 dives, 10,000 bootstrap resamples)`);
   check(await page.locator("#audit-results svg.audit-map").count() === 1, "one deployment map drawn");
   const rows = await page.$$eval("#audit-results table.audit-summary", (t) => t.length);
   check(rows === 2, `summary tables for all deployments and for rosie_713 (${rows})`);
   const [download] = await Promise.all([page.waitForEvent("download"), page.click("#audit-downloads a[download='audit.csv']")]);
   const pageCsv = await readFile(await download.path(), "utf8");
-  execFileSync(cli, ["audit", join(shared, "glider/rosie713/realtime_raw"), "--out", join(out, "audit-cli"), "--resamples", "2000"], { stdio: "pipe" });
+  execFileSync(cli, ["audit", join(shared, "glider/rosie713/realtime_raw"), "--out", join(out, "audit-cli")], { stdio: "pipe" });
   const cliCsv = await readFile(join(out, "audit-cli/audit.csv"), "utf8");
   check(pageCsv === cliCsv && pageCsv.split("\n").length === 8,
     `the page's audit.csv is the CLI's, byte for byte (${pageCsv.split("\n").length - 2} segments)`);

@@ -1,12 +1,16 @@
 """Cross-check the dive segments `glider-range audit` finds in the real Slocum deployments
 (../shared/data/glider, not committed) against an independent decode with dbdreader 0.6.3
-(PyPI): the same rules (docs/field-audit.md) written again on dbdreader's MultiDBD, and per
-deployment the count of segments and each segment's start and end fix (time to 1 ms,
-position to 1e-9 degrees) must agree.
+(PyPI): the rules of docs/field-audit.md written again on dbdreader's MultiDBD, and per
+deployment the count of segments, each segment's start and end fix (time to 1 ms, position
+to 1e-6 degrees), its steering source and its persistence current (the last m_water_vx/vy
+logged after the previous segment's end fix and before the dive's last deep sample; to
+the 1e-3 m/s audit.csv prints) must agree.
 
 Usage: check_audit.py GLIDER_RANGE_BINARY SHARED_GLIDER_DIR WORK_DIR
 """
+import contextlib
 import csv
+import io
 import glob
 import math
 import subprocess
@@ -29,7 +33,9 @@ DEPLOYMENTS = [
 
 def raw(m, name):
     try:
-        t, v = m.get(name)
+        # dbdreader prints a line for each file that lacks the sensor.
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            t, v = m.get(name)
     except dbdreader.DbdError:
         return np.array([]), np.array([])
     t, idx = np.unique(t, return_index=True)
@@ -55,22 +61,52 @@ def expected_segments(folder, cac):
         if not (-90 <= la <= 90 and -180 <= lo <= 180):
             continue
         k = np.searchsorted(td, t, side="right")
-        if k > 0 and d[k - 1] >= SURFACE_M:
+        if k == 0 or d[k - 1] < SURFACE_M:
+            fixes.append((t, la, lo))
             continue
-        fixes.append((t, la, lo))
+        # Logged at depth: the same position again is no fix; a new one is the surfacing's
+        # last fix logged late, timed at the last surface sample before it.
+        if fixes and fixes[-1][1] == la and fixes[-1][2] == lo:
+            continue
+        shallow = np.nonzero(d[:k] < SURFACE_M)[0]
+        if shallow.size and (not fixes or td[shallow[-1]] > fixes[-1][0]):
+            fixes.append((td[shallow[-1]], la, lo))
     groups = []
     for f in fixes:
         if not groups or f[0] - groups[-1][-1][0] > GAP_S or haversine_m(groups[-1][-1], f) > JUMP_M:
             groups.append([f])
         else:
             groups[-1].append(f)
+    tw, vx = raw(m, "m_water_vx")
+    twy, vy = raw(m, "m_water_vy")
+    wt, wa, wb = np.intersect1d(tw, twy, return_indices=True)
+    water = [(t, u, v) for t, u, v in zip(wt, vx[wa], vy[wb]) if math.hypot(u, v) < 3.0]
+    tla, wla = raw(m, "c_wpt_lat")
+    tlo, wlo = raw(m, "c_wpt_lon")
+    ct, ca, cb = np.intersect1d(tla, tlo, return_indices=True)
+    wpts = [(t, la, lo) for t, la, lo in zip(ct, wla[ca], wlo[cb]) if -90 <= la <= 90 and not (la == 0 and lo == 0)]
+    th, _ = raw(m, "c_heading")
     out = []
     for g in groups:
         segs = []
         for a, b in zip(g, g[1:]):
             sel = (td > a[0]) & (td < b[0]) & (d > DIVE_M)
-            if sel.any():
-                segs.append((a, b))
+            if not sel.any():
+                continue
+            first, last = td[sel][0], td[sel][-1]
+            persistence = None
+            if segs:
+                logged = [w for w in water if segs[-1][1][0] <= w[0] <= last]
+                persistence = (logged[-1][1], logged[-1][2]) if logged else None
+            # Which steering applied: a waypoint in force at the dive's start or set during it,
+            # else a commanded heading in force at its start, else the measured heading.
+            if any(w[0] <= first for w in wpts) or any(first < w[0] < last for w in wpts):
+                steering = "commanded-waypoint"
+            elif (th <= first).any():
+                steering = "commanded-heading"
+            else:
+                steering = "measured-heading"
+            segs.append((a, b, persistence, steering))
         out.append(segs)
     return out
 
@@ -98,7 +134,12 @@ for folder, cac, extra in DEPLOYMENTS:
         if len(w) != len(g):
             bad.append(f"{g[0]['deployment']}: {len(g)} segments, dbdreader {len(w)}")
             continue
-        for (a, b), r in zip(w, g):
+        for (a, b, persistence, steering), r in zip(w, g):
+            if not r["steering"].startswith(steering):
+                bad.append(f"{r['deployment']}#{r['segment']} steering: {r['steering']} vs dbdreader {steering}")
+            mine = (float(r["persistence_u_mps"]), float(r["persistence_v_mps"])) if r["persistence_u_mps"] else None
+            if (mine is None) != (persistence is None) or (mine and max(abs(mine[0] - persistence[0]), abs(mine[1] - persistence[1])) > 6e-4):
+                bad.append(f"{r['deployment']}#{r['segment']} persistence: {mine} vs dbdreader {persistence}")
             for fix, side in ((a, "start"), (b, "end")):
                 from datetime import datetime, timezone
                 t = datetime.strptime(r[f"{side}_utc"], "%Y-%m-%dT%H:%M:%S.%fZ").replace(tzinfo=timezone.utc).timestamp()

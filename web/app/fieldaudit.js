@@ -34,7 +34,7 @@ const VARIANTS = [["kinematic", "kinematic"], ["steady-flight", "steady flight"]
 /** The summary table of one deployment (or all): per variant the median error per hypothesis and the paired counts. */
 function summaryTable(/** @type {Record<string, PerVariant>} */ s) {
   // The file hypothesis needs a current file, which only the CLI takes so far.
-  const shown = HYPOTHESES.filter((h) => h !== "file" || Object.values(s).some((per) => per.file?.spread));
+  const shown = HYPOTHESES.filter((h) => h !== "file" || VARIANTS.some(([v]) => s[v]?.file?.spread));
   const rows = VARIANTS.filter(([v]) => s[v]).map(([variant, label]) => {
     const per = s[variant];
     const cells = shown.map((h) => {
@@ -45,6 +45,18 @@ function summaryTable(/** @type {Record<string, PerVariant>} */ s) {
     const pair = p ? `${p.improved} / ${p.worsened} of ${p.n}, ${km(p.median_change_m.estimate)} km` : "–";
     return `<tr><td>${esc(label)}</td>${cells.join("")}<td>${pair}</td></tr>`;
   });
+  // The reference vehicle on the fitted variant's own (later-half) segments, like for like.
+  const later = /** @type {Record<string, {kinematic_spread: Spread | null, fitted_vs_kinematic: Paired | null}> | undefined} */ (
+    /** @type {unknown} */ (s["later-half"]));
+  if (later) {
+    const cells = shown.map((h) => {
+      const k = later[h]?.kinematic_spread;
+      return `<td>${k ? `${interval(k.median_m)} <span class="muted">n=${k.n}</span>` : "–"}</td>`;
+    });
+    const f = later["no-current"]?.fitted_vs_kinematic;
+    const gain = f ? `fit vs reference (no current): ${f.improved} / ${f.worsened} of ${f.n}, ${km(f.median_change_m.estimate)} km` : "–";
+    rows.push(`<tr><td>kinematic on the later half</td>${cells.join("")}<td>${gain}</td></tr>`);
+  }
   const heads = shown.map((h) => `<th>${h.replace("-", " ")} (km)</th>`).join("");
   return `<table class="audit-summary"><thead><tr><th>variant</th>${heads}
     <th>persistence vs no current: improved / worsened, median change</th></tr></thead><tbody>${rows.join("")}</tbody></table>`;
@@ -144,7 +156,8 @@ export function bindFieldAudit() {
       };
     }
     status(`Replaying ${label}…`);
-    worker.postMessage({ type: "field-audit", ...what, resamples: 2000 });
+    // The CLI's default, so the page's audit.json is the CLI's.
+    worker.postMessage({ type: "field-audit", ...what, resamples: 10_000 });
   }
   const fromFiles = (/** @type {FileList} */ list) => {
     const files = [...list];

@@ -63,6 +63,9 @@ impl CurrentFile {
     fn open(path: &Path, epoch_unix_s: i64) -> Result<Self> {
         let nc = NetCdf::open_path(path, Limits::default()).with_context(|| format!("reading {}", path.display()))?;
         let mut req = ImportRequest::whole(epoch_unix_s);
+        // A masked cell (land, an inlet the model does not resolve) is no current known, not
+        // still water: the hypothesis then does not apply there.
+        req.missing_as_zero = false;
         req.policy = SupportPolicy {
             time: Support::Error,
             depth: Support::Clamp,

@@ -200,6 +200,25 @@ fn summary_table(summary: &Value) -> String {
             );
         }
     }
+    for h in Hypothesis::ALL {
+        let same = &summary["later-half"][h.name()];
+        let (k, p) = (&same["kinematic_spread"], &same["fitted_vs_kinematic"]);
+        if k.is_null() || p.is_null() {
+            continue;
+        }
+        let _ = write!(
+            t,
+            "<tr class=\"pair\"><td>later half</td><td colspan=\"2\">{}: fitted vs reference</td><td colspan=\"3\">reference {} km on the same {} segments; the fit improved {} · worsened {} · median paired change {} km [{}, {}]</td></tr>",
+            h.name(),
+            km(&k["median_m"]["estimate"]),
+            k["n"],
+            p["improved"],
+            p["worsened"],
+            km(&p["median_change_m"]["estimate"]),
+            km(&p["median_change_m"]["lo"]),
+            km(&p["median_change_m"]["hi"])
+        );
+    }
     t + "</table>"
 }
 

@@ -57,6 +57,25 @@ fn digest(d: &Value) -> Value {
     let mut medians = serde_json::Map::new();
     let mut pairs = serde_json::Map::new();
     for (variant, per) in s.as_object().unwrap() {
+        if variant == "later-half" {
+            for h in ["no-current", "persistence", "file"] {
+                let k = &per[h]["kinematic_spread"];
+                if !k.is_null() {
+                    medians.insert(
+                        format!("later-half-kinematic/{h}"),
+                        json!({"n": k["n"], "median_m": k["median_m"]["estimate"]}),
+                    );
+                }
+                let p = &per[h]["fitted_vs_kinematic"];
+                if !p.is_null() {
+                    pairs.insert(
+                        format!("later-half/fitted-vs-kinematic/{h}"),
+                        json!([p["improved"], p["worsened"], p["n"]]),
+                    );
+                }
+            }
+            continue;
+        }
         for h in ["no-current", "persistence", "file"] {
             let sp = &per[h]["spread"];
             if !sp.is_null() {

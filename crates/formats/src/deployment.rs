@@ -6,9 +6,10 @@
 //! decode:
 //! * sensors are merged over every flight file, in time order, as dbdreader's `MultiDBD`;
 //! * a **fix** is an `m_gps_lat`/`m_gps_lon` pair updated in the same cycle, inside
-//!   [-90, 90] × [-180, 180], taken at the surface: the last `m_depth` at or before it is
-//!   shallower than [`SURFACE_M`] (a file's first logged cycle repeats the last fix at
-//!   depth, which is not a new fix);
+//!   [-90, 90] × [-180, 180], logged at the surface (the last `m_depth` at or before it
+//!   shallower than [`SURFACE_M`]); a pair logged deeper is the same position repeated (no
+//!   fix) or the surfacing's last fix logged late in the dive's first record (a new
+//!   position), kept and timed at the last surface sample before it ([`surface_fixes`]);
 //! * fixes more than [`DEPLOYMENT_GAP_S`] or [`DEPLOYMENT_JUMP_M`] apart start a new
 //!   **deployment** (one folder may hold several, as the 2014 USF files do);
 //! * a **segment** is a pair of consecutive fixes of one deployment between which
@@ -17,10 +18,11 @@
 //! * **steering**: the commanded waypoints (`c_wpt_lat/lon` in force when the dive began,
 //!   then every change during it; (0, 0) is "none"), else the time-weighted circular mean
 //!   of `c_heading` over the dive, else the circular mean of `m_heading` samples in it;
-//! * **persistence**: the last `m_water_vx/vy` pair reported between the previous
-//!   segment's end fix and this dive's start, i.e. at the surfacing before the dive. A
-//!   glider computes it from the previous dive's displacement; the segment's own value,
-//!   reported after its end fix, is never used. None on a deployment's first segment.
+//! * **persistence**: the last `m_water_vx/vy` pair logged between the previous segment's
+//!   end fix and this dive's last sample below [`DIVE_M`]. A glider computes it at a
+//!   surfacing, from the dive before; logged during this dive (some gliders log it hourly)
+//!   it is still the previous surfacing's. The segment's own value needs its end fix and is
+//!   never used. None on a deployment's first segment.
 
 use glider_core::foundation::geo::{BoundingBox, GeoError, GeoPoint};
 use glider_core::pipeline::field_audit::report::{DeploymentAudit, audit_segments};
@@ -158,6 +160,12 @@ impl Series {
         (k > 0).then(|| self.0[k - 1])
     }
 
+    /// The time of the last sample at or before `t` whose value is below `limit`.
+    fn last_below(&self, t: f64, limit: f64) -> Option<f64> {
+        let k = self.0.partition_point(|p| p.0 <= t);
+        self.0[..k].iter().rev().find(|p| p.1 < limit).map(|p| p.0)
+    }
+
     /// Samples with `from < t < to`.
     fn between(&self, from: f64, to: f64) -> &[(f64, f64)] {
         let a = self.0.partition_point(|p| p.0 <= from);
@@ -199,6 +207,37 @@ fn circular_mean_deg(angles: impl Iterator<Item = (f64, f64)>) -> Option<f64> {
     (w > 0.0 && libm::hypot(s, c) > 1e-9).then(|| libm::atan2(s, c).to_degrees().rem_euclid(360.0))
 }
 
+/// GPS fixes from the logged `m_gps_lat/lon` pairs. A pair logged at the surface is a fix at
+/// its time. A pair logged at depth is either the last fix repeated (the same position: no
+/// fix) or the surfacing's last fix logged late, in the dive's first record (a new
+/// position): that one is kept, timed at the last surface sample before it, when the glider
+/// was still at the fix.
+fn surface_fixes(pairs: &[(f64, f64, f64)], depth: &Series) -> Vec<Fix> {
+    let mut out: Vec<Fix> = Vec::new();
+    for &(t, lat, lon) in pairs {
+        if !((-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon)) {
+            continue;
+        }
+        let fix = |t_unix_s| Fix {
+            t_unix_s,
+            lat_deg: lat,
+            lon_deg: lon,
+        };
+        if depth.at_or_before(t).is_none_or(|(_, d)| d < SURFACE_M) {
+            out.push(fix(t));
+            continue;
+        }
+        if out.last().is_some_and(|p| p.lat_deg == lat && p.lon_deg == lon) {
+            continue;
+        }
+        let surfaced = depth.last_below(t, SURFACE_M);
+        if let Some(ts) = surfaced.filter(|&ts| out.last().is_none_or(|p| ts > p.t_unix_s)) {
+            out.push(fix(ts));
+        }
+    }
+    out
+}
+
 /// The navigation sensors of one glider, merged over its flight files.
 struct Navigation {
     depth: Series,
@@ -212,19 +251,10 @@ struct Navigation {
 impl Navigation {
     fn read(files: &[DbdFile]) -> Self {
         let depth = Series::merge(files, "m_depth");
-        let fixes = pairs(&Series::merge(files, "m_gps_lat"), &Series::merge(files, "m_gps_lon"))
-            .into_iter()
-            .filter(|&(t, lat, lon)| {
-                (-90.0..=90.0).contains(&lat)
-                    && (-180.0..=180.0).contains(&lon)
-                    && depth.at_or_before(t).is_none_or(|(_, d)| d < SURFACE_M)
-            })
-            .map(|(t, lat, lon)| Fix {
-                t_unix_s: t,
-                lat_deg: lat,
-                lon_deg: lon,
-            })
-            .collect();
+        let fixes = surface_fixes(
+            &pairs(&Series::merge(files, "m_gps_lat"), &Series::merge(files, "m_gps_lon")),
+            &depth,
+        );
         let waypoints = pairs(&Series::merge(files, "c_wpt_lat"), &Series::merge(files, "c_wpt_lon"))
             .into_iter()
             .filter(|&(_, lat, lon)| (-90.0..=90.0).contains(&lat) && !(lat == 0.0 && lon == 0.0))
@@ -330,7 +360,8 @@ pub fn read_slocum_deployments(
     let mut by_glider: Vec<(String, Vec<(String, DbdFile)>)> = Vec::new();
     for (name, bytes) in flight {
         let decoded = read_dbd(name, bytes, cache)?;
-        let glider = glider_name(name);
+        // The header's own name survives renaming (8.3 names such as 00410000.sbd).
+        let glider = glider_name(decoded.tag("full_filename").unwrap_or(name));
         match by_glider.iter_mut().find(|(g, _)| *g == glider) {
             Some((_, v)) => v.push((name.clone(), decoded)),
             None => by_glider.push((glider, vec![(name.clone(), decoded)])),
@@ -410,7 +441,7 @@ fn segments(name: &str, fixes: &[Fix], nav: &Navigation) -> Vec<Segment> {
         };
         let persistence_mps = out
             .last()
-            .and_then(|prev: &Segment| nav.reported(prev.end.t_unix_s, first.0));
+            .and_then(|prev: &Segment| nav.reported(prev.end.t_unix_s, last.0));
         out.push(Segment {
             deployment: name.to_string(),
             index: out.len(),

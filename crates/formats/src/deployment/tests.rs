@@ -98,8 +98,14 @@ fn segments_need_a_dive_and_persistence_is_the_previous_report() {
         (500.0, 0.0),
     ]);
     n.m_heading = series(&[(50.0, 1.0), (200.0, 1.0), (400.0, 1.0)]);
-    // Reported at 105 (the first dive's), at 320 (the second's), at 510 (the third's own).
-    n.water = vec![(105.0, 0.1, 0.0), (320.0, 0.2, 0.0), (510.0, 0.3, 0.0)];
+    // Reported at 105 (after the first dive), at 180 (logged mid-dive: a value from a
+    // surfacing, never from this dive), at 320 (after the second), at 510 (the third's own).
+    n.water = vec![
+        (105.0, 0.1, 0.0),
+        (180.0, 0.15, 0.0),
+        (320.0, 0.2, 0.0),
+        (510.0, 0.3, 0.0),
+    ];
     let fixes = [
         fix(0.0, 48.6),
         fix(100.0, 48.61),
@@ -114,7 +120,11 @@ fn segments_need_a_dive_and_persistence_is_the_previous_report() {
         (120.0, 310.0, 200.0)
     );
     assert_eq!(s[0].persistence_mps, None, "a deployment's first segment has none");
-    assert_eq!(s[1].persistence_mps, Some([0.1, 0.0]));
+    assert_eq!(
+        s[1].persistence_mps,
+        Some([0.15, 0.0]),
+        "the last logged before the dive's last deep sample"
+    );
     assert_eq!(s[2].persistence_mps, Some([0.2, 0.0]), "never the segment's own (0.3)");
     assert_eq!(s[1].max_depth_m, 30.0);
 }
@@ -154,4 +164,28 @@ fn science_files_alone_are_refused_by_name() {
     assert_eq!(e, DeploymentError::NoFlightFiles(1));
     let e = read_slocum_deployments(&[("a.sbd".into(), b"junk".to_vec())], &|_| None).unwrap_err();
     assert!(matches!(e, DeploymentError::Slocum(SlocumError::NotDbd { .. })), "{e}");
+}
+
+#[test]
+fn a_fix_logged_at_depth_is_a_repeat_or_the_surfacing_logged_late() {
+    let depth = series(&[
+        (0.0, 0.0),
+        (50.0, 0.3),
+        (100.0, 0.1),
+        (160.0, 8.0),
+        (400.0, 0.2),
+        (460.0, 12.0),
+    ]);
+    let pairs = [
+        (10.0, 48.60, -123.5),
+        // Logged at 8 m with a new position: the fix taken before the dive, timed at 100 s.
+        (160.0, 48.61, -123.5),
+        (400.0, 48.62, -123.5),
+        // Logged at 12 m repeating the last position: no fix.
+        (460.0, 48.62, -123.5),
+        (470.0, 95.0, -123.5),
+    ];
+    let f = surface_fixes(&pairs, &depth);
+    let got: Vec<(f64, f64)> = f.iter().map(|x| (x.t_unix_s, x.lat_deg)).collect();
+    assert_eq!(got, vec![(10.0, 48.60), (100.0, 48.61), (400.0, 48.62)]);
 }

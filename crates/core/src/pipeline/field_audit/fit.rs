@@ -6,8 +6,11 @@
 //! too slow and too fast both miss along track).
 
 use super::{AuditError, Forcing, Ground, Segment, Vehicle, replay};
+use crate::vehicle::engine::VehicleStatus;
 use crate::vehicle::flight::vehicle::FlightTier;
 
+/// Fewest fit segments a speed is fitted on; with fewer, the hypothesis has no fitted variant.
+pub const MIN_FIT_SEGMENTS: usize = 3;
 /// Speeds searched (m/s).
 pub const SPEED_RANGE_MPS: (f64, f64) = (0.05, 1.0);
 /// Golden-section iterations (the bracket shrinks to about 1e-5 m/s).
@@ -24,15 +27,15 @@ pub fn fit_count(segments: usize) -> usize {
 }
 
 /// The kinematic speed that minimises the mean error over `fit` (each with the forcing
-/// the hypothesis gives it; segments it gives none are left out). `None` when no segment
-/// is left.
+/// the hypothesis gives it; segments it gives none are left out, and so is a replay that
+/// leaves a file's support). `None` with fewer than [`MIN_FIT_SEGMENTS`] left.
 pub fn fit_speed<'a>(
     fit: &[&Segment],
     ground: &Ground,
     forcing: impl Fn(&Segment) -> Option<Forcing<'a>>,
 ) -> Result<Option<f64>, AuditError> {
     let used: Vec<(&Segment, Forcing<'a>)> = fit.iter().filter_map(|s| Some((*s, forcing(s)?))).collect();
-    if used.is_empty() {
+    if used.len() < MIN_FIT_SEGMENTS {
         return Ok(None);
     }
     let cost = |u: f64| -> Result<f64, AuditError> {
@@ -40,11 +43,15 @@ pub fn fit_speed<'a>(
             tier: FlightTier::Kinematic,
             speed_mps: Some(u),
         };
-        let mut total = 0.0;
+        let (mut total, mut n) = (0.0, 0usize);
         for (s, f) in &used {
-            total += replay(s, ground, *f, v)?.error_m;
+            let r = replay(s, ground, *f, v)?;
+            if r.status != VehicleStatus::OutOfDomain {
+                total += r.error_m;
+                n += 1;
+            }
         }
-        Ok(total / used.len() as f64)
+        Ok(if n == 0 { f64::INFINITY } else { total / n as f64 })
     };
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = SPEED_RANGE_MPS;

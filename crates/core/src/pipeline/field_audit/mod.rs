@@ -14,7 +14,8 @@
 //! The replay flies in open water unless a relief grid is given: a flat floor below the
 //! deepest sample, no masks. The glider drifts at the surface from the start fix until
 //! the dive begins, then flies yos to the segment's deepest depth until the end time
-//! (the few minutes at the surface before the end fix are flown, not drifted).
+//! (the few minutes at the surface before the end fix are flown, not drifted); past its
+//! last commanded waypoint it flies on along the last leg.
 
 pub mod fit;
 pub mod report;
@@ -279,16 +280,31 @@ impl Ground {
     }
 }
 
-/// The replay's plan: the commanded waypoints, or a point far along the held heading.
+/// The replay's plan: the commanded waypoints, then on along the last leg (a glider that
+/// reached its last known waypoint went on to one the data do not name, not nowhere); or
+/// a point far along the held heading.
 fn replay_waypoints(seg: &Segment) -> Result<Vec<GeoPoint>, AuditError> {
+    let from = seg.start.point().to_lonlat("start fix")?;
     match &seg.steering {
-        Steering::Waypoints { points } if !points.is_empty() => Ok(points.clone()),
+        Steering::Waypoints { points } if !points.is_empty() => {
+            let last = points[points.len() - 1].to_lonlat("waypoint")?;
+            let before = match points.len() {
+                1 => from,
+                n => points[n - 2].to_lonlat("waypoint")?,
+            };
+            let on = geodesic::inverse(before, last)
+                .ok()
+                .filter(|g| g.distance_m > 1.0)
+                .map(|g| geodesic::direct(last, g.azimuth2_rad, HEADING_REACH_M));
+            let mut out = points.clone();
+            out.extend(on.map(LonLat::to_geo));
+            Ok(out)
+        }
         Steering::Waypoints { .. } => Err(AuditError::BadSegment {
             segment: seg.label(),
             why: "waypoint steering with no waypoint".into(),
         }),
         Steering::Heading { heading_deg, .. } => {
-            let from = seg.start.point().to_lonlat("start fix")?;
             let to = geodesic::direct(
                 from,
                 crate::foundation::geo::rad_from_deg(*heading_deg),

@@ -304,7 +304,9 @@ pub fn audit_segments<'a>(
     Ok((out, Value::Object(fitted)))
 }
 
-/// The spread and growth of each variant and hypothesis, and the paired comparisons.
+/// The spread and growth of each variant and hypothesis, the paired comparisons, and under
+/// `later-half` the reference vehicle on the fitted variant's own segments with the fit's
+/// paired gain over it.
 pub fn summarise(segs: &[&Audited], boot: &Bootstrap) -> Value {
     let mut variants = serde_json::Map::new();
     for (v, name) in VARIANTS.iter().enumerate() {
@@ -329,6 +331,23 @@ pub fn summarise(segs: &[&Audited], boot: &Bootstrap) -> Value {
         per.insert("paired".into(), Value::Object(pairs));
         variants.insert((*name).into(), Value::Object(per));
     }
+    // The fitted variant scores the later half only: the reference vehicle on those same
+    // segments, and the fit's paired gain over it, so the two are compared like for like.
+    let later: Vec<&Audited> = segs.iter().copied().filter(|s| s.role == "score").collect();
+    let mut same = serde_json::Map::new();
+    for h in Hypothesis::ALL {
+        let reference: Vec<Option<f64>> = later.iter().map(|s| s.error_m(0, h)).collect();
+        let fitted: Vec<Option<f64>> = later.iter().map(|s| s.error_m(2, h)).collect();
+        let both: Vec<f64> = reference.iter().zip(&fitted).filter_map(|(r, f)| f.and(*r)).collect();
+        same.insert(
+            h.name().into(),
+            json!({
+                "kinematic_spread": spread(&both, boot),
+                "fitted_vs_kinematic": paired(&fitted, &reference, boot),
+            }),
+        );
+    }
+    variants.insert("later-half".into(), Value::Object(same));
     Value::Object(variants)
 }
 

@@ -127,11 +127,13 @@ fn persistence_and_file_recover_a_known_uniform_current() {
 #[test]
 fn a_held_out_fit_finds_the_speed_that_made_the_data() {
     let segs = synthetic_deployment(0.27);
-    let fit: Vec<&Segment> = segs.iter().take(2).collect();
+    let fit: Vec<&Segment> = segs.iter().take(3).collect();
     let u = fit_speed(&fit, &ground(), |_| Some(Forcing::Uniform(CURRENT)))
         .unwrap()
         .unwrap();
     assert!((u - 0.27).abs() < 1e-3, "fitted {u}");
+    let too_few = fit_speed(&fit[..2], &ground(), |_| Some(Forcing::Uniform(CURRENT))).unwrap();
+    assert_eq!(too_few, None, "two segments are too few to fit on");
 }
 
 #[test]
@@ -161,17 +163,15 @@ fn a_waypoint_switch_mid_dive_is_followed() {
         libm::hypot(x - ex, y - ey) < 30.0,
         "at ({x:.0}, {y:.0}), expected ({ex:.0}, {ey:.0})"
     );
+    // Past its last known waypoint the glider flies on along the last leg, not parks.
     let only_first = Steering::Waypoints { points: vec![first] };
-    let one = replay(
-        &segment(0, start, 4000.0, only_first),
-        &g,
-        Forcing::None,
-        kinematic(0.25),
-    )
-    .unwrap();
+    let mut s1 = segment(0, start, 4000.0, only_first);
+    s1.dive_start_unix_s = T0;
+    let one = replay(&s1, &g, Forcing::None, kinematic(0.25)).unwrap();
+    let (x1, y1) = frame.to_local(one.predicted.to_lonlat("p").unwrap());
     assert!(
-        distance_m(one.predicted, first).unwrap() < 150.0,
-        "without the switch it stays at the first"
+        libm::hypot(x1, y1 - 1000.0) < 30.0,
+        "on along the leg: ({x1:.0}, {y1:.0})"
     );
 }
 
