@@ -476,11 +476,20 @@ pub fn read_fix_csv(file: &str, text: &str) -> Result<Vec<Fix>, DeploymentError>
     for (k, text_row) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
         let line = k + 1;
         let row = split_csv(text_row);
-        if out.is_empty()
-            && columns.is_none()
-            && row.first().is_some_and(|c| c.parse::<f64>().is_err())
-            && row.len() < 9
+        // A header names its columns (TAMU's rows name none); ERDDAP's second row of units
+        // (degrees_north, UTC) follows it and is skipped.
+        let named = |c: &String| {
+            ["time", "time_utc", "timestamp", "lat", "latitude", "lat_deg"].contains(&c.to_ascii_lowercase().as_str())
+        };
+        if let Some((_, lati, _)) = columns
+            && out.is_empty()
+            && row
+                .get(lati)
+                .is_some_and(|c| c.parse::<f64>().is_err() && !c.is_empty() && c.chars().any(char::is_alphabetic))
         {
+            continue;
+        }
+        if out.is_empty() && columns.is_none() && row.iter().any(named) {
             let find = |names: &[&str]| {
                 row.iter()
                     .position(|c| names.contains(&c.to_ascii_lowercase().as_str()))
@@ -513,6 +522,7 @@ pub fn read_fix_csv(file: &str, text: &str) -> Result<Vec<Fix>, DeploymentError>
             .parse::<f64>()
             .ok()
             .or_else(|| parse_time(t))
+            .filter(|t| t.is_finite())
             .ok_or_else(|| bad(line, format!("`{t}` is not a time")))?;
         out.push(Fix {
             t_unix_s,

@@ -154,6 +154,17 @@ fn fix_csvs_read_the_tamu_layout_and_headed_files() {
         e.to_string().contains("h.csv line 2") && e.to_string().contains("not on Earth"),
         "{e}"
     );
+    let erddap = "trajectory,glider,platform,wmo,instrument,project,institution,source,time,latitude,longitude\n\
+        ,,,,,,,,UTC,degrees_north,degrees_east\n\
+        t1,ru29,p,,i,pr,in,s,2014-01-01T09:42:00Z,40.1,-72.3\n";
+    let f = read_fix_csv("e.csv", erddap).unwrap();
+    assert_eq!(
+        (f.len(), f[0].lat_deg),
+        (1, 40.1),
+        "eleven columns, the units row skipped"
+    );
+    let e = read_fix_csv("h.csv", "lat,lon,time\n29,-93,NaN\n").unwrap_err();
+    assert!(e.to_string().contains("`NaN` is not a time"), "{e}");
     let e = read_fix_csv("h.csv", "lat,lon\n").unwrap_err();
     assert!(e.to_string().contains("no time/time_utc/timestamp column"), "{e}");
 }
