@@ -9,7 +9,7 @@
 //!   [-90, 90] × [-180, 180], logged at the surface (the last `m_depth` at or before it
 //!   shallower than [`SURFACE_M`]); a pair logged deeper is the same position repeated (no
 //!   fix) or the surfacing's last fix logged late in the dive's first record (a new
-//!   position), kept and timed at the last surface sample before it ([`surface_fixes`]);
+//!   position), kept and timed at the last surface sample before it (`surface_fixes`);
 //! * fixes more than [`DEPLOYMENT_GAP_S`] or [`DEPLOYMENT_JUMP_M`] apart start a new
 //!   **deployment** (one folder may hold several, as the 2014 USF files do);
 //! * a **segment** is a pair of consecutive fixes of one deployment between which
