@@ -4,8 +4,9 @@
 //! speeds within [`TOLERANCE_M`] and [`TOLERANCE_MPS`]: the run is deterministic, the
 //! tolerance only absorbs last-bit differences between platforms). Regenerate that file
 //! with `GLIDER_AUDIT_BLESS=1 cargo test -p glider_cli --test audit`, only in a commit that
-//! says why. A uniform current written as a NetCDF file is recovered through the importer
-//! exactly as the same current given to the engine directly; bad inputs fail by name.
+//! says why. A current written as a NetCDF file (uniform in space, growing in time) gives
+//! through the importer exactly what the same field given to the engine at the same UTC
+//! times gives; bad inputs fail by name.
 //! (The segments themselves are checked against dbdreader in tests/gliderflight/check_audit.py.)
 
 use std::path::{Path, PathBuf};
@@ -19,7 +20,8 @@ use serde_json::{Value, json};
 
 const TOLERANCE_M: f64 = 0.5;
 const TOLERANCE_MPS: f64 = 1e-4;
-const CURRENT: [f64; 2] = [0.1, -0.05];
+/// The test file's northward current (m/s); the eastward one is [`EAST_AT`].
+const NORTH_MPS: f32 = -0.05;
 
 fn glider_range(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glider-range"))
@@ -168,12 +170,20 @@ fn real_deployments_match_the_committed_summary() {
     let _ = std::fs::remove_dir_all(scratch);
 }
 
-/// A uniform current on a CF grid over the rosie713 dives, times in seconds since `epoch`.
+/// Eastward current (m/s) at the file's two times: it grows through the two days, so a
+/// replay that read the file at the wrong time would land elsewhere.
+const EAST_AT: [f32; 2] = [0.1, 0.5];
+const TIMES_S: [f64; 2] = [0.0, 172_800.0];
+/// 2019-06-19T00:00:00Z, the file's epoch in the test.
+const EPOCH_UNIX_S: f64 = 1_560_902_400.0;
+
+/// A current uniform in space, eastward part growing in time, on a CF grid over the rosie713
+/// dives, times in seconds since `epoch`.
 fn uniform_current_file(epoch: &str) -> Vec<u8> {
     let lons = [-128.5, -128.4, -128.3, -128.2, -128.1];
     let lats = [51.5, 51.6, 51.7, 51.8];
     let depths = [0.0, 1000.0];
-    let times = [0.0, 172_800.0];
+    let times = TIMES_S;
     let mut b = NcFileBuilder::new();
     let dims = [
         b.add_dimension("time", 2).unwrap(),
@@ -198,17 +208,42 @@ fn uniform_current_file(epoch: &str) -> Vec<u8> {
         }
         b.write_variable(v, values[k]).unwrap();
     }
-    for (name, c) in [("u", CURRENT[0]), ("v", CURRENT[1])] {
+    let (u, v) = field_values();
+    for (name, values) in [("u", u), ("v", v)] {
         let id = b.add_variable::<f32>(name, &dims).unwrap();
         b.add_variable_attribute(id, "units", NcAttrValue::Chars("m/s".into()))
             .unwrap();
-        b.write_variable(id, &vec![c as f32; 2 * 2 * 4 * 5]).unwrap();
+        b.write_variable(id, &values).unwrap();
     }
     b.to_vec(NcWriteOptions::classic()).unwrap().1
 }
 
+/// u and v in (time, depth, lat, lon) order, time slowest.
+fn field_values() -> (Vec<f32>, Vec<f32>) {
+    let per_time = 2 * 4 * 5;
+    let u = (0..2 * per_time).map(|k| EAST_AT[k / per_time]).collect();
+    (u, vec![NORTH_MPS; 2 * per_time])
+}
+
+/// The file's field built in memory, its times counted from [`EPOCH_UNIX_S`].
+fn field_in_memory() -> glider_core::world::currents::GriddedCurrent {
+    use glider_core::foundation::grid::{Axes4, GridGeometry, PointsAxis, RegularAxis, SupportPolicy};
+    let geometry = GridGeometry {
+        lon: RegularAxis::new("lon", -128.5, 0.1, 5).unwrap(),
+        lat: RegularAxis::new("lat", 51.5, 0.1, 4).unwrap(),
+    };
+    let axes = Axes4 {
+        time_s: PointsAxis::new("time", TIMES_S.to_vec()).unwrap(),
+        depth_m: PointsAxis::new("depth", vec![0.0, 1000.0]).unwrap(),
+        geometry,
+    };
+    let (u, v) = field_values();
+    let provenance = glider_core::foundation::provenance::Provenance::generator("test", &EAST_AT);
+    glider_core::world::currents::GriddedCurrent::new(axes, u, v, SupportPolicy::default(), provenance).unwrap()
+}
+
 #[test]
-fn an_imported_uniform_current_is_the_same_current_given_to_the_engine() {
+fn an_imported_current_is_the_same_current_given_to_the_engine_at_the_same_time() {
     let Some(rosie) = glider_testdata::shared("glider/rosie713") else {
         return;
     };
@@ -219,12 +254,16 @@ fn an_imported_uniform_current_is_the_same_current_given_to_the_engine() {
     let segments = report["segments"].as_array().unwrap();
     assert_eq!(segments.len(), 6);
     let ground = Ground::open_water(BoundingBox::new(-128.35, 51.55, -128.25, 51.7).unwrap(), 244.0).unwrap();
+    let memory = field_in_memory();
     for s in segments {
         let seg: Segment = serde_json::from_value(s.clone()).unwrap();
         let direct = replay(
             &seg,
             &ground,
-            Forcing::Uniform(CURRENT),
+            Forcing::Field {
+                field: &memory,
+                epoch_unix_s: EPOCH_UNIX_S,
+            },
             Vehicle {
                 tier: FlightTier::Kinematic,
                 speed_mps: None,
