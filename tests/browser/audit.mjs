@@ -2,9 +2,11 @@
 // Slocum dives the build copies from ../shared/data) audited in the page gives the same
 // audit.csv, byte for byte, as `glider-range audit` on the same files natively (wasm and
 // native replay bit for bit), its map and tables are drawn, and a truncated file is refused
-// by name while the last audit stays shown. Screenshot: target/browser/field-audit.png.
+// by name while the last audit stays shown; pyglider's IOOS DAC profile files of the same
+// deployment, dropped, give the CLI's audit.csv too and are labelled file positions.
+// Screenshots: target/browser/field-audit.png, field-audit-dac.png.
 import { execFileSync } from "node:child_process";
-import { readFile } from "node:fs/promises";
+import { readFile, readdir } from "node:fs/promises";
 import { join } from "node:path";
 import { startStaticServer } from "../../scripts/static-server.mjs";
 import { checks, launch, workspace } from "./harness.mjs";
@@ -54,6 +56,19 @@ try {
   const status = await page.textContent("#audit-status");
   check(/rosie_713-2019-166-0-156\.sbd/.test(status) && /cache|truncated/.test(status), `a bad drop is refused by name: ${status}`);
   check(await page.textContent("#audit-results") === shown, "and the last audit stays shown");
+  // IOOS DAC profile files dropped: pyglider's profiles of the same deployment.
+  const profiles = join(shared, "glider/rosie713/L0-profiles");
+  const ncs = (await readdir(profiles)).filter((f) => f.endsWith(".nc")).sort().map((f) => join(profiles, f));
+  await page.setInputFiles("#audit-input", ncs);
+  await page.waitForFunction(() => document.getElementById("audit-status").textContent.startsWith("Audited"), null, { timeout: 120_000 });
+  const [dacDownload] = await Promise.all([page.waitForEvent("download"), page.click("#audit-downloads a[download='audit.csv']")]);
+  const dacCsv = await readFile(await dacDownload.path(), "utf8");
+  execFileSync(cli, ["audit", profiles, "--out", join(out, "audit-cli-dac")], { stdio: "pipe" });
+  check(dacCsv === await readFile(join(out, "audit-cli-dac/audit.csv"), "utf8") && dacCsv.split("\n").length === 8,
+    `${ncs.length} dropped DAC profile files give the CLI's audit.csv (${dacCsv.split("\n").length - 2} dives)`);
+  const dacShown = await page.textContent("#audit-results");
+  check(/file positions \(not GPS fixes\)/.test(dacShown) && /read as radians/.test(dacShown), "the page says the endpoints are file positions and how heading was read");
+  await page.screenshot({ path: join(out, "field-audit-dac.png"), fullPage: false });
   const errors = consoleErrors([]);
   check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
 } finally {

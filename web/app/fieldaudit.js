@@ -1,6 +1,7 @@
 // The Validate tab's "Field audit": real glider dives replayed in the engine, and how far
 // the predicted surfacings land from where the gliders surfaced (docs/field-audit.md).
-// Drop a deployment's Slocum flight files with their .cac caches (or a fix CSV), or pick a
+// Drop a deployment's Slocum flight files with their .cac caches (or IOOS DAC profile files,
+// or a fix CSV), or pick a
 // built-in example (real deployments the build copies from ../shared/data when it is
 // there). The audit runs in files-worker.js with the same code as `glider-range audit`, so
 // the numbers are the CLI's; it is started on first use and is independent of the
@@ -17,7 +18,7 @@ import { $, button, esc, input } from "./dom.js";
  * @typedef {{deployment: string, index: number, role: string, duration_s: number,
  *   start: {lat_deg: number, lon_deg: number}, end: {lat_deg: number, lon_deg: number},
  *   replays: Record<string, Record<string, Outcome>>}} AuditSegment
- * @typedef {{name: string, fixes: number, segments: number, max_depth_m: number,
+ * @typedef {{name: string, fixes: number, fix_source: string, notes: string[], segments: number, max_depth_m: number,
  *   fitted_speed_mps: Record<string, number | null>, summary: Record<string, PerVariant>}} AuditDeployment
  * @typedef {{ground: string, deployments: AuditDeployment[], overall: Record<string, PerVariant>,
  *   segments: AuditSegment[], fix_tracks: Array<Record<string, any>>}} AuditReport
@@ -117,8 +118,10 @@ function show(/** @type {AuditReport} */ r, /** @type {string} */ csv, /** @type
   for (const d of r.deployments) {
     const segs = r.segments.filter((s) => s.deployment === d.name);
     const fitted = Object.entries(d.fitted_speed_mps).filter(([, v]) => v != null).map(([h, v]) => `${h} ${Number(v).toFixed(3)}`).join(", ");
-    parts.push(`<h4>${esc(d.name)}</h4><p class="muted">${d.fixes} GPS fixes, ${d.segments} dive segments, deepest ${d.max_depth_m.toFixed(0)} m;
-      speed fitted on the earlier half (m/s): ${esc(fitted || "–")}</p><div class="audit-row">${segmentMap(segs)}${summaryTable(d.summary)}</div>`);
+    const fixes = d.fix_source === "gps" ? `${d.fixes} GPS fixes` : `${d.fixes} file positions (not GPS fixes)`;
+    const notes = d.notes.length ? `<ul class="muted">${d.notes.map((n) => `<li>${esc(n)}</li>`).join("")}</ul>` : "";
+    parts.push(`<h4>${esc(d.name)}</h4><p class="muted">${fixes}, ${d.segments} dive segments, deepest ${d.max_depth_m.toFixed(0)} m;
+      speed fitted on the earlier half (m/s): ${esc(fitted || "–")}</p>${notes}<div class="audit-row">${segmentMap(segs)}${summaryTable(d.summary)}</div>`);
   }
   for (const t of r.fix_tracks) {
     const p = t.previous_velocity_vs_stay_put;
@@ -161,8 +164,8 @@ export function bindFieldAudit() {
   }
   const fromFiles = (/** @type {FileList} */ list) => {
     const files = [...list];
-    if (!files.some((f) => /\.(sbd|dbd|tbd|ebd|csv)$/i.test(f.name))) {
-      return status("Drop Slocum flight files (.sbd or .dbd) with their .cac caches, or a fix CSV.", true);
+    if (!files.some((f) => /\.(sbd|dbd|tbd|ebd|nc|csv)$/i.test(f.name))) {
+      return status("Drop Slocum flight files (.sbd or .dbd) with their .cac caches, IOOS DAC profile files (.nc), or a fix CSV.", true);
     }
     run({ files }, `${files.length} files`);
   };

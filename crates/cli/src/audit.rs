@@ -1,11 +1,12 @@
-//! `glider-range audit`: the field audit. Real Slocum deployments are cut into dive
-//! segments (`glider_formats::deployment`), each replayed in the engine from its start
+//! `glider-range audit`: the field audit. Real Slocum deployments, or IOOS DAC profile
+//! files, are cut into dive segments (`glider_formats::deployment`), each replayed in the engine from its start
 //! fix (`glider_core::pipeline::field_audit`) at the kinematic and steady-flight tiers
 //! under no current, persistence and, with `--currents`, a current file; the report says
 //! how far the predicted surfacings land from the real ones (audit.json, audit.csv,
 //! audit.html). Surfacing-fix CSVs, which carry no heading, are summarised apart
 //! (speed over ground, one leg's displacement as a predictor of the next). docs/field-audit.md.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -17,7 +18,7 @@ use glider_core::pipeline::field_audit::{Forcing, Ground, Segment};
 use glider_core::pipeline::stats::Bootstrap;
 use glider_core::world::currents::{CurrentField, GriddedCurrent};
 use glider_formats::Limits;
-use glider_formats::deployment::{Deployment, read_fix_csv, read_slocum_deployments};
+use glider_formats::deployment::{Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments};
 use glider_formats::deployment::{audit_deployments, rules};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
 use glider_formats::netcdf::NetCdf;
@@ -29,7 +30,9 @@ use crate::exit::outln;
 #[derive(Debug, Args)]
 pub struct AuditArgs {
     /// Slocum flight files (.sbd, .dbd) or folders searched recursively for them (science
-    /// files are listed and skipped), or surfacing-fix CSVs (no heading: summarised apart).
+    /// files are listed and skipped), IOOS DAC profile files (.nc; read from a folder only
+    /// when it holds no Slocum binaries, which are the better record of the same dives), or
+    /// surfacing-fix CSVs (no heading: summarised apart).
     #[arg(required = true)]
     paths: Vec<PathBuf>,
     /// Output folder: audit.json, audit.csv, audit.html.
@@ -95,9 +98,19 @@ impl CurrentFile {
     }
 }
 
-/// Every Slocum file under the paths (sorted), and the fix CSVs named.
-fn collect(paths: &[PathBuf]) -> Result<(Vec<PathBuf>, Vec<PathBuf>)> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+/// The files an audit reads, each kind sorted.
+#[derive(Default)]
+struct Inputs {
+    slocum: Vec<PathBuf>,
+    dac: Vec<PathBuf>,
+    csvs: Vec<PathBuf>,
+}
+
+/// Every Slocum and DAC file under the paths, and the fix CSVs named. A folder's NetCDF
+/// files are read only if it holds no Slocum binaries (pyglider and GUTILS write their
+/// profiles beside the binaries they came from: the same dives twice).
+fn collect(paths: &[PathBuf]) -> Result<Inputs> {
+    fn walk(dir: &Path, slocum: &mut Vec<PathBuf>, nc: &mut Vec<PathBuf>) -> Result<()> {
         let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
             .with_context(|| format!("reading folder {}", dir.display()))?
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -105,31 +118,52 @@ fn collect(paths: &[PathBuf]) -> Result<(Vec<PathBuf>, Vec<PathBuf>)> {
         entries.sort();
         for p in entries {
             if p.is_dir() {
-                walk(&p, out)?;
+                walk(&p, slocum, nc)?;
             } else if is_slocum(&p) {
-                out.push(p);
+                slocum.push(p);
+            } else if has_extension(&p, "nc") {
+                nc.push(p);
             }
         }
         Ok(())
     }
-    let (mut slocum, mut csvs) = (Vec::new(), Vec::new());
+    let mut inputs = Inputs::default();
     for p in paths {
         if p.is_dir() {
-            walk(p, &mut slocum)?;
+            let (mut slocum, mut nc) = (Vec::new(), Vec::new());
+            walk(p, &mut slocum, &mut nc)?;
+            if slocum.is_empty() {
+                inputs.dac.append(&mut nc);
+            } else if !nc.is_empty() {
+                // A note, not output: a closed stderr must not stop the audit.
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "{}: {} NetCDF files not read: the Slocum binaries there are audited instead (name the files to audit them)",
+                    p.display(),
+                    nc.len()
+                );
+            }
+            inputs.slocum.append(&mut slocum);
         } else if is_slocum(p) {
-            slocum.push(p.clone());
-        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
-            csvs.push(p.clone());
+            inputs.slocum.push(p.clone());
+        } else if has_extension(p, "nc") {
+            inputs.dac.push(p.clone());
+        } else if has_extension(p, "csv") {
+            inputs.csvs.push(p.clone());
         } else if !p.exists() {
             bail!("{}: no such file or folder", p.display());
         } else {
             bail!(
-                "{}: not a Slocum binary (.sbd, .tbd, .dbd, .ebd) or a fix CSV; IOOS DAC profile files are not read by audit yet",
+                "{}: not a Slocum binary (.sbd, .tbd, .dbd, .ebd), an IOOS DAC profile file (.nc) or a fix CSV",
                 p.display()
             );
         }
     }
-    Ok((slocum, csvs))
+    Ok(inputs)
+}
+
+fn has_extension(p: &Path, ext: &str) -> bool {
+    p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
 }
 
 fn is_slocum(p: &Path) -> bool {
@@ -173,13 +207,9 @@ fn cache_dirs(args: &AuditArgs, files: &[PathBuf]) -> Vec<PathBuf> {
     dirs
 }
 
-fn read_deployments(args: &AuditArgs, files: &[PathBuf]) -> Result<Vec<Deployment>> {
-    let dirs = cache_dirs(args, files);
-    let cache = |crc: &str| {
-        dirs.iter()
-            .find_map(|d| std::fs::read_to_string(d.join(format!("{crc}.cac"))).ok())
-    };
-    let bytes = files
+/// Reads every file's bytes, named by its path.
+fn read_all(files: &[PathBuf]) -> Result<Vec<(String, Vec<u8>)>> {
+    files
         .iter()
         .map(|p| {
             Ok((
@@ -187,8 +217,16 @@ fn read_deployments(args: &AuditArgs, files: &[PathBuf]) -> Result<Vec<Deploymen
                 std::fs::read(p).with_context(|| format!("reading {}", p.display()))?,
             ))
         })
-        .collect::<Result<Vec<_>>>()?;
-    read_slocum_deployments(&bytes, &cache).map_err(|e| {
+        .collect()
+}
+
+fn read_deployments(args: &AuditArgs, files: &[PathBuf]) -> Result<Vec<Deployment>> {
+    let dirs = cache_dirs(args, files);
+    let cache = |crc: &str| {
+        dirs.iter()
+            .find_map(|d| std::fs::read_to_string(d.join(format!("{crc}.cac"))).ok())
+    };
+    read_slocum_deployments(&read_all(files)?, &cache).map_err(|e| {
         let hint = match &args.cache {
             Some(c) => format!("caches searched in {}", c.display()),
             None => format!("caches searched in {} folders named cac; pass --cache DIR", dirs.len()),
@@ -212,10 +250,10 @@ fn ground(args: &AuditArgs, d: &Deployment) -> Result<Ground> {
 
 /// Runs `audit`.
 pub fn audit(args: &AuditArgs) -> Result<()> {
-    let (slocum, csvs) = collect(&args.paths)?;
-    if slocum.is_empty() && csvs.is_empty() {
+    let Inputs { slocum, dac, csvs } = collect(&args.paths)?;
+    if slocum.is_empty() && dac.is_empty() && csvs.is_empty() {
         bail!(
-            "no Slocum files or fix CSVs under {}",
+            "no Slocum files, DAC profile files or fix CSVs under {}",
             args.paths
                 .iter()
                 .map(|p| p.display().to_string())
@@ -223,11 +261,14 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
                 .join(", ")
         );
     }
-    let deployments = if slocum.is_empty() {
+    let mut deployments = if slocum.is_empty() {
         Vec::new()
     } else {
         read_deployments(args, &slocum)?
     };
+    if !dac.is_empty() {
+        deployments.extend(read_dac_deployments(read_all(&dac)?).context("reading the IOOS DAC profile files")?);
+    }
     let first_t = deployments
         .iter()
         .flat_map(|d| d.fixes.first())
@@ -303,7 +344,7 @@ fn km(v: &Value) -> String {
 /// (km) per hypothesis of the kinematic replay and persistence's improved/worsened count.
 pub fn table(report: &Value) -> Vec<String> {
     let mut lines = vec![format!(
-        "{:<24} {:>4} {:>8} {:>8} {:>8}  {}",
+        "{:<28} {:>4} {:>8} {:>8} {:>8}  {}",
         "deployment", "segs", "still", "persist", "file", "persistence vs still (improved/worsened)"
     )];
     let row = |name: &str, n: String, s: &Value| {
@@ -316,7 +357,7 @@ pub fn table(report: &Value) -> Vec<String> {
             format!("{}/{}", p["improved"], p["worsened"])
         };
         format!(
-            "{name:<24} {n:>4} {:>8} {:>8} {:>8}  {pw}",
+            "{name:<28} {n:>4} {:>8} {:>8} {:>8}  {pw}",
             med("no-current"),
             med("persistence"),
             med("file")

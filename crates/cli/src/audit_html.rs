@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use glider_core::pipeline::field_audit::Hypothesis;
+use glider_core::pipeline::field_audit::{FixSource, Hypothesis};
 use glider_formats::deployment::Deployment;
 use serde_json::Value;
 
@@ -237,6 +237,15 @@ fn fitted(v: &Value) -> String {
     }
 }
 
+/// What the reader noticed, as a list.
+fn notes(notes: &[String]) -> String {
+    if notes.is_empty() {
+        return String::new();
+    }
+    let items: String = notes.iter().map(|n| format!("<li>{}</li>", esc(n))).collect();
+    format!("<ul>{items}</ul>")
+}
+
 /// The whole page.
 pub fn html(report: &Value, segments: &[Audited], deployments: &[Deployment]) -> String {
     let mut body = String::new();
@@ -266,14 +275,19 @@ pub fn html(report: &Value, segments: &[Audited], deployments: &[Deployment]) ->
         let segs: Vec<&Audited> = segments.iter().filter(|a| a.segment.deployment == d.name).collect();
         let _ = write!(
             body,
-            "<h2>{}</h2><p>{} fixes, {} segments, deepest {:.0} m; fit segments {}, scored {}; fitted speed (m/s) {}</p><div class=\"row\">{}<div>{}</div></div>",
+            "<h2>{}</h2><p>{} {}, {} segments, deepest {:.0} m; fit segments {}, scored {}; fitted speed (m/s) {}</p>{}<div class=\"row\">{}<div>{}</div></div>",
             esc(&d.name),
             d.fixes.len(),
+            match d.fix_source {
+                FixSource::Gps => "GPS fixes",
+                FixSource::FilePositions => "file positions (not GPS fixes)",
+            },
             segs.len(),
             d.max_depth_m,
             dj["fit_segments"],
             dj["score_segments"],
             esc(&fitted(&dj["fitted_speed_mps"])),
+            notes(&d.notes),
             map(&segs),
             summary_table(&dj["summary"])
         );

@@ -298,6 +298,56 @@ fn an_imported_current_is_the_same_current_given_to_the_engine_at_the_same_time(
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// pyglider's IOOS profile files of rosie713, cut from its timeseries of the same binaries
+/// (an independent decode and segmentation), give the dives the Slocum audit finds: each
+/// DAC dive lies between the Slocum segment's fixes (give or take the minute a late-logged
+/// start fix is retimed by), within a minute and a half of its
+/// dive and surfacing (the first profile file begins 11 min into the first dive), and
+/// steers within a degree and a half of the Slocum `m_heading` mean where that steered.
+#[test]
+fn dac_profile_files_give_the_dives_the_slocum_binaries_give() {
+    let Some(rosie) = glider_testdata::shared("glider/rosie713") else {
+        return;
+    };
+    let dir = scratch("dac");
+    let dac = audit(&[&rosie.join("L0-profiles")], &[], &dir.join("dac"));
+    let slocum = audit(&[&rosie], &[], &dir.join("slocum"));
+    let d = &dac["deployments"][0];
+    assert_eq!(d["fix_source"], "file-positions");
+    let notes = d["notes"].to_string();
+    assert!(notes.contains("not GPS fixes") && notes.contains("read as radians") && notes.contains("no persistence"));
+    let (a, b) = (
+        dac["segments"].as_array().unwrap(),
+        slocum["segments"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), 6);
+    assert_eq!(b.len(), 6);
+    let t = |v: &Value| v.as_f64().unwrap();
+    for (k, (s, g)) in a.iter().zip(b).enumerate() {
+        let (start, end) = (t(&s["start"]["t_unix_s"]), t(&s["end"]["t_unix_s"]));
+        assert!(
+            start >= t(&g["start"]["t_unix_s"]) - 60.0 && end <= t(&g["end"]["t_unix_s"]),
+            "dive {k}"
+        );
+        assert!(end > t(&g["end"]["t_unix_s"]) - 90.0, "dive {k}: ends {end}");
+        if k > 0 {
+            assert!(
+                (start - t(&g["dive_start_unix_s"])).abs() < 90.0,
+                "dive {k}: starts {start}"
+            );
+        }
+        assert_eq!(s["steering"]["source"], "measured-heading");
+        if g["steering"]["source"] == "measured-heading" {
+            let diff = (t(&s["steering"]["heading_deg"]) - t(&g["steering"]["heading_deg"])).abs();
+            assert!(diff < 1.5, "dive {k}: heading differs by {diff} degrees");
+        }
+        assert!(s["replays"]["kinematic"]["persistence"].is_null());
+    }
+    let csv = std::fs::read_to_string(dir.join("dac/audit.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 7, "{csv}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn a_missing_cache_and_a_truncated_file_are_named() {
     let Some(bass) = glider_testdata::shared("glider/bass-20150407T1300") else {

@@ -1,6 +1,7 @@
 //! Real glider deployments for the field audit: Slocum flight binaries (`.sbd`, `.dbd`)
 //! turned into GPS fixes and dive segments ([`glider_core::pipeline::field_audit::Segment`]),
-//! and surfacing-fix CSV tracks that carry no heading.
+//! IOOS DAC profile files likewise ([`read_dac_deployments`], whose rules are its own), and
+//! surfacing-fix CSV tracks that carry no heading.
 //!
 //! The rules, which tests/gliderflight/check_audit.py implements again on dbdreader's
 //! decode:
@@ -27,7 +28,7 @@
 use glider_core::foundation::geo::{BoundingBox, GeoError, GeoPoint};
 use glider_core::pipeline::field_audit::report::{DeploymentAudit, audit_segments};
 use glider_core::pipeline::field_audit::{
-    AuditError, Fix, Forcing, Ground, Segment, Steering, SteeringSource, distance_m,
+    AuditError, Fix, FixSource, Forcing, Ground, Segment, Steering, SteeringSource, distance_m,
 };
 
 use crate::slocum::{DbdFile, SlocumError, read_dbd};
@@ -64,6 +65,9 @@ pub enum DeploymentError {
     /// No flight file was given: science files (`.tbd`, `.ebd`) carry no GPS or steering.
     #[error("no Slocum flight file (.sbd or .dbd) among {0} files; science files carry no GPS fixes")]
     NoFlightFiles(usize),
+    /// A NetCDF file is not a readable IOOS DAC profile or trajectory file.
+    #[error(transparent)]
+    Dac(#[from] crate::cf::ConventionError),
     /// A fix CSV row is malformed.
     #[error("{file} line {line}: {why}")]
     BadCsv {
@@ -89,6 +93,10 @@ pub struct Deployment {
     pub segments: Vec<Segment>,
     /// Deepest depth sampled (m).
     pub max_depth_m: f64,
+    /// Where its fixes come from: the glider's GPS, or a data file's positions.
+    pub fix_source: FixSource,
+    /// What the reader noticed and assumed.
+    pub notes: Vec<String>,
 }
 
 impl Deployment {
@@ -132,6 +140,8 @@ pub fn audit_deployments<'a>(
                 max_depth_m: d.max_depth_m,
                 segments,
                 fitted_speed_mps,
+                fix_source: d.fix_source,
+                notes: d.notes.clone(),
             })
         })
         .collect()
@@ -377,15 +387,21 @@ pub fn read_slocum_deployments(
     Ok(out)
 }
 
+/// Whether `next` is too far from `prev`, in time or place, to be the same deployment.
+fn starts_deployment(prev: &Fix, next: &Fix) -> bool {
+    next.t_unix_s - prev.t_unix_s > DEPLOYMENT_GAP_S
+        || distance_m(prev.point(), next.point()).is_ok_and(|d| d > DEPLOYMENT_JUMP_M)
+}
+
 /// Splits one glider's fixes into deployments and finds their segments.
 fn split(glider: &str, names: &[String], nav: &Navigation, dbds: &[DbdFile]) -> Vec<Deployment> {
     let mut groups: Vec<Vec<Fix>> = Vec::new();
     for &f in &nav.fixes {
-        let new = groups.last().and_then(|g| g.last()).is_none_or(|p| {
-            f.t_unix_s - p.t_unix_s > DEPLOYMENT_GAP_S
-                || distance_m(p.point(), f.point()).is_ok_and(|d| d > DEPLOYMENT_JUMP_M)
-        });
-        if new {
+        if groups
+            .last()
+            .and_then(|g| g.last())
+            .is_none_or(|p| starts_deployment(p, &f))
+        {
             groups.push(vec![f]);
         } else if let Some(g) = groups.last_mut() {
             g.push(f);
@@ -418,6 +434,8 @@ fn split(glider: &str, names: &[String], nav: &Navigation, dbds: &[DbdFile]) -> 
                 fixes,
                 segments,
                 max_depth_m,
+                fix_source: FixSource::Gps,
+                notes: Vec::new(),
             }
         })
         .collect()
@@ -555,6 +573,9 @@ fn parse_time(s: &str) -> Option<f64> {
     let iso = if iso.ends_with('Z') { iso } else { format!("{iso}Z") };
     glider_core::vehicle::mission::parse_utc(&iso).map(|t| t as f64)
 }
+
+mod dac;
+pub use dac::read_dac_deployments;
 
 #[cfg(test)]
 mod tests;

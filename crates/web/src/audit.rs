@@ -1,18 +1,20 @@
-//! The field audit in the page: dropped Slocum flight files (with their `.cac` caches) and
-//! surfacing-fix CSVs, audited in open water exactly as `glider-range audit` does
+//! The field audit in the page: dropped Slocum flight files (with their `.cac` caches),
+//! IOOS DAC profile files and surfacing-fix CSVs, audited in open water exactly as `glider-range audit` does
 //! (`glider_formats::deployment::audit_deployments`, `field_audit::report`), so the
 //! page's numbers are the CLI's. The page has no current-file or relief hypothesis yet.
 
 use glider_core::pipeline::field_audit::report::{OPEN_WATER, assemble, csv, fix_track};
 use glider_core::pipeline::field_audit::{Forcing, Segment};
 use glider_core::pipeline::stats::Bootstrap;
-use glider_formats::deployment::{audit_deployments, read_fix_csv, read_slocum_deployments, rules};
+use glider_formats::deployment::{
+    audit_deployments, read_dac_deployments, read_fix_csv, read_slocum_deployments, rules,
+};
 use wasm_bindgen::prelude::*;
 
 use crate::js;
 
 /// The audit of `files` (`names[i]` names `files[i]`, a `Uint8Array`; `.cac` files are the
-/// caches, `.csv` files fix tracks, the rest Slocum binaries) with `resamples` bootstrap
+/// caches, `.csv` files fix tracks, `.nc` files DAC profiles, the rest Slocum binaries) with `resamples` bootstrap
 /// resamples: `{"report": audit.json, "csv": audit.csv}` as JSON.
 #[wasm_bindgen(js_name = fieldAudit)]
 pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> Result<String, JsError> {
@@ -41,18 +43,27 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
     let slocum: Vec<(String, Vec<u8>)> = names
         .iter()
         .zip(&bytes)
-        .filter(|(n, _)| !is(n, ".cac") && !is(n, ".csv"))
+        .filter(|(n, _)| !is(n, ".cac") && !is(n, ".csv") && !is(n, ".nc"))
+        .map(|(n, b)| (n.clone(), b.clone()))
+        .collect();
+    let dac: Vec<(String, Vec<u8>)> = names
+        .iter()
+        .zip(&bytes)
+        .filter(|(n, _)| is(n, ".nc"))
         .map(|(n, b)| (n.clone(), b.clone()))
         .collect();
     let boot = Bootstrap {
         resamples: resamples.max(1) as usize,
         ..Bootstrap::default()
     };
-    let deployments = if slocum.is_empty() {
+    let mut deployments = if slocum.is_empty() {
         Vec::new()
     } else {
         read_slocum_deployments(&slocum, &cache).map_err(js)?
     };
+    if !dac.is_empty() {
+        deployments.extend(read_dac_deployments(dac).map_err(js)?);
+    }
     let grounds = deployments
         .iter()
         .map(glider_formats::deployment::Deployment::open_water)
@@ -73,7 +84,9 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
         })
         .collect::<Result<Vec<_>, JsError>>()?;
     if audited.is_empty() && tracks.is_empty() {
-        return Err(js("no Slocum flight file (.sbd, .dbd) or fix CSV among the files"));
+        return Err(js(
+            "no Slocum flight file (.sbd, .dbd), DAC profile file (.nc) or fix CSV among the files",
+        ));
     }
     let report = assemble(&audited, &tracks, OPEN_WATER, None, rules(&boot), &boot);
     let all: Vec<_> = audited.into_iter().flat_map(|d| d.segments).collect();

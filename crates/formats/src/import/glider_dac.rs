@@ -80,7 +80,7 @@ pub fn depth_from_pressure_m(p_dbar: f64, lat_deg: f64) -> f64 {
     (1.0 - c1) * p_dbar - 2.21e-6 * p_dbar * p_dbar
 }
 
-fn time_units(nc: &NetCdf, var: &str) -> Result<TimeUnits, ConventionError> {
+pub(crate) fn time_units(nc: &NetCdf, var: &str) -> Result<TimeUnits, ConventionError> {
     let units = cf::units(nc, var).unwrap_or_else(|| "seconds since 1970-01-01T00:00:00Z".into());
     TimeUnits::parse(&units, nc.attr_text(var, "calendar").as_deref()).map_err(|reason| ConventionError::Time {
         file: nc.name().to_owned(),

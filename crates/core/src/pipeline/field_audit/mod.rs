@@ -90,8 +90,11 @@ pub enum SteeringSource {
     CommandedWaypoint,
     /// The commanded heading (`c_heading`).
     CommandedHeading,
-    /// The measured heading (`m_heading`).
+    /// The measured heading (`m_heading`, or a data file's `heading`).
     MeasuredHeading,
+    /// The previous segment's course over ground: what a pilot assumes with no record of
+    /// heading or waypoint (IOOS DAC files carry neither as a rule).
+    PreviousCourse,
 }
 
 impl SteeringSource {
@@ -101,8 +104,21 @@ impl SteeringSource {
             Self::CommandedWaypoint => "commanded-waypoint",
             Self::CommandedHeading => "commanded-heading",
             Self::MeasuredHeading => "measured-heading",
+            Self::PreviousCourse => "previous-course",
         }
     }
+}
+
+/// Where a deployment's segment endpoints come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FixSource {
+    /// GPS fixes the glider logged (Slocum `m_gps_lat/lon`).
+    Gps,
+    /// The positions a data file gives at a dive's first and last samples (IOOS DAC
+    /// profiles): interpolated between GPS fixes, or dead reckoned, by whoever wrote the
+    /// file, and timed at those samples rather than at a fix.
+    FilePositions,
 }
 
 /// What the glider was told or did during a segment.

@@ -10,7 +10,9 @@ use serde_json::{Value, json};
 
 use super::fit::{fit_count, fit_speed};
 use super::summary::{Growth, Paired, Spread, growth, paired, spread};
-use super::{AuditError, Fix, Forcing, Ground, Hypothesis, Replayed, Segment, Steering, Vehicle, distance_m, replay};
+use super::{
+    AuditError, Fix, FixSource, Forcing, Ground, Hypothesis, Replayed, Segment, Steering, Vehicle, distance_m, replay,
+};
 use crate::foundation::geo::LocalFrame;
 use crate::pipeline::stats::{Bootstrap, quantile};
 use crate::vehicle::engine::VehicleStatus;
@@ -370,6 +372,10 @@ pub struct DeploymentAudit {
     pub segments: Vec<Audited>,
     /// The fitted speeds per hypothesis ([`audit_segments`]).
     pub fitted_speed_mps: Value,
+    /// Where its segment endpoints come from.
+    pub fix_source: FixSource,
+    /// What the reader noticed and assumed (units, missing variables).
+    pub notes: Vec<String>,
 }
 
 /// audit.json: the rules (the reader's, in `rules`), per deployment and overall the
@@ -396,6 +402,8 @@ pub fn assemble(
                 "name": d.name,
                 "files": d.files,
                 "fixes": d.fixes,
+                "fix_source": d.fix_source,
+                "notes": d.notes,
                 "segments": d.segments.len(),
                 "max_depth_m": d.max_depth_m,
                 "fitted_speed_mps": d.fitted_speed_mps,
