@@ -89,6 +89,10 @@ def expected_segments(folder, cac):
     out = []
     for g in groups:
         segs = []
+        # Commands logged 12 h before the deployment's first fix are another deployment's.
+        since = g[0][0] - GAP_S
+        ours = [w for w in wpts if w[0] >= since]
+        held = th[th >= since]
         for a, b in zip(g, g[1:]):
             sel = (td > a[0]) & (td < b[0]) & (d > DIVE_M)
             if not sel.any():
@@ -98,11 +102,12 @@ def expected_segments(folder, cac):
             if segs:
                 logged = [w for w in water if segs[-1][1][0] <= w[0] <= last]
                 persistence = (logged[-1][1], logged[-1][2]) if logged else None
-            # Which steering applied: a waypoint in force at the dive's start or set during it,
-            # else a commanded heading in force at its start, else the measured heading.
-            if any(w[0] <= first for w in wpts) or any(first < w[0] < last for w in wpts):
+            # Which steering applied: a waypoint of this deployment in force at the dive's start
+            # or set during it, else a commanded heading in force at its start, else the
+            # measured heading.
+            if any(w[0] <= first for w in ours) or any(first < w[0] < last for w in ours):
                 steering = "commanded-waypoint"
-            elif (th <= first).any():
+            elif (held <= first).any():
                 steering = "commanded-heading"
             else:
                 steering = "measured-heading"

@@ -21,7 +21,7 @@ import { $, button, esc, input } from "./dom.js";
  * @typedef {{name: string, fixes: number, fix_source: string, notes: string[], segments: number, max_depth_m: number,
  *   fitted_speed_mps: Record<string, number | null>, summary: Record<string, PerVariant>}} AuditDeployment
  * @typedef {{ground: string, deployments: AuditDeployment[], overall: Record<string, PerVariant>,
- *   segments: AuditSegment[], fix_tracks: Array<Record<string, any>>}} AuditReport
+ *   segments: AuditSegment[], fix_tracks: Array<Record<string, any>>, notes: string[]}} AuditReport
  * @typedef {{name: string, title: string, files: string[]}} AuditExample
  */
 
@@ -114,6 +114,7 @@ function show(/** @type {AuditReport} */ r, /** @type {string} */ csv, /** @type
   const parts = [`<p class="muted">${esc(r.ground)}. Legend: grey start fix, black real surfacing, predicted surfacing
     <span style="color:${COLOURS["no-current"]}">no current</span>, <span style="color:${COLOURS.persistence}">persistence</span>
     (kinematic tier, the range's reference vehicle). Audited in ${ms.toFixed(0)} ms.</p>`];
+  if (r.notes.length) parts.push(`<ul class="muted">${r.notes.map((n) => `<li>${esc(n)}</li>`).join("")}</ul>`);
   if (r.deployments.length) parts.push(`<h4>All deployments (${r.segments.length} segments)</h4>${summaryTable(r.overall)}`);
   for (const d of r.deployments) {
     const segs = r.segments.filter((s) => s.deployment === d.name);

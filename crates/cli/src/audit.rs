@@ -18,7 +18,9 @@ use glider_core::pipeline::field_audit::{Forcing, Ground, Segment};
 use glider_core::pipeline::stats::Bootstrap;
 use glider_core::world::currents::{CurrentField, GriddedCurrent};
 use glider_formats::Limits;
-use glider_formats::deployment::{Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments};
+use glider_formats::deployment::{
+    DacFile, Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments, without_repeats,
+};
 use glider_formats::deployment::{audit_deployments, rules};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
 use glider_formats::netcdf::NetCdf;
@@ -29,10 +31,10 @@ use crate::exit::outln;
 /// Arguments of `audit`.
 #[derive(Debug, Args)]
 pub struct AuditArgs {
-    /// Slocum flight files (.sbd, .dbd) or folders searched recursively for them (science
-    /// files are listed and skipped), IOOS DAC profile files (.nc; read from a folder only
-    /// when it holds no Slocum binaries, which are the better record of the same dives), or
-    /// surfacing-fix CSVs (no heading: summarised apart).
+    /// Slocum flight files (.sbd, .dbd), IOOS DAC profile files (.nc), or folders searched
+    /// recursively for them (science files and NetCDF files that are not DAC are skipped;
+    /// DAC deployments repeating a Slocum one, as profiles written from the same binaries
+    /// do, are dropped), or surfacing-fix CSVs (no heading: summarised apart).
     #[arg(required = true)]
     paths: Vec<PathBuf>,
     /// Output folder: audit.json, audit.csv, audit.html.
@@ -98,19 +100,56 @@ impl CurrentFile {
     }
 }
 
-/// The files an audit reads, each kind sorted.
+/// The files an audit reads, each kind in order, each file once.
 #[derive(Default)]
 struct Inputs {
     slocum: Vec<PathBuf>,
-    dac: Vec<PathBuf>,
+    /// DAC files, and whether each was named (not found in a folder).
+    dac: Vec<(PathBuf, bool)>,
     csvs: Vec<PathBuf>,
+    seen: std::collections::BTreeSet<PathBuf>,
 }
 
-/// Every Slocum and DAC file under the paths, and the fix CSVs named. A folder's NetCDF
-/// files are read only if it holds no Slocum binaries (pyglider and GUTILS write their
-/// profiles beside the binaries they came from: the same dives twice).
+impl Inputs {
+    /// Whether `p` is new: the same file named twice, or named and found in a folder
+    /// given too, is read once.
+    fn fresh(&mut self, p: &Path) -> bool {
+        self.seen
+            .insert(std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()))
+    }
+
+    /// Adds a file found in a folder (`named` false) or named.
+    fn add(&mut self, p: &Path, named: bool) -> Result<()> {
+        let fresh = self.fresh(p);
+        if is_slocum(p) {
+            if fresh {
+                self.slocum.push(p.to_path_buf());
+            }
+        } else if has_extension(p, "nc") {
+            if fresh {
+                self.dac.push((p.to_path_buf(), named));
+            } else if named && let Some(d) = self.dac.iter_mut().find(|d| d.0 == p) {
+                d.1 = true;
+            }
+        } else if named && has_extension(p, "csv") {
+            if fresh {
+                self.csvs.push(p.to_path_buf());
+            }
+        } else if named {
+            bail!(
+                "{}: not a Slocum binary (.sbd, .tbd, .dbd, .ebd), an IOOS DAC profile file (.nc) or a fix CSV",
+                p.display()
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Every Slocum and NetCDF file under the paths, and the fix CSVs named. NetCDF files found
+/// in a folder that are not DAC files are skipped; DAC deployments that repeat a Slocum one
+/// are dropped after reading ([`without_repeats`]).
 fn collect(paths: &[PathBuf]) -> Result<Inputs> {
-    fn walk(dir: &Path, slocum: &mut Vec<PathBuf>, nc: &mut Vec<PathBuf>) -> Result<()> {
+    fn walk(dir: &Path, inputs: &mut Inputs) -> Result<()> {
         let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
             .with_context(|| format!("reading folder {}", dir.display()))?
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -118,11 +157,9 @@ fn collect(paths: &[PathBuf]) -> Result<Inputs> {
         entries.sort();
         for p in entries {
             if p.is_dir() {
-                walk(&p, slocum, nc)?;
-            } else if is_slocum(&p) {
-                slocum.push(p);
-            } else if has_extension(&p, "nc") {
-                nc.push(p);
+                walk(&p, inputs)?;
+            } else {
+                inputs.add(&p, false)?;
             }
         }
         Ok(())
@@ -130,33 +167,11 @@ fn collect(paths: &[PathBuf]) -> Result<Inputs> {
     let mut inputs = Inputs::default();
     for p in paths {
         if p.is_dir() {
-            let (mut slocum, mut nc) = (Vec::new(), Vec::new());
-            walk(p, &mut slocum, &mut nc)?;
-            if slocum.is_empty() {
-                inputs.dac.append(&mut nc);
-            } else if !nc.is_empty() {
-                // A note, not output: a closed stderr must not stop the audit.
-                let _ = writeln!(
-                    std::io::stderr(),
-                    "{}: {} NetCDF files not read: the Slocum binaries there are audited instead (name the files to audit them)",
-                    p.display(),
-                    nc.len()
-                );
-            }
-            inputs.slocum.append(&mut slocum);
-        } else if is_slocum(p) {
-            inputs.slocum.push(p.clone());
-        } else if has_extension(p, "nc") {
-            inputs.dac.push(p.clone());
-        } else if has_extension(p, "csv") {
-            inputs.csvs.push(p.clone());
+            walk(p, &mut inputs)?;
         } else if !p.exists() {
             bail!("{}: no such file or folder", p.display());
         } else {
-            bail!(
-                "{}: not a Slocum binary (.sbd, .tbd, .dbd, .ebd), an IOOS DAC profile file (.nc) or a fix CSV",
-                p.display()
-            );
+            inputs.add(p, true)?;
         }
     }
     Ok(inputs)
@@ -250,7 +265,7 @@ fn ground(args: &AuditArgs, d: &Deployment) -> Result<Ground> {
 
 /// Runs `audit`.
 pub fn audit(args: &AuditArgs) -> Result<()> {
-    let Inputs { slocum, dac, csvs } = collect(&args.paths)?;
+    let Inputs { slocum, dac, csvs, .. } = collect(&args.paths)?;
     if slocum.is_empty() && dac.is_empty() && csvs.is_empty() {
         bail!(
             "no Slocum files, DAC profile files or fix CSVs under {}",
@@ -266,8 +281,33 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
     } else {
         read_deployments(args, &slocum)?
     };
+    let mut notes = Vec::new();
     if !dac.is_empty() {
-        deployments.extend(read_dac_deployments(read_all(&dac)?).context("reading the IOOS DAC profile files")?);
+        let files = dac
+            .iter()
+            .map(|(p, required)| {
+                Ok(DacFile {
+                    name: p.display().to_string(),
+                    bytes: std::fs::read(p).with_context(|| format!("reading {}", p.display()))?,
+                    required: *required,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let read = read_dac_deployments(files).context("reading the IOOS DAC profile files")?;
+        if !read.skipped.is_empty() {
+            notes.push(format!(
+                "{} NetCDF files found are not IOOS DAC files and were skipped: {}",
+                read.skipped.len(),
+                read.skipped.join(", ")
+            ));
+        }
+        let (kept, repeats) = without_repeats(&deployments, read.deployments);
+        notes.extend(repeats);
+        deployments.extend(kept);
+    }
+    for n in &notes {
+        // A note, not output: a closed stderr must not stop the audit.
+        let _ = writeln!(std::io::stderr(), "note: {n}");
     }
     let first_t = deployments
         .iter()
@@ -315,7 +355,8 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
         "over the relief file given"
     };
     let currents = file.as_ref().map(|f| f.name.as_str());
-    let report = assemble(&per_deployment, &tracks, ground_note, currents, rules(&boot), &boot);
+    let mut report = assemble(&per_deployment, &tracks, ground_note, currents, rules(&boot), &boot);
+    report["notes"] = serde_json::json!(notes);
     let all: Vec<Audited> = per_deployment.into_iter().flat_map(|d| d.segments).collect();
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let json_text = serde_json::to_string_pretty(&report)?;

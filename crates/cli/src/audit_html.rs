@@ -259,6 +259,13 @@ pub fn html(report: &Value, segments: &[Audited], deployments: &[Deployment]) ->
         COLOURS[1],
         COLOURS[2]
     );
+    let top: Vec<String> = report["notes"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|n| n.as_str().map(String::from))
+        .collect();
+    body.push_str(&notes(&top));
     body.push_str("<h2>All deployments</h2>");
     body.push_str(&summary_table(&report["overall"]));
     let all: Vec<&Audited> = segments.iter().collect();

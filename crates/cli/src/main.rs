@@ -102,9 +102,9 @@ enum Command {
     /// Write one self-contained HTML report (tables, forest plots, skill against distance,
     /// who ranks first) of a bench output folder; it opens offline.
     Report(report::ReportArgs),
-    /// Replay real glider dives (Slocum binaries, or fix CSVs) in the engine and measure
-    /// how far the predicted surfacings land from the real ones under no current,
-    /// persistence and a current file; write audit.json, audit.csv and audit.html.
+    /// Replay real glider dives (Slocum binaries, IOOS DAC profiles, or fix CSVs) in the
+    /// engine and measure how far the predicted surfacings land from the real ones under no
+    /// current, persistence and a current file; write audit.json, audit.csv and audit.html.
     Audit(Box<audit::AuditArgs>),
     /// Compare two verified bundles: print every fleet metric of A and B and B − A, and
     /// write both bundles with that table as one zip.

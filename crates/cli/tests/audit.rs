@@ -345,6 +345,24 @@ fn dac_profile_files_give_the_dives_the_slocum_binaries_give() {
     }
     let csv = std::fs::read_to_string(dir.join("dac/audit.csv")).unwrap();
     assert_eq!(csv.lines().count(), 7, "{csv}");
+    // The folder holding both: the profiles are the binaries' dives again and are set
+    // aside, the pyglider timeseries is not a DAC file and is skipped, both with a note.
+    assert_eq!(slocum["deployments"].as_array().unwrap().len(), 1);
+    let notes = slocum["notes"].to_string();
+    assert!(
+        notes.contains("dfo-rosie713-20190620T0636: the same dives as the Slocum deployment rosie_713-20190620T0623"),
+        "{notes}"
+    );
+    assert!(
+        notes.contains("not IOOS DAC files") && notes.contains("L0-timeseries"),
+        "{notes}"
+    );
+    // A non-DAC NetCDF file named is an error naming it.
+    let ts = rosie.join("L0-timeseries/dfo-rosie713-20190615.nc");
+    let o = glider_range(&["audit", ts.to_str().unwrap(), "--out", dir.join("ts").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("dfo-rosie713-20190615.nc"), "{err}");
     let _ = std::fs::remove_dir_all(dir);
 }
 

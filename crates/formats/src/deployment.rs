@@ -53,6 +53,7 @@ pub fn rules(boot: &glider_core::pipeline::stats::Bootstrap) -> serde_json::Valu
         "fit": "the kinematic speed is fitted per deployment and hypothesis on the earlier half of its segments (role fit) and scored on the later half (role score)",
         "persistence": "the depth-averaged current reported at the surfacing before the dive (the previous dive's), never the segment's own",
         "bootstrap": {"resamples": boot.resamples, "level": boot.level, "seed": boot.seed},
+        "dac": dac::rules(),
     })
 }
 
@@ -283,14 +284,17 @@ impl Navigation {
         }
     }
 
-    /// What steered the glider during the dive `[from, to]`.
-    fn steering(&self, from: f64, to: f64) -> Option<Steering> {
-        let k = self.waypoints.partition_point(|w| w.0 <= from);
+    /// What steered the glider during the dive `[from, to]`; a command logged before
+    /// `since` belongs to another deployment and is not in force.
+    fn steering(&self, from: f64, to: f64, since: f64) -> Option<Steering> {
+        let first = self.waypoints.partition_point(|w| w.0 < since);
+        let k = self.waypoints.partition_point(|w| w.0 <= from).max(first);
         let mut points: Vec<GeoPoint> = Vec::new();
-        let during = self.waypoints[k.saturating_sub(1)..]
+        let in_force = k > first;
+        let during = self.waypoints[if in_force { k - 1 } else { k }..]
             .iter()
             .take_while(|w| w.0 < to)
-            .filter(|w| w.0 > from || k > 0);
+            .filter(|w| w.0 > from || in_force);
         for &(_, lat, lon) in during {
             let p = GeoPoint::new(lon, lat);
             if points.last() != Some(&p) {
@@ -300,7 +304,7 @@ impl Navigation {
         if !points.is_empty() {
             return Some(Steering::Waypoints { points });
         }
-        if let Some((_, first)) = self.c_heading.at_or_before(from) {
+        if let Some((_, first)) = self.c_heading.at_or_before(from).filter(|c| c.0 >= since) {
             // Each commanded value holds until the next one.
             let mut times = vec![(from, first)];
             times.extend(self.c_heading.between(from, to).iter().copied());
@@ -442,6 +446,8 @@ fn split(glider: &str, names: &[String], nav: &Navigation, dbds: &[DbdFile]) -> 
 }
 
 fn segments(name: &str, fixes: &[Fix], nav: &Navigation) -> Vec<Segment> {
+    // Commands logged this long before the first fix are another deployment's.
+    let since = fixes[0].t_unix_s - DEPLOYMENT_GAP_S;
     let mut out: Vec<Segment> = Vec::new();
     for w in fixes.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -454,7 +460,7 @@ fn segments(name: &str, fixes: &[Fix], nav: &Navigation) -> Vec<Segment> {
         let (Some(first), Some(last)) = (dive.first(), dive.last()) else {
             continue;
         };
-        let Some(steering) = nav.steering(first.0, last.0) else {
+        let Some(steering) = nav.steering(first.0, last.0, since) else {
             continue;
         };
         let persistence_mps = out
@@ -575,7 +581,7 @@ fn parse_time(s: &str) -> Option<f64> {
 }
 
 mod dac;
-pub use dac::read_dac_deployments;
+pub use dac::{DacFile, DacRead, read_dac_deployments, without_repeats};
 
 #[cfg(test)]
 mod tests;

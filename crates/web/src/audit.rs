@@ -7,7 +7,7 @@ use glider_core::pipeline::field_audit::report::{OPEN_WATER, assemble, csv, fix_
 use glider_core::pipeline::field_audit::{Forcing, Segment};
 use glider_core::pipeline::stats::Bootstrap;
 use glider_formats::deployment::{
-    audit_deployments, read_dac_deployments, read_fix_csv, read_slocum_deployments, rules,
+    DacFile, audit_deployments, read_dac_deployments, read_fix_csv, read_slocum_deployments, rules, without_repeats,
 };
 use wasm_bindgen::prelude::*;
 
@@ -46,11 +46,15 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
         .filter(|(n, _)| !is(n, ".cac") && !is(n, ".csv") && !is(n, ".nc"))
         .map(|(n, b)| (n.clone(), b.clone()))
         .collect();
-    let dac: Vec<(String, Vec<u8>)> = names
+    let dac: Vec<DacFile> = names
         .iter()
         .zip(&bytes)
         .filter(|(n, _)| is(n, ".nc"))
-        .map(|(n, b)| (n.clone(), b.clone()))
+        .map(|(n, b)| DacFile {
+            name: n.clone(),
+            bytes: b.clone(),
+            required: true,
+        })
         .collect();
     let boot = Bootstrap {
         resamples: resamples.max(1) as usize,
@@ -61,8 +65,11 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
     } else {
         read_slocum_deployments(&slocum, &cache).map_err(js)?
     };
+    let mut notes = Vec::new();
     if !dac.is_empty() {
-        deployments.extend(read_dac_deployments(dac).map_err(js)?);
+        let (kept, repeats) = without_repeats(&deployments, read_dac_deployments(dac).map_err(js)?.deployments);
+        notes = repeats;
+        deployments.extend(kept);
     }
     let grounds = deployments
         .iter()
@@ -88,7 +95,8 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
             "no Slocum flight file (.sbd, .dbd), DAC profile file (.nc) or fix CSV among the files",
         ));
     }
-    let report = assemble(&audited, &tracks, OPEN_WATER, None, rules(&boot), &boot);
+    let mut report = assemble(&audited, &tracks, OPEN_WATER, None, rules(&boot), &boot);
+    report["notes"] = serde_json::json!(notes);
     let all: Vec<_> = audited.into_iter().flat_map(|d| d.segments).collect();
     serde_json::to_string(&serde_json::json!({"report": report, "csv": csv(&all)})).map_err(js)
 }

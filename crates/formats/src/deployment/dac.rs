@@ -1,27 +1,35 @@
 //! IOOS Glider DAC profile files as deployments for the field audit. A DAC file carries
-//! the glider's samples (time, position, depth) and the depth-averaged current of the
-//! dive it belongs to (`u`, `v` at `time_uv`), but no raw GPS fix and, as a rule, no
-//! commanded heading or waypoint. The rules, in docs/field-audit.md:
+//! the glider's samples (time, position, depth) and the depth-averaged current of a dive
+//! (`u`, `v`), but no raw GPS fix and, as a rule, no commanded heading or waypoint. The
+//! rules, in docs/field-audit.md and audit.json's `rules.dac` ([`rules`]):
 //!
 //! * every file is read by the DAC importer ([`import_glider_dac`]); its good samples
-//!   (QARTOD, position and depth present) are merged per glider (`trajectory` less its
-//!   trailing date) in time order;
-//! * a **dive** is a run of samples deeper than [`SURFACE_M`] with no two consecutive
-//!   samples more than [`SURFACING_GAP_S`] apart (profile files leave the surface out, so
-//!   a surfacing shows as a gap) that reaches below [`DIVE_M`]; its endpoints are the
-//!   file's positions at its first and last samples ([`FixSource::FilePositions`]:
-//!   interpolated between GPS fixes or dead reckoned by whoever wrote the file, and timed
-//!   at those samples, not at a fix). Dives split into deployments as Slocum fixes do;
+//!   (QARTOD, position and depth present, a time between 1980 and 2100) are merged per
+//!   glider (`trajectory` less its trailing date) in time order;
+//! * a **dive** is a run of samples deeper than [`SURFACE_M`] that reaches below
+//!   [`DIVE_M`], ended by a sample shallower than [`SURFACE_M`] or by a gap in which the
+//!   glider could have surfaced: more than [`SURFACING_GAP_S`], and long enough to climb
+//!   from the depth before it and dive back to the depth after it at
+//!   [`MAX_VERTICAL_MPS`] with [`MIN_SURFACE_S`] at the top (profile files leave the
+//!   surface out; a gap at depth, from thinned or QC-dropped samples, is no surfacing).
+//!   Its endpoints are the file's positions at its first and last samples
+//!   ([`FixSource::FilePositions`]: interpolated between GPS fixes or dead reckoned by
+//!   whoever wrote the file, and timed at those samples, not at a fix). Dives split into
+//!   deployments as Slocum fixes do;
+//! * **persistence** is the last depth-averaged current that *first appears* before the
+//!   dive began (in a profile file whose samples start earlier, or on an earlier row of a
+//!   trajectory file), repeats dropped; `time_uv` is not trusted, since writers stamp it
+//!   differently (GUTILS at a profile's second row). A dive's own current appears first in
+//!   its own profiles and is never used; real-time files, which carry the previous dive's
+//!   current in this dive's profiles, give one a dive older. Values flagged 3, 4 or 9 in
+//!   `u_qc`/`v_qc`, and u = v = 0 exactly (a placeholder), are not currents;
 //! * **steering**: the circular mean of `c_heading` samples in the dive, else of
-//!   `m_heading` or `heading`, else the previous dive's course over ground (never this
-//!   dive's, which is the displacement being predicted). Headings are radians where the
-//!   units say so or say nothing; labelled degrees but all within [0, 2π] over at least
-//!   [`RADIAN_EVIDENCE`] samples they are read as radians, with a note (pyglider writes
-//!   radians under "degrees");
-//! * **persistence**: the last depth-averaged current whose `time_uv` lies from the
-//!   previous dive's start to this dive's start: the previous dive's own, or one reported
-//!   at the surfacing between. This dive's own has its `time_uv` inside it and is never
-//!   used.
+//!   `m_heading` or `heading`, else the previous dive's course through the water (its
+//!   displacement less the persistence current times its duration: the drift is not
+//!   counted twice), never this dive's own. Headings labelled degrees but all within
+//!   [−π, 2π] over at least [`RADIAN_EVIDENCE`] samples are read as radians (pyglider
+//!   writes radians under "degrees"); labelled radians, or not labelled, but beyond 2π,
+//!   as degrees; each with a note.
 
 use glider_core::foundation::geo::inverse;
 use glider_core::pipeline::field_audit::{Fix, FixSource, Segment, Steering, SteeringSource};
@@ -32,45 +40,98 @@ use crate::cf::ConventionError;
 use crate::import::glider_dac::{GliderSample, import_glider_dac, time_units};
 use crate::netcdf::{Decode, NetCdf};
 
-/// Consecutive samples further apart than this (s) have a surfacing between them.
+/// A gap between samples shorter than this (s) is never a surfacing.
 pub const SURFACING_GAP_S: f64 = 300.0;
-/// Heading samples labelled degrees needed, all within [0, 2π], to read them as radians.
+/// The fastest a glider climbs or dives (m/s), for whether a gap could hold a surfacing.
+pub const MAX_VERTICAL_MPS: f64 = 0.4;
+/// The least time a surfacing takes (s): a GPS fix and the call home.
+pub const MIN_SURFACE_S: f64 = 120.0;
+/// Heading samples labelled degrees needed, all within [−π, 2π], to read them as radians.
 pub const RADIAN_EVIDENCE: usize = 50;
-/// A previous dive shorter than this over ground (m) gives no course to steer by.
-const MIN_COURSE_M: f64 = 20.0;
+/// A previous dive that moved less than this through the water (m) gives no course.
+pub const MIN_COURSE_M: f64 = 20.0;
+/// Sample times outside [1980, 2100) (Unix s) are not times.
+const TIME_RANGE_S: (f64, f64) = (315_532_800.0, 4_102_444_800.0);
+
+/// The DAC rules, for audit.json's `rules`.
+pub(super) fn rules() -> serde_json::Value {
+    serde_json::json!({
+        "surfacing_gap_s": SURFACING_GAP_S,
+        "max_vertical_mps": MAX_VERTICAL_MPS,
+        "min_surface_s": MIN_SURFACE_S,
+        "radian_evidence": RADIAN_EVIDENCE,
+        "min_course_m": MIN_COURSE_M,
+        "endpoints": "the file's positions at each dive's first and last samples, not GPS fixes",
+        "persistence": "the last depth-averaged current first appearing in the files before the dive began (time_uv not trusted); a dive's own never",
+        "steering": "c_heading, else m_heading or heading, else the previous dive's course through the water",
+    })
+}
+
+/// A DAC file to read: `required` files fail the audit if they are not DAC files; the
+/// others (found in a folder) are skipped and named.
+#[derive(Debug, Clone)]
+pub struct DacFile {
+    /// Its name (a path).
+    pub name: String,
+    /// Its bytes.
+    pub bytes: Vec<u8>,
+    /// Whether it was named rather than found.
+    pub required: bool,
+}
+
+/// DAC deployments and the files skipped as not DAC.
+#[derive(Debug)]
+pub struct DacRead {
+    /// The deployments, by name.
+    pub deployments: Vec<Deployment>,
+    /// Files found in a folder that are NetCDF but not DAC files (a pyglider timeseries).
+    pub skipped: Vec<String>,
+}
 
 /// Heading samples of one variable: (Unix s, value as stored, whether its units say degrees).
 #[derive(Default)]
 struct Headings(Vec<(f64, f64, bool)>);
 
 impl Headings {
-    /// Radians, and whether degree-labelled values were taken as radians.
-    fn radians(mut self) -> (Vec<(f64, f64)>, bool) {
+    /// Radians, and what was read against its label.
+    fn radians(mut self) -> (Vec<(f64, f64)>, Option<&'static str>) {
+        use std::f64::consts::{PI, TAU};
         self.0.sort_by(|a, b| a.0.total_cmp(&b.0));
         let labelled: Vec<f64> = self.0.iter().filter(|h| h.2).map(|h| h.1).collect();
-        let mislabelled = labelled.len() >= RADIAN_EVIDENCE
-            && labelled
-                .iter()
-                .all(|&h| (0.0..=std::f64::consts::TAU + 1e-9).contains(&h));
+        let radians_as_degrees =
+            labelled.len() >= RADIAN_EVIDENCE && labelled.iter().all(|&h| (-PI - 1e-9..=TAU + 1e-9).contains(&h));
+        let degrees_as_radians = self.0.iter().any(|h| !h.2 && h.1.abs() > TAU + 0.01);
         let out = self
             .0
             .into_iter()
-            .map(|(t, h, deg)| (t, if deg && !mislabelled { h.to_radians() } else { h }))
+            .map(|(t, h, deg)| {
+                let deg = if deg { !radians_as_degrees } else { degrees_as_radians };
+                (t, if deg { h.to_radians() } else { h })
+            })
             .collect();
-        (out, mislabelled)
+        let note = if radians_as_degrees {
+            Some("heading read as radians though its units say degrees: every value lies within [−π, 2π]")
+        } else if degrees_as_radians {
+            Some("heading read as degrees though its units say radians or say nothing: values exceed 2π")
+        } else {
+            None
+        };
+        (out, note)
     }
 
     /// Circular mean (degrees) of the samples in `[from, to]`.
     fn mean_deg(samples: &[(f64, f64)], from: f64, to: f64) -> Option<f64> {
-        circular_mean_deg(samples.iter().filter(|h| h.0 >= from && h.0 <= to).map(|h| (h.1, 1.0)))
+        let a = samples.partition_point(|h| h.0 < from);
+        let b = samples.partition_point(|h| h.0 <= to);
+        circular_mean_deg(samples[a..b.max(a)].iter().map(|h| (h.1, 1.0)))
     }
 }
 
-/// A depth-averaged current the file reports, at its `time_uv`.
+/// A depth-averaged current as the files report it: first seen at `seen_unix_s`.
+#[derive(Clone, Copy)]
 struct Reported {
-    t_unix_s: f64,
-    u_mps: f64,
-    v_mps: f64,
+    seen_unix_s: f64,
+    mps: [f64; 2],
 }
 
 /// One glider's samples over its files.
@@ -80,6 +141,7 @@ struct Glider {
     files: Vec<(String, f64, f64)>,
     samples: Vec<GliderSample>,
     currents: Vec<Reported>,
+    placeholders: usize,
     commanded: Headings,
     measured: Headings,
 }
@@ -87,11 +149,21 @@ struct Glider {
 /// `dfo-rosie713-20190615` → `dfo-rosie713`: the trajectory less a trailing date.
 fn glider_of(trajectory: &str) -> String {
     match trajectory.rsplit_once('-') {
-        Some((g, date)) if !g.is_empty() && date.len() >= 8 && date[..8].chars().all(|c| c.is_ascii_digit()) => {
+        Some((g, date))
+            if !g.is_empty()
+                && date
+                    .as_bytes()
+                    .get(..8)
+                    .is_some_and(|d| d.iter().all(u8::is_ascii_digit)) =>
+        {
             g.to_string()
         }
         _ => trajectory.to_string(),
     }
+}
+
+fn is_time(t: f64) -> bool {
+    (TIME_RANGE_S.0..TIME_RANGE_S.1).contains(&t)
 }
 
 /// A heading variable's samples, if the file has it on the time axis.
@@ -111,41 +183,66 @@ fn headings(nc: &NetCdf, var: &str) -> Result<Option<Headings>, ConventionError>
         time.iter()
             .zip(values)
             .filter_map(|(&t, h)| Some((tu.to_unix_s(t).ok()?, h, degrees)))
-            .filter(|h| h.0.is_finite() && h.1.is_finite())
+            .filter(|h| is_time(h.0) && h.1.is_finite())
             .collect(),
     )))
 }
 
-/// Every depth-averaged current in a file: `u`, `v`, `time_uv` are scalars in a profile
-/// file and arrays along time (mostly fill) in a trajectory file.
-fn currents(nc: &NetCdf) -> Result<Vec<Reported>, ConventionError> {
-    if !["u", "v", "time_uv"].iter().all(|v| nc.has_variable(v)) {
-        return Ok(Vec::new());
+/// Every depth-averaged current in a file, each seen at the file's first sample (a
+/// profile file's scalars) or at its row's time (a trajectory file's arrays along
+/// time), and how many were u = v = 0 placeholders.
+fn currents(nc: &NetCdf, first_sample_s: f64) -> Result<(Vec<Reported>, usize), ConventionError> {
+    if !(nc.has_variable("u") && nc.has_variable("v")) {
+        return Ok((Vec::new(), 0));
     }
     let read = |v: &str| nc.read(v, None, Decode::Cf);
-    let (u, v, t) = (read("u")?, read("v")?, read("time_uv")?);
-    let tu = time_units(nc, "time_uv")?;
-    Ok(u.iter()
-        .zip(&v)
-        .zip(&t)
-        .filter(|((u, v), t)| u.is_finite() && v.is_finite() && t.is_finite())
-        .filter_map(|((&u_mps, &v_mps), &t)| {
-            Some(Reported {
-                t_unix_s: tu.to_unix_s(t).ok()?,
-                u_mps,
-                v_mps,
-            })
-        })
-        .collect())
+    let (u, v) = (read("u")?, read("v")?);
+    let flag = |var: &str| read(var).ok().filter(|f| f.len() == u.len());
+    let (uq, vq) = (flag("u_qc"), flag("v_qc"));
+    let bad = |f: &Option<Vec<f64>>, k: usize| f.as_ref().is_some_and(|f| matches!(f[k] as i64, 3 | 4 | 9));
+    let seen: Vec<f64> = if u.len() > 1 {
+        let tu = time_units(nc, "time")?;
+        read("time")?
+            .iter()
+            .map(|&t| tu.to_unix_s(t).unwrap_or(f64::NAN))
+            .collect()
+    } else {
+        vec![first_sample_s]
+    };
+    let mut placeholders = 0;
+    let mut out = Vec::new();
+    for k in 0..u.len().min(v.len()).min(seen.len()) {
+        let mps = [u[k], v[k]];
+        if !(mps[0].is_finite() && mps[1].is_finite() && is_time(seen[k])) || bad(&uq, k) || bad(&vq, k) {
+            continue;
+        }
+        if mps == [0.0, 0.0] {
+            placeholders += 1;
+        } else if libm::hypot(mps[0], mps[1]) < 3.0 {
+            out.push(Reported {
+                seen_unix_s: seen[k],
+                mps,
+            });
+        }
+    }
+    Ok((out, placeholders))
 }
 
 /// Reads IOOS DAC profile files, or a trajectory file holding a whole deployment, into
 /// deployments.
-pub fn read_dac_deployments(files: Vec<(String, Vec<u8>)>) -> Result<Vec<Deployment>, DeploymentError> {
+pub fn read_dac_deployments(files: Vec<DacFile>) -> Result<DacRead, DeploymentError> {
     let mut gliders: Vec<Glider> = Vec::new();
-    for (name, bytes) in files {
+    let mut skipped = Vec::new();
+    for DacFile { name, bytes, required } in files {
         let nc = NetCdf::from_bytes(&name, bytes, Limits::default()).map_err(ConventionError::from)?;
-        let dac = import_glider_dac(&nc)?;
+        let dac = match import_glider_dac(&nc) {
+            Ok(d) => d,
+            Err(ConventionError::NotFound { .. }) if !required => {
+                skipped.push(name);
+                continue;
+            }
+            Err(e) => return Err(e.into()),
+        };
         let glider = glider_of(&dac.trajectory);
         let at = match gliders.iter().position(|g| g.name == glider) {
             Some(k) => k,
@@ -161,14 +258,19 @@ pub fn read_dac_deployments(files: Vec<(String, Vec<u8>)>) -> Result<Vec<Deploym
         let good: Vec<GliderSample> = dac
             .samples
             .into_iter()
-            .filter(|s| s.is_good() && s.depth_m.is_finite() && s.t_unix_s.is_finite())
+            .filter(|s| s.is_good() && s.depth_m.is_finite() && is_time(s.t_unix_s))
             .collect();
         let (t0, t1) = good.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
             (a.min(s.t_unix_s), b.max(s.t_unix_s))
         });
-        g.files.push((name.clone(), t0, t1));
+        if g.files.iter().any(|f| f.0 == name) {
+            continue;
+        }
+        g.files.push((name, t0, t1));
         g.samples.extend(good);
-        g.currents.extend(currents(&nc)?);
+        let (reported, placeholders) = currents(&nc, t0)?;
+        g.currents.extend(reported);
+        g.placeholders += placeholders;
         if let Some(h) = headings(&nc, "c_heading")? {
             g.commanded.0.extend(h.0);
         }
@@ -178,9 +280,45 @@ pub fn read_dac_deployments(files: Vec<(String, Vec<u8>)>) -> Result<Vec<Deploym
         };
         g.measured.0.extend(measured.into_iter().flat_map(|h| h.0));
     }
-    let mut out: Vec<Deployment> = gliders.into_iter().flat_map(deployments).collect();
-    out.sort_by(|a, b| a.name.cmp(&b.name));
-    Ok(out)
+    let mut deployments: Vec<Deployment> = gliders.into_iter().flat_map(deployments).collect();
+    deployments.sort_by(|a, b| a.name.cmp(&b.name));
+    Ok(DacRead { deployments, skipped })
+}
+
+/// `dac` less the deployments that repeat one of `slocum` (overlapping in time, within
+/// [`super::DEPLOYMENT_JUMP_M`] in place: profiles written from the same binaries), and a
+/// note for each one dropped.
+pub fn without_repeats(slocum: &[Deployment], dac: Vec<Deployment>) -> (Vec<Deployment>, Vec<String>) {
+    let span = |d: &Deployment| {
+        let t = d.fixes.iter().map(|f| f.t_unix_s);
+        (
+            t.clone().fold(f64::INFINITY, f64::min),
+            t.fold(f64::NEG_INFINITY, f64::max),
+        )
+    };
+    let mut notes = Vec::new();
+    let kept = dac
+        .into_iter()
+        .filter(|d| {
+            let (a0, a1) = span(d);
+            let same = slocum.iter().find(|s| {
+                let (b0, b1) = span(s);
+                let near = match (d.bbox(), s.bbox()) {
+                    (Ok(x), Ok(y)) => super::distance_m(x.center(), y.center()).is_ok_and(|m| m <= super::DEPLOYMENT_JUMP_M),
+                    _ => false,
+                };
+                a0 <= b1 && b0 <= a1 && near
+            });
+            if let Some(s) = same {
+                notes.push(format!(
+                    "{}: the same dives as the Slocum deployment {} (overlapping in time and place), audited from the binaries",
+                    d.name, s.name
+                ));
+            }
+            same.is_none()
+        })
+        .collect();
+    (kept, notes)
 }
 
 /// A dive: its first and last samples and its deepest depth.
@@ -197,6 +335,12 @@ fn fix(s: &GliderSample) -> Fix {
         lat_deg: s.lat_deg,
         lon_deg: s.lon_deg,
     }
+}
+
+/// Whether the glider could have surfaced between two samples.
+fn surfaced_between(a: &GliderSample, b: &GliderSample) -> bool {
+    let gap_s = b.t_unix_s - a.t_unix_s;
+    gap_s > SURFACING_GAP_S && gap_s >= (a.depth_m + b.depth_m) / MAX_VERTICAL_MPS + MIN_SURFACE_S
 }
 
 /// The dives in time-ordered samples.
@@ -218,7 +362,7 @@ fn dives(samples: &[GliderSample]) -> Vec<Dive> {
         run.clear();
     };
     for s in samples {
-        if run.last().is_some_and(|p| s.t_unix_s - p.t_unix_s > SURFACING_GAP_S) {
+        if run.last().is_some_and(|p| surfaced_between(p, s)) {
             close(&mut run);
         }
         if s.depth_m < SURFACE_M {
@@ -235,12 +379,11 @@ fn dives(samples: &[GliderSample]) -> Vec<Dive> {
 fn deployments(mut g: Glider) -> Vec<Deployment> {
     g.samples.sort_by(|a, b| a.t_unix_s.total_cmp(&b.t_unix_s));
     g.samples.dedup_by(|b, a| a.t_unix_s == b.t_unix_s);
-    g.currents.retain(|c| {
-        c.t_unix_s.is_finite() && c.u_mps.is_finite() && c.v_mps.is_finite() && libm::hypot(c.u_mps, c.v_mps) < 3.0
-    });
-    g.currents.sort_by(|a, b| a.t_unix_s.total_cmp(&b.t_unix_s));
-    let (commanded, commanded_rad) = std::mem::take(&mut g.commanded).radians();
-    let (measured, measured_rad) = std::mem::take(&mut g.measured).radians();
+    g.currents.sort_by(|a, b| a.seen_unix_s.total_cmp(&b.seen_unix_s));
+    // A value repeated in every profile of a dive is one report, seen first where it was.
+    g.currents.dedup_by(|b, a| a.mps == b.mps);
+    let (commanded, commanded_note) = std::mem::take(&mut g.commanded).radians();
+    let (measured, measured_note) = std::mem::take(&mut g.measured).radians();
     let mut groups: Vec<Vec<Dive>> = Vec::new();
     for d in dives(&g.samples) {
         match groups.last_mut() {
@@ -249,82 +392,102 @@ fn deployments(mut g: Glider) -> Vec<Deployment> {
         }
     }
     let mut notes = vec![
-        "segment endpoints are the file's positions at each dive's first and last samples (interpolated between GPS fixes, or dead reckoned, by the file's writer), not GPS fixes".to_string(),
+        "segment endpoints are the file's positions at each dive's first and last samples (interpolated between GPS fixes, or dead reckoned, by the file's writer), not GPS fixes; dead-reckoned positions already contain the glider's own current estimate, so persistence scored on them is circular".to_string(),
     ];
-    if commanded_rad || measured_rad {
-        notes.push(format!(
-            "heading read as radians though its units say degrees: every value lies within [0, 2π] (at least {RADIAN_EVIDENCE} samples)"
-        ));
-    }
+    notes.extend(commanded_note.or(measured_note).map(String::from));
     if commanded.is_empty() && measured.is_empty() {
-        notes.push("no heading in the files: each dive is steered by the previous dive's course over ground".into());
+        notes.push(
+            "no heading in the files: each dive is steered by the previous dive's course through the water".into(),
+        );
+    }
+    if g.placeholders > 0 {
+        notes.push(format!(
+            "{} depth-averaged currents of exactly u = v = 0 taken as placeholders, not currents",
+            g.placeholders
+        ));
     }
     if g.currents.is_empty() {
         notes.push("no valid depth-averaged current (u, v) in the files: no persistence".into());
     }
     groups
         .into_iter()
-        .map(|dives| {
-            let name = format!("{}-{}", g.name, stamp(dives[0].start.t_unix_s));
-            let (t0, t1) = (dives[0].start.t_unix_s, dives[dives.len() - 1].end.t_unix_s);
-            let mut segments: Vec<Segment> = Vec::new();
-            for (k, d) in dives.iter().enumerate() {
-                let prev = k.checked_sub(1).map(|j| dives[j]);
-                let (from, to) = (d.start.t_unix_s, d.end.t_unix_s);
-                let steering = if let Some(h) = Headings::mean_deg(&commanded, from, to) {
-                    Some((h, SteeringSource::CommandedHeading))
-                } else if let Some(h) = Headings::mean_deg(&measured, from, to) {
-                    Some((h, SteeringSource::MeasuredHeading))
-                } else {
-                    prev.and_then(course_deg).map(|h| (h, SteeringSource::PreviousCourse))
-                };
-                let Some((heading_deg, source)) = steering else {
-                    continue;
-                };
-                let persistence_mps = prev.and_then(|p| {
-                    g.currents
-                        .iter()
-                        .rev()
-                        .find(|c| c.t_unix_s >= p.start.t_unix_s && c.t_unix_s < from)
-                        .map(|c| [c.u_mps, c.v_mps])
-                });
-                segments.push(Segment {
-                    deployment: name.clone(),
-                    index: segments.len(),
-                    start: d.start,
-                    end: d.end,
-                    dive_start_unix_s: from,
-                    max_depth_m: d.max_depth_m,
-                    steering: Steering::Heading { heading_deg, source },
-                    persistence_mps,
-                });
-            }
-            Deployment {
-                files: g
-                    .files
-                    .iter()
-                    .filter(|f| f.2 >= t0 && f.1 <= t1)
-                    .map(|f| f.0.clone())
-                    .collect(),
-                fixes: dives.iter().flat_map(|d| [d.start, d.end]).collect(),
-                max_depth_m: dives.iter().map(|d| d.max_depth_m).fold(0.0, f64::max),
-                segments,
-                name,
-                fix_source: FixSource::FilePositions,
-                notes: notes.clone(),
-            }
-        })
+        .map(|dives| deployment(&g, &dives, &commanded, &measured, notes.clone()))
         .collect()
 }
 
-/// A dive's course over ground (degrees), if it went far enough to have one.
-fn course_deg(d: Dive) -> Option<f64> {
+/// One deployment of `g`: its dives as segments.
+fn deployment(
+    g: &Glider,
+    dives: &[Dive],
+    commanded: &[(f64, f64)],
+    measured: &[(f64, f64)],
+    notes: Vec<String>,
+) -> Deployment {
+    let name = format!("{}-{}", g.name, stamp(dives[0].start.t_unix_s));
+    let (t0, t1) = (dives[0].start.t_unix_s, dives[dives.len() - 1].end.t_unix_s);
+    let mut segments: Vec<Segment> = Vec::new();
+    for (k, d) in dives.iter().enumerate() {
+        let prev = k.checked_sub(1).map(|j| dives[j]);
+        let (from, to) = (d.start.t_unix_s, d.end.t_unix_s);
+        // Reported within this deployment, before this dive began.
+        let persistence_mps = prev.and_then(|_| {
+            g.currents
+                .iter()
+                .rev()
+                .find(|c| c.seen_unix_s < from && c.seen_unix_s >= t0)
+                .map(|c| c.mps)
+        });
+        let steering = if let Some(h) = Headings::mean_deg(commanded, from, to) {
+            Some((h, SteeringSource::CommandedHeading))
+        } else if let Some(h) = Headings::mean_deg(measured, from, to) {
+            Some((h, SteeringSource::MeasuredHeading))
+        } else {
+            prev.and_then(|p| course_through_water_deg(p, persistence_mps))
+                .map(|h| (h, SteeringSource::PreviousCourse))
+        };
+        let Some((heading_deg, source)) = steering else {
+            continue;
+        };
+        segments.push(Segment {
+            deployment: name.clone(),
+            index: segments.len(),
+            start: d.start,
+            end: d.end,
+            dive_start_unix_s: from,
+            max_depth_m: d.max_depth_m,
+            steering: Steering::Heading { heading_deg, source },
+            persistence_mps,
+        });
+    }
+    Deployment {
+        files: g
+            .files
+            .iter()
+            .filter(|f| f.2 >= t0 && f.1 <= t1)
+            .map(|f| f.0.clone())
+            .collect(),
+        fixes: dives.iter().flat_map(|d| [d.start, d.end]).collect(),
+        max_depth_m: dives.iter().map(|d| d.max_depth_m).fold(0.0, f64::max),
+        segments,
+        name,
+        fix_source: FixSource::FilePositions,
+        notes,
+    }
+}
+
+/// A dive's course through the water (degrees): its displacement less `current` times
+/// its duration, if that moved far enough to have a direction.
+fn course_through_water_deg(d: Dive, current: Option<[f64; 2]>) -> Option<f64> {
     let g = inverse(
         d.start.point().to_lonlat("start").ok()?,
         d.end.point().to_lonlat("end").ok()?,
     )
     .ok()?;
-    (g.distance_m >= MIN_COURSE_M).then(|| g.azimuth1_rad.to_degrees().rem_euclid(360.0))
+    let [u, v] = current.unwrap_or([0.0, 0.0]);
+    let duration_s = d.end.t_unix_s - d.start.t_unix_s;
+    let east_m = g.distance_m * libm::sin(g.azimuth1_rad) - u * duration_s;
+    let north_m = g.distance_m * libm::cos(g.azimuth1_rad) - v * duration_s;
+    (libm::hypot(east_m, north_m) >= MIN_COURSE_M).then(|| libm::atan2(east_m, north_m).to_degrees().rem_euclid(360.0))
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

@@ -35,7 +35,7 @@ fn a_waypoint_switch_mid_dive_gives_both_waypoints_in_order() {
         (1200.0, 48.7, -123.4),
         (5000.0, 49.0, -123.0),
     ];
-    let Some(Steering::Waypoints { points }) = n.steering(200.0, 2900.0) else {
+    let Some(Steering::Waypoints { points }) = n.steering(200.0, 2900.0, f64::NEG_INFINITY) else {
         panic!("waypoint steering expected");
     };
     assert_eq!(points, vec![GeoPoint::new(-123.5, 48.6), GeoPoint::new(-123.4, 48.7)]);
@@ -46,7 +46,7 @@ fn commanded_heading_is_weighted_by_how_long_it_was_held() {
     let mut n = nav();
     n.c_heading = series(&[(0.0, 0.0), (1000.0, core::f64::consts::FRAC_PI_2)]);
     n.m_heading = series(&[(500.0, 3.0)]);
-    let Some(Steering::Heading { heading_deg, source }) = n.steering(0.0, 4000.0) else {
+    let Some(Steering::Heading { heading_deg, source }) = n.steering(0.0, 4000.0, f64::NEG_INFINITY) else {
         panic!("heading steering expected");
     };
     assert_eq!(source, SteeringSource::CommandedHeading);
@@ -60,15 +60,43 @@ fn commanded_heading_is_weighted_by_how_long_it_was_held() {
 fn measured_heading_is_the_fallback_and_wraps_north() {
     let mut n = nav();
     n.m_heading = series(&[(300.0, rad(350.0)), (400.0, rad(10.0)), (5000.0, rad(180.0))]);
-    let Some(Steering::Heading { heading_deg, source }) = n.steering(200.0, 2900.0) else {
+    let Some(Steering::Heading { heading_deg, source }) = n.steering(200.0, 2900.0, f64::NEG_INFINITY) else {
         panic!("heading steering expected");
     };
     assert_eq!(source, SteeringSource::MeasuredHeading);
     assert!(heading_deg.min(360.0 - heading_deg) < 1e-9, "{heading_deg}");
     assert!(
-        nav().steering(200.0, 2900.0).is_none(),
+        nav().steering(200.0, 2900.0, f64::NEG_INFINITY).is_none(),
         "no steering at all: no segment"
     );
+}
+
+/// A glider's files of two deployments are read together: a waypoint or commanded heading
+/// the earlier one logged is not in force in the later one (the 2016 bass dives were once
+/// steered by a 2014 `c_heading`).
+#[test]
+fn commands_of_an_earlier_deployment_are_not_in_force() {
+    let mut n = nav();
+    n.waypoints = vec![(-9e7, 27.0, -83.0)];
+    n.c_heading = series(&[(-9e7, 1.0)]);
+    n.m_heading = series(&[(300.0, rad(90.0))]);
+    let since = -DEPLOYMENT_GAP_S;
+    let Some(Steering::Heading { heading_deg, source }) = n.steering(200.0, 2900.0, since) else {
+        panic!("heading steering expected");
+    };
+    assert_eq!(source, SteeringSource::MeasuredHeading);
+    assert!((heading_deg - 90.0).abs() < 1e-9);
+    // Without the bound the stale waypoint would steer.
+    assert!(matches!(
+        n.steering(200.0, 2900.0, f64::NEG_INFINITY),
+        Some(Steering::Waypoints { .. })
+    ));
+    // A waypoint logged within the deployment, before the dive, is in force.
+    n.waypoints.push((100.0, 48.7, -123.4));
+    let Some(Steering::Waypoints { points }) = n.steering(200.0, 2900.0, since) else {
+        panic!("waypoint steering expected");
+    };
+    assert_eq!(points, vec![GeoPoint::new(-123.4, 48.7)]);
 }
 
 fn rad(deg: f64) -> f64 {

@@ -24,7 +24,7 @@ pub mod summary;
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo as geodesic;
-use crate::foundation::geo::{BoundingBox, GeoError, GeoPoint, LonLat};
+use crate::foundation::geo::{BoundingBox, GeoError, GeoPoint, LocalMetric, LonLat, wrap_pi};
 use crate::foundation::grid::{GridGeometry, SampleError};
 use crate::foundation::provenance::Provenance;
 use crate::vehicle::engine::{self, EngineError, VehicleStatus, World};
@@ -308,10 +308,8 @@ fn replay_waypoints(seg: &Segment) -> Result<Vec<GeoPoint>, AuditError> {
                 1 => from,
                 n => points[n - 2].to_lonlat("waypoint")?,
             };
-            let on = geodesic::inverse(before, last)
-                .ok()
-                .filter(|g| g.distance_m > 1.0)
-                .map(|g| geodesic::direct(last, g.azimuth2_rad, HEADING_REACH_M));
+            let (east_m, north_m) = LocalMetric::new(before.lat_rad).offset_m(before, last);
+            let on = (libm::hypot(east_m, north_m) > 1.0).then(|| ahead(last, libm::atan2(east_m, north_m)));
             let mut out = points.clone();
             out.extend(on.map(LonLat::to_geo));
             Ok(out)
@@ -320,15 +318,29 @@ fn replay_waypoints(seg: &Segment) -> Result<Vec<GeoPoint>, AuditError> {
             segment: seg.label(),
             why: "waypoint steering with no waypoint".into(),
         }),
-        Steering::Heading { heading_deg, .. } => {
-            let to = geodesic::direct(
-                from,
-                crate::foundation::geo::rad_from_deg(*heading_deg),
-                HEADING_REACH_M,
-            );
-            Ok(vec![to.to_geo()])
-        }
+        Steering::Heading { heading_deg, .. } => Ok(vec![
+            ahead(from, crate::foundation::geo::rad_from_deg(*heading_deg)).to_geo(),
+        ]),
     }
+}
+
+/// The point [`HEADING_REACH_M`] from `from` at `bearing_rad` as the engine's pursuit
+/// steering measures bearings (its local metric at their mid latitude), so a glider aimed
+/// at it from `from` holds exactly that heading. A geodesic would not: at 48° N a point
+/// 500 km away along a geodesic bears up to 2.5° off its initial azimuth in that metric.
+fn ahead(from: LonLat, bearing_rad: f64) -> LonLat {
+    let metric = LocalMetric::new(from.lat_rad);
+    let (east_m, north_m) = (
+        HEADING_REACH_M * libm::sin(bearing_rad),
+        HEADING_REACH_M * libm::cos(bearing_rad),
+    );
+    let (mut dlat, mut dlon) = (0.0, 0.0);
+    for _ in 0..8 {
+        let (e, n) = metric.at(from.lat_rad + 0.5 * dlat);
+        (dlat, dlon) = (north_m / n, east_m / e);
+    }
+    let limit = core::f64::consts::FRAC_PI_2 - 1e-6;
+    LonLat::new(wrap_pi(from.lon_rad + dlon), (from.lat_rad + dlat).clamp(-limit, limit))
 }
 
 /// The mission of one replay: one glider from the start fix for the segment's duration.

@@ -197,3 +197,33 @@ fn a_segment_that_ends_before_it_starts_is_refused() {
         "{e}"
     );
 }
+
+/// A held heading is flown as that heading: in still water the endpoint bears it from the
+/// start (to 0.02°, the geodesic against the engine's local metric over 2 km) at the
+/// vehicle's speed times the duration, at 48° N where a far target placed along a geodesic
+/// bent the track by up to 2.5°.
+#[test]
+fn a_held_heading_is_flown_as_that_heading() {
+    let start = Fix {
+        t_unix_s: T0,
+        lat_deg: 48.65,
+        lon_deg: -123.47,
+    };
+    for heading_deg in [0.0, 45.0, 110.0, 200.0, 290.0, 330.0] {
+        let steering = Steering::Heading {
+            heading_deg,
+            source: SteeringSource::MeasuredHeading,
+        };
+        let mut s = segment(0, start, 4800.0, steering);
+        s.dive_start_unix_s = T0;
+        let r = replay(&s, &ground(), Forcing::None, kinematic(0.3)).unwrap();
+        let g = geodesic::inverse(
+            start.point().to_lonlat("a").unwrap(),
+            r.predicted.to_lonlat("b").unwrap(),
+        )
+        .unwrap();
+        let off = (g.azimuth1_rad.to_degrees() - heading_deg + 540.0).rem_euclid(360.0) - 180.0;
+        assert!(off.abs() < 0.02, "heading {heading_deg}: flown {off} off");
+        assert!((g.distance_m - 0.3 * 4800.0).abs() < 1.0, "{}", g.distance_m);
+    }
+}
