@@ -35,7 +35,7 @@ seed netcdf nc
 seed geotiff tif
 # The single-parser targets: NetCDF by kind (its magic), GeoTIFFs, Slocum binaries (the
 # shared data's real files), experiment specs (each built-in base's, from the CLI).
-mkdir -p fuzz/corpus/netcdf-classic fuzz/corpus/netcdf4 fuzz/corpus/geotiff-read fuzz/corpus/slocum fuzz/corpus/spec
+mkdir -p fuzz/corpus/netcdf-classic fuzz/corpus/netcdf4 fuzz/corpus/geotiff-read fuzz/corpus/slocum fuzz/corpus/spec fuzz/corpus/dac
 for f in fuzz/corpus/netcdf/seed-*; do
   case "$(head -c 3 "$f")" in CDF) cp "$f" fuzz/corpus/netcdf-classic/ ;; *HD) cp "$f" fuzz/corpus/netcdf4/ ;; esac
 done
@@ -45,6 +45,12 @@ for f in fuzz/corpus/geotiff/seed-*; do [ "$(stat -c %s "$f")" -lt 65536 ] && cp
 if shared_or_skip "fuzz.sh seed slocum" "$SHARED_DATA/glider/bass-20150407T1300"; then
   for f in "$SHARED_DATA"/glider/bass-20150407T1300/*.[st]bd "$SHARED_DATA"/glider/rosie713/realtime_raw/*.sbd; do
     [ "$(stat -c %s "$f")" -lt $((64 * 1024)) ] && cp "$f" "fuzz/corpus/slocum/seed-$(basename "$f")"
+  done
+fi
+# IOOS DAC profiles: the shared single-profile files and a few of pyglider's rosie713 profiles.
+if shared_or_skip "fuzz.sh seed dac" "$SHARED_DATA/glider/rosie713/L0-profiles"; then
+  for f in "$SHARED_DATA"/glider/*.nc "$SHARED_DATA"/glider/rosie713/L0-profiles/*T06*.nc; do
+    [ "$(stat -c %s "$f")" -lt 327680 ] && cp "$f" "fuzz/corpus/dac/seed-$(basename "$f")"
   done
 fi
 for base in $(cargo run -q -p glider_cli -- episode list | awk '{print $1}'); do
@@ -58,10 +64,10 @@ mkdir -p fuzz/corpus/bundle
 
 # Single-parser targets take inputs up to 64 KiB (headers and the first blocks, thousands of
 # executions a second); the whole-path targets up to 320 KiB.
-max_len() { case $1 in netcdf | geotiff) echo 327680 ;; *) echo 65536 ;; esac; }
+max_len() { case $1 in netcdf | geotiff | dac) echo 327680 ;; *) echo 65536 ;; esac; }
 
 cd fuzz
-for target in ${FUZZ_TARGETS:-netcdf-classic netcdf4 geotiff-read slocum plan bundle spec netcdf geotiff}; do
+for target in ${FUZZ_TARGETS:-netcdf-classic netcdf4 geotiff-read slocum dac plan bundle spec netcdf geotiff}; do
   log="target/fuzz-$target.log"
   mkdir -p target
   set +e

@@ -121,6 +121,17 @@ pub fn slocum(data: &[u8]) {
     let _ = glider_formats::deployment::read_slocum_deployments(&files, &|_| None);
 }
 
+/// An IOOS DAC profile file as the field audit reads it: the NetCDF reader, the DAC
+/// importer and the dive, persistence and steering rules on its samples.
+pub fn dac(data: &[u8]) {
+    let file = glider_formats::deployment::DacFile {
+        name: "fuzz.nc".into(),
+        bytes: data.to_vec(),
+        required: true,
+    };
+    let _ = glider_formats::deployment::read_dac_deployments(vec![file]);
+}
+
 /// An experiment spec (the page's `spec.json`): parsed, and if it parses, written back
 /// canonically and parsed again to the same spec (a spec survives its own round trip).
 pub fn spec(data: &[u8]) {

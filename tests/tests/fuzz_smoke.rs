@@ -139,6 +139,22 @@ fn the_slocum_reader_survives_real_binaries_and_their_mutants() {
 }
 
 #[test]
+fn the_dac_reader_survives_real_profiles_and_their_mutants() {
+    let Some(dir) = glider_testdata::shared("glider") else {
+        return;
+    };
+    let seeds: Vec<(String, Vec<u8>)> = [
+        "Murphy-20150809T135508Z_rt.nc",
+        "rosie713/L0-profiles/dfo-rosie713-20190620T0636.nc",
+    ]
+    .iter()
+    .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
+    .collect();
+    let (cases, worst) = run_corpus(fuzzing::dac, &seeds);
+    eprintln!("dac: {cases} cases, worst peak {worst} bytes");
+}
+
+#[test]
 fn the_spec_reader_survives_a_real_spec_and_its_mutants() {
     let spec = glider_core::pipeline::experiment::ExperimentSpec::from_pack(glider_tests::csf().pack());
     let text = glider_core::foundation::canonical::to_canonical_json(&spec).unwrap();

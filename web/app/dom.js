@@ -161,3 +161,20 @@ export async function dropped(store, inputId, errorId, op, extra = {}) {
     return null;
   }
 }
+
+/**
+ * Makes the element `id` a drop zone for files: highlighted while files are dragged over
+ * it, `take(files)` called with a drop that holds any.
+ * @param {string} id
+ * @param {(files: FileList) => void} take
+ */
+export function bindDrop(id, take) {
+  const zone = $(id);
+  zone.addEventListener("dragover", (e) => { e.preventDefault(); zone.classList.add("over"); });
+  zone.addEventListener("dragleave", () => zone.classList.remove("over"));
+  zone.addEventListener("drop", (e) => {
+    e.preventDefault();
+    zone.classList.remove("over");
+    if (e.dataTransfer?.files.length) take(e.dataTransfer.files);
+  });
+}

@@ -6,7 +6,7 @@
 // there). The audit runs in files-worker.js with the same code as `glider-range audit`, so
 // the numbers are the CLI's; it is started on first use and is independent of the
 // experiment.
-import { $, button, esc, input } from "./dom.js";
+import { $, bindDrop, button, esc, input } from "./dom.js";
 
 /**
  * The parts of audit.json the view shows.
@@ -174,14 +174,7 @@ export function bindFieldAudit() {
     const files = input("audit-input").files;
     if (files?.length) fromFiles(files);
   });
-  const zone = $("audit-drop");
-  zone.addEventListener("dragover", (e) => { e.preventDefault(); zone.classList.add("over"); });
-  zone.addEventListener("dragleave", () => zone.classList.remove("over"));
-  zone.addEventListener("drop", (e) => {
-    e.preventDefault();
-    zone.classList.remove("over");
-    if (e.dataTransfer?.files.length) fromFiles(e.dataTransfer.files);
-  });
+  bindDrop("audit-drop", fromFiles);
   const select = /** @type {HTMLSelectElement} */ ($("audit-example"));
   const loadExamples = () => fetch(new URL("../examples/field/index.json", import.meta.url))
     .then((r) => (r.ok ? r.json() : []))

@@ -3,7 +3,7 @@
 // window from a Cloud-Optimized GeoTIFF on a web server without downloading it. All reading
 // happens in files-worker.js, which `bindFiles` starts; the tab is independent of the
 // experiment and of the science worker.
-import { $, button, esc, input, value } from "./dom.js";
+import { $, bindDrop, button, esc, input, value } from "./dom.js";
 
 /**
  * `glider-range inspect --json`'s report, as far as the tab shows it.
@@ -84,14 +84,7 @@ export function bindFiles() {
     }
   };
 
-  const zone = $("drop-zone");
-  zone.addEventListener("dragover", (e) => { e.preventDefault(); zone.classList.add("over"); });
-  zone.addEventListener("dragleave", () => zone.classList.remove("over"));
-  zone.addEventListener("drop", (e) => {
-    e.preventDefault();
-    zone.classList.remove("over");
-    if (e.dataTransfer?.files.length) inspect(e.dataTransfer.files);
-  });
+  bindDrop("drop-zone", inspect);
   $("file-input").addEventListener("change", () => {
     const files = input("file-input").files;
     if (files?.length) inspect(files);

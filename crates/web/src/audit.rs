@@ -27,19 +27,9 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
         .iter()
         .zip(&bytes)
         .filter(|(n, _)| is(n, ".cac"))
-        .map(|(n, b)| {
-            (
-                n.rsplit('/').next().unwrap_or(n).to_string(),
-                String::from_utf8_lossy(b).into_owned(),
-            )
-        })
+        .map(|(n, b)| (n.clone(), String::from_utf8_lossy(b).into_owned()))
         .collect();
-    let cache = |crc: &str| {
-        caches
-            .iter()
-            .find(|(n, _)| n.strip_suffix(".cac").unwrap_or(n).eq_ignore_ascii_case(crc))
-            .map(|(_, t)| t.clone())
-    };
+    let cache = |crc: &str| crate::find_cache(caches.iter().map(|(n, t)| (n.as_str(), t.as_str())), crc);
     let slocum: Vec<(String, Vec<u8>)> = names
         .iter()
         .zip(&bytes)

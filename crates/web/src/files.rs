@@ -130,10 +130,13 @@ pub fn inspect_slocum(
     cache_texts: Vec<String>,
 ) -> Result<String, JsError> {
     let cache = |crc: &str| {
-        cache_names
-            .iter()
-            .position(|n| n.strip_suffix(".cac").unwrap_or(n).eq_ignore_ascii_case(crc))
-            .and_then(|i| cache_texts.get(i).cloned())
+        crate::find_cache(
+            cache_names
+                .iter()
+                .map(String::as_str)
+                .zip(cache_texts.iter().map(String::as_str)),
+            crc,
+        )
     };
     let file = glider_formats::slocum::read_dbd(name, &bytes, &cache).map_err(js)?;
     serde_json::to_string(&glider_formats::slocum::report(name, &bytes, &file)).map_err(js)

@@ -26,6 +26,19 @@ fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// The text of the sensor-list cache `<crc>.cac` among dropped `(name, text)` files: the
+/// name's last path part, any case, as Slocum writes caches on either file system.
+fn find_cache<'a>(caches: impl IntoIterator<Item = (&'a str, &'a str)>, crc: &str) -> Option<String> {
+    caches
+        .into_iter()
+        .find(|(n, _)| {
+            let n = n.rsplit('/').next().unwrap_or(n).to_ascii_lowercase();
+            n.strip_suffix(".cac")
+                .is_some_and(|stem| stem.eq_ignore_ascii_case(crc))
+        })
+        .map(|(_, t)| t.to_string())
+}
+
 fn options(dive: Option<String>) -> Result<RunOptions, JsError> {
     let dive = match dive.as_deref() {
         None | Some("") => None,

@@ -60,11 +60,26 @@ pub struct Audited {
     pub role: &'static str,
     /// Duration (s).
     pub duration_s: f64,
-    /// `[variant][hypothesis]`, in `VARIANTS` and `Hypothesis::ALL` order.
-    #[serde(skip)]
+    /// `[variant][hypothesis]`, in `VARIANTS` and `Hypothesis::ALL` order; in audit.json
+    /// `replays: {variant: {hypothesis: outcome or null}}`.
+    #[serde(rename = "replays", serialize_with = "replays_json")]
     pub outcomes: [[Option<Outcome>; 3]; 3],
-    /// The same as JSON: `{variant: {hypothesis: outcome or null}}`.
-    pub replays: Value,
+}
+
+/// `outcomes` as audit.json's `replays` object.
+fn replays_json<S: serde::Serializer>(outcomes: &[[Option<Outcome>; 3]; 3], s: S) -> Result<S::Ok, S::Error> {
+    let replays: serde_json::Map<String, Value> = VARIANTS
+        .iter()
+        .enumerate()
+        .map(|(v, name)| {
+            let per: serde_json::Map<String, Value> = Hypothesis::ALL
+                .iter()
+                .map(|h| (h.name().to_string(), json!(outcomes[v][*h as usize])))
+                .collect();
+            ((*name).to_string(), Value::Object(per))
+        })
+        .collect();
+    replays.serialize(s)
 }
 
 impl Audited {
@@ -280,23 +295,11 @@ pub fn audit_segments<'a>(
                 }
             }
         }
-        let replays = VARIANTS
-            .iter()
-            .enumerate()
-            .map(|(v, name)| {
-                let per: serde_json::Map<String, Value> = Hypothesis::ALL
-                    .iter()
-                    .map(|h| (h.name().to_string(), json!(outcomes[v][*h as usize])))
-                    .collect();
-                ((*name).to_string(), Value::Object(per))
-            })
-            .collect::<serde_json::Map<_, _>>();
         out.push(Audited {
             segment: s.clone(),
             role,
             duration_s: s.duration_s(),
             outcomes,
-            replays: Value::Object(replays),
         });
     }
     let fitted: serde_json::Map<String, Value> = Hypothesis::ALL
