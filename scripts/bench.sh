@@ -4,7 +4,8 @@
 #   1. the reference mission natively and in wasm under node (three alternating rounds),
 #   2. the 54-mission planner benchmark natively and in wasm under node,
 #   3. criterion's view of the mission and its parts, and A* on 1000 x 1000 against pathfinding,
-#   4. 100,000 passive drifters for 24 h against Parcels 4 (skip with SKIP_PARCELS=1),
+#   4. 100,000 passive drifters for 24 h against Parcels 4, and 10,000 for 48 h in the real
+#      RTOFS field against Parcels 4 and OpenDrift (skip both with SKIP_PARCELS=1),
 #   5. NetCDF-4 decode throughput natively, in wasm under node and in netCDF-C (through
 #      netCDF4-python) on one 250 MB deflate file, and the peak memory of a windowed read.
 #   6. the page in headless Chromium: time to interactive, the reference mission in the
@@ -14,7 +15,7 @@
 #      natively on lavapipe, then in headless Chromium on WebGL2 and WebGPU (SwiftShader).
 #   8. the Slocum flight models on the real bass_2014 record natively, in wasm under node
 #      and in gliderflight 1.2.1 itself (three alternating rounds).
-# Results go to target/bench/. `./scripts/bench.sh formats`, `page`, `view` or `flight` runs
+# Results go to target/bench/. `./scripts/bench.sh formats`, `page`, `view`, `drift` or `flight` runs
 # that section alone.
 
 set -euo pipefail
@@ -121,6 +122,44 @@ if want view; then
   node scripts/bench/view.mjs 10 | tee -a "$out/view.txt"
 fi
 [ "$only" = view ] && exit 0
+
+if want drift && [ "${SKIP_PARCELS:-0}" != 1 ]; then
+  echo "== 10,000 drifters, 48 h, RK4, 5 min steps, the real RTOFS field: glider-range, Parcels 4, OpenDrift"
+  source scripts/shared-data.sh
+  rtofs="$SHARED_DATA/currents/wa_RTOFS_global.nc"
+  if [ -f "$rtofs" ]; then
+    venv="${HOME}/.cache/glider-range/parcels-4.0.2"
+    if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import parcels; assert parcels.__version__ == '4.0.2'" 2>/dev/null; then
+      python3 -m venv "$venv"
+      "$venv/bin/pip" install -q parcels==4.0.2
+    fi
+    od="${HOME}/.cache/glider-range/opendrift-1.14.13"
+    if [ ! -x "$od/bin/python" ] || ! "$od/bin/python" -c "import opendrift; assert opendrift.__version__ == '1.14.13'" 2>/dev/null; then
+      python3 -m venv "$od"
+      "$od/bin/pip" install -q opendrift==1.14.13
+    fi
+    d="$out/rtofs"
+    mkdir -p "$d"
+    # One thread each; ours before and after the others, so all see the same stretch of a shared machine.
+    export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+    t="/usr/bin/time -f peak_rss_kb=%M"
+    $t ./target/release/glider-range drift-bench --currents "$rtofs" --particles 10000 --hours 48 \
+      --starts "$d/starts.csv" --out "$d/glider-range.csv" 2>&1 | tee "$d/drift.txt"
+    $t "$venv/bin/python" scripts/bench/parcels_rtofs.py "$rtofs" "$d/starts.csv" 48 "$d/parcels.csv" --regular-axes 2>&1 \
+      | grep -E "^parcels|peak_rss" | tee -a "$d/drift.txt"
+    $t "$venv/bin/python" scripts/bench/parcels_rtofs.py "$rtofs" "$d/starts.csv" 48 "$d/parcels-file-axes.csv" 2>&1 \
+      | grep -E "^parcels|peak_rss" | sed 's/^/file axes: /' | tee -a "$d/drift.txt"
+    $t "$od/bin/python" scripts/bench/opendrift_rtofs.py "$rtofs" "$d/starts.csv" 48 "$d/opendrift.csv" 2>&1 \
+      | grep -E "^opendrift|peak_rss" | tee -a "$d/drift.txt"
+    $t ./target/release/glider-range drift-bench --currents "$rtofs" --particles 10000 --hours 48 2>&1 | tee -a "$d/drift.txt"
+    python3 scripts/bench/compare_drifters.py "$d/starts.csv" "$d/glider-range.csv" "$d/parcels.csv" "$d/opendrift.csv" | tee -a "$d/drift.txt"
+    python3 scripts/bench/compare_drifters.py "$d/starts.csv" "$d/glider-range.csv" "$d/parcels-file-axes.csv" "$d/opendrift.csv" \
+      | head -1 | sed 's/^/file axes: /' | tee -a "$d/drift.txt"
+  else
+    echo "skipped: $rtofs is missing (../shared/data, DEVELOPERS.md)"
+  fi
+fi
+[ "$only" = drift ] && exit 0
 
 echo "== reference mission: native vs wasm (node), median of 300 runs, 3 rounds"
 : > "$out/mission.jsonl"

@@ -1,8 +1,16 @@
-//! `glider-range drift-bench`: the passive-drifter throughput workload compared against
-//! Parcels in BENCHMARKS.md. Parcels' moving-eddy field (U, V every minute as `f32`,
-//! linear in time, spatially uniform) is frozen onto a glider-range grid and sampled
-//! through the same 4D interpolator the engine uses; N drifters are advected with RK4
-//! in a flat metric plane, like Parcels' `mesh="flat"`.
+//! `glider-range drift-bench`: the passive-drifter throughput workloads compared against
+//! Parcels in BENCHMARKS.md (scripts/bench.sh runs both sides).
+//!
+//! * Default: Parcels' moving-eddy field (U, V every minute as `f32`, linear in time,
+//!   spatially uniform) frozen onto a glider-range grid and sampled through the same 4D
+//!   interpolator the engine uses; N drifters advected with RK4 in a flat metric plane,
+//!   like Parcels' `mesh="flat"`.
+//! * `--currents FILE`: a real, spatially varying field (any current importer; masked cells
+//!   are 0 m/s, as Parcels takes a NaN-filled field), N drifters seeded on a lattice over
+//!   the grid's water, RK4 on Parcels' sphere (1852 × 60 m per degree: the metric Parcels'
+//!   `mesh="spherical"` uses, so positions can agree to rounding), bilinear in space and
+//!   linear in time per particle and stage; a drifter whose stage leaves the grid stops
+//!   there (Parcels deletes it). Start and final positions go to CSV.
 
 use crate::exit::outln;
 use std::path::{Path, PathBuf};
@@ -26,14 +34,31 @@ pub struct DriftArgs {
     /// RK4 step (s).
     #[arg(long, default_value_t = 300.0)]
     dt: f64,
-    /// Write final positions (x_m,y_m) here.
+    /// Write final positions here: x_m,y_m (moving eddy) or lon_deg,lat_deg,status
+    /// (`--currents`).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Drift in this current file (NetCDF, any importer) instead of the moving eddy.
+    #[arg(long)]
+    currents: Option<PathBuf>,
+    /// With `--currents`: write the start positions (lon_deg,lat_deg) here.
+    #[arg(long)]
+    starts: Option<PathBuf>,
 }
 
 /// `glider-range drift-bench`.
 pub fn drift(args: &DriftArgs) -> Result<()> {
-    run(args.particles, args.hours, args.dt, args.out.as_deref()).map(|_| ())
+    match &args.currents {
+        Some(file) => crate::drift_file::run(
+            file,
+            args.particles,
+            args.hours,
+            args.dt,
+            args.out.as_deref(),
+            args.starts.as_deref(),
+        ),
+        None => run(args.particles, args.hours, args.dt, args.out.as_deref()).map(|_| ()),
+    }
 }
 
 /// Runs the workload and writes final positions; returns particle-steps per second.

@@ -10,6 +10,7 @@ mod batch;
 mod bench;
 mod choices;
 mod drift_bench;
+mod drift_file;
 mod episodes;
 mod exit;
 mod flight;
