@@ -154,7 +154,7 @@ if want drift && [ "${SKIP_PARCELS:-0}" != 1 ]; then
     $t ./target/release/glider-range drift-bench --currents "$rtofs" --particles 10000 --hours 48 2>&1 | tee -a "$d/drift.txt"
     python3 scripts/bench/compare_drifters.py "$d/starts.csv" "$d/glider-range.csv" "$d/parcels.csv" "$d/opendrift.csv" | tee -a "$d/drift.txt"
     python3 scripts/bench/compare_drifters.py "$d/starts.csv" "$d/glider-range.csv" "$d/parcels-file-axes.csv" "$d/opendrift.csv" \
-      | head -1 | sed 's/^/file axes: /' | tee -a "$d/drift.txt"
+      | sed -n "1s/^/file axes: /p" | tee -a "$d/drift.txt"
   else
     echo "skipped: $rtofs is missing (../shared/data, DEVELOPERS.md)"
   fi

@@ -61,9 +61,12 @@ impl ParcelsSphere {
         if d.abs() > 0.1 {
             return y.cos();
         }
+        // Taylor coefficients as constants: a division per term would cost more than `cos`.
+        const C: [f64; 4] = [-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0];
+        const S: [f64; 4] = [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5_040.0, 1.0 / 362_880.0];
         let d2 = d * d;
-        let cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-        let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+        let cos_d = 1.0 + d2 * (C[0] + d2 * (C[1] + d2 * (C[2] + d2 * C[3])));
+        let sin_d = d * (1.0 + d2 * (S[0] + d2 * (S[1] + d2 * (S[2] + d2 * S[3]))));
         self.cos_mid * cos_d - self.sin_mid * sin_d
     }
 }
@@ -71,7 +74,8 @@ impl ParcelsSphere {
 impl Space for ParcelsSphere {
     #[inline]
     fn rates(&self, _x: f64, y: f64, u: f64, v: f64) -> (f64, f64) {
-        (u / (Self::R_M * self.cos(y)), v / Self::R_M)
+        const PER_M: f64 = 1.0 / ParcelsSphere::R_M;
+        (u * PER_M / self.cos(y), v * PER_M)
     }
 }
 
