@@ -202,10 +202,12 @@ fn currents(nc: &NetCdf, first_sample_s: f64) -> Result<(Vec<Reported>, usize), 
     let bad = |f: &Option<Vec<f64>>, k: usize| f.as_ref().is_some_and(|f| matches!(f[k] as i64, 3 | 4 | 9));
     let seen: Vec<f64> = if u.len() > 1 {
         let tu = time_units(nc, "time")?;
-        read("time")?
-            .iter()
-            .map(|&t| tu.to_unix_s(t).unwrap_or(f64::NAN))
-            .collect()
+        let time = read("time")?;
+        // u, v along some other dimension (per profile) have no row time to be seen at.
+        if time.len() != u.len() {
+            return Ok((Vec::new(), 0));
+        }
+        time.iter().map(|&t| tu.to_unix_s(t).unwrap_or(f64::NAN)).collect()
     } else {
         vec![first_sample_s]
     };
