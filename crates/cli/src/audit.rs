@@ -19,7 +19,7 @@ use glider_core::pipeline::stats::Bootstrap;
 use glider_core::world::currents::{CurrentField, GriddedCurrent};
 use glider_formats::Limits;
 use glider_formats::deployment::{
-    DacFile, Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments, without_repeats,
+    DacFile, Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments, with_dac,
 };
 use glider_formats::deployment::{audit_deployments, rules};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
@@ -283,27 +283,18 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
     };
     let mut notes = Vec::new();
     if !dac.is_empty() {
-        let files = dac
-            .iter()
-            .map(|(p, required)| {
-                Ok(DacFile {
-                    name: p.display().to_string(),
-                    bytes: std::fs::read(p).with_context(|| format!("reading {}", p.display()))?,
-                    required: *required,
-                })
+        let paths: Vec<PathBuf> = dac.iter().map(|(p, _)| p.clone()).collect();
+        let files = read_all(&paths)?
+            .into_iter()
+            .zip(&dac)
+            .map(|((name, bytes), (_, required))| DacFile {
+                name,
+                bytes,
+                required: *required,
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
         let read = read_dac_deployments(files).context("reading the IOOS DAC profile files")?;
-        if !read.skipped.is_empty() {
-            notes.push(format!(
-                "{} NetCDF files found are not IOOS DAC files and were skipped: {}",
-                read.skipped.len(),
-                read.skipped.join(", ")
-            ));
-        }
-        let (kept, repeats) = without_repeats(&deployments, read.deployments);
-        notes.extend(repeats);
-        deployments.extend(kept);
+        (deployments, notes) = with_dac(deployments, read);
     }
     for n in &notes {
         // A note, not output: a closed stderr must not stop the audit.

@@ -581,7 +581,7 @@ fn parse_time(s: &str) -> Option<f64> {
 }
 
 mod dac;
-pub use dac::{DacFile, DacRead, read_dac_deployments, without_repeats};
+pub use dac::{DacFile, DacRead, read_dac_deployments, with_dac, without_repeats};
 
 #[cfg(test)]
 mod tests;

@@ -7,45 +7,40 @@ use glider_core::pipeline::field_audit::report::{OPEN_WATER, assemble, csv, fix_
 use glider_core::pipeline::field_audit::{Forcing, Segment};
 use glider_core::pipeline::stats::Bootstrap;
 use glider_formats::deployment::{
-    DacFile, audit_deployments, read_dac_deployments, read_fix_csv, read_slocum_deployments, rules, without_repeats,
+    DacFile, audit_deployments, read_dac_deployments, read_fix_csv, read_slocum_deployments, rules, with_dac,
 };
 use wasm_bindgen::prelude::*;
 
 use crate::js;
 
 /// The audit of `files` (`names[i]` names `files[i]`, a `Uint8Array`; `.cac` files are the
-/// caches, `.csv` files fix tracks, `.nc` files DAC profiles, the rest Slocum binaries) with `resamples` bootstrap
-/// resamples: `{"report": audit.json, "csv": audit.csv}` as JSON.
+/// caches, `.csv` files fix tracks, `.nc` files DAC profiles, the rest Slocum binaries)
+/// with `resamples` bootstrap resamples: `{"report": audit.json, "csv": audit.csv}` as JSON.
 #[wasm_bindgen(js_name = fieldAudit)]
 pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> Result<String, JsError> {
     if names.len() != files.length() as usize {
         return Err(js(format!("{} names for {} files", names.len(), files.length())));
     }
-    let bytes: Vec<Vec<u8>> = files.iter().map(|f| js_sys::Uint8Array::new(&f).to_vec()).collect();
-    let is = |n: &str, ext: &str| n.to_ascii_lowercase().ends_with(ext);
-    let caches: Vec<(String, String)> = names
-        .iter()
-        .zip(&bytes)
-        .filter(|(n, _)| is(n, ".cac"))
-        .map(|(n, b)| (n.clone(), String::from_utf8_lossy(b).into_owned()))
-        .collect();
+    // Each dropped file goes to its reader once, moved, not copied.
+    let (mut caches, mut csvs, mut dac, mut slocum) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (name, f) in names.into_iter().zip(files.iter()) {
+        let bytes = js_sys::Uint8Array::new(&f).to_vec();
+        let lower = name.to_ascii_lowercase();
+        if lower.ends_with(".cac") {
+            caches.push((name, String::from_utf8_lossy(&bytes).into_owned()));
+        } else if lower.ends_with(".csv") {
+            csvs.push((name, bytes));
+        } else if lower.ends_with(".nc") {
+            dac.push(DacFile {
+                name,
+                bytes,
+                required: true,
+            });
+        } else {
+            slocum.push((name, bytes));
+        }
+    }
     let cache = |crc: &str| crate::find_cache(caches.iter().map(|(n, t)| (n.as_str(), t.as_str())), crc);
-    let slocum: Vec<(String, Vec<u8>)> = names
-        .iter()
-        .zip(&bytes)
-        .filter(|(n, _)| !is(n, ".cac") && !is(n, ".csv") && !is(n, ".nc"))
-        .map(|(n, b)| (n.clone(), b.clone()))
-        .collect();
-    let dac: Vec<DacFile> = names
-        .iter()
-        .zip(&bytes)
-        .filter(|(n, _)| is(n, ".nc"))
-        .map(|(n, b)| DacFile {
-            name: n.clone(),
-            bytes: b.clone(),
-            required: true,
-        })
-        .collect();
     let boot = Bootstrap {
         resamples: resamples.max(1) as usize,
         ..Bootstrap::default()
@@ -57,9 +52,7 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
     };
     let mut notes = Vec::new();
     if !dac.is_empty() {
-        let (kept, repeats) = without_repeats(&deployments, read_dac_deployments(dac).map_err(js)?.deployments);
-        notes = repeats;
-        deployments.extend(kept);
+        (deployments, notes) = with_dac(deployments, read_dac_deployments(dac).map_err(js)?);
     }
     let grounds = deployments
         .iter()
@@ -68,10 +61,8 @@ pub fn field_audit(names: Vec<String>, files: js_sys::Array, resamples: u32) -> 
         .map_err(js)?;
     let no_file = |_: &Segment| -> Option<Forcing<'_>> { None };
     let audited = audit_deployments(&deployments, &grounds, &no_file, &mut |_, _| {}).map_err(js)?;
-    let tracks = names
+    let tracks = csvs
         .iter()
-        .zip(&bytes)
-        .filter(|(n, _)| is(n, ".csv"))
         .map(|(n, b)| {
             Ok(fix_track(
                 n,

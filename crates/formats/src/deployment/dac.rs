@@ -34,7 +34,7 @@
 use glider_core::foundation::geo::inverse;
 use glider_core::pipeline::field_audit::{Fix, FixSource, Segment, Steering, SteeringSource};
 
-use super::{DIVE_M, Deployment, DeploymentError, SURFACE_M, circular_mean_deg, stamp, starts_deployment};
+use super::{DIVE_M, Deployment, DeploymentError, SURFACE_M, Series, circular_mean_deg, stamp, starts_deployment};
 use crate::Limits;
 use crate::cf::ConventionError;
 use crate::import::glider_dac::{GliderSample, import_glider_dac, time_units};
@@ -94,7 +94,7 @@ struct Headings(Vec<(f64, f64, bool)>);
 
 impl Headings {
     /// Radians, and what was read against its label.
-    fn radians(mut self) -> (Vec<(f64, f64)>, Option<&'static str>) {
+    fn radians(mut self) -> (Series, Option<&'static str>) {
         use std::f64::consts::{PI, TAU};
         self.0.sort_by(|a, b| a.0.total_cmp(&b.0));
         let labelled: Vec<f64> = self.0.iter().filter(|h| h.2).map(|h| h.1).collect();
@@ -116,14 +116,7 @@ impl Headings {
         } else {
             None
         };
-        (out, note)
-    }
-
-    /// Circular mean (degrees) of the samples in `[from, to]`.
-    fn mean_deg(samples: &[(f64, f64)], from: f64, to: f64) -> Option<f64> {
-        let a = samples.partition_point(|h| h.0 < from);
-        let b = samples.partition_point(|h| h.0 <= to);
-        circular_mean_deg(samples[a..b.max(a)].iter().map(|h| (h.1, 1.0)))
+        (Series(out), note)
     }
 }
 
@@ -166,23 +159,33 @@ fn is_time(t: f64) -> bool {
     (TIME_RANGE_S.0..TIME_RANGE_S.1).contains(&t)
 }
 
-/// A heading variable's samples, if the file has it on the time axis.
-fn headings(nc: &NetCdf, var: &str) -> Result<Option<Headings>, ConventionError> {
+/// The file's `time` axis in Unix seconds (NaN where a value is not a time), read once for
+/// the headings and currents on it.
+fn times(nc: &NetCdf) -> Result<Vec<f64>, ConventionError> {
+    let tu = time_units(nc, "time")?;
+    Ok(nc
+        .read("time", None, Decode::Cf)?
+        .iter()
+        .map(|&t| tu.to_unix_s(t).unwrap_or(f64::NAN))
+        .collect())
+}
+
+/// A heading variable's samples, if the file has it on the time axis (`time_unix_s`).
+fn headings(nc: &NetCdf, var: &str, time_unix_s: &[f64]) -> Result<Option<Headings>, ConventionError> {
     if !nc.has_variable(var) {
         return Ok(None);
     }
-    let time = nc.read("time", None, Decode::Cf)?;
     let values = nc.read(var, None, Decode::Cf)?;
-    if values.len() != time.len() {
+    if values.len() != time_unix_s.len() {
         return Ok(None);
     }
     let units = nc.attr_text(var, "units").unwrap_or_default().to_ascii_lowercase();
     let degrees = units.starts_with("deg");
-    let tu = time_units(nc, "time")?;
     Ok(Some(Headings(
-        time.iter()
+        time_unix_s
+            .iter()
             .zip(values)
-            .filter_map(|(&t, h)| Some((tu.to_unix_s(t).ok()?, h, degrees)))
+            .map(|(&t, h)| (t, h, degrees))
             .filter(|h| is_time(h.0) && h.1.is_finite())
             .collect(),
     )))
@@ -191,7 +194,7 @@ fn headings(nc: &NetCdf, var: &str) -> Result<Option<Headings>, ConventionError>
 /// Every depth-averaged current in a file, each seen at the file's first sample (a
 /// profile file's scalars) or at its row's time (a trajectory file's arrays along
 /// time), and how many were u = v = 0 placeholders.
-fn currents(nc: &NetCdf, first_sample_s: f64) -> Result<(Vec<Reported>, usize), ConventionError> {
+fn currents(nc: &NetCdf, first_sample_s: f64, time_unix_s: &[f64]) -> Result<(Vec<Reported>, usize), ConventionError> {
     if !(nc.has_variable("u") && nc.has_variable("v")) {
         return Ok((Vec::new(), 0));
     }
@@ -200,16 +203,14 @@ fn currents(nc: &NetCdf, first_sample_s: f64) -> Result<(Vec<Reported>, usize), 
     let flag = |var: &str| read(var).ok().filter(|f| f.len() == u.len());
     let (uq, vq) = (flag("u_qc"), flag("v_qc"));
     let bad = |f: &Option<Vec<f64>>, k: usize| f.as_ref().is_some_and(|f| matches!(f[k] as i64, 3 | 4 | 9));
-    let seen: Vec<f64> = if u.len() > 1 {
-        let tu = time_units(nc, "time")?;
-        let time = read("time")?;
+    let seen: &[f64] = if u.len() > 1 {
         // u, v along some other dimension (per profile) have no row time to be seen at.
-        if time.len() != u.len() {
+        if time_unix_s.len() != u.len() {
             return Ok((Vec::new(), 0));
         }
-        time.iter().map(|&t| tu.to_unix_s(t).unwrap_or(f64::NAN)).collect()
+        time_unix_s
     } else {
-        vec![first_sample_s]
+        &[first_sample_s]
     };
     let mut placeholders = 0;
     let mut out = Vec::new();
@@ -235,7 +236,12 @@ fn currents(nc: &NetCdf, first_sample_s: f64) -> Result<(Vec<Reported>, usize), 
 pub fn read_dac_deployments(files: Vec<DacFile>) -> Result<DacRead, DeploymentError> {
     let mut gliders: Vec<Glider> = Vec::new();
     let mut skipped = Vec::new();
+    let mut read = std::collections::BTreeSet::new();
     for DacFile { name, bytes, required } in files {
+        // A file named twice is read once.
+        if !read.insert(name.clone()) {
+            continue;
+        }
         let nc = NetCdf::from_bytes(&name, bytes, Limits::default()).map_err(ConventionError::from)?;
         let dac = match import_glider_dac(&nc) {
             Ok(d) => d,
@@ -265,26 +271,42 @@ pub fn read_dac_deployments(files: Vec<DacFile>) -> Result<DacRead, DeploymentEr
         let (t0, t1) = good.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
             (a.min(s.t_unix_s), b.max(s.t_unix_s))
         });
-        if g.files.iter().any(|f| f.0 == name) {
-            continue;
-        }
         g.files.push((name, t0, t1));
         g.samples.extend(good);
-        let (reported, placeholders) = currents(&nc, t0)?;
+        let time_unix_s = times(&nc)?;
+        let (reported, placeholders) = currents(&nc, t0, &time_unix_s)?;
         g.currents.extend(reported);
         g.placeholders += placeholders;
-        if let Some(h) = headings(&nc, "c_heading")? {
+        if let Some(h) = headings(&nc, "c_heading", &time_unix_s)? {
             g.commanded.0.extend(h.0);
         }
-        let measured = match headings(&nc, "m_heading")? {
+        let measured = match headings(&nc, "m_heading", &time_unix_s)? {
             Some(h) if !h.0.is_empty() => Some(h),
-            _ => headings(&nc, "heading")?,
+            _ => headings(&nc, "heading", &time_unix_s)?,
         };
         g.measured.0.extend(measured.into_iter().flat_map(|h| h.0));
     }
     let mut deployments: Vec<Deployment> = gliders.into_iter().flat_map(deployments).collect();
     deployments.sort_by(|a, b| a.name.cmp(&b.name));
     Ok(DacRead { deployments, skipped })
+}
+
+/// An audit's deployments: the Slocum ones, then the DAC ones that do not repeat them
+/// ([`without_repeats`]), with a note for each DAC deployment set aside and for the files
+/// skipped as not DAC. The CLI and the page both join their readers here.
+pub fn with_dac(mut slocum: Vec<Deployment>, dac: DacRead) -> (Vec<Deployment>, Vec<String>) {
+    let mut notes = Vec::new();
+    if !dac.skipped.is_empty() {
+        notes.push(format!(
+            "{} NetCDF files found are not IOOS DAC files and were skipped: {}",
+            dac.skipped.len(),
+            dac.skipped.join(", ")
+        ));
+    }
+    let (kept, repeats) = without_repeats(&slocum, dac.deployments);
+    notes.extend(repeats);
+    slocum.extend(kept);
+    (slocum, notes)
 }
 
 /// `dac` less the deployments that repeat one of `slocum` (overlapping in time, within
@@ -397,7 +419,7 @@ fn deployments(mut g: Glider) -> Vec<Deployment> {
         "segment endpoints are the file's positions at each dive's first and last samples (interpolated between GPS fixes, or dead reckoned, by the file's writer), not GPS fixes; dead-reckoned positions already contain the glider's own current estimate, so persistence scored on them is circular".to_string(),
     ];
     notes.extend(commanded_note.or(measured_note).map(String::from));
-    if commanded.is_empty() && measured.is_empty() {
+    if commanded.0.is_empty() && measured.0.is_empty() {
         notes.push(
             "no heading in the files: each dive is steered by the previous dive's course through the water".into(),
         );
@@ -418,13 +440,7 @@ fn deployments(mut g: Glider) -> Vec<Deployment> {
 }
 
 /// One deployment of `g`: its dives as segments.
-fn deployment(
-    g: &Glider,
-    dives: &[Dive],
-    commanded: &[(f64, f64)],
-    measured: &[(f64, f64)],
-    notes: Vec<String>,
-) -> Deployment {
+fn deployment(g: &Glider, dives: &[Dive], commanded: &Series, measured: &Series, notes: Vec<String>) -> Deployment {
     let name = format!("{}-{}", g.name, stamp(dives[0].start.t_unix_s));
     let (t0, t1) = (dives[0].start.t_unix_s, dives[dives.len() - 1].end.t_unix_s);
     let mut segments: Vec<Segment> = Vec::new();
@@ -439,9 +455,10 @@ fn deployment(
                 .find(|c| c.seen_unix_s < from && c.seen_unix_s >= t0)
                 .map(|c| c.mps)
         });
-        let steering = if let Some(h) = Headings::mean_deg(commanded, from, to) {
+        let mean = |h: &Series| circular_mean_deg(h.within(from, to).iter().map(|&(_, a)| (a, 1.0)));
+        let steering = if let Some(h) = mean(commanded) {
             Some((h, SteeringSource::CommandedHeading))
-        } else if let Some(h) = Headings::mean_deg(measured, from, to) {
+        } else if let Some(h) = mean(measured) {
             Some((h, SteeringSource::MeasuredHeading))
         } else {
             prev.and_then(|p| course_through_water_deg(p, persistence_mps))
