@@ -147,7 +147,7 @@ impl Inputs {
 
 /// Every Slocum and NetCDF file under the paths, and the fix CSVs named. NetCDF files found
 /// in a folder that are not DAC files are skipped; DAC deployments that repeat a Slocum one
-/// are dropped after reading ([`without_repeats`]).
+/// are dropped after reading ([`glider_formats::deployment::without_repeats`]).
 fn collect(paths: &[PathBuf]) -> Result<Inputs> {
     fn walk(dir: &Path, inputs: &mut Inputs) -> Result<()> {
         let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
