@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds the static site into web/dist/ (ignored by git): the wasm core (release,
-# wasm-bindgen 0.2.130 --target web, then npm binaryen's wasm-opt -O3; never Debian's
-# binaryen, see ../shared/TOOLCHAIN.md), the page's modules, styles, vendored uPlot, the
-# service worker, the coastline, and a COG the page reads by range requests. Records the wasm size, raw and gzip, in web/dist/build-info.json.
-# `build-web.sh node` also writes the nodejs-target module for benchmarks (target/wasm-node).
+# Builds the static site into web/dist/ (ignored by git): the science worker's wasm core
+# (pkg/), the files worker's file readers (pkg-files/) and the Mission View (pkg-view/)
+# (release, wasm-bindgen 0.2.130 --target web, then npm binaryen's wasm-opt -O3; never
+# Debian's binaryen, see ../shared/TOOLCHAIN.md), the page's modules, styles, vendored uPlot, the
+# service worker, the coastline, and a COG the page reads by range requests. Records the
+# wasm sizes, raw and gzip, in web/dist/build-info.json.
+# `build-web.sh node` also writes the nodejs-target modules for benchmarks (target/wasm-node).
 #
 # Only what changed is rebuilt: the inputs are hashed (SHA-256 of every file the wasm is
 # built from, and of the page's files, with the tool versions and this script). When the
@@ -17,7 +19,7 @@ cache=$target_dir/web-build
 dist=web/dist
 digest() { find "$@" -type f -not -path 'web/dist/*' -print0 2>/dev/null | sort -z | xargs -0 -r sha256sum | sha256sum | cut -c1-64; }
 wasm_inputs=$({
-  digest crates Cargo.toml Cargo.lock episodes tests/data/flight tests/data/gom_etopo5.nc
+  digest crates Cargo.toml Cargo.lock episodes tests/data/flight
   rustc --version; wasm-bindgen --version; node_modules/.bin/wasm-opt --version; sha256sum "$0"
 } | sha256sum | cut -c1-64)
 source scripts/shared-data.sh
@@ -35,7 +37,7 @@ page_inputs=$({
     tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson
 } | sha256sum | cut -c1-64)
 node_module() {
-  [ "${1:-}" != "node" ] || [ -f target/wasm-node/glider_web.js ]
+  [ "${1:-}" != "node" ] || [ -f target/wasm-node/glider_web_files.js ]
 }
 if [ -f "$dist/.inputs-sha256" ] && [ "$(cat "$dist/.inputs-sha256")" = "$page_inputs" ] && node_module "${1:-}"; then
   echo "web/dist is current (inputs sha256:${page_inputs:0:16}…): nothing rebuilt"
@@ -46,10 +48,10 @@ mkdir -p "$dist/data" "$dist/app" "$dist/vendor"
 if [ -f "$cache/inputs-sha256" ] && [ "$(cat "$cache/inputs-sha256")" = "$wasm_inputs" ]; then
   echo "the wasm's inputs are unchanged (sha256:${wasm_inputs:0:16}…): reusing $cache, no cargo, wasm-bindgen or wasm-opt"
 else
-  cargo build --release -p glider_web -p glider_view --target wasm32-unknown-unknown
+  cargo build --release -p glider_web -p glider_web_files -p glider_view --target wasm32-unknown-unknown
   wasm=$target_dir/wasm32-unknown-unknown/release/glider_web.wasm
   rm -rf "$cache"
-  mkdir -p "$cache/pkg" "$cache/pkg-view"
+  mkdir -p "$cache/pkg" "$cache/pkg-files" "$cache/pkg-view"
   opt() {
     node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
       --enable-mutable-globals "$1" -o "$1.opt"
@@ -58,6 +60,9 @@ else
   wasm-bindgen --target web --no-typescript --out-dir "$cache/pkg" "$wasm"
   stat -c %s "$cache/pkg/glider_web_bg.wasm" > "$cache/bindgen-bytes"
   opt "$cache/pkg/glider_web_bg.wasm"
+  # The file readers are a module of their own, loaded by files-worker.js when a file is read.
+  wasm-bindgen --target web --no-typescript --out-dir "$cache/pkg-files" "$target_dir/wasm32-unknown-unknown/release/glider_web_files.wasm"
+  opt "$cache/pkg-files/glider_web_files_bg.wasm"
   # The Mission View is a second module (wgpu), loaded by view-worker.js only when shown.
   wasm-bindgen --target web --no-typescript --out-dir "$cache/pkg-view" "$target_dir/wasm32-unknown-unknown/release/glider_view.wasm"
   opt "$cache/pkg-view/glider_view_bg.wasm"
@@ -65,11 +70,14 @@ else
   echo "$wasm_inputs" > "$cache/inputs-sha256"
 fi
 if ! node_module "${1:-}"; then
-  cargo build --release -p glider_web --target wasm32-unknown-unknown
-  wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$target_dir/wasm32-unknown-unknown/release/glider_web.wasm"
+  cargo build --release -p glider_web -p glider_web_files --target wasm32-unknown-unknown
+  for m in glider_web glider_web_files; do
+    wasm-bindgen --target nodejs --no-typescript --out-dir target/wasm-node "$target_dir/wasm32-unknown-unknown/release/$m.wasm"
+  done
 fi
-cp -r "$cache/pkg" "$cache/pkg-view" "$dist/"
+cp -r "$cache/pkg" "$cache/pkg-files" "$cache/pkg-view" "$dist/"
 bg="$dist/pkg/glider_web_bg.wasm"
+files_bg="$dist/pkg-files/glider_web_files_bg.wasm"
 view_bg="$dist/pkg-view/glider_view_bg.wasm"
 bindgen_bytes=$(cat "$cache/bindgen-bytes")
 cp web/*.html web/*.js web/style.css "$dist/"
@@ -113,9 +121,10 @@ sed -i -e "s/__BUILD__/$build/" -e "s|\"__APP_MODULES__\"|${modules%, }|" -e "s|
   -e "s|\"__PYODIDE__\"|${pyodide%, }|" "$dist/sw.js"
 node -e '
   const fs = require("fs"), zlib = require("zlib");
-  const [bg, before, out, viewBg] = process.argv.slice(1);
+  const [bg, before, out, viewBg, filesBg] = process.argv.slice(1);
   const bytes = fs.readFileSync(bg);
   const view = fs.readFileSync(viewBg);
+  const files = fs.readFileSync(filesBg);
   const info = {
     wasm_bytes_before_wasm_opt: Number(before),
     wasm_bytes: bytes.length,
@@ -124,9 +133,12 @@ node -e '
     wasm_opt: "binaryen 132 -O3",
     view_wasm_bytes: view.length,
     view_wasm_gzip_bytes: zlib.gzipSync(view, { level: 9 }).length,
+    files_wasm_bytes: files.length,
+    files_wasm_gzip_bytes: zlib.gzipSync(files, { level: 9 }).length,
   };
   fs.writeFileSync(out, JSON.stringify(info, null, 2) + "\n");
   console.log(`wasm: ${info.wasm_bytes} bytes (${info.wasm_gzip_bytes} gzip; ${before} before wasm-opt)`);
   console.log(`view wasm: ${info.view_wasm_bytes} bytes (${info.view_wasm_gzip_bytes} gzip)`);
-' "$bg" "$bindgen_bytes" "$dist/build-info.json" "$view_bg"
+  console.log(`files wasm: ${info.files_wasm_bytes} bytes (${info.files_wasm_gzip_bytes} gzip)`);
+' "$bg" "$bindgen_bytes" "$dist/build-info.json" "$view_bg" "$files_bg"
 echo "$page_inputs" > "$dist/.inputs-sha256"

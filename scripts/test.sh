@@ -60,8 +60,8 @@ fi
 step "glider_core tests and golden digest in wasm under node (wasm-pack test --node)"
 wasm-pack test --node crates/core
 
-step "glider_formats import digests and the artifact bundle in wasm under node equal the native goldens (wasm-pack)"
-wasm-pack test --node crates/formats --test import_golden --test bundle_golden --test slocum_real
+step "glider_formats import digests, the artifact bundle and the packs rebuilt from the compact relief in wasm under node equal the native goldens (wasm-pack)"
+wasm-pack test --node crates/formats --test import_golden --test bundle_golden --test slocum_real --test builtin
 
 step "the page's unit tests (node --test), types (tsc --checkJs); no module cycle in the Rust crates or the page"
 node --test tests/page/

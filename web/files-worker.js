@@ -1,17 +1,23 @@
-// The files worker: reads dropped files and remote COGs with the wasm formats reader, off
-// the main thread. Files are read where they are, in slices: a dropped File through
-// FileReaderSync on blob.slice, a URL through synchronous HTTP Range requests (allowed in
-// workers), so a large file is never loaded whole into the tab.
+// The files worker: every file the page reads — dropped files inspected, imported for the
+// tabs or audited, and remote COGs — read here with the file readers' own wasm
+// (pkg-files/, glider_web_files), behind the page's worker protocol (app/serve.js). The
+// page starts it the first time a file is read, so the readers never load with the page.
+// Files are read where they are, in slices: a dropped File through FileReaderSync on
+// blob.slice, a URL through synchronous HTTP Range requests (allowed in workers), so a
+// large file is never loaded whole into the tab.
 import { httpLength, httpReader } from "./app/http.js";
-import init, { WebGeoTiff, fieldAudit, inspectRange, inspectSlocum } from "./pkg/glider_web.js";
+import { serve } from "./app/serve.js";
+import init, {
+  WebGeoTiff, fieldAudit, importCurrents, importPlan, importRelief, importReliefRange, importScience, inspectRange, inspectSlocum,
+} from "./pkg-files/glider_web_files.js";
 
-const ready = init();
-/** @type {import("./pkg/glider_web.js").WebGeoTiff | null} */
+/** @type {WebGeoTiff | null} the COG the Inspect tab opened */
 let cog = null;
 
-const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e);
-
 /** @typedef {import("./app/http.js").RangeReader} RangeReader */
+/** @typedef {{file: File, caches: File[], files: File[], urls: string[], resamples: number, url: string, spec: string,
+ *   context: {grid: unknown, units: string}, vFile: File | null, role: string,
+ *   west: number, south: number, east: number, north: number, resolution?: number}} Args  every op's arguments, by name */
 
 /** @returns {RangeReader} */
 function fileReader(/** @type {File} */ file) {
@@ -19,56 +25,54 @@ function fileReader(/** @type {File} */ file) {
   return (offset, length) => new Uint8Array(frs.readAsArrayBuffer(file.slice(offset, offset + length)));
 }
 
-const SLOCUM = /\.[sdte][bc]d$/i;
+function read(/** @type {File} */ file) {
+  return new Uint8Array(new FileReaderSync().readAsArrayBuffer(file));
+}
 
-onmessage = async (event) => {
-  /** @type {{type: "inspect", file: File, caches?: File[]} | {type: "open-cog", url: string}
-   *   | {type: "field-audit", files?: File[], urls?: string[], resamples: number}
-   *   | {type: "cog-window", west: number, south: number, east: number, north: number, resolution?: number}} */
-  const msg = event.data;
-  await ready;
-  try {
-    if (msg.type === "inspect" && SLOCUM.test(msg.file.name)) {
-      // Slocum binaries are small: read whole, with any .cac caches dropped beside them.
-      const t0 = performance.now();
-      const caches = msg.caches || [];
-      const texts = await Promise.all(caches.map((c) => c.text()));
-      const bytes = new Uint8Array(await msg.file.arrayBuffer());
-      const report = JSON.parse(inspectSlocum(msg.file.name, bytes, caches.map((c) => c.name), texts));
-      postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });
-    } else if (msg.type === "inspect") {
-      const t0 = performance.now();
-      const report = JSON.parse(inspectRange(msg.file.name, msg.file.size, fileReader(msg.file)));
-      postMessage({ type: "report", report, elapsedMs: performance.now() - t0 });
-    } else if (msg.type === "field-audit") {
-      // A deployment's flight files are small (about a megabyte): read whole. Examples are
-      // fetched by URL, dropped files read from their blobs.
-      const t0 = performance.now();
-      const names = [], bytes = [];
-      for (const f of msg.files || []) {
-        names.push(f.name);
-        bytes.push(new Uint8Array(await f.arrayBuffer()));
-      }
-      for (const url of msg.urls || []) {
-        const r = await fetch(url);
-        if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
-        names.push(url.split("/").pop() ?? url);
-        bytes.push(new Uint8Array(await r.arrayBuffer()));
-      }
-      const out = JSON.parse(fieldAudit(names, bytes, msg.resamples));
-      postMessage({ type: "field-audit", report: out.report, csv: out.csv, elapsedMs: performance.now() - t0 });
-    } else if (msg.type === "open-cog") {
-      if (cog) cog.free();
-      cog = null;
-      cog = WebGeoTiff.openRange(msg.url.split("/").pop() ?? "", httpLength(msg.url), httpReader(msg.url), true);
-      postMessage({ type: "cog", info: JSON.parse(cog.info()) });
-    } else if (msg.type === "cog-window") {
-      if (!cog) throw new Error("open a COG first");
-      const t0 = performance.now();
-      const w = JSON.parse(cog.readWindow(msg.west, msg.south, msg.east, msg.north, msg.resolution));
-      postMessage({ type: "cog-window", window: w, elapsedMs: performance.now() - t0 });
+const SLOCUM = /\.[sdte][bc]d$/i;
+const last = (/** @type {string} */ url) => url.split("/").pop() ?? url;
+
+/** @type {Record<string, (args: Args) => unknown>} */
+const OPS = {
+  inspect: async ({ file, caches = [] }) => {
+    const t0 = performance.now();
+    // Slocum binaries are small: read whole, with any .cac caches dropped beside them.
+    const report = SLOCUM.test(file.name)
+      ? inspectSlocum(file.name, read(file), caches.map((c) => c.name), await Promise.all(caches.map((c) => c.text())))
+      : inspectRange(file.name, file.size, fileReader(file));
+    return { report: JSON.parse(report), elapsedMs: performance.now() - t0 };
+  },
+  fieldAudit: async ({ files = [], urls = [], resamples }) => {
+    // A deployment's flight files are small (about a megabyte): read whole. Examples are
+    // fetched by URL, dropped files read from their blobs.
+    const t0 = performance.now();
+    const names = files.map((f) => f.name), bytes = files.map(read);
+    for (const url of urls) {
+      const r = await fetch(url);
+      if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
+      names.push(last(url));
+      bytes.push(new Uint8Array(await r.arrayBuffer()));
     }
-  } catch (e) {
-    postMessage({ type: "error", for: msg.type, message: message(e) });
-  }
+    const out = JSON.parse(fieldAudit(names, bytes, resamples));
+    return { report: out.report, csv: out.csv, elapsedMs: performance.now() - t0 };
+  },
+  openCog: ({ url }) => {
+    cog?.free();
+    cog = null;
+    cog = WebGeoTiff.openRange(last(url), httpLength(url), httpReader(url), true);
+    return JSON.parse(cog.info());
+  },
+  cogWindow: ({ west, south, east, north, resolution }) => {
+    if (!cog) throw new Error("open a COG first");
+    const t0 = performance.now();
+    return { window: JSON.parse(cog.readWindow(west, south, east, north, resolution)), elapsedMs: performance.now() - t0 };
+  },
+  importRelief: ({ file }) => JSON.parse(importRelief(file.name, read(file))),
+  importReliefUrl: ({ url, spec }) => JSON.parse(importReliefRange(last(url), httpLength(url), httpReader(url), spec)),
+  importCurrents: ({ file, spec, context, vFile }) =>
+    JSON.parse(importCurrents(file.name, read(file), spec, JSON.stringify(context.grid), vFile?.name ?? null, vFile ? read(vFile) : null)),
+  importScience: ({ file, spec, context, role }) => JSON.parse(importScience(file.name, read(file), spec, context.units, role)),
+  importPlan: ({ file, spec }) => JSON.parse(importPlan(file.name, read(file), spec)),
 };
+
+serve(init(), OPS);

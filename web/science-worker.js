@@ -1,22 +1,16 @@
-// The science worker: the wasm core behind a small, versioned message protocol.
-//
-// Request  {v: 1, id, op, args}
-// Replies  {v: 1, id, kind: "progress", stage, done, total}
-//          {v: 1, id, kind: "ok", value, transfer?}
-//          {v: 1, id, kind: "error", message}
-// A request with another protocol version is answered with an error naming both. The
+// The science worker: the wasm core behind the page's small, versioned message protocol
+// (app/serve.js). Dropped files are read by the files worker, not here: this worker's wasm
+// carries no file reader (it answers `importContext`, what an import needs of a spec). The
 // page cancels a long request by terminating this worker and starting a fresh one, the
 // only way to stop synchronous wasm mid-step; nothing here holds state the page lacks.
-import { httpLength, httpReader } from "./app/http.js";
+import { PROTOCOL, message, progress, serve } from "./app/serve.js";
 import init, { WebStudio, comparisonZip, current_generators, planners, science_generators, verifyBundle } from "./pkg/glider_web.js";
-
-export const PROTOCOL = 1;
 
 /** @typedef {import("./pkg/glider_web.js").WebExperiment} WebExperiment */
 /** @typedef {import("./pkg/glider_web.js").WebResult} WebResult */
 /** @typedef {{spec: string, file: File, kind: string, seed: number, base: string, dive: string | null, role: string,
- *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[], vFile: File | null,
- *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array}, url: string,
+ *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[],
+ *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
  *   name: string, version: string, plans: string, code: string, answers: string,
  *   family: string, planners: string[], forecastError: number, rows: unknown[], baseline: string, resamples: number, bootstrapSeed: number}} Args  every op's arguments, by name */
 
@@ -33,16 +27,6 @@ function core() {
   return studio;
 }
 
-/**
- * @param {number} id
- * @param {string} stage
- * @param {number} done
- * @param {number} total
- */
-function progress(id, stage, done, total) {
-  postMessage({ v: PROTOCOL, id, kind: "progress", stage, done, total });
-}
-
 function episodeFor(/** @type {string} */ spec) {
   if (built && built[0] === spec) return built[1];
   const next = core().build(spec);
@@ -50,9 +34,6 @@ function episodeFor(/** @type {string} */ spec) {
   built = [spec, next];
   return next;
 }
-
-/** Why a request failed, as the page shows it (wasm errors are Errors, others as they are). */
-const message = (/** @type {any} */ e) => String(e && e.message ? e.message : e);
 
 /**
  * The answer to `build` (types.js `Built`).
@@ -144,13 +125,7 @@ const OPS = {
     JSON.parse(core().compare_rows(JSON.stringify(rows), family, baseline, resamples, bootstrapSeed)),
   // Each run of a batch comes back whole, so the gallery can show its track and bundle.
   batch: ({ specs }, id) => specs.map((spec, k) => runOne(id, spec, `run ${k + 1} of ${specs.length}`, k, specs.length)),
-  importRelief: ({ file }) => JSON.parse(core().import_relief(file.name, read(file))),
-  importReliefUrl: ({ url, spec }) =>
-    JSON.parse(core().import_relief_range(url.split("/").pop() ?? url, httpLength(url), httpReader(url), spec)),
-  importCurrents: ({ file, spec, vFile }) =>
-    JSON.parse(core().import_currents(file.name, read(file), spec, vFile?.name ?? null, vFile ? read(vFile) : null)),
-  importScience: ({ file, spec, role }) => JSON.parse(core().import_science(file.name, read(file), spec, role)),
-  importPlan: ({ file, spec }) => JSON.parse(core().import_plan(file.name, read(file), spec)),
+  importContext: ({ spec }) => JSON.parse(core().import_context(spec)),
   closedLoop: ({ spec, answers }) => JSON.parse(episodeFor(spec).closed_loop(answers)),
   outsidePlan: ({ name, version, plans, code, spec, seed }) =>
     JSON.parse(core().outside_plan(name, version, plans, code, spec, BigInt(seed))),
@@ -164,20 +139,4 @@ function read(/** @type {File} */ file) {
 
 const ready = init().then(() => { studio = new WebStudio(); });
 
-onmessage = async (event) => {
-  /** @type {{v?: number, id?: number, op?: string, args?: Args}} */
-  const { v, id = 0, op = "", args } = event.data || {};
-  if (v !== PROTOCOL) {
-    postMessage({ v: PROTOCOL, id, kind: "error", message: `protocol version ${v} is not ${PROTOCOL}` });
-    return;
-  }
-  try {
-    await ready;
-    const fn = OPS[op];
-    if (!fn) throw new Error(`unknown request \`${op}\``);
-    const value = fn(args || /** @type {Args} */ ({}), id);
-    postMessage({ v: PROTOCOL, id, kind: "ok", value });
-  } catch (e) {
-    postMessage({ v: PROTOCOL, id, kind: "error", message: message(e) });
-  }
-};
+serve(ready, OPS);

@@ -11,7 +11,7 @@ const LESSONS = ["__LESSONS__"];
 // shown), so the 3D view opens offline after the first visit.
 const SHELL = [
   "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
-  "pkg/glider_web_bg.wasm", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
+  "pkg/glider_web_bg.wasm", "pkg-files/glider_web_files.js", "pkg-files/glider_web_files_bg.wasm", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
   "view-worker.js", "pkg-view/glider_view.js", "pkg-view/glider_view_bg.wasm",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));

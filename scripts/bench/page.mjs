@@ -5,7 +5,10 @@
 // mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs,
 // and the 54-mission benchmark (web/bench.html) on one worker and on a pool of one worker
 // per core, each checked line by line against the native golden list.
-// usage: node scripts/bench/page.mjs [LOADS] [RUNS]   (serves web/dist; build it first)
+// usage: node scripts/bench/page.mjs [LOADS] [RUNS] [--compare DIR]   (serves web/dist;
+// build it first). `--compare DIR` also serves another build (a copy of an earlier
+// web/dist) and alternates cold loads of the two, so both ends of a change are timed in
+// one run on this noisy machine.
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -13,25 +16,33 @@ import { startStaticServer } from "../static-server.mjs";
 import { launch } from "../../tests/browser/harness.mjs";
 
 const root = fileURLToPath(new URL("../../", import.meta.url));
-const [loads = 5, runs = 20] = process.argv.slice(2).map(Number);
+const args = process.argv.slice(2);
+const at = args.indexOf("--compare");
+const compare = at >= 0 ? args.splice(at, 2)[1] : null;
+const [loads = 5, runs = 20] = args.map(Number);
 const { server, url } = await startStaticServer(join(root, "web/dist"));
+const other = compare ? await startStaticServer(compare) : null;
 const browser = await launch();
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 try {
-  const tti = [];
+  const builds = [{ name: "web/dist", url, tti: [] }, ...(other ? [{ name: compare, url: other.url, tti: [] }] : [])];
   for (let i = 0; i < loads; i++) {
-    const context = await browser.newContext(); // a cold cache each time
-    const page = await context.newPage();
-    await page.goto(url);
-    await page.waitForFunction(() => document.body.dataset.ready === "true", null, { polling: 5, timeout: 60_000 });
-    tti.push(await page.evaluate(() => performance.now()));
-    if (i === 0) {
-      const marks = await page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark").map((m) => [m.name, Math.round(m.startTime)])));
-      console.log(JSON.stringify({ workload: "time_to_interactive_stages", ...marks }));
+    for (const b of builds) {
+      const context = await browser.newContext(); // a cold cache each time
+      const page = await context.newPage();
+      await page.goto(b.url);
+      await page.waitForFunction(() => document.body.dataset.ready === "true", null, { polling: 5, timeout: 60_000 });
+      b.tti.push(await page.evaluate(() => performance.now()));
+      if (i === 0) {
+        const marks = await page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark").map((m) => [m.name, Math.round(m.startTime)])));
+        console.log(JSON.stringify({ workload: "time_to_interactive_stages", build: b.name, ...marks }));
+      }
+      await context.close();
     }
-    await context.close();
   }
-  console.log(JSON.stringify({ workload: "time_to_interactive", loads, median_ms: median(tti), all_ms: tti.map((x) => Math.round(x)) }));
+  for (const b of builds) {
+    console.log(JSON.stringify({ workload: "time_to_interactive", build: b.name, loads, median_ms: median(b.tti), all_ms: b.tti.map((x) => Math.round(x)) }));
+  }
   const page = await browser.newPage();
   await page.goto(url);
   await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
@@ -60,4 +71,5 @@ try {
 } finally {
   await browser.close();
   server.close();
+  other?.server.close();
 }

@@ -1,5 +1,5 @@
 // The wasm side of the decode benchmark: the same `variable_stats` as
-// `cargo bench -p glider_formats --bench decode`, in glider_web's wasm under node, reading
+// `cargo bench -p glider_formats --bench decode`, in glider_web_files' wasm under node, reading
 // the file through the range-reader path a Web Worker uses for a dropped File (here
 // fs.readSync instead of FileReaderSync), timed with performance.now().
 // usage: node wasm_decode.cjs PKG_DIR FILE VARIABLE [ROUNDS]
@@ -7,7 +7,7 @@ const fs = require("fs");
 const path = require("path");
 const { performance } = require("perf_hooks");
 const [pkg, file, variable, roundsArg] = process.argv.slice(2);
-const web = require(path.resolve(pkg, "glider_web.js"));
+const web = require(path.resolve(pkg, "glider_web_files.js"));
 const fd = fs.openSync(file, "r");
 const size = fs.fstatSync(fd).size;
 let fetched = 0;

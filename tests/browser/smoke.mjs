@@ -20,8 +20,17 @@ const { check, watch, consoleErrors, finish } = checks();
 try {
   const page = await browser.newPage({ viewport: { width: 1100, height: 1300 } });
   watch(page);
+  /** @type {string[]} */
+  const requested = [];
+  page.on("request", (r) => requested.push(new URL(r.url()).pathname));
   await page.goto(url);
   await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 60_000 });
+  // Start-up: the science worker's wasm alone, within its budget; the file readers' wasm
+  // loads with the first file read, not before.
+  const info = JSON.parse(await readFile(join(root, "web/dist/build-info.json"), "utf8"));
+  check(info.wasm_gzip_bytes <= 1 << 20, `the start-up wasm is ${info.wasm_gzip_bytes} bytes gzip -9 (budget 1 MiB); the file readers' ${info.files_wasm_gzip_bytes}`);
+  const early = requested.filter((p) => p.endsWith(".wasm"));
+  check(early.length === 1 && early[0].endsWith("pkg/glider_web_bg.wasm"), `until the page is ready it fetches one wasm: ${early.join(", ")}`);
   await page.click("#tab-files");
   const bench = await readFile(join(root, "crates/core/tests/golden/benchmark-54.txt"), "utf8");
   // Your data: a NetCDF-4 file chosen in the file input, checked against netCDF4-python.
@@ -34,6 +43,7 @@ try {
   check(row && Number(row[3]) === oracle.valid && Number(row[4]) === oracle.min && Number(row[5]) === oracle.max
     && Math.abs(Number(row[6]) - oracle.mean) < 1e-3, `elevation in the page: valid ${row && row[3]}, min ${row && row[4]}, max ${row && row[5]}, mean ${row && row[6]} match netCDF-C (${oracle.valid}, ${oracle.min}, ${oracle.max}, ${oracle.mean})`);
   // A truncated copy: a typed error naming the problem, and the report stays.
+  check(requested.some((p) => p.endsWith("pkg-files/glider_web_files_bg.wasm")), "the first file read loads the file readers' wasm");
   const bad = join(root, "target/browser/truncated.nc");
   await writeFile(bad, (await readFile(ncPath)).subarray(0, 3000));
   await page.setInputFiles("#file-input", bad);

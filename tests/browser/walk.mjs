@@ -699,7 +699,7 @@ try {
     c.cancel();
     const why = await long.catch((e) => e.message);
     const after = await c.request("defaultSpec", { base: "dse" });
-    c.worker.terminate();
+    c.worker?.terminate();
     return { said, why, after: after.includes('"base":"dse"') };
   });
   check(cancelled.why === "batch cancelled" && cancelled.after, `a long batch reports progress (${cancelled.said}), cancels, and the restarted worker answers`);

@@ -135,7 +135,7 @@ export function focusAfterDelete(containerId, key, k, fallbackId) {
 }
 
 /**
- * Reads a dropped file in the worker with `op`; refuses oversized files before reading
+ * Reads a dropped file in the files worker with `op`; refuses oversized files before reading
  * them. Returns the file and the worker's answer, or null after saying why in `errorId`.
  * @template {"importRelief" | "importCurrents" | "importScience" | "importPlan"} K
  * @param {import("./store.js").Store} store
@@ -155,7 +155,11 @@ export async function dropped(store, inputId, errorId, op, extra = {}) {
     return null;
   }
   try {
-    return [file, await store.client.request(op, { file, ...extra })];
+    // The files worker reads it; what it needs of the experiment beyond the spec (the
+    // mission grid, the science units) the science worker answers.
+    const context = op === "importCurrents" || op === "importScience"
+      ? await store.client.request("importContext", { spec: store.specText() }) : undefined;
+    return [file, await store.files.request(op, { file, context, ...extra })];
   } catch (e) {
     say(errorId, `${file.name} was not read: ${e instanceof Error ? e.message : e}. Nothing was changed.`);
     return null;

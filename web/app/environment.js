@@ -127,7 +127,7 @@ function bindBathymetry(/** @type {Store} */ store) {
     say("bathymetry-error", "");
     say("relief-url-info", `Reading the mission window from ${url}…`);
     try {
-      const got = await store.client.request("importReliefUrl", { url, spec: store.specText() });
+      const got = await store.files.request("importReliefUrl", { url, spec: store.specText() });
       if (await commitIn(store, (s) => { s.region.relief = got.relief; }, "bathymetry-error", "relief")) {
         const g = got.geometry;
         say("relief-url-info", `${g.lon.len}×${g.lat.len} nodes at ${Number(g.lon.step.toPrecision(3))}° for the mission window: fetched ${got.bytes_fetched} of ` +

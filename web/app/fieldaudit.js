@@ -137,31 +137,26 @@ function show(/** @type {AuditReport} */ r, /** @type {string} */ csv, /** @type
     download("audit.csv", csv, "text/csv"));
 }
 
-/** Wires the Field audit controls; the worker starts on the first audit. */
-export function bindFieldAudit() {
-  /** @type {Worker | null} */
-  let worker = null;
+/**
+ * Wires the Field audit controls to the files worker's client (started on the first audit).
+ * @param {import("./types.js").Client} files
+ */
+export function bindFieldAudit(files) {
   const status = (/** @type {string} */ text, isError = false) => {
     $("audit-status").textContent = text;
     $("audit-status").className = isError ? "error" : "muted";
   };
   function run(/** @type {{files?: File[], urls?: string[]}} */ what, /** @type {string} */ label) {
-    if (!worker) {
-      worker = new Worker(new URL("../files-worker.js", import.meta.url), { type: "module" });
-      worker.onmessage = (event) => {
-        const m = event.data;
-        if (m.type === "field-audit") {
-          show(m.report, m.csv, m.elapsedMs);
-          status(`Audited ${label}.`);
-        } else if (m.type === "error" && m.for === "field-audit") {
-          // A bad file leaves the last audit shown: only the status line changes.
-          status(m.message, true);
-        }
-      };
-    }
     status(`Replaying ${label}…`);
-    // The CLI's default, so the page's audit.json is the CLI's.
-    worker.postMessage({ type: "field-audit", ...what, resamples: 10_000 });
+    // The CLI's default number of resamples, so the page's audit.json is the CLI's.
+    files.request("fieldAudit", { ...what, resamples: 10_000 }).then(
+      ({ report, csv, elapsedMs }) => {
+        show(report, csv, elapsedMs);
+        status(`Audited ${label}.`);
+      },
+      // A bad file leaves the last audit shown: only the status line changes.
+      (e) => status(e instanceof Error ? e.message : String(e), true),
+    );
   }
   const fromFiles = (/** @type {FileList} */ list) => {
     const files = [...list];

@@ -1,8 +1,8 @@
 // The "Inspect files" tab: drop a NetCDF (classic or NetCDF-4/HDF5), GeoTIFF/COG or Slocum
 // file (with its .cac caches) to see what `glider-range inspect` reports, or read a mission
 // window from a Cloud-Optimized GeoTIFF on a web server without downloading it. All reading
-// happens in files-worker.js, which `bindFiles` starts; the tab is independent of the
-// experiment and of the science worker.
+// happens in files-worker.js (started the first time a file is read); the tab is
+// independent of the experiment and of the science worker.
 import { $, bindDrop, button, esc, input, value } from "./dom.js";
 
 /**
@@ -11,15 +11,6 @@ import { $, bindDrop, button, esc, input, value } from "./dom.js";
  *   variables: Record<string, {shape: number[], dtype: string, valid?: number, min?: number, max?: number, mean?: number, note?: string}>,
  *   raster?: {geotransform: number[], epsg?: number, nodata?: number, overviews?: unknown[]}, notes?: string[]}} Report
  */
-/**
- * What files-worker.js posts back.
- * @typedef {{type: "report", report: Report, elapsedMs: number}
- *   | {type: "cog", info: {kind: string, dtype: string, nodata?: number, levels: {width: number, height: number}[]}}
- *   | {type: "cog-window", elapsedMs: number, window: {cols: number, rows: number, step_deg: number, min_depth_m: number,
- *       max_depth_m: number, bytes_fetched: number, file_bytes: number, requests: number, provenance: unknown}}
- *   | {type: "error", for: string, message: string}} FilesReply
- */
-
 // A statistic: a number, or "inf", "-inf", "nan" as the report writes infinities.
 const num = (/** @type {number | string | null | undefined} */ x) =>
   (x == null ? "—" : typeof x === "string" ? x : Math.abs(x) >= 1e5 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(4) : Number(x.toFixed(4)));
@@ -48,54 +39,57 @@ function showReport(/** @type {Report} */ r, /** @type {number} */ ms) {
      ${(r.notes || []).length ? `<ul>${(r.notes || []).map((n) => `<li>${esc(n)}</li>`).join("")}</ul>` : ""}`;
 }
 
-/** Starts the files worker and wires the tab's drop zone, file input and COG forms. */
-export function bindFiles() {
-  const worker = new Worker(new URL("../files-worker.js", import.meta.url), { type: "module" });
+/**
+ * Wires the tab's drop zone, file input and COG forms to the files worker's client.
+ * @param {import("./types.js").Client} files
+ */
+export function bindFiles(files) {
+  /**
+   * Sends `op`; a bad file never clears what was shown before: only the status line changes.
+   * @template {keyof import("./types.js").Replies} K
+   * @param {K} op
+   * @param {object} args
+   * @param {(got: import("./types.js").Replies[K]) => void} then
+   */
+  function ask(op, args, then) {
+    files.request(op, args).then(then, (e) => setFileStatus(e instanceof Error ? e.message : String(e), true));
+  }
 
   /** Inspects the first data file of a drop; Slocum sensor-list caches (.cac) travel with it. */
-  function inspect(/** @type {FileList} */ files) {
-    const all = [...files];
+  function inspect(/** @type {FileList} */ list) {
+    const all = [...list];
     const caches = all.filter((f) => /\.cac$/i.test(f.name));
     const file = all.find((f) => !/\.cac$/i.test(f.name));
     if (!file) return setFileStatus("Only .cac caches were dropped: drop them together with the Slocum file they describe.", true);
     setFileStatus(`Reading ${file.name} (${file.size} bytes)…`);
-    worker.postMessage({ type: "inspect", file, caches });
+    ask("inspect", { file, caches }, ({ report, elapsedMs }) => {
+      showReport(/** @type {Report} */ (report), elapsedMs);
+      setFileStatus(`Inspected ${report.file}.`);
+    });
   }
-
-  worker.onmessage = (event) => {
-    const m = /** @type {FilesReply} */ (event.data);
-    if (m.type === "report") {
-      showReport(m.report, m.elapsedMs);
-      setFileStatus(`Inspected ${m.report.file}.`);
-    } else if (m.type === "cog") {
-      const levels = m.info.levels.map((l) => `${l.width}×${l.height}`).join(", ");
-      $("cog-info").textContent = `${m.info.kind}, ${m.info.dtype}, levels ${levels}, nodata ${m.info.nodata ?? "none"}`;
-      button("cog-read").disabled = false;
-      setFileStatus("COG header read; choose a window.");
-    } else if (m.type === "cog-window") {
-      const w = m.window;
-      $("cog-result").innerHTML = `<span id="cog-summary">${w.cols}×${w.rows} nodes at ${num(w.step_deg)}°, depth ${num(w.min_depth_m)} to ${num(w.max_depth_m)} m;
-        fetched ${w.bytes_fetched} of ${w.file_bytes} bytes in ${w.requests} range requests (${m.elapsedMs.toFixed(0)} ms)</span>
-        <details><summary>provenance</summary><pre>${esc(JSON.stringify(w.provenance, null, 1))}</pre></details>`;
-      setFileStatus("Window read.");
-    } else if (m.type === "error") {
-      // A bad file never clears what was shown before: only the status line changes.
-      setFileStatus(m.message, true);
-    }
-  };
 
   bindDrop("drop-zone", inspect);
   $("file-input").addEventListener("change", () => {
-    const files = input("file-input").files;
-    if (files?.length) inspect(files);
+    const list = input("file-input").files;
+    if (list?.length) inspect(list);
   });
   $("cog-open").addEventListener("click", () => {
     setFileStatus("Reading the COG header…");
-    worker.postMessage({ type: "open-cog", url: new URL(value("cog-url"), location.href).href });
+    ask("openCog", { url: new URL(value("cog-url"), location.href).href }, (info) => {
+      const levels = info.levels.map((l) => `${l.width}×${l.height}`).join(", ");
+      $("cog-info").textContent = `${info.kind}, ${info.dtype}, levels ${levels}, nodata ${info.nodata ?? "none"}`;
+      button("cog-read").disabled = false;
+      setFileStatus("COG header read; choose a window.");
+    });
   });
   $("cog-read").addEventListener("click", () => {
     const v = (/** @type {string} */ id) => Number(value(id));
     const res = value("cog-res") === "" ? undefined : v("cog-res");
-    worker.postMessage({ type: "cog-window", west: v("cog-w"), south: v("cog-s"), east: v("cog-e"), north: v("cog-n"), resolution: res });
+    ask("cogWindow", { west: v("cog-w"), south: v("cog-s"), east: v("cog-e"), north: v("cog-n"), resolution: res }, ({ window: w, elapsedMs }) => {
+      $("cog-result").innerHTML = `<span id="cog-summary">${w.cols}×${w.rows} nodes at ${num(w.step_deg)}°, depth ${num(w.min_depth_m)} to ${num(w.max_depth_m)} m;
+        fetched ${w.bytes_fetched} of ${w.file_bytes} bytes in ${w.requests} range requests (${elapsedMs.toFixed(0)} ms)</span>
+        <details><summary>provenance</summary><pre>${esc(JSON.stringify(w.provenance, null, 1))}</pre></details>`;
+      setFileStatus("Window read.");
+    });
   });
 }

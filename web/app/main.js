@@ -2,8 +2,8 @@
 // is loaded: it creates the science worker's client and the session store, the map, binds
 // the frame (header, tab strip, card), the map layers, the tabs (environment.js 1–3,
 // task.js 4–6, results.js and robust.js 7–8) and the 3D view to the store, and the independent "Inspect
-// files" tab (files.js, its own worker) and the Validate tab's field audit (fieldaudit.js,
-// its own files-worker.js, started on first use), then starts the page —
+// files" tab (files.js) and the Validate tab's field audit (fieldaudit.js), which like the
+// tabs' file drops use the files worker, started on first use, then starts the page —
 // restores the saved session or opens a shared link, builds it (or the default when it no
 // longer builds), and loads the coastline and the offline cache once the page is usable.
 import { $, say } from "./dom.js";
@@ -29,7 +29,10 @@ import { bindPlanTrack, predicted } from "./plantrack.js";
 
 const workerUrl = new URL("../science-worker.js", import.meta.url);
 const client = new ScienceClient(workerUrl);
-const store = createStore({ client, save: saveSession });
+// The files worker (every file read: drops, imports, Inspect, the field audit) starts the
+// first time a file is read, so its readers' wasm never loads with the page.
+const files = new ScienceClient(new URL("../files-worker.js", import.meta.url), { name: "files", lazy: true });
+const store = createStore({ client, files, save: saveSession });
 const canvas = $("map");
 if (!(canvas instanceof HTMLCanvasElement)) throw new Error("#map is not a canvas");
 const map = new MissionMap(canvas, {
@@ -54,8 +57,8 @@ function bind() {
   bindGlossary();
   bindGallery(store, map);
   bindView(store);
-  bindFiles();
-  bindFieldAudit();
+  bindFiles(files);
+  bindFieldAudit(files);
   bindLessons(store);
   $("map-in").addEventListener("click", () => map.zoomBy(0.8));
   $("map-out").addEventListener("click", () => map.zoomBy(1.25));

@@ -1,6 +1,7 @@
-// The page's side of the science worker's protocol (see science-worker.js): typed
-// requests with ids, progress callbacks, and cancel by restarting the worker.
-const PROTOCOL = 1;
+// The page's side of the workers' protocol (app/serve.js is the workers' side), spoken by
+// the science worker and the files worker: typed requests with ids, progress callbacks,
+// and cancel by restarting the worker.
+import { PROTOCOL } from "./serve.js";
 
 /** @typedef {import("./types.js").Replies} Replies */
 /** @typedef {import("./types.js").Progress} Progress */
@@ -17,20 +18,27 @@ export class Cancelled extends Error {
 }
 
 export class ScienceClient {
-  /** @param {URL} url  the worker's module */
-  constructor(url) {
+  /**
+   * @param {URL} url  the worker's module
+   * @param {{name?: string, lazy?: boolean}} [options]  the worker's name in errors; `lazy`
+   *   starts it at the first request instead of now (the files worker: its wasm loads only
+   *   when a file is read)
+   */
+  constructor(url, { name = "science", lazy = false } = {}) {
     this.url = url;
+    this.name = name;
     this.next = 1;
     /** @type {Map<number, Pending>} */
     this.pending = new Map();
-    this.worker = this.start();
+    /** @type {Worker | null} */
+    this.worker = lazy ? null : this.start();
   }
 
   start() {
     const worker = new Worker(this.url, { type: "module" });
     worker.onmessage = (e) => this.receive(e.data);
     worker.onerror = (e) => {
-      const message = `the science worker failed: ${e.message || "could not load"}`;
+      const message = `the ${this.name} worker failed: ${e.message || "could not load"}`;
       for (const p of this.pending.values()) p.reject(new Error(message));
       this.pending.clear();
     };
@@ -64,6 +72,7 @@ export class ScienceClient {
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress, op });
+      this.worker ??= this.start();
       this.worker.postMessage({ v: PROTOCOL, id, op, args });
     });
   }
@@ -75,7 +84,7 @@ export class ScienceClient {
 
   /** Stops whatever runs: every pending request rejects with `cancelled`. */
   cancel() {
-    this.worker.terminate();
+    this.worker?.terminate();
     for (const p of this.pending.values()) p.reject(new Cancelled(`${p.op} cancelled`));
     this.pending.clear();
     this.worker = this.start();
@@ -107,7 +116,7 @@ export async function runJobs(url, jobs, size, onProgress) {
       }
     }));
   } finally {
-    clients.forEach((c) => c.worker.terminate());
+    clients.forEach((c) => c.worker?.terminate());
   }
   return results;
 }

@@ -39,6 +39,7 @@
  * @typedef {object} Store
  * @property {State} state  read it freely; change it only through the methods below
  * @property {Client} client  the science worker's client
+ * @property {Client} files  the files worker's client (dropped files are read there)
  * @property {(edit: (copy: Spec) => Spec | void, what?: string) => Promise<Outcome>} commit
  *   applies `edit` to a copy of the spec (it may change the copy or return a new spec)
  * @property {(listener: Listener) => () => void} subscribe  returns the unsubscribe function
@@ -51,10 +52,10 @@
  */
 
 /**
- * @param {{client: Client, save?: (session: Session) => Promise<void>}} deps
+ * @param {{client: Client, files?: Client, save?: (session: Session) => Promise<void>}} deps
  * @returns {Store}
  */
-export function createStore({ client, save = async () => {} }) {
+export function createStore({ client, files = client, save = async () => {} }) {
   /** @type {State} */
   const state = {
     session: null, built: null, plan: null, hello: null, result: null, bundleSha: null, track: null, observations: null,
@@ -118,6 +119,7 @@ export function createStore({ client, save = async () => {} }) {
   return {
     state,
     client,
+    files,
     commit(edit, what = "setting") {
       const turn = queue.then(() => apply(edit, what));
       queue = turn.catch(() => {});

@@ -287,7 +287,8 @@
 /** @typedef {{episode: string, title: string, fingerprint: string, metrics: Metrics}} VerifiedBundle */
 
 /**
- * The value each request resolves with (`ScienceClient.request`).
+ * The value each request resolves with (`ScienceClient.request`), the science worker's
+ * and (`inspect` … `importPlan`) the files worker's.
  * @typedef {object} Replies
  * @property {Hello} hello
  * @property {string} defaultSpec  the spec as JSON text
@@ -303,6 +304,11 @@
  * @property {BatchValue[]} batch
  * @property {OceanRow[]} robustOcean
  * @property {Stats} compareRows
+ * @property {{grid: unknown, units: string}} importContext  what the files worker needs of a spec to import for it
+ * @property {{report: any, elapsedMs: number}} inspect  `glider-range inspect --json`'s report (files.js's Report)
+ * @property {{report: any, csv: string, elapsedMs: number}} fieldAudit  audit.json and audit.csv
+ * @property {{kind: string, dtype: string, nodata?: number, levels: {width: number, height: number}[]}} openCog
+ * @property {{window: any, elapsedMs: number}} cogWindow  a COG's window, read by range requests
  * @property {ImportedRelief} importRelief
  * @property {ImportedRelief & {bytes_fetched: number, requests: number, file_bytes: number}} importReliefUrl  a COG's mission window, read by range requests
  * @property {ImportedCurrents} importCurrents
@@ -316,7 +322,7 @@
  */
 
 /**
- * What the store needs of the science worker's client (protocol.js's `ScienceClient`, or a
+ * What the store needs of a worker's client (protocol.js's `ScienceClient`, or a
  * fake in the unit tests).
  * @typedef {object} Client
  * @property {<K extends keyof Replies>(op: K, args?: object, onProgress?: (p: Progress) => void) => Promise<Replies[K]>} request

@@ -5,6 +5,12 @@
 //!
 //! The relief is ETOPO5 from Debian's `ferret-datasets` (public domain; see
 //! `tests/data/PROVENANCE.md`), so it may be embedded; nothing from a public repository is.
+//! It is carried as [`crate::compact`] relief (`episodes/relief/gom_etopo5.glrelief`, the
+//! NetCDF import of `tests/data/gom_etopo5.nc` re-encoded bit for bit), so reading it needs
+//! no NetCDF reader: the page's science worker rebuilds the packs from it with
+//! `glider_core::pipeline::frozen::build` instead of shipping their JSON.
+//! `GLIDER_BLESS=1 cargo test -p glider_formats --test builtin` rewrites it after the
+//! NetCDF or its import changes.
 //!
 //! ```
 //! let csf = glider_formats::builtin::episode_json("csf").unwrap();
@@ -30,8 +36,8 @@ pub const RELIEF_NAME: &str = "gom_etopo5.nc";
 /// Provenance notes of the relief, recorded in every pack cut from it.
 pub const RELIEF_NOTES: &str = "ETOPO5 5-arc-minute relief, Gulf of Mexico cut of Debian ferret-datasets 7.6.0-5 etopo5.cdf (NOAA/NGDC, public domain)";
 
-/// The ETOPO5 Gulf grid, NetCDF classic.
-pub static RELIEF_NETCDF: &[u8] = include_bytes!("../../../tests/data/gom_etopo5.nc");
+/// The ETOPO5 Gulf grid as imported from `tests/data/gom_etopo5.nc`, in compact form.
+pub static RELIEF_COMPACT: &[u8] = include_bytes!("../../../episodes/relief/gom_etopo5.glrelief");
 
 /// No built-in episode has this id.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -68,6 +74,6 @@ pub fn relief_from(name: &str, bytes: Vec<u8>) -> Result<Bathymetry, FormatError
 }
 
 /// The embedded source relief.
-pub fn source_relief() -> Result<Bathymetry, FormatError> {
-    relief_from(RELIEF_NAME, RELIEF_NETCDF.to_vec())
+pub fn source_relief() -> Result<Bathymetry, crate::compact::CompactError> {
+    crate::compact::decode(RELIEF_COMPACT)
 }

@@ -12,6 +12,7 @@
 //! * [`inspect`]: the report `glider-range inspect` prints and the page shows;
 //! * [`plan_import`]: plans from plan.json, GeoJSON and CSV;
 //! * [`builtin`]: the frozen episode packs and the ETOPO5 relief compiled into the CLI and the page;
+//! * [`compact`]: the compact relief encoding the built-in relief is carried in;
 //! * [`bundle`]: the artifact bundle (zip), byte-identical natively and in wasm;
 //! * [`flight_csv`]: flight-model records and results as CSV;
 //! * [`sniff`]: what a file is, from its first bytes;
@@ -24,6 +25,7 @@
 pub mod builtin;
 pub mod bundle;
 pub mod cf;
+pub mod compact;
 pub mod comparison;
 pub mod deployment;
 pub mod flight_csv;

@@ -7,36 +7,27 @@
 use glider_core::foundation::canonical::to_canonical_json;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::frozen;
 use glider_core::pipeline::run::{RunOptions, run_planner};
 use glider_core::planning::planners;
 use glider_core::science::environment::osse::Generators;
 use glider_core::vehicle::mission::DivePreset;
 use wasm_bindgen::prelude::*;
 
-mod audit;
-mod files;
-mod imports;
 mod robust;
 mod studio;
 mod summary;
-pub use files::{WebGeoTiff, WebNetCdf, inspect_file_bytes, inspect_file_range};
 pub use studio::{WebExperiment, WebStudio};
 
 fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
-/// The text of the sensor-list cache `<crc>.cac` among dropped `(name, text)` files: the
-/// name's last path part, any case, as Slocum writes caches on either file system.
-fn find_cache<'a>(caches: impl IntoIterator<Item = (&'a str, &'a str)>, crc: &str) -> Option<String> {
-    caches
-        .into_iter()
-        .find(|(n, _)| {
-            let n = n.rsplit('/').next().unwrap_or(n).to_ascii_lowercase();
-            n.strip_suffix(".cac")
-                .is_some_and(|stem| stem.eq_ignore_ascii_case(crc))
-        })
-        .map(|(_, t)| t.to_string())
+/// Built-in episode `id`, built from the embedded relief as `glider-range episode build`
+/// builds it (the committed pack, bit for bit: `glider_formats`' builtin test).
+fn builtin_episode(id: &str) -> Result<Episode, JsError> {
+    let relief = glider_formats::builtin::source_relief().map_err(js)?;
+    Episode::from_pack(frozen::build(id, &relief).map_err(js)?).map_err(js)
 }
 
 fn options(dive: Option<String>) -> Result<RunOptions, JsError> {
@@ -63,9 +54,9 @@ impl WebEpisode {
         Episode::from_json(json).map(Self).map_err(js)
     }
 
-    /// The embedded default episode (CSF).
+    /// The default built-in episode (CSF), built from the embedded relief.
     pub fn builtin() -> Result<WebEpisode, JsError> {
-        Self::new(glider_formats::builtin::EPISODES[0].1)
+        builtin_episode(frozen::EPISODES[0]).map(Self)
     }
 
     /// Runs the reference mission (direct planner, seed 1, fixed dive) `n` times and
@@ -179,12 +170,12 @@ pub struct WebBenchmark(Vec<(&'static str, Episode)>);
 
 #[wasm_bindgen]
 impl WebBenchmark {
-    /// Parses the embedded episodes.
+    /// Builds the built-in episodes from the embedded relief.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebBenchmark, JsError> {
-        glider_formats::builtin::EPISODES
+        frozen::EPISODES
             .iter()
-            .map(|(id, text)| Ok((*id, Episode::from_json(text).map_err(js)?)))
+            .map(|id| Ok((*id, builtin_episode(id)?)))
             .collect::<Result<_, JsError>>()
             .map(Self)
     }

@@ -8,6 +8,7 @@
 use glider_core::foundation::canonical::{digest, to_canonical_json};
 use glider_core::pipeline::episode::{Episode, EpisodePack};
 use glider_core::pipeline::experiment::{ExperimentSpec, current_preset, science_preset};
+use glider_core::pipeline::frozen;
 use glider_core::world::bathymetry::Bathymetry;
 use glider_core::world::currents::CurrentField;
 
@@ -39,7 +40,9 @@ fn slice_points(d: &glider_core::foundation::geo::BoundingBox, n: usize) -> Vec<
         .collect()
 }
 
-/// The bases (parsed on first use: each is a 1.1 MB pack) and the source relief.
+/// The bases (built on first use from the source relief, as `glider-range episode build`
+/// builds them: the same packs, digests included, without carrying 2.2 MB of their JSON in
+/// the wasm) and the source relief.
 #[wasm_bindgen]
 pub struct WebStudio {
     bases: Vec<(&'static str, std::cell::OnceCell<EpisodePack>)>,
@@ -48,12 +51,12 @@ pub struct WebStudio {
 
 #[wasm_bindgen]
 impl WebStudio {
-    /// Parses the embedded bases and imports the embedded ETOPO5 relief.
+    /// Decodes the embedded ETOPO5 relief; the bases are built when first asked for.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<WebStudio, JsError> {
-        let bases = builtin::EPISODES
+        let bases = frozen::EPISODES
             .iter()
-            .map(|(id, _)| (*id, std::cell::OnceCell::new()))
+            .map(|id| (*id, std::cell::OnceCell::new()))
             .collect();
         let source = builtin::source_relief().map_err(js)?;
         Ok(Self { bases, source })
@@ -65,16 +68,16 @@ impl WebStudio {
     }
 
     pub(crate) fn base(&self, id: &str) -> Result<&EpisodePack, JsError> {
-        // The cells are made from `builtin::EPISODES`, so an id without one is unknown.
         let Some((_, cell)) = self.bases.iter().find(|(b, _)| *b == id) else {
-            return builtin::episode_json(id)
-                .map_err(js)
-                .and(Err(js("no built-in episode")));
+            return Err(js(format!(
+                "`{id}` is not a built-in episode ({})",
+                frozen::EPISODES.join(", ")
+            )));
         };
         if let Some(pack) = cell.get() {
             return Ok(pack);
         }
-        let pack: EpisodePack = serde_json::from_str(builtin::episode_json(id).map_err(js)?).map_err(js)?;
+        let pack = frozen::build(id, &self.source).map_err(js)?;
         Ok(cell.get_or_init(|| pack))
     }
 
@@ -85,6 +88,20 @@ impl WebStudio {
             spec.mission = spec.mission.with_dive(d);
         }
         to_canonical_json(&spec).map_err(js)
+    }
+
+    /// What the files worker needs of experiment `spec` to import a dropped file for it:
+    /// `{grid, units}` as JSON, the mission grid's geometry (currents are cut to it) and
+    /// the base environment's science units (fields are converted to them).
+    pub fn import_context(&self, spec: &str) -> Result<String, JsError> {
+        let spec = parse_spec(spec)?;
+        let base = self.base(&spec.base)?;
+        let episode = spec.episode(base, self.source()).map_err(js)?;
+        Ok(json!({
+            "grid": episode.bathymetry().geometry(),
+            "units": base.environment.units,
+        })
+        .to_string())
     }
 
     /// The reference Slocum flight vehicle (`FlightVehicle::slocum`, steady-flight tier) as

@@ -1,6 +1,6 @@
 // The page's view of the science core's wasm module (web/dist/pkg/glider_web.js, made by
 // wasm-bindgen with --no-typescript): the exports the workers use, from crates/web/src/
-// lib.rs, studio.rs and files.rs. Written by hand, so tsc checks the workers' calls
+// lib.rs and studio.rs (the file readers are pkg-files/glider_web_files.d.ts). Written by hand, so tsc checks the workers' calls
 // against this file, not against the Rust: change both together. Methods returning
 // `string` return JSON unless their doc comment in Rust says otherwise; every one may
 // throw the core's error.
@@ -17,11 +17,6 @@ export function current_generators(): string;
 /** Verifies a bundle: `{episode, title, fingerprint, metrics}`. */
 export function verifyBundle(name: string, bytes: Uint8Array): string;
 export function comparisonZip(a_name: string, a: Uint8Array, b_name: string, b: Uint8Array): Uint8Array;
-/** `glider-range inspect --json` of a Slocum file with its sensor-list caches. */
-export function inspectSlocum(name: string, bytes: Uint8Array, cache_names: string[], cache_texts: string[]): string;
-export function fieldAudit(names: string[], files: Uint8Array[], resamples: number): string;
-/** `glider-range inspect --json` of a file read through `read(offset, length)`. */
-export function inspectRange(name: string, len: number, read: (offset: number, length: number) => Uint8Array, max_cells?: number): string;
 
 interface Freeable {
   free(): void;
@@ -43,12 +38,8 @@ export class WebStudio implements Freeable {
   science_preset(kind: string, spec: string, seed: number): string;
   current_preset(kind: string, spec: string): string;
   build(spec: string): WebExperiment;
-  import_relief(name: string, bytes: Uint8Array): string;
-  import_relief_range(name: string, len: number, read: (offset: number, length: number) => Uint8Array, spec: string): string;
-  /** `v_name`/`v_bytes`: the NEMO V-point file, when u and v are in two files. */
-  import_currents(name: string, bytes: Uint8Array, spec: string, v_name: string | null, v_bytes: Uint8Array | null): string;
-  import_science(name: string, bytes: Uint8Array, spec: string, role: string): string;
-  import_plan(name: string, bytes: Uint8Array, spec: string): string;
+  /** `{grid, units}`: what the files worker needs of `spec` to import a file for it. */
+  import_context(spec: string): string;
   /** An outside planner's answer (`plans` as JSON text) checked as the protocol's `plan` answer. */
   outside_plan(name: string, version: string, plans: string, code: string, spec: string, seed: bigint): string;
 }
@@ -85,13 +76,6 @@ export class WebResult implements Freeable {
   file_names(): string[];
   /** An artifact's text. */
   file(name: string): string;
-}
-
-export class WebGeoTiff implements Freeable {
-  free(): void;
-  static openRange(name: string, len: number, read: (offset: number, length: number) => Uint8Array, remote: boolean, max_cells?: number): WebGeoTiff;
-  info(): string;
-  readWindow(west_deg: number, south_deg: number, east_deg: number, north_deg: number, resolution_deg?: number | null): string;
 }
 
 export class WebBenchmark implements Freeable {
