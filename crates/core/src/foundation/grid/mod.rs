@@ -22,14 +22,41 @@ pub mod f32_values {
 
     /// Writes values as numbers or `null`.
     pub fn serialize<S: Serializer>(values: &[f32], s: S) -> Result<S::Ok, S::Error> {
-        let short: Vec<Option<f64>> = values
-            .iter()
-            .map(|v| {
-                v.is_finite()
-                    .then(|| v.to_string().parse::<f64>().unwrap_or(f64::from(*v)))
-            })
-            .collect();
+        let short: Vec<Option<f64>> = values.iter().map(|v| v.is_finite().then(|| shortest(*v))).collect();
         short.serialize(s)
+    }
+
+    /// The `f64` of `v`'s shortest decimal as Rust writes it (`Display`: the digits and
+    /// their ties, which `ryu`'s and `zmij`'s `f32` output do not always share), formatted
+    /// on the stack: packs hold about 10^5 values, and a `String` each was a third of the
+    /// time a pack's digest took.
+    fn shortest(v: f32) -> f64 {
+        use core::fmt::Write;
+        let mut buf = Stack { bytes: [0; 64], len: 0 };
+        match write!(buf, "{v}") {
+            Ok(()) => core::str::from_utf8(&buf.bytes[..buf.len])
+                .ok()
+                .and_then(|t| t.parse::<f64>().ok())
+                .unwrap_or(f64::from(v)),
+            Err(_) => f64::from(v),
+        }
+    }
+
+    /// A fixed buffer for one formatted `f32` (at most 48 bytes: `-1e-45` is written out
+    /// in full as 47 digits and a sign).
+    struct Stack {
+        bytes: [u8; 64],
+        len: usize,
+    }
+
+    impl core::fmt::Write for Stack {
+        fn write_str(&mut self, s: &str) -> core::fmt::Result {
+            let end = self.len + s.len();
+            let slot = self.bytes.get_mut(self.len..end).ok_or(core::fmt::Error)?;
+            slot.copy_from_slice(s.as_bytes());
+            self.len = end;
+            Ok(())
+        }
     }
 
     /// Reads numbers or `null` (NaN).
