@@ -86,6 +86,10 @@ cp web/*.html web/*.js web/style.css "$dist/"
 sandbox_sha=$(openssl dgst -sha256 -binary web/sandbox.js | base64)
 sed -i "s|__SANDBOX_SHA256__|$sandbox_sha|" "$dist/index.html"
 cp web/app/*.js "$dist/app/"
+# Every page module preloaded from the start, so the import graph arrives in one round
+# instead of one per level of imports (boot.js starts the science worker meanwhile).
+preload=$(cd "$dist" && for m in app/*.js; do printf '<link rel="modulepreload" href="%s">' "$m"; done)
+sed -i "s|<!-- __MODULEPRELOAD__ -->|$preload|" "$dist/index.html"
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css "$dist/vendor/"
 # Pyodide (npm, pinned) for Python planners in the sandbox: the files web/app/outside.js names.
 mkdir -p "$dist/pyodide"

@@ -12,7 +12,8 @@ import init, { WebStudio, comparisonZip, current_generators, planners, science_g
  *   t_s: number, depth_m: number, n: number, forecast: boolean, path: number[][], depths_m: number[], specs: string[],
  *   a: {name: string, bytes: Uint8Array}, b: {name: string, bytes: Uint8Array},
  *   name: string, version: string, plans: string, code: string, answers: string,
- *   family: string, planners: string[], forecastError: number, rows: unknown[], baseline: string, resamples: number, bootstrapSeed: number}} Args  every op's arguments, by name */
+ *   family: string, planners: string[], forecastError: number, rows: unknown[], baseline: string, resamples: number, bootstrapSeed: number,
+ *   module?: WebAssembly.Module}} Args  every op's arguments, by name */
 
 /** @type {WebStudio | null} */
 let studio = null;
@@ -137,6 +138,13 @@ function read(/** @type {File} */ file) {
   return new Uint8Array(new FileReaderSync().readAsArrayBuffer(file));
 }
 
-const ready = init().then(() => { studio = new WebStudio(); });
+/** @type {(module: WebAssembly.Module | undefined) => void} */
+let load = () => {};
+// The wasm loads at the first request: from the module the page compiled and handed over
+// (`load`, boot.js), else fetched here (a pool's worker). Only the first call counts.
+const ready = new Promise((resolve) => { load = resolve; })
+  .then((module) => init(module ? { module_or_path: module } : undefined))
+  .then(() => { studio = new WebStudio(); });
+OPS.load = () => null;
 
-serve(ready, OPS);
+serve(ready, OPS, (op, args) => load(op === "load" ? args?.module : undefined));

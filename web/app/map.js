@@ -108,18 +108,23 @@ export function contourSegments(values, nx, ny, level) {
   /** @type {LonLat[][]} */
   const segs = [];
   const at = (/** @type {number} */ i, /** @type {number} */ j) => Number(values[j * nx + i] ?? NaN);
+  // The cell's corners anticlockwise from (i, j), as offsets; scalars, not arrays per cell:
+  // the first drawing contours the whole relief (tens of thousands of cells per level).
+  const DX = [0, 1, 1, 0], DY = [0, 0, 1, 1];
+  const v = [0, 0, 0, 0];
   for (let j = 0; j < ny - 1; j++) {
     for (let i = 0; i < nx - 1; i++) {
-      const v = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
-      if (v.some((x) => !Number.isFinite(x))) continue;
-      const corners = [[i, j], [i + 1, j], [i + 1, j + 1], [i, j + 1]];
+      v[0] = at(i, j); v[1] = at(i + 1, j); v[2] = at(i + 1, j + 1); v[3] = at(i, j + 1);
+      if (!(Number.isFinite(v[0]) && Number.isFinite(v[1]) && Number.isFinite(v[2]) && Number.isFinite(v[3]))) continue;
+      const below = (v[0] < level ? 1 : 0) + (v[1] < level ? 1 : 0) + (v[2] < level ? 1 : 0) + (v[3] < level ? 1 : 0);
+      if (below === 0 || below === 4) continue;
       /** @type {LonLat[]} */
       const pts = [];
       for (let e = 0; e < 4; e++) {
-        const a = v[e], b = v[(e + 1) % 4];
+        const f = (e + 1) % 4, a = v[e], b = v[f];
         if ((a < level) !== (b < level)) {
-          const t = (level - a) / (b - a), [x0, y0] = corners[e], [x1, y1] = corners[(e + 1) % 4];
-          pts.push([x0 + t * (x1 - x0), y0 + t * (y1 - y0)]);
+          const t = (level - a) / (b - a);
+          pts.push([i + DX[e] + t * (DX[f] - DX[e]), j + DY[e] + t * (DY[f] - DY[e])]);
         }
       }
       if (pts.length === 2) segs.push(pts);

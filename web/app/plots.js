@@ -1,9 +1,12 @@
 // Plots with uPlot (vendored from npm, pinned in package.json): the depth–time sawtooth
 // with the seabed, the observations and a playback cursor, the plan-versus-track offset and
-// current components, and the session's skill-versus-distance scatter.
-import uPlot from "../vendor/uPlot.esm.js";
+// current components, and the session's skill-versus-distance scatter. uPlot (145 KB, 40 ms
+// to evaluate) is loaded with the first plot, after a run, not with the page.
 
 /** @typedef {import("./types.js").TrackRow} TrackRow */
+/** @typedef {import("../vendor/uPlot.esm.js").default} uPlot */
+/** @type {Promise<typeof import("../vendor/uPlot.esm.js").default> | null} */
+let loading = null;
 
 /** @type {Map<HTMLElement, uPlot>} */
 const charts = new Map();
@@ -38,11 +41,13 @@ export function setPlaybackCursor(/** @type {HTMLElement} */ el, /** @type {numb
  * @param {uPlot.AlignedData} data
  */
 function mount(el, opts, data) {
-  charts.get(el)?.destroy();
-  el.innerHTML = "";
-  const chart = new uPlot(opts, data, el);
-  charts.set(el, chart);
-  return chart;
+  loading ??= import("../vendor/uPlot.esm.js").then((m) => m.default);
+  // Plots of one element are drawn in the order asked for: the last one stays.
+  loading.then((UPlot) => {
+    charts.get(el)?.destroy();
+    el.innerHTML = "";
+    charts.set(el, new UPlot(opts, data, el));
+  });
 }
 
 /**
@@ -65,7 +70,7 @@ export function depthTime(el, track, observations, width = 640) {
     k = Math.max(0, Math.min(t.length - 1, k));
     obs[k] = -Number(o.depth_m);
   }
-  return mount(el, {
+  mount(el, {
     title: "Depth–time: executed dive/climb cycle",
     width, height: 300,
     scales: { x: { time: false } },
@@ -89,7 +94,7 @@ export function depthTime(el, track, observations, width = 640) {
 export function crossTrackPlot(el, rows, width = 640) {
   const t = rows.map((r) => Number(r.t_s) / 3600);
   const num = (/** @type {string} */ v) => (v === "" ? null : Number(v));
-  return mount(el, {
+  mount(el, {
     title: "Plan versus track: how far off the plan, and the current along and across it",
     width, height: 280,
     scales: { x: { time: false }, km: {}, mps: {} },
@@ -116,7 +121,7 @@ export function skillScatter(el, runs, width = 640) {
   const palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2"];
   const xs = rows.map((r) => r.x);
   const series = planners.map((p) => rows.map((r) => (r.planner === p ? r.y : null)));
-  return mount(el, {
+  mount(el, {
     title: "Skill versus executed distance, every run in this session",
     width, height: 300,
     scales: { x: { time: false } },

@@ -3,6 +3,9 @@
 // and cancel by restarting the worker.
 import { PROTOCOL } from "./serve.js";
 
+/** The science worker's module: boot.js's client and the pools of workers run it. */
+export const SCIENCE_WORKER = new URL("../science-worker.js", import.meta.url);
+
 /** @typedef {import("./types.js").Replies} Replies */
 /** @typedef {import("./types.js").Progress} Progress */
 /**
@@ -20,13 +23,19 @@ export class Cancelled extends Error {
 export class ScienceClient {
   /**
    * @param {URL} url  the worker's module
-   * @param {{name?: string, lazy?: boolean}} [options]  the worker's name in errors; `lazy`
-   *   starts it at the first request instead of now (the files worker: its wasm loads only
-   *   when a file is read)
+   * @param {{name?: string, lazy?: boolean, wasm?: Promise<WebAssembly.Module>}} [options]  the
+   *   worker's name in errors; `lazy` starts it at the first request instead of now (the
+   *   files worker: its wasm loads only when a file is read); `wasm`, the worker's module
+   *   compiled by the page, handed to each worker it starts before any request (boot.js:
+   *   the page compiles it while the worker's own scripts load; a worker given none
+   *   fetches its own)
    */
-  constructor(url, { name = "science", lazy = false } = {}) {
+  constructor(url, { name = "science", lazy = false, wasm } = {}) {
     this.url = url;
     this.name = name;
+    this.wasm = wasm;
+    /** @type {Promise<void>} requests wait for the module to be handed over */
+    this.handed = Promise.resolve();
     this.next = 1;
     /** @type {Map<number, Pending>} */
     this.pending = new Map();
@@ -36,6 +45,12 @@ export class ScienceClient {
 
   start() {
     const worker = new Worker(this.url, { type: "module" });
+    if (this.wasm) {
+      // A module that failed to compile here is left to the worker to fetch and report.
+      const load = (/** @type {WebAssembly.Module | undefined} */ module) =>
+        worker.postMessage({ v: PROTOCOL, id: 0, op: "load", args: { module } });
+      this.handed = this.wasm.then(load, () => load(undefined));
+    }
     worker.onmessage = (e) => this.receive(e.data);
     worker.onerror = (e) => {
       const message = `the ${this.name} worker failed: ${e.message || "could not load"}`;
@@ -72,8 +87,8 @@ export class ScienceClient {
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress, op });
-      this.worker ??= this.start();
-      this.worker.postMessage({ v: PROTOCOL, id, op, args });
+      const worker = (this.worker ??= this.start());
+      this.handed.then(() => worker.postMessage({ v: PROTOCOL, id, op, args }));
     });
   }
 

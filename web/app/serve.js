@@ -25,12 +25,15 @@ export function progress(id, stage, done, total) {
 
 /**
  * Answers the page's requests with `ops[op](args, id)` once `ready` has resolved; an
- * unknown op, a failed load or a throwing op is answered with its message.
+ * unknown op, a failed load or a throwing op is answered with its message. `first`, when
+ * given, sees every request before `ready` is awaited (the science worker starts loading
+ * its wasm at the first one).
  * @template A
  * @param {Promise<unknown>} ready
  * @param {Record<string, (args: A, id: number) => unknown>} ops
+ * @param {(op: string, args: A | undefined) => void} [first]
  */
-export function serve(ready, ops) {
+export function serve(ready, ops, first) {
   onmessage = async (event) => {
     /** @type {{v?: number, id?: number, op?: string, args?: A}} */
     const { v, id = 0, op = "", args } = event.data || {};
@@ -38,6 +41,7 @@ export function serve(ready, ops) {
       postMessage({ v: PROTOCOL, id, kind: "error", message: `protocol version ${v} is not ${PROTOCOL}` });
       return;
     }
+    first?.(op, args);
     try {
       await ready;
       const fn = ops[op];

@@ -5,8 +5,9 @@
 // `string` return JSON unless their doc comment in Rust says otherwise; every one may
 // throw the core's error.
 
-/** Loads and instantiates the wasm module; resolves once it can be used. */
-export default function init(): Promise<unknown>;
+/** Loads and instantiates the wasm module (fetched beside this file, or the compiled
+ * `module_or_path` given); resolves once it can be used. */
+export default function init(options?: { module_or_path: WebAssembly.Module }): Promise<unknown>;
 
 /** The built-in planners as a JSON array of `{id, version, description}`. */
 export function planners(): string;
