@@ -102,6 +102,11 @@ const OPS = {
   defaultSpec: ({ base, dive }) => core().default_spec(base, dive ?? null),
   sciencePreset: ({ kind, spec, seed }) => core().science_preset(kind, spec, seed),
   currentPreset: ({ kind, spec }) => core().current_preset(kind, spec),
+  // Builds the spec's episode ahead of its `build` (the page's first visit, main.js).
+  prepare: ({ spec }) => {
+    episodeFor(spec);
+    return null;
+  },
   build: ({ spec }, id) => {
     progress(id, "building the episode", 0, 1);
     return describe(episodeFor(spec));

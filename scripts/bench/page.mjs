@@ -2,7 +2,8 @@
 // time to interactive (navigation start until the worker has loaded the wasm core, built
 // the default experiment and planned its route, and the page is ready) over fresh page
 // loads, and the reference
-// mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs,
+// mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs
+// from the Simulate tab's button and back to back in a fresh worker,
 // and the 54-mission benchmark (web/bench.html) on one worker and on a pool of one worker
 // per core, each checked line by line against the native golden list.
 // usage: node scripts/bench/page.mjs [LOADS] [RUNS] [--compare DIR]   (serves web/dist;
@@ -58,6 +59,26 @@ try {
     await page.evaluate(() => { document.getElementById("run-status").textContent = ""; });
   }
   console.log(JSON.stringify({ workload: "reference_mission_in_page", runs, median_ms: median(times), fingerprint }));
+  // The same mission back to back in a fresh science worker, nothing drawn between runs:
+  // the wasm's own speed, apart from the page's rendering of each result on the same cores.
+  const worker = await page.evaluate(async (n) => {
+    const { SCIENCE_WORKER, ScienceClient } = await import("./app/protocol.js");
+    const c = new ScienceClient(SCIENCE_WORKER);
+    const spec = await c.request("defaultSpec", { base: "csf", dive: "fixed" });
+    await c.request("build", { spec });
+    await c.request("plan", { spec });
+    const ms = [];
+    let fp = "";
+    for (let i = 0; i < n; i++) {
+      const r = await c.request("run", { spec });
+      ms.push(r.elapsedMs);
+      fp = r.fingerprint;
+    }
+    c.worker?.terminate();
+    return { ms, fp };
+  }, Math.max(runs, 50));
+  console.log(JSON.stringify({ workload: "reference_mission_in_worker", runs: worker.ms.length, median_ms: median(worker.ms), first_ms: worker.ms[0], fingerprint: worker.fp }));
+  if (worker.fp !== fingerprint) process.exitCode = 1;
   const golden = await readFile(join(root, "crates/core/tests/golden/benchmark-54.txt"), "utf8");
   for (const workers of [1, 2]) {
     const b = await browser.newPage();

@@ -92,12 +92,21 @@ export function main(client) {
   }
 
   async function start() {
+    // Asked for before binding, so the worker's answers, the default spec (which builds the
+    // CSF base) and the saved session's read from IndexedDB overlap the binding and each other.
+    const asked = { hello: client.request("hello"), spec: defaultSpec(), saved: loadSession() };
+    asked.spec.catch(() => {});
+    // A first visit opens the default experiment: the worker builds its episode while the
+    // page binds, so the first commit finds it built (`prepare`).
+    Promise.all([asked.spec, asked.saved]).then(([first, saved]) => {
+      if (!saved && !location.hash) client.request("prepare", { spec: JSON.stringify(first) }).catch(() => {});
+    }, () => {});
     bind();
-    const hello = await client.request("hello");
+    const hello = await asked.hello;
     performance.mark("worker-ready");
     map.layers.relief = { geometry: hello.relief.geometry, values: hello.relief.depths, stamp: "etopo5" };
     store.set({ hello });
-    const saved = await loadSession();
+    const saved = await asked.saved;
     performance.mark("session-loaded");
     let spec = saved?.spec ?? null, note = saved ? "Your saved session was restored." : "";
     try {
@@ -107,7 +116,7 @@ export function main(client) {
       note = e instanceof Error ? e.message : String(e);
     }
     history.replaceState(null, "", location.pathname + location.search);
-    store.set({ session: { version: 1, kept: [], runs: [], compare: null, ...(saved || {}), spec: spec ?? await defaultSpec() } });
+    store.set({ session: { version: 1, kept: [], runs: [], compare: null, ...(saved || {}), spec: spec ?? await asked.spec } });
     const first = await store.commit(() => {}, "session");
     if (!first.ok) {
       say("bathymetry-error", first.message);

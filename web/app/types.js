@@ -304,6 +304,8 @@
  * @property {BatchValue[]} batch
  * @property {OceanRow[]} robustOcean
  * @property {Stats} compareRows
+ * @property {null} load  the wasm module handed to a new worker (protocol.js)
+ * @property {null} prepare  the spec's episode built ahead of its `build`
  * @property {{grid: unknown, units: string}} importContext  what the files worker needs of a spec to import for it
  * @property {{report: any, elapsedMs: number}} inspect  `glider-range inspect --json`'s report (files.js's Report)
  * @property {{report: any, csv: string, elapsedMs: number}} fieldAudit  audit.json and audit.csv
