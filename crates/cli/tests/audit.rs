@@ -9,8 +9,10 @@
 //! times gives; bad inputs fail by name.
 //! (The segments themselves are checked against dbdreader in tests/gliderflight/check_audit.py.)
 
+mod common;
+use common::{glider_range, scratch};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::pipeline::field_audit::{Forcing, Ground, Segment, Vehicle, replay};
@@ -22,20 +24,6 @@ const TOLERANCE_M: f64 = 0.5;
 const TOLERANCE_MPS: f64 = 1e-4;
 /// The test file's northward current (m/s); the eastward one is [`EAST_AT`].
 const NORTH_MPS: f32 = -0.05;
-
-fn glider_range(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glider-range"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("glider-range-audit-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn audit(paths: &[&Path], extra: &[&str], out: &Path) -> Value {
     let mut args: Vec<String> = vec!["audit".into()];

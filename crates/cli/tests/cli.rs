@@ -2,21 +2,11 @@
 //! documented metrics and the bundle, `verify` accepts them and rejects a tampered file,
 //! and bad input fails with a message that names the problem.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{fresh as temp_dir, glider_range};
+
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn glider_range(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glider-range"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("glider-range-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -4,8 +4,8 @@
 //! grid are marked `out`, and a file with no current is refused by name. The comparison
 //! with Parcels 4 and OpenDrift on the real RTOFS file is in scripts/bench.sh (BENCHMARKS.md).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::{glider_range, scratch};
 
 use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
 
@@ -13,20 +13,6 @@ use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
 const U_MPS: f32 = 0.2;
 const V_MPS: f32 = 0.1;
 const M_PER_DEG: f64 = 1852.0 * 60.0;
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("glider-range-drift-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn glider_range(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glider-range"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 /// A uniform current (u, v) on a 1° square off Washington, hourly for a day, or with
 /// `with_current` false a file holding only a temperature.

@@ -3,7 +3,10 @@
 //! and the executed states report exactly the file's current where they were, while the
 //! file's name, SHA-256 and conversions travel into `result.json`.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{scratch, succeeds as cli};
+
+use std::path::Path;
 use std::process::Command;
 
 use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
@@ -70,21 +73,6 @@ fn hycom_file() -> Vec<u8> {
     b.to_vec(NcWriteOptions::classic()).unwrap().1
 }
 
-fn cli(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
-        .args(args)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}{}",
-        text,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    text
-}
-
 /// Runs the CLI expecting it to fail; its stderr.
 fn cli_fails(args: &[&str]) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_glider-range"))
@@ -129,13 +117,6 @@ fn columns(path: &Path, names: &[&str]) -> Vec<Vec<String>> {
             at.iter().map(|&k| f[k].to_owned()).collect()
         })
         .collect()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 #[test]
