@@ -58,9 +58,14 @@ for base in $(cargo run -q -p glider_cli -- episode list | awk '{print $1}'); do
 done
 mkdir -p fuzz/corpus/plan
 for f in tests/data/plans/*; do cp "$f" "fuzz/corpus/plan/seed-$(basename "$f")"; done
+# The bundle seed is a whole, verifiable bundle under the 64 KiB input limit (26 KB: a
+# 0.25 deg window without currents or science, fuzz/seeds/bundle-spec.json), not the CSF
+# bundle: that one (800 KB, 2.7 MB inflated) was cut to 64 KiB, unreadable, and its
+# mutants inflated megabytes per execution.
 mkdir -p fuzz/corpus/bundle
-[ -s fuzz/corpus/bundle/seed-csf.zip ] || cargo run -q -p glider_cli -- run --episode csf --planner direct \
-  --seed 1 --out target/fuzz-seed-run --bundle fuzz/corpus/bundle/seed-csf.zip >/dev/null
+rm -f fuzz/corpus/bundle/seed-csf.zip
+[ -s fuzz/corpus/bundle/seed-small.zip ] || cargo run -q -p glider_cli -- run --spec fuzz/seeds/bundle-spec.json \
+  --out target/fuzz-seed-run --bundle fuzz/corpus/bundle/seed-small.zip >/dev/null
 
 # Single-parser targets take inputs up to 64 KiB (headers and the first blocks, thousands of
 # executions a second); the whole-path targets up to 320 KiB.
