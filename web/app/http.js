@@ -1,7 +1,7 @@
 // Reading a file on a web server in pieces, from a worker: synchronous HTTP requests are
 // allowed there, so the wasm readers can ask for `(offset, length)` and get the bytes back
-// at once. Used by files-worker.js (Inspect files) and science-worker.js (a COG relief in
-// the Bathymetry tab). The server must answer HTTP Range requests, as static hosts do.
+// at once. Used by files-worker.js (Inspect files, and a COG relief for the Bathymetry
+// tab). The server must answer HTTP Range requests, as static hosts do.
 
 /** @typedef {(offset: number, length: number) => Uint8Array} RangeReader */
 
