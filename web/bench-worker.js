@@ -1,5 +1,5 @@
-// One worker of the benchmark pool: parses the embedded episodes once, then runs the
-// slices of the 54-mission matrix it is given.
+// One worker of the benchmark pool: builds the built-in episodes once (from the embedded
+// relief), then runs the slices of the 54-mission matrix it is given.
 import init, { WebBenchmark } from "./pkg/glider_web.js";
 
 const ready = init().then(() => new WebBenchmark());

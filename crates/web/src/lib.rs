@@ -163,7 +163,7 @@ pub fn current_generators() -> String {
     serde_json::json!(glider_core::pipeline::experiment::CURRENT_PRESETS).to_string()
 }
 
-/// The 54-mission benchmark on the embedded episodes, parsed once so that timing
+/// The 54-mission benchmark on the built-in episodes, built once so that timing
 /// [`WebBenchmark::run`] measures the missions only.
 #[wasm_bindgen]
 pub struct WebBenchmark(Vec<(&'static str, Episode)>);
