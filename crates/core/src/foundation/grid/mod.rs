@@ -26,11 +26,63 @@ pub mod f32_values {
         short.serialize(s)
     }
 
-    /// The `f64` of `v`'s shortest decimal as Rust writes it (`Display`: the digits and
-    /// their ties, which `ryu`'s and `zmij`'s `f32` output do not always share), formatted
-    /// on the stack: packs hold about 10^5 values, and a `String` each was a third of the
-    /// time a pack's digest took.
+    /// The `f64` of `v`'s shortest decimal as Rust writes it (`Display`), which the pack
+    /// format is defined by. `zmij` (what `serde_json` formats floats with, several times
+    /// faster) finds the same shortest, closest digits except where `v` lies exactly halfway
+    /// between two of them: Rust then rounds up, `zmij` to even (473.453125 is 473.45313 in
+    /// Rust, 473.45312 in `zmij`). Such a `v` has at most ten significant decimal digits, so
+    /// only those values take `Display`. The two paths give the same `f64` for every one of
+    /// the 4,278,190,080 finite `f32` values (the ignored test `every_f32_…`, 20 minutes of
+    /// two cores); the unit test checks the halfway cases and a stride through all exponents.
     fn shortest(v: f32) -> f64 {
+        if halfway_possible(v) {
+            return by_display(v);
+        }
+        zmij::Buffer::new()
+            .format_finite(v)
+            .parse::<f64>()
+            .unwrap_or_else(|_| by_display(v))
+    }
+
+    /// Whether `v`'s exact decimal value has at most ten significant digits (so it could be
+    /// the midpoint of two nine-digit decimals); true, to be safe, above 2^64.
+    fn halfway_possible(v: f32) -> bool {
+        let bits = v.to_bits();
+        let biased = (bits >> 23) & 0xff;
+        let fraction = bits & 0x7f_ffff;
+        let (mut m, mut e) = if biased == 0 {
+            (fraction, -149)
+        } else {
+            (fraction | 0x80_0000, biased as i32 - 150)
+        };
+        if m == 0 {
+            return false;
+        }
+        let zeros = m.trailing_zeros();
+        m >>= zeros;
+        e += zeros as i32;
+        // v = m * 2^e with m odd: its significant digits are those of m * 2^e less its
+        // trailing zeros (e >= 0), or those of m * 5^-e (e < 0: v = m * 5^-e / 10^-e).
+        let digits_of = if e >= 0 {
+            if e > 40 {
+                return true;
+            }
+            let mut n = u128::from(m) << e;
+            while n % 10 == 0 {
+                n /= 10;
+            }
+            n
+        } else {
+            let k = e.unsigned_abs();
+            if k > 27 {
+                return false;
+            }
+            u128::from(m) * 5u128.pow(k)
+        };
+        digits_of < 10_000_000_000
+    }
+
+    fn by_display(v: f32) -> f64 {
         use core::fmt::Write;
         let mut buf = Stack { bytes: [0; 64], len: 0 };
         match write!(buf, "{v}") {
@@ -63,6 +115,61 @@ pub mod f32_values {
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f32>, D::Error> {
         let raw: Vec<Option<f32>> = Vec::deserialize(d)?;
         Ok(raw.into_iter().map(|v| v.unwrap_or(f32::NAN)).collect())
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+        #[cfg(target_arch = "wasm32")]
+        use wasm_bindgen_test::wasm_bindgen_test as test;
+
+        #[test]
+        fn the_fast_path_gives_what_display_gives() {
+            // Halfway values (Display rounds them up, zmij to even), the extremes, and a
+            // stride through every exponent; the ignored test below takes all 2^32.
+            for v in [
+                473.453_13_f32,
+                1_511.031_3,
+                -4_192_311.3,
+                1e-45,
+                -1e-45,
+                f32::MAX,
+                f32::MIN_POSITIVE,
+                0.1,
+                216_000.0,
+                0.0,
+                -0.0,
+            ] {
+                assert_eq!(shortest(v).to_bits(), by_display(v).to_bits(), "{v}");
+            }
+            assert!(halfway_possible(f32::from_bits(0x43ec_ba00)) && !halfway_possible(0.1));
+            let mut bits = 0u32;
+            while let Some(next) = bits.checked_add(65_521) {
+                let v = f32::from_bits(bits);
+                if v.is_finite() {
+                    assert_eq!(shortest(v).to_bits(), by_display(v).to_bits(), "{bits:#x}");
+                }
+                bits = next;
+            }
+        }
+
+        #[cfg(not(target_arch = "wasm32"))]
+        #[test]
+        #[ignore = "every f32 bit pattern, minutes in release: cargo test --release -p glider_core --lib -- --ignored every_f32"]
+        fn every_f32_takes_the_same_value_on_the_fast_path() {
+            let differ = std::thread::scope(|scope| {
+                let halves = [0u32, 1 << 31].map(|lo| {
+                    scope.spawn(move || {
+                        (lo..=lo + (u32::MAX >> 1))
+                            .map(f32::from_bits)
+                            .filter(|v| v.is_finite() && shortest(*v).to_bits() != by_display(*v).to_bits())
+                            .count()
+                    })
+                });
+                halves.into_iter().map(|h| h.join().unwrap()).sum::<usize>()
+            });
+            assert_eq!(differ, 0);
+        }
     }
 }
 
