@@ -11,7 +11,7 @@ use glider_core::foundation::grid::{GridGeometry, SupportPolicy};
 use glider_core::foundation::provenance::Provenance;
 use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::experiment::ExperimentSpec;
-use glider_core::science::environment::{Kernel, QcSpec};
+use glider_core::science::environment::{Kernel, Objective, QcSpec, ScalarField};
 use glider_core::world::currents::{AnalyticCurrent, CurrentSpec};
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -139,6 +139,20 @@ pub struct BuildSummary<'a> {
     pub parts: Vec<SummaryPart>,
 }
 
+/// The environment's planner-visible roles, borrowed: the Science part's digest is over
+/// them (its canonical JSON is the environment's without `reference` and `provenance`).
+/// Borrowed rather than a `json!` tree, which built a `Value` per number of two 3D fields.
+#[derive(Serialize)]
+struct PublicRoles<'a> {
+    variable: &'a str,
+    units: &'a str,
+    prior: &'a ScalarField,
+    uncertainty: &'a ScalarField,
+    sampling_value: &'a ScalarField,
+    objective: &'a Objective,
+    qc: &'a QcSpec,
+}
+
 fn part(
     stage: &'static str,
     object: &'static str,
@@ -159,10 +173,15 @@ impl<'a> BuildSummary<'a> {
         let p = episode.pack();
         let env = &p.environment;
         // The planner-visible roles only: the reference never enters the card.
-        let env_public = json!({
-            "variable": env.variable, "units": env.units, "prior": env.prior, "uncertainty": env.uncertainty,
-            "sampling_value": env.sampling_value, "objective": env.objective, "qc": env.qc,
-        });
+        let env_public = PublicRoles {
+            variable: &env.variable,
+            units: &env.units,
+            prior: &env.prior,
+            uncertainty: &env.uncertainty,
+            sampling_value: &env.sampling_value,
+            objective: &env.objective,
+            qc: &env.qc,
+        };
         let currents = match &p.currents {
             CurrentSpec::Off => CurrentsSummary::Off,
             CurrentSpec::Analytic { field } => CurrentsSummary::Analytic { field },
@@ -251,6 +270,13 @@ mod tests {
         assert_eq!(s.digest, episode.digest());
         assert_eq!(s.parts.len(), 6);
         assert_eq!(s.parts[0].sha256, digest(&episode.pack().bathymetry).unwrap());
+        // The Science part is the environment as the pack stores it, less the sealed
+        // reference and the provenance (shown beside it, not hashed into it).
+        let mut roles = serde_json::to_value(&episode.pack().environment).unwrap();
+        let roles_map = roles.as_object_mut().unwrap();
+        assert!(roles_map.remove("reference").is_some() && roles_map.remove("provenance").is_some());
+        let science = s.parts.iter().find(|p| p.stage == "Science").unwrap();
+        assert_eq!(science.sha256, digest(&roles).unwrap());
         let json = serde_json::to_value(&s).unwrap();
         assert_eq!(json["currents"]["mode"], "gridded");
         assert_eq!(json["grid"]["lon"]["len"], episode.bathymetry().geometry().lon.len);

@@ -69,7 +69,16 @@ impl Sha256Stream {
 
 /// `sha256:<hex>` of a value's canonical JSON.
 pub fn digest<T: Serialize + ?Sized>(value: &T) -> Result<String, CanonicalError> {
-    Ok(sha256_hex(to_canonical_json(value)?.as_bytes()))
+    let text = to_canonical_json(value)?;
+    // Hashed in pieces: `sha2` compresses every whole block of one update in a single
+    // call, and a browser runs a wasm function in its baseline tier until it is called
+    // again after tiering up, so one 1 MB update ran a pack's whole digest in the slow
+    // tier (the page's first build: 60 -> 30 ms in node). Same bytes, same digest.
+    let mut h = Sha256Stream::new();
+    for chunk in text.as_bytes().chunks(16 * 1024) {
+        h.update(chunk);
+    }
+    Ok(h.finish())
 }
 
 #[cfg(test)]
@@ -241,5 +250,23 @@ mod tests {
         s.update(b"a");
         s.update(b"bc");
         assert_eq!(s.finish(), sha256_hex(b"abc"));
+    }
+
+    #[test]
+    fn a_digest_hashed_in_pieces_is_the_digest_of_the_whole_text() {
+        // FIPS 180-2's long example: SHA-256 of a million `a`, fed in uneven pieces.
+        let mut s = Sha256Stream::new();
+        for piece in vec![b'a'; 1_000_000].chunks(16_383) {
+            s.update(piece);
+        }
+        assert_eq!(
+            s.finish(),
+            "sha256:cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"
+        );
+        // A value whose text spans many of digest's pieces, with a partial one at the end.
+        let v: Vec<f32> = (0..20_000).map(|k| k as f32 * 0.37).collect();
+        let text = to_canonical_json(&v).unwrap();
+        assert!(text.len() > 5 * 16 * 1024 && !text.len().is_multiple_of(16 * 1024));
+        assert_eq!(digest(&v).unwrap(), sha256_hex(text.as_bytes()));
     }
 }
