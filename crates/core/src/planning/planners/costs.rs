@@ -179,6 +179,7 @@ pub struct ScienceCost {
 /// V + 0.15σ per cell, averaged over the dive range at the analysis time.
 pub fn science_scores(view: &PlannerView<'_>, glider: &GliderSpec, grid: &SearchGrid, depth_m: &[f64]) -> Vec<f64> {
     let t = view.objective.lattice.time_s;
+    let roles = view.sampling_value.paired(view.uncertainty);
     (0..grid.cells())
         .map(|c| {
             let Some(p) = grid.position(c).to_lonlat("cell").ok() else {
@@ -187,7 +188,7 @@ pub fn science_scores(view: &PlannerView<'_>, glider: &GliderSpec, grid: &Search
             let bottom = (depth_m[c] - glider.dive.min_altitude_m).clamp(0.0, glider.dive.target_depth_m);
             let (mut s, mut n) = (0.0, 0.0);
             for z in [0.0, 0.5 * bottom, bottom] {
-                if let (Ok(v), Ok(sigma)) = (view.sampling_value.sample(p, z, t), view.uncertainty.sample(p, z, t)) {
+                if let Ok([v, sigma]) = roles.sample(p, z, t) {
                     s += v + 0.15 * sigma;
                     n += 1.0;
                 }

@@ -33,6 +33,41 @@ impl ScalarField {
     pub fn sample(&self, p: LonLat, depth_m: f64, t_s: f64) -> Result<f64, SampleError> {
         self.field.sample(p, depth_m, t_s, self.policy)
     }
+
+    /// This field and `other` sampled together: see [`FieldPair`].
+    pub fn paired<'a>(&'a self, other: &'a ScalarField) -> FieldPair<'a> {
+        FieldPair {
+            fields: [self, other],
+            shared: self.policy == other.policy && self.field.axes == other.field.axes,
+        }
+    }
+}
+
+/// Two scalar fields sampled at the same points (science A* reads the sampling value
+/// and the uncertainty at every cell of its grid). Where they share axes and policy, as
+/// the OSSE generators' roles do, the interpolation weights are formed once for both,
+/// which halves the work; each value is the same as its own [`ScalarField::sample`].
+#[derive(Debug, Clone, Copy)]
+pub struct FieldPair<'a> {
+    fields: [&'a ScalarField; 2],
+    shared: bool,
+}
+
+impl FieldPair<'_> {
+    /// Both values at one point, or an error if either field has none there.
+    #[inline]
+    pub fn sample(&self, p: LonLat, depth_m: f64, t_s: f64) -> Result<[f64; 2], SampleError> {
+        let [a, b] = self.fields;
+        if self.shared {
+            let arrays = [a.field.values.as_slice(), b.field.values.as_slice()];
+            Ok(a.field
+                .axes
+                .interpolate(p, depth_m, t_s, a.policy, arrays)?
+                .unwrap_or([0.0; 2]))
+        } else {
+            Ok([a.sample(p, depth_m, t_s)?, b.sample(p, depth_m, t_s)?])
+        }
+    }
 }
 
 /// What the evaluator scores.
@@ -277,5 +312,75 @@ impl Environment {
         self.reference = reference;
         self.validate()?;
         Ok(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::foundation::geo::GeoPoint;
+    use crate::foundation::grid::{Axes4, GridGeometry, PointsAxis, Support};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    fn field(values: impl Fn(usize) -> f32, lon_step: f64, support: Support) -> ScalarField {
+        let axes = Axes4 {
+            time_s: PointsAxis::new("time", vec![0.0, 3600.0]).unwrap(),
+            depth_m: PointsAxis::new("depth", vec![0.0, 20.0, 100.0]).unwrap(),
+            geometry: GridGeometry {
+                lon: RegularAxis::new("lon", -88.0, lon_step, 4).unwrap(),
+                lat: RegularAxis::new("lat", 29.0, 0.1, 3).unwrap(),
+            },
+        };
+        let n = 2 * 3 * 4 * 3;
+        ScalarField {
+            field: Field4::new("f", axes, (0..n).map(values).collect()).unwrap(),
+            policy: SupportPolicy {
+                time: Support::Clamp,
+                depth: Support::Clamp,
+                horizontal: support,
+            },
+        }
+    }
+
+    #[test]
+    fn a_pair_samples_each_field_as_it_samples_alone() {
+        let a = field(|k| ((k * 37) % 101) as f32 * 0.01, 0.1, Support::Error);
+        let mut b = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Error);
+        b.field.values[5] = f32::NAN;
+        // Shared axes (one set of weights), then other axes and then another policy (each
+        // sampled on its own): the same values either way, and an error where either has one.
+        let other_axes = field(|k| k as f32, 0.05, Support::Error);
+        let other_policy = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Zero);
+        let points = [
+            (-87.93, 29.04),
+            (-87.8, 29.1),
+            (-88.0, 29.0),
+            (-87.71, 29.19),
+            (-87.5, 29.1),
+            (-88.0, 29.05),
+        ];
+        for second in [&b, &other_axes, &other_policy] {
+            let pair = a.paired(second);
+            for &(lon, lat) in &points {
+                let p = GeoPoint::new(lon, lat).to_lonlat("p").unwrap();
+                for (z, t) in [(0.0, 0.0), (13.0, 900.0), (150.0, 4000.0)] {
+                    let alone = (a.sample(p, z, t), second.sample(p, z, t));
+                    match (pair.sample(p, z, t), alone) {
+                        (Ok([u, v]), (Ok(x), Ok(y))) => {
+                            assert_eq!((u.to_bits(), v.to_bits()), (x.to_bits(), y.to_bits()));
+                        }
+                        (Err(_), (x, y)) => assert!(x.is_err() || y.is_err(), "{lon} {lat} {z} {t}"),
+                        (got, want) => panic!("{got:?} against {want:?} at {lon} {lat} {z} {t}"),
+                    }
+                }
+            }
+        }
+        // The NaN node and the point off the grid are errors of the shared pair.
+        let pair = a.paired(&b);
+        assert!(
+            pair.sample(GeoPoint::new(-87.5, 29.1).to_lonlat("p").unwrap(), 0.0, 0.0)
+                .is_err()
+        );
     }
 }
