@@ -62,8 +62,8 @@ try {
   // The same mission back to back in a fresh science worker, nothing drawn between runs:
   // the wasm's own speed, apart from the page's rendering of each result on the same cores.
   const worker = await page.evaluate(async (n) => {
-    const { SCIENCE_WORKER, ScienceClient } = await import("./app/protocol.js");
-    const c = new ScienceClient(SCIENCE_WORKER);
+    const { SCIENCE_WORKER, WorkerClient } = await import("./app/protocol.js");
+    const c = new WorkerClient(SCIENCE_WORKER);
     const spec = await c.request("defaultSpec", { base: "csf", dive: "fixed" });
     await c.request("build", { spec });
     await c.request("plan", { spec });

@@ -688,8 +688,8 @@ try {
 
   // Cancel: a long batch stops at once and the worker answers again.
   const cancelled = await page.evaluate(async () => {
-    const { ScienceClient } = await import("./app/protocol.js");
-    const c = new ScienceClient(new URL("./science-worker.js", location.href));
+    const { WorkerClient } = await import("./app/protocol.js");
+    const c = new WorkerClient(new URL("./science-worker.js", location.href));
     const spec = await c.request("defaultSpec", { base: "csf", dive: "fixed" });
     let said = "";
     let first;

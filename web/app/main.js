@@ -18,7 +18,7 @@ import { bindLessons } from "./lessonpanel.js";
 import { MissionMap } from "./map.js";
 import { bindMapLayers } from "./maplayers.js";
 import { loadSession, saveSession } from "./persist.js";
-import { SCIENCE_WORKER, ScienceClient, runPool } from "./protocol.js";
+import { SCIENCE_WORKER, WorkerClient, runPool } from "./protocol.js";
 import { bindResults } from "./results.js";
 import { bindRobust } from "./robust.js";
 import { specFromHash } from "./share.js";
@@ -28,16 +28,14 @@ import { pointerText } from "./readout.js";
 import { bindView } from "./view.js";
 import { bindPlanTrack, predicted } from "./plantrack.js";
 
-const workerUrl = SCIENCE_WORKER;
-
 /**
  * Builds and starts the page around the science worker's client.
- * @param {ScienceClient} client
+ * @param {WorkerClient} client
  */
 export function main(client) {
   // The files worker (every file read: drops, imports, Inspect, the field audit) starts the
   // first time a file is read, so its readers' wasm never loads with the page.
-  const files = new ScienceClient(new URL("../files-worker.js", import.meta.url), { name: "files", lazy: true });
+  const files = new WorkerClient(new URL("../files-worker.js", import.meta.url), { name: "files", lazy: true });
   const store = createStore({ client, files, save: saveSession });
   const canvas = $("map");
   if (!(canvas instanceof HTMLCanvasElement)) throw new Error("#map is not a canvas");
@@ -56,9 +54,9 @@ export function main(client) {
     bindFrame(store);
     bindMapLayers(store, map);
     bindEnvironment(store);
-    bindTask(store, map, (specs, size, onProgress) => runPool(workerUrl, specs, size, onProgress));
+    bindTask(store, map, (specs, size, onProgress) => runPool(SCIENCE_WORKER, specs, size, onProgress));
     bindResults(store, map);
-    bindRobust(store, workerUrl);
+    bindRobust(store, SCIENCE_WORKER);
     bindPlanTrack(store, map);
     bindGlossary();
     bindGallery(store, map);

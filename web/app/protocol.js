@@ -5,6 +5,9 @@ import { PROTOCOL } from "./serve.js";
 
 /** The science worker's module: boot.js's client and the pools of workers run it. */
 export const SCIENCE_WORKER = new URL("../science-worker.js", import.meta.url);
+/** Its wasm, which boot.js compiles while the worker's scripts load (build-web.sh writes it
+ * beside the worker's `pkg/glider_web.js`, whose own fetch resolves the same path). */
+export const SCIENCE_WASM = new URL("../pkg/glider_web_bg.wasm", import.meta.url);
 
 /** @typedef {import("./types.js").Replies} Replies */
 /** @typedef {import("./types.js").Progress} Progress */
@@ -20,7 +23,9 @@ export class Cancelled extends Error {
   cancelled = true;
 }
 
-export class ScienceClient {
+/** The page's client of one worker (the science worker, or the files worker): requests with
+ * ids, progress, and cancel by restarting it. */
+export class WorkerClient {
   /**
    * @param {URL} url  the worker's module
    * @param {{name?: string, lazy?: boolean, wasm?: Promise<WebAssembly.Module>}} [options]  the
@@ -117,7 +122,7 @@ export class ScienceClient {
  * @returns {Promise<Replies[K][]>}
  */
 export async function runJobs(url, jobs, size, onProgress) {
-  const clients = Array.from({ length: Math.max(1, Math.min(size, jobs.length)) }, () => new ScienceClient(url));
+  const clients = Array.from({ length: Math.max(1, Math.min(size, jobs.length)) }, () => new WorkerClient(url));
   /** @type {Replies[K][]} */
   const results = new Array(jobs.length);
   let nextIndex = 0, done = 0;

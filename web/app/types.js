@@ -287,7 +287,7 @@
 /** @typedef {{episode: string, title: string, fingerprint: string, metrics: Metrics}} VerifiedBundle */
 
 /**
- * The value each request resolves with (`ScienceClient.request`), the science worker's
+ * The value each request resolves with (`WorkerClient.request`), the science worker's
  * and (`inspect` … `importPlan`) the files worker's.
  * @typedef {object} Replies
  * @property {Hello} hello
@@ -324,7 +324,7 @@
  */
 
 /**
- * What the store needs of a worker's client (protocol.js's `ScienceClient`, or a
+ * What the store needs of a worker's client (protocol.js's `WorkerClient`, or a
  * fake in the unit tests).
  * @typedef {object} Client
  * @property {<K extends keyof Replies>(op: K, args?: object, onProgress?: (p: Progress) => void) => Promise<Replies[K]>} request
