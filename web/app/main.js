@@ -18,7 +18,7 @@ import { bindLessons } from "./lessonpanel.js";
 import { MissionMap } from "./map.js";
 import { bindMapLayers } from "./maplayers.js";
 import { loadSession, saveSession } from "./persist.js";
-import { SCIENCE_WORKER, WorkerClient, runPool } from "./protocol.js";
+import { FILES_WORKER, SCIENCE_WORKER, WorkerClient, runPool } from "./protocol.js";
 import { bindResults } from "./results.js";
 import { bindRobust } from "./robust.js";
 import { specFromHash } from "./share.js";
@@ -35,7 +35,7 @@ import { bindPlanTrack, predicted } from "./plantrack.js";
 export function main(client) {
   // The files worker (every file read: drops, imports, Inspect, the field audit) starts the
   // first time a file is read, so its readers' wasm never loads with the page.
-  const files = new WorkerClient(new URL("../files-worker.js", import.meta.url), { name: "files", lazy: true });
+  const files = new WorkerClient(FILES_WORKER, { name: "files", lazy: true });
   const store = createStore({ client, files, save: saveSession });
   const canvas = $("map");
   if (!(canvas instanceof HTMLCanvasElement)) throw new Error("#map is not a canvas");

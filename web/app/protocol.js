@@ -8,6 +8,8 @@ export const SCIENCE_WORKER = new URL("../science-worker.js", import.meta.url);
 /** Its wasm, which boot.js compiles while the worker's scripts load (build-web.sh writes it
  * beside the worker's `pkg/glider_web.js`, whose own fetch resolves the same path). */
 export const SCIENCE_WASM = new URL("../pkg/glider_web_bg.wasm", import.meta.url);
+/** The files worker's module: every file read (drops, imports, Inspect, the field audit). */
+export const FILES_WORKER = new URL("../files-worker.js", import.meta.url);
 
 /** @typedef {import("./types.js").Replies} Replies */
 /** @typedef {import("./types.js").Progress} Progress */

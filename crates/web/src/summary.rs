@@ -141,7 +141,7 @@ pub struct BuildSummary<'a> {
 
 /// The environment's planner-visible roles, borrowed: the Science part's digest is over
 /// them (its canonical JSON is the environment's without `reference` and `provenance`).
-/// Borrowed rather than a `json!` tree, which built a `Value` per number of two 3D fields.
+/// Borrowed rather than a `json!` tree, which built a `Value` per number of three 4D fields.
 #[derive(Serialize)]
 struct PublicRoles<'a> {
     variable: &'a str,

@@ -42,8 +42,16 @@ pub fn to_canonical_file<T: Serialize + ?Sized>(value: &T) -> Result<String, Can
 /// `sha256:<hex>` of bytes: the one form every checksum of the project takes (artifacts,
 /// manifests, packs, provenance of imported files, bundles).
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    format!("sha256:{}", hex::encode(Sha256::digest(bytes)))
+    let mut s = Sha256Stream::new();
+    s.update(bytes);
+    s.finish()
 }
+
+/// The most bytes handed to `sha2` in one call. `sha2` compresses every whole block of
+/// one update in a single call, and a browser runs a wasm function in its baseline tier
+/// until it is called again after tiering up: one 1 MB update ran a pack's whole digest in
+/// the slow tier (the page's first build, 60 -> 30 ms in node once hashed in pieces).
+const PIECE: usize = 16 * 1024;
 
 /// [`sha256_hex`] of data that arrives in pieces (a file read in windows, a fingerprint
 /// stream), without holding it whole.
@@ -58,7 +66,9 @@ impl Sha256Stream {
 
     /// Appends bytes.
     pub fn update(&mut self, bytes: &[u8]) {
-        self.0.update(bytes);
+        for piece in bytes.chunks(PIECE) {
+            self.0.update(piece);
+        }
     }
 
     /// `sha256:<hex>` of everything appended.
@@ -69,16 +79,7 @@ impl Sha256Stream {
 
 /// `sha256:<hex>` of a value's canonical JSON.
 pub fn digest<T: Serialize + ?Sized>(value: &T) -> Result<String, CanonicalError> {
-    let text = to_canonical_json(value)?;
-    // Hashed in pieces: `sha2` compresses every whole block of one update in a single
-    // call, and a browser runs a wasm function in its baseline tier until it is called
-    // again after tiering up, so one 1 MB update ran a pack's whole digest in the slow
-    // tier (the page's first build: 60 -> 30 ms in node). Same bytes, same digest.
-    let mut h = Sha256Stream::new();
-    for chunk in text.as_bytes().chunks(16 * 1024) {
-        h.update(chunk);
-    }
-    Ok(h.finish())
+    Ok(sha256_hex(to_canonical_json(value)?.as_bytes()))
 }
 
 #[cfg(test)]
@@ -254,7 +255,8 @@ mod tests {
 
     #[test]
     fn a_digest_hashed_in_pieces_is_the_digest_of_the_whole_text() {
-        // FIPS 180-2's long example: SHA-256 of a million `a`, fed in uneven pieces.
+        // FIPS 180-2's long example: SHA-256 of a million `a`, fed in uneven pieces, and
+        // in one call (which `sha256_hex` cuts into pieces of its own).
         let mut s = Sha256Stream::new();
         for piece in vec![b'a'; 1_000_000].chunks(16_383) {
             s.update(piece);
@@ -263,10 +265,14 @@ mod tests {
             s.finish(),
             "sha256:cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"
         );
-        // A value whose text spans many of digest's pieces, with a partial one at the end.
+        assert_eq!(
+            sha256_hex(&[b'a'; 1_000_000]),
+            "sha256:cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"
+        );
+        // `digest`: a value whose text spans many of digest's pieces, with a partial one at the end.
         let v: Vec<f32> = (0..20_000).map(|k| k as f32 * 0.37).collect();
         let text = to_canonical_json(&v).unwrap();
-        assert!(text.len() > 5 * 16 * 1024 && !text.len().is_multiple_of(16 * 1024));
+        assert!(text.len() > 5 * PIECE && !text.len().is_multiple_of(PIECE));
         assert_eq!(digest(&v).unwrap(), sha256_hex(text.as_bytes()));
     }
 }

@@ -45,8 +45,8 @@ impl ScalarField {
 
 /// Two scalar fields sampled at the same points (science A* reads the sampling value
 /// and the uncertainty at every cell of its grid). Where they share axes and policy, as
-/// the OSSE generators' roles do, the interpolation weights are formed once for both,
-/// which halves the work; each value is the same as its own [`ScalarField::sample`].
+/// the OSSE generators' roles do, the interpolation weights are formed once for both;
+/// each value is the same as its own [`ScalarField::sample`].
 #[derive(Debug, Clone, Copy)]
 pub struct FieldPair<'a> {
     fields: [&'a ScalarField; 2],
@@ -378,9 +378,20 @@ mod tests {
         }
         // The NaN node and the point off the grid are errors of the shared pair.
         let pair = a.paired(&b);
-        assert!(
-            pair.sample(GeoPoint::new(-87.5, 29.1).to_lonlat("p").unwrap(), 0.0, 0.0)
-                .is_err()
-        );
+        let at = |lon: f64, lat: f64| GeoPoint::new(lon, lat).to_lonlat("p").unwrap();
+        assert!(b.sample(at(-87.93, 29.04), 0.0, 0.0).is_err());
+        assert!(pair.sample(at(-87.93, 29.04), 0.0, 0.0).is_err());
+        assert!(pair.sample(at(-87.5, 29.1), 0.0, 0.0).is_err());
+        // Off the grid of two fields that are zero there, shared: zero, as each alone.
+        let za = field(|k| k as f32, 0.1, Support::Zero);
+        let zb = field(|k| 1.0 + k as f32, 0.1, Support::Zero);
+        assert_eq!(za.sample(at(-87.5, 29.1), 0.0, 0.0).unwrap(), 0.0);
+        assert_eq!(za.paired(&zb).sample(at(-87.5, 29.1), 0.0, 0.0).unwrap(), [0.0, 0.0]);
+        let inside = at(-87.85, 29.15);
+        let alone = [
+            za.sample(inside, 20.0, 0.0).unwrap(),
+            zb.sample(inside, 20.0, 0.0).unwrap(),
+        ];
+        assert_eq!(za.paired(&zb).sample(inside, 20.0, 0.0).unwrap(), alone);
     }
 }
