@@ -165,6 +165,8 @@ export class MissionMap {
     /** @type {number | null} */
     this.dragging = null;
     this.moved = false;
+    /** @type {{x: number, y: number, w: number}[]} the labels drawn so far in this draw (left, baseline, width) */
+    this.labels = [];
     canvas.addEventListener("mousedown", (e) => this.down(e));
     canvas.addEventListener("mousemove", (e) => this.move(e));
     canvas.addEventListener("mouseup", (e) => this.up(e));
@@ -293,15 +295,25 @@ export class MissionMap {
    */
   dot([lon, lat], fill, r = 5, label, left = false) {
     const { X, Y } = this.projection(), g = this.g;
-    g.fillStyle = fill; g.beginPath(); g.arc(X(lon), Y(lat), r, 0, 2 * Math.PI); g.fill();
-    if (label) {
-      g.fillStyle = "#0c1c30"; g.font = "12px system-ui";
-      g.fillText(label, left ? X(lon) - 9 - g.measureText(label).width : X(lon) + 7, Y(lat) - 6);
-    }
+    const x = X(lon), y = Y(lat);
+    g.fillStyle = fill; g.beginPath(); g.arc(x, y, r, 0, 2 * Math.PI); g.fill();
+    if (!label) return;
+    g.fillStyle = "#0c1c30"; g.font = "12px system-ui";
+    const w = g.measureText(label).width, h = 13;
+    const near = left ? x - 9 - w : x + 7, far = left ? x + 7 : x - 9 - w;
+    // Above the dot on its own side first; a label that would cover one already drawn (a
+    // guess beside the deployment, two close waypoints) goes below, then to the other side.
+    /** @type {[number, number][]} */
+    const spots = [[near, y - 6], [near, y + 6 + h], [far, y - 6], [far, y + 6 + h]];
+    const clear = (/** @type {[number, number]} */ [sx, sy]) => !this.labels.some((b) => sx < b.x + b.w && b.x < sx + w && sy - h < b.y && b.y - h < sy);
+    const [lx, ly] = spots.find(clear) ?? spots[0];
+    this.labels.push({ x: lx, y: ly, w });
+    g.fillText(label, lx, ly);
   }
 
   draw() {
     const g = this.g, c = this.canvas;
+    this.labels = [];
     const L = /** @type {Layers} */ (Object.fromEntries(Object.entries(this.layers).filter(([k]) => !TAB_LAYERS.has(k) || this.shown.has(k))));
     g.clearRect(0, 0, c.width, c.height);
     g.fillStyle = "#eef3f8"; g.fillRect(0, 0, c.width, c.height);
