@@ -18,7 +18,7 @@ use glider_core::planning::planners;
 use glider_core::vehicle::flight::vehicle::FlightTier;
 use glider_core::vehicle::mission::DivePreset;
 
-use crate::batch::Loaded;
+use crate::cases::{run_cases, threads};
 use crate::outside::OutsidePlanners;
 use crate::{choices, episodes};
 
@@ -157,7 +157,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let key = format!("{args:?}\n{}", outside.record());
     let checkpoints = crate::resume::Checkpoints::open(out, &key)?;
     let start = Instant::now();
-    let (cases, results, planner_failures) = run_cases(
+    let crate::cases::Ran {
+        cases,
+        results,
+        failures: planner_failures,
+        flights,
+    } = run_cases(
         &loaded,
         &all,
         tier,
@@ -200,7 +205,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if !args.no_parquet {
         crate::parquet_tables::write_tables(&out.join(crate::parquet_tables::PARQUET_DIR), &rows)?;
     }
-    report(&rows, elapsed)?;
+    report(&rows, flights, elapsed)?;
     crate::batch::Batch {
         preset,
         forecast_error: args.forecast_error,
@@ -270,122 +275,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 }
 
 /// Threads for the built-in planners' missions: `--threads`, or every core for 0.
-fn threads(requested: usize) -> usize {
-    if requested > 0 {
-        requested
-    } else {
-        std::thread::available_parallelism().map_or(1, usize::from)
-    }
-}
-
-fn label(case: &Case<'_>, tier: FlightTier) -> String {
-    format!(
-        "{} {} seed {} {} {}",
-        case.episode,
-        case.planner,
-        case.seed,
-        case.dive.name(),
-        tier.name()
-    )
-}
-
-/// Runs every case at a tier, with a progress bar: the cases that ran with their results,
-/// in the matrix's order, and a line for each case whose outside planner failed (the batch
-/// goes on without it). Outside planners are asked one case at a time (one process each);
-/// the built-in planners' missions are pure and deterministic, so they are spread over
-/// `threads` threads, each result landing in its case's place: the files are the same at
-/// any thread count.
-#[allow(clippy::type_complexity)]
-fn run_cases<'a>(
-    loaded: &[Loaded],
-    cases: &[Case<'a>],
-    tier: FlightTier,
-    outside: &mut OutsidePlanners,
-    threads: usize,
-    checkpoints: Option<&crate::resume::Checkpoints>,
-) -> Result<(Vec<Case<'a>>, Vec<MissionResult>, Vec<String>)> {
-    let bar = indicatif::ProgressBar::new(cases.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} missions {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let episode_of = |case: &Case<'_>| -> Result<&Loaded> {
-        loaded
-            .iter()
-            .find(|l| l.id == case.episode && l.seed.is_none_or(|s| s == case.seed))
-            .context("episode loaded")
-    };
-    let mut slots: Vec<Option<MissionResult>> = (0..cases.len()).map(|_| None).collect();
-    let mut failures = Vec::new();
-    let asked: Vec<usize> = (0..cases.len()).filter(|&k| outside.has(cases[k].planner)).collect();
-    for &k in &asked {
-        let case = &cases[k];
-        bar.set_message(label(case, tier));
-        let options = RunOptions {
-            dive: Some(case.dive),
-            flight: Some(tier),
-            ..RunOptions::default()
-        };
-        let l = episode_of(case)?;
-        let name = label(case, tier);
-        if let Some(r) = checkpoints.and_then(|c| c.load(&name)) {
-            slots[k] = Some(r);
-            bar.inc(1);
-            continue;
-        }
-        match outside.run_case(&l.episode, &l.planners_case(case), options) {
-            Ok(r) => {
-                if let Some(c) = checkpoints {
-                    c.store(&name, &l.episode, &r)?;
-                }
-                slots[k] = Some(r);
-            }
-            Err(e) => failures.push(format!("{name}: {e:#}")),
-        }
-        bar.inc(1);
-    }
-    let built_in: Vec<usize> = (0..cases.len()).filter(|&k| !outside.has(cases[k].planner)).collect();
-    let workers = threads.clamp(1, built_in.len().max(1));
-    bar.set_message(format!("built-in planners on {workers} threads"));
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let done = std::sync::Mutex::new(Vec::with_capacity(built_in.len()));
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|| {
-                while let Some(&k) = built_in.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                    let case = &cases[k];
-                    let r = episode_of(case).and_then(|l| {
-                        benchmark::run_case_at(&l.episode, &l.planners_case(case), tier)
-                            .with_context(|| label(case, tier))
-                    });
-                    bar.inc(1);
-                    if let Ok(mut d) = done.lock() {
-                        d.push((k, r));
-                    }
-                }
-            });
-        }
-    });
-    let mut done = done
-        .into_inner()
-        .map_err(|_| anyhow::anyhow!("a benchmark thread panicked"))?;
-    if done.len() != built_in.len() {
-        bail!(
-            "a benchmark thread stopped early ({} of {} missions)",
-            done.len(),
-            built_in.len()
-        );
-    }
-    // The first failing case in matrix order, whatever thread met it first.
-    done.sort_by_key(|(k, _)| *k);
-    for (k, r) in done {
-        slots[k] = Some(r?);
-    }
-    bar.finish_and_clear();
-    let (ran, results) = cases.iter().zip(slots).filter_map(|(c, r)| Some((*c, r?))).unzip();
-    Ok((ran, results, failures))
-}
-
 /// Runs the matrix at every flight tier and prints, per episode, the planners ranked by
 /// mean S_rec at each tier, Kendall's τ against the kinematic ranking, and the fleet's
 /// distance, recovery and pump work per tier.
@@ -398,7 +287,7 @@ pub fn fidelity(args: &FidelityArgs) -> Result<()> {
     let mut skills = Vec::new();
     for tier in FlightTier::ALL {
         let start = Instant::now();
-        let (cases, results, _) = run_cases(
+        let crate::cases::Ran { cases, results, .. } = run_cases(
             &loaded,
             &cases,
             tier,
@@ -537,7 +426,9 @@ pub fn mission(args: &MissionArgs) -> Result<()> {
     Ok(())
 }
 
-fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) -> Result<()> {
+/// The batch's first line: missions, time, the built-in planners' distinct flights, and
+/// the missions' outcomes.
+fn report(rows: &[(Case<'_>, &MissionResult)], flights: usize, elapsed: f64) -> Result<()> {
     let clean = rows
         .iter()
         .filter(|(_, r)| {
@@ -555,7 +446,7 @@ fn report(rows: &[(Case<'_>, &MissionResult)], elapsed: f64) -> Result<()> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let mean = recovery.iter().sum::<f64>() / recovery.len().max(1) as f64;
     outln!(
-        "{} missions in {:.3} s: {clean}/{} completed and recovered with zero hard violations; recovery {lo:.2}–{hi:.2} h (mean {mean:.2} h)",
+        "{} missions in {:.3} s ({flights} distinct built-in flights): {clean}/{} completed and recovered with zero hard violations; recovery {lo:.2}–{hi:.2} h (mean {mean:.2} h)",
         rows.len(),
         elapsed,
         rows.len()

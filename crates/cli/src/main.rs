@@ -8,6 +8,7 @@ mod audit;
 mod audit_html;
 mod batch;
 mod bench;
+mod cases;
 mod choices;
 mod drift_bench;
 mod drift_file;

@@ -32,3 +32,37 @@ fn all_54_missions_match_their_golden_fingerprints() {
         &lines,
     );
 }
+
+/// The same 54 missions with each distinct open-loop flight flown once and each
+/// episode and dive policy planned on one view (`glider_core::pipeline::flights`, as
+/// `glider-range bench` runs them): every case still gets the golden fingerprint of
+/// flying it on its own, from fewer flights than cases.
+#[test]
+fn the_54_missions_with_shared_flights_match_the_goldens() {
+    use glider_core::pipeline::benchmark::{Case, matrix};
+    use glider_core::pipeline::flights::Flights;
+    use glider_core::pipeline::run::RunOptions;
+    use glider_core::planning::planners::{Planner, by_id};
+    use glider_core::vehicle::flight::vehicle::FlightTier;
+    let (csf, dse) = (Episode::from_json(CSF).unwrap(), Episode::from_json(DSE).unwrap());
+    let cases = matrix(&["csf", "dse"], &[1, 2, 3]);
+    let mut flights = Flights::default();
+    let mut results = Vec::new();
+    // The matrix is grouped by episode, then dive policy.
+    for group in cases.chunk_by(|a: &Case<'_>, b: &Case<'_>| (a.episode, a.dive) == (b.episode, b.dive)) {
+        let episode = if group[0].episode == "csf" { &csf } else { &dse };
+        let options = RunOptions {
+            dive: Some(group[0].dive),
+            flight: Some(FlightTier::Kinematic),
+            ..RunOptions::default()
+        };
+        let planners: Vec<Box<dyn Planner>> = group.iter().map(|c| by_id(c.planner).unwrap()).collect();
+        let asked: Vec<(&dyn Planner, u64)> = planners.iter().zip(group).map(|(p, c)| (p.as_ref(), c.seed)).collect();
+        for (case, r) in group.iter().zip(flights.run_group(episode, options, &asked).unwrap()) {
+            results.push((*case, r.unwrap()));
+        }
+    }
+    assert_eq!(results.len(), 54);
+    assert_eq!(fingerprint_lines(&results), GOLDEN);
+    assert!(flights.len() < 30, "{} distinct flights", flights.len());
+}

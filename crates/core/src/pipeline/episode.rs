@@ -340,6 +340,7 @@ impl Episode {
             objective: &env.objective,
             mission,
             segments,
+            memo: None,
         }
     }
 

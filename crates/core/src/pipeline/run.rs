@@ -138,7 +138,7 @@ pub fn plan_mission(
     Ok((plan, planner_ref(planner, seed)))
 }
 
-fn planner_ref(planner: &dyn Planner, seed: u64) -> PlannerRef {
+pub(crate) fn planner_ref(planner: &dyn Planner, seed: u64) -> PlannerRef {
     PlannerRef {
         id: planner.id().to_owned(),
         version: planner.version().to_owned(),

@@ -12,6 +12,7 @@
 mod adaptive;
 pub mod costs;
 mod direct;
+pub mod memo;
 mod routes;
 
 pub use adaptive::AdaptiveScience;
@@ -57,6 +58,9 @@ pub struct PlannerView<'a> {
     pub mission: &'a MissionSpec,
     /// Task decomposition: where each glider may route, and targets to visit.
     pub segments: &'a Segmentation,
+    /// Cost inputs derived from this view by earlier plans on it, if the caller keeps
+    /// them ([`memo`]): nothing a planner could not compute from the fields above.
+    pub memo: Option<&'a memo::CostMemo>,
 }
 
 impl PlannerView<'_> {

@@ -4,7 +4,8 @@
 
 use serde::Serialize;
 
-use super::costs::{BathyCost, CurrentCost, ScienceCost, TimeCost, mean_currents, science_scores, search_grid};
+use super::costs::{BathyCost, CurrentCost, ScienceCost, TimeCost, search_grid};
+use super::memo::{memo_mean_currents, memo_science_scores};
 use super::{Planner, PlannerError, PlannerView};
 use crate::foundation::geo::{GeoPoint, LocalFrame};
 use crate::foundation::rng::{Purpose, stream, uniform};
@@ -139,12 +140,12 @@ impl AStar {
         match self.0 {
             AStarKind::Bathymetry => Cost::Bathymetry(BathyCost::new(depth, view.masks.spec().shallow_threshold_m)),
             AStarKind::Current => Cost::Current(CurrentCost::new(
-                mean_currents(view, glider, grid, depth),
+                memo_mean_currents(view, glider, grid, depth),
                 glider.vehicle.speed_mps,
             )),
-            AStarKind::Science => Cost::Science(ScienceCost::new(science_scores(view, glider, grid, depth), grid)),
+            AStarKind::Science => Cost::Science(ScienceCost::new(memo_science_scores(view, glider, grid, depth), grid)),
             AStarKind::Time => Cost::Time(TimeCost::new(
-                mean_currents(view, glider, grid, depth),
+                memo_mean_currents(view, glider, grid, depth),
                 glider.vehicle.speed_mps,
             )),
         }
