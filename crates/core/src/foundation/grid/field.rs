@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::axis::bracket_fractional;
+use super::axis::{Corners, bracket_fractional};
 use super::{AxisName, Bracket, GridError, PointsAxis, RegularAxis, SampleError, Support, check_cells, f32_values};
 use crate::foundation::geo::{BoundingBox, GeoPoint, LonLat, deg_from_rad};
 
@@ -326,6 +326,14 @@ impl Axes4 {
         policy: SupportPolicy,
         arrays: [&[f32]; K],
     ) -> Result<Option<[f64; K]>, SampleError> {
+        let stencil = self.stencil(p, policy)?;
+        self.apply(slice, &stencil, arrays)
+    }
+
+    /// The horizontal part of an interpolation at `p`: its corners and weights, the same
+    /// at every depth and time.
+    #[inline]
+    fn stencil(&self, p: LonLat, policy: SupportPolicy) -> Result<Stencil, SampleError> {
         let g = &self.geometry;
         let sy = g.lon.len;
         let fx = g.lon.fractional_index(deg_from_rad(p.lon_rad));
@@ -339,13 +347,11 @@ impl Axes4 {
             if wx > 0.0 && wy > 0.0 {
                 let (w00, w01) = ((1.0 - wy) * (1.0 - wx), (1.0 - wy) * wx);
                 let (w10, w11) = (wy * (1.0 - wx), wy * wx);
-                return Ok(Some(Self::four_corners(
-                    slice,
-                    j * sy + i,
-                    (j + 1) * sy + i,
-                    [w00, w01, w10, w11],
-                    arrays,
-                )?));
+                return Ok(Stencil::Four {
+                    r0: j * sy + i,
+                    r1: (j + 1) * sy + i,
+                    w: [w00, w01, w10, w11],
+                });
             }
         }
         let by = g
@@ -355,18 +361,33 @@ impl Axes4 {
             .lon
             .bracket(deg_from_rad(p.lon_rad), policy.horizontal, AxisName::Lon)?;
         let (Some(y), Some(x)) = (by.corners(), bx.corners()) else {
-            return Ok(None);
+            return Ok(Stencil::Zero);
         };
         if y.n == 2 && x.n == 2 {
             let w = [y.w[0] * x.w[0], y.w[0] * x.w[1], y.w[1] * x.w[0], y.w[1] * x.w[1]];
-            return Ok(Some(Self::four_corners(
-                slice,
-                y.i[0] * sy + x.i[0],
-                y.i[1] * sy + x.i[0],
+            return Ok(Stencil::Four {
+                r0: y.i[0] * sy + x.i[0],
+                r1: y.i[1] * sy + x.i[0],
                 w,
-                arrays,
-            )?));
+            });
         }
+        Ok(Stencil::General { y, x })
+    }
+
+    /// A [`Stencil`] applied within a [`Slice`] to `K` arrays.
+    #[inline]
+    fn apply<const K: usize>(
+        &self,
+        slice: &Slice,
+        stencil: &Stencil,
+        arrays: [&[f32]; K],
+    ) -> Result<Option<[f64; K]>, SampleError> {
+        let (y, x) = match *stencil {
+            Stencil::Zero => return Ok(None),
+            Stencil::Four { r0, r1, w } => return Self::four_corners(slice, r0, r1, w, arrays).map(Some),
+            Stencil::General { y, x } => (y, x),
+        };
+        let sy = self.geometry.lon.len;
         let mut acc = [0.0; K];
         for a in 0..slice.n {
             for c in 0..y.n {
@@ -386,6 +407,27 @@ impl Axes4 {
         } else {
             Err(SampleError::Missing)
         }
+    }
+
+    /// [`Axes4::interpolate`] at one position and `N` (depth, time) pairs, the horizontal
+    /// stencil formed once, when the first pair inside the time and depth support needs
+    /// it: each answer is the one `interpolate` gives for its pair.
+    #[inline]
+    pub(crate) fn interpolate_column<const K: usize, const N: usize>(
+        &self,
+        p: LonLat,
+        at: [(f64, f64); N],
+        policy: SupportPolicy,
+        arrays: [&[f32]; K],
+    ) -> [Result<Option<[f64; K]>, SampleError>; N] {
+        let mut stencil = None;
+        at.map(|(depth_m, t_s)| {
+            let Some(slice) = self.slice(depth_m, t_s, policy)? else {
+                return Ok(None);
+            };
+            let stencil = stencil.get_or_insert_with(|| self.stencil(p, policy));
+            self.apply(&slice, &(*stencil)?, arrays)
+        })
     }
 
     /// Sum over the slice's levels of the four corners at flat offsets `r0`, `r0 + 1`,
@@ -432,6 +474,17 @@ impl Axes4 {
             None => Ok(None),
         }
     }
+}
+
+/// The horizontal corners and weights of an interpolation at one position.
+#[derive(Debug, Clone, Copy)]
+enum Stencil {
+    /// Four corners: offsets `r0`, `r0 + 1`, `r1`, `r1 + 1` within a level.
+    Four { r0: usize, r1: usize, w: [f64; 4] },
+    /// One or two nodes on each axis (on a node, at an edge, a one-point axis).
+    General { y: Corners, x: Corners },
+    /// Outside the grid under [`Support::Zero`].
+    Zero,
 }
 
 /// Time and depth levels and weights of an interpolation (at most 2 × 2).

@@ -23,7 +23,6 @@ use crate::planning::MIN_PLAN_WATER_M;
 use crate::planning::astar::{CostField, SearchGrid};
 use crate::vehicle::mission::GliderSpec;
 use crate::world::bathymetry::PointClass;
-use crate::world::currents::CurrentField;
 
 /// Per-cell depth and the cells a glider may enter.
 pub fn search_grid(view: &PlannerView<'_>, glider: &GliderSpec, allowed: Option<&[bool]>) -> (SearchGrid, Vec<f64>) {
@@ -94,15 +93,13 @@ pub fn mean_currents(view: &PlannerView<'_>, glider: &GliderSpec, grid: &SearchG
                 return [0.0, 0.0];
             };
             let bottom = (depth_m[c] - glider.dive.min_altitude_m).clamp(0.0, glider.dive.target_depth_m);
+            let depths = [0.0, 0.5 * bottom, bottom];
+            let at: [(f64, f64); 9] = core::array::from_fn(|k| (depths[k % 3], times[k / 3]));
             let (mut u, mut v, mut n) = (0.0, 0.0, 0.0);
-            for &t in &times {
-                for z in [0.0, 0.5 * bottom, bottom] {
-                    if let Ok([a, b]) = view.currents.velocity(p, z, t) {
-                        u += a;
-                        v += b;
-                        n += 1.0;
-                    }
-                }
+            for [a, b] in view.currents.velocity_column(p, at).into_iter().flatten() {
+                u += a;
+                v += b;
+                n += 1.0;
             }
             if n > 0.0 { [u / n, v / n] } else { [0.0, 0.0] }
         })
@@ -187,11 +184,13 @@ pub fn science_scores(view: &PlannerView<'_>, glider: &GliderSpec, grid: &Search
             };
             let bottom = (depth_m[c] - glider.dive.min_altitude_m).clamp(0.0, glider.dive.target_depth_m);
             let (mut s, mut n) = (0.0, 0.0);
-            for z in [0.0, 0.5 * bottom, bottom] {
-                if let Ok([v, sigma]) = roles.sample(p, z, t) {
-                    s += v + 0.15 * sigma;
-                    n += 1.0;
-                }
+            for [v, sigma] in roles
+                .sample_column(p, [(0.0, t), (0.5 * bottom, t), (bottom, t)])
+                .into_iter()
+                .flatten()
+            {
+                s += v + 0.15 * sigma;
+                n += 1.0;
             }
             if n > 0.0 { s / n } else { 0.0 }
         })

@@ -68,6 +68,22 @@ impl FieldPair<'_> {
             Ok([a.sample(p, depth_m, t_s)?, b.sample(p, depth_m, t_s)?])
         }
     }
+
+    /// [`FieldPair::sample`] at one position and `N` (depth, time) pairs, the horizontal
+    /// stencil formed once where the fields share axes: each answer is what `sample`
+    /// gives for its pair.
+    #[inline]
+    pub fn sample_column<const N: usize>(&self, p: LonLat, at: [(f64, f64); N]) -> [Result<[f64; 2], SampleError>; N] {
+        let [a, b] = self.fields;
+        if !self.shared {
+            return at.map(|(z, t)| self.sample(p, z, t));
+        }
+        let arrays = [a.field.values.as_slice(), b.field.values.as_slice()];
+        a.field
+            .axes
+            .interpolate_column(p, at, a.policy, arrays)
+            .map(|r| r.map(|v| v.unwrap_or([0.0; 2])))
+    }
 }
 
 /// What the evaluator scores.
@@ -393,5 +409,57 @@ mod tests {
             zb.sample(inside, 20.0, 0.0).unwrap(),
         ];
         assert_eq!(za.paired(&zb).sample(inside, 20.0, 0.0).unwrap(), alone);
+    }
+
+    /// A column of (depth, time) pairs at one position gives, pair by pair, what the
+    /// pair's own sample gives: the same bits, an error where it errs, and zero outside a
+    /// zero-support time axis even where the position is off a strict horizontal grid
+    /// (the stencil, formed lazily, is never asked for there).
+    #[test]
+    fn a_column_samples_each_pair_as_it_samples_alone() {
+        let a = field(|k| ((k * 37) % 101) as f32 * 0.01, 0.1, Support::Error);
+        let mut b = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Error);
+        b.field.values[5] = f32::NAN;
+        let other_axes = field(|k| k as f32, 0.05, Support::Error);
+        let mut zero_time = field(|k| 1.0 + k as f32, 0.1, Support::Error);
+        zero_time.policy.time = Support::Zero;
+        let mut zero_time_a = a.clone();
+        zero_time_a.policy.time = Support::Zero;
+        let at = [
+            (0.0, 0.0),
+            (13.0, 900.0),
+            (150.0, 4000.0),
+            (20.0, 3600.0),
+            (60.0, -10.0),
+        ];
+        let same = |x: &Result<[f64; 2], SampleError>, y: &Result<[f64; 2], SampleError>| match (x, y) {
+            (Ok([u, v]), Ok([p, q])) => (u.to_bits(), v.to_bits()) == (p.to_bits(), q.to_bits()),
+            (Err(e), Err(f)) => e == f,
+            _ => false,
+        };
+        for (first, second) in [(&a, &b), (&a, &other_axes), (&zero_time_a, &zero_time)] {
+            let pair = first.paired(second);
+            for (lon, lat) in [
+                (-87.93, 29.04),
+                (-87.8, 29.1),
+                (-88.0, 29.0),
+                (-87.71, 29.19),
+                (-87.5, 29.1),
+            ] {
+                let p = GeoPoint::new(lon, lat).to_lonlat("p").unwrap();
+                let column = pair.sample_column(p, at);
+                for (got, &(z, t)) in column.iter().zip(&at) {
+                    let want = pair.sample(p, z, t);
+                    assert!(same(got, &want), "{got:?} against {want:?} at {lon} {lat} {z} {t}");
+                }
+            }
+        }
+        // Off the grid: before the first time, zero; inside the time support, an error.
+        let off = GeoPoint::new(-87.5, 29.1).to_lonlat("p").unwrap();
+        let column = zero_time_a
+            .paired(&zero_time)
+            .sample_column(off, [(0.0, -10.0), (0.0, 0.0)]);
+        assert_eq!(column[0], Ok([0.0, 0.0]));
+        assert!(column[1].is_err());
     }
 }

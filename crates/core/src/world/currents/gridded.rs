@@ -91,6 +91,15 @@ impl GriddedCurrent {
             .unwrap_or([0.0, 0.0]))
     }
 
+    /// (u, v) at one position and `N` (depth, time) pairs, the horizontal stencil formed
+    /// once: each answer is what [`GriddedCurrent::sample`] gives for its pair.
+    #[inline]
+    pub fn sample_column<const N: usize>(&self, p: LonLat, at: [(f64, f64); N]) -> [Result<[f64; 2], SampleError>; N] {
+        self.axes
+            .interpolate_column(p, at, self.policy, [&self.u_mps, &self.v_mps])
+            .map(|r| r.map(|v| v.unwrap_or([0.0, 0.0])))
+    }
+
     /// The current frozen at one depth and time, for sampling many positions: the
     /// batch drifter loop prepares this once per RK stage instead of once per particle.
     /// Gives the same values as [`GriddedCurrent::sample`].
@@ -120,5 +129,62 @@ impl CurrentSlice<'_> {
         Ok(f.axes
             .interpolate_in(slice, p, f.policy, [&f.u_mps, &f.v_mps])?
             .unwrap_or([0.0, 0.0]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::foundation::geo::GeoPoint;
+    use crate::foundation::grid::{GridGeometry, PointsAxis, RegularAxis, Support};
+    use crate::foundation::provenance::Provenance;
+    use crate::world::currents::{CurrentField, CurrentModel, CurrentSpec};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// A column of (depth, time) pairs gives each pair's own sample, bit for bit, through
+    /// the field and through the model that wraps it; an error where it errs.
+    #[test]
+    fn a_column_gives_each_pairs_own_sample() {
+        let axes = Axes4 {
+            time_s: PointsAxis::new("time", vec![0.0, 108_000.0, 216_000.0]).unwrap(),
+            depth_m: PointsAxis::new("depth", vec![0.0, 50.0, 150.0]).unwrap(),
+            geometry: GridGeometry {
+                lon: RegularAxis::new("lon", -88.05, 0.05, 5).unwrap(),
+                lat: RegularAxis::new("lat", 29.1, 0.05, 4).unwrap(),
+            },
+        };
+        let n = axes.cells();
+        let u = (0..n).map(|k| ((k * 29) % 31) as f32 * 0.01 - 0.15).collect();
+        let mut v: Vec<f32> = (0..n).map(|k| ((k * 7) % 17) as f32 * 0.02 - 0.1).collect();
+        v[axes.index(1, 1, 1, 1)] = f32::NAN;
+        let policy = SupportPolicy {
+            time: Support::Clamp,
+            depth: Support::Clamp,
+            horizontal: Support::Error,
+        };
+        let field = GriddedCurrent::new(axes, u, v, policy, Provenance::generator("test", &0)).unwrap();
+        let model = CurrentModel::new(CurrentSpec::Gridded {
+            field: Box::new(field.clone()),
+        })
+        .unwrap();
+        let at = [(0.0, 0.0), (25.0, 54_000.0), (50.0, 108_000.0), (400.0, 300_000.0)];
+        for (lon, lat) in [
+            (-87.97, 29.17),
+            (-88.0, 29.15),
+            (-88.05, 29.1),
+            (-87.85, 29.25),
+            (-87.0, 29.2),
+        ] {
+            let p = GeoPoint::new(lon, lat).to_lonlat("p").unwrap();
+            for column in [field.sample_column(p, at), model.velocity_column(p, at)] {
+                for (got, &(z, t)) in column.iter().zip(&at) {
+                    let want = field.sample(p, z, t);
+                    let bits = |r: &Result<[f64; 2], SampleError>| r.map(|[a, b]| [a.to_bits(), b.to_bits()]);
+                    assert_eq!(bits(got), bits(&want), "{lon} {lat} {z} {t}");
+                    assert_eq!(bits(&want), bits(&model.velocity(p, z, t)));
+                }
+            }
+        }
     }
 }

@@ -131,6 +131,23 @@ impl CurrentModel {
     }
 }
 
+impl CurrentModel {
+    /// [`CurrentField::velocity`] at one position and `N` (depth, time) pairs: a gridded
+    /// field forms its horizontal stencil once ([`GriddedCurrent::sample_column`]). Each
+    /// answer is what `velocity` gives for its pair.
+    #[inline]
+    pub fn velocity_column<const N: usize>(
+        &self,
+        p: LonLat,
+        at: [(f64, f64); N],
+    ) -> [Result<[f64; 2], SampleError>; N] {
+        match &self.spec {
+            CurrentSpec::Gridded { field } => field.sample_column(p, at),
+            _ => at.map(|(z, t)| self.velocity(p, z, t)),
+        }
+    }
+}
+
 impl CurrentField for CurrentModel {
     #[inline]
     fn velocity(&self, p: LonLat, depth_m: f64, t_s: f64) -> Result<[f64; 2], SampleError> {
