@@ -8,7 +8,7 @@
 use anyhow::{Context, Result, bail};
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::{self, Case};
-use glider_core::pipeline::flights::{Flights, Planned, plan_group};
+use glider_core::pipeline::flights::{Planned, plan_group};
 use glider_core::pipeline::run::RunOptions;
 use glider_core::planning::planners::{self, Planner};
 use glider_core::vehicle::flight::vehicle::FlightTier;
@@ -157,25 +157,25 @@ pub fn run_cases<'a>(
         bar.inc(1);
         r.with_context(|| label(case, tier))
     })?;
-    // Matrix order: the first failing case is reported whatever thread met it first.
-    let mut flights = Flights::default();
+    // Matrix order: the first failing case is reported whatever thread met it first. A
+    // shared case is credited from the slot of the first case with its key, so each
+    // flight is held once.
+    let mut flown_at: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
     let mut flown = to_fly.iter().copied().zip(flown).peekable();
     for (&k, p) in built_in.iter().zip(planned) {
         let result = match flown.next_if(|(f, _)| *f == k) {
             Some((_, r)) => {
-                let r = r?;
                 if let Ok(Some(p)) = &p {
-                    flights.insert(p, r.clone());
+                    flown_at.insert(p.key().to_owned(), k);
                 }
-                r
+                r?
             }
             None => {
                 let p = p?.context("a closed-loop case was not flown")?;
+                let first = flown_at.get(p.key()).context("a shared flight was not flown")?;
+                let from = slots[*first].as_ref().context("a shared flight has no result")?;
                 bar.inc(1);
-                flights
-                    .result_for(&p)
-                    .context("a shared flight was not flown")?
-                    .with_context(|| label(&cases[k], tier))?
+                p.credit(from).with_context(|| label(&cases[k], tier))?
             }
         };
         slots[k] = Some(result);

@@ -136,6 +136,17 @@ impl Planned {
         &self.planner
     }
 
+    /// This case's result from `flown`, the result of a [`Planned`] with the same key:
+    /// `flown` with this case's planner and plan (their provenance names the seed) and
+    /// the fingerprint for them.
+    pub fn credit(&self, flown: &MissionResult) -> Result<MissionResult, ExperimentError> {
+        let mut result = flown.clone();
+        result.planner = self.planner.clone();
+        result.plan = self.plan.clone();
+        result.fingerprint = result.compute_fingerprint().map_err(ArtifactError::from)?;
+        Ok(result)
+    }
+
     /// Flies the plan on `episode` (the one it was planned on): what `run_planner` gives.
     pub fn fly(&self, episode: &Episode) -> Result<MissionResult, ExperimentError> {
         run_plan(
@@ -209,21 +220,10 @@ impl Flights {
             .collect())
     }
 
-    /// `planned`'s result from a kept flight with its key: that result with `planned`'s
-    /// planner and plan (their provenance names the seed) and the fingerprint for them;
-    /// `None` when no flight with its key is kept.
+    /// `planned`'s result from a kept flight with its key ([`Planned::credit`]); `None`
+    /// when no flight with its key is kept.
     pub fn result_for(&self, planned: &Planned) -> Option<Result<MissionResult, ExperimentError>> {
-        let flown = self.0.get(&planned.key)?;
-        let mut result = flown.clone();
-        result.planner = planned.planner.clone();
-        result.plan = planned.plan.clone();
-        Some(match result.compute_fingerprint() {
-            Ok(f) => {
-                result.fingerprint = f;
-                Ok(result)
-            }
-            Err(e) => Err(ArtifactError::from(e).into()),
-        })
+        Some(planned.credit(self.0.get(&planned.key)?))
     }
 }
 

@@ -56,11 +56,13 @@ impl Default for Bootstrap {
 impl Bootstrap {
     /// Resample index sets of `n` items: `resamples` draws of `n` indices with replacement,
     /// the same sets for every statistic computed with this bootstrap and `n`.
-    pub fn index_sets(&self, n: usize) -> Vec<Vec<usize>> {
+    pub fn index_sets(&self, n: usize) -> IndexSets {
         let mut rng = rng::stream(self.seed, Purpose::Bootstrap);
-        (0..self.resamples)
-            .map(|_| (0..n).map(|_| below(&mut rng, n)).collect())
-            .collect()
+        IndexSets {
+            n,
+            resamples: self.resamples,
+            flat: (0..self.resamples * n).map(|_| below(&mut rng, n)).collect(),
+        }
     }
 
     /// The mean of `values` with its percentile interval (`None` for an empty sample).
@@ -72,9 +74,13 @@ impl Bootstrap {
     /// assert!(ci.lo < 2.5 && ci.hi > 2.5 && ci.lo >= 1.0 && ci.hi <= 4.0);
     /// ```
     pub fn mean(&self, values: &[f64]) -> Option<Interval> {
+        self.mean_over(values, &self.index_sets(values.len()))
+    }
+
+    /// [`Bootstrap::mean`] over sets already drawn for `values.len()` items.
+    fn mean_over(&self, values: &[f64], sets: &IndexSets) -> Option<Interval> {
         let estimate = mean(values)?;
-        let means: Vec<f64> = self
-            .index_sets(values.len())
+        let means: Vec<f64> = sets
             .iter()
             .map(|set| set.iter().map(|&i| values[i]).sum::<f64>() / set.len() as f64)
             .collect();
@@ -90,6 +96,72 @@ impl Bootstrap {
             lo: quantile(&resampled, tail),
             hi: quantile(&resampled, 1.0 - tail),
         }
+    }
+}
+
+/// A [`Bootstrap`] that keeps the index sets it draws, by sample size: every interval over
+/// `n` values uses the same sets, so a comparison of many metrics and planners draws each
+/// size once. Its intervals are [`Bootstrap::mean`]'s and [`Bootstrap::first_place`]'s.
+#[derive(Debug)]
+pub struct Resampler {
+    boot: Bootstrap,
+    drawn: core::cell::RefCell<Vec<std::rc::Rc<IndexSets>>>,
+}
+
+impl Resampler {
+    /// A resampler drawing as `boot` does.
+    pub fn new(boot: Bootstrap) -> Self {
+        Self {
+            boot,
+            drawn: core::cell::RefCell::new(Vec::new()),
+        }
+    }
+
+    fn sets(&self, n: usize) -> std::rc::Rc<IndexSets> {
+        if let Some(s) = self.drawn.borrow().iter().find(|s| s.n == n) {
+            return s.clone();
+        }
+        let s = std::rc::Rc::new(self.boot.index_sets(n));
+        self.drawn.borrow_mut().push(s.clone());
+        s
+    }
+
+    /// [`Bootstrap::mean`].
+    pub fn mean(&self, values: &[f64]) -> Option<Interval> {
+        self.boot.mean_over(values, &self.sets(values.len()))
+    }
+
+    /// [`Bootstrap::first_place`].
+    pub fn first_place(&self, values: &[Vec<f64>], higher_is_better: bool) -> Vec<f64> {
+        let seeds = values.first().map_or(0, Vec::len);
+        first_place_over(values, higher_is_better, &self.sets(seeds))
+    }
+}
+
+/// A bootstrap's resample index sets ([`Bootstrap::index_sets`]), in one buffer: ten
+/// thousand small vectors cost more to allocate than to draw.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct IndexSets {
+    n: usize,
+    resamples: usize,
+    flat: Vec<usize>,
+}
+
+impl IndexSets {
+    /// The sets in draw order, `n` indices each.
+    pub fn iter(&self) -> impl Iterator<Item = &[usize]> {
+        let n = self.n;
+        (0..self.resamples).map(move |r| &self.flat[r * n..(r + 1) * n])
+    }
+
+    /// Number of sets (the bootstrap's resamples).
+    pub fn len(&self) -> usize {
+        self.resamples
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.resamples == 0
     }
 }
 
@@ -191,29 +263,34 @@ impl Bootstrap {
     /// ```
     pub fn first_place(&self, values: &[Vec<f64>], higher_is_better: bool) -> Vec<f64> {
         let seeds = values.first().map_or(0, Vec::len);
-        let mut wins = vec![0.0; values.len()];
-        if seeds == 0 {
-            return wins;
-        }
-        let sets = self.index_sets(seeds);
-        for set in &sets {
-            let means: Vec<f64> = values
-                .iter()
-                .map(|row| set.iter().map(|&i| row[i]).sum::<f64>() / seeds as f64)
-                .collect();
-            let better = |m: f64, than: f64| if higher_is_better { m > than } else { m < than };
-            let best = means[1..]
-                .iter()
-                .fold(means[0], |b, &m| if better(m, b) { m } else { b });
-            let tied = means.iter().filter(|&&m| m == best).count() as f64;
-            for (w, m) in wins.iter_mut().zip(&means) {
-                if *m == best {
-                    *w += 1.0 / tied;
-                }
+        first_place_over(values, higher_is_better, &self.index_sets(seeds))
+    }
+}
+
+/// [`Bootstrap::first_place`] over sets already drawn for the table's seeds.
+fn first_place_over(values: &[Vec<f64>], higher_is_better: bool, sets: &IndexSets) -> Vec<f64> {
+    let seeds = values.first().map_or(0, Vec::len);
+    let mut wins = vec![0.0; values.len()];
+    if seeds == 0 {
+        return wins;
+    }
+    for set in sets.iter() {
+        let means: Vec<f64> = values
+            .iter()
+            .map(|row| set.iter().map(|&i| row[i]).sum::<f64>() / seeds as f64)
+            .collect();
+        let better = |m: f64, than: f64| if higher_is_better { m > than } else { m < than };
+        let best = means[1..]
+            .iter()
+            .fold(means[0], |b, &m| if better(m, b) { m } else { b });
+        let tied = means.iter().filter(|&&m| m == best).count() as f64;
+        for (w, m) in wins.iter_mut().zip(&means) {
+            if *m == best {
+                *w += 1.0 / tied;
             }
         }
-        wins.iter().map(|w| w / sets.len() as f64).collect()
     }
+    wins.iter().map(|w| w / sets.len() as f64).collect()
 }
 
 #[cfg(test)]
@@ -270,5 +347,26 @@ mod tests {
         assert_eq!(boot.first_place(&same, true), vec![0.5, 0.5]);
         let lower = vec![vec![5.0, 6.0], vec![1.0, 2.0]];
         assert_eq!(boot.first_place(&lower, false), vec![0.0, 1.0]);
+    }
+
+    /// A resampler that keeps its index sets gives the bootstrap's own intervals, sizes
+    /// interleaved (each size drawn once, from the start of the stream, as the bootstrap
+    /// draws it).
+    #[test]
+    fn a_resampler_gives_the_bootstraps_intervals() {
+        let boot = Bootstrap {
+            resamples: 400,
+            ..Bootstrap::default()
+        };
+        let r = Resampler::new(boot);
+        let samples: [&[f64]; 4] = [&[1.0, 4.0, 2.0], &[0.5, 0.25, 8.0, 3.0, 1.0], &[3.0, 1.0, 2.0], &[]];
+        for values in samples.iter().chain(samples.iter()) {
+            assert_eq!(r.mean(values), boot.mean(values));
+        }
+        let table = vec![vec![1.0, 0.2, 0.9], vec![0.8, 0.9, 0.1], vec![0.5, 0.5, 0.5]];
+        for higher in [true, false] {
+            assert_eq!(r.first_place(&table, higher), boot.first_place(&table, higher));
+        }
+        assert_eq!(r.drawn.borrow().len(), 3);
     }
 }
