@@ -1,27 +1,39 @@
-//! Per-cell cost inputs an A* planner derives from its view, kept for the next plan made
-//! on the same view.
+//! What an A* planner derives from its view, kept for the next plan made on the same
+//! view: per-cell cost inputs and whole routes.
 //!
 //! The mean currents take nine current samples per cell of the mission grid and the
 //! science scores three samples of two fields; on the paper's episodes they are most of
 //! a plan's time. They depend on the view and on the glider's dive limits (the depths
-//! averaged over), not on the planner's seed, so a batch that plans several seeds and
-//! planners of one episode and dive policy on one view ([`crate::pipeline::flights`])
-//! computes each once. A [`CostMemo`] belongs to one view (it is keyed by the dive
-//! limits only) and gives what computing the values again would: the same function, its
-//! answer kept. A view without one computes every time.
+//! averaged over); a route depends on the view, the planner's cost, the glider and the
+//! cells its segment allows. None depends on the planner's seed, so a batch that plans
+//! several seeds and planners of one episode and dive policy on one view
+//! ([`crate::pipeline::flights`]) computes each once. A [`CostMemo`] belongs to one view
+//! (its keys leave the view out) and gives what computing again would: the same
+//! function, its answer kept. A view without one computes every time.
 
 use std::sync::Mutex;
 
-use super::PlannerView;
 use super::costs::{mean_currents, science_scores};
+use super::routes::Route;
+use super::{AStarKind, PlannerError, PlannerView};
 use crate::planning::astar::SearchGrid;
 use crate::vehicle::mission::GliderSpec;
 
-/// Mean currents and science scores computed on one view, by dive limits.
+/// Mean currents and science scores computed on one view, by dive limits, and routes by
+/// cost, glider and allowed cells.
 #[derive(Debug, Default)]
 pub struct CostMemo {
     currents: Mutex<Vec<(Limits, Vec<[f64; 2]>)>>,
     science: Mutex<Vec<(Limits, Vec<f64>)>>,
+    routes: Mutex<Vec<(RouteKey, Route)>>,
+}
+
+/// What a route depends on beyond the view.
+#[derive(Debug, PartialEq)]
+struct RouteKey {
+    kind: AStarKind,
+    glider: GliderSpec,
+    allowed: Option<Vec<bool>>,
 }
 
 /// A glider's minimum altitude and turnaround depth (their bits): what the per-cell
@@ -36,7 +48,7 @@ fn limits(glider: &GliderSpec) -> Limits {
 }
 
 /// `compute()`, or the value kept under `key` in `memo`.
-fn kept<T: Clone>(memo: &Mutex<Vec<(Limits, T)>>, key: Limits, compute: impl FnOnce() -> T) -> T {
+fn kept<K: PartialEq, T: Clone>(memo: &Mutex<Vec<(K, T)>>, key: K, compute: impl FnOnce() -> T) -> T {
     if let Ok(kept) = memo.lock()
         && let Some((_, v)) = kept.iter().find(|(k, _)| *k == key)
     {
@@ -54,6 +66,35 @@ impl CostMemo {
     pub fn new() -> Self {
         Self::default()
     }
+}
+
+/// `route()`, the route of an A* planner of cost `kind` for `glider` within `allowed`,
+/// through the view's memo, if it has one (a route not found is not kept).
+pub(super) fn memo_route(
+    view: &PlannerView<'_>,
+    kind: AStarKind,
+    glider: &GliderSpec,
+    allowed: Option<&[bool]>,
+    route: impl FnOnce() -> Result<Route, PlannerError>,
+) -> Result<Route, PlannerError> {
+    let Some(m) = view.memo else {
+        return route();
+    };
+    let key = RouteKey {
+        kind,
+        glider: glider.clone(),
+        allowed: allowed.map(<[bool]>::to_vec),
+    };
+    if let Ok(kept) = m.routes.lock()
+        && let Some((_, r)) = kept.iter().find(|(k, _)| *k == key)
+    {
+        return Ok(r.clone());
+    }
+    let r = route()?;
+    if let Ok(mut kept) = m.routes.lock() {
+        kept.push((key, r.clone()));
+    }
+    Ok(r)
 }
 
 /// [`mean_currents`] through the view's memo, if it has one.
@@ -126,5 +167,32 @@ mod tests {
         );
         assert_eq!(memo.currents.lock().unwrap().len(), 2);
         assert_eq!(memo.science.lock().unwrap().len(), 2);
+    }
+
+    /// A route kept for one seed is the route of another: the plans through a memo equal
+    /// the plans without one, and each planner's route is searched once.
+    #[test]
+    fn kept_routes_give_the_plans_searched_again() {
+        use crate::planning::planners::{Planner, by_id};
+        let episode = Episode::from_json(include_str!("../../../../../episodes/csf/episode.json")).unwrap();
+        let mission = episode.mission().clone();
+        let segments = episode.segmentation(&mission).unwrap();
+        let memo = CostMemo::new();
+        let plain = episode.planner_view(&mission, &segments);
+        let kept = PlannerView {
+            memo: Some(&memo),
+            ..plain
+        };
+        let glider = &mission.fleet[0];
+        for id in ["science-astar", "current-astar"] {
+            let planner: Box<dyn Planner> = by_id(id).unwrap();
+            for seed in [1, 2, 3] {
+                assert_eq!(
+                    planner.plan(&kept, glider, seed).unwrap(),
+                    planner.plan(&plain, glider, seed).unwrap()
+                );
+            }
+        }
+        assert_eq!(memo.routes.lock().unwrap().len(), 2);
     }
 }

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::costs::{BathyCost, CurrentCost, ScienceCost, TimeCost, search_grid};
-use super::memo::{memo_mean_currents, memo_science_scores};
+use super::memo::{memo_mean_currents, memo_route, memo_science_scores};
 use super::{Planner, PlannerError, PlannerView};
 use crate::foundation::geo::{GeoPoint, LocalFrame};
 use crate::foundation::rng::{Purpose, stream, uniform};
@@ -253,7 +253,8 @@ impl Planner for AStar {
     }
 
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
-        let route = self.route(view, glider, view.allowed_for(&glider.id))?;
+        let allowed = view.allowed_for(&glider.id);
+        let route = memo_route(view, self.0, glider, allowed, || self.route(view, glider, allowed))?;
         let inner = waypoints_along(self.0, &route, view);
         let grid = &route.grid;
         Ok(plan(
