@@ -8,12 +8,14 @@
 
 mod axis;
 mod field;
+mod interpolate;
 
 use serde::{Deserialize, Serialize};
 
 pub(crate) use axis::Bracket;
 pub use axis::{PointsAxis, RegularAxis};
-pub use field::{Axes4, Field4, Grid2, GridGeometry, Slice, SupportPolicy};
+pub use field::{Axes4, Field4, Grid2, GridGeometry, SupportPolicy};
+pub use interpolate::Slice;
 
 /// Serde for `f32` value arrays: each value as the shortest decimal that reads back to
 /// the same `f32` (so packs stay small and exact), NaN (missing data) as `null`.

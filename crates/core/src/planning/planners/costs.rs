@@ -216,3 +216,46 @@ impl CostField for ScienceCost {
         1.0 + self.per_metre * (self.max_score - self.score[cell])
     }
 }
+
+/// The cost field of one A* planner.
+#[derive(Debug, Clone)]
+pub enum Cost {
+    /// Bathymetry A*.
+    Bathymetry(BathyCost),
+    /// Current A*.
+    Current(CurrentCost),
+    /// Science A*.
+    Science(ScienceCost),
+    /// Fastest A*.
+    Time(TimeCost),
+}
+
+impl CostField for Cost {
+    #[inline]
+    fn rate(&self, cell: usize, dir: [f64; 2]) -> f64 {
+        match self {
+            Self::Bathymetry(c) => c.rate(cell, dir),
+            Self::Current(c) => c.rate(cell, dir),
+            Self::Science(c) => c.rate(cell, dir),
+            Self::Time(c) => c.rate(cell, dir),
+        }
+    }
+
+    fn min_rate(&self) -> f64 {
+        match self {
+            Self::Time(c) => c.min_rate(),
+            _ => 1.0,
+        }
+    }
+}
+
+/// A found A* route: the search grid, the cost it minimised and the cells.
+#[derive(Debug, Clone)]
+pub struct Route {
+    /// The grid searched.
+    pub grid: SearchGrid,
+    /// The cost field.
+    pub cost: Cost,
+    /// Cells from deployment to recovery.
+    pub cells: Vec<usize>,
+}

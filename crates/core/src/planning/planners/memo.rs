@@ -13,9 +13,8 @@
 
 use std::sync::Mutex;
 
-use super::costs::{mean_currents, science_scores};
-use super::routes::Route;
-use super::{AStarKind, PlannerError, PlannerView};
+use super::costs::{Route, mean_currents, science_scores};
+use super::{PlannerError, PlannerView};
 use crate::planning::astar::SearchGrid;
 use crate::vehicle::mission::GliderSpec;
 
@@ -31,7 +30,8 @@ pub struct CostMemo {
 /// What a route depends on beyond the view.
 #[derive(Debug, PartialEq)]
 struct RouteKey {
-    kind: AStarKind,
+    /// The A* planner's id, which names its cost.
+    planner: &'static str,
     glider: GliderSpec,
     allowed: Option<Vec<bool>>,
 }
@@ -68,11 +68,11 @@ impl CostMemo {
     }
 }
 
-/// `route()`, the route of an A* planner of cost `kind` for `glider` within `allowed`,
+/// `route()`, the route of the A* planner `planner` (its id) for `glider` within `allowed`,
 /// through the view's memo, if it has one (a route not found is not kept).
 pub(super) fn memo_route(
     view: &PlannerView<'_>,
-    kind: AStarKind,
+    planner: &'static str,
     glider: &GliderSpec,
     allowed: Option<&[bool]>,
     route: impl FnOnce() -> Result<Route, PlannerError>,
@@ -81,7 +81,7 @@ pub(super) fn memo_route(
         return route();
     };
     let key = RouteKey {
-        kind,
+        planner,
         glider: glider.clone(),
         allowed: allowed.map(<[bool]>::to_vec),
     };

@@ -4,12 +4,12 @@
 
 use serde::Serialize;
 
-use super::costs::{BathyCost, CurrentCost, ScienceCost, TimeCost, search_grid};
+use super::costs::{BathyCost, Cost, CurrentCost, Route, ScienceCost, TimeCost, search_grid};
 use super::memo::{memo_mean_currents, memo_route, memo_science_scores};
 use super::{Planner, PlannerError, PlannerView};
 use crate::foundation::geo::{GeoPoint, LocalFrame};
 use crate::foundation::rng::{Purpose, stream, uniform};
-use crate::planning::astar::{CostField, SearchError, SearchGrid, astar, path_lengths_m, string_pull};
+use crate::planning::astar::{SearchError, SearchGrid, astar, path_lengths_m, string_pull};
 use crate::vehicle::mission::GliderSpec;
 use crate::vehicle::plan::{Plan, PlanProvenance, Waypoint};
 
@@ -90,49 +90,6 @@ pub struct AStar(pub AStarKind);
 pub const SCIENCE_WAYPOINTS: usize = 5;
 /// Science A*: dwell at the middle intermediate waypoint (s).
 pub const SCIENCE_DWELL_S: f64 = 1800.0;
-
-/// The cost field of one A* planner.
-#[derive(Debug, Clone)]
-pub enum Cost {
-    /// Bathymetry A*.
-    Bathymetry(BathyCost),
-    /// Current A*.
-    Current(CurrentCost),
-    /// Science A*.
-    Science(ScienceCost),
-    /// Fastest A*.
-    Time(TimeCost),
-}
-
-impl CostField for Cost {
-    #[inline]
-    fn rate(&self, cell: usize, dir: [f64; 2]) -> f64 {
-        match self {
-            Self::Bathymetry(c) => c.rate(cell, dir),
-            Self::Current(c) => c.rate(cell, dir),
-            Self::Science(c) => c.rate(cell, dir),
-            Self::Time(c) => c.rate(cell, dir),
-        }
-    }
-
-    fn min_rate(&self) -> f64 {
-        match self {
-            Self::Time(c) => c.min_rate(),
-            _ => 1.0,
-        }
-    }
-}
-
-/// A found A* route: the search grid, the cost it minimised and the cells.
-#[derive(Debug, Clone)]
-pub struct Route {
-    /// The grid searched.
-    pub grid: SearchGrid,
-    /// The cost field.
-    pub cost: Cost,
-    /// Cells from deployment to recovery.
-    pub cells: Vec<usize>,
-}
 
 impl AStar {
     /// The cost field this planner minimises for `glider`.
@@ -254,7 +211,7 @@ impl Planner for AStar {
 
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
         let allowed = view.allowed_for(&glider.id);
-        let route = memo_route(view, self.0, glider, allowed, || self.route(view, glider, allowed))?;
+        let route = memo_route(view, self.id(), glider, allowed, || self.route(view, glider, allowed))?;
         let inner = waypoints_along(self.0, &route, view);
         let grid = &route.grid;
         Ok(plan(
