@@ -274,7 +274,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     Ok(())
 }
 
-/// Threads for the built-in planners' missions: `--threads`, or every core for 0.
 /// Runs the matrix at every flight tier and prints, per episode, the planners ranked by
 /// mean S_rec at each tier, Kendall's τ against the kinematic ranking, and the fleet's
 /// distance, recovery and pump work per tier.

@@ -108,32 +108,36 @@ pub fn run_cases<'a>(
             None => groups.push((at, vec![k])),
         }
     }
+    // A group that cannot be planned together (its preflight fails, a planner is
+    // unknown) has each case flown alone, which meets the error at the case's own place
+    // in the matrix and under its own label.
     let by_group = in_parallel(
         &groups,
         workers,
-        |((l, dive), ks)| -> Result<Vec<(usize, Result<Option<Planned>>)>> {
+        |((l, _), ks)| -> Vec<(usize, Result<Option<Planned>>)> {
             let l = &loaded[*l];
             let asked: Vec<Case<'_>> = ks.iter().map(|&k| l.planners_case(&cases[k])).collect();
-            let planners = asked
+            let planned = asked
                 .iter()
                 .map(|c| planners::by_id(c.planner))
-                .collect::<Result<Vec<_>, _>>()?;
-            let pairs: Vec<(&dyn Planner, u64)> =
-                planners.iter().zip(&asked).map(|(p, c)| (p.as_ref(), c.seed)).collect();
-            let options = options(&cases[ks[0]]);
-            let planned = plan_group(&l.episode, options, &pairs)
-                .with_context(|| format!("{} {} {}", l.id, dive.name(), tier.name()))?;
-            Ok(ks
-                .iter()
-                .zip(planned)
-                .map(|(&k, p)| (k, p.with_context(|| label(&cases[k], tier))))
-                .collect())
+                .collect::<Result<Vec<_>, _>>()
+                .ok()
+                .and_then(|planners| {
+                    let pairs: Vec<(&dyn Planner, u64)> =
+                        planners.iter().zip(&asked).map(|(p, c)| (p.as_ref(), c.seed)).collect();
+                    plan_group(&l.episode, options(&cases[ks[0]]), &pairs).ok()
+                });
+            match planned {
+                Some(planned) => ks
+                    .iter()
+                    .zip(planned)
+                    .map(|(&k, p)| (k, p.with_context(|| label(&cases[k], tier))))
+                    .collect(),
+                None => ks.iter().map(|&k| (k, Ok(None))).collect(),
+            }
         },
     )?;
-    let mut planned: Vec<(usize, Result<Option<Planned>>)> = Vec::with_capacity(built_in.len());
-    for g in by_group {
-        planned.extend(g?);
-    }
+    let mut planned: Vec<(usize, Result<Option<Planned>>)> = by_group.into_iter().flatten().collect();
     planned.sort_by_key(|(k, _)| *k);
     let planned: Vec<Result<Option<Planned>>> = planned.into_iter().map(|(_, p)| p).collect();
     let mut first_of_key = std::collections::BTreeSet::new();
@@ -148,7 +152,7 @@ pub fn run_cases<'a>(
         let case = &cases[k];
         let slot = built_in
             .binary_search(&k)
-            .map_err(|_| anyhow::anyhow!("case {k} is built-in"))?;
+            .map_err(|_| anyhow::anyhow!("case {k} is not a built-in planner's"))?;
         let l = episode_of(loaded, case)?;
         let r = match &planned[slot] {
             Ok(Some(p)) => p.fly(&l.episode),
@@ -171,7 +175,7 @@ pub fn run_cases<'a>(
                 r?
             }
             None => {
-                let p = p?.context("a closed-loop case was not flown")?;
+                let p = p?.context("a case flown alone was not flown")?;
                 let first = flown_at.get(p.key()).context("a shared flight was not flown")?;
                 let from = slots[*first].as_ref().context("a shared flight has no result")?;
                 bar.inc(1);

@@ -64,5 +64,7 @@ fn the_54_missions_with_shared_flights_match_the_goldens() {
     }
     assert_eq!(results.len(), 54);
     assert_eq!(fingerprint_lines(&results), GOLDEN);
-    assert!(flights.len() < 30, "{} distinct flights", flights.len());
+    // The deterministic planners' seeds share a flight, and `direct`'s line is drawn by
+    // current A* on CSF and bathymetry A* in DSE's deep water (docs/benchmark.md).
+    assert_eq!(flights.len(), 20);
 }

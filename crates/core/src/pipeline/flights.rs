@@ -5,8 +5,9 @@
 //! its seed only choose the waypoints, and the result names them (in
 //! [`MissionResult::planner`] and the plan's provenance) with nothing else depending on
 //! them. In the design paper's matrix a deterministic planner makes
-//! the same plan at every seed (and `direct` and `current-astar` the same plan in calm
-//! water), so its 54 cases hold 22 distinct flights. [`Planned::key`] names a flight;
+//! the same plan at every seed, and two A* planners draw `direct`'s straight line
+//! (`current-astar` on CSF, `bathy-astar` in DSE's deep water), so its 54 cases hold 20
+//! distinct flights. [`Planned::key`] names a flight;
 //! [`Flights`] keeps the results flown and hands a case with the same key its result:
 //! the flown one with this case's planner and plan and its fingerprint recomputed, which is what
 //! flying it again gives, bit for bit (tested against the golden fingerprints). A
@@ -72,15 +73,17 @@ pub fn plan_open_loop(
     seed: u64,
     options: RunOptions,
 ) -> Result<Option<Planned>, ExperimentError> {
-    plan_group(episode, options, &[(planner, seed)])?
-        .pop()
-        .unwrap_or(Ok(None))
+    let mission = mission_for(episode, options);
+    episode.preflight(&mission)?;
+    let segments = episode.segmentation(&mission)?;
+    let view = episode.planner_view(&mission, &segments);
+    plan_on(&view, episode, options, planner, seed)
 }
 
 /// [`plan_open_loop`] for several planners and seeds on one episode and options: one
 /// preflight and one view, whose [`CostMemo`] lets the A* planners derive their cost
-/// inputs once. The outer error is the preflight's or the segmentation's; then one
-/// answer per planner, in order.
+/// inputs and routes once. The outer error is the preflight's or the segmentation's;
+/// then one answer per planner, in order.
 #[allow(clippy::type_complexity)]
 pub fn plan_group(
     episode: &Episode,
@@ -97,31 +100,41 @@ pub fn plan_group(
     };
     Ok(planners
         .iter()
-        .map(|&(planner, seed)| {
-            let plan = plan_fleet(planner, &view, seed)?;
-            if planner.replanner(&view, seed).is_some() {
-                return Ok(None);
-            }
-            let key = digest(&FlightKey {
-                episode_digest: episode.digest(),
-                mission: &mission,
-                waypoints: plan
-                    .plans
-                    .iter()
-                    .map(|p| (p.glider_id.as_str(), p.waypoints.as_slice()))
-                    .collect(),
-                check_plan: options.check_plan,
-            })
-            .map_err(ArtifactError::from)?;
-            Ok(Some(Planned {
-                mission: mission.clone(),
-                plan,
-                planner: planner_ref(planner, seed),
-                options,
-                key,
-            }))
-        })
+        .map(|&(planner, seed)| plan_on(&view, episode, options, planner, seed))
         .collect())
+}
+
+/// One open-loop case planned on `view` (the mission as flown, `options` applied).
+fn plan_on(
+    view: &PlannerView<'_>,
+    episode: &Episode,
+    options: RunOptions,
+    planner: &dyn Planner,
+    seed: u64,
+) -> Result<Option<Planned>, ExperimentError> {
+    // A closed-loop case is flown alone, which plans it again: do not plan it here.
+    if planner.replanner(view, seed).is_some() {
+        return Ok(None);
+    }
+    let plan = plan_fleet(planner, view, seed)?;
+    let key = digest(&FlightKey {
+        episode_digest: episode.digest(),
+        mission: view.mission,
+        waypoints: plan
+            .plans
+            .iter()
+            .map(|p| (p.glider_id.as_str(), p.waypoints.as_slice()))
+            .collect(),
+        check_plan: options.check_plan,
+    })
+    .map_err(ArtifactError::from)?;
+    Ok(Some(Planned {
+        mission: view.mission.clone(),
+        plan,
+        planner: planner_ref(planner, seed),
+        options,
+        key,
+    }))
 }
 
 impl Planned {
@@ -129,11 +142,6 @@ impl Planned {
     /// flown, each glider's waypoints and the plan check. Equal keys, equal flights.
     pub fn key(&self) -> &str {
         &self.key
-    }
-
-    /// The planner and seed this case is credited to.
-    pub fn planner(&self) -> &PlannerRef {
-        &self.planner
     }
 
     /// This case's result from `flown`, the result of a [`Planned`] with the same key:
@@ -188,9 +196,8 @@ impl Flights {
         seed: u64,
         options: RunOptions,
     ) -> Result<MissionResult, ExperimentError> {
-        self.run_group(episode, options, &[(planner, seed)])?
-            .pop()
-            .unwrap_or_else(|| run_planner(episode, planner, seed, options))
+        let planned = plan_open_loop(episode, planner, seed, options)?;
+        self.fly_or_share(episode, planned, planner, seed, options)
     }
 
     /// [`Flights::run`] for several planners and seeds on one episode and options,
@@ -206,18 +213,29 @@ impl Flights {
         Ok(planned
             .into_iter()
             .zip(planners)
-            .map(|(p, &(planner, seed))| {
-                let Some(planned) = p? else {
-                    return run_planner(episode, planner, seed, options);
-                };
-                if let Some(shared) = self.result_for(&planned) {
-                    return shared;
-                }
-                let result = planned.fly(episode)?;
-                self.insert(&planned, result.clone());
-                Ok(result)
-            })
+            .map(|(p, &(planner, seed))| self.fly_or_share(episode, p?, planner, seed, options))
             .collect())
+    }
+
+    /// A planned case's result: shared from a kept flight, or flown and kept; a
+    /// closed-loop case (`None`) flown alone.
+    fn fly_or_share(
+        &mut self,
+        episode: &Episode,
+        planned: Option<Planned>,
+        planner: &dyn Planner,
+        seed: u64,
+        options: RunOptions,
+    ) -> Result<MissionResult, ExperimentError> {
+        let Some(planned) = planned else {
+            return run_planner(episode, planner, seed, options);
+        };
+        if let Some(shared) = self.result_for(&planned) {
+            return shared;
+        }
+        let result = planned.fly(episode)?;
+        self.insert(&planned, result.clone());
+        Ok(result)
     }
 
     /// `planned`'s result from a kept flight with its key ([`Planned::credit`]); `None`

@@ -19,8 +19,10 @@ use crate::planning::astar::SearchGrid;
 use crate::vehicle::mission::GliderSpec;
 
 /// Mean currents and science scores computed on one view, by dive limits, and routes by
-/// cost, glider and allowed cells.
-#[derive(Debug, Default)]
+/// planner, glider and allowed cells. Only the core makes one
+/// ([`crate::pipeline::flights::plan_group`], one per view it builds), so a view from
+/// elsewhere carries none.
+#[derive(Debug)]
 pub struct CostMemo {
     currents: Mutex<Vec<(Limits, Vec<[f64; 2]>)>>,
     science: Mutex<Vec<(Limits, Vec<f64>)>>,
@@ -63,8 +65,12 @@ fn kept<K: PartialEq, T: Clone>(memo: &Mutex<Vec<(K, T)>>, key: K, compute: impl
 
 impl CostMemo {
     /// An empty memo, for one view.
-    pub fn new() -> Self {
-        Self::default()
+    pub(crate) fn new() -> Self {
+        Self {
+            currents: Mutex::new(Vec::new()),
+            science: Mutex::new(Vec::new()),
+            routes: Mutex::new(Vec::new()),
+        }
     }
 }
 
@@ -97,7 +103,9 @@ pub(super) fn memo_route(
     Ok(r)
 }
 
-/// [`mean_currents`] through the view's memo, if it has one.
+/// [`mean_currents`] through the view's memo, if it has one; `grid` and `depth_m` must be
+/// [`super::costs::search_grid`]'s for this view, as every A* planner's are (the memo
+/// keys on the dive limits only).
 pub(super) fn memo_mean_currents(
     view: &PlannerView<'_>,
     glider: &GliderSpec,
@@ -112,7 +120,8 @@ pub(super) fn memo_mean_currents(
     }
 }
 
-/// [`science_scores`] through the view's memo, if it has one.
+/// [`science_scores`] through the view's memo, if it has one; `grid` and `depth_m` as for
+/// [`memo_mean_currents`].
 pub(super) fn memo_science_scores(
     view: &PlannerView<'_>,
     glider: &GliderSpec,

@@ -420,7 +420,8 @@ mod tests {
         let a = field(|k| ((k * 37) % 101) as f32 * 0.01, 0.1, Support::Error);
         let mut b = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Error);
         b.field.values[5] = f32::NAN;
-        let other_axes = field(|k| k as f32, 0.05, Support::Error);
+        let za = field(|k| k as f32, 0.1, Support::Zero);
+        let zb = field(|k| 1.0 + ((k * 7) % 13) as f32, 0.1, Support::Zero);
         let mut zero_time = field(|k| 1.0 + k as f32, 0.1, Support::Error);
         zero_time.policy.time = Support::Zero;
         let mut zero_time_a = a.clone();
@@ -437,8 +438,11 @@ mod tests {
             (Err(e), Err(f)) => e == f,
             _ => false,
         };
-        for (first, second) in [(&a, &b), (&a, &other_axes), (&zero_time_a, &zero_time)] {
+        // Shared pairs only (a pair on other axes samples each field alone): strict and
+        // zero horizontal support, zero-support time.
+        for (first, second) in [(&a, &b), (&za, &zb), (&zero_time_a, &zero_time)] {
             let pair = first.paired(second);
+            assert!(pair.shared);
             for (lon, lat) in [
                 (-87.93, 29.04),
                 (-87.8, 29.1),
