@@ -173,7 +173,7 @@ pub fn compare_values(rows: &[(Case<'_>, MetricValues)], baseline: &str, boot: &
         }
     }
     // One draw of index sets per sample size for the whole comparison.
-    let resampler = Resampler::new(*boot);
+    let mut resampler = Resampler::new(*boot);
     Comparison {
         baseline: baseline.to_owned(),
         resamples: boot.resamples,
@@ -183,7 +183,7 @@ pub fn compare_values(rows: &[(Case<'_>, MetricValues)], baseline: &str, boot: &
             .into_iter()
             .map(|f| {
                 let members: Vec<&(Case<'_>, MetricValues)> = rows.iter().filter(|(c, _)| family_of(c) == f).collect();
-                family(f, &members, baseline, &resampler)
+                family(f, &members, baseline, &mut resampler)
             })
             .collect(),
     }
@@ -193,7 +193,7 @@ fn family_of(c: &Case<'_>) -> String {
     format!("{}/{}", c.episode, c.dive.name())
 }
 
-fn family(name: String, members: &[&(Case<'_>, MetricValues)], baseline: &str, boot: &Resampler) -> Family {
+fn family(name: String, members: &[&(Case<'_>, MetricValues)], baseline: &str, boot: &mut Resampler) -> Family {
     let mut planners: Vec<String> = Vec::new();
     let mut seeds: Vec<u64> = Vec::new();
     for (c, _) in members {
@@ -238,7 +238,7 @@ fn table(
     planners: &[String],
     values: &[Vec<Option<f64>>],
     baseline: Option<usize>,
-    boot: &Resampler,
+    boot: &mut Resampler,
 ) -> MetricTable {
     let better = m.higher_is_better();
     let seeds = values.first().map_or(0, Vec::len);
@@ -306,7 +306,7 @@ mod tests {
             resamples: 500,
             ..Bootstrap::default()
         };
-        let t = table(Metric::Skill, &planners, &values, Some(0), &Resampler::new(boot));
+        let t = table(Metric::Skill, &planners, &values, Some(0), &mut Resampler::new(boot));
         assert_eq!((t.rows[0].n, t.rows[1].n, t.complete_seeds), (3, 2, 2));
         let paired = t.rows[1].vs_baseline.as_ref().unwrap();
         assert_eq!((paired.n, paired.win_rate), (2, 1.0));

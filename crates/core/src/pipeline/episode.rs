@@ -340,7 +340,6 @@ impl Episode {
             objective: &env.objective,
             mission,
             segments,
-            memo: None,
         }
     }
 

@@ -8,7 +8,9 @@
 //! the same plan at every seed, and two A* planners draw `direct`'s straight line
 //! (`current-astar` on CSF, `bathy-astar` in DSE's deep water), so its 54 cases hold 20
 //! distinct flights. [`Planned::key`] names a flight;
-//! [`Flights`] keeps the results flown and hands a case with the same key its result:
+//! [`plan_group`] plans a planner whose plan ignores its seed once per view
+//! ([`Planner::seeded`]), and [`Flights`] keeps the results flown and hands a case with
+//! the same key its result:
 //! the flown one with this case's planner and plan and its fingerprint recomputed, which is what
 //! flying it again gives, bit for bit (tested against the golden fingerprints). A
 //! closed-loop planner is asked at every surfacing with its seed, so its cases are never
@@ -40,7 +42,6 @@ use crate::foundation::canonical::digest;
 use crate::pipeline::artifact::{ArtifactError, MissionResult};
 use crate::pipeline::episode::Episode;
 use crate::pipeline::run::{ExperimentError, RunOptions, mission_for, planner_ref, run_plan, run_planner};
-use crate::planning::planners::memo::CostMemo;
 use crate::planning::planners::{Planner, PlannerView, plan_fleet};
 use crate::vehicle::mission::MissionSpec;
 use crate::vehicle::plan::{FleetPlan, PlannerRef, Waypoint};
@@ -81,8 +82,9 @@ pub fn plan_open_loop(
 }
 
 /// [`plan_open_loop`] for several planners and seeds on one episode and options: one
-/// preflight and one view, whose [`CostMemo`] lets the A* planners derive their cost
-/// inputs and routes once. The outer error is the preflight's or the segmentation's;
+/// preflight and one view, and a planner that says its plan does not depend on the seed
+/// ([`Planner::seeded`]) planned once, its other seeds' plans the same with their own
+/// seed in the provenance. The outer error is the preflight's or the segmentation's;
 /// then one answer per planner, in order.
 #[allow(clippy::type_complexity)]
 pub fn plan_group(
@@ -93,14 +95,25 @@ pub fn plan_group(
     let mission = mission_for(episode, options);
     episode.preflight(&mission)?;
     let segments = episode.segmentation(&mission)?;
-    let memo = CostMemo::new();
-    let view = PlannerView {
-        memo: Some(&memo),
-        ..episode.planner_view(&mission, &segments)
-    };
+    let view = episode.planner_view(&mission, &segments);
+    let mut unseeded: Vec<(&str, &str, Planned)> = Vec::new();
     Ok(planners
         .iter()
-        .map(|&(planner, seed)| plan_on(&view, episode, options, planner, seed))
+        .map(|&(planner, seed)| {
+            let (id, version) = (planner.id(), planner.version());
+            if !planner.seeded()
+                && let Some((_, _, first)) = unseeded.iter().find(|(i, v, _)| *i == id && *v == version)
+            {
+                return Ok(Some(first.reseeded(planner, seed)));
+            }
+            let planned = plan_on(&view, episode, options, planner, seed)?;
+            if !planner.seeded()
+                && let Some(p) = &planned
+            {
+                unseeded.push((id, version, p.clone()));
+            }
+            Ok(planned)
+        })
         .collect())
 }
 
@@ -142,6 +155,20 @@ impl Planned {
     /// flown, each glider's waypoints and the plan check. Equal keys, equal flights.
     pub fn key(&self) -> &str {
         &self.key
+    }
+
+    /// The same plan made at `seed` by `planner`, which does not depend on its seed
+    /// ([`Planner::seeded`]): every glider's plan provenance names `seed`.
+    fn reseeded(&self, planner: &dyn Planner, seed: u64) -> Planned {
+        let mut plan = self.plan.clone();
+        for p in &mut plan.plans {
+            p.provenance.seed = seed;
+        }
+        Planned {
+            plan,
+            planner: planner_ref(planner, seed),
+            ..self.clone()
+        }
     }
 
     /// This case's result from `flown`, the result of a [`Planned`] with the same key:
@@ -281,6 +308,37 @@ mod tests {
             ..base
         };
         assert_ne!(key("direct", 1, base), key("direct", 1, deep));
+    }
+
+    /// Every built-in planner that says its plan ignores the seed keeps that promise: on
+    /// both frozen episodes at every dive policy, its plan at seed 7 is its plan at seed 1
+    /// with 7 in the provenance, and a group plans it once.
+    #[test]
+    fn unseeded_planners_make_one_plan_for_every_seed() {
+        let dse = Episode::from_json(include_str!("../../../../episodes/dse/episode.json")).unwrap();
+        let mut checked = 0;
+        for episode in [csf(), dse] {
+            for dive in [DivePreset::Fixed, DivePreset::Shallow, DivePreset::Deep] {
+                let options = RunOptions {
+                    dive: Some(dive),
+                    ..RunOptions::default()
+                };
+                for planner in crate::planning::planners::built_in() {
+                    if planner.seeded() {
+                        continue;
+                    }
+                    let p = planner.as_ref();
+                    let one = plan_open_loop(&episode, p, 1, options).unwrap().unwrap();
+                    let seven = plan_open_loop(&episode, p, 7, options).unwrap().unwrap();
+                    assert_eq!(one.reseeded(p, 7), seven, "{} {}", planner.id(), dive.name());
+                    let group = plan_group(&episode, options, &[(p, 1), (p, 7)]).unwrap();
+                    assert_eq!(group[1].as_ref().unwrap().as_ref(), Some(&seven));
+                    checked += 1;
+                }
+            }
+        }
+        // direct and the four A* planners, on two episodes at three dive policies.
+        assert_eq!(checked, 30);
     }
 
     /// A closed-loop planner is flown every time, never shared.

@@ -105,7 +105,7 @@ impl Bootstrap {
 #[derive(Debug)]
 pub struct Resampler {
     boot: Bootstrap,
-    drawn: core::cell::RefCell<Vec<std::rc::Rc<IndexSets>>>,
+    drawn: Vec<IndexSets>,
 }
 
 impl Resampler {
@@ -113,28 +113,31 @@ impl Resampler {
     pub fn new(boot: Bootstrap) -> Self {
         Self {
             boot,
-            drawn: core::cell::RefCell::new(Vec::new()),
+            drawn: Vec::new(),
         }
     }
 
-    fn sets(&self, n: usize) -> std::rc::Rc<IndexSets> {
-        if let Some(s) = self.drawn.borrow().iter().find(|s| s.n == n) {
-            return s.clone();
-        }
-        let s = std::rc::Rc::new(self.boot.index_sets(n));
-        self.drawn.borrow_mut().push(s.clone());
-        s
+    fn sets(&mut self, n: usize) -> &IndexSets {
+        let k = match self.drawn.iter().position(|s| s.n == n) {
+            Some(k) => k,
+            None => {
+                self.drawn.push(self.boot.index_sets(n));
+                self.drawn.len() - 1
+            }
+        };
+        &self.drawn[k]
     }
 
     /// [`Bootstrap::mean`].
-    pub fn mean(&self, values: &[f64]) -> Option<Interval> {
-        self.boot.mean_over(values, &self.sets(values.len()))
+    pub fn mean(&mut self, values: &[f64]) -> Option<Interval> {
+        let boot = self.boot;
+        boot.mean_over(values, self.sets(values.len()))
     }
 
     /// [`Bootstrap::first_place`].
-    pub fn first_place(&self, values: &[Vec<f64>], higher_is_better: bool) -> Vec<f64> {
+    pub fn first_place(&mut self, values: &[Vec<f64>], higher_is_better: bool) -> Vec<f64> {
         let seeds = values.first().map_or(0, Vec::len);
-        first_place_over(values, higher_is_better, &self.sets(seeds))
+        first_place_over(values, higher_is_better, self.sets(seeds))
     }
 }
 
@@ -358,7 +361,7 @@ mod tests {
             resamples: 400,
             ..Bootstrap::default()
         };
-        let r = Resampler::new(boot);
+        let mut r = Resampler::new(boot);
         let samples: [&[f64]; 4] = [&[1.0, 4.0, 2.0], &[0.5, 0.25, 8.0, 3.0, 1.0], &[3.0, 1.0, 2.0], &[]];
         for values in samples.iter().chain(samples.iter()) {
             assert_eq!(r.mean(values), boot.mean(values));
@@ -367,6 +370,6 @@ mod tests {
         for higher in [true, false] {
             assert_eq!(r.first_place(&table, higher), boot.first_place(&table, higher));
         }
-        assert_eq!(r.drawn.borrow().len(), 3);
+        assert_eq!(r.drawn.len(), 3);
     }
 }

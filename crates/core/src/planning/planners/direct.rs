@@ -21,6 +21,10 @@ impl Planner for Direct {
         "Direct transit: the deployment and recovery points as the only waypoints."
     }
 
+    fn seeded(&self) -> bool {
+        false
+    }
+
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
         let defaults = &view.mission.waypoints;
         Ok(Plan {

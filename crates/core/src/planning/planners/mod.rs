@@ -12,7 +12,6 @@
 mod adaptive;
 pub mod costs;
 mod direct;
-pub mod memo;
 mod routes;
 
 pub use adaptive::AdaptiveScience;
@@ -58,9 +57,6 @@ pub struct PlannerView<'a> {
     pub mission: &'a MissionSpec,
     /// Task decomposition: where each glider may route, and targets to visit.
     pub segments: &'a Segmentation,
-    /// Cost inputs derived from this view by earlier plans on it, if the caller keeps
-    /// them ([`memo`]): nothing a planner could not compute from the fields above.
-    pub memo: Option<&'a memo::CostMemo>,
 }
 
 impl PlannerView<'_> {
@@ -106,6 +102,14 @@ pub trait Planner {
     /// an open-loop planner.
     fn replanner<'a>(&self, _view: &PlannerView<'a>, _seed: u64) -> Option<Box<dyn Replanner + 'a>> {
         None
+    }
+
+    /// Whether the plan depends on the seed. `false` promises that [`Planner::plan`] at
+    /// any two seeds gives the same plan but for its provenance's `seed`; a batch then
+    /// plans the planner once per view and sets the seed in the copies
+    /// ([`crate::pipeline::flights::plan_group`]). The default, `true`, is always right.
+    fn seeded(&self) -> bool {
+        true
     }
 }
 

@@ -4,8 +4,9 @@
 
 use serde::Serialize;
 
-use super::costs::{BathyCost, Cost, CurrentCost, Route, ScienceCost, TimeCost, search_grid};
-use super::memo::{memo_mean_currents, memo_route, memo_science_scores};
+use super::costs::{
+    BathyCost, Cost, CurrentCost, Route, ScienceCost, TimeCost, mean_currents, science_scores, search_grid,
+};
 use super::{Planner, PlannerError, PlannerView};
 use crate::foundation::geo::{GeoPoint, LocalFrame};
 use crate::foundation::rng::{Purpose, stream, uniform};
@@ -97,12 +98,12 @@ impl AStar {
         match self.0 {
             AStarKind::Bathymetry => Cost::Bathymetry(BathyCost::new(depth, view.masks.spec().shallow_threshold_m)),
             AStarKind::Current => Cost::Current(CurrentCost::new(
-                memo_mean_currents(view, glider, grid, depth),
+                mean_currents(view, glider, grid, depth),
                 glider.vehicle.speed_mps,
             )),
-            AStarKind::Science => Cost::Science(ScienceCost::new(memo_science_scores(view, glider, grid, depth), grid)),
+            AStarKind::Science => Cost::Science(ScienceCost::new(science_scores(view, glider, grid, depth), grid)),
             AStarKind::Time => Cost::Time(TimeCost::new(
-                memo_mean_currents(view, glider, grid, depth),
+                mean_currents(view, glider, grid, depth),
                 glider.vehicle.speed_mps,
             )),
         }
@@ -209,9 +210,12 @@ impl Planner for AStar {
         }
     }
 
+    fn seeded(&self) -> bool {
+        false
+    }
+
     fn plan(&self, view: &PlannerView<'_>, glider: &GliderSpec, seed: u64) -> Result<Plan, PlannerError> {
-        let allowed = view.allowed_for(&glider.id);
-        let route = memo_route(view, self.id(), glider, allowed, || self.route(view, glider, allowed))?;
+        let route = self.route(view, glider, view.allowed_for(&glider.id))?;
         let inner = waypoints_along(self.0, &route, view);
         let grid = &route.grid;
         Ok(plan(
