@@ -359,11 +359,17 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_pair_samples_each_field_as_it_samples_alone() {
+    /// Two fields on shared axes with strict horizontal support, a NaN node in the second.
+    fn strict_pair() -> (ScalarField, ScalarField) {
         let a = field(|k| ((k * 37) % 101) as f32 * 0.01, 0.1, Support::Error);
         let mut b = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Error);
         b.field.values[5] = f32::NAN;
+        (a, b)
+    }
+
+    #[test]
+    fn a_pair_samples_each_field_as_it_samples_alone() {
+        let (a, b) = strict_pair();
         // Shared axes (one set of weights), then other axes and then another policy (each
         // sampled on its own): the same values either way, and an error where either has one.
         let other_axes = field(|k| k as f32, 0.05, Support::Error);
@@ -417,9 +423,7 @@ mod tests {
     /// (the stencil, formed lazily, is never asked for there).
     #[test]
     fn a_column_samples_each_pair_as_it_samples_alone() {
-        let a = field(|k| ((k * 37) % 101) as f32 * 0.01, 0.1, Support::Error);
-        let mut b = field(|k| 2.0 + ((k * 11) % 23) as f32 * 0.1, 0.1, Support::Error);
-        b.field.values[5] = f32::NAN;
+        let (a, b) = strict_pair();
         let za = field(|k| k as f32, 0.1, Support::Zero);
         let zb = field(|k| 1.0 + ((k * 7) % 13) as f32, 0.1, Support::Zero);
         let mut zero_time = field(|k| 1.0 + k as f32, 0.1, Support::Error);
