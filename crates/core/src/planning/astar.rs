@@ -10,10 +10,9 @@
 //! Edge lengths come from WGS84 geodesics between neighbouring cell centres, computed
 //! once per row.
 
-use std::cmp::Reverse;
-
 use crate::foundation::geo::{GeoPoint, LonLat, inverse, rad_from_deg};
 use crate::foundation::grid::GridGeometry;
+use crate::planning::open_set::OpenSet;
 
 /// The eight neighbour offsets (di, dj), east first, anticlockwise.
 pub const NEIGHBOURS: [(i32, i32); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
@@ -255,7 +254,7 @@ impl CostField for Geodesic {
 pub fn edge_cost(grid: &SearchGrid, cost: &impl CostField, from: usize, to: usize, k: usize) -> u64 {
     let dir = grid.directions[k];
     let len = grid.step_length_m(from, k);
-    (len * 1000.0 * 0.5 * (cost.rate(from, dir) + cost.rate(to, dir))).round() as u64
+    round_u64(len * 1000.0 * 0.5 * (cost.rate(from, dir) + cost.rate(to, dir)))
 }
 
 /// A found path: cells from start to goal and its total cost.
@@ -271,7 +270,8 @@ pub struct Path {
 ///
 /// The heuristic is consistent (each edge costs at least its flat lower-bound length,
 /// with a 0.1 % margin far above the millimetre rounding), so the first time a cell is
-/// popped its cost is final and it is closed.
+/// popped its cost is final and it is closed. Among entries of equal f the latest pushed
+/// is popped first ([`OpenSet`]), which decides between equal-cost paths.
 pub fn astar(grid: &SearchGrid, cost: &impl CostField, start: usize, goal: usize) -> Result<Path, SearchError> {
     let n = grid.cells();
     if start >= n || goal >= n {
@@ -283,24 +283,39 @@ pub fn astar(grid: &SearchGrid, cost: &impl CostField, start: usize, goal: usize
     let (nx, ny) = (grid.geometry.lon.len, grid.geometry.lat.len);
     let (gi, gj) = grid.coords(goal);
     let scale = 0.999 * 1000.0 * cost.min_rate();
-    let (ex, ey) = (scale * grid.min_east_m, scale * grid.min_north_m);
-    let h = |i: usize, j: usize| {
-        let (dx, dy) = (i.abs_diff(gi) as f64 * ex, j.abs_diff(gj) as f64 * ey);
-        (dx * dx + dy * dy).sqrt() as u64
-    };
+    let squared = |d: usize, step: f64| (d as f64 * step) * (d as f64 * step);
+    let east2: Vec<f64> = (0..nx)
+        .map(|i| squared(i.abs_diff(gi), scale * grid.min_east_m))
+        .collect();
+    let north2: Vec<f64> = (0..ny)
+        .map(|j| squared(j.abs_diff(gj), scale * grid.min_north_m))
+        .collect();
+    let h = |i: usize, j: usize| (east2[i] + north2[j]).sqrt() as u64;
+    // One byte per cell of a grid with a one-cell border: nonzero where a cell may not be
+    // entered (the border, impassable, closed), so neighbours need no bounds checks.
+    let w = nx + 2;
+    let mut shut = vec![1u8; w * (ny + 2)];
+    for (row, passable) in shut[w + 1..].chunks_mut(w).zip(grid.passable.chunks(nx)) {
+        for (s, &p) in row.iter_mut().zip(passable) {
+            *s = u8::from(!p);
+        }
+    }
     let offsets = NEIGHBOURS.map(|(di, dj)| di as isize + dj as isize * nx as isize);
+    let bordered = NEIGHBOURS.map(|(di, dj)| di as isize + dj as isize * w as isize);
     let mut g = vec![u64::MAX; n];
     let mut parent = vec![u32::MAX; n];
-    let mut closed = vec![false; n];
-    let mut open = radix_heap::RadixHeapMap::new();
+    // Entries carry (j << 32 | i), so a pop needs no division.
+    let mut open = OpenSet::new();
     g[start] = 0;
     let (si, sj) = grid.coords(start);
-    open.push(Reverse(h(si, sj)), start);
-    while let Some((_, cell)) = open.pop() {
-        if closed[cell] {
+    open.push(h(si, sj), ((sj as u64) << 32) | si as u64);
+    while let Some((_, ij)) = open.pop() {
+        let (i, j) = ((ij & 0xffff_ffff) as usize, (ij >> 32) as usize);
+        let (cell, at) = (j * nx + i, (j + 1) * w + i + 1);
+        if shut[at] != 0 {
             continue;
         }
-        closed[cell] = true;
+        shut[at] = 1;
         if cell == goal {
             let mut cells = vec![goal];
             let mut c = goal;
@@ -312,29 +327,36 @@ pub fn astar(grid: &SearchGrid, cost: &impl CostField, start: usize, goal: usize
             return Ok(Path { cells, cost: g[goal] });
         }
         let gc = g[cell];
-        let (i, j) = (cell % nx, cell / nx);
-        let lengths = grid.steps[j];
+        let lengths = grid.steps[j].map(|l| l * 1000.0 * 0.5);
         for k in 0..8 {
-            let (di, dj) = NEIGHBOURS[k];
-            let (ni, nj) = (i as isize + di as isize, j as isize + dj as isize);
-            if ni < 0 || nj < 0 || ni >= nx as isize || nj >= ny as isize {
+            if shut[(at as isize + bordered[k]) as usize] != 0 {
                 continue;
             }
             let next = (cell as isize + offsets[k]) as usize;
-            if closed[next] || !grid.passable[next] {
-                continue;
-            }
             let dir = grid.directions[k];
-            let edge = (lengths[k] * 1000.0 * 0.5 * (cost.rate(cell, dir) + cost.rate(next, dir))).round() as u64;
-            let tentative = gc.saturating_add(edge);
+            let tentative = gc.saturating_add(round_u64(lengths[k] * (cost.rate(cell, dir) + cost.rate(next, dir))));
             if tentative < g[next] {
                 g[next] = tentative;
                 parent[next] = cell as u32;
-                open.push(Reverse(tentative.saturating_add(h(ni as usize, nj as usize))), next);
+                let (di, dj) = NEIGHBOURS[k];
+                let (ni, nj) = (i.wrapping_add_signed(di as isize), j.wrapping_add_signed(dj as isize));
+                open.push(tentative.saturating_add(h(ni, nj)), ((nj as u64) << 32) | ni as u64);
             }
         }
     }
     Err(SearchError::NoRoute)
+}
+
+/// `x.round() as u64`, bit for bit, without the libm call `round` is on baseline x86-64
+/// and in wasm: below 2^52 the fraction `x - trunc(x)` is exact.
+#[inline]
+fn round_u64(x: f64) -> u64 {
+    if (0.0..4_503_599_627_370_496.0).contains(&x) {
+        let t = x as i64;
+        (t + i64::from(x - t as f64 >= 0.5)) as u64
+    } else {
+        x.round() as u64
+    }
 }
 
 /// The fewest waypoints that follow `path` with straight legs that stay in open water
@@ -382,4 +404,48 @@ pub fn path_lengths_m(grid: &SearchGrid, path: &[usize]) -> Vec<f64> {
         acc.push(total);
     }
     acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_u64;
+
+    #[test]
+    fn round_u64_is_round_as_u64() {
+        let half_below = 0.5f64.next_down();
+        let big = 4_503_599_627_370_496.0f64;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            half_below,
+            1.5,
+            2.5,
+            2.5f64.next_down(),
+            2.5f64.next_up(),
+            -0.4,
+            -0.5,
+            -3.7,
+        ];
+        xs.extend([
+            big,
+            big.next_down(),
+            big.next_down() - 0.5,
+            big + 1.0,
+            1.8e19,
+            1.9e19,
+            1e300,
+        ]);
+        xs.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            123_456.499_999_999_99,
+        ]);
+        xs.extend((0..10_000).map(|k| k as f64 * 0.123_456_789 + 0.5));
+        for x in xs {
+            assert_eq!(round_u64(x), x.round() as u64, "{x:e}");
+        }
+    }
 }

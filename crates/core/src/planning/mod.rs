@@ -1,4 +1,5 @@
-//! Layer 5, planning: the flat-array A* on the mission grid ([`astar`]), task
+//! Layer 5, planning: the flat-array A* on the mission grid ([`astar`]) and its queue
+//! ([`open_set`]), task
 //! decomposition into segments and the reachable region ([`segments`]), the planners with
 //! the view they receive ([`planners`]), that view as a file for outside planners
 //! ([`sealed`]), the protocol they are spoken to in ([`protocol`]), and what closed-loop
@@ -6,6 +7,7 @@
 //! reach the hidden reference: [`crate::science::reference`] seals it below this layer.
 
 pub mod astar;
+pub mod open_set;
 pub mod planners;
 pub mod protocol;
 pub mod replan;
