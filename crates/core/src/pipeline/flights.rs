@@ -74,11 +74,10 @@ pub fn plan_open_loop(
     seed: u64,
     options: RunOptions,
 ) -> Result<Option<Planned>, ExperimentError> {
-    let mission = mission_for(episode, options);
-    episode.preflight(&mission)?;
-    let segments = episode.segmentation(&mission)?;
-    let view = episode.planner_view(&mission, &segments);
-    plan_on(&view, episode, options, planner, seed)
+    // A group of one: its only answer (the vector always holds one).
+    plan_group(episode, options, &[(planner, seed)])?
+        .pop()
+        .unwrap_or(Ok(None))
 }
 
 /// [`plan_open_loop`] for several planners and seeds on one episode and options: one

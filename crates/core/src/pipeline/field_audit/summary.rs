@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use crate::pipeline::stats::{Bootstrap, Interval, quantile};
+use crate::pipeline::stats::{Bootstrap, IndexSets, Interval, quantile};
 
 /// The spread of one set of errors.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -38,12 +38,17 @@ fn iqr(values: &[f64]) -> f64 {
     quantile(&v, 0.75) - quantile(&v, 0.25)
 }
 
-/// A statistic and its bootstrap interval over resamples of `values`.
-fn bootstrapped(values: &[f64], boot: &Bootstrap, stat: fn(&[f64]) -> f64) -> Interval {
-    let resampled = boot
-        .index_sets(values.len())
+/// A statistic and its bootstrap interval over the resamples `sets` of `values` (drawn
+/// once for all the statistics of one sample), each gathered into one reused buffer.
+fn bootstrapped(values: &[f64], boot: &Bootstrap, sets: &IndexSets, stat: fn(&[f64]) -> f64) -> Interval {
+    let mut sample = Vec::with_capacity(values.len());
+    let resampled = sets
         .iter()
-        .map(|set| stat(&set.iter().map(|&i| values[i]).collect::<Vec<_>>()))
+        .map(|set| {
+            sample.clear();
+            sample.extend(set.iter().map(|&i| values[i]));
+            stat(&sample)
+        })
         .collect();
     boot.interval(stat(values), resampled)
 }
@@ -62,12 +67,13 @@ pub fn spread(errors_m: &[f64], boot: &Bootstrap) -> Option<Spread> {
     }
     let mut v = errors_m.to_vec();
     v.sort_by(f64::total_cmp);
+    let sets = boot.index_sets(v.len());
     Some(Spread {
         n: v.len(),
-        median_m: bootstrapped(&v, boot, median),
+        median_m: bootstrapped(&v, boot, &sets, median),
         q25_m: quantile(&v, 0.25),
         q75_m: quantile(&v, 0.75),
-        iqr_m: bootstrapped(&v, boot, iqr),
+        iqr_m: bootstrapped(&v, boot, &sets, iqr),
         max_m: v[v.len() - 1],
     })
 }
@@ -108,7 +114,7 @@ pub fn paired(errors_m: &[Option<f64>], baseline_m: &[Option<f64>], boot: &Boots
         n: changes.len(),
         improved: changes.iter().filter(|&&c| c < 0.0).count(),
         worsened: changes.iter().filter(|&&c| c > 0.0).count(),
-        median_change_m: bootstrapped(&changes, boot, median),
+        median_change_m: bootstrapped(&changes, boot, &boot.index_sets(changes.len()), median),
     })
 }
 
