@@ -1,7 +1,7 @@
 // Page timings in Debian's headless Chromium, measured in the page (performance.now()):
 // time to interactive (navigation start until the worker has loaded the wasm core, built
-// the default experiment and planned its route, and the page is ready) over fresh page
-// loads, and the reference
+// the default experiment and planned its route, and the page is ready: as the harness sees
+// it, and by the page's own "ready" mark) over fresh page loads, and the reference
 // mission (CSF, direct, seed 1, fixed dive) as the worker times it, over repeated runs
 // from the Simulate tab's button and back to back in a fresh worker,
 // and the 54-mission benchmark (web/bench.html) on one worker and on a pool of one worker
@@ -26,7 +26,7 @@ const other = compare ? await startStaticServer(compare) : null;
 const browser = await launch();
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 try {
-  const builds = [{ name: "web/dist", url, tti: [] }, ...(other ? [{ name: compare, url: other.url, tti: [] }] : [])];
+  const builds = [{ name: "web/dist", url, tti: [], marked: [] }, ...(other ? [{ name: compare, url: other.url, tti: [], marked: [] }] : [])];
   for (let i = 0; i < loads; i++) {
     for (const b of builds) {
       const context = await browser.newContext(); // a cold cache each time
@@ -34,6 +34,9 @@ try {
       await page.goto(b.url);
       await page.waitForFunction(() => document.body.dataset.ready === "true", null, { polling: 5, timeout: 60_000 });
       b.tti.push(await page.evaluate(() => performance.now()));
+      // The page's own mark, set as the map is drawn and the controls bound: the same moment
+      // without the harness's polling and round trip (about 40 ms for a blank page here).
+      b.marked.push(await page.evaluate(() => performance.getEntriesByName("ready")[0]?.startTime ?? NaN));
       if (i === 0) {
         const marks = await page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark").map((m) => [m.name, Math.round(m.startTime)])));
         console.log(JSON.stringify({ workload: "time_to_interactive_stages", build: b.name, ...marks }));
@@ -43,6 +46,9 @@ try {
   }
   for (const b of builds) {
     console.log(JSON.stringify({ workload: "time_to_interactive", build: b.name, loads, median_ms: median(b.tti), all_ms: b.tti.map((x) => Math.round(x)) }));
+    if (b.marked.every(Number.isFinite)) {
+      console.log(JSON.stringify({ workload: "time_to_interactive_marked", build: b.name, loads, median_ms: median(b.marked), all_ms: b.marked.map((x) => Math.round(x)) }));
+    }
   }
   const page = await browser.newPage();
   await page.goto(url);

@@ -126,6 +126,7 @@ export function main(client) {
     performance.mark("experiment-built");
     store.changed("restored");
     status(`Ready. ${note}`);
+    performance.mark("ready");
     document.body.dataset.ready = "true";
     // The coastline (630 KB of GeoJSON) and the offline cache (the whole site again) are
     // fetched once the page is usable, so they do not slow its start.
