@@ -13,10 +13,11 @@
 //! of [`SLOTS`] buckets `2^shift` wide; a bucket is sorted (usually a handful of entries)
 //! when it comes up and popped from its end, and what is pushed into it after that goes to
 //! a binary heap beside it, so a coarse bucket holding a whole frontier stays O(log n) a
-//! push. Keys beyond the ring wait in a list; when the ring runs dry, the waiting keys'
-//! median distance sets the next ring's width, so the queue tunes itself to the cost scale,
-//! and a few far keys (edges through a prohibitive rate) neither coarsen it nor are looked
-//! through at every refill.
+//! push. Keys beyond the ring wait in a list; when the ring runs dry, the median of the
+//! recent pushes' distances ahead of their pop sets the next ring's width, so the queue
+//! tunes itself to the cost scale, and a few far keys (edges through a prohibitive rate)
+//! neither coarsen it nor are looked through at every refill. A ring made too wide (the
+//! start cell itself at such a rate) is re-bucketed once its current bucket's heap fills.
 //!
 //! A key below the bucket being popped (an inconsistent heuristic) is popped next, in key
 //! order; `radix_heap` panics there.
