@@ -150,9 +150,9 @@ impl<V: Copy> OpenSet<V> {
                 // Of equal keys the late one was pushed after every entry of `current`.
                 (Some(c), Some(l)) if l.key <= c.0 => return self.pop_late(),
                 (Some(_), _) => {
-                    let e = self.current.pop();
-                    self.last = e.map(|e| e.0).or(self.last);
-                    return e;
+                    let e = self.current.pop()?;
+                    self.last = Some(e.0);
+                    return Some(e);
                 }
                 (None, Some(_)) => return self.pop_late(),
                 (None, None) => {}
