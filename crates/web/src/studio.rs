@@ -17,7 +17,7 @@ use glider_formats::builtin;
 use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
 
-use crate::summary::BuildSummary;
+use crate::summary::{BuildSummary, PackParts};
 use crate::{WebResult, js};
 
 /// Most samples per side of a slice the page asks for.
@@ -160,9 +160,11 @@ impl WebStudio {
     /// Builds the spec's episode.
     pub fn build(&self, spec: &str) -> Result<WebExperiment, JsError> {
         let spec = parse_spec(spec)?;
-        let episode = spec.episode(self.base(&spec.base)?, &self.source).map_err(js)?;
+        let pack = spec.build(self.base(&spec.base)?, &self.source).map_err(js)?;
+        let (episode, text) = Episode::from_pack_with_text(pack).map_err(js)?;
         Ok(WebExperiment {
             mission: spec.flown_mission(),
+            parts: PackParts::of(&text, episode.pack()).map_err(js)?,
             spec,
             episode,
             planned: std::cell::OnceCell::new(),
@@ -211,6 +213,8 @@ pub struct WebExperiment {
     /// preflight and the engine see.
     mission: glider_core::vehicle::mission::MissionSpec,
     episode: Episode,
+    /// The digests of the pack's parts, for the card.
+    parts: PackParts,
     /// The route stage's plan, made once and shared by the Routes tab and the run.
     planned: std::cell::OnceCell<(
         glider_core::vehicle::plan::FleetPlan,
@@ -230,7 +234,7 @@ impl WebExperiment {
     /// What each stage persisted: its object, provenance and checksum, plus the sizes
     /// the tabs show (JSON).
     pub fn summary(&self) -> Result<String, JsError> {
-        let summary = BuildSummary::of(&self.spec, &self.episode, self.classes()).map_err(js)?;
+        let summary = BuildSummary::of(&self.spec, &self.episode, &self.parts, self.classes()).map_err(js)?;
         serde_json::to_string(&summary).map_err(js)
     }
 

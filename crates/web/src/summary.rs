@@ -5,13 +5,13 @@
 //! digest and provenance; the hidden reference is not among them (the Science part holds
 //! the planner-visible roles only).
 
-use glider_core::foundation::canonical::{CanonicalError, digest};
+use glider_core::foundation::canonical::{CanonicalError, CanonicalText, digest};
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::foundation::grid::{GridGeometry, SupportPolicy};
 use glider_core::foundation::provenance::Provenance;
-use glider_core::pipeline::episode::Episode;
+use glider_core::pipeline::episode::{Episode, EpisodePack};
 use glider_core::pipeline::experiment::ExperimentSpec;
-use glider_core::science::environment::{Kernel, Objective, QcSpec, ScalarField};
+use glider_core::science::environment::{Kernel, QcSpec};
 use glider_core::world::currents::{AnalyticCurrent, CurrentSpec};
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -139,49 +139,61 @@ pub struct BuildSummary<'a> {
     pub parts: Vec<SummaryPart>,
 }
 
-/// The environment's planner-visible roles, borrowed: the Science part's digest is over
-/// them (its canonical JSON is the environment's without `reference` and `provenance`).
-/// Borrowed rather than a `json!` tree, which built a `Value` per number of three 4D fields.
-#[derive(Serialize)]
-struct PublicRoles<'a> {
-    variable: &'a str,
-    units: &'a str,
-    prior: &'a ScalarField,
-    uncertainty: &'a ScalarField,
-    sampling_value: &'a ScalarField,
-    objective: &'a Objective,
-    qc: &'a QcSpec,
+/// The digests of the pack's parts the card shows, taken from the pack's canonical text as
+/// the episode is built (`Episode::from_pack_with_text`): the card's parts were a second
+/// serialisation of nearly the whole pack, the larger part of the page's first build.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PackParts {
+    bathymetry: String,
+    masks: String,
+    currents: String,
+    forecast: Option<String>,
+    /// The environment less the sealed `reference` and its `provenance` (shown beside the
+    /// digest, not hashed into it): what planners see of the science.
+    public_roles: String,
+    segments: String,
 }
 
-fn part(
-    stage: &'static str,
-    object: &'static str,
-    value: &impl Serialize,
-    provenance: Option<&Provenance>,
-) -> Result<SummaryPart, CanonicalError> {
-    Ok(SummaryPart {
+impl PackParts {
+    /// The parts' digests from `text`, the canonical text of `pack`.
+    pub fn of(text: &CanonicalText, pack: &EpisodePack) -> Result<Self, CanonicalError> {
+        let member = |key: &str| {
+            text.member_digest(key)
+                .ok_or_else(|| CanonicalError(format!("the pack's text has no `{key}`")))
+        };
+        Ok(Self {
+            bathymetry: member("bathymetry")?,
+            masks: member("masks")?,
+            currents: member("currents")?,
+            forecast: pack.forecast.as_ref().map(|_| member("forecast")).transpose()?,
+            public_roles: text
+                .digest_without("environment", &["reference", "provenance"])
+                .ok_or_else(|| CanonicalError("the pack's environment is not an object".into()))?,
+            segments: member("segments")?,
+        })
+    }
+}
+
+fn part(stage: &'static str, object: &'static str, sha256: &str, provenance: Option<&Provenance>) -> SummaryPart {
+    SummaryPart {
         stage,
         object,
-        sha256: digest(value)?,
+        sha256: sha256.to_owned(),
         provenance: provenance.map_or_else(|| json!("user-defined"), |p| json!(p)),
-    })
+    }
 }
 
 impl<'a> BuildSummary<'a> {
-    /// The summary of `episode`, built from `spec`, with its grid's point `classes`.
-    pub fn of(spec: &'a ExperimentSpec, episode: &'a Episode, classes: &[u8]) -> Result<Self, CanonicalError> {
+    /// The summary of `episode`, built from `spec`, with its parts' digests and its grid's
+    /// point `classes`.
+    pub fn of(
+        spec: &'a ExperimentSpec,
+        episode: &'a Episode,
+        digests: &PackParts,
+        classes: &[u8],
+    ) -> Result<Self, CanonicalError> {
         let p = episode.pack();
         let env = &p.environment;
-        // The planner-visible roles only: the reference never enters the card.
-        let env_public = PublicRoles {
-            variable: &env.variable,
-            units: &env.units,
-            prior: &env.prior,
-            uncertainty: &env.uncertainty,
-            sampling_value: &env.sampling_value,
-            objective: &env.objective,
-            qc: &env.qc,
-        };
         let currents = match &p.currents {
             CurrentSpec::Off => CurrentsSummary::Off,
             CurrentSpec::Analytic { field } => CurrentsSummary::Analytic { field },
@@ -198,29 +210,29 @@ impl<'a> BuildSummary<'a> {
             part(
                 "Bathymetry",
                 "mission depth grid",
-                &p.bathymetry,
+                &digests.bathymetry,
                 Some(&p.bathymetry.provenance),
-            )?,
-            part("Bathymetry", "operational masks", &p.masks, None)?,
+            ),
+            part("Bathymetry", "operational masks", &digests.masks, None),
             part(
                 "Currents",
                 "current field",
-                &p.currents,
+                &digests.currents,
                 Some(&episode.currents().provenance()),
-            )?,
+            ),
         ];
-        if let Some(model) = &p.forecast {
-            parts.push(part("Currents", "forecast model planners see", model, None)?);
+        if let Some(model) = &digests.forecast {
+            parts.push(part("Currents", "forecast model planners see", model, None));
         }
         parts.extend([
             part(
                 "Science",
                 "planner-visible roles (reference sealed)",
-                &env_public,
+                &digests.public_roles,
                 Some(&env.provenance),
-            )?,
-            part("Segments", "task contract", &p.segments, None)?,
-            part("Mission", "mission specification", &spec.mission, None)?,
+            ),
+            part("Segments", "task contract", &digests.segments, None),
+            part("Mission", "mission specification", &digest(&spec.mission)?, None),
         ]);
         Ok(Self {
             title: &p.title,
@@ -256,31 +268,59 @@ impl<'a> BuildSummary<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glider_core::world::currents::ForecastSpec;
+
+    /// The summary of `pack` built as the page builds it, with each part's digest checked
+    /// against a digest of that part serialised on its own.
+    fn checked(pack: EpisodePack) -> (Episode, usize) {
+        let (episode, text) = Episode::from_pack_with_text(pack).unwrap();
+        let spec = ExperimentSpec::from_pack(episode.pack());
+        let cells = episode.bathymetry().geometry().cells();
+        let classes: Vec<u8> = (0..cells).map(|k| (k % 5) as u8).collect();
+        let parts = PackParts::of(&text, episode.pack()).unwrap();
+        let s = BuildSummary::of(&spec, &episode, &parts, &classes).unwrap();
+        let c = &s.cells;
+        assert_eq!(c.ocean + c.shallow + c.land + c.no_go + c.no_data, cells);
+        assert_eq!(s.digest, episode.digest());
+        let p = episode.pack();
+        let by_object = |object: &str| &s.parts.iter().find(|x| x.object == object).unwrap().sha256;
+        assert_eq!(*by_object("mission depth grid"), digest(&p.bathymetry).unwrap());
+        assert_eq!(*by_object("operational masks"), digest(&p.masks).unwrap());
+        assert_eq!(*by_object("current field"), digest(&p.currents).unwrap());
+        assert_eq!(*by_object("task contract"), digest(&p.segments).unwrap());
+        assert_eq!(*by_object("mission specification"), digest(&spec.mission).unwrap());
+        if let Some(model) = &p.forecast {
+            assert_eq!(*by_object("forecast model planners see"), digest(model).unwrap());
+        }
+        // The Science part is the environment as the pack stores it, less the sealed
+        // reference and the provenance (shown beside it, not hashed into it).
+        let mut roles = serde_json::to_value(&p.environment).unwrap();
+        let roles_map = roles.as_object_mut().unwrap();
+        assert!(roles_map.remove("reference").is_some() && roles_map.remove("provenance").is_some());
+        assert_eq!(
+            *by_object("planner-visible roles (reference sealed)"),
+            digest(&roles).unwrap()
+        );
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["grid"]["lon"]["len"], episode.bathymetry().geometry().lon.len);
+        // The reference's values would appear under a `reference` key; none is there.
+        assert!(!serde_json::to_string(&s).unwrap().contains("\"reference\""));
+        assert_eq!(json["currents"]["mode"], "gridded");
+        let n = s.parts.len();
+        (episode, n)
+    }
 
     #[test]
     fn the_summary_of_csf_names_its_parts_and_holds_no_reference() {
         let text = glider_formats::builtin::episode_json("csf").unwrap();
-        let episode = Episode::from_json(text).unwrap();
-        let spec = ExperimentSpec::from_pack(episode.pack());
-        let cells = episode.bathymetry().geometry().cells();
-        let classes: Vec<u8> = (0..cells).map(|k| (k % 5) as u8).collect();
-        let s = BuildSummary::of(&spec, &episode, &classes).unwrap();
-        let c = &s.cells;
-        assert_eq!(c.ocean + c.shallow + c.land + c.no_go + c.no_data, cells);
-        assert_eq!(s.digest, episode.digest());
-        assert_eq!(s.parts.len(), 6);
-        assert_eq!(s.parts[0].sha256, digest(&episode.pack().bathymetry).unwrap());
-        // The Science part is the environment as the pack stores it, less the sealed
-        // reference and the provenance (shown beside it, not hashed into it).
-        let mut roles = serde_json::to_value(&episode.pack().environment).unwrap();
-        let roles_map = roles.as_object_mut().unwrap();
-        assert!(roles_map.remove("reference").is_some() && roles_map.remove("provenance").is_some());
-        let science = s.parts.iter().find(|p| p.stage == "Science").unwrap();
-        assert_eq!(science.sha256, digest(&roles).unwrap());
-        let json = serde_json::to_value(&s).unwrap();
-        assert_eq!(json["currents"]["mode"], "gridded");
-        assert_eq!(json["grid"]["lon"]["len"], episode.bathymetry().geometry().lon.len);
-        // The reference's values would appear under a `reference` key; none is there.
-        assert!(!serde_json::to_string(&s).unwrap().contains("\"reference\""));
+        let (episode, parts) = checked(Episode::from_json(text).unwrap().pack().clone());
+        assert_eq!(parts, 6);
+        let mut pack = episode.pack().clone();
+        pack.forecast = Some(ForecastSpec {
+            error: 1.0,
+            seed: 3,
+            issue_interval_s: None,
+        });
+        assert_eq!(checked(pack).1, 7);
     }
 }

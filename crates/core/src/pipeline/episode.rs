@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::foundation::canonical::{CanonicalError, digest};
+use crate::foundation::canonical::{CanonicalError, CanonicalText};
 use crate::foundation::geo::{BoundingBox, GeoError, inverse};
 use crate::foundation::grid::{GridGeometry, Support};
 use crate::foundation::provenance::{InputSource, Provenance};
@@ -175,6 +175,13 @@ impl Episode {
 
     /// Validates a pack.
     pub fn from_pack(pack: EpisodePack) -> Result<Self, EpisodeError> {
+        Self::from_pack_with_text(pack).map(|(episode, _)| episode)
+    }
+
+    /// [`Episode::from_pack`], also giving the pack's canonical text that its digest is
+    /// over, with where the pack's members lie, for digests of its parts without
+    /// serialising them again.
+    pub fn from_pack_with_text(pack: EpisodePack) -> Result<(Self, CanonicalText), EpisodeError> {
         if pack.format != EPISODE_FORMAT {
             return Err(EpisodeError::Format(pack.format));
         }
@@ -206,14 +213,18 @@ impl Episode {
             forecasts.first().map_or(&currents, |f| &f.currents),
             &pack.mission,
         )?;
-        let digest = digest(&pack)?;
-        Ok(Self {
-            pack,
-            masks,
-            currents,
-            forecasts,
-            digest,
-        })
+        let text = CanonicalText::of(&pack)?;
+        let digest = text.digest();
+        Ok((
+            Self {
+                pack,
+                masks,
+                currents,
+                forecasts,
+                digest,
+            },
+            text,
+        ))
     }
 
     /// The stored pack.

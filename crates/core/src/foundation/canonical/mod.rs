@@ -12,7 +12,10 @@
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
+mod members;
 mod writer;
+
+pub use members::CanonicalText;
 
 /// Errors producing canonical JSON.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -28,7 +31,7 @@ pub struct CanonicalError(pub String);
 /// ```
 pub fn to_canonical_json<T: Serialize + ?Sized>(value: &T) -> Result<String, CanonicalError> {
     let mut out = Vec::new();
-    value.serialize(writer::Writer { out: &mut out })?;
+    value.serialize(writer::Writer::new(&mut out))?;
     String::from_utf8(out).map_err(|e| CanonicalError(e.to_string()))
 }
 

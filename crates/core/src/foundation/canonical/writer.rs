@@ -29,9 +29,23 @@ fn leaf(out: &mut Vec<u8>, value: &(impl Serialize + ?Sized)) -> Result<()> {
     serde_json::to_writer(out, value).map_err(|e| CanonicalError(e.to_string()))
 }
 
+/// Where one object entry's value landed in the text: the key of the object it is an entry
+/// of when that object is itself a top-level entry (`None` at the top level), its key, and
+/// the value's byte range.
+pub(super) type Span = (Option<String>, String, core::ops::Range<usize>);
+
 /// Writes one value canonically to `out`.
 pub(super) struct Writer<'a> {
     pub(super) out: &'a mut Vec<u8>,
+    /// Where to record the entries of this value, if it is an object, and whether also
+    /// those of the objects among them (one level down).
+    pub(super) spans: Option<(&'a mut Vec<Span>, bool)>,
+}
+
+impl<'a> Writer<'a> {
+    pub(super) fn new(out: &'a mut Vec<u8>) -> Self {
+        Self { out, spans: None }
+    }
 }
 
 impl<'a> ser::Serializer for Writer<'a> {
@@ -133,7 +147,7 @@ impl<'a> ser::Serializer for Writer<'a> {
         self.out.push(b'{');
         leaf(self.out, variant)?;
         self.out.push(b':');
-        value.serialize(Writer { out: &mut *self.out })?;
+        value.serialize(Writer::new(&mut *self.out))?;
         self.out.push(b'}');
         Ok(())
     }
@@ -168,10 +182,10 @@ impl<'a> ser::Serializer for Writer<'a> {
         })
     }
     fn serialize_map(self, _len: Option<usize>) -> Result<Object<'a>> {
-        Ok(Object::new(self.out, None))
+        Ok(Object::new(self.out, None, self.spans))
     }
     fn serialize_struct(self, _name: &'static str, _len: usize) -> Result<Object<'a>> {
-        Ok(Object::new(self.out, None))
+        Ok(Object::new(self.out, None, self.spans))
     }
     fn serialize_struct_variant(
         self,
@@ -180,7 +194,7 @@ impl<'a> ser::Serializer for Writer<'a> {
         variant: &'static str,
         _len: usize,
     ) -> Result<Object<'a>> {
-        Ok(Object::new(self.out, Some(variant)))
+        Ok(Object::new(self.out, Some(variant), self.spans))
     }
 }
 
@@ -197,7 +211,7 @@ impl Seq<'_> {
             self.out.push(b',');
         }
         self.first = false;
-        value.serialize(Writer { out: &mut *self.out })
+        value.serialize(Writer::new(&mut *self.out))
     }
     fn close(self) -> Result<()> {
         self.out.extend_from_slice(if self.variant { b"]}" } else { b"]" });
@@ -249,28 +263,32 @@ impl ser::SerializeTupleVariant for Seq<'_> {
     }
 }
 
-/// An object: its entries buffered, then written in key order (a struct variant inside
-/// `{"variant":...}`).
+/// An object: its entries buffered (each with the spans of its own entries when those are
+/// recorded), then written in key order (a struct variant inside `{"variant":...}`).
 pub(super) struct Object<'a> {
     out: &'a mut Vec<u8>,
-    entries: Vec<(String, Vec<u8>)>,
+    entries: Vec<(String, Vec<u8>, Vec<Span>)>,
     key: Option<String>,
     variant: Option<&'static str>,
+    spans: Option<(&'a mut Vec<Span>, bool)>,
 }
 
 impl<'a> Object<'a> {
-    fn new(out: &'a mut Vec<u8>, variant: Option<&'static str>) -> Self {
+    fn new(out: &'a mut Vec<u8>, variant: Option<&'static str>, spans: Option<(&'a mut Vec<Span>, bool)>) -> Self {
         Self {
             out,
             entries: Vec::new(),
             key: None,
             variant,
+            spans,
         }
     }
     fn entry<T: ?Sized + Serialize>(&mut self, key: String, value: &T) -> Result<()> {
         let mut bytes = Vec::new();
-        value.serialize(Writer { out: &mut bytes })?;
-        self.entries.push((key, bytes));
+        let mut inner = Vec::new();
+        let spans = matches!(self.spans, Some((_, true))).then_some((&mut inner, false));
+        value.serialize(Writer { out: &mut bytes, spans })?;
+        self.entries.push((key, bytes, inner));
         Ok(())
     }
     fn close(mut self) -> Result<()> {
@@ -283,7 +301,7 @@ impl<'a> Object<'a> {
         }
         self.out.push(b'{');
         let mut first = true;
-        for (k, (key, bytes)) in self.entries.iter().enumerate() {
+        for (k, (key, bytes, inner)) in self.entries.iter().enumerate() {
             if self.entries.get(k + 1).is_some_and(|next| next.0 == *key) {
                 continue;
             }
@@ -293,7 +311,14 @@ impl<'a> Object<'a> {
             first = false;
             leaf(self.out, key.as_str())?;
             self.out.push(b':');
+            let at = self.out.len();
             self.out.extend_from_slice(bytes);
+            if let Some((spans, _)) = &mut self.spans {
+                spans.push((None, key.clone(), at..self.out.len()));
+                for (_, k, r) in inner {
+                    spans.push((Some(key.clone()), k.clone(), at + r.start..at + r.end));
+                }
+            }
         }
         self.out.push(b'}');
         if self.variant.is_some() {
