@@ -8,7 +8,7 @@
 // refused; the forms are refilled from the spec whenever it changes.
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
 import { parseVertices, withDraggedWindow, withNoGo, withWindow, withoutNoGo } from "./edits.js";
-import { valueRange } from "./map.js";
+import { valueRange } from "./raster.js";
 import { readParams, renderParams } from "./paramform.js";
 
 /** @typedef {import("./store.js").Store} Store */

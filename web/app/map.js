@@ -1,9 +1,11 @@
 // The 2D map every tab draws on: a plate carrée canvas (aspect corrected by cos φ) with
-// relief colouring, isobath contours (marching squares), the GSHHG coastline, and the
+// relief colouring and isobath contours (raster.js), the GSHHG coastline, and the
 // layers a tab adds — mission window, masks, no-go polygons, current vectors, a science
 // field, segments, the plan and the executed track. Our own canvas rather than MapLibre:
 // the page must work offline from a static host, with no tile server, and every layer
 // is a grid or a few polylines we already hold.
+import { ISOBATHS_M, PAINT, contourLevels, paintGrid } from "./raster.js";
+
 /** @typedef {[number, number]} LonLat  degrees */
 /**
  * A grid layer: values on a regular lon/lat grid (row-major, longitude fastest), with a
@@ -47,92 +49,6 @@
 
 /** Layers a tab turns on (`MissionMap.shown`); the rest are always drawn. */
 const TAB_LAYERS = new Set(["currents", "science", "reference", "segments", "tracks", "observations", "marks"]);
-const ISOBATHS_M = [20, 50, 100, 200, 500, 1000, 2000, 3000];
-/** @type {[number, number[]][]} */
-const OCEAN = [[0, [214, 240, 246]], [50, [160, 210, 228]], [200, [104, 170, 206]], [1000, [55, 110, 170]], [3500, [30, 50, 110]]];
-/** @type {[number, number[]][]} */
-const LAND = [[0, [196, 214, 160]], [200, [170, 160, 110]], [1500, [150, 120, 90]]];
-
-/**
- * @param {[number, number[]][]} stops
- * @param {number} x
- * @returns {number[]}
- */
-function ramp(stops, x) {
-  if (x <= stops[0][0]) return stops[0][1];
-  for (let k = 1; k < stops.length; k++) {
-    const [x1, c1] = stops[k], [x0, c0] = stops[k - 1];
-    if (x <= x1) { const f = (x - x0) / (x1 - x0); return c0.map((c, i) => c + f * (c1[i] - c)); }
-  }
-  return stops[stops.length - 1][1];
-}
-
-/** A colour for a value in [0, 1] on a perceptual blue–yellow ramp (viridis-like). */
-export function valueColour(/** @type {number} */ f) {
-  /** @type {[number, number[]][]} */
-  const stops = [[0, [68, 1, 84]], [0.25, [59, 82, 139]], [0.5, [33, 145, 140]], [0.75, [94, 201, 98]], [1, [253, 231, 37]]];
-  return ramp(stops, Math.min(1, Math.max(0, f)));
-}
-
-/** The smallest and largest defined value of a slice: the range its colours span. */
-export function valueRange(/** @type {(number | null)[]} */ values) {
-  const defined = /** @type {number[]} */ (values.filter((v) => v != null));
-  return [Math.min(...defined), Math.max(...defined)];
-}
-
-/**
- * A slice `{n, domain, values}` from the worker as a map layer, values scaled to [0, 1];
- * returns the layer and the range it was scaled from.
- * @param {import("./types.js").FieldSlice} f
- * @param {string} stamp
- */
-export function sliceLayer(f, stamp) {
-  const [lo, hi] = valueRange(f.values);
-  const d = f.domain, step = [(d.east_deg - d.west_deg) / f.n, (d.north_deg - d.south_deg) / f.n];
-  const layer = {
-    geometry: { lon: { start: d.west_deg + step[0] / 2, step: step[0], len: f.n }, lat: { start: d.south_deg + step[1] / 2, step: step[1], len: f.n } },
-    values: f.values.map((v) => (v == null ? null : hi > lo ? (v - lo) / (hi - lo) : 0)),
-    stamp,
-  };
-  return { layer, lo, hi };
-}
-
-/**
- * Contour segments of `values` (row-major nx × ny) at `level`, in fractional grid indices.
- * @param {ArrayLike<number | null>} values
- * @param {number} nx
- * @param {number} ny
- * @param {number} level
- */
-export function contourSegments(values, nx, ny, level) {
-  /** @type {LonLat[][]} */
-  const segs = [];
-  const at = (/** @type {number} */ i, /** @type {number} */ j) => Number(values[j * nx + i] ?? NaN);
-  // The cell's corners anticlockwise from (i, j), as offsets; scalars, not arrays per cell:
-  // the first drawing contours the whole relief (tens of thousands of cells per level).
-  const DX = [0, 1, 1, 0], DY = [0, 0, 1, 1];
-  const v = [0, 0, 0, 0];
-  for (let j = 0; j < ny - 1; j++) {
-    for (let i = 0; i < nx - 1; i++) {
-      v[0] = at(i, j); v[1] = at(i + 1, j); v[2] = at(i + 1, j + 1); v[3] = at(i, j + 1);
-      if (!(Number.isFinite(v[0]) && Number.isFinite(v[1]) && Number.isFinite(v[2]) && Number.isFinite(v[3]))) continue;
-      const below = (v[0] < level ? 1 : 0) + (v[1] < level ? 1 : 0) + (v[2] < level ? 1 : 0) + (v[3] < level ? 1 : 0);
-      if (below === 0 || below === 4) continue;
-      /** @type {LonLat[]} */
-      const pts = [];
-      for (let e = 0; e < 4; e++) {
-        const f = (e + 1) % 4, a = v[e], b = v[f];
-        if ((a < level) !== (b < level)) {
-          const t = (level - a) / (b - a);
-          pts.push([i + DX[e] + t * (DX[f] - DX[e]), j + DY[e] + t * (DY[f] - DY[e])]);
-        }
-      }
-      if (pts.length === 2) segs.push(pts);
-      else if (pts.length === 4) segs.push([pts[0], pts[1]], [pts[2], pts[3]]);
-    }
-  }
-  return segs;
-}
 
 export class MissionMap {
   /**
@@ -227,19 +143,12 @@ export class MissionMap {
 
   /**
    * @param {GridLayer} grid
-   * @param {(v: any, k: number) => number[] | null | undefined} colour  RGB(A) of a value, or nothing
+   * @param {import("./raster.js").Paint} paint
    */
-  gridImage(grid, colour) {
+  gridImage(grid, paint) {
     const { lon, lat } = grid.geometry;
     const img = new ImageData(lon.len, lat.len);
-    for (let j = 0; j < lat.len; j++) {
-      for (let i = 0; i < lon.len; i++) {
-        const c = colour(grid.values[j * lon.len + i], j * lon.len + i);
-        const o = ((lat.len - 1 - j) * lon.len + i) * 4;
-        if (!c) continue;
-        img.data[o] = c[0]; img.data[o + 1] = c[1]; img.data[o + 2] = c[2]; img.data[o + 3] = c[3] ?? 255;
-      }
-    }
+    paintGrid(grid.values, lon.len, lat.len, paint, img.data);
     const off = new OffscreenCanvas(lon.len, lat.len);
     off.getContext("2d")?.putImageData(img, 0, 0);
     return off;
@@ -247,12 +156,12 @@ export class MissionMap {
 
   /**
    * @param {GridLayer} grid
-   * @param {(v: any, k: number) => number[] | null | undefined} colour
+   * @param {import("./raster.js").Paint} paint  one of raster.js `PAINT` (its name keys the cached image)
    */
-  drawGrid(grid, colour, smooth = true) {
+  drawGrid(grid, paint, smooth = true) {
     const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
-    const key = `${colour.name}:${grid.values.length}:${grid.stamp ?? ""}`;
-    if (!grid.cache || grid.cacheKey !== key) { grid.cache = this.gridImage(grid, colour); grid.cacheKey = key; }
+    const key = `${paint.name}:${grid.values.length}:${grid.stamp ?? ""}`;
+    if (!grid.cache || grid.cacheKey !== key) { grid.cache = this.gridImage(grid, paint); grid.cacheKey = key; }
     const x0 = X(lon.start - lon.step / 2), x1 = X(lon.start + lon.step * (lon.len - 0.5));
     const y1 = Y(lat.start - lat.step / 2), y0 = Y(lat.start + lat.step * (lat.len - 0.5));
     g.imageSmoothingEnabled = smooth;
@@ -262,7 +171,7 @@ export class MissionMap {
   drawContours(/** @type {GridLayer} */ grid) {
     const { X, Y } = this.projection(), { lon, lat } = grid.geometry, g = this.g;
     if (!grid.contours) {
-      grid.contours = ISOBATHS_M.map((z) => [z, contourSegments(grid.values, lon.len, lat.len, z)]);
+      grid.contours = contourLevels(grid.values, lon.len, lat.len, ISOBATHS_M);
     }
     g.lineWidth = 0.6;
     for (const [z, segs] of grid.contours) {
@@ -320,26 +229,18 @@ export class MissionMap {
     const { X, Y } = this.projection();
     const relief = this.view === "window" && L.mission ? L.mission : L.relief;
     if (relief) {
-      this.drawGrid(relief, function relief(d) { return Number.isFinite(d) ? (d > 0 ? ramp(OCEAN, d) : ramp(LAND, -d)) : [220, 220, 220]; });
+      this.drawGrid(relief, PAINT.relief);
       this.drawContours(relief);
     }
-    if (L.classes && this.view === "window") {
-      /** @type {Record<number, number[]>} */
-      const tint = { 1: [240, 170, 60, 120], 2: [120, 100, 70, 90], 3: [200, 30, 30, 130] };
-      this.drawGrid(L.classes, function classes(k) { return tint[k]; }, false);
-    }
-    if (L.science) this.drawGrid(L.science, function science(v) { return v == null ? null : [...valueColour(v), 150]; });
+    if (L.classes && this.view === "window") this.drawGrid(L.classes, PAINT.classes, false);
+    if (L.science) this.drawGrid(L.science, PAINT.science);
     if (L.reference) {
-      this.drawGrid(L.reference, function reference(v) { return v == null ? null : [...valueColour(v), 170]; });
+      this.drawGrid(L.reference, PAINT.reference);
       g.fillStyle = "rgba(160,20,20,0.9)"; g.font = "bold 13px system-ui";
       g.fillText("EVALUATOR-ONLY REFERENCE (shown after scoring)", 12, 20);
     }
-    if (L.segments) {
-      // Warm colours stand out on the blue ocean; outside every segment is darkened, so a
-      // corridor or a reachable region is seen at once.
-      const pal = [[255, 127, 14], [148, 103, 189], [44, 160, 44], [214, 39, 40], [140, 86, 75], [227, 119, 194]];
-      this.drawGrid(L.segments, function segments(k) { return k < 0 ? [15, 23, 42, 90] : [...pal[k % pal.length], 110]; }, false);
-    }
+    // Outside every segment is darkened, so a corridor or a reachable region is seen at once.
+    if (L.segments) this.drawGrid(L.segments, PAINT.segments, false);
     for (const part of L.coast || []) this.line(part, "#3b3b3b", 0.8);
     for (const zone of L.noGo || []) {
       this.line([...zone.polygon, zone.polygon[0]].map((p) => [p.lon_deg, p.lat_deg]), "#c81e1e", 2);

@@ -7,7 +7,7 @@
 // the science or reference slice shown (colourbar.js).
 import { barHtml } from "./colourbar.js";
 import { $, esc } from "./dom.js";
-import { sliceLayer, valueColour, valueRange } from "./map.js";
+import { sliceLayer, valueColour, valueRange } from "./raster.js";
 import { planWaypoints } from "./edits.js";
 
 /** @typedef {import("./store.js").Store} Store */

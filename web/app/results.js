@@ -5,7 +5,7 @@
 // re-import). A run's artifacts go into the store; the tables and plots follow it.
 import { $, button, commitIn, esc, field, input, refuse, say, sayNear, value } from "./dom.js";
 import { runLabel, runRecord, variant } from "./edits.js";
-import { valueRange } from "./map.js";
+import { valueRange } from "./raster.js";
 import { depthTime, setPlaybackCursor, skillScatter } from "./plots.js";
 import { archiveRun, bundleDigest, parseCsv } from "./gallery.js";
 import { hashFor } from "./share.js";

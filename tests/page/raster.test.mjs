@@ -1,0 +1,76 @@
+// The map's rasters: the relief ramp at and between its stops, the value ramp clamped,
+// masks and segments as the legend gives them, north up; isobaths of a cone fall on its
+// circles (a closed form), cells touching missing data give none, and several levels in
+// one pass give what each level gives alone.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { PAINT, contourLevels, paintGrid, valueColour } from "../../web/app/raster.js";
+
+/** The RGBA of one value under a paint. */
+function rgba(/** @type {import("../../web/app/raster.js").Paint} */ paint, /** @type {any} */ v) {
+  const px = new Uint8ClampedArray(4);
+  paint(v, px, 0);
+  return [...px];
+}
+
+test("relief, values, masks and segments are coloured as the legend says", () => {
+  assert.deepEqual(rgba(PAINT.relief, 50), [160, 210, 228, 255], "a stop's own colour");
+  assert.deepEqual(rgba(PAINT.relief, 125), [132, 190, 217, 255], "halfway from 50 m to 200 m");
+  assert.deepEqual(rgba(PAINT.relief, 9000), [30, 50, 110, 255], "past the deepest stop");
+  assert.deepEqual(rgba(PAINT.relief, -100), [183, 187, 135, 255], "land: halfway to 200 m up");
+  assert.deepEqual(rgba(PAINT.relief, 0), [196, 214, 160, 255], "the shoreline is land's first colour");
+  assert.deepEqual(rgba(PAINT.relief, NaN), [220, 220, 220, 255], "no data is grey");
+  assert.deepEqual(valueColour(0), [68, 1, 84]);
+  assert.deepEqual(valueColour(2), [253, 231, 37], "clamped to the top");
+  assert.deepEqual(valueColour(0.125), [63.5, 41.5, 111.5]);
+  assert.deepEqual(rgba(PAINT.science, 0.5), [33, 145, 140, 150]);
+  assert.deepEqual(rgba(PAINT.science, null), [0, 0, 0, 0], "undefined values stay clear");
+  assert.deepEqual(rgba(PAINT.reference, -1), [68, 1, 84, 170]);
+  assert.deepEqual(rgba(PAINT.classes, 0), [0, 0, 0, 0], "ocean is clear");
+  assert.deepEqual(rgba(PAINT.classes, 3), [200, 30, 30, 130], "no-go zones red");
+  assert.deepEqual(rgba(PAINT.classes, 4), [0, 0, 0, 0], "no data is clear");
+  assert.deepEqual(rgba(PAINT.segments, -1), [15, 23, 42, 90]);
+  assert.deepEqual(rgba(PAINT.segments, 7), [148, 103, 189, 110], "the palette repeats");
+});
+
+test("a grid is painted north up, row by row", () => {
+  // 2 × 2, south row first: the south-west cell ends in the image's bottom-left pixel.
+  const px = new Uint8ClampedArray(16);
+  paintGrid([3, 0, 1, 2], 2, 2, PAINT.classes, px);
+  assert.deepEqual([...px.slice(8, 12)], [200, 30, 30, 130], "south-west (no-go) at the bottom left");
+  assert.deepEqual([...px.slice(12, 16)], [0, 0, 0, 0], "south-east (ocean) clear");
+  assert.deepEqual([...px.slice(0, 4)], [240, 170, 60, 120], "north-west (shallow) at the top left");
+  assert.deepEqual([...px.slice(4, 8)], [120, 100, 70, 90], "north-east (land)");
+});
+
+test("isobaths of a cone lie on its circles", () => {
+  const n = 41, c = 20;
+  const values = Float32Array.from({ length: n * n }, (_, k) => Math.hypot((k % n) - c, Math.floor(k / n) - c));
+  const levels = [5, 12.5, 18];
+  const out = contourLevels(values, n, n, levels);
+  assert.deepEqual(out.map(([z]) => z), levels);
+  for (const [z, segs] of out) {
+    assert.ok(segs.length > 4 * z, `level ${z}: ${segs.length} segments`);
+    for (const seg of segs) {
+      assert.equal(seg.length, 2);
+      for (const [i, j] of seg) {
+        // Linear interpolation along a cell edge of a cone is off its circle by less than
+        // the cone's curvature over one cell: 1 / (2 r).
+        assert.ok(Math.abs(Math.hypot(i - c, j - c) - z) < 1 / z, `level ${z}: (${i}, ${j})`);
+      }
+    }
+  }
+  // One level at a time gives the same segments in the same order.
+  for (const [k, z] of levels.entries()) assert.deepEqual(contourLevels(values, n, n, [z])[0], out[k]);
+});
+
+test("cells touching missing data give no isobath, and a saddle gives two segments", () => {
+  const ramp = [0, 10, 0, 10, 0, 10];
+  assert.equal(contourLevels(ramp, 2, 3, [5])[0][1].length, 2, "one segment per cell");
+  assert.equal(contourLevels([0, 10, 0, 10, null, 10], 2, 3, [5])[0][1].length, 1, "null is missing");
+  assert.equal(contourLevels([0, 10, NaN, 10, 0, NaN], 2, 3, [5])[0][1].length, 0);
+  // Corners 0, 10, 0, 10 anticlockwise: two diagonal corners above the level.
+  const saddle = contourLevels([0, 10, 10, 0], 2, 2, [5])[0][1];
+  assert.deepEqual(saddle, [[[0.5, 0], [1, 0.5]], [[0.5, 1], [0, 0.5]]]);
+  assert.deepEqual(contourLevels([7, 7, 7, 7], 2, 2, [7, 8])[0][1], [], "a flat cell at the level has no crossing");
+});
