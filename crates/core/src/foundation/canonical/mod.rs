@@ -2,7 +2,7 @@
 //!
 //! Canonical form: object keys sorted by byte order at every level, no insignificant
 //! whitespace, integers in decimal, floats in the shortest decimal that round-trips
-//! (`ryu`, as `serde_json` writes them, e.g. `0.42`, `216000.0`, `1e-7`), strings with
+//! (as `serde_json` writes them, e.g. `0.42`, `216000.0`, `1e-7`, `1e+22`), strings with
 //! `serde_json`'s escaping. Non-finite floats never reach the encoder: artifact types use
 //! `Option` where a value may be undefined. Keys are sorted here rather than relying on `serde_json`'s map type, so a dependency
 //! that enables `preserve_order` cannot change the bytes. The bytes are those of

@@ -64,22 +64,24 @@ pub mod f32_values {
         m >>= zeros;
         e += zeros as i32;
         // v = m * 2^e with m odd: its significant digits are those of m * 2^e less its
-        // trailing zeros (e >= 0), or those of m * 5^-e (e < 0: v = m * 5^-e / 10^-e).
+        // trailing zeros (e >= 0), or those of m * 5^-e (e < 0: v = m * 5^-e / 10^-e). In
+        // 64 bits (wasm has no 128-bit product): m < 2^24, so m * 2^e fits for e <= 40, and
+        // m * 5^k >= 5^k passes ten digits beyond k = 14 while m * 5^14 < 2^57.
         let digits_of = if e >= 0 {
             if e > 40 {
                 return true;
             }
-            let mut n = u128::from(m) << e;
+            let mut n = u64::from(m) << e;
             while n % 10 == 0 {
                 n /= 10;
             }
             n
         } else {
             let k = e.unsigned_abs();
-            if k > 27 {
+            if k > 14 {
                 return false;
             }
-            u128::from(m) * 5u128.pow(k)
+            u64::from(m) * 5u64.pow(k)
         };
         digits_of < 10_000_000_000
     }
