@@ -7,10 +7,11 @@
 //! its string escaping) and follow `serde_json::value::Serializer`'s rules: `f32` as its
 //! `f64`, non-finite floats as `null`, `u128`/`i128` only within 64 bits, enums externally
 //! tagged, map keys as `serde_json`'s map-key serializer writes them, a repeated key
-//! keeping its last value. Objects are buffered per level and written in key order. No
-//! library writes sorted-key JSON from `Serialize` with `serde_json`'s exact number and
-//! escape rules, which the digests of every committed golden depend on, so this is ours;
-//! the tests check it against that tree-based reference.
+//! keeping its last value. Objects are buffered per level and written in key order; asked
+//! to (`CanonicalText`), the writer records where the entries of the top two object levels
+//! land. No library writes sorted-key JSON from `Serialize` with `serde_json`'s exact
+//! number and escape rules, which the digests of every committed golden depend on, so this
+//! is ours; the tests check it against that tree-based reference.
 
 use serde::ser::{self, Serialize};
 
