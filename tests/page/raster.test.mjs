@@ -24,7 +24,8 @@ test("relief, values, masks and segments are coloured as the legend says", () =>
   assert.deepEqual(valueColour(2), [253, 231, 37], "clamped to the top");
   assert.deepEqual(valueColour(0.125), [63.5, 41.5, 111.5]);
   assert.deepEqual(rgba(PAINT.science, 0.5), [33, 145, 140, 150]);
-  assert.deepEqual(rgba(PAINT.science, null), [0, 0, 0, 0], "undefined values stay clear");
+  assert.deepEqual(rgba(PAINT.science, null), [0, 0, 0, 0], "null (undefined) values stay clear");
+  assert.deepEqual(rgba(PAINT.reference, undefined), [0, 0, 0, 0]);
   assert.deepEqual(rgba(PAINT.reference, -1), [68, 1, 84, 170]);
   assert.deepEqual(rgba(PAINT.classes, 0), [0, 0, 0, 0], "ocean is clear");
   assert.deepEqual(rgba(PAINT.classes, 3), [200, 30, 30, 130], "no-go zones red");
@@ -50,7 +51,9 @@ test("isobaths of a cone lie on its circles", () => {
   const out = contourLevels(values, n, n, levels);
   assert.deepEqual(out.map(([z]) => z), levels);
   for (const [z, segs] of out) {
-    assert.ok(segs.length > 4 * z, `level ${z}: ${segs.length} segments`);
+    // A circle of radius r crosses about 8r cells of a unit grid (its length times the mean
+    // of |cos| + |sin|, 4/π), each giving one segment.
+    assert.ok(segs.length >= 7 * z && segs.length <= 9 * z, `level ${z}: ${segs.length} segments`);
     for (const seg of segs) {
       assert.equal(seg.length, 2);
       for (const [i, j] of seg) {

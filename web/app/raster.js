@@ -3,12 +3,12 @@
 // of a slice, and isobaths by marching squares, every level in one pass over the cells.
 // The page's first drawing colours and contours the whole mission grid before it is
 // ready, in code the engine has not optimised yet, so these loops allocate nothing per
-// cell (the per-pixel colour arrays and the pass per isobath level were 45–60 ms of the
-// page's start on this machine).
+// pixel, and per cell only where an isobath crosses it (the per-pixel colour arrays and
+// the pass per isobath level were 45–60 ms of the page's start on this machine).
 /** @typedef {[number, number]} LonLat  degrees */
 /** @typedef {[number, number[]][]} Stops  (value, RGB) pairs, values increasing */
 /**
- * Paints the value `v` of cell `k` into `px` at byte `o` (RGBA), or leaves it clear.
+ * Paints a cell's value `v` into `px` at byte `o` (RGBA), or leaves it clear.
  * @typedef {(v: any, px: Uint8ClampedArray, o: number) => void} Paint
  */
 
@@ -127,10 +127,10 @@ export function sliceLayer(f, stamp) {
 }
 
 /**
- * Contour segments of `values` (row-major nx × ny; null or NaN: no data, and no segment
- * in a cell touching it) at each of `levels`, in fractional grid indices: per level, in
- * cell order, the edge crossings of each cell the level passes through (two, or four as
- * two segments at a saddle).
+ * Contour segments of `values` (row-major nx × ny; null, undefined or not finite: no data,
+ * and no segment in a cell touching it) at each of `levels`, in fractional grid indices:
+ * per level, in cell order, the edge crossings of each cell the level passes through (two,
+ * or four as two segments at a saddle).
  * @param {ArrayLike<number | null>} values
  * @param {number} nx
  * @param {number} ny

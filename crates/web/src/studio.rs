@@ -164,7 +164,7 @@ impl WebStudio {
         let (episode, text) = Episode::from_pack_with_text(pack).map_err(js)?;
         Ok(WebExperiment {
             mission: spec.flown_mission(),
-            parts: PackParts::of(&text, episode.pack()).map_err(js)?,
+            parts: PackParts::of(&text).map_err(js)?,
             spec,
             episode,
             planned: std::cell::OnceCell::new(),

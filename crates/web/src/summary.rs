@@ -9,7 +9,7 @@ use glider_core::foundation::canonical::{CanonicalError, CanonicalText, digest};
 use glider_core::foundation::geo::BoundingBox;
 use glider_core::foundation::grid::{GridGeometry, SupportPolicy};
 use glider_core::foundation::provenance::Provenance;
-use glider_core::pipeline::episode::{Episode, EpisodePack};
+use glider_core::pipeline::episode::Episode;
 use glider_core::pipeline::experiment::ExperimentSpec;
 use glider_core::science::environment::{Kernel, QcSpec};
 use glider_core::world::currents::{AnalyticCurrent, CurrentSpec};
@@ -148,15 +148,28 @@ pub struct PackParts {
     masks: String,
     currents: String,
     forecast: Option<String>,
-    /// The environment less the sealed `reference` and its `provenance` (shown beside the
-    /// digest, not hashed into it): what planners see of the science.
+    /// The environment's entries planners see ([`PackParts::PUBLIC_ROLES`]: not the sealed
+    /// `reference`, nor the `provenance`, shown beside the digest): the science's part.
     public_roles: String,
     segments: String,
 }
 
 impl PackParts {
-    /// The parts' digests from `text`, the canonical text of `pack`.
-    pub fn of(text: &CanonicalText, pack: &EpisodePack) -> Result<Self, CanonicalError> {
+    /// The environment's entries planners see: its science roles, objective and QC, named
+    /// so that an entry added to the environment later (sealed or not) never enters this
+    /// digest unseen; the `reference` and the `provenance` are not among them.
+    const PUBLIC_ROLES: [&str; 7] = [
+        "objective",
+        "prior",
+        "qc",
+        "sampling_value",
+        "uncertainty",
+        "units",
+        "variable",
+    ];
+
+    /// The parts' digests from `text`, the canonical text of the episode's pack.
+    pub fn of(text: &CanonicalText) -> Result<Self, CanonicalError> {
         let member = |key: &str| {
             text.member_digest(key)
                 .ok_or_else(|| CanonicalError(format!("the pack's text has no `{key}`")))
@@ -165,10 +178,11 @@ impl PackParts {
             bathymetry: member("bathymetry")?,
             masks: member("masks")?,
             currents: member("currents")?,
-            forecast: pack.forecast.as_ref().map(|_| member("forecast")).transpose()?,
+            // Written only when the pack has one.
+            forecast: text.member_digest("forecast"),
             public_roles: text
-                .digest_without("environment", &["reference", "provenance"])
-                .ok_or_else(|| CanonicalError("the pack's environment is not an object".into()))?,
+                .digest_only("environment", &Self::PUBLIC_ROLES)
+                .ok_or_else(|| CanonicalError("the pack's environment lacks one of the roles planners see".into()))?,
             segments: member("segments")?,
         })
     }
@@ -268,6 +282,7 @@ impl<'a> BuildSummary<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glider_core::pipeline::episode::EpisodePack;
     use glider_core::world::currents::ForecastSpec;
 
     /// The summary of `pack` built as the page builds it, with each part's digest checked
@@ -277,7 +292,7 @@ mod tests {
         let spec = ExperimentSpec::from_pack(episode.pack());
         let cells = episode.bathymetry().geometry().cells();
         let classes: Vec<u8> = (0..cells).map(|k| (k % 5) as u8).collect();
-        let parts = PackParts::of(&text, episode.pack()).unwrap();
+        let parts = PackParts::of(&text).unwrap();
         let s = BuildSummary::of(&spec, &episode, &parts, &classes).unwrap();
         let c = &s.cells;
         assert_eq!(c.ocean + c.shallow + c.land + c.no_go + c.no_data, cells);
@@ -322,5 +337,7 @@ mod tests {
             issue_interval_s: None,
         });
         assert_eq!(checked(pack).1, 7);
+        let dse = glider_formats::builtin::episode_json("dse").unwrap();
+        assert_eq!(checked(Episode::from_json(dse).unwrap().pack().clone()).1, 6);
     }
 }

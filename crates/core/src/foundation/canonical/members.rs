@@ -5,7 +5,7 @@
 //! The canonical writer is compositional: a member's bytes inside its parent are exactly
 //! its own canonical JSON, and an object's text is `{`, its entries `"key":value` in key
 //! order joined by `,`, and `}`. So a member's digest is the SHA-256 of its range, and
-//! the digest of an object less some entries is the SHA-256 of its remaining entries
+//! the digest of an object with only some of its entries is the SHA-256 of those entries
 //! written between braces. The page's object card digests every part of the experiment it
 //! builds; before this it serialised the pack a second time for them.
 
@@ -23,8 +23,8 @@ use super::{CanonicalError, Sha256Stream, sha256_hex};
 /// let text = CanonicalText::of(&v).unwrap();
 /// assert_eq!(text.as_str(), r#"{"a":1,"b":{"x":[1.5],"y":2}}"#);
 /// assert_eq!(text.member_digest("b"), Some(digest(&v["b"]).unwrap()));
-/// let without_y = serde_json::json!({"x": [1.5]});
-/// assert_eq!(text.digest_without("b", &["y"]), Some(digest(&without_y).unwrap()));
+/// let only_x = serde_json::json!({"x": [1.5]});
+/// assert_eq!(text.digest_only("b", &["x"]), Some(digest(&only_x).unwrap()));
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CanonicalText {
@@ -66,11 +66,12 @@ impl CanonicalText {
         self.member(key).map(|m| sha256_hex(m.as_bytes()))
     }
 
-    /// The digest of top-level member `key`, an object, without its entries named in
-    /// `omit`: what [`super::digest`] gives of a value serialising as that object less those
-    /// entries. `None` if there is no such member or it is not a plain object (a struct
-    /// variant's `{"variant":{…}}`, say).
-    pub fn digest_without(&self, key: &str, omit: &[&str]) -> Option<String> {
+    /// The digest of top-level member `key`, an object, with only its entries named in
+    /// `keep`: what [`super::digest`] gives of a value serialising as that object with only
+    /// those entries. Named, not left out, so that an entry added to the object later never
+    /// enters such a digest unseen. `None` if there is no such member, it is not a plain
+    /// object (a struct variant's `{"variant":{…}}`, say) or it lacks one of `keep`.
+    pub fn digest_only(&self, key: &str, keep: &[&str]) -> Option<String> {
         let whole = self.member(key)?;
         let entries: Vec<(&str, &str)> = self
             .spans
@@ -88,11 +89,14 @@ impl CanonicalText {
         if !whole.starts_with('{') || written + commas + 2 != whole.len() {
             return None;
         }
+        if !keep.iter().all(|k| entries.iter().any(|(name, _)| name == k)) {
+            return None;
+        }
         let mut sha = Sha256Stream::new();
         sha.update(b"{");
         let mut first = true;
         for (k, (name, v)) in keys.iter().zip(&entries) {
-            if omit.contains(name) {
+            if !keep.contains(name) {
                 continue;
             }
             if !first {
@@ -148,7 +152,7 @@ mod tests {
     }
 
     #[test]
-    fn members_and_objects_less_entries_digest_as_if_serialised_alone() {
+    fn members_and_objects_with_some_entries_digest_as_if_serialised_alone() {
         let v = Outer {
             inner: inner(),
             list: vec![inner()],
@@ -175,19 +179,62 @@ mod tests {
             quoted: 7,
         };
         assert_eq!(
-            text.digest_without("inner", &["zeta", "shape"]),
+            text.digest_only("inner", &["alpha", "quo\"ted"]),
             Some(digest(&less).unwrap())
         );
-        assert_eq!(text.digest_without("inner", &[]), text.member_digest("inner"));
         assert_eq!(
-            text.digest_without("inner", &["alpha", "quo\"ted", "shape", "zeta"]),
+            text.digest_only("inner", &["alpha", "quo\"ted", "shape", "zeta"]),
+            text.member_digest("inner")
+        );
+        assert_eq!(
+            text.digest_only("inner", &[]),
             Some(digest(&serde_json::json!({})).unwrap())
         );
-        assert_eq!(text.digest_without("empty", &[]), Some(digest(&v.empty).unwrap()));
+        assert_eq!(
+            text.digest_only("inner", &["alpha", "beta"]),
+            None,
+            "a kept entry is missing"
+        );
+        assert_eq!(text.digest_only("empty", &[]), Some(digest(&v.empty).unwrap()));
         // Not plain objects: a struct variant's wrapper, an array, a missing member.
-        assert_eq!(text.digest_without("shape", &[]), None);
-        assert_eq!(text.digest_without("list", &[]), None);
-        assert_eq!(text.digest_without("nope", &[]), None);
+        assert_eq!(text.digest_only("shape", &[]), None);
+        assert_eq!(text.digest_only("list", &[]), None);
+        assert_eq!(text.digest_only("nope", &[]), None);
+    }
+
+    #[test]
+    fn members_of_maps_options_newtypes_flattened_and_repeated_entries() {
+        #[derive(Serialize)]
+        struct Id(Inner);
+        #[derive(Serialize)]
+        struct Wide {
+            by_number: std::collections::BTreeMap<u32, Inner>,
+            some: Option<Inner>,
+            id: Id,
+            k: u8,
+            #[serde(flatten)]
+            rest: std::collections::BTreeMap<&'static str, u8>,
+        }
+        let v = Wide {
+            by_number: [(10, inner()), (2, inner())].into_iter().collect(),
+            some: Some(inner()),
+            id: Id(inner()),
+            k: 1,
+            rest: [("k", 2), ("a\u{1}", 3)].into_iter().collect(),
+        };
+        let text = CanonicalText::of(&v).unwrap();
+        assert_eq!(text.as_str(), to_canonical_json(&v).unwrap());
+        assert_eq!(text.member_digest("by_number"), Some(digest(&v.by_number).unwrap()));
+        assert_eq!(text.member("k"), Some("2"), "a repeated key keeps its last value");
+        assert_eq!(text.member("a\u{1}"), Some("3"));
+        for key in ["some", "id"] {
+            let alpha_only = digest(&serde_json::json!({"alpha": "a\tb"})).unwrap();
+            assert_eq!(text.digest_only(key, &["alpha"]), Some(alpha_only), "{key}");
+            assert_eq!(text.member_digest(key), Some(digest(&inner()).unwrap()), "{key}");
+        }
+        // Map entries with number keys are members under their text.
+        let only_ten = std::collections::BTreeMap::from([(10u32, inner())]);
+        assert_eq!(text.digest_only("by_number", &["10"]), Some(digest(&only_ten).unwrap()));
     }
 
     #[test]
@@ -195,5 +242,9 @@ mod tests {
         let text = CanonicalText::of(&[1u8, 2]).unwrap();
         assert_eq!(text.as_str(), "[1,2]");
         assert_eq!(text.member("0"), None);
+        // A variant at the top is `{"Box":{…}}`: neither the variant nor its fields are members.
+        let text = CanonicalText::of(&Shape::Box { w: 1.0, h: 2.5 }).unwrap();
+        assert_eq!(text.as_str(), r#"{"Box":{"h":2.5,"w":1.0}}"#);
+        assert_eq!((text.member("w"), text.member("Box")), (None, None));
     }
 }

@@ -195,7 +195,9 @@ impl<'a> ser::Serializer for Writer<'a> {
         variant: &'static str,
         _len: usize,
     ) -> Result<Object<'a>> {
-        Ok(Object::new(self.out, Some(variant), self.spans))
+        // A variant is not a plain object (`{"variant":{…}}`): its fields are not members,
+        // as those of newtype and tuple variants are not.
+        Ok(Object::new(self.out, Some(variant), None))
     }
 }
 

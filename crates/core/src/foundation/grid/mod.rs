@@ -47,7 +47,8 @@ pub mod f32_values {
     }
 
     /// Whether `v`'s exact decimal value has at most ten significant digits (so it could be
-    /// the midpoint of two nine-digit decimals); true, to be safe, above 2^64.
+    /// the midpoint of two nine-digit decimals); true, to be safe, from 2^41 up (odd m·2^e
+    /// with e > 40).
     fn halfway_possible(v: f32) -> bool {
         let bits = v.to_bits();
         let biased = (bits >> 23) & 0xff;
@@ -155,6 +156,41 @@ pub mod f32_values {
                 }
                 bits = next;
             }
+        }
+
+        #[test]
+        fn the_halfway_check_at_its_bounds_counts_digits_exactly() {
+            // The value m·2^e's significant digits, counted exactly in 128 bits (m odd).
+            let digits = |m: u32, e: i32| -> u128 {
+                if e >= 0 {
+                    let mut n = u128::from(m) << e;
+                    while n.is_multiple_of(10) {
+                        n /= 10;
+                    }
+                    n
+                } else {
+                    u128::from(m) * 5u128.pow(e.unsigned_abs())
+                }
+            };
+            let of = |m: u32, e: i32| (m as f32) * 2f32.powi(e);
+            // Near the ten-digit limit where 5^k takes it (k = 14, 15), where 2^e's trailing
+            // zeros do (5^10 · 2^40 = 10^10 · 2^30), and the largest significand.
+            for (m, e) in [
+                (1, -14),
+                (3, -14),
+                (1, -15),
+                (9_765_625, 40),
+                (9_765_625, 39),
+                (1, 40),
+                ((1 << 24) - 1, 40),
+                ((1 << 24) - 1, -14),
+            ] {
+                let v = of(m, e);
+                assert_eq!(halfway_possible(v), digits(m, e) < 10_000_000_000, "{m}·2^{e}");
+            }
+            assert!(halfway_possible(of(1, -14)) && !halfway_possible(of(3, -14)) && !halfway_possible(of(1, -15)));
+            assert!(halfway_possible(of(9_765_625, 40)) && !halfway_possible(of(1, 40)));
+            assert!(halfway_possible(of(1, 41)), "e > 40 is taken as possible");
         }
 
         #[cfg(not(target_arch = "wasm32"))]
