@@ -53,10 +53,21 @@ export function rampInto(stops, x, px, o, alpha) {
   px[o + 3] = alpha;
 }
 
+/**
+ * Paints `f` on the value ramp, clamped to [0, 1], into `px` at `o` with opacity `alpha`.
+ * @param {number} f
+ * @param {Uint8ClampedArray | number[]} px
+ * @param {number} o
+ * @param {number} alpha
+ */
+function valueInto(f, px, o, alpha) {
+  rampInto(VALUE, Math.min(1, Math.max(0, f)), px, o, alpha);
+}
+
 /** A colour (RGB, unrounded) for a value in [0, 1] on the value ramp; clamped outside. */
 export function valueColour(/** @type {number} */ f) {
   const px = [0, 0, 0, 0];
-  rampInto(VALUE, Math.min(1, Math.max(0, f)), px, 0, 255);
+  valueInto(f, px, 0, 255);
   return px.slice(0, 3);
 }
 
@@ -76,10 +87,10 @@ export const PAINT = {
     if (t) { px[o] = t[0]; px[o + 1] = t[1]; px[o + 2] = t[2]; px[o + 3] = t[3]; }
   },
   science(v, px, o) {
-    if (v != null) rampInto(VALUE, Math.min(1, Math.max(0, v)), px, o, 150);
+    if (v != null) valueInto(v, px, o, 150);
   },
   reference(v, px, o) {
-    if (v != null) rampInto(VALUE, Math.min(1, Math.max(0, v)), px, o, 170);
+    if (v != null) valueInto(v, px, o, 170);
   },
   segments(k, px, o) {
     if (k < 0) { px[o] = 15; px[o + 1] = 23; px[o + 2] = 42; px[o + 3] = 90; return; }

@@ -164,9 +164,11 @@ impl Planned {
             p.provenance.seed = seed;
         }
         Planned {
+            mission: self.mission.clone(),
             plan,
             planner: planner_ref(planner, seed),
-            ..self.clone()
+            options: self.options,
+            key: self.key.clone(),
         }
     }
 

@@ -308,17 +308,18 @@ mod tests {
         let mut rng = stream(seed, Purpose::Generator);
         let mut ours = OpenSet::new();
         let mut theirs = radix_heap::RadixHeapMap::new();
+        let pop_theirs = |q: &mut radix_heap::RadixHeapMap<Reverse<u64>, u32>| q.pop().map(|(Reverse(k), v)| (k, v));
         let mut last = 0u64;
         if wide {
             ours.push(0, u32::MAX);
             theirs.push(Reverse(0), u32::MAX);
-            assert_eq!(ours.pop(), theirs.pop().map(|(Reverse(k), v)| (k, v)));
+            assert_eq!(ours.pop(), pop_theirs(&mut theirs));
             for k in 1..4 {
                 ours.push(far + k, u32::MAX - k as u32);
                 theirs.push(Reverse(far + k), u32::MAX - k as u32);
             }
             let first = ours.pop();
-            assert_eq!(first, theirs.pop().map(|(Reverse(k), v)| (k, v)));
+            assert_eq!(first, pop_theirs(&mut theirs));
             last = first.map_or(0, |e| e.0);
         }
         for n in 0..ops as u32 {
@@ -329,7 +330,7 @@ mod tests {
                 theirs.push(Reverse(key), n);
             } else {
                 let a = ours.pop();
-                let b = theirs.pop().map(|(Reverse(k), v)| (k, v));
+                let b = pop_theirs(&mut theirs);
                 assert_eq!(a, b, "seed {seed}, op {n}");
                 if let Some((k, _)) = a {
                     last = k;
