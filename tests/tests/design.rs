@@ -291,6 +291,30 @@ fn bad_choices_are_refused_with_what_is_wrong() {
         ExperimentSpec::from_json(r#"{"format":"other/1"}"#),
         Err(DesignError::Parse(_))
     ));
+    // A value of the wrong shape is named by where it sits in the spec, as a page or a
+    // script shows it, not only by a line and column of text its user never saw (inside a
+    // tagged choice such as `segments`, serde names the choice, not the field).
+    let mut text = serde_json::to_value(fixed(&base)).unwrap();
+    text["segments"] = serde_json::json!({"mode": "sectors", "center": {"lon_deg": -87.5, "lat_deg": 29.8}, "count": -3, "assign": []});
+    let e = ExperimentSpec::from_json(&text.to_string()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("`segments`: invalid value: integer `-3`, expected u32"),
+        "{e}"
+    );
+    text["segments"] = serde_json::json!({"mode": "sectors"});
+    let e = ExperimentSpec::from_json(&text.to_string()).unwrap_err();
+    assert!(e.to_string().contains("`segments`: missing field `center`"), "{e}");
+    let e = ExperimentSpec::from_json(&format!("{} x", serde_json::to_string(&fixed(&base)).unwrap())).unwrap_err();
+    assert!(e.to_string().contains("trailing characters"), "{e}");
+    text = serde_json::to_value(fixed(&base)).unwrap();
+    text["mission"]["clock"]["horizon_s"] = "long".into();
+    let e = ExperimentSpec::from_json(&text.to_string()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("`mission.clock.horizon_s`: invalid type: string \"long\""),
+        "{e}"
+    );
     let mut text = serde_json::to_value(fixed(&base)).unwrap();
     text["format"] = "glider-range-experiment/0".into();
     assert!(matches!(
