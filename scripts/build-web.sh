@@ -33,7 +33,7 @@ audit_examples=(
 page_inputs=$({
   echo "$wasm_inputs"
   for e in "${audit_examples[@]}"; do IFS='|' read -r _ files cac _ <<<"$e"; digest "$SHARED_DATA/glider/$files" "$SHARED_DATA/glider/$cac"; done
-  digest web node_modules/uplot/dist node_modules/pyodide/package.json \
+  digest web examples/planners node_modules/uplot/dist node_modules/pyodide/package.json \
     tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson
 } | sha256sum | cut -c1-64)
 node_module() {
@@ -96,6 +96,9 @@ mkdir -p "$dist/pyodide"
 node --input-type=module -e 'const { PYODIDE_FILES } = await import("./web/app/outside.js"); console.log(PYODIDE_FILES.join("\n"))' |
   while read -r f; do cp "node_modules/pyodide/$f" "$dist/pyodide/"; done
 cp tests/data/formats/geotiff-derived/gom_cog_large.tif episodes/region/gulf_gshhg_h.geojson "$dist/data/"
+# The example outside planners the Routes tab links to (and runs in its sandbox).
+mkdir -p "$dist/examples/planners"
+cp examples/planners/lawnmower.mjs examples/planners/greedy_uncertainty.py "$dist/examples/planners/"
 # The guided lessons (docs/lessons.md): web/lessons/index.json lists the built-in ones.
 mkdir -p "$dist/lessons"
 cp web/lessons/*.json "$dist/lessons/"

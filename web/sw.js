@@ -13,6 +13,7 @@ const SHELL = [
   "./", "index.html", "style.css", ...APP_MODULES, ...LESSONS, "science-worker.js", "files-worker.js", "pkg/glider_web.js",
   "pkg/glider_web_bg.wasm", "pkg-files/glider_web_files.js", "pkg-files/glider_web_files_bg.wasm", "sandbox.js", "vendor/uPlot.esm.js", "vendor/uPlot.min.css", "data/gulf_gshhg_h.geojson",
   "view-worker.js", "pkg-view/glider_view.js", "pkg-view/glider_view_bg.wasm",
+  "examples/planners/lawnmower.mjs", "examples/planners/greedy_uncertainty.py",
 ];
 const sw = /** @type {ServiceWorkerScope} */ (/** @type {unknown} */ (self));
 

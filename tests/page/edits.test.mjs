@@ -154,6 +154,8 @@ test("segment specs: sectors at the midpoint, a corridor along the line in metre
   assert.deepEqual(segmentSpec(CSF, "partition", { ...v, method: "strips" }), { mode: "partition", method: "strips" });
   assert.throws(() => segmentSpec(CSF, "targets", { ...v, target: "-87.5 29.6; -87.4 29.6" }), /at least three vertices/);
   assert.throws(() => segmentSpec(CSF, "spiral", v), /no segmentation `spiral`/);
+  for (const count of [-3, 0, 2.5, NaN]) assert.throws(() => segmentSpec(CSF, "sectors", { ...v, count }), /number of sectors must be a whole number, 1 or more/);
+  for (const half_width_km of [0, -1, Infinity, NaN]) assert.throws(() => segmentSpec(CSF, "corridor", { ...v, half_width_km }), /half-width must be a positive number of kilometres/);
 });
 
 test("the corridor's line is a copy, not the spec's own points", () => {

@@ -4,7 +4,7 @@
 // one pass give what each level gives alone.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { PAINT, contourLevels, paintGrid, valueColour } from "../../web/app/raster.js";
+import { PAINT, contourLevels, legendColours, paintGrid, valueColour } from "../../web/app/raster.js";
 
 /** The RGBA of one value under a paint. */
 function rgba(/** @type {import("../../web/app/raster.js").Paint} */ paint, /** @type {any} */ v) {
@@ -76,4 +76,16 @@ test("cells touching missing data give no isobath, and a saddle gives two segmen
   const saddle = contourLevels([0, 10, 10, 0], 2, 2, [5])[0][1];
   assert.deepEqual(saddle, [[[0.5, 0], [1, 0.5]], [[0.5, 1], [0, 0.5]]]);
   assert.deepEqual(contourLevels([7, 7, 7, 7], 2, 2, [7, 8])[0][1], [], "a flat cell at the level has no crossing");
+});
+
+test("the legend's swatches are the colours the map shows, shallow water unlike land", () => {
+  const rgb = (/** @type {string} */ css) => css.match(/\d+/g)?.map(Number) ?? [];
+  // What a canvas shows for a tint of alpha a over an opaque pixel: a·tint + (1 − a)·under.
+  const shown = (/** @type {number[]} */ under, /** @type {number[]} */ tint) => under.slice(0, 3).map((u, k) => Math.round((tint[3] / 255) * tint[k] + (1 - tint[3] / 255) * u));
+  const legend = legendColours();
+  assert.deepEqual(rgb(legend.shallow), shown(rgba(PAINT.relief, 10), rgba(PAINT.classes, 1)));
+  assert.deepEqual(rgb(legend.land), shown(rgba(PAINT.relief, -50), rgba(PAINT.classes, 2)));
+  const distance = (/** @type {number[]} */ a, /** @type {number[]} */ b) => Math.hypot(...a.map((x, k) => x - b[k]));
+  assert.ok(distance(rgb(legend.shallow), rgb(legend.land)) > 40, `${legend.shallow} and ${legend.land} look alike`);
+  assert.ok(legend.deep.startsWith("linear-gradient(90deg, rgb(214, 240, 246) 0%") && legend.deep.endsWith("rgb(30, 50, 110) 100%)"), legend.deep);
 });

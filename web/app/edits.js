@@ -70,7 +70,9 @@ export function withoutNoGo(/** @type {Spec} */ spec, /** @type {number} */ k) {
 
 /**
  * The segmentation the Segments form asks for. Sectors centre on the deployment–recovery
- * midpoint and the corridor runs along that line, both of the first glider.
+ * midpoint and the corridor runs along that line, both of the first glider. A count or a
+ * width the core would refuse is refused here, in words, before the form is committed
+ * (which would put the kept segmentation back in the form).
  * @param {Spec} spec
  * @param {string} mode
  * @param {{count: number, half_width_km: number, method: "voronoi" | "strips", target: string}} values
@@ -80,11 +82,15 @@ export function segmentSpec(spec, mode, values) {
   const g = spec.mission.fleet[0];
   switch (mode) {
     case "off": return { mode: "off" };
-    case "sectors": return {
-      mode: "sectors", center: { lon_deg: (g.deployment.lon_deg + g.recovery.lon_deg) / 2, lat_deg: (g.deployment.lat_deg + g.recovery.lat_deg) / 2 },
-      count: values.count, assign: [],
-    };
-    case "corridor": return { mode: "corridor", line: [{ ...g.deployment }, { ...g.recovery }], half_width_m: values.half_width_km * 1000 };
+    case "sectors":
+      if (!Number.isInteger(values.count) || values.count < 1) throw new Error(`the number of sectors must be a whole number, 1 or more (not ${values.count})`);
+      return {
+        mode: "sectors", center: { lon_deg: (g.deployment.lon_deg + g.recovery.lon_deg) / 2, lat_deg: (g.deployment.lat_deg + g.recovery.lat_deg) / 2 },
+        count: values.count, assign: [],
+      };
+    case "corridor":
+      if (!(values.half_width_km > 0 && Number.isFinite(values.half_width_km))) throw new Error(`the corridor's half-width must be a positive number of kilometres (not ${values.half_width_km})`);
+      return { mode: "corridor", line: [{ ...g.deployment }, { ...g.recovery }], half_width_m: values.half_width_km * 1000 };
     case "targets": return { mode: "targets", regions: [{ name: "target 1", polygon: parseVertices(values.target) }] };
     case "reachable": return { mode: "reachable" };
     case "partition": return { mode: "partition", method: values.method };

@@ -7,7 +7,7 @@
 // the science or reference slice shown (colourbar.js).
 import { barHtml } from "./colourbar.js";
 import { $, esc } from "./dom.js";
-import { sliceLayer, valueColour, valueRange } from "./raster.js";
+import { legendColours, sliceLayer, valueColour, valueRange } from "./raster.js";
 import { planWaypoints } from "./edits.js";
 
 /** @typedef {import("./store.js").Store} Store */
@@ -105,6 +105,9 @@ function resetDrawButtons() {
  */
 export function bindMapLayers(store, map) {
   let slices = 0;
+  for (const [kind, css] of Object.entries(legendColours())) {
+    for (const el of document.querySelectorAll(`#map-legend .sw-${kind}`)) if (el instanceof HTMLElement) el.style.background = css;
+  }
   store.subscribe((change, st) => {
     if (change === "spec") specLayers(map, st);
     else if (change === "run") runLayers(map, st);

@@ -79,7 +79,8 @@ export function depthTime(el, track, observations, width = 640) {
     series: [
       {},
       { label: "executed depth (m)", stroke: "#0b6bcb", width: 1 },
-      { label: "seabed (m)", stroke: "#8a6d3b", fill: "rgba(201,180,138,0.5)", width: 1 },
+      // Filled below the seabed line (uPlot fills toward 0, the surface, by default).
+      { label: "seabed (m)", stroke: "#8a6d3b", fill: "rgba(201,180,138,0.5)", width: 1, fillTo: (u) => u.scales.y.min ?? 0 },
       { label: "observation", stroke: "#7b2cbf", paths: () => null, points: { show: true, size: 4, fill: "#7b2cbf" } },
     ],
   }, [t, depth, seabed, obs]);

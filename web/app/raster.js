@@ -100,6 +100,24 @@ export const PAINT = {
 };
 
 /**
+ * The map legend's swatches (CSS colours) as the map draws them: the water ramp, and the
+ * shallow-water and land tints as they look over the relief beneath them (10 m deep, 50 m
+ * high), composited as the canvas does; a tint's own colour on its own looks like neither.
+ * @returns {{deep: string, shallow: string, land: string}}
+ */
+export function legendColours() {
+  const over = (/** @type {number} */ depth_m, /** @type {number} */ cls) => {
+    const base = new Uint8ClampedArray(4), tint = new Uint8ClampedArray(4);
+    PAINT.relief(depth_m, base, 0);
+    PAINT.classes(cls, tint, 0);
+    const a = tint[3] / 255;
+    return `rgb(${[0, 1, 2].map((k) => Math.round(tint[k] * a + base[k] * (1 - a))).join(", ")})`;
+  };
+  const water = OCEAN.map(([, c], k) => `rgb(${c.join(", ")}) ${Math.round((100 * k) / (OCEAN.length - 1))}%`);
+  return { deep: `linear-gradient(90deg, ${water.join(", ")})`, shallow: over(10, 1), land: over(-50, 2) };
+}
+
+/**
  * RGBA pixels of a row-major grid (longitude fastest, south first), north up.
  * @param {ArrayLike<number | null>} values
  * @param {number} nx

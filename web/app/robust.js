@@ -4,7 +4,7 @@
 // each planner's mean skill with its bootstrap interval, its difference paired by seed
 // against a baseline, its win rate and its chance of ranking first, drawn as a forest plot
 // and a skill-against-distance scatter. The numbers are the CLI's for the same oceans.
-import { $, esc, fillSelect, input, num, say, value } from "./dom.js";
+import { $, button, esc, fillSelect, input, num, say, value } from "./dom.js";
 import { runJobs } from "./protocol.js";
 
 /** @typedef {import("./store.js").Store} Store */
@@ -70,6 +70,9 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
   const workers = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
   const seeds = Array.from({ length: n }, (_, k) => k + 1);
   const t0 = performance.now();
+  // One comparison at a time: a second click while the oceans fly would start another.
+  button("robust-run").disabled = true;
+  say("robust-info", `Flying ${n} ocean${n === 1 ? "" : "s"} × ${planners.length} planners on ${workers} workers…`);
   try {
     const answers = await runJobs(workerUrl, seeds.map((seed) => ({ op: /** @type {const} */ ("robustOcean"), args: { family, seed, planners, forecastError } })),
       workers, (p) => say("robust-info", `Ocean ${p.done} of ${p.total} flown (${workers} workers)…`));
@@ -80,10 +83,19 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
     say("robust-info", `Flew ${rows.length} missions (${n} oceans of ${family} × ${planners.length} planners) on ${workers} workers in ${(ms / 1000).toFixed(2)} s, ${(rows.length / (ms / 1000)).toFixed(1)} missions/s; ${failed.length} not recovered or not planned.`);
     $("robust-results").innerHTML = !skill ? "" : `<table id="robust-table"><thead><tr><th>planner</th><th>n</th><th>mean S_rec [95 %]</th><th>− ${esc(baseline)} [95 %]</th><th>wins</th><th>P(1st)</th></tr></thead><tbody>${
       skill.rows.map((r) => `<tr><td>${esc(r.planner)}</td><td>${r.n}</td><td>${ci(r.mean)}</td><td>${r.vs_baseline ? ci(r.vs_baseline.difference, 4, true) : "—"}</td><td>${r.vs_baseline ? r.vs_baseline.win_rate.toFixed(2) : "—"}</td><td>${r.p_first == null ? "—" : r.p_first.toFixed(3)}</td></tr>`).join("")
-    }</tbody></table><p class="muted">Rank stability: mean Kendall τ-b of each ocean's ranking against the means' ${skill.kendall_tau_mean == null ? "—" : skill.kendall_tau_mean.toFixed(3)} over ${skill.complete_seeds} oceans. Bootstrap: ${stats.resamples} resamples.</p>
+    }</tbody></table><p class="muted">Mean S_rec: each planner's mean skill over the oceans (1 − RMSE after its samples / RMSE of
+      the prior: 1 is perfect, 0 no better than the prior, below 0 further from the truth than the prior alone), with its 95 % bootstrap interval. − ${esc(baseline)}: its mean difference from
+      ${esc(baseline)} ocean by ocean (above 0: better than ${esc(baseline)}; an interval across 0 cannot tell them apart).
+      Wins: the fraction of oceans in which it beat ${esc(baseline)}. P(1st): the chance it has the highest mean, over
+      ${stats.resamples} bootstrap resamples of the oceans. Rank stability: how closely each ocean's order of the planners follows
+      the order of their means (Kendall τ-b, 1 the same order, 0 none), on average ${skill.kendall_tau_mean == null ? "—" : skill.kendall_tau_mean.toFixed(3)}
+      over ${skill.complete_seeds} oceans.</p>
       ${forest(skill, baseline)}${scatter(rows, planners)}`;
   } catch (e) {
+    say("robust-info", "");
     say("robust-error-text", `Not run: ${e instanceof Error ? e.message : e}.`);
+  } finally {
+    button("robust-run").disabled = false;
   }
 }
 
