@@ -114,3 +114,64 @@ fn the_view_of_one_glider_holds_that_glider_alone() {
     );
     assert!(fleet.for_glider("g9").is_none());
 }
+
+/// Every generator's parameters anywhere in `v`, by JSON path.
+fn generator_parameters(v: &serde_json::Value, at: &str, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(o) => {
+            if o.get("kind").and_then(|k| k.as_str()) == Some("generator") && !o["params"].is_null() {
+                out.push(at.to_owned());
+            }
+            for (k, x) in o {
+                generator_parameters(x, &format!("{at}.{k}"), out);
+            }
+        }
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(k, x)| generator_parameters(x, &format!("{at}[{k}]"), out)),
+        _ => {}
+    }
+}
+
+/// A seeded family moves the current's jet with the hidden front it drew, so the
+/// generators' parameters in the currents' provenance would tell the truth: the view (and
+/// a forecast a surfacing delivers) names the generators and withholds their parameters.
+#[test]
+fn the_view_withholds_every_generators_parameters() {
+    use glider_core::pipeline::families::build as family;
+    let bathymetry = glider_tests::gom_bathymetry();
+    for (name, seed) in [("csf-seeded", 3), ("dse-seeded", 2), ("csf-forecast", 1)] {
+        let ep = Episode::from_pack(family(name, seed, 1.0, &bathymetry).unwrap()).unwrap();
+        let pack = serde_json::to_value(ep.pack()).unwrap();
+        let mut in_pack = Vec::new();
+        generator_parameters(&pack["currents"], "currents", &mut in_pack);
+        assert!(
+            !in_pack.is_empty(),
+            "{name}: the pack's currents name their generators' parameters"
+        );
+        let view: serde_json::Value = serde_json::from_str(&view_text(&ep)).unwrap();
+        let mut found = Vec::new();
+        generator_parameters(&view, "view", &mut found);
+        assert!(
+            found.is_empty(),
+            "{name} seed {seed}: generator parameters in the view at {found:?}"
+        );
+        assert!(
+            view_text(&ep).contains("\"name\":\"analytic_current\""),
+            "{name}: the generators are named"
+        );
+        for f in ep.forecasts() {
+            let mut found = Vec::new();
+            generator_parameters(
+                &serde_json::to_value(f.currents.spec().for_planners()).unwrap(),
+                "forecast",
+                &mut found,
+            );
+            assert!(
+                found.is_empty(),
+                "{name}: a forecast as delivered has parameters at {found:?}"
+            );
+        }
+    }
+}

@@ -74,6 +74,31 @@ impl Provenance {
         }
     }
 
+    /// This provenance with every generator's parameters withheld (`null`), names, sources
+    /// and derivations kept: what a planner may be told of a field's origin. An OSSE feeds
+    /// its generators what it drew for the hidden truth (a seeded family moves the current's
+    /// jet with the hidden front), so their parameters would tell the truth.
+    ///
+    /// ```
+    /// use glider_core::foundation::provenance::Provenance;
+    /// let p = Provenance::derived("gridded", vec![Provenance::generator("jet", &[29.6, -87.4])]);
+    /// let Provenance::Derived { from, .. } = p.without_parameters() else { unreachable!() };
+    /// assert!(matches!(&from[0], Provenance::Generator { name, params } if name == "jet" && params.is_null()));
+    /// ```
+    pub fn without_parameters(&self) -> Self {
+        match self {
+            Self::Generator { name, .. } => Self::Generator {
+                name: name.clone(),
+                params: serde_json::Value::Null,
+            },
+            Self::Derived { operation, from } => Self::Derived {
+                operation: operation.clone(),
+                from: from.iter().map(Self::without_parameters).collect(),
+            },
+            source => source.clone(),
+        }
+    }
+
     /// Provenance of a generator with JSON-serializable parameters.
     pub fn generator(name: &str, params: &impl Serialize) -> Self {
         Self::Generator {

@@ -134,7 +134,7 @@ pub(crate) fn fly(
                 let latest = &episode.forecasts()[issued - 1];
                 surfacing.forecast = Some(IssuedForecast {
                     issued_s: latest.issued_s,
-                    currents: latest.currents.spec().clone(),
+                    currents: latest.currents.spec().for_planners(),
                 });
                 heard = issued;
             }

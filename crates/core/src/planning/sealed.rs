@@ -4,8 +4,10 @@
 //! masks, the planner-visible currents with their support, prior, uncertainty, sampling
 //! value, segments, the evaluation lattice's geometry and kernel (not its values), QC
 //! limits — and nothing from which the hidden reference can be read or regenerated: no
-//! reference values, and no provenance of the environment (an OSSE's generator parameters
-//! and seed are the reference). It carries its own digest over its canonical JSON.
+//! reference values, no provenance of the environment (an OSSE's generator parameters
+//! and seed are the reference), and the currents' provenance without its generators'
+//! parameters ([`CurrentSpec::for_planners`]). It carries its own digest over its
+//! canonical JSON.
 //!
 //! The boundary is the type: [`SealedView::of`] takes only a [`PlannerView`], which has no
 //! path to the reference, so the file cannot depend on it
@@ -158,7 +160,7 @@ impl SealedView {
             bathymetry: view.bathymetry.clone(),
             masks: view.masks.spec().clone(),
             cell_class: cell_classes(view.bathymetry, view.masks),
-            currents: view.currents.spec().clone(),
+            currents: view.currents.spec().for_planners(),
             variable: view.variable.to_owned(),
             units: view.units.to_owned(),
             prior: view.prior.clone(),

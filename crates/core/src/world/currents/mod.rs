@@ -54,6 +54,23 @@ pub enum CurrentSpec {
     },
 }
 
+impl CurrentSpec {
+    /// These currents as an outside planner receives them (its view file, a forecast at a
+    /// surfacing): the same field, a grid's provenance without its generators' parameters
+    /// ([`Provenance::without_parameters`]), which an OSSE draws with the hidden truth. An
+    /// analytic current is its parameters, and stays as it is.
+    pub fn for_planners(&self) -> Self {
+        match self {
+            Self::Gridded { field } => {
+                let mut field = field.clone();
+                field.provenance = field.provenance.without_parameters();
+                Self::Gridded { field }
+            }
+            other => other.clone(),
+        }
+    }
+}
+
 /// Errors building a current model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CurrentError {
