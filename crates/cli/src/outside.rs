@@ -252,7 +252,8 @@ impl Drop for OutsidePlanner {
 
 /// Outside planners of a benchmark (`bench --planner NAME=CMD`), each started once when
 /// first needed and asked for every case it plays; the sealed views are written under
-/// `views/` in the output directory, one per episode and dive policy.
+/// `views/` in the output directory, one per distinct view (episode, dive policy, the
+/// first 12 hex digits of its digest: a seeded family has one per ocean).
 pub struct OutsidePlanners {
     entries: Vec<(String, String, Option<OutsidePlanner>)>,
     timeout: Duration,
@@ -319,7 +320,15 @@ impl OutsidePlanners {
         let mission = mission_for(episode, options);
         let view = sealed_view(episode, &mission)?;
         std::fs::create_dir_all(&self.views)?;
-        let path = self.views.join(format!("{}-{}.json", case.episode, case.dive.name()));
+        // Named by its digest as well: a seeded family's oceans share the episode's name and
+        // the dive, and each seed's planner must be given its own ocean's view.
+        let hex = view.digest.strip_prefix("sha256:").unwrap_or(&view.digest);
+        let path = self.views.join(format!(
+            "{}-{}-{}.json",
+            case.episode,
+            case.dive.name(),
+            &hex[..hex.len().min(12)]
+        ));
         if !path.is_file() {
             std::fs::write(&path, view.to_file()?)?;
         }

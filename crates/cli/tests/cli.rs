@@ -1017,3 +1017,55 @@ fn a_killed_bench_resumes_without_losing_or_repeating_a_mission() {
     }
     assert!(!partial.exists());
 }
+
+/// Each seed of a seeded family is its own ocean: an outside planner in the benchmark is
+/// given that seed's view (it was once given the first seed's for all of them).
+#[test]
+fn an_outside_planner_gets_each_seeded_oceans_own_view() {
+    let dir = temp_dir("bench-seeded-views");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("views.log");
+    let script = dir.join("logview.py");
+    std::fs::write(
+        &script,
+        format!(
+            "import json, sys\n\
+             for line in sys.stdin:\n    m = json.loads(line)\n\
+             \x20   if m['type'] == 'hello':\n        a = {{'type': 'hello', 'name': 'logview', 'version': '1', 'capabilities': ['plan']}}\n\
+             \x20   else:\n        v = json.load(open(m['view_path']))\n\
+             \x20       open({log:?}, 'a').write(str(m['seed']) + ' ' + v['digest'] + '\\n')\n\
+             \x20       a = {{'type': 'plan', 'plans': [{{'glider_id': g['id'], 'waypoints': [g['recovery']]}} for g in v['mission']['fleet']]}}\n\
+             \x20   print(json.dumps(a), flush=True)\n",
+            log = log.display().to_string()
+        ),
+    )
+    .unwrap();
+    let planner = format!("logview=python3 {}", script.display());
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_glider-range"))
+        .args([
+            "bench",
+            "--episodes",
+            "csf-seeded",
+            "--seeds",
+            "1,2",
+            "--no-parquet",
+            "--planner",
+            &planner,
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    // (The planner's seed in a seeded family is drawn from the ocean's, one per ocean.)
+    let seen: std::collections::BTreeMap<String, String> = std::fs::read_to_string(&log)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_once(' ').map(|(s, d)| (s.to_owned(), d.to_owned())))
+        .collect();
+    let views: std::collections::BTreeSet<&String> = seen.values().collect();
+    assert_eq!((seen.len(), views.len()), (2, 2), "two oceans, two views: {seen:?}");
+    let files = std::fs::read_dir(out.join("views")).unwrap().count();
+    assert_eq!(files, 2, "one view file per ocean");
+}
