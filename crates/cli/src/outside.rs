@@ -2,7 +2,11 @@
 //! `glider-range-planner/1` (`glider_core::planning::protocol`) over its stdin and stdout,
 //! one JSON line per message, its stderr passed through. Each call has a timeout; a
 //! planner that times out, exits, writes an over-long line or answers wrongly gets a typed
-//! error naming the call, and the process is killed when the planner is dropped. A
+//! error naming the call. The command runs in a process group of its own, and when the
+//! range is done with it (a timeout, a broken answer, the end of the run) its stdin is
+//! closed, it has half a second to exit, and then the whole group is killed: `sh`, the
+//! interpreter it started and any child that holds its pipes, so a hung planner can
+//! neither outlive the range nor hold its stderr open. A
 //! planner whose `hello` lists the `surfacing` capability is asked again at every
 //! scheduled surfacing ([`Replanner`]); there a refused answer is recorded and the glider
 //! flies on, and a timeout or exit ends the planner's part in the mission (a late answer
@@ -71,7 +75,8 @@ enum Line {
 /// A running planner process.
 pub struct OutsidePlanner {
     child: Child,
-    stdin: ChildStdin,
+    /// `None` once closed.
+    stdin: Option<ChildStdin>,
     lines: Receiver<Line>,
     timeout: Duration,
     /// What it said of itself.
@@ -87,7 +92,10 @@ pub struct OutsidePlanner {
 impl OutsidePlanner {
     /// Starts `command` and exchanges `hello`.
     pub fn start(command: &str, timeout: Duration) -> Result<Self, OutsideError> {
-        let mut child = Command::new("sh")
+        let mut sh = Command::new("sh");
+        #[cfg(unix)]
+        std::os::unix::process::CommandExt::process_group(&mut sh, 0);
+        let mut child = sh
             .arg("-c")
             .arg(command)
             .stdin(Stdio::piped())
@@ -126,7 +134,7 @@ impl OutsidePlanner {
         });
         let mut p = Self {
             child,
-            stdin,
+            stdin: Some(stdin),
             lines,
             timeout,
             hello: PlannerHello {
@@ -154,10 +162,10 @@ impl OutsidePlanner {
                 .flatten()
                 .map_or_else(String::new, |s| format!(" ({s})")),
         };
-        if writeln!(self.stdin, "{request}")
-            .and_then(|_| self.stdin.flush())
-            .is_err()
-        {
+        let Some(stdin) = self.stdin.as_mut() else {
+            return Err(exited(self));
+        };
+        if writeln!(stdin, "{request}").and_then(|_| stdin.flush()).is_err() {
             return Err(exited(self));
         }
         match self.lines.recv_timeout(self.timeout) {
@@ -236,17 +244,39 @@ impl Replanner for OutsidePlanner {
             Err(e) => {
                 // Out of step or gone: ask no more in this mission.
                 self.alive = false;
-                let _ = self.child.kill();
+                self.stop();
                 failed(format!("{at}: {e}"), matches!(e, OutsideError::Timeout { .. }), false)
             }
         })
     }
 }
 
-impl Drop for OutsidePlanner {
-    fn drop(&mut self) {
+impl OutsidePlanner {
+    /// Closes its stdin, gives it half a second to exit, then kills its process group
+    /// (whatever it started as well) and reaps it.
+    fn stop(&mut self) {
+        self.stdin = None;
+        let until = std::time::Instant::now() + Duration::from_millis(500);
+        while std::time::Instant::now() < until && matches!(self.child.try_wait(), Ok(None)) {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        #[cfg(unix)]
+        {
+            use nix::sys::signal::{Signal, killpg};
+            use nix::unistd::Pid;
+            // The group outlives `sh` while anything it started runs; gone, this is ESRCH.
+            if let Ok(pid) = i32::try_from(self.child.id()) {
+                let _ = killpg(Pid::from_raw(pid), Signal::SIGKILL);
+            }
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+impl Drop for OutsidePlanner {
+    fn drop(&mut self) {
+        self.stop();
     }
 }
 

@@ -1069,3 +1069,51 @@ fn an_outside_planner_gets_each_seeded_oceans_own_view() {
     let files = std::fs::read_dir(out.join("views")).unwrap().count();
     assert_eq!(files, 2, "one view file per ocean");
 }
+
+/// A planner that hangs, and has started a child that holds its pipes, is stopped with all
+/// it started once it times out: nothing outlives the range, and the run ends at once
+/// (an orphan holding stderr once kept `glider-range run … | head` waiting).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_timed_out_planner_and_what_it_started_are_stopped() {
+    let dir = temp_dir("outside-hung");
+    std::fs::create_dir_all(&dir).unwrap();
+    let pid_file = dir.join("child.pid");
+    let script = dir.join("hung.py");
+    std::fs::write(
+        &script,
+        format!(
+            "import subprocess, sys, time\n\
+             child = subprocess.Popen(['sleep', '60'])\n\
+             open({pid:?}, 'w').write(str(child.pid))\n\
+             sys.stdin.readline()\n\
+             while True:\n    time.sleep(1)\n",
+            pid = pid_file.display().to_string()
+        ),
+    )
+    .unwrap();
+    let started = std::time::Instant::now();
+    let o = glider_range(&[
+        "run",
+        "--episode",
+        "csf",
+        "--planner-cmd",
+        &format!("python3 {}", script.display()),
+        "--planner-timeout",
+        "2",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    let took = started.elapsed().as_secs_f64();
+    assert!(
+        stderr(&o).contains("did not answer `hello` within 2 s"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(took < 20.0, "the run took {took} s");
+    let pid = std::fs::read_to_string(&pid_file).unwrap();
+    // Gone, or dead and waiting to be reaped by whatever this system's init is.
+    let state = std::fs::read_to_string(format!("/proc/{}/stat", pid.trim())).unwrap_or_default();
+    let running = state.split(") ").nth(1).is_some_and(|rest| !rest.starts_with('Z'));
+    assert!(!running, "the planner's child still runs: {state}");
+}
