@@ -57,11 +57,11 @@ pub enum ProtocolError {
         reason: String,
     },
     /// The answer is larger than [`MAX_MESSAGE_BYTES`].
-    #[error("the planner's answer to `{call}` is {bytes} bytes, over the {MAX_MESSAGE_BYTES}-byte limit")]
+    #[error("the planner's answer to `{call}` is at least {bytes} bytes, over the {MAX_MESSAGE_BYTES}-byte limit")]
     TooLarge {
         /// The call answered.
         call: &'static str,
-        /// Its size.
+        /// Its size, or as much of it as was read before the limit stopped the reading.
         bytes: usize,
     },
 }
