@@ -293,7 +293,7 @@ fn bad_choices_are_refused_with_what_is_wrong() {
     ));
     // A value of the wrong shape is named by where it sits in the spec, as a page or a
     // script shows it, not only by a line and column of text its user never saw (inside a
-    // tagged choice such as `segments`, serde names the choice, not the field).
+    // tagged choice such as `segments`, serde reports the choice's end: it is named).
     let mut text = serde_json::to_value(fixed(&base)).unwrap();
     text["segments"] = serde_json::json!({"mode": "sectors", "center": {"lon_deg": -87.5, "lat_deg": 29.8}, "count": -3, "assign": []});
     let e = ExperimentSpec::from_json(&text.to_string()).unwrap_err();

@@ -327,17 +327,12 @@ impl ExperimentSpec {
     /// path in the spec (`segments.count`), which a page's or script's user can find, and
     /// the line and column only locate it in a file.
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        let mut reader = serde_json::Deserializer::from_str(text);
-        let spec: Self = serde_path_to_error::deserialize(&mut reader).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            DesignError::Parse(if path == "." {
-                inner.to_string()
-            } else {
-                format!("`{path}`: {inner}")
+        let spec: Self = serde_json::from_str(text).map_err(|e| {
+            DesignError::Parse(match crate::foundation::json_path::error_path(text, &e) {
+                Some(path) => format!("`{path}`: {e}"),
+                None => e.to_string(),
             })
         })?;
-        reader.end().map_err(|e| DesignError::Parse(e.to_string()))?;
         if spec.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(spec.format));
         }
