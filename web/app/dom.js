@@ -85,8 +85,9 @@ export async function commitIn(store, edit, errorId, what) {
   const origin = document.activeElement instanceof HTMLElement && document.activeElement !== document.body
     ? document.activeElement : null;
   const outcome = await store.commit(edit, what);
-  if (errorId) say(errorId, outcome.ok ? "" : outcome.message);
-  sayNear(origin, outcome.ok ? "" : outcome.message);
+  const text = outcome.ok ? "" : outcome.message;
+  if (errorId) refuse(errorId, origin, text);
+  else sayNear(origin, text);
   return outcome.ok;
 }
 
@@ -96,16 +97,18 @@ export async function commitIn(store, edit, errorId, what) {
  * says the same for screen readers, so this copy is hidden from them.
  * @param {HTMLElement | null} origin
  * @param {string} text
+ * @returns {boolean}  whether a copy was placed
  */
 export function sayNear(origin, text) {
   for (const old of document.querySelectorAll(".near-error")) old.remove();
-  if (!origin || !text) return;
+  if (!origin || !text) return false;
   const anchor = origin.closest("label") ?? origin;
   const p = document.createElement("p");
   p.className = "near-error error";
   p.setAttribute("aria-hidden", "true");
   p.textContent = text;
   anchor.insertAdjacentElement("afterend", p);
+  return true;
 }
 
 /**
@@ -117,7 +120,9 @@ export function sayNear(origin, text) {
  */
 export function refuse(alertId, origin, text) {
   say(alertId, text);
-  sayNear(origin, text);
+  // One copy on screen: beside the control when there is one, the alert line then kept
+  // for screen readers only (the copy beside the control is hidden from them).
+  $(alertId).classList.toggle("aloud-only", sayNear(origin, text));
 }
 
 /**
@@ -151,7 +156,7 @@ export async function dropped(store, inputId, errorId, op, extra = {}) {
   el.value = "";
   if (!file) return null;
   if (file.size > MAX_FILE_BYTES) {
-    say(errorId, `${file.name} is ${(file.size / 1048576).toFixed(0)} MiB; the page reads files up to ${MAX_FILE_BYTES / 1048576} MiB. Cut it with ncks or gdal_translate first. Nothing was changed.`);
+    refuse(errorId, el, `${file.name} is ${(file.size / 1048576).toFixed(0)} MiB; the page reads files up to ${MAX_FILE_BYTES / 1048576} MiB. Cut it with ncks or gdal_translate first. Nothing was changed.`);
     return null;
   }
   try {
@@ -161,7 +166,8 @@ export async function dropped(store, inputId, errorId, op, extra = {}) {
       ? await store.client.request("importContext", { spec: store.specText() }) : undefined;
     return [file, await store.files.request(op, { file, context, ...extra })];
   } catch (e) {
-    say(errorId, `${file.name} was not read: ${e instanceof Error ? e.message : e}. Nothing was changed.`);
+    // Beside the drop zone as well: the tab's alert line can be a screen further down.
+    refuse(errorId, el, `${file.name} was not read: ${e instanceof Error ? e.message : e}. Nothing was changed.`);
     return null;
   }
 }
