@@ -128,9 +128,15 @@ fn parse<T: serde::de::DeserializeOwned>(call: &'static str, line: &str) -> Resu
         // explain themselves.
         let shown: String = line.chars().take(80).collect();
         let more = if line.chars().count() > 80 { "…" } else { "" };
+        // Python's `json.dumps` writes NaN and Infinity, which JSON has not: say so.
+        let nan = if line.contains("NaN") || line.contains("Infinity") {
+            "; JSON has no NaN or Infinity (Python's json.dumps writes them unless allow_nan=False): every number must be finite"
+        } else {
+            ""
+        };
         ProtocolError::Malformed {
             call,
-            reason: format!("{e}; the line received was `{shown}{more}` (an answer is one line of JSON)"),
+            reason: format!("{e}; the line received was `{shown}{more}` (an answer is one line of JSON){nan}"),
         }
     })
 }
@@ -362,6 +368,13 @@ mod tests {
         assert!(err(r#"{"type":"plan","plans":[{"glider_id":"g9","waypoints":[]}]}"#).contains("plans[0].glider_id"));
         let nan = r#"{"type":"plan","plans":[{"glider_id":"g1","waypoints":[{"lon_deg":-88,"lat_deg":95}]}]}"#;
         assert!(err(nan).contains("plans[0].waypoints[0].lat_deg` is 95"));
+        // What Python's json.dumps writes for float("nan"): the refusal says why.
+        let e = err(r#"{"type":"plan","plans":[{"glider_id":"g1","waypoints":[{"lon_deg":NaN,"lat_deg":29}]}]}"#);
+        assert!(
+            e.contains("JSON has no NaN or Infinity") && e.contains("allow_nan=False"),
+            "{e}"
+        );
+        assert!(!err("debug: x = 3").contains("NaN"), "only when the line has one");
         let extra = r#"{"type":"plan","plans":[{"glider_id":"g1","waypoints":[],"note":1}]}"#;
         assert!(err(extra).contains("unknown field `note`"));
         let e = parse_hello(r#"{"type":"hello","name":"","version":"1"}"#)
