@@ -356,7 +356,7 @@ impl MissionSpec {
             return Err(bad(
                 "clock.horizon_s",
                 c.horizon_s,
-                "needs more than 5e7 integration steps; use a larger step",
+                "needs more than 5e7 integration steps: shorten the horizon or lengthen `clock.integration_dt_s` (the integration step)",
             ));
         }
         multiple_of("clock.output_dt_s", c.output_dt_s, c.integration_dt_s)?;
