@@ -347,7 +347,8 @@ fn refreshed_forecasts_reach_the_planner_at_the_next_surfacing() {
     );
     for ((t_s, f), issue) in delivered.iter().zip(&ep.forecasts()[1..]) {
         assert_eq!(f.issued_s, issue.issued_s);
-        assert_eq!(&f.currents, issue.currents.spec());
+        // The issue's currents as planners receive them: its generators' parameters withheld.
+        assert_eq!(f.currents, issue.currents.spec().for_planners());
         let first_after = keep.1.iter().find(|s| s.fix.t_s >= issue.issued_s).unwrap();
         assert_eq!(
             *t_s, first_after.fix.t_s,
@@ -364,8 +365,8 @@ fn refreshed_forecasts_reach_the_planner_at_the_next_surfacing() {
     };
     let m = ep.mission().clone();
     assert_eq!(
-        &sealed_view(&ep, &m).unwrap().currents,
-        ep.forecasts()[0].currents.spec()
+        sealed_view(&ep, &m).unwrap().currents,
+        ep.forecasts()[0].currents.spec().for_planners()
     );
     assert_ne!(view(&ep), view(&with(6)));
     assert_ne!(view(&ep), view(&truth));

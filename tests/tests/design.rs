@@ -484,9 +484,9 @@ fn a_forecast_in_the_spec_is_what_planners_see() {
     let m = episode.mission().clone();
     let view = glider_core::pipeline::run::sealed_view(&episode, &m).unwrap();
     assert_eq!(
-        &view.currents,
-        episode.forecasts()[0].currents.spec(),
-        "the view holds the forecast"
+        view.currents,
+        episode.forecasts()[0].currents.spec().for_planners(),
+        "the view holds the forecast (its generators' parameters withheld)"
     );
     // Current A* keeps the straight line in the frozen CSF (its current is weak), so the
     // same plan flies the same track: the glider flies the truth.
