@@ -80,7 +80,7 @@ pub struct BenchArgs {
     #[arg(long = "planner")]
     planners: Vec<String>,
     /// Seconds an outside planner may take to answer one call.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = choices::planner_timeout())]
     planner_timeout: f64,
     /// Threads for the built-in planners' missions (0: every core); the files are the same
     /// at any count.
@@ -129,9 +129,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         bail!("--forecast-error must be between 0 and 10 (1 is the documented forecast)");
     }
     let loaded = preset.load(&episode_ids, seeds, args.forecast_error)?;
-    if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
-        bail!("--planner-timeout must be a positive number of seconds");
-    }
     let mut outside = OutsidePlanners::parse(
         &args.planners,
         Duration::from_secs_f64(args.planner_timeout),

@@ -49,7 +49,7 @@ pub struct RunArgs {
     #[arg(long, conflicts_with_all = ["plan", "planner"])]
     planner_cmd: Option<String>,
     /// Seconds an outside planner may take to answer one call.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = choices::planner_timeout())]
     planner_timeout: f64,
     /// Fly a run written by `run` again, its plan and every answer its closed-loop planner
     /// gave at surfacings, without the planner: the same fingerprint.
@@ -194,9 +194,6 @@ fn fly_outside(
     args: &RunArgs,
     options: RunOptions,
 ) -> Result<MissionResult> {
-    if !(args.planner_timeout.is_finite() && args.planner_timeout > 0.0) {
-        anyhow::bail!("--planner-timeout must be a positive number of seconds");
-    }
     let view = sealed_view(episode, &mission)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let view_path = args.out.join(planner_view::VIEW_FILE);

@@ -19,6 +19,8 @@ use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::Duration;
 
+use anyhow::Context as _;
+
 use glider_core::foundation::canonical::sha256_hex;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::Case;
@@ -211,10 +213,14 @@ impl OutsidePlanner {
             p.provenance.params["code"] = code.clone();
         }
         let planner_ref = plan.planner_ref();
+        let whose = format!(
+            "flying the plan of outside planner `{}` {}",
+            self.hello.name, self.hello.version
+        );
         if !self.closed_loop() {
-            return Ok(run_plan(episode, mission, plan, planner_ref, options)?);
+            return run_plan(episode, mission, plan, planner_ref, options).context(whose);
         }
-        match run_closed_loop(episode, mission, plan, planner_ref, options, self)? {
+        match run_closed_loop(episode, mission, plan, planner_ref, options, self).context(whose)? {
             ClosedLoop::Done(r) => Ok(*r),
             ClosedLoop::Waiting(s) => anyhow::bail!("no answer at the surfacing at t = {} s", s.fix.t_s),
         }

@@ -556,7 +556,35 @@ fn a_misbehaving_outside_planner_gets_a_typed_error_naming_the_call() {
         ),
         &[],
     );
-    assert!(e.contains("waypoint 1") && e.contains("land"), "{e}");
+    assert!(
+        e.contains("flying the plan of outside planner `t` 1")
+            && e.contains("plan for glider `g1`, waypoint 1 at (-87.60000, 30.46000) is on land")
+            && !e.contains("plan: plan"),
+        "{e}"
+    );
+    let e = run(
+        "python3 -c 'import sys, json\nfor line in sys.stdin:\n    print(json.dumps({\"type\": \"hello\", \"name\": \"t\", \"version\": \"1\", \"capabilities\": [\"plan\", \"surface\"]}), flush=True)'",
+        &[],
+    );
+    assert!(e.contains("`capabilities[1]` is `surface`"), "{e}");
+    // A timeout that is not a positive number of seconds is a usage error, however it is wrong.
+    for t in ["-1", "0", "abc", "1e300"] {
+        let o = glider_range(&[
+            "run",
+            "--planner-cmd",
+            "true",
+            "--planner-timeout",
+            t,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{t}");
+        assert!(
+            stderr(&o).contains("must be a positive number of seconds"),
+            "{t}: {}",
+            stderr(&o)
+        );
+    }
     let e = run("sleep 5", &["--planner-timeout", "0.5"]);
     assert!(e.contains("did not answer `hello` within 0.5 s"), "{e}");
     let e = run("exit 3", &[]);

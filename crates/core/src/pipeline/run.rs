@@ -48,8 +48,8 @@ pub enum ExperimentError {
     /// The planner failed.
     #[error(transparent)]
     Planner(#[from] PlannerError),
-    /// The plan is invalid.
-    #[error("plan: {0}")]
+    /// The plan is invalid (its message already names the plan's glider).
+    #[error("{0}")]
     Plan(PlanError),
     /// The engine refused its inputs.
     #[error("engine: {0}")]

@@ -30,6 +30,8 @@ use crate::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
 pub const PROTOCOL: &str = "glider-range-planner/1";
 /// Waypoints are rounded to this many degrees (about 1 cm).
 pub const WAYPOINT_RESOLUTION_DEG: f64 = 1e-7;
+/// The capabilities a `hello` may list: `plan` (every planner) and `surfacing` (closed loop).
+pub const CAPABILITIES: [&str; 2] = ["plan", "surfacing"];
 /// Largest answer accepted (bytes).
 pub const MAX_MESSAGE_BYTES: usize = 64 << 20;
 /// Most waypoints accepted per glider.
@@ -149,7 +151,8 @@ fn field(call: &'static str, field: impl Into<String>, reason: impl Into<String>
     }
 }
 
-/// Reads a `hello` answer.
+/// Reads a `hello` answer: a name and version of 1 to 200 characters, and capabilities
+/// among [`CAPABILITIES`] (none listed means `plan`).
 pub fn parse_hello(line: &str) -> Result<PlannerHello, ProtocolError> {
     let h: PlannerHello = parse("hello", line)?;
     if h.kind != "hello" {
@@ -159,6 +162,19 @@ pub fn parse_hello(line: &str) -> Result<PlannerHello, ProtocolError> {
         if value.trim().is_empty() || value.len() > 200 {
             return Err(field("hello", name, "must be 1 to 200 characters"));
         }
+    }
+    // A misspelt `surfacing` would otherwise fly a closed-loop planner open loop, unasked.
+    if let Some((i, c)) = h
+        .capabilities
+        .iter()
+        .enumerate()
+        .find(|(_, c)| !CAPABILITIES.contains(&c.as_str()))
+    {
+        return Err(field(
+            "hello",
+            format!("capabilities[{i}]"),
+            format!("is `{c}`; the protocol knows `plan` and `surfacing` (asked at every surfacing: closed loop)"),
+        ));
     }
     Ok(h)
 }
@@ -381,5 +397,13 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("`name` must be 1 to 200 characters"), "{e}");
+        let e = parse_hello(r#"{"type":"hello","name":"a","version":"1","capabilities":["plan","surface"]}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`capabilities[1]` is `surface`; the protocol knows"), "{e}");
+        let both = r#"{"type":"hello","name":"a","version":"1","capabilities":["surfacing","plan"]}"#;
+        assert_eq!(parse_hello(both).unwrap().capabilities, ["surfacing", "plan"]);
+        let none = parse_hello(r#"{"type":"hello","name":"a","version":"1"}"#).unwrap();
+        assert!(none.capabilities.is_empty(), "an open-loop planner may list none");
     }
 }

@@ -271,6 +271,27 @@ fn non_negative(field: impl Into<String>, value: f64) -> Result<(), MissionError
     }
 }
 
+/// Ceilings that catch a slipped decimal point (4.2 m/s for 0.42) before it flies: each is
+/// well beyond any glider, so no real vehicle is refused.
+pub mod ceilings {
+    /// Through-water speed (m/s): buoyancy gliders fly 0.2–0.5 m/s, thruster-assisted about 1.
+    pub const SPEED_MPS: f64 = 2.0;
+    /// Vertical speed (m/s): gliders dive and climb at 0.1–0.3 m/s.
+    pub const VERTICAL_SPEED_MPS: f64 = 2.0;
+    /// Heading change rate (°/s): gliders turn at a few degrees a second.
+    pub const TURN_RATE_DEG_S: f64 = 90.0;
+    /// Dive depth (m): the deepest ocean.
+    pub const DEPTH_M: f64 = 11_000.0;
+}
+
+fn at_most(field: impl Into<String>, value: f64, max: f64, reason: &'static str) -> Result<(), MissionError> {
+    if value <= max {
+        Ok(())
+    } else {
+        Err(bad(field, value, reason))
+    }
+}
+
 fn multiple_of(field: &str, value: f64, dt_s: f64) -> Result<(), MissionError> {
     let k = (value / dt_s).round();
     if k >= 1.0 && (k * dt_s - value).abs() <= 1e-9 * value.abs().max(1.0) {
@@ -385,12 +406,36 @@ impl MissionSpec {
             positive(f("vehicle.speed_mps"), g.vehicle.speed_mps)?;
             positive(f("vehicle.max_turn_rate_deg_s"), g.vehicle.max_turn_rate_deg_s)?;
             positive(f("vehicle.max_vertical_speed_mps"), g.vehicle.max_vertical_speed_mps)?;
+            at_most(
+                f("vehicle.speed_mps"),
+                g.vehicle.speed_mps,
+                ceilings::SPEED_MPS,
+                "is over 2 m/s, faster than any glider flies (0.2–0.5 m/s through the water; about 1 with a thruster)",
+            )?;
+            at_most(
+                f("vehicle.max_vertical_speed_mps"),
+                g.vehicle.max_vertical_speed_mps,
+                ceilings::VERTICAL_SPEED_MPS,
+                "is over 2 m/s, faster than any glider dives or climbs (0.1–0.3 m/s)",
+            )?;
+            at_most(
+                f("vehicle.max_turn_rate_deg_s"),
+                g.vehicle.max_turn_rate_deg_s,
+                ceilings::TURN_RATE_DEG_S,
+                "is over 90 °/s; gliders turn at a few degrees a second",
+            )?;
             if let Some(fv) = &g.vehicle.flight {
                 fv.check(g.dive.target_depth_m)
                     .map_err(|(field, value, reason)| bad(f(&format!("vehicle.flight.{field}")), value, reason))?;
             }
             let d = &g.dive;
             positive(f("dive.target_depth_m"), d.target_depth_m)?;
+            at_most(
+                f("dive.target_depth_m"),
+                d.target_depth_m,
+                ceilings::DEPTH_M,
+                "is deeper than the deepest ocean (11,000 m)",
+            )?;
             non_negative(f("dive.min_altitude_m"), d.min_altitude_m)?;
             non_negative(f("dive.surface_interval_s"), d.surface_interval_s)?;
             non_negative(f("dive.surface_duration_s"), d.surface_duration_s)?;
@@ -517,6 +562,22 @@ mod tests {
         let mut m = base.clone();
         m.fleet[0].vehicle.speed_mps = -0.4;
         assert!(m.validate().unwrap_err().to_string().contains("speed_mps"));
+        // A slipped decimal point is caught; the fastest real gliders are not.
+        let mut m = base.clone();
+        m.fleet[0].vehicle.speed_mps = 4.2;
+        let e = m.validate().unwrap_err().to_string();
+        assert!(e.contains("fleet[0].vehicle.speed_mps` = 4.2: is over 2 m/s"), "{e}");
+        m.fleet[0].vehicle.speed_mps = 1.0;
+        m.validate().unwrap();
+        let mut m = base.clone();
+        m.fleet[0].vehicle.max_turn_rate_deg_s = 180.0;
+        assert!(m.validate().unwrap_err().to_string().contains("max_turn_rate_deg_s"));
+        let mut m = base.clone();
+        m.fleet[0].dive.target_depth_m = 12_000.0;
+        assert!(m.validate().unwrap_err().to_string().contains("deepest ocean"));
+        let mut m = base.clone();
+        m.fleet[0].vehicle.max_vertical_speed_mps = 3.0;
+        assert!(m.validate().unwrap_err().to_string().contains("max_vertical_speed_mps"));
         let mut m = base.clone();
         m.fleet.clear();
         assert_eq!(m.validate().unwrap_err(), MissionError::EmptyFleet);
