@@ -35,6 +35,11 @@ pub enum MissionError {
     /// The fleet has no gliders.
     #[error("mission field `fleet` is empty: a mission needs at least one glider")]
     EmptyFleet,
+    /// More gliders than [`ceilings::FLEET`].
+    #[error(
+        "mission field `fleet` has {0} gliders, more than 100: beyond any coordinated deployment, and each costs the evaluator megabytes"
+    )]
+    FleetTooLarge(usize),
     /// Two gliders share an id.
     #[error("mission field `fleet`: glider id `{0}` is used twice")]
     DuplicateGlider(String),
@@ -271,8 +276,8 @@ fn non_negative(field: impl Into<String>, value: f64) -> Result<(), MissionError
     }
 }
 
-/// Ceilings that catch a slipped decimal point (4.2 m/s for 0.42) before it flies: each is
-/// well beyond any glider, so no real vehicle is refused.
+/// Ceilings that catch a slipped decimal point (4.2 m/s for 0.42) or a run too large to hold
+/// before it flies: each is well beyond any glider or deployment, so no real one is refused.
 pub mod ceilings {
     /// Through-water speed (m/s): buoyancy gliders fly 0.2–0.5 m/s, thruster-assisted about 1.
     pub const SPEED_MPS: f64 = 2.0;
@@ -282,6 +287,15 @@ pub mod ceilings {
     pub const TURN_RATE_DEG_S: f64 = 90.0;
     /// Dive depth (m): the deepest ocean.
     pub const DEPTH_M: f64 = 11_000.0;
+    /// Horizon (s): two years, twice a long glider deployment.
+    pub const HORIZON_S: f64 = 2.0 * 365.25 * 86_400.0;
+    /// Gliders in one fleet.
+    pub const FLEET: usize = 100;
+    /// Integration steps, summed over the fleet (time, not memory).
+    pub const STEPS: f64 = 5e7;
+    /// Reported states, and observations, summed over the fleet: a few hundred bytes each
+    /// while a run is held, so a browser tab stays well within its memory.
+    pub const REPORTED: f64 = 1e6;
 }
 
 fn at_most(field: impl Into<String>, value: f64, max: f64, reason: &'static str) -> Result<(), MissionError> {
@@ -373,11 +387,22 @@ impl MissionSpec {
         positive("clock.horizon_s", c.horizon_s)?;
         positive("clock.integration_dt_s", c.integration_dt_s)?;
         positive("clock.output_dt_s", c.output_dt_s)?;
-        if c.horizon_s / c.integration_dt_s > 50_000_000.0 {
+        at_most(
+            "clock.horizon_s",
+            c.horizon_s,
+            ceilings::HORIZON_S,
+            "is over two years; no glider's batteries last so long (a Slocum on lithium primaries flies about one)",
+        )?;
+        if self.fleet.len() > ceilings::FLEET {
+            return Err(MissionError::FleetTooLarge(self.fleet.len()));
+        }
+        // What a run holds in memory grows with these products, in the page's worker too.
+        let gliders = self.fleet.len().max(1) as f64;
+        if gliders * c.horizon_s / c.integration_dt_s > ceilings::STEPS {
             return Err(bad(
                 "clock.horizon_s",
                 c.horizon_s,
-                "needs more than 5e7 integration steps: shorten the horizon or lengthen `clock.integration_dt_s` (the integration step)",
+                "needs more than 5e7 integration steps over the fleet: shorten the horizon or lengthen `clock.integration_dt_s` (the integration step)",
             ));
         }
         multiple_of("clock.output_dt_s", c.output_dt_s, c.integration_dt_s)?;
@@ -386,6 +411,20 @@ impl MissionSpec {
             self.observation.interval_s,
             c.integration_dt_s,
         )?;
+        if gliders * c.horizon_s / c.output_dt_s > ceilings::REPORTED {
+            return Err(bad(
+                "clock.output_dt_s",
+                c.output_dt_s,
+                "reports more than 10^6 states over the fleet and horizon: lengthen it (the spacing of trajectory.csv) or shorten the horizon",
+            ));
+        }
+        if gliders * c.horizon_s / self.observation.interval_s > ceilings::REPORTED {
+            return Err(bad(
+                "observation.interval_s",
+                self.observation.interval_s,
+                "takes more than 10^6 observations over the fleet and horizon: lengthen it or shorten the horizon",
+            ));
+        }
         positive("waypoints.acceptance_radius_m", self.waypoints.acceptance_radius_m)?;
         non_negative("waypoints.dwell_s", self.waypoints.dwell_s)?;
         non_negative("observation.min_depth_m", self.observation.min_depth_m)?;
@@ -581,6 +620,39 @@ mod tests {
         let mut m = base.clone();
         m.fleet.clear();
         assert_eq!(m.validate().unwrap_err(), MissionError::EmptyFleet);
+        // A run too large to hold is refused before it flies, naming the field to change.
+        let mut m = base.clone();
+        m.fleet = (0..101)
+            .map(|k| GliderSpec {
+                id: format!("g{k}"),
+                ..base.fleet[0].clone()
+            })
+            .collect();
+        assert_eq!(m.validate().unwrap_err(), MissionError::FleetTooLarge(101));
+        m.fleet.truncate(100);
+        m.validate().unwrap();
+        let mut m = base.clone();
+        m.clock.horizon_s = 3.0 * 365.25 * 86_400.0;
+        assert!(m.validate().unwrap_err().to_string().contains("is over two years"));
+        // A year of one glider at a 30 s output step is 1.05e6 states: over, at 60 s under.
+        let mut m = base.clone();
+        m.clock.horizon_s = 365.25 * 86_400.0;
+        m.clock.output_dt_s = 30.0;
+        assert!(
+            m.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("`clock.output_dt_s` = 30: reports more than 10^6 states")
+        );
+        m.clock.output_dt_s = 60.0;
+        m.validate().unwrap();
+        m.observation.interval_s = 30.0;
+        assert!(
+            m.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("`observation.interval_s` = 30: takes more than 10^6 observations")
+        );
         let mut m = base.clone();
         m.fleet[0].deployment.lat_deg = f64::NAN;
         assert!(m.validate().unwrap_err().to_string().contains("fleet[0].deployment"));
