@@ -275,3 +275,19 @@ fn a_classic_header_claiming_more_data_than_the_file_holds_is_truncated() {
         "{e}"
     );
 }
+
+/// A file of no known format says what it holds (its first bytes, or that it is empty) and
+/// which formats would have been read.
+#[test]
+fn an_unknown_or_empty_file_is_named_for_what_it_is() {
+    let inspect = |bytes: &[u8]| {
+        glider_formats::inspect::inspect_bytes("x.bin", bytes.to_vec(), Default::default())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = inspect(b"");
+    assert!(e.starts_with("x.bin: unknown format (the file is empty)"), "{e}");
+    let e = inspect(b"hello, glider");
+    assert!(e.contains("(first bytes 68656c6c6f2c20676c69)"), "{e}");
+    assert!(e.contains("GeoTIFF or a Slocum binary"), "{e}");
+}

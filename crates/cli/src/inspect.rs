@@ -30,6 +30,14 @@ pub struct InspectArgs {
 /// `glider-range inspect`.
 pub fn inspect(args: &InspectArgs) -> Result<()> {
     let file = &args.file;
+    // A device or a FIFO reports no length (it would read as empty) or never ends.
+    let meta = std::fs::metadata(file).with_context(|| format!("reading {}", file.display()))?;
+    if !meta.is_file() {
+        anyhow::bail!(
+            "{} is not a regular file (a directory, device or pipe): inspect reads files",
+            file.display()
+        );
+    }
     let mut head = Vec::with_capacity(HEAD_BYTES);
     std::fs::File::open(file)
         .and_then(|f| f.take(HEAD_BYTES as u64).read_to_end(&mut head))

@@ -75,11 +75,14 @@ pub enum FormatError {
     #[error("{0}")]
     Io(String),
     /// The bytes are no format this crate reads.
-    #[error("{file}: unknown format (first bytes {magic}); expected NetCDF, HDF5 or GeoTIFF")]
+    #[error(
+        "{file}: unknown format ({}); expected NetCDF (classic, or NetCDF-4/HDF5), GeoTIFF or a Slocum binary (.sbd, .tbd, .dbd, .ebd)",
+        if magic.is_empty() { "the file is empty".to_owned() } else { format!("first bytes {magic}") }
+    )]
     UnknownFormat {
         /// File name.
         file: String,
-        /// The first bytes, in hex.
+        /// The first bytes, in hex (empty for an empty file).
         magic: String,
     },
     /// A plan file is malformed.
