@@ -11,6 +11,8 @@
 // each on the spec the previous one left, so two quick edits cannot both start from the
 // same old spec.
 
+import { inFormWords } from "./fieldwords.js";
+
 /** @typedef {import("./types.js").Spec} Spec */
 /** @typedef {import("./types.js").Session} Session */
 /** @typedef {import("./types.js").Change} Change */
@@ -100,7 +102,7 @@ export function createStore({ client, files = client, save = async () => {} }) {
     } catch (e) {
       // The forms go back to the kept spec, so no refused value stays on screen.
       changed("refused");
-      return { ok: false, message: `Not applied: ${e instanceof Error ? e.message : String(e)}. The previous ${what} is kept.` };
+      return { ok: false, message: `Not applied: ${inFormWords(e instanceof Error ? e.message : String(e))}. The previous ${what} is kept.` };
     } finally {
       progress(null);
     }

@@ -192,8 +192,10 @@ function bindRoutes(store, map, pool) {
       keptNote = " Your hand-drawn route is kept below, under Routes kept for comparison.";
     }
     const ok = await commitIn(store, (s) => { s.route = { source: "planner", planner, seed }; }, "routes-error", "route");
-    const n = st.plan?.plan.plans[0]?.waypoints.length ?? 0;
-    const straight = ok && planner !== "direct" && n === 2
+    const wps = st.plan?.plan.plans[0]?.waypoints ?? [], n = wps.length, g = st.session?.spec.mission.fleet[0];
+    const at = (/** @type {{lon_deg: number, lat_deg: number} | undefined} */ w, /** @type {{lon_deg: number, lat_deg: number}} */ p) =>
+      !!w && Math.abs(w.lon_deg - p.lon_deg) < 1e-6 && Math.abs(w.lat_deg - p.lat_deg) < 1e-6;
+    const straight = ok && planner !== "direct" && n === 2 && !!g && at(wps[0], g.deployment) && at(wps[1], g.recovery)
       ? ` \`${planner}\` returned the straight deployment–recovery line: under its cost no detour it can find is better here.` : "";
     if (ok) say("routes-info", `Planned with ${planner}, seed ${seed}: ${n} waypoints.${straight}${keptNote}`);
   });

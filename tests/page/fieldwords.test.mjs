@@ -1,0 +1,31 @@
+// A mission refusal in the Mission form's words: the form's label and unit first, the spec's
+// path and value after; other messages untouched; every label is the form's own.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { FORM_LABELS, inFormWords } from "../../web/app/fieldwords.js";
+
+test("a horizon in seconds is shown in the form's hours, the spec's path kept", () => {
+  assert.equal(
+    inFormWords("preflight: mission field `clock.horizon_s` = -36000: must be a positive, finite number"),
+    "preflight: Horizon (h) = -10: must be a positive, finite number (mission field `clock.horizon_s` = -36000)");
+});
+
+test("a fleet member after the first is named, and a reason with a semicolon is kept whole", () => {
+  const text = "mission field `fleet[2].vehicle.speed_mps` = 4.2: is over 2 m/s, faster than any glider flies (0.2–0.5 m/s through the water; about 1 with a thruster)";
+  assert.equal(inFormWords(text),
+    "Speed through water (m/s) of glider 3 = 4.2: is over 2 m/s, faster than any glider flies (0.2–0.5 m/s through the water; about 1 with a thruster) (mission field `fleet[2].vehicle.speed_mps` = 4.2)");
+  assert.match(inFormWords("mission field `fleet[0].dive.surface_interval_s` = 7200: x"), /^Surface every \(h\) = 2: x/);
+});
+
+test("fields the form does not show, and other refusals, are unchanged", () => {
+  for (const text of ["mission field `fleet[0].dive.dive_rate_mps` = 0.5: exceeds vehicle.max_vertical_speed_mps",
+    "mission field `fleet` has 101 gliders, more than 100", "plan for glider `g1`, waypoint 1 at (-87.60000, 30.46000) is on land"]) {
+    assert.equal(inFormWords(text), text);
+  }
+});
+
+test("every label is one the Mission form shows", () => {
+  const html = readFileSync(new URL("../../web/index.html", import.meta.url), "utf8");
+  for (const label of FORM_LABELS) assert.ok(html.includes(`${label}`), label);
+});
