@@ -115,13 +115,35 @@ function showCompare(/** @type {import("./types.js").Comparison} */ c) {
     <tr><td>fingerprint</td><td><code>${esc(c.a.fingerprint.slice(0, 15))}…</code></td><td><code>${esc(c.b.fingerprint.slice(0, 15))}…</code></td><td></td></tr></tbody>`;
 }
 
-/** Why the run ended when it did: on recovery (before the horizon), or at the horizon. */
-function howItEnded(/** @type {import("./types.js").RunRecord} */ r, /** @type {import("./types.js").Spec} */ spec) {
+/** What ended a glider's run, by its final status (the engine's `VehicleStatus`). */
+const ENDED = /** @type {Record<string, string>} */ ({
+  grounded: "hit the seabed",
+  on_land: "ran onto land",
+  in_no_go: "entered a no-go zone",
+  out_of_domain: "left the mission grid or the currents' coverage",
+  stranded: "was stranded at the surface in water too shallow to dive",
+});
+
+/**
+ * Why the run ended when it did: on recovery (before the horizon), or, for each glider
+ * not recovered, what stopped it and when (result.json's run summaries).
+ */
+function howItEnded(/** @type {import("./types.js").RunRecord} */ r, /** @type {import("./types.js").Spec} */ spec, /** @type {string | undefined} */ resultJson) {
   const horizon = spec.mission.clock.horizon_s / 3600, m = r.metrics;
   if (m.recovered) {
     return `It ended at ${m.duration_h.toFixed(1)} h because the glider reached its recovery point, ${(horizon - m.duration_h).toFixed(1)} h before the ${horizon.toFixed(0)} h horizon (the horizon is the latest a mission may end).`;
   }
-  return `It ran until ${m.duration_h.toFixed(1)} h of the ${horizon.toFixed(0)} h horizon without being recovered: see Validate for why.`;
+  /** @type {{glider_id: string, summary: {status: string, recovered: boolean, completed: boolean, end_time_s: number}}[]} */
+  const runs = resultJson ? JSON.parse(resultJson).runs ?? [] : [];
+  const why = runs.filter((g) => !g.summary.recovered).map((g) => {
+    const s = g.summary, at = (s.end_time_s / 3600).toFixed(1);
+    const what = ENDED[s.status] ? `${ENDED[s.status]} at ${at} h, which ends a run (a hard violation)`
+      : s.completed ? "had reached every waypoint but not yet its recovery point when the horizon came"
+      : "was still on its way through its waypoints when the horizon came";
+    return `Glider ${g.glider_id} ${what}.`;
+  });
+  return [`It ran until ${m.duration_h.toFixed(1)} h of the ${horizon.toFixed(0)} h horizon without being recovered.`, ...why,
+    "Validate has the violations and the time in shallow water."].join(" ");
 }
 
 /** Runs the current experiment: its artifacts go into the store, its record into the session. */
@@ -142,7 +164,7 @@ async function run(/** @type {Store} */ store) {
     store.set({ result: value, bundleSha, track: parseCsv(value.files["track.csv"]), observations: parseCsv(value.files["observations.csv"]) }, "run");
     store.changed("session");
     await store.save();
-    say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms. ${howItEnded(r, spec)}`);
+    say("run-status", `Mission simulated, observed and scored in ${value.elapsedMs.toFixed(1)} ms. ${howItEnded(r, spec, value.files["result.json"])}`);
     await archiveRun(value, r.label, bundleSha);
   } catch (e) {
     const cancelled = e instanceof Error && "cancelled" in e;
