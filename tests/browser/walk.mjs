@@ -481,7 +481,19 @@ try {
   const horizon = await errorIn(page, "mission-error");
   check(horizon.includes("lower bound") && (await digest(page)) === base, `a 12 h horizon is refused with the lower bound: ${horizon}`);
   check(await page.inputValue("#m-horizon") === "60", `the refused horizon is reverted in its field to the kept 60 h (${await page.inputValue("#m-horizon")})`);
+  await page.evaluate(() => { document.getElementById("mission-error").textContent = ""; });
+  await page.fill("#m-horizon", "-10");
+  await page.click("#mission-apply");
+  const negative = await errorIn(page, "mission-error");
+  check(negative.includes("Horizon (h) = -10: must be a positive") && negative.includes("`clock.horizon_s` = -36000"), `a negative horizon is refused in the form's words and hours: ${negative}`);
   await page.fill("#m-horizon", "60");
+  await page.evaluate(() => { document.getElementById("mission-error").textContent = ""; });
+  await page.fill("#m-speed", "4.2");
+  await page.click("#mission-apply");
+  const fast = await errorIn(page, "mission-error");
+  check(fast.includes("Speed through water (m/s) = 4.2: is over 2 m/s") && (await digest(page)) === base, `a slipped decimal point in the speed is refused: ${fast}`);
+  await shot(page, "6-mission-refused");
+  await page.fill("#m-speed", "0.42");
   check((await text(page, "#preflight")).includes("74.076 km"), `preflight shows the separation and lower bound: ${await text(page, "#preflight")}`);
   await shot(page, "6-mission");
 
