@@ -88,7 +88,8 @@ try {
   await page.fill("#nogo-vertices", "-87.50 29.55; -87.38 29.55; -87.38 29.70; -87.50 29.70");
   await page.click("#nogo-add");
   await until(page, () => document.getElementById("bathymetry-error").textContent.includes("firing range"));
-  check((await digest(page)) === base, `a no-go zone across the route is refused, naming it: ${await text(page, "#bathymetry-error")}`);
+  check((await digest(page)) === base && (await text(page, "#bathymetry-error")).includes("`direct` draws its legs straight: on Routes, choose a planner that goes around"),
+    `a no-go zone across the route is refused, naming it and what to do: ${await text(page, "#bathymetry-error")}`);
   await page.fill("#nogo-vertices", "-88.00 30.00; -87.90 30.00; -87.90 30.10");
   await page.click("#nogo-add");
   await until(page, () => document.getElementById("nogo-list").children.length === 1);
@@ -494,6 +495,15 @@ try {
   check(fast.includes("Speed through water (m/s) = 4.2: is over 2 m/s") && (await digest(page)) === base, `a slipped decimal point in the speed is refused: ${fast}`);
   await shot(page, "6-mission-refused");
   await page.fill("#m-speed", "0.42");
+  // A horizon past the episode's 60 h of currents and science is flown, and said to be.
+  await page.fill("#m-horizon", "80");
+  await page.click("#mission-apply");
+  await until(page, () => document.getElementById("preflight").textContent.includes("80 h horizon runs past"));
+  check((await text(page, "#preflight")).includes("the currents end at 60.0 h (past it: held at their last values)"), `a horizon past the data says so: ${await text(page, "#preflight")}`);
+  await page.fill("#m-horizon", "60");
+  await page.click("#mission-apply");
+  await until(page, () => !document.getElementById("preflight").textContent.includes("runs past"));
+  check((await digest(page)) === base, "back at 60 h, the experiment is the one it was");
   check((await text(page, "#preflight")).includes("74.076 km"), `preflight shows the separation and lower bound: ${await text(page, "#preflight")}`);
   await shot(page, "6-mission");
 

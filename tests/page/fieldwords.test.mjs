@@ -3,7 +3,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { FORM_LABELS, inFormWords } from "../../web/app/fieldwords.js";
+import { FORM_LABELS, inFormWords, routeHint } from "../../web/app/fieldwords.js";
 
 test("a horizon in seconds is shown in the form's hours, the spec's path kept", () => {
   assert.equal(
@@ -28,4 +28,13 @@ test("fields the form does not show, and other refusals, are unchanged", () => {
 test("every label is one the Mission form shows", () => {
   const html = readFileSync(new URL("../../web/index.html", import.meta.url), "utf8");
   for (const label of FORM_LABELS) assert.ok(html.includes(`${label}`), label);
+});
+
+test("a plan refused for crossing a no-go zone says what to do, by where the route came from", () => {
+  const leg = "plan for glider `g1`: the leg from waypoint 1 to 2 crosses the no-go zone `exclusion zone` near (-87.36795, 29.74997)";
+  assert.match(routeHint(leg, { source: "planner", planner: "direct", seed: 1 }), /^ \(`direct` draws its legs straight: on Routes, choose a planner that goes around land and no-go zones, such as bathy-astar/);
+  const drawn = { source: /** @type {const} */ ("plan"), plan: { plans: [] } };
+  assert.match(routeHint("plan for glider `g1`, waypoint 2 at (-87.70000, 30.50000) is on land", drawn), /^ \(the route is fixed: /);
+  assert.equal(routeHint(leg, { source: "planner", planner: "bathy-astar", seed: 1 }), "", "an A* planner's route is replanned, not the reason");
+  assert.equal(routeHint("mission field `clock.horizon_s` = 0: must be positive", drawn), "");
 });

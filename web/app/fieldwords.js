@@ -1,8 +1,9 @@
-// Mission refusals in the Mission form's words. The core names a field by its spec path and
-// its value in the spec's units (`mission field \`clock.horizon_s\` = -36000: …`), which is
-// right for a spec file and the CLI but not for a student who typed -10 into "Horizon (h)";
-// this puts the form's label and units first and keeps the path after it. The labels are
-// the form's (web/index.html); tests/page/fieldwords.test.mjs checks each is on the page.
+// Refusals in the page's words. The core names a field by its spec path and its value in
+// the spec's units (`mission field \`clock.horizon_s\` = -36000: …`), which is right for a
+// spec file and the CLI but not for a student who typed -10 into "Horizon (h)": `inFormWords`
+// puts the form's label and units first and keeps the path after it. The labels are the
+// form's (web/index.html); tests/page/fieldwords.test.mjs checks each is on the page. And a
+// refused plan says what to do about it (`routeHint`).
 
 /** Spec path (its glider index as K) → the form's label, and the scale to the form's unit. */
 const FIELDS = /** @type {Record<string, {label: string, scale?: number}>} */ ({
@@ -39,6 +40,19 @@ export function inFormWords(text) {
   const who = k && k[1] !== "0" ? ` of glider ${Number(k[1]) + 1}` : "";
   const shown = f.scale ? +(v * f.scale).toPrecision(6) : v;
   return `${text.slice(0, m.index)}${f.label}${who} = ${shown}: ${reason} (mission field \`${path}\` = ${value})`;
+}
+
+/**
+ * What to do about a plan refused for crossing land or a no-go zone, given the route it came
+ * from: a straight or hand-drawn route cannot avoid the edit, an A* planner's can. Empty for
+ * any other refusal.
+ * @param {string} text  the refusal
+ * @param {import("./types.js").Spec["route"]} route  the route of the spec that was refused
+ */
+export function routeHint(text, route) {
+  if (!/plan for glider `[^`]*`(, waypoint \d+ at \([^)]*\) is (on land|in the no-go zone)|: the leg from .* crosses )/.test(text)) return "";
+  const fixed = route.source === "planner" ? (["direct", "transect"].includes(route.planner) ? `\`${route.planner}\` draws its legs straight` : "") : "the route is fixed";
+  return fixed ? ` (${fixed}: on Routes, choose a planner that goes around land and no-go zones, such as bathy-astar, or move the waypoints; then try again)` : "";
 }
 
 /** The labels, for the test that holds them to the page's form. */

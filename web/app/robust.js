@@ -86,7 +86,7 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
     }</tbody></table><p class="muted">Mean S_rec: each planner's mean skill over the oceans (1 − RMSE after its samples / RMSE of
       the prior: 1 is perfect, 0 no better than the prior, below 0 further from the truth than the prior alone), with its 95 % bootstrap interval. − ${esc(baseline)}: its mean difference from
       ${esc(baseline)} ocean by ocean (above 0: better than ${esc(baseline)}; an interval across 0 cannot tell them apart).
-      Wins: the fraction of oceans in which it beat ${esc(baseline)}. P(1st): the chance it has the highest mean, over
+      Wins: the fraction of oceans in which it beat ${esc(baseline)}, a tie counting half (so a planner that flies ${esc(baseline)}'s own route scores 0.50). P(1st): the chance it has the highest mean, over
       ${stats.resamples} bootstrap resamples of the oceans. Rank stability: how closely each ocean's order of the planners follows
       the order of their means (Kendall τ-b, 1 the same order, 0 none), on average ${skill.kendall_tau_mean == null ? "—" : skill.kendall_tau_mean.toFixed(3)}
       over ${skill.complete_seeds} oceans.</p>

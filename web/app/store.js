@@ -11,7 +11,7 @@
 // each on the spec the previous one left, so two quick edits cannot both start from the
 // same old spec.
 
-import { inFormWords } from "./fieldwords.js";
+import { inFormWords, routeHint } from "./fieldwords.js";
 
 /** @typedef {import("./types.js").Spec} Spec */
 /** @typedef {import("./types.js").Session} Session */
@@ -91,9 +91,11 @@ export function createStore({ client, files = client, save = async () => {} }) {
     let next;
     /** @type {[import("./types.js").Built, import("./types.js").PlanReply]} */
     let answers;
+    let tried = s.spec;
     try {
       const copy = structuredClone(s.spec);
       next = edit(copy) ?? copy;
+      tried = next;
       const text = JSON.stringify(next);
       const built = await client.request("build", { spec: text }, progress);
       // A spec whose route cannot be planned or flown (waypoint on land, infeasible
@@ -102,7 +104,8 @@ export function createStore({ client, files = client, save = async () => {} }) {
     } catch (e) {
       // The forms go back to the kept spec, so no refused value stays on screen.
       changed("refused");
-      return { ok: false, message: `Not applied: ${inFormWords(e instanceof Error ? e.message : String(e))}. The previous ${what} is kept.` };
+      const text = e instanceof Error ? e.message : String(e);
+      return { ok: false, message: `Not applied: ${inFormWords(text)}${routeHint(text, tried.route)}. The previous ${what} is kept.` };
     } finally {
       progress(null);
     }

@@ -126,7 +126,7 @@ function fill(/** @type {State} */ st) {
       const r = st.plan?.budget?.[k];
       const route = r ? ` The route as planned: ${r.route_km.toFixed(3)} km, ${r.still_water_h.toFixed(2)} h through still water, ${r.slack_h.toFixed(2)} h to spare.` : "";
       return `Preflight, glider ${k + 1} (${p.glider_id}): deployment to recovery is ${p.separation_km.toFixed(3)} km in a straight line, so with no current it needs at least ${p.lower_bound_h.toFixed(3)} h (the lower bound), leaving ${p.slack_h.toFixed(2)} h to spare in the ${(s.mission.clock.horizon_s / 3600).toFixed(0)} h horizon.${route}`;
-    }).join(" ")
+    }).join(" ") + beyondTheData(st)
     : `Preflight refuses this mission: ${st.built?.preflightError ?? "not built"}`);
   $("preflight").className = !pf || (st.plan?.budget ?? []).some((r) => r.slack_h < 0) ? "error" : "";
   const seg = st.built?.segments;
@@ -135,6 +135,18 @@ function fill(/** @type {State} */ st) {
     const cover = seg && inside < seg.cell.length ? ` They cover ${inside} of ${seg.cell.length} grid cells, shaded on the map; the rest is darkened.` : "";
     say("segments-info", seg ? `Segments: ${seg.names.join(", ")}${seg.targets.length ? `; targets ${seg.targets.map((t) => t.name).join(", ")}` : ""}.${cover}` : `Segments: ${st.built.segmentsError}`);
   }
+}
+
+/** A horizon longer than the gridded currents or the science fields reach, said in words. */
+function beyondTheData(/** @type {State} */ st) {
+  const b = st.built?.summary, horizon_h = (st.session?.spec.mission.clock.horizon_s ?? 0) / 3600;
+  if (!b) return "";
+  const last = (/** @type {number[]} */ t) => (t.length ? t[t.length - 1] / 3600 : Infinity);
+  const over = [
+    b.currents.mode === "gridded" && last(b.currents.times_s) < horizon_h ? `the currents end at ${last(b.currents.times_s).toFixed(1)} h (past it: ${b.currents.policy.time === "clamp" ? "held at their last values" : `policy ${b.currents.policy.time}`})` : "",
+    last(b.science.times_s) < horizon_h ? `the science fields end at ${last(b.science.times_s).toFixed(1)} h (past it, each field's out-of-support policy applies)` : "",
+  ].filter(Boolean);
+  return over.length ? ` Note: the ${horizon_h.toFixed(0)} h horizon runs past the episode's data: ${over.join("; ")}.` : "";
 }
 
 function bindSegments(/** @type {Store} */ store) {
