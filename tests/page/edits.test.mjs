@@ -80,8 +80,11 @@ test("a fleet of three: gliders 0.03° apart eastward, same recovery, ids g2 and
   assert.deepEqual(got.mission.fleet.map((g) => g.id), ["g1", "g2", "g3"]);
   assert.deepEqual(got.mission.fleet.map((g) => g.deployment.lon_deg), [-87.25, -87.25 + 0.03, -87.25 + 0.06]);
   assert.ok(got.mission.fleet.every((g) => g.deployment.lat_deg === 29.93 && g.recovery.lon_deg === -87.63 && g.recovery.lat_deg === 29.35));
-  assert.deepEqual(missionEdit(spec(), { ...formOf(CSF), fleet: 9 }, CORE).mission.fleet.length, 6, "at most six");
-  assert.deepEqual(missionEdit(spec(), { ...formOf(CSF), fleet: 0 }, CORE).mission.fleet.length, 1, "at least one");
+  // Anything but a whole number from 1 to 6 is refused in words, not rounded or clamped unseen.
+  for (const fleet of [9, 0, 1.5, NaN]) {
+    assert.throws(() => missionEdit(spec(), { ...formOf(CSF), fleet }, CORE), /Gliders in the fleet is .*: it must be a whole number from 1 to 6/, String(fleet));
+  }
+  assert.equal(missionEdit(spec(), { ...formOf(CSF), fleet: 6 }, CORE).mission.fleet.length, 6);
 });
 
 test("a hand-drawn plan for one glider gives way to the direct planner when the fleet grows", () => {

@@ -203,7 +203,7 @@ export function withRoute(/** @type {Spec} */ spec, /** @type {import("./types.j
  * @property {number} horizon_h
  * @property {number} output_dt_s
  * @property {number} integration_dt_s
- * @property {number} fleet  gliders, clamped to 1..6
+ * @property {number} fleet  gliders, a whole number from 1 to 6 (anything else is refused)
  * @property {GeoPoint} deployment
  * @property {GeoPoint} recovery
  * @property {number} recovery_radius_m
@@ -254,7 +254,10 @@ export function missionEdit(spec, v, { divePresets, slocumVehicle }) {
   first.dive = asPreset
     ? { ...p }
     : { ...first.dive, name: "custom", target_depth_m: v.target_depth_m, min_altitude_m: v.min_altitude_m, surface_interval_s: v.surface_interval_h * 3600 };
-  const n = Math.max(1, Math.min(6, Math.round(v.fleet) || 1));
+  if (!(Number.isInteger(v.fleet) && v.fleet >= 1 && v.fleet <= 6)) {
+    throw new Error(`Gliders in the fleet is ${v.fleet}: it must be a whole number from 1 to 6 here (a spec file may hold up to 100)`);
+  }
+  const n = v.fleet;
   m.fleet = Array.from({ length: n }, (_, k) => (k === 0 ? first : {
     ...structuredClone(first), id: `g${k + 1}`,
     deployment: { lon_deg: first.deployment.lon_deg + 0.03 * k, lat_deg: first.deployment.lat_deg },

@@ -80,7 +80,11 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
     const stats = await store.client.request("compareRows", { rows, family, baseline, ...BOOTSTRAP });
     const skill = stats.families[0]?.metrics.find((m) => m.metric === "skill");
     const failed = rows.filter((r) => r.error || r.values?.[4] == null);
-    say("robust-info", `Flew ${rows.length} missions (${n} oceans of ${family} × ${planners.length} planners) on ${workers} workers in ${(ms / 1000).toFixed(2)} s, ${(rows.length / (ms / 1000)).toFixed(1)} missions/s; ${failed.length} not recovered or not planned.`);
+    /** @type {Record<string, number>} */
+    const byPlanner = {};
+    for (const r of failed) byPlanner[r.planner] = (byPlanner[r.planner] ?? 0) + 1;
+    const which = failed.length ? ` (${Object.entries(byPlanner).map(([p, k]) => `${p} ${k}`).join(", ")}; a mission that was flown but not recovered keeps its skill and counts in n)` : "";
+    say("robust-info", `Flew ${rows.length} missions (${n} oceans of ${family} × ${planners.length} planners) on ${workers} workers in ${(ms / 1000).toFixed(2)} s, ${(rows.length / (ms / 1000)).toFixed(1)} missions/s; ${failed.length} not recovered or not planned${which}.`);
     $("robust-results").innerHTML = !skill ? "" : `<table id="robust-table"><thead><tr><th>planner</th><th>n</th><th>mean S_rec [95 %]</th><th>− ${esc(baseline)} [95 %]</th><th>wins</th><th>P(1st)</th></tr></thead><tbody>${
       skill.rows.map((r) => `<tr><td>${esc(r.planner)}</td><td>${r.n}</td><td>${ci(r.mean)}</td><td>${r.vs_baseline ? ci(r.vs_baseline.difference, 4, true) : "—"}</td><td>${r.vs_baseline ? r.vs_baseline.win_rate.toFixed(2) : "—"}</td><td>${r.p_first == null ? "—" : r.p_first.toFixed(3)}</td></tr>`).join("")
     }</tbody></table><p class="muted">Mean S_rec: each planner's mean skill over the oceans (1 − RMSE after its samples / RMSE of
