@@ -477,6 +477,8 @@ try {
 
   // 6 Mission: an infeasible horizon is refused with the reason.
   await page.click("#tab-mission");
+  check(await page.evaluate(() => !document.getElementById("map-colourbar").checkVisibility() && !document.getElementById("run-legend").checkVisibility()),
+    "off the Science and Validate tabs the slice's colour bar is not on screen, nor the empty run legend");
   await page.fill("#m-horizon", "12");
   await page.click("#mission-apply");
   const horizon = await errorIn(page, "mission-error");
