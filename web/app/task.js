@@ -97,15 +97,15 @@ function fillWaypoints(/** @type {State} */ st) {
  * the route cannot be flown in time without help from the currents.
  */
 function showBudget(/** @type {State} */ st) {
-  const b = st.plan?.budget ?? [], s = st.session?.spec;
+  const b = st.plan?.budget ?? [], s = st.session?.spec, crossing = st.plan?.crossing;
   if (!s) return;
   const horizon = s.mission.clock.horizon_s / 3600;
   say("route-budget", b.map((r, k) => {
     const speed = s.mission.fleet[k]?.vehicle.speed_mps ?? 0;
     const verdict = r.slack_h < 0 ? `${(-r.slack_h).toFixed(1)} h more than the ${horizon.toFixed(0)} h horizon: shorten it, or count on the currents` : `${r.slack_h.toFixed(1)} h to spare in the ${horizon.toFixed(0)} h horizon`;
     return `Route${b.length > 1 ? ` of ${r.glider_id}` : ""}: ${r.route_km.toFixed(1)} km, ${r.still_water_h.toFixed(1)} h through still water at ${speed} m/s; ${verdict}.`;
-  }).join(" "));
-  $("route-budget").className = b.some((r) => r.slack_h < 0) ? "error" : "";
+  }).join(" ") + (crossing ? ` Warning: ${crossing}. Plans that cross land or a no-go zone are not refused now (Simulate's check is off), so it will be flown there.` : ""));
+  $("route-budget").className = crossing || b.some((r) => r.slack_h < 0) ? "error" : "";
 }
 
 /** Puts the spec's segmentation, route, mission and preflight into tabs 4–6. */

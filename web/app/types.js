@@ -219,7 +219,10 @@
  * dwells, and the horizon's slack over that.
  * @typedef {{glider_id: string, route_km: number, still_water_h: number, slack_h: number}} RouteBudget
  */
-/** @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef, budget: RouteBudget[]}} PlanReply  `WebExperiment::plan` */
+/**
+ * @typedef {{sha256: string, plan: FleetPlan, planner: PlannerRef, budget: RouteBudget[], crossing?: string | null}} PlanReply
+ * `WebExperiment::plan`; `crossing` is the plan check's refusal, there only when the check is off and the plan crosses
+ */
 
 /**
  * @typedef {object} Metrics  `Metrics` (operational, dive and science flattened)

@@ -374,8 +374,10 @@ impl WebExperiment {
         to_canonical_json(&r).map_err(js)
     }
 
-    /// The route stage's plan, without running it: `{plan, planner, sha256, budget}` as
-    /// JSON, `budget` the route's own preflight per glider (`RouteBudget`).
+    /// The route stage's plan, without running it: `{plan, planner, sha256, budget,
+    /// crossing}` as JSON, `budget` the route's own preflight per glider (`RouteBudget`),
+    /// `crossing` where the plan meets land or a no-go zone (`PlanError`; only with the
+    /// spec's plan check off, which would otherwise have refused it), else null.
     pub fn plan(&self) -> Result<String, JsError> {
         let (plan, planner) = self.planned()?;
         let mission = &self.mission;
@@ -386,10 +388,15 @@ impl WebExperiment {
             .map(|(p, g)| p.budget(g.deployment, g.recovery, g.vehicle.speed_mps, mission.clock.horizon_s))
             .collect::<Result<Vec<_>, _>>()
             .map_err(js)?;
-        Ok(
-            json!({ "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner, "budget": budget })
-                .to_string(),
-        )
+        // With the plan check off a crossing is flown, not refused: the Routes tab says so.
+        let crossing = plan
+            .validate(mission, self.episode.bathymetry(), self.episode.masks())
+            .err()
+            .map(|e| e.to_string());
+        Ok(json!({
+            "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner, "budget": budget, "crossing": crossing,
+        })
+        .to_string())
     }
 
     fn planned(
