@@ -44,6 +44,13 @@ try {
   check(await page.locator("#robust-results svg").count() === 2, "with a forest plot and a skill-against-distance scatter");
   await page.locator("#robust-results").scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(out, "robust-compare.png"), fullPage: false });
+  // A reload keeps the comparison (it is saved with the session), choices and all.
+  await page.waitForTimeout(500);
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 90_000 });
+  const again = await page.$$eval("#robust-table tbody tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+  check(JSON.stringify(again) === JSON.stringify(want) && (await page.inputValue("#robust-seeds")) === "3" && (await page.textContent("#robust-info")) === info,
+    `after a reload the comparison is shown again, the same table and line (${again.length} rows, ${await page.inputValue("#robust-seeds")} oceans)`);
   const errors = consoleErrors([]);
   check(errors.length === 0, `no console errors: ${errors.join(" | ")}`);
 } finally {

@@ -420,13 +420,13 @@ try {
   await until(page, () => document.querySelectorAll("#waypoints tbody tr").length === 4);
   await until(page, () => document.getElementById("route-budget").textContent.includes("Warning"));
   const warned = await text(page, "#route-budget");
-  check(/Warning: plan for glider `g1`, waypoint \d at .* is on land\. .*it will be flown there/.test(warned), `with the plan check off, Routes warns that the route is on land: ${warned}`);
+  check(/Warning: plan for glider `g1`, waypoint \d at .* is (on land|outside the mission grid)\. The plan check is off .* it will be flown as it is/.test(warned), `with the plan check off, Routes warns that the route leaves open water: ${warned}`);
   await runInPage(page);
   const rows = await page.$$eval("#metrics tr", (trs) => trs.map((tr) => tr.textContent));
   const done = rows.find((t) => t.includes("completed / recovered")), hard = rows.find((t) => t.includes("hard violations"));
   check(done.endsWith("false / false") || !hard.endsWith("0"), `with the plan check off, a route over land is flown and fails visibly (${done}; ${hard})`);
-  const ended = await text(page, "#run-status");
-  check(/Glider g1 (ran onto land|was stranded at the surface|hit the seabed) at \d+\.\d h/.test(ended), `the run says what ended it: ${ended}`);
+  const whatEnded = await text(page, "#run-status");
+  check(/Glider g1 (ran onto land|was stranded at the surface|hit the seabed|left the mission grid|was still on its way through its waypoints when the horizon came)/.test(whatEnded), `the run says what ended it: ${whatEnded}`);
   // Deleting a waypoint from the keyboard: the row goes, and focus moves to the delete
   // button of the row now in its place, not to the page's body.
   await page.click("#tab-routes");

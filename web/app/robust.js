@@ -4,7 +4,7 @@
 // each planner's mean skill with its bootstrap interval, its difference paired by seed
 // against a baseline, its win rate and its chance of ranking first, drawn as a forest plot
 // and a skill-against-distance scatter. The numbers are the CLI's for the same oceans.
-import { $, button, esc, fillSelect, input, num, say, value } from "./dom.js";
+import { $, button, esc, field, fillSelect, input, num, say, value } from "./dom.js";
 import { runJobs } from "./protocol.js";
 
 /** @typedef {import("./store.js").Store} Store */
@@ -60,6 +60,28 @@ function scatter(/** @type {OceanRow[]} */ rows, /** @type {string[]} */ planner
     <text x="4" y="${sy(by) + 4}">${by.toFixed(3)}</text><text x="4" y="${sy(ay)}">${ay.toFixed(3)}</text></svg>`;
 }
 
+/** Shows a comparison: the line of what was flown, the table, its explanation and the plots. */
+function show(/** @type {import("./types.js").RobustKept} */ k) {
+  const { family, n, planners, baseline, workers, ms, rows, stats } = k;
+  const skill = stats.families[0]?.metrics.find((m) => m.metric === "skill");
+  const failed = rows.filter((r) => r.error || r.values?.[4] == null);
+  /** @type {Record<string, number>} */
+  const byPlanner = {};
+  for (const r of failed) byPlanner[r.planner] = (byPlanner[r.planner] ?? 0) + 1;
+  const which = failed.length ? ` (${Object.entries(byPlanner).map(([p, c]) => `${p} ${c}`).join(", ")}; a mission that was flown but not recovered keeps its skill and counts in n)` : "";
+  say("robust-info", `Flew ${rows.length} missions (${n} oceans of ${family} × ${planners.length} planners) on ${workers} workers in ${(ms / 1000).toFixed(2)} s, ${(rows.length / (ms / 1000)).toFixed(1)} missions/s; ${failed.length} not recovered or not planned${which}.`);
+  $("robust-results").innerHTML = !skill ? "" : `<table id="robust-table"><thead><tr><th>planner</th><th>n</th><th>mean S_rec [95 %]</th><th>− ${esc(baseline)} [95 %]</th><th>wins</th><th>P(1st)</th></tr></thead><tbody>${
+    skill.rows.map((r) => `<tr><td>${esc(r.planner)}</td><td>${r.n}</td><td>${ci(r.mean)}</td><td>${r.vs_baseline ? ci(r.vs_baseline.difference, 4, true) : "—"}</td><td>${r.vs_baseline ? r.vs_baseline.win_rate.toFixed(2) : "—"}</td><td>${r.p_first == null ? "—" : r.p_first.toFixed(3)}</td></tr>`).join("")
+  }</tbody></table><p class="muted">Mean S_rec: each planner's mean skill over the oceans (1 − RMSE after its samples / RMSE of
+    the prior: 1 is perfect, 0 no better than the prior, below 0 further from the truth than the prior alone), with its 95 % bootstrap interval. − ${esc(baseline)}: its mean difference from
+    ${esc(baseline)} ocean by ocean (above 0: better than ${esc(baseline)}; an interval across 0 cannot tell them apart).
+    Wins: the fraction of oceans in which it beat ${esc(baseline)}, a tie counting half (so a planner that flies ${esc(baseline)}'s own route scores 0.50). P(1st): the chance it has the highest mean, over
+    ${stats.resamples} bootstrap resamples of the oceans. Rank stability: how closely each ocean's order of the planners follows
+    the order of their means (Kendall τ-b, 1 the same order, 0 none), on average ${skill.kendall_tau_mean == null ? "—" : skill.kendall_tau_mean.toFixed(3)}
+    over ${skill.complete_seeds} oceans.</p>
+    ${forest(skill, baseline)}${scatter(rows, planners)}`;
+}
+
 async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
   const family = value("robust-family"), baseline = value("robust-baseline"), n = Math.round(num("robust-seeds"));
   const forecastError = num("robust-error");
@@ -78,23 +100,16 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
       workers, (p) => say("robust-info", `Ocean ${p.done} of ${p.total} flown (${workers} workers)…`));
     const ms = performance.now() - t0, rows = answers.flat();
     const stats = await store.client.request("compareRows", { rows, family, baseline, ...BOOTSTRAP });
-    const skill = stats.families[0]?.metrics.find((m) => m.metric === "skill");
-    const failed = rows.filter((r) => r.error || r.values?.[4] == null);
-    /** @type {Record<string, number>} */
-    const byPlanner = {};
-    for (const r of failed) byPlanner[r.planner] = (byPlanner[r.planner] ?? 0) + 1;
-    const which = failed.length ? ` (${Object.entries(byPlanner).map(([p, k]) => `${p} ${k}`).join(", ")}; a mission that was flown but not recovered keeps its skill and counts in n)` : "";
-    say("robust-info", `Flew ${rows.length} missions (${n} oceans of ${family} × ${planners.length} planners) on ${workers} workers in ${(ms / 1000).toFixed(2)} s, ${(rows.length / (ms / 1000)).toFixed(1)} missions/s; ${failed.length} not recovered or not planned${which}.`);
-    $("robust-results").innerHTML = !skill ? "" : `<table id="robust-table"><thead><tr><th>planner</th><th>n</th><th>mean S_rec [95 %]</th><th>− ${esc(baseline)} [95 %]</th><th>wins</th><th>P(1st)</th></tr></thead><tbody>${
-      skill.rows.map((r) => `<tr><td>${esc(r.planner)}</td><td>${r.n}</td><td>${ci(r.mean)}</td><td>${r.vs_baseline ? ci(r.vs_baseline.difference, 4, true) : "—"}</td><td>${r.vs_baseline ? r.vs_baseline.win_rate.toFixed(2) : "—"}</td><td>${r.p_first == null ? "—" : r.p_first.toFixed(3)}</td></tr>`).join("")
-    }</tbody></table><p class="muted">Mean S_rec: each planner's mean skill over the oceans (1 − RMSE after its samples / RMSE of
-      the prior: 1 is perfect, 0 no better than the prior, below 0 further from the truth than the prior alone), with its 95 % bootstrap interval. − ${esc(baseline)}: its mean difference from
-      ${esc(baseline)} ocean by ocean (above 0: better than ${esc(baseline)}; an interval across 0 cannot tell them apart).
-      Wins: the fraction of oceans in which it beat ${esc(baseline)}, a tie counting half (so a planner that flies ${esc(baseline)}'s own route scores 0.50). P(1st): the chance it has the highest mean, over
-      ${stats.resamples} bootstrap resamples of the oceans. Rank stability: how closely each ocean's order of the planners follows
-      the order of their means (Kendall τ-b, 1 the same order, 0 none), on average ${skill.kendall_tau_mean == null ? "—" : skill.kendall_tau_mean.toFixed(3)}
-      over ${skill.complete_seeds} oceans.</p>
-      ${forest(skill, baseline)}${scatter(rows, planners)}`;
+    /** @type {import("./types.js").RobustKept} */
+    const kept = { family, n, planners, baseline, forecastError, workers, ms, rows, stats };
+    show(kept);
+    // Kept with the session, so a reload does not lose a comparison that took minutes.
+    const session = store.state.session;
+    if (session) {
+      session.robust = kept;
+      store.changed("session");
+      store.save().catch(() => {});
+    }
   } catch (e) {
     say("robust-info", "");
     say("robust-error-text", `Not run: ${e instanceof Error ? e.message : e}.`);
@@ -105,7 +120,19 @@ async function run(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
 
 /** Wires the comparison form; its choices come with the core's hello. */
 export function bindRobust(/** @type {Store} */ store, /** @type {URL} */ workerUrl) {
-  store.subscribe((change, st) => { if (change === "restored" && st.hello) fill(st.hello); });
+  store.subscribe((change, st) => {
+    if (change !== "restored" || !st.hello) return;
+    fill(st.hello);
+    const kept = st.session?.robust;
+    if (kept) {
+      field("robust-family").value = kept.family; field("robust-baseline").value = kept.baseline;
+      field("robust-seeds").value = String(kept.n); field("robust-error").value = String(kept.forecastError);
+      for (const el of document.querySelectorAll("#robust-planners input")) {
+        if (el instanceof HTMLInputElement) el.checked = kept.planners.includes(el.dataset.planner ?? "");
+      }
+      show(kept);
+    }
+  });
   $("robust-run").addEventListener("click", () => run(store, workerUrl));
   input("robust-seeds").addEventListener("change", () => say("robust-error-text", ""));
 }

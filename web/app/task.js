@@ -104,7 +104,7 @@ function showBudget(/** @type {State} */ st) {
     const speed = s.mission.fleet[k]?.vehicle.speed_mps ?? 0;
     const verdict = r.slack_h < 0 ? `${(-r.slack_h).toFixed(1)} h more than the ${horizon.toFixed(0)} h horizon: shorten it, or count on the currents` : `${r.slack_h.toFixed(1)} h to spare in the ${horizon.toFixed(0)} h horizon`;
     return `Route${b.length > 1 ? ` of ${r.glider_id}` : ""}: ${r.route_km.toFixed(1)} km, ${r.still_water_h.toFixed(1)} h through still water at ${speed} m/s; ${verdict}.`;
-  }).join(" ") + (crossing ? ` Warning: ${crossing}. Plans that cross land or a no-go zone are not refused now (Simulate's check is off), so it will be flown there.` : ""));
+  }).join(" ") + (crossing ? ` Warning: ${crossing}. The plan check is off (Simulate), so this plan is not refused: it will be flown as it is.` : ""));
   $("route-budget").className = crossing || b.some((r) => r.slack_h < 0) ? "error" : "";
 }
 

@@ -368,6 +368,13 @@
  * @property {Comparison | null} compare
  * @property {RunRecord} [last]  the last run of the current experiment
  * @property {string} [tab]  the tab open when it was saved (display state, never in an artifact)
+ * @property {RobustKept} [robust]  the last comparison over many oceans, shown again after a reload
+ */
+
+/**
+ * A comparison over many oceans as Validate ran it: its choices, its rows and the core's statistics.
+ * @typedef {{family: string, n: number, planners: string[], baseline: string, forecastError: number,
+ *   workers: number, ms: number, rows: OceanRow[], stats: Stats}} RobustKept
  */
 
 /** @typedef {Record<string, string>} TrackRow  a row of track.csv or observations.csv, by column */
