@@ -296,9 +296,17 @@ export class MissionMap {
       g.lineTo(x + dx - 5 * Math.cos(a - 0.4), y + dy - 5 * Math.sin(a - 0.4));
       g.lineTo(x + dx - 5 * Math.cos(a + 0.4), y + dy - 5 * Math.sin(a + 0.4)); g.closePath(); g.fill();
     };
+    // A field's values over land (a model's, or a generator's that ignores the coast) are
+    // never felt by a glider: no arrow where the mission grid's nearest node is land.
+    const cls = this.layers.classes, gg = cls?.geometry;
+    const onLand = (/** @type {number} */ lon, /** @type {number} */ lat) => {
+      if (!cls || !gg) return false;
+      const i = Math.round((lon - gg.lon.start) / gg.lon.step), j = Math.round((lat - gg.lat.start) / gg.lat.step);
+      return i >= 0 && j >= 0 && i < gg.lon.len && j < gg.lat.len && cls.values[j * gg.lon.len + i] === 2;
+    };
     for (let k = 0; k < v.lon.length; k++) {
       const u = v.u[k], w = v.v[k];
-      if (u == null || w == null) continue;
+      if (u == null || w == null || onLand(v.lon[k], v.lat[k])) continue;
       arrow(X(v.lon[k]), Y(v.lat[k]), u * scalePx, -w * scalePx);
     }
     g.fillStyle = "rgba(255,255,255,0.85)"; g.fillRect(c.width - 150, c.height - 28, 142, 20);
