@@ -219,6 +219,9 @@ test("change one thing refuses values the factor cannot take, naming what it can
 
 test("runs and kept routes: labels, records, and a kept route flown on the current experiment", () => {
   assert.equal(runLabel(CSF), "direct, fixed dive, 0.42 m/s");
+  const long = structuredClone(CSF);
+  long.mission.clock.horizon_s = 2000 * 3600;
+  assert.equal(runLabel(long), "direct, fixed dive, 0.42 m/s, 2000 h horizon", "a run with another horizon is told apart");
   const metrics = /** @type {import("../../web/app/types.js").Metrics} */ (/** @type {unknown} */ ({ skill: 0.5 }));
   assert.deepEqual(runRecord({ fingerprint: "sha256:f", digest: "sha256:d", metrics }, CSF, "a run"),
     { label: "a run", planner: "direct", fingerprint: "sha256:f", digest: "sha256:d", metrics, spec: CSF });

@@ -303,10 +303,11 @@ export function variant(spec, factor, value, divePresets) {
   return s;
 }
 
-/** A run's label in the session table: planner, dive and speed of the first glider. */
+/** A run's label in the session table: planner, dive and speed of the first glider, and a horizon other than 60 h. */
 export function runLabel(/** @type {Spec} */ spec) {
-  const g = spec.mission.fleet[0];
-  return `${plannerOf(spec)}, ${g.dive.name} dive, ${g.vehicle.speed_mps} m/s`;
+  const g = spec.mission.fleet[0], h = spec.mission.clock.horizon_s / 3600;
+  // The horizon only where it is not the reference 60 h, so most labels stay short.
+  return `${plannerOf(spec)}, ${g.dive.name} dive, ${g.vehicle.speed_mps} m/s${h === 60 ? "" : `, ${+h.toFixed(2)} h horizon`}`;
 }
 
 /**

@@ -18,7 +18,8 @@ import { hashFor } from "./share.js";
 
 const message = (/** @type {unknown} */ e) => (e instanceof Error ? e.message : String(e));
 
-const fmt = (/** @type {unknown} */ v, d = 3) => (v == null ? "—" : typeof v === "number" ? v.toFixed(d) : String(v));
+// Counts (violations, observations) are whole numbers and are shown as such.
+const fmt = (/** @type {unknown} */ v, d = 3) => (v == null ? "—" : typeof v === "number" ? (Number.isInteger(v) ? String(v) : v.toFixed(d)) : String(v));
 
 /** @returns {[string, string, string | number][]} */
 function metricRows(/** @type {Metrics} */ m) {
