@@ -29,7 +29,7 @@ test("a hindering current, pushing left, costs time", () => {
 test("no recovery says so, with or without the still-water one", () => {
   assert.match(planTrackSentences(metrics({ current_time_gain_h: null })).join(" "), /with the current it was not recovered/);
   const never = planTrackSentences(metrics({ current_time_gain_h: null, still_water_recovery_time_h: null, mean_along_track_current_mps: null })).join(" ");
-  assert.match(never, /Even through still water this plan would not be recovered within 50\.7 h/);
+  assert.match(never, /Flown through still water, the same plan is not recovered either: that run ends at 50\.7 h/);
   assert.doesNotMatch(never, /m\/s with the route/);
 });
 

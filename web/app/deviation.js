@@ -32,7 +32,7 @@ export function planTrackSentences(m) {
   } else if (still != null) {
     out.push(`Flown through still water, the same plan would be recovered at ${f(still)} h; with the current it was not recovered.`);
   } else {
-    out.push(`Even through still water this plan would not be recovered within ${f(m.still_water_duration_h)} h.`);
+    out.push(`Flown through still water, the same plan is not recovered either: that run ends at ${f(m.still_water_duration_h)} h (at the horizon, or sooner where it meets land, the seabed or the grid's edge).`);
   }
   return out;
 }
