@@ -4,7 +4,7 @@
 // one pass give what each level gives alone.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { PAINT, contourLevels, legendColours, paintGrid, valueColour } from "../../web/app/raster.js";
+import { PAINT, contourLevels, legendColours, nearestNode, paintGrid, valueColour } from "../../web/app/raster.js";
 
 /** The RGBA of one value under a paint. */
 function rgba(/** @type {import("../../web/app/raster.js").Paint} */ paint, /** @type {any} */ v) {
@@ -88,4 +88,16 @@ test("the legend's swatches are the colours the map shows, shallow water unlike 
   const distance = (/** @type {number[]} */ a, /** @type {number[]} */ b) => Math.hypot(...a.map((x, k) => x - b[k]));
   assert.ok(distance(rgb(legend.shallow), rgb(legend.land)) > 40, `${legend.shallow} and ${legend.land} look alike`);
   assert.ok(legend.deep.startsWith("linear-gradient(90deg, rgb(214, 240, 246) 0%") && legend.deep.endsWith("rgb(30, 50, 110) 100%)"), legend.deep);
+});
+
+test("the nearest grid node: rounded to the closer node, -1 more than half a step outside", () => {
+  // 4 × 3 nodes, 0.25° apart from 10°E, 40°N: index j·4 + i.
+  const g = { lon: { start: 10, step: 0.25, len: 4 }, lat: { start: 40, step: 0.25, len: 3 } };
+  assert.equal(nearestNode(g, 10, 40), 0);
+  assert.equal(nearestNode(g, 10.76, 40.37), 1 * 4 + 3, "the east end of the middle row");
+  assert.equal(nearestNode(g, 10.12, 40.13), 1 * 4 + 0, "0.13 of a 0.25 step rounds up, 0.12 down");
+  assert.equal(nearestNode(g, 9.876, 40), 0, "within half a step west of the first node");
+  assert.equal(nearestNode(g, 9.874, 40), -1, "more than half a step west");
+  assert.equal(nearestNode(g, 10.5, 40.626), -1, "more than half a step north of the last row");
+  assert.equal(nearestNode(g, NaN, 40), -1);
 });

@@ -4,7 +4,7 @@
 // field, segments, the plan and the executed track. Our own canvas rather than MapLibre:
 // the page must work offline from a static host, with no tile server, and every layer
 // is a grid or a few polylines we already hold.
-import { ISOBATHS_M, PAINT, contourLevels, paintGrid } from "./raster.js";
+import { ISOBATHS_M, PAINT, contourLevels, nearestNode, paintGrid } from "./raster.js";
 
 /** @typedef {[number, number]} LonLat  degrees */
 /**
@@ -300,9 +300,8 @@ export class MissionMap {
     // never felt by a glider: no arrow where the mission grid's nearest node is land.
     const cls = this.layers.classes, gg = cls?.geometry;
     const onLand = (/** @type {number} */ lon, /** @type {number} */ lat) => {
-      if (!cls || !gg) return false;
-      const i = Math.round((lon - gg.lon.start) / gg.lon.step), j = Math.round((lat - gg.lat.start) / gg.lat.step);
-      return i >= 0 && j >= 0 && i < gg.lon.len && j < gg.lat.len && cls.values[j * gg.lon.len + i] === 2;
+      const k = cls && gg ? nearestNode(gg, lon, lat) : -1;
+      return k >= 0 && cls?.values[k] === 2;
     };
     for (let k = 0; k < v.lon.length; k++) {
       const u = v.u[k], w = v.v[k];

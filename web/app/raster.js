@@ -132,6 +132,18 @@ export function paintGrid(values, nx, ny, paint, px) {
   }
 }
 
+/**
+ * The row-major index of the grid node nearest (`lon`, `lat`) in degrees, or -1 outside
+ * the grid (half a step beyond its edge nodes).
+ * @param {import("./types.js").Geometry} g
+ * @param {number} lon
+ * @param {number} lat
+ */
+export function nearestNode(g, lon, lat) {
+  const i = Math.round((lon - g.lon.start) / g.lon.step), j = Math.round((lat - g.lat.start) / g.lat.step);
+  return i >= 0 && j >= 0 && i < g.lon.len && j < g.lat.len ? j * g.lon.len + i : -1;
+}
+
 /** The smallest and largest defined value of a slice: the range its colours span. */
 export function valueRange(/** @type {(number | null)[]} */ values) {
   const defined = /** @type {number[]} */ (values.filter((v) => v != null));

@@ -2,6 +2,8 @@
 // (87.500°W, not -87.500°E), the mission grid's depth there and what the masks make of it.
 // Pure functions of the state, so node can test them.
 
+import { nearestNode } from "./raster.js";
+
 /** @typedef {import("./store.js").State} State */
 
 const CLASSES = ["open water", "shallow water", "land", "no-go zone", "no relief data"];
@@ -24,10 +26,8 @@ export function pointerText(st, lon, lat) {
   const at = lonLatText(lon, lat);
   const b = st.built;
   if (!b) return at;
-  const g = b.grid;
-  const i = Math.round((lon - g.lon.start) / g.lon.step), j = Math.round((lat - g.lat.start) / g.lat.step);
-  if (i < 0 || j < 0 || i >= g.lon.len || j >= g.lat.len) return `${at} · outside the mission grid`;
-  const k = j * g.lon.len + i;
+  const k = nearestNode(b.grid, lon, lat);
+  if (k < 0) return `${at} · outside the mission grid`;
   const d = b.depths[k], c = CLASSES[b.classes[k]] ?? "";
   if (!Number.isFinite(d)) return `${at} · ${c}`;
   return d > 0 ? `${at} · depth ${d.toFixed(0)} m · ${c}` : `${at} · ${(-d).toFixed(0)} m above sea level · ${c}`;
