@@ -506,7 +506,7 @@ try {
   await page.fill("#m-horizon", "80");
   await page.click("#mission-apply");
   await until(page, () => document.getElementById("preflight").textContent.includes("80 h horizon runs past"));
-  check((await text(page, "#preflight")).includes("the currents end at 60.0 h (past it: held at their last values)"), `a horizon past the data says so: ${await text(page, "#preflight")}`);
+  check((await text(page, "#preflight")).includes("the currents end at 60.0 h (past it: held at the edge value)"), `a horizon past the data says so: ${await text(page, "#preflight")}`);
   await page.fill("#m-horizon", "60");
   await page.click("#mission-apply");
   await until(page, () => !document.getElementById("preflight").textContent.includes("runs past"));

@@ -3,7 +3,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { FORM_LABELS, inFormWords, routeHint } from "../../web/app/fieldwords.js";
+import { FORM_LABELS, inFormWords, routeHint, supportInWords } from "../../web/app/fieldwords.js";
 
 test("a horizon in seconds is shown in the form's hours, the spec's path kept", () => {
   assert.equal(
@@ -37,4 +37,14 @@ test("a plan refused for crossing a no-go zone says what to do, by where the rou
   assert.match(routeHint("plan for glider `g1`, waypoint 2 at (-87.70000, 30.50000) is on land", drawn), /^ \(the route is fixed: /);
   assert.equal(routeHint(leg, { source: "planner", planner: "bathy-astar", seed: 1 }), "", "an A* planner's route is replanned, not the reason");
   assert.equal(routeHint("mission field `clock.horizon_s` = 0: must be positive", drawn), "");
+});
+
+test("every out-of-support policy the core has is said in words, an unknown one by name", () => {
+  const core = readFileSync(new URL("../../crates/core/src/foundation/grid/mod.rs", import.meta.url), "utf8");
+  const body = core.slice(core.indexOf("pub enum Support {"));
+  const variants = [...body.slice(0, body.indexOf("}")).matchAll(/^\s+([A-Z]\w*),/gm)].map((m) => m[1].toLowerCase());
+  assert.deepEqual(variants, ["clamp", "zero", "error"]);
+  for (const v of variants) assert.ok(!supportInWords(v).startsWith("policy"), `${v}: ${supportInWords(v)}`);
+  assert.equal(supportInWords("clamp"), "held at the edge value");
+  assert.equal(supportInWords("wrap"), "policy wrap");
 });

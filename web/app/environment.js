@@ -8,6 +8,7 @@
 // refused; the forms are refilled from the spec whenever it changes.
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, say, value } from "./dom.js";
 import { parseVertices, withDraggedWindow, withNoGo, withWindow, withoutNoGo } from "./edits.js";
+import { supportInWords } from "./fieldwords.js";
 import { valueRange } from "./raster.js";
 import { readParams, renderParams } from "./paramform.js";
 
@@ -55,15 +56,12 @@ function fill(/** @type {State} */ st, refused = false) {
   if (b) {
     const c = b.currents;
     say("currents-info", `Current field: ${c.mode}` + (c.mode === "gridded"
-      ? `, ${c.times_s.length} times (${c.times_s.map((t) => (t / 3600).toFixed(1)).join(", ")} h), depths ${c.depths_m.join(", ")} m, outside its support: ${Object.entries(c.policy).map(([axis, p]) => `${axis} ${SUPPORT[p] ?? p}`).join(", ")}; linear in time, depth and space.`
+      ? `, ${c.times_s.length} times (${c.times_s.map((t) => (t / 3600).toFixed(1)).join(", ")} h), depths ${c.depths_m.join(", ")} m, outside its support: ${Object.entries(c.policy).map(([axis, p]) => `${axis} ${supportInWords(p)}`).join(", ")}; linear in time, depth and space.`
       : c.mode === "analytic" ? ", evaluated exactly wherever the glider is." : "."));
     say("forecast-info", forecastLine(b.forecasts));
     say("science-info", `${b.science.variable} (${b.science.units}) on ${b.science.depths_m.length} depths × ${b.science.times_s.length} times; evaluated on ${b.science.lattice_points} lattice points.`);
   }
 }
-
-/** What a field does outside an axis's support (`grid::Support`), in words. */
-const SUPPORT = /** @type {Record<string, string>} */ ({ clamp: "held at the edge value", zero: "zero", error: "not defined (a glider there stops)" });
 
 /** The Currents tab's forecast form from the spec's `forecast` (absent: planners see the truth). */
 function fillForecast(/** @type {import("./types.js").ForecastSpec | undefined} */ f) {

@@ -3,7 +3,8 @@
 // spec file and the CLI but not for a student who typed -10 into "Horizon (h)": `inFormWords`
 // puts the form's label and units first and keeps the path after it. The labels are the
 // form's (web/index.html); tests/page/fieldwords.test.mjs checks each is on the page. And a
-// refused plan says what to do about it (`routeHint`).
+// refused plan says what to do about it (`routeHint`), and a field's out-of-support policy
+// is said one way wherever the page says it (`supportInWords`).
 
 /** Spec path (its glider index as K) → the form's label, and the scale to the form's unit. */
 const FIELDS = /** @type {Record<string, {label: string, scale?: number}>} */ ({
@@ -57,3 +58,9 @@ export function routeHint(text, route) {
 
 /** The labels, for the test that holds them to the page's form. */
 export const FORM_LABELS = Object.values(FIELDS).map((f) => f.label);
+
+const SUPPORT = /** @type {Record<string, string>} */ ({ clamp: "held at the edge value", zero: "zero", error: "not defined (a glider there stops)" });
+/** What a field does outside an axis's support (`grid::Support`: clamp, zero, error), in words. */
+export function supportInWords(/** @type {string} */ policy) {
+  return SUPPORT[policy] ?? `policy ${policy}`;
+}

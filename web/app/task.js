@@ -5,6 +5,7 @@
 // Mission (clock, fleet, deployment and recovery, vehicle and flight model, dive policy,
 // sensor; preflight). Handlers read their forms into values, turn them into spec edits with
 // edits.js and commit them; the forms follow the spec through the store.
+import { supportInWords } from "./fieldwords.js";
 import { archiveRun, bundleDigest } from "./gallery.js";
 import { openSandbox } from "./outside.js";
 import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, refuse, say, value } from "./dom.js";
@@ -143,7 +144,7 @@ function beyondTheData(/** @type {State} */ st) {
   if (!b) return "";
   const last = (/** @type {number[]} */ t) => (t.length ? t[t.length - 1] / 3600 : Infinity);
   const over = [
-    b.currents.mode === "gridded" && last(b.currents.times_s) < horizon_h ? `the currents end at ${last(b.currents.times_s).toFixed(1)} h (past it: ${b.currents.policy.time === "clamp" ? "held at their last values" : `policy ${b.currents.policy.time}`})` : "",
+    b.currents.mode === "gridded" && last(b.currents.times_s) < horizon_h ? `the currents end at ${last(b.currents.times_s).toFixed(1)} h (past it: ${supportInWords(b.currents.policy.time)})` : "",
     last(b.science.times_s) < horizon_h ? `the science fields end at ${last(b.science.times_s).toFixed(1)} h (past it, each field's out-of-support policy applies)` : "",
   ].filter(Boolean);
   return over.length ? ` Note: the ${horizon_h.toFixed(0)} h horizon runs past the episode's data: ${over.join("; ")}.` : "";
