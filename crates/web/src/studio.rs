@@ -389,10 +389,14 @@ impl WebExperiment {
             .collect::<Result<Vec<_>, _>>()
             .map_err(js)?;
         // With the plan check off a crossing is flown, not refused: the Routes tab says so.
-        let crossing = plan
-            .validate(mission, self.episode.bathymetry(), self.episode.masks())
-            .err()
-            .map(|e| e.to_string());
+        // With it on, `ExperimentSpec::plan` has already refused any crossing.
+        let crossing = if self.spec.check_plan {
+            None
+        } else {
+            plan.validate(mission, self.episode.bathymetry(), self.episode.masks())
+                .err()
+                .map(|e| e.to_string())
+        };
         Ok(json!({
             "sha256": digest(plan).map_err(js)?, "plan": plan, "planner": planner, "budget": budget, "crossing": crossing,
         })
