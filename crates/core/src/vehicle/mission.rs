@@ -5,6 +5,8 @@
 //! The reference mission of the design paper is a 60 h horizon at 0.42 m/s through-water
 //! speed with a 30 min output step (121 states); the engine integrates with a finer step.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 
 use crate::foundation::geo::{GeoError, GeoPoint, LonLat, rad_from_deg};
@@ -21,8 +23,8 @@ pub enum MissionError {
         field: String,
         /// The value given.
         value: f64,
-        /// What it must be.
-        reason: &'static str,
+        /// What it must be (the ceilings' reasons are formatted from [`ceilings`]).
+        reason: Cow<'static, str>,
     },
     /// A coordinate is invalid.
     #[error("mission field `{field}`: {source}")]
@@ -37,7 +39,8 @@ pub enum MissionError {
     EmptyFleet,
     /// More gliders than [`ceilings::FLEET`].
     #[error(
-        "mission field `fleet` has {0} gliders, more than 100: beyond any coordinated deployment, and each costs the evaluator megabytes"
+        "mission field `fleet` has {0} gliders, more than {max}: beyond any coordinated deployment, and each costs the evaluator megabytes",
+        max = ceilings::FLEET
     )]
     FleetTooLarge(usize),
     /// Two gliders share an id.
@@ -252,11 +255,11 @@ pub struct MissionSpec {
     pub observation: ObservationSchedule,
 }
 
-fn bad(field: impl Into<String>, value: f64, reason: &'static str) -> MissionError {
+fn bad(field: impl Into<String>, value: f64, reason: impl Into<Cow<'static, str>>) -> MissionError {
     MissionError::BadValue {
         field: field.into(),
         value,
-        reason,
+        reason: reason.into(),
     }
 }
 
@@ -276,6 +279,9 @@ fn non_negative(field: impl Into<String>, value: f64) -> Result<(), MissionError
     }
 }
 
+/// A Julian year (s), the unit the horizon's ceiling is said in.
+const YEAR_S: f64 = 365.25 * 86_400.0;
+
 /// Ceilings that catch a slipped decimal point (4.2 m/s for 0.42) or a run too large to hold
 /// before it flies: each is well beyond any glider or deployment, so no real one is refused.
 pub mod ceilings {
@@ -288,7 +294,7 @@ pub mod ceilings {
     /// Dive depth (m): the deepest ocean.
     pub const DEPTH_M: f64 = 11_000.0;
     /// Horizon (s): two years, twice a long glider deployment.
-    pub const HORIZON_S: f64 = 2.0 * 365.25 * 86_400.0;
+    pub const HORIZON_S: f64 = 2.0 * super::YEAR_S;
     /// Gliders in one fleet.
     pub const FLEET: usize = 100;
     /// Integration steps, summed over the fleet (time, not memory).
@@ -298,11 +304,17 @@ pub mod ceilings {
     pub const REPORTED: f64 = 1e6;
 }
 
-fn at_most(field: impl Into<String>, value: f64, max: f64, reason: &'static str) -> Result<(), MissionError> {
+/// `value ≤ max`, else `reason` (made only then: it formats the ceiling into its words).
+fn at_most(
+    field: impl Into<String>,
+    value: f64,
+    max: f64,
+    reason: impl FnOnce() -> String,
+) -> Result<(), MissionError> {
     if value <= max {
         Ok(())
     } else {
-        Err(bad(field, value, reason))
+        Err(bad(field, value, reason()))
     }
 }
 
@@ -387,12 +399,12 @@ impl MissionSpec {
         positive("clock.horizon_s", c.horizon_s)?;
         positive("clock.integration_dt_s", c.integration_dt_s)?;
         positive("clock.output_dt_s", c.output_dt_s)?;
-        at_most(
-            "clock.horizon_s",
-            c.horizon_s,
-            ceilings::HORIZON_S,
-            "is over two years; no glider's batteries last so long (a Slocum on lithium primaries flies about one)",
-        )?;
+        at_most("clock.horizon_s", c.horizon_s, ceilings::HORIZON_S, || {
+            format!(
+                "is over {} years; no glider's batteries last so long (a Slocum on lithium primaries flies about one)",
+                ceilings::HORIZON_S / YEAR_S
+            )
+        })?;
         if self.fleet.len() > ceilings::FLEET {
             return Err(MissionError::FleetTooLarge(self.fleet.len()));
         }
@@ -402,7 +414,10 @@ impl MissionSpec {
             return Err(bad(
                 "clock.horizon_s",
                 c.horizon_s,
-                "needs more than 5e7 integration steps over the fleet: shorten the horizon or lengthen `clock.integration_dt_s` (the integration step)",
+                format!(
+                    "needs more than {:e} integration steps over the fleet: shorten the horizon or lengthen `clock.integration_dt_s` (the integration step)",
+                    ceilings::STEPS
+                ),
             ));
         }
         multiple_of("clock.output_dt_s", c.output_dt_s, c.integration_dt_s)?;
@@ -415,14 +430,20 @@ impl MissionSpec {
             return Err(bad(
                 "clock.output_dt_s",
                 c.output_dt_s,
-                "reports more than 10^6 states over the fleet and horizon: lengthen it (the spacing of trajectory.csv) or shorten the horizon",
+                format!(
+                    "reports more than {:e} states over the fleet and horizon: lengthen it (the spacing of trajectory.csv) or shorten the horizon",
+                    ceilings::REPORTED
+                ),
             ));
         }
         if gliders * c.horizon_s / self.observation.interval_s > ceilings::REPORTED {
             return Err(bad(
                 "observation.interval_s",
                 self.observation.interval_s,
-                "takes more than 10^6 observations over the fleet and horizon: lengthen it or shorten the horizon",
+                format!(
+                    "takes more than {:e} observations over the fleet and horizon: lengthen it or shorten the horizon",
+                    ceilings::REPORTED
+                ),
             ));
         }
         positive("waypoints.acceptance_radius_m", self.waypoints.acceptance_radius_m)?;
@@ -445,23 +466,33 @@ impl MissionSpec {
             positive(f("vehicle.speed_mps"), g.vehicle.speed_mps)?;
             positive(f("vehicle.max_turn_rate_deg_s"), g.vehicle.max_turn_rate_deg_s)?;
             positive(f("vehicle.max_vertical_speed_mps"), g.vehicle.max_vertical_speed_mps)?;
-            at_most(
-                f("vehicle.speed_mps"),
-                g.vehicle.speed_mps,
-                ceilings::SPEED_MPS,
-                "is over 2 m/s, faster than any glider flies (0.2–0.5 m/s through the water; about 1 with a thruster)",
-            )?;
+            at_most(f("vehicle.speed_mps"), g.vehicle.speed_mps, ceilings::SPEED_MPS, || {
+                format!(
+                    "is over {} m/s, faster than any glider flies (0.2–0.5 m/s through the water; about 1 with a thruster)",
+                    ceilings::SPEED_MPS
+                )
+            })?;
             at_most(
                 f("vehicle.max_vertical_speed_mps"),
                 g.vehicle.max_vertical_speed_mps,
                 ceilings::VERTICAL_SPEED_MPS,
-                "is over 2 m/s, faster than any glider dives or climbs (0.1–0.3 m/s)",
+                || {
+                    format!(
+                        "is over {} m/s, faster than any glider dives or climbs (0.1–0.3 m/s)",
+                        ceilings::VERTICAL_SPEED_MPS
+                    )
+                },
             )?;
             at_most(
                 f("vehicle.max_turn_rate_deg_s"),
                 g.vehicle.max_turn_rate_deg_s,
                 ceilings::TURN_RATE_DEG_S,
-                "is over 90 °/s; gliders turn at a few degrees a second",
+                || {
+                    format!(
+                        "is over {} °/s; gliders turn at a few degrees a second",
+                        ceilings::TURN_RATE_DEG_S
+                    )
+                },
             )?;
             if let Some(fv) = &g.vehicle.flight {
                 fv.check(g.dive.target_depth_m)
@@ -469,12 +500,9 @@ impl MissionSpec {
             }
             let d = &g.dive;
             positive(f("dive.target_depth_m"), d.target_depth_m)?;
-            at_most(
-                f("dive.target_depth_m"),
-                d.target_depth_m,
-                ceilings::DEPTH_M,
-                "is deeper than the deepest ocean (11,000 m)",
-            )?;
+            at_most(f("dive.target_depth_m"), d.target_depth_m, ceilings::DEPTH_M, || {
+                format!("is over {} m, deeper than the deepest ocean", ceilings::DEPTH_M)
+            })?;
             non_negative(f("dive.min_altitude_m"), d.min_altitude_m)?;
             non_negative(f("dive.surface_interval_s"), d.surface_interval_s)?;
             non_negative(f("dive.surface_duration_s"), d.surface_duration_s)?;
@@ -610,10 +638,20 @@ mod tests {
         m.validate().unwrap();
         let mut m = base.clone();
         m.fleet[0].vehicle.max_turn_rate_deg_s = 180.0;
-        assert!(m.validate().unwrap_err().to_string().contains("max_turn_rate_deg_s"));
+        assert!(
+            m.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("max_turn_rate_deg_s` = 180: is over 90 °/s")
+        );
         let mut m = base.clone();
         m.fleet[0].dive.target_depth_m = 12_000.0;
-        assert!(m.validate().unwrap_err().to_string().contains("deepest ocean"));
+        assert!(
+            m.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("= 12000: is over 11000 m, deeper than the deepest ocean")
+        );
         let mut m = base.clone();
         m.fleet[0].vehicle.max_vertical_speed_mps = 3.0;
         assert!(m.validate().unwrap_err().to_string().contains("max_vertical_speed_mps"));
@@ -629,11 +667,17 @@ mod tests {
             })
             .collect();
         assert_eq!(m.validate().unwrap_err(), MissionError::FleetTooLarge(101));
+        assert!(
+            m.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("has 101 gliders, more than 100:")
+        );
         m.fleet.truncate(100);
         m.validate().unwrap();
         let mut m = base.clone();
         m.clock.horizon_s = 3.0 * 365.25 * 86_400.0;
-        assert!(m.validate().unwrap_err().to_string().contains("is over two years"));
+        assert!(m.validate().unwrap_err().to_string().contains("is over 2 years"));
         // A year of one glider at a 30 s output step is 1.05e6 states: over, at 60 s under.
         let mut m = base.clone();
         m.clock.horizon_s = 365.25 * 86_400.0;
@@ -642,7 +686,7 @@ mod tests {
             m.validate()
                 .unwrap_err()
                 .to_string()
-                .contains("`clock.output_dt_s` = 30: reports more than 10^6 states")
+                .contains("`clock.output_dt_s` = 30: reports more than 1e6 states")
         );
         m.clock.output_dt_s = 60.0;
         m.validate().unwrap();
@@ -651,7 +695,7 @@ mod tests {
             m.validate()
                 .unwrap_err()
                 .to_string()
-                .contains("`observation.interval_s` = 30: takes more than 10^6 observations")
+                .contains("`observation.interval_s` = 30: takes more than 1e6 observations")
         );
         let mut m = base.clone();
         m.fleet[0].deployment.lat_deg = f64::NAN;
