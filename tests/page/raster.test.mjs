@@ -31,7 +31,7 @@ test("relief, values, masks and segments are coloured as the legend says", () =>
   assert.deepEqual(rgba(PAINT.classes, 3), [200, 30, 30, 130], "no-go zones red");
   assert.deepEqual(rgba(PAINT.classes, 4), [0, 0, 0, 0], "no data is clear");
   assert.deepEqual(rgba(PAINT.segments, -1), [15, 23, 42, 90]);
-  assert.deepEqual(rgba(PAINT.segments, 7), [148, 103, 189, 110], "the palette repeats");
+  assert.deepEqual(rgba(PAINT.segments, 7), rgba(PAINT.segments, 1), "the palette repeats");
 });
 
 test("a grid is painted north up, row by row", () => {
@@ -100,4 +100,17 @@ test("the nearest grid node: rounded to the closer node, -1 more than half a ste
   assert.equal(nearestNode(g, 9.874, 40), -1, "more than half a step west");
   assert.equal(nearestNode(g, 10.5, 40.626), -1, "more than half a step north of the last row");
   assert.equal(nearestNode(g, NaN, 40), -1);
+});
+
+test("a segment's shading is unlike every mask's, and unlike the next segment's, over the ocean", () => {
+  const under = rgba(PAINT.relief, 100);
+  // What a canvas shows for a tint of alpha a over an opaque pixel: a·tint + (1 − a)·under.
+  const over = (/** @type {number[]} */ t) => under.slice(0, 3).map((u, k) => (t[3] / 255) * t[k] + (1 - t[3] / 255) * u);
+  const distance = (/** @type {number[]} */ a, /** @type {number[]} */ b) => Math.hypot(...a.map((x, k) => x - b[k]));
+  const masks = [1, 2, 3].map((c) => over(rgba(PAINT.classes, c)));
+  const segments = [0, 1, 2, 3, 4, 5].map((k) => over(rgba(PAINT.segments, k)));
+  segments.forEach((s, k) => {
+    for (const [c, m] of masks.entries()) assert.ok(distance(s, m) >= 45, `segment ${k} looks like mask class ${c + 1}: ${distance(s, m)}`);
+    assert.ok(distance(s, segments[(k + 1) % 6]) >= 45, `segments ${k} and ${(k + 1) % 6} look alike`);
+  });
 });

@@ -22,8 +22,11 @@ const LAND = [[0, [196, 214, 160]], [200, [170, 160, 110]], [1500, [150, 120, 90
 const VALUE = [[0, [68, 1, 84]], [0.25, [59, 82, 139]], [0.5, [33, 145, 140]], [0.75, [94, 201, 98]], [1, [253, 231, 37]]];
 /** Masks: 1 shallow, 2 land, 3 no-go (RGBA); ocean and no data stay clear. */
 const TINT = [null, [240, 170, 60, 120], [120, 100, 70, 90], [200, 30, 30, 130]];
-/** Segments' colours: warm ones stand out on the blue ocean. */
-const SEGMENT = [[255, 127, 14], [148, 103, 189], [44, 160, 44], [214, 39, 40], [140, 86, 75], [227, 119, 194]];
+/**
+ * Segments' colours: none of the masks' orange, brown or red (an orange corridor read as
+ * shallow water), each unlike its neighbours on the blue ocean.
+ */
+const SEGMENT = [[100, 40, 220], [44, 160, 44], [227, 119, 194], [23, 190, 207], [255, 255, 255], [0, 100, 0]];
 
 /**
  * Writes the colour of `x` on `stops` (linear between stops, the end colours beyond them)
