@@ -356,9 +356,14 @@ try {
   await page.selectOption("#segments-mode", "off");
   await page.click("#segments-apply");
   await until(page, (b) => [...document.querySelectorAll("#card-body dd")].pop().textContent === b, base);
-  const band = await page.evaluate(() => {
+  const band = await page.evaluate(async () => {
     const m = window.gliderRange.map, c = m.canvas, p = m.projection(), g = window.gliderRange.state.session.spec.mission.fleet[0];
     const now = c.getContext("2d").getImageData(0, 0, c.width, c.height).data, before = window.corridorPixels;
+    // The corridor's tint and the darkening outside it, as the page paints them.
+    const { PAINT } = await import(new URL("app/raster.js", document.baseURI).href);
+    const tint = [0, -1].map((k) => { const t = new Uint8ClampedArray(4); PAINT.segments(k, t, 0); return t; });
+    const over = (t, o) => [0, 1, 2].map((i) => (t[3] / 255) * t[i] + (1 - t[3] / 255) * now[o + i]);
+    const off = (q, o) => Math.hypot(...[0, 1, 2].map((i) => q[i] - before[o + i]));
     const k0 = Math.cos(((g.deployment.lat_deg + g.recovery.lat_deg) / 2) * Math.PI / 180), km = 111.32;
     const a = [g.deployment.lon_deg * k0 * km, g.deployment.lat_deg * km], b = [g.recovery.lon_deg * k0 * km, g.recovery.lat_deg * km];
     const along = (x, y) => ((x - a[0]) * (b[0] - a[0]) + (y - a[1]) * (b[1] - a[1])) / ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2);
@@ -367,9 +372,9 @@ try {
       for (let px = 0; px < c.width; px++) {
         const o = (py * c.width + px) * 4;
         if (now[o] === before[o] && now[o + 1] === before[o + 1] && now[o + 2] === before[o + 2]) continue;
-        // `before` is the corridor drawn, `now` without it: inside, the warm tint had raised
-        // red on the blue sea; outside, everything had been darkened.
-        if (now[o] >= before[o]) { darkened++; continue; }
+        // `before` is the corridor drawn, `now` without it: inside, the segment's tint had
+        // been laid over the map; outside, the darkening.
+        if (off(over(tint[1], o), o) <= off(over(tint[0], o), o)) { darkened++; continue; }
         const [lon, lat] = p.inv(px + 0.5, py + 0.5), x = lon * k0 * km, y = lat * km;
         const t = Math.max(0, Math.min(1, along(x, y)));
         farthest = Math.max(farthest, Math.hypot(x - (a[0] + t * (b[0] - a[0])), y - (a[1] + t * (b[1] - a[1]))));
@@ -501,7 +506,23 @@ try {
   const fast = await errorIn(page, "mission-error");
   check(fast.includes("Speed through water (m/s) = 4.2: is over 2 m/s") && (await digest(page)) === base, `a slipped decimal point in the speed is refused: ${fast}`);
   await shot(page, "6-mission-refused");
-  await page.fill("#m-speed", "0.42");
+  // One slip does not undo the other edits made with it: only the refused field goes back.
+  const dwell = await page.inputValue("#m-dwell");
+  await page.evaluate(() => { document.getElementById("mission-error").textContent = ""; });
+  await page.fill("#m-speed", "4.2");
+  await page.fill("#m-dwell", "600");
+  await page.click("#mission-apply");
+  const partly = await errorIn(page, "mission-error");
+  check(partly.startsWith("Applied, except: Speed through water (m/s) = 4.2: is over 2 m/s") && partly.includes("it is back at 0.42"),
+    `a refused speed is put back and the rest applied: ${partly}`);
+  check(await within(page, () => window.gliderRange.state.session.spec.mission.waypoints.dwell_s === 600)
+    && await page.inputValue("#m-speed") === "0.42" && await page.inputValue("#m-dwell") === "600",
+    `the dwell edit made with it is kept (${await page.inputValue("#m-dwell")} s), the speed back at ${await page.inputValue("#m-speed")}`);
+  await shot(page, "6-mission-partly");
+  await page.fill("#m-dwell", dwell);
+  await page.click("#mission-apply");
+  await until(page, () => window.gliderRange.state.session.spec.mission.waypoints.dwell_s !== 600);
+  check((await digest(page)) === base, "with the dwell put back, the experiment is the one it was");
   // A horizon past the episode's 60 h of currents and science is flown, and said to be.
   await page.fill("#m-horizon", "80");
   await page.click("#mission-apply");

@@ -7,7 +7,7 @@ import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { test } from "node:test";
 import {
-  diveChoice, keptRoute, missionEdit, parseVertices, planWaypoints, plannerOf, routeMode, runLabel, runRecord,
+  diveChoice, keptRoute, missionEdit, missionForm, parseVertices, planWaypoints, plannerOf, routeMode, runLabel, runRecord,
   segmentSpec, variant, waypointAdded, waypointDeleted, waypointEdited, withDraggedWindow, withManualRoute, withNoGo,
   withRoute, withWindow, withoutNoGo,
 } from "../../web/app/edits.js";
@@ -28,23 +28,20 @@ const SLOCUM = /** @type {import("../../web/app/types.js").FlightVehicle} */ ({ 
 const CORE = { divePresets: PRESETS, slocumVehicle: SLOCUM };
 
 /** The Mission form as the page fills it from the CSF spec. */
-function formOf(/** @type {Spec} */ s) {
-  const m = s.mission, g = m.fleet[0];
-  return {
-    start_utc: m.clock.start_utc, horizon_h: m.clock.horizon_s / 3600, output_dt_s: m.clock.output_dt_s, integration_dt_s: m.clock.integration_dt_s,
-    fleet: m.fleet.length, deployment: { ...g.deployment }, recovery: { ...g.recovery }, recovery_radius_m: g.recovery_radius_m,
-    speed_mps: g.vehicle.speed_mps, max_turn_rate_deg_s: g.vehicle.max_turn_rate_deg_s, max_vertical_speed_mps: g.vehicle.max_vertical_speed_mps,
-    flight: "kinematic", pitch_deg: 26, pump_cc: 200, dive: diveChoice(g, PRESETS), target_depth_m: g.dive.target_depth_m,
-    min_altitude_m: g.dive.min_altitude_m, surface_interval_h: g.dive.surface_interval_s / 3600,
-    acceptance_radius_m: m.waypoints.acceptance_radius_m, dwell_s: m.waypoints.dwell_s,
-    interval_s: m.observation.interval_s, min_depth_m: m.observation.min_depth_m, noise_std: m.observation.noise_std,
-  };
-}
+const formOf = (/** @type {Spec} */ s) => missionForm(s, CORE);
 
 test("the Mission form as filled gives back the same spec", () => {
   const s = spec();
   assert.deepEqual(missionEdit(s, formOf(s), CORE), CSF);
   assert.deepEqual(s, CSF, "the input is unchanged");
+});
+
+test("the form of a flown glider shows its tier, trim and dive, and gives back the same spec", () => {
+  const flown = missionEdit(spec(), { ...formOf(CSF), flight: "dynamic-flight", pitch_deg: 22, pump_cc: 250, dive: "deep", target_depth_m: 200 }, CORE);
+  const f = formOf(flown);
+  assert.deepEqual([f.flight, f.pitch_deg, f.pump_cc, f.dive, f.target_depth_m], ["dynamic-flight", 22, 250, "deep", 200]);
+  assert.deepEqual(missionEdit(flown, f, CORE), flown);
+  assert.deepEqual([formOf(CSF).pitch_deg, formOf(CSF).pump_cc], [26, 200], "without a flight model, the Slocum trim");
 });
 
 test("the Mission form converts hours to seconds and trims the start time", () => {
@@ -82,7 +79,7 @@ test("a fleet of three: gliders 0.03° apart eastward, same recovery, ids g2 and
   assert.ok(got.mission.fleet.every((g) => g.deployment.lat_deg === 29.93 && g.recovery.lon_deg === -87.63 && g.recovery.lat_deg === 29.35));
   // Anything but a whole number from 1 to 6 is refused in words, not rounded or clamped unseen.
   for (const fleet of [9, 0, 1.5, NaN]) {
-    assert.throws(() => missionEdit(spec(), { ...formOf(CSF), fleet }, CORE), /Gliders in the fleet is .*: it must be a whole number from 1 to 6/, String(fleet));
+    assert.throws(() => missionEdit(spec(), { ...formOf(CSF), fleet }, CORE), /mission field `fleet` = .*: must be a whole number of gliders from 1 to 6/, String(fleet));
   }
   assert.equal(missionEdit(spec(), { ...formOf(CSF), fleet: 6 }, CORE).mission.fleet.length, 6);
 });

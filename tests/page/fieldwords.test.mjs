@@ -3,7 +3,8 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { FORM_LABELS, inFormWords, routeHint, supportInWords } from "../../web/app/fieldwords.js";
+import { FORM_LABELS, inFormWords, refusedKey, routeHint, supportInWords } from "../../web/app/fieldwords.js";
+import { missionForm } from "../../web/app/edits.js";
 
 test("a horizon in seconds is shown in the form's hours, the spec's path kept", () => {
   assert.equal(
@@ -47,4 +48,25 @@ test("every out-of-support policy the core has is said in words, an unknown one 
   for (const v of variants) assert.ok(!supportInWords(v).startsWith("policy"), `${v}: ${supportInWords(v)}`);
   assert.equal(supportInWords("clamp"), "held at the edge value");
   assert.equal(supportInWords("wrap"), "policy wrap");
+});
+
+test("the form field a refusal names, for putting back only that one", () => {
+  assert.equal(refusedKey("mission field `fleet[2].vehicle.speed_mps` = 4.2: is over 2 m/s"), "speed_mps");
+  assert.equal(refusedKey("preflight: mission field `clock.horizon_s` = -36000: must be a positive, finite number"), "horizon_h");
+  assert.equal(refusedKey("mission field `fleet[0].deployment`: latitude 95 is outside [-90, 90]"), "deployment");
+  assert.equal(refusedKey("mission field `fleet` = 2.5: must be a whole number of gliders from 1 to 6 here"), "fleet");
+  assert.equal(refusedKey("horizon 12.0 h is shorter than the no-current lower bound 49.0 h"), null, "a refusal of the whole");
+  assert.equal(refusedKey("mission field `fleet[0].dive.dive_rate_mps` = 0.5: exceeds vehicle.max_vertical_speed_mps"), null, "not a field of the form");
+  // Every key named is one of the form's values.
+  const spec = JSON.parse(readFileSync(new URL("./csf-spec.json", import.meta.url), "utf8"));
+  const keys = Object.keys(missionForm(spec, { divePresets: {}, slocumVehicle: /** @type {any} */ ({ pitch_deg: 26, pump_cc: 200 }) }));
+  const paths = ["clock.horizon_s", "clock.output_dt_s", "clock.integration_dt_s", "clock.start_utc", "fleet", "fleet[0].deployment", "fleet[0].recovery",
+    "fleet[0].recovery_radius_m", "fleet[0].vehicle.speed_mps", "fleet[0].vehicle.max_turn_rate_deg_s", "fleet[0].vehicle.max_vertical_speed_mps",
+    "fleet[0].vehicle.flight.pitch_deg", "fleet[0].vehicle.flight.pump_cc", "fleet[0].dive.target_depth_m", "fleet[0].dive.min_altitude_m",
+    "fleet[0].dive.surface_interval_s", "waypoints.acceptance_radius_m", "waypoints.dwell_s", "observation.interval_s", "observation.min_depth_m",
+    "observation.noise_std"];
+  for (const p of paths) {
+    const k = refusedKey(`mission field \`${p}\` = 1: no`);
+    assert.ok(k && keys.includes(k), `${p} → ${k}`);
+  }
 });

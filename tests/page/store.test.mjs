@@ -83,6 +83,7 @@ test("a refused build keeps the previous spec and says why, naming what is kept"
   assert.deepEqual(outcome, {
     ok: false,
     message: "Not applied: horizon 12.0 h is shorter than the no-current lower bound 49.0 h. The previous mission is kept.",
+    reason: "horizon 12.0 h is shorter than the no-current lower bound 49.0 h",
   });
   assert.deepEqual(store.state.session?.spec, before);
   assert.equal(store.state.built, built);
@@ -112,7 +113,9 @@ test("an edit works on a copy: a refused edit leaves no trace even though it mut
 test("an edit that throws is refused with its message", async () => {
   const { store, client } = startedStore();
   const outcome = await store.commit(() => { throw new Error("give at least three vertices"); }, "set of no-go zones");
-  assert.deepEqual(outcome, { ok: false, message: "Not applied: give at least three vertices. The previous set of no-go zones is kept." });
+  assert.deepEqual(outcome, {
+    ok: false, message: "Not applied: give at least three vertices. The previous set of no-go zones is kept.", reason: "give at least three vertices",
+  });
   assert.equal(client.seen.length, 0);
 });
 

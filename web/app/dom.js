@@ -81,14 +81,17 @@ export function dataOf(/** @type {Event} */ e, /** @type {string} */ key) {
  * @param {string} [what]  what the refusal says is kept ("window", "route", …)
  */
 export async function commitIn(store, edit, errorId, what) {
-  // The control that made the edit: a refusal is shown beside it too.
-  const origin = document.activeElement instanceof HTMLElement && document.activeElement !== document.body
-    ? document.activeElement : null;
+  const origin = focused();
   const outcome = await store.commit(edit, what);
   const text = outcome.ok ? "" : outcome.message;
   if (errorId) refuse(errorId, origin, text);
   else sayNear(origin, text);
   return outcome.ok;
+}
+
+/** The control that made an edit (a refusal is shown beside it too), or null. */
+export function focused() {
+  return document.activeElement instanceof HTMLElement && document.activeElement !== document.body ? document.activeElement : null;
 }
 
 /**

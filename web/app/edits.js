@@ -225,6 +225,28 @@ export function withRoute(/** @type {Spec} */ spec, /** @type {import("./types.j
  */
 
 /**
+ * The Mission form's values for `spec` (glider 1's; the others are its copies), which
+ * `missionEdit` turns back into the same spec. Without a flight model the pitch and pump
+ * show the Slocum vehicle's, ready for a flight tier.
+ * @param {Spec} spec
+ * @param {{divePresets: Record<string, DivePolicy>, slocumVehicle: FlightVehicle}} core  from the worker's `hello`
+ * @returns {MissionValues}
+ */
+export function missionForm(spec, { divePresets, slocumVehicle }) {
+  const m = spec.mission, g = m.fleet[0], flight = g.vehicle.flight, trim = flight || slocumVehicle;
+  return {
+    start_utc: m.clock.start_utc, horizon_h: m.clock.horizon_s / 3600, output_dt_s: m.clock.output_dt_s, integration_dt_s: m.clock.integration_dt_s,
+    fleet: m.fleet.length, deployment: { ...g.deployment }, recovery: { ...g.recovery }, recovery_radius_m: g.recovery_radius_m,
+    speed_mps: g.vehicle.speed_mps, max_turn_rate_deg_s: g.vehicle.max_turn_rate_deg_s, max_vertical_speed_mps: g.vehicle.max_vertical_speed_mps,
+    flight: flight ? flight.tier : "kinematic", pitch_deg: trim?.pitch_deg ?? 26, pump_cc: trim?.pump_cc ?? 200,
+    dive: diveChoice(g, divePresets), target_depth_m: g.dive.target_depth_m,
+    min_altitude_m: g.dive.min_altitude_m, surface_interval_h: g.dive.surface_interval_s / 3600,
+    acceptance_radius_m: m.waypoints.acceptance_radius_m, dwell_s: m.waypoints.dwell_s,
+    interval_s: m.observation.interval_s, min_depth_m: m.observation.min_depth_m, noise_std: m.observation.noise_std,
+  };
+}
+
+/**
  * The mission the form describes. A dive equal to a preset's depths and interval is that
  * preset (from the core), otherwise a custom policy; extra gliders start 0.03° east of each
  * other and share the recovery point; a hand-drawn or imported plan for another fleet size
@@ -255,7 +277,7 @@ export function missionEdit(spec, v, { divePresets, slocumVehicle }) {
     ? { ...p }
     : { ...first.dive, name: "custom", target_depth_m: v.target_depth_m, min_altitude_m: v.min_altitude_m, surface_interval_s: v.surface_interval_h * 3600 };
   if (!(Number.isInteger(v.fleet) && v.fleet >= 1 && v.fleet <= 6)) {
-    throw new Error(`Gliders in the fleet is ${v.fleet}: it must be a whole number from 1 to 6 here (a spec file may hold up to 100)`);
+    throw new Error(`mission field \`fleet\` = ${v.fleet}: must be a whole number of gliders from 1 to 6 here (a spec file may hold up to 100)`);
   }
   const n = v.fleet;
   m.fleet = Array.from({ length: n }, (_, k) => (k === 0 ? first : {

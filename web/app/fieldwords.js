@@ -6,24 +6,47 @@
 // refused plan says what to do about it (`routeHint`), and a field's out-of-support policy
 // is said one way wherever the page says it (`supportInWords`).
 
-/** Spec path (its glider index as K) → the form's label, and the scale to the form's unit. */
-const FIELDS = /** @type {Record<string, {label: string, scale?: number}>} */ ({
-  "clock.horizon_s": { label: "Horizon (h)", scale: 1 / 3600 },
-  "clock.output_dt_s": { label: "Output step (s)" },
-  "clock.integration_dt_s": { label: "Integration step (s)" },
-  "fleet[K].recovery_radius_m": { label: "Recovery radius (m)" },
-  "fleet[K].vehicle.speed_mps": { label: "Speed through water (m/s)" },
-  "fleet[K].vehicle.max_turn_rate_deg_s": { label: "Max turn rate (°/s)" },
-  "fleet[K].vehicle.max_vertical_speed_mps": { label: "Max vertical speed (m/s)" },
-  "fleet[K].dive.target_depth_m": { label: "Turnaround depth (m)" },
-  "fleet[K].dive.min_altitude_m": { label: "Clearance above seabed (m)" },
-  "fleet[K].dive.surface_interval_s": { label: "Surface every (h)", scale: 1 / 3600 },
-  "waypoints.acceptance_radius_m": { label: "Acceptance radius (m)" },
-  "waypoints.dwell_s": { label: "Dwell (s)" },
-  "observation.interval_s": { label: "Sensor interval (s)" },
-  "observation.min_depth_m": { label: "Sensor min depth (m)" },
-  "observation.noise_std": { label: "Sensor noise σ" },
+/**
+ * Spec path (its glider index as K) → the form's label, the scale to the form's unit, and
+ * the field's key in the form's values (`MissionValues` in edits.js).
+ */
+const FIELDS = /** @type {Record<string, {label: string, key: string, scale?: number}>} */ ({
+  "clock.horizon_s": { label: "Horizon (h)", key: "horizon_h", scale: 1 / 3600 },
+  "clock.output_dt_s": { label: "Output step (s)", key: "output_dt_s" },
+  "clock.integration_dt_s": { label: "Integration step (s)", key: "integration_dt_s" },
+  "fleet": { label: "Gliders in the fleet", key: "fleet" },
+  "fleet[K].recovery_radius_m": { label: "Recovery radius (m)", key: "recovery_radius_m" },
+  "fleet[K].vehicle.speed_mps": { label: "Speed through water (m/s)", key: "speed_mps" },
+  "fleet[K].vehicle.max_turn_rate_deg_s": { label: "Max turn rate (°/s)", key: "max_turn_rate_deg_s" },
+  "fleet[K].vehicle.max_vertical_speed_mps": { label: "Max vertical speed (m/s)", key: "max_vertical_speed_mps" },
+  "fleet[K].vehicle.flight.pitch_deg": { label: "Pitch (°)", key: "pitch_deg" },
+  "fleet[K].vehicle.flight.pump_cc": { label: "Pump volume (cm³)", key: "pump_cc" },
+  "fleet[K].dive.target_depth_m": { label: "Turnaround depth (m)", key: "target_depth_m" },
+  "fleet[K].dive.min_altitude_m": { label: "Clearance above seabed (m)", key: "min_altitude_m" },
+  "fleet[K].dive.surface_interval_s": { label: "Surface every (h)", key: "surface_interval_h", scale: 1 / 3600 },
+  "waypoints.acceptance_radius_m": { label: "Acceptance radius (m)", key: "acceptance_radius_m" },
+  "waypoints.dwell_s": { label: "Dwell (s)", key: "dwell_s" },
+  "observation.interval_s": { label: "Sensor interval (s)", key: "interval_s" },
+  "observation.min_depth_m": { label: "Sensor min depth (m)", key: "min_depth_m" },
+  "observation.noise_std": { label: "Sensor noise σ", key: "noise_std" },
 });
+/** Form fields refused without a number in the core's words (a point, a timestamp). */
+const OTHER_KEYS = /** @type {Record<string, string>} */ ({
+  "fleet[K].deployment": "deployment", "fleet[K].recovery": "recovery", "clock.start_utc": "start_utc",
+});
+
+/**
+ * The key in the Mission form's values (`MissionValues`) of the first mission field a
+ * refusal names, or null when it names none the form holds (a preflight's lower bound,
+ * a plan on land): the one field to put back when the rest of an edit may still apply.
+ * @param {string} text
+ */
+export function refusedKey(text) {
+  const m = /mission field `([^`]+)`/.exec(text);
+  if (!m) return null;
+  const path = m[1].replace(/^fleet\[\d+\]/, "fleet[K]");
+  return FIELDS[path]?.key ?? OTHER_KEYS[path] ?? null;
+}
 
 /**
  * A core refusal, `mission field \`PATH\` = VALUE: REASON`, in the form's words when the

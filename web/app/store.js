@@ -34,7 +34,7 @@ import { inFormWords, routeHint } from "./fieldwords.js";
  * @property {Progress | null} progress  the request in flight, if it reports progress
  */
 
-/** @typedef {{ok: true} | {ok: false, message: string}} Outcome */
+/** @typedef {{ok: true} | {ok: false, message: string, reason: string}} Outcome  `reason`: the refusal as the worker gave it */
 /** @typedef {(change: Change, state: State) => void} Listener */
 
 /**
@@ -105,7 +105,7 @@ export function createStore({ client, files = client, save = async () => {} }) {
       // The forms go back to the kept spec, so no refused value stays on screen.
       changed("refused");
       const text = e instanceof Error ? e.message : String(e);
-      return { ok: false, message: `Not applied: ${inFormWords(text)}${routeHint(text, tried.route)}. The previous ${what} is kept.` };
+      return { ok: false, message: `Not applied: ${inFormWords(text)}${routeHint(text, tried.route)}. The previous ${what} is kept.`, reason: text };
     } finally {
       progress(null);
     }

@@ -5,12 +5,13 @@
 // Mission (clock, fleet, deployment and recovery, vehicle and flight model, dive policy,
 // sensor; preflight). Handlers read their forms into values, turn them into spec edits with
 // edits.js and commit them; the forms follow the spec through the store.
-import { supportInWords } from "./fieldwords.js";
+import { inFormWords, refusedKey, supportInWords } from "./fieldwords.js";
+import { lonLatText } from "./readout.js";
 import { archiveRun, bundleDigest } from "./gallery.js";
 import { openSandbox } from "./outside.js";
-import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, input, num, refuse, say, value } from "./dom.js";
+import { $, commitIn, dataOf, dropped, esc, field, fillSelect, focusAfterDelete, focused, input, num, refuse, say, value } from "./dom.js";
 import {
-  diveChoice, keptRoute, missionEdit, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
+  keptRoute, missionEdit, missionForm, planWaypoints, routeMode, runRecord, segmentSpec, waypointAdded,
   waypointDeleted, waypointEdited, withManualRoute, withRoute,
 } from "./edits.js";
 
@@ -61,22 +62,20 @@ function missionValues() {
 /** Puts the mission into its form, leaving alone the control being typed in. */
 function fillMission(/** @type {State} */ st) {
   if (!st.session || !st.hello) return;
-  const m = st.session.spec.mission, g = m.fleet[0], hello = st.hello;
+  const f = missionForm(st.session.spec, st.hello);
   const set = (/** @type {string} */ id, /** @type {string | number} */ v) => { if (document.activeElement !== $(id)) field(id).value = String(v); };
-  set("m-start", m.clock.start_utc); set("m-horizon", m.clock.horizon_s / 3600);
-  set("m-output", m.clock.output_dt_s); set("m-dt", m.clock.integration_dt_s);
-  set("m-fleet", m.fleet.length);
-  set("m-dep-lon", g.deployment.lon_deg); set("m-dep-lat", g.deployment.lat_deg);
-  set("m-rec-lon", g.recovery.lon_deg); set("m-rec-lat", g.recovery.lat_deg); set("m-rec-r", g.recovery_radius_m);
-  set("m-speed", g.vehicle.speed_mps); set("m-turn", g.vehicle.max_turn_rate_deg_s); set("m-vert", g.vehicle.max_vertical_speed_mps);
-  const flight = g.vehicle.flight;
-  set("m-flight", flight ? flight.tier : "kinematic");
-  set("m-pitch", (flight || hello.slocumVehicle)?.pitch_deg ?? 26); set("m-pump", (flight || hello.slocumVehicle)?.pump_cc ?? 200);
-  for (const id of ["m-pitch", "m-pump"]) input(id).disabled = !flight;
-  set("m-dive", diveChoice(g, hello.divePresets));
-  set("m-target", g.dive.target_depth_m); set("m-clear", g.dive.min_altitude_m); set("m-surf", g.dive.surface_interval_s / 3600);
-  set("m-accept", m.waypoints.acceptance_radius_m); set("m-dwell", m.waypoints.dwell_s);
-  set("m-obs", m.observation.interval_s); set("m-obs-min", m.observation.min_depth_m); set("m-noise", m.observation.noise_std);
+  set("m-start", f.start_utc); set("m-horizon", f.horizon_h);
+  set("m-output", f.output_dt_s); set("m-dt", f.integration_dt_s);
+  set("m-fleet", f.fleet);
+  set("m-dep-lon", f.deployment.lon_deg); set("m-dep-lat", f.deployment.lat_deg);
+  set("m-rec-lon", f.recovery.lon_deg); set("m-rec-lat", f.recovery.lat_deg); set("m-rec-r", f.recovery_radius_m);
+  set("m-speed", f.speed_mps); set("m-turn", f.max_turn_rate_deg_s); set("m-vert", f.max_vertical_speed_mps);
+  set("m-flight", f.flight); set("m-pitch", f.pitch_deg); set("m-pump", f.pump_cc);
+  for (const id of ["m-pitch", "m-pump"]) input(id).disabled = f.flight === "kinematic";
+  set("m-dive", f.dive);
+  set("m-target", f.target_depth_m); set("m-clear", f.min_altitude_m); set("m-surf", f.surface_interval_h);
+  set("m-accept", f.acceptance_radius_m); set("m-dwell", f.dwell_s);
+  set("m-obs", f.interval_s); set("m-obs-min", f.min_depth_m); set("m-noise", f.noise_std);
 }
 
 function fillWaypoints(/** @type {State} */ st) {
@@ -353,12 +352,47 @@ function bindMission(/** @type {Store} */ store) {
   $("m-flight").addEventListener("change", () => {
     for (const id of ["m-pitch", "m-pump"]) input(id).disabled = value("m-flight") === "kinematic";
   });
-  $("mission-apply").addEventListener("click", () => {
-    const hello = store.state.hello;
-    if (!hello) return;
-    const values = missionValues();
-    commitIn(store, (s) => missionEdit(s, values, hello), "mission-error", "mission");
-  });
+  $("mission-apply").addEventListener("click", () => { applyMission(store); });
+}
+
+/**
+ * Applies the Mission form. A refusal that names one field the form holds puts back only
+ * that field and applies the rest again, so one slip does not undo every other edit made
+ * with it; the message names each field put back. A refusal of the whole (a horizon under
+ * the lower bound, a plan on land) keeps the previous mission, as every other tab does.
+ * @param {Store} store
+ */
+async function applyMission(store) {
+  const hello = store.state.hello, session = store.state.session;
+  if (!hello || !session) return;
+  const origin = focused();
+  const kept = /** @type {Record<string, unknown>} */ (missionForm(session.spec, hello));
+  let values = /** @type {Record<string, unknown>} */ (missionValues());
+  const same = (/** @type {unknown} */ a, /** @type {unknown} */ b) => JSON.stringify(a) === JSON.stringify(b);
+  /** @type {{said: string, key: string}[]} */
+  const putBack = [];
+  for (;;) {
+    const tried = /** @type {import("./edits.js").MissionValues} */ (values);
+    const outcome = await store.commit((s) => missionEdit(s, tried, hello), "mission");
+    if (outcome.ok) break;
+    const key = refusedKey(outcome.reason);
+    const rest = key && !same(values[key], kept[key]) ? { ...values, [key]: kept[key] } : null;
+    if (!key || !rest || Object.keys(kept).every((k) => same(rest[k], kept[k]))) {
+      const also = putBack.map((p) => p.said).join("; ");
+      refuse("mission-error", origin, also ? `${outcome.message} Also refused: ${also}.` : outcome.message);
+      return;
+    }
+    putBack.push({ said: inFormWords(outcome.reason.slice(outcome.reason.indexOf("mission field"))), key });
+    values = rest;
+  }
+  const except = putBack.map((p) => `${p.said}; it is back at ${shown(kept[p.key])}`).join("; ");
+  refuse("mission-error", origin, except ? `Applied, except: ${except}.` : "");
+}
+
+/** A kept form value as the form shows it: a point as latitude and longitude. */
+function shown(/** @type {unknown} */ v) {
+  if (v && typeof v === "object" && "lon_deg" in v && "lat_deg" in v) return lonLatText(Number(v.lon_deg), Number(v.lat_deg));
+  return String(v);
 }
 
 /**
