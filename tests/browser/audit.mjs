@@ -30,9 +30,10 @@ try {
   await page.goto(url);
   await page.waitForFunction(() => document.body.dataset.ready === "true", null, { timeout: 90_000 });
   await page.getByRole("tab", { name: "8 Validate" }).click();
-  // The examples' list is fetched when the view comes into sight.
+  // The examples' list is fetched when the tab opens, before it is scrolled to.
+  const listed = await page.waitForSelector("#audit-example option[value=rosie713]", { state: "attached", timeout: 30_000 }).then(() => true, () => false);
+  check(listed, "the example deployments are listed once the Validate tab is open, without scrolling to them");
   await page.locator("#audit-examples").scrollIntoViewIfNeeded();
-  await page.waitForSelector("#audit-example option[value=rosie713]", { state: "attached", timeout: 30_000 });
   await page.selectOption("#audit-example", "rosie713");
   await page.click("#audit-run-example");
   await page.waitForFunction(() => document.getElementById("audit-status").textContent.startsWith("Audited"), null, { timeout: 120_000 });

@@ -186,12 +186,13 @@ export function bindFieldAudit(files) {
       });
     })
     .catch(() => { $("audit-examples").hidden = true; });
-  // The examples' list is fetched when the view is first seen, not at start-up.
+  // The examples' list is fetched when the Validate tab is first opened, not at start-up
+  // (nor only once the list is scrolled to: it read as empty until then).
   const seen = new IntersectionObserver((entries) => {
     if (entries.some((e) => e.isIntersecting)) {
       seen.disconnect();
       loadExamples();
     }
   });
-  seen.observe($("audit-examples"));
+  seen.observe($("audit-examples").closest('[role="tabpanel"]') ?? $("audit-examples"));
 }
