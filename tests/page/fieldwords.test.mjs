@@ -32,12 +32,11 @@ test("every label is one the Mission form shows", () => {
 });
 
 test("a plan refused for crossing a no-go zone says what to do, by where the route came from", () => {
-  const leg = "plan for glider `g1`: the leg from waypoint 1 to 2 crosses the no-go zone `exclusion zone` near (-87.36795, 29.74997)";
-  assert.match(routeHint(leg, { source: "planner", planner: "direct", seed: 1 }), /^ \(`direct` draws its legs straight: on Routes, choose a planner that goes around land and no-go zones, such as bathy-astar/);
+  assert.match(routeHint("plan-crossing", { source: "planner", planner: "direct", seed: 1 }), /^ \(`direct` draws its legs straight: on Routes, choose a planner that goes around land and no-go zones, such as bathy-astar/);
   const drawn = { source: /** @type {const} */ ("plan"), plan: { plans: [] } };
-  assert.match(routeHint("plan for glider `g1`, waypoint 2 at (-87.70000, 30.50000) is on land", drawn), /^ \(the route is fixed: /);
-  assert.equal(routeHint(leg, { source: "planner", planner: "bathy-astar", seed: 1 }), "", "an A* planner's route is replanned, not the reason");
-  assert.equal(routeHint("mission field `clock.horizon_s` = 0: must be positive", drawn), "");
+  assert.match(routeHint("plan-crossing", drawn), /^ \(the route is fixed: /);
+  assert.equal(routeHint("plan-crossing", { source: "planner", planner: "bathy-astar", seed: 1 }), "", "an A* planner's route is replanned, not the reason");
+  assert.equal(routeHint(undefined, drawn), "", "a refusal of another kind");
 });
 
 test("every out-of-support policy the core has is said in words, an unknown one by name", () => {

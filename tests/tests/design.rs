@@ -249,6 +249,15 @@ fn a_no_go_zone_over_the_route_is_refused_by_name() {
         "{err:?}"
     );
     assert!(err.to_string().contains("exercise area"), "{err}");
+    // A refusal the page answers with "choose a planner that goes around": by its kind.
+    let DesignError::Experiment(ExperimentError::Plan(p)) = &err else {
+        unreachable!()
+    };
+    assert!(p.is_crossing());
+    let empty = PlanError::Empty {
+        glider: "g1".to_owned(),
+    };
+    assert!(!empty.is_crossing() && !PlanError::FleetMismatch("2 plans for 1 glider".to_owned()).is_crossing());
 }
 
 #[test]

@@ -67,14 +67,15 @@ export function inFormWords(text) {
 }
 
 /**
- * What to do about a plan refused for crossing land or a no-go zone, given the route it came
- * from: a straight or hand-drawn route cannot avoid the edit, an A* planner's can. Empty for
- * any other refusal.
- * @param {string} text  the refusal
+ * What to do about a plan refused for crossing land or a no-go zone (the worker's refusal
+ * code `plan-crossing`, from `PlanError::is_crossing`), given the route it came from: a
+ * straight or hand-drawn route cannot avoid the edit, an A* planner's can. Empty for any
+ * other refusal.
+ * @param {string | undefined} code  the refusal's code
  * @param {import("./types.js").Spec["route"]} route  the route of the spec that was refused
  */
-export function routeHint(text, route) {
-  if (!/plan for glider `[^`]*`(, waypoint \d+ at \([^)]*\) is (on land|in the no-go zone)|: the leg from .* crosses )/.test(text)) return "";
+export function routeHint(code, route) {
+  if (code !== "plan-crossing") return "";
   const fixed = route.source === "planner" ? (["direct", "transect"].includes(route.planner) ? `\`${route.planner}\` draws its legs straight` : "") : "the route is fixed";
   return fixed ? ` (${fixed}: on Routes, choose a planner that goes around land and no-go zones, such as bathy-astar, or move the waypoints; then try again)` : "";
 }

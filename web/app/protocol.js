@@ -17,8 +17,17 @@ export const FILES_WORKER = new URL("../files-worker.js", import.meta.url);
  * @typedef {{resolve: (v: any) => void, reject: (e: Error) => void, onProgress?: (p: Progress) => void, op: string}} Pending
  * @typedef {{v: number, id: number, kind: "progress", stage: string, done: number, total: number}
  *   | {v: number, id: number, kind: "ok", value: unknown}
- *   | {v: number, id: number, kind: "error", message: string}} Reply
+ *   | {v: number, id: number, kind: "error", message: string, code?: string}} Reply
  */
+
+/** A request the worker refused: the core's message, and its kind where the page acts on it. */
+export class Refused extends Error {
+  /** @param {string} message @param {string | undefined} code  e.g. `plan-crossing` */
+  constructor(message, code) {
+    super(message);
+    this.code = code;
+  }
+}
 
 /** A request that failed because Cancel stopped the worker. */
 export class Cancelled extends Error {
@@ -78,7 +87,7 @@ export class WorkerClient {
     } else {
       this.pending.delete(msg.id);
       if (msg.kind === "ok") p.resolve(msg.value);
-      else p.reject(new Error(msg.message));
+      else p.reject(new Refused(msg.message, msg.code));
     }
   }
 

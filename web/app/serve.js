@@ -4,7 +4,7 @@
 // Request  {v: 1, id, op, args}
 // Replies  {v: 1, id, kind: "progress", stage, done, total}
 //          {v: 1, id, kind: "ok", value}
-//          {v: 1, id, kind: "error", message}
+//          {v: 1, id, kind: "error", message, code?}   (code: a refusal's kind, docs/page.md)
 // A request with another protocol version is answered with an error naming both.
 
 export const PROTOCOL = 1;
@@ -49,7 +49,8 @@ export function serve(ready, ops, first) {
       const value = await fn(args || /** @type {A} */ ({}), id);
       postMessage({ v: PROTOCOL, id, kind: "ok", value });
     } catch (e) {
-      postMessage({ v: PROTOCOL, id, kind: "error", message: message(e) });
+      const code = /** @type {{code?: unknown}} */ (e)?.code;
+      postMessage({ v: PROTOCOL, id, kind: "error", message: message(e), ...(code ? { code: String(code) } : {}) });
     }
   };
 }

@@ -104,8 +104,8 @@ export function createStore({ client, files = client, save = async () => {} }) {
     } catch (e) {
       // The forms go back to the kept spec, so no refused value stays on screen.
       changed("refused");
-      const text = e instanceof Error ? e.message : String(e);
-      return { ok: false, message: `Not applied: ${inFormWords(text)}${routeHint(text, tried.route)}. The previous ${what} is kept.`, reason: text };
+      const text = e instanceof Error ? e.message : String(e), code = /** @type {{code?: string}} */ (e)?.code; // protocol.js Refused
+      return { ok: false, message: `Not applied: ${inFormWords(text)}${routeHint(code, tried.route)}. The previous ${what} is kept.`, reason: text };
     } finally {
       progress(null);
     }

@@ -23,6 +23,16 @@ fn js(e: impl core::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// An `Error` with the core's message and a `code` the page acts on by kind rather than
+/// by words (docs/page.md lists the codes): `plan-crossing` for a plan refused for where
+/// it goes.
+fn coded(e: impl core::fmt::Display, code: &str) -> JsValue {
+    let error = js_sys::Error::new(&e.to_string());
+    // Setting a property on a fresh Error cannot fail; the message stands either way.
+    let _ = js_sys::Reflect::set(&error, &JsValue::from_str("code"), &JsValue::from_str(code));
+    error.into()
+}
+
 /// Built-in episode `id`, built from the embedded relief as `glider-range episode build`
 /// builds it (the committed pack, bit for bit: `glider_formats`' builtin test).
 fn builtin_episode(id: &str) -> Result<Episode, JsError> {

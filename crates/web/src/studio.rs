@@ -7,8 +7,9 @@
 
 use glider_core::foundation::canonical::{digest, to_canonical_json};
 use glider_core::pipeline::episode::{Episode, EpisodePack};
-use glider_core::pipeline::experiment::{ExperimentSpec, current_preset, science_preset};
+use glider_core::pipeline::experiment::{DesignError, ExperimentSpec, current_preset, science_preset};
 use glider_core::pipeline::frozen;
+use glider_core::pipeline::run::ExperimentError;
 use glider_core::world::bathymetry::Bathymetry;
 use glider_core::world::currents::CurrentField;
 
@@ -18,7 +19,7 @@ use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
 
 use crate::summary::{BuildSummary, PackParts};
-use crate::{WebResult, js};
+use crate::{WebResult, coded, js};
 
 /// Most samples per side of a slice the page asks for.
 const MAX_SLICE: usize = 256;
@@ -378,8 +379,14 @@ impl WebExperiment {
     /// crossing}` as JSON, `budget` the route's own preflight per glider (`RouteBudget`),
     /// `crossing` where the plan meets land or a no-go zone (`PlanError`; only with the
     /// spec's plan check off, which would otherwise have refused it), else null.
-    pub fn plan(&self) -> Result<String, JsError> {
-        let (plan, planner) = self.planned()?;
+    ///
+    /// A plan refused for crossing land or a no-go zone throws an `Error` whose `code` is
+    /// `plan-crossing` (`PlanError::is_crossing`), so the page can say what mends it.
+    pub fn plan(&self) -> Result<String, JsValue> {
+        let (plan, planner) = self.planned().map_err(|e| match &e {
+            DesignError::Experiment(ExperimentError::Plan(p)) if p.is_crossing() => coded(&e, "plan-crossing"),
+            _ => js(&e).into(),
+        })?;
         let mission = &self.mission;
         let budget = plan
             .plans
@@ -410,12 +417,12 @@ impl WebExperiment {
             glider_core::vehicle::plan::FleetPlan,
             glider_core::vehicle::plan::PlannerRef,
         ),
-        JsError,
+        DesignError,
     > {
         if let Some(p) = self.planned.get() {
             return Ok(p);
         }
-        let p = self.spec.plan(&self.episode).map_err(js)?;
+        let p = self.spec.plan(&self.episode)?;
         Ok(self.planned.get_or_init(|| p))
     }
 
@@ -468,7 +475,7 @@ impl WebExperiment {
             }
         }
         let given: Vec<Given> = serde_json::from_str(answers).map_err(js)?;
-        let (plan, planner) = self.planned()?.clone();
+        let (plan, planner) = self.planned().map_err(js)?.clone();
         let options = glider_core::pipeline::run::RunOptions {
             check_plan: self.spec.check_plan,
             ..Default::default()
@@ -498,7 +505,7 @@ impl WebExperiment {
 
     /// Plans (or takes the given plan), flies, observes and scores the mission.
     pub fn run(&self) -> Result<WebResult, JsError> {
-        let (plan, planner) = self.planned()?.clone();
+        let (plan, planner) = self.planned().map_err(js)?.clone();
         self.spec.fly(&self.episode, plan, planner).map(WebResult).map_err(js)
     }
 

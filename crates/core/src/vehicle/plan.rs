@@ -129,6 +129,15 @@ pub enum PlanError {
     FleetMismatch(String),
 }
 
+impl PlanError {
+    /// Whether the plan was refused for where it goes (a waypoint or a straight leg on land,
+    /// in a no-go zone or off the grid), which a planner that routes around them can mend;
+    /// the page says so by this, not by the message's words.
+    pub fn is_crossing(&self) -> bool {
+        matches!(self, Self::WaypointNotInOcean { .. } | Self::LegBlocked { .. })
+    }
+}
+
 /// What blocks a point, naming the no-go zone so the user knows which polygon to move.
 fn blocked(class: PointClass, masks: &OperationalMasks) -> Option<String> {
     match class {
