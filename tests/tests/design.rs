@@ -324,6 +324,31 @@ fn bad_choices_are_refused_with_what_is_wrong() {
             .contains("`mission.clock.horizon_s`: invalid type: string \"long\""),
         "{e}"
     );
+    // A misspelt name is refused by its path, not ignored (the run would fly without it):
+    // in a struct, in a fleet member, at the top, and in a tagged choice's variant.
+    let spelt = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = serde_json::to_value(fixed(&base)).unwrap();
+        edit(&mut v);
+        ExperimentSpec::from_json(&v.to_string()).unwrap_err().to_string()
+    };
+    let e = spelt(&|v| v["mission"]["fleet"][0]["vehicle"]["speeed_mps"] = 0.3.into());
+    assert!(
+        e.contains("`mission.fleet[0].vehicle.speeed_mps` is not a field of the spec"),
+        "{e}"
+    );
+    let e = spelt(&|v| v["chek_plan"] = false.into());
+    assert!(e.contains("`chek_plan` is not a field"), "{e}");
+    let e = spelt(&|v| v["mission"]["observation"]["interval"] = 60.into());
+    assert!(e.contains("`mission.observation.interval` is not a field"), "{e}");
+    let e = spelt(&|v| v["route"]["sed"] = 3.into());
+    assert!(
+        e.contains("`route.sed`: unknown field `sed`, expected `planner` or `seed`"),
+        "{e}"
+    );
+    let e = spelt(&|v| {
+        v["segments"] = serde_json::json!({"mode": "corridor", "line": [], "half_width_m": 10.0, "half_width_km": 8.0})
+    });
+    assert!(e.contains("unknown field `half_width_km`"), "{e}");
     let mut text = serde_json::to_value(fixed(&base)).unwrap();
     text["format"] = "glider-range-experiment/0".into();
     assert!(matches!(

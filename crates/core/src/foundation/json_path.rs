@@ -21,7 +21,11 @@
 /// assert_eq!(path_at(text, 1, 24).as_deref(), Some("a.b[1].c"));
 /// ```
 pub fn path_at(text: &str, line: usize, column: usize) -> Option<String> {
-    let offset = offset_of(text, line, column)?;
+    path_to(text, offset_of(text, line, column)?)
+}
+
+/// [`path_at`] for a byte offset into `text` (a char boundary).
+fn path_to(text: &str, offset: usize) -> Option<String> {
     let bytes = &text.as_bytes()[..offset];
     // Each open container: `Some(key)` for an object (its current key once read), or the
     // index of the current element of an array.
@@ -90,10 +94,27 @@ pub fn path_at(text: &str, line: usize, column: usize) -> Option<String> {
 /// assert_eq!(error_path(text, &e).as_deref(), Some("clock.horizon_s"));
 /// ```
 pub fn error_path(text: &str, e: &serde_json::Error) -> Option<String> {
-    let path = path_at(text, e.line(), e.column())?;
     let offset = offset_of(text, e.line(), e.column())?;
+    let message = e.to_string();
+    // An unknown member is reported where serde noticed it: at the member in a struct, but
+    // at the end of an internally tagged enum read whole. Name the member itself, the last
+    // key of that name before the position.
+    if let Some(name) = message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next())
+    {
+        let key = format!("\"{name}\"");
+        let member = text[..offset]
+            .rmatch_indices(&key)
+            .map(|(at, _)| at + key.len())
+            .find(|&end| text[end..].trim_start().starts_with(':'));
+        if let Some(path) = member.and_then(|end| path_to(text, end)) {
+            return Some(path);
+        }
+    }
+    let path = path_to(text, offset)?;
     let past_end = text[..offset].trim_end().ends_with('}');
-    if !e.to_string().starts_with("missing field") || past_end {
+    if !message.starts_with("missing field") || past_end {
         return Some(path);
     }
     match path.rfind(['.', '[']) {
@@ -154,12 +175,13 @@ mod tests {
 
     #[derive(Debug, serde::Deserialize)]
     #[allow(dead_code)]
+    #[serde(deny_unknown_fields)]
     struct Clock {
         horizon_s: f64,
     }
     #[derive(Debug, serde::Deserialize)]
     #[allow(dead_code)]
-    #[serde(tag = "mode", rename_all = "snake_case")]
+    #[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
     enum Segments {
         Sectors { count: u32 },
     }
@@ -197,6 +219,16 @@ mod tests {
             path_of::<Spec>(&bad("{\"horizon_s\": 2}", "{\"horizon_s\": 2}, {\"horizon_s\": []}")).as_deref(),
             Some("fleet[1].horizon_s")
         );
+        // An unknown member is named itself, in a struct and in a tagged enum read whole.
+        assert_eq!(
+            path_of::<Spec>(&bad("\"horizon_s\": 1", "\"horizon_s\": 1, \"dt\": 2")).as_deref(),
+            Some("clock.dt")
+        );
+        let unknown_in_enum = bad(
+            "\"mode\": \"sectors\", \"count\": 2",
+            "\"count\": 2, \"cont\": 3, \"mode\": \"sectors\"",
+        );
+        assert_eq!(path_of::<Spec>(&unknown_in_enum).as_deref(), Some("segments.cont"));
         // A missing field is reported at its object's end: the object is named.
         assert_eq!(path_of::<Spec>(&bad(", \"count\": 2", "")).as_deref(), Some("segments"));
         // Keys with escapes and look-alike punctuation inside strings do not mislead it.

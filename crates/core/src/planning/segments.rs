@@ -40,7 +40,7 @@ pub enum PartitionMethod {
 /// The segmentation an episode declares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "mode", rename_all = "snake_case")]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SegmentSpec {
     /// No segmentation: the whole grid, one segment.
     #[default]

@@ -99,6 +99,21 @@ pub struct ExperimentSpec {
     pub check_plan: bool,
 }
 
+/// A path as the spec's other errors write it (`mission.fleet[0].vehicle.speed_mps`);
+/// `serde_ignored`'s own `Display` writes indices as members (`fleet.0`) and marks options.
+fn spec_path(path: &serde_ignored::Path) -> String {
+    use serde_ignored::Path;
+    match path {
+        Path::Root => String::new(),
+        Path::Seq { parent, index } => format!("{}[{index}]", spec_path(parent)),
+        Path::Map { parent, key } => match spec_path(parent) {
+            p if p.is_empty() => key.clone(),
+            p => format!("{p}.{key}"),
+        },
+        Path::Some { parent } | Path::NewtypeStruct { parent } | Path::NewtypeVariant { parent } => spec_path(parent),
+    }
+}
+
 fn default_true() -> bool {
     true
 }
@@ -128,7 +143,7 @@ pub struct RegionSpec {
 /// Where the currents come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "source", rename_all = "snake_case")]
+#[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum CurrentsChoice {
     /// The base episode's frozen current pack, unchanged (its own grid, times, depths
     /// and support policy).
@@ -150,7 +165,7 @@ pub enum CurrentsChoice {
 /// Where the science field comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "source", rename_all = "snake_case")]
+#[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ScienceChoice {
     /// The base episode's environment, unchanged.
     Frozen,
@@ -190,7 +205,7 @@ pub enum ScienceChoice {
 /// Where the route comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "source", rename_all = "snake_case")]
+#[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RouteChoice {
     /// A built-in planner.
     Planner {
@@ -217,6 +232,12 @@ pub enum DesignError {
     /// Not JSON, or JSON of the wrong shape.
     #[error("experiment spec is not valid: {0}")]
     Parse(String),
+    /// A member the spec does not have, at its path: a misspelt name would otherwise be
+    /// ignored and the run flown without the change it meant.
+    #[error(
+        "experiment spec is not valid: `{0}` is not a field of the spec (misspelt? `glider-range spec` prints a whole one)"
+    )]
+    UnknownField(String),
     /// Wrong format tag.
     #[error("experiment format `{0}` is not supported (expected `{EXPERIMENT_FORMAT}`)")]
     Format(String),
@@ -325,14 +346,25 @@ impl ExperimentSpec {
 
     /// Parses a spec and checks its format tag. A value of the wrong shape is named by its
     /// path in the spec (`segments.count`), which a page's or script's user can find, and
-    /// the line and column only locate it in a file.
+    /// the line and column only locate it in a file; so is a member the spec does not have
+    /// (`mission.fleet[0].vehicle.speeed_mps`), which is refused, not ignored.
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        let spec: Self = serde_json::from_str(text).map_err(|e| {
+        let parse_error = |e: serde_json::Error| {
             DesignError::Parse(match crate::foundation::json_path::error_path(text, &e) {
                 Some(path) => format!("`{path}`: {e}"),
                 None => e.to_string(),
             })
-        })?;
+        };
+        let mut unknown = None;
+        let mut de = serde_json::Deserializer::from_str(text);
+        let spec: Self = serde_ignored::deserialize(&mut de, |path| {
+            unknown.get_or_insert_with(|| spec_path(&path));
+        })
+        .map_err(parse_error)?;
+        de.end().map_err(parse_error)?;
+        if let Some(path) = unknown {
+            return Err(DesignError::UnknownField(path));
+        }
         if spec.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(spec.format));
         }
