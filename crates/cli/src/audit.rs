@@ -349,7 +349,7 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
     let mut report = assemble(&per_deployment, &tracks, ground_note, currents, rules(&boot), &boot);
     report["notes"] = serde_json::json!(notes);
     let all: Vec<Audited> = per_deployment.into_iter().flat_map(|d| d.segments).collect();
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    crate::exit::create_out_dir(&args.out)?;
     let json_text = serde_json::to_string_pretty(&report)?;
     write(&args.out.join("audit.json"), json_text.as_bytes())?;
     write(&args.out.join("audit.csv"), csv(&all).as_bytes())?;

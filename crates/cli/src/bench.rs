@@ -9,7 +9,7 @@ use crate::exit::outln;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::pipeline::benchmark::{self, Case, SUMMARY_HEADER};
@@ -115,7 +115,8 @@ pub struct MissionArgs {
 pub fn run(args: &BenchArgs) -> Result<()> {
     let (out, artifacts, tier) = (args.out.as_path(), args.artifacts, args.flight);
     let preset = args.preset;
-    let drawn = crate::batch::parse_seeds(args.seeds.as_deref().unwrap_or(preset.default_seeds()))?;
+    let drawn = crate::batch::parse_seeds(args.seeds.as_deref().unwrap_or(preset.default_seeds()))
+        .map_err(|e| crate::exit::UsageError(format!("{e:#}")))?;
     let seeds = &drawn.seeds;
     if drawn.source == "random" {
         let list: Vec<String> = seeds.iter().map(u64::to_string).collect();
@@ -169,7 +170,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     )?;
     let strict = args.fail_on_violation || preset != crate::batch::Preset::Robust;
     let elapsed = start.elapsed().as_secs_f64();
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    crate::exit::create_out_dir(out)?;
     let mut summary = format!("{SUMMARY_HEADER}\n");
     let mut dataset = String::new();
     for (case, r) in cases.iter().zip(&results) {
@@ -185,7 +186,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 case.seed,
                 case.dive.name()
             ));
-            std::fs::create_dir_all(&dir)?;
+            crate::exit::create_out_dir(&dir)?;
             crate::mission::write_result(r, &dir)?;
         }
     }

@@ -50,7 +50,7 @@ pub fn build(id: &str, out: &Path, source: Option<&Path>) -> Result<PathBuf> {
         None => builtin::source_relief()?,
     };
     let pack = frozen::build(id, &bathymetry)?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    crate::exit::create_out_dir(out)?;
     let path = out.join("episode.json");
     std::fs::write(&path, to_canonical_file(&pack)?).with_context(|| format!("writing {}", path.display()))?;
     Ok(path)

@@ -5,10 +5,10 @@
 //! |---|---|
 //! | 0 | success (also when the reader of standard output closed it early, `… \| head`) |
 //! | 1 | bad input: a file, spec, plan, episode or value that cannot be used, an infeasible mission, an outside planner that failed |
-//! | 2 | usage: an unknown command or option, a missing or malformed argument (clap's) |
+//! | 2 | usage: an unknown command or option, a missing or malformed argument (clap's), options that cannot go together |
 //! | 3 | a mission violation the command was asked to fail on (`bench --fail-on-violation`, the strict presets) |
 //! | 70 | internal error: a bug (a panic), reported as such (EX_SOFTWARE) |
-//! | 74 | output error: writing a file or standard output failed, a full disk say (EX_IOERR) |
+//! | 74 | output error: an output directory that cannot be made, writing a file or standard output failed, a full disk say (EX_IOERR) |
 //!
 //! `println!` panics when standard output is closed or full, so the commands print with
 //! [`outln!`] and [`out!`], which return the failure as an error instead: a closed pipe
@@ -45,6 +45,32 @@ pub struct StdoutClosed;
 #[derive(Debug, thiserror::Error)]
 #[error("writing to standard output: {0}")]
 pub struct StdoutFailed(std::io::Error);
+
+/// Options that cannot be used together, or a value a command cannot take, found after
+/// clap has parsed them (code 2, as clap's own).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// A file or directory the command was to write could not be made (code 74).
+#[derive(Debug, thiserror::Error)]
+#[error("creating {path}: {error}")]
+pub struct OutputFailed {
+    path: String,
+    error: std::io::Error,
+}
+
+/// Creates an output directory (and its parents): failing is an output error, code 74,
+/// naming the path.
+pub fn create_out_dir(path: &std::path::Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(path).map_err(|error| {
+        OutputFailed {
+            path: path.display().to_string(),
+            error,
+        }
+        .into()
+    })
+}
 
 /// A mission violated what the command was asked to hold it to (code 3).
 #[derive(Debug, thiserror::Error)]
@@ -103,8 +129,11 @@ pub fn kind(e: &anyhow::Error) -> Kind {
         if cause.is::<StdoutClosed>() {
             return Kind::Closed;
         }
-        if cause.is::<StdoutFailed>() {
+        if cause.is::<StdoutFailed>() || cause.is::<OutputFailed>() {
             return Kind::Output;
+        }
+        if cause.is::<UsageError>() {
+            return Kind::Usage;
         }
         if cause.is::<MissionViolation>() {
             return Kind::Violation;

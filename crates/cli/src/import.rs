@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use glider_core::foundation::canonical::to_canonical_file;
 use glider_core::foundation::provenance::Provenance;
 use glider_core::pipeline::episode::{Episode, EpisodePack};
@@ -231,9 +231,11 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
         && args.uncertainty.is_none()
         && args.sampling_value.is_none()
     {
-        bail!(
+        return Err(crate::exit::UsageError(
             "nothing to import: give --bathymetry, --currents, --reference, --prior, --uncertainty and/or --sampling-value"
-        );
+                .to_owned(),
+        )
+        .into());
     }
     let base = episodes::load(&args.base)?;
     let mut pack = base.pack().clone();
@@ -287,8 +289,13 @@ pub fn import(args: &ImportArgs) -> Result<(PathBuf, Vec<String>)> {
     }
     spinner.set_message("checking and compiling the episode");
     let episode = Episode::from_pack(pack).context("the episode with the imported data")?;
+    // The pack's own mission must still fly on it: a sign flipped on the relief's depths,
+    // say, puts the deployment on land.
+    episode
+        .preflight(&episode.pack().mission)
+        .context("the episode's mission on the imported data (preflight)")?;
     spinner.finish_and_clear();
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    crate::exit::create_out_dir(&args.out)?;
     let path = args.out.join("episode.json");
     std::fs::write(&path, to_canonical_file(episode.pack())?).with_context(|| format!("writing {}", path.display()))?;
     Ok((path, lines))

@@ -2,7 +2,7 @@
 //! plan file, or an experiment spec, with the artifacts and optionally the bundle written), `glider-range spec` (the
 //! spec that changes nothing of a built-in episode) and `glider-range preflight`.
 
-use crate::exit::{out, outln};
+use crate::exit::{UsageError, out, outln};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -35,8 +35,9 @@ pub struct RunArgs {
     #[arg(long, default_value = "direct", value_parser = choices::planner())]
     planner: String,
     /// Run an experiment spec instead (from `glider-range spec` or the page's
-    /// "Download spec"): it names its base episode, its edits, mission and route.
-    #[arg(long, conflicts_with_all = ["plan", "dive", "no_plan_check", "flight"])]
+    /// "Download spec"): it names its base episode, its edits, mission and route, so
+    /// `--episode`, `--planner` and (without `--planner-cmd`) `--seed` cannot go with it.
+    #[arg(long, conflicts_with_all = ["episode", "planner", "plan", "dive", "no_plan_check", "flight"])]
     spec: Option<PathBuf>,
     /// Fly this plan instead of running a planner: plan.json, a GeoJSON LineString,
     /// or a CSV of waypoints (lon_deg, lat_deg[, glider_id, acceptance_radius_m, dwell_s]).
@@ -55,9 +56,9 @@ pub struct RunArgs {
     /// gave at surfacings, without the planner: the same fingerprint.
     #[arg(long, conflicts_with_all = ["plan", "planner", "planner_cmd", "spec", "dive", "flight"])]
     replay: Option<PathBuf>,
-    /// Planner seed.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    /// Planner seed (default 1).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Dive policy preset for every glider.
     #[arg(long, value_parser = choices::dive())]
     dive: Option<DivePreset>,
@@ -88,6 +89,12 @@ pub struct RunArgs {
     bundle: Option<PathBuf>,
 }
 
+impl RunArgs {
+    fn seed(&self) -> u64 {
+        self.seed.unwrap_or(1)
+    }
+}
+
 /// Arguments of `spec`.
 #[derive(Debug, Args)]
 pub struct SpecArgs {
@@ -112,6 +119,12 @@ pub struct PreflightArgs {
 
 /// `glider-range run`.
 pub fn run(args: &RunArgs) -> Result<()> {
+    if args.spec.is_some() && args.planner_cmd.is_none() && args.seed.is_some() {
+        return Err(UsageError(
+            "--seed cannot be used with --spec: the spec's route holds its planner's seed (edit `route.seed`); with --planner-cmd, --seed is the outside planner's".to_owned(),
+        )
+        .into());
+    }
     let (episode, result) = match &args.spec {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
@@ -143,7 +156,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 }
                 (None, None, Some(dir)) => replay(&episode, dir, options)?,
                 (None, None, None) => {
-                    run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed, options)?
+                    run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed(), options)?
                 }
             };
             (episode, result)
@@ -195,11 +208,11 @@ fn fly_outside(
     options: RunOptions,
 ) -> Result<MissionResult> {
     let view = sealed_view(episode, &mission)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    crate::exit::create_out_dir(&args.out)?;
     let view_path = args.out.join(planner_view::VIEW_FILE);
     std::fs::write(&view_path, view.to_file()?).with_context(|| format!("writing {}", view_path.display()))?;
     let mut planner = OutsidePlanner::start(command, Duration::from_secs_f64(args.planner_timeout))?;
-    let plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed)?;
+    let plan = planner.plan(&view_path.to_string_lossy(), &mission, args.seed())?;
     outln!(
         "outside planner {} {} ({}, command {}), view {}",
         planner.hello.name,
@@ -303,7 +316,7 @@ pub fn preflight(args: &PreflightArgs) -> Result<()> {
 
 /// Writes every artifact of `result` into `out`.
 pub fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    crate::exit::create_out_dir(out)?;
     for f in result.export()? {
         let path = out.join(f.name);
         std::fs::write(&path, &f.bytes).with_context(|| format!("writing {}", path.display()))?;

@@ -355,7 +355,7 @@ impl OutsidePlanners {
     ) -> anyhow::Result<MissionResult> {
         let mission = mission_for(episode, options);
         let view = sealed_view(episode, &mission)?;
-        std::fs::create_dir_all(&self.views)?;
+        crate::exit::create_out_dir(&self.views)?;
         // Named by its digest as well: a seeded family's oceans share the episode's name and
         // the dive, and each seed's planner must be given its own ocean's view.
         let hex = view.digest.strip_prefix("sha256:").unwrap_or(&view.digest);

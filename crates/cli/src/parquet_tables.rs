@@ -79,7 +79,7 @@ fn index(k: usize) -> u32 {
 
 /// Writes the five tables of `rows` into `dir`.
 pub fn write_tables(dir: &Path, rows: &[(Case<'_>, &MissionResult)]) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    crate::exit::create_out_dir(dir)?;
     missions(rows).write(&dir.join("missions.parquet"))?;
     plans(rows).write(&dir.join("plans.parquet"))?;
     trajectories(rows).write(&dir.join("trajectories.parquet"))?;

@@ -1,7 +1,9 @@
 //! `glider-range pilot-files`: a plan as the files a glider pilot loads, per glider a
 //! Slocum `goto_l10.ma` and a Seaglider `targets` file (`glider_formats::pilot`), with the
 //! recovery point appended as the last waypoint when the plan does not end there, since the
-//! range's glider homes to it after the plan.
+//! range's glider homes to it after the plan. The plan must fly in the episode named (its
+//! waypoints and straight legs in its open water); dwells, which neither file holds, are
+//! listed for the pilot.
 
 use crate::exit::outln;
 use std::path::PathBuf;
@@ -36,7 +38,18 @@ pub fn pilot_files(args: &PilotArgs) -> Result<()> {
     let name = args.plan.file_name().and_then(|n| n.to_str()).unwrap_or("plan");
     let first = mission.fleet.first().map(|g| g.id.clone()).unwrap_or_default();
     let fleet = glider_formats::plan_import::read_plan(name, &bytes, &first, &mission.waypoints)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    // A plan made for another episode (its waypoints off this grid, or on its land) would
+    // be written with this episode's recovery point after it: refused instead.
+    fleet
+        .validate(mission, episode.bathymetry(), episode.masks())
+        .with_context(|| {
+            format!(
+                "{} is not a plan that can be flown in episode {}",
+                args.plan.display(),
+                episode.id()
+            )
+        })?;
+    crate::exit::create_out_dir(&args.out)?;
     for plan in &fleet.plans {
         let mut plan = plan.clone();
         let glider = mission
@@ -76,6 +89,15 @@ pub fn pilot_files(args: &PilotArgs) -> Result<()> {
                 } else {
                     ", the last the recovery point"
                 }
+            );
+        }
+        // Neither format holds a dwell: say which waypoints had one, for the pilot to set.
+        for (k, w) in plan.waypoints.iter().enumerate().filter(|(_, w)| w.dwell_s > 0.0) {
+            outln!(
+                "note: {} waypoint {} has a {} s dwell, which goto_l10.ma and targets cannot hold: set it in the glider's mission yourself",
+                plan.glider_id,
+                k + 1,
+                w.dwell_s
             );
         }
     }

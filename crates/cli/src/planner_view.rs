@@ -65,7 +65,7 @@ pub fn planner_view(args: &PlannerViewArgs) -> Result<()> {
         })?,
     };
     let text = view.to_file()?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    crate::exit::create_out_dir(&args.out)?;
     let path = args.out.join(VIEW_FILE);
     std::fs::write(&path, &text).with_context(|| format!("writing {}", path.display()))?;
     outln!(

@@ -38,7 +38,7 @@ impl Checkpoints {
         if !same && dir.exists() {
             std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
         }
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        crate::exit::create_out_dir(&dir)?;
         std::fs::write(dir.join(KEY_FILE), format!("{key}\n"))
             .with_context(|| format!("writing {}", dir.join(KEY_FILE).display()))?;
         Ok(Self { dir })

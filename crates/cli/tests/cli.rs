@@ -762,6 +762,40 @@ fn a_plan_becomes_a_slocum_goto_list_and_seaglider_targets() {
         targets.trim_end().ends_with(&format!("goto=A{lines}")),
         "the last target holds: {targets}"
     );
+    // Neither file holds a dwell: each one in the plan is named for the pilot.
+    let said = String::from_utf8_lossy(&o.stdout);
+    let dwells: Vec<(usize, f64)> = w
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter_map(|(k, w)| w["dwell_s"].as_f64().filter(|&d| d > 0.0).map(|d| (k + 1, d)))
+        .collect();
+    assert!(!dwells.is_empty(), "science-astar dwells at its targets");
+    for (k, d) in dwells {
+        assert!(said.contains(&format!("g1 waypoint {k} has a {d} s dwell")), "{said}");
+    }
+    // A plan made for another episode is refused, not closed with this one's recovery point.
+    let dse = dir.join("dse");
+    let o = glider_range(&["run", "--episode", "dse", "--out", dse.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = glider_range(&[
+        "pilot-files",
+        "--plan",
+        dse.join("plan.json").to_str().unwrap(),
+        "--episode",
+        "csf",
+        "--out",
+        dir.join("wrong").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is not a plan that can be flown in episode csf"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("outside the mission grid"), "{}", stderr(&o));
+    assert!(!dir.join("wrong").exists(), "nothing is written");
 }
 
 #[test]
@@ -936,6 +970,47 @@ fn exit_codes_and_error_output_are_the_documented_ones() {
     let (code, v) = json(&["--errors=json", "run", "--episode", "csf"]);
     assert_eq!((code, v["error"]["kind"].as_str()), (Some(2), Some("usage")));
     assert!(v["error"]["message"].as_str().unwrap().contains("--out"), "{v}");
+    // An output directory that cannot be made is an output error, naming it.
+    let dir = temp_dir("exit-codes");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let under = file.join("out");
+    let (code, v) = json(&["--errors=json", "run", "--out", under.to_str().unwrap()]);
+    assert_eq!((code, v["error"]["kind"].as_str()), (Some(74), Some("output")), "{v}");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with(&format!("creating {}", under.display())),
+        "{v}"
+    );
+    // Options a spec overrides are refused with it, not silently dropped; so are seeds
+    // that are not numbers, and an import of nothing.
+    let spec = dir.join("spec.json");
+    std::fs::write(&spec, glider_range(&["spec"]).stdout).unwrap();
+    let out = dir.join("o");
+    let (spec, out) = (spec.to_str().unwrap(), out.to_str().unwrap());
+    for (args, says) in [
+        (
+            vec!["run", "--spec", spec, "--episode", "dse", "--out", out],
+            "--episode",
+        ),
+        (
+            vec!["run", "--spec", spec, "--planner", "transect", "--out", out],
+            "--planner",
+        ),
+        (
+            vec!["run", "--spec", spec, "--seed", "5", "--out", out],
+            "--seed cannot be used with --spec",
+        ),
+        (vec!["bench", "--seeds", "abc", "--out", out], "`abc` is not a seed"),
+        (vec!["episode", "import", "x", "--out", out], "nothing to import"),
+    ] {
+        let o = glider_range(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    }
 }
 
 /// A `bench --out DIR` killed mid-batch resumes on rerun: the outside planner is asked only

@@ -189,6 +189,41 @@ fn an_import_that_puts_the_deployment_outside_the_file_is_refused_by_name() {
     assert!(!dir.join("out/episode.json").exists(), "nothing is written");
 }
 
+#[test]
+fn a_relief_read_with_its_sign_flipped_puts_the_deployment_on_land_and_is_refused() {
+    // The Gulf ETOPO5 grid (../shared/data) is positive down; read as positive up its sea
+    // is land, and the base's own deployment point with it.
+    let etopo = glider_testdata::or_skip!(glider_testdata::shared("bathymetry/gom_etopo5.nc"));
+    let dir = scratch("episode-import-flipped");
+    let run = |positive_up: &str, out: &str| {
+        Command::new(env!("CARGO_BIN_EXE_glider-range"))
+            .args([
+                "episode",
+                "import",
+                "x",
+                "--bathymetry",
+                etopo.to_str().unwrap(),
+                "--positive-up",
+                positive_up,
+                "--out",
+            ])
+            .arg(dir.join(out))
+            .output()
+            .unwrap()
+    };
+    let out = run("false", "flipped");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("deployment point (-87.25000, 29.93000) is on land"),
+        "{err}"
+    );
+    assert!(!dir.join("flipped/episode.json").exists(), "nothing is written");
+    let out = run("true", "right");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("right/episode.json").exists());
+}
+
 /// Sea temperature in kelvin, linear in longitude and depth so interpolation is exact.
 fn temperature_k(lon_deg: f64, depth_m: f64) -> f64 {
     300.15 + 0.5 * (lon_deg + 88.0) - 0.02 * depth_m
