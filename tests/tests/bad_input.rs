@@ -239,6 +239,28 @@ fn inspect_refuses_a_truncated_netcdf4_file() {
     }
 }
 
+#[test]
+fn a_truncated_dac_profile_is_named_truncated_not_a_file_without_glider_variables() {
+    let path = glider_testdata::or_skip!(glider_testdata::shared("glider/profile.nc"));
+    let bytes = std::fs::read(path).unwrap();
+    let whole =
+        glider_formats::netcdf::NetCdf::from_bytes("profile.nc", bytes.clone(), glider_formats::Limits::default())
+            .unwrap();
+    glider_formats::import::glider_dac::import_glider_dac(&whole).expect("the whole profile reads");
+    let half = bytes.len() / 2;
+    let err =
+        glider_formats::netcdf::NetCdf::from_bytes("cut.nc", bytes[..half].to_vec(), glider_formats::Limits::default())
+            .map_err(|e| e.to_string())
+            .and_then(|nc| {
+                glider_formats::import::glider_dac::import_glider_dac(&nc)
+                    .map(drop)
+                    .map_err(|e| e.to_string())
+            })
+            .expect_err("a cut profile is refused");
+    assert!(err.contains("cut.nc") && err.contains("truncated"), "{err}");
+    assert!(!err.contains("no glider time/lat/lon"), "{err}");
+}
+
 /// An 80-byte classic file whose header declares a 2^31-element variable is named truncated
 /// (not described with a note), and infinite statistics print as such in JSON.
 #[test]

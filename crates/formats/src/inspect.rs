@@ -12,7 +12,7 @@ use std::sync::Arc;
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-use crate::netcdf::{Decode, NetCdf};
+use crate::netcdf::{Decode, NetCdf, is_truncation};
 use crate::sniff::FileKind;
 use crate::source::{BytesSource, Source, StorageAdapter};
 use crate::{FormatError, Limits};
@@ -361,11 +361,6 @@ fn geotiff_report(name: &str, source: Source, limits: Limits) -> Result<Report, 
         }),
         notes: Vec::new(),
     })
-}
-
-/// Whether a reader's message says it ran out of bytes (hdf5-reader's wording, or ours).
-fn is_truncation(message: &str) -> bool {
-    message.contains("unexpected end of data") || message.contains("truncated")
 }
 
 /// The error for a file that ran out of bytes, with the reader's own words.

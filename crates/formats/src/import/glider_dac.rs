@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::{Convention, Detected, SourceRecord};
 use crate::cf::{self, ConventionError, TimeUnits};
-use crate::netcdf::{Decode, NetCdf};
+use crate::netcdf::{Decode, NetCdf, NetCdfError, is_truncation};
 
 /// One glider sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -94,6 +94,17 @@ pub fn import_glider_dac(nc: &NetCdf) -> Result<GliderDeployment, ConventionErro
     let mut det = Detected::new(Convention::GliderDac);
     for v in ["time", "lat", "lon"] {
         if !nc.has_variable(v) {
+            // A cut file lists only the variables before the cut: say it is cut, as
+            // `inspect` does, not that it is no DAC file.
+            if let Err(e) = nc.variables()
+                && is_truncation(&e.to_string())
+            {
+                return Err(NetCdfError::Open {
+                    file: nc.name().to_owned(),
+                    reason: format!("the file is truncated: {e}"),
+                }
+                .into());
+            }
             return Err(ConventionError::NotFound {
                 file: nc.name().to_owned(),
                 what: "glider time/lat/lon variables",

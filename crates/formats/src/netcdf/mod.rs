@@ -35,6 +35,11 @@ use crate::source::{BytesSource, Source, StorageAdapter};
 /// windows the importers read.
 const CHUNK_CACHE_BYTES: usize = 2 * 1024 * 1024;
 
+/// Whether a reader's message says it ran out of bytes (hdf5-reader's wording, or ours).
+pub(crate) fn is_truncation(message: &str) -> bool {
+    message.contains("unexpected end of data") || message.contains("truncated")
+}
+
 /// Errors opening or reading a NetCDF file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NetCdfError {
