@@ -11,7 +11,9 @@
 //! matched in any case, quoted or not, in the spellings other tools write ([`COLUMNS`]):
 //! `lon_deg`/`lat_deg`, `lon`/`lat`, `longitude`/`latitude`, `lng`, …
 //!
-//! Parsing checks structure and finiteness; [`glider_core::vehicle::plan::FleetPlan::validate`]
+//! A header cell a letter or two from one of those (`dwel_s`) is refused as a misspelling,
+//! and so is a row with values past the header's columns or without a position; other
+//! columns (a name, a time) are ignored. Parsing checks structure and finiteness; [`glider_core::vehicle::plan::FleetPlan::validate`]
 //! then checks the plan against the episode (on the grid, in open water).
 
 use glider_core::vehicle::mission::WaypointDefaults;
@@ -45,9 +47,9 @@ fn finite(file: &str, what: &str, v: f64) -> Result<f64, FormatError> {
     }
 }
 
-/// Reads a plan by its file name's extension: `.json` (native), `.geojson`, or `.csv`.
-/// Waypoints without their own acceptance radius or dwell take `defaults`; routes
-/// without a glider id go to `default_glider`.
+/// Reads a plan by its file name's extension: `.json` (native, or GeoJSON by its `type`),
+/// `.geojson`, or `.csv`. Waypoints without their own acceptance radius or dwell take
+/// `defaults`; routes without a glider id go to `default_glider`.
 pub fn read_plan(
     file: &str,
     bytes: &[u8],
@@ -61,7 +63,13 @@ pub fn read_plan(
     } else if lower.ends_with(".csv") {
         read_csv(file, text, default_glider, defaults)
     } else if lower.ends_with(".json") {
-        serde_json::from_str(text).map_err(|e| bad(file, format!("is not a plan.json: {e}")))
+        // Tools save GeoJSON as `.json` too: its `type` member tells it from a plan.json.
+        let value: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
+        if value.get("type").is_some() {
+            read_geojson(file, text, default_glider, defaults)
+        } else {
+            serde_json::from_value(value).map_err(|e| bad(file, format!("is not a plan.json: {e}")))
+        }
     } else {
         Err(bad(file, "has no recognised extension (.json, .geojson, .csv)"))
     }
@@ -201,10 +209,46 @@ pub fn read_csv(
             ),
         ));
     };
+    // Other tools' columns (a name, a time) are left alone; one a letter or two from a
+    // column the plan reads is a misspelling that would drop its values, so it is refused.
+    for c in &columns {
+        let near = COLUMNS
+            .iter()
+            .flat_map(|(name, spellings)| spellings.iter().map(move |s| (*name, *s)))
+            .find(|(_, s)| c != s && levenshtein(c, s) <= if s.len() >= 7 { 2 } else { 1 });
+        if let Some((name, s)) = near
+            && !COLUMNS.iter().any(|(_, spellings)| spellings.contains(&c.as_str()))
+        {
+            return Err(bad(
+                file,
+                format!("column `{c}` is not one the plan reads: did you mean `{s}` ({name})?"),
+            ));
+        }
+    }
     let (glider, radius, dwell) = (col("glider_id"), col("acceptance_radius_m"), col("dwell_s"));
     let mut plans: Vec<Plan> = Vec::new();
     for (n, line) in lines {
         let fields: Vec<&str> = line.split(',').map(|f| f.trim().trim_matches('"').trim()).collect();
+        // A value past the header's columns belongs to no column: the row is misread.
+        if fields.len() > columns.len() && fields[columns.len()..].iter().any(|f| !f.is_empty()) {
+            return Err(bad(
+                file,
+                format!(
+                    "line {} has {} values under a header of {} columns",
+                    n + 1,
+                    fields.len(),
+                    columns.len()
+                ),
+            ));
+        }
+        for (c, name) in [(lon, "longitude"), (lat, "latitude")] {
+            if fields.get(c).is_none_or(|v| v.is_empty()) {
+                return Err(bad(
+                    file,
+                    format!("line {} has no {name} (column `{}`)", n + 1, columns[c]),
+                ));
+            }
+        }
         let at = |c: Option<usize>, name: &str, default: f64| -> Result<f64, FormatError> {
             match c.and_then(|c| fields.get(c)) {
                 None | Some(&"") => Ok(default),
@@ -240,6 +284,22 @@ pub fn read_csv(
         return Err(bad(file, "has a header but no waypoints"));
     }
     Ok(FleetPlan { plans })
+}
+
+/// Edit distance between two short names (insertions, deletions, substitutions).
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
 }
 
 #[cfg(test)]
@@ -320,5 +380,84 @@ mod tests {
         .unwrap_err();
         assert!(e.to_string().contains("vertex 1"), "{e}");
         assert!(read_plan("plan.txt", b"", "g1", &D).is_err());
+    }
+
+    #[test]
+    fn a_misspelt_column_a_stray_value_or_a_missing_position_is_refused() {
+        let e = read_plan(
+            "p.csv",
+            b"lon_deg,lat_deg,dwel_s
+-87.4,29.7,600
+",
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("column `dwel_s` is not one the plan reads: did you mean `dwell_s`"),
+            "{e}"
+        );
+        let e = read_plan(
+            "p.csv",
+            b"lon,lat,radius_km
+-87.4,29.7,1
+",
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("did you mean `radius_m`"), "{e}");
+        let e = read_plan(
+            "p.csv",
+            b"lon_deg,lat_deg
+-87.4,29.7,5
+",
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 2 has 3 values under a header of 2 columns"),
+            "{e}"
+        );
+        let e = read_plan(
+            "p.csv",
+            b"lon_deg,lat_deg
+-87.4,29.7
+-87.5
+",
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("line 3 has no latitude (column `lat_deg`)"),
+            "{e}"
+        );
+        // Other tools' own columns, and a trailing comma, are left alone.
+        let p = read_plan(
+            "p.csv",
+            b"name,lon,lat,time
+A,-87.4,29.7,2024-06-01T00:00Z,
+",
+            "g1",
+            &D,
+        )
+        .unwrap();
+        assert_eq!(
+            (p.plans[0].waypoints[0].lon_deg, p.plans[0].waypoints[0].lat_deg),
+            (-87.4, 29.7)
+        );
+    }
+
+    #[test]
+    fn geojson_saved_as_json_is_read_as_geojson() {
+        let text = br#"{"type":"LineString","coordinates":[[-87.25,29.93],[-87.63,29.35]]}"#;
+        let p = read_plan("g1.json", text, "g1", &D).unwrap();
+        assert_eq!(p.plans[0].waypoints.len(), 2);
+        let e = read_plan("plan.json", br#"{"plans": 3}"#, "g1", &D).unwrap_err();
+        assert!(e.to_string().contains("is not a plan.json"), "{e}");
     }
 }
