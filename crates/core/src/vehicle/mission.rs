@@ -279,6 +279,10 @@ fn non_negative(field: impl Into<String>, value: f64) -> Result<(), MissionError
     }
 }
 
+/// A dive shallower than this (m) is not worth starting: where the seabed leaves less room
+/// the glider is stranded, and a dive policy aiming shallower is refused.
+pub const MIN_DIVE_DEPTH_M: f64 = 2.0;
+
 /// A Julian year (s), the unit the horizon's ceiling is said in.
 const YEAR_S: f64 = 365.25 * 86_400.0;
 
@@ -500,6 +504,13 @@ impl MissionSpec {
             }
             let d = &g.dive;
             positive(f("dive.target_depth_m"), d.target_depth_m)?;
+            if d.target_depth_m < MIN_DIVE_DEPTH_M {
+                return Err(bad(
+                    f("dive.target_depth_m"),
+                    d.target_depth_m,
+                    format!("is shallower than {MIN_DIVE_DEPTH_M} m, the shallowest dive a glider starts"),
+                ));
+            }
             at_most(f("dive.target_depth_m"), d.target_depth_m, ceilings::DEPTH_M, || {
                 format!("is over {} m, deeper than the deepest ocean", ceilings::DEPTH_M)
             })?;
@@ -652,6 +663,16 @@ mod tests {
                 .to_string()
                 .contains("= 12000: is over 11000 m, deeper than the deepest ocean")
         );
+        // A turnaround too shallow to start a dive is refused by its field, not flown to a
+        // "too shallow" stranding in 40 m of water.
+        m.fleet[0].dive.target_depth_m = 0.5;
+        let e = m.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("`fleet[0].dive.target_depth_m` = 0.5: is shallower than 2 m"),
+            "{e}"
+        );
+        m.fleet[0].dive.target_depth_m = 2.0;
+        m.validate().unwrap();
         let mut m = base.clone();
         m.fleet[0].vehicle.max_vertical_speed_mps = 3.0;
         assert!(m.validate().unwrap_err().to_string().contains("max_vertical_speed_mps"));

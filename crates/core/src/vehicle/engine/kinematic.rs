@@ -15,8 +15,6 @@ use crate::world::currents::CurrentField;
 
 /// Look-ahead points at the ends of the next steps, where the seabed binds first.
 const LOOKAHEAD_NEAR_STEPS: usize = 3;
-/// A dive shallower than this (m) is not worth starting: the glider is stranded.
-const MIN_DIVE_DEPTH_M: f64 = 2.0;
 /// Upper bound on look-ahead samples per step.
 const LOOKAHEAD_MAX_SAMPLES: usize = 24;
 
@@ -514,7 +512,7 @@ impl<'a, C: CurrentField> Glider<'a, C> {
                 return 0.0;
             }
             let ceiling = self.clearance_ceiling(dt, vw, c0, metric).min(d.target_depth_m);
-            if ceiling < MIN_DIVE_DEPTH_M {
+            if ceiling < crate::vehicle::mission::MIN_DIVE_DEPTH_M {
                 let seabed = self.seabed_m.unwrap_or(0.0);
                 self.terminate(
                     VehicleStatus::Stranded,
