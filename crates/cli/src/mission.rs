@@ -28,9 +28,10 @@ use glider_core::vehicle::engine::EventKind;
 /// Arguments of `run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Episode: a built-in name (csf), a pack directory, or an episode.json file.
-    #[arg(long, default_value = "csf")]
-    episode: String,
+    /// Episode: a built-in name, a pack directory, or an episode.json file (default csf;
+    /// with `--replay`, the built-in episode the run names).
+    #[arg(long)]
+    episode: Option<String>,
     /// Built-in planner.
     #[arg(long, default_value = "direct", value_parser = choices::planner())]
     planner: String,
@@ -143,7 +144,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
             }
         }
         None => {
-            let episode = with_forecast(episodes::load(&args.episode)?, args)?;
+            // A replay flies on the episode its run names unless told otherwise.
+            let recorded = match (&args.episode, &args.replay) {
+                (None, Some(dir)) => Some(recorded_episode(dir)?),
+                _ => None,
+            };
+            let name = args.episode.as_deref().or(recorded.as_deref()).unwrap_or("csf");
+            let episode = with_forecast(episodes::load(name)?, args)?;
             let options = RunOptions {
                 dive: args.dive,
                 check_plan: !args.no_plan_check,
@@ -238,6 +245,18 @@ fn fly_outside(
 }
 
 /// Flies a run again from its directory: its mission, plan and recorded answers.
+/// The id of the episode the run in `dir` was flown on (its `result.json`).
+fn recorded_episode(dir: &Path) -> Result<String> {
+    let path = dir.join("result.json");
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("reading the run in {}", dir.display()))?;
+    v["episode"]["id"]
+        .as_str()
+        .map(str::to_owned)
+        .with_context(|| format!("{} names no episode", path.display()))
+}
+
 fn replay(episode: &Episode, dir: &Path, options: RunOptions) -> Result<MissionResult> {
     let files = ARTIFACT_NAMES
         .iter()
@@ -253,7 +272,7 @@ fn replay(episode: &Episode, dir: &Path, options: RunOptions) -> Result<MissionR
         MissionResult::from_artifacts(&borrowed).with_context(|| format!("reading the run in {}", dir.display()))?;
     if run.episode.digest != episode.digest() {
         anyhow::bail!(
-            "{} was flown on episode {} ({}), not this one ({})",
+            "{} was flown on episode {} ({}), not this one ({}): give the episode it was flown on with --episode",
             dir.display(),
             run.episode.id,
             run.episode.digest,

@@ -522,6 +522,27 @@ fn an_outside_planner_process_plans_through_the_sealed_view() {
         .filter(|e| e["event"] == "replanned")
         .count();
     assert!(replans >= 3, "the example re-plans at surfacings: {replans}");
+    // Without --episode a replay flies on the episode its run names: a DSE run too.
+    let (e, f) = (temp_dir("replay-dse"), temp_dir("replay-dse-again"));
+    let o = glider_range(&["run", "--episode", "dse", "--out", e.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = glider_range(&["run", "--replay", e.to_str().unwrap(), "--out", f.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fingerprint(&f), fingerprint(&e));
+    let o = glider_range(&[
+        "run",
+        "--replay",
+        e.to_str().unwrap(),
+        "--episode",
+        "csf",
+        "--out",
+        f.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).contains("was flown on episode dse") && stderr(&o).contains("with --episode"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
