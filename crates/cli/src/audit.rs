@@ -21,9 +21,10 @@ use glider_formats::Limits;
 use glider_formats::deployment::{
     DacFile, Deployment, read_dac_deployments, read_fix_csv, read_slocum_deployments, with_dac,
 };
-use glider_formats::deployment::{audit_deployments, rules};
+use glider_formats::deployment::{DeploymentError, audit_deployments, rules};
 use glider_formats::import::{Overrides, import_currents_any, import_relief_any, request::ImportRequest};
 use glider_formats::netcdf::NetCdf;
+use glider_formats::slocum::SlocumError;
 use serde_json::Value;
 
 use crate::exit::outln;
@@ -83,6 +84,26 @@ impl CurrentFile {
             epoch_unix_s: epoch_unix_s as f64,
             name: path.display().to_string(),
         })
+    }
+
+    /// Why the file forced no segment: its times against the deployments'.
+    fn covers_nothing(&self, deployments: &[Deployment]) -> String {
+        let utc = |t: f64| glider_core::vehicle::mission::format_utc(0, t.floor());
+        let times = &self.field.axes.time_s.values;
+        let span = |ts: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = ts.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| (lo.min(t), hi.max(t)));
+            if lo.is_finite() {
+                format!("{} to {}", utc(lo), utc(hi))
+            } else {
+                "no time".to_owned()
+            }
+        };
+        let file = span(&mut times.iter().map(|t| t + self.epoch_unix_s));
+        let fixes = span(&mut deployments.iter().flat_map(|d| d.fixes.iter().map(|f| f.t_unix_s)));
+        format!(
+            "the currents file {} forces no segment: each must lie in it from fix to fix, in time and place (the file: {file}; the fixes: {fixes})",
+            self.name
+        )
     }
 
     /// The forcing for `seg`, if the file covers its start and end in time and place.
@@ -242,11 +263,20 @@ fn read_deployments(args: &AuditArgs, files: &[PathBuf]) -> Result<Vec<Deploymen
             .find_map(|d| std::fs::read_to_string(d.join(format!("{crc}.cac"))).ok())
     };
     read_slocum_deployments(&read_all(files)?, &cache).map_err(|e| {
-        let hint = match &args.cache {
-            Some(c) => format!("caches searched in {}", c.display()),
-            None => format!("caches searched in {} folders named cac; pass --cache DIR", dirs.len()),
+        // Where the caches were looked for matters only when one was missing.
+        let hint = match (&e, &args.cache) {
+            (DeploymentError::Slocum(SlocumError::MissingCache { .. }), Some(c)) => {
+                format!(" (caches searched in {})", c.display())
+            }
+            (DeploymentError::Slocum(SlocumError::MissingCache { .. }), None) => {
+                format!(
+                    " (caches searched in {} folders named cac; pass --cache DIR)",
+                    dirs.len()
+                )
+            }
+            _ => String::new(),
         };
-        anyhow::Error::new(e).context(format!("reading the Slocum files ({hint})"))
+        anyhow::Error::new(e).context(format!("reading the Slocum files{hint}"))
     })
 }
 
@@ -323,12 +353,35 @@ pub fn audit(args: &AuditArgs) -> Result<()> {
         .iter()
         .map(|d| ground(args, d))
         .collect::<Result<Vec<_>>>()?;
-    let covering = |s: &Segment| file.as_ref().and_then(|f| f.covering(s));
+    let covered = std::cell::Cell::new(0_usize);
+    let covering = |s: &Segment| {
+        let f = file.as_ref().and_then(|f| f.covering(s));
+        covered.set(covered.get() + usize::from(f.is_some()));
+        f
+    };
     let per_deployment = audit_deployments(&deployments, &grounds, &covering, &mut |name, n| {
         bar.set_message(name.to_string());
         bar.inc(n as u64);
     })?;
     bar.finish_and_clear();
+    // A file that covers no segment would show only dashes, and no segment at all only an
+    // empty table: say why.
+    let mut late = Vec::new();
+    if let Some(f) = &file
+        && covered.get() == 0
+    {
+        late.push(f.covers_nothing(&deployments));
+    }
+    if per_deployment.iter().all(|d| d.segments.is_empty()) && !deployments.is_empty() {
+        late.push(
+            "no segment to audit: a segment is one complete, steered dive between two GPS fixes (docs/field-audit.md), and none was found"
+                .to_owned(),
+        );
+    }
+    for n in late {
+        let _ = writeln!(std::io::stderr(), "note: {n}");
+        notes.push(n);
+    }
     let tracks: Vec<FixTrack> = csvs
         .iter()
         .map(|p| {
@@ -377,7 +430,7 @@ fn km(v: &Value) -> String {
 pub fn table(report: &Value) -> Vec<String> {
     let mut lines = vec![format!(
         "{:<28} {:>4} {:>8} {:>8} {:>8}  {}",
-        "deployment", "segs", "still", "persist", "file", "persistence vs still (improved/worsened)"
+        "deployment", "segs", "no-curr", "persist", "file", "persistence vs no-current (improved/worsened)"
     )];
     let row = |name: &str, n: String, s: &Value| {
         let k = &s["kinematic"];

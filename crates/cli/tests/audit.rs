@@ -283,6 +283,16 @@ fn an_imported_current_is_the_same_current_given_to_the_engine_at_the_same_time(
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "error_m_file").unwrap();
     assert!(csv.lines().skip(1).all(|l| l.split(',').nth(col) == Some("")), "{csv}");
+    // ... and the report says why, with the file's times against the fixes'.
+    let notes = report["notes"].as_array().unwrap();
+    assert!(
+        notes.iter().any(
+            |n| n.as_str().is_some_and(|n| n.contains("uniform.nc forces no segment")
+                && n.contains("(the file: 2020-06-19")
+                && n.contains("the fixes: 2019-06-20"))
+        ),
+        "{notes:?}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -378,6 +388,10 @@ fn a_missing_cache_and_a_truncated_file_are_named() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("usf-bass-2014-048-1-0.sbd: truncated at byte"), "{err}");
+    assert!(
+        !err.contains("caches searched"),
+        "a cut file is not a cache problem: {err}"
+    );
     let o = glider_range(&[
         "audit",
         dir.join("nothing-here").to_str().unwrap(),
@@ -385,5 +399,18 @@ fn a_missing_cache_and_a_truncated_file_are_named() {
         dir.join("o").to_str().unwrap(),
     ]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("no such file or folder"));
+    // One DAC profile holds no complete dive between fixes: the audit says so, not only an
+    // empty table.
+    if let Some(profile) = glider_testdata::shared("glider/profile.nc") {
+        let report = audit(&[&profile], &[], &dir.join("one"));
+        assert_eq!(report["segments"].as_array().map(Vec::len), Some(0));
+        let notes = report["notes"].as_array().unwrap();
+        assert!(
+            notes
+                .iter()
+                .any(|n| n.as_str().is_some_and(|n| n.starts_with("no segment to audit"))),
+            "{notes:?}"
+        );
+    }
     let _ = std::fs::remove_dir_all(dir);
 }

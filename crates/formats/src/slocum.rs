@@ -36,7 +36,9 @@ pub enum SlocumError {
         tag: &'static str,
     },
     /// The sensor list lives in a cache file that was not supplied.
-    #[error("{file}: its sensor list is in cache file {crc}.cac, which was not found; pass the glider's cac folder")]
+    #[error(
+        "{file}: its sensor list is in cache file {crc}.cac, which was not found: give its cache too (the glider's cac folder; `--cache DIR` on the command line)"
+    )]
     MissingCache {
         /// File name.
         file: String,

@@ -167,7 +167,8 @@ impl tiff_reader::source::TiffSource for TiffAdapter {
     fn read_exact_at(&self, offset: u64, len: usize) -> Result<Vec<u8>, tiff_reader::TiffError> {
         self.0
             .read_at(offset, len)
-            .map_err(|e| tiff_reader::TiffError::Io(std::io::Error::other(e.clone()), e))
+            // The reader prints "I/O error reading {what}: {error}": the reason once.
+            .map_err(|e| tiff_reader::TiffError::Io(std::io::Error::other(e), "the file".to_owned()))
     }
 }
 

@@ -88,7 +88,7 @@ fn pick_pair(nc: &NetCdf, ov: &Overrides, det: &mut Detected) -> Result<(String,
     Err(ConventionError::NotFound {
         file: nc.name().to_owned(),
         what: "eastward/northward current variables",
-        hint: "name them with u and v (standard_name eastward_sea_water_velocity, water_u, uo, ...)".into(),
+        hint: "none has a known name or standard_name (eastward_sea_water_velocity, water_u, uo, ...): name them (`--u` and `--v` on the command line)".into(),
     })
 }
 
