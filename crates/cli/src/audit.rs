@@ -460,6 +460,15 @@ pub fn table(report: &Value) -> Vec<String> {
     lines.push("median endpoint error (km), kinematic tier, reference vehicle; audit.json has the rest".into());
     for t in report["fix_tracks"].as_array().into_iter().flatten() {
         let p = &t["previous_velocity_vs_stay_put"];
+        if t["legs"].as_u64() == Some(0) {
+            let (lo, hi) = glider_core::pipeline::field_audit::report::LEG_HOURS;
+            lines.push(format!(
+                "fix track {}: {} fixes, no legs: a leg is two successive fixes {lo}–{hi} h apart (a dive's surfacings), and none are",
+                t["name"].as_str().unwrap_or(""),
+                t["fixes"],
+            ));
+            continue;
+        }
         lines.push(format!(
             "fix track {}: {} fixes, {} legs, speed over ground median {:.3} m/s; previous leg's velocity {} km vs staying put {} km (median), better on {} of {}",
             t["name"].as_str().unwrap_or(""),
@@ -473,4 +482,23 @@ pub fn table(report: &Value) -> Vec<String> {
         ));
     }
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    /// A fix track without a leg says what a leg is, not a NaN speed of no legs.
+    #[test]
+    fn a_fix_track_without_legs_says_why() {
+        let report = serde_json::json!({
+            "segments": [], "overall": {}, "deployments": [],
+            "fix_tracks": [{"name": "track.csv", "fixes": 26, "legs": 0}],
+        });
+        let lines = super::table(&report);
+        let line = lines.iter().find(|l| l.starts_with("fix track")).unwrap();
+        assert_eq!(
+            line,
+            "fix track track.csv: 26 fixes, no legs: a leg is two successive fixes 1–6 h apart (a dive's surfacings), and none are"
+        );
+        assert!(!lines.iter().any(|l| l.contains("NaN")), "{lines:?}");
+    }
 }
