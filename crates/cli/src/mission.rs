@@ -170,6 +170,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         }
     };
     write_result(&result, &args.out)?;
+    // An earlier outside planner's view in a reused directory would read as this run's.
+    if args.planner_cmd.is_none() {
+        let stale = args.out.join(planner_view::VIEW_FILE);
+        if stale.exists() {
+            std::fs::remove_file(&stale).with_context(|| format!("removing the earlier {}", stale.display()))?;
+        }
+    }
     print_summary(&result, &args.out)?;
     if let Some(path) = &args.bundle {
         write_bundle(&episode, &result, path)?;

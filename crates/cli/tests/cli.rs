@@ -543,6 +543,14 @@ fn an_outside_planner_process_plans_through_the_sealed_view() {
         "{}",
         stderr(&o)
     );
+    // A built-in run into the outside planner's directory leaves no view that is not its own.
+    assert!(a.join("planner-view.json").exists());
+    let o = glider_range(&["run", "--out", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !a.join("planner-view.json").exists(),
+        "the earlier planner's view is gone"
+    );
 }
 
 #[test]
