@@ -68,11 +68,67 @@ pub fn read_plan(
         if value.get("type").is_some() {
             read_geojson(file, text, default_glider, defaults)
         } else {
-            serde_json::from_value(value).map_err(|e| bad(file, format!("is not a plan.json: {e}")))
+            read_plan_json(file, value, bytes, default_glider, defaults)
         }
     } else {
         Err(bad(file, "has no recognised extension (.json, .geojson, .csv)"))
     }
+}
+
+/// A `plan.json` as a person or another tool writes one: each waypoint's radius and dwell,
+/// each plan's glider and provenance may be left out (the defaults, the first glider, the
+/// file as an import), as in an outside planner's `plans` answer; a member the plan does
+/// not have is refused, not ignored. A run's own plan.json reads back unchanged.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LooseFleet {
+    plans: Vec<LoosePlan>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LoosePlan {
+    glider_id: Option<String>,
+    waypoints: Vec<LooseWaypoint>,
+    provenance: Option<PlanProvenance>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LooseWaypoint {
+    lon_deg: f64,
+    lat_deg: f64,
+    acceptance_radius_m: Option<f64>,
+    dwell_s: Option<f64>,
+}
+
+fn read_plan_json(
+    file: &str,
+    value: Value,
+    bytes: &[u8],
+    default_glider: &str,
+    defaults: &WaypointDefaults,
+) -> Result<FleetPlan, FormatError> {
+    let loose: LooseFleet = serde_json::from_value(value).map_err(|e| bad(file, format!("is not a plan.json: {e}")))?;
+    let plans = loose
+        .plans
+        .into_iter()
+        .map(|p| Plan {
+            glider_id: p.glider_id.unwrap_or_else(|| default_glider.to_owned()),
+            waypoints: p
+                .waypoints
+                .into_iter()
+                .map(|w| Waypoint {
+                    lon_deg: w.lon_deg,
+                    lat_deg: w.lat_deg,
+                    acceptance_radius_m: w.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m),
+                    dwell_s: w.dwell_s.unwrap_or(defaults.dwell_s),
+                })
+                .collect(),
+            provenance: p.provenance.unwrap_or_else(|| provenance("imported", "1", file, bytes)),
+        })
+        .collect();
+    Ok(FleetPlan { plans })
 }
 
 /// Reads GeoJSON LineStrings as plans.
@@ -459,5 +515,43 @@ A,-87.4,29.7,2024-06-01T00:00Z,
         assert_eq!(p.plans[0].waypoints.len(), 2);
         let e = read_plan("plan.json", br#"{"plans": 3}"#, "g1", &D).unwrap_err();
         assert!(e.to_string().contains("is not a plan.json"), "{e}");
+    }
+
+    #[test]
+    fn a_hand_written_plan_json_takes_the_defaults_and_a_runs_own_reads_back_unchanged() {
+        let text = br#"{"plans":[{"waypoints":[{"lon_deg":-87.4,"lat_deg":29.7,"dwell_s":600},{"lon_deg":-87.63,"lat_deg":29.35}]}]}"#;
+        let p = read_plan("mine.json", text, "g1", &D).unwrap();
+        let plan = &p.plans[0];
+        assert_eq!(
+            (plan.glider_id.as_str(), plan.provenance.planner.as_str()),
+            ("g1", "imported")
+        );
+        assert_eq!(
+            (plan.waypoints[0].acceptance_radius_m, plan.waypoints[0].dwell_s),
+            (500.0, 600.0)
+        );
+        assert_eq!(plan.waypoints[1].dwell_s, 0.0);
+        let full = FleetPlan {
+            plans: vec![Plan {
+                glider_id: "g2".into(),
+                waypoints: vec![Waypoint {
+                    lon_deg: -87.5,
+                    lat_deg: 29.5,
+                    acceptance_radius_m: 250.0,
+                    dwell_s: 60.0,
+                }],
+                provenance: provenance("science-astar", "0.1", "x", b"x"),
+            }],
+        };
+        let text = serde_json::to_string(&full).unwrap();
+        assert_eq!(read_plan("plan.json", text.as_bytes(), "g1", &D).unwrap(), full);
+        let e = read_plan(
+            "plan.json",
+            br#"{"plans":[{"waypoints":[{"lon_deg":1,"lat_deg":2,"dwel_s":5}]}]}"#,
+            "g1",
+            &D,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("unknown field `dwel_s`"), "{e}");
     }
 }
