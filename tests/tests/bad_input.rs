@@ -313,3 +313,25 @@ fn an_unknown_or_empty_file_is_named_for_what_it_is() {
     assert!(e.contains("(first bytes 68656c6c6f2c20676c69)"), "{e}");
     assert!(e.contains("GeoTIFF or a Slocum binary"), "{e}");
 }
+
+/// A seeded family refuses a forecast error level outside 0–10, NaN included, in every door
+/// (the CLI's bench checked it; Python flew `-1`), and a family without a forecast too.
+#[test]
+fn a_familys_forecast_error_level_is_checked() {
+    use glider_core::pipeline::families::build;
+    let bathymetry = glider_tests::gom_bathymetry();
+    for (family, e) in [
+        ("csf-forecast", -1.0),
+        ("dse-forecast", f64::NAN),
+        ("csf-seeded", 1e6),
+        ("csf-forecast", f64::INFINITY),
+    ] {
+        let err = build(family, 1, e, &bathymetry).expect_err("refused").to_string();
+        assert!(
+            err.contains(&format!("forecast error level {e} must be between 0 and 10")),
+            "{family} {e}: {err}"
+        );
+    }
+    build("csf-forecast", 1, 0.0, &bathymetry).expect("a perfect forecast");
+    build("csf-forecast", 1, 10.0, &bathymetry).expect("the largest level");
+}

@@ -74,6 +74,10 @@ use crate::world::currents::ForecastSpec;
 /// The forecast-error level of the forecast families unless told otherwise.
 pub const DEFAULT_FORECAST_ERROR: f64 = 1.0;
 
+/// The largest forecast error level a family takes (its knobs scale with it; 10 is ten
+/// times the documented forecast's displacement and turn).
+pub const MAX_FORECAST_ERROR: f64 = 10.0;
+
 /// The seeded families, by id: each geometry with the truth as the planners' currents and
 /// with a forecast.
 pub const FAMILIES: [&str; 4] = ["csf-seeded", "csf-forecast", "dse-seeded", "dse-forecast"];
@@ -86,6 +90,16 @@ fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
 /// relief as the frozen episodes are; a forecast family's forecast at error level
 /// `forecast_error` (ignored by the others).
 pub fn build(family: &str, seed: u64, forecast_error: f64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
+    // Checked for every family, so a bad level is refused in every door even where a family
+    // without a forecast would not use it.
+    if !(forecast_error.is_finite() && (0.0..=MAX_FORECAST_ERROR).contains(&forecast_error)) {
+        return Err(BuildError::Family {
+            family: family.to_owned(),
+            reason: format!(
+                "forecast error level {forecast_error} must be between 0 and {MAX_FORECAST_ERROR} (1 is the documented forecast)"
+            ),
+        });
+    }
     let e = forecast_error;
     let mut r = rng::stream(seed, Purpose::Generator);
     let mut f = rng::stream(seed, Purpose::Forecast);
