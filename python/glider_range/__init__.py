@@ -16,6 +16,7 @@ spec, id or value that cannot be used), :class:`PlanError` (no feasible plan) an
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 from typing import Any, Union
 
@@ -34,6 +35,7 @@ __all__ = [
     "Result",
     "RunError",
     "Sweep",
+    "dives",
     "episode",
     "episodes",
     "families",
@@ -68,6 +70,11 @@ def planners() -> list[str]:
 def families() -> list[str]:
     """Every seeded ocean family's id (``csf-seeded``, ``dse-forecast``, ``csf-plume``, …)."""
     return list(_native.family_ids())
+
+
+def dives() -> list[str]:
+    """The dive policy presets' names (``fixed``, ``shallow``, ``deep``)."""
+    return list(_native.dive_ids())
 
 
 def episode(which: Union[str, Path, Episode]) -> Episode:
@@ -112,6 +119,17 @@ class Result:
         if self._metrics is None:
             self._metrics = json.loads(self._native.metrics_json())
         return self._metrics
+
+    def replan_failures(self) -> list[dict[str, Any]]:
+        """Each closed-loop answer refused or not given (``result.json``'s ``replan_failed``
+        events, with the glider's id): each time, the glider kept its waypoints."""
+        result = json.loads(self.files()["result.json"])
+        return [
+            {"glider_id": run.get("glider_id"), **e}
+            for run in result.get("runs", [])
+            for e in run.get("events", [])
+            if e.get("event") == "replan_failed"
+        ]
 
     def files(self) -> dict[str, bytes]:
         """Every artifact file by name (``result.json``, ``track.csv``, ``observations.csv``, …)."""
@@ -173,11 +191,22 @@ def _load_module(path: Path) -> Any:
     """A planner file as a module (not ``__main__``, so its protocol ``main()`` does not run)."""
     import importlib.util
 
+    import sys
+
     spec = importlib.util.spec_from_file_location(path.stem, path)
     if spec is None or spec.loader is None:
         raise InputError(f"{path} cannot be loaded as a Python module")
     module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    # Its folder is on the path while it loads, as `python3 planner.py` would put it, so a
+    # planner split across files beside it imports the same from every door.
+    folder = str(path.resolve().parent)
+    sys.path.insert(0, folder)
+    try:
+        spec.loader.exec_module(module)
+    except ImportError as e:
+        raise InputError(f"{path} cannot be loaded: {e}") from e
+    finally:
+        sys.path.remove(folder)
     return module
 
 
@@ -221,7 +250,19 @@ def run(
             return Result(_native.run_plan_file(ep, path.name, path.read_bytes(), dive, check_plan), ep)
     from ._planner import Adapter
 
-    return Result(_native.run_object(ep, Adapter(planner), seed, dive, check_plan), ep)
+    adapter = Adapter(planner)
+    result = Result(_native.run_object(ep, adapter, seed, dive, check_plan), ep)
+    if adapter.closed_loop and (failed := result.replan_failures()):
+        # A bug in on_surfacing flies the glider on its old orders, as if open loop: say so.
+        first = failed[0]
+        warnings.warn(
+            f"the planner's on_surfacing failed {len(failed)} time(s), first for glider {first['glider_id']} at "
+            f"t = {first['t_s']:g} s: {first['reason']}; each time the glider kept its waypoints "
+            "(Result.replan_failures())",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return result
 
 
 def run_spec(spec: Union[str, Path, dict[str, Any]], planner: Any = None, seed: int = 1) -> Result:

@@ -50,6 +50,14 @@ def _accepts_request(fn: Any) -> bool:
     return len([p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]) >= 2
 
 
+def _plain(value: Any) -> Any:
+    """A NumPy scalar or array in an answer as the number or list it holds (``json`` takes
+    only Python's own ``float``, so ``np.float32(29.35)`` had failed the planner)."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
+
+
 class Adapter:
     """What the native module calls: the protocol's text in and out."""
 
@@ -75,7 +83,7 @@ class Adapter:
         request = {"gliders": list(gliders), "seed": seed}
         plans = self.planner.plan(view, request) if self._two else self.planner.plan(view)
         answer = plans if isinstance(plans, dict) else {"type": "plan", "plans": plans}
-        return json.dumps(answer)
+        return json.dumps(answer, default=_plain)
 
     def on_surfacing(self, state_text: str) -> str:
         answer = self.planner.on_surfacing(json.loads(state_text))
@@ -83,4 +91,4 @@ class Adapter:
             answer = {"type": "keep"}
         elif isinstance(answer, (list, tuple)):
             answer = {"type": "replace", "waypoints": list(answer)}
-        return json.dumps(answer)
+        return json.dumps(answer, default=_plain)

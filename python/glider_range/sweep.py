@@ -184,6 +184,12 @@ def missions(
     """The sweep's tasks in matrix order (episode, seed, dive, planner) and the file episodes'
     JSON by source path."""
     planner_ids = [planners] if isinstance(planners, str) else [str(p) for p in planners]
+    # One dive as a bare string, as one planner may be; each is checked before anything flies.
+    dive_list: list[str | None] = [dives] if isinstance(dives, str) else list(dives)
+    presets = list(_native.dive_ids())
+    for d in dive_list:
+        if d is not None and d not in presets:
+            raise InputError(f"unknown dive policy `{d}` (known: {', '.join(presets)})")
     known = list(_native.planner_ids())
     # A Python planner file travels in its task as bytes (its code digest is over them), so
     # a cluster's workers need no shared filesystem; it is named by its file's stem.
@@ -200,7 +206,7 @@ def missions(
         if text is not None:
             texts[source] = text
         for seed in _seeds(seeds):
-            for dive in dives:
+            for dive in dive_list:
                 for planner in planner_ids:
                     suffix = f"-fe{forecast_error:g}" if kind == "family" and forecast_error != DEFAULT_FORECAST_ERROR else ""
                     suffix += "" if check_plan else "-unchecked"
@@ -357,6 +363,9 @@ def _run_process(tasks: list[Record], texts: dict[str, str], done: Callable[[Rec
     while todo:
         context = multiprocessing.get_context("spawn")  # the same start in every OS, no forked locks
         pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_install, initargs=(texts,))
+        # Set before the submit, which can raise (a script without `if __name__ ==
+        # "__main__":` re-runs in each spawned worker): the `finally` reads it.
+        futures: dict = {}
         try:
             futures = {pool.submit(_fly, t): t for t in todo}
             todo = []

@@ -319,6 +319,12 @@ fn family_ids() -> Vec<String> {
     families::all_families()
 }
 
+/// The dive policy presets' names (`fixed`, `shallow`, `deep`).
+#[pyfunction]
+fn dive_ids() -> Vec<&'static str> {
+    DivePreset::ALL.iter().map(|d| d.name()).collect()
+}
+
 #[pymodule]
 fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -336,6 +342,7 @@ fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(episodes, m)?)?;
     m.add_function(wrap_pyfunction!(planner_ids, m)?)?;
     m.add_function(wrap_pyfunction!(family_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(dive_ids, m)?)?;
     m.add_function(wrap_pyfunction!(planner_seed, m)?)?;
     Ok(())
 }

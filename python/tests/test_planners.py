@@ -114,11 +114,14 @@ class BadAnswer(Raises):
 
 
 def test_a_surfacing_that_raises_or_answers_badly_is_an_event_not_a_crash() -> None:
-    r = gr.run("csf", planner=Raises())
+    with pytest.warns(RuntimeWarning, match="on_surfacing failed 1 time"):
+        r = gr.run("csf", planner=Raises())
     (failed,) = events(r, "replan_failed")
     assert "the planner raised ValueError: no idea where to go" in failed["reason"]
+    assert r.replan_failures() == [{"glider_id": "g1", **failed}]
     assert r.metrics["recovered"], "the glider kept its waypoints and flew home"
-    bad = events(gr.run("csf", planner=BadAnswer()), "replan_failed")
+    with pytest.warns(RuntimeWarning, match="kept its waypoints"):
+        bad = events(gr.run("csf", planner=BadAnswer()), "replan_failed")
     assert len(bad) > 1 and "`waypoints[0].lon_deg` is 400, not a longitude" in bad[0]["reason"]
 
 
@@ -151,3 +154,41 @@ def test_a_keyboard_interrupt_stops_the_run() -> None:
 
     with pytest.raises(KeyboardInterrupt):
         gr.run("csf", planner=Interrupted())
+
+
+def test_numpy_numbers_in_an_answer_are_numbers() -> None:
+    """A planner that answers in NumPy's float32 (what a learned policy gives) flies the plan
+    of the same numbers as Python floats; it had failed in the package's own JSON."""
+    np = pytest.importorskip("numpy")
+    rec = {"lon_deg": -87.63, "lat_deg": 29.35}
+    x, y = np.float32(-87.4), np.float32(29.7)
+
+    class Float32:
+        name, version = "numbers", "1"  # the same planner by name, so the same provenance
+
+        def plan(self, view):
+            return [{"glider_id": "g1", "waypoints": [{"lon_deg": x, "lat_deg": y}, rec]}]
+
+    class Floats(Float32):
+        def plan(self, view):
+            return [{"glider_id": "g1", "waypoints": [{"lon_deg": float(x), "lat_deg": float(y)}, rec]}]
+
+    assert gr.run("csf", planner=Float32()).fingerprint == gr.run("csf", planner=Floats()).fingerprint
+
+
+def test_a_planner_file_imports_a_module_beside_it(tmp_path: Path) -> None:
+    """As `python3 planner.py` would: the file's folder is on the path while it loads."""
+    (tmp_path / "helper.py").write_text("RECOVERY = {'lon_deg': -87.63, 'lat_deg': 29.35}\n")
+    planner = tmp_path / "split.py"
+    planner.write_text("import helper\n\ndef plan(view):\n    return [{'glider_id': 'g1', 'waypoints': [helper.RECOVERY]}]\n")
+    assert gr.run("csf", planner=str(planner)).metrics["recovered"]
+    broken = tmp_path / "broken.py"
+    broken.write_text("import no_such_module_here\n")
+    with pytest.raises(gr.InputError, match="cannot be loaded"):
+        gr.run("csf", planner=str(broken))
+
+
+def test_a_familys_forecast_error_outside_0_to_10_is_refused() -> None:
+    for e in (-1.0, float("nan"), 1e6):
+        with pytest.raises(gr.InputError, match="must be between 0 and 10"):
+            gr.Episode.family("csf-forecast", 1, e)

@@ -196,3 +196,11 @@ def test_a_python_planner_file_sweeps_to_its_run_fingerprints(tmp_path: Path) ->
         expected = gr.run(gr.Episode.family("csf-seeded", k), planner=policy, seed=planner_seed(k), dive="fixed")
         (record,) = [r for r in s.records if r["id"] == f"csf-seeded-policy-seed{k}-fixed"]
         assert record["status"] == "ok" and record["fingerprint"] == expected.fingerprint
+
+
+def test_one_dive_may_be_a_string_and_an_unknown_one_is_refused_before_anything_flies(tmp_path: Path) -> None:
+    s = sweep("csf", "direct", 1, "fixed", out=str(tmp_path / "one"), backend="serial")
+    assert [r["id"] for r in s.records] == ["csf-direct-seed1-fixed"]
+    with pytest.raises(gr.InputError, match="unknown dive policy `FIXED`"):
+        sweep("csf", "direct", 1, ["FIXED"], out=str(tmp_path / "bad"), backend="serial")
+    assert not (tmp_path / "bad").exists() or not any((tmp_path / "bad").iterdir())

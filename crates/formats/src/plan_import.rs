@@ -150,7 +150,10 @@ pub fn read_geojson(
         other => {
             return Err(bad(
                 file,
-                format!("GeoJSON type {other:?} is not a LineString, Feature or FeatureCollection"),
+                match other {
+                    Some(t) => format!("GeoJSON type `{t}` is not a LineString, Feature or FeatureCollection"),
+                    None => "is GeoJSON without a `type` (a LineString, Feature or FeatureCollection)".to_owned(),
+                },
             ));
         }
     };
@@ -426,7 +429,10 @@ mod tests {
             "{e}"
         );
         let e = read_plan("r.geojson", br#"{"type":"Point","coordinates":[0,0]}"#, "g1", &D).unwrap_err();
-        assert!(e.to_string().contains("Point"), "{e}");
+        assert!(
+            e.to_string().contains("GeoJSON type `Point` is not a LineString"),
+            "{e}"
+        );
         let e = read_plan(
             "r.geojson",
             br#"{"type":"LineString","coordinates":[[0,0],[1,"x"]]}"#,
