@@ -64,11 +64,21 @@ pub fn read_plan(
         read_csv(file, text, default_glider, defaults)
     } else if lower.ends_with(".json") {
         // Tools save GeoJSON as `.json` too: its `type` member tells it from a plan.json.
-        let value: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
-        if value.get("type").is_some() {
-            read_geojson(file, text, default_glider, defaults)
-        } else {
-            read_plan_json(file, value, bytes, default_glider, defaults)
+        let mut value: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
+        match value.get("type").and_then(Value::as_str) {
+            Some("LineString" | "Feature" | "FeatureCollection") => read_geojson(file, text, default_glider, defaults),
+            // An outside planner's `plan` answer, saved as it was given.
+            Some("plan") => {
+                value.as_object_mut().map(|o| o.remove("type"));
+                read_plan_json(file, value, bytes, default_glider, defaults)
+            }
+            Some(other) => Err(bad(
+                file,
+                format!(
+                    "has type `{other}`: neither a plan (`plans`, or a `plan` answer) nor GeoJSON (a LineString, Feature or FeatureCollection)"
+                ),
+            )),
+            None => read_plan_json(file, value, bytes, default_glider, defaults),
         }
     } else {
         Err(bad(file, "has no recognised extension (.json, .geojson, .csv)"))
@@ -519,6 +529,17 @@ A,-87.4,29.7,2024-06-01T00:00Z,
         let text = br#"{"type":"LineString","coordinates":[[-87.25,29.93],[-87.63,29.35]]}"#;
         let p = read_plan("g1.json", text, "g1", &D).unwrap();
         assert_eq!(p.plans[0].waypoints.len(), 2);
+        // An outside planner's answer saved as a file is a plan too; another type is neither.
+        let answer =
+            br#"{"type":"plan","plans":[{"glider_id":"g1","waypoints":[{"lon_deg":-87.63,"lat_deg":29.35}]}]}"#;
+        assert_eq!(
+            read_plan("answer.json", answer, "g1", &D).unwrap().plans[0]
+                .waypoints
+                .len(),
+            1
+        );
+        let e = read_plan("x.json", br#"{"type":"Point","coordinates":[0,0]}"#, "g1", &D).unwrap_err();
+        assert!(e.to_string().contains("has type `Point`: neither a plan"), "{e}");
         let e = read_plan("plan.json", br#"{"plans": 3}"#, "g1", &D).unwrap_err();
         assert!(e.to_string().contains("is not a plan.json"), "{e}");
     }
