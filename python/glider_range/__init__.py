@@ -273,7 +273,10 @@ def run_spec(spec: Union[str, Path, dict[str, Any]], planner: Any = None, seed: 
     if isinstance(spec, dict):
         text = json.dumps(spec)
     elif isinstance(spec, Path) or (isinstance(spec, str) and not spec.lstrip().startswith("{")):
-        text = Path(spec).read_text(encoding="utf-8")
+        try:
+            text = Path(spec).read_text(encoding="utf-8")
+        except OSError as e:
+            raise InputError(f"reading the spec {spec}: {e.strerror or e}") from e
     else:
         text = spec
     if planner is None:
@@ -281,6 +284,11 @@ def run_spec(spec: Union[str, Path, dict[str, Any]], planner: Any = None, seed: 
         return Result(native, ep)
     from ._planner import Adapter
 
+    if isinstance(planner, str) and planner in planners():
+        raise InputError(
+            f"`{planner}` is a built-in planner: a spec names its own, in its route "
+            f'({{"source": "planner", "planner": "{planner}", "seed": S}}); `planner=` is for a Python planner'
+        )
     if isinstance(planner, (str, Path)):
         planner = _load_module(Path(planner))
     ep, native = _native.run_spec(text, Adapter(planner), seed)

@@ -223,7 +223,11 @@ class PlannerView(dict):
         p = Path(path)
         if p.is_dir():
             p = p / "planner-view.json"
-        return cls.from_json(p.read_text(encoding="utf-8"))
+        try:
+            text = p.read_text(encoding="utf-8")
+        except OSError as e:
+            raise InputError(f"reading the planner view {p}: {e.strerror or e}") from e
+        return cls.from_json(text)
 
     def __repr__(self) -> str:
         return f"PlannerView(digest={self.get('digest')!r}, gliders={[g['id'] for g in self['mission']['fleet']]!r})"

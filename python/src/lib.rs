@@ -75,6 +75,19 @@ fn design(e: DesignError) -> PyErr {
     }
 }
 
+/// A seed argument: a whole number from 0 to 2^64 − 1, or an `InputError` naming it
+/// (pyo3's own conversion said `OverflowError: can't convert negative int to unsigned`).
+pub(crate) struct Seed(pub u64);
+
+impl<'py> FromPyObject<'py> for Seed {
+    fn extract_bound(ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        ob.extract::<u64>().map(Seed).map_err(|_| {
+            let shown = ob.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string());
+            InputError::new_err(format!("seed {shown} must be a whole number from 0 to 2^64 - 1"))
+        })
+    }
+}
+
 pub(crate) fn dive(name: Option<&str>) -> PyResult<Option<DivePreset>> {
     name.map(|d| d.parse::<DivePreset>().map_err(input)).transpose()
 }
@@ -102,7 +115,8 @@ impl Episode {
     /// bench` builds it.
     #[staticmethod]
     #[pyo3(signature = (family, seed, forecast_error = families::DEFAULT_FORECAST_ERROR))]
-    fn family(py: Python<'_>, family: &str, seed: u64, forecast_error: f64) -> PyResult<Self> {
+    fn family(py: Python<'_>, family: &str, seed: Seed, forecast_error: f64) -> PyResult<Self> {
+        let seed = seed.0;
         let pack: EpisodePack = py
             .allow_threads(|| {
                 let relief = builtin::source_relief().map_err(|e| e.to_string())?;
@@ -190,12 +204,12 @@ impl RunResult {
 /// --episode … --planner … --seed …` does (a dive preset if given; plans across land refused
 /// unless `check_plan` is false). The GIL is released while the core flies.
 #[pyfunction]
-#[pyo3(signature = (episode, planner = "direct", seed = 1, dive = None, check_plan = true))]
+#[pyo3(signature = (episode, planner = "direct", seed = Seed(1), dive = None, check_plan = true))]
 fn run(
     py: Python<'_>,
     episode: &Episode,
     planner: &str,
-    seed: u64,
+    seed: Seed,
     dive: Option<&str>,
     check_plan: bool,
 ) -> PyResult<RunResult> {
@@ -206,7 +220,7 @@ fn run(
     };
     let result = py.allow_threads(|| {
         let planner = planners::by_id(planner)?;
-        run_planner(&episode.0, planner.as_ref(), seed, options)
+        run_planner(&episode.0, planner.as_ref(), seed.0, options)
     });
     Ok(RunResult(result.map_err(experiment)?))
 }
@@ -215,12 +229,12 @@ fn run(
 /// (`glider_range/_planner.py`), as `glider-range run --planner-cmd` flies a planner
 /// process: the same answers give the same fingerprint.
 #[pyfunction]
-#[pyo3(signature = (episode, adapter, seed = 1, dive = None, check_plan = true))]
+#[pyo3(signature = (episode, adapter, seed = Seed(1), dive = None, check_plan = true))]
 fn run_object(
     py: Python<'_>,
     episode: &Episode,
     adapter: &Bound<'_, PyAny>,
-    seed: u64,
+    seed: Seed,
     dive: Option<&str>,
     check_plan: bool,
 ) -> PyResult<RunResult> {
@@ -230,7 +244,7 @@ fn run_object(
         flight: None,
     };
     let mission = mission_for(&episode.0, options);
-    outside::fly(py, &episode.0, mission, adapter, seed, options).map(RunResult)
+    outside::fly(py, &episode.0, mission, adapter, seed.0, options).map(RunResult)
 }
 
 /// Flies `episode` with a plan file's bytes (`plan.json`, GeoJSON or CSV; `name` tells
@@ -265,12 +279,12 @@ fn run_plan_file(
 /// episode and its result. With `adapter`, a Python planner plans the spec's mission
 /// instead of the spec's route, as `run --spec SPEC --planner-cmd CMD` does.
 #[pyfunction]
-#[pyo3(signature = (spec, adapter = None, seed = 1))]
+#[pyo3(signature = (spec, adapter = None, seed = Seed(1)))]
 fn run_spec(
     py: Python<'_>,
     spec: &str,
     adapter: Option<&Bound<'_, PyAny>>,
-    seed: u64,
+    seed: Seed,
 ) -> PyResult<(Episode, RunResult)> {
     let spec = ExperimentSpec::from_json(spec).map_err(design)?;
     let episode = py
@@ -288,7 +302,7 @@ fn run_spec(
                 check_plan: spec.check_plan,
                 ..RunOptions::default()
             };
-            outside::fly(py, &episode, spec.flown_mission(), adapter, seed, options)?
+            outside::fly(py, &episode, spec.flown_mission(), adapter, seed.0, options)?
         }
     };
     Ok((Episode(Arc::new(episode)), RunResult(result)))
@@ -309,8 +323,8 @@ fn planner_ids() -> Vec<&'static str> {
 /// The planner seed `glider-range bench` gives the planners of a seeded family's ocean
 /// `seed` (so that a planner cannot rebuild the truth from the family's formulas).
 #[pyfunction]
-fn planner_seed(seed: u64) -> u64 {
-    families::planner_seed(seed)
+fn planner_seed(seed: Seed) -> u64 {
+    families::planner_seed(seed.0)
 }
 
 /// Every seeded family's id.

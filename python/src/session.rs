@@ -28,7 +28,7 @@ use glider_core::science::observe::{Observation, QcReason};
 use glider_core::vehicle::mission::MissionSpec;
 use pyo3::prelude::*;
 
-use crate::{Episode, PlanError, RunError, RunResult, dive, experiment};
+use crate::{Episode, PlanError, RunError, RunResult, Seed, dive, experiment};
 
 /// What the mission's thread hands back.
 enum Step {
@@ -131,8 +131,9 @@ impl Session {
     /// A session of `episode`'s mission (with a dive preset if given); the planner's seed
     /// is recorded in the plan.
     #[new]
-    #[pyo3(signature = (episode, seed = 1, dive = None))]
-    fn new(episode: &Episode, seed: u64, dive: Option<&str>) -> PyResult<Self> {
+    #[pyo3(signature = (episode, seed = Seed(1), dive = None))]
+    fn new(episode: &Episode, seed: Seed, dive: Option<&str>) -> PyResult<Self> {
+        let seed = seed.0;
         let options = RunOptions {
             dive: self::dive(dive)?,
             ..RunOptions::default()

@@ -16,6 +16,7 @@ import pytest
 
 import glider_range as gr
 from glider_range import policy
+from glider_range.sweep import planner_seed
 
 ROOT = Path(__file__).resolve().parents[2]
 CLI = os.environ.get("GLIDER_RANGE_CLI") or str(next(p for p in (ROOT / "target/debug/glider-range", ROOT / "target/release/glider-range") if p.exists()))
@@ -192,3 +193,23 @@ def test_a_familys_forecast_error_outside_0_to_10_is_refused() -> None:
     for e in (-1.0, float("nan"), 1e6):
         with pytest.raises(gr.InputError, match="must be between 0 and 10"):
             gr.Episode.family("csf-forecast", 1, e)
+
+
+def test_a_seed_that_is_not_a_whole_number_from_0_is_an_input_error() -> None:
+    for call in (
+        lambda: gr.run("csf", seed=-1),
+        lambda: gr.run("csf", seed=1.5),
+        lambda: gr.Episode.family("dse-seeded", -1),
+        lambda: planner_seed(-1),
+    ):
+        with pytest.raises(gr.InputError, match=r"seed (-1|1\.5) must be a whole number from 0"):
+            call()
+
+
+def test_a_missing_file_or_a_built_in_planner_given_to_a_spec_is_an_input_error(tmp_path: Path) -> None:
+    with pytest.raises(gr.InputError, match="reading the spec .*nope.json"):
+        gr.run_spec(str(tmp_path / "nope.json"))
+    with pytest.raises(gr.InputError, match="reading the planner view"):
+        gr.PlannerView.from_file(tmp_path / "nope")
+    with pytest.raises(gr.InputError, match="`science-astar` is a built-in planner: a spec names its own"):
+        gr.run_spec(json.loads(subprocess.run([CLI, "spec"], check=True, capture_output=True, text=True).stdout), planner="science-astar")
