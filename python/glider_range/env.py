@@ -87,6 +87,7 @@ class GliderRangeEnv(gym.Env):
         if action not in ("continuous", "discrete"):
             raise ValueError(f"action is {action!r}; use 'continuous' or 'discrete'")
         known = set(_native.family_ids())
+        families = [families] if isinstance(families, str) else list(families)  # one family as a string
         unknown = [f for f in families if f not in known]
         if unknown or not families:
             raise ValueError(f"unknown families {unknown}; use any of {sorted(known)}")
@@ -153,14 +154,19 @@ class GliderRangeEnv(gym.Env):
     def _answer(self, action: Any) -> tuple[str, bool]:
         """The protocol's answer for ``action``, and whether its leg stays in open water."""
         if self.action_kind == "discrete":
-            a = int(action)
+            # A whole number only: 3.7 is not a heading (int() would fly it as 3).
+            f = float(action)
+            a = int(f) if math.isfinite(f) and f == int(f) else -1
             if not 0 <= a <= policy.HEADINGS:
                 raise ValueError(f"action {action!r} is outside Discrete({policy.HEADINGS + 1})")
             if a == policy.HEADINGS:
                 return json.dumps({"type": "keep"}), True
             w = policy.waypoint(self._chart, self._state, a)
         else:
-            east, north = (float(x) for x in np.clip(np.asarray(action, np.float64).reshape(2), -1.0, 1.0))
+            raw = np.asarray(action, np.float64).reshape(2)
+            if not np.all(np.isfinite(raw)):
+                raise ValueError(f"action {action!r} is not finite: Box(-1, 1, (2,)) takes two numbers")
+            east, north = (float(x) for x in np.clip(raw, -1.0, 1.0))
             if math.hypot(east, north) < 0.05:
                 return json.dumps({"type": "keep"}), True
             lon, lat = self._state["fix"]["lon_deg"], self._state["fix"]["lat_deg"]

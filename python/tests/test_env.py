@@ -108,3 +108,16 @@ def test_a_vector_environment_steps() -> None:
         done |= term
     assert done.all(), "every mission ended within 40 surfacings"
     envs.close()
+
+
+def test_one_family_as_a_string_and_actions_that_are_no_action_are_refused() -> None:
+    assert GliderRangeEnv(families="dse-seeded").families == ["dse-seeded"]
+    env = GliderRangeEnv(families="csf-seeded")
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match="is not finite"):
+        env.step(np.array([np.nan, 0.5]))
+    discrete = GliderRangeEnv(families="csf-seeded", action="discrete")
+    discrete.reset(seed=1)
+    for bad in (3.7, float("nan")):
+        with pytest.raises(ValueError, match="is outside Discrete"):
+            discrete.step(bad)
