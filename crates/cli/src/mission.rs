@@ -144,24 +144,30 @@ pub fn run(args: &RunArgs) -> Result<()> {
             }
         }
         None => {
-            // A replay flies on the episode its run names unless told otherwise.
-            let recorded = match (&args.episode, &args.replay) {
-                (None, Some(dir)) => Some(recorded_episode(dir)?),
-                _ => None,
-            };
-            let name = args.episode.as_deref().or(recorded.as_deref()).unwrap_or("csf");
+            // The run to replay is read once; it flies on the episode it names unless told
+            // otherwise.
+            let recorded = args
+                .replay
+                .as_deref()
+                .map(|dir| read_run(dir).map(|run| (dir, run)))
+                .transpose()?;
+            let name = args
+                .episode
+                .as_deref()
+                .or(recorded.as_ref().map(|(_, run)| run.episode.id.as_str()))
+                .unwrap_or("csf");
             let episode = with_forecast(episodes::load(name)?, args)?;
             let options = RunOptions {
                 dive: args.dive,
                 check_plan: !args.no_plan_check,
                 flight: args.flight,
             };
-            let result = match (&args.plan, &args.planner_cmd, &args.replay) {
+            let result = match (&args.plan, &args.planner_cmd, recorded) {
                 (Some(path), _, _) => fly_plan_file(&episode, path, options)?,
                 (None, Some(command), _) => {
                     fly_outside(&episode, mission_for(&episode, options), command, args, options)?
                 }
-                (None, None, Some(dir)) => replay(&episode, dir, options)?,
+                (None, None, Some((dir, run))) => replay(&episode, dir, run, options)?,
                 (None, None, None) => {
                     run_planner(&episode, planners::by_id(&args.planner)?.as_ref(), args.seed(), options)?
                 }
@@ -251,20 +257,8 @@ fn fly_outside(
     Ok(result)
 }
 
-/// Flies a run again from its directory: its mission, plan and recorded answers.
-/// The id of the episode the run in `dir` was flown on (its `result.json`).
-fn recorded_episode(dir: &Path) -> Result<String> {
-    let path = dir.join("result.json");
-    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("reading the run in {}", dir.display()))?;
-    v["episode"]["id"]
-        .as_str()
-        .map(str::to_owned)
-        .with_context(|| format!("{} names no episode", path.display()))
-}
-
-fn replay(episode: &Episode, dir: &Path, options: RunOptions) -> Result<MissionResult> {
+/// The run written by `run` into `dir`, from its artifacts.
+fn read_run(dir: &Path) -> Result<MissionResult> {
     let files = ARTIFACT_NAMES
         .iter()
         .map(|name| {
@@ -275,8 +269,11 @@ fn replay(episode: &Episode, dir: &Path, options: RunOptions) -> Result<MissionR
         })
         .collect::<Result<Vec<_>>>()?;
     let borrowed: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (*n, b.as_slice())).collect();
-    let run =
-        MissionResult::from_artifacts(&borrowed).with_context(|| format!("reading the run in {}", dir.display()))?;
+    MissionResult::from_artifacts(&borrowed).with_context(|| format!("reading the run in {}", dir.display()))
+}
+
+/// Flies `run` (read from `dir`) again: its mission, plan and recorded answers.
+fn replay(episode: &Episode, dir: &Path, run: MissionResult, options: RunOptions) -> Result<MissionResult> {
     if run.episode.digest != episode.digest() {
         anyhow::bail!(
             "{} was flown on episode {} ({}), not this one ({}): give the episode it was flown on with --episode",
