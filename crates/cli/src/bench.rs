@@ -126,8 +126,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         bail!("--resamples must be at least 1");
     }
     let episode_ids = args.episodes.clone().unwrap_or_else(|| preset.default_episodes());
-    let max = glider_core::pipeline::families::MAX_FORECAST_ERROR;
-    if !(args.forecast_error.is_finite() && (0.0..=max).contains(&args.forecast_error)) {
+    if !glider_core::pipeline::families::is_forecast_error(args.forecast_error) {
+        let max = glider_core::pipeline::families::MAX_FORECAST_ERROR;
         bail!("--forecast-error must be between 0 and {max} (1 is the documented forecast)");
     }
     let loaded = preset.load(&episode_ids, seeds, args.forecast_error)?;

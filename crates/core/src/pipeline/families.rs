@@ -78,6 +78,12 @@ pub const DEFAULT_FORECAST_ERROR: f64 = 1.0;
 /// times the documented forecast's displacement and turn).
 pub const MAX_FORECAST_ERROR: f64 = 10.0;
 
+/// Whether `e` is a forecast error level a family (and `bench --forecast-error`) takes:
+/// finite, 0 to [`MAX_FORECAST_ERROR`].
+pub fn is_forecast_error(e: f64) -> bool {
+    e.is_finite() && (0.0..=MAX_FORECAST_ERROR).contains(&e)
+}
+
 /// The seeded families, by id: each geometry with the truth as the planners' currents and
 /// with a forecast.
 pub const FAMILIES: [&str; 4] = ["csf-seeded", "csf-forecast", "dse-seeded", "dse-forecast"];
@@ -92,7 +98,7 @@ fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
 pub fn build(family: &str, seed: u64, forecast_error: f64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     // Checked for every family, so a bad level is refused in every door even where a family
     // without a forecast would not use it.
-    if !(forecast_error.is_finite() && (0.0..=MAX_FORECAST_ERROR).contains(&forecast_error)) {
+    if !is_forecast_error(forecast_error) {
         return Err(BuildError::Family {
             family: family.to_owned(),
             reason: format!(
