@@ -66,7 +66,9 @@ pub fn read_plan(
         // Tools save GeoJSON as `.json` too: its `type` member tells it from a plan.json.
         let mut value: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
         match value.get("type").and_then(Value::as_str) {
-            Some("LineString" | "Feature" | "FeatureCollection") => read_geojson(file, text, default_glider, defaults),
+            Some("LineString" | "Feature" | "FeatureCollection") => {
+                geojson_plans(file, &value, bytes, default_glider, defaults)
+            }
             // An outside planner's `plan` answer, saved as it was given.
             Some("plan") => {
                 value.as_object_mut().map(|o| o.remove("type"));
@@ -149,14 +151,25 @@ pub fn read_geojson(
     defaults: &WaypointDefaults,
 ) -> Result<FleetPlan, FormatError> {
     let root: Value = serde_json::from_str(text).map_err(|e| bad(file, format!("is not JSON: {e}")))?;
+    geojson_plans(file, &root, text.as_bytes(), default_glider, defaults)
+}
+
+/// [`read_geojson`] of the parsed document `root`, whose file's bytes are `bytes`.
+fn geojson_plans(
+    file: &str,
+    root: &Value,
+    bytes: &[u8],
+    default_glider: &str,
+    defaults: &WaypointDefaults,
+) -> Result<FleetPlan, FormatError> {
     let features: Vec<&Value> = match root.get("type").and_then(Value::as_str) {
         Some("FeatureCollection") => root
             .get("features")
             .and_then(Value::as_array)
             .map(|a| a.iter().collect())
             .unwrap_or_default(),
-        Some("Feature") => vec![&root],
-        Some("LineString") => vec![&root],
+        Some("Feature") => vec![root],
+        Some("LineString") => vec![root],
         other => {
             return Err(bad(
                 file,
@@ -218,7 +231,7 @@ pub fn read_geojson(
                 &text_prop("planner", "imported"),
                 &text_prop("version", "1"),
                 file,
-                text.as_bytes(),
+                bytes,
             ),
         });
     }
@@ -284,7 +297,7 @@ pub fn read_csv(
         let near = COLUMNS
             .iter()
             .flat_map(|(name, spellings)| spellings.iter().map(move |s| (*name, *s)))
-            .find(|(_, s)| c != s && levenshtein(c, s) <= if s.len() >= 7 { 2 } else { 1 });
+            .find(|(_, s)| c != s && strsim::levenshtein(c, s) <= if s.len() >= 7 { 2 } else { 1 });
         if let Some((name, s)) = near
             && !COLUMNS.iter().any(|(_, spellings)| spellings.contains(&c.as_str()))
         {
@@ -353,22 +366,6 @@ pub fn read_csv(
         return Err(bad(file, "has a header but no waypoints"));
     }
     Ok(FleetPlan { plans })
-}
-
-/// Edit distance between two short names (insertions, deletions, substitutions).
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let next = (diagonal + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
-            diagonal = row[j + 1];
-            row[j + 1] = next;
-        }
-    }
-    row[b.len()]
 }
 
 #[cfg(test)]
