@@ -30,6 +30,8 @@ const FIELDS = /** @type {Record<string, {label: string, key: string, scale?: nu
   "observation.min_depth_m": { label: "Sensor min depth (m)", key: "min_depth_m" },
   "observation.noise_std": { label: "Sensor noise σ", key: "noise_std" },
 });
+/** A spec path as FIELDS and OTHER_KEYS key it: any glider's index as K. */
+const anyGlider = (/** @type {string} */ path) => path.replace(/^fleet\[\d+\]/, "fleet[K]");
 /** Form fields refused without a number in the core's words (a point, a timestamp). */
 const OTHER_KEYS = /** @type {Record<string, string>} */ ({
   "fleet[K].deployment": "deployment", "fleet[K].recovery": "recovery", "clock.start_utc": "start_utc",
@@ -44,7 +46,7 @@ const OTHER_KEYS = /** @type {Record<string, string>} */ ({
 export function refusedKey(text) {
   const m = /mission field `([^`]+)`/.exec(text);
   if (!m) return null;
-  const path = m[1].replace(/^fleet\[\d+\]/, "fleet[K]");
+  const path = anyGlider(m[1]);
   return FIELDS[path]?.key ?? OTHER_KEYS[path] ?? null;
 }
 
@@ -58,7 +60,7 @@ export function inFormWords(text) {
   const m = /mission field `([^`]+)` = ([^:]+): (.*)$/s.exec(text);
   if (!m) return text;
   const [, path, value, reason] = m;
-  const f = FIELDS[path.replace(/^fleet\[\d+\]/, "fleet[K]")], v = Number(value);
+  const f = FIELDS[anyGlider(path)], v = Number(value);
   if (!f || !Number.isFinite(v)) return text;
   const k = /^fleet\[(\d+)\]/.exec(path);
   const who = k && k[1] !== "0" ? ` of glider ${Number(k[1]) + 1}` : "";
