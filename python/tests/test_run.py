@@ -96,3 +96,11 @@ def test_bad_input_raises_the_documented_classes_with_the_cores_message() -> Non
     with pytest.raises(gr.PlanError, match="lower bound"):
         gr.run_spec(spec)
     assert issubclass(gr.PlanError, gr.GliderRangeError) and issubclass(gr.GliderRangeError, Exception)
+
+
+def test_a_misspelt_member_of_an_episode_file_is_refused_by_its_path(tmp_path: Path) -> None:
+    pack = json.loads((Path(__file__).parents[2] / "episodes" / "csf" / "episode.json").read_text())
+    pack["mission"]["observation"]["noise_sd"] = 0.05
+    (tmp_path / "episode.json").write_text(json.dumps(pack))
+    with pytest.raises(gr.InputError, match=r"`mission\.observation\.noise_sd` is not a field of an episode pack"):
+        gr.episode(tmp_path)

@@ -181,6 +181,30 @@ fn corrupt_and_truncated_episodes_are_refused() {
 }
 
 #[test]
+fn misspelt_episode_members_are_refused_by_path() {
+    let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    pack["mission"]["observation"]["noise_sd"] = 0.05.into();
+    let e = Episode::from_json(&pack.to_string()).unwrap_err();
+    assert_eq!(e, EpisodeError::UnknownField("mission.observation.noise_sd".into()));
+    assert!(
+        e.to_string().contains("`mission.observation.noise_sd` is not a field"),
+        "{e}"
+    );
+    let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    pack["mission"]["fleet"][0]["vehicle"]["speeed_mps"] = 0.3.into();
+    let e = Episode::from_json(&pack.to_string()).unwrap_err();
+    assert_eq!(
+        e,
+        EpisodeError::UnknownField("mission.fleet[0].vehicle.speeed_mps".into())
+    );
+    // A value of the wrong shape is named by its path too.
+    let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    pack["mission"]["clock"]["horizon_s"] = "long".into();
+    let e = Episode::from_json(&pack.to_string()).unwrap_err().to_string();
+    assert!(e.contains("`mission.clock.horizon_s`"), "{e}");
+}
+
+#[test]
 fn unknown_planner_lists_the_available_ones() {
     let e = glider_core::planning::planners::by_id("teleport").err().unwrap();
     assert!(e.to_string().contains("teleport") && e.to_string().contains("direct"));

@@ -124,6 +124,73 @@ pub fn error_path(text: &str, e: &serde_json::Error) -> Option<String> {
     }
 }
 
+/// Why [`from_str_strict`] refused a document.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum StrictError {
+    /// Not JSON, or JSON of the wrong shape; the message starts with the value's path
+    /// (`` `mission.clock.horizon_s`: ``) where there is one.
+    #[error("{0}")]
+    Parse(String),
+    /// A member no field takes, at its path: a misspelt name that would otherwise be
+    /// dropped, and the document used without the change it meant.
+    #[error("`{0}` is not a field here")]
+    UnknownField(String),
+}
+
+/// Parses `text` as a `T`, refusing any member that no field of `T` takes (by its path,
+/// the first in the document), and naming the path of a value of the wrong shape.
+///
+/// Through `serde_ignored` rather than `#[serde(deny_unknown_fields)]` on each of the
+/// documents' structs: one reader covers a whole tree (an experiment spec, an episode
+/// pack), including the structs it shares with results the project writes itself. The
+/// cost is a second instantiation of `T`'s `Deserialize` code.
+///
+/// ```
+/// use glider_core::foundation::json_path::{StrictError, from_str_strict};
+/// #[derive(Debug, serde::Deserialize)]
+/// struct Clock { #[allow(dead_code)] horizon_s: f64 }
+/// #[derive(Debug, serde::Deserialize)]
+/// struct Mission { #[allow(dead_code)] clocks: Vec<Clock> }
+/// let e = from_str_strict::<Mission>(r#"{"clocks": [{"horizon_s": 1}, {"horizon_s": 2, "dt": 1}]}"#);
+/// assert_eq!(e.unwrap_err(), StrictError::UnknownField("clocks[1].dt".into()));
+/// ```
+pub fn from_str_strict<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, StrictError> {
+    let parse_error = |e: serde_json::Error| {
+        StrictError::Parse(match error_path(text, &e) {
+            Some(path) => format!("`{path}`: {e}"),
+            None => e.to_string(),
+        })
+    };
+    let mut unknown = None;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value: T = serde_ignored::deserialize(&mut de, |path| {
+        unknown.get_or_insert_with(|| ignored_path(&path));
+    })
+    .map_err(parse_error)?;
+    de.end().map_err(parse_error)?;
+    match unknown {
+        Some(path) => Err(StrictError::UnknownField(path)),
+        None => Ok(value),
+    }
+}
+
+/// A path as [`error_path`] writes it (`mission.fleet[0].vehicle.speed_mps`);
+/// `serde_ignored`'s own `Display` writes indices as members (`fleet.0`) and marks options.
+fn ignored_path(path: &serde_ignored::Path) -> String {
+    use serde_ignored::Path;
+    match path {
+        Path::Root => String::new(),
+        Path::Seq { parent, index } => format!("{}[{index}]", ignored_path(parent)),
+        Path::Map { parent, key } => match ignored_path(parent) {
+            p if p.is_empty() => key.clone(),
+            p => format!("{p}.{key}"),
+        },
+        Path::Some { parent } | Path::NewtypeStruct { parent } | Path::NewtypeVariant { parent } => {
+            ignored_path(parent)
+        }
+    }
+}
+
 enum Step {
     Key(Option<String>),
     Index(usize),

@@ -67,6 +67,10 @@ pub enum EpisodeError {
     /// Not JSON, or JSON of the wrong shape.
     #[error("episode is not a valid pack: {0}")]
     Parse(String),
+    /// A member the pack does not have, at its path (a misspelt name would otherwise be
+    /// dropped and the episode flown without it).
+    #[error("episode is not a valid pack: `{0}` is not a field of an episode pack (misspelt?)")]
+    UnknownField(String),
     /// Wrong format tag.
     #[error("episode format `{0}` is not supported (expected `{EPISODE_FORMAT}`)")]
     Format(String),
@@ -167,9 +171,15 @@ pub struct Episode {
 }
 
 impl Episode {
-    /// Parses and validates an `episode.json`.
+    /// Parses and validates an `episode.json`. A value of the wrong shape is named by its
+    /// path, and a member the pack does not have (`mission.observation.noise_sd`) is
+    /// refused, not dropped.
     pub fn from_json(text: &str) -> Result<Self, EpisodeError> {
-        let pack: EpisodePack = serde_json::from_str(text).map_err(|e| EpisodeError::Parse(e.to_string()))?;
+        use crate::foundation::json_path::{StrictError, from_str_strict};
+        let pack: EpisodePack = from_str_strict(text).map_err(|e| match e {
+            StrictError::Parse(message) => EpisodeError::Parse(message),
+            StrictError::UnknownField(path) => EpisodeError::UnknownField(path),
+        })?;
         Self::from_pack(pack)
     }
 

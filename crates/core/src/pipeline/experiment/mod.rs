@@ -99,21 +99,6 @@ pub struct ExperimentSpec {
     pub check_plan: bool,
 }
 
-/// A path as the spec's other errors write it (`mission.fleet[0].vehicle.speed_mps`);
-/// `serde_ignored`'s own `Display` writes indices as members (`fleet.0`) and marks options.
-fn spec_path(path: &serde_ignored::Path) -> String {
-    use serde_ignored::Path;
-    match path {
-        Path::Root => String::new(),
-        Path::Seq { parent, index } => format!("{}[{index}]", spec_path(parent)),
-        Path::Map { parent, key } => match spec_path(parent) {
-            p if p.is_empty() => key.clone(),
-            p => format!("{p}.{key}"),
-        },
-        Path::Some { parent } | Path::NewtypeStruct { parent } | Path::NewtypeVariant { parent } => spec_path(parent),
-    }
-}
-
 fn default_true() -> bool {
     true
 }
@@ -349,22 +334,11 @@ impl ExperimentSpec {
     /// the line and column only locate it in a file; so is a member the spec does not have
     /// (`mission.fleet[0].vehicle.speeed_mps`), which is refused, not ignored.
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        let parse_error = |e: serde_json::Error| {
-            DesignError::Parse(match crate::foundation::json_path::error_path(text, &e) {
-                Some(path) => format!("`{path}`: {e}"),
-                None => e.to_string(),
-            })
-        };
-        let mut unknown = None;
-        let mut de = serde_json::Deserializer::from_str(text);
-        let spec: Self = serde_ignored::deserialize(&mut de, |path| {
-            unknown.get_or_insert_with(|| spec_path(&path));
-        })
-        .map_err(parse_error)?;
-        de.end().map_err(parse_error)?;
-        if let Some(path) = unknown {
-            return Err(DesignError::UnknownField(path));
-        }
+        use crate::foundation::json_path::{StrictError, from_str_strict};
+        let spec: Self = from_str_strict(text).map_err(|e| match e {
+            StrictError::Parse(message) => DesignError::Parse(message),
+            StrictError::UnknownField(path) => DesignError::UnknownField(path),
+        })?;
         if spec.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(spec.format));
         }
