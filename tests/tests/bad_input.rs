@@ -185,7 +185,11 @@ fn misspelt_episode_members_are_refused_by_path() {
     let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
     pack["mission"]["observation"]["noise_sd"] = 0.05.into();
     let e = Episode::from_json(&pack.to_string()).unwrap_err();
-    assert_eq!(e, EpisodeError::UnknownField("mission.observation.noise_sd".into()));
+    assert!(
+        matches!(&e, EpisodeError::UnknownField { path, expected }
+            if path == "mission.observation.noise_sd" && expected.contains("`noise_std`")),
+        "{e:?}"
+    );
     assert!(
         e.to_string().contains("`mission.observation.noise_sd` is not a field"),
         "{e}"
@@ -193,9 +197,24 @@ fn misspelt_episode_members_are_refused_by_path() {
     let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
     pack["mission"]["fleet"][0]["vehicle"]["speeed_mps"] = 0.3.into();
     let e = Episode::from_json(&pack.to_string()).unwrap_err();
-    assert_eq!(
-        e,
-        EpisodeError::UnknownField("mission.fleet[0].vehicle.speeed_mps".into())
+    assert!(
+        matches!(&e, EpisodeError::UnknownField { path, .. } if path == "mission.fleet[0].vehicle.speeed_mps"),
+        "{e:?}"
+    );
+    // Inside internally tagged enums too, where `serde` buffers the members first: the
+    // currents' generator and a variant with no fields of its own.
+    let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
+    pack["currents"] = serde_json::json!({"mode": "analytic", "field": {"generator": "uniform", "u_mps": 0.1, "v_mps": 0.0, "w_mps": 1.0}});
+    let e = Episode::from_json(&pack.to_string()).unwrap_err();
+    assert!(
+        matches!(&e, EpisodeError::UnknownField { path, .. } if path == "currents.field.w_mps"),
+        "{e:?}"
+    );
+    pack["currents"] = serde_json::json!({"mode": "off", "field": {}});
+    let e = Episode::from_json(&pack.to_string()).unwrap_err();
+    assert!(
+        matches!(&e, EpisodeError::UnknownField { path, expected } if path == "currents.field" && expected == "there are no fields"),
+        "{e:?}"
     );
     // A value of the wrong shape is named by its path too.
     let mut pack: serde_json::Value = serde_json::from_str(glider_tests::CSF_PACK).unwrap();

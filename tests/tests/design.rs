@@ -123,7 +123,7 @@ fn bicubic_interpolates_the_source_nodes_and_smooths_between_them() {
 fn currents_off_and_analytic_reach_every_executed_state() {
     let base = base();
     let mut spec = fixed(&base);
-    spec.currents = CurrentsChoice::Off;
+    spec.currents = CurrentsChoice::Off {};
     let still = fly(&spec, &base);
     let states = &still.runs[0].states;
     assert!(
@@ -151,7 +151,7 @@ fn currents_off_and_analytic_reach_every_executed_state() {
 fn science_off_leaves_skill_undefined_and_a_generated_field_scores() {
     let base = base();
     let mut spec = fixed(&base);
-    spec.science = ScienceChoice::Off;
+    spec.science = ScienceChoice::Off {};
     let off = fly(&spec, &base);
     assert_eq!(off.metrics.science.skill, None);
     assert_eq!(off.metrics.science.rmse_prior, 0.0);
@@ -333,7 +333,8 @@ fn bad_choices_are_refused_with_what_is_wrong() {
     };
     let e = spelt(&|v| v["mission"]["fleet"][0]["vehicle"]["speeed_mps"] = 0.3.into());
     assert!(
-        e.contains("`mission.fleet[0].vehicle.speeed_mps` is not a field of the spec"),
+        e.contains("`mission.fleet[0].vehicle.speeed_mps` is not a field of the spec (expected one of ")
+            && e.contains("`speed_mps`"),
         "{e}"
     );
     let e = spelt(&|v| v["chek_plan"] = false.into());
@@ -342,13 +343,27 @@ fn bad_choices_are_refused_with_what_is_wrong() {
     assert!(e.contains("`mission.observation.interval` is not a field"), "{e}");
     let e = spelt(&|v| v["route"]["sed"] = 3.into());
     assert!(
-        e.contains("`route.sed`: unknown field `sed`, expected `planner` or `seed`"),
+        e.contains("`route.sed` is not a field of the spec (expected `planner` or `seed`;"),
         "{e}"
     );
     let e = spelt(&|v| {
         v["segments"] = serde_json::json!({"mode": "corridor", "line": [], "half_width_m": 10.0, "half_width_km": 8.0})
     });
-    assert!(e.contains("unknown field `half_width_km`"), "{e}");
+    assert!(e.contains("`segments.half_width_km` is not a field"), "{e}");
+    // Inside a tagged choice's own members too, which `serde` buffers before it reads
+    // them: a generator's parameter, and a choice with no members of its own.
+    let e = spelt(&|v| {
+        v["currents"] = serde_json::json!({"source": "analytic",
+            "field": {"generator": "uniform", "u_mps": 0.2, "v_mps": 0.0, "w_mps": 1.0}})
+    });
+    assert!(e.contains("`currents.field.w_mps` is not a field"), "{e}");
+    let e = spelt(&|v| v["currents"] = serde_json::json!({"source": "frozen", "field": {}}));
+    assert!(
+        e.contains("`currents.field` is not a field of the spec (there are no fields;"),
+        "{e}"
+    );
+    let e = spelt(&|v| v["segments"] = serde_json::json!({"mode": "off", "count": 4}));
+    assert!(e.contains("`segments.count` is not a field"), "{e}");
     let mut text = serde_json::to_value(fixed(&base)).unwrap();
     text["format"] = "glider-range-experiment/0".into();
     assert!(matches!(

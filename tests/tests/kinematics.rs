@@ -63,7 +63,7 @@ fn passive_drift_in_uniform_current_moves_360_m_east_and_180_m_north() {
 
 #[test]
 fn zero_current_glider_flies_straight_at_through_water_speed() {
-    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
+    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off {});
     let target = GeoPoint::new(-88.0, 29.3);
     let m = mission(C, target, 24.0 * 3600.0, 30.0);
     let run = w.run(&m, &plan(&[(-88.0, 29.0, 200.0, 0.0), (-88.0, 29.3, 200.0, 0.0)]));
@@ -84,7 +84,7 @@ fn zero_current_glider_flies_straight_at_through_water_speed() {
 
 #[test]
 fn heading_is_clockwise_from_north_and_depth_is_positive_down() {
-    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
+    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off {});
     for (target, heading) in [((-87.7, 29.0), 90.0), ((-88.0, 28.7), 180.0), ((-88.3, 29.0), 270.0)] {
         let mut m = mission(C, GeoPoint::new(target.0, target.1), 3600.0, 30.0);
         m.fleet[0].dive.surface_duration_s = 0.0;
@@ -175,7 +175,7 @@ fn depth_shear_reversal_gives_the_closed_form_net_drift() {
 
 #[test]
 fn waypoint_acceptance_and_dwell_timing() {
-    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
+    let w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off {});
     let m = mission(C, GeoPoint::new(-87.8, 29.0), 24.0 * 3600.0, 30.0);
     let p = plan(&[
         (-88.0, 29.0, 200.0, 0.0),
@@ -250,7 +250,7 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
         C,
         0.01,
         |lon, _| if (-87.9..=-87.8).contains(&lon) { -5.0 } else { 100.0 },
-        AnalyticCurrent::Off,
+        AnalyticCurrent::Off {},
     );
     let m = mission(C, GeoPoint::new(-87.7, 29.0), 24.0 * 3600.0, 30.0);
     let p = plan(&[(-88.0, 29.0, 200.0, 0.0), (-87.7, 29.0, 200.0, 0.0)]);
@@ -293,7 +293,7 @@ fn route_across_land_is_a_hard_violation_not_clipped() {
 #[test]
 fn entering_a_no_go_zone_ends_the_run_naming_the_zone() {
     use glider_core::world::bathymetry::{MaskSpec, NoGoZone, OperationalMasks};
-    let mut w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off);
+    let mut w = Synthetic::new(C, 0.05, deep, AnalyticCurrent::Off {});
     let zone = NoGoZone {
         name: "firing range".into(),
         polygon: vec![

@@ -45,7 +45,7 @@ fn gliding_share(r: &MissionResult) -> f64 {
 
 #[test]
 fn a_following_current_is_all_along_track_and_gains_the_closed_form_time() {
-    let still = fly(AnalyticCurrent::Off);
+    let still = fly(AnalyticCurrent::Off {});
     let t = &still.metrics.plan_track;
     assert_eq!(t.current_time_gain_h, Some(0.0), "no current, nothing gained");
     assert_eq!(t.still_water_recovery_time_h, still.metrics.operational.recovery_time_h);

@@ -41,6 +41,51 @@ fn episode_schema_is_current_and_the_packs_validate() {
     assert!(!jsonschema::JSONSchema::compile(&schema).unwrap().is_valid(&broken));
 }
 
+/// The paths of the object schemas under `node` that allow members they do not list.
+fn open_objects(node: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    match node {
+        serde_json::Value::Object(map) => {
+            if map.contains_key("properties") && map.get("additionalProperties") != Some(&false.into()) {
+                out.push(path.to_owned());
+            }
+            for (key, value) in map {
+                open_objects(value, &format!("{path}/{key}"), out);
+            }
+        }
+        serde_json::Value::Array(items) => {
+            for (k, value) in items.iter().enumerate() {
+                open_objects(value, &format!("{path}[{k}]"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Specs and packs are read strictly (`json_path::from_str_strict`) by
+/// `deny_unknown_fields` on each of their types, which the schema shows as
+/// `additionalProperties: false`; a type added without it would let a misspelt member
+/// through. The one exception is a recorded answer, whose answer is `flatten`ed beside its
+/// glider and time (`serde` cannot deny members there).
+#[test]
+fn spec_and_pack_schemas_allow_no_member_they_do_not_list() {
+    let schemas = [
+        (schemars::schema_for!(EpisodePack), &[][..]),
+        (
+            schemars::schema_for!(glider_core::pipeline::experiment::ExperimentSpec),
+            &[
+                "/definitions/RecordedAnswer",
+                "/definitions/RecordedAnswer/oneOf[0]",
+                "/definitions/RecordedAnswer/oneOf[1]",
+            ][..],
+        ),
+    ];
+    for (schema, allowed) in schemas {
+        let mut open = Vec::new();
+        open_objects(&serde_json::to_value(&schema).unwrap(), "", &mut open);
+        assert_eq!(open, allowed);
+    }
+}
+
 #[test]
 fn plan_schema_is_current_and_plans_validate() {
     let schema = check("plan.schema.json", schemars::schema_for!(FleetPlan));
@@ -64,7 +109,7 @@ fn experiment_schema_is_current_and_specs_validate() {
     let pack: EpisodePack = serde_json::from_str(glider_tests::CSF_PACK).unwrap();
     let mut spec = ExperimentSpec::from_pack(&pack);
     validate(&schema, &serde_json::to_value(&spec).unwrap(), "the unchanged spec");
-    spec.currents = CurrentsChoice::Off;
+    spec.currents = CurrentsChoice::Off {};
     spec.science = ScienceChoice::Osse {
         spec: science_preset("plume", &spec.region.domain, 3).unwrap(),
         roughness: None,

@@ -92,7 +92,7 @@ fn every_route_visits_the_targets() {
 
 #[test]
 fn the_reachable_region_holds_the_route_and_excludes_the_far_corner() {
-    let ep = with_segments(SegmentSpec::Reachable);
+    let ep = with_segments(SegmentSpec::Reachable {});
     let seg = ep.segmentation(ep.mission()).unwrap();
     let mask = seg.allowed(0).unwrap();
     let g = &ep.mission().fleet[0];

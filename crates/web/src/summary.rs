@@ -209,7 +209,7 @@ impl<'a> BuildSummary<'a> {
         let p = episode.pack();
         let env = &p.environment;
         let currents = match &p.currents {
-            CurrentSpec::Off => CurrentsSummary::Off,
+            CurrentSpec::Off {} => CurrentsSummary::Off,
             CurrentSpec::Analytic { field } => CurrentsSummary::Analytic { field },
             CurrentSpec::Gridded { field } => CurrentsSummary::Gridded {
                 times_s: &field.axes.time_s.values,

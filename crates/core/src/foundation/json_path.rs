@@ -94,24 +94,32 @@ fn path_to(text: &str, offset: usize) -> Option<String> {
 /// assert_eq!(error_path(text, &e).as_deref(), Some("clock.horizon_s"));
 /// ```
 pub fn error_path(text: &str, e: &serde_json::Error) -> Option<String> {
-    let offset = offset_of(text, e.line(), e.column())?;
     let message = e.to_string();
-    // An unknown member is reported where serde noticed it: at the member in a struct, but
-    // at the end of an internally tagged enum read whole. Name the member itself, the last
-    // key of that name before the position.
+    // An unknown member is reported where serde noticed it: at the member in a struct, at
+    // the end of an internally tagged enum read whole, or nowhere (line 0) from a variant
+    // with no fields. Name the member itself: the last key of that name before the
+    // position, or, with no position, the only one in the text.
     if let Some(name) = message
         .strip_prefix("unknown field `")
         .and_then(|rest| rest.split('`').next())
     {
         let key = format!("\"{name}\"");
-        let member = text[..offset]
-            .rmatch_indices(&key)
-            .map(|(at, _)| at + key.len())
-            .find(|&end| text[end..].trim_start().starts_with(':'));
+        let members = |upto: usize| {
+            text[..upto]
+                .rmatch_indices(&key)
+                .map(|(at, _)| at + key.len())
+                .filter(|&end| text[end..].trim_start().starts_with(':'))
+                .collect::<Vec<_>>()
+        };
+        let member = match offset_of(text, e.line(), e.column()) {
+            Some(offset) => members(offset).first().copied(),
+            None => Some(members(text.len())).filter(|m| m.len() == 1).map(|m| m[0]),
+        };
         if let Some(path) = member.and_then(|end| path_to(text, end)) {
             return Some(path);
         }
     }
+    let offset = offset_of(text, e.line(), e.column())?;
     let path = path_to(text, offset)?;
     let past_end = text[..offset].trim_end().ends_with('}');
     if !message.starts_with("missing field") || past_end {
@@ -131,64 +139,60 @@ pub enum StrictError {
     /// (`` `mission.clock.horizon_s`: ``) where there is one.
     #[error("{0}")]
     Parse(String),
-    /// A member no field takes, at its path: a misspelt name that would otherwise be
-    /// dropped, and the document used without the change it meant.
-    #[error("`{0}` is not a field here")]
-    UnknownField(String),
+    /// A member no field takes: a misspelt name that would otherwise be dropped, and the
+    /// document used without the change it meant.
+    #[error("`{path}` is not a field here ({expected})")]
+    UnknownField {
+        /// Where (`mission.fleet[0].vehicle.speeed_mps`; the bare name where the document
+        /// holds it more than once and `serde` gave no position).
+        path: String,
+        /// The members that would be taken there, as `serde` lists them (`expected one of
+        /// `speed_mps`, …`, `there are no fields`).
+        expected: String,
+    },
 }
 
-/// Parses `text` as a `T`, refusing any member that no field of `T` takes (by its path,
-/// the first in the document), and naming the path of a value of the wrong shape.
+/// Parses `text` as a `T`, naming the path of a value of the wrong shape and of a member
+/// that no field of `T` takes.
 ///
-/// Through `serde_ignored` rather than `#[serde(deny_unknown_fields)]` on each of the
-/// documents' structs: one reader covers a whole tree (an experiment spec, an episode
-/// pack), including the structs it shares with results the project writes itself. The
-/// cost is a second instantiation of `T`'s `Deserialize` code.
+/// Members are refused by `#[serde(deny_unknown_fields)]` on every struct and tagged enum
+/// of the documents read this way (experiment specs, episode packs;
+/// `tests/tests/schemas.rs` checks that their schemas allow no other member), not found
+/// by wrapping the deserializer (`serde_ignored`), which instantiates `T`'s `Deserialize`
+/// code a second time (39 KB gzip in the page's start-up wasm for the spec alone) and
+/// cannot see inside internally tagged enums, whose members `serde` buffers first. Their
+/// variants with no members are written with empty braces (`Off {}`): `serde` lets a unit
+/// variant ignore members beside its tag.
 ///
 /// ```
 /// use glider_core::foundation::json_path::{StrictError, from_str_strict};
 /// #[derive(Debug, serde::Deserialize)]
+/// #[serde(deny_unknown_fields)]
 /// struct Clock { #[allow(dead_code)] horizon_s: f64 }
 /// #[derive(Debug, serde::Deserialize)]
 /// struct Mission { #[allow(dead_code)] clocks: Vec<Clock> }
 /// let e = from_str_strict::<Mission>(r#"{"clocks": [{"horizon_s": 1}, {"horizon_s": 2, "dt": 1}]}"#);
-/// assert_eq!(e.unwrap_err(), StrictError::UnknownField("clocks[1].dt".into()));
+/// let StrictError::UnknownField { path, expected } = e.unwrap_err() else { panic!() };
+/// assert_eq!((path.as_str(), expected.as_str()), ("clocks[1].dt", "expected `horizon_s`"));
 /// ```
 pub fn from_str_strict<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, StrictError> {
-    let parse_error = |e: serde_json::Error| {
-        StrictError::Parse(match error_path(text, &e) {
-            Some(path) => format!("`{path}`: {e}"),
-            None => e.to_string(),
-        })
-    };
-    let mut unknown = None;
-    let mut de = serde_json::Deserializer::from_str(text);
-    let value: T = serde_ignored::deserialize(&mut de, |path| {
-        unknown.get_or_insert_with(|| ignored_path(&path));
-    })
-    .map_err(parse_error)?;
-    de.end().map_err(parse_error)?;
-    match unknown {
-        Some(path) => Err(StrictError::UnknownField(path)),
-        None => Ok(value),
-    }
-}
-
-/// A path as [`error_path`] writes it (`mission.fleet[0].vehicle.speed_mps`);
-/// `serde_ignored`'s own `Display` writes indices as members (`fleet.0`) and marks options.
-fn ignored_path(path: &serde_ignored::Path) -> String {
-    use serde_ignored::Path;
-    match path {
-        Path::Root => String::new(),
-        Path::Seq { parent, index } => format!("{}[{index}]", ignored_path(parent)),
-        Path::Map { parent, key } => match ignored_path(parent) {
-            p if p.is_empty() => key.clone(),
-            p => format!("{p}.{key}"),
-        },
-        Path::Some { parent } | Path::NewtypeStruct { parent } | Path::NewtypeVariant { parent } => {
-            ignored_path(parent)
+    serde_json::from_str(text).map_err(|e| {
+        let path = error_path(text, &e);
+        let message = e.to_string();
+        let unknown = message.strip_prefix("unknown field `").and_then(|rest| {
+            let (name, expected) = rest.split_once("`, ")?;
+            let expected = expected.rsplit_once(" at line ").map_or(expected, |(head, _)| head);
+            Some((name, expected))
+        });
+        match (unknown, path) {
+            (Some((name, expected)), path) => StrictError::UnknownField {
+                path: path.unwrap_or_else(|| name.to_owned()),
+                expected: expected.to_owned(),
+            },
+            (None, Some(path)) => StrictError::Parse(format!("`{path}`: {message}")),
+            (None, None) => StrictError::Parse(message),
         }
-    }
+    })
 }
 
 enum Step {

@@ -11,7 +11,7 @@ use crate::foundation::geo::BoundingBox;
 /// The origin of a field.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Provenance {
     /// Produced by a generator in this crate.
     Generator {

@@ -24,6 +24,7 @@ pub const EPISODE_FORMAT: &str = "glider-range-episode/1";
 /// An episode as stored on disk (`episode.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct EpisodePack {
     /// Must equal [`EPISODE_FORMAT`].
     pub format: String,
@@ -69,8 +70,13 @@ pub enum EpisodeError {
     Parse(String),
     /// A member the pack does not have, at its path (a misspelt name would otherwise be
     /// dropped and the episode flown without it).
-    #[error("episode is not a valid pack: `{0}` is not a field of an episode pack (misspelt?)")]
-    UnknownField(String),
+    #[error("episode is not a valid pack: `{path}` is not a field of an episode pack ({expected})")]
+    UnknownField {
+        /// Where it is (`mission.observation.noise_sd`).
+        path: String,
+        /// What would be taken there, as `serde` lists it.
+        expected: String,
+    },
     /// Wrong format tag.
     #[error("episode format `{0}` is not supported (expected `{EPISODE_FORMAT}`)")]
     Format(String),
@@ -178,7 +184,7 @@ impl Episode {
         use crate::foundation::json_path::{StrictError, from_str_strict};
         let pack: EpisodePack = from_str_strict(text).map_err(|e| match e {
             StrictError::Parse(message) => EpisodeError::Parse(message),
-            StrictError::UnknownField(path) => EpisodeError::UnknownField(path),
+            StrictError::UnknownField { path, expected } => EpisodeError::UnknownField { path, expected },
         })?;
         Self::from_pack(pack)
     }
@@ -255,7 +261,7 @@ impl Episode {
             .chain(self.pack.forecast_currents.as_ref().map(|f| ("forecast currents", f)))
         {
             match spec {
-                CurrentSpec::Off => {}
+                CurrentSpec::Off {} => {}
                 CurrentSpec::Analytic { field } => out.push(source(role, Provenance::generator("analytic", field))),
                 CurrentSpec::Gridded { field } => out.push(source(role, field.provenance.clone())),
             }

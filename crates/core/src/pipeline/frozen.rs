@@ -318,7 +318,7 @@ fn assemble(d: Design, imported: &Bathymetry) -> Result<EpisodePack, BuildError>
         forecast: None,
         environment,
         mission: MissionSpec::reference(d.deployment, d.recovery),
-        segments: SegmentSpec::Off,
+        segments: SegmentSpec::Off {},
     })
 }
 

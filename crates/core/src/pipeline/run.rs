@@ -225,7 +225,7 @@ fn score(
     // current, the run itself).
     let still_water = CurrentModel::off();
     let still = match episode.currents().spec() {
-        CurrentSpec::Off => None,
+        CurrentSpec::Off {} => None,
         _ => Some(run_fleet(
             World {
                 currents: &still_water,

@@ -18,6 +18,7 @@ use crate::world::currents::{CurrentField, CurrentModel};
 /// A named polygon (degrees).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Region {
     /// Name used in reports.
     pub name: String,
@@ -38,13 +39,15 @@ pub enum PartitionMethod {
 }
 
 /// The segmentation an episode declares.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+///
+/// (A variant with no members is `{}`, so that it refuses members beside its tag:
+/// see [`crate::foundation::json_path::from_str_strict`].)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SegmentSpec {
     /// No segmentation: the whole grid, one segment.
-    #[default]
-    Off,
+    Off {},
     /// `count` angular sectors around `center`; glider k may use sector `assign[k]`
     /// (all sectors when `assign` is empty).
     Sectors {
@@ -70,12 +73,18 @@ pub enum SegmentSpec {
     },
     /// Cells a glider can pass through and still make recovery within the horizon at
     /// its speed over the mean currents.
-    Reachable,
+    Reachable {},
     /// One responsibility region per glider.
     Partition {
         /// Assignment rule.
         method: PartitionMethod,
     },
+}
+
+impl Default for SegmentSpec {
+    fn default() -> Self {
+        Self::Off {}
+    }
 }
 
 /// Errors building segments.
@@ -179,7 +188,7 @@ impl Segmentation {
             targets: Vec::new(),
         };
         match spec {
-            SegmentSpec::Off => out.segments.push(whole()),
+            SegmentSpec::Off {} => out.segments.push(whole()),
             SegmentSpec::Sectors { center, count, assign } => {
                 if *count == 0 || (!assign.is_empty() && assign.len() != gliders) || assign.iter().any(|a| a >= count) {
                     return Err(SegmentError::Bad(format!(
@@ -260,7 +269,7 @@ impl Segmentation {
                     });
                 }
             }
-            SegmentSpec::Reachable => {
+            SegmentSpec::Reachable {} => {
                 for (g, glider) in mission.fleet.iter().enumerate() {
                     let mask = reachable::mask(&geometry, bathy, masks, currents, mission, glider);
                     out.segments.push(Segment {

@@ -22,6 +22,7 @@ use crate::foundation::provenance::Provenance;
 /// packs carry it), but readable only by the observation operator and the evaluator.
 #[derive(Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ReferenceField {
     field: Field4,
     policy: SupportPolicy,

@@ -64,6 +64,7 @@ pub enum MissionError {
 /// The mission clock.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Clock {
     /// Mission epoch (RFC 3339, UTC). All times are seconds since this instant.
     pub start_utc: String,
@@ -80,6 +81,7 @@ pub struct Clock {
 /// tier the speeds come from the flight model ([`crate::vehicle::flight::vehicle`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Vehicle {
     /// Horizontal through-water speed while gliding (m/s; the kinematic tier).
     pub speed_mps: f64,
@@ -154,6 +156,7 @@ impl core::str::FromStr for DivePreset {
 /// `surface_duration_s` (GPS fix and communications), drifting with the surface current.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct DivePolicy {
     /// Preset name, or `custom`.
     pub name: String,
@@ -200,6 +203,7 @@ impl DivePolicy {
 /// One glider of the fleet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct GliderSpec {
     /// Unique id used in plans and artifacts.
     pub id: String,
@@ -218,6 +222,7 @@ pub struct GliderSpec {
 /// Acceptance radius and dwell used for waypoints that do not set their own.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct WaypointDefaults {
     /// A waypoint is reached within this horizontal distance (m).
     pub acceptance_radius_m: f64,
@@ -228,6 +233,7 @@ pub struct WaypointDefaults {
 /// The sampling schedule of the science sensor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ObservationSchedule {
     /// Variable sampled (must match the environment's variable).
     pub variable: String,
@@ -244,6 +250,7 @@ pub struct ObservationSchedule {
 /// A complete, reproducible mission specification.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct MissionSpec {
     /// Clock.
     pub clock: Clock,

@@ -13,6 +13,7 @@ use crate::world::bathymetry::{Bathymetry, OperationalMasks, PointClass};
 /// One waypoint of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Waypoint {
     /// Longitude (degrees east).
     pub lon_deg: f64,
@@ -44,6 +45,7 @@ impl Waypoint {
 /// Who made a plan and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct PlanProvenance {
     /// Planner id (`direct`, `manual`, an external method's name, ...).
     pub planner: String,
@@ -58,6 +60,7 @@ pub struct PlanProvenance {
 /// The ordered waypoints for one glider.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// The glider this plan is for.
     pub glider_id: String,
@@ -70,6 +73,7 @@ pub struct Plan {
 /// One plan per glider of the fleet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct FleetPlan {
     /// Plans, in fleet order.
     pub plans: Vec<Plan>,

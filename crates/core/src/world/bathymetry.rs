@@ -41,6 +41,7 @@ pub enum BathymetryError {
 /// Seabed depth on a regular lon/lat grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Bathymetry {
     /// Seabed depth (m, positive down; negative on land).
     pub depth_m: Grid2,
@@ -133,6 +134,7 @@ pub enum Reconstruction {
 /// A named polygon the vehicle must not enter.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct NoGoZone {
     /// Name shown in errors and reports.
     pub name: String,
@@ -143,6 +145,7 @@ pub struct NoGoZone {
 /// The user's mask definitions, as stored in an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct MaskSpec {
     /// Water shallower than this (m) is operationally shallow: planners avoid it and the
     /// engine flags it.

@@ -79,6 +79,7 @@ pub enum GeoError {
 
 /// A geographic point as it appears in files: longitude and latitude in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct GeoPoint {
     /// Longitude east of Greenwich (degrees).
     pub lon_deg: f64,
@@ -143,6 +144,7 @@ impl LonLat {
 /// A geographic bounding box in degrees (no antimeridian crossing).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct BoundingBox {
     /// West edge (degrees east).
     pub west_deg: f64,

@@ -8,6 +8,7 @@ use super::{AxisName, GridError, SampleError, Support};
 /// A regular axis: value(i) = start + i·step for i in 0..len.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct RegularAxis {
     /// First coordinate.
     pub start: f64,
@@ -62,6 +63,7 @@ impl RegularAxis {
 /// An axis given by strictly increasing coordinates (depth levels, forcing times).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct PointsAxis {
     /// Strictly increasing coordinates.
     pub values: Vec<f64>,

@@ -11,6 +11,7 @@ use crate::foundation::geo::{BoundingBox, GeoPoint, LonLat, deg_from_rad};
 /// Horizontal geometry of a regular geographic grid (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct GridGeometry {
     /// Longitude axis (degrees east), increasing.
     pub lon: RegularAxis,
@@ -81,6 +82,7 @@ impl GridGeometry {
 /// A scalar field on a regular lon/lat grid (row-major, longitude fastest).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Grid2 {
     /// Horizontal geometry.
     pub geometry: GridGeometry,
@@ -218,6 +220,7 @@ fn keys_weights(t: f64) -> [f64; 4] {
 /// and a regular lon/lat grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Axes4 {
     /// Times (s since the mission epoch), strictly increasing.
     pub time_s: PointsAxis,
@@ -230,6 +233,7 @@ pub struct Axes4 {
 /// Out-of-support policy per axis group.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct SupportPolicy {
     /// Before the first or after the last time.
     pub time: Support,
@@ -294,6 +298,7 @@ impl Axes4 {
 /// A scalar field on 4D axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Field4 {
     /// Axes.
     pub axes: Axes4,

@@ -57,6 +57,7 @@ pub const MIN_WINDOW_DEG: f64 = 0.2;
 /// Everything a user chose, stage by stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ExperimentSpec {
     /// Must equal [`EXPERIMENT_FORMAT`].
     pub format: String,
@@ -106,6 +107,7 @@ fn default_true() -> bool {
 /// The mission window and how its depth grid and masks are made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct RegionSpec {
     /// Mission window (degrees).
     pub domain: BoundingBox,
@@ -126,15 +128,18 @@ pub struct RegionSpec {
 }
 
 /// Where the currents come from.
+///
+/// (A variant with no members is `{}`, so that it refuses members beside its tag:
+/// see [`crate::foundation::json_path::from_str_strict`].)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum CurrentsChoice {
     /// The base episode's frozen current pack, unchanged (its own grid, times, depths
     /// and support policy).
-    Frozen,
+    Frozen {},
     /// Still water.
-    Off,
+    Off {},
     /// A closed-form generator, evaluated exactly where the glider is.
     Analytic {
         /// The generator and its parameters.
@@ -148,15 +153,18 @@ pub enum CurrentsChoice {
 }
 
 /// Where the science field comes from.
+///
+/// (A variant with no members is `{}`, so that it refuses members beside its tag:
+/// see [`crate::foundation::json_path::from_str_strict`].)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ScienceChoice {
     /// The base episode's environment, unchanged.
-    Frozen,
+    Frozen {},
     /// No science objective: a flat field, so only operational and dive metrics mean
     /// anything (skill is undefined, reported as none).
-    Off,
+    Off {},
     /// A field imported from a file (NetCDF/HDF5) as the hidden reference, with the
     /// prior imported too or, by default, the reference's horizontal mean per depth and
     /// time (its profile without its horizontal structure). Uncertainty and sampling value
@@ -220,9 +228,14 @@ pub enum DesignError {
     /// A member the spec does not have, at its path: a misspelt name would otherwise be
     /// ignored and the run flown without the change it meant.
     #[error(
-        "experiment spec is not valid: `{0}` is not a field of the spec (misspelt? `glider-range spec` prints a whole one)"
+        "experiment spec is not valid: `{path}` is not a field of the spec ({expected}; `glider-range spec` prints a whole one)"
     )]
-    UnknownField(String),
+    UnknownField {
+        /// Where it is (`mission.fleet[0].vehicle.speeed_mps`).
+        path: String,
+        /// What would be taken there, as `serde` lists it.
+        expected: String,
+    },
     /// Wrong format tag.
     #[error("experiment format `{0}` is not supported (expected `{EXPERIMENT_FORMAT}`)")]
     Format(String),
@@ -313,9 +326,9 @@ impl ExperimentSpec {
                 no_go: base.masks.no_go.clone(),
                 relief: None,
             },
-            currents: CurrentsChoice::Frozen,
+            currents: CurrentsChoice::Frozen {},
             forecast: base.forecast,
-            science: ScienceChoice::Frozen,
+            science: ScienceChoice::Frozen {},
             kernel: None,
             prior_error: None,
             prior_bias_only: false,
@@ -337,7 +350,7 @@ impl ExperimentSpec {
         use crate::foundation::json_path::{StrictError, from_str_strict};
         let spec: Self = from_str_strict(text).map_err(|e| match e {
             StrictError::Parse(message) => DesignError::Parse(message),
-            StrictError::UnknownField(path) => DesignError::UnknownField(path),
+            StrictError::UnknownField { path, expected } => DesignError::UnknownField { path, expected },
         })?;
         if spec.format != EXPERIMENT_FORMAT {
             return Err(DesignError::Format(spec.format));
@@ -380,8 +393,8 @@ impl ExperimentSpec {
         }
         let bathymetry = region::bathymetry(self, base, source)?;
         let currents = match &self.currents {
-            CurrentsChoice::Frozen => base.currents.clone(),
-            CurrentsChoice::Off => CurrentSpec::Off,
+            CurrentsChoice::Frozen {} => base.currents.clone(),
+            CurrentsChoice::Off {} => CurrentSpec::Off {},
             CurrentsChoice::Analytic { field } => CurrentSpec::Analytic { field: field.clone() },
             CurrentsChoice::Imported { field } => CurrentSpec::Gridded { field: field.clone() },
         };
@@ -394,13 +407,13 @@ impl ExperimentSpec {
         if self.region.shallow_threshold_m != base.masks.shallow_threshold_m || self.region.no_go != base.masks.no_go {
             edits.push("masks");
         }
-        if self.currents != CurrentsChoice::Frozen {
+        if self.currents != (CurrentsChoice::Frozen {}) {
             edits.push("currents");
         }
         if self.forecast != base.forecast {
             edits.push("forecast");
         }
-        if self.science != ScienceChoice::Frozen
+        if self.science != (ScienceChoice::Frozen {})
             || self.kernel.is_some()
             || self.prior_error.is_some()
             || self.prior_bias_only
@@ -432,7 +445,7 @@ impl ExperimentSpec {
             // A base's forecast belongs to its currents: kept with them, dropped with them,
             // replaced by the spec's forecast.
             forecast_currents: match (&self.currents, &self.forecast) {
-                (CurrentsChoice::Frozen, None) => base.forecast_currents.clone(),
+                (CurrentsChoice::Frozen {}, None) => base.forecast_currents.clone(),
                 _ => None,
             },
             forecast: self.forecast,

@@ -21,6 +21,7 @@ const SCIENCE_STEP_DEG: f64 = 0.04;
 /// A scalar field read from a file, with where it came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ImportedField {
     /// Values on (time, depth, lat, lon), in the environment's units.
     pub field: Field4,
@@ -98,7 +99,7 @@ fn stage_environment(
         ..env.objective.clone()
     };
     Ok(match &spec.science {
-        ScienceChoice::Frozen => env.clone(),
+        ScienceChoice::Frozen {} => env.clone(),
         ScienceChoice::Imported {
             reference,
             prior,
@@ -154,7 +155,7 @@ fn stage_environment(
             &env.variable,
             &env.units,
         )?,
-        ScienceChoice::Off => {
+        ScienceChoice::Off {} => {
             let a = axes(GridGeometry::covering(&spec.region.domain, 4.0 * SCIENCE_STEP_DEG)?);
             let flat = |name: &str, v: f64| Field4::from_fn(name, a.clone(), |_, _, _| v);
             let grid = |role| move |source| EnvironmentError::Grid { role, source };

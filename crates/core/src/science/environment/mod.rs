@@ -20,6 +20,7 @@ use crate::science::reference::ReferenceField;
 /// A planner-visible scalar field with its out-of-support policy.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ScalarField {
     /// Values on 4D axes.
     pub field: Field4,
@@ -99,6 +100,7 @@ pub enum ObjectiveKind {
 /// Points below the seabed are left out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Lattice {
     /// Longitudes (degrees).
     pub lon: RegularAxis,
@@ -115,6 +117,7 @@ pub struct Lattice {
 /// at the observation and wᵢ = exp(−½(Δh/Lh)² − ½(Δz/Lz)² − ½(Δt/Lt)²).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Kernel {
     /// Horizontal length scale Lh (m).
     pub horizontal_scale_m: f64,
@@ -130,6 +133,7 @@ pub struct Kernel {
 /// The declared scientific objective.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Objective {
     /// Kind of objective.
     pub kind: ObjectiveKind,
@@ -142,6 +146,7 @@ pub struct Objective {
 /// QC limits for observations.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct QcSpec {
     /// Smallest plausible value.
     pub valid_min: f64,
@@ -186,6 +191,7 @@ pub enum EnvironmentError {
 /// The environment pack of an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Scalar variable (e.g. `temperature`).
     pub variable: String,

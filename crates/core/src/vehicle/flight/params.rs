@@ -178,6 +178,7 @@ pub fn cd1_estimate(aw: f64, e_osborne: f64, ar: f64, cd1_hull: f64) -> f64 {
 /// Resolved glider coefficients (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct Coefficients {
     /// Mass (kg).
     pub mg_kg: f64,

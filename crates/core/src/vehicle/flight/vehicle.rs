@@ -52,6 +52,7 @@ impl core::str::FromStr for FlightTier {
 /// The flight-model vehicle and the controller's commands.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct FlightVehicle {
     /// Fidelity.
     pub tier: FlightTier,

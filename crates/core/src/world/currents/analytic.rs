@@ -11,12 +11,15 @@ use crate::foundation::grid::{Axes4, Field4, GridError, SupportPolicy};
 use crate::foundation::provenance::Provenance;
 
 /// An analytic current, as written in an episode (`"generator": "<name>"`).
+///
+/// (A variant with no members is `{}`, so that it refuses members beside its tag:
+/// see [`crate::foundation::json_path::from_str_strict`].)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "generator", rename_all = "snake_case")]
+#[serde(tag = "generator", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AnalyticCurrent {
     /// No current anywhere.
-    Off,
+    Off {},
     /// The same current everywhere: u = u_mps, v = v_mps.
     Uniform {
         /// Eastward current (m/s).

@@ -99,7 +99,7 @@ impl AnalyticCurrent {
     /// Validates parameters and precomputes what sampling needs.
     pub(crate) fn compile(&self) -> Result<Compiled, GeneratorError> {
         Ok(match self {
-            Self::Off => Compiled::Off,
+            Self::Off {} => Compiled::Off,
             Self::Uniform { u_mps, v_mps } => {
                 finite("uniform", "u_mps", *u_mps)?;
                 finite("uniform", "v_mps", *v_mps)?;

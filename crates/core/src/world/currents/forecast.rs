@@ -56,6 +56,7 @@ const REACH_PAST_HORIZON_S: f64 = 86_400.0;
 /// How planners' currents are made from the truth.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct ForecastSpec {
     /// Error level `e` (0: perfect; 1: the default; at most [`MAX_FORECAST_ERROR`]).
     pub error: f64,
@@ -220,7 +221,7 @@ impl ForecastSpec {
         issued_s: f64,
     ) -> Result<CurrentSpec, ForecastError> {
         let (geometry, depths, policy) = match truth.spec() {
-            CurrentSpec::Off => return Ok(CurrentSpec::Off),
+            CurrentSpec::Off {} => return Ok(CurrentSpec::Off {}),
             // Planners may ask past the truth's last time: a forecast holds its last hour.
             CurrentSpec::Gridded { field } => (
                 field.axes.geometry,
@@ -372,6 +373,6 @@ mod tests {
         };
         let w = *csf().bathymetry().geometry();
         let f = spec.issues(&CurrentModel::off(), &w, 3600.0).unwrap();
-        assert_eq!(f[0].currents.spec(), &CurrentSpec::Off);
+        assert_eq!(f[0].currents.spec(), &CurrentSpec::Off {});
     }
 }

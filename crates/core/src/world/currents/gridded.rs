@@ -10,6 +10,7 @@ use crate::foundation::provenance::Provenance;
 /// Eastward and northward current on shared 4D axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
 pub struct GriddedCurrent {
     /// Axes shared by u and v.
     pub axes: Axes4,

@@ -36,12 +36,15 @@ impl CurrentField for GriddedCurrent {
 }
 
 /// The currents an episode declares.
+///
+/// (A variant with no members is `{}`, so that it refuses members beside its tag:
+/// see [`crate::foundation::json_path::from_str_strict`].)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(tag = "mode", rename_all = "snake_case")]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
 pub enum CurrentSpec {
     /// No current.
-    Off,
+    Off {},
     /// A closed-form generator, evaluated exactly wherever it is sampled.
     Analytic {
         /// The generator.
@@ -104,7 +107,7 @@ impl CurrentModel {
     /// ```
     pub fn new(spec: CurrentSpec) -> Result<Self, CurrentError> {
         let compiled = match &spec {
-            CurrentSpec::Off => None,
+            CurrentSpec::Off {} => None,
             CurrentSpec::Analytic { field } => Some(field.compile()?),
             CurrentSpec::Gridded { field } => {
                 field.validate()?;
@@ -117,7 +120,7 @@ impl CurrentModel {
     /// No current anywhere.
     pub fn off() -> Self {
         Self {
-            spec: CurrentSpec::Off,
+            spec: CurrentSpec::Off {},
             compiled: None,
         }
     }
@@ -130,7 +133,7 @@ impl CurrentModel {
     /// Where the field came from.
     pub fn provenance(&self) -> Provenance {
         match &self.spec {
-            CurrentSpec::Off => Provenance::generator("off", &()),
+            CurrentSpec::Off {} => Provenance::generator("off", &()),
             CurrentSpec::Analytic { field } => Provenance::generator("analytic_current", field),
             CurrentSpec::Gridded { field } => field.provenance.clone(),
         }

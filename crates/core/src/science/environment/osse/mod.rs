@@ -90,6 +90,7 @@ impl OsseSpec {
 
 /// Unresolved small-scale structure added to the reference only.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Roughness {
     /// Standard deviation of the added field (variable units).
     pub std: f64,
