@@ -135,12 +135,20 @@ class Result:
         """Every artifact file by name (``result.json``, ``track.csv``, ``observations.csv``, …)."""
         return dict(self._native.files())
 
+    def trajectory_netcdf(self) -> bytes:
+        """The executed trajectory as CF-1.8 NetCDF classic (``trajectory.nc``: every
+        integration step of every glider, one ragged-array trajectory each), for xarray and
+        netCDF4; a copy of ``track.csv`` outside the checksummed manifest."""
+        return bytes(self._native.trajectory_netcdf())
+
     def write(self, directory: PathLike) -> Path:
-        """Writes the artifacts into ``directory`` (created), as ``glider-range run --out`` does."""
+        """Writes the artifacts into ``directory`` (created), with ``trajectory.nc`` beside
+        them, as ``glider-range run --out`` does."""
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
         for name, data in self.files().items():
             (out / name).write_bytes(data)
+        (out / "trajectory.nc").write_bytes(self.trajectory_netcdf())
         return out
 
     def _csv(self, name: str) -> str:

@@ -187,6 +187,14 @@ impl RunResult {
         Ok(out)
     }
 
+    /// The executed trajectory as CF-1.8 NetCDF (`trajectory.nc`, what `glider-range run
+    /// --out` writes beside the artifacts; a copy of `track.csv`, outside the manifest).
+    fn trajectory_netcdf<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = glider_formats::trajectory_netcdf::write_trajectory_netcdf(&self.0)
+            .map_err(|e| RunError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
     /// The run as a checksummed bundle (`bundle.zip`, what `glider-range run --bundle`
     /// and the page's "Download bundle" write) of `episode`, the episode it flew.
     fn bundle<'py>(&self, py: Python<'py>, episode: &Episode) -> PyResult<Bound<'py, PyBytes>> {

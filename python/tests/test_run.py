@@ -39,6 +39,17 @@ def test_a_built_in_planner_has_the_cli_fingerprint(tmp_path: Path, episode: str
     assert r.metrics["completed"] and r.metrics["skill"] is not None
 
 
+def test_write_puts_the_clis_files_in_the_folder_trajectory_nc_included(tmp_path: Path) -> None:
+    r = gr.run("dse", planner="transect", seed=2)
+    cli("run", "--episode", "dse", "--planner", "transect", "--seed", "2", "--out", str(tmp_path / "cli"))
+    written = r.write(tmp_path / "py")
+    names = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert "trajectory.nc" in names and sorted(p.name for p in written.iterdir()) == names
+    for name in names:
+        assert (written / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert r.trajectory_netcdf()[:4] == b"CDF\x01"
+
+
 def test_specs_have_the_cli_fingerprint_with_a_planner_and_with_a_plan(tmp_path: Path) -> None:
     spec = json.loads(cli("spec", "--base", "dse", "--dive", "shallow"))
     spec["route"] = {"source": "planner", "planner": "bathy-astar", "seed": 3}

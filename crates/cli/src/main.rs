@@ -25,7 +25,6 @@ mod planner_view;
 mod report;
 mod report_md;
 mod resume;
-mod trajectory_netcdf;
 mod verify;
 mod view_netcdf;
 

@@ -345,8 +345,8 @@ pub fn write_result(result: &MissionResult, out: &Path) -> Result<()> {
         std::fs::write(&path, &f.bytes).with_context(|| format!("writing {}", path.display()))?;
     }
     // A copy of the trajectory for NetCDF readers, outside the checksummed bundle.
-    let nc = out.join(crate::trajectory_netcdf::TRAJECTORY_NETCDF_FILE);
-    std::fs::write(&nc, crate::trajectory_netcdf::write_trajectory_netcdf(result)?)
+    let nc = out.join(glider_formats::trajectory_netcdf::TRAJECTORY_NETCDF_FILE);
+    std::fs::write(&nc, glider_formats::trajectory_netcdf::write_trajectory_netcdf(result)?)
         .with_context(|| format!("writing {}", nc.display()))?;
     Ok(())
 }

@@ -38,6 +38,8 @@ pub mod plan_import;
 pub mod slocum;
 pub mod sniff;
 pub mod source;
+#[cfg(feature = "netcdf-write")]
+pub mod trajectory_netcdf;
 
 pub use cf::ConventionError;
 pub use netcdf::NetCdfError;

@@ -6,12 +6,19 @@
 //! points on the `obs` dimension). Names follow the IOOS glider DAC where one fits (`time`,
 //! `lat`, `lon`, `depth`, `trajectory`); the run's fingerprint, episode and planner are
 //! global attributes. The checksummed bundle stays the record of the run: this file is a
-//! copy in another format, outside the manifest. Written with `netcdf-writer` in the CLI,
-//! so the page's wasm carries no writer.
+//! copy in another format, outside the manifest. Written with `netcdf-writer`, behind this
+//! crate's `netcdf-write` feature (the CLI and Python turn it on), so the page's wasm
+//! carries no writer.
 
 use glider_core::pipeline::artifact::MissionResult;
 use glider_core::vehicle::engine::State;
 use netcdf_writer::{DimensionId, NcAttrValue, NcFileBuilder, NcWriteOptions, VariableId};
+
+/// Why the file could not be written (the writer's own refusal: a dimension or variable
+/// it cannot hold).
+#[derive(Debug, thiserror::Error)]
+#[error("writing {TRAJECTORY_NETCDF_FILE}: {0}")]
+pub struct TrajectoryNetcdfError(#[from] netcdf_writer::Error);
 
 /// File name in a run's output folder.
 pub const TRAJECTORY_NETCDF_FILE: &str = "trajectory.nc";
@@ -34,7 +41,7 @@ fn text(s: &str) -> NcAttrValue {
     NcAttrValue::Chars(s.to_owned())
 }
 
-fn attrs(b: &mut NcFileBuilder, v: VariableId, list: &[(&str, &str)]) -> anyhow::Result<()> {
+fn attrs(b: &mut NcFileBuilder, v: VariableId, list: &[(&str, &str)]) -> Result<(), TrajectoryNetcdfError> {
     for (k, value) in list {
         b.add_variable_attribute(v, *k, text(value))?;
     }
@@ -42,7 +49,7 @@ fn attrs(b: &mut NcFileBuilder, v: VariableId, list: &[(&str, &str)]) -> anyhow:
 }
 
 /// The run's trajectory as NetCDF classic bytes.
-pub fn write_trajectory_netcdf(r: &MissionResult) -> anyhow::Result<Vec<u8>> {
+pub fn write_trajectory_netcdf(r: &MissionResult) -> Result<Vec<u8>, TrajectoryNetcdfError> {
     let mut b = NcFileBuilder::new();
     let start = r.mission.clock.start_utc.replace('T', " ").replace('Z', "");
     for (k, v) in [
