@@ -22,6 +22,15 @@ use crate::{FormatError, Limits};
 pub struct VariableReport {
     /// Dimension lengths.
     pub shape: Vec<u64>,
+    /// Dimension names, in the order of `shape` (empty where the file names none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dims: Vec<String>,
+    /// The `units` attribute, as the file writes it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<String>,
+    /// The `long_name` attribute, else `standard_name`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub long_name: Option<String>,
     /// Type name (`float`, `short`, `compound {..}`).
     pub dtype: String,
     /// Values left after masking; `None` where the type holds no numbers.
@@ -45,7 +54,7 @@ pub struct VariableReport {
 ///
 /// ```
 /// use glider_formats::inspect::VariableReport;
-/// let r = VariableReport { shape: vec![2], dtype: "float".into(), valid: Some(2), min: Some(f64::NEG_INFINITY), max: Some(1.5), mean: None, note: None };
+/// let r = VariableReport { shape: vec![2], dims: vec![], units: None, long_name: None, dtype: "float".into(), valid: Some(2), min: Some(f64::NEG_INFINITY), max: Some(1.5), mean: None, note: None };
 /// let json = serde_json::to_string(&r).unwrap();
 /// assert!(json.contains(r#""min":"-inf","max":1.5,"mean":null"#), "{json}");
 /// ```
@@ -85,6 +94,9 @@ impl Stats {
         let some = self.count > 0;
         VariableReport {
             shape,
+            dims: Vec::new(),
+            units: None,
+            long_name: None,
             dtype,
             valid: Some(self.count),
             min: some.then_some(self.min),
@@ -171,6 +183,12 @@ impl Report {
         for (name, v) in &self.variables {
             let shape: Vec<String> = v.shape.iter().map(u64::to_string).collect();
             let _ = write!(s, "  {name:<width$}  [{}] {}", shape.join("x"), v.dtype);
+            if v.dims.len() == v.shape.len() && !v.dims.is_empty() {
+                let _ = write!(s, " ({})", v.dims.join(", "));
+            }
+            if let Some(u) = &v.units {
+                let _ = write!(s, "  {u}");
+            }
             if let Some(valid) = v.valid {
                 let _ = write!(
                     s,
@@ -182,6 +200,9 @@ impl Report {
             }
             if let Some(n) = &v.note {
                 let _ = write!(s, "  ({n})");
+            }
+            if let Some(l) = &v.long_name {
+                let _ = write!(s, "  \"{l}\"");
             }
             s.push('\n');
         }
@@ -227,6 +248,9 @@ fn outline_report(
             };
             let r = VariableReport {
                 shape: d.shape,
+                dims: Vec::new(),
+                units: None,
+                long_name: None,
                 dtype: d.dtype,
                 valid: None,
                 min: None,
@@ -288,6 +312,9 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
                 } else {
                     VariableReport {
                         shape: v.shape(),
+                        dims: Vec::new(),
+                        units: None,
+                        long_name: None,
                         dtype: v.dtype.clone(),
                         valid: None,
                         min: None,
@@ -295,6 +322,13 @@ fn netcdf_report(nc: &NetCdf, bytes: u64) -> Result<Report, FormatError> {
                         mean: None,
                         note: Some(format!("{}: not numeric; not imported", v.dtype)),
                     }
+                };
+                let named = |attr| nc.attr_text(&v.path, attr).filter(|t| !t.is_empty());
+                let r = VariableReport {
+                    dims: v.dims.iter().map(|(name, _)| name.clone()).collect(),
+                    units: named("units"),
+                    long_name: named("long_name").or_else(|| named("standard_name")),
+                    ..r
                 };
                 variables.push((v.path, r));
             }
@@ -440,4 +474,51 @@ pub fn inspect_path(path: &std::path::Path, limits: Limits) -> Result<Report, Fo
         reason,
     })?;
     inspect_source(&name, source, limits)
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use netcdf_writer::{NcAttrValue, NcFileBuilder, NcWriteOptions};
+
+    /// A file written by another library (`netcdf-writer`) with names and attributes known
+    /// beforehand is described with them.
+    #[test]
+    fn variables_are_described_with_their_dimensions_units_and_names() {
+        let mut b = NcFileBuilder::new();
+        let (t, y) = (b.add_dimension("time", 2).unwrap(), b.add_dimension("lat", 3).unwrap());
+        let u = b.add_variable::<f32>("u", &[t, y]).unwrap();
+        for (k, v) in [("units", "m s-1"), ("standard_name", "eastward_sea_water_velocity")] {
+            b.add_variable_attribute(u, k, NcAttrValue::Chars(v.into())).unwrap();
+        }
+        b.write_variable(u, &[0.5f32, -0.5, 1.0, 2.0, 0.0, 1.5]).unwrap();
+        let d = b.add_variable::<f64>("depth", &[y]).unwrap();
+        for (k, v) in [
+            ("units", "m"),
+            ("long_name", "seabed depth"),
+            ("standard_name", "depth"),
+        ] {
+            b.add_variable_attribute(d, k, NcAttrValue::Chars(v.into())).unwrap();
+        }
+        b.write_variable(d, &[10.0, 20.0, 30.0]).unwrap();
+        let bytes = b.to_vec(NcWriteOptions::classic()).unwrap().1;
+        let report = super::inspect_bytes("synth.nc", bytes, crate::Limits::default()).unwrap();
+        let u = &report.variables.iter().find(|(n, _)| n == "u").unwrap().1;
+        assert_eq!(
+            (u.dims.clone(), u.shape.clone()),
+            (vec!["time".into(), "lat".into()], vec![2, 3])
+        );
+        assert_eq!(u.units.as_deref(), Some("m s-1"));
+        assert_eq!(u.long_name.as_deref(), Some("eastward_sea_water_velocity"));
+        let depth = &report.variables.iter().find(|(n, _)| n == "depth").unwrap().1;
+        assert_eq!(
+            (depth.units.as_deref(), depth.long_name.as_deref()),
+            (Some("m"), Some("seabed depth"))
+        );
+        let text = report.to_text();
+        assert!(text.contains("[2x3] float (time, lat)  m s-1  valid 6"), "{text}");
+        assert!(text.contains("\"seabed depth\""), "{text}");
+        let json = serde_json::to_value(&report).unwrap();
+        assert_eq!(json["variables"]["u"]["units"], "m s-1");
+        assert_eq!(json["variables"]["depth"]["dims"], serde_json::json!(["lat"]));
+    }
 }
