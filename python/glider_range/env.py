@@ -134,9 +134,13 @@ class GliderRangeEnv(gym.Env):
             seed = TRAIN_FIRST_SEED + int(self.np_random.integers(2**31))
         else:
             seed = int(self.np_random.integers(TEST_SEEDS.start, TEST_SEEDS.stop))
-        in_test = seed in TEST_SEEDS
-        if (self.split == "train") == in_test:
-            raise ValueError(f"ocean seed {seed} belongs to the {'test' if in_test else 'train'} split, not {self.split!r}")
+        split = "test" if seed in TEST_SEEDS else "train" if seed >= TRAIN_FIRST_SEED else None
+        if split != self.split:
+            where = f"belongs to the {split} split" if split else "is in neither split"
+            raise ValueError(
+                f"ocean seed {seed} {where}, not {self.split!r}: the test split is seeds "
+                f"{TEST_SEEDS.start}–{TEST_SEEDS.stop - 1} (the benchmark's), the train split {TRAIN_FIRST_SEED} and above"
+            )
         return family, seed
 
     def _obs(self) -> np.ndarray:
@@ -145,8 +149,8 @@ class GliderRangeEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         self.family, self.ocean_seed = self._draw(options)
-        episode, self._chart = self._ocean(self.family, self.ocean_seed)
-        self._session = _native.Session(episode, _native.planner_seed(self.ocean_seed), self.dive)
+        self._episode, self._chart = self._ocean(self.family, self.ocean_seed)
+        self._session = _native.Session(self._episode, _native.planner_seed(self.ocean_seed), self.dive)
         self._state = policy.start_state(self._chart)
         self._started, self._skill, self._homing = False, 0.0, False
         return self._obs(), {"family": self.family, "ocean_seed": self.ocean_seed, "time_left_s": self._state["time_left_s"]}
@@ -207,11 +211,13 @@ class GliderRangeEnv(gym.Env):
         info: dict[str, Any] = {"skill": skill, "family": self.family, "ocean_seed": self.ocean_seed, "leg_open": leg_open, "homing": self._homing}
         terminated = message is None
         if terminated:
-            result = self._session.result()
-            metrics = json.loads(result.metrics_json())
-            if not metrics["recovered"]:
+            # Imported here: the package imports this module before it defines `Result`.
+            from . import Result
+
+            result = Result(self._session.result(), self._episode)
+            if not result.metrics["recovered"]:
                 reward -= self.unrecovered_penalty
-            info.update(fingerprint=result.fingerprint, recovered=metrics["recovered"], result=result)
+            info.update(fingerprint=result.fingerprint, recovered=result.metrics["recovered"], result=result)
             self._session = None
         return self._obs(), float(reward), terminated, False, info
 

@@ -25,7 +25,8 @@ each mission loads it afresh, so its fingerprint is ``glider_range.run(planner=F
 
 The mission id is ``{episode}-{planner}-seed{seed}-{dive}``, the folder name
 ``glider-range bench --artifacts`` gives the same case, with ``default`` for the episode's own
-dive, ``-fe{E}`` added for a family at another forecast error than 1 and ``-unchecked`` when
+dive, ``-fe{E}`` added for a family whose planners see a forecast (``-forecast``, ``-daily``)
+at another forecast error than 1 (the others ignore it; their records say ``None``) and ``-unchecked`` when
 plans across land are let through; a file episode's label is its id and the first 8 hex
 digits of its digest (``my-ocean@1a2b3c4d``). The directory holds ``results.jsonl`` (one
 record per mission id, appended as missions finish), ``results.parquet`` (written at the end
@@ -81,7 +82,8 @@ def _episode_of(task: Record, text: str | None) -> Episode:
         if task["kind"] == "builtin":
             ep = Episode.builtin(task["source"])
         elif task["kind"] == "family":
-            ep = Episode.family(task["source"], task["seed"], task["forecast_error"])
+            error = task["forecast_error"]
+            ep = Episode.family(task["source"], task["seed"], DEFAULT_FORECAST_ERROR if error is None else error)
         else:
             ep = Episode.from_json(text if text is not None else _TEXTS[task["source"]])
         if len(_CACHE) >= _CACHE_SIZE:
@@ -205,10 +207,12 @@ def missions(
     for label, kind, source, text in _episodes(episodes):
         if text is not None:
             texts[source] = text
+        # Only a family whose planners see a forecast depends on its error level.
+        takes_error = kind == "family" and _native.family_takes_forecast_error(source)
         for seed in _seeds(seeds):
             for dive in dive_list:
                 for planner in planner_ids:
-                    suffix = f"-fe{forecast_error:g}" if kind == "family" and forecast_error != DEFAULT_FORECAST_ERROR else ""
+                    suffix = f"-fe{forecast_error:g}" if takes_error and forecast_error != DEFAULT_FORECAST_ERROR else ""
                     suffix += "" if check_plan else "-unchecked"
                     name = Path(files[planner][0]).stem if planner in files else planner
                     tasks.append({
@@ -216,7 +220,7 @@ def missions(
                         "episode": label, "kind": kind, "source": source, "planner": name, "seed": seed,
                         "planner_file": files.get(planner),
                         "planner_seed": planner_seed(seed) if kind == "family" else seed,
-                        "dive": dive, "forecast_error": forecast_error if kind == "family" else None,
+                        "dive": dive, "forecast_error": forecast_error if takes_error else None,
                         "check_plan": check_plan,
                     })
     ids = [t["id"] for t in tasks]

@@ -143,6 +143,12 @@ impl Episode {
         to_canonical_json(self.0.pack()).map_err(|e| RunError::new_err(e.to_string()))
     }
 
+    /// Pickled as its pack's canonical JSON, so an episode crosses to a process pool's
+    /// workers and comes back with the same digest.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        Ok((py.get_type::<Self>().getattr("from_json")?, (self.to_json()?,)))
+    }
+
     /// The sealed planner view of the episode's mission (with a dive preset if given) as
     /// JSON text: exactly `planner-view.json`, what an outside planner is given.
     #[pyo3(signature = (dive = None))]
@@ -167,6 +173,19 @@ pub(crate) struct RunResult(MissionResult);
 
 #[pymethods]
 impl RunResult {
+    /// A result from its artifact files (as [`RunResult::files`] gives them), with the
+    /// manifest's checksums and the fingerprint checked.
+    #[staticmethod]
+    fn from_files(files: std::collections::BTreeMap<String, Vec<u8>>) -> PyResult<Self> {
+        let borrowed: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        MissionResult::from_artifacts(&borrowed).map(Self).map_err(input)
+    }
+
+    /// Pickled as its artifact files, so a result comes back from a process pool's worker.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyDict>,))> {
+        Ok((py.get_type::<Self>().getattr("from_files")?, (self.files(py)?,)))
+    }
+
     /// SHA-256 over every input and result: equal runs have equal fingerprints.
     #[getter]
     fn fingerprint(&self) -> String {
@@ -341,6 +360,13 @@ fn family_ids() -> Vec<String> {
     families::all_families()
 }
 
+/// Whether a family's episode depends on the forecast error level (its planners see a
+/// forecast: `-forecast`, `-daily`).
+#[pyfunction]
+fn family_takes_forecast_error(family: &str) -> bool {
+    families::takes_forecast_error(family)
+}
+
 /// The dive policy presets' names (`fixed`, `shallow`, `deep`).
 #[pyfunction]
 fn dive_ids() -> Vec<&'static str> {
@@ -364,6 +390,7 @@ fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(episodes, m)?)?;
     m.add_function(wrap_pyfunction!(planner_ids, m)?)?;
     m.add_function(wrap_pyfunction!(family_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(family_takes_forecast_error, m)?)?;
     m.add_function(wrap_pyfunction!(dive_ids, m)?)?;
     m.add_function(wrap_pyfunction!(planner_seed, m)?)?;
     Ok(())

@@ -53,7 +53,10 @@ def test_a_seed_draws_the_same_ocean_and_the_same_actions_the_same_rewards() -> 
     assert first == again and i1["fingerprint"] == i2["fingerprint"]
     assert len(first) > 10, "one step per surfacing"
     penalty = 0.0 if i1["recovered"] else 1.0
-    skill = json.loads(i1["result"].metrics_json())["skill"]
+    skill = i1["result"].metrics["skill"]
+    # The scored mission is a `Result` of the ocean it flew, as `gr.run` gives.
+    ocean = gr.Episode.family(i1["family"], i1["ocean_seed"])
+    assert i1["result"].fingerprint == i1["fingerprint"] and i1["result"].episode.digest == ocean.digest
     assert sum(first) == pytest.approx(skill - penalty, abs=1e-12)
 
 
@@ -63,6 +66,11 @@ def test_train_and_test_oceans_stay_apart() -> None:
         assert 1 <= test.reset(seed=s)[1]["ocean_seed"] <= 1000
     with pytest.raises(ValueError, match="belongs to the test split"):
         GliderRangeEnv().reset(options={"family": "csf-seeded", "ocean_seed": 7})
+    for below in (0, -3):
+        with pytest.raises(ValueError, match=f"ocean seed {below} is in neither split"):
+            GliderRangeEnv().reset(options={"family": "csf-seeded", "ocean_seed": below})
+    with pytest.raises(ValueError, match="belongs to the train split"):
+        GliderRangeEnv(split="test").reset(options={"family": "csf-seeded", "ocean_seed": 1001})
     with pytest.raises(ValueError, match="unknown families"):
         GliderRangeEnv(families=["atlantis"])
 

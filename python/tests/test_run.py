@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import subprocess
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +49,25 @@ def test_write_puts_the_clis_files_in_the_folder_trajectory_nc_included(tmp_path
     for name in names:
         assert (written / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert r.trajectory_netcdf()[:4] == b"CDF\x01"
+
+
+def _fly_transect(ep: gr.Episode) -> gr.Result:
+    return gr.run(ep, planner="transect", seed=2)
+
+
+def test_episodes_and_results_pickle_and_cross_a_process_pool() -> None:
+    ep = gr.episode("dse")
+    again = pickle.loads(pickle.dumps(ep))
+    assert again.digest == ep.digest and again.to_json() == ep.to_json()
+    r = gr.run(ep, planner="transect", seed=2)
+    back = pickle.loads(pickle.dumps(r))
+    assert back.fingerprint == r.fingerprint and back.files() == r.files() and back.episode.digest == ep.digest
+    with ProcessPoolExecutor(1) as pool:
+        assert pool.submit(_fly_transect, ep).result().fingerprint == r.fingerprint
+    files = r.files()
+    files["track.csv"] = files["track.csv"][:-10]
+    with pytest.raises(gr.InputError, match="track.csv"):
+        gr._glider_range.RunResult.from_files(files)
 
 
 def test_specs_have_the_cli_fingerprint_with_a_planner_and_with_a_plan(tmp_path: Path) -> None:

@@ -204,3 +204,11 @@ def test_one_dive_may_be_a_string_and_an_unknown_one_is_refused_before_anything_
     with pytest.raises(gr.InputError, match="unknown dive policy `FIXED`"):
         sweep("csf", "direct", 1, ["FIXED"], out=str(tmp_path / "bad"), backend="serial")
     assert not (tmp_path / "bad").exists() or not any((tmp_path / "bad").iterdir())
+
+
+def test_only_a_forecast_familys_ids_and_records_carry_the_forecast_error() -> None:
+    from glider_range.sweep import missions
+
+    tasks, _ = missions(["csf-seeded", "csf-forecast"], ["direct"], [1], [None], 2.0, True)
+    by_id = {t["id"]: t["forecast_error"] for t in tasks}
+    assert by_id == {"csf-seeded-direct-seed1-default": None, "csf-forecast-direct-seed1-default-fe2": 2.0}

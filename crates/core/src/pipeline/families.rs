@@ -84,6 +84,18 @@ pub fn is_forecast_error(e: f64) -> bool {
     e.is_finite() && (0.0..=MAX_FORECAST_ERROR).contains(&e)
 }
 
+/// Whether `family`'s planners see a forecast, so that its episode depends on the forecast
+/// error level given to [`build`] (`-forecast` and `-daily`; the others ignore it).
+///
+/// ```
+/// use glider_core::pipeline::families::takes_forecast_error;
+/// assert!(takes_forecast_error("dse-forecast") && takes_forecast_error("csf-daily"));
+/// assert!(!takes_forecast_error("csf-seeded") && !takes_forecast_error("csf-plume"));
+/// ```
+pub fn takes_forecast_error(family: &str) -> bool {
+    family.ends_with("-forecast") || family.ends_with("-daily")
+}
+
 /// The seeded families, by id: each geometry with the truth as the planners' currents and
 /// with a forecast.
 pub const FAMILIES: [&str; 4] = ["csf-seeded", "csf-forecast", "dse-seeded", "dse-forecast"];
