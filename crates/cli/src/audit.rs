@@ -208,19 +208,13 @@ fn is_slocum(p: &Path) -> bool {
         .is_some_and(|e| ["sbd", "tbd", "dbd", "ebd"].contains(&e.to_ascii_lowercase().as_str()))
 }
 
-/// Folders a sensor-list cache may be in: `--cache`, else `cac/` in each file's folder and
-/// each parent up to the path given, and beside that path (`maria997/cac` for
-/// `maria997/realtime_raw`).
+/// Folders a sensor-list cache may be in: `--cache`, else each file's
+/// ([`glider_formats::slocum::cache_dirs`] under the path given that holds it).
 fn cache_dirs(args: &AuditArgs, files: &[PathBuf]) -> Vec<PathBuf> {
     if let Some(c) = &args.cache {
         return vec![c.clone()];
     }
     let mut dirs: Vec<PathBuf> = Vec::new();
-    let mut add = |c: PathBuf| {
-        if !dirs.contains(&c) {
-            dirs.push(c);
-        }
-    };
     for f in files {
         let root = args
             .paths
@@ -228,16 +222,10 @@ fn cache_dirs(args: &AuditArgs, files: &[PathBuf]) -> Vec<PathBuf> {
             .find(|p| f.starts_with(p))
             .cloned()
             .unwrap_or_default();
-        let mut d = f.parent();
-        while let Some(dir) = d {
-            add(dir.join("cac"));
-            if dir == root || !dir.starts_with(&root) {
-                break;
+        for d in glider_formats::slocum::cache_dirs(f, &root) {
+            if !dirs.contains(&d) {
+                dirs.push(d);
             }
-            d = dir.parent();
-        }
-        if let Some(beside) = root.parent() {
-            add(beside.join("cac"));
         }
     }
     dirs

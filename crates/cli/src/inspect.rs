@@ -22,7 +22,8 @@ pub struct InspectArgs {
     #[arg(long, default_value_t = glider_formats::Limits::default().max_cells)]
     max_cells: u64,
     /// Folder of Slocum sensor-list caches (`<crc>.cac`) for .sbd/.tbd/.dbd/.ebd files
-    /// whose list is factored out; default: a `cac` folder beside the file.
+    /// whose list is factored out; default: a `cac` folder beside the file, else beside
+    /// its folder (as `audit` looks).
     #[arg(long)]
     cache: Option<PathBuf>,
 }

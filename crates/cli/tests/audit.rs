@@ -414,3 +414,26 @@ fn a_missing_cache_and_a_truncated_file_are_named() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn inspect_finds_a_cache_where_audit_does() {
+    // rosie713's binaries are in realtime_raw/, their sensor lists in the glider's cac/
+    // beside it: audit found them there, and inspect now looks in the same folders.
+    let Some(rosie) = glider_testdata::shared("glider/rosie713") else {
+        return;
+    };
+    let sbd = rosie.join("realtime_raw/rosie_713-2019-166-0-159.sbd");
+    let o = glider_range(&["inspect", sbd.to_str().unwrap(), "--json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["variables"]["m_depth"]["valid"].as_u64() > Some(0), "{report}");
+    let given = glider_range(&[
+        "inspect",
+        sbd.to_str().unwrap(),
+        "--json",
+        "--cache",
+        rosie.join("cac").to_str().unwrap(),
+    ]);
+    assert_eq!(given.stdout, o.stdout);
+}

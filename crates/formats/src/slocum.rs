@@ -422,21 +422,58 @@ fn decode(raw: &[u8], big: bool) -> f64 {
 }
 
 /// Reads a Slocum file from disk, looking for its cache in `cache_dir` (or, without
-/// one, in a `cac` folder beside the file).
+/// one, in [`cache_dirs`] of the file's own folder: `cac` beside the file, then beside its
+/// folder).
 pub fn read_dbd_path(
     path: &std::path::Path,
     cache_dir: Option<&std::path::Path>,
 ) -> Result<DbdFile, crate::FormatError> {
     let bytes = std::fs::read(path).map_err(|e| crate::FormatError::Io(format!("{}: {e}", path.display())))?;
-    let dir = cache_dir
-        .map(std::path::Path::to_path_buf)
-        .unwrap_or_else(|| path.with_file_name("cac"));
-    let cache = |crc: &str| std::fs::read_to_string(dir.join(format!("{crc}.cac"))).ok();
+    let dirs = match cache_dir {
+        Some(dir) => vec![dir.to_path_buf()],
+        None => cache_dirs(path, path.parent().unwrap_or(std::path::Path::new(""))),
+    };
+    let cache = |crc: &str| {
+        dirs.iter()
+            .find_map(|d| std::fs::read_to_string(d.join(format!("{crc}.cac"))).ok())
+    };
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
     Ok(read_dbd(&name, &bytes, &cache)?)
+}
+
+/// The folders, nearest first, where the sensor-list cache of `file`, found under the folder
+/// `root`, may be: `cac/` in the file's folder and in each parent up to `root`, and beside
+/// `root` (`maria997/cac` for `maria997/realtime_raw`), as a glider's own disk lays them out.
+/// `inspect` (with `root` the file's folder) and `audit` (the path it was given) share it.
+///
+/// ```
+/// use std::path::{Path, PathBuf};
+/// let dirs = glider_formats::slocum::cache_dirs(Path::new("m/raw/d1/a.sbd"), Path::new("m/raw"));
+/// let want: Vec<PathBuf> = ["m/raw/d1/cac", "m/raw/cac", "m/cac"].iter().map(PathBuf::from).collect();
+/// assert_eq!(dirs, want);
+/// ```
+pub fn cache_dirs(file: &std::path::Path, root: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut dirs = Vec::new();
+    let mut add = |c: std::path::PathBuf| {
+        if !dirs.contains(&c) {
+            dirs.push(c);
+        }
+    };
+    let mut d = file.parent();
+    while let Some(dir) = d {
+        add(dir.join("cac"));
+        if dir == root || !dir.starts_with(root) {
+            break;
+        }
+        d = dir.parent();
+    }
+    if let Some(beside) = root.parent() {
+        add(beside.join("cac"));
+    }
+    dirs
 }
 
 /// The `inspect` report of a decoded file: per sensor its new values (count, range, mean)
