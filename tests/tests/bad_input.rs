@@ -159,6 +159,35 @@ fn a_plan_across_land_is_refused_by_default() {
 }
 
 #[test]
+fn an_absurd_acceptance_radius_is_refused_by_its_waypoint() {
+    let ep = glider_tests::csf();
+    let mission = ep.mission().clone();
+    let segments = ep.segmentation(&mission).unwrap();
+    let mut plan = Direct
+        .plan(&ep.planner_view(&mission, &segments), &mission.fleet[0], 0)
+        .unwrap();
+    plan.waypoints[0].acceptance_radius_m = 1e308;
+    let who = PlannerRef {
+        id: "manual".into(),
+        version: "1".into(),
+        seed: 0,
+    };
+    let e = run_plan(
+        &ep,
+        mission,
+        FleetPlan { plans: vec![plan] },
+        who,
+        RunOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, ExperimentError::Plan(PlanError::BadWaypoint { reason, .. })
+            if reason == "acceptance_radius_m = 1e308 is over 100 km: the waypoint would count as reached from across the mission"),
+        "{e}"
+    );
+}
+
+#[test]
 fn corrupt_and_truncated_episodes_are_refused() {
     let text = glider_tests::CSF_PACK;
     assert!(matches!(

@@ -17,7 +17,7 @@ use crate::vehicle::flight::vehicle::{FlightTier, FlightVehicle};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MissionError {
     /// A number is NaN, infinite, or outside its allowed range.
-    #[error("mission field `{field}` = {value}: {reason}")]
+    #[error("mission field `{field}` = {}: {reason}", given(*.value))]
     BadValue {
         /// Dotted path of the field, e.g. `fleet[0].vehicle.speed_mps`.
         field: String,
@@ -262,6 +262,17 @@ pub struct MissionSpec {
     pub observation: ObservationSchedule,
 }
 
+/// A value as a refusal quotes it: as typed for everyday sizes, in exponent form past them
+/// (`1e308`, not 309 digits).
+pub(crate) fn given(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && value != 0.0 && !(1e-6..1e15).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 fn bad(field: impl Into<String>, value: f64, reason: impl Into<Cow<'static, str>>) -> MissionError {
     MissionError::BadValue {
         field: field.into(),
@@ -302,6 +313,9 @@ pub mod ceilings {
     pub const VERTICAL_SPEED_MPS: f64 = 2.0;
     /// Heading change rate (°/s): gliders turn at a few degrees a second.
     pub const TURN_RATE_DEG_S: f64 = 90.0;
+    /// Waypoint acceptance radius (m): pilots use 100 m to a few km; past 100 km a waypoint
+    /// counts as reached from across the mission, so every one is reached at the start.
+    pub const ACCEPTANCE_RADIUS_M: f64 = 100_000.0;
     /// Dive depth (m): the deepest ocean.
     pub const DEPTH_M: f64 = 11_000.0;
     /// Horizon (s): two years, twice a long glider deployment.
@@ -313,6 +327,14 @@ pub mod ceilings {
     /// Reported states, and observations, summed over the fleet: a few hundred bytes each
     /// while a run is held, so a browser tab stays well within its memory.
     pub const REPORTED: f64 = 1e6;
+}
+
+/// Why an acceptance radius over [`ceilings::ACCEPTANCE_RADIUS_M`] is refused.
+pub(crate) fn radius_too_large() -> String {
+    format!(
+        "is over {} km: the waypoint would count as reached from across the mission",
+        ceilings::ACCEPTANCE_RADIUS_M / 1000.0
+    )
 }
 
 /// `value ≤ max`, else `reason` (made only then: it formats the ceiling into its words).
@@ -458,6 +480,12 @@ impl MissionSpec {
             ));
         }
         positive("waypoints.acceptance_radius_m", self.waypoints.acceptance_radius_m)?;
+        at_most(
+            "waypoints.acceptance_radius_m",
+            self.waypoints.acceptance_radius_m,
+            ceilings::ACCEPTANCE_RADIUS_M,
+            radius_too_large,
+        )?;
         non_negative("waypoints.dwell_s", self.waypoints.dwell_s)?;
         non_negative("observation.min_depth_m", self.observation.min_depth_m)?;
         non_negative("observation.noise_std", self.observation.noise_std)?;
@@ -679,6 +707,14 @@ mod tests {
             "{e}"
         );
         m.fleet[0].dive.target_depth_m = 2.0;
+        m.validate().unwrap();
+        m.waypoints.acceptance_radius_m = 1e308;
+        let e = m.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("`waypoints.acceptance_radius_m` = 1e308: is over 100 km"),
+            "{e}"
+        );
+        m.waypoints.acceptance_radius_m = 5_000.0;
         m.validate().unwrap();
         let mut m = base.clone();
         m.fleet[0].vehicle.max_vertical_speed_mps = 3.0;

@@ -178,6 +178,17 @@ impl Plan {
                     reason: format!("acceptance_radius_m = {} must be positive", w.acceptance_radius_m),
                 });
             }
+            if w.acceptance_radius_m > crate::vehicle::mission::ceilings::ACCEPTANCE_RADIUS_M {
+                return Err(PlanError::BadWaypoint {
+                    glider: glider(),
+                    index,
+                    reason: format!(
+                        "acceptance_radius_m = {} {}",
+                        crate::vehicle::mission::given(w.acceptance_radius_m),
+                        crate::vehicle::mission::radius_too_large()
+                    ),
+                });
+            }
             if !(w.dwell_s.is_finite() && w.dwell_s >= 0.0) {
                 return Err(PlanError::BadWaypoint {
                     glider: glider(),
