@@ -181,7 +181,7 @@ fn an_absurd_acceptance_radius_is_refused_by_its_waypoint() {
     )
     .unwrap_err();
     assert!(
-        matches!(&e, ExperimentError::Plan(PlanError::BadWaypoint { reason, .. })
+        matches!(&e, ExperimentError::Plan(PlanError::BadWaypoint { index: 0, reason, .. })
             if reason == "acceptance_radius_m = 1e308 is over 100 km: the waypoint would count as reached from across the mission"),
         "{e}"
     );
