@@ -17,7 +17,7 @@
 //! then checks the plan against the episode (on the grid, in open water).
 
 use glider_core::vehicle::mission::WaypointDefaults;
-use glider_core::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
+use glider_core::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint, WaypointInput};
 use serde_json::Value;
 
 use crate::FormatError;
@@ -101,17 +101,8 @@ struct LooseFleet {
 #[serde(deny_unknown_fields)]
 struct LoosePlan {
     glider_id: Option<String>,
-    waypoints: Vec<LooseWaypoint>,
+    waypoints: Vec<WaypointInput>,
     provenance: Option<PlanProvenance>,
-}
-
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LooseWaypoint {
-    lon_deg: f64,
-    lat_deg: f64,
-    acceptance_radius_m: Option<f64>,
-    dwell_s: Option<f64>,
 }
 
 fn read_plan_json(
@@ -127,16 +118,7 @@ fn read_plan_json(
         .into_iter()
         .map(|p| Plan {
             glider_id: p.glider_id.unwrap_or_else(|| default_glider.to_owned()),
-            waypoints: p
-                .waypoints
-                .into_iter()
-                .map(|w| Waypoint {
-                    lon_deg: w.lon_deg,
-                    lat_deg: w.lat_deg,
-                    acceptance_radius_m: w.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m),
-                    dwell_s: w.dwell_s.unwrap_or(defaults.dwell_s),
-                })
-                .collect(),
+            waypoints: p.waypoints.into_iter().map(|w| w.with_defaults(defaults)).collect(),
             provenance: p.provenance.unwrap_or_else(|| provenance("imported", "1", file, bytes)),
         })
         .collect();

@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::planning::replan::{Reply, Surfacing};
 use crate::vehicle::mission::{MissionSpec, WaypointDefaults};
-use crate::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint};
+use crate::vehicle::plan::{FleetPlan, Plan, PlanProvenance, Waypoint, WaypointInput};
 
 /// Protocol name and version.
 pub const PROTOCOL: &str = "glider-range-planner/1";
@@ -86,18 +86,9 @@ pub struct PlannerHello {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct WaypointAnswer {
-    lon_deg: f64,
-    lat_deg: f64,
-    acceptance_radius_m: Option<f64>,
-    dwell_s: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct PlanAnswerOne {
     glider_id: String,
-    waypoints: Vec<WaypointAnswer>,
+    waypoints: Vec<WaypointInput>,
 }
 
 #[derive(Deserialize)]
@@ -244,7 +235,7 @@ pub fn parse_plan(
 fn read_waypoints(
     call: &'static str,
     at: &str,
-    answer: Vec<WaypointAnswer>,
+    answer: Vec<WaypointInput>,
     defaults: &WaypointDefaults,
 ) -> Result<Vec<Waypoint>, ProtocolError> {
     if answer.len() > MAX_WAYPOINTS {
@@ -263,7 +254,11 @@ fn read_waypoints(
         if !(w.lat_deg.is_finite() && (-90.0..=90.0).contains(&w.lat_deg)) {
             return Err(field(call, at("lat_deg"), format!("is {}, not a latitude", w.lat_deg)));
         }
-        let radius = w.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m);
+        let Waypoint {
+            acceptance_radius_m: radius,
+            dwell_s: dwell,
+            ..
+        } = w.with_defaults(defaults);
         if !(radius.is_finite() && radius > 0.0) {
             return Err(field(
                 call,
@@ -271,7 +266,6 @@ fn read_waypoints(
                 format!("is {radius}, must be positive"),
             ));
         }
-        let dwell = w.dwell_s.unwrap_or(defaults.dwell_s);
         if !(dwell.is_finite() && dwell >= 0.0) {
             return Err(field(call, at("dwell_s"), format!("is {dwell}, must be zero or more")));
         }
@@ -300,7 +294,7 @@ pub fn surfacing_request(s: &Surfacing) -> String {
 struct SurfacingAnswer {
     #[serde(rename = "type")]
     kind: String,
-    waypoints: Option<Vec<WaypointAnswer>>,
+    waypoints: Option<Vec<WaypointInput>>,
 }
 
 /// Reads the answer to a `surfacing` call: `{"type":"keep"}`, or

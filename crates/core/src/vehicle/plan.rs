@@ -42,6 +42,41 @@ impl Waypoint {
     }
 }
 
+/// A waypoint as an outside planner answers it or a person writes it in a plan.json: its
+/// radius and dwell may be left out, for the mission's defaults. The one reading of that
+/// shape, for the planner protocol and the plan importer.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointInput {
+    /// Longitude (degrees east).
+    pub lon_deg: f64,
+    /// Latitude (degrees north).
+    pub lat_deg: f64,
+    /// The acceptance radius (m), if given.
+    pub acceptance_radius_m: Option<f64>,
+    /// The dwell (s), if given.
+    pub dwell_s: Option<f64>,
+}
+
+impl WaypointInput {
+    /// The waypoint, with `defaults` where a value was left out (not yet validated).
+    ///
+    /// ```
+    /// use glider_core::vehicle::{mission::WaypointDefaults, plan::WaypointInput};
+    /// let w: WaypointInput = serde_json::from_str(r#"{"lon_deg": -87.5, "lat_deg": 29.4, "dwell_s": 60}"#).unwrap();
+    /// let d = WaypointDefaults { acceptance_radius_m: 500.0, dwell_s: 0.0 };
+    /// assert_eq!((w.with_defaults(&d).acceptance_radius_m, w.with_defaults(&d).dwell_s), (500.0, 60.0));
+    /// ```
+    pub fn with_defaults(self, defaults: &WaypointDefaults) -> Waypoint {
+        Waypoint {
+            lon_deg: self.lon_deg,
+            lat_deg: self.lat_deg,
+            acceptance_radius_m: self.acceptance_radius_m.unwrap_or(defaults.acceptance_radius_m),
+            dwell_s: self.dwell_s.unwrap_or(defaults.dwell_s),
+        }
+    }
+}
+
 /// Who made a plan and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
