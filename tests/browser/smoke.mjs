@@ -40,8 +40,10 @@ try {
   await page.waitForFunction(() => document.getElementById("file-status").textContent.startsWith("Inspected"), null, { timeout: 60_000 });
   check((await page.textContent("#report-format")) === "netCDF-4", "a dropped NetCDF-4 file is recognised as netCDF-4 (ncdump -k's name)");
   const row = await page.$$eval("#report-variables tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)).find((r) => r[0] === "elevation"));
-  check(row && Number(row[3]) === oracle.valid && Number(row[4]) === oracle.min && Number(row[5]) === oracle.max
-    && Math.abs(Number(row[6]) - oracle.mean) < 1e-3, `elevation in the page: valid ${row && row[3]}, min ${row && row[4]}, max ${row && row[5]}, mean ${row && row[6]} match netCDF-C (${oracle.valid}, ${oracle.min}, ${oracle.max}, ${oracle.mean})`);
+  check(row && Number(row[4]) === oracle.valid && Number(row[5]) === oracle.min && Number(row[6]) === oracle.max
+    && Math.abs(Number(row[7]) - oracle.mean) < 1e-3, `elevation in the page: valid ${row && row[4]}, min ${row && row[5]}, max ${row && row[6]}, mean ${row && row[7]} match netCDF-C (${oracle.valid}, ${oracle.min}, ${oracle.max}, ${oracle.mean})`);
+  check(row && row[1] === `[lat ${oracle.shape[0]}, lon ${oracle.shape[1]}]` && row[3] === "m" && row[8].startsWith("ETOPO5 relief"),
+    `the page names its dimensions, units and long name as the file does: ${row && [row[1], row[3], row[8]].join(" | ")}`);
   // A truncated copy: a typed error naming the problem, and the report stays.
   check(requested.some((p) => p.endsWith("pkg-files/glider_web_files_bg.wasm")), "the first file read loads the file readers' wasm");
   const bad = join(root, "target/browser/truncated.nc");
@@ -62,8 +64,8 @@ try {
   await page.setInputFiles("#file-input", [join(shared, "glider/bass-20150407T1300/usf-bass-2014-048-1-0.sbd"), join(shared, "glider/bass-20160909T1733/cac/0b7d8ab7.cac")]);
   await page.waitForFunction(() => document.getElementById("file-status").textContent.startsWith("Inspected usf-bass-2014-048-1-0"), null, { timeout: 60_000 });
   const depthRow = await page.$$eval("#report-variables tr", (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)).find((r) => r[0] === "m_depth"));
-  check((await page.textContent("#report-format")).startsWith("Slocum sbd") && depthRow && Number(depthRow[3]) === 180,
-    `a Slocum .sbd with its .cac is read in the page: m_depth ${depthRow && depthRow[3]} values (dbdreader: 180)`);
+  check((await page.textContent("#report-format")).startsWith("Slocum sbd") && depthRow && Number(depthRow[4]) === 180 && depthRow[3] === "m",
+    `a Slocum .sbd with its .cac is read in the page: m_depth ${depthRow && depthRow[4]} values (dbdreader: 180) in ${depthRow && depthRow[3]}`);
   await page.screenshot({ path: join(root, "target/browser/files-slocum.png") });
   await page.setInputFiles("#file-input", ncPath);
   await page.waitForFunction(() => document.getElementById("report-format").textContent === "netCDF-4", null, { timeout: 60_000 });

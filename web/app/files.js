@@ -8,7 +8,8 @@ import { $, bindDrop, button, esc, input, value } from "./dom.js";
 /**
  * `glider-range inspect --json`'s report, as far as the tab shows it.
  * @typedef {{file: string, format: string, bytes: number, sha256: string, dimensions: Record<string, number>,
- *   variables: Record<string, {shape: number[], dtype: string, valid?: number, min?: number, max?: number, mean?: number, note?: string}>,
+ *   variables: Record<string, {shape: number[], dims?: string[], units?: string, long_name?: string, dtype: string,
+ *     valid?: number, min?: number, max?: number, mean?: number, note?: string}>,
  *   raster?: {geotransform: number[], epsg?: number, nodata?: number, overviews?: unknown[]}, notes?: string[]}} Report
  */
 // A statistic: a number, or "inf", "-inf", "nan" as the report writes infinities.
@@ -22,9 +23,13 @@ function setFileStatus(/** @type {string} */ text, isError = false) {
 
 function showReport(/** @type {Report} */ r, /** @type {number} */ ms) {
   const dims = Object.entries(r.dimensions).map(([k, v]) => `${esc(k)} = ${v}`).join(", ") || "—";
-  const rows = Object.entries(r.variables).map(([name, v]) =>
-    `<tr><td>${esc(name)}</td><td>[${v.shape.join(", ")}]</td><td>${esc(v.dtype)}</td><td>${v.valid ?? "—"}</td>` +
-    `<td>${num(v.min)}</td><td>${num(v.max)}</td><td>${num(v.mean)}</td><td class="muted">${esc(v.note ?? "")}</td></tr>`);
+  const rows = Object.entries(r.variables).map(([name, v]) => {
+    // Each length beside its dimension's name where the file names them (`time 64, lat 38`).
+    const shape = v.dims?.length === v.shape.length ? v.shape.map((n, k) => `${esc(v.dims?.[k])} ${n}`) : v.shape;
+    const about = [v.long_name, v.note].filter(Boolean).join("; ");
+    return `<tr><td>${esc(name)}</td><td>[${shape.join(", ")}]</td><td>${esc(v.dtype)}</td><td>${esc(v.units ?? "—")}</td>` +
+      `<td>${v.valid ?? "—"}</td><td>${num(v.min)}</td><td>${num(v.max)}</td><td>${num(v.mean)}</td><td class="muted">${esc(about)}</td></tr>`;
+  });
   let raster = "";
   if (r.raster) {
     const g = r.raster;
@@ -34,7 +39,7 @@ function showReport(/** @type {Report} */ r, /** @type {number} */ ms) {
   $("report").innerHTML =
     `<p><strong>${esc(r.file)}</strong>: <span id="report-format">${esc(r.format)}</span>, ${r.bytes} bytes, <code>${esc(r.sha256)}</code> (read in ${ms.toFixed(0)} ms)</p>
      <p>Dimensions: ${dims}</p>${raster}
-     <table id="report-variables"><thead><tr><th>variable</th><th>shape</th><th>type</th><th>valid</th><th>min</th><th>max</th><th>mean</th><th></th></tr></thead>
+     <table id="report-variables"><thead><tr><th>variable</th><th>shape</th><th>type</th><th>units</th><th>valid</th><th>min</th><th>max</th><th>mean</th><th></th></tr></thead>
      <tbody>${rows.join("")}</tbody></table>
      ${(r.notes || []).length ? `<ul>${(r.notes || []).map((n) => `<li>${esc(n)}</li>`).join("")}</ul>` : ""}`;
 }

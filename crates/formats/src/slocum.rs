@@ -493,10 +493,11 @@ pub fn report(name: &str, bytes: &[u8], f: &DbdFile) -> crate::inspect::Report {
                 4 => "float32",
                 _ => "float64",
             };
-            (
-                s.name.clone(),
-                st.report(vec![v.len() as u64], format!("{dtype} [{}]", s.units)),
-            )
+            let report = crate::inspect::VariableReport {
+                units: Some(s.units.clone()),
+                ..st.report(vec![v.len() as u64], dtype.to_owned())
+            };
+            (s.name.clone(), report)
         })
         .collect();
     let mut notes: Vec<String> = [
