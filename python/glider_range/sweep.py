@@ -203,6 +203,8 @@ def missions(
         if path.suffix != ".py" or not path.is_file():
             raise InputError(f"`{p}` is neither a built-in planner ({', '.join(known)}) nor a Python planner file (.py)")
         files[p] = (path.name, path.read_bytes())
+    # Refused for every family, as bench does, though only a forecast family uses it.
+    _native.check_forecast_error(forecast_error)
     tasks, texts = [], {}
     for label, kind, source, text in _episodes(episodes):
         if text is not None:

@@ -176,8 +176,13 @@ impl RunResult {
     /// A result from its artifact files (as [`RunResult::files`] gives them), with the
     /// manifest's checksums and the fingerprint checked.
     #[staticmethod]
-    fn from_files(files: std::collections::BTreeMap<String, Vec<u8>>) -> PyResult<Self> {
-        let borrowed: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    fn from_files(files: &Bound<'_, PyDict>) -> PyResult<Self> {
+        // Borrowed from the `bytes` objects (a `Vec<u8>` would be read a byte at a time).
+        let mut owned = Vec::with_capacity(files.len());
+        for (name, data) in files.iter() {
+            owned.push((name.extract::<String>()?, data.downcast_into::<PyBytes>()?));
+        }
+        let borrowed: Vec<(&str, &[u8])> = owned.iter().map(|(n, b)| (n.as_str(), b.as_bytes())).collect();
         MissionResult::from_artifacts(&borrowed).map(Self).map_err(input)
     }
 
@@ -360,6 +365,12 @@ fn family_ids() -> Vec<String> {
     families::all_families()
 }
 
+/// Refuses a forecast error level no family takes (`InputError`), as `Episode.family` would.
+#[pyfunction]
+fn check_forecast_error(e: f64) -> PyResult<()> {
+    families::forecast_error_check(e).map_err(InputError::new_err)
+}
+
 /// Whether a family's episode depends on the forecast error level (its planners see a
 /// forecast: `-forecast`, `-daily`).
 #[pyfunction]
@@ -391,6 +402,7 @@ fn _glider_range(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planner_ids, m)?)?;
     m.add_function(wrap_pyfunction!(family_ids, m)?)?;
     m.add_function(wrap_pyfunction!(family_takes_forecast_error, m)?)?;
+    m.add_function(wrap_pyfunction!(check_forecast_error, m)?)?;
     m.add_function(wrap_pyfunction!(dive_ids, m)?)?;
     m.add_function(wrap_pyfunction!(planner_seed, m)?)?;
     Ok(())

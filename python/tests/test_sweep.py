@@ -212,3 +212,6 @@ def test_only_a_forecast_familys_ids_and_records_carry_the_forecast_error() -> N
     tasks, _ = missions(["csf-seeded", "csf-forecast"], ["direct"], [1], [None], 2.0, True)
     by_id = {t["id"]: t["forecast_error"] for t in tasks}
     assert by_id == {"csf-seeded-direct-seed1-default": None, "csf-forecast-direct-seed1-default-fe2": 2.0}
+    for bad in (20.0, float("nan")):
+        with pytest.raises(gr.InputError, match="must be between 0 and 10"):
+            missions(["csf-seeded"], ["direct"], [1], [None], bad, True)

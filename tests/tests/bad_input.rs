@@ -172,19 +172,22 @@ fn an_absurd_acceptance_radius_is_refused_by_its_waypoint() {
         version: "1".into(),
         seed: 0,
     };
-    let e = run_plan(
-        &ep,
-        mission,
-        FleetPlan { plans: vec![plan] },
-        who,
-        RunOptions::default(),
-    )
-    .unwrap_err();
-    assert!(
-        matches!(&e, ExperimentError::Plan(PlanError::BadWaypoint { index: 0, reason, .. })
-            if reason == "acceptance_radius_m = 1e308 is over 100 km: the waypoint would count as reached from across the mission"),
-        "{e}"
-    );
+    // With the land and no-go check off too: that check is about where, not these values.
+    for check_plan in [true, false] {
+        let options = RunOptions {
+            check_plan,
+            ..RunOptions::default()
+        };
+        let fleet = FleetPlan {
+            plans: vec![plan.clone()],
+        };
+        let e = run_plan(&ep, mission.clone(), fleet, who.clone(), options).unwrap_err();
+        assert!(
+            matches!(&e, ExperimentError::Plan(PlanError::BadWaypoint { index: 0, reason, .. })
+                if reason == "acceptance_radius_m = 1e308 is over 100 km: the waypoint would count as reached from across the mission"),
+            "{e}"
+        );
+    }
 }
 
 #[test]

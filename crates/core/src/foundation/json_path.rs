@@ -26,6 +26,24 @@ pub fn path_at(text: &str, line: usize, column: usize) -> Option<String> {
 
 /// [`path_at`] for a byte offset into `text` (a char boundary).
 fn path_to(text: &str, offset: usize) -> Option<String> {
+    let mut path = String::new();
+    for step in steps_to(text, offset) {
+        match step {
+            Step::Key(Some(key)) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(&key);
+            }
+            Step::Key(None) => {}
+            Step::Index(i) => path.push_str(&format!("[{i}]")),
+        }
+    }
+    (!path.is_empty()).then_some(path)
+}
+
+/// The open containers of `text` at byte `offset`, outermost first.
+fn steps_to(text: &str, offset: usize) -> Vec<Step> {
     let bytes = &text.as_bytes()[..offset];
     // Each open container: `Some(key)` for an object (its current key once read), or the
     // index of the current element of an array.
@@ -59,20 +77,31 @@ fn path_to(text: &str, offset: usize) -> Option<String> {
         }
         k += 1;
     }
-    let mut path = String::new();
-    for step in &open {
-        match step {
-            Step::Key(Some(key)) => {
-                if !path.is_empty() {
-                    path.push('.');
-                }
-                path.push_str(key);
-            }
-            Step::Key(None) => {}
-            Step::Index(i) => path.push_str(&format!("[{i}]")),
-        }
+    open
+}
+
+/// Whether the other members of the object that holds the member ending at `end` (the
+/// closing quote of its key) are all among `expected`: the object a serde "unknown field"
+/// error, which lists what it expected, is about.
+fn siblings_fit(text: &str, end: usize, name: &str, expected: &[&str]) -> bool {
+    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) else {
+        return false;
+    };
+    let steps = steps_to(text, end);
+    // The last step is the member itself; the ones before lead to its object.
+    for step in &steps[..steps.len().saturating_sub(1)] {
+        value = match (step, value) {
+            (Step::Key(Some(key)), serde_json::Value::Object(mut map)) => match map.remove(key) {
+                Some(v) => v,
+                None => return false,
+            },
+            (Step::Index(i), serde_json::Value::Array(mut items)) if *i < items.len() => items.swap_remove(*i),
+            _ => return false,
+        };
     }
-    (!path.is_empty()).then_some(path)
+    value
+        .as_object()
+        .is_some_and(|map| map.keys().all(|k| k == name || expected.contains(&k.as_str())))
 }
 
 /// The path of the value `serde_json`'s error `e` in `text` is about: [`path_at`] at its
@@ -95,31 +124,44 @@ fn path_to(text: &str, offset: usize) -> Option<String> {
 /// ```
 pub fn error_path(text: &str, e: &serde_json::Error) -> Option<String> {
     let message = e.to_string();
-    // An unknown member is reported where serde noticed it: at the member in a struct, at
-    // the end of an internally tagged enum read whole, or nowhere (line 0) from a variant
-    // with no fields. Name the member itself: the last key of that name before the
-    // position, or, with no position, the only one in the text.
-    if let Some(name) = message
-        .strip_prefix("unknown field `")
-        .and_then(|rest| rest.split('`').next())
-    {
+    let offset = offset_of(text, e.line(), e.column())?;
+    // An unknown member is reported where serde noticed it: at its key's closing quote in a
+    // struct, or at the end of an internally tagged enum read whole (serde buffers its
+    // members). Name the member itself: the key at the position, else the nearest key of
+    // that name before it whose object's other members are all ones serde expected there
+    // (another member of the same name, valid where it is, may lie between), else the
+    // nearest.
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        let name = rest.split('`').next().unwrap_or_default();
+        let expected: Vec<&str> = rest
+            .split_once("expected")
+            .map_or("", |(_, list)| list)
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .collect();
+        let upto = text[offset..].chars().next().map_or(offset, |c| offset + c.len_utf8());
         let key = format!("\"{name}\"");
-        let members = |upto: usize| {
-            text[..upto]
-                .rmatch_indices(&key)
-                .map(|(at, _)| at + key.len())
-                .filter(|&end| text[end..].trim_start().starts_with(':'))
-                .collect::<Vec<_>>()
-        };
-        let member = match offset_of(text, e.line(), e.column()) {
-            Some(offset) => members(offset).first().copied(),
-            None => Some(members(text.len())).filter(|m| m.len() == 1).map(|m| m[0]),
-        };
+        let members: Vec<usize> = text[..upto]
+            .rmatch_indices(&key)
+            .map(|(at, _)| at + key.len())
+            .filter(|&end| text[end..].trim_start().starts_with(':'))
+            .collect();
+        let member = members
+            .first()
+            .copied()
+            .filter(|&end| end == upto)
+            .or_else(|| {
+                members
+                    .iter()
+                    .copied()
+                    .find(|&end| siblings_fit(text, end, name, &expected))
+            })
+            .or_else(|| members.first().copied());
         if let Some(path) = member.and_then(|end| path_to(text, end)) {
             return Some(path);
         }
     }
-    let offset = offset_of(text, e.line(), e.column())?;
     let path = path_to(text, offset)?;
     let past_end = text[..offset].trim_end().ends_with('}');
     if !message.starts_with("missing field") || past_end {
@@ -255,6 +297,7 @@ mod tests {
     #[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
     enum Segments {
         Sectors { count: u32 },
+        Centered { center: Clock, count: u32 },
     }
     #[derive(Debug, serde::Deserialize)]
     #[allow(dead_code)]
@@ -300,6 +343,17 @@ mod tests {
             "\"count\": 2, \"cont\": 3, \"mode\": \"sectors\"",
         );
         assert_eq!(path_of::<Spec>(&unknown_in_enum).as_deref(), Some("segments.cont"));
+        // A member valid elsewhere under the same name does not take the blame: neither an
+        // earlier one (a struct's error is at the key itself) nor a later one in the same
+        // tagged enum (its error is at the enum's end; the object whose other members serde
+        // expected is the one).
+        let twice = bad("{\"horizon_s\": 2}", "{\"horizon_s\": 2, \"count\": 1}");
+        assert_eq!(path_of::<Spec>(&twice).as_deref(), Some("fleet[0].count"));
+        let nested = bad(
+            "\"mode\": \"sectors\", \"count\": 2",
+            "\"center\": {\"horizon_s\": 1, \"count\": 5}, \"count\": 2, \"mode\": \"centered\"",
+        );
+        assert_eq!(path_of::<Spec>(&nested).as_deref(), Some("segments.center.count"));
         // A missing field is reported at its object's end: the object is named.
         assert_eq!(path_of::<Spec>(&bad(", \"count\": 2", "")).as_deref(), Some("segments"));
         // Keys with escapes and look-alike punctuation inside strings do not mislead it.

@@ -84,6 +84,17 @@ pub fn is_forecast_error(e: f64) -> bool {
     e.is_finite() && (0.0..=MAX_FORECAST_ERROR).contains(&e)
 }
 
+/// [`is_forecast_error`], with the reason when it is not one.
+pub fn forecast_error_check(e: f64) -> Result<(), String> {
+    if is_forecast_error(e) {
+        Ok(())
+    } else {
+        Err(format!(
+            "forecast error level {e} must be between 0 and {MAX_FORECAST_ERROR} (1 is the documented forecast)"
+        ))
+    }
+}
+
 /// Whether `family`'s planners see a forecast, so that its episode depends on the forecast
 /// error level given to [`build`] (`-forecast` and `-daily`; the others ignore it).
 ///
@@ -110,14 +121,10 @@ fn u(rng: &mut impl RngCore, a: f64, b: f64) -> f64 {
 pub fn build(family: &str, seed: u64, forecast_error: f64, source: &Bathymetry) -> Result<EpisodePack, BuildError> {
     // Checked for every family, so a bad level is refused in every door even where a family
     // without a forecast would not use it.
-    if !is_forecast_error(forecast_error) {
-        return Err(BuildError::Family {
-            family: family.to_owned(),
-            reason: format!(
-                "forecast error level {forecast_error} must be between 0 and {MAX_FORECAST_ERROR} (1 is the documented forecast)"
-            ),
-        });
-    }
+    forecast_error_check(forecast_error).map_err(|reason| BuildError::Family {
+        family: family.to_owned(),
+        reason,
+    })?;
     let e = forecast_error;
     let mut r = rng::stream(seed, Purpose::Generator);
     let mut f = rng::stream(seed, Purpose::Forecast);

@@ -196,6 +196,8 @@ fn checked(
     let preflight = episode.preflight(mission)?;
     if options.check_plan {
         plan.validate(mission, episode.bathymetry(), episode.masks())?;
+    } else {
+        plan.check_values()?;
     }
     Ok(preflight)
 }

@@ -266,6 +266,17 @@ fn read_waypoints(
                 format!("is {radius}, must be positive"),
             ));
         }
+        if radius > crate::vehicle::mission::ceilings::ACCEPTANCE_RADIUS_M {
+            return Err(field(
+                call,
+                at("acceptance_radius_m"),
+                format!(
+                    "is {}, {}",
+                    crate::vehicle::mission::given(radius),
+                    crate::vehicle::mission::radius_too_large()
+                ),
+            ));
+        }
         if !(dwell.is_finite() && dwell >= 0.0) {
             return Err(field(call, at("dwell_s"), format!("is {dwell}, must be zero or more")));
         }

@@ -191,21 +191,12 @@ fn blocked(class: PointClass, masks: &OperationalMasks) -> Option<String> {
 }
 
 impl Plan {
-    /// Checks coordinates, parameters, and that waypoints and straight legs stay in water
-    /// (shallow water is allowed: it is a planning cost, not a wall). Legs are sampled
-    /// every 100 m or at a quarter of a grid cell, whichever is finer.
-    pub fn validate(&self, bathy: &Bathymetry, masks: &OperationalMasks) -> Result<(), PlanError> {
+    /// Checks each waypoint's acceptance radius (positive, at most
+    /// [`ceilings::ACCEPTANCE_RADIUS_M`](crate::vehicle::mission::ceilings::ACCEPTANCE_RADIUS_M))
+    /// and dwell (zero or more): what is checked even when the land and no-go check is off.
+    pub fn check_values(&self) -> Result<(), PlanError> {
         let glider = || self.glider_id.clone();
-        if self.waypoints.is_empty() {
-            return Err(PlanError::Empty { glider: glider() });
-        }
-        let mut points: Vec<LonLat> = Vec::with_capacity(self.waypoints.len());
         for (index, w) in self.waypoints.iter().enumerate() {
-            let p = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
-                glider: glider(),
-                index,
-                reason: e.to_string(),
-            })?;
             if !(w.acceptance_radius_m.is_finite() && w.acceptance_radius_m > 0.0) {
                 return Err(PlanError::BadWaypoint {
                     glider: glider(),
@@ -231,6 +222,26 @@ impl Plan {
                     reason: format!("dwell_s = {} must be ≥ 0", w.dwell_s),
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// Checks coordinates, parameters, and that waypoints and straight legs stay in water
+    /// (shallow water is allowed: it is a planning cost, not a wall). Legs are sampled
+    /// every 100 m or at a quarter of a grid cell, whichever is finer.
+    pub fn validate(&self, bathy: &Bathymetry, masks: &OperationalMasks) -> Result<(), PlanError> {
+        let glider = || self.glider_id.clone();
+        if self.waypoints.is_empty() {
+            return Err(PlanError::Empty { glider: glider() });
+        }
+        self.check_values()?;
+        let mut points: Vec<LonLat> = Vec::with_capacity(self.waypoints.len());
+        for (index, w) in self.waypoints.iter().enumerate() {
+            let p = w.point().to_lonlat("waypoint").map_err(|e| PlanError::BadWaypoint {
+                glider: glider(),
+                index,
+                reason: e.to_string(),
+            })?;
             if let Some(class) = blocked(masks.classify(bathy, p), masks) {
                 return Err(PlanError::WaypointNotInOcean {
                     glider: glider(),
@@ -368,6 +379,11 @@ fn first_blocked_on_leg(
 }
 
 impl FleetPlan {
+    /// [`Plan::check_values`] of every plan: what a run checks with the plan check off.
+    pub fn check_values(&self) -> Result<(), PlanError> {
+        self.plans.iter().try_for_each(Plan::check_values)
+    }
+
     /// Checks there is exactly one plan per glider, in fleet order, and each is valid.
     pub fn validate(
         &self,

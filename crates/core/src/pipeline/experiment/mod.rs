@@ -492,6 +492,8 @@ impl ExperimentSpec {
         if self.check_plan {
             plan.validate(&mission, episode.bathymetry(), episode.masks())
                 .map_err(ExperimentError::from)?;
+        } else {
+            plan.check_values().map_err(ExperimentError::from)?;
         }
         Ok((plan, planner))
     }
