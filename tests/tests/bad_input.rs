@@ -98,14 +98,33 @@ fn zero_or_negative_speed_and_an_empty_fleet_are_refused() {
     assert_eq!(e, PreflightError::Mission(MissionError::EmptyFleet));
 }
 
-#[test]
-fn a_plan_across_land_is_refused_by_default() {
+/// CSF, its mission, and `direct`'s plan for its glider, to be spoilt by a test.
+fn direct_plan() -> (
+    Episode,
+    glider_core::vehicle::mission::MissionSpec,
+    glider_core::vehicle::plan::Plan,
+) {
     let ep = glider_tests::csf();
     let mission = ep.mission().clone();
     let segments = ep.segmentation(&mission).unwrap();
-    let mut plan = Direct
+    let plan = Direct
         .plan(&ep.planner_view(&mission, &segments), &mission.fleet[0], 0)
         .unwrap();
+    (ep, mission, plan)
+}
+
+/// A hand-made plan's planner.
+fn manual() -> PlannerRef {
+    PlannerRef {
+        id: "manual".into(),
+        version: "1".into(),
+        seed: 0,
+    }
+}
+
+#[test]
+fn a_plan_across_land_is_refused_by_default() {
+    let (ep, mission, mut plan) = direct_plan();
     // A detour to a waypoint ashore, north of Pensacola.
     plan.waypoints.insert(
         1,
@@ -116,11 +135,7 @@ fn a_plan_across_land_is_refused_by_default() {
             dwell_s: 0.0,
         },
     );
-    let who = PlannerRef {
-        id: "manual".into(),
-        version: "1".into(),
-        seed: 0,
-    };
+    let who = manual();
     let e = run_plan(
         &ep,
         mission.clone(),
@@ -160,18 +175,9 @@ fn a_plan_across_land_is_refused_by_default() {
 
 #[test]
 fn an_absurd_acceptance_radius_is_refused_by_its_waypoint() {
-    let ep = glider_tests::csf();
-    let mission = ep.mission().clone();
-    let segments = ep.segmentation(&mission).unwrap();
-    let mut plan = Direct
-        .plan(&ep.planner_view(&mission, &segments), &mission.fleet[0], 0)
-        .unwrap();
+    let (ep, mission, mut plan) = direct_plan();
     plan.waypoints[0].acceptance_radius_m = 1e308;
-    let who = PlannerRef {
-        id: "manual".into(),
-        version: "1".into(),
-        seed: 0,
-    };
+    let who = manual();
     // With the land and no-go check off too: that check is about where, not these values.
     for check_plan in [true, false] {
         let options = RunOptions {
