@@ -82,25 +82,20 @@ fn steps_to(text: &str, offset: usize) -> Vec<Step> {
 
 /// Whether the other members of the object that holds the member ending at `end` (the
 /// closing quote of its key) are all among `expected`: the object a serde "unknown field"
-/// error, which lists what it expected, is about.
-fn siblings_fit(text: &str, end: usize, name: &str, expected: &[&str]) -> bool {
-    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) else {
-        return false;
-    };
+/// error, which lists what it expected, is about. `document` is `text` parsed.
+fn siblings_fit(text: &str, document: &serde_json::Value, end: usize, name: &str, expected: &[&str]) -> bool {
     let steps = steps_to(text, end);
     // The last step is the member itself; the ones before lead to its object.
+    let mut value = Some(document);
     for step in &steps[..steps.len().saturating_sub(1)] {
-        value = match (step, value) {
-            (Step::Key(Some(key)), serde_json::Value::Object(mut map)) => match map.remove(key) {
-                Some(v) => v,
-                None => return false,
-            },
-            (Step::Index(i), serde_json::Value::Array(mut items)) if *i < items.len() => items.swap_remove(*i),
-            _ => return false,
+        value = match step {
+            Step::Key(Some(key)) => value.and_then(|v| v.get(key)),
+            Step::Index(i) => value.and_then(|v| v.get(*i)),
+            Step::Key(None) => None,
         };
     }
     value
-        .as_object()
+        .and_then(serde_json::Value::as_object)
         .is_some_and(|map| map.keys().all(|k| k == name || expected.contains(&k.as_str())))
 }
 
@@ -152,10 +147,12 @@ pub fn error_path(text: &str, e: &serde_json::Error) -> Option<String> {
             .copied()
             .filter(|&end| end == upto)
             .or_else(|| {
+                // Parsed once for every candidate (only on this error's path).
+                let document: serde_json::Value = serde_json::from_str(text).ok()?;
                 members
                     .iter()
                     .copied()
-                    .find(|&end| siblings_fit(text, end, name, &expected))
+                    .find(|&end| siblings_fit(text, &document, end, name, &expected))
             })
             .or_else(|| members.first().copied());
         if let Some(path) = member.and_then(|end| path_to(text, end)) {
